@@ -1,0 +1,124 @@
+// Generate: one invocation per grid cell. `count` counts the cells whose jittered sample lies on
+// the object, per block of WG cells; after compact.wgsl has turned those counts into offsets,
+// `emit` builds each surviving stroke and writes it at its order-preserving index.
+// See src/passes/generate.rs; the CPU twin is src/cpu/generate.rs.
+
+@group(0) @binding(0) var<uniform> params: StrokeParams;
+@group(0) @binding(1) var color_tex: texture_2d<f32>;
+@group(0) @binding(2) var direction_tex: texture_2d<f32>;
+@group(0) @binding(3) var depth_tex: texture_depth_2d;
+@group(0) @binding(4) var<storage, read_write> block_counts: array<u32>;
+@group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
+@group(0) @binding(6) var<storage, read_write> strokes: array<Stroke>;
+
+// The hash chain of one stroke: every random attribute is a function of (id, seed) only.
+fn stroke_hash(id: u32) -> u32 {
+    return pcg(id + pcg(params.seed));
+}
+
+// The pixel a cell samples: its origin plus an integer jitter inside the cell, clamped to the image.
+fn sample_pixel(id: u32, h: u32) -> vec2<u32> {
+    let column = id % params.grid_w;
+    let row = id / params.grid_w;
+    let h1 = pcg(h);
+    let h2 = pcg(h1);
+    let x = min(column * params.cell + h1 % params.cell, params.width - 1u);
+    let y = min(row * params.cell + h2 % params.cell, params.height - 1u);
+    return vec2<u32>(x, y);
+}
+
+// Background rejection: a stroke lives iff the pixel under its centre is covered by the object.
+fn covered(px: vec2<u32>) -> bool {
+    return textureLoad(color_tex, px, 0).a > 0.5;
+}
+
+fn linear_depth(d: f32) -> f32 {
+    return params.near * params.far / (params.far - d * (params.far - params.near));
+}
+
+fn make_stroke(id: u32, h: u32, px: vec2<u32>) -> Stroke {
+    let h3 = pcg(pcg(pcg(h)));
+    let h4 = pcg(h3);
+    let h5 = pcg(h4);
+    let h6 = pcg(h5);
+    let h7 = pcg(h6);
+    let h8 = pcg(h7);
+
+    let texel = textureLoad(color_tex, px, 0);
+    let doubled = textureLoad(direction_tex, px, 0).xy;
+    let z = linear_depth(textureLoad(depth_tex, px, 0));
+
+    // Depth scale: (depth_ref / z)^gamma, clamped; nearer is larger.
+    let raw_scale = pow(params.depth_ref / z, params.depth_gamma);
+    var scale = params.scale_min;
+    if (raw_scale >= params.scale_min) {
+        scale = min(raw_scale, params.scale_max);
+    }
+
+    // Orientation: the direction field where it is trusted, else the fallback angle.
+    let conf_sq = dot(doubled, doubled);
+    var angle: f32;
+    if (conf_sq >= params.conf_min_sq) {
+        let conf = min(sqrt(conf_sq), 1.0);
+        angle = 0.5 * atan2(doubled.y, doubled.x) + params.angle_var * signed_float(h3) * (1.0 - conf);
+    } else {
+        angle = params.fallback_angle + params.angle_var * signed_float(h3);
+    }
+
+    let len = params.length_px * scale * max(1.0 + params.size_var * signed_float(h4), 0.1);
+    let wid = len * params.width_ratio * max(1.0 + params.size_var * signed_float(h5), 0.1);
+
+    let jitter = vec3<f32>(signed_float(h6), signed_float(h7), signed_float(h8)) * params.color_var;
+    let rgb = clamp(texel.rgb + jitter, vec3<f32>(0.0), vec3<f32>(1.0));
+
+    var s: Stroke;
+    s.center = vec2<f32>(f32(px.x) + 0.5, f32(px.y) + 0.5);
+    s.half_size = vec2<f32>(0.5 * len, 0.5 * wid);
+    s.angle = angle;
+    s.depth = z;
+    s.color = pack4x8unorm(vec4<f32>(rgb, 1.0));
+    s.id = id;
+    return s;
+}
+
+// 1 where the cell `id` yields a stroke, else 0 (also for the padding past the last cell).
+fn keep_flag(id: u32) -> u32 {
+    if (id >= params.candidates) {
+        return 0u;
+    }
+    return select(0u, 1u, covered(sample_pixel(id, stroke_hash(id))));
+}
+
+@compute @workgroup_size(WG)
+fn count(
+    @builtin(local_invocation_index) lane: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) groups: vec3<u32>,
+) {
+    let block = wid.x + wid.y * groups.x;
+    var total = 0u;
+    workgroup_exclusive_scan(lane, keep_flag(block * WG + lane), &total);
+    if (lane == 0u && block < params.num_blocks) {
+        block_counts[block] = total;
+    }
+}
+
+@compute @workgroup_size(WG)
+fn emit(
+    @builtin(local_invocation_index) lane: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) groups: vec3<u32>,
+) {
+    let block = wid.x + wid.y * groups.x;
+    let id = block * WG + lane;
+    let keep = keep_flag(id);
+    var total = 0u;
+    let local = workgroup_exclusive_scan(lane, keep, &total);
+    if (keep == 1u && block < params.num_blocks) {
+        let index = block_offsets[block] + local;
+        if (index < params.capacity) {
+            let h = stroke_hash(id);
+            strokes[index] = make_stroke(id, h, sample_pixel(id, h));
+        }
+    }
+}

@@ -1,0 +1,61 @@
+// Paint: the underpainting (the Gooch image over the background, where its coverage says so)
+// and then the strokes, one instanced brush quad each, alpha blended in buffer order.
+// See src/passes/paint.rs.
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(1) var gbuffer_color: texture_2d<f32>;
+@group(0) @binding(2) var brush_tex: texture_2d<f32>;
+@group(0) @binding(3) var brush_sampler: sampler;
+
+struct UnderOut {
+    @builtin(position) clip: vec4<f32>,
+}
+
+// A triangle that covers the viewport.
+@vertex
+fn underpaint_vs(@builtin(vertex_index) i: u32) -> UnderOut {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    var out: UnderOut;
+    out.clip = vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    return out;
+}
+
+@fragment
+fn underpaint_fs(in: UnderOut) -> @location(0) vec4<f32> {
+    return textureLoad(gbuffer_color, vec2<u32>(in.clip.xy), 0);
+}
+
+struct StrokeIn {
+    @location(0) center: vec2<f32>,
+    @location(1) half_size: vec2<f32>,
+    @location(2) angle: f32,
+    @location(3) color: vec4<f32>,
+}
+
+struct StrokeOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) color: vec4<f32>,
+}
+
+@vertex
+fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut {
+    // Triangle-strip corners (-1,-1), (1,-1), (-1,1), (1,1): x along the stroke, y across it.
+    let corner = vec2<f32>(f32(corner_index & 1u) * 2.0 - 1.0, f32(corner_index >> 1u) * 2.0 - 1.0);
+    let along = vec2<f32>(cos(s.angle), sin(s.angle));
+    let across = vec2<f32>(-along.y, along.x);
+    // The angle is y-up; pixels are y-down.
+    let offset = along * (corner.x * s.half_size.x) + across * (corner.y * s.half_size.y);
+    let px = vec2<f32>(s.center.x + offset.x, s.center.y - offset.y);
+    var out: StrokeOut;
+    out.clip = vec4<f32>(px.x * 2.0 / frame.viewport.x - 1.0, 1.0 - px.y * 2.0 / frame.viewport.y, 0.0, 1.0);
+    out.uv = corner * 0.5 + 0.5;
+    out.color = s.color;
+    return out;
+}
+
+@fragment
+fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
+    let coverage = textureSample(brush_tex, brush_sampler, in.uv).r;
+    return vec4<f32>(in.color.rgb, in.color.a * coverage);
+}

@@ -1,0 +1,84 @@
+// Structs and helpers shared by every pass. Must be kept in sync with src/types.rs
+// (a unit test there checks each struct's size against this file).
+
+const WG: u32 = 256u;
+
+struct FrameUniforms {
+    view_proj: mat4x4<f32>,
+    view: mat4x4<f32>,
+    light_dir: vec4<f32>,
+    k_cool: vec4<f32>,
+    k_warm: vec4<f32>,
+    highlight: vec4<f32>,
+    viewport: vec4<f32>,
+}
+
+struct StrokeParams {
+    width: u32,
+    height: u32,
+    grid_w: u32,
+    grid_h: u32,
+    cell: u32,
+    candidates: u32,
+    capacity: u32,
+    seed: u32,
+    num_blocks: u32,
+    _pad0a: u32,
+    _pad0b: u32,
+    _pad0c: u32,
+    length_px: f32,
+    width_ratio: f32,
+    size_var: f32,
+    angle_var: f32,
+    color_var: f32,
+    fallback_angle: f32,
+    conf_min_sq: f32,
+    depth_gamma: f32,
+    depth_ref: f32,
+    scale_min: f32,
+    scale_max: f32,
+    near: f32,
+    far: f32,
+    _pad1a: f32,
+    _pad1b: f32,
+    _pad1c: f32,
+}
+
+// 32 bytes; also read as a per-instance vertex buffer by paint.wgsl.
+struct Stroke {
+    center: vec2<f32>,
+    half_size: vec2<f32>,
+    angle: f32,
+    depth: f32,
+    color: u32,
+    id: u32,
+}
+
+struct DrawArgs {
+    vertex_count: u32,
+    instance_count: u32,
+    first_vertex: u32,
+    first_instance: u32,
+    kept: u32,
+    _pad_a: u32,
+    _pad_b: u32,
+    _pad_c: u32,
+}
+
+// PCG hash (Jarzynski and Olano, "Hash Functions for GPU Rendering", JCGT 2020).
+// Mirrored exactly by src/cpu/hash.rs.
+fn pcg(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// Uniform float in [0, 1) from the top 24 bits of a hash.
+fn unit_float(h: u32) -> f32 {
+    return f32(h >> 8u) * (1.0 / 16777216.0);
+}
+
+// Uniform float in [-1, 1).
+fn signed_float(h: u32) -> f32 {
+    return unit_float(h) * 2.0 - 1.0;
+}

@@ -1,0 +1,36 @@
+//! CPU twins of the compute passes, written loop for loop like their shaders and taking their
+//! inputs in binding order. They are the independent check of the GPU (tests compare the two),
+//! not a second renderer.
+
+pub mod compact;
+pub mod generate;
+pub mod hash;
+
+use crate::types::{DrawArgs, Stroke, StrokeParams};
+
+/// The G-buffer as Generate reads it, read back from the GPU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GBufferImages {
+    pub width: u32,
+    pub height: u32,
+    /// Gooch colour with coverage in alpha (Rgba8Unorm texels).
+    pub color: Vec<[u8; 4]>,
+    /// Doubled-angle direction times confidence (Rg16Float texels, widened).
+    pub direction: Vec<[f32; 2]>,
+    /// Depth-buffer values in [0, 1].
+    pub depth: Vec<f32>,
+}
+
+impl GBufferImages {
+    pub fn index(&self, x: u32, y: u32) -> usize {
+        (y * self.width + x) as usize
+    }
+}
+
+/// Generate count, Compact, Generate emit: the instance buffer's contents and the draw arguments.
+pub fn strokes(params: &StrokeParams, gbuffer: &GBufferImages) -> (Vec<Stroke>, DrawArgs) {
+    let counts = generate::count(params, gbuffer);
+    let (offsets, args) = compact::scan(params, &counts);
+    let strokes = generate::emit(params, gbuffer, &offsets, args.instance_count);
+    (strokes, args)
+}

@@ -1,0 +1,100 @@
+//! Device and adapter choice, readback, timestamp timing.
+
+mod readback;
+mod timing;
+
+pub use readback::{read_buffer, read_texture};
+pub use timing::{PassTimer, Timings};
+
+use crate::layout::DeviceLimits;
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error(
+        "no GPU adapter found ({0}). Install a GPU driver with Vulkan support, or Mesa's software \
+         Vulkan driver (Debian/Ubuntu: `apt-get install mesa-vulkan-drivers`); WGPU_BACKEND=vulkan|gl \
+         selects a backend"
+    )]
+    NoAdapter(String),
+    #[error("the GPU adapter '{adapter}' refused a device: {reason}")]
+    NoDevice { adapter: String, reason: String },
+    #[error("GPU error: {0}")]
+    Wgpu(String),
+}
+
+/// The adapter, device and queue, and what the device can do.
+pub struct Gpu {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    /// Whether passes carry timestamp queries.
+    pub timestamps: bool,
+    pub limits: DeviceLimits,
+}
+
+impl Gpu {
+    /// The adapter wgpu prefers (WGPU_BACKEND and WGPU_ADAPTER_NAME are honoured), with every
+    /// limit the adapter offers, so the stroke buffer can grow past the default 128 MiB binding.
+    pub fn new() -> Result<Self, GpuError> {
+        pollster::block_on(Self::new_async())
+    }
+
+    async fn new_async() -> Result<Self, GpuError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let options = wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        };
+        let adapter = instance
+            .request_adapter(&options)
+            .await
+            .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let info = adapter.get_info();
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let required_features = if timestamps {
+            wgpu::Features::TIMESTAMP_QUERY
+        } else {
+            wgpu::Features::empty()
+        };
+        let required_limits = adapter.limits();
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("painterly.device"),
+                required_features,
+                required_limits: required_limits.clone(),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::NoDevice {
+                adapter: info.name.clone(),
+                reason: e.to_string(),
+            })?;
+        Ok(Self {
+            adapter,
+            device,
+            queue,
+            info,
+            timestamps,
+            limits: DeviceLimits::from_wgpu(&required_limits),
+        })
+    }
+
+    /// One line naming the adapter, its backend and driver.
+    pub fn describe(&self) -> String {
+        let i = &self.info;
+        format!(
+            "{} ({:?}, {:?}, driver {} {})",
+            i.name, i.backend, i.device_type, i.driver, i.driver_info
+        )
+    }
+
+    /// Waits until all submitted work is done.
+    pub fn wait(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Wgpu(e.to_string()))
+    }
+}

@@ -1,0 +1,99 @@
+//! Copies GPU buffers and textures back to the CPU.
+
+use super::{Gpu, GpuError};
+
+/// The bytes of `buffer[..size]`, through a staging buffer.
+pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("painterly.readback.buffer"),
+        size: size.max(4).next_multiple_of(4),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("painterly.readback"),
+        });
+    if size > 0 {
+        encoder.copy_buffer_to_buffer(
+            buffer,
+            0,
+            &staging,
+            0,
+            size.next_multiple_of(4).min(buffer.size()),
+        );
+    }
+    gpu.queue.submit([encoder.finish()]);
+    let mut bytes = map_read(gpu, &staging)?;
+    bytes.truncate(size as usize);
+    Ok(bytes)
+}
+
+/// The texels of a 2D texture, rows tightly packed.
+pub fn read_texture(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    aspect: wgpu::TextureAspect,
+    bytes_per_texel: u32,
+) -> Result<Vec<u8>, GpuError> {
+    let (w, h) = (texture.width(), texture.height());
+    let row = w * bytes_per_texel;
+    let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("painterly.readback.texture"),
+        size: padded as u64 * h as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("painterly.readback"),
+        });
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &staging,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(h),
+            },
+        },
+        wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let bytes = map_read(gpu, &staging)?;
+    let mut out = Vec::with_capacity((row * h) as usize);
+    for r in 0..h as usize {
+        out.extend_from_slice(&bytes[r * padded as usize..][..row as usize]);
+    }
+    Ok(out)
+}
+
+fn map_read(gpu: &Gpu, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    staging.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.wait()?;
+    rx.recv()
+        .map_err(|e| GpuError::Wgpu(e.to_string()))?
+        .map_err(|e| GpuError::Wgpu(format!("mapping a readback buffer failed: {e}")))?;
+    let bytes = staging
+        .get_mapped_range(..)
+        .map_err(|e| GpuError::Wgpu(e.to_string()))?
+        .to_vec();
+    staging.unmap();
+    Ok(bytes)
+}

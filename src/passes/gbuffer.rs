@@ -1,0 +1,191 @@
+//! G-buffer pass (raster): reads the mesh and the frame uniform; writes
+//! - `color`, **Rgba8Unorm**: Gooch colour with the highlight; alpha is coverage (cleared to 0,
+//!   1 on the object), so background rejection never depends on the background colour. Eight
+//!   bits match the 8-bit output and the stroke colour packing.
+//! - `direction`, **Rg16Float**: the screen-space stroke direction as a doubled-angle vector
+//!   `c (cos 2a, sin 2a)`, c the confidence. A line field needs no sign, interpolates without
+//!   cancelling opposite directions, and two half floats hold angle and confidence (≈0.03° steps).
+//! - `depth`, **Depth32Float**: the depth test, and the depth Generate linearises for its scale.
+
+use crate::types::Vertex;
+
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub const DIRECTION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+
+pub struct GBufferPass {
+    pub layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+/// The G-buffer textures of one frame.
+pub struct GBufferTargets {
+    pub color: wgpu::Texture,
+    pub direction: wgpu::Texture,
+    pub depth: wgpu::Texture,
+}
+
+fn target(
+    device: &wgpu::Device,
+    label: &str,
+    format: wgpu::TextureFormat,
+    w: u32,
+    h: u32,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+impl GBufferTargets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        Self {
+            color: target(
+                device,
+                "painterly.gbuffer.color",
+                COLOR_FORMAT,
+                width,
+                height,
+            ),
+            direction: target(
+                device,
+                "painterly.gbuffer.direction",
+                DIRECTION_FORMAT,
+                width,
+                height,
+            ),
+            depth: target(
+                device,
+                "painterly.gbuffer.depth",
+                DEPTH_FORMAT,
+                width,
+                height,
+            ),
+        }
+    }
+}
+
+impl GBufferPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.gbuffer"),
+            entries: &[super::uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
+        });
+        let module = super::shader(device, "painterly.gbuffer", crate::shaders::GBUFFER);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.gbuffer"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("painterly.gbuffer"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &VERTEX_ATTRIBUTES,
+                })],
+            },
+            // No culling: real meshes have holes and mixed winding; back faces are shaded with
+            // the flipped normal.
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(COLOR_FORMAT.into()), Some(DIRECTION_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { layout, pipeline }
+    }
+
+    #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &GBufferTargets,
+        bind_group: &wgpu::BindGroup,
+        vertices: &wgpu::Buffer,
+        indices: &wgpu::Buffer,
+        index_count: u32,
+        background: glam::Vec3,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let (color, direction, depth) = (
+            view(&targets.color),
+            view(&targets.direction),
+            view(&targets.depth),
+        );
+        let clear_color = wgpu::Color {
+            r: background.x as f64,
+            g: background.y as f64,
+            b: background.z as f64,
+            a: 0.0,
+        };
+        let attachment = |v, clear| {
+            Some(wgpu::RenderPassColorAttachment {
+                view: v,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.gbuffer"),
+            color_attachments: &[
+                attachment(&color, clear_color),
+                attachment(&direction, wgpu::Color::TRANSPARENT),
+            ],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..index_count, 0, 0..1);
+    }
+}

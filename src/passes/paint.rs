@@ -1,0 +1,228 @@
+//! Paint (raster) into the canvas (**Rgba8Unorm**, cleared to the opaque background):
+//! 1. with the Gooch underpainting, a full-screen triangle blends the G-buffer colour over the
+//!    background by its coverage;
+//! 2. `draw_indirect` of the strokes: four-vertex strips instanced from the stroke buffer (read
+//!    as a per-instance vertex buffer), brush-textured and alpha blended in buffer order.
+//!
+//! Reads the frame uniform (viewport), the G-buffer colour, the brush mask, the strokes and the
+//! draw arguments; writes the canvas.
+
+use wgpu::{ShaderStages, TextureSampleType};
+
+use super::{texture_entry, uniform_entry};
+use crate::brush::BrushMask;
+use crate::types::Stroke;
+
+pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The per-instance attributes `stroke_vs` reads from a [`Stroke`].
+const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32x2,
+        offset: 0,
+        shader_location: 0,
+    },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32x2,
+        offset: 8,
+        shader_location: 1,
+    },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32,
+        offset: 16,
+        shader_location: 2,
+    },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Unorm8x4,
+        offset: 24,
+        shader_location: 3,
+    },
+];
+
+pub struct PaintPass {
+    pub layout: wgpu::BindGroupLayout,
+    pub sampler: wgpu::Sampler,
+    underpaint: wgpu::RenderPipeline,
+    strokes: wgpu::RenderPipeline,
+}
+
+fn blended_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    entry: (&str, &str),
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    topology: wgpu::PrimitiveTopology,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(entry.0),
+            compilation_options: Default::default(),
+            buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            topology,
+            ..Default::default()
+        },
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(entry.1),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: CANVAS_FORMAT,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+impl PaintPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let frag = ShaderStages::FRAGMENT;
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.paint"),
+            entries: &[
+                uniform_entry(0, ShaderStages::VERTEX_FRAGMENT),
+                texture_entry(1, frag, TextureSampleType::Float { filterable: false }),
+                texture_entry(2, frag, TextureSampleType::Float { filterable: true }),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: frag,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let module = super::shader(device, "painterly.paint", crate::shaders::PAINT);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.paint"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let underpaint = blended_pipeline(
+            device,
+            "painterly.paint.underpaint",
+            &pipeline_layout,
+            &module,
+            ("underpaint_vs", "underpaint_fs"),
+            &[],
+            wgpu::PrimitiveTopology::TriangleList,
+        );
+        let strokes = blended_pipeline(
+            device,
+            "painterly.paint.strokes",
+            &pipeline_layout,
+            &module,
+            ("stroke_vs", "stroke_fs"),
+            &[Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<Stroke>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &STROKE_ATTRIBUTES,
+            })],
+            wgpu::PrimitiveTopology::TriangleStrip,
+        );
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("painterly.paint.brush"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        Self {
+            layout,
+            sampler,
+            underpaint,
+            strokes,
+        }
+    }
+
+    /// The brush mask as an R8Unorm texture.
+    pub fn brush_texture(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mask: &BrushMask,
+    ) -> wgpu::Texture {
+        let size = wgpu::Extent3d {
+            width: mask.width,
+            height: mask.height,
+            depth_or_array_layers: 1,
+        };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.paint.brush"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::R8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        queue.write_texture(
+            texture.as_image_copy(),
+            &mask.texels,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(mask.width),
+                rows_per_image: Some(mask.height),
+            },
+            size,
+        );
+        texture
+    }
+
+    #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        canvas: &wgpu::TextureView,
+        bind_group: &wgpu::BindGroup,
+        strokes: &wgpu::Buffer,
+        draw_args: &wgpu::Buffer,
+        background: glam::Vec3,
+        underpaint: bool,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let clear = wgpu::Color {
+            r: background.x as f64,
+            g: background.y as f64,
+            b: background.z as f64,
+            a: 1.0,
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.paint"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: canvas,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, bind_group, &[]);
+        if underpaint {
+            pass.push_debug_group("underpaint");
+            pass.set_pipeline(&self.underpaint);
+            pass.draw(0..3, 0..1);
+            pass.pop_debug_group();
+        }
+        pass.push_debug_group("strokes");
+        pass.set_pipeline(&self.strokes);
+        pass.set_vertex_buffer(0, strokes.slice(..));
+        pass.draw_indirect(draw_args, 0);
+        pass.pop_debug_group();
+    }
+}

@@ -1,0 +1,390 @@
+//! One frame, headless: G-buffer, Generate count, Compact, Generate emit, Paint; then readback.
+//! Long-lived pipelines live in [`Renderer`]; the frame's buffers and textures are made per call.
+
+use anyhow::{Context, Result};
+use wgpu::util::DeviceExt;
+
+use crate::cpu::GBufferImages;
+use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
+use crate::layout::FrameLayout;
+use crate::passes::{
+    compact::CompactPass, gbuffer, gbuffer::GBufferPass, generate::GeneratePass, paint,
+    paint::PaintPass,
+};
+use crate::scene::{RenderSettings, Scene, Underpainting};
+use crate::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams};
+
+/// The passes in frame order, as timed.
+pub const PASSES: &[&str] = &[
+    "gbuffer",
+    "generate.count",
+    "compact",
+    "generate.emit",
+    "paint",
+];
+
+/// What to read back besides the picture.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Readback {
+    /// The G-buffer textures, as Generate reads them.
+    pub gbuffer: bool,
+    /// The stroke instances that were drawn.
+    pub strokes: bool,
+}
+
+impl Readback {
+    pub const ALL: Readback = Readback {
+        gbuffer: true,
+        strokes: true,
+    };
+}
+
+/// The result of one frame.
+pub struct FrameOutput {
+    pub image: image::RgbaImage,
+    pub layout: FrameLayout,
+    pub params: StrokeParams,
+    pub args: DrawArgs,
+    pub timings: Timings,
+    pub gbuffer: Option<GBufferImages>,
+    pub strokes: Option<Vec<Stroke>>,
+}
+
+pub struct Renderer {
+    pub gpu: Gpu,
+    gbuffer: GBufferPass,
+    generate: GeneratePass,
+    compact: CompactPass,
+    paint: PaintPass,
+}
+
+fn storage(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    extra: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
+        mapped_at_creation: false,
+    })
+}
+
+fn entries<'a>(resources: &[wgpu::BindingResource<'a>]) -> Vec<wgpu::BindGroupEntry<'a>> {
+    resources
+        .iter()
+        .enumerate()
+        .map(|(i, r)| wgpu::BindGroupEntry {
+            binding: i as u32,
+            resource: r.clone(),
+        })
+        .collect()
+}
+
+impl Renderer {
+    pub fn new(gpu: Gpu) -> Self {
+        let d = &gpu.device;
+        Self {
+            gbuffer: GBufferPass::new(d),
+            generate: GeneratePass::new(d),
+            compact: CompactPass::new(d),
+            paint: PaintPass::new(d),
+            gpu,
+        }
+    }
+
+    /// The frame uniform of the G-buffer and paint passes.
+    pub fn frame_uniforms(scene: &Scene, s: &RenderSettings) -> FrameUniforms {
+        let cam = &scene.camera;
+        let view = cam.view();
+        let proj = cam.projection(s.width as f32 / s.height as f32);
+        let light = s.light_dir.try_normalize().unwrap_or(glam::Vec3::Z);
+        FrameUniforms {
+            view_proj: (proj * view).to_cols_array_2d(),
+            view: view.to_cols_array_2d(),
+            light_dir: light.extend(0.0).to_array(),
+            k_cool: s.gooch.cool().extend(0.0).to_array(),
+            k_warm: s.gooch.warm().extend(0.0).to_array(),
+            highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
+            viewport: [s.width as f32, s.height as f32, 0.0, 0.0],
+        }
+    }
+
+    pub fn layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
+        Ok(FrameLayout::new(
+            s.width,
+            s.height,
+            s.cell,
+            s.max_strokes,
+            &self.gpu.limits,
+        )?)
+    }
+
+    pub fn render(
+        &self,
+        scene: &Scene,
+        s: &RenderSettings,
+        readback: Readback,
+    ) -> Result<FrameOutput> {
+        let layout = self.layout(s)?;
+        let brush = s.brush.mask()?;
+        let device = &self.gpu.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+
+        let init = |label: &str, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let vertices = init(
+            "painterly.mesh.vertices",
+            bytemuck::cast_slice(&scene.mesh.vertices),
+            wgpu::BufferUsages::VERTEX,
+        );
+        let indices = init(
+            "painterly.mesh.indices",
+            bytemuck::cast_slice(&scene.mesh.indices),
+            wgpu::BufferUsages::INDEX,
+        );
+        let frame = init(
+            "painterly.frame",
+            bytemuck::bytes_of(&Self::frame_uniforms(scene, s)),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let params = layout.stroke_params(&s.style, s.seed, &scene.camera.depth_range());
+        let params_buf = init(
+            "painterly.stroke_params",
+            bytemuck::bytes_of(&params),
+            wgpu::BufferUsages::UNIFORM,
+        );
+        let targets = gbuffer::GBufferTargets::new(device, s.width, s.height);
+        let block_counts = storage(
+            device,
+            "painterly.block_counts",
+            layout.block_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let block_offsets = storage(
+            device,
+            "painterly.block_offsets",
+            layout.block_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let strokes = storage(
+            device,
+            "painterly.strokes",
+            layout.stroke_buffer_bytes(),
+            wgpu::BufferUsages::VERTEX,
+        );
+        let draw_args = storage(
+            device,
+            "painterly.draw_args",
+            size_of::<DrawArgs>() as u64,
+            wgpu::BufferUsages::INDIRECT,
+        );
+        let canvas = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.canvas"),
+            size: wgpu::Extent3d {
+                width: s.width,
+                height: s.height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: paint::CANVAS_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let brush_tex = PaintPass::brush_texture(device, &self.gpu.queue, &brush);
+
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let (color_v, dir_v, depth_v, brush_v) = (
+            view(&targets.color),
+            view(&targets.direction),
+            view(&targets.depth),
+            view(&brush_tex),
+        );
+        let bind =
+            |label: &str, layout: &wgpu::BindGroupLayout, resources: &[wgpu::BindingResource]| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(label),
+                    layout,
+                    entries: &entries(resources),
+                })
+            };
+        use wgpu::BindingResource as R;
+        let gbuffer_bg = bind(
+            "painterly.gbuffer",
+            &self.gbuffer.layout,
+            &[frame.as_entire_binding()],
+        );
+        let generate_bg = bind(
+            "painterly.generate",
+            &self.generate.layout,
+            &[
+                params_buf.as_entire_binding(),
+                R::TextureView(&color_v),
+                R::TextureView(&dir_v),
+                R::TextureView(&depth_v),
+                block_counts.as_entire_binding(),
+                block_offsets.as_entire_binding(),
+                strokes.as_entire_binding(),
+            ],
+        );
+        let compact_bg = bind(
+            "painterly.compact",
+            &self.compact.layout,
+            &[
+                params_buf.as_entire_binding(),
+                block_counts.as_entire_binding(),
+                block_offsets.as_entire_binding(),
+                draw_args.as_entire_binding(),
+            ],
+        );
+        let paint_bg = bind(
+            "painterly.paint",
+            &self.paint.layout,
+            &[
+                frame.as_entire_binding(),
+                R::TextureView(&color_v),
+                R::TextureView(&brush_v),
+                R::Sampler(&self.paint.sampler),
+            ],
+        );
+
+        let timer = PassTimer::new(&self.gpu, PASSES);
+        let ts_c = |name| timer.as_ref().map(|t| t.compute(name));
+        let ts_r = |name| timer.as_ref().map(|t| t.render(name));
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("painterly.frame"),
+        });
+        self.gbuffer.encode(
+            &mut encoder,
+            &targets,
+            &gbuffer_bg,
+            &vertices,
+            &indices,
+            scene.mesh.indices.len() as u32,
+            s.background,
+            ts_r("gbuffer"),
+        );
+        self.generate.encode_count(
+            &mut encoder,
+            &generate_bg,
+            layout.generate_groups,
+            ts_c("generate.count"),
+        );
+        self.compact
+            .encode(&mut encoder, &compact_bg, ts_c("compact"));
+        self.generate.encode_emit(
+            &mut encoder,
+            &generate_bg,
+            layout.generate_groups,
+            ts_c("generate.emit"),
+        );
+        self.paint.encode(
+            &mut encoder,
+            &view(&canvas),
+            &paint_bg,
+            &strokes,
+            &draw_args,
+            s.background,
+            s.underpainting == Underpainting::Gooch,
+            ts_r("paint"),
+        );
+        if let Some(t) = &timer {
+            t.resolve(&mut encoder);
+        }
+        let start = std::time::Instant::now();
+        self.gpu.queue.submit([encoder.finish()]);
+        self.gpu.wait()?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            anyhow::bail!(
+                "the GPU ran out of memory for a {}x{} frame: {e}",
+                s.width,
+                s.height
+            );
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            anyhow::bail!("GPU validation error: {e}");
+        }
+        let timings = match &timer {
+            Some(t) => t.read(&self.gpu)?,
+            None => Timings::Wall(wall_ms),
+        };
+
+        let args_bytes = read_buffer(&self.gpu, &draw_args, size_of::<DrawArgs>() as u64)?;
+        let args: DrawArgs = bytemuck::pod_read_unaligned(&args_bytes);
+        if args.kept > layout.capacity {
+            log::warn!(
+                "{} strokes survived but the instance buffer holds {}: the last {} were dropped",
+                args.kept,
+                layout.capacity,
+                args.kept - layout.capacity
+            );
+        }
+        let pixels = read_texture(&self.gpu, &canvas, wgpu::TextureAspect::All, 4)?;
+        let image = image::RgbaImage::from_raw(s.width, s.height, pixels)
+            .context("canvas readback has the wrong size")?;
+        let gbuffer = if readback.gbuffer {
+            Some(self.read_gbuffer(&targets, s)?)
+        } else {
+            None
+        };
+        let strokes = if readback.strokes {
+            let bytes = read_buffer(
+                &self.gpu,
+                &strokes,
+                args.instance_count as u64 * size_of::<Stroke>() as u64,
+            )?;
+            Some(bytemuck::pod_collect_to_vec(&bytes))
+        } else {
+            None
+        };
+        Ok(FrameOutput {
+            image,
+            layout,
+            params,
+            args,
+            timings,
+            gbuffer,
+            strokes,
+        })
+    }
+
+    fn read_gbuffer(
+        &self,
+        t: &gbuffer::GBufferTargets,
+        s: &RenderSettings,
+    ) -> Result<GBufferImages> {
+        let color = read_texture(&self.gpu, &t.color, wgpu::TextureAspect::All, 4)?;
+        let direction = read_texture(&self.gpu, &t.direction, wgpu::TextureAspect::All, 4)?;
+        let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
+        let halves: Vec<u16> = bytemuck::pod_collect_to_vec(&direction);
+        Ok(GBufferImages {
+            width: s.width,
+            height: s.height,
+            color: color
+                .chunks_exact(4)
+                .map(|c| [c[0], c[1], c[2], c[3]])
+                .collect(),
+            direction: halves
+                .chunks_exact(2)
+                .map(|h| {
+                    [
+                        half::f16::from_bits(h[0]).to_f32(),
+                        half::f16::from_bits(h[1]).to_f32(),
+                    ]
+                })
+                .collect(),
+            depth: bytemuck::pod_collect_to_vec(&depth),
+        })
+    }
+}

@@ -1,0 +1,150 @@
+//! What to draw and how: the prepared mesh, the camera, and every parameter of a frame.
+
+use glam::Vec3;
+
+use crate::brush::BrushKind;
+use crate::camera::OrbitCamera;
+use crate::mesh::PreparedMesh;
+
+/// A mesh ready for the GPU and the camera that looks at it.
+pub struct Scene {
+    pub mesh: PreparedMesh,
+    pub camera: OrbitCamera,
+}
+
+impl Scene {
+    /// A scene whose camera is fitted to the mesh's bounding box for a frame of `aspect`
+    /// (width / height), seen from `yaw`/`pitch` degrees.
+    pub fn fitted(mesh: PreparedMesh, yaw_deg: f32, pitch_deg: f32, aspect: f32) -> Self {
+        let camera = OrbitCamera::fit(&mesh.bounds, yaw_deg, pitch_deg, 35.0, aspect);
+        Self { mesh, camera }
+    }
+}
+
+/// Gooch et al. 1998 warm-cool palette and the highlight.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gooch {
+    /// Strength of the blue in the cool colour (`k_blue = (0, 0, b)`).
+    pub k_blue: f32,
+    /// Strength of the yellow in the warm colour (`k_yellow = (y, y, 0)`).
+    pub k_yellow: f32,
+    /// Share of the object colour in the cool colour.
+    pub alpha: f32,
+    /// Share of the object colour in the warm colour.
+    pub beta: f32,
+    /// The object's diffuse colour `kd`.
+    pub object_color: Vec3,
+    /// Highlight strength (0 turns it off) and Blinn-Phong exponent.
+    pub highlight: f32,
+    pub shininess: f32,
+}
+
+impl Default for Gooch {
+    fn default() -> Self {
+        // b, y, alpha, beta as in the Gooch paper's figures; a muted brick-red object.
+        Self {
+            k_blue: 0.4,
+            k_yellow: 0.4,
+            alpha: 0.2,
+            beta: 0.6,
+            object_color: Vec3::new(0.75, 0.3, 0.2),
+            highlight: 0.6,
+            shininess: 40.0,
+        }
+    }
+}
+
+impl Gooch {
+    pub fn cool(&self) -> Vec3 {
+        Vec3::new(0.0, 0.0, self.k_blue) + self.alpha * self.object_color
+    }
+    pub fn warm(&self) -> Vec3 {
+        Vec3::new(self.k_yellow, self.k_yellow, 0.0) + self.beta * self.object_color
+    }
+}
+
+/// How strokes are sized, oriented and coloured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrokeStyle {
+    /// Stroke length in grid cells at the reference depth.
+    pub length: f32,
+    /// Stroke width as a fraction of its length.
+    pub width_ratio: f32,
+    /// Relative size variance (the seed's ±delta/3 is 1/3).
+    pub size_variance: f32,
+    /// Angle variance in degrees (seed: 15).
+    pub angle_variance_deg: f32,
+    /// Per-channel colour variance (seed: 0.05).
+    pub color_variance: f32,
+    /// Angle where the direction is not trusted, degrees, counter-clockwise (seed: -30).
+    pub fallback_angle_deg: f32,
+    /// Confidence below which the fallback angle is used.
+    pub confidence_min: f32,
+    /// Depth scale `clamp((depth_ref / z)^gamma, min, max)`.
+    pub depth_gamma: f32,
+    pub depth_scale_min: f32,
+    pub depth_scale_max: f32,
+}
+
+impl Default for StrokeStyle {
+    fn default() -> Self {
+        Self {
+            length: 3.0,
+            width_ratio: 0.45,
+            size_variance: 1.0 / 3.0,
+            angle_variance_deg: 15.0,
+            color_variance: 0.05,
+            fallback_angle_deg: -30.0,
+            confidence_min: 0.3,
+            depth_gamma: 1.0,
+            depth_scale_min: 0.5,
+            depth_scale_max: 2.0,
+        }
+    }
+}
+
+/// What lies under the strokes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Underpainting {
+    /// The Gooch image itself.
+    Gooch,
+    /// The flat background colour only.
+    Flat,
+}
+
+/// Every parameter of one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub seed: u32,
+    /// Grid cell edge in pixels: one candidate stroke per cell.
+    pub cell: u32,
+    pub style: StrokeStyle,
+    pub gooch: Gooch,
+    /// Direction towards the light in view space (x right, y up, z towards the viewer).
+    pub light_dir: Vec3,
+    pub background: Vec3,
+    pub underpainting: Underpainting,
+    pub brush: BrushKind,
+    /// Cap on the instance buffer below the device's limit.
+    pub max_strokes: Option<u32>,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            width: 1280,
+            height: 720,
+            seed: 1,
+            cell: 5,
+            style: StrokeStyle::default(),
+            gooch: Gooch::default(),
+            light_dir: Vec3::new(-0.4, 0.7, 0.6),
+            background: Vec3::new(0.93, 0.91, 0.86),
+            underpainting: Underpainting::Gooch,
+            brush: BrushKind::Bristle,
+            max_strokes: None,
+        }
+    }
+}
