@@ -29,7 +29,7 @@ impl DeviceLimits {
     pub fn from_wgpu(limits: &wgpu::Limits) -> Self {
         Self {
             max_texture_dimension_2d: limits.max_texture_dimension_2d,
-            max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size as u64,
+            max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,
             max_buffer_size: limits.max_buffer_size,
             max_compute_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
         }

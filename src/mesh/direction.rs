@@ -173,8 +173,10 @@ fn surface_directions(mesh: &Mesh) -> Vec<[f32; 4]> {
                 atb += row * rhs;
             }
         }
-        let det = ata.determinant();
-        if !(det.abs() > 1e-12 * ata.col(0).length().powi(3).max(f32::MIN_POSITIVE)) {
+        // A ring too small or too flat to determine S (also NaN) leaves the vertex untrusted.
+        let well_posed =
+            ata.determinant().abs() > 1e-12 * ata.col(0).length().powi(3).max(f32::MIN_POSITIVE);
+        if !well_posed {
             continue;
         }
         let [a, b, c] = (ata.inverse() * atb).to_array();

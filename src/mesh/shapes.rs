@@ -39,7 +39,9 @@ fn grid(segments: u32, rings: u32, f: impl Fn(f32, f32) -> (Vec3, Vec3)) -> Mesh
 pub fn uv_sphere(segments: u32, rings: u32) -> Mesh {
     grid(segments, rings, |u, v| {
         let (theta, phi) = (u * TAU, (v - 0.5) * std::f32::consts::PI);
-        let p = Vec3::new(phi.cos() * theta.cos(), phi.sin(), -phi.cos() * theta.sin());
+        // Exact poles, so the pole's duplicates weld into one vertex.
+        let ring = if v == 0.0 || v == 1.0 { 0.0 } else { phi.cos() };
+        let p = Vec3::new(ring * theta.cos(), phi.sin(), -ring * theta.sin());
         (p, p)
     })
 }

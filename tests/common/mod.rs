@@ -1,0 +1,87 @@
+//! Shared by the GPU tests: one renderer per test binary, scenes, and comparisons.
+#![allow(dead_code)] // reason: each test binary uses a different subset of these helpers
+
+use std::sync::OnceLock;
+
+use painterly::mesh::shapes::Builtin;
+use painterly::types::Stroke;
+use painterly::{FrameOutput, Readback, RenderSettings, Renderer, Scene};
+
+/// The renderer on the adapter wgpu picks (llvmpipe here). A test fails, not skips, without one:
+/// `.ci/run` installs mesa-vulkan-drivers.
+pub fn renderer() -> &'static Renderer {
+    static R: OnceLock<Renderer> = OnceLock::new();
+    R.get_or_init(|| {
+        let gpu = painterly::gpu::Gpu::new().expect("a GPU adapter (install mesa-vulkan-drivers)");
+        eprintln!("adapter: {}", gpu.describe());
+        Renderer::new(gpu)
+    })
+}
+
+pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
+    RenderSettings {
+        width,
+        height,
+        seed,
+        cell: 3,
+        ..RenderSettings::default()
+    }
+}
+
+pub fn builtin_scene(b: Builtin, s: &RenderSettings) -> Scene {
+    let (yaw, pitch) = b.view();
+    Scene::fitted(
+        b.mesh().prepare().unwrap(),
+        yaw,
+        pitch,
+        s.width as f32 / s.height as f32,
+    )
+}
+
+pub fn render(scene: &Scene, s: &RenderSettings) -> FrameOutput {
+    renderer()
+        .render(scene, s, Readback::ALL)
+        .expect("frame renders")
+}
+
+/// Difference of two line angles modulo pi, in radians, in [0, pi/2].
+pub fn line_angle_diff(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(std::f32::consts::PI);
+    d.min(std::f32::consts::PI - d)
+}
+
+/// Tolerances of GPU against CPU, stated once: centre and id exact; sizes and depth to 1e-4
+/// relative (pow, division and fused multiply-add differ in the last bits); angle to 1e-3 rad
+/// modulo pi (atan2 differs in the last bits; a line and its opposite are the same stroke);
+/// colour to one 8-bit step per channel (rounding of the packed value).
+pub fn assert_strokes_match(gpu: &[Stroke], cpu: &[Stroke]) {
+    assert_eq!(gpu.len(), cpu.len(), "stroke count");
+    for (i, (g, c)) in gpu.iter().zip(cpu).enumerate() {
+        assert_eq!(g.id, c.id, "stroke {i}: order (id)");
+        assert_eq!(g.center, c.center, "stroke {i} (id {}): centre", g.id);
+        let rel = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1.0);
+        assert!(
+            rel(g.half_size[0], c.half_size[0]) && rel(g.half_size[1], c.half_size[1]),
+            "stroke {i}: size {g:?} vs {c:?}"
+        );
+        assert!(
+            rel(g.depth, c.depth),
+            "stroke {i}: depth {} vs {}",
+            g.depth,
+            c.depth
+        );
+        assert!(
+            line_angle_diff(g.angle, c.angle) <= 1e-3,
+            "stroke {i}: angle {} vs {}",
+            g.angle,
+            c.angle
+        );
+        let (gc, cc) = (g.color.to_le_bytes(), c.color.to_le_bytes());
+        for k in 0..4 {
+            assert!(
+                gc[k].abs_diff(cc[k]) <= 1,
+                "stroke {i}: colour {gc:?} vs {cc:?}"
+            );
+        }
+    }
+}

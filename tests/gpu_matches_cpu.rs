@@ -1,0 +1,56 @@
+//! The GPU's stroke instances against the CPU twin (src/cpu), fed the GPU's own G-buffer:
+//! same count, same order, attributes within the tolerances of `common::assert_strokes_match`.
+
+mod common;
+
+use common::*;
+use painterly::mesh::shapes::Builtin;
+
+#[test]
+fn three_scenes_two_seeds_match_the_cpu_reference() {
+    for b in [Builtin::Sphere, Builtin::Torus, Builtin::Knot] {
+        for seed in [1, 0xdead_beef] {
+            let s = settings(320, 240, seed);
+            let frame = render(&builtin_scene(b, &s), &s);
+            let gbuffer = frame.gbuffer.as_ref().unwrap();
+            let (cpu, cpu_args) = painterly::cpu::strokes(&frame.params, gbuffer);
+            assert_eq!(frame.args, cpu_args, "{b:?} seed {seed}: draw arguments");
+            assert!(
+                frame.args.instance_count > 1000,
+                "{b:?} seed {seed}: only {} strokes",
+                frame.args.instance_count
+            );
+            assert_strokes_match(frame.strokes.as_ref().unwrap(), &cpu);
+            eprintln!("{b:?} seed {seed}: {} strokes match", cpu.len());
+        }
+    }
+}
+
+#[test]
+fn capacity_clamps_the_count_and_keeps_the_first_strokes() {
+    let mut s = settings(200, 150, 7);
+    s.max_strokes = Some(100);
+    let frame = render(&builtin_scene(Builtin::Sphere, &s), &s);
+    assert_eq!(frame.layout.capacity, 100);
+    assert_eq!(frame.args.instance_count, 100);
+    assert!(frame.args.kept > 100, "kept {}", frame.args.kept);
+    let (cpu, _) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
+    assert_strokes_match(frame.strokes.as_ref().unwrap(), &cpu);
+}
+
+#[test]
+fn a_frame_with_no_object_draws_nothing_and_works() {
+    let s = settings(64, 64, 1);
+    let mut scene = builtin_scene(Builtin::Sphere, &s);
+    scene.camera.yaw_deg += 180.0;
+    scene.camera.target += glam::Vec3::new(0.0, 0.0, 100.0) * scene.camera.radius; // look away
+    let frame = render(&scene, &s);
+    assert_eq!(frame.args.instance_count, 0);
+    let bg = s.background.to_array().map(|c| (c * 255.0).round() as u8);
+    assert!(
+        frame
+            .image
+            .pixels()
+            .all(|p| p.0[..3] == bg && p.0[3] == 255)
+    );
+}

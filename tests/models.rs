@@ -1,0 +1,70 @@
+//! Every real model in ../shared/models renders with strokes on it and no NaN in any stroke
+//! attribute. Skipped, with a printed reason, where that folder is absent.
+
+mod common;
+
+use std::path::Path;
+
+use painterly::mesh::load_obj;
+use painterly::{RenderSettings, Scene};
+
+#[test]
+fn every_shared_model_renders_with_finite_strokes() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        eprintln!(
+            "SKIPPED: {} is absent; the real-model test needs it",
+            dir.display()
+        );
+        return;
+    };
+    let mut paths: Vec<_> = entries
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "no .obj in {}", dir.display());
+    for path in paths {
+        let mesh = load_obj(&path).unwrap().prepare().unwrap();
+        let directions = mesh.directions;
+        let s = RenderSettings {
+            width: 320,
+            height: 240,
+            cell: 3,
+            ..RenderSettings::default()
+        };
+        let scene = Scene::fitted(mesh, 30.0, 15.0, 320.0 / 240.0);
+        let frame = common::render(&scene, &s);
+        let strokes = frame.strokes.unwrap();
+        let name = path.file_name().unwrap().to_string_lossy();
+        eprintln!(
+            "{name}: {} strokes, directions {directions:?}",
+            strokes.len()
+        );
+        assert!(
+            strokes.len() > 500,
+            "{name}: only {} strokes",
+            strokes.len()
+        );
+        for st in &strokes {
+            let values = [
+                st.center[0],
+                st.center[1],
+                st.half_size[0],
+                st.half_size[1],
+                st.angle,
+                st.depth,
+            ];
+            assert!(
+                values.iter().all(|v| v.is_finite()),
+                "{name}: stroke {st:?}"
+            );
+            assert!(
+                st.half_size[0] > 0.0 && st.half_size[1] > 0.0 && st.depth > 0.0,
+                "{name}: stroke {st:?}"
+            );
+        }
+        // Some strokes follow the surface: the direction field is not all fallback.
+        assert!(directions.mean_confidence > 0.05, "{name}: {directions:?}");
+    }
+}
