@@ -66,3 +66,52 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
         "a failed run left a file behind"
     );
 }
+
+#[test]
+fn a_png_brush_is_used_and_a_broken_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // An opaque gradient: its luminance is the mask.
+    let brush = image::GrayImage::from_fn(32, 16, |x, _| image::Luma([(x * 8) as u8]));
+    brush.save(dir.path().join("brush.png")).unwrap();
+    let args = [
+        "render",
+        "--width",
+        "160",
+        "--height",
+        "120",
+        "--brush",
+        "brush.png",
+        "--out",
+        "a.png",
+    ];
+    let out = painterly(dir.path(), &args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let flat = painterly(
+        dir.path(),
+        &[
+            "render", "--width", "160", "--height", "120", "--brush", "flat", "--out", "b.png",
+        ],
+    );
+    assert!(flat.status.success());
+    let (a, b) = (
+        image::open(dir.path().join("a.png")).unwrap(),
+        image::open(dir.path().join("b.png")).unwrap(),
+    );
+    assert_ne!(a.as_bytes(), b.as_bytes(), "the PNG brush changed nothing");
+
+    std::fs::write(dir.path().join("broken.png"), b"not a png").unwrap();
+    let out = painterly(
+        dir.path(),
+        &["render", "--brush", "broken.png", "--out", "c.png"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("broken.png: cannot be read as an image"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("c.png").exists());
+}

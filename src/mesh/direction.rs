@@ -270,6 +270,7 @@ mod tests {
         errors.sort_by(f32::total_cmp);
         let median = errors[errors.len() / 2];
         let p95 = errors[errors.len() * 95 / 100];
+        eprintln!("torus surface direction: median {median:.2} deg, p95 {p95:.2} deg, {stats:?}");
         assert!(median < 3.0 && p95 < 10.0, "median {median} p95 {p95}");
         assert!(stats.mean_confidence > 0.2, "{stats:?}");
     }
