@@ -77,6 +77,10 @@ fn direction_texture_matches_the_analytic_field() {
     errors.sort_by(f32::total_cmp);
     assert!(errors.len() > 10_000, "{} pixels", errors.len());
     let (median, p95) = (errors[errors.len() / 2], errors[errors.len() * 95 / 100]);
+    eprintln!(
+        "direction texture vs analytic: {} pixels, median {median:.3} deg, p95 {p95:.3} deg",
+        errors.len()
+    );
     assert!(
         median < 0.5 && p95 < 2.0,
         "median {median} p95 {p95} degrees"
