@@ -16,15 +16,14 @@ fn stroke_hash(id: u32) -> u32 {
     return pcg(id + pcg(params.seed));
 }
 
-// The pixel a cell samples: its origin plus an integer jitter inside the cell, clamped to the image.
+// The pixel a cell samples: its origin plus an integer jitter, uniform over the part of the cell
+// inside the image (the last column and row of cells may be cut by the image edge).
 fn sample_pixel(id: u32, h: u32) -> vec2<u32> {
-    let column = id % params.grid_w;
-    let row = id / params.grid_w;
+    let origin = vec2<u32>(id % params.grid_w, id / params.grid_w) * params.cell;
+    let span = min(vec2<u32>(params.cell), vec2<u32>(params.width, params.height) - origin);
     let h1 = pcg(h);
     let h2 = pcg(h1);
-    let x = min(column * params.cell + h1 % params.cell, params.width - 1u);
-    let y = min(row * params.cell + h2 % params.cell, params.height - 1u);
-    return vec2<u32>(x, y);
+    return origin + vec2<u32>(h1 % span.x, h2 % span.y);
 }
 
 // Background rejection: a stroke lives iff the pixel under its centre is covered by the object.

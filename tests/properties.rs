@@ -82,7 +82,7 @@ fn direction_texture_matches_the_analytic_field() {
         errors.len()
     );
     assert!(
-        median < 0.5 && p95 < 2.0,
+        median < 0.05 && p95 < 0.2,
         "median {median} p95 {p95} degrees"
     );
 }

@@ -9,13 +9,14 @@ pub fn stroke_hash(p: &StrokeParams, id: u32) -> u32 {
 }
 
 pub fn sample_pixel(p: &StrokeParams, id: u32, h: u32) -> (u32, u32) {
-    let column = id % p.grid_w;
-    let row = id / p.grid_w;
+    let origin = ((id % p.grid_w) * p.cell, (id / p.grid_w) * p.cell);
+    let span = (
+        p.cell.min(p.width - origin.0),
+        p.cell.min(p.height - origin.1),
+    );
     let h1 = pcg(h);
     let h2 = pcg(h1);
-    let x = (column * p.cell + h1 % p.cell).min(p.width - 1);
-    let y = (row * p.cell + h2 % p.cell).min(p.height - 1);
-    (x, y)
+    (origin.0 + h1 % span.0, origin.1 + h2 % span.1)
 }
 
 pub fn covered(g: &GBufferImages, (x, y): (u32, u32)) -> bool {

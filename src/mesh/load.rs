@@ -15,6 +15,8 @@ pub enum MeshError {
     IsDirectory { path: String },
     #[error("{path}: cannot be read as OBJ: {reason}")]
     Parse { path: String, reason: String },
+    #[error("{path}: {what}; an OBJ file needs 'v x y z' lines and at least one 'f a b c' face")]
+    Empty { path: String, what: &'static str },
     #[error("the mesh has no vertices")]
     NoVertices,
     #[error("the mesh has vertices but no faces (need at least one triangle)")]
@@ -74,6 +76,19 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
         }
         mesh.indices
             .extend(m.indices.iter().map(|&i| base.saturating_add(i)));
+    }
+    if mesh.indices.is_empty() {
+        // tobj drops vertices that no face uses: tell the two cases apart from the text.
+        let text = std::fs::read(path).unwrap_or_default();
+        let has_vertices = text
+            .split(|&b| b == b'\n')
+            .any(|line| line.trim_ascii_start().starts_with(b"v "));
+        let what = if has_vertices {
+            "vertices but no faces"
+        } else {
+            "no vertices and no faces"
+        };
+        return Err(MeshError::Empty { path: shown, what });
     }
     if !all_normals {
         mesh.normals.clear();
