@@ -45,7 +45,13 @@ fn make_stroke(id: u32, h: u32, px: vec2<u32>) -> Stroke {
 
     let texel = textureLoad(color_tex, px, 0);
     let doubled = textureLoad(direction_tex, px, 0).xy;
-    let z = linear_depth(textureLoad(depth_tex, px, 0));
+    // A depth outside [near, far] (or NaN, or a negative from an infinite depth) is clamped,
+    // with NaN and non-positive values read as the far plane.
+    let z_raw = linear_depth(textureLoad(depth_tex, px, 0));
+    var z = params.far;
+    if (z_raw > 0.0) {
+        z = clamp(z_raw, params.near, params.far);
+    }
 
     // Depth scale: (depth_ref / z)^gamma, clamped; nearer is larger.
     let raw_scale = pow(params.depth_ref / z, params.depth_gamma);

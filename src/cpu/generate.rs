@@ -45,7 +45,11 @@ pub fn make_stroke(p: &StrokeParams, g: &GBufferImages, id: u32, h: u32, px: (u3
     let i = g.index(px.0, px.1);
     let texel = g.color[i].map(|c| c as f32 / 255.0);
     let doubled = g.direction[i];
-    let z = linear_depth(p, g.depth[i]);
+    let z_raw = linear_depth(p, g.depth[i]);
+    let mut z = p.far;
+    if z_raw > 0.0 {
+        z = z_raw.clamp(p.near, p.far);
+    }
 
     let raw_scale = (p.depth_ref / z).powf(p.depth_gamma);
     let mut scale = p.scale_min;

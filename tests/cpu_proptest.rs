@@ -1,0 +1,67 @@
+//! The CPU twin of Generate and Compact on random G-buffers, NaN and infinite texels included,
+//! never produces a NaN or infinite stroke attribute, never writes past capacity, and keeps
+//! strokes only on covered pixels.
+
+use painterly::cpu::{self, GBufferImages};
+use painterly::types::{StrokeParams, WORKGROUP_SIZE};
+use proptest::prelude::*;
+
+fn special_f32() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        4 => -2.0f32..2.0,
+        1 => Just(f32::NAN),
+        1 => Just(f32::INFINITY),
+        1 => Just(f32::NEG_INFINITY),
+        1 => Just(0.0f32),
+        1 => Just(-0.0f32),
+        1 => Just(1.0f32),
+    ]
+}
+
+fn gbuffer() -> impl Strategy<Value = GBufferImages> {
+    (1u32..24, 1u32..24).prop_flat_map(|(w, h)| {
+        let n = (w * h) as usize;
+        (
+            proptest::collection::vec(any::<[u8; 4]>(), n),
+            proptest::collection::vec([special_f32(), special_f32()], n),
+            proptest::collection::vec(special_f32(), n),
+        )
+            .prop_map(move |(color, direction, depth)| GBufferImages {
+                width: w,
+                height: h,
+                color,
+                direction,
+                depth,
+            })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+    #[test]
+    fn strokes_stay_finite(g in gbuffer(), cell in 1u32..6, seed in any::<u32>(), cap in 1u32..400,
+                           size_var in 0.0f32..0.9, angle_var in 0.0f32..3.2, color_var in 0.0f32..1.0) {
+        let grid_w = g.width.div_ceil(cell);
+        let grid_h = g.height.div_ceil(cell);
+        let candidates = grid_w * grid_h;
+        let p = StrokeParams {
+            width: g.width, height: g.height, grid_w, grid_h, cell, candidates,
+            capacity: cap.min(candidates), seed, num_blocks: candidates.div_ceil(WORKGROUP_SIZE),
+            length_px: 12.0, width_ratio: 0.4, size_var, angle_var, color_var,
+            fallback_angle: -0.5, conf_min_sq: 0.09, depth_gamma: 1.0, depth_ref: 3.0,
+            scale_min: 0.5, scale_max: 2.0, near: 0.5, far: 10.0, ..Default::default()
+        };
+        let (strokes, args) = cpu::strokes(&p, &g);
+        prop_assert_eq!(strokes.len() as u32, args.instance_count);
+        prop_assert!(args.instance_count <= p.capacity);
+        for s in &strokes {
+            let v = [s.center[0], s.center[1], s.half_size[0], s.half_size[1], s.angle, s.depth];
+            prop_assert!(v.iter().all(|x| x.is_finite()), "{:?}", s);
+            prop_assert!(s.half_size[0] > 0.0 && s.half_size[1] > 0.0);
+            prop_assert!(s.depth >= p.near && s.depth <= p.far);
+            let (x, y) = (s.center[0] as u32, s.center[1] as u32);
+            prop_assert!(x < g.width && y < g.height);
+            prop_assert!(g.color[g.index(x, y)][3] > 127);
+        }
+    }
+}
