@@ -10,17 +10,7 @@ use painterly::{FrameOutput, RenderSettings, Scene};
 
 fn check(label: &str, frame: &FrameOutput) {
     let strokes = frame.strokes.as_ref().unwrap();
-    for st in strokes {
-        let v = [
-            st.center[0],
-            st.center[1],
-            st.half_size[0],
-            st.half_size[1],
-            st.angle,
-            st.depth,
-        ];
-        assert!(v.iter().all(|x| x.is_finite()), "{label}: {st:?}");
-    }
+    assert_finite(label, strokes);
     let (cpu, args) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
     assert_eq!(frame.args, args, "{label}");
     assert_strokes_match(strokes, &cpu);

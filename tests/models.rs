@@ -46,24 +46,7 @@ fn every_shared_model_renders_with_finite_strokes() {
             "{name}: only {} strokes",
             strokes.len()
         );
-        for st in &strokes {
-            let values = [
-                st.center[0],
-                st.center[1],
-                st.half_size[0],
-                st.half_size[1],
-                st.angle,
-                st.depth,
-            ];
-            assert!(
-                values.iter().all(|v| v.is_finite()),
-                "{name}: stroke {st:?}"
-            );
-            assert!(
-                st.half_size[0] > 0.0 && st.half_size[1] > 0.0 && st.depth > 0.0,
-                "{name}: stroke {st:?}"
-            );
-        }
+        common::assert_finite(&name, &strokes);
         // Some strokes follow the surface: the direction field is not all fallback.
         assert!(directions.mean_confidence > 0.05, "{name}: {directions:?}");
     }

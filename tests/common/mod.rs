@@ -85,3 +85,22 @@ pub fn assert_strokes_match(gpu: &[Stroke], cpu: &[Stroke]) {
         }
     }
 }
+
+/// Every attribute of every stroke is finite, sizes and depth positive.
+pub fn assert_finite(label: &str, strokes: &[Stroke]) {
+    for st in strokes {
+        let v = [
+            st.center[0],
+            st.center[1],
+            st.half_size[0],
+            st.half_size[1],
+            st.angle,
+            st.depth,
+        ];
+        assert!(v.iter().all(|x| x.is_finite()), "{label}: {st:?}");
+        assert!(
+            st.half_size[0] > 0.0 && st.half_size[1] > 0.0 && st.depth > 0.0,
+            "{label}: {st:?}"
+        );
+    }
+}
