@@ -6,14 +6,16 @@ use crate::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
 /// Errors in the size of a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LayoutError {
-    #[error("image size {width}x{height} is impossible: width and height must be at least 1")]
+    #[error("image size {width}x{height} is impossible: --width and --height must be at least 1")]
     Empty { width: u32, height: u32 },
     #[error(
         "image size {width}x{height} exceeds this GPU's maximum texture size of {max} pixels per side; choose a smaller --width/--height"
     )]
     TooLarge { width: u32, height: u32, max: u32 },
-    #[error("cell size must be at least 1 pixel (got {0})")]
+    #[error("--cell must be at least 1 pixel (got {0})")]
     Cell(u32),
+    #[error("{0} grid cells exceed the 2^32 stroke ids; choose a larger --cell")]
+    TooManyCells(u64),
 }
 
 /// The device limits the layout depends on.
@@ -75,9 +77,9 @@ impl FrameLayout {
         }
         let grid_w = width.div_ceil(cell);
         let grid_h = height.div_ceil(cell);
-        // Both are at most the texture limit (≤ 65536 on any device), so the product fits u64;
-        // a u32 candidate id is enough while the limit stays at or below 65536.
-        let candidates = u32::try_from(grid_w as u64 * grid_h as u64).unwrap_or(u32::MAX);
+        // Stroke ids are u32: a grid with more cells than that is refused, never wrapped.
+        let cells = grid_w as u64 * grid_h as u64;
+        let candidates = u32::try_from(cells).map_err(|_| LayoutError::TooManyCells(cells))?;
         let num_blocks = candidates.div_ceil(WORKGROUP_SIZE);
         let max_x = limits.max_compute_workgroups_per_dimension.max(1);
         let generate_groups = [num_blocks.min(max_x), num_blocks.div_ceil(max_x)];

@@ -152,16 +152,6 @@ impl RenderArgs {
             check(name, v, 0.0, 1.0)?;
         }
         check("highlight", self.highlight, 0.0, 1.0)?;
-        if self.cell == 0 {
-            bail!("--cell must be at least 1 pixel");
-        }
-        if self.width == 0 || self.height == 0 {
-            bail!(
-                "--width and --height must be at least 1 (got {}x{})",
-                self.width,
-                self.height
-            );
-        }
         if self.light.length_squared() == 0.0 {
             bail!("--light must not be the zero vector");
         }

@@ -49,6 +49,7 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
             "does not exist",
         ),
         (&["render", "--width", "100000"], "maximum texture size"),
+        (&["render", "--cell", "0"], "--cell must be at least 1"),
         (&["render", "--frobnicate"], "--frobnicate"),
     ] {
         let out = painterly(dir.path(), args);
