@@ -11,6 +11,8 @@
 @group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
 @group(0) @binding(6) var<storage, read_write> strokes: array<Stroke>;
 
+const MAX_DIRECTION_SQ: f32 = 4.0;
+
 // The hash chain of one stroke: every random attribute is a function of (id, seed) only.
 fn stroke_hash(id: u32) -> u32 {
     return pcg(id + pcg(params.seed));
@@ -60,10 +62,12 @@ fn make_stroke(id: u32, h: u32, px: vec2<u32>) -> Stroke {
         scale = min(raw_scale, params.scale_max);
     }
 
-    // Orientation: the direction field where it is trusted, else the fallback angle.
+    // Orientation: the direction field where it is trusted, else the fallback angle. A vector
+    // longer than MAX_DIRECTION_SQ cannot come from a G-buffer (confidence <= 1): Inf, as NaN,
+    // counts as untrusted.
     let conf_sq = dot(doubled, doubled);
     var angle: f32;
-    if (conf_sq >= params.conf_min_sq) {
+    if (conf_sq >= params.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
         let conf = min(sqrt(conf_sq), 1.0);
         angle = 0.5 * atan2(doubled.y, doubled.x) + params.angle_var * signed_float(h3) * (1.0 - conf);
     } else {

@@ -65,3 +65,46 @@ proptest! {
         }
     }
 }
+
+/// Exactly axis-aligned directions put atan2 on its branch cut: (-c, +0) and (-c, -0) give
+/// angles pi apart, which are the same line.
+#[test]
+fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
+    let angle = |dy: f32| {
+        let g = GBufferImages {
+            width: 1,
+            height: 1,
+            color: vec![[200, 100, 50, 255]],
+            direction: vec![[-0.8, dy]],
+            depth: vec![0.5],
+        };
+        let p = StrokeParams {
+            width: 1,
+            height: 1,
+            grid_w: 1,
+            grid_h: 1,
+            cell: 1,
+            candidates: 1,
+            capacity: 1,
+            num_blocks: 1,
+            length_px: 10.0,
+            width_ratio: 0.5,
+            conf_min_sq: 0.09,
+            depth_gamma: 1.0,
+            depth_ref: 1.0,
+            scale_min: 0.5,
+            scale_max: 2.0,
+            near: 0.5,
+            far: 10.0,
+            ..Default::default()
+        };
+        cpu::strokes(&p, &g).0[0].angle
+    };
+    let (a, b) = (angle(0.0), angle(-0.0));
+    assert!(a.is_finite() && b.is_finite());
+    let d = (a - b).abs();
+    assert!(
+        d < 1e-6 || (d - std::f32::consts::PI).abs() < 1e-6,
+        "{a} vs {b}"
+    );
+}

@@ -4,6 +4,9 @@ use super::GBufferImages;
 use super::hash::{pcg, signed_float};
 use crate::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
 
+/// `MAX_DIRECTION_SQ` of `shaders/generate.wgsl`.
+pub const MAX_DIRECTION_SQ: f32 = 4.0;
+
 pub fn stroke_hash(p: &StrokeParams, id: u32) -> u32 {
     pcg(id.wrapping_add(pcg(p.seed)))
 }
@@ -58,7 +61,7 @@ pub fn make_stroke(p: &StrokeParams, g: &GBufferImages, id: u32, h: u32, px: (u3
     }
 
     let conf_sq = doubled[0] * doubled[0] + doubled[1] * doubled[1];
-    let angle = if conf_sq >= p.conf_min_sq {
+    let angle = if conf_sq >= p.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ {
         let conf = conf_sq.sqrt().min(1.0);
         0.5 * doubled[1].atan2(doubled[0]) + p.angle_var * signed_float(h3) * (1.0 - conf)
     } else {

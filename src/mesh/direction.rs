@@ -308,3 +308,25 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod degenerate_uv_tests {
+    use super::*;
+    use crate::mesh::shapes;
+
+    /// All UVs equal: every UV triangle has zero area. Whatever MikkTSpace returns, each
+    /// direction is finite and unit or zero, and its confidence in [0, 1].
+    #[test]
+    fn zero_area_uv_triangles_give_finite_directions() {
+        let mut m = shapes::torus(1.0, 0.35, 32, 16);
+        m.uvs.iter_mut().for_each(|uv| *uv = Vec2::splat(0.5));
+        let (dirs, stats) = stroke_directions(&m, DirectionSource::Auto);
+        eprintln!("zero-area UVs: {stats:?}");
+        for d in &dirs {
+            let len = Vec3::new(d[0], d[1], d[2]).length();
+            assert!(d.iter().all(|v| v.is_finite()), "{d:?}");
+            assert!(len < 1e-6 || (len - 1.0).abs() < 1e-4, "{d:?}");
+            assert!((0.0..=1.0).contains(&d[3]));
+        }
+    }
+}

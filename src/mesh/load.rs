@@ -36,16 +36,34 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
     if !path.exists() {
         return Err(MeshError::NotFound { path: shown });
     }
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Parse {
+        path: shown.clone(),
+        reason: e.to_string(),
+    })?;
+    parse_obj(&bytes, &shown, path.parent())
+}
+
+/// Parses OBJ text; `name` labels errors, `material_dir` is where `mtllib` files are looked for
+/// (`None`: materials are skipped).
+pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Result<Mesh, MeshError> {
+    let shown = name.to_string();
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ignore_points: true,
         ignore_lines: true,
     };
-    let (models, materials) = tobj::load_obj(path, &options).map_err(|e| MeshError::Parse {
-        path: shown.clone(),
-        reason: e.to_string(),
-    })?;
+    let load_material = |p: &Path| match material_dir {
+        Some(dir) => tobj::load_mtl(dir.join(p)),
+        None => Err(tobj::LoadError::OpenFileFailed),
+    };
+    let (models, materials) =
+        tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &options, load_material).map_err(
+            |e| MeshError::Parse {
+                path: shown.clone(),
+                reason: e.to_string(),
+            },
+        )?;
     if let Err(e) = materials {
         log::warn!("{shown}: material library not loaded ({e}); rendering without it");
     }
@@ -79,8 +97,7 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
     }
     if mesh.indices.is_empty() {
         // tobj drops vertices that no face uses: tell the two cases apart from the text.
-        let text = std::fs::read(path).unwrap_or_default();
-        let has_vertices = text
+        let has_vertices = bytes
             .split(|&b| b == b'\n')
             .any(|line| line.trim_ascii_start().starts_with(b"v "));
         let what = if has_vertices {

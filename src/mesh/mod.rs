@@ -6,7 +6,7 @@ mod normals;
 pub mod shapes;
 
 pub use direction::{DirectionSource, DirectionStats, stroke_directions};
-pub use load::{MeshError, load_obj};
+pub use load::{MeshError, load_obj, parse_obj};
 pub use normals::smooth_normals;
 
 use glam::{Vec2, Vec3};
