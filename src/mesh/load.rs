@@ -17,6 +17,12 @@ pub enum MeshError {
     Parse { path: String, reason: String },
     #[error("{path}: {what}; an OBJ file needs 'v x y z' lines and at least one 'f a b c' face")]
     Empty { path: String, what: &'static str },
+    #[error("{path}:{line}: {problem}")]
+    Face {
+        path: String,
+        line: usize,
+        problem: String,
+    },
     #[error("the mesh has no vertices")]
     NoVertices,
     #[error("the mesh has vertices but no faces (need at least one triangle)")]
@@ -53,6 +59,7 @@ pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Resul
         ignore_points: true,
         ignore_lines: true,
     };
+    check_faces(bytes, &shown)?;
     let load_material = |p: &Path| match material_dir {
         Some(dir) => tobj::load_mtl(dir.join(p)),
         None => Err(tobj::LoadError::OpenFileFailed),
@@ -114,4 +121,73 @@ pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Resul
         mesh.uvs.clear();
     }
     Ok(mesh)
+}
+
+/// Checks every face before tobj sees it: at least three corners, and each position, texture
+/// and normal index (1-based, or negative relative to the elements defined so far) refers to an
+/// element that exists. tobj's own checks overflow on far out-of-range relative indices.
+fn check_faces(bytes: &[u8], path: &str) -> Result<(), MeshError> {
+    let lines = || {
+        bytes.split(|&b| b == b'\n').map(|line| {
+            line.split(|b| b.is_ascii_whitespace())
+                .filter(|w| !w.is_empty())
+        })
+    };
+    // Positive indices may name elements defined later in the file; negative ones count back
+    // from the elements defined so far.
+    let mut total = [0i64; 3];
+    for mut words in lines() {
+        match words.next() {
+            Some(b"v") => total[0] += 1,
+            Some(b"vt") => total[1] += 1,
+            Some(b"vn") => total[2] += 1,
+            _ => {}
+        }
+    }
+    let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
+    for (number, mut words) in lines().enumerate() {
+        match words.next() {
+            Some(b"v") => v += 1,
+            Some(b"vt") => vt += 1,
+            Some(b"vn") => vn += 1,
+            Some(b"f") => {
+                let bad = |problem: String| MeshError::Face {
+                    path: path.to_string(),
+                    line: number + 1,
+                    problem,
+                };
+                let corners: Vec<&[u8]> = words.collect();
+                if corners.len() < 3 {
+                    return Err(bad(format!(
+                        "a face needs at least 3 vertices, this one has {}",
+                        corners.len()
+                    )));
+                }
+                for corner in corners {
+                    let kinds = [
+                        ("vertex", v, total[0]),
+                        ("texture", vt, total[1]),
+                        ("normal", vn, total[2]),
+                    ];
+                    for (part, (kind, so_far, count)) in corner.split(|&b| b == b'/').zip(kinds) {
+                        if part.is_empty() {
+                            continue;
+                        }
+                        let text = String::from_utf8_lossy(part);
+                        let index: i64 = text
+                            .parse()
+                            .map_err(|_| bad(format!("'{text}' is not a {kind} index")))?;
+                        let resolved = if index < 0 { so_far + index + 1 } else { index };
+                        if index == 0 || resolved < 1 || resolved > count {
+                            return Err(bad(format!(
+                                "{kind} index {index} is out of range: the file defines {count} {kind} element(s), {so_far} before this line (indices start at 1, negative ones count back)"
+                            )));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
