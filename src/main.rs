@@ -27,6 +27,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render one picture to a PNG file.
+    #[command(allow_negative_numbers = true)]
     Render(RenderArgs),
 }
 
@@ -69,13 +70,13 @@ struct RenderArgs {
     #[arg(long, default_value_t = 0.05)]
     color_variance: f32,
     /// Stroke angle in degrees (counter-clockwise) where the surface gives no direction.
-    #[arg(long, default_value_t = -30.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = -30.0)]
     fallback_angle: f32,
     /// Brush: bristle, flat, splatter, or a PNG file (its alpha, or its luminance if opaque).
     #[arg(long, default_value = "bristle")]
     brush: BrushKind,
     /// Direction towards the light in view space, "x,y,z" (x right, y up, z towards the viewer).
-    #[arg(long, value_parser = parse_vec3, default_value = "-0.4,0.7,0.6", allow_negative_numbers = true)]
+    #[arg(long, value_parser = parse_vec3, default_value = "-0.4,0.7,0.6", allow_hyphen_values = true)]
     light: Vec3,
     /// Gooch: blue in the cool colour.
     #[arg(long, default_value_t = 0.4)]
@@ -102,10 +103,10 @@ struct RenderArgs {
     #[arg(long, value_enum, default_value = "gooch")]
     underpainting: Underpainting,
     /// Camera yaw around the model in degrees (default: the scene's own view).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long)]
     yaw: Option<f32>,
     /// Camera pitch in degrees (default: the scene's own view).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long)]
     pitch: Option<f32>,
     /// Cap on the stroke buffer below the device's limit (extra strokes are dropped with a warning).
     #[arg(long)]
@@ -208,8 +209,9 @@ impl RenderArgs {
     }
 }
 
-/// Writes the PNG next to its destination, then renames it, so a failure leaves no partial file.
-fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
+/// The folder a PNG goes into, checked before any work is done: it must exist, and the path
+/// must not be a folder itself.
+fn output_dir(out: &Path) -> Result<&Path> {
     let dir = out
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -221,6 +223,19 @@ fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
             dir.display()
         );
     }
+    if out.is_dir() {
+        bail!(
+            "cannot write {}: it is a folder; give a file name such as {}",
+            out.display(),
+            out.join("painterly.png").display()
+        );
+    }
+    Ok(dir)
+}
+
+/// Writes the PNG next to its destination, then renames it, so a failure leaves no partial file.
+fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
+    let dir = output_dir(out)?;
     let name = out
         .file_name()
         .with_context(|| format!("{} is not a file path", out.display()))?;
@@ -239,6 +254,7 @@ fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
 
 fn render(args: &RenderArgs) -> Result<()> {
     let settings = args.settings()?;
+    output_dir(&args.out)?;
     let (scene, name) = args.scene(settings.width as f32 / settings.height as f32)?;
     let m = &scene.mesh;
     println!(

@@ -39,6 +39,7 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
         (&["render", "--width", "0"][..], "--width"),
         (&["render", "--brush", "oil"], "unknown brush 'oil'"),
         (&["render", "--light", "1,2"], "three finite numbers"),
+        (&["render", "--light", "-1,x,0"], "three finite numbers"),
         (&["render", "--size-variance", "NaN"], "--size-variance"),
         (
             &["render", "--model", "missing.obj"],
@@ -51,6 +52,20 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
         (&["render", "--width", "100000"], "maximum texture size"),
         (&["render", "--cell", "0"], "--cell must be at least 1"),
         (&["render", "--frobnicate"], "--frobnicate"),
+        (
+            &["render", "--brush-size", "-1"],
+            "--brush-size must be within",
+        ),
+        (&["render", "--alpha", "NaN"], "--alpha must be within"),
+        (
+            &["render", "--color-variance", "-0.1"],
+            "--color-variance must be within",
+        ),
+        (
+            &["render", "--out", "/proc/painterly-test.png"],
+            "cannot write",
+        ),
+        (&["render", "--out", "."], "it is a folder"),
     ] {
         let out = painterly(dir.path(), args);
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -115,4 +130,75 @@ fn a_png_brush_is_used_and_a_broken_one_is_refused() {
         "{stderr}"
     );
     assert!(!dir.path().join("c.png").exists());
+}
+
+#[test]
+fn no_adapter_says_how_to_get_one() {
+    let dir = tempfile::tempdir().unwrap();
+    // dx12 is not compiled in on Linux: wgpu finds no adapter at all.
+    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args(["render", "--out", "x.png"])
+        .env("WGPU_BACKEND", "dx12")
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("no GPU adapter found") && stderr.contains("mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("x.png").exists());
+}
+
+#[test]
+fn overflowing_the_stroke_buffer_warns_and_still_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = painterly(
+        dir.path(),
+        &[
+            "render",
+            "--width",
+            "200",
+            "--height",
+            "100",
+            "--max-strokes",
+            "10",
+        ],
+    );
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("the last") && stderr.contains("were dropped"),
+        "{stderr}"
+    );
+    assert!(stdout.contains("10 drawn"), "{stdout}");
+}
+
+#[test]
+fn a_zero_sized_brush_image_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // A valid 1x1 PNG with its IHDR width patched to 0 (the decoder refuses it before we do).
+    let mut png = Vec::new();
+    image::GrayImage::new(1, 1)
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    png[16..20].copy_from_slice(&0u32.to_be_bytes());
+    std::fs::write(dir.path().join("empty.png"), &png).unwrap();
+    let out = painterly(
+        dir.path(),
+        &["render", "--brush", "empty.png", "--out", "x.png"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("brush empty.png"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("panicked") && !dir.path().join("x.png").exists(),
+        "{stderr}"
+    );
 }
