@@ -37,6 +37,29 @@ fn depth_extremes_and_fields_of_view() {
     touching.camera.distance = touching.camera.radius * 1.02; // the near plane grazes the sphere
     check("near plane", &render(&touching, &s));
 
+    // Clip planes set for a sphere a third the size: the near plane cuts the front of the model
+    // and the far plane its back, so the object touches both.
+    let mut clipped = sphere(&s);
+    clipped.camera.radius *= 0.3;
+    let d = clipped.camera.depth_range();
+    let f = render(&clipped, &s);
+    let depths: Vec<f32> = f
+        .gbuffer
+        .as_ref()
+        .unwrap()
+        .depth
+        .iter()
+        .copied()
+        .filter(|&z| z < 1.0)
+        .collect();
+    assert!(
+        depths.iter().any(|&z| z < 0.01) && depths.iter().any(|&z| z > 0.99),
+        "near {} far {}",
+        d.near,
+        d.far
+    );
+    check("near and far planes cut the model", &f);
+
     for fov in [0.5, 170.0] {
         let mut scene = sphere(&s);
         scene.camera.fov_y_deg = fov;
