@@ -48,7 +48,7 @@ fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut
     let offset = along * (corner.x * s.half_size.x) + across * (corner.y * s.half_size.y);
     let px = vec2<f32>(s.center.x + offset.x, s.center.y - offset.y);
     var out: StrokeOut;
-    out.clip = vec4<f32>(px.x * 2.0 / frame.viewport.x - 1.0, 1.0 - px.y * 2.0 / frame.viewport.y, 0.0, 1.0);
+    out.clip = pixel_to_clip(px, frame.viewport.xy);
     out.uv = corner * 0.5 + 0.5;
     out.color = s.color;
     return out;

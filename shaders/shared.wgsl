@@ -11,6 +11,7 @@ struct FrameUniforms {
     k_warm: vec4<f32>,
     highlight: vec4<f32>,
     viewport: vec4<f32>,
+    background: vec4<f32>,
 }
 
 struct StrokeParams {
@@ -81,4 +82,9 @@ fn unit_float(h: u32) -> f32 {
 // Uniform float in [-1, 1).
 fn signed_float(h: u32) -> f32 {
     return unit_float(h) * 2.0 - 1.0;
+}
+
+// Pixel position (x right, y down) to clip space.
+fn pixel_to_clip(px: vec2<f32>, viewport: vec2<f32>) -> vec4<f32> {
+    return vec4<f32>(px.x * 2.0 / viewport.x - 1.0, 1.0 - px.y * 2.0 / viewport.y, 0.0, 1.0);
 }

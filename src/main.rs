@@ -10,7 +10,7 @@ use glam::Vec3;
 use painterly::brush::BrushKind;
 use painterly::gpu::Gpu;
 use painterly::mesh::{load_obj, shapes::Builtin};
-use painterly::scene::{Gooch, RenderSettings, StrokeStyle, Underpainting};
+use painterly::scene::{Gooch, Pipeline, RenderSettings, StrokeStyle, Underpainting};
 use painterly::{Readback, Renderer, Scene};
 
 /// A painterly renderer: Gooch warm-cool shading repainted by brush strokes that a compute
@@ -111,6 +111,9 @@ struct RenderArgs {
     /// Cap on the stroke buffer below the device's limit (extra strokes are dropped with a warning).
     #[arg(long)]
     max_strokes: Option<u32>,
+    /// compute: strokes generated on the GPU; vertex: the seed project's vertex-shader grid, for comparison.
+    #[arg(long, value_enum, default_value = "compute")]
+    pipeline: Pipeline,
 }
 
 fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -184,6 +187,7 @@ impl RenderArgs {
             underpainting: self.underpainting,
             brush: self.brush.clone(),
             max_strokes: self.max_strokes,
+            pipeline: self.pipeline,
         })
     }
 

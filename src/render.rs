@@ -8,13 +8,16 @@ use crate::cpu::GBufferImages;
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::layout::FrameLayout;
 use crate::passes::{
-    compact::CompactPass, gbuffer, gbuffer::GBufferPass, generate::GeneratePass, paint,
-    paint::PaintPass,
+    baseline, baseline::BaselinePass, compact::CompactPass, gbuffer, gbuffer::GBufferPass,
+    generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
 };
-use crate::scene::{RenderSettings, Scene, Underpainting};
+use crate::scene::{Pipeline, RenderSettings, Scene, Underpainting};
 use crate::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams};
 
-/// The passes in frame order, as timed.
+/// The passes of the vertex pipeline (`--pipeline vertex`), as timed.
+pub const VERTEX_PASSES: &[&str] = &["gbuffer", "paint"];
+
+/// The passes of the compute pipeline in frame order, as timed.
 pub const PASSES: &[&str] = &[
     "gbuffer",
     "generate.count",
@@ -56,6 +59,7 @@ pub struct Renderer {
     generate: GeneratePass,
     compact: CompactPass,
     paint: PaintPass,
+    baseline: BaselinePass,
 }
 
 fn storage(
@@ -86,11 +90,13 @@ fn entries<'a>(resources: &[wgpu::BindingResource<'a>]) -> Vec<wgpu::BindGroupEn
 impl Renderer {
     pub fn new(gpu: Gpu) -> Self {
         let d = &gpu.device;
+        let paint_pass = PaintPass::new(d);
         Self {
             gbuffer: GBufferPass::new(d),
             generate: GeneratePass::new(d),
             compact: CompactPass::new(d),
-            paint: PaintPass::new(d),
+            baseline: BaselinePass::new(d, &paint_pass),
+            paint: paint_pass,
             gpu,
         }
     }
@@ -109,6 +115,7 @@ impl Renderer {
             k_warm: s.gooch.warm().extend(0.0).to_array(),
             highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
             viewport: [s.width as f32, s.height as f32, 0.0, 0.0],
+            background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
         }
     }
 
@@ -258,7 +265,22 @@ impl Renderer {
             ],
         );
 
-        let timer = PassTimer::new(&self.gpu, PASSES);
+        let vertex = s.pipeline == Pipeline::Vertex;
+        let grid = vertex.then(|| {
+            let (corners, quad_indices) = baseline::build_grid(&layout, &s.style, s.seed);
+            let c = init(
+                "painterly.baseline.corners",
+                bytemuck::cast_slice(&corners),
+                wgpu::BufferUsages::VERTEX,
+            );
+            let i = init(
+                "painterly.baseline.indices",
+                bytemuck::cast_slice(&quad_indices),
+                wgpu::BufferUsages::INDEX,
+            );
+            (c, i, quad_indices.len() as u32)
+        });
+        let timer = PassTimer::new(&self.gpu, if vertex { VERTEX_PASSES } else { PASSES });
         let ts_c = |name| timer.as_ref().map(|t| t.compute(name));
         let ts_r = |name| timer.as_ref().map(|t| t.render(name));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -274,29 +296,43 @@ impl Renderer {
             s.background,
             ts_r("gbuffer"),
         );
-        self.generate.encode_count(
-            &mut encoder,
-            &generate_bg,
-            layout.generate_groups,
-            ts_c("generate.count"),
-        );
-        self.compact
-            .encode(&mut encoder, &compact_bg, ts_c("compact"));
-        self.generate.encode_emit(
-            &mut encoder,
-            &generate_bg,
-            layout.generate_groups,
-            ts_c("generate.emit"),
-        );
+        if !vertex {
+            self.generate.encode_count(
+                &mut encoder,
+                &generate_bg,
+                layout.generate_groups,
+                ts_c("generate.count"),
+            );
+            self.compact
+                .encode(&mut encoder, &compact_bg, ts_c("compact"));
+            self.generate.encode_emit(
+                &mut encoder,
+                &generate_bg,
+                layout.generate_groups,
+                ts_c("generate.emit"),
+            );
+        }
+        let source = match &grid {
+            Some((corners, quad_indices, index_count)) => StrokeSource::Baseline {
+                pipeline: &self.baseline.pipeline,
+                vertices: corners,
+                indices: quad_indices,
+                index_count: *index_count,
+            },
+            None => StrokeSource::Indirect {
+                strokes: &strokes,
+                draw_args: &draw_args,
+                pipeline: None,
+            },
+        };
         self.paint.encode(
             &mut encoder,
             &view(&canvas),
             &paint_bg,
-            &strokes,
-            &draw_args,
             s.background,
             s.underpainting == Underpainting::Gooch,
             ts_r("paint"),
+            source,
         );
         if let Some(t) = &timer {
             t.resolve(&mut encoder);
@@ -320,8 +356,21 @@ impl Renderer {
             None => Timings::Wall(wall_ms),
         };
 
-        let args_bytes = read_buffer(&self.gpu, &draw_args, size_of::<DrawArgs>() as u64)?;
-        let args: DrawArgs = bytemuck::pod_read_unaligned(&args_bytes);
+        let args: DrawArgs = if vertex {
+            // Every quad of the grid is drawn; its fragments decide what shows.
+            DrawArgs {
+                vertex_count: 6,
+                instance_count: layout.candidates,
+                kept: layout.candidates,
+                ..Default::default()
+            }
+        } else {
+            bytemuck::pod_read_unaligned(&read_buffer(
+                &self.gpu,
+                &draw_args,
+                size_of::<DrawArgs>() as u64,
+            )?)
+        };
         if args.kept > layout.capacity {
             log::warn!(
                 "{} strokes survived but the instance buffer holds {}: the last {} were dropped",
@@ -338,7 +387,7 @@ impl Renderer {
         } else {
             None
         };
-        let strokes = if readback.strokes {
+        let strokes = if readback.strokes && !vertex {
             let bytes = read_buffer(
                 &self.gpu,
                 &strokes,

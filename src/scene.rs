@@ -112,6 +112,15 @@ pub enum Underpainting {
     Flat,
 }
 
+/// How strokes are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Pipeline {
+    /// Generated, culled, aligned and compacted by compute shaders; one indirect instanced draw.
+    Compute,
+    /// The seed project's approach: a CPU-built grid of quads coloured in the vertex shader.
+    Vertex,
+}
+
 /// Every parameter of one frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
@@ -129,6 +138,7 @@ pub struct RenderSettings {
     pub brush: BrushKind,
     /// Cap on the instance buffer below the device's limit.
     pub max_strokes: Option<u32>,
+    pub pipeline: Pipeline,
 }
 
 impl Default for RenderSettings {
@@ -145,6 +155,7 @@ impl Default for RenderSettings {
             underpainting: Underpainting::Gooch,
             brush: BrushKind::Bristle,
             max_strokes: None,
+            pipeline: Pipeline::Compute,
         }
     }
 }

@@ -14,6 +14,7 @@ pub const GBUFFER: &str = compose!("shared.wgsl", "gbuffer.wgsl");
 pub const GENERATE: &str = compose!("shared.wgsl", "scan.wgsl", "generate.wgsl");
 pub const COMPACT: &str = compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
 pub const PAINT: &str = compose!("shared.wgsl", "paint.wgsl");
+pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
 
 /// Every composed module, by the name of its pass.
 pub const ALL: &[(&str, &str)] = &[
@@ -21,4 +22,5 @@ pub const ALL: &[(&str, &str)] = &[
     ("generate", GENERATE),
     ("compact", COMPACT),
     ("paint", PAINT),
+    ("baseline", BASELINE),
 ];

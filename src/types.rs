@@ -32,6 +32,8 @@ pub struct FrameUniforms {
     pub highlight: [f32; 4],
     /// x: width, y: height in pixels, zw unused.
     pub viewport: [f32; 4],
+    /// Background colour (rgb) and, in w, the vertex pipeline's colour-distance rejection tolerance.
+    pub background: [f32; 4],
 }
 
 /// Uniform of Generate and Compact. Mirrors `StrokeParams` in `shaders/shared.wgsl`.
@@ -113,7 +115,7 @@ mod size_checks {
     use super::*;
     // The WGSL side declares the same sizes; see shaders/shared.wgsl.
     const _: () = assert!(size_of::<Vertex>() == 40);
-    const _: () = assert!(size_of::<FrameUniforms>() == 208);
+    const _: () = assert!(size_of::<FrameUniforms>() == 224);
     const _: () = assert!(size_of::<StrokeParams>() == 112);
     const _: () = assert!(size_of::<Stroke>() == 32);
     const _: () = assert!(size_of::<DrawArgs>() == 32);

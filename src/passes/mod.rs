@@ -1,5 +1,6 @@
 //! The passes of a frame, in order. Each file's shader has the same name under `shaders/`.
 
+pub mod baseline;
 pub mod compact;
 pub mod gbuffer;
 pub mod generate;

@@ -41,12 +41,14 @@ const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
 
 pub struct PaintPass {
     pub layout: wgpu::BindGroupLayout,
+    /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
+    pub pipeline_layout: wgpu::PipelineLayout,
     pub sampler: wgpu::Sampler,
     underpaint: wgpu::RenderPipeline,
     strokes: wgpu::RenderPipeline,
 }
 
-fn blended_pipeline(
+pub(crate) fn blended_pipeline(
     device: &wgpu::Device,
     label: &str,
     layout: &wgpu::PipelineLayout,
@@ -92,7 +94,11 @@ impl PaintPass {
             label: Some("painterly.paint"),
             entries: &[
                 uniform_entry(0, ShaderStages::VERTEX_FRAGMENT),
-                texture_entry(1, frag, TextureSampleType::Float { filterable: false }),
+                texture_entry(
+                    1,
+                    ShaderStages::VERTEX_FRAGMENT,
+                    TextureSampleType::Float { filterable: false },
+                ),
                 texture_entry(2, frag, TextureSampleType::Float { filterable: true }),
                 wgpu::BindGroupLayoutEntry {
                     binding: 3,
@@ -138,6 +144,7 @@ impl PaintPass {
         });
         Self {
             layout,
+            pipeline_layout,
             sampler,
             underpaint,
             strokes,
@@ -178,17 +185,16 @@ impl PaintPass {
         texture
     }
 
-    #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
+    #[allow(clippy::too_many_arguments)] // reason: every argument is a distinct resource
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         canvas: &wgpu::TextureView,
         bind_group: &wgpu::BindGroup,
-        strokes: &wgpu::Buffer,
-        draw_args: &wgpu::Buffer,
         background: glam::Vec3,
         underpaint: bool,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        strokes: StrokeSource<'_>,
     ) {
         let clear = wgpu::Color {
             r: background.x as f64,
@@ -220,9 +226,46 @@ impl PaintPass {
             pass.pop_debug_group();
         }
         pass.push_debug_group("strokes");
-        pass.set_pipeline(&self.strokes);
-        pass.set_vertex_buffer(0, strokes.slice(..));
-        pass.draw_indirect(draw_args, 0);
+        match strokes {
+            StrokeSource::Indirect {
+                strokes,
+                draw_args,
+                pipeline,
+            } => {
+                pass.set_pipeline(pipeline.unwrap_or(&self.strokes));
+                pass.set_vertex_buffer(0, strokes.slice(..));
+                pass.draw_indirect(draw_args, 0);
+            }
+            StrokeSource::Baseline {
+                pipeline,
+                vertices,
+                indices,
+                index_count,
+            } => {
+                pass.set_pipeline(pipeline);
+                pass.set_vertex_buffer(0, vertices.slice(..));
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..index_count, 0, 0..1);
+            }
+        }
         pass.pop_debug_group();
     }
+}
+
+/// What the paint pass draws after the underpainting.
+pub enum StrokeSource<'a> {
+    /// The compute pipeline's instances and indirect arguments; `pipeline` overrides the
+    /// textured stroke pipeline (the benchmark's constant-colour floor).
+    Indirect {
+        strokes: &'a wgpu::Buffer,
+        draw_args: &'a wgpu::Buffer,
+        pipeline: Option<&'a wgpu::RenderPipeline>,
+    },
+    /// The seed project's CPU-built quads (`passes::baseline`).
+    Baseline {
+        pipeline: &'a wgpu::RenderPipeline,
+        vertices: &'a wgpu::Buffer,
+        indices: &'a wgpu::Buffer,
+        index_count: u32,
+    },
 }
