@@ -13,6 +13,35 @@
 
 const MAX_DIRECTION_SQ: f32 = 4.0;
 
+// One bit per lane: which cells of this workgroup's block keep their stroke.
+var<workgroup> keep_bits: array<atomic<u32>, WG / 32u>;
+
+// The exclusive prefix (x) and the total (y) of the lanes' keep flags, in lane order, from a
+// workgroup bit mask and bit counts: two barriers, where a general scan needs two per round.
+// Every invocation of the workgroup must call it.
+fn keep_prefix(lane: u32, keep: u32) -> vec2<u32> {
+    if (lane < WG / 32u) {
+        atomicStore(&keep_bits[lane], 0u);
+    }
+    workgroupBarrier();
+    if (keep == 1u) {
+        atomicOr(&keep_bits[lane / 32u], 1u << (lane % 32u));
+    }
+    workgroupBarrier();
+    var prefix = 0u;
+    var total = 0u;
+    for (var w = 0u; w < WG / 32u; w = w + 1u) {
+        let ones = countOneBits(atomicLoad(&keep_bits[w]));
+        total = total + ones;
+        if (w < lane / 32u) {
+            prefix = prefix + ones;
+        }
+    }
+    let below = (1u << (lane % 32u)) - 1u;
+    prefix = prefix + countOneBits(atomicLoad(&keep_bits[lane / 32u]) & below);
+    return vec2<u32>(prefix, total);
+}
+
 // The hash chain of one stroke: every random attribute is a function of (id, seed) only.
 fn stroke_hash(id: u32) -> u32 {
     return pcg(id + pcg(params.seed));
@@ -105,8 +134,7 @@ fn count(
     @builtin(num_workgroups) groups: vec3<u32>,
 ) {
     let block = wid.x + wid.y * groups.x;
-    var total = 0u;
-    workgroup_exclusive_scan(lane, keep_flag(block * WG + lane), &total);
+    let total = keep_prefix(lane, keep_flag(block * WG + lane)).y;
     if (lane == 0u && block < params.num_blocks) {
         block_counts[block] = total;
     }
@@ -121,8 +149,7 @@ fn emit(
     let block = wid.x + wid.y * groups.x;
     let id = block * WG + lane;
     let keep = keep_flag(id);
-    var total = 0u;
-    let local = workgroup_exclusive_scan(lane, keep, &total);
+    let local = keep_prefix(lane, keep).x;
     if (keep == 1u && block < params.num_blocks) {
         let index = block_offsets[block] + local;
         if (index < params.capacity) {

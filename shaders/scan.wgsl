@@ -1,5 +1,4 @@
-// Workgroup exclusive prefix sum (Hillis-Steele over WG lanes). Included by generate.wgsl and
-// compact.wgsl; mirrored by src/cpu/compact.rs (which computes the same sums sequentially).
+// Workgroup exclusive prefix sum (Hillis-Steele over WG lanes). Included by compact.wgsl; mirrored by src/cpu/compact.rs (which computes the same sums sequentially).
 
 var<workgroup> scan_lanes: array<u32, WG>;
 

@@ -5,6 +5,7 @@
 //! order-preserving prefix sum compacts them and writes indirect draw arguments; one instanced
 //! indirect draw paints them over the underpainting. `docs/ARCHITECTURE.md` has the data flow.
 
+pub mod bench;
 pub mod brush;
 pub mod camera;
 pub mod cpu;

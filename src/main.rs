@@ -29,6 +29,23 @@ enum Command {
     /// Render one picture to a PNG file.
     #[command(allow_negative_numbers = true)]
     Render(RenderArgs),
+    /// Benchmark the compute and vertex pipelines: per-pass GPU time over a sweep of stroke counts,
+    /// object coverage and resolutions, with the floors and an atomic-append variant; writes
+    /// passes.csv, summary.md and frame_time.png.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    /// A small sweep (320x180, three densities) that finishes in seconds.
+    #[arg(long)]
+    quick: bool,
+    /// Measured frames per configuration, after one warm-up frame (default 5; 3 with --quick).
+    #[arg(long)]
+    frames: Option<usize>,
+    /// Folder for passes.csv, summary.md and frame_time.png.
+    #[arg(long, default_value = "docs/bench")]
+    out_dir: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -302,6 +319,58 @@ fn render(args: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
+/// Today's date (UTC) as YYYY-MM-DD, from the system clock.
+fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    // Days since 1970-01-01 to a civil date (Howard Hinnant's algorithm).
+    let z = (secs / 86_400) as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}")
+}
+
+fn bench(args: &BenchArgs) -> Result<()> {
+    if args.frames == Some(0) {
+        bail!("--frames must be at least 1");
+    }
+    let frames = args.frames.unwrap_or(if args.quick { 3 } else { 5 });
+    let renderer = Renderer::new(Gpu::new()?);
+    let gpu = &renderer.gpu;
+    println!("adapter: {}", gpu.describe());
+    if !gpu.timestamps {
+        println!(
+            "note: this adapter has no timestamp queries; times are wall time of whole frames, no per-pass split"
+        );
+    }
+    let configs = painterly::bench::configs(args.quick, gpu.limits.max_texture_dimension_2d);
+    println!(
+        "{} configurations x 2 pipelines, {frames} frames each after a warm-up frame",
+        configs.len()
+    );
+    let rows = painterly::bench::run(&renderer, &configs, frames, |line| eprintln!("{line}"))?;
+    println!("\n{}", painterly::bench::table(&rows));
+    let date = today();
+    let written = painterly::bench::write_outputs(
+        &rows,
+        &args.out_dir,
+        &gpu.info.name,
+        &format!("{} {}", gpu.info.driver, gpu.info.driver_info),
+        &date,
+    )?;
+    for path in written {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
@@ -311,6 +380,7 @@ fn main() -> ExitCode {
     });
     let result = match &command {
         Command::Render(args) => render(args),
+        Command::Bench(args) => bench(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

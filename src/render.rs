@@ -8,8 +8,8 @@ use crate::cpu::GBufferImages;
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::layout::FrameLayout;
 use crate::passes::{
-    baseline, baseline::BaselinePass, compact::CompactPass, gbuffer, gbuffer::GBufferPass,
-    generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
+    baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
+    gbuffer::GBufferPass, generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
 };
 use crate::scene::{Pipeline, RenderSettings, Scene, Underpainting};
 use crate::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams};
@@ -24,6 +24,18 @@ pub const PASSES: &[&str] = &[
     "compact",
     "generate.emit",
     "paint",
+];
+
+/// The compute pipeline's passes followed by the benchmark's floors and atomic-append variant.
+pub const BENCH_PASSES: &[&str] = &[
+    "gbuffer",
+    "generate.count",
+    "compact",
+    "generate.emit",
+    "paint",
+    "floor.load",
+    "atomic.emit",
+    "floor.paint",
 ];
 
 /// What to read back besides the picture.
@@ -60,6 +72,8 @@ pub struct Renderer {
     compact: CompactPass,
     paint: PaintPass,
     baseline: BaselinePass,
+    /// Built on first use by [`Renderer::render_bench`].
+    bench: std::sync::OnceLock<BenchPasses>,
 }
 
 fn storage(
@@ -97,6 +111,7 @@ impl Renderer {
             compact: CompactPass::new(d),
             baseline: BaselinePass::new(d, &paint_pass),
             paint: paint_pass,
+            bench: Default::default(),
             gpu,
         }
     }
@@ -134,6 +149,22 @@ impl Renderer {
         scene: &Scene,
         s: &RenderSettings,
         readback: Readback,
+    ) -> Result<FrameOutput> {
+        self.render_with(scene, s, readback, false)
+    }
+
+    /// A frame with the benchmark's extra passes (compute pipeline only; see [`BENCH_PASSES`]);
+    /// the picture is the normal frame's.
+    pub fn render_bench(&self, scene: &Scene, s: &RenderSettings) -> Result<FrameOutput> {
+        self.render_with(scene, s, Readback::default(), true)
+    }
+
+    fn render_with(
+        &self,
+        scene: &Scene,
+        s: &RenderSettings,
+        readback: Readback,
+        bench: bool,
     ) -> Result<FrameOutput> {
         let layout = self.layout(s)?;
         let brush = s.brush.mask()?;
@@ -280,7 +311,13 @@ impl Renderer {
             );
             (c, i, quad_indices.len() as u32)
         });
-        let timer = PassTimer::new(&self.gpu, if vertex { VERTEX_PASSES } else { PASSES });
+        let bench = bench && !vertex;
+        let names = match (vertex, bench) {
+            (true, _) => VERTEX_PASSES,
+            (false, true) => BENCH_PASSES,
+            (false, false) => PASSES,
+        };
+        let timer = PassTimer::new(&self.gpu, names);
         let ts_c = |name| timer.as_ref().map(|t| t.compute(name));
         let ts_r = |name| timer.as_ref().map(|t| t.render(name));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -334,6 +371,18 @@ impl Renderer {
             ts_r("paint"),
             source,
         );
+        if bench {
+            self.encode_bench(
+                &mut encoder,
+                &layout,
+                &generate_bg,
+                &paint_bg,
+                &strokes,
+                &draw_args,
+                s,
+                timer.as_ref(),
+            );
+        }
         if let Some(t) = &timer {
             t.resolve(&mut encoder);
         }
@@ -406,6 +455,92 @@ impl Renderer {
             gbuffer,
             strokes,
         })
+    }
+
+    #[allow(clippy::too_many_arguments)] // reason: one call site; the frame's own resources
+    fn encode_bench(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        layout: &FrameLayout,
+        generate_bg: &wgpu::BindGroup,
+        paint_bg: &wgpu::BindGroup,
+        strokes: &wgpu::Buffer,
+        draw_args: &wgpu::Buffer,
+        s: &RenderSettings,
+        timer: Option<&PassTimer>,
+    ) {
+        let device = &self.gpu.device;
+        let passes = self
+            .bench
+            .get_or_init(|| BenchPasses::new(device, &self.generate, &self.paint));
+        let sink = storage(
+            device,
+            "painterly.bench.sink",
+            4,
+            wgpu::BufferUsages::empty(),
+        );
+        let counter = storage(
+            device,
+            "painterly.bench.append_count",
+            4,
+            wgpu::BufferUsages::COPY_DST,
+        );
+        let appended = storage(
+            device,
+            "painterly.bench.appended",
+            layout.stroke_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let bench_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.bench"),
+            layout: &passes.layout,
+            entries: &entries(&[
+                sink.as_entire_binding(),
+                counter.as_entire_binding(),
+                appended.as_entire_binding(),
+            ]),
+        });
+        encoder.clear_buffer(&counter, 0, None);
+        for (name, pipeline) in [
+            ("floor.load", &passes.floor_load),
+            ("atomic.emit", &passes.atomic_emit),
+        ] {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(name),
+                timestamp_writes: timer.map(|t| t.compute(name)),
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, generate_bg, &[]);
+            pass.set_bind_group(1, &bench_bg, &[]);
+            pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
+        }
+        let scratch = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.bench.canvas"),
+            size: wgpu::Extent3d {
+                width: s.width,
+                height: s.height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: paint::CANVAS_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        self.paint.encode(
+            encoder,
+            &scratch.create_view(&Default::default()),
+            paint_bg,
+            s.background,
+            false,
+            timer.map(|t| t.render("floor.paint")),
+            StrokeSource::Indirect {
+                strokes,
+                draw_args,
+                pipeline: Some(&passes.floor_paint),
+            },
+        );
     }
 
     fn read_gbuffer(

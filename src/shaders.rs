@@ -1,5 +1,5 @@
 //! WGSL sources, composed exactly as the pipelines compile them. Each pass's file is prefixed
-//! with `shared.wgsl` (and the compute passes with `scan.wgsl`); `tests/shader_validation.rs`
+//! with `shared.wgsl` (and Compact's with `scan.wgsl`); `tests/shader_validation.rs`
 //! validates every entry of [`ALL`] with naga, so a broken shader fails without a GPU.
 
 pub const SHARED: &str = include_str!("../shaders/shared.wgsl");
@@ -11,10 +11,12 @@ macro_rules! compose {
 }
 
 pub const GBUFFER: &str = compose!("shared.wgsl", "gbuffer.wgsl");
-pub const GENERATE: &str = compose!("shared.wgsl", "scan.wgsl", "generate.wgsl");
+pub const GENERATE: &str = compose!("shared.wgsl", "generate.wgsl");
 pub const COMPACT: &str = compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
 pub const PAINT: &str = compose!("shared.wgsl", "paint.wgsl");
 pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
+pub const BENCH: &str = compose!("shared.wgsl", "generate.wgsl", "bench.wgsl");
+pub const BENCH_PAINT: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 
 /// Every composed module, by the name of its pass.
 pub const ALL: &[(&str, &str)] = &[
@@ -23,4 +25,6 @@ pub const ALL: &[(&str, &str)] = &[
     ("compact", COMPACT),
     ("paint", PAINT),
     ("baseline", BASELINE),
+    ("bench", BENCH),
+    ("bench_paint", BENCH_PAINT),
 ];

@@ -16,7 +16,7 @@ use crate::types::Stroke;
 pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// The per-instance attributes `stroke_vs` reads from a [`Stroke`].
-const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
+pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
     wgpu::VertexAttribute {
         format: wgpu::VertexFormat::Float32x2,
         offset: 0,
