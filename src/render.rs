@@ -349,6 +349,20 @@ impl Renderer {
                 ts_c("generate.emit"),
             );
         }
+        // The benchmark's compute passes go straight after Generate: on llvmpipe, compute passes
+        // recorded after a render pass reported near-zero times (0.03 ms for 921,600 cells).
+        if bench {
+            self.encode_bench(
+                &mut encoder,
+                &layout,
+                &generate_bg,
+                &paint_bg,
+                &strokes,
+                &draw_args,
+                s,
+                timer.as_ref(),
+            );
+        }
         let source = match &grid {
             Some((corners, quad_indices, index_count)) => StrokeSource::Baseline {
                 pipeline: &self.baseline.pipeline,
@@ -371,18 +385,6 @@ impl Renderer {
             ts_r("paint"),
             source,
         );
-        if bench {
-            self.encode_bench(
-                &mut encoder,
-                &layout,
-                &generate_bg,
-                &paint_bg,
-                &strokes,
-                &draw_args,
-                s,
-                timer.as_ref(),
-            );
-        }
         if let Some(t) = &timer {
             t.resolve(&mut encoder);
         }
