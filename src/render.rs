@@ -225,20 +225,7 @@ impl Renderer {
             size_of::<DrawArgs>() as u64,
             wgpu::BufferUsages::INDIRECT,
         );
-        let canvas = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("painterly.canvas"),
-            size: wgpu::Extent3d {
-                width: s.width,
-                height: s.height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: paint::CANVAS_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let canvas = paint::canvas_texture(device, "painterly.canvas", s.width, s.height);
         let brush_tex = PaintPass::brush_texture(device, &self.gpu.queue, &brush);
 
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
@@ -516,20 +503,7 @@ impl Renderer {
             pass.set_bind_group(1, &bench_bg, &[]);
             pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
         }
-        let scratch = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("painterly.bench.canvas"),
-            size: wgpu::Extent3d {
-                width: s.width,
-                height: s.height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: paint::CANVAS_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
+        let scratch = paint::canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
         self.paint.encode(
             encoder,
             &scratch.create_view(&Default::default()),

@@ -57,16 +57,7 @@ fn quick_bench_writes_well_formed_outputs() {
         );
         assert!(r[col("date")].len() == 10 && r[col("adapter")].len() > 2);
     }
-    for pass in [
-        "gbuffer",
-        "generate.count",
-        "compact",
-        "generate.emit",
-        "paint",
-        "floor.load",
-        "atomic.emit",
-        "floor.paint",
-    ] {
+    for &pass in painterly::render::BENCH_PASSES {
         assert!(
             rows.iter()
                 .any(|r| r[col("pipeline")] == "Compute" && r[col("pass")] == pass),

@@ -3,17 +3,9 @@
 mod common;
 
 use common::*;
+use painterly::Scene;
 use painterly::cpu::hash::pcg;
 use painterly::mesh::shapes::{self, Builtin};
-use painterly::{FrameOutput, Scene};
-
-fn check(label: &str, frame: &FrameOutput) {
-    let strokes = frame.strokes.as_ref().unwrap();
-    assert_finite(label, strokes);
-    let (cpu, args) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
-    assert_eq!(frame.args, args, "{label}");
-    assert_strokes_match(strokes, &cpu);
-}
 
 /// NaN, infinite and huge vertex directions reach the direction texture as non-finite texels;
 /// every stroke stays finite and the GPU agrees with the CPU twin on them.
@@ -48,7 +40,7 @@ fn non_finite_directions_fall_back_and_agree_with_the_cpu() {
             .iter()
             .filter(|d| !d[0].is_finite() || !d[1].is_finite())
             .count();
-        check(&format!("direction component = {special}"), &frame);
+        check_against_cpu(&format!("direction component = {special}"), &frame);
     }
     eprintln!("{non_finite_texels} non-finite direction texels over 6 frames");
     assert!(
@@ -78,7 +70,7 @@ fn a_direction_parallel_to_the_view_is_not_trusted() {
             "{st:?}"
         );
     }
-    check("view-parallel", &frame);
+    check_against_cpu("view-parallel", &frame);
 }
 
 /// A direction and its opposite are the same line: negating every vertex direction leaves

@@ -6,16 +6,7 @@ mod common;
 use common::*;
 use glam::Vec3;
 use painterly::mesh::shapes::{self, Builtin};
-use painterly::{FrameOutput, RenderSettings, Scene};
-
-fn check(label: &str, frame: &FrameOutput) {
-    let strokes = frame.strokes.as_ref().unwrap();
-    assert_finite(label, strokes);
-    let (cpu, args) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
-    assert_eq!(frame.args, args, "{label}");
-    assert_strokes_match(strokes, &cpu);
-    eprintln!("{label}: {} strokes", strokes.len());
-}
+use painterly::{RenderSettings, Scene};
 
 fn sphere(s: &RenderSettings) -> Scene {
     builtin_scene(Builtin::Sphere, s)
@@ -31,11 +22,11 @@ fn depth_extremes_and_fields_of_view() {
         f.args.instance_count as usize > f.layout.candidates as usize / 2,
         "inside: the sphere fills the view"
     );
-    check("camera inside", &f);
+    check_against_cpu("camera inside", &f);
 
     let mut touching = sphere(&s);
     touching.camera.distance = touching.camera.radius * 1.02; // the near plane grazes the sphere
-    check("near plane", &render(&touching, &s));
+    check_against_cpu("near plane", &render(&touching, &s));
 
     // Clip planes set for a sphere a third the size: the near plane cuts the front of the model
     // and the far plane its back, so the object touches both.
@@ -58,12 +49,12 @@ fn depth_extremes_and_fields_of_view() {
         d.near,
         d.far
     );
-    check("near and far planes cut the model", &f);
+    check_against_cpu("near and far planes cut the model", &f);
 
     for fov in [0.5, 170.0] {
         let mut scene = sphere(&s);
         scene.camera.fov_y_deg = fov;
-        check(&format!("fov {fov}"), &render(&scene, &s));
+        check_against_cpu(&format!("fov {fov}"), &render(&scene, &s));
     }
 }
 
@@ -77,7 +68,7 @@ fn model_scale_does_not_change_the_picture_much() {
         let (yaw, pitch) = Builtin::Sphere.view();
         let scene = Scene::fitted(mesh.prepare().unwrap(), yaw, pitch, 160.0 / 120.0);
         let f = render(&scene, &s);
-        check(&format!("scale {scale}"), &f);
+        check_against_cpu(&format!("scale {scale}"), &f);
         let (a, b) = (
             unit.args.instance_count as f32,
             f.args.instance_count as f32,
@@ -107,7 +98,7 @@ fn reversed_winding_renders_the_same_picture() {
         &Scene::fitted(reversed.prepare().unwrap(), 0.0, 0.0, 4.0 / 3.0),
         &s,
     );
-    check("reversed winding", &b);
+    check_against_cpu("reversed winding", &b);
     assert_eq!(a.image.as_raw(), b.image.as_raw());
 }
 
@@ -120,10 +111,10 @@ fn raster_extremes() {
         (f.image.width(), f.image.height(), f.layout.candidates),
         (1, 1, 1)
     );
-    check("1x1", &f);
+    check_against_cpu("1x1", &f);
 
     let wide = settings(1600, 100, 1);
-    check("16:1", &render(&scene_for(&wide), &wide));
+    check_against_cpu("16:1", &render(&scene_for(&wide), &wide));
 
     let mut single = settings(160, 120, 1);
     single.cell = 1000; // one cell covers the whole image
@@ -134,7 +125,7 @@ fn raster_extremes() {
         single.seed = seed;
         let f = render(&scene_for(&single), &single);
         assert_eq!(f.layout.candidates, 1);
-        check("one cell", &f);
+        check_against_cpu("one cell", &f);
         hits += f.args.instance_count;
     }
     assert!(
@@ -146,11 +137,11 @@ fn raster_extremes() {
     finest.cell = 1; // one candidate per pixel, the finest grid there is
     let f = render(&scene_for(&finest), &finest);
     assert_eq!(f.layout.candidates, 160 * 120);
-    check("cell 1", &f);
+    check_against_cpu("cell 1", &f);
 
     let max = renderer().gpu.limits.max_texture_dimension_2d;
     let edge = settings(max, 1, 1);
-    check("maximum width", &render(&scene_for(&edge), &edge));
+    check_against_cpu("maximum width", &render(&scene_for(&edge), &edge));
     let over = settings(max + 1, 1, 1);
     let err = renderer()
         .render(&scene_for(&over), &over, Default::default())
@@ -174,5 +165,5 @@ fn a_light_from_behind_and_a_background_equal_to_the_object_colour_still_reject_
     same.light_dir = Vec3::new(0.0, 0.0, -1.0);
     let f = render(&sphere(&same), &same);
     assert_eq!(f.args.instance_count, plain.args.instance_count);
-    check("background = object", &f);
+    check_against_cpu("background = object", &f);
 }

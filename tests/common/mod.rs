@@ -104,3 +104,14 @@ pub fn assert_finite(label: &str, strokes: &[Stroke]) {
         );
     }
 }
+
+/// Every stroke finite, and the GPU's strokes and draw arguments equal to the CPU twin's on the
+/// GPU's own G-buffer.
+pub fn check_against_cpu(label: &str, frame: &FrameOutput) {
+    let strokes = frame.strokes.as_ref().unwrap();
+    assert_finite(label, strokes);
+    let (cpu, args) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
+    assert_eq!(frame.args, args, "{label}");
+    assert_strokes_match(strokes, &cpu);
+    eprintln!("{label}: {} strokes", strokes.len());
+}
