@@ -6,6 +6,7 @@ use std::path::Path;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use painterly::cpu::{self, GBufferImages};
+use painterly::effects::GenerateVariant;
 use painterly::layout::{DepthRange, DeviceLimits, FrameLayout};
 use painterly::mesh::load_obj;
 use painterly::scene::StrokeStyle;
@@ -41,7 +42,7 @@ fn synthetic_gbuffer(width: u32, height: u32) -> GBufferImages {
                 y as f32 - 0.5 * height as f32,
             );
             let inside = dx * dx + dy * dy < r * r;
-            color.push([200, 120, 80, if inside { 255 } else { 0 }]);
+            color.push([0.78, 0.47, 0.31, if inside { 1.0 } else { 0.0 }]);
             let a = dy.atan2(dx);
             direction.push([(2.0 * a).cos() * 0.9, (2.0 * a).sin() * 0.9]);
             depth.push(if inside {
@@ -77,11 +78,11 @@ fn cpu_generate(c: &mut Criterion) {
     for (w, h) in [(320, 180), (1280, 720), (1920, 1080)] {
         let g = synthetic_gbuffer(w, h);
         let layout = FrameLayout::new(w, h, 3, None, &limits).unwrap();
-        let p = layout.stroke_params(&StrokeStyle::default(), 1, &depth);
+        let p = layout.stroke_params(&StrokeStyle::default(), &Default::default(), 1, &depth);
         group.bench_with_input(
             BenchmarkId::from_parameter(format!("{w}x{h} {} cells", layout.candidates)),
             &(),
-            |b, _| b.iter(|| cpu::strokes(&p, &g)),
+            |b, _| b.iter(|| cpu::strokes(&p, &GenerateVariant::full(), &g)),
         );
     }
     group.finish();

@@ -19,7 +19,7 @@ fn floor_load(
     if (id >= params.candidates) {
         return;
     }
-    let px = sample_pixel(id, stroke_hash(id));
+    let px = sample_point(id, stroke_hash(id)).px;
     let c = textureLoad(color_tex, px, 0);
     let d = textureLoad(direction_tex, px, 0);
     let z = textureLoad(depth_tex, px, 0);
@@ -40,7 +40,7 @@ fn atomic_emit(
         let index = atomicAdd(&append_count, 1u);
         if (index < params.capacity) {
             let h = stroke_hash(id);
-            appended[index] = make_stroke(id, h, sample_pixel(id, h));
+            appended[index] = make_stroke(id, h, sample_point(id, h));
         }
     }
 }

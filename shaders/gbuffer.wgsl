@@ -1,12 +1,16 @@
 // G-buffer pass: Gooch colour with a highlight, coverage in alpha, the screen-space stroke
 // direction as a doubled-angle vector scaled by confidence, and depth. See src/passes/gbuffer.rs.
+// Variants (src/effects.rs): DIRECTION keeps the direction attribute, its projection and the
+// direction attachment; HIGHLIGHT keeps the highlight.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+#if DIRECTION
     @location(2) direction: vec4<f32>,
+#endif
 }
 
 struct VertexOut {
@@ -15,13 +19,19 @@ struct VertexOut {
     @location(1) view_normal: vec3<f32>,
     // (c cos 2a, c sin 2a): a line field, so a direction and its opposite are the same value and
     // interpolate without cancelling; c is the confidence.
+#if DIRECTION
     @location(2) doubled: vec2<f32>,
+#endif
 }
 
 struct GBufferOut {
     @location(0) color: vec4<f32>,
+#if DIRECTION
     @location(1) direction: vec2<f32>,
+#endif
 }
+
+#if DIRECTION
 
 // Below this share of the tangent lying in the image plane the direction is not trusted at all;
 // above FORESHORTEN_FULL it is fully trusted.
@@ -48,6 +58,7 @@ fn project_direction(c: vec4<f32>, t: vec3<f32>, conf: f32) -> vec2<f32> {
     let trust = clamp((in_plane - FORESHORTEN_NONE) / (FORESHORTEN_FULL - FORESHORTEN_NONE), 0.0, 1.0);
     return vec2<f32>(u.x * u.x - u.y * u.y, 2.0 * u.x * u.y) * (conf * trust);
 }
+#endif
 
 @vertex
 fn vs_main(v: VertexIn) -> VertexOut {
@@ -56,7 +67,9 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.clip = frame.view_proj * world;
     out.view_pos = (frame.view * world).xyz;
     out.view_normal = (frame.view * vec4<f32>(v.normal, 0.0)).xyz;
+#if DIRECTION
     out.doubled = project_direction(out.clip, v.direction.xyz, clamp(v.direction.w, 0.0, 1.0));
+#endif
     return out;
 }
 
@@ -77,12 +90,16 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     // Gooch, Gooch, Shirley and Cohen 1998: blend cool to warm by (1 + n.l) / 2.
     let t = clamp((1.0 + dot(n, l)) * 0.5, 0.0, 1.0);
     var color = mix(frame.k_cool.rgb, frame.k_warm.rgb, t);
+#if HIGHLIGHT
     // A small Blinn-Phong highlight, blended towards white.
     let h = normalize(l + to_eye);
     let s = frame.highlight.x * pow(max(dot(n, h), 0.0), frame.highlight.y);
     color = mix(color, vec3<f32>(1.0), clamp(s, 0.0, 1.0));
+#endif
     var out: GBufferOut;
     out.color = vec4<f32>(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+#if DIRECTION
     out.direction = in.doubled;
+#endif
     return out;
 }

@@ -2,11 +2,19 @@
 // the object, per block of WG cells; after compact.wgsl has turned those counts into offsets,
 // `emit` builds each surviving stroke and writes it at its order-preserving index.
 // See src/passes/generate.rs; the CPU twin is src/cpu/generate.rs.
+// Variants (src/effects.rs): DIRECTION_TEXTURE reads the direction attachment (nearest, or
+// SAMPLE_BILINEAR, or SAMPLE_TENSOR); DIRECTION_IMAGE takes the isophotes of the colour instead;
+// with neither, strokes take the fallback angle. DEPTH_SCALE reads depth; COLOR_JITTER varies
+// colour; COLOR_FOOTPRINT averages the colour over the stroke's rectangle.
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var color_tex: texture_2d<f32>;
+#if DIRECTION_TEXTURE
 @group(0) @binding(2) var direction_tex: texture_2d<f32>;
+#endif
+#if DEPTH_SCALE
 @group(0) @binding(3) var depth_tex: texture_depth_2d;
+#endif
 @group(0) @binding(4) var<storage, read_write> block_counts: array<u32>;
 @group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
 @group(0) @binding(6) var<storage, read_write> strokes: array<Stroke>;
@@ -47,14 +55,24 @@ fn stroke_hash(id: u32) -> u32 {
     return pcg(id + pcg(params.seed));
 }
 
-// The pixel a cell samples: its origin plus an integer jitter, uniform over the part of the cell
-// inside the image (the last column and row of cells may be cut by the image edge).
-fn sample_pixel(id: u32, h: u32) -> vec2<u32> {
+// Where a cell samples: a point uniform over the part of the cell inside the image (the last
+// column and row of cells may be cut by the image edge), in 16-bit fixed point so that the CPU
+// twin finds the same pixel and position bit for bit. `px` is the pixel under `pos`.
+struct Sample {
+    px: vec2<u32>,
+    pos: vec2<f32>,
+}
+
+fn sample_point(id: u32, h: u32) -> Sample {
     let origin = vec2<u32>(id % params.grid_w, id / params.grid_w) * params.cell;
     let span = min(vec2<u32>(params.cell), vec2<u32>(params.width, params.height) - origin);
     let h1 = pcg(h);
     let h2 = pcg(h1);
-    return origin + vec2<u32>(h1 % span.x, h2 % span.y);
+    let fixed = vec2<u32>(h1 >> 16u, h2 >> 16u) * span;
+    var s: Sample;
+    s.px = origin + (fixed >> vec2<u32>(16u));
+    s.pos = vec2<f32>(s.px) + vec2<f32>(fixed & vec2<u32>(0xffffu)) * (1.0 / 65536.0);
+    return s;
 }
 
 // Background rejection: a stroke lives iff the pixel under its centre is covered by the object.
@@ -62,61 +80,200 @@ fn covered(px: vec2<u32>) -> bool {
     return textureLoad(color_tex, px, 0).a > 0.5;
 }
 
+// Whether a signed texel position is inside the image and covered.
+fn covered_at(p: vec2<i32>) -> bool {
+    let size = vec2<i32>(i32(params.width), i32(params.height));
+    if (any(p < vec2<i32>(0)) || any(p >= size)) {
+        return false;
+    }
+    return covered(vec2<u32>(p));
+}
+
+#if DIRECTION_TEXTURE
+// The doubled-angle direction at the sample, read as the variant says.
+fn sample_direction(s: Sample) -> vec2<f32> {
+#if SAMPLE_BILINEAR
+    // Bilinear over the four texels around the position, covered texels only, renormalised.
+    // The texel under the centre is covered and weighs at least 1/4, so the sum is positive.
+    let q = s.pos - vec2<f32>(0.5);
+    let base = vec2<i32>(floor(q));
+    let f = q - floor(q);
+    var sum = vec2<f32>(0.0);
+    var weight = 0.0;
+    for (var k = 0u; k < 4u; k = k + 1u) {
+        let o = vec2<i32>(i32(k & 1u), i32(k >> 1u));
+        let t = base + o;
+        if (covered_at(t)) {
+            let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+            sum = sum + w * textureLoad(direction_tex, vec2<u32>(t), 0).xy;
+            weight = weight + w;
+        }
+    }
+    return sum / weight;
+#else
+#if SAMPLE_TENSOR
+    // The mean doubled-angle vector over a disc: its angle is the dominant orientation of the
+    // structure tensor of the field, its length the coherence times the confidence.
+    let r = i32(params.tensor_radius);
+    let c = vec2<i32>(s.px);
+    var sum = vec2<f32>(0.0);
+    var n = 0.0;
+    for (var dy = -r; dy <= r; dy = dy + 1) {
+        for (var dx = -r; dx <= r; dx = dx + 1) {
+            let t = c + vec2<i32>(dx, dy);
+            if (dx * dx + dy * dy <= r * r && covered_at(t)) {
+                sum = sum + textureLoad(direction_tex, vec2<u32>(t), 0).xy;
+                n = n + 1.0;
+            }
+        }
+    }
+    return sum / n;
+#else
+    return textureLoad(direction_tex, s.px, 0).xy;
+#endif
+#endif
+}
+#endif
+
+#if DIRECTION_IMAGE
+fn luminance(p: vec2<i32>) -> f32 {
+    let size = vec2<i32>(i32(params.width), i32(params.height));
+    let q = clamp(p, vec2<i32>(0), size - vec2<i32>(1));
+    return dot(textureLoad(color_tex, vec2<u32>(q), 0).rgb, vec3<f32>(0.2126, 0.7152, 0.0722));
+}
+
+// Below this mean squared luminance gradient (a quarter of an 8-bit step per pixel, squared)
+// the image gives no direction.
+const MIN_GRADIENT_SQ: f32 = 1e-6;
+
+// The isophote direction as a doubled-angle vector scaled by its coherence: the luminance
+// gradient's tensor (central differences, y up), averaged over covered texels of a disc of
+// tensor_radius (SAMPLE_TENSOR) or taken at the centre, turned by 90 degrees.
+fn image_direction(s: Sample) -> vec2<f32> {
+#if SAMPLE_TENSOR
+    let r = i32(params.tensor_radius);
+#else
+    let r = 0;
+#endif
+    let c = vec2<i32>(s.px);
+    var j = vec3<f32>(0.0);
+    var n = 0.0;
+    for (var dy = -r; dy <= r; dy = dy + 1) {
+        for (var dx = -r; dx <= r; dx = dx + 1) {
+            let t = c + vec2<i32>(dx, dy);
+            if (dx * dx + dy * dy <= r * r && covered_at(t)) {
+                let gx = 0.5 * (luminance(t + vec2<i32>(1, 0)) - luminance(t - vec2<i32>(1, 0)));
+                let gy = 0.5 * (luminance(t - vec2<i32>(0, 1)) - luminance(t + vec2<i32>(0, 1)));
+                j = j + vec3<f32>(gx * gx, gy * gy, gx * gy);
+                n = n + 1.0;
+            }
+        }
+    }
+    let trace = j.x + j.y;
+    if (!(trace > MIN_GRADIENT_SQ * n)) {
+        return vec2<f32>(0.0);
+    }
+    return -vec2<f32>(j.x - j.y, 2.0 * j.z) / trace;
+}
+#endif
+
+#if DEPTH_SCALE
 fn linear_depth(d: f32) -> f32 {
     return params.near * params.far / (params.far - d * (params.far - params.near));
 }
+#endif
 
-fn make_stroke(id: u32, h: u32, px: vec2<u32>) -> Stroke {
+#if COLOR_FOOTPRINT
+// The mean colour of params.color_samples texels over the stroke's rectangle: the centre, then
+// a rank-1 lattice (golden-ratio rows), skipping texels off the image or off the object.
+fn footprint_color(s: Sample, angle: f32, half_len: f32, half_wid: f32) -> vec3<f32> {
+    let along = vec2<f32>(cos(angle), -sin(angle));
+    let across = vec2<f32>(-along.y, along.x);
+    var sum = textureLoad(color_tex, s.px, 0).rgb;
+    var n = 1.0;
+    let k = params.color_samples;
+    for (var i = 1u; i < k; i = i + 1u) {
+        let u = (f32(i) - 0.5) / f32(k - 1u) * 2.0 - 1.0;
+        let v = fract(f32(i - 1u) * 0.618034 + 0.5) * 2.0 - 1.0;
+        let p = s.pos + along * (u * half_len) + across * (v * half_wid);
+        let t = vec2<i32>(floor(p));
+        if (covered_at(t)) {
+            sum = sum + textureLoad(color_tex, vec2<u32>(t), 0).rgb;
+            n = n + 1.0;
+        }
+    }
+    return sum / n;
+}
+#endif
+
+fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
     let h5 = pcg(h4);
-    let h6 = pcg(h5);
-    let h7 = pcg(h6);
-    let h8 = pcg(h7);
 
-    let texel = textureLoad(color_tex, px, 0);
-    let doubled = textureLoad(direction_tex, px, 0).xy;
+#if DEPTH_SCALE
     // A depth outside [near, far] (or NaN, or a negative from an infinite depth) is clamped,
     // with NaN and non-positive values read as the far plane.
-    let z_raw = linear_depth(textureLoad(depth_tex, px, 0));
+    let z_raw = linear_depth(textureLoad(depth_tex, s.px, 0));
     var z = params.far;
     if (z_raw > 0.0) {
         z = clamp(z_raw, params.near, params.far);
     }
-
     // Depth scale: (depth_ref / z)^gamma, clamped; nearer is larger.
     let raw_scale = pow(params.depth_ref / z, params.depth_gamma);
     var scale = params.scale_min;
     if (raw_scale >= params.scale_min) {
         scale = min(raw_scale, params.scale_max);
     }
+#else
+    let z = 0.0;
+    let scale = 1.0;
+#endif
 
     // Orientation: the direction field where it is trusted, else the fallback angle. A vector
     // longer than MAX_DIRECTION_SQ cannot come from a G-buffer (confidence <= 1): Inf, as NaN,
     // counts as untrusted.
+    var angle = params.fallback_angle + params.angle_var * signed_float(h3);
+#if DIRECTION_TEXTURE
+    let doubled = sample_direction(s);
     let conf_sq = dot(doubled, doubled);
-    var angle: f32;
     if (conf_sq >= params.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
         let conf = min(sqrt(conf_sq), 1.0);
         angle = 0.5 * atan2(doubled.y, doubled.x) + params.angle_var * signed_float(h3) * (1.0 - conf);
-    } else {
-        angle = params.fallback_angle + params.angle_var * signed_float(h3);
     }
+#endif
+#if DIRECTION_IMAGE
+    let doubled = image_direction(s);
+    let conf_sq = dot(doubled, doubled);
+    if (conf_sq >= params.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
+        let conf = min(sqrt(conf_sq), 1.0);
+        angle = 0.5 * atan2(doubled.y, doubled.x) + params.angle_var * signed_float(h3) * (1.0 - conf);
+    }
+#endif
 
     let len = params.length_px * scale * max(1.0 + params.size_var * signed_float(h4), 0.1);
     let wid = len * params.width_ratio * max(1.0 + params.size_var * signed_float(h5), 0.1);
 
-    let jitter = vec3<f32>(signed_float(h6), signed_float(h7), signed_float(h8)) * params.color_var;
-    let rgb = clamp(texel.rgb + jitter, vec3<f32>(0.0), vec3<f32>(1.0));
+#if COLOR_FOOTPRINT
+    var rgb = footprint_color(s, angle, 0.5 * len, 0.5 * wid);
+#else
+    var rgb = textureLoad(color_tex, s.px, 0).rgb;
+#endif
+#if COLOR_JITTER
+    let h6 = pcg(h5);
+    let h7 = pcg(h6);
+    let h8 = pcg(h7);
+    rgb = rgb + vec3<f32>(signed_float(h6), signed_float(h7), signed_float(h8)) * params.color_var;
+#endif
 
-    var s: Stroke;
-    s.center = vec2<f32>(f32(px.x) + 0.5, f32(px.y) + 0.5);
-    s.half_size = vec2<f32>(0.5 * len, 0.5 * wid);
-    s.angle = angle;
-    s.depth = z;
-    s.color = pack4x8unorm(vec4<f32>(rgb, 1.0));
-    s.id = id;
-    return s;
+    var out: Stroke;
+    out.center = s.pos;
+    out.half_size = vec2<f32>(0.5 * len, 0.5 * wid);
+    out.angle = angle;
+    out.depth = z;
+    out.color = pack4x8unorm(vec4<f32>(clamp(rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0));
+    out.id = id;
+    return out;
 }
 
 // 1 where the cell `id` yields a stroke, else 0 (also for the padding past the last cell).
@@ -124,7 +281,7 @@ fn keep_flag(id: u32) -> u32 {
     if (id >= params.candidates) {
         return 0u;
     }
-    return select(0u, 1u, covered(sample_pixel(id, stroke_hash(id))));
+    return select(0u, 1u, covered(sample_point(id, stroke_hash(id)).px));
 }
 
 @compute @workgroup_size(WG)
@@ -154,7 +311,7 @@ fn emit(
         let index = block_offsets[block] + local;
         if (index < params.capacity) {
             let h = stroke_hash(id);
-            strokes[index] = make_stroke(id, h, sample_pixel(id, h));
+            strokes[index] = make_stroke(id, h, sample_point(id, h));
         }
     }
 }

@@ -13,9 +13,10 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 
 use crate::camera::OrbitCamera;
+use crate::effects::Effects;
 use crate::mesh::PreparedMesh;
 use crate::mesh::shapes::uv_sphere;
-use crate::scene::{Pipeline, RenderSettings, Scene, StrokeStyle, Underpainting};
+use crate::scene::{Pipeline, RenderSettings, Scene, StrokeStyle};
 use crate::{Readback, Renderer};
 
 /// The vertex pipeline builds 4 corners (128 B) per cell on the CPU; past this many cells its
@@ -168,7 +169,10 @@ pub fn run(
             width: c.width,
             height: c.height,
             cell: c.cell,
-            underpainting: Underpainting::Flat,
+            effects: Effects {
+                underpainting: false,
+                ..Effects::default()
+            },
             // Same stroke sizes in both pipelines (the vertex one has no depth scale), so equal
             // visible counts mean equal work.
             style: StrokeStyle {
@@ -189,13 +193,13 @@ pub fn run(
         )?;
         let g = warm.gbuffer.as_ref().context("G-buffer readback")?;
         let coverage_measured =
-            g.color.iter().filter(|t| t[3] == 255).count() as f32 / g.color.len() as f32;
+            g.color.iter().filter(|t| t[3] > 0.5).count() as f32 / g.color.len() as f32;
         let l = warm.layout;
         let centre_covered = (0..l.candidates)
             .filter(|id| {
                 let x = ((id % l.grid_w) * l.cell + l.cell / 2).min(c.width - 1);
                 let y = ((id / l.grid_w) * l.cell + l.cell / 2).min(c.height - 1);
-                g.color[g.index(x, y)][3] == 255
+                g.color[g.index(x, y)][3] > 0.5
             })
             .count() as u32;
         for pipeline in [Pipeline::Compute, Pipeline::Vertex] {

@@ -121,6 +121,7 @@ impl FrameLayout {
     pub fn stroke_params(
         &self,
         style: &crate::scene::StrokeStyle,
+        accuracy: &crate::effects::Accuracy,
         seed: u32,
         depth: &DepthRange,
     ) -> StrokeParams {
@@ -134,6 +135,8 @@ impl FrameLayout {
             capacity: self.capacity,
             seed,
             num_blocks: self.num_blocks,
+            tensor_radius: accuracy.tensor_radius,
+            color_samples: accuracy.color_samples.max(1),
             length_px: style.length * self.cell as f32,
             width_ratio: style.width_ratio,
             size_var: style.size_variance,

@@ -9,12 +9,15 @@ pub mod bench;
 pub mod brush;
 pub mod camera;
 pub mod cpu;
+pub mod effects;
 pub mod gpu;
 pub mod layout;
 pub mod mesh;
 pub mod passes;
+pub mod plan;
 pub mod render;
 pub mod scene;
+pub mod scene_file;
 pub mod shaders;
 pub mod types;
 

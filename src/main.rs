@@ -8,10 +8,13 @@ use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
 
 use painterly::brush::BrushKind;
+use painterly::effects::{ColorSampling, DirectionSampling, DirectionSource, Effect, Precision};
 use painterly::gpu::Gpu;
-use painterly::mesh::{load_obj, shapes::Builtin};
-use painterly::scene::{Gooch, Pipeline, RenderSettings, StrokeStyle, Underpainting};
-use painterly::{Readback, Renderer, Scene};
+use painterly::mesh::shapes::Builtin;
+use painterly::plan::Plan;
+use painterly::scene::Pipeline;
+use painterly::scene_file::{ModelSource, SceneSpec};
+use painterly::{Readback, Renderer};
 
 /// A painterly renderer: Gooch warm-cool shading repainted by brush strokes that a compute
 /// shader generates, aligns to the surface, scales by depth and varies.
@@ -28,7 +31,7 @@ struct Cli {
 enum Command {
     /// Render one picture to a PNG file.
     #[command(allow_negative_numbers = true)]
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Benchmark the compute and vertex pipelines: per-pass GPU time over a sweep of stroke counts,
     /// object coverage and resolutions, with the floors and an atomic-append variant; writes
     /// passes.csv, summary.md and frame_time.png.
@@ -50,87 +53,122 @@ struct BenchArgs {
 
 #[derive(Args, Debug)]
 struct RenderArgs {
-    /// OBJ model to render (polygons are triangulated; the camera is fitted to its bounds).
+    /// Scene file (TOML), or a built-in scene: knot (the default), torus, sphere, plane. The
+    /// options below override it; scenes/knot.toml documents every key and its default.
+    #[arg(long)]
+    scene: Option<String>,
+    /// Print what the frame builds (passes, attachments and formats, buffers and sizes, shader
+    /// variants, bytes written per frame) and exit without rendering.
+    #[arg(long)]
+    explain: bool,
+    /// OBJ model to render instead of the scene's (the camera is fitted to its bounds).
     #[arg(long, conflicts_with = "builtin")]
     model: Option<PathBuf>,
-    /// Built-in procedural scene, used when no --model is given.
-    #[arg(long, value_enum, default_value = "knot")]
-    builtin: Builtin,
+    /// Built-in procedural model instead of the scene's.
+    #[arg(long, value_enum)]
+    builtin: Option<Builtin>,
     /// Output PNG file.
     #[arg(long, short, default_value = "painterly.png")]
     out: PathBuf,
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 1280)]
-    width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 720)]
-    height: u32,
-    /// Seed of every random stroke attribute: the same seed gives the same picture.
-    #[arg(long, default_value_t = 1)]
-    seed: u32,
-    /// Stroke density: edge of a grid cell in pixels, one candidate stroke per cell (smaller is denser).
-    #[arg(long, default_value_t = 5)]
-    cell: u32,
-    /// Stroke length in grid cells at the model's centre depth.
-    #[arg(long, default_value_t = 3.0)]
-    brush_size: f32,
-    /// Stroke width as a fraction of its length.
-    #[arg(long, default_value_t = 0.45)]
-    brush_width: f32,
-    /// Relative size variance: each stroke is scaled by 1 ± this (0..0.9).
-    #[arg(long, default_value_t = 1.0 / 3.0)]
-    size_variance: f32,
-    /// Angle variance in degrees (full where the surface direction is not trusted).
-    #[arg(long, default_value_t = 15.0)]
-    angle_variance: f32,
-    /// Per-channel colour variance, 0..1.
-    #[arg(long, default_value_t = 0.05)]
-    color_variance: f32,
-    /// Stroke angle in degrees (counter-clockwise) where the surface gives no direction.
-    #[arg(long, default_value_t = -30.0)]
-    fallback_angle: f32,
-    /// Brush: bristle, flat, splatter, or a PNG file (its alpha, or its luminance if opaque).
-    #[arg(long, default_value = "bristle")]
-    brush: BrushKind,
-    /// Direction towards the light in view space, "x,y,z" (x right, y up, z towards the viewer).
-    #[arg(long, value_parser = parse_vec3, default_value = "-0.4,0.7,0.6", allow_hyphen_values = true)]
-    light: Vec3,
-    /// Gooch: blue in the cool colour.
-    #[arg(long, default_value_t = 0.4)]
-    k_blue: f32,
-    /// Gooch: yellow in the warm colour.
-    #[arg(long, default_value_t = 0.4)]
-    k_yellow: f32,
-    /// Gooch: share of the object colour in the cool colour.
-    #[arg(long, default_value_t = 0.2)]
-    alpha: f32,
-    /// Gooch: share of the object colour in the warm colour.
-    #[arg(long, default_value_t = 0.6)]
-    beta: f32,
-    /// Object colour "r,g,b" in 0..1.
-    #[arg(long, value_parser = parse_vec3, default_value = "0.75,0.3,0.2")]
-    object_color: Vec3,
-    /// Highlight strength, 0 for none.
-    #[arg(long, default_value_t = 0.6)]
-    highlight: f32,
-    /// Background colour "r,g,b" in 0..1.
-    #[arg(long, value_parser = parse_vec3, default_value = "0.93,0.91,0.86")]
-    background: Vec3,
-    /// What the strokes paint over.
-    #[arg(long, value_enum, default_value = "gooch")]
-    underpainting: Underpainting,
-    /// Camera yaw around the model in degrees (default: the scene's own view).
+    /// Image width in pixels [scene default: 1280].
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels [scene default: 720].
+    #[arg(long)]
+    height: Option<u32>,
+    /// Seed of every random stroke attribute: the same seed gives the same picture [1].
+    #[arg(long)]
+    seed: Option<u32>,
+    /// Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser [5].
+    #[arg(long)]
+    cell: Option<u32>,
+    /// Stroke length in grid cells at the model's centre depth [3].
+    #[arg(long)]
+    brush_size: Option<f32>,
+    /// Stroke width as a fraction of its length [0.45].
+    #[arg(long)]
+    brush_width: Option<f32>,
+    /// Relative size variance: each stroke is scaled by 1 ± this, 0..0.9 [0.333].
+    #[arg(long)]
+    size_variance: Option<f32>,
+    /// Angle variance in degrees, full where the surface direction is not trusted [15].
+    #[arg(long)]
+    angle_variance: Option<f32>,
+    /// Per-channel colour variance, 0..1 (with the color_variance effect on) [0.05].
+    #[arg(long)]
+    color_variance: Option<f32>,
+    /// Stroke angle in degrees (counter-clockwise) where there is no trusted direction [-30].
+    #[arg(long)]
+    fallback_angle: Option<f32>,
+    /// Brush: bristle, flat, splatter, or a PNG file (its alpha, or its luminance if opaque) [bristle].
+    #[arg(long)]
+    brush: Option<BrushKind>,
+    /// Direction towards the light in view space, "x,y,z" (x right, y up, z towards the viewer) [-0.4,0.7,0.6].
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    light: Option<Vec3>,
+    /// Gooch: blue in the cool colour [0.4].
+    #[arg(long)]
+    k_blue: Option<f32>,
+    /// Gooch: yellow in the warm colour [0.4].
+    #[arg(long)]
+    k_yellow: Option<f32>,
+    /// Gooch: share of the object colour in the cool colour [0.2].
+    #[arg(long)]
+    alpha: Option<f32>,
+    /// Gooch: share of the object colour in the warm colour [0.6].
+    #[arg(long)]
+    beta: Option<f32>,
+    /// Object colour "r,g,b" in 0..1 [0.75,0.3,0.2].
+    #[arg(long, value_parser = parse_vec3)]
+    object_color: Option<Vec3>,
+    /// Highlight strength, 0..1 (with the highlight effect on) [0.6].
+    #[arg(long)]
+    highlight: Option<f32>,
+    /// Background colour "r,g,b" in 0..1 [0.93,0.91,0.86].
+    #[arg(long, value_parser = parse_vec3)]
+    background: Option<Vec3>,
+    /// Camera yaw around the model in degrees [the model's own view].
     #[arg(long)]
     yaw: Option<f32>,
-    /// Camera pitch in degrees (default: the scene's own view).
+    /// Camera pitch in degrees [the model's own view].
     #[arg(long)]
     pitch: Option<f32>,
+    /// Camera vertical field of view in degrees [35].
+    #[arg(long)]
+    fov: Option<f32>,
+    /// Camera distance from its target [fitted to the model].
+    #[arg(long)]
+    distance: Option<f32>,
     /// Cap on the stroke buffer below the device's limit (extra strokes are dropped with a warning).
     #[arg(long)]
     max_strokes: Option<u32>,
-    /// compute: strokes generated on the GPU; vertex: the seed project's vertex-shader grid, for comparison.
-    #[arg(long, value_enum, default_value = "compute")]
-    pipeline: Pipeline,
+    /// compute: strokes generated on the GPU; vertex: the seed project's vertex-shader grid, for comparison [compute].
+    #[arg(long, value_enum)]
+    pipeline: Option<Pipeline>,
+    /// Switch an effect on (repeatable): tangent_align, depth_scale, color_variance, highlight, underpainting.
+    #[arg(long = "on", value_enum, value_name = "EFFECT")]
+    effects_on: Vec<Effect>,
+    /// Switch an effect off (repeatable); an effect that is off is not built at all.
+    #[arg(long = "off", value_enum, value_name = "EFFECT")]
+    effects_off: Vec<Effect>,
+    /// The field strokes align to [auto: UV tangents where the mesh has UVs, else the surface].
+    #[arg(long, value_enum)]
+    direction: Option<DirectionSource>,
+    /// How the direction is read at a stroke's centre [nearest].
+    #[arg(long, value_enum)]
+    direction_sampling: Option<DirectionSampling>,
+    /// Disc radius in texels of tensor direction sampling [2].
+    #[arg(long)]
+    tensor_radius: Option<u32>,
+    /// A stroke's colour: the texel under its centre, or the mean over its footprint [center].
+    #[arg(long, value_enum)]
+    color_sampling: Option<ColorSampling>,
+    /// Samples of footprint colour sampling, the centre included [8].
+    #[arg(long)]
+    color_samples: Option<u32>,
+    /// G-buffer precision: u8 (Rgba8Unorm colour, Rg16Float direction), f16, f32 [u8].
+    #[arg(long, value_enum)]
+    precision: Option<Precision>,
 }
 
 fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -149,84 +187,91 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
     }
 }
 
-impl RenderArgs {
-    fn settings(&self) -> Result<RenderSettings> {
-        let check = |name: &str, v: f32, lo: f32, hi: f32| {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                bail!("--{name} must be within {lo}..={hi} (got {v})")
-            }
-        };
-        check("brush-size", self.brush_size, 0.01, 1000.0)?;
-        check("brush-width", self.brush_width, 0.01, 100.0)?;
-        check("size-variance", self.size_variance, 0.0, 0.9)?;
-        check("angle-variance", self.angle_variance, 0.0, 180.0)?;
-        check("color-variance", self.color_variance, 0.0, 1.0)?;
-        check("fallback-angle", self.fallback_angle, -360.0, 360.0)?;
-        for (name, v) in [
-            ("k-blue", self.k_blue),
-            ("k-yellow", self.k_yellow),
-            ("alpha", self.alpha),
-            ("beta", self.beta),
-        ] {
-            check(name, v, 0.0, 1.0)?;
-        }
-        check("highlight", self.highlight, 0.0, 1.0)?;
-        if self.light.length_squared() == 0.0 {
-            bail!("--light must not be the zero vector");
-        }
-        Ok(RenderSettings {
-            width: self.width,
-            height: self.height,
-            seed: self.seed,
-            cell: self.cell,
-            style: StrokeStyle {
-                length: self.brush_size,
-                width_ratio: self.brush_width,
-                size_variance: self.size_variance,
-                angle_variance_deg: self.angle_variance,
-                color_variance: self.color_variance,
-                fallback_angle_deg: self.fallback_angle,
-                ..StrokeStyle::default()
-            },
-            gooch: Gooch {
-                k_blue: self.k_blue,
-                k_yellow: self.k_yellow,
-                alpha: self.alpha,
-                beta: self.beta,
-                object_color: self.object_color,
-                highlight: self.highlight,
-                ..Gooch::default()
-            },
-            light_dir: self.light,
-            background: self.background,
-            underpainting: self.underpainting,
-            brush: self.brush.clone(),
-            max_strokes: self.max_strokes,
-            pipeline: self.pipeline,
-        })
+fn put<T: Clone>(slot: &mut T, value: &Option<T>) {
+    if let Some(v) = value {
+        *slot = v.clone();
     }
+}
 
-    fn scene(&self, aspect: f32) -> Result<(Scene, String)> {
-        let (mesh, name, view) = match &self.model {
-            Some(path) => (load_obj(path)?, path.display().to_string(), (-50.0, 15.0)),
-            None => (
-                self.builtin.mesh(),
-                format!("built-in {:?}", self.builtin).to_lowercase(),
-                self.builtin.view(),
-            ),
+impl RenderArgs {
+    /// The scene file (or the default scene) with the command line's options applied.
+    fn spec(&self) -> Result<SceneSpec> {
+        let mut spec = match &self.scene {
+            Some(name) => SceneSpec::load(name)?,
+            None => SceneSpec::builtin("knot")?,
         };
-        let mesh = mesh
-            .prepare()
-            .with_context(|| format!("{name} cannot be rendered"))?;
-        let scene = Scene::fitted(
-            mesh,
-            self.yaw.unwrap_or(view.0),
-            self.pitch.unwrap_or(view.1),
-            aspect,
-        );
-        Ok((scene, name))
+        if let Some(path) = &self.model {
+            spec.model = ModelSource::File(path.clone());
+            // The scene's view was chosen for its own model.
+            spec.camera.yaw = None;
+            spec.camera.pitch = None;
+            spec.camera.target = None;
+            spec.camera.distance = None;
+        }
+        if let Some(b) = self.builtin {
+            spec.model = ModelSource::Builtin(b);
+            spec.camera.yaw = None;
+            spec.camera.pitch = None;
+            spec.camera.target = None;
+            spec.camera.distance = None;
+        }
+        let c = &mut spec.camera;
+        if self.yaw.is_some() {
+            c.yaw = self.yaw;
+        }
+        if self.pitch.is_some() {
+            c.pitch = self.pitch;
+        }
+        put(&mut c.fov, &self.fov);
+        if self.distance.is_some() {
+            c.distance = self.distance;
+        }
+        let s = &mut spec.settings;
+        put(&mut s.width, &self.width);
+        put(&mut s.height, &self.height);
+        put(&mut s.seed, &self.seed);
+        put(&mut s.cell, &self.cell);
+        put(&mut s.style.length, &self.brush_size);
+        put(&mut s.style.width_ratio, &self.brush_width);
+        put(&mut s.style.size_variance, &self.size_variance);
+        put(&mut s.style.angle_variance_deg, &self.angle_variance);
+        put(&mut s.style.color_variance, &self.color_variance);
+        put(&mut s.style.fallback_angle_deg, &self.fallback_angle);
+        put(&mut s.brush, &self.brush);
+        put(&mut s.light_dir, &self.light);
+        put(&mut s.gooch.k_blue, &self.k_blue);
+        put(&mut s.gooch.k_yellow, &self.k_yellow);
+        put(&mut s.gooch.alpha, &self.alpha);
+        put(&mut s.gooch.beta, &self.beta);
+        put(&mut s.gooch.object_color, &self.object_color);
+        put(&mut s.gooch.highlight, &self.highlight);
+        put(&mut s.background, &self.background);
+        if self.max_strokes.is_some() {
+            s.max_strokes = self.max_strokes;
+        }
+        put(&mut s.pipeline, &self.pipeline);
+        if let Some(e) = self
+            .effects_on
+            .iter()
+            .find(|e| self.effects_off.contains(e))
+        {
+            bail!("--on {e:?} and --off {e:?} contradict each other");
+        }
+        for &e in &self.effects_on {
+            s.effects.set(e, true);
+        }
+        for &e in &self.effects_off {
+            s.effects.set(e, false);
+        }
+        put(&mut s.effects.direction, &self.direction);
+        let a = &mut s.accuracy;
+        put(&mut a.direction_sampling, &self.direction_sampling);
+        put(&mut a.tensor_radius, &self.tensor_radius);
+        put(&mut a.color_sampling, &self.color_sampling);
+        put(&mut a.color_samples, &self.color_samples);
+        put(&mut a.precision, &self.precision);
+        spec.check()?;
+        Ok(spec)
     }
 }
 
@@ -274,9 +319,12 @@ fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
-    let settings = args.settings()?;
-    output_dir(&args.out)?;
-    let (scene, name) = args.scene(settings.width as f32 / settings.height as f32)?;
+    let spec = args.spec()?;
+    let settings = &spec.settings;
+    if !args.explain {
+        output_dir(&args.out)?;
+    }
+    let (scene, name) = spec.build()?;
     let m = &scene.mesh;
     println!(
         "model: {name}: {} vertices, {} triangles; directions from UVs {}, from surface {} (mean confidence {:.2}){}",
@@ -291,9 +339,22 @@ fn render(args: &RenderArgs) -> Result<()> {
             ""
         }
     );
+    if settings.effects.tangent_align
+        && settings.effects.direction == DirectionSource::Uv
+        && m.directions.from_uv == 0
+    {
+        log::warn!(
+            "direction = uv, but {name} has no UV tangents: every stroke takes the fallback angle"
+        );
+    }
     let renderer = Renderer::new(Gpu::new()?);
     println!("adapter: {}", renderer.gpu.describe());
-    let frame = renderer.render(&scene, &settings, Readback::default())?;
+    if args.explain {
+        let layout = renderer.layout(settings)?;
+        print!("{}", Plan::new(settings, &layout, &scene.mesh));
+        return Ok(());
+    }
+    let frame = renderer.render(&scene, settings, Readback::default())?;
     let l = &frame.layout;
     println!(
         "strokes: {} candidates ({}x{} cells of {} px), {} drawn{}",

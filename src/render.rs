@@ -1,17 +1,21 @@
 //! One frame, headless: G-buffer, Generate count, Compact, Generate emit, Paint; then readback.
 //! Long-lived pipelines live in [`Renderer`]; the frame's buffers and textures are made per call.
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
 use anyhow::{Context, Result};
 use wgpu::util::DeviceExt;
 
 use crate::cpu::GBufferImages;
+use crate::effects::{GBufferVariant, GenerateVariant, Precision};
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::layout::FrameLayout;
 use crate::passes::{
     baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
     gbuffer::GBufferPass, generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
 };
-use crate::scene::{Pipeline, RenderSettings, Scene, Underpainting};
+use crate::scene::{Pipeline, RenderSettings, Scene};
 use crate::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams};
 
 /// The passes of the vertex pipeline (`--pipeline vertex`), as timed.
@@ -59,16 +63,21 @@ pub struct FrameOutput {
     pub image: image::RgbaImage,
     pub layout: FrameLayout,
     pub params: StrokeParams,
+    /// The Generate variant that ran (None for the vertex pipeline).
+    pub generate: Option<GenerateVariant>,
     pub args: DrawArgs,
     pub timings: Timings,
     pub gbuffer: Option<GBufferImages>,
     pub strokes: Option<Vec<Stroke>>,
 }
 
+/// Pipelines built on first use, one per shader variant.
+type Cache<K, V> = Mutex<HashMap<K, Arc<V>>>;
+
 pub struct Renderer {
     pub gpu: Gpu,
-    gbuffer: GBufferPass,
-    generate: GeneratePass,
+    gbuffer: Cache<GBufferVariant, GBufferPass>,
+    generate: Cache<GenerateVariant, GeneratePass>,
     compact: CompactPass,
     paint: PaintPass,
     baseline: BaselinePass,
@@ -106,14 +115,32 @@ impl Renderer {
         let d = &gpu.device;
         let paint_pass = PaintPass::new(d);
         Self {
-            gbuffer: GBufferPass::new(d),
-            generate: GeneratePass::new(d),
+            gbuffer: Default::default(),
+            generate: Default::default(),
             compact: CompactPass::new(d),
             baseline: BaselinePass::new(d, &paint_pass),
             paint: paint_pass,
             bench: Default::default(),
             gpu,
         }
+    }
+
+    /// The G-buffer pipeline of a variant, built on first use.
+    pub fn gbuffer_pass(&self, v: GBufferVariant) -> Arc<GBufferPass> {
+        let mut cache = self.gbuffer.lock().unwrap_or_else(|e| e.into_inner());
+        cache
+            .entry(v)
+            .or_insert_with(|| Arc::new(GBufferPass::new(&self.gpu.device, v)))
+            .clone()
+    }
+
+    /// The Generate pipelines of a variant, built on first use.
+    pub fn generate_pass(&self, v: GenerateVariant) -> Arc<GeneratePass> {
+        let mut cache = self.generate.lock().unwrap_or_else(|e| e.into_inner());
+        cache
+            .entry(v)
+            .or_insert_with(|| Arc::new(GeneratePass::new(&self.gpu.device, v)))
+            .clone()
     }
 
     /// The frame uniform of the G-buffer and paint passes.
@@ -169,6 +196,14 @@ impl Renderer {
         let layout = self.layout(s)?;
         let brush = s.brush.mask()?;
         let device = &self.gpu.device;
+        let gbuffer_pass = self.gbuffer_pass(GBufferVariant::of(&s.effects, &s.accuracy));
+        let generate_pass = self.generate_pass(GenerateVariant::of(&s.effects, &s.accuracy));
+        let vertex = s.pipeline == Pipeline::Vertex;
+        if bench && (vertex || generate_pass.variant != GenerateVariant::full()) {
+            anyhow::bail!(
+                "the benchmark's extra passes need the compute pipeline with every effect on"
+            );
+        }
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
 
@@ -194,13 +229,15 @@ impl Renderer {
             bytemuck::bytes_of(&Self::frame_uniforms(scene, s)),
             wgpu::BufferUsages::UNIFORM,
         );
-        let params = layout.stroke_params(&s.style, s.seed, &scene.camera.depth_range());
+        let params =
+            layout.stroke_params(&s.style, &s.accuracy, s.seed, &scene.camera.depth_range());
         let params_buf = init(
             "painterly.stroke_params",
             bytemuck::bytes_of(&params),
             wgpu::BufferUsages::UNIFORM,
         );
-        let targets = gbuffer::GBufferTargets::new(device, s.width, s.height);
+        let targets =
+            gbuffer::GBufferTargets::new(device, &gbuffer_pass.variant, s.width, s.height);
         let block_counts = storage(
             device,
             "painterly.block_counts",
@@ -231,7 +268,7 @@ impl Renderer {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let (color_v, dir_v, depth_v, brush_v) = (
             view(&targets.color),
-            view(&targets.direction),
+            targets.direction.as_ref().map(view),
             view(&targets.depth),
             view(&brush_tex),
         );
@@ -246,22 +283,36 @@ impl Renderer {
         use wgpu::BindingResource as R;
         let gbuffer_bg = bind(
             "painterly.gbuffer",
-            &self.gbuffer.layout,
+            &gbuffer_pass.layout,
             &[frame.as_entire_binding()],
         );
-        let generate_bg = bind(
-            "painterly.generate",
-            &self.generate.layout,
-            &[
-                params_buf.as_entire_binding(),
-                R::TextureView(&color_v),
-                R::TextureView(&dir_v),
-                R::TextureView(&depth_v),
-                block_counts.as_entire_binding(),
-                block_offsets.as_entire_binding(),
-                strokes.as_entire_binding(),
-            ],
-        );
+        // Binding numbers as in generate.wgsl; the variant decides which exist.
+        let mut generate_entries = vec![
+            (0, params_buf.as_entire_binding()),
+            (1, R::TextureView(&color_v)),
+        ];
+        if generate_pass.variant.reads_direction_texture() {
+            let dir_v = dir_v
+                .as_ref()
+                .context("the Generate variant reads a direction the G-buffer does not write")?;
+            generate_entries.push((2, R::TextureView(dir_v)));
+        }
+        if generate_pass.variant.depth_scale {
+            generate_entries.push((3, R::TextureView(&depth_v)));
+        }
+        generate_entries.extend([
+            (4, block_counts.as_entire_binding()),
+            (5, block_offsets.as_entire_binding()),
+            (6, strokes.as_entire_binding()),
+        ]);
+        let generate_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.generate"),
+            layout: &generate_pass.layout,
+            entries: &generate_entries
+                .into_iter()
+                .map(|(binding, resource)| wgpu::BindGroupEntry { binding, resource })
+                .collect::<Vec<_>>(),
+        });
         let compact_bg = bind(
             "painterly.compact",
             &self.compact.layout,
@@ -283,7 +334,6 @@ impl Renderer {
             ],
         );
 
-        let vertex = s.pipeline == Pipeline::Vertex;
         let grid = vertex.then(|| {
             let (corners, quad_indices) = baseline::build_grid(&layout, &s.style, s.seed);
             let c = init(
@@ -298,7 +348,6 @@ impl Renderer {
             );
             (c, i, quad_indices.len() as u32)
         });
-        let bench = bench && !vertex;
         let names = match (vertex, bench) {
             (true, _) => VERTEX_PASSES,
             (false, true) => BENCH_PASSES,
@@ -310,7 +359,7 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.frame"),
         });
-        self.gbuffer.encode(
+        gbuffer_pass.encode(
             &mut encoder,
             &targets,
             &gbuffer_bg,
@@ -321,7 +370,7 @@ impl Renderer {
             ts_r("gbuffer"),
         );
         if !vertex {
-            self.generate.encode_count(
+            generate_pass.encode_count(
                 &mut encoder,
                 &generate_bg,
                 layout.generate_groups,
@@ -329,7 +378,7 @@ impl Renderer {
             );
             self.compact
                 .encode(&mut encoder, &compact_bg, ts_c("compact"));
-            self.generate.encode_emit(
+            generate_pass.encode_emit(
                 &mut encoder,
                 &generate_bg,
                 layout.generate_groups,
@@ -368,7 +417,7 @@ impl Renderer {
             &view(&canvas),
             &paint_bg,
             s.background,
-            s.underpainting == Underpainting::Gooch,
+            s.effects.underpainting,
             ts_r("paint"),
             source,
         );
@@ -421,7 +470,7 @@ impl Renderer {
         let image = image::RgbaImage::from_raw(s.width, s.height, pixels)
             .context("canvas readback has the wrong size")?;
         let gbuffer = if readback.gbuffer {
-            Some(self.read_gbuffer(&targets, s)?)
+            Some(self.read_gbuffer(&targets, &gbuffer_pass.variant, s)?)
         } else {
             None
         };
@@ -439,6 +488,7 @@ impl Renderer {
             image,
             layout,
             params,
+            generate: (!vertex).then_some(generate_pass.variant),
             args,
             timings,
             gbuffer,
@@ -459,9 +509,13 @@ impl Renderer {
         timer: Option<&PassTimer>,
     ) {
         let device = &self.gpu.device;
-        let passes = self
-            .bench
-            .get_or_init(|| BenchPasses::new(device, &self.generate, &self.paint));
+        let passes = self.bench.get_or_init(|| {
+            BenchPasses::new(
+                device,
+                &self.generate_pass(GenerateVariant::full()),
+                &self.paint,
+            )
+        });
         let sink = storage(
             device,
             "painterly.bench.sink",
@@ -522,12 +576,37 @@ impl Renderer {
     fn read_gbuffer(
         &self,
         t: &gbuffer::GBufferTargets,
+        v: &GBufferVariant,
         s: &RenderSettings,
     ) -> Result<GBufferImages> {
-        let color = read_texture(&self.gpu, &t.color, wgpu::TextureAspect::All, 4)?;
-        let direction = read_texture(&self.gpu, &t.direction, wgpu::TextureAspect::All, 4)?;
+        let color = match v.precision {
+            Precision::U8 => read_texture(&self.gpu, &t.color, wgpu::TextureAspect::All, 4)?
+                .iter()
+                .map(|&b| b as f32 / 255.0)
+                .collect(),
+            Precision::F16 => halves(&read_texture(
+                &self.gpu,
+                &t.color,
+                wgpu::TextureAspect::All,
+                8,
+            )?),
+            Precision::F32 => bytemuck::pod_collect_to_vec(&read_texture(
+                &self.gpu,
+                &t.color,
+                wgpu::TextureAspect::All,
+                16,
+            )?),
+        };
+        let direction = match &t.direction {
+            None => Vec::new(),
+            Some(d) if v.precision == Precision::F32 => bytemuck::pod_collect_to_vec(
+                &read_texture(&self.gpu, d, wgpu::TextureAspect::All, 8)?,
+            ),
+            Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
+        };
         let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
-        let halves: Vec<u16> = bytemuck::pod_collect_to_vec(&direction);
+        let color: Vec<f32> = color;
+        let direction: Vec<f32> = direction;
         Ok(GBufferImages {
             width: s.width,
             height: s.height,
@@ -535,16 +614,16 @@ impl Renderer {
                 .chunks_exact(4)
                 .map(|c| [c[0], c[1], c[2], c[3]])
                 .collect(),
-            direction: halves
-                .chunks_exact(2)
-                .map(|h| {
-                    [
-                        half::f16::from_bits(h[0]).to_f32(),
-                        half::f16::from_bits(h[1]).to_f32(),
-                    ]
-                })
-                .collect(),
+            direction: direction.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
             depth: bytemuck::pod_collect_to_vec(&depth),
         })
     }
+}
+
+/// Half floats (little-endian texel bytes) widened to f32.
+fn halves(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .chunks_exact(2)
+        .map(|h| half::f16::from_le_bytes([h[0], h[1]]).to_f32())
+        .collect()
 }

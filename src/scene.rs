@@ -4,6 +4,7 @@ use glam::Vec3;
 
 use crate::brush::BrushKind;
 use crate::camera::OrbitCamera;
+use crate::effects::{Accuracy, Effects};
 use crate::mesh::PreparedMesh;
 
 /// A mesh ready for the GPU and the camera that looks at it.
@@ -103,17 +104,11 @@ impl Default for StrokeStyle {
     }
 }
 
-/// What lies under the strokes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Underpainting {
-    /// The Gooch image itself.
-    Gooch,
-    /// The flat background colour only.
-    Flat,
-}
-
 /// How strokes are made.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum Pipeline {
     /// Generated, culled, aligned and compacted by compute shaders; one indirect instanced draw.
     Compute,
@@ -134,11 +129,14 @@ pub struct RenderSettings {
     /// Direction towards the light in view space (x right, y up, z towards the viewer).
     pub light_dir: Vec3,
     pub background: Vec3,
-    pub underpainting: Underpainting,
     pub brush: BrushKind,
     /// Cap on the instance buffer below the device's limit.
     pub max_strokes: Option<u32>,
     pub pipeline: Pipeline,
+    /// Which effects the frame simulates; an effect that is off costs nothing.
+    pub effects: Effects,
+    /// The accuracy knobs.
+    pub accuracy: Accuracy,
 }
 
 impl Default for RenderSettings {
@@ -152,10 +150,97 @@ impl Default for RenderSettings {
             gooch: Gooch::default(),
             light_dir: Vec3::new(-0.4, 0.7, 0.6),
             background: Vec3::new(0.93, 0.91, 0.86),
-            underpainting: Underpainting::Gooch,
             brush: BrushKind::Bristle,
             max_strokes: None,
             pipeline: Pipeline::Compute,
+            effects: Effects::default(),
+            accuracy: Accuracy::default(),
         }
+    }
+}
+
+impl RenderSettings {
+    /// Range checks of every value, naming its scene-file key and command-line option.
+    pub fn check(&self) -> anyhow::Result<()> {
+        use anyhow::bail;
+        let within = |key: &str, v: f32, lo: f32, hi: f32| -> anyhow::Result<()> {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                bail!("{key} must be within {lo}..={hi} (got {v})");
+            }
+            Ok(())
+        };
+        let st = &self.style;
+        within("brush.size (--brush-size)", st.length, 0.01, 1000.0)?;
+        within("brush.width (--brush-width)", st.width_ratio, 0.01, 100.0)?;
+        within(
+            "strokes.size_variance (--size-variance)",
+            st.size_variance,
+            0.0,
+            0.9,
+        )?;
+        within(
+            "strokes.angle_variance (--angle-variance)",
+            st.angle_variance_deg,
+            0.0,
+            180.0,
+        )?;
+        within(
+            "strokes.color_variance (--color-variance)",
+            st.color_variance,
+            0.0,
+            1.0,
+        )?;
+        within(
+            "strokes.fallback_angle (--fallback-angle)",
+            st.fallback_angle_deg,
+            -360.0,
+            360.0,
+        )?;
+        within("strokes.confidence_min", st.confidence_min, 0.0, 1.0)?;
+        within("strokes.depth_gamma", st.depth_gamma, 0.0, 8.0)?;
+        within("strokes.depth_scale_min", st.depth_scale_min, 0.01, 100.0)?;
+        within(
+            "strokes.depth_scale_max",
+            st.depth_scale_max,
+            st.depth_scale_min,
+            100.0,
+        )?;
+        let g = &self.gooch;
+        within("gooch.k_blue (--k-blue)", g.k_blue, 0.0, 1.0)?;
+        within("gooch.k_yellow (--k-yellow)", g.k_yellow, 0.0, 1.0)?;
+        within("gooch.alpha (--alpha)", g.alpha, 0.0, 1.0)?;
+        within("gooch.beta (--beta)", g.beta, 0.0, 1.0)?;
+        within("gooch.highlight (--highlight)", g.highlight, 0.0, 1.0)?;
+        within("gooch.shininess", g.shininess, 1.0, 10000.0)?;
+        for (key, v) in [
+            ("gooch.object_color (--object-color)", g.object_color),
+            ("image.background (--background)", self.background),
+        ] {
+            if !(v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= 1.0) {
+                bail!("{key} must be three numbers within 0..=1 (got {v})");
+            }
+        }
+        if !self.light_dir.is_finite() || self.light_dir.length_squared() == 0.0 {
+            bail!(
+                "light.direction (--light) must be a finite, non-zero vector (got {})",
+                self.light_dir
+            );
+        }
+        let a = &self.accuracy;
+        if a.tensor_radius > crate::effects::MAX_TENSOR_RADIUS {
+            bail!(
+                "accuracy.tensor_radius (--tensor-radius) must be within 0..={} (got {})",
+                crate::effects::MAX_TENSOR_RADIUS,
+                a.tensor_radius
+            );
+        }
+        if a.color_samples == 0 || a.color_samples > crate::effects::MAX_COLOR_SAMPLES {
+            bail!(
+                "accuracy.color_samples (--color-samples) must be within 1..={} (got {})",
+                crate::effects::MAX_COLOR_SAMPLES,
+                a.color_samples
+            );
+        }
+        Ok(())
     }
 }

@@ -52,7 +52,11 @@ pub struct StrokeParams {
     pub capacity: u32,
     pub seed: u32,
     pub num_blocks: u32,
-    pub _pad0: [u32; 3],
+    /// Disc radius in texels of tensor direction sampling and of the image source's tensor.
+    pub tensor_radius: u32,
+    /// Samples of footprint colour sampling, the centre included (at least 1).
+    pub color_samples: u32,
+    pub _pad0: u32,
     /// Stroke length in pixels before depth scale and variance.
     pub length_px: f32,
     /// Stroke width as a fraction of its length.
@@ -82,13 +86,13 @@ pub struct StrokeParams {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Stroke {
-    /// Centre in pixels (x right, y down), at a pixel centre.
+    /// Centre in pixels (x right, y down), anywhere inside its pixel (16-bit fixed-point jitter).
     pub center: [f32; 2],
     /// Half length and half width in pixels.
     pub half_size: [f32; 2],
     /// Angle of the long axis, radians, y up, counter-clockwise from +x.
     pub angle: f32,
-    /// Linear view depth of the surface under the centre.
+    /// Linear view depth of the surface under the centre (0 when the depth scale is off).
     pub depth: f32,
     /// RGBA8 colour packed like WGSL `pack4x8unorm` (r in the low byte).
     pub color: u32,

@@ -35,6 +35,12 @@ fn the_default_run_writes_a_1280x720_png() {
 #[test]
 fn bad_arguments_fail_with_a_clear_message_and_no_output() {
     let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.toml"), "[strokes]\ncel = 4\n").unwrap();
+    std::fs::write(
+        dir.path().join("range.toml"),
+        "[strokes]\nsize_variance = 3\n",
+    )
+    .unwrap();
     for (args, expected) in [
         (&["render", "--width", "0"][..], "--width"),
         (&["render", "--brush", "oil"], "unknown brush 'oil'"),
@@ -54,18 +60,41 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
         (&["render", "--frobnicate"], "--frobnicate"),
         (
             &["render", "--brush-size", "-1"],
-            "--brush-size must be within",
+            "(--brush-size) must be within",
         ),
-        (&["render", "--alpha", "NaN"], "--alpha must be within"),
+        (&["render", "--alpha", "NaN"], "(--alpha) must be within"),
         (
             &["render", "--color-variance", "-0.1"],
-            "--color-variance must be within",
+            "(--color-variance) must be within",
         ),
         (
             &["render", "--out", "/proc/painterly-test.png"],
             "cannot write",
         ),
         (&["render", "--out", "."], "it is a folder"),
+        (
+            &["render", "--scene", "missing.toml"],
+            "cannot read the scene file missing.toml",
+        ),
+        (&["render", "--scene", "bad.toml"], "unknown field `cel`"),
+        (
+            &["render", "--scene", "range.toml"],
+            "strokes.size_variance (--size-variance) must be within",
+        ),
+        (
+            &["render", "--off", "depth_scale", "--on", "depth_scale"],
+            "contradict",
+        ),
+        (&["render", "--off", "shadows"], "invalid value 'shadows'"),
+        (
+            &["render", "--tensor-radius", "99"],
+            "accuracy.tensor_radius (--tensor-radius)",
+        ),
+        (
+            &["render", "--color-samples", "0"],
+            "accuracy.color_samples (--color-samples)",
+        ),
+        (&["render", "--precision", "f64"], "invalid value 'f64'"),
     ] {
         let out = painterly(dir.path(), args);
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -78,8 +107,8 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
     }
     assert_eq!(
         std::fs::read_dir(dir.path()).unwrap().count(),
-        0,
-        "a failed run left a file behind"
+        2,
+        "a failed run left a file behind (only the two scene files belong there)"
     );
 }
 

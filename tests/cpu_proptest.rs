@@ -1,8 +1,9 @@
 //! The CPU twin of Generate and Compact on random G-buffers, NaN and infinite texels included,
 //! never produces a NaN or infinite stroke attribute, never writes past capacity, and keeps
-//! strokes only on covered pixels.
+//! strokes only on covered pixels, in every Generate variant.
 
 use painterly::cpu::{self, GBufferImages};
+use painterly::effects::GenerateVariant;
 use painterly::types::{StrokeParams, WORKGROUP_SIZE};
 use proptest::prelude::*;
 
@@ -29,7 +30,7 @@ fn gbuffer() -> impl Strategy<Value = GBufferImages> {
             .prop_map(move |(color, direction, depth)| GBufferImages {
                 width: w,
                 height: h,
-                color,
+                color: color.iter().map(|c| c.map(|b| b as f32 / 255.0)).collect(),
                 direction,
                 depth,
             })
@@ -40,7 +41,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
     #[test]
     fn strokes_stay_finite(g in gbuffer(), cell in 1u32..6, seed in any::<u32>(), cap in 1u32..400,
-                           size_var in 0.0f32..0.9, angle_var in 0.0f32..3.2, color_var in 0.0f32..1.0) {
+                           size_var in 0.0f32..0.9, angle_var in 0.0f32..3.2, color_var in 0.0f32..1.0,
+                           variant in proptest::sample::select(GenerateVariant::all()),
+                           tensor_radius in 0u32..4, color_samples in 1u32..12) {
         let grid_w = g.width.div_ceil(cell);
         let grid_h = g.height.div_ceil(cell);
         let candidates = grid_w * grid_h;
@@ -49,19 +52,24 @@ proptest! {
             capacity: cap.min(candidates), seed, num_blocks: candidates.div_ceil(WORKGROUP_SIZE),
             length_px: 12.0, width_ratio: 0.4, size_var, angle_var, color_var,
             fallback_angle: -0.5, conf_min_sq: 0.09, depth_gamma: 1.0, depth_ref: 3.0,
-            scale_min: 0.5, scale_max: 2.0, near: 0.5, far: 10.0, ..Default::default()
+            scale_min: 0.5, scale_max: 2.0, near: 0.5, far: 10.0, tensor_radius, color_samples,
+            ..Default::default()
         };
-        let (strokes, args) = cpu::strokes(&p, &g);
+        let (strokes, args) = cpu::strokes(&p, &variant, &g);
         prop_assert_eq!(strokes.len() as u32, args.instance_count);
         prop_assert!(args.instance_count <= p.capacity);
         for s in &strokes {
             let v = [s.center[0], s.center[1], s.half_size[0], s.half_size[1], s.angle, s.depth];
             prop_assert!(v.iter().all(|x| x.is_finite()), "{:?}", s);
             prop_assert!(s.half_size[0] > 0.0 && s.half_size[1] > 0.0);
-            prop_assert!(s.depth >= p.near && s.depth <= p.far);
+            if variant.depth_scale {
+                prop_assert!(s.depth >= p.near && s.depth <= p.far);
+            } else {
+                prop_assert_eq!(s.depth, 0.0);
+            }
             let (x, y) = (s.center[0] as u32, s.center[1] as u32);
             prop_assert!(x < g.width && y < g.height);
-            prop_assert!(g.color[g.index(x, y)][3] > 127);
+            prop_assert!(g.color[g.index(x, y)][3] > 0.5);
         }
     }
 }
@@ -74,7 +82,7 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
         let g = GBufferImages {
             width: 1,
             height: 1,
-            color: vec![[200, 100, 50, 255]],
+            color: vec![[0.8, 0.4, 0.2, 1.0]],
             direction: vec![[-0.8, dy]],
             depth: vec![0.5],
         };
@@ -98,7 +106,7 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
             far: 10.0,
             ..Default::default()
         };
-        cpu::strokes(&p, &g).0[0].angle
+        cpu::strokes(&p, &GenerateVariant::full(), &g).0[0].angle
     };
     let (a, b) = (angle(0.0), angle(-0.0));
     assert!(a.is_finite() && b.is_finite());

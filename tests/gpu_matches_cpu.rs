@@ -12,16 +12,12 @@ fn three_scenes_two_seeds_match_the_cpu_reference() {
         for seed in [1, 0xdead_beef] {
             let s = settings(320, 240, seed);
             let frame = render(&builtin_scene(b, &s), &s);
-            let gbuffer = frame.gbuffer.as_ref().unwrap();
-            let (cpu, cpu_args) = painterly::cpu::strokes(&frame.params, gbuffer);
-            assert_eq!(frame.args, cpu_args, "{b:?} seed {seed}: draw arguments");
             assert!(
                 frame.args.instance_count > 1000,
                 "{b:?} seed {seed}: only {} strokes",
                 frame.args.instance_count
             );
-            assert_strokes_match(frame.strokes.as_ref().unwrap(), &cpu);
-            eprintln!("{b:?} seed {seed}: {} strokes match", cpu.len());
+            check_against_cpu(&format!("{b:?} seed {seed}"), &frame);
         }
     }
 }
@@ -34,8 +30,7 @@ fn capacity_clamps_the_count_and_keeps_the_first_strokes() {
     assert_eq!(frame.layout.capacity, 100);
     assert_eq!(frame.args.instance_count, 100);
     assert!(frame.args.kept > 100, "kept {}", frame.args.kept);
-    let (cpu, _) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
-    assert_strokes_match(frame.strokes.as_ref().unwrap(), &cpu);
+    check_against_cpu("capacity 100", &frame);
 }
 
 #[test]

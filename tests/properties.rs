@@ -17,13 +17,13 @@ fn no_stroke_centre_lies_on_the_background() {
             let (x, y) = (st.center[0] as u32, st.center[1] as u32);
             assert_eq!(
                 g.color[g.index(x, y)][3],
-                255,
+                1.0,
                 "{b:?}: stroke {} centred on background",
                 st.id
             );
         }
         // And the background really is there: the frame is not all object.
-        assert!(g.color.iter().filter(|c| c[3] == 0).count() > g.color.len() / 10);
+        assert!(g.color.iter().filter(|c| c[3] == 0.0).count() > g.color.len() / 10);
     }
 }
 
@@ -67,7 +67,7 @@ fn direction_texture_matches_the_analytic_field() {
     for y in 0..s.height {
         for x in 0..s.width {
             let d = g.direction[g.index(x, y)];
-            if g.color[g.index(x, y)][3] == 255 && d[0].hypot(d[1]) > 0.5 {
+            if g.color[g.index(x, y)][3] == 1.0 && d[0].hypot(d[1]) > 0.5 {
                 let (rx, ry) = (x as f32 + 0.5 - 128.0, 128.0 - (y as f32 + 0.5));
                 let truth = (rx).atan2(-ry); // direction (-ry, rx), y up
                 errors.push(line_angle_diff(0.5 * d[1].atan2(d[0]), truth).to_degrees());

@@ -1,35 +1,103 @@
-//! Every WGSL module parses and validates with naga, no GPU needed (pipelines compile lazily,
-//! so a broken shader would otherwise slip through until a GPU run).
+//! Every WGSL module, every variant, parses and validates with naga, no GPU needed (pipelines
+//! compile lazily, so a broken shader would otherwise slip through until a GPU run); and a
+//! variant without an effect has none of its bindings, inputs or outputs.
+
+use painterly::effects::{GBufferVariant, GenerateVariant};
+
+fn parse(name: &str, source: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(source)
+        .unwrap_or_else(|e| panic!("{name} does not parse:\n{}", e.emit_to_string(source)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{name} does not validate:\n{}", e.emit_to_string(source)));
+    module
+}
 
 #[test]
-fn every_shader_validates() {
-    for (name, source) in painterly::shaders::ALL {
-        let module = naga::front::wgsl::parse_str(source).unwrap_or_else(|e| {
-            panic!("{name}.wgsl does not parse:\n{}", e.emit_to_string(source))
-        });
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::all(),
-        )
-        .validate(&module)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{name}.wgsl does not validate:\n{}",
-                e.emit_to_string(source)
-            )
-        });
+fn every_shader_variant_validates() {
+    let all = painterly::shaders::all_modules();
+    assert!(all.len() > 60, "{} modules", all.len());
+    for (name, source) in &all {
+        parse(name, source);
     }
 }
 
 #[test]
 fn every_shader_file_is_used() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
+    let all = painterly::shaders::all_modules();
     for entry in std::fs::read_dir(dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
         let stem = name.trim_end_matches(".wgsl");
-        let used = painterly::shaders::ALL.iter().any(|(n, _)| *n == stem)
+        let used = all.iter().any(|(n, _)| n.split(' ').next() == Some(stem))
             || stem == "shared"
             || stem == "scan";
         assert!(used, "shaders/{name} is not composed into any module");
+    }
+}
+
+/// The binding numbers of group 0 a module declares.
+fn bindings(m: &naga::Module) -> Vec<u32> {
+    let mut b: Vec<u32> = m
+        .global_variables
+        .iter()
+        .filter_map(|(_, v)| v.binding.as_ref())
+        .filter(|b| b.group == 0)
+        .map(|b| b.binding)
+        .collect();
+    b.sort();
+    b
+}
+
+#[test]
+fn generate_variants_bind_only_what_they_read() {
+    for v in GenerateVariant::all() {
+        let source = painterly::shaders::generate(&v);
+        let m = parse("generate", &source);
+        let mut expected = vec![0, 1];
+        if v.reads_direction_texture() {
+            expected.push(2);
+        }
+        if v.depth_scale {
+            expected.push(3);
+        }
+        expected.extend([4, 5, 6]);
+        assert_eq!(bindings(&m), expected, "{:?}", v.defines());
+        assert_eq!(
+            source.contains("direction_tex"),
+            v.reads_direction_texture()
+        );
+        assert_eq!(source.contains("linear_depth"), v.depth_scale);
+        assert_eq!(source.contains("params.color_var"), v.color_jitter);
+        assert_eq!(source.contains("footprint_color"), v.color_footprint);
+    }
+}
+
+#[test]
+fn gbuffer_variants_write_only_what_is_needed() {
+    for v in GBufferVariant::all() {
+        let source = painterly::shaders::gbuffer(&v);
+        let m = parse("gbuffer", &source);
+        let entry = |name: &str| m.entry_points.iter().find(|e| e.name == name).unwrap();
+        let struct_len = |ty: naga::Handle<naga::Type>| match &m.types[ty].inner {
+            naga::TypeInner::Struct { members, .. } => members.len(),
+            _ => 1,
+        };
+        let fs = entry("fs_main");
+        let outputs = struct_len(fs.function.result.as_ref().unwrap().ty);
+        assert_eq!(
+            outputs,
+            if v.direction { 2 } else { 1 },
+            "{:?}",
+            v.defines()
+        );
+        let vs = entry("vs_main");
+        let inputs = struct_len(vs.function.arguments[0].ty);
+        assert_eq!(inputs, if v.direction { 3 } else { 2 }, "{:?}", v.defines());
+        assert_eq!(source.contains("project_direction"), v.direction);
+        assert_eq!(source.contains("frame.highlight"), v.highlight);
     }
 }

@@ -35,7 +35,7 @@ fn the_vertex_pipeline_paints_the_same_gooch_image() {
             },
         );
         let g = compute.gbuffer.as_ref().unwrap();
-        let mask: Vec<bool> = g.color.iter().map(|c| c[3] == 255).collect();
+        let mask: Vec<bool> = g.color.iter().map(|c| c[3] == 1.0).collect();
         assert!(
             mask.iter().filter(|&&m| m).count() > 5000,
             "{b:?}: object too small"

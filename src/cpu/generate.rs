@@ -1,17 +1,28 @@
-//! CPU twin of `shaders/generate.wgsl`.
+//! CPU twin of `shaders/generate.wgsl`, every variant: the `#if` blocks of the shader are the
+//! `if variant...` branches here.
 
 use super::GBufferImages;
 use super::hash::{pcg, signed_float};
+use crate::effects::{DirectionRead, DirectionSampling, GenerateVariant};
 use crate::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
 
 /// `MAX_DIRECTION_SQ` of `shaders/generate.wgsl`.
 pub const MAX_DIRECTION_SQ: f32 = 4.0;
+/// `MIN_GRADIENT_SQ` of `shaders/generate.wgsl`.
+pub const MIN_GRADIENT_SQ: f32 = 1e-6;
 
 pub fn stroke_hash(p: &StrokeParams, id: u32) -> u32 {
     pcg(id.wrapping_add(pcg(p.seed)))
 }
 
-pub fn sample_pixel(p: &StrokeParams, id: u32, h: u32) -> (u32, u32) {
+/// `Sample` of the shader: the pixel under the centre and the centre.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub px: (u32, u32),
+    pub pos: [f32; 2],
+}
+
+pub fn sample_point(p: &StrokeParams, id: u32, h: u32) -> Sample {
     let origin = ((id % p.grid_w) * p.cell, (id / p.grid_w) * p.cell);
     let span = (
         p.cell.min(p.width - origin.0),
@@ -19,11 +30,25 @@ pub fn sample_pixel(p: &StrokeParams, id: u32, h: u32) -> (u32, u32) {
     );
     let h1 = pcg(h);
     let h2 = pcg(h1);
-    (origin.0 + h1 % span.0, origin.1 + h2 % span.1)
+    let fixed = ((h1 >> 16) * span.0, (h2 >> 16) * span.1);
+    let px = (origin.0 + (fixed.0 >> 16), origin.1 + (fixed.1 >> 16));
+    let frac = |f: u32| (f & 0xffff) as f32 * (1.0 / 65536.0);
+    Sample {
+        px,
+        pos: [px.0 as f32 + frac(fixed.0), px.1 as f32 + frac(fixed.1)],
+    }
 }
 
 pub fn covered(g: &GBufferImages, (x, y): (u32, u32)) -> bool {
-    g.color[g.index(x, y)][3] as f32 / 255.0 > 0.5
+    g.color[g.index(x, y)][3] > 0.5
+}
+
+fn covered_at(g: &GBufferImages, (x, y): (i32, i32)) -> bool {
+    x >= 0
+        && y >= 0
+        && x < g.width as i32
+        && y < g.height as i32
+        && covered(g, (x as u32, y as u32))
 }
 
 pub fn linear_depth(p: &StrokeParams, d: f32) -> f32 {
@@ -37,45 +62,184 @@ pub fn pack4x8unorm(v: [f32; 4]) -> u32 {
     })
 }
 
-pub fn make_stroke(p: &StrokeParams, g: &GBufferImages, id: u32, h: u32, px: (u32, u32)) -> Stroke {
+fn add2(a: [f32; 2], b: [f32; 2]) -> [f32; 2] {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+/// The disc of radius r in the shader's loop order: rows top to bottom, columns left to right.
+fn disc(r: i32) -> impl Iterator<Item = (i32, i32)> {
+    (-r..=r)
+        .flat_map(move |dy| (-r..=r).map(move |dx| (dx, dy)))
+        .filter(move |(dx, dy)| dx * dx + dy * dy <= r * r)
+}
+
+/// `sample_direction` of the shader.
+pub fn sample_direction(
+    p: &StrokeParams,
+    g: &GBufferImages,
+    sampling: DirectionSampling,
+    s: &Sample,
+) -> [f32; 2] {
+    let texel = |(x, y): (i32, i32)| g.direction[g.index(x as u32, y as u32)];
+    let c = (s.px.0 as i32, s.px.1 as i32);
+    match sampling {
+        DirectionSampling::Nearest => texel(c),
+        DirectionSampling::Bilinear => {
+            let q = [s.pos[0] - 0.5, s.pos[1] - 0.5];
+            let base = (q[0].floor() as i32, q[1].floor() as i32);
+            let f = [q[0] - q[0].floor(), q[1] - q[1].floor()];
+            let (mut sum, mut weight) = ([0.0f32; 2], 0.0f32);
+            for k in 0..4 {
+                let o = (k & 1, k >> 1);
+                let t = (base.0 + o.0, base.1 + o.1);
+                if covered_at(g, t) {
+                    let wx = if o.0 == 1 { f[0] } else { 1.0 - f[0] };
+                    let wy = if o.1 == 1 { f[1] } else { 1.0 - f[1] };
+                    let w = wx * wy;
+                    let d = texel(t);
+                    sum = add2(sum, [w * d[0], w * d[1]]);
+                    weight += w;
+                }
+            }
+            [sum[0] / weight, sum[1] / weight]
+        }
+        DirectionSampling::Tensor => {
+            let (mut sum, mut n) = ([0.0f32; 2], 0.0f32);
+            for (dx, dy) in disc(p.tensor_radius as i32) {
+                let t = (c.0 + dx, c.1 + dy);
+                if covered_at(g, t) {
+                    sum = add2(sum, texel(t));
+                    n += 1.0;
+                }
+            }
+            [sum[0] / n, sum[1] / n]
+        }
+    }
+}
+
+fn luminance(g: &GBufferImages, (x, y): (i32, i32)) -> f32 {
+    let x = x.clamp(0, g.width as i32 - 1) as u32;
+    let y = y.clamp(0, g.height as i32 - 1) as u32;
+    let c = g.color[g.index(x, y)];
+    c[0] * 0.2126 + c[1] * 0.7152 + c[2] * 0.0722
+}
+
+/// `image_direction` of the shader.
+pub fn image_direction(p: &StrokeParams, g: &GBufferImages, tensor: bool, s: &Sample) -> [f32; 2] {
+    let r = if tensor { p.tensor_radius as i32 } else { 0 };
+    let c = (s.px.0 as i32, s.px.1 as i32);
+    let (mut j, mut n) = ([0.0f32; 3], 0.0f32);
+    for (dx, dy) in disc(r) {
+        let t = (c.0 + dx, c.1 + dy);
+        if covered_at(g, t) {
+            let gx = 0.5 * (luminance(g, (t.0 + 1, t.1)) - luminance(g, (t.0 - 1, t.1)));
+            let gy = 0.5 * (luminance(g, (t.0, t.1 - 1)) - luminance(g, (t.0, t.1 + 1)));
+            j = [j[0] + gx * gx, j[1] + gy * gy, j[2] + gx * gy];
+            n += 1.0;
+        }
+    }
+    let trace = j[0] + j[1];
+    if trace.is_nan() || trace <= MIN_GRADIENT_SQ * n {
+        return [0.0, 0.0];
+    }
+    [-(j[0] - j[1]) / trace, -(2.0 * j[2]) / trace]
+}
+
+/// `footprint_color` of the shader.
+pub fn footprint_color(
+    p: &StrokeParams,
+    g: &GBufferImages,
+    s: &Sample,
+    angle: f32,
+    half_len: f32,
+    half_wid: f32,
+) -> [f32; 3] {
+    let along = [angle.cos(), -angle.sin()];
+    let across = [-along[1], along[0]];
+    let centre = g.color[g.index(s.px.0, s.px.1)];
+    let mut sum = [centre[0], centre[1], centre[2]];
+    let mut n = 1.0f32;
+    let k = p.color_samples;
+    for i in 1..k {
+        let u = (i as f32 - 0.5) / (k - 1) as f32 * 2.0 - 1.0;
+        let v = ((i - 1) as f32 * 0.618034 + 0.5).fract() * 2.0 - 1.0;
+        let q = [
+            s.pos[0] + along[0] * (u * half_len) + across[0] * (v * half_wid),
+            s.pos[1] + along[1] * (u * half_len) + across[1] * (v * half_wid),
+        ];
+        let t = (q[0].floor() as i32, q[1].floor() as i32);
+        if covered_at(g, t) {
+            let c = g.color[g.index(t.0 as u32, t.1 as u32)];
+            sum = [sum[0] + c[0], sum[1] + c[1], sum[2] + c[2]];
+            n += 1.0;
+        }
+    }
+    sum.map(|c| c / n)
+}
+
+pub fn make_stroke(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    id: u32,
+    h: u32,
+    s: &Sample,
+) -> Stroke {
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
     let h5 = pcg(h4);
-    let h6 = pcg(h5);
-    let h7 = pcg(h6);
-    let h8 = pcg(h7);
+    let i = g.index(s.px.0, s.px.1);
 
-    let i = g.index(px.0, px.1);
-    let texel = g.color[i].map(|c| c as f32 / 255.0);
-    let doubled = g.direction[i];
-    let z_raw = linear_depth(p, g.depth[i]);
-    let mut z = p.far;
-    if z_raw > 0.0 {
-        z = z_raw.clamp(p.near, p.far);
-    }
-
-    let raw_scale = (p.depth_ref / z).powf(p.depth_gamma);
-    let mut scale = p.scale_min;
-    if raw_scale >= p.scale_min {
-        scale = raw_scale.min(p.scale_max);
-    }
-
-    let conf_sq = doubled[0] * doubled[0] + doubled[1] * doubled[1];
-    let angle = if conf_sq >= p.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ {
-        let conf = conf_sq.sqrt().min(1.0);
-        0.5 * doubled[1].atan2(doubled[0]) + p.angle_var * signed_float(h3) * (1.0 - conf)
+    let (z, scale) = if v.depth_scale {
+        let z_raw = linear_depth(p, g.depth[i]);
+        let mut z = p.far;
+        if z_raw > 0.0 {
+            z = z_raw.clamp(p.near, p.far);
+        }
+        let raw_scale = (p.depth_ref / z).powf(p.depth_gamma);
+        let mut scale = p.scale_min;
+        if raw_scale >= p.scale_min {
+            scale = raw_scale.min(p.scale_max);
+        }
+        (z, scale)
     } else {
-        p.fallback_angle + p.angle_var * signed_float(h3)
+        (0.0, 1.0)
     };
+
+    let mut angle = p.fallback_angle + p.angle_var * signed_float(h3);
+    let doubled = match v.direction {
+        DirectionRead::Fixed => None,
+        DirectionRead::Texture(sampling) => Some(sample_direction(p, g, sampling, s)),
+        DirectionRead::Image { tensor } => Some(image_direction(p, g, tensor, s)),
+    };
+    if let Some(d) = doubled {
+        let conf_sq = d[0] * d[0] + d[1] * d[1];
+        if conf_sq >= p.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ {
+            let conf = conf_sq.sqrt().min(1.0);
+            angle = 0.5 * d[1].atan2(d[0]) + p.angle_var * signed_float(h3) * (1.0 - conf);
+        }
+    }
 
     let len = p.length_px * scale * (1.0 + p.size_var * signed_float(h4)).max(0.1);
     let wid = len * p.width_ratio * (1.0 + p.size_var * signed_float(h5)).max(0.1);
 
-    let jitter = [signed_float(h6), signed_float(h7), signed_float(h8)].map(|r| r * p.color_var);
-    let rgb: [f32; 3] = std::array::from_fn(|c| (texel[c] + jitter[c]).clamp(0.0, 1.0));
+    let mut rgb = if v.color_footprint {
+        footprint_color(p, g, s, angle, 0.5 * len, 0.5 * wid)
+    } else {
+        let c = g.color[i];
+        [c[0], c[1], c[2]]
+    };
+    if v.color_jitter {
+        let h6 = pcg(h5);
+        let h7 = pcg(h6);
+        let h8 = pcg(h7);
+        let jitter = [signed_float(h6), signed_float(h7), signed_float(h8)];
+        rgb = std::array::from_fn(|c| rgb[c] + jitter[c] * p.color_var);
+    }
+    let rgb = rgb.map(|c| c.clamp(0.0, 1.0));
 
     Stroke {
-        center: [px.0 as f32 + 0.5, px.1 as f32 + 0.5],
+        center: s.pos,
         half_size: [0.5 * len, 0.5 * wid],
         angle,
         depth: z,
@@ -88,7 +252,7 @@ pub fn keep_flag(p: &StrokeParams, g: &GBufferImages, id: u32) -> u32 {
     if id >= p.candidates {
         return 0;
     }
-    covered(g, sample_pixel(p, id, stroke_hash(p, id))) as u32
+    covered(g, sample_point(p, id, stroke_hash(p, id)).px) as u32
 }
 
 /// The `count` entry point: kept cells per block.
@@ -104,7 +268,13 @@ pub fn count(p: &StrokeParams, g: &GBufferImages) -> Vec<u32> {
 
 /// The `emit` entry point: each kept cell's stroke at its block offset plus its lane prefix,
 /// dropped past the capacity. `drawn` is the clamped count, the length of the result.
-pub fn emit(p: &StrokeParams, g: &GBufferImages, block_offsets: &[u32], drawn: u32) -> Vec<Stroke> {
+pub fn emit(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    block_offsets: &[u32],
+    drawn: u32,
+) -> Vec<Stroke> {
     let mut out = vec![Stroke::default(); drawn as usize];
     for block in 0..p.num_blocks {
         let mut local = 0;
@@ -114,7 +284,7 @@ pub fn emit(p: &StrokeParams, g: &GBufferImages, block_offsets: &[u32], drawn: u
                 let index = block_offsets[block as usize] + local;
                 if index < p.capacity {
                     let h = stroke_hash(p, id);
-                    out[index as usize] = make_stroke(p, g, id, h, sample_pixel(p, id, h));
+                    out[index as usize] = make_stroke(p, v, g, id, h, &sample_point(p, id, h));
                 }
                 local += 1;
             }

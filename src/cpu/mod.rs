@@ -6,6 +6,7 @@ pub mod compact;
 pub mod generate;
 pub mod hash;
 
+use crate::effects::GenerateVariant;
 use crate::types::{DrawArgs, Stroke, StrokeParams};
 
 /// The G-buffer as Generate reads it, read back from the GPU.
@@ -13,9 +14,10 @@ use crate::types::{DrawArgs, Stroke, StrokeParams};
 pub struct GBufferImages {
     pub width: u32,
     pub height: u32,
-    /// Gooch colour with coverage in alpha (Rgba8Unorm texels).
-    pub color: Vec<[u8; 4]>,
-    /// Doubled-angle direction times confidence (Rg16Float texels, widened).
+    /// Gooch colour with coverage in alpha, as the texture holds it (8-bit texels as k / 255).
+    pub color: Vec<[f32; 4]>,
+    /// Doubled-angle direction times confidence (half floats widened); empty when the frame
+    /// writes no direction.
     pub direction: Vec<[f32; 2]>,
     /// Depth-buffer values in [0, 1].
     pub depth: Vec<f32>,
@@ -28,9 +30,13 @@ impl GBufferImages {
 }
 
 /// Generate count, Compact, Generate emit: the instance buffer's contents and the draw arguments.
-pub fn strokes(params: &StrokeParams, gbuffer: &GBufferImages) -> (Vec<Stroke>, DrawArgs) {
+pub fn strokes(
+    params: &StrokeParams,
+    variant: &GenerateVariant,
+    gbuffer: &GBufferImages,
+) -> (Vec<Stroke>, DrawArgs) {
     let counts = generate::count(params, gbuffer);
     let (offsets, args) = compact::scan(params, &counts);
-    let strokes = generate::emit(params, gbuffer, &offsets, args.instance_count);
+    let strokes = generate::emit(params, variant, gbuffer, &offsets, args.instance_count);
     (strokes, args)
 }

@@ -19,6 +19,8 @@ use super::normals::weld;
 pub enum DirectionSource {
     /// UV tangents where they exist, the surface direction elsewhere.
     Auto,
+    /// UV tangents only; vertices without one get no direction (confidence 0).
+    Uv,
     /// Principal curvature only, even where the mesh has UVs.
     Surface,
 }
@@ -40,7 +42,7 @@ pub fn stroke_directions(mesh: &Mesh, source: DirectionSource) -> (Vec<[f32; 4]>
     let n = mesh.positions.len();
     let mut out = vec![[0.0f32; 4]; n];
     let mut have = vec![false; n];
-    if source == DirectionSource::Auto && mesh.uvs.len() == n {
+    if source != DirectionSource::Surface && mesh.uvs.len() == n {
         for (i, t) in uv_tangents(mesh).into_iter().enumerate() {
             if let Some(t) = t {
                 out[i] = [t.x, t.y, t.z, 1.0];
@@ -49,7 +51,7 @@ pub fn stroke_directions(mesh: &Mesh, source: DirectionSource) -> (Vec<[f32; 4]>
         }
     }
     let from_uv = have.iter().filter(|&&h| h).count();
-    if from_uv < n {
+    if from_uv < n && source != DirectionSource::Uv {
         let surface = surface_directions(mesh);
         for i in (0..n).filter(|&i| !have[i]) {
             out[i] = surface[i];
@@ -64,7 +66,11 @@ pub fn stroke_directions(mesh: &Mesh, source: DirectionSource) -> (Vec<[f32; 4]>
         out,
         DirectionStats {
             from_uv,
-            from_surface: n - from_uv,
+            from_surface: if source == DirectionSource::Uv {
+                0
+            } else {
+                n - from_uv
+            },
             mean_confidence,
         },
     )

@@ -87,8 +87,18 @@ impl Mesh {
         Ok(())
     }
 
-    /// Validates, fills in missing normals, computes stroke directions.
-    pub fn prepare(mut self) -> Result<PreparedMesh, MeshError> {
+    /// Validates, fills in missing normals, computes stroke directions (UV tangents where
+    /// they exist, the surface direction elsewhere).
+    pub fn prepare(self) -> Result<PreparedMesh, MeshError> {
+        self.prepare_with(Some(DirectionSource::Auto))
+    }
+
+    /// As [`Mesh::prepare`], with the directions from `source`; `None` skips computing them
+    /// (the frame does not align strokes to the mesh) and leaves zero directions.
+    pub fn prepare_with(
+        mut self,
+        source: Option<DirectionSource>,
+    ) -> Result<PreparedMesh, MeshError> {
         self.validate()?;
         let bounds = Bounds::of(&self.positions);
         let computed_normals = self.normals.len() != self.positions.len()
@@ -99,7 +109,13 @@ impl Mesh {
         if computed_normals {
             self.normals = smooth_normals(&self.positions, &self.indices);
         }
-        let (dirs, directions) = stroke_directions(&self, DirectionSource::Auto);
+        let (dirs, directions) = match source {
+            Some(source) => stroke_directions(&self, source),
+            None => (
+                vec![[0.0; 4]; self.positions.len()],
+                DirectionStats::default(),
+            ),
+        };
         let vertices = self
             .positions
             .iter()

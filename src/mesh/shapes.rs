@@ -90,6 +90,8 @@ pub enum Builtin {
     Sphere,
     Torus,
     Knot,
+    /// A square facing the camera: every pixel at the same depth.
+    Plane,
 }
 
 impl Builtin {
@@ -98,6 +100,7 @@ impl Builtin {
             Builtin::Sphere => uv_sphere(96, 48),
             Builtin::Torus => torus(1.0, 0.4, 128, 64),
             Builtin::Knot => torus_knot(2, 3, 0.45, 512, 48),
+            Builtin::Plane => plane(32),
         }
     }
 
@@ -107,6 +110,7 @@ impl Builtin {
             Builtin::Sphere => (20.0, 15.0),
             Builtin::Torus => (0.0, 50.0),
             Builtin::Knot => (0.0, 20.0),
+            Builtin::Plane => (0.0, 0.0),
         }
     }
 }

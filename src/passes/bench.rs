@@ -29,7 +29,7 @@ impl BenchPasses {
                 storage_entry(2, false),
             ],
         });
-        let module = super::shader(device, "painterly.bench", crate::shaders::BENCH);
+        let module = super::shader(device, "painterly.bench", &crate::shaders::bench());
         let layouts = [&generate.layout, &layout];
         let floor_load = compute_pipeline_with(
             device,

@@ -1,16 +1,20 @@
 //! G-buffer pass (raster): reads the mesh and the frame uniform; writes
-//! - `color`, **Rgba8Unorm**: Gooch colour with the highlight; alpha is coverage (cleared to 0,
-//!   1 on the object), so background rejection never depends on the background colour. Eight
-//!   bits match the 8-bit output and the stroke colour packing.
-//! - `direction`, **Rg16Float**: the screen-space stroke direction as a doubled-angle vector
+//! - `color` (**Rgba8Unorm** by default; Rgba16Float or Rgba32Float at `precision` f16/f32): Gooch
+//!   colour with the highlight; alpha is coverage (cleared to 0, 1 on the object), so background
+//!   rejection never depends on the background colour. Eight bits match the 8-bit output and
+//!   the stroke colour packing.
+//! - `direction` (**Rg16Float**; Rg32Float at f32), only when the frame aligns strokes to the
+//!   mesh's field: the screen-space stroke direction as a doubled-angle vector
 //!   `c (cos 2a, sin 2a)`, c the confidence. A line field needs no sign, interpolates without
 //!   cancelling opposite directions, and two half floats hold angle and confidence (≈0.03° steps).
 //! - `depth`, **Depth32Float**: the depth test, and the depth Generate linearises for its scale.
+//!
+//! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
+//! attribute, no projection code, no second colour target.
 
+use crate::effects::GBufferVariant;
 use crate::types::Vertex;
 
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-pub const DIRECTION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
@@ -18,13 +22,15 @@ const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
 
 pub struct GBufferPass {
     pub layout: wgpu::BindGroupLayout,
+    pub variant: GBufferVariant,
     pipeline: wgpu::RenderPipeline,
 }
 
 /// The G-buffer textures of one frame.
 pub struct GBufferTargets {
     pub color: wgpu::Texture,
-    pub direction: wgpu::Texture,
+    /// Absent when the variant writes no direction.
+    pub direction: Option<wgpu::Texture>,
     pub depth: wgpu::Texture,
 }
 
@@ -54,22 +60,24 @@ fn target(
 }
 
 impl GBufferTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+    pub fn new(device: &wgpu::Device, v: &GBufferVariant, width: u32, height: u32) -> Self {
         Self {
             color: target(
                 device,
                 "painterly.gbuffer.color",
-                COLOR_FORMAT,
+                v.precision.color_format(),
                 width,
                 height,
             ),
-            direction: target(
-                device,
-                "painterly.gbuffer.direction",
-                DIRECTION_FORMAT,
-                width,
-                height,
-            ),
+            direction: v.direction.then(|| {
+                target(
+                    device,
+                    "painterly.gbuffer.direction",
+                    v.precision.direction_format(),
+                    width,
+                    height,
+                )
+            }),
             depth: target(
                 device,
                 "painterly.gbuffer.depth",
@@ -82,12 +90,28 @@ impl GBufferTargets {
 }
 
 impl GBufferPass {
-    pub fn new(device: &wgpu::Device) -> Self {
+    pub fn new(device: &wgpu::Device, variant: GBufferVariant) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.gbuffer"),
             entries: &[super::uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
         });
-        let module = super::shader(device, "painterly.gbuffer", crate::shaders::GBUFFER);
+        let module = super::shader(
+            device,
+            "painterly.gbuffer",
+            &crate::shaders::gbuffer(&variant),
+        );
+        let attributes = if variant.direction {
+            &VERTEX_ATTRIBUTES[..]
+        } else {
+            &VERTEX_ATTRIBUTES[..2]
+        };
+        let color = Some(variant.precision.color_format().into());
+        let direction = Some(variant.precision.direction_format().into());
+        let targets = if variant.direction {
+            &[color, direction][..]
+        } else {
+            &[color][..]
+        };
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.gbuffer"),
             bind_group_layouts: &[Some(&layout)],
@@ -103,7 +127,7 @@ impl GBufferPass {
                 buffers: &[Some(wgpu::VertexBufferLayout {
                     array_stride: size_of::<Vertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &VERTEX_ATTRIBUTES,
+                    attributes,
                 })],
             },
             // No culling: real meshes have holes and mixed winding; back faces are shaded with
@@ -121,12 +145,16 @@ impl GBufferPass {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets: &[Some(COLOR_FORMAT.into()), Some(DIRECTION_FORMAT.into())],
+                targets,
             }),
             multiview_mask: None,
             cache: None,
         });
-        Self { layout, pipeline }
+        Self {
+            layout,
+            variant,
+            pipeline,
+        }
     }
 
     #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
@@ -144,7 +172,7 @@ impl GBufferPass {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let (color, direction, depth) = (
             view(&targets.color),
-            view(&targets.direction),
+            targets.direction.as_ref().map(view),
             view(&targets.depth),
         );
         let clear_color = wgpu::Color {
@@ -166,10 +194,13 @@ impl GBufferPass {
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.gbuffer"),
-            color_attachments: &[
-                attachment(&color, clear_color),
-                attachment(&direction, wgpu::Color::TRANSPARENT),
-            ],
+            color_attachments: &match &direction {
+                Some(d) => vec![
+                    attachment(&color, clear_color),
+                    attachment(d, wgpu::Color::TRANSPARENT),
+                ],
+                None => vec![attachment(&color, clear_color)],
+            },
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &depth,
                 depth_ops: Some(wgpu::Operations {

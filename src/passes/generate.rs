@@ -3,6 +3,10 @@
 //! - `emit`, after Compact, reads the G-buffer colour, direction and depth and the block
 //!   offsets, and writes each surviving stroke at `offset + lane prefix`, never past capacity.
 //!
+//! One pair of pipelines per [`GenerateVariant`]: the direction binding exists only when the
+//! variant reads the direction attachment, the depth binding only with the depth scale; binding
+//! numbers stay fixed (a variant leaves gaps).
+//!
 //! Background rejection: a stroke exists iff the pixel under its centre is covered. A stroke
 //! that straddles the silhouette keeps its full size; its brush mask fades its edge, and it
 //! is coloured from its (covered) centre, never from the background, so no "shadow" forms.
@@ -11,29 +15,46 @@
 use wgpu::{ShaderStages, TextureSampleType};
 
 use super::{compute_pipeline, storage_entry, texture_entry, uniform_entry};
+use crate::effects::GenerateVariant;
 
 pub struct GeneratePass {
     pub layout: wgpu::BindGroupLayout,
+    pub variant: GenerateVariant,
     count: wgpu::ComputePipeline,
     emit: wgpu::ComputePipeline,
 }
 
 impl GeneratePass {
-    pub fn new(device: &wgpu::Device) -> Self {
+    pub fn new(device: &wgpu::Device, variant: GenerateVariant) -> Self {
         let float = TextureSampleType::Float { filterable: false };
+        let mut entries = vec![
+            uniform_entry(0, ShaderStages::COMPUTE),
+            texture_entry(1, ShaderStages::COMPUTE, float),
+        ];
+        if variant.reads_direction_texture() {
+            entries.push(texture_entry(2, ShaderStages::COMPUTE, float));
+        }
+        if variant.depth_scale {
+            entries.push(texture_entry(
+                3,
+                ShaderStages::COMPUTE,
+                TextureSampleType::Depth,
+            ));
+        }
+        entries.extend([
+            storage_entry(4, false),
+            storage_entry(5, true),
+            storage_entry(6, false),
+        ]);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.generate"),
-            entries: &[
-                uniform_entry(0, ShaderStages::COMPUTE),
-                texture_entry(1, ShaderStages::COMPUTE, float),
-                texture_entry(2, ShaderStages::COMPUTE, float),
-                texture_entry(3, ShaderStages::COMPUTE, TextureSampleType::Depth),
-                storage_entry(4, false),
-                storage_entry(5, true),
-                storage_entry(6, false),
-            ],
+            entries: &entries,
         });
-        let module = super::shader(device, "painterly.generate", crate::shaders::GENERATE);
+        let module = super::shader(
+            device,
+            "painterly.generate",
+            &crate::shaders::generate(&variant),
+        );
         Self {
             count: compute_pipeline(
                 device,
@@ -44,6 +65,7 @@ impl GeneratePass {
             ),
             emit: compute_pipeline(device, "painterly.generate.emit", &layout, &module, "emit"),
             layout,
+            variant,
         }
     }
 

@@ -28,10 +28,11 @@ pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
     }
 }
 
+/// A built-in mesh with the directions `s.effects` asks for, seen from its own view.
 pub fn builtin_scene(b: Builtin, s: &RenderSettings) -> Scene {
     let (yaw, pitch) = b.view();
     Scene::fitted(
-        b.mesh().prepare().unwrap(),
+        b.mesh().prepare_with(s.effects.mesh_directions()).unwrap(),
         yaw,
         pitch,
         s.width as f32 / s.height as f32,
@@ -55,7 +56,16 @@ pub fn line_angle_diff(a: f32, b: f32) -> f32 {
 /// modulo pi (atan2 differs in the last bits; a line and its opposite are the same stroke);
 /// colour to one 8-bit step per channel (rounding of the packed value).
 pub fn assert_strokes_match(gpu: &[Stroke], cpu: &[Stroke]) {
+    assert_strokes_match_within(gpu, cpu, 0.0);
+}
+
+/// As [`assert_strokes_match`], but a share `outliers` of strokes may differ in angle or colour
+/// beyond the tolerances. For the variants that sum several texels (bilinear, tensor, image
+/// gradient) or place footprint samples with cos/sin: a last-bit difference in a sum or a
+/// sample position can cross the confidence threshold or land on the next texel.
+pub fn assert_strokes_match_within(gpu: &[Stroke], cpu: &[Stroke], outliers: f64) {
     assert_eq!(gpu.len(), cpu.len(), "stroke count");
+    let mut off = 0usize;
     for (i, (g, c)) in gpu.iter().zip(cpu).enumerate() {
         assert_eq!(g.id, c.id, "stroke {i}: order (id)");
         assert_eq!(g.center, c.center, "stroke {i} (id {}): centre", g.id);
@@ -70,20 +80,24 @@ pub fn assert_strokes_match(gpu: &[Stroke], cpu: &[Stroke]) {
             g.depth,
             c.depth
         );
-        assert!(
-            line_angle_diff(g.angle, c.angle) <= 1e-3,
-            "stroke {i}: angle {} vs {}",
-            g.angle,
-            c.angle
-        );
         let (gc, cc) = (g.color.to_le_bytes(), c.color.to_le_bytes());
-        for k in 0..4 {
+        let angle_ok = line_angle_diff(g.angle, c.angle) <= 1e-3;
+        let color_ok = (0..4).all(|k| gc[k].abs_diff(cc[k]) <= 1);
+        if !(angle_ok && color_ok) {
+            off += 1;
             assert!(
-                gc[k].abs_diff(cc[k]) <= 1,
-                "stroke {i}: colour {gc:?} vs {cc:?}"
+                outliers > 0.0,
+                "stroke {i}: angle {} vs {}, colour {gc:?} vs {cc:?}",
+                g.angle,
+                c.angle
             );
         }
     }
+    assert!(
+        off as f64 <= outliers * gpu.len() as f64,
+        "{off} of {} strokes differ in angle or colour (allowed share {outliers})",
+        gpu.len()
+    );
 }
 
 /// Every attribute of every stroke is finite, sizes and depth positive.
@@ -98,8 +112,9 @@ pub fn assert_finite(label: &str, strokes: &[Stroke]) {
             st.depth,
         ];
         assert!(v.iter().all(|x| x.is_finite()), "{label}: {st:?}");
+        // Depth is 0 when the depth scale is off (not read).
         assert!(
-            st.half_size[0] > 0.0 && st.half_size[1] > 0.0 && st.depth > 0.0,
+            st.half_size[0] > 0.0 && st.half_size[1] > 0.0 && st.depth >= 0.0,
             "{label}: {st:?}"
         );
     }
@@ -108,10 +123,19 @@ pub fn assert_finite(label: &str, strokes: &[Stroke]) {
 /// Every stroke finite, and the GPU's strokes and draw arguments equal to the CPU twin's on the
 /// GPU's own G-buffer.
 pub fn check_against_cpu(label: &str, frame: &FrameOutput) {
+    check_against_cpu_within(label, frame, 0.0);
+}
+
+/// As [`check_against_cpu`], with [`assert_strokes_match_within`]'s allowance.
+pub fn check_against_cpu_within(label: &str, frame: &FrameOutput, outliers: f64) {
     let strokes = frame.strokes.as_ref().unwrap();
     assert_finite(label, strokes);
-    let (cpu, args) = painterly::cpu::strokes(&frame.params, frame.gbuffer.as_ref().unwrap());
+    let (cpu, args) = painterly::cpu::strokes(
+        &frame.params,
+        frame.generate.as_ref().expect("a compute frame"),
+        frame.gbuffer.as_ref().unwrap(),
+    );
     assert_eq!(frame.args, args, "{label}");
-    assert_strokes_match(strokes, &cpu);
+    assert_strokes_match_within(strokes, &cpu, outliers);
     eprintln!("{label}: {} strokes", strokes.len());
 }
