@@ -97,7 +97,7 @@ impl Row {
     }
 }
 
-fn median(v: &mut [f64]) -> f64 {
+pub(crate) fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n % 2 == 1 {
@@ -393,17 +393,28 @@ pub fn write_outputs(
 
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
+/// Registers the DejaVu font as plotters' "sans-serif", once per process.
+pub(crate) fn register_font() -> Result<()> {
+    static DONE: std::sync::OnceLock<std::result::Result<(), String>> = std::sync::OnceLock::new();
+    DONE.get_or_init(|| {
+        let bytes = std::fs::read(FONT)
+            .map_err(|e| format!("the plot needs the font {FONT} (fonts-dejavu-core): {e}"))?;
+        plotters::style::register_font(
+            "sans-serif",
+            plotters::style::FontStyle::Normal,
+            Box::leak(bytes.into_boxed_slice()),
+        )
+        .map_err(|_| "the font could not be registered".to_string())
+    })
+    .clone()
+    .map_err(|e| anyhow::anyhow!(e))
+}
+
 /// Frame time against visible strokes, log-log, a line per pipeline and resolution at 50 %
 /// coverage. Needs the DejaVu font (Debian package fonts-dejavu-core) for its labels.
 fn plot(rows: &[Row], path: &Path) -> Result<PathBuf> {
     use plotters::prelude::*;
-    let bytes = std::fs::read(FONT)
-        .with_context(|| format!("the plot needs the font {FONT} (fonts-dejavu-core)"))?;
-    let _ = plotters::style::register_font(
-        "sans-serif",
-        FontStyle::Normal,
-        Box::leak(bytes.into_boxed_slice()),
-    );
+    register_font()?;
     let half: Vec<&Row> = rows
         .iter()
         .filter(|r| r.config.coverage == 0.5 && r.visible > 0)

@@ -5,14 +5,17 @@
 //! order-preserving prefix sum compacts them and writes indirect draw arguments; one instanced
 //! indirect draw paints them over the underpainting. `docs/ARCHITECTURE.md` has the data flow.
 
+pub mod accuracy;
 pub mod bench;
 pub mod brush;
 pub mod camera;
 pub mod cpu;
+pub mod effect_cost;
 pub mod effects;
 pub mod gpu;
 pub mod layout;
 pub mod mesh;
+pub mod metrics;
 pub mod passes;
 pub mod plan;
 pub mod render;

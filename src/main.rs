@@ -43,12 +43,25 @@ struct BenchArgs {
     /// A small sweep (320x180, three densities) that finishes in seconds.
     #[arg(long)]
     quick: bool,
-    /// Measured frames per configuration, after one warm-up frame (default 5; 3 with --quick).
+    /// Measured frames per configuration, after one warm-up frame (default 5; 41 with
+    /// --accuracy or --effects; 3 with --quick).
     #[arg(long)]
     frames: Option<usize>,
-    /// Folder for passes.csv, summary.md and frame_time.png.
+    /// Folder for the CSV, tables and plots.
     #[arg(long, default_value = "docs/bench")]
     out_dir: PathBuf,
+    /// Instead of the sweep: the error and time of every accuracy knob (direction sampling,
+    /// colour sampling, G-buffer precision, density) on the torus; writes accuracy.csv,
+    /// accuracy.png and the report (--report).
+    #[arg(long, conflicts_with = "effects")]
+    accuracy: bool,
+    /// Instead of the sweep: the cost of each effect, on against off, on the default scene;
+    /// writes effects.csv and effects.md.
+    #[arg(long)]
+    effects: bool,
+    /// Where `--accuracy` writes its report.
+    #[arg(long, default_value = "docs/ACCURACY.md")]
+    report: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -402,7 +415,14 @@ fn bench(args: &BenchArgs) -> Result<()> {
     if args.frames == Some(0) {
         bail!("--frames must be at least 1");
     }
-    let frames = args.frames.unwrap_or(if args.quick { 3 } else { 5 });
+    // Effects and accuracy differences are a few per cent: they need more frames than the sweep.
+    let frames = args
+        .frames
+        .unwrap_or(match (args.quick, args.accuracy || args.effects) {
+            (true, _) => 3,
+            (false, false) => 5,
+            (false, true) => 41,
+        });
     let renderer = Renderer::new(Gpu::new()?);
     let gpu = &renderer.gpu;
     println!("adapter: {}", gpu.describe());
@@ -411,6 +431,36 @@ fn bench(args: &BenchArgs) -> Result<()> {
             "note: this adapter has no timestamp queries; times are wall time of whole frames, no per-pass split"
         );
     }
+    let date = today();
+    if args.accuracy {
+        let rows = painterly::accuracy::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
+        println!("\n{}", painterly::accuracy::table(&rows));
+        let base = painterly::accuracy::base_settings(args.quick)?;
+        let written = painterly::accuracy::write_outputs(
+            &rows,
+            &args.out_dir,
+            &args.report,
+            &gpu.info.name,
+            &date,
+            frames,
+            (base.width, base.height),
+        )?;
+        for path in written {
+            println!("wrote {}", path.display());
+        }
+        return Ok(());
+    }
+    if args.effects {
+        let rows =
+            painterly::effect_cost::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
+        println!("\n{}", painterly::effect_cost::table(&rows));
+        for path in
+            painterly::effect_cost::write_outputs(&rows, &args.out_dir, &gpu.info.name, &date)?
+        {
+            println!("wrote {}", path.display());
+        }
+        return Ok(());
+    }
     let configs = painterly::bench::configs(args.quick, gpu.limits.max_texture_dimension_2d);
     println!(
         "{} configurations x 2 pipelines, {frames} frames each after a warm-up frame",
@@ -418,7 +468,6 @@ fn bench(args: &BenchArgs) -> Result<()> {
     );
     let rows = painterly::bench::run(&renderer, &configs, frames, |line| eprintln!("{line}"))?;
     println!("\n{}", painterly::bench::table(&rows));
-    let date = today();
     let written = painterly::bench::write_outputs(
         &rows,
         &args.out_dir,

@@ -74,3 +74,92 @@ fn quick_bench_writes_well_formed_outputs() {
         assert_eq!((plot.width(), plot.height()), (900, 600));
     }
 }
+
+#[test]
+fn quick_accuracy_bench_writes_its_report_table_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("ACCURACY.md");
+    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args([
+            "bench",
+            "--accuracy",
+            "--quick",
+            "--frames",
+            "1",
+            "--out-dir",
+        ])
+        .arg(dir.path())
+        .arg("--report")
+        .arg(&report)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    let csv = std::fs::read_to_string(dir.path().join("accuracy.csv")).unwrap();
+    let rows: Vec<Vec<String>> = csv.lines().skip(1).map(fields).collect();
+    // Every knob and both recommendations, each with finite, sane metrics.
+    for knob in [
+        "direction (surface field)",
+        "direction (noisy surface field)",
+        "direction (UV field)",
+        "colour",
+        "precision",
+        "density",
+        "recommended",
+    ] {
+        assert!(rows.iter().any(|r| r[2] == knob), "no {knob} row:\n{csv}");
+    }
+    for r in &rows {
+        let num = |k: usize| r[k].parse::<f64>().unwrap();
+        assert!(num(5) > 0.0, "frame ms {r:?}");
+        assert!((0.0..=90.0).contains(&num(7)), "orientation {r:?}");
+        assert!(
+            (0.0..=100.0).contains(&num(12)) && (0.0..=100.0).contains(&num(13)),
+            "{r:?}"
+        );
+        assert!(num(14) >= 0.0 && num(14) < 30.0, "dE {r:?}");
+        // The UV field is exact: well under a degree on trusted strokes.
+        if r[2] == "direction (UV field)" {
+            assert!(num(10) < 1.0, "{r:?}");
+        }
+    }
+    let md = std::fs::read_to_string(&report).unwrap();
+    assert!(md.contains("**preview**") && md.contains("**final**") && md.contains("accuracy.png"));
+    let png = image::open(dir.path().join("accuracy.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (1200, 560));
+}
+
+#[test]
+fn quick_effects_bench_prices_every_effect() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args([
+            "bench",
+            "--effects",
+            "--quick",
+            "--frames",
+            "1",
+            "--out-dir",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    let md = std::fs::read_to_string(dir.path().join("effects.md")).unwrap();
+    for row in [
+        "all on",
+        "TangentAlign off",
+        "DepthScale off",
+        "ColorVariance off",
+        "Highlight off",
+        "Underpainting off",
+        "all on (again)",
+        "all off",
+    ] {
+        assert!(md.contains(&format!("| {row} |")), "{row}:\n{md}");
+    }
+}
