@@ -244,6 +244,9 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
 pub const PREVIEW_FACTOR: f64 = 2.0;
 /// Final accepts a cheaper option within this multiple of the least error.
 pub const FINAL_FACTOR: f64 = 1.05;
+/// Time differences below this share are taken for noise when picking (the two identical
+/// "all on" rows of `bench --effects` differ by up to about 4 % per pass on llvmpipe).
+pub const TIME_NOISE: f64 = 0.05;
 
 /// The setting a rule picks for one knob's rows.
 fn pick<'a>(rows: &[&'a Row], preview: bool) -> &'a Row {
@@ -251,12 +254,17 @@ fn pick<'a>(rows: &[&'a Row], preview: bool) -> &'a Row {
         .iter()
         .map(|r| r.primary_error())
         .fold(f64::INFINITY, f64::min);
+    // Rows come in sweep order, cheapest by design first (nearest before tensor, u8 before
+    // f32, large cells before small); a later row wins only if it is faster by more than the
+    // timing noise, so that noise alone never picks a setting.
     let cheapest_within = |limit: f64| {
-        rows.iter()
-            .filter(|r| r.primary_error() <= limit)
-            .min_by(|a, b| a.knob_ms().total_cmp(&b.knob_ms()))
-            .copied()
-            .expect("the best row is within any limit above it")
+        let mut pick: Option<&'a Row> = None;
+        for r in rows.iter().copied().filter(|r| r.primary_error() <= limit) {
+            if pick.is_none_or(|p| r.knob_ms() < p.knob_ms() * (1.0 - TIME_NOISE)) {
+                pick = Some(r);
+            }
+        }
+        pick.expect("the best row is within any limit above it")
     };
     if preview {
         cheapest_within(best * PREVIEW_FACTOR + 0.01)
@@ -516,6 +524,39 @@ pub fn table(rows: &[Row]) -> String {
     t
 }
 
+/// For each knob, every option against the knob's first (default) option: the change in its
+/// judging error and in its time, in per cent.
+pub fn price_list(rows: &[Row]) -> String {
+    let mut t = String::from(
+        "| knob | option | error | error change | knob time change |\n|---|---|---:|---:|---:|\n",
+    );
+    let mut knobs: Vec<&str> = rows.iter().map(|r| r.knob).collect();
+    knobs.dedup();
+    for knob in knobs.into_iter().filter(|k| *k != "recommended") {
+        let group: Vec<&Row> = rows.iter().filter(|r| r.knob == knob).collect();
+        let first = group[0];
+        for r in &group[1..] {
+            let pct = |a: f64, b: f64| 100.0 * (a - b) / b.max(1e-9);
+            let unit = if knob.starts_with("direction") {
+                "deg"
+            } else {
+                "dE00"
+            };
+            let _ = writeln!(
+                t,
+                "| {knob} | {} vs {} | {:.3} vs {:.3} {unit} | {:+.1} % | {:+.1} % |",
+                r.option,
+                first.option,
+                r.primary_error(),
+                first.primary_error(),
+                pct(r.primary_error(), first.primary_error()),
+                pct(r.knob_ms(), first.knob_ms()),
+            );
+        }
+    }
+    t
+}
+
 /// Rows on the Pareto front of (x, error): none faster and at least as accurate.
 fn front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let mut p: Vec<(f64, f64)> = points.to_vec();
@@ -529,89 +570,104 @@ fn front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     out
 }
 
+/// One panel: error against time for the rows of `groups` (one colour and one Pareto front
+/// each), labels on the recommended rows.
+#[allow(clippy::too_many_arguments)] // reason: two call sites, each a full panel description
+fn panel<DB: plotters::prelude::DrawingBackend>(
+    area: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    xdesc: &str,
+    ydesc: &str,
+    groups: &[(&str, Vec<&Row>)],
+    x: fn(&Row) -> f64,
+    y: fn(&Row) -> f64,
+    color_offset: usize,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    let all: Vec<&Row> = groups.iter().flat_map(|(_, g)| g.iter().copied()).collect();
+    let x0 = all.iter().map(|r| x(r)).fold(f64::INFINITY, f64::min);
+    let x1 = all.iter().map(|r| x(r)).fold(0.0, f64::max);
+    let y1 = all.iter().map(|r| y(r)).fold(0.0, f64::max);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 19))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0 * 0.85..x1 * 1.15, 0.0..y1 * 1.2 + 1e-3)?;
+    chart.configure_mesh().x_desc(xdesc).y_desc(ydesc).draw()?;
+    for (k, (name, rows)) in groups.iter().enumerate() {
+        let color = Palette99::pick(k + color_offset).to_rgba();
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (x(r), y(r))).collect();
+        chart.draw_series(LineSeries::new(front(&pts), color.stroke_width(1)))?;
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 5, color.filled())))?
+            .label(name.to_string())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+        for r in rows {
+            let label = if r.knob == "recommended" {
+                r.option.split(':').next().unwrap_or("").to_string()
+            } else {
+                r.option.clone()
+            };
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((x(r), y(r)))
+                    + Text::new(label, (7, -14), ("sans-serif", 11).into_font()),
+            ))?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .label_font(("sans-serif", 12))
+        .draw()?;
+    Ok(())
+}
+
+/// Left: direction sampling, orientation error against Generate's emit time, per field.
+/// Right: colour error against frame time for colour sampling, precision and density, with
+/// the recommended settings. A line joins each group's Pareto front.
 fn plot(rows: &[Row], path: &Path) -> Result<()> {
     use plotters::prelude::*;
     crate::bench::register_font()?;
     let root = BitMapBackend::new(path, (1200, 560)).into_drawing_area();
     root.fill(&WHITE)?;
     let (left, right) = root.split_horizontally(600);
-    let knobs: Vec<&str> = {
-        let mut k: Vec<&str> = rows.iter().map(|r| r.knob).collect();
-        k.dedup();
-        k
-    };
-    type Metric = fn(&Row) -> f64;
-    let panels: [(&DrawingArea<_, _>, &str, &str, Metric); 2] = [
-        (
-            &left,
-            "Orientation error against frame time",
-            "mean orientation error (deg)",
-            |r| r.orientation.mean_deg,
-        ),
-        (
-            &right,
-            "Colour error against frame time",
-            "mean CIEDE2000 (blurred at the stroke scale)",
-            |r| r.delta_e,
-        ),
-    ];
-    for (area, title, ydesc, metric) in panels {
-        let xs: Vec<f64> = rows.iter().map(|r| r.frame_ms).collect();
-        let ys: Vec<f64> = rows.iter().map(metric).collect();
-        let (x0, x1) = (
-            xs.iter().copied().fold(f64::INFINITY, f64::min),
-            xs.iter().copied().fold(0.0, f64::max),
-        );
-        let y1 = ys.iter().copied().fold(0.0, f64::max);
-        let mut chart = ChartBuilder::on(area)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(x0 * 0.9..x1 * 1.1, 0.0..y1 * 1.15 + 1e-3)?;
-        chart
-            .configure_mesh()
-            .x_desc("ms per frame (GPU timestamps, llvmpipe)")
-            .y_desc(ydesc)
-            .draw()?;
-        // The UV field is a different truth (exact by construction): it is shown, not ranked.
-        let pts: Vec<(f64, f64)> = rows
-            .iter()
-            .filter(|r| r.knob != "direction (UV field)")
-            .map(|r| (r.frame_ms, metric(r)))
+    let group = |knob: &str| -> Vec<&Row> { rows.iter().filter(|r| r.knob == knob).collect() };
+    let direction: Vec<(&str, Vec<&Row>)> =
+        ["direction (surface field)", NOISY, "direction (UV field)"]
+            .into_iter()
+            .map(|k| (k, group(k)))
+            .filter(|(_, g)| !g.is_empty())
             .collect();
-        chart
-            .draw_series(LineSeries::new(front(&pts), BLACK.stroke_width(1)))?
-            .label("Pareto front (UV rows aside)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-        for (k, knob) in knobs.iter().enumerate() {
-            let color = Palette99::pick(k).to_rgba();
-            let series: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|r| r.knob == *knob)
-                .map(|r| (r.frame_ms, metric(r)))
-                .collect();
-            chart
-                .draw_series(series.iter().map(|&p| Circle::new(p, 5, color.filled())))?
-                .label(knob.to_string())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
-        }
-        for r in rows.iter().filter(|r| r.knob == "recommended") {
-            let name = r.option.split(':').next().unwrap_or("").to_string();
-            let style = ("sans-serif", 15).into_font();
-            let at = (r.frame_ms, metric(r));
-            let offset = if name == "preview" { (8, -18) } else { (8, 4) };
-            chart.draw_series(std::iter::once(
-                EmptyElement::at(at) + Text::new(name, offset, style),
-            ))?;
-        }
-        chart
-            .configure_series_labels()
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.8))
-            .label_font(("sans-serif", 12))
-            .draw()?;
-    }
+    panel(
+        &left,
+        "Direction sampling: error against its time",
+        "Generate emit ms (GPU timestamps, llvmpipe)",
+        "mean orientation error, all strokes (deg)",
+        &direction,
+        Row::knob_ms,
+        |r| r.orientation.mean_deg,
+        0,
+    )?;
+    let others: Vec<(&str, Vec<&Row>)> = ["colour", "precision", "density", "recommended"]
+        .into_iter()
+        .map(|k| (k, group(k)))
+        .filter(|(_, g)| !g.is_empty())
+        .collect();
+    panel(
+        &right,
+        "Colour error against frame time",
+        "ms per frame (GPU timestamps, llvmpipe)",
+        "mean CIEDE2000 (blurred at the stroke scale)",
+        &others,
+        |r| r.frame_ms,
+        |r| r.delta_e,
+        3,
+    )?;
     root.present()?;
     Ok(())
 }
@@ -694,8 +750,12 @@ pub fn write_outputs(
          direction turned about its normal by up to {NOISE_DEG} degrees, from a hash of its index; \
          a clean field is best read by the nearest texel) and the colour error for the other \
          knobs; the time is Generate's emit pass for the sampling knobs and the whole frame for \
-         precision and density. Identical frames (each knob's default) are rendered once and \
+         precision and density. A setting listed later in a knob's sweep (costlier by design) \
+         must also be measured faster by more than {} % to be picked as the cheaper. Identical frames (each knob's default) are rendered once and \
          shared by the rows that name them.\n\n\
+         ## What each option costs and buys\n\n\
+         Against the knob's default (its first option), measured in this run: negative error \
+         change is better, positive time change is slower.\n\n{}\n\
          ## Measurements\n\n{}\n\
          ## How each number is measured\n\n\
          - **Scene**: the built-in torus (`scenes/torus.toml`) at {}x{}, no angle jitter, no colour \
@@ -719,6 +779,8 @@ pub fn write_outputs(
          - Each metric has a test with a known answer in `src/metrics.rs` (a field rotated by 10 \
            degrees gives 10 degrees; a stroke half on the object gives 50 % spill; a lightness \
            step gives the CIEDE2000 of the formula; a checkerboard blurs to its mean).\n",
+        TIME_NOISE * 100.0,
+        price_list(rows),
         table(rows),
         size.0,
         size.1,
@@ -749,6 +811,43 @@ mod tests {
             let dphi = (-radial * phi.sin() + Vec3::Z * phi.cos()).normalize();
             assert!(tube.dot(dphi).abs() > 1.0 - 1e-5);
         }
+    }
+
+    fn row(knob: &'static str, cell: u32, ms: f64, de: f64) -> Row {
+        Row {
+            knob,
+            option: format!("cell {cell}"),
+            strokes: 1,
+            frame_ms: ms,
+            passes: vec![("generate.emit", ms)],
+            orientation: AngleError::default(),
+            orientation_trusted: AngleError::default(),
+            trusted_pct: 100.0,
+            coverage: Coverage::default(),
+            delta_e: de,
+            accuracy: Accuracy::default(),
+            cell,
+        }
+    }
+
+    #[test]
+    fn preview_and_final_follow_the_stated_rule() {
+        let base = RenderSettings::default();
+        let rows = [
+            row("density", 8, 10.0, 2.5),
+            row("density", 5, 14.0, 1.6),
+            row("density", 3, 20.0, 1.0),
+            row("density", 2, 30.0, 0.98),
+        ];
+        // Preview: cheapest within 2x of the best (0.98): cell 5 (1.6); cell 8 (2.5) is not.
+        assert_eq!(recommend(&rows, &base, true).1, 5);
+        // Final: the least error (cell 2) or cheaper within 5 % of it: cell 3 (1.0 <= 1.029).
+        assert_eq!(recommend(&rows, &base, false).1, 3);
+        // Equal errors, times within the noise: the first (cheapest by design) stays.
+        let tie = [row("density", 5, 10.0, 1.0), row("density", 3, 9.8, 1.0)];
+        assert_eq!(recommend(&tie, &base, false).1, 5);
+        let faster = [row("density", 5, 10.0, 1.0), row("density", 3, 9.0, 1.0)];
+        assert_eq!(recommend(&faster, &base, false).1, 3);
     }
 
     #[test]
