@@ -347,7 +347,7 @@ fn measure(
     for round in 0..=frames {
         for (i, &u) in unique.iter().enumerate() {
             let (scene, case) = &scenes[u];
-            let frame = renderer.render(scene, &case.settings, Readback::default())?;
+            let frame = renderer.render(scene, &case.settings, Readback::NONE)?;
             if round > 0 {
                 match frame.timings {
                     crate::gpu::Timings::Gpu(p) => times[i].push(p),

@@ -188,7 +188,7 @@ pub fn run(
             &s,
             Readback {
                 gbuffer: true,
-                strokes: false,
+                ..Readback::NONE
             },
         )?;
         let g = warm.gbuffer.as_ref().context("G-buffer readback")?;
@@ -211,7 +211,7 @@ pub fn run(
                 ..s.clone()
             };
             if pipeline == Pipeline::Vertex {
-                renderer.render(&scene, &s, Readback::default())?;
+                renderer.render(&scene, &s, Readback::NONE)?;
             }
             let mut per_pass: Vec<(&'static str, Vec<f64>)> = Vec::new();
             let mut totals = Vec::new();
@@ -220,7 +220,7 @@ pub fn run(
             for _ in 0..frames {
                 let f = match pipeline {
                     Pipeline::Compute => renderer.render_bench(&scene, &s)?,
-                    Pipeline::Vertex => renderer.render(&scene, &s, Readback::default())?,
+                    Pipeline::Vertex => renderer.render(&scene, &s, Readback::NONE)?,
                 };
                 if pipeline == Pipeline::Compute {
                     visible = f.args.instance_count;

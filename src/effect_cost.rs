@@ -74,7 +74,7 @@ pub fn run(
     let mut strokes = vec![0; cases.len()];
     for round in 0..=frames {
         for (i, (_, scene, s)) in cases.iter().enumerate() {
-            let f = renderer.render(scene, s, Readback::default())?;
+            let f = renderer.render(scene, s, Readback::NONE)?;
             strokes[i] = f.args.instance_count;
             if round > 0 {
                 times[i].push(match f.timings {

@@ -16,6 +16,7 @@ pub mod gpu;
 pub mod layout;
 pub mod mesh;
 pub mod metrics;
+pub mod output;
 pub mod passes;
 pub mod plan;
 pub mod render;

@@ -42,25 +42,49 @@ pub const BENCH_PASSES: &[&str] = &[
     "floor.paint",
 ];
 
-/// What to read back besides the picture.
-#[derive(Clone, Copy, Debug, Default)]
+/// What to read back to the CPU.
+#[derive(Clone, Copy, Debug)]
 pub struct Readback {
+    /// The painted picture ([`FrameOutput::image`]; else an empty image, and only the GPU
+    /// texture [`FrameOutput::canvas`] holds it).
+    pub image: bool,
     /// The G-buffer textures, as Generate reads them.
     pub gbuffer: bool,
     /// The stroke instances that were drawn.
     pub strokes: bool,
 }
 
+impl Default for Readback {
+    /// The picture only.
+    fn default() -> Self {
+        Self {
+            image: true,
+            gbuffer: false,
+            strokes: false,
+        }
+    }
+}
+
 impl Readback {
     pub const ALL: Readback = Readback {
+        image: true,
         gbuffer: true,
         strokes: true,
+    };
+    /// Nothing: the picture stays on the GPU (the viewer draws it from there).
+    pub const NONE: Readback = Readback {
+        image: false,
+        gbuffer: false,
+        strokes: false,
     };
 }
 
 /// The result of one frame.
 pub struct FrameOutput {
+    /// The picture, if [`Readback::image`]; else 0x0.
     pub image: image::RgbaImage,
+    /// The canvas texture the picture was painted into (Rgba8Unorm, COPY_SRC and TEXTURE_BINDING).
+    pub canvas: wgpu::Texture,
     pub layout: FrameLayout,
     pub params: StrokeParams,
     /// The Generate variant that ran (None for the vertex pipeline).
@@ -466,9 +490,13 @@ impl Renderer {
                 args.kept - layout.capacity
             );
         }
-        let pixels = read_texture(&self.gpu, &canvas, wgpu::TextureAspect::All, 4)?;
-        let image = image::RgbaImage::from_raw(s.width, s.height, pixels)
-            .context("canvas readback has the wrong size")?;
+        let image = if readback.image {
+            let pixels = read_texture(&self.gpu, &canvas, wgpu::TextureAspect::All, 4)?;
+            image::RgbaImage::from_raw(s.width, s.height, pixels)
+                .context("canvas readback has the wrong size")?
+        } else {
+            image::RgbaImage::new(0, 0)
+        };
         let gbuffer = if readback.gbuffer {
             Some(self.read_gbuffer(&targets, &gbuffer_pass.variant, s)?)
         } else {
@@ -486,6 +514,7 @@ impl Renderer {
         };
         Ok(FrameOutput {
             image,
+            canvas,
             layout,
             params,
             generate: (!vertex).then_some(generate_pass.variant),
