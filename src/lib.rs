@@ -24,6 +24,7 @@ pub mod scene;
 pub mod scene_file;
 pub mod shaders;
 pub mod types;
+pub mod viewer;
 
 pub use render::{FrameOutput, Readback, Renderer};
 pub use scene::{RenderSettings, Scene};

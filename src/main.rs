@@ -33,6 +33,10 @@ enum Command {
     /// Render one picture to a PNG file.
     #[command(allow_negative_numbers = true)]
     Render(Box<RenderArgs>),
+    /// Open a window: turn the model with the mouse while the strokes follow, change the
+    /// parameters live, see fps and per-pass GPU time; P writes a screenshot.
+    #[command(allow_negative_numbers = true)]
+    View(Box<ViewArgs>),
     /// Benchmark the compute and vertex pipelines: per-pass GPU time over a sweep of stroke counts,
     /// object coverage and resolutions, with the floors and an atomic-append variant; writes
     /// passes.csv, summary.md and frame_time.png.
@@ -67,23 +71,48 @@ struct BenchArgs {
 
 #[derive(Args, Debug)]
 struct RenderArgs {
-    /// Scene file (TOML), or a built-in scene: knot (the default), torus, sphere, plane. The
-    /// options below override it; scenes/knot.toml documents every key and its default.
-    #[arg(long)]
-    scene: Option<String>,
+    #[command(flatten)]
+    scene: SceneArgs,
     /// Print what the frame builds (passes, attachments and formats, buffers and sizes, shader
     /// variants, bytes written per frame) and exit without rendering.
     #[arg(long)]
     explain: bool,
+    /// Output PNG file.
+    #[arg(long, short, default_value = "painterly.png")]
+    out: PathBuf,
+}
+
+#[derive(Args, Debug)]
+struct ViewArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Render this many frames, then exit (for tests and scripts).
+    #[arg(long)]
+    frames: Option<u32>,
+    /// Where a screenshot goes (key P, or the end of --frames); default painterly-view-N.png.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Present without waiting for vertical sync (key V switches it).
+    #[arg(long)]
+    no_vsync: bool,
+    /// With --frames: also write the whole window (picture, panel, overlay) to this PNG.
+    #[arg(long, requires = "frames")]
+    window_screenshot: Option<PathBuf>,
+}
+
+/// The scene and every frame parameter, shared by render, view and animate.
+#[derive(Args, Debug)]
+struct SceneArgs {
+    /// Scene file (TOML), or a built-in scene: knot (the default), torus, sphere, plane. The
+    /// options below override it; scenes/knot.toml documents every key and its default.
+    #[arg(long)]
+    scene: Option<String>,
     /// OBJ model to render instead of the scene's (the camera is fitted to its bounds).
     #[arg(long, conflicts_with = "builtin")]
     model: Option<PathBuf>,
     /// Built-in procedural model instead of the scene's.
     #[arg(long, value_enum)]
     builtin: Option<Builtin>,
-    /// Output PNG file.
-    #[arg(long, short, default_value = "painterly.png")]
-    out: PathBuf,
     /// Image width in pixels [scene default: 1280].
     #[arg(long)]
     width: Option<u32>,
@@ -207,7 +236,7 @@ fn put<T: Clone>(slot: &mut T, value: &Option<T>) {
     }
 }
 
-impl RenderArgs {
+impl SceneArgs {
     /// The scene file (or the default scene) with the command line's options applied.
     fn spec(&self) -> Result<SceneSpec> {
         let mut spec = match &self.scene {
@@ -290,7 +319,7 @@ impl RenderArgs {
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
-    let spec = args.spec()?;
+    let spec = args.scene.spec()?;
     let settings = &spec.settings;
     if !args.explain {
         output_dir(&args.out)?;
@@ -349,6 +378,25 @@ fn render(args: &RenderArgs) -> Result<()> {
         settings.height
     );
     Ok(())
+}
+
+fn view(args: &ViewArgs) -> Result<()> {
+    if args.frames == Some(0) {
+        bail!("--frames must be at least 1");
+    }
+    for path in [&args.screenshot, &args.window_screenshot].into_iter().flatten() {
+        output_dir(path)?;
+    }
+    let spec = args.scene.spec()?;
+    painterly::viewer::run(
+        spec,
+        painterly::viewer::ViewOptions {
+            frames: args.frames,
+            screenshot: args.screenshot.clone(),
+            vsync: !args.no_vsync,
+            window_screenshot: args.window_screenshot.clone(),
+        },
+    )
 }
 
 /// Today's date (UTC) as YYYY-MM-DD, from the system clock.
@@ -448,6 +496,7 @@ fn main() -> ExitCode {
     });
     let result = match &command {
         Command::Render(args) => render(args),
+        Command::View(args) => view(args),
         Command::Bench(args) => bench(args),
     };
     match result {

@@ -23,6 +23,8 @@ pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
 /// Before [`preprocess`]: use [`bench`].
 pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.wgsl");
 pub const BENCH_PAINT: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
+/// The viewer's canvas-to-surface copy.
+pub const BLIT: &str = compose!("blit.wgsl");
 
 /// Every `#if` name the shaders may use; any other is a typo, and [`preprocess`] panics on it.
 pub const KNOWN_DEFINES: &[&str] = &[
@@ -102,6 +104,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("paint", PAINT),
         ("baseline", BASELINE),
         ("bench_paint", BENCH_PAINT),
+        ("blit", BLIT),
     ]
     .iter()
     .map(|(n, s)| (n.to_string(), s.to_string()))

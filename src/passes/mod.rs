@@ -2,6 +2,7 @@
 
 pub mod baseline;
 pub mod bench;
+pub mod blit;
 pub mod compact;
 pub mod gbuffer;
 pub mod generate;

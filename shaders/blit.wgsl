@@ -1,0 +1,36 @@
+// Blit (viewer only, src/passes/blit.rs): the painted canvas onto the window's surface, texel for
+// texel. The canvas holds sRGB-encoded values; `fs_copy` writes them to a non-sRGB surface as they
+// are, `fs_decode` to an sRGB surface as linear values (the surface encodes them again).
+
+@group(0) @binding(0) var canvas: texture_2d<f32>;
+
+struct BlitOut {
+    @builtin(position) clip: vec4<f32>,
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) i: u32) -> BlitOut {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    var out: BlitOut;
+    out.clip = vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    return out;
+}
+
+fn texel(clip: vec4<f32>) -> vec4<f32> {
+    let size = textureDimensions(canvas);
+    let p = min(vec2<u32>(clip.xy), size - vec2<u32>(1u));
+    return textureLoad(canvas, p, 0);
+}
+
+@fragment
+fn fs_copy(in: BlitOut) -> @location(0) vec4<f32> {
+    return texel(in.clip);
+}
+
+@fragment
+fn fs_decode(in: BlitOut) -> @location(0) vec4<f32> {
+    let c = texel(in.clip).rgb;
+    let lo = c / 12.92;
+    let hi = pow((c + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
+    return vec4<f32>(select(hi, lo, c <= vec3<f32>(0.04045)), 1.0);
+}
