@@ -11,10 +11,10 @@ use painterly::brush::BrushKind;
 use painterly::effects::{ColorSampling, DirectionSampling, DirectionSource, Effect, Precision};
 use painterly::gpu::Gpu;
 use painterly::mesh::shapes::Builtin;
+use painterly::output::{output_dir, write_png};
 use painterly::plan::Plan;
 use painterly::scene::Pipeline;
 use painterly::scene_file::{ModelSource, SceneSpec};
-use painterly::output::{output_dir, write_png};
 use painterly::{Readback, Renderer};
 
 /// A painterly renderer: Gooch warm-cool shading repainted by brush strokes that a compute
@@ -98,6 +98,15 @@ struct ViewArgs {
     /// With --frames: also write the whole window (picture, panel, overlay) to this PNG.
     #[arg(long, requires = "frames")]
     window_screenshot: Option<PathBuf>,
+    /// Testing: window sizes to request after frames 1, 2, ... ("WxH,WxH").
+    #[arg(long, hide = true, value_delimiter = ',', value_parser = parse_size)]
+    test_resizes: Vec<(u32, u32)>,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    s.split_once('x')
+        .and_then(|(w, h)| Some((w.trim().parse().ok()?, h.trim().parse().ok()?)))
+        .ok_or_else(|| format!("'{s}' is not a size like 640x360"))
 }
 
 /// The scene and every frame parameter, shared by render, view and animate.
@@ -384,7 +393,10 @@ fn view(args: &ViewArgs) -> Result<()> {
     if args.frames == Some(0) {
         bail!("--frames must be at least 1");
     }
-    for path in [&args.screenshot, &args.window_screenshot].into_iter().flatten() {
+    for path in [&args.screenshot, &args.window_screenshot]
+        .into_iter()
+        .flatten()
+    {
         output_dir(path)?;
     }
     let spec = args.scene.spec()?;
@@ -395,6 +407,7 @@ fn view(args: &ViewArgs) -> Result<()> {
             screenshot: args.screenshot.clone(),
             vsync: !args.no_vsync,
             window_screenshot: args.window_screenshot.clone(),
+            resizes: args.test_resizes.clone(),
         },
     )
 }

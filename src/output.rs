@@ -47,4 +47,3 @@ pub fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
     }
     result
 }
-

@@ -41,6 +41,9 @@ pub struct ViewOptions {
     pub vsync: bool,
     /// At the end of `frames`, also write the whole window (picture, panel and overlay) here.
     pub window_screenshot: Option<PathBuf>,
+    /// Window sizes to request, one per frame from the first (for the resize test; 0x0 is
+    /// what a minimised window reports).
+    pub resizes: Vec<(u32, u32)>,
 }
 
 /// Opens the window and runs until it is closed (or `frames` are done).
@@ -63,6 +66,7 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
         cursor: None,
         modifiers: ModifiersState::empty(),
         frames: 0,
+        ticks: 0,
         fps: 0.0,
         last_frame: None,
         timings: None,
@@ -72,7 +76,9 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
         panel: true,
         result: Ok(()),
     };
-    event_loop.run_app(&mut app).context("the window's event loop failed")?;
+    event_loop
+        .run_app(&mut app)
+        .context("the window's event loop failed")?;
     app.result
 }
 
@@ -101,7 +107,9 @@ struct App {
     drag: Option<MouseButton>,
     cursor: Option<PhysicalPosition<f64>>,
     modifiers: ModifiersState,
+    /// Frames drawn, and redraws asked for (drawn or not).
     frames: u32,
+    ticks: u32,
     fps: f64,
     last_frame: Option<Instant>,
     timings: Option<Timings>,
@@ -128,9 +136,10 @@ impl App {
                 .create_window(attributes)
                 .context("cannot create a window")?,
         );
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
-            Box::new(event_loop.owned_display_handle()),
-        ));
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
         let surface = instance
             .create_surface(window.clone())
             .context("cannot draw into the window (no surface)")?;
@@ -210,6 +219,11 @@ impl App {
         let Some(gfx) = self.gfx.as_ref() else {
             return Ok(());
         };
+        // Scripted resizes advance on every redraw, drawn or not (a minimised window draws none).
+        self.ticks += 1;
+        if let Some(&(w, h)) = self.options.resizes.get(self.ticks as usize - 1) {
+            let _ = gfx.window.request_inner_size(PhysicalSize::new(w, h));
+        }
         let size = gfx.window.inner_size();
         if size.width == 0 || size.height == 0 {
             // Minimised: nothing to draw into.
@@ -236,7 +250,8 @@ impl App {
         self.last_frame = Some(now);
 
         let surface_texture = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
                 return Ok(());
@@ -254,7 +269,8 @@ impl App {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.viewer"),
         });
-        gfx.blit.encode(device, &mut encoder, &frame.canvas, &target);
+        gfx.blit
+            .encode(device, &mut encoder, &frame.canvas, &target);
 
         // The panel and the overlay.
         let input = gfx.egui_state.take_egui_input(&gfx.window);
@@ -379,8 +395,8 @@ impl App {
             .unwrap_or_else(|| PathBuf::from(format!("painterly-view-{:05}.png", self.frames)));
         let (w, h) = (canvas.width(), canvas.height());
         let pixels = read_texture(&gfx.renderer.gpu, canvas, wgpu::TextureAspect::All, 4)?;
-        let image =
-            image::RgbaImage::from_raw(w, h, pixels).context("screenshot readback has the wrong size")?;
+        let image = image::RgbaImage::from_raw(w, h, pixels)
+            .context("screenshot readback has the wrong size")?;
         crate::output::write_png(&image, &path)?;
         self.status = format!("wrote {}", path.display());
         println!("wrote {} ({w}x{h})", path.display());
@@ -395,7 +411,8 @@ impl App {
 
     fn zoom(&mut self, factor: f32) {
         let c = &mut self.scene.camera;
-        c.distance = (c.distance * factor).clamp(self.home.radius * 0.05, self.home.distance * 20.0);
+        c.distance =
+            (c.distance * factor).clamp(self.home.radius * 0.05, self.home.distance * 20.0);
     }
 
     /// Moves the target in the view plane by a share of the distance.
@@ -552,8 +569,16 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             });
         ui.separator();
         ui.label("Pipeline");
-        ui.radio_value(&mut st.pipeline, Pipeline::Compute, "compute (GPU-generated)");
-        ui.radio_value(&mut st.pipeline, Pipeline::Vertex, "vertex (the seed's grid)");
+        ui.radio_value(
+            &mut st.pipeline,
+            Pipeline::Compute,
+            "compute (GPU-generated)",
+        );
+        ui.radio_value(
+            &mut st.pipeline,
+            Pipeline::Vertex,
+            "vertex (the seed's grid)",
+        );
         ui.separator();
         ui.checkbox(&mut s.vsync, "vsync");
         ui.horizontal(|ui| {
