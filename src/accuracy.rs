@@ -381,7 +381,7 @@ fn measure(
 
         let g = frame.gbuffer.as_ref().context("G-buffer readback")?;
         let strokes = frame.strokes.as_ref().context("stroke readback")?;
-        let u = Renderer::frame_uniforms(scene, s);
+        let u = Renderer::frame_uniforms(&scene.camera, s);
         let vp = Mat4::from_cols_array_2d(&u.view_proj);
         let inv = vp.inverse();
         let viewport = (s.width as f32, s.height as f32);

@@ -6,9 +6,11 @@
 //! indirect draw paints them over the underpainting. `docs/ARCHITECTURE.md` has the data flow.
 
 pub mod accuracy;
+pub mod animate;
 pub mod bench;
 pub mod brush;
 pub mod camera;
+pub mod coherence;
 pub mod cpu;
 pub mod effect_cost;
 pub mod effects;

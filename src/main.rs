@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
 
@@ -37,6 +37,10 @@ enum Command {
     /// parameters live, see fps and per-pass GPU time; P writes a screenshot.
     #[command(allow_negative_numbers = true)]
     View(Box<ViewArgs>),
+    /// Render a turntable sequence, one PNG per frame, and optionally measure its temporal
+    /// coherence. Any split of a frame range across processes writes the same bytes per frame.
+    #[command(allow_negative_numbers = true)]
+    Animate(Box<AnimateArgs>),
     /// Benchmark the compute and vertex pipelines: per-pass GPU time over a sweep of stroke counts,
     /// object coverage and resolutions, with the floors and an atomic-append variant; writes
     /// passes.csv, summary.md and frame_time.png.
@@ -107,6 +111,41 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     s.split_once('x')
         .and_then(|(w, h)| Some((w.trim().parse().ok()?, h.trim().parse().ok()?)))
         .ok_or_else(|| format!("'{s}' is not a size like 640x360"))
+}
+
+#[derive(Args, Debug)]
+struct AnimateArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Frames to render, START..END (END excluded), e.g. 0..120 [the scene's 0..frames]. A
+    /// frame's bytes do not depend on which other frames a process renders.
+    #[arg(long, value_parser = parse_range)]
+    frames: Option<std::ops::Range<u32>>,
+    /// Folder for the frames (frame-00000.png, ...); made if missing.
+    #[arg(long, short)]
+    out: PathBuf,
+    /// Turntable step: camera yaw per frame in degrees [3].
+    #[arg(long, allow_hyphen_values = true)]
+    step: Option<f32>,
+    /// Also measure the temporal coherence of consecutive frames (motion-compensated pixel
+    /// difference, stroke persistence); prints a table and writes coherence.csv in --out.
+    #[arg(long)]
+    coherence: bool,
+}
+
+fn parse_range(s: &str) -> Result<std::ops::Range<u32>, String> {
+    let bad = || format!("'{s}' is not a frame range like 0..120 (start included, end excluded)");
+    let (a, b) = s.split_once("..").ok_or_else(bad)?;
+    let (a, b): (u32, u32) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if b <= a {
+        return Err(format!(
+            "the frame range {s} is empty: END must be greater than START"
+        ));
+    }
+    Ok(a..b)
 }
 
 /// The scene and every frame parameter, shared by render, view and animate.
@@ -412,6 +451,92 @@ fn view(args: &ViewArgs) -> Result<()> {
     )
 }
 
+fn animate(args: &AnimateArgs) -> Result<()> {
+    use painterly::animate::{Sequence, frame_name, prepare_dir};
+    let mut spec = args.scene.spec()?;
+    if let Some(step) = args.step {
+        spec.animation.degrees_per_frame = step;
+        spec.check()?;
+    }
+    let range = args.frames.clone().unwrap_or(0..spec.animation.frames);
+    let dir = prepare_dir(&args.out)?;
+    let mut seq = Sequence::new(&spec)?;
+    let renderer = Renderer::new(Gpu::new()?);
+    println!("adapter: {}", renderer.gpu.describe());
+    println!(
+        "{}: frames {}..{} at {} degrees per frame into {}",
+        seq.name,
+        range.start,
+        range.end,
+        seq.degrees_per_frame,
+        dir.display()
+    );
+    let bar = indicatif::ProgressBar::new(u64::from(range.end - range.start));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames, {elapsed} elapsed, {eta} left",
+        )
+        .expect("a valid template"),
+    );
+    let readback = if args.coherence {
+        Readback::ALL
+    } else {
+        Readback::default()
+    };
+    let mut previous: Option<(u32, painterly::coherence::FrameData)> = None;
+    let mut rows = Vec::new();
+    for n in range.clone() {
+        let frame = seq.render(&renderer, n, readback)?;
+        write_png(&frame.image, &dir.join(frame_name(n)))?;
+        if args.coherence {
+            let data = seq.frame_data(n, frame)?;
+            if let Some((m, prev)) = &previous {
+                rows.push((*m, n, painterly::coherence::between(prev, &data)));
+            }
+            previous = Some((n, data));
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    println!(
+        "wrote {} frames: {} .. {}",
+        range.end - range.start,
+        dir.join(frame_name(range.start)).display(),
+        frame_name(range.end - 1)
+    );
+    if args.coherence {
+        let mut csv =
+            String::from("from,to,degrees,difference_8bit,pixels,persistence_pct,strokes\n");
+        println!(
+            "\n| frames | motion-compensated difference (8-bit levels) | stroke persistence |"
+        );
+        println!("|---|---:|---:|");
+        for (a, b, c) in &rows {
+            println!(
+                "| {a} -> {b} | {:.2} over {} px | {:.1} % of {} |",
+                c.difference, c.pixels, c.persistence_pct, c.strokes
+            );
+            csv.push_str(&format!(
+                "{a},{b},{},{:.4},{},{:.3},{}\n",
+                seq.degrees_per_frame, c.difference, c.pixels, c.persistence_pct, c.strokes
+            ));
+        }
+        if !rows.is_empty() {
+            let k = rows.len() as f64;
+            let mean_d = rows.iter().map(|r| r.2.difference).sum::<f64>() / k;
+            let mean_p = rows.iter().map(|r| r.2.persistence_pct).sum::<f64>() / k;
+            println!(
+                "| mean of {} pairs | {mean_d:.2} | {mean_p:.1} % |",
+                rows.len()
+            );
+        }
+        let path = dir.join("coherence.csv");
+        std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 /// Today's date (UTC) as YYYY-MM-DD, from the system clock.
 fn today() -> String {
     let secs = std::time::SystemTime::now()
@@ -510,6 +635,7 @@ fn main() -> ExitCode {
     let result = match &command {
         Command::Render(args) => render(args),
         Command::View(args) => view(args),
+        Command::Animate(args) => animate(args),
         Command::Bench(args) => bench(args),
     };
     match result {

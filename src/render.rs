@@ -168,8 +168,7 @@ impl Renderer {
     }
 
     /// The frame uniform of the G-buffer and paint passes.
-    pub fn frame_uniforms(scene: &Scene, s: &RenderSettings) -> FrameUniforms {
-        let cam = &scene.camera;
+    pub fn frame_uniforms(cam: &crate::camera::OrbitCamera, s: &RenderSettings) -> FrameUniforms {
         let view = cam.view();
         let proj = cam.projection(s.width as f32 / s.height as f32);
         let light = s.light_dir.try_normalize().unwrap_or(glam::Vec3::Z);
@@ -250,7 +249,7 @@ impl Renderer {
         );
         let frame = init(
             "painterly.frame",
-            bytemuck::bytes_of(&Self::frame_uniforms(scene, s)),
+            bytemuck::bytes_of(&Self::frame_uniforms(&scene.camera, s)),
             wgpu::BufferUsages::UNIFORM,
         );
         let params =

@@ -58,12 +58,31 @@ impl Default for CameraSpec {
     }
 }
 
+/// A sequence: a turntable around the vertical axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnimationSpec {
+    /// Camera yaw added per frame, degrees.
+    pub degrees_per_frame: f32,
+    /// Frames of the whole sequence (`animate` renders 0..frames unless told a range).
+    pub frames: u32,
+}
+
+impl Default for AnimationSpec {
+    fn default() -> Self {
+        Self {
+            degrees_per_frame: 3.0,
+            frames: 120,
+        }
+    }
+}
+
 /// A resolved scene: what to load, how to look at it, and every frame parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneSpec {
     pub model: ModelSource,
     pub camera: CameraSpec,
     pub settings: RenderSettings,
+    pub animation: AnimationSpec,
 }
 
 // The file's shape. Every field optional: a file says only what differs from the defaults.
@@ -79,6 +98,14 @@ struct FileDoc {
     strokes: Option<StrokesTable>,
     effects: Option<Effects>,
     accuracy: Option<Accuracy>,
+    animation: Option<AnimationTable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnimationTable {
+    degrees_per_frame: Option<f32>,
+    frames: Option<u32>,
 }
 
 #[derive(Deserialize)]
@@ -196,6 +223,7 @@ impl SceneSpec {
             model: ModelSource::Builtin(Builtin::Knot),
             camera: CameraSpec::default(),
             settings: RenderSettings::default(),
+            animation: AnimationSpec::default(),
         };
         if let Some(m) = doc.model {
             spec.model = match (m.builtin, m.file) {
@@ -265,6 +293,11 @@ impl SceneSpec {
             }
             set(&mut s.pipeline, t.pipeline);
         }
+        if let Some(a) = doc.animation {
+            set(&mut spec.animation.degrees_per_frame, a.degrees_per_frame);
+            set(&mut spec.animation.frames, a.frames);
+        }
+        let s = &mut spec.settings;
         set(&mut s.effects, doc.effects);
         set(&mut s.accuracy, doc.accuracy);
         spec.check()
@@ -296,6 +329,15 @@ impl SceneSpec {
             && !t.is_finite()
         {
             bail!("camera.target must be three finite numbers (got {t})");
+        }
+        finite_in(
+            "animation.degrees_per_frame (--step)",
+            self.animation.degrees_per_frame,
+            -360.0,
+            360.0,
+        )?;
+        if self.animation.frames == 0 {
+            bail!("animation.frames must be at least 1");
         }
         Ok(())
     }

@@ -1,0 +1,137 @@
+//! `painterly animate`: a sequence is written frame by frame, a frame's bytes do not depend on
+//! which range a process renders, and the coherence metrics give their known answers on a still
+//! camera (100 % persistence, no difference) and a moving one (less).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn painterly(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn ok(out: &Output) -> String {
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{text}");
+    text
+}
+
+const SMALL: [&str; 6] = ["--scene", "torus", "--width", "200", "--height", "150"];
+
+#[test]
+fn a_frame_rendered_alone_is_the_same_bytes_as_in_the_sequence() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args = vec!["animate", "--frames", "0..3", "--step", "2", "--out", "seq"];
+    args.extend(SMALL);
+    ok(&painterly(dir.path(), &args));
+    let names: Vec<String> = (0..3).map(|n| format!("seq/frame-{n:05}.png")).collect();
+    for n in &names {
+        let img = image::open(dir.path().join(n)).unwrap();
+        assert_eq!((img.width(), img.height()), (200, 150), "{n}");
+    }
+    let mut alone = vec![
+        "animate", "--frames", "1..2", "--step", "2", "--out", "alone",
+    ];
+    alone.extend(SMALL);
+    ok(&painterly(dir.path(), &alone));
+    let a = std::fs::read(dir.path().join("seq/frame-00001.png")).unwrap();
+    let b = std::fs::read(dir.path().join("alone/frame-00001.png")).unwrap();
+    assert_eq!(a, b, "frame 1 alone differs from frame 1 of the sequence");
+    assert!(!dir.path().join("alone/frame-00000.png").exists());
+    // And the frames differ from each other: the camera turned.
+    let c = std::fs::read(dir.path().join("seq/frame-00002.png")).unwrap();
+    assert_ne!(a, c);
+}
+
+fn coherence_rows(dir: &Path) -> Vec<(f64, f64)> {
+    let csv = std::fs::read_to_string(dir.join("coherence.csv")).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[3].parse().unwrap(), f[5].parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn a_still_camera_is_perfectly_coherent_and_a_turntable_is_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut still = vec![
+        "animate",
+        "--frames",
+        "0..3",
+        "--step",
+        "0",
+        "--coherence",
+        "--out",
+        "still",
+    ];
+    still.extend(SMALL);
+    let text = ok(&painterly(dir.path(), &still));
+    assert!(text.contains("stroke persistence"), "{text}");
+    let rows = coherence_rows(&dir.path().join("still"));
+    assert_eq!(rows.len(), 2);
+    for (difference, persistence) in rows {
+        assert_eq!(difference, 0.0);
+        assert_eq!(persistence, 100.0);
+    }
+    // The screen-space grid on a 3-degree turntable (at 200x150 a surface point moves a few
+    // pixels): strokes stay on the screen while the surface moves under them (the shower
+    // door), so few persist and the picture changes.
+    let mut turn = vec![
+        "animate",
+        "--frames",
+        "0..3",
+        "--step",
+        "3",
+        "--coherence",
+        "--out",
+        "turn",
+    ];
+    turn.extend(SMALL);
+    ok(&painterly(dir.path(), &turn));
+    for (difference, persistence) in coherence_rows(&dir.path().join("turn")) {
+        assert!(difference > 0.5, "{difference}");
+        assert!(persistence < 50.0, "{persistence}");
+    }
+}
+
+#[test]
+fn bad_ranges_and_outputs_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("file"), b"x").unwrap();
+    for (args, expected) in [
+        (
+            &["animate", "--frames", "5..2", "--out", "o"][..],
+            "is empty",
+        ),
+        (
+            &["animate", "--frames", "a..b", "--out", "o"],
+            "not a frame range",
+        ),
+        (
+            &["animate", "--frames", "0..2", "--out", "file"],
+            "cannot create the output folder",
+        ),
+        (
+            &[
+                "animate", "--frames", "0..2", "--step", "1000", "--out", "o",
+            ],
+            "animation.degrees_per_frame (--step)",
+        ),
+    ] {
+        let out = painterly(dir.path(), args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
