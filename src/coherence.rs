@@ -117,24 +117,62 @@ pub fn warped_difference(
     mask: &[bool],
     warp: impl Fn(u32, u32) -> Option<[f32; 2]>,
 ) -> (f64, usize) {
-    let (mut sum, mut n) = (0.0f64, 0usize);
-    for (x, y, p) in later.enumerate_pixels() {
+    let (sum, n) = per_pixel(earlier, later, mask, warp)
+        .filter_map(|(_, _, d)| d)
+        .fold((0.0f64, 0usize), |(s, n), d| (s + d as f64, n + 1));
+    (if n == 0 { 0.0 } else { sum / n as f64 }, n)
+}
+
+/// The per-pixel difference of [`warped_difference`]: None off the mask or where not visible.
+fn per_pixel<'a>(
+    earlier: &'a image::RgbaImage,
+    later: &'a image::RgbaImage,
+    mask: &'a [bool],
+    warp: impl Fn(u32, u32) -> Option<[f32; 2]> + 'a,
+) -> impl Iterator<Item = (u32, u32, Option<f32>)> + 'a {
+    later.enumerate_pixels().map(move |(x, y, p)| {
         if !mask[(y * later.width() + x) as usize] {
+            return (x, y, None);
+        }
+        let d = warp(x, y).map(|[ex, ey]| {
+            let e = bilinear(earlier, ex, ey);
+            (0..3).map(|k| (p.0[k] as f32 - e[k]).abs()).sum::<f32>() / 3.0
+        });
+        (x, y, d)
+    })
+}
+
+/// The motion-compensated difference between two frames as a picture: black where equal,
+/// brighter with the difference (x16), blue where the later frame's surface was not visible in
+/// the earlier one, the background white.
+pub fn difference_map(a: &FrameData, b: &FrameData) -> image::RgbaImage {
+    let mut out =
+        image::RgbaImage::from_pixel(b.width, b.height, image::Rgba([255, 255, 255, 255]));
+    let warp = |x: u32, y: u32| {
+        let p = b.surface_point(x as f32 + 0.5, y as f32 + 0.5)?;
+        a.visible_at(p)
+    };
+    for (x, y, d) in per_pixel(&a.image, &b.image, &b.object, warp) {
+        let i = (y * b.width + x) as usize;
+        if !b.object[i] {
             continue;
         }
-        if let Some([ex, ey]) = warp(x, y) {
-            let e = bilinear(earlier, ex, ey);
-            let d: f32 = (0..3).map(|k| (p.0[k] as f32 - e[k]).abs()).sum::<f32>() / 3.0;
-            sum += d as f64;
-            n += 1;
-        }
+        let c = match d {
+            Some(d) => {
+                let v = (d * 16.0).min(255.0) as u8;
+                [v, v, v, 255]
+            }
+            None => [40, 80, 200, 255],
+        };
+        out.put_pixel(x, y, image::Rgba(c));
     }
-    (if n == 0 { 0.0 } else { sum / n as f64 }, n)
+    out
 }
 
 /// Share (%) of `earlier` strokes that `later` keeps: the same id within `tolerance` pixels of
 /// where `carry` moves the stroke's centre (None: the surface point left the view or was hidden,
-/// the stroke is not counted). Returns the share and the number of strokes counted.
+/// the stroke is not counted). Returns the share and the number of strokes counted; with none
+/// counted (no strokes read back, as for the vertex pipeline), the share is NaN.
 pub fn persistence(
     earlier: &[Stroke],
     later: &[Stroke],
@@ -156,7 +194,7 @@ pub fn persistence(
     }
     (
         if n == 0 {
-            100.0
+            f64::NAN
         } else {
             100.0 * kept as f64 / n as f64
         },

@@ -491,6 +491,10 @@ fn animate(args: &AnimateArgs) -> Result<()> {
         if args.coherence {
             let data = seq.frame_data(n, frame)?;
             if let Some((m, prev)) = &previous {
+                if rows.is_empty() {
+                    let map = painterly::coherence::difference_map(prev, &data);
+                    write_png(&map, &dir.join(format!("coherence-{m:05}-{n:05}.png")))?;
+                }
                 rows.push((*m, n, painterly::coherence::between(prev, &data)));
             }
             previous = Some((n, data));
@@ -512,9 +516,14 @@ fn animate(args: &AnimateArgs) -> Result<()> {
         );
         println!("|---|---:|---:|");
         for (a, b, c) in &rows {
+            let persistence = if c.strokes == 0 {
+                "n/a (no strokes read back)".to_string()
+            } else {
+                format!("{:.1} % of {}", c.persistence_pct, c.strokes)
+            };
             println!(
-                "| {a} -> {b} | {:.2} over {} px | {:.1} % of {} |",
-                c.difference, c.pixels, c.persistence_pct, c.strokes
+                "| {a} -> {b} | {:.2} over {} px | {persistence} |",
+                c.difference, c.pixels
             );
             csv.push_str(&format!(
                 "{a},{b},{},{:.4},{},{:.3},{}\n",
@@ -525,9 +534,16 @@ fn animate(args: &AnimateArgs) -> Result<()> {
             let k = rows.len() as f64;
             let mean_d = rows.iter().map(|r| r.2.difference).sum::<f64>() / k;
             let mean_p = rows.iter().map(|r| r.2.persistence_pct).sum::<f64>() / k;
+            let mean_p = if mean_p.is_nan() {
+                "n/a".to_string()
+            } else {
+                format!("{mean_p:.1} %")
+            };
+            println!("| mean of {} pairs | {mean_d:.2} | {mean_p} |", rows.len());
             println!(
-                "| mean of {} pairs | {mean_d:.2} | {mean_p:.1} % |",
-                rows.len()
+                "wrote {} (the first pair's difference, x16; blue: newly visible surface)",
+                dir.join(format!("coherence-{:05}-{:05}.png", rows[0].0, rows[0].1))
+                    .display()
             );
         }
         let path = dir.join("coherence.csv");
