@@ -10,9 +10,8 @@ struct BlitOut {
 
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> BlitOut {
-    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
     var out: BlitOut;
-    out.clip = vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    out.clip = fullscreen_triangle(i);
     return out;
 }
 

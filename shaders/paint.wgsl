@@ -11,12 +11,10 @@ struct UnderOut {
     @builtin(position) clip: vec4<f32>,
 }
 
-// A triangle that covers the viewport.
 @vertex
 fn underpaint_vs(@builtin(vertex_index) i: u32) -> UnderOut {
-    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
     var out: UnderOut;
-    out.clip = vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    out.clip = fullscreen_triangle(i);
     return out;
 }
 

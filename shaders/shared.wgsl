@@ -88,3 +88,9 @@ fn signed_float(h: u32) -> f32 {
 fn pixel_to_clip(px: vec2<f32>, viewport: vec2<f32>) -> vec4<f32> {
     return vec4<f32>(px.x * 2.0 / viewport.x - 1.0, 1.0 - px.y * 2.0 / viewport.y, 0.0, 1.0);
 }
+
+// Clip position of vertex `i` (0, 1, 2) of a triangle that covers the viewport.
+fn fullscreen_triangle(i: u32) -> vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}

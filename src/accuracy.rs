@@ -116,6 +116,22 @@ impl Row {
         }
     }
 
+    /// The measured numbers in the CSV's column order (frame_ms .. delta_e2000).
+    pub fn numbers(&self) -> [f64; 10] {
+        [
+            self.frame_ms,
+            self.knob_ms(),
+            self.orientation.mean_deg,
+            self.orientation.p95_deg,
+            self.trusted_pct,
+            self.orientation_trusted.mean_deg,
+            self.orientation_trusted.p95_deg,
+            self.coverage.gaps_pct,
+            self.coverage.spill_pct,
+            self.delta_e,
+        ]
+    }
+
     /// The error the knob is judged by.
     pub fn primary_error(&self) -> f64 {
         if self.knob.starts_with("direction") {
@@ -343,41 +359,23 @@ fn measure(
             },
         )
         .collect();
-    let mut times: Vec<Vec<Vec<(&'static str, f64)>>> = vec![Vec::new(); unique.len()];
-    for round in 0..=frames {
-        for (i, &u) in unique.iter().enumerate() {
-            let (scene, case) = &scenes[u];
-            let frame = renderer.render(scene, &case.settings, Readback::NONE)?;
-            if round > 0 {
-                match frame.timings {
-                    crate::gpu::Timings::Gpu(p) => times[i].push(p),
-                    crate::gpu::Timings::Wall(ms) => times[i].push(vec![("frame", ms)]),
-                }
-            }
-        }
+    let refs: Vec<(&Scene, &RenderSettings)> = unique
+        .iter()
+        .map(|&u| (&scenes[u].0, &scenes[u].1.settings))
+        .collect();
+    let times = crate::bench::timed_rounds(renderer, &refs, frames, |round| {
         progress(format!(
             "accuracy: round {round} of {frames} timed ({} distinct frames)",
             unique.len()
-        ));
-    }
+        ))
+    })?;
     let mut rows = Vec::new();
     for ((scene, case), &i) in scenes.iter().zip(&slot) {
         let s = &case.settings;
         let frame = renderer.render(scene, s, Readback::ALL)?;
-        let names: Vec<&'static str> = times[i][0].iter().map(|(n, _)| *n).collect();
-        let passes: Vec<(&'static str, f64)> = names
-            .iter()
-            .enumerate()
-            .map(|(k, n)| {
-                let mut v: Vec<f64> = times[i].iter().map(|t| t[k].1).collect();
-                (*n, crate::bench::median(&mut v))
-            })
-            .collect();
-        let mut totals: Vec<f64> = times[i]
-            .iter()
-            .map(|t| t.iter().map(|(_, ms)| ms).sum())
-            .collect();
-        let frame_ms = crate::bench::median(&mut totals);
+        let passes = crate::bench::pass_medians(&times[i]);
+        // The sum of the per-pass medians, so that the columns add up.
+        let frame_ms = passes.iter().map(|(_, ms)| ms).sum();
 
         let g = frame.gbuffer.as_ref().context("G-buffer readback")?;
         let strokes = frame.strokes.as_ref().context("stroke readback")?;
@@ -687,22 +685,14 @@ pub fn write_outputs(
         "date,adapter,knob,option,strokes,frame_ms,knob_ms,orientation_mean_deg,orientation_p95_deg,trusted_pct,trusted_mean_deg,trusted_p95_deg,gaps_pct,spill_pct,delta_e2000\n",
     );
     for r in rows {
+        let numbers: Vec<String> = r.numbers().iter().map(|v| format!("{v:.4}")).collect();
         let _ = writeln!(
             csv,
-            "{date},\"{adapter}\",{},\"{}\",{},{:.4},{:.4},{:.4},{:.4},{:.2},{:.4},{:.4},{:.3},{:.3},{:.4}",
+            "{date},\"{adapter}\",{},\"{}\",{},{}",
             r.knob,
             r.option,
             r.strokes,
-            r.frame_ms,
-            r.knob_ms(),
-            r.orientation.mean_deg,
-            r.orientation.p95_deg,
-            r.trusted_pct,
-            r.orientation_trusted.mean_deg,
-            r.orientation_trusted.p95_deg,
-            r.coverage.gaps_pct,
-            r.coverage.spill_pct,
-            r.delta_e
+            numbers.join(",")
         );
     }
     let csv_path = dir.join("accuracy.csv");

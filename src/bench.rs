@@ -97,6 +97,46 @@ impl Row {
     }
 }
 
+/// The per-pass timings of one frame.
+pub(crate) type PassTimes = Vec<(&'static str, f64)>;
+
+/// Renders every `(scene, settings)` once per round, `frames` rounds after a warm-up round,
+/// interleaved so that drift on the machine hits all alike; returns each one's timed frames.
+pub(crate) fn timed_rounds(
+    renderer: &Renderer,
+    cases: &[(&Scene, &RenderSettings)],
+    frames: usize,
+    mut progress: impl FnMut(usize),
+) -> Result<Vec<Vec<PassTimes>>> {
+    let mut times = vec![Vec::new(); cases.len()];
+    for round in 0..=frames {
+        for (i, (scene, s)) in cases.iter().enumerate() {
+            let frame = renderer.render(scene, s, Readback::NONE)?;
+            if round > 0 {
+                times[i].push(match frame.timings {
+                    crate::gpu::Timings::Gpu(p) => p,
+                    crate::gpu::Timings::Wall(ms) => vec![("frame", ms)],
+                });
+            }
+        }
+        progress(round);
+    }
+    Ok(times)
+}
+
+/// The median of each pass over timed frames (all frames time the same passes).
+pub(crate) fn pass_medians(frames: &[PassTimes]) -> PassTimes {
+    let names: Vec<&'static str> = frames[0].iter().map(|(n, _)| *n).collect();
+    names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| {
+            let mut v: Vec<f64> = frames.iter().map(|t| t[k].1).collect();
+            (*n, median(&mut v))
+        })
+        .collect()
+}
+
 pub(crate) fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();

@@ -35,13 +35,7 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
         Ok(())
     };
     push("all on".into(), &|_| {})?;
-    for e in [
-        Effect::TangentAlign,
-        Effect::DepthScale,
-        Effect::ColorVariance,
-        Effect::Highlight,
-        Effect::Underpainting,
-    ] {
+    for e in Effect::ALL {
         push(format!("{e:?} off"), &|s| s.effects.set(e, false))?;
     }
     // The baseline again, as its own row: its difference from the first is the noise floor.
@@ -50,13 +44,7 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
         s.effects.direction = DirectionSource::Image
     })?;
     push("all off".into(), &|s| {
-        for e in [
-            Effect::TangentAlign,
-            Effect::DepthScale,
-            Effect::ColorVariance,
-            Effect::Highlight,
-            Effect::Underpainting,
-        ] {
+        for e in Effect::ALL {
             s.effects.set(e, false);
         }
     })?;
@@ -70,44 +58,28 @@ pub fn run(
     mut progress: impl FnMut(String),
 ) -> Result<Vec<Row>> {
     let cases = cases(quick)?;
-    let mut times: Vec<Vec<Vec<(&'static str, f64)>>> = vec![Vec::new(); cases.len()];
-    let mut strokes = vec![0; cases.len()];
-    for round in 0..=frames {
-        for (i, (_, scene, s)) in cases.iter().enumerate() {
-            let f = renderer.render(scene, s, Readback::NONE)?;
-            strokes[i] = f.args.instance_count;
-            if round > 0 {
-                times[i].push(match f.timings {
-                    crate::gpu::Timings::Gpu(p) => p,
-                    crate::gpu::Timings::Wall(ms) => vec![("frame", ms)],
-                });
-            }
-        }
-        progress(format!("effects: round {round} of {frames}"));
-    }
-    Ok(cases
+    let refs: Vec<(&Scene, &crate::RenderSettings)> =
+        cases.iter().map(|(_, c, s)| (c, s)).collect();
+    let times = crate::bench::timed_rounds(renderer, &refs, frames, |round| {
+        progress(format!("effects: round {round} of {frames}"))
+    })?;
+    cases
         .iter()
-        .enumerate()
-        .map(|(i, (label, _, _))| {
-            let names: Vec<&'static str> = times[i][0].iter().map(|(n, _)| *n).collect();
-            let passes = names
-                .iter()
-                .enumerate()
-                .map(|(k, n)| {
-                    let mut v: Vec<f64> = times[i].iter().map(|t| t[k].1).collect();
-                    (*n, crate::bench::median(&mut v))
-                })
-                .collect();
-            let passes: Vec<(&'static str, f64)> = passes;
-            Row {
+        .zip(&times)
+        .map(|((label, scene, s), t)| {
+            let passes = crate::bench::pass_medians(t);
+            Ok(Row {
                 label: label.clone(),
                 // The sum of the per-pass medians, so that the columns add up.
                 frame_ms: passes.iter().map(|(_, ms)| ms).sum(),
                 passes,
-                strokes: strokes[i],
-            }
+                strokes: renderer
+                    .render(scene, s, Readback::NONE)?
+                    .args
+                    .instance_count,
+            })
         })
-        .collect())
+        .collect()
 }
 
 pub fn table(rows: &[Row]) -> String {

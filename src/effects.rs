@@ -71,6 +71,16 @@ pub enum Effect {
     Underpainting,
 }
 
+impl Effect {
+    pub const ALL: [Effect; 5] = [
+        Effect::TangentAlign,
+        Effect::DepthScale,
+        Effect::ColorVariance,
+        Effect::Highlight,
+        Effect::Underpainting,
+    ];
+}
+
 impl Effects {
     pub fn set(&mut self, effect: Effect, on: bool) {
         match effect {

@@ -24,7 +24,7 @@ pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
 pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.wgsl");
 pub const BENCH_PAINT: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 /// The viewer's canvas-to-surface copy.
-pub const BLIT: &str = compose!("blit.wgsl");
+pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
 
 /// Every `#if` name the shaders may use; any other is a typo, and [`preprocess`] panics on it.
 pub const KNOWN_DEFINES: &[&str] = &[
