@@ -87,6 +87,8 @@ pub struct Row {
     /// Median GPU ms of the whole frame and of each pass.
     pub frame_ms: f64,
     pub passes: Vec<(&'static str, f64)>,
+    /// Half the interquartile range over the timed frames of the knob's time (its noise).
+    pub knob_spread_ms: f64,
     pub orientation: AngleError,
     /// The orientation error of the strokes that took their angle from the field.
     pub orientation_trusted: AngleError,
@@ -376,6 +378,22 @@ fn measure(
         let passes = crate::bench::pass_medians(&times[i]);
         // The sum of the per-pass medians, so that the columns add up.
         let frame_ms = passes.iter().map(|(_, ms)| ms).sum();
+        let knob_spread_ms = {
+            let emit = case.knob.starts_with("direction") || case.knob == "colour";
+            let mut v: Vec<f64> = times[i]
+                .iter()
+                .map(|t| {
+                    if emit {
+                        t.iter().find(|(n, _)| *n == "generate.emit").map_or(0.0, |p| p.1)
+                    } else {
+                        t.iter().map(|(_, ms)| ms).sum()
+                    }
+                })
+                .collect();
+            v.sort_by(f64::total_cmp);
+            let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
+            0.5 * (q(0.75) - q(0.25))
+        };
 
         let g = frame.gbuffer.as_ref().context("G-buffer readback")?;
         let strokes = frame.strokes.as_ref().context("stroke readback")?;
@@ -429,6 +447,7 @@ fn measure(
             strokes: frame.args.instance_count,
             frame_ms,
             passes,
+            knob_spread_ms,
             orientation: metrics::orientation_error(&measured, &truth),
             orientation_trusted: metrics::orientation_error(&trusted_measured, &trusted_truth),
             trusted_pct: 100.0 * trusted as f64 / strokes.len().max(1) as f64,
@@ -526,7 +545,7 @@ pub fn table(rows: &[Row]) -> String {
 /// judging error and in its time, in per cent.
 pub fn price_list(rows: &[Row]) -> String {
     let mut t = String::from(
-        "| knob | option | error | error change | knob time change |\n|---|---|---:|---:|---:|\n",
+        "| knob | option | error | error change | knob time change | knob ms (± half IQR over frames) |\n|---|---|---:|---:|---:|---:|\n",
     );
     let mut knobs: Vec<&str> = rows.iter().map(|r| r.knob).collect();
     knobs.dedup();
@@ -542,13 +561,17 @@ pub fn price_list(rows: &[Row]) -> String {
             };
             let _ = writeln!(
                 t,
-                "| {knob} | {} vs {} | {:.3} vs {:.3} {unit} | {:+.1} % | {:+.1} % |",
+                "| {knob} | {} vs {} | {:.3} vs {:.3} {unit} | {:+.1} % | {:+.1} % | {:.2} ± {:.2} vs {:.2} ± {:.2} |",
                 r.option,
                 first.option,
                 r.primary_error(),
                 first.primary_error(),
                 pct(r.primary_error(), first.primary_error()),
                 pct(r.knob_ms(), first.knob_ms()),
+                r.knob_ms(),
+                r.knob_spread_ms,
+                first.knob_ms(),
+                first.knob_spread_ms,
             );
         }
     }
@@ -745,7 +768,10 @@ pub fn write_outputs(
          shared by the rows that name them.\n\n\
          ## What each option costs and buys\n\n\
          Against the knob's default (its first option), measured in this run: negative error \
-         change is better, positive time change is slower.\n\n{}\n\
+         change is better, positive time change is slower. The last column gives the knob's \
+         time with half its interquartile range over the timed frames: the spread of a single \
+         frame on this machine. The median of {frames} frames is uncertain by roughly a third of \
+         that (for a normal spread, 0.93 IQR / sqrt(frames)).\n\n{}\n\
          ## Measurements\n\n{}\n\
          ## How each number is measured\n\n\
          - **Scene**: the built-in torus (`scenes/torus.toml`) at {}x{}, no angle jitter, no colour \
@@ -810,6 +836,7 @@ mod tests {
             strokes: 1,
             frame_ms: ms,
             passes: vec![("generate.emit", ms)],
+            knob_spread_ms: 0.0,
             orientation: AngleError::default(),
             orientation_trusted: AngleError::default(),
             trusted_pct: 100.0,
