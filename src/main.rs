@@ -43,7 +43,8 @@ enum Command {
     Animate(Box<AnimateArgs>),
     /// Benchmark the compute and vertex pipelines: per-pass GPU time over a sweep of stroke counts,
     /// object coverage and resolutions, with the floors and an atomic-append variant; writes
-    /// passes.csv, summary.md and frame_time.png.
+    /// passes.csv, summary.md and frame_time.png. With --effects: what each effect costs; with
+    /// --accuracy: every accuracy knob's error and time (docs/ACCURACY.md).
     Bench(BenchArgs),
 }
 
