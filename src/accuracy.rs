@@ -384,7 +384,9 @@ fn measure(
                 .iter()
                 .map(|t| {
                     if emit {
-                        t.iter().find(|(n, _)| *n == "generate.emit").map_or(0.0, |p| p.1)
+                        t.iter()
+                            .find(|(n, _)| *n == "generate.emit")
+                            .map_or(0.0, |p| p.1)
                     } else {
                         t.iter().map(|(_, ms)| ms).sum()
                     }

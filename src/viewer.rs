@@ -47,7 +47,16 @@ pub struct ViewOptions {
 }
 
 /// Opens the window and runs until it is closed (or `frames` are done).
+/// Largest window side asked for (X11 sizes are 16-bit; GPUs rarely draw more than this).
+pub const MAX_WINDOW_SIDE: u32 = 16384;
+
 pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
+    let (w, h) = (spec.settings.width, spec.settings.height);
+    if !(1..=MAX_WINDOW_SIDE).contains(&w) || !(1..=MAX_WINDOW_SIDE).contains(&h) {
+        anyhow::bail!(
+            "a {w}x{h} window is impossible: --width and --height must be within 1..={MAX_WINDOW_SIDE} for the viewer"
+        );
+    }
     let (scene, name) = spec.build()?;
     let event_loop = EventLoop::new().context(
         "cannot open a window: no display was found (set DISPLAY or WAYLAND_DISPLAY, or run under xvfb-run)",
@@ -76,9 +85,18 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
         panel: true,
         result: Ok(()),
     };
+    let start = Instant::now();
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;
+    let seconds = start.elapsed().as_secs_f64();
+    if app.result.is_ok() && app.frames > 0 {
+        println!(
+            "{} frames in {seconds:.2} s ({:.1} fps, window opening included)",
+            app.frames,
+            app.frames as f64 / seconds
+        );
+    }
     app.result
 }
 

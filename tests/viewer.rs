@@ -111,6 +111,20 @@ fn the_viewer_survives_resizes_down_to_nothing() {
 }
 
 #[test]
+fn an_impossible_window_size_is_an_error_not_a_panic() {
+    for size in ["0", "100000"] {
+        let out = painterly()
+            .args(["view", "--frames", "1", "--width", size])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{size}");
+        assert!(stderr.contains("window is impossible"), "{size}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
+
+#[test]
 fn without_a_display_the_viewer_says_what_to_do() {
     let out = painterly()
         .args(["view", "--frames", "1"])
