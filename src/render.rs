@@ -1,5 +1,7 @@
 //! One frame, headless: G-buffer, Generate count, Compact, Generate emit, Paint; then readback.
-//! Long-lived pipelines live in [`Renderer`]; the frame's buffers and textures are made per call.
+//! Long-lived pipelines live in [`Renderer`], one per shader variant; the last frame's textures
+//! and buffers are kept and reused by the next frame of the same size, variant, layout, brush and
+//! mesh size (the mesh and the uniforms are written again each frame).
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -84,6 +86,7 @@ pub struct FrameOutput {
     /// The picture, if [`Readback::image`]; else 0x0.
     pub image: image::RgbaImage,
     /// The canvas texture the picture was painted into (Rgba8Unorm, COPY_SRC and TEXTURE_BINDING).
+    /// The renderer paints its next frame of the same size into it again: read it before that.
     pub canvas: wgpu::Texture,
     pub layout: FrameLayout,
     pub params: StrokeParams,
@@ -98,6 +101,33 @@ pub struct FrameOutput {
 /// Pipelines built on first use, one per shader variant.
 type Cache<K, V> = Mutex<HashMap<K, Arc<V>>>;
 
+/// What the frame's textures and buffers depend on: a frame with the same key reuses them.
+#[derive(Clone, Debug, PartialEq)]
+struct FrameKey {
+    width: u32,
+    height: u32,
+    gbuffer: GBufferVariant,
+    layout: FrameLayout,
+    brush: crate::brush::BrushKind,
+    vertex_bytes: usize,
+    index_bytes: usize,
+}
+
+/// The frame's textures and buffers, kept for the next frame of the same key (the viewer's
+/// and the benchmarks' steady state). Every one is cleared or fully rewritten by each frame.
+struct FrameResources {
+    key: FrameKey,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    targets: gbuffer::GBufferTargets,
+    block_counts: wgpu::Buffer,
+    block_offsets: wgpu::Buffer,
+    strokes: wgpu::Buffer,
+    draw_args: wgpu::Buffer,
+    canvas: wgpu::Texture,
+    brush: wgpu::Texture,
+}
+
 pub struct Renderer {
     pub gpu: Gpu,
     gbuffer: Cache<GBufferVariant, GBufferPass>,
@@ -107,6 +137,9 @@ pub struct Renderer {
     baseline: BaselinePass,
     /// Built on first use by [`Renderer::render_bench`].
     bench: std::sync::OnceLock<BenchPasses>,
+    /// The last frame's resources. A render takes them out and puts its own back, so renders
+    /// on several threads never share a texture (a concurrent one builds its own).
+    frame_cache: Mutex<Option<FrameResources>>,
 }
 
 fn storage(
@@ -145,6 +178,7 @@ impl Renderer {
             baseline: BaselinePass::new(d, &paint_pass),
             paint: paint_pass,
             bench: Default::default(),
+            frame_cache: Default::default(),
             gpu,
         }
     }
@@ -217,7 +251,6 @@ impl Renderer {
         bench: bool,
     ) -> Result<FrameOutput> {
         let layout = self.layout(s)?;
-        let brush = s.brush.mask()?;
         let device = &self.gpu.device;
         let gbuffer_pass = self.gbuffer_pass(GBufferVariant::of(&s.effects, &s.accuracy));
         let generate_pass = self.generate_pass(GenerateVariant::of(&s.effects, &s.accuracy));
@@ -237,16 +270,39 @@ impl Renderer {
                 usage,
             })
         };
-        let vertices = init(
-            "painterly.mesh.vertices",
-            bytemuck::cast_slice(&scene.mesh.vertices),
-            wgpu::BufferUsages::VERTEX,
+        let key = FrameKey {
+            width: s.width,
+            height: s.height,
+            gbuffer: gbuffer_pass.variant,
+            layout,
+            brush: s.brush.clone(),
+            vertex_bytes: std::mem::size_of_val(scene.mesh.vertices.as_slice()),
+            index_bytes: std::mem::size_of_val(scene.mesh.indices.as_slice()),
+        };
+        let cached = self
+            .frame_cache
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+            .filter(|r| r.key == key);
+        let res = match cached {
+            Some(r) => {
+                let q = &self.gpu.queue;
+                q.write_buffer(&r.vertices, 0, bytemuck::cast_slice(&scene.mesh.vertices));
+                q.write_buffer(&r.indices, 0, bytemuck::cast_slice(&scene.mesh.indices));
+                r
+            }
+            None => self.frame_resources(key, scene, s, &layout)?,
+        };
+        let (vertices, indices, targets, canvas) =
+            (&res.vertices, &res.indices, &res.targets, &res.canvas);
+        let (block_counts, block_offsets, strokes, draw_args) = (
+            &res.block_counts,
+            &res.block_offsets,
+            &res.strokes,
+            &res.draw_args,
         );
-        let indices = init(
-            "painterly.mesh.indices",
-            bytemuck::cast_slice(&scene.mesh.indices),
-            wgpu::BufferUsages::INDEX,
-        );
+        let brush_tex = &res.brush;
         let frame = init(
             "painterly.frame",
             bytemuck::bytes_of(&Self::frame_uniforms(&scene.camera, s)),
@@ -259,41 +315,13 @@ impl Renderer {
             bytemuck::bytes_of(&params),
             wgpu::BufferUsages::UNIFORM,
         );
-        let targets =
-            gbuffer::GBufferTargets::new(device, &gbuffer_pass.variant, s.width, s.height);
-        let block_counts = storage(
-            device,
-            "painterly.block_counts",
-            layout.block_buffer_bytes(),
-            wgpu::BufferUsages::empty(),
-        );
-        let block_offsets = storage(
-            device,
-            "painterly.block_offsets",
-            layout.block_buffer_bytes(),
-            wgpu::BufferUsages::empty(),
-        );
-        let strokes = storage(
-            device,
-            "painterly.strokes",
-            layout.stroke_buffer_bytes(),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let draw_args = storage(
-            device,
-            "painterly.draw_args",
-            size_of::<DrawArgs>() as u64,
-            wgpu::BufferUsages::INDIRECT,
-        );
-        let canvas = paint::canvas_texture(device, "painterly.canvas", s.width, s.height);
-        let brush_tex = PaintPass::brush_texture(device, &self.gpu.queue, &brush);
 
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let (color_v, dir_v, depth_v, brush_v) = (
             view(&targets.color),
             targets.direction.as_ref().map(view),
             view(&targets.depth),
-            view(&brush_tex),
+            view(brush_tex),
         );
         let bind =
             |label: &str, layout: &wgpu::BindGroupLayout, resources: &[wgpu::BindingResource]| {
@@ -384,10 +412,10 @@ impl Renderer {
         });
         gbuffer_pass.encode(
             &mut encoder,
-            &targets,
+            targets,
             &gbuffer_bg,
-            &vertices,
-            &indices,
+            vertices,
+            indices,
             scene.mesh.indices.len() as u32,
             s.background,
             ts_r("gbuffer"),
@@ -416,8 +444,8 @@ impl Renderer {
                 &layout,
                 &generate_bg,
                 &paint_bg,
-                &strokes,
-                &draw_args,
+                strokes,
+                draw_args,
                 s,
                 timer.as_ref(),
             );
@@ -430,14 +458,14 @@ impl Renderer {
                 index_count: *index_count,
             },
             None => StrokeSource::Indirect {
-                strokes: &strokes,
-                draw_args: &draw_args,
+                strokes,
+                draw_args,
                 pipeline: None,
             },
         };
         self.paint.encode(
             &mut encoder,
-            &view(&canvas),
+            &view(canvas),
             &paint_bg,
             s.background,
             s.effects.underpainting,
@@ -477,7 +505,7 @@ impl Renderer {
         } else {
             bytemuck::pod_read_unaligned(&read_buffer(
                 &self.gpu,
-                &draw_args,
+                draw_args,
                 size_of::<DrawArgs>() as u64,
             )?)
         };
@@ -490,27 +518,29 @@ impl Renderer {
             );
         }
         let image = if readback.image {
-            let pixels = read_texture(&self.gpu, &canvas, wgpu::TextureAspect::All, 4)?;
+            let pixels = read_texture(&self.gpu, canvas, wgpu::TextureAspect::All, 4)?;
             image::RgbaImage::from_raw(s.width, s.height, pixels)
                 .context("canvas readback has the wrong size")?
         } else {
             image::RgbaImage::new(0, 0)
         };
         let gbuffer = if readback.gbuffer {
-            Some(self.read_gbuffer(&targets, &gbuffer_pass.variant, s)?)
+            Some(self.read_gbuffer(targets, &gbuffer_pass.variant, s)?)
         } else {
             None
         };
         let strokes = if readback.strokes && !vertex {
             let bytes = read_buffer(
                 &self.gpu,
-                &strokes,
+                strokes,
                 args.instance_count as u64 * size_of::<Stroke>() as u64,
             )?;
             Some(bytemuck::pod_collect_to_vec(&bytes))
         } else {
             None
         };
+        let canvas = res.canvas.clone();
+        *self.frame_cache.lock().unwrap_or_else(|e| e.into_inner()) = Some(res);
         Ok(FrameOutput {
             image,
             canvas,
@@ -521,6 +551,65 @@ impl Renderer {
             timings,
             gbuffer,
             strokes,
+        })
+    }
+
+    /// New textures and buffers for a frame of `key`.
+    fn frame_resources(
+        &self,
+        key: FrameKey,
+        scene: &Scene,
+        s: &RenderSettings,
+        layout: &FrameLayout,
+    ) -> Result<FrameResources> {
+        let device = &self.gpu.device;
+        let mesh = |label: &str, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let brush = s.brush.mask()?;
+        Ok(FrameResources {
+            vertices: mesh(
+                "painterly.mesh.vertices",
+                bytemuck::cast_slice(&scene.mesh.vertices),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: mesh(
+                "painterly.mesh.indices",
+                bytemuck::cast_slice(&scene.mesh.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            targets: gbuffer::GBufferTargets::new(device, &key.gbuffer, s.width, s.height),
+            block_counts: storage(
+                device,
+                "painterly.block_counts",
+                layout.block_buffer_bytes(),
+                wgpu::BufferUsages::empty(),
+            ),
+            block_offsets: storage(
+                device,
+                "painterly.block_offsets",
+                layout.block_buffer_bytes(),
+                wgpu::BufferUsages::empty(),
+            ),
+            strokes: storage(
+                device,
+                "painterly.strokes",
+                layout.stroke_buffer_bytes(),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            draw_args: storage(
+                device,
+                "painterly.draw_args",
+                size_of::<DrawArgs>() as u64,
+                wgpu::BufferUsages::INDIRECT,
+            ),
+            canvas: paint::canvas_texture(device, "painterly.canvas", s.width, s.height),
+            brush: PaintPass::brush_texture(device, &self.gpu.queue, &brush),
+            key,
         })
     }
 

@@ -131,3 +131,24 @@ fn the_same_frame_renders_byte_identical_and_another_seed_does_not() {
     let other = render(&scene, &settings(320, 240, 12));
     assert_ne!(a.image.as_raw(), other.image.as_raw());
 }
+
+/// The renderer reuses the last frame's textures and buffers: a frame rendered after frames of
+/// another size, effect variant and brush is byte-identical to the same frame rendered first.
+#[test]
+fn reused_frame_resources_give_the_same_picture() {
+    let s = settings(240, 180, 4);
+    let scene = builtin_scene(Builtin::Torus, &s);
+    let first = render(&scene, &s);
+    let mut other = settings(200, 150, 4);
+    other.effects.tangent_align = false;
+    other.brush = painterly::brush::BrushKind::Splatter;
+    render(&builtin_scene(Builtin::Sphere, &other), &other);
+    let mut same_size = s.clone();
+    same_size.effects.highlight = false;
+    render(&scene, &same_size);
+    let again = render(&scene, &s);
+    let twice = render(&scene, &s);
+    assert_eq!(first.image.as_raw(), again.image.as_raw());
+    assert_eq!(again.image.as_raw(), twice.image.as_raw());
+    assert_eq!(first.strokes, twice.strokes);
+}
