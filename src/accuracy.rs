@@ -11,7 +11,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
+
+use crate::camera::unproject;
 
 use crate::effects::{Accuracy, ColorSampling, DirectionSampling, DirectionSource, Precision};
 use crate::metrics::{self, AngleError, Coverage, RgbImage};
@@ -54,18 +56,6 @@ pub fn screen_angle(view_proj: &Mat4, viewport: (f32, f32), p: Vec3, t: Vec3) ->
     dy.atan2(dx)
 }
 
-/// The world point under pixel position `(x, y)` (pixels, y down) at depth-buffer value `d`.
-pub fn unproject(inv_view_proj: &Mat4, viewport: (f32, f32), x: f32, y: f32, d: f32) -> Vec3 {
-    let ndc = Vec4::new(
-        2.0 * x / viewport.0 - 1.0,
-        1.0 - 2.0 * y / viewport.1,
-        d,
-        1.0,
-    );
-    let w = *inv_view_proj * ndc;
-    w.truncate() / w.w
-}
-
 /// One knob setting to measure.
 #[derive(Clone, Debug)]
 pub struct Case {
@@ -89,6 +79,9 @@ pub struct Row {
     pub passes: Vec<(&'static str, f64)>,
     /// Half the interquartile range over the timed frames of the knob's time (its noise).
     pub knob_spread_ms: f64,
+    /// The uncertainty of the median knob time: 0.93 IQR / sqrt(frames) (the standard error of
+    /// a median for a normal spread).
+    pub knob_error_ms: f64,
     pub orientation: AngleError,
     /// The orientation error of the strokes that took their angle from the field.
     pub orientation_trusted: AngleError,
@@ -111,11 +104,7 @@ impl Row {
 
     /// The time the knob changes: Generate's emit for sampling knobs, the frame otherwise.
     pub fn knob_ms(&self) -> f64 {
-        if self.knob.starts_with("direction") || self.knob == "colour" {
-            self.pass("generate.emit")
-        } else {
-            self.frame_ms
-        }
+        knob_time(self.knob, &self.passes)
     }
 
     /// The measured numbers in the CSV's column order (frame_ms .. delta_e2000).
@@ -148,6 +137,19 @@ impl Row {
 pub const NOISY: &str = "direction (noisy surface field)";
 /// How far the noisy field's vertex directions are turned, at most (degrees).
 pub const NOISE_DEG: f32 = 30.0;
+
+/// The time a knob changes, from one frame's (or the medians') pass times: Generate's emit for
+/// the sampling knobs, the whole frame otherwise.
+fn knob_time(knob: &str, passes: &[(&'static str, f64)]) -> f64 {
+    if knob.starts_with("direction") || knob == "colour" {
+        passes
+            .iter()
+            .find(|(n, _)| *n == "generate.emit")
+            .map_or(f64::NAN, |(_, ms)| *ms)
+    } else {
+        passes.iter().map(|(_, ms)| ms).sum()
+    }
+}
 
 /// The base of every case: the torus scene with no angle or colour jitter.
 pub fn base_settings(quick: bool) -> Result<RenderSettings> {
@@ -263,8 +265,15 @@ pub const PREVIEW_FACTOR: f64 = 2.0;
 /// Final accepts a cheaper option within this multiple of the least error.
 pub const FINAL_FACTOR: f64 = 1.05;
 /// Time differences below this share are taken for noise when picking (the two identical
-/// "all on" rows of `bench --effects` differ by up to about 4 % per pass on llvmpipe).
+/// "all on" rows of `bench --effects` differ by up to about 4 % per pass on llvmpipe), and
+/// below twice the measured uncertainty of the difference, whichever is larger.
 pub const TIME_NOISE: f64 = 0.05;
+
+/// Whether `r` is measured faster than `than` beyond the noise.
+fn faster(r: &Row, than: &Row) -> bool {
+    let error = 2.0 * r.knob_error_ms.hypot(than.knob_error_ms);
+    r.knob_ms() < than.knob_ms() - error.max(than.knob_ms() * TIME_NOISE)
+}
 
 /// The setting a rule picks for one knob's rows.
 fn pick<'a>(rows: &[&'a Row], preview: bool) -> &'a Row {
@@ -278,7 +287,7 @@ fn pick<'a>(rows: &[&'a Row], preview: bool) -> &'a Row {
     let cheapest_within = |limit: f64| {
         let mut pick: Option<&'a Row> = None;
         for r in rows.iter().copied().filter(|r| r.primary_error() <= limit) {
-            if pick.is_none_or(|p| r.knob_ms() < p.knob_ms() * (1.0 - TIME_NOISE)) {
+            if pick.is_none_or(|p| faster(r, p)) {
                 pick = Some(r);
             }
         }
@@ -345,6 +354,10 @@ fn measure(
     frames: usize,
     progress: &mut dyn FnMut(String),
 ) -> Result<Vec<Row>> {
+    // The colour error's blur: half the default stroke length at 960 px wide, the same for
+    // every row so that rows compare.
+    let full = base_settings(false)?;
+    let stroke_scale = 0.5 * full.style.length * full.cell as f32;
     // Identical frames (a knob's default is every other knob's default too) are rendered once.
     let mut unique: Vec<usize> = Vec::new();
     let same = |a: &Case, b: &Case| a.settings == b.settings && a.noise_deg == b.noise_deg;
@@ -378,23 +391,11 @@ fn measure(
         let passes = crate::bench::pass_medians(&times[i]);
         // The sum of the per-pass medians, so that the columns add up.
         let frame_ms = passes.iter().map(|(_, ms)| ms).sum();
-        let knob_spread_ms = {
-            let emit = case.knob.starts_with("direction") || case.knob == "colour";
-            let mut v: Vec<f64> = times[i]
-                .iter()
-                .map(|t| {
-                    if emit {
-                        t.iter()
-                            .find(|(n, _)| *n == "generate.emit")
-                            .map_or(0.0, |p| p.1)
-                    } else {
-                        t.iter().map(|(_, ms)| ms).sum()
-                    }
-                })
-                .collect();
+        let iqr = {
+            let mut v: Vec<f64> = times[i].iter().map(|t| knob_time(case.knob, t)).collect();
             v.sort_by(f64::total_cmp);
             let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
-            0.5 * (q(0.75) - q(0.25))
+            q(0.75) - q(0.25)
         };
 
         let g = frame.gbuffer.as_ref().context("G-buffer readback")?;
@@ -438,9 +439,7 @@ fn measure(
                 })
                 .collect(),
         };
-        // The stroke scale: half the reference stroke length of the default density, the same
-        // for every row so that rows compare.
-        let sigma = 0.5 * base_settings(false)?.style.length * 5.0 * s.width as f32 / 960.0;
+        let sigma = stroke_scale * s.width as f32 / 960.0;
         let delta_e =
             metrics::delta_e2000(&RgbImage::from_rgba8(&frame.image), &gooch, &object, sigma);
         let row = Row {
@@ -449,7 +448,8 @@ fn measure(
             strokes: frame.args.instance_count,
             frame_ms,
             passes,
-            knob_spread_ms,
+            knob_spread_ms: 0.5 * iqr,
+            knob_error_ms: 0.93 * iqr / (times[i].len() as f64).sqrt(),
             orientation: metrics::orientation_error(&measured, &truth),
             orientation_trusted: metrics::orientation_error(&trusted_measured, &trusted_truth),
             trusted_pct: 100.0 * trusted as f64 / strokes.len().max(1) as f64,
@@ -766,7 +766,8 @@ pub fn write_outputs(
          a clean field is best read by the nearest texel) and the colour error for the other \
          knobs; the time is Generate's emit pass for the sampling knobs and the whole frame for \
          precision and density. A setting listed later in a knob's sweep (costlier by design) \
-         must also be measured faster by more than {} % to be picked as the cheaper. Identical frames (each knob's default) are rendered once and \
+         must also be measured faster by more than {} % and by more than twice the uncertainty of \
+         the difference (from the two medians' uncertainties) to be picked as the cheaper. Identical frames (each knob's default) are rendered once and \
          shared by the rows that name them.\n\n\
          ## What each option costs and buys\n\n\
          Against the knob's default (its first option), measured in this run: negative error \
@@ -839,6 +840,7 @@ mod tests {
             frame_ms: ms,
             passes: vec![("generate.emit", ms)],
             knob_spread_ms: 0.0,
+            knob_error_ms: 0.0,
             orientation: AngleError::default(),
             orientation_trusted: AngleError::default(),
             trusted_pct: 100.0,
@@ -867,24 +869,21 @@ mod tests {
         assert_eq!(recommend(&tie, &base, false).1, 5);
         let faster = [row("density", 5, 10.0, 1.0), row("density", 3, 9.0, 1.0)];
         assert_eq!(recommend(&faster, &base, false).1, 3);
+        // 10 % faster, but each median uncertain by 0.6 ms: 2 x 0.85 ms > 1 ms, so noise.
+        let noisy: Vec<Row> = faster
+            .iter()
+            .cloned()
+            .map(|r| Row {
+                knob_error_ms: 0.6,
+                ..r
+            })
+            .collect();
+        assert_eq!(recommend(&noisy, &base, false).1, 5);
     }
 
     #[test]
     fn the_pareto_front_keeps_only_undominated_points() {
         let f = front(&[(1.0, 5.0), (2.0, 6.0), (3.0, 2.0), (4.0, 2.0), (5.0, 1.0)]);
         assert_eq!(f, vec![(1.0, 5.0), (3.0, 2.0), (5.0, 1.0)]);
-    }
-
-    #[test]
-    fn unproject_inverts_the_projection() {
-        let vp = Mat4::perspective_rh(0.6, 1.5, 0.5, 10.0)
-            * Mat4::look_at_rh(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y);
-        let p = Vec3::new(0.3, -0.2, 0.1);
-        let c = vp * p.extend(1.0);
-        let ndc = c.truncate() / c.w;
-        let (w, h) = (300.0, 200.0);
-        let (x, y) = ((ndc.x + 1.0) * 0.5 * w, (1.0 - ndc.y) * 0.5 * h);
-        let q = unproject(&vp.inverse(), (w, h), x, y, ndc.z);
-        assert!((p - q).length() < 1e-4, "{p} vs {q}");
     }
 }

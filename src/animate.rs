@@ -69,18 +69,16 @@ impl Sequence {
         let g = frame.gbuffer.context("G-buffer readback")?;
         let camera = self.camera(n);
         let u = Renderer::frame_uniforms(&camera, &self.settings);
-        let depth = camera.depth_range();
-        Ok(FrameData {
-            width: g.width,
-            height: g.height,
-            image: frame.image,
-            object: g.color.iter().map(|c| c[3] > 0.5).collect(),
-            depth: g.depth,
-            strokes: frame.strokes.unwrap_or_default(),
-            view_proj: Mat4::from_cols_array_2d(&u.view_proj),
-            near: depth.near,
-            far: depth.far,
-        })
+        Ok(FrameData::new(
+            g.width,
+            g.height,
+            frame.image,
+            g.depth,
+            g.color.iter().map(|c| c[3] > 0.5).collect(),
+            frame.strokes.unwrap_or_default(),
+            Mat4::from_cols_array_2d(&u.view_proj),
+            camera.depth_range(),
+        ))
     }
 }
 

@@ -1,6 +1,6 @@
 //! An orbit camera fitted to a bounding box.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 
 use crate::layout::DepthRange;
 use crate::mesh::Bounds;
@@ -96,5 +96,51 @@ impl OrbitCamera {
     pub fn projection(&self, aspect: f32) -> Mat4 {
         let d = self.depth_range();
         Mat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, d.near, d.far)
+    }
+}
+
+/// The world point under pixel position `(x, y)` (pixels, y down) of a `viewport` (width,
+/// height) at depth-buffer value `d`, through the inverse of the view-projection matrix.
+pub fn unproject(inv_view_proj: &Mat4, viewport: (f32, f32), x: f32, y: f32, d: f32) -> Vec3 {
+    let ndc = Vec4::new(
+        2.0 * x / viewport.0 - 1.0,
+        1.0 - 2.0 * y / viewport.1,
+        d,
+        1.0,
+    );
+    let w = *inv_view_proj * ndc;
+    w.truncate() / w.w
+}
+
+/// Where world point `p` lands: pixel position (y down) and depth-buffer value, if it is in
+/// front of the camera.
+pub fn project(view_proj: &Mat4, viewport: (f32, f32), p: Vec3) -> Option<([f32; 2], f32)> {
+    let c = *view_proj * p.extend(1.0);
+    if c.w <= 0.0 {
+        return None;
+    }
+    let ndc = c.truncate() / c.w;
+    Some((
+        [
+            (ndc.x + 1.0) * 0.5 * viewport.0,
+            (1.0 - ndc.y) * 0.5 * viewport.1,
+        ],
+        ndc.z,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unproject_inverts_the_projection() {
+        let vp = Mat4::perspective_rh(0.6, 1.5, 0.5, 10.0)
+            * Mat4::look_at_rh(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y);
+        let p = Vec3::new(0.3, -0.2, 0.1);
+        let (w, h) = (300.0, 200.0);
+        let ([x, y], d) = project(&vp, (w, h), p).unwrap();
+        let q = unproject(&vp.inverse(), (w, h), x, y, d);
+        assert!((p - q).length() < 1e-4, "{p} vs {q}");
     }
 }

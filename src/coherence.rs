@@ -13,7 +13,10 @@
 //! The motion field is exact for a rigid scene and a moving camera (a turntable): it is the
 //! two cameras' projections of the depth buffer, no optical flow.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
+
+use crate::camera::{project, unproject};
+use crate::layout::DepthRange;
 
 use crate::types::Stroke;
 
@@ -28,59 +31,78 @@ pub struct FrameData {
     /// Object coverage per pixel.
     pub object: Vec<bool>,
     pub strokes: Vec<Stroke>,
-    pub view_proj: Mat4,
-    pub near: f32,
-    pub far: f32,
+    view_proj: Mat4,
+    inv_view_proj: Mat4,
+    depth_range: DepthRange,
 }
 
 /// Relative depth difference under which a reprojected point counts as the visible surface.
 pub const DEPTH_TOLERANCE: f32 = 0.01;
 
 impl FrameData {
+    #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct readback
+    pub fn new(
+        width: u32,
+        height: u32,
+        image: image::RgbaImage,
+        depth: Vec<f32>,
+        object: Vec<bool>,
+        strokes: Vec<Stroke>,
+        view_proj: Mat4,
+        depth_range: DepthRange,
+    ) -> Self {
+        Self {
+            width,
+            height,
+            image,
+            depth,
+            object,
+            strokes,
+            view_proj,
+            inv_view_proj: view_proj.inverse(),
+            depth_range,
+        }
+    }
+
     fn index(&self, x: u32, y: u32) -> usize {
         (y * self.width + x) as usize
     }
 
-    fn linear(&self, d: f32) -> f32 {
-        self.near * self.far / (self.far - d * (self.far - self.near))
+    fn viewport(&self) -> (f32, f32) {
+        (self.width as f32, self.height as f32)
+    }
+
+    fn inside(&self, [x, y]: [f32; 2]) -> bool {
+        x >= 0.0 && y >= 0.0 && x < self.width as f32 && y < self.height as f32
     }
 
     /// The world point under pixel position `(x, y)` (pixels, y down), if it is on the object.
     pub fn surface_point(&self, x: f32, y: f32) -> Option<Vec3> {
-        if !(x >= 0.0 && y >= 0.0 && x < self.width as f32 && y < self.height as f32) {
+        if !self.inside([x, y]) || !self.object[self.index(x as u32, y as u32)] {
             return None;
         }
-        let i = self.index(x as u32, y as u32);
-        if !self.object[i] {
-            return None;
-        }
-        let ndc = Vec4::new(
-            2.0 * x / self.width as f32 - 1.0,
-            1.0 - 2.0 * y / self.height as f32,
-            self.depth[i],
-            1.0,
-        );
-        let w = self.view_proj.inverse() * ndc;
-        Some(w.truncate() / w.w)
+        let d = self.depth[self.index(x as u32, y as u32)];
+        Some(unproject(&self.inv_view_proj, self.viewport(), x, y, d))
     }
 
     /// Where world point `p` lands in this frame (pixels), if it is the visible surface there.
     pub fn visible_at(&self, p: Vec3) -> Option<[f32; 2]> {
-        let c = self.view_proj * p.extend(1.0);
-        if c.w <= 0.0 {
+        let (at, d) = project(&self.view_proj, self.viewport(), p)?;
+        if !self.inside(at) {
             return None;
         }
-        let ndc = c.truncate() / c.w;
-        let (x, y) = (
-            (ndc.x + 1.0) * 0.5 * self.width as f32,
-            (1.0 - ndc.y) * 0.5 * self.height as f32,
+        let i = self.index(at[0] as u32, at[1] as u32);
+        let (z, here) = (
+            self.depth_range.linear(d),
+            self.depth_range.linear(self.depth[i]),
         );
-        if !(x >= 0.0 && y >= 0.0 && x < self.width as f32 && y < self.height as f32) {
-            return None;
-        }
-        let i = self.index(x as u32, y as u32);
-        let (z, here) = (self.linear(ndc.z), self.linear(self.depth[i]));
-        (self.object[i] && (z - here).abs() <= DEPTH_TOLERANCE * here).then_some([x, y])
+        (self.object[i] && (z - here).abs() <= DEPTH_TOLERANCE * here).then_some(at)
+    }
+
+    /// The motion field from this frame back to `earlier`: where the surface under each pixel
+    /// of this frame was in `earlier`, if it was visible there.
+    fn from(&self, earlier: &FrameData) -> impl Fn(u32, u32) -> Option<[f32; 2]> {
+        move |x, y| earlier.visible_at(self.surface_point(x as f32 + 0.5, y as f32 + 0.5)?)
     }
 }
 
@@ -148,11 +170,7 @@ fn per_pixel<'a>(
 pub fn difference_map(a: &FrameData, b: &FrameData) -> image::RgbaImage {
     let mut out =
         image::RgbaImage::from_pixel(b.width, b.height, image::Rgba([255, 255, 255, 255]));
-    let warp = |x: u32, y: u32| {
-        let p = b.surface_point(x as f32 + 0.5, y as f32 + 0.5)?;
-        a.visible_at(p)
-    };
-    for (x, y, d) in per_pixel(&a.image, &b.image, &b.object, warp) {
+    for (x, y, d) in per_pixel(&a.image, &b.image, &b.object, b.from(a)) {
         let i = (y * b.width + x) as usize;
         if !b.object[i] {
             continue;
@@ -215,10 +233,7 @@ pub struct Coherence {
 pub const PERSISTENCE_TOLERANCE: f32 = 0.5;
 
 pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
-    let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, |x, y| {
-        let p = b.surface_point(x as f32 + 0.5, y as f32 + 0.5)?;
-        a.visible_at(p)
-    });
+    let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, b.from(a));
     let (persistence_pct, strokes) = persistence(
         &a.strokes,
         &b.strokes,

@@ -163,6 +163,13 @@ pub struct DepthRange {
     pub reference: f32,
 }
 
+impl DepthRange {
+    /// The linear view depth of depth-buffer value `d` (Generate's `linear_depth`).
+    pub fn linear(&self, d: f32) -> f32 {
+        self.near * self.far / (self.far - d * (self.far - self.near))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

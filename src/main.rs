@@ -294,18 +294,16 @@ impl SceneArgs {
         };
         if let Some(path) = &self.model {
             spec.model = ModelSource::File(path.clone());
-            // The scene's view was chosen for its own model.
-            spec.camera.yaw = None;
-            spec.camera.pitch = None;
-            spec.camera.target = None;
-            spec.camera.distance = None;
         }
         if let Some(b) = self.builtin {
             spec.model = ModelSource::Builtin(b);
-            spec.camera.yaw = None;
-            spec.camera.pitch = None;
-            spec.camera.target = None;
-            spec.camera.distance = None;
+        }
+        if self.model.is_some() || self.builtin.is_some() {
+            // The scene's view was chosen for its own model: fit the new one from its own view.
+            spec.camera = painterly::scene_file::CameraSpec {
+                fov: spec.camera.fov,
+                ..Default::default()
+            };
         }
         let c = &mut spec.camera;
         if self.yaw.is_some() {

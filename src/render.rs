@@ -104,10 +104,9 @@ type Cache<K, V> = Mutex<HashMap<K, Arc<V>>>;
 /// What the frame's textures and buffers depend on: a frame with the same key reuses them.
 #[derive(Clone, Debug, PartialEq)]
 struct FrameKey {
-    width: u32,
-    height: u32,
-    gbuffer: GBufferVariant,
+    /// Size, grid, blocks and capacity.
     layout: FrameLayout,
+    gbuffer: GBufferVariant,
     brush: crate::brush::BrushKind,
     vertex_bytes: usize,
     index_bytes: usize,
@@ -271,10 +270,8 @@ impl Renderer {
             })
         };
         let key = FrameKey {
-            width: s.width,
-            height: s.height,
-            gbuffer: gbuffer_pass.variant,
             layout,
+            gbuffer: gbuffer_pass.variant,
             brush: s.brush.clone(),
             vertex_bytes: std::mem::size_of_val(scene.mesh.vertices.as_slice()),
             index_bytes: std::mem::size_of_val(scene.mesh.indices.as_slice()),
@@ -292,7 +289,7 @@ impl Renderer {
                 q.write_buffer(&r.indices, 0, bytemuck::cast_slice(&scene.mesh.indices));
                 r
             }
-            None => self.frame_resources(key, scene, s, &layout)?,
+            None => self.frame_resources(key, scene, s)?,
         };
         let (vertices, indices, targets, canvas) =
             (&res.vertices, &res.indices, &res.targets, &res.canvas);
@@ -560,9 +557,9 @@ impl Renderer {
         key: FrameKey,
         scene: &Scene,
         s: &RenderSettings,
-        layout: &FrameLayout,
     ) -> Result<FrameResources> {
         let device = &self.gpu.device;
+        let layout = &key.layout;
         let mesh = |label: &str, contents: &[u8], usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),

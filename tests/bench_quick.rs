@@ -16,19 +16,33 @@ fn fields(line: &str) -> Vec<String> {
     out
 }
 
-#[test]
-fn quick_bench_writes_well_formed_outputs() {
-    let dir = tempfile::tempdir().unwrap();
+/// `painterly bench --quick --frames 1 EXTRA --out-dir DIR MORE`, which must succeed; its
+/// stdout and stderr.
+fn quick_bench(
+    extra: &[&str],
+    dir: &std::path::Path,
+    more: &[&std::ffi::OsStr],
+) -> (String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
-        .args(["bench", "--quick", "--frames", "1", "--out-dir"])
-        .arg(dir.path())
+        .args(["bench", "--quick", "--frames", "1"])
+        .args(extra)
+        .arg("--out-dir")
+        .arg(dir)
+        .args(more)
         .output()
         .unwrap();
     let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
     );
     assert!(out.status.success(), "{stdout}\n{stderr}");
+    (stdout, stderr)
+}
+
+#[test]
+fn quick_bench_writes_well_formed_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (stdout, stderr) = quick_bench(&[], dir.path(), &[]);
     assert!(
         stdout.contains("| resolution |") && stderr.contains("[9/9]"),
         "{stdout}\n{stderr}"
@@ -79,25 +93,11 @@ fn quick_bench_writes_well_formed_outputs() {
 fn quick_accuracy_bench_writes_its_report_table_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("ACCURACY.md");
-    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
-        .args([
-            "bench",
-            "--accuracy",
-            "--quick",
-            "--frames",
-            "1",
-            "--out-dir",
-        ])
-        .arg(dir.path())
-        .arg("--report")
-        .arg(&report)
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
+    quick_bench(
+        &["--accuracy"],
+        dir.path(),
+        &["--report".as_ref(), report.as_os_str()],
     );
-    assert!(out.status.success(), "{stdout}\n{stderr}");
     let csv = std::fs::read_to_string(dir.path().join("accuracy.csv")).unwrap();
     let rows: Vec<Vec<String>> = csv.lines().skip(1).map(fields).collect();
     // Every knob and both recommendations, each with finite, sane metrics.
@@ -135,20 +135,7 @@ fn quick_accuracy_bench_writes_its_report_table_and_plot() {
 #[test]
 fn quick_effects_bench_prices_every_effect() {
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
-        .args([
-            "bench",
-            "--effects",
-            "--quick",
-            "--frames",
-            "1",
-            "--out-dir",
-        ])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}");
+    quick_bench(&["--effects"], dir.path(), &[]);
     let md = std::fs::read_to_string(dir.path().join("effects.md")).unwrap();
     for row in [
         "all on",
