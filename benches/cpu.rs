@@ -5,11 +5,11 @@
 use std::path::Path;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use painterly::StrokeStyle;
 use painterly::cpu::{self, GBufferImages};
-use painterly::effects::GenerateVariant;
-use painterly::layout::{DepthRange, DeviceLimits, FrameLayout};
-use painterly::mesh::load_obj;
-use painterly::scene::StrokeStyle;
+use painterly::frame::layout::{DepthRange, DeviceLimits, FrameLayout};
+use painterly::scene::mesh::load_obj;
+use painterly::settings::effects::GenerateVariant;
 
 fn mesh_preparation(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models/stanford-bunny.obj");

@@ -1,4 +1,4 @@
-// The seed project's approach, kept for comparison (src/passes/baseline.rs): a CPU-built grid of
+// The seed project's approach, kept for comparison (src/render/passes/baseline.rs): a CPU-built grid of
 // quads; the vertex shader samples the Gooch image at each corner and rejects corners whose colour
 // is within a tolerance of the background; the fragment shader discards rejected fragments and
 // paints the corner colours, interpolated, through the brush mask. Binds what paint.wgsl binds.

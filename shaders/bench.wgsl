@@ -1,4 +1,4 @@
-// Benchmark-only compute variants (src/passes/bench.rs), composed after generate.wgsl so they
+// Benchmark-only compute variants (src/render/passes/bench.rs), composed after generate.wgsl so they
 // reuse its bindings (group 0) and functions:
 // - floor_load: computes each cell's sample pixel and loads the colour, direction and depth
 //   texels Generate loads there, and nothing else: the floor Generate is measured against;

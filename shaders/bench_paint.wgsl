@@ -1,4 +1,4 @@
-// Benchmark-only paint variant (src/passes/bench.rs), composed after paint.wgsl: the same
+// Benchmark-only paint variant (src/render/passes/bench.rs), composed after paint.wgsl: the same
 // stroke quads, blended the same way, with a constant colour and no brush texture: the floor
 // the stroke draw is measured against.
 

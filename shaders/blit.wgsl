@@ -1,4 +1,4 @@
-// Blit (viewer only, src/passes/blit.rs): the painted canvas onto the window's surface, texel for
+// Blit (viewer only, src/render/passes/blit.rs): the painted canvas onto the window's surface, texel for
 // texel. The canvas holds sRGB-encoded values; `fs_copy` writes them to a non-sRGB surface as they
 // are, `fs_decode` to an sRGB surface as linear values (the surface encodes them again).
 

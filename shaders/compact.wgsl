@@ -1,6 +1,6 @@
 // Compact: one workgroup turns the per-block counts of generate.wgsl `count` into exclusive
 // offsets (an order-preserving prefix sum) and writes the indirect draw arguments, with the
-// instance count clamped to the buffer's capacity. See src/passes/compact.rs; CPU twin
+// instance count clamped to the buffer's capacity. See src/render/passes/compact.rs; CPU twin
 // src/cpu/compact.rs.
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;

@@ -1,9 +1,10 @@
 // G-buffer pass: Gooch colour with a highlight, coverage in alpha, the screen-space stroke
-// direction as a doubled-angle vector scaled by confidence, and depth. See src/passes/gbuffer.rs.
-// Variants (src/effects.rs): DIRECTION keeps the direction attribute, its projection and the
+// direction as a doubled-angle vector scaled by confidence, and depth. See src/render/passes/gbuffer.rs.
+// Variants (src/settings/effects.rs): DIRECTION keeps the direction attribute, its projection and the
 // direction attachment; HIGHLIGHT keeps the highlight.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(1) @binding(0) var<uniform> object: ObjectUniforms;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -63,12 +64,13 @@ fn project_direction(c: vec4<f32>, t: vec3<f32>, conf: f32) -> vec2<f32> {
 @vertex
 fn vs_main(v: VertexIn) -> VertexOut {
     var out: VertexOut;
-    let world = vec4<f32>(v.position, 1.0);
+    let world = object.model * vec4<f32>(v.position, 1.0);
     out.clip = frame.view_proj * world;
     out.view_pos = (frame.view * world).xyz;
-    out.view_normal = (frame.view * vec4<f32>(v.normal, 0.0)).xyz;
+    out.view_normal = (frame.view * (object.normal * vec4<f32>(v.normal, 0.0))).xyz;
 #if DIRECTION
-    out.doubled = project_direction(out.clip, v.direction.xyz, clamp(v.direction.w, 0.0, 1.0));
+    let tangent = (object.model * vec4<f32>(v.direction.xyz, 0.0)).xyz;
+    out.doubled = project_direction(out.clip, tangent, clamp(v.direction.w, 0.0, 1.0));
 #endif
     return out;
 }
@@ -89,7 +91,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     let l = frame.light_dir.xyz;
     // Gooch, Gooch, Shirley and Cohen 1998: blend cool to warm by (1 + n.l) / 2.
     let t = clamp((1.0 + dot(n, l)) * 0.5, 0.0, 1.0);
-    var color = mix(frame.k_cool.rgb, frame.k_warm.rgb, t);
+    var color = mix(object.k_cool.rgb, object.k_warm.rgb, t);
 #if HIGHLIGHT
     // A small Blinn-Phong highlight, blended towards white.
     let h = normalize(l + to_eye);

@@ -1,8 +1,8 @@
 // Generate: one invocation per grid cell. `count` counts the cells whose jittered sample lies on
 // the object, per block of WG cells; after compact.wgsl has turned those counts into offsets,
 // `emit` builds each surviving stroke and writes it at its order-preserving index.
-// See src/passes/generate.rs; the CPU twin is src/cpu/generate.rs.
-// Variants (src/effects.rs): DIRECTION_TEXTURE reads the direction attachment (nearest, or
+// See src/render/passes/generate.rs; the CPU twin is src/cpu/generate.rs.
+// Variants (src/settings/effects.rs): DIRECTION_TEXTURE reads the direction attachment (nearest, or
 // SAMPLE_BILINEAR, or SAMPLE_TENSOR); DIRECTION_IMAGE takes the isophotes of the colour instead;
 // with neither, strokes take the fallback angle. DEPTH_SCALE reads depth; COLOR_JITTER varies
 // colour; COLOR_FOOTPRINT averages the colour over the stroke's rectangle.

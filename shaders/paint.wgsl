@@ -1,6 +1,6 @@
 // Paint: the underpainting (the Gooch image over the background, where its coverage says so)
 // and then the strokes, one instanced brush quad each, alpha blended in buffer order.
-// See src/passes/paint.rs.
+// See src/render/passes/paint.rs.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;

@@ -7,11 +7,17 @@ struct FrameUniforms {
     view_proj: mat4x4<f32>,
     view: mat4x4<f32>,
     light_dir: vec4<f32>,
-    k_cool: vec4<f32>,
-    k_warm: vec4<f32>,
     highlight: vec4<f32>,
     viewport: vec4<f32>,
     background: vec4<f32>,
+}
+
+// One object's slot of the object uniform buffer (OBJECT_STRIDE apart).
+struct ObjectUniforms {
+    model: mat4x4<f32>,
+    normal: mat4x4<f32>,
+    k_cool: vec4<f32>,
+    k_warm: vec4<f32>,
 }
 
 struct StrokeParams {

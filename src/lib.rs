@@ -5,28 +5,19 @@
 //! order-preserving prefix sum compacts them and writes indirect draw arguments; one instanced
 //! indirect draw paints them over the underpainting. `docs/ARCHITECTURE.md` has the data flow.
 
-pub mod accuracy;
-pub mod animate;
-pub mod bench;
-pub mod brush;
-pub mod camera;
-pub mod coherence;
 pub mod cpu;
-pub mod effect_cost;
-pub mod effects;
+pub mod frame;
 pub mod gpu;
-pub mod layout;
-pub mod mesh;
-pub mod metrics;
-pub mod output;
-pub mod passes;
-pub mod plan;
 pub mod render;
 pub mod scene;
-pub mod scene_file;
-pub mod shaders;
-pub mod types;
-pub mod viewer;
+pub mod settings;
+
+#[cfg(feature = "measure")]
+pub mod measure;
+
+#[cfg(feature = "app")]
+pub mod app;
 
 pub use render::{FrameOutput, Readback, Renderer};
-pub use scene::{RenderSettings, Scene};
+pub use scene::Scene;
+pub use settings::{Gooch, Pipeline, RenderSettings, StrokeStyle};

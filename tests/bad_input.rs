@@ -2,19 +2,19 @@
 
 use std::path::Path;
 
-use painterly::mesh::{MeshError, load_obj};
+use painterly::scene::mesh::{MeshError, load_obj};
 
 fn load_text(
     dir: &Path,
     name: &str,
     bytes: &[u8],
-) -> Result<painterly::mesh::PreparedMesh, MeshError> {
+) -> Result<painterly::scene::mesh::PreparedMesh, MeshError> {
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
     load_obj(&path).and_then(|m| m.prepare())
 }
 
-fn expect_err(result: Result<painterly::mesh::PreparedMesh, MeshError>, expected: &str) {
+fn expect_err(result: Result<painterly::scene::mesh::PreparedMesh, MeshError>, expected: &str) {
     match result {
         Ok(_) => panic!("loaded, expected an error containing '{expected}'"),
         Err(e) => assert!(

@@ -3,8 +3,8 @@
 //! strokes only on covered pixels, in every Generate variant.
 
 use painterly::cpu::{self, GBufferImages};
-use painterly::effects::GenerateVariant;
-use painterly::types::{StrokeParams, WORKGROUP_SIZE};
+use painterly::frame::types::{StrokeParams, WORKGROUP_SIZE};
+use painterly::settings::effects::GenerateVariant;
 use proptest::prelude::*;
 
 fn special_f32() -> impl Strategy<Value = f32> {

@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use painterly::Scene;
 use painterly::cpu::hash::pcg;
-use painterly::mesh::shapes::{self, Builtin};
+use painterly::scene::mesh::shapes::{self, Builtin};
 
 /// NaN, infinite and huge vertex directions reach the direction texture as non-finite texels;
 /// every stroke stays finite and the GPU agrees with the CPU twin on them.

@@ -4,13 +4,13 @@
 mod common;
 
 use common::*;
-use painterly::effects::{
+use painterly::frame::layout::{DeviceLimits, FrameLayout};
+use painterly::frame::plan::Plan;
+use painterly::render::PASSES;
+use painterly::scene::mesh::shapes::Builtin;
+use painterly::settings::effects::{
     Accuracy, ColorSampling, DirectionSampling, DirectionSource, Effect, Effects, Precision,
 };
-use painterly::layout::{DeviceLimits, FrameLayout};
-use painterly::mesh::shapes::Builtin;
-use painterly::plan::Plan;
-use painterly::render::PASSES;
 use painterly::{RenderSettings, Scene};
 
 fn with_effects(base: &RenderSettings, off: &[Effect]) -> RenderSettings {

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use painterly::mesh::shapes::Builtin;
+use painterly::scene::mesh::shapes::Builtin;
 
 #[test]
 fn three_scenes_two_seeds_match_the_cpu_reference() {

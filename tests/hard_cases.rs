@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use painterly::mesh::shapes::{self, Builtin};
+use painterly::scene::mesh::shapes::{self, Builtin};
 use painterly::{RenderSettings, Scene};
 
 fn sphere(s: &RenderSettings) -> Scene {

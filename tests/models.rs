@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use painterly::mesh::load_obj;
+use painterly::scene::mesh::load_obj;
 use painterly::{RenderSettings, Scene};
 
 #[test]

@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use painterly::mesh::shapes::Builtin;
+use painterly::scene::mesh::shapes::Builtin;
 
 #[test]
 fn no_stroke_centre_lies_on_the_background() {
@@ -141,7 +141,7 @@ fn reused_frame_resources_give_the_same_picture() {
     let first = render(&scene, &s);
     let mut other = settings(200, 150, 4);
     other.effects.tangent_align = false;
-    other.brush = painterly::brush::BrushKind::Splatter;
+    other.brush = painterly::scene::brush::BrushKind::Splatter;
     render(&builtin_scene(Builtin::Sphere, &other), &other);
     let mut same_size = s.clone();
     same_size.effects.highlight = false;

@@ -2,7 +2,7 @@
 //! compile lazily, so a broken shader would otherwise slip through until a GPU run); and a
 //! variant without an effect has none of its bindings, inputs or outputs.
 
-use painterly::effects::{GBufferVariant, GenerateVariant};
+use painterly::settings::effects::{GBufferVariant, GenerateVariant};
 
 fn parse(name: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
@@ -18,7 +18,7 @@ fn parse(name: &str, source: &str) -> naga::Module {
 
 #[test]
 fn every_shader_variant_validates() {
-    let all = painterly::shaders::all_modules();
+    let all = painterly::render::shaders::all_modules();
     assert!(all.len() > 60, "{} modules", all.len());
     for (name, source) in &all {
         parse(name, source);
@@ -28,7 +28,7 @@ fn every_shader_variant_validates() {
 #[test]
 fn every_shader_file_is_used() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
-    let all = painterly::shaders::all_modules();
+    let all = painterly::render::shaders::all_modules();
     for entry in std::fs::read_dir(dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
         let stem = name.trim_end_matches(".wgsl");
@@ -55,7 +55,7 @@ fn bindings(m: &naga::Module) -> Vec<u32> {
 #[test]
 fn generate_variants_bind_only_what_they_read() {
     for v in GenerateVariant::all() {
-        let source = painterly::shaders::generate(&v);
+        let source = painterly::render::shaders::generate(&v);
         let m = parse("generate", &source);
         let mut expected = vec![0, 1];
         if v.reads_direction_texture() {
@@ -79,7 +79,7 @@ fn generate_variants_bind_only_what_they_read() {
 #[test]
 fn gbuffer_variants_write_only_what_is_needed() {
     for v in GBufferVariant::all() {
-        let source = painterly::shaders::gbuffer(&v);
+        let source = painterly::render::shaders::gbuffer(&v);
         let m = parse("gbuffer", &source);
         let entry = |name: &str| m.entry_points.iter().find(|e| e.name == name).unwrap();
         let struct_len = |ty: naga::Handle<naga::Type>| match &m.types[ty].inner {

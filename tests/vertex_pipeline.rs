@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
-use painterly::mesh::shapes::Builtin;
-use painterly::scene::Pipeline;
+use painterly::Pipeline;
+use painterly::scene::mesh::shapes::Builtin;
 
 fn mean_over(image: &image::RgbaImage, mask: &[bool]) -> [f32; 3] {
     let mut sum = [0.0f64; 3];

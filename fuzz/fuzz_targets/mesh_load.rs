@@ -5,7 +5,7 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(mesh) = painterly::mesh::parse_obj(data, "fuzz.obj", None) else { return };
+    let Ok(mesh) = painterly::scene::mesh::parse_obj(data, "fuzz.obj", None) else { return };
     // Keep each input fast: huge meshes are legal but not what the fuzzer is for.
     if mesh.positions.len() > 20_000 || mesh.indices.len() > 60_000 {
         return;

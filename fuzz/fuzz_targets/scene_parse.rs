@@ -3,8 +3,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use painterly::effects::{GBufferVariant, GenerateVariant};
-use painterly::scene_file::SceneSpec;
+use painterly::settings::effects::{GBufferVariant, GenerateVariant};
+use painterly::settings::scene_file::SceneSpec;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
         let g = GBufferVariant::of(&s.effects, &s.accuracy);
         let v = GenerateVariant::of(&s.effects, &s.accuracy);
         // The variants exist and their shaders can be cut (preprocess panics on a bad define).
-        let _ = painterly::shaders::gbuffer(&g);
-        let _ = painterly::shaders::generate(&v);
+        let _ = painterly::render::shaders::gbuffer(&g);
+        let _ = painterly::render::shaders::generate(&v);
     }
 });

@@ -1,6 +1,6 @@
 //! CPU twin of `shaders/compact.wgsl` (and of the workgroup scan in `shaders/scan.wgsl`).
 
-use crate::types::{DrawArgs, StrokeParams};
+use crate::frame::types::{DrawArgs, StrokeParams};
 
 /// Exclusive prefix sum of the block counts and the draw arguments with the count clamped.
 pub fn scan(p: &StrokeParams, block_counts: &[u32]) -> (Vec<u32>, DrawArgs) {

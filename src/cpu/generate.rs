@@ -3,8 +3,8 @@
 
 use super::GBufferImages;
 use super::hash::{pcg, signed_float};
-use crate::effects::{DirectionRead, DirectionSampling, GenerateVariant};
-use crate::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
+use crate::frame::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
+use crate::settings::effects::{DirectionRead, DirectionSampling, GenerateVariant};
 
 /// `MAX_DIRECTION_SQ` of `shaders/generate.wgsl`.
 pub const MAX_DIRECTION_SQ: f32 = 4.0;

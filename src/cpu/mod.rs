@@ -6,8 +6,8 @@ pub mod compact;
 pub mod generate;
 pub mod hash;
 
-use crate::effects::GenerateVariant;
-use crate::types::{DrawArgs, Stroke, StrokeParams};
+use crate::frame::types::{DrawArgs, Stroke, StrokeParams};
+use crate::settings::effects::GenerateVariant;
 
 /// The G-buffer as Generate reads it, read back from the GPU.
 #[derive(Clone, Debug, PartialEq)]

@@ -3,10 +3,10 @@
 mod readback;
 mod timing;
 
-pub use readback::{read_buffer, read_texture};
+pub use readback::{read_buffer, read_rgba8, read_texture};
 pub use timing::{PassTimer, Timings};
 
-use crate::layout::DeviceLimits;
+use crate::frame::layout::DeviceLimits;
 
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
@@ -22,9 +22,10 @@ pub enum GpuError {
     Wgpu(String),
 }
 
-/// The adapter, device and queue, and what the device can do.
+/// A device and its queue, and what the device can do: painterly's own choice of adapter
+/// ([`Gpu::new`]) or a caller's device ([`Gpu::from_device`]).
+#[derive(Clone)]
 pub struct Gpu {
-    pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
@@ -43,14 +44,28 @@ impl Gpu {
     async fn new_async() -> Result<Self, GpuError> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        Self::with_instance(&instance, None).await
+        Ok(Self::request(&instance, None).await?.1)
     }
 
-    /// As [`Gpu::new`], on `instance`, with an adapter that can present to `surface` if given.
-    pub async fn with_instance(
+    /// A caller's device and queue (cheap handles, cloned): its features decide whether passes
+    /// are timed, its limits (those it was created with) size the frame's buffers.
+    pub fn from_device(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let limits = device.limits();
+        Self {
+            info: device.adapter_info(),
+            timestamps: device.features().contains(wgpu::Features::TIMESTAMP_QUERY),
+            limits: DeviceLimits::from_wgpu(&limits),
+            device: device.clone(),
+            queue: queue.clone(),
+        }
+    }
+
+    /// As [`Gpu::new`], on `instance`, with an adapter that can present to `surface` if given;
+    /// the adapter is returned too (a surface's capabilities need it).
+    pub async fn request(
         instance: &wgpu::Instance,
         surface: Option<&wgpu::Surface<'_>>,
-    ) -> Result<Self, GpuError> {
+    ) -> Result<(wgpu::Adapter, Self), GpuError> {
         let options = wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             compatible_surface: surface,
@@ -80,14 +95,14 @@ impl Gpu {
                 adapter: info.name.clone(),
                 reason: e.to_string(),
             })?;
-        Ok(Self {
-            adapter,
+        let gpu = Self {
             device,
             queue,
             info,
             timestamps,
             limits: DeviceLimits::from_wgpu(&required_limits),
-        })
+        };
+        Ok((adapter, gpu))
     }
 
     /// One line naming the adapter, its backend and driver.

@@ -97,3 +97,24 @@ fn map_read(gpu: &Gpu, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
     staging.unmap();
     Ok(bytes)
 }
+
+/// The picture in an 8-bit RGBA or BGRA colour texture (with `COPY_SRC` usage), as RGBA: the
+/// readback helper for a target that [`crate::Renderer::encode`] painted, after its submission.
+pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture) -> Result<image::RgbaImage, GpuError> {
+    use wgpu::TextureFormat as F;
+    let bgra = match texture.format() {
+        F::Rgba8Unorm | F::Rgba8UnormSrgb => false,
+        F::Bgra8Unorm | F::Bgra8UnormSrgb => true,
+        other => {
+            return Err(GpuError::Wgpu(format!(
+                "read_rgba8 reads 8-bit RGBA or BGRA textures, not {other:?}"
+            )));
+        }
+    };
+    let mut pixels = read_texture(gpu, texture, wgpu::TextureAspect::All, 4)?;
+    if bgra {
+        pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    image::RgbaImage::from_raw(texture.width(), texture.height(), pixels)
+        .ok_or_else(|| GpuError::Wgpu("texture readback has the wrong size".into()))
+}

@@ -3,8 +3,8 @@
 
 use std::sync::OnceLock;
 
-use painterly::mesh::shapes::Builtin;
-use painterly::types::Stroke;
+use painterly::frame::types::Stroke;
+use painterly::scene::mesh::shapes::Builtin;
 use painterly::{FrameOutput, Readback, RenderSettings, Renderer, Scene};
 
 /// The renderer on the adapter wgpu picks (llvmpipe here). A test fails, not skips, without one:
@@ -14,7 +14,7 @@ pub fn renderer() -> &'static Renderer {
     R.get_or_init(|| {
         let gpu = painterly::gpu::Gpu::new().expect("a GPU adapter (install mesa-vulkan-drivers)");
         eprintln!("adapter: {}", gpu.describe());
-        Renderer::new(gpu)
+        Renderer::from_gpu(gpu)
     })
 }
 

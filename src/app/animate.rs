@@ -1,0 +1,94 @@
+//! `painterly animate`: a turntable sequence, one PNG per frame, and the temporal-coherence
+//! metrics between consecutive frames ([`crate::measure::coherence`]).
+//!
+//! A frame depends only on its number: its camera is the scene's frame-0 camera (fitted once,
+//! the same way in every process) turned by `number x degrees_per_frame`, and every stroke
+//! attribute is a hash of (stroke id, seed). So any split of a range across processes or
+//! machines writes the same bytes for each frame.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use glam::Mat4;
+
+use crate::measure::coherence::FrameData;
+use crate::scene::camera::OrbitCamera;
+use crate::settings::scene_file::SceneSpec;
+use crate::{FrameOutput, Readback, RenderSettings, Renderer, Scene};
+
+/// A scene and its turntable.
+pub struct Sequence {
+    pub scene: Scene,
+    pub name: String,
+    pub settings: RenderSettings,
+    /// Frame 0's camera.
+    pub base: OrbitCamera,
+    pub degrees_per_frame: f32,
+}
+
+/// The file name of frame `n`: five digits at least, so names sort in frame order.
+pub fn frame_name(n: u32) -> String {
+    format!("frame-{n:05}.png")
+}
+
+impl Sequence {
+    pub fn new(spec: &SceneSpec) -> Result<Self> {
+        let (scene, name) = spec.build()?;
+        Ok(Self {
+            base: scene.camera,
+            scene,
+            name,
+            settings: spec.settings.clone(),
+            degrees_per_frame: spec.animation.degrees_per_frame,
+        })
+    }
+
+    /// Frame `n`'s camera. The yaw is summed in f64 and reduced modulo 360, so it is the same
+    /// value for frame n whichever frames came before.
+    pub fn camera(&self, n: u32) -> OrbitCamera {
+        let yaw =
+            (self.base.yaw_deg as f64 + self.degrees_per_frame as f64 * n as f64).rem_euclid(360.0);
+        OrbitCamera {
+            yaw_deg: yaw as f32,
+            ..self.base
+        }
+    }
+
+    pub fn render(
+        &mut self,
+        renderer: &Renderer,
+        n: u32,
+        readback: Readback,
+    ) -> Result<FrameOutput> {
+        self.scene.camera = self.camera(n);
+        renderer.render(&self.scene, &self.settings, readback)
+    }
+
+    /// What the coherence metrics need from a frame rendered with [`Readback::ALL`].
+    pub fn frame_data(&self, n: u32, frame: FrameOutput) -> Result<FrameData> {
+        let g = frame.gbuffer.context("G-buffer readback")?;
+        let camera = self.camera(n);
+        let aspect = self.settings.width as f32 / self.settings.height as f32;
+        let u = Renderer::frame_uniforms(&camera.camera(aspect), &self.settings);
+        Ok(FrameData::new(
+            g.width,
+            g.height,
+            frame.image,
+            g.depth,
+            g.color.iter().map(|c| c[3] > 0.5).collect(),
+            frame.strokes.unwrap_or_default(),
+            Mat4::from_cols_array_2d(&u.view_proj),
+            camera.depth_range(),
+        ))
+    }
+}
+
+/// Makes `dir` (and its parents) and checks a file can be written there.
+pub fn prepare_dir(dir: &Path) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    if !dir.is_dir() {
+        anyhow::bail!("{} is not a folder", dir.display());
+    }
+    Ok(dir.to_path_buf())
+}

@@ -1,0 +1,696 @@
+//! `painterly view`: a window to turn the model in while the strokes follow, with a live
+//! parameter panel (egui), an overlay of fps, strokes and per-pass GPU time, screenshots and a
+//! vsync switch. Each frame is the headless renderer's frame ([`Renderer::render`], nothing read
+//! back), drawn onto the window by the blit pass, with egui on top.
+//!
+//! Mouse: left drag orbits, right or middle drag pans, the wheel zooms. Keys: arrows orbit,
+//! shift + arrows pan, `+`/`-` zoom, `R` resets the view, `P` writes a screenshot, `V` switches
+//! vsync, `H` hides the panel, `Esc` quits. A screenshot is the painted picture without the
+//! panel or the overlay, the same bytes `painterly render` writes for the same view.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use glam::Vec3;
+use winit::application::ApplicationHandler;
+use winit::dpi::{PhysicalPosition, PhysicalSize};
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key, ModifiersState, NamedKey};
+use winit::window::{Window, WindowId};
+
+use crate::Pipeline;
+use crate::gpu::{Gpu, Timings, read_texture};
+use crate::render::passes::blit::BlitPass;
+use crate::render::{Frame, MeshHandle, Object};
+use crate::scene::brush::BrushKind;
+use crate::scene::camera::OrbitCamera;
+use crate::settings::effects::{DirectionSource, Effect};
+use crate::settings::scene_file::SceneSpec;
+use crate::{Readback, RenderSettings, Renderer, Scene};
+
+/// How the viewer runs.
+#[derive(Clone, Debug, Default)]
+pub struct ViewOptions {
+    /// Render this many frames, then exit (writing `screenshot` if given).
+    pub frames: Option<u32>,
+    /// Where `P` (or the end of `frames`) writes the picture.
+    pub screenshot: Option<PathBuf>,
+    /// Present with vsync.
+    pub vsync: bool,
+    /// At the end of `frames`, also write the whole window (picture, panel and overlay) here.
+    pub window_screenshot: Option<PathBuf>,
+    /// Window sizes to request, one per frame from the first (for the resize test; 0x0 is
+    /// what a minimised window reports).
+    pub resizes: Vec<(u32, u32)>,
+}
+
+/// Opens the window and runs until it is closed (or `frames` are done).
+/// Largest window side asked for (X11 sizes are 16-bit; GPUs rarely draw more than this).
+pub const MAX_WINDOW_SIDE: u32 = 16384;
+
+pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
+    let (w, h) = (spec.settings.width, spec.settings.height);
+    if !(1..=MAX_WINDOW_SIDE).contains(&w) || !(1..=MAX_WINDOW_SIDE).contains(&h) {
+        anyhow::bail!(
+            "a {w}x{h} window is impossible: --width and --height must be within 1..={MAX_WINDOW_SIDE} for the viewer"
+        );
+    }
+    let (scene, name) = spec.build()?;
+    let event_loop = EventLoop::new().context(
+        "cannot open a window: no display was found (set DISPLAY or WAYLAND_DISPLAY, or run under xvfb-run)",
+    )?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App {
+        home: scene.camera,
+        settings: spec.settings.clone(),
+        directions: spec.settings.effects.mesh_directions(),
+        spec,
+        name,
+        scene,
+        mesh: None,
+        options,
+        gfx: None,
+        drag: None,
+        cursor: None,
+        modifiers: ModifiersState::empty(),
+        frames: 0,
+        ticks: 0,
+        fps: 0.0,
+        last_frame: None,
+        timings: None,
+        strokes: 0,
+        canvas: None,
+        status: String::new(),
+        panel: true,
+        result: Ok(()),
+    };
+    let start = Instant::now();
+    event_loop
+        .run_app(&mut app)
+        .context("the window's event loop failed")?;
+    let seconds = start.elapsed().as_secs_f64();
+    if app.result.is_ok() && app.frames > 0 {
+        println!(
+            "{} frames in {seconds:.2} s ({:.1} fps, window opening included)",
+            app.frames,
+            app.frames as f64 / seconds
+        );
+    }
+    app.result
+}
+
+struct Gfx {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    renderer: Renderer,
+    blit: BlitPass,
+    egui: egui::Context,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+}
+
+struct App {
+    spec: SceneSpec,
+    name: String,
+    scene: Scene,
+    /// The scene's mesh on the GPU, uploaded once per prepared mesh.
+    mesh: Option<MeshHandle>,
+    home: OrbitCamera,
+    /// What the panel edits; width and height follow the window.
+    settings: RenderSettings,
+    /// The mesh directions the scene was prepared with.
+    directions: Option<crate::scene::mesh::DirectionSource>,
+    options: ViewOptions,
+    gfx: Option<Gfx>,
+    drag: Option<MouseButton>,
+    cursor: Option<PhysicalPosition<f64>>,
+    modifiers: ModifiersState,
+    /// Frames drawn, and redraws asked for (drawn or not).
+    frames: u32,
+    ticks: u32,
+    fps: f64,
+    last_frame: Option<Instant>,
+    timings: Option<Timings>,
+    strokes: u32,
+    /// The last painted picture (what a screenshot writes).
+    canvas: Option<wgpu::Texture>,
+    status: String,
+    panel: bool,
+    result: Result<()>,
+}
+
+impl App {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
+        self.result = Err(e);
+        event_loop.exit();
+    }
+
+    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<Gfx> {
+        let attributes = Window::default_attributes()
+            .with_title(format!("painterly: {}", self.name))
+            .with_inner_size(PhysicalSize::new(self.settings.width, self.settings.height));
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .context("cannot create a window")?,
+        );
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
+        let surface = instance
+            .create_surface(window.clone())
+            .context("cannot draw into the window (no surface)")?;
+        let (adapter, gpu) = pollster::block_on(Gpu::request(&instance, Some(&surface)))?;
+        let caps = surface.get_capabilities(&adapter);
+        // egui and the blit both prefer a surface that does not encode sRGB.
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| !f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .context("the window's surface offers no format")?;
+        let size = window.inner_size();
+        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        if self.options.window_screenshot.is_some() {
+            if !caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
+                anyhow::bail!(
+                    "--window-screenshot: this window's surface cannot be read back (no COPY_SRC); use --screenshot for the picture alone"
+                );
+            }
+            usage |= wgpu::TextureUsages::COPY_SRC;
+        }
+        let config = wgpu::SurfaceConfiguration {
+            usage,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: present_mode(self.options.vsync),
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps.alpha_modes[0],
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        if size.width > 0 && size.height > 0 {
+            surface.configure(&gpu.device, &config);
+        }
+        let egui = egui::Context::default();
+        let egui_state = egui_winit::State::new(
+            egui.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(gpu.limits.max_texture_dimension_2d as usize),
+        );
+        let egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
+        let blit = BlitPass::new(&gpu.device, format);
+        eprintln!("adapter: {}", gpu.describe());
+        Ok(Gfx {
+            window,
+            surface,
+            config,
+            renderer: Renderer::from_gpu(gpu),
+            blit,
+            egui,
+            egui_state,
+            egui_renderer,
+        })
+    }
+
+    /// Re-prepares the mesh when the panel changed which directions it needs.
+    fn sync_scene(&mut self) -> Result<()> {
+        let wanted = self.settings.effects.mesh_directions();
+        if wanted != self.directions {
+            let mut spec = self.spec.clone();
+            spec.settings = self.settings.clone();
+            let camera = self.scene.camera;
+            self.scene = spec.build()?.0;
+            self.scene.camera = camera;
+            self.mesh = None;
+            self.directions = wanted;
+        }
+        Ok(())
+    }
+
+    fn frame(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let Some(gfx) = self.gfx.as_ref() else {
+            return Ok(());
+        };
+        // Scripted resizes advance on every redraw, drawn or not (a minimised window draws none).
+        self.ticks += 1;
+        if let Some(&(w, h)) = self.options.resizes.get(self.ticks as usize - 1) {
+            let _ = gfx.window.request_inner_size(PhysicalSize::new(w, h));
+        }
+        let size = gfx.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            // Minimised: nothing to draw into.
+            return Ok(());
+        }
+        self.settings.width = size.width;
+        self.settings.height = size.height;
+        self.sync_scene()?;
+        let gfx = self.gfx.as_mut().expect("checked above");
+        if self.mesh.is_none() {
+            self.mesh = Some(gfx.renderer.upload_mesh(&self.scene.mesh)?);
+        }
+        let objects = [Object::new(self.mesh.as_ref().expect("uploaded above"))];
+        let frame = gfx.renderer.render_frame(
+            &Frame::orbit(&objects, &self.scene.camera, &self.settings),
+            Readback::NONE,
+        )?;
+        self.strokes = frame.args.instance_count;
+        self.timings = Some(frame.timings.clone());
+        let now = Instant::now();
+        if let Some(last) = self.last_frame {
+            let dt = now.duration_since(last).as_secs_f64().max(1e-6);
+            self.fps = if self.fps == 0.0 {
+                1.0 / dt
+            } else {
+                0.9 * self.fps + 0.1 / dt
+            };
+        }
+        self.last_frame = Some(now);
+
+        let surface_texture = match gfx.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(());
+            }
+            other => anyhow::bail!("the window's surface failed: {other:?}"),
+        };
+        let target = surface_texture
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let device = &gfx.renderer.gpu.device;
+        let queue = &gfx.renderer.gpu.queue;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("painterly.viewer"),
+        });
+        gfx.blit
+            .encode(device, &mut encoder, &frame.canvas, &target);
+
+        // The panel and the overlay.
+        let input = gfx.egui_state.take_egui_input(&gfx.window);
+        let mut ui_state = UiState {
+            settings: self.settings.clone(),
+            panel: self.panel,
+            vsync: self.options.vsync,
+            screenshot: false,
+            reset: false,
+        };
+        let overlay = overlay_text(self.fps, self.strokes, self.timings.as_ref(), &self.status);
+        let output = gfx.egui.run_ui(input, |ui| {
+            draw_ui(ui, &mut ui_state, &overlay);
+        });
+        gfx.egui_state
+            .handle_platform_output(&gfx.window, output.platform_output);
+        let pixels_per_point = output.pixels_per_point;
+        let jobs = gfx.egui.tessellate(output.shapes, pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [gfx.config.width, gfx.config.height],
+            pixels_per_point,
+        };
+        for (id, deltas) in &output.textures_delta.set {
+            for delta in deltas {
+                gfx.egui_renderer.update_texture(device, queue, *id, delta);
+            }
+        }
+        let extra = gfx
+            .egui_renderer
+            .update_buffers(device, queue, &mut encoder, &jobs, &screen);
+        {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("painterly.viewer.egui"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            gfx.egui_renderer
+                .render(&mut pass.forget_lifetime(), &jobs, &screen);
+        }
+        queue.submit(extra.into_iter().chain([encoder.finish()]));
+        let last = self.options.frames.is_some_and(|n| self.frames + 1 >= n);
+        if let (true, Some(path)) = (last, &self.options.window_screenshot) {
+            let t = &surface_texture.texture;
+            let mut pixels = read_texture(&gfx.renderer.gpu, t, wgpu::TextureAspect::All, 4)?;
+            if matches!(
+                t.format(),
+                wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+            ) {
+                for p in pixels.chunks_exact_mut(4) {
+                    p.swap(0, 2);
+                }
+            }
+            let image = image::RgbaImage::from_raw(t.width(), t.height(), pixels)
+                .context("window readback has the wrong size")?;
+            crate::app::output::write_png(&image, path)?;
+            println!("wrote {} (the window)", path.display());
+        }
+        gfx.window.pre_present_notify();
+        queue.present(surface_texture);
+        for id in &output.textures_delta.free {
+            gfx.egui_renderer.free_texture(id);
+        }
+        self.canvas = Some(frame.canvas);
+        self.frames += 1;
+
+        // What the panel changed.
+        if ui_state.vsync != self.options.vsync {
+            self.set_vsync(ui_state.vsync);
+        }
+        self.panel = ui_state.panel;
+        if ui_state.reset {
+            self.scene.camera = self.home;
+        }
+        ui_state.settings.width = self.settings.width;
+        ui_state.settings.height = self.settings.height;
+        if ui_state.settings.check().is_ok() {
+            self.settings = ui_state.settings;
+        }
+        if ui_state.screenshot {
+            self.screenshot()?;
+        }
+        if let Some(n) = self.options.frames
+            && self.frames >= n
+        {
+            if self.options.screenshot.is_some() {
+                self.screenshot()?;
+            }
+            event_loop.exit();
+        }
+        Ok(())
+    }
+
+    fn set_vsync(&mut self, on: bool) {
+        self.options.vsync = on;
+        if let Some(gfx) = self.gfx.as_mut() {
+            gfx.config.present_mode = present_mode(on);
+            if gfx.config.width > 0 && gfx.config.height > 0 {
+                gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
+            }
+        }
+    }
+
+    fn screenshot(&mut self) -> Result<()> {
+        let (Some(gfx), Some(canvas)) = (self.gfx.as_ref(), self.canvas.as_ref()) else {
+            return Ok(());
+        };
+        let path = self
+            .options
+            .screenshot
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("painterly-view-{:05}.png", self.frames)));
+        let (w, h) = (canvas.width(), canvas.height());
+        let pixels = read_texture(&gfx.renderer.gpu, canvas, wgpu::TextureAspect::All, 4)?;
+        let image = image::RgbaImage::from_raw(w, h, pixels)
+            .context("screenshot readback has the wrong size")?;
+        crate::app::output::write_png(&image, &path)?;
+        self.status = format!("wrote {}", path.display());
+        println!("wrote {} ({w}x{h})", path.display());
+        Ok(())
+    }
+
+    fn orbit(&mut self, dyaw: f32, dpitch: f32) {
+        let c = &mut self.scene.camera;
+        c.yaw_deg = (c.yaw_deg + dyaw).rem_euclid(360.0);
+        c.pitch_deg = (c.pitch_deg + dpitch).clamp(-89.0, 89.0);
+    }
+
+    fn zoom(&mut self, factor: f32) {
+        let c = &mut self.scene.camera;
+        c.distance =
+            (c.distance * factor).clamp(self.home.radius * 0.05, self.home.distance * 20.0);
+    }
+
+    /// Moves the target in the view plane by a share of the distance.
+    fn pan(&mut self, right: f32, up: f32) {
+        let c = &mut self.scene.camera;
+        let view = c.view();
+        let (r, u) = (
+            Vec3::new(view.x_axis.x, view.y_axis.x, view.z_axis.x),
+            Vec3::new(view.x_axis.y, view.y_axis.y, view.z_axis.y),
+        );
+        let step = c.distance;
+        c.target += (r * right + u * up) * step;
+        // The clip planes must still bracket the model.
+        c.radius = self.home.radius + (c.target - self.home.target).length();
+    }
+
+    fn key(&mut self, key: &Key) -> Result<bool> {
+        let shift = self.modifiers.shift_key();
+        match key {
+            Key::Named(NamedKey::ArrowLeft) if shift => self.pan(-0.05, 0.0),
+            Key::Named(NamedKey::ArrowRight) if shift => self.pan(0.05, 0.0),
+            Key::Named(NamedKey::ArrowUp) if shift => self.pan(0.0, 0.05),
+            Key::Named(NamedKey::ArrowDown) if shift => self.pan(0.0, -0.05),
+            Key::Named(NamedKey::ArrowLeft) => self.orbit(-5.0, 0.0),
+            Key::Named(NamedKey::ArrowRight) => self.orbit(5.0, 0.0),
+            Key::Named(NamedKey::ArrowUp) => self.orbit(0.0, 5.0),
+            Key::Named(NamedKey::ArrowDown) => self.orbit(0.0, -5.0),
+            Key::Named(NamedKey::Escape) => return Ok(true),
+            Key::Character(c) => match c.as_str() {
+                "+" | "=" => self.zoom(0.9),
+                "-" => self.zoom(1.0 / 0.9),
+                "r" | "R" => self.scene.camera = self.home,
+                "p" | "P" => self.screenshot()?,
+                "v" | "V" => self.set_vsync(!self.options.vsync),
+                "h" | "H" => self.panel = !self.panel,
+                _ => {}
+            },
+            _ => {}
+        }
+        Ok(false)
+    }
+}
+
+fn present_mode(vsync: bool) -> wgpu::PresentMode {
+    if vsync {
+        wgpu::PresentMode::AutoVsync
+    } else {
+        wgpu::PresentMode::AutoNoVsync
+    }
+}
+
+fn overlay_text(fps: f64, strokes: u32, timings: Option<&Timings>, status: &str) -> String {
+    let mut t = format!("{fps:.1} fps\n{strokes} strokes drawn\n");
+    match timings {
+        Some(Timings::Gpu(passes)) => {
+            for (name, ms) in passes {
+                t.push_str(&format!("{name}: {ms:.2} ms\n"));
+            }
+            t.push_str(&format!(
+                "GPU total: {:.2} ms",
+                timings.map_or(0.0, Timings::total_ms)
+            ));
+        }
+        Some(Timings::Wall(ms)) => t.push_str(&format!("frame (wall): {ms:.2} ms")),
+        None => {}
+    }
+    if !status.is_empty() {
+        t.push_str(&format!("\n{status}"));
+    }
+    t
+}
+
+/// What the panel edits in one frame.
+struct UiState {
+    settings: RenderSettings,
+    panel: bool,
+    vsync: bool,
+    screenshot: bool,
+    reset: bool,
+}
+
+fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
+    egui::Area::new(egui::Id::unique("painterly.overlay"))
+        .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
+        .show(ui.ctx(), |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.monospace(overlay);
+            });
+        });
+    if !s.panel {
+        return;
+    }
+    egui::Panel::left("painterly.panel").show(ui, |ui| {
+        let st = &mut s.settings;
+        ui.heading("painterly");
+        ui.label("Strokes");
+        ui.add(egui::Slider::new(&mut st.cell, 1..=32).text("cell (density)"));
+        ui.add(egui::Slider::new(&mut st.style.length, 0.5..=10.0).text("brush size"));
+        ui.add(egui::Slider::new(&mut st.style.width_ratio, 0.05..=2.0).text("brush width"));
+        ui.add(egui::Slider::new(&mut st.style.size_variance, 0.0..=0.9).text("size variance"));
+        ui.add(
+            egui::Slider::new(&mut st.style.angle_variance_deg, 0.0..=90.0).text("angle variance"),
+        );
+        ui.add(egui::Slider::new(&mut st.style.color_variance, 0.0..=0.3).text("colour variance"));
+        egui::ComboBox::from_label("brush")
+            .selected_text(match &st.brush {
+                BrushKind::Bristle => "bristle".to_string(),
+                BrushKind::Flat => "flat".to_string(),
+                BrushKind::Splatter => "splatter".to_string(),
+                BrushKind::File(p) => p.display().to_string(),
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut st.brush, BrushKind::Bristle, "bristle");
+                ui.selectable_value(&mut st.brush, BrushKind::Flat, "flat");
+                ui.selectable_value(&mut st.brush, BrushKind::Splatter, "splatter");
+            });
+        ui.separator();
+        ui.label("Effects (off: not built)");
+        for (effect, name) in [
+            (Effect::TangentAlign, "tangent align"),
+            (Effect::DepthScale, "depth scale"),
+            (Effect::ColorVariance, "colour variance"),
+            (Effect::Highlight, "highlight"),
+            (Effect::Underpainting, "underpainting"),
+        ] {
+            let e = &mut st.effects;
+            let mut on = match effect {
+                Effect::TangentAlign => e.tangent_align,
+                Effect::DepthScale => e.depth_scale,
+                Effect::ColorVariance => e.color_variance,
+                Effect::Highlight => e.highlight,
+                Effect::Underpainting => e.underpainting,
+            };
+            if ui.checkbox(&mut on, name).changed() {
+                e.set(effect, on);
+            }
+        }
+        egui::ComboBox::from_label("direction")
+            .selected_text(format!("{:?}", st.effects.direction).to_lowercase())
+            .show_ui(ui, |ui| {
+                for d in [
+                    DirectionSource::Auto,
+                    DirectionSource::Uv,
+                    DirectionSource::Surface,
+                    DirectionSource::Image,
+                    DirectionSource::Fixed,
+                ] {
+                    ui.selectable_value(
+                        &mut st.effects.direction,
+                        d,
+                        format!("{d:?}").to_lowercase(),
+                    );
+                }
+            });
+        ui.separator();
+        ui.label("Pipeline");
+        ui.radio_value(
+            &mut st.pipeline,
+            Pipeline::Compute,
+            "compute (GPU-generated)",
+        );
+        ui.radio_value(
+            &mut st.pipeline,
+            Pipeline::Vertex,
+            "vertex (the seed's grid)",
+        );
+        ui.separator();
+        ui.checkbox(&mut s.vsync, "vsync");
+        ui.horizontal(|ui| {
+            s.screenshot = ui.button("screenshot (P)").clicked();
+            s.reset = ui.button("reset view (R)").clicked();
+        });
+        ui.small("drag: orbit, right drag: pan, wheel: zoom; H hides this panel");
+    });
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_some() {
+            return;
+        }
+        match self.init(event_loop) {
+            Ok(gfx) => {
+                gfx.window.request_redraw();
+                self.gfx = Some(gfx);
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let consumed = match self.gfx.as_mut() {
+            Some(gfx) => gfx.egui_state.on_window_event(&gfx.window, &event).consumed,
+            None => return,
+        };
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                let gfx = self.gfx.as_mut().expect("checked above");
+                gfx.config.width = size.width;
+                gfx.config.height = size.height;
+                if size.width > 0 && size.height > 0 {
+                    gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.frame(event_loop) {
+                    self.fail(event_loop, e);
+                }
+            }
+            WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
+            WindowEvent::KeyboardInput { event, .. }
+                if !consumed && event.state == ElementState::Pressed =>
+            {
+                match self.key(&event.logical_key) {
+                    Ok(true) => event_loop.exit(),
+                    Ok(false) => {}
+                    Err(e) => self.fail(event_loop, e),
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.drag = (state == ElementState::Pressed && !consumed).then_some(button);
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                if let (Some(button), Some(last)) = (self.drag, self.cursor) {
+                    let (dx, dy) = ((position.x - last.x) as f32, (position.y - last.y) as f32);
+                    match button {
+                        MouseButton::Left => self.orbit(-0.3 * dx, 0.3 * dy),
+                        _ => {
+                            let h = self.settings.height.max(1) as f32;
+                            self.pan(-dx / h, dy / h);
+                        }
+                    }
+                }
+                self.cursor = Some(position);
+            }
+            WindowEvent::MouseWheel { delta, .. } if !consumed => {
+                let lines = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                self.zoom(0.9f32.powf(lines));
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _: &ActiveEventLoop) {
+        if let Some(gfx) = &self.gfx {
+            gfx.window.request_redraw();
+        }
+    }
+}

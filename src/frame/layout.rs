@@ -1,0 +1,225 @@
+//! The one place that computes grid sizes, buffer sizes, capacities and dispatch counts, so the
+//! uniform, the buffers and the dispatches cannot disagree.
+
+use crate::frame::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
+
+/// Errors in the size of a frame.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum LayoutError {
+    #[error("image size {width}x{height} is impossible: --width and --height must be at least 1")]
+    Empty { width: u32, height: u32 },
+    #[error(
+        "image size {width}x{height} exceeds this GPU's maximum texture size of {max} pixels per side; choose a smaller --width/--height"
+    )]
+    TooLarge { width: u32, height: u32, max: u32 },
+    #[error("--cell must be at least 1 pixel (got {0})")]
+    Cell(u32),
+    #[error("{0} grid cells exceed the 2^32 stroke ids; choose a larger --cell")]
+    TooManyCells(u64),
+}
+
+/// The device limits the layout depends on.
+#[derive(Clone, Copy, Debug)]
+pub struct DeviceLimits {
+    pub max_texture_dimension_2d: u32,
+    pub max_storage_buffer_binding_size: u64,
+    pub max_buffer_size: u64,
+    pub max_compute_workgroups_per_dimension: u32,
+}
+
+impl DeviceLimits {
+    pub fn from_wgpu(limits: &wgpu::Limits) -> Self {
+        Self {
+            max_texture_dimension_2d: limits.max_texture_dimension_2d,
+            max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,
+            max_buffer_size: limits.max_buffer_size,
+            max_compute_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
+        }
+    }
+}
+
+/// Sizes and counts of one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameLayout {
+    pub width: u32,
+    pub height: u32,
+    pub cell: u32,
+    pub grid_w: u32,
+    pub grid_h: u32,
+    /// Grid cells: one Generate invocation and at most one stroke each.
+    pub candidates: u32,
+    /// Blocks of `WORKGROUP_SIZE` cells; one workgroup each.
+    pub num_blocks: u32,
+    /// Workgroups of the Generate dispatches, folded into 2D to respect the per-dimension limit.
+    pub generate_groups: [u32; 2],
+    /// Strokes the instance buffer holds.
+    pub capacity: u32,
+}
+
+impl FrameLayout {
+    /// `max_strokes` caps the capacity below what the device allows (`None`: the device's limit).
+    pub fn new(
+        width: u32,
+        height: u32,
+        cell: u32,
+        max_strokes: Option<u32>,
+        limits: &DeviceLimits,
+    ) -> Result<Self, LayoutError> {
+        if width == 0 || height == 0 {
+            return Err(LayoutError::Empty { width, height });
+        }
+        let max = limits.max_texture_dimension_2d;
+        if width > max || height > max {
+            return Err(LayoutError::TooLarge { width, height, max });
+        }
+        if cell == 0 {
+            return Err(LayoutError::Cell(cell));
+        }
+        let grid_w = width.div_ceil(cell);
+        let grid_h = height.div_ceil(cell);
+        // Stroke ids are u32: a grid with more cells than that is refused, never wrapped.
+        let cells = grid_w as u64 * grid_h as u64;
+        let candidates = u32::try_from(cells).map_err(|_| LayoutError::TooManyCells(cells))?;
+        let num_blocks = candidates.div_ceil(WORKGROUP_SIZE);
+        let max_x = limits.max_compute_workgroups_per_dimension.max(1);
+        let generate_groups = [num_blocks.min(max_x), num_blocks.div_ceil(max_x)];
+
+        let stroke_bytes = size_of::<Stroke>() as u64;
+        let device_capacity = (limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size)
+            / stroke_bytes)
+            .min(u32::MAX as u64) as u32;
+        let capacity = candidates
+            .min(device_capacity)
+            .min(max_strokes.unwrap_or(u32::MAX))
+            .max(1);
+        Ok(Self {
+            width,
+            height,
+            cell,
+            grid_w,
+            grid_h,
+            candidates,
+            num_blocks,
+            generate_groups,
+            capacity,
+        })
+    }
+
+    /// Bytes of the stroke instance buffer (never zero).
+    pub fn stroke_buffer_bytes(&self) -> u64 {
+        self.capacity as u64 * size_of::<Stroke>() as u64
+    }
+
+    /// Bytes of each per-block buffer (counts, offsets; never zero).
+    pub fn block_buffer_bytes(&self) -> u64 {
+        self.num_blocks.max(1) as u64 * 4
+    }
+
+    /// The uniform of Generate and Compact, with the sizes filled in from this layout.
+    pub fn stroke_params(
+        &self,
+        style: &crate::StrokeStyle,
+        accuracy: &crate::settings::effects::Accuracy,
+        seed: u32,
+        depth: &DepthRange,
+    ) -> StrokeParams {
+        StrokeParams {
+            width: self.width,
+            height: self.height,
+            grid_w: self.grid_w,
+            grid_h: self.grid_h,
+            cell: self.cell,
+            candidates: self.candidates,
+            capacity: self.capacity,
+            seed,
+            num_blocks: self.num_blocks,
+            tensor_radius: accuracy.tensor_radius,
+            color_samples: accuracy.color_samples.max(1),
+            length_px: style.length * self.cell as f32,
+            width_ratio: style.width_ratio,
+            size_var: style.size_variance,
+            angle_var: style.angle_variance_deg.to_radians(),
+            color_var: style.color_variance,
+            fallback_angle: style.fallback_angle_deg.to_radians(),
+            conf_min_sq: style.confidence_min * style.confidence_min,
+            depth_gamma: style.depth_gamma,
+            depth_ref: depth.reference,
+            scale_min: style.depth_scale_min,
+            scale_max: style.depth_scale_max,
+            near: depth.near,
+            far: depth.far,
+            ..Default::default()
+        }
+    }
+}
+
+/// The camera's clip range and the depth at which the depth scale is 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthRange {
+    pub near: f32,
+    pub far: f32,
+    pub reference: f32,
+}
+
+impl DepthRange {
+    /// The linear view depth of depth-buffer value `d` (Generate's `linear_depth`).
+    pub fn linear(&self, d: f32) -> f32 {
+        self.near * self.far / (self.far - d * (self.far - self.near))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> DeviceLimits {
+        DeviceLimits {
+            max_texture_dimension_2d: 8192,
+            max_storage_buffer_binding_size: 128 << 20,
+            max_buffer_size: 256 << 20,
+            max_compute_workgroups_per_dimension: 65535,
+        }
+    }
+
+    #[test]
+    fn grid_covers_the_image() {
+        let l = FrameLayout::new(1280, 720, 7, None, &limits()).unwrap();
+        assert_eq!((l.grid_w, l.grid_h), (183, 103));
+        assert!(l.grid_w * l.cell >= 1280 && (l.grid_w - 1) * l.cell < 1280);
+        assert_eq!(l.candidates, 183 * 103);
+        assert_eq!(l.num_blocks, (183 * 103u32).div_ceil(256));
+        assert_eq!(l.capacity, l.candidates);
+    }
+
+    #[test]
+    fn capacity_follows_the_binding_limit() {
+        // 8192^2 cells of 1 px = 67 M candidates; 128 MiB / 32 B = 4,194,304 strokes.
+        let l = FrameLayout::new(8192, 8192, 1, None, &limits()).unwrap();
+        assert_eq!(l.capacity, 4_194_304);
+        assert_eq!(l.generate_groups, [65535, (l.num_blocks).div_ceil(65535)]);
+        assert!(l.generate_groups[0] as u64 * l.generate_groups[1] as u64 >= l.num_blocks as u64);
+        let capped = FrameLayout::new(64, 64, 1, Some(10), &limits()).unwrap();
+        assert_eq!(capped.capacity, 10);
+    }
+
+    #[test]
+    fn impossible_sizes_are_errors() {
+        assert!(matches!(
+            FrameLayout::new(0, 10, 1, None, &limits()),
+            Err(LayoutError::Empty { .. })
+        ));
+        assert!(matches!(
+            FrameLayout::new(9000, 10, 1, None, &limits()),
+            Err(LayoutError::TooLarge { .. })
+        ));
+        assert!(matches!(
+            FrameLayout::new(10, 10, 0, None, &limits()),
+            Err(LayoutError::Cell(0))
+        ));
+        let one = FrameLayout::new(1, 1, 1, None, &limits()).unwrap();
+        assert_eq!((one.candidates, one.num_blocks, one.capacity), (1, 1, 1));
+        assert!(one.stroke_buffer_bytes() > 0 && one.block_buffer_bytes() > 0);
+    }
+}

@@ -1,0 +1,314 @@
+//! What a frame builds, from its settings alone: the passes in order, the textures and buffers
+//! each reads and writes with formats and sizes, the shader variants, and the bytes written per
+//! frame. The renderer takes its variants from the same functions ([`GBufferVariant::of`],
+//! [`GenerateVariant::of`]), so the plan is what runs; `painterly render --explain` prints it.
+
+use std::fmt;
+
+use crate::frame::layout::FrameLayout;
+use crate::frame::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams, Vertex};
+use crate::render::passes::gbuffer::DEPTH_FORMAT;
+use crate::render::passes::paint::CANVAS_FORMAT;
+use crate::scene::mesh::PreparedMesh;
+use crate::settings::effects::{DirectionRead, GBufferVariant, GenerateVariant};
+use crate::{Pipeline, RenderSettings};
+
+/// A texture or buffer a pass touches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resource {
+    pub name: &'static str,
+    /// Format (textures) or element layout (buffers).
+    pub format: String,
+    /// Size in bytes; for the stroke buffer's writes, the most a frame can write.
+    pub bytes: u64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassPlan {
+    /// The name the pass is timed under.
+    pub name: &'static str,
+    /// "raster" or "compute", with its draw or dispatch.
+    pub kind: String,
+    pub reads: Vec<Resource>,
+    pub writes: Vec<Resource>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub pipeline: Pipeline,
+    pub width: u32,
+    pub height: u32,
+    pub candidates: u32,
+    pub capacity: u32,
+    pub gbuffer: GBufferVariant,
+    /// None for the vertex pipeline.
+    pub generate: Option<GenerateVariant>,
+    pub passes: Vec<PassPlan>,
+    /// What the effects that are off removed, one line each.
+    pub removed: Vec<String>,
+}
+
+fn texture(name: &'static str, format: wgpu::TextureFormat, w: u32, h: u32) -> Resource {
+    let aspect = format
+        .is_depth_stencil_format()
+        .then_some(wgpu::TextureAspect::DepthOnly);
+    let texel = format.block_copy_size(aspect).unwrap_or(4) as u64;
+    Resource {
+        name,
+        format: format!("{format:?}"),
+        bytes: texel * w as u64 * h as u64,
+    }
+}
+
+fn buffer(name: &'static str, layout: impl Into<String>, bytes: u64) -> Resource {
+    Resource {
+        name,
+        format: layout.into(),
+        bytes,
+    }
+}
+
+impl Plan {
+    pub fn new(s: &RenderSettings, layout: &FrameLayout, mesh: &PreparedMesh) -> Self {
+        let (w, h) = (s.width, s.height);
+        let gv = GBufferVariant::of(&s.effects, &s.accuracy);
+        let vertex = s.pipeline == Pipeline::Vertex;
+        let generate = (!vertex).then(|| GenerateVariant::of(&s.effects, &s.accuracy));
+
+        let color = texture("gbuffer.color", gv.precision.color_format(), w, h);
+        let direction = gv
+            .direction
+            .then(|| texture("gbuffer.direction", gv.precision.direction_format(), w, h));
+        let depth = texture("gbuffer.depth", DEPTH_FORMAT, w, h);
+        let canvas = texture("canvas", CANVAS_FORMAT, w, h);
+        let frame_uniform = buffer("frame", "FrameUniforms", size_of::<FrameUniforms>() as u64);
+        let params = buffer(
+            "stroke_params",
+            "StrokeParams",
+            size_of::<StrokeParams>() as u64,
+        );
+        let blocks = buffer(
+            "block_counts",
+            format!("{} x u32", layout.num_blocks),
+            layout.block_buffer_bytes(),
+        );
+        let offsets = buffer(
+            "block_offsets",
+            format!("{} x u32", layout.num_blocks),
+            layout.block_buffer_bytes(),
+        );
+        let args = buffer("draw_args", "DrawArgs", size_of::<DrawArgs>() as u64);
+        let most = layout.candidates.min(layout.capacity) as u64;
+        let strokes = buffer(
+            "strokes",
+            format!(
+                "Stroke (32 B), at most {most} of capacity {}",
+                layout.capacity
+            ),
+            most * size_of::<Stroke>() as u64,
+        );
+
+        let mut gbuffer_writes = vec![color.clone()];
+        gbuffer_writes.extend(direction.clone());
+        gbuffer_writes.push(depth.clone());
+        let mut passes = vec![PassPlan {
+            name: "gbuffer",
+            kind: format!("raster, {} triangles", mesh.indices.len() / 3),
+            reads: vec![
+                buffer(
+                    "mesh.vertices",
+                    if gv.direction {
+                        "Vertex (40 B: position, normal, direction)"
+                    } else {
+                        "Vertex (40 B; position and normal read, direction not)"
+                    },
+                    (mesh.vertices.len() * size_of::<Vertex>()) as u64,
+                ),
+                buffer("mesh.indices", "u32", (mesh.indices.len() * 4) as u64),
+                frame_uniform.clone(),
+            ],
+            writes: gbuffer_writes,
+        }];
+        let groups = layout.generate_groups;
+        if let Some(v) = &generate {
+            let mut emit_reads = vec![params.clone(), color.clone()];
+            if v.reads_direction_texture() {
+                emit_reads.extend(direction.clone());
+            }
+            if v.depth_scale {
+                emit_reads.push(depth.clone());
+            }
+            emit_reads.push(offsets.clone());
+            passes.extend([
+                PassPlan {
+                    name: "generate.count",
+                    kind: format!("compute, {} x {} workgroups of 256", groups[0], groups[1]),
+                    reads: vec![params.clone(), color.clone()],
+                    writes: vec![blocks.clone()],
+                },
+                PassPlan {
+                    name: "compact",
+                    kind: "compute, 1 workgroup of 256".into(),
+                    reads: vec![params.clone(), blocks],
+                    writes: vec![offsets, args.clone()],
+                },
+                PassPlan {
+                    name: "generate.emit",
+                    kind: format!("compute, {} x {} workgroups of 256", groups[0], groups[1]),
+                    reads: emit_reads,
+                    writes: vec![strokes.clone()],
+                },
+            ]);
+        }
+        let mut paint_reads = vec![frame_uniform];
+        if s.effects.underpainting {
+            paint_reads.push(color.clone());
+        }
+        let draws = match (vertex, s.effects.underpainting) {
+            (false, true) => "raster: underpainting triangle + indirect instanced stroke quads",
+            (false, false) => "raster: indirect instanced stroke quads",
+            (true, true) => "raster: underpainting triangle + the CPU-built quad grid",
+            (true, false) => "raster: the CPU-built quad grid",
+        };
+        if vertex {
+            let corners = layout.candidates as u64 * 4;
+            paint_reads.push(color.clone());
+            paint_reads.push(buffer(
+                "baseline.corners",
+                format!("{corners} x Corner"),
+                corners * size_of::<crate::render::passes::baseline::Corner>() as u64,
+            ));
+            paint_reads.push(buffer(
+                "baseline.indices",
+                "u32",
+                layout.candidates as u64 * 6 * 4,
+            ));
+        } else {
+            paint_reads.push(strokes);
+            paint_reads.push(args);
+        }
+        paint_reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
+        passes.push(PassPlan {
+            name: "paint",
+            kind: draws.into(),
+            reads: paint_reads,
+            writes: vec![canvas],
+        });
+
+        let mut removed = Vec::new();
+        let e = &s.effects;
+        if !gv.direction {
+            removed.push(format!(
+                "direction {:?}{}: no direction attachment, no direction vertex attribute or projection in gbuffer, no mesh direction fit",
+                e.direction_read(),
+                if e.tangent_align { "" } else { " (tangent_align off)" }
+            ));
+        }
+        match generate.map(|g| g.direction) {
+            Some(DirectionRead::Fixed) => removed
+                .push("generate: no direction read or code; strokes at the fallback angle".into()),
+            Some(DirectionRead::Image { .. }) => removed.push(
+                "generate: direction from the colour's luminance gradient (no direction binding)"
+                    .into(),
+            ),
+            _ => {}
+        }
+        if !e.depth_scale {
+            removed.push(
+                "depth_scale off: generate has no depth binding or depth code (depth stays for the depth test)"
+                    .into(),
+            );
+        }
+        if !e.color_variance {
+            removed.push("color_variance off: no colour jitter code in generate".into());
+        }
+        if !e.highlight {
+            removed.push("highlight off: no highlight code in gbuffer".into());
+        }
+        if !e.underpainting {
+            removed.push("underpainting off: no underpainting draw in paint".into());
+        }
+        Plan {
+            pipeline: s.pipeline,
+            width: w,
+            height: h,
+            candidates: layout.candidates,
+            capacity: layout.capacity,
+            gbuffer: gv,
+            generate,
+            passes,
+            removed,
+        }
+    }
+
+    /// Bytes the frame's passes write, at most (every candidate a stroke), blended stroke
+    /// fragments aside.
+    pub fn bytes_written(&self) -> u64 {
+        self.passes
+            .iter()
+            .flat_map(|p| &p.writes)
+            .map(|r| r.bytes)
+            .sum()
+    }
+
+    /// Every texture the G-buffer pass writes, by name.
+    pub fn attachments(&self) -> Vec<&'static str> {
+        self.passes[0].writes.iter().map(|r| r.name).collect()
+    }
+
+    pub fn pass_names(&self) -> Vec<&'static str> {
+        self.passes.iter().map(|p| p.name).collect()
+    }
+}
+
+fn size(bytes: u64) -> String {
+    match bytes {
+        b if b >= 1 << 20 => format!("{:.2} MiB", b as f64 / (1u64 << 20) as f64),
+        b if b >= 1 << 10 => format!("{:.1} KiB", b as f64 / 1024.0),
+        b => format!("{b} B"),
+    }
+}
+
+impl fmt::Display for Plan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "plan: {:?} pipeline, {}x{}, {} candidate strokes, capacity {}",
+            self.pipeline, self.width, self.height, self.candidates, self.capacity
+        )?;
+        writeln!(f, "shader variants:")?;
+        writeln!(f, "  gbuffer  {:?}", self.gbuffer.defines())?;
+        if let Some(g) = &self.generate {
+            writeln!(f, "  generate {:?}", g.defines())?;
+        }
+        writeln!(f, "passes:")?;
+        for (i, p) in self.passes.iter().enumerate() {
+            writeln!(f, "  {}. {} ({})", i + 1, p.name, p.kind)?;
+            for (verb, list) in [("reads ", &p.reads), ("writes", &p.writes)] {
+                for r in list {
+                    writeln!(
+                        f,
+                        "       {verb} {:<18} {:<44} {:>11}",
+                        r.name,
+                        r.format,
+                        size(r.bytes)
+                    )?;
+                }
+            }
+        }
+        writeln!(
+            f,
+            "bytes written per frame: at most {} (blended stroke fragments aside)",
+            size(self.bytes_written())
+        )?;
+        if self.removed.is_empty() {
+            writeln!(f, "not built: nothing (every effect is on)")?;
+        } else {
+            writeln!(f, "not built:")?;
+            for r in &self.removed {
+                writeln!(f, "  - {r}")?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,252 @@
+//! GPU-visible structs. Every struct here is mirrored in `shaders/shared.wgsl`;
+//! the two must be kept in sync, and `size_checks` below pins each size.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Workgroup size of every compute entry point (`WG` in `shaders/shared.wgsl`).
+pub const WORKGROUP_SIZE: u32 = 256;
+
+/// One mesh vertex as the G-buffer pass reads it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    /// World-space stroke direction (xyz, unit or zero) and its confidence in w (0..=1).
+    pub direction: [f32; 4],
+}
+
+/// Per-frame uniform of the G-buffer pass. Mirrors `FrameUniforms` in `shaders/shared.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub view_proj: [[f32; 4]; 4],
+    pub view: [[f32; 4]; 4],
+    /// View-space direction towards the light (unit), w unused.
+    pub light_dir: [f32; 4],
+    /// x: highlight strength, y: shininess exponent, zw unused.
+    pub highlight: [f32; 4],
+    /// x: width, y: height in pixels, zw unused.
+    pub viewport: [f32; 4],
+    /// Background colour (rgb) and, in w, the vertex pipeline's colour-distance rejection tolerance.
+    pub background: [f32; 4],
+}
+
+/// Per-object uniform of the G-buffer pass, one [`OBJECT_STRIDE`]-aligned slot per object in
+/// one buffer (a dynamic offset picks the slot). Mirrors `ObjectUniforms` in
+/// `shaders/shared.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ObjectUniforms {
+    /// Object to world.
+    pub model: [[f32; 4]; 4],
+    /// Inverse transpose of the model matrix's upper 3x3 (in a 4x4, w row and column zero):
+    /// carries normals under non-uniform scale.
+    pub normal: [[f32; 4]; 4],
+    /// Gooch cool colour `k_blue + alpha * kd`, w unused.
+    pub k_cool: [f32; 4],
+    /// Gooch warm colour `k_yellow + beta * kd`, w unused.
+    pub k_warm: [f32; 4],
+}
+
+/// Bytes between two objects' slots in the object uniform buffer: a multiple of every device's
+/// `min_uniform_buffer_offset_alignment` (at most 256 by the WebGPU spec).
+pub const OBJECT_STRIDE: u64 = 256;
+
+/// Uniform of Generate and Compact. Mirrors `StrokeParams` in `shaders/shared.wgsl`.
+/// Built only by [`crate::frame::layout::FrameLayout::stroke_params`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct StrokeParams {
+    pub width: u32,
+    pub height: u32,
+    pub grid_w: u32,
+    pub grid_h: u32,
+    /// Grid cell edge in pixels.
+    pub cell: u32,
+    pub candidates: u32,
+    /// Strokes the instance buffer holds; the drawn count is clamped to it.
+    pub capacity: u32,
+    pub seed: u32,
+    pub num_blocks: u32,
+    /// Disc radius in texels of tensor direction sampling and of the image source's tensor.
+    pub tensor_radius: u32,
+    /// Samples of footprint colour sampling, the centre included (at least 1).
+    pub color_samples: u32,
+    pub _pad0: u32,
+    /// Stroke length in pixels before depth scale and variance.
+    pub length_px: f32,
+    /// Stroke width as a fraction of its length.
+    pub width_ratio: f32,
+    /// Relative size variance: factor `1 + size_var * r`, r in [-1, 1).
+    pub size_var: f32,
+    /// Angle variance in radians.
+    pub angle_var: f32,
+    /// Per-channel colour variance (0..1 units).
+    pub color_var: f32,
+    /// Angle used where the direction confidence is low, radians (y up, counter-clockwise).
+    pub fallback_angle: f32,
+    /// Squared confidence threshold: below it the fallback angle is used.
+    pub conf_min_sq: f32,
+    /// Exponent of the depth-scale curve `(depth_ref / z)^gamma`.
+    pub depth_gamma: f32,
+    pub depth_ref: f32,
+    pub scale_min: f32,
+    pub scale_max: f32,
+    pub near: f32,
+    pub far: f32,
+    pub _pad1: [f32; 3],
+}
+
+/// One stroke instance, 32 bytes. Mirrors `Stroke` in `shaders/shared.wgsl`; also the
+/// per-instance vertex layout of the paint pass (`passes::paint::STROKE_ATTRIBUTES`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Stroke {
+    /// Centre in pixels (x right, y down), anywhere inside its pixel (16-bit fixed-point jitter).
+    pub center: [f32; 2],
+    /// Half length and half width in pixels.
+    pub half_size: [f32; 2],
+    /// Angle of the long axis, radians, y up, counter-clockwise from +x.
+    pub angle: f32,
+    /// Linear view depth of the surface under the centre (0 when the depth scale is off).
+    pub depth: f32,
+    /// RGBA8 colour packed like WGSL `pack4x8unorm` (r in the low byte).
+    pub color: u32,
+    /// Grid cell id (`row * grid_w + column`): every random attribute derives from it.
+    pub id: u32,
+}
+
+/// `DrawIndirectArgs` followed by the statistics Compact writes. Mirrors `DrawArgs` in
+/// `shaders/shared.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct DrawArgs {
+    pub vertex_count: u32,
+    pub instance_count: u32,
+    pub first_vertex: u32,
+    pub first_instance: u32,
+    /// Strokes that passed background rejection, before clamping to capacity.
+    pub kept: u32,
+    pub _pad: [u32; 3],
+}
+
+#[cfg(test)]
+mod size_checks {
+    use super::*;
+    use std::mem::offset_of;
+    // The WGSL side declares the same layouts; see shaders/shared.wgsl.
+    const _: () = assert!(size_of::<Vertex>() == 40);
+    const _: () = assert!(size_of::<FrameUniforms>() == 192);
+    const _: () = assert!(size_of::<ObjectUniforms>() == 160);
+    const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
+    const _: () = assert!(size_of::<StrokeParams>() == 112);
+    const _: () = assert!(size_of::<Stroke>() == 32);
+    const _: () = assert!(size_of::<DrawArgs>() == 32);
+
+    /// Each Rust struct's size, and the offset and size of each of its members, by the WGSL
+    /// member name (padding members are named `_...` on both sides and checked through the
+    /// offsets after them and the total size).
+    macro_rules! members {
+        ($t:ty { $($field:ident: $fty:ty),* $(,)? }) => {
+            (
+                stringify!($t),
+                size_of::<$t>(),
+                vec![$((stringify!($field), offset_of!($t, $field), size_of::<$fty>())),*],
+            )
+        };
+    }
+
+    #[test]
+    fn layouts_match_wgsl() {
+        let module = naga::front::wgsl::parse_str(crate::render::shaders::SHARED)
+            .expect("shared.wgsl parses");
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).unwrap();
+        type M4 = [[f32; 4]; 4];
+        type V4 = [f32; 4];
+        let structs = [
+            members!(FrameUniforms {
+                view_proj: M4,
+                view: M4,
+                light_dir: V4,
+                highlight: V4,
+                viewport: V4,
+                background: V4,
+            }),
+            members!(ObjectUniforms {
+                model: M4,
+                normal: M4,
+                k_cool: V4,
+                k_warm: V4,
+            }),
+            members!(StrokeParams {
+                width: u32,
+                height: u32,
+                grid_w: u32,
+                grid_h: u32,
+                cell: u32,
+                candidates: u32,
+                capacity: u32,
+                seed: u32,
+                num_blocks: u32,
+                tensor_radius: u32,
+                color_samples: u32,
+                length_px: f32,
+                width_ratio: f32,
+                size_var: f32,
+                angle_var: f32,
+                color_var: f32,
+                fallback_angle: f32,
+                conf_min_sq: f32,
+                depth_gamma: f32,
+                depth_ref: f32,
+                scale_min: f32,
+                scale_max: f32,
+                near: f32,
+                far: f32,
+            }),
+            members!(Stroke {
+                center: [f32; 2],
+                half_size: [f32; 2],
+                angle: f32,
+                depth: f32,
+                color: u32,
+                id: u32,
+            }),
+            members!(DrawArgs {
+                vertex_count: u32,
+                instance_count: u32,
+                first_vertex: u32,
+                first_instance: u32,
+                kept: u32,
+            }),
+        ];
+        for (name, size, fields) in structs {
+            let (handle, ty) = module
+                .types
+                .iter()
+                .find(|(_, t)| t.name.as_deref() == Some(name))
+                .unwrap_or_else(|| panic!("{name} is declared in shared.wgsl"));
+            assert_eq!(layouter[handle].size as usize, size, "size of {name}");
+            let naga::TypeInner::Struct { members, .. } = &ty.inner else {
+                panic!("{name} is a struct in shared.wgsl");
+            };
+            let named: Vec<_> = members
+                .iter()
+                .filter(|m| !m.name.as_deref().unwrap_or("_").starts_with('_'))
+                .collect();
+            assert_eq!(
+                named.len(),
+                fields.len(),
+                "{name}: WGSL has {:?}",
+                named.iter().map(|m| m.name.clone()).collect::<Vec<_>>()
+            );
+            for (m, (field, offset, bytes)) in named.iter().zip(&fields) {
+                assert_eq!(m.name.as_deref(), Some(*field), "{name}: member order");
+                assert_eq!(m.offset as usize, *offset, "{name}.{field}: offset");
+                assert_eq!(layouter[m.ty].size as usize, *bytes, "{name}.{field}: size");
+            }
+        }
+    }
+}

@@ -1,0 +1,326 @@
+//! Temporal coherence between consecutive frames of a sequence, from what the frames read back:
+//!
+//! 1. **Motion-compensated difference**: for each object pixel of the later frame, the surface
+//!    point under it (unprojected from its depth) is projected into the earlier frame; where it
+//!    is visible there (on the object, at the same depth), the earlier picture is sampled there
+//!    (bilinear) and compared. The mean absolute difference, in 8-bit levels averaged over RGB.
+//!    A renderer whose strokes stick to the surface scores near 0; strokes that stay put on the
+//!    screen while the surface moves under them (the "shower door") score high.
+//! 2. **Stroke persistence**: for each stroke of the earlier frame whose surface point is still
+//!    visible in the later one, whether the later frame has a stroke with the same id within
+//!    `tolerance` pixels of where the surface carried that point. The share, in per cent.
+//!
+//! The motion field is exact for a rigid scene and a moving camera (a turntable): it is the
+//! two cameras' projections of the depth buffer, no optical flow.
+
+use glam::{Mat4, Vec3};
+
+use crate::frame::layout::DepthRange;
+use crate::scene::camera::{project, unproject};
+
+use crate::frame::types::Stroke;
+
+/// What one frame contributes: its picture, depth, coverage, strokes and camera.
+pub struct FrameData {
+    pub width: u32,
+    pub height: u32,
+    /// RGBA8 picture.
+    pub image: image::RgbaImage,
+    /// Depth-buffer values in [0, 1].
+    pub depth: Vec<f32>,
+    /// Object coverage per pixel.
+    pub object: Vec<bool>,
+    pub strokes: Vec<Stroke>,
+    view_proj: Mat4,
+    inv_view_proj: Mat4,
+    depth_range: DepthRange,
+}
+
+/// Relative depth difference under which a reprojected point counts as the visible surface.
+pub const DEPTH_TOLERANCE: f32 = 0.01;
+
+impl FrameData {
+    #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct readback
+    pub fn new(
+        width: u32,
+        height: u32,
+        image: image::RgbaImage,
+        depth: Vec<f32>,
+        object: Vec<bool>,
+        strokes: Vec<Stroke>,
+        view_proj: Mat4,
+        depth_range: DepthRange,
+    ) -> Self {
+        Self {
+            width,
+            height,
+            image,
+            depth,
+            object,
+            strokes,
+            view_proj,
+            inv_view_proj: view_proj.inverse(),
+            depth_range,
+        }
+    }
+
+    fn index(&self, x: u32, y: u32) -> usize {
+        (y * self.width + x) as usize
+    }
+
+    fn viewport(&self) -> (f32, f32) {
+        (self.width as f32, self.height as f32)
+    }
+
+    fn inside(&self, [x, y]: [f32; 2]) -> bool {
+        x >= 0.0 && y >= 0.0 && x < self.width as f32 && y < self.height as f32
+    }
+
+    /// The world point under pixel position `(x, y)` (pixels, y down), if it is on the object.
+    pub fn surface_point(&self, x: f32, y: f32) -> Option<Vec3> {
+        if !self.inside([x, y]) || !self.object[self.index(x as u32, y as u32)] {
+            return None;
+        }
+        let d = self.depth[self.index(x as u32, y as u32)];
+        Some(unproject(&self.inv_view_proj, self.viewport(), x, y, d))
+    }
+
+    /// Where world point `p` lands in this frame (pixels), if it is the visible surface there.
+    pub fn visible_at(&self, p: Vec3) -> Option<[f32; 2]> {
+        let (at, d) = project(&self.view_proj, self.viewport(), p)?;
+        if !self.inside(at) {
+            return None;
+        }
+        let i = self.index(at[0] as u32, at[1] as u32);
+        let (z, here) = (
+            self.depth_range.linear(d),
+            self.depth_range.linear(self.depth[i]),
+        );
+        (self.object[i] && (z - here).abs() <= DEPTH_TOLERANCE * here).then_some(at)
+    }
+
+    /// The motion field from this frame back to `earlier`: where the surface under each pixel
+    /// of this frame was in `earlier`, if it was visible there.
+    fn from(&self, earlier: &FrameData) -> impl Fn(u32, u32) -> Option<[f32; 2]> {
+        move |x, y| earlier.visible_at(self.surface_point(x as f32 + 0.5, y as f32 + 0.5)?)
+    }
+}
+
+/// Bilinear sample of an RGBA8 image at pixel position `(x, y)` (texel centres at +0.5), RGB.
+fn bilinear(img: &image::RgbaImage, x: f32, y: f32) -> [f32; 3] {
+    let (w, h) = (img.width() as i64, img.height() as i64);
+    let (qx, qy) = (x - 0.5, y - 0.5);
+    let (x0, y0) = (qx.floor() as i64, qy.floor() as i64);
+    let (fx, fy) = (qx - qx.floor(), qy - qy.floor());
+    let mut out = [0.0f32; 3];
+    for (dx, dy, wgt) in [
+        (0, 0, (1.0 - fx) * (1.0 - fy)),
+        (1, 0, fx * (1.0 - fy)),
+        (0, 1, (1.0 - fx) * fy),
+        (1, 1, fx * fy),
+    ] {
+        let px = img.get_pixel(
+            (x0 + dx).clamp(0, w - 1) as u32,
+            (y0 + dy).clamp(0, h - 1) as u32,
+        );
+        for (o, &c) in out.iter_mut().zip(&px.0[..3]) {
+            *o += wgt * c as f32;
+        }
+    }
+    out
+}
+
+/// Mean absolute difference (8-bit levels, mean over RGB) between `later` at each masked pixel
+/// and `earlier` sampled where `warp` sends that pixel (None: not visible there, skipped).
+/// Returns the mean and the number of pixels compared.
+pub fn warped_difference(
+    earlier: &image::RgbaImage,
+    later: &image::RgbaImage,
+    mask: &[bool],
+    warp: impl Fn(u32, u32) -> Option<[f32; 2]>,
+) -> (f64, usize) {
+    let (sum, n) = per_pixel(earlier, later, mask, warp)
+        .filter_map(|(_, _, d)| d)
+        .fold((0.0f64, 0usize), |(s, n), d| (s + d as f64, n + 1));
+    (if n == 0 { 0.0 } else { sum / n as f64 }, n)
+}
+
+/// The per-pixel difference of [`warped_difference`]: None off the mask or where not visible.
+fn per_pixel<'a>(
+    earlier: &'a image::RgbaImage,
+    later: &'a image::RgbaImage,
+    mask: &'a [bool],
+    warp: impl Fn(u32, u32) -> Option<[f32; 2]> + 'a,
+) -> impl Iterator<Item = (u32, u32, Option<f32>)> + 'a {
+    later.enumerate_pixels().map(move |(x, y, p)| {
+        if !mask[(y * later.width() + x) as usize] {
+            return (x, y, None);
+        }
+        let d = warp(x, y).map(|[ex, ey]| {
+            let e = bilinear(earlier, ex, ey);
+            (0..3).map(|k| (p.0[k] as f32 - e[k]).abs()).sum::<f32>() / 3.0
+        });
+        (x, y, d)
+    })
+}
+
+/// The motion-compensated difference between two frames as a picture: black where equal,
+/// brighter with the difference (x16), blue where the later frame's surface was not visible in
+/// the earlier one, the background white.
+pub fn difference_map(a: &FrameData, b: &FrameData) -> image::RgbaImage {
+    let mut out =
+        image::RgbaImage::from_pixel(b.width, b.height, image::Rgba([255, 255, 255, 255]));
+    for (x, y, d) in per_pixel(&a.image, &b.image, &b.object, b.from(a)) {
+        let i = (y * b.width + x) as usize;
+        if !b.object[i] {
+            continue;
+        }
+        let c = match d {
+            Some(d) => {
+                let v = (d * 16.0).min(255.0) as u8;
+                [v, v, v, 255]
+            }
+            None => [40, 80, 200, 255],
+        };
+        out.put_pixel(x, y, image::Rgba(c));
+    }
+    out
+}
+
+/// Share (%) of `earlier` strokes that `later` keeps: the same id within `tolerance` pixels of
+/// where `carry` moves the stroke's centre (None: the surface point left the view or was hidden,
+/// the stroke is not counted). Returns the share and the number of strokes counted; with none
+/// counted (no strokes read back, as for the vertex pipeline), the share is NaN.
+pub fn persistence(
+    earlier: &[Stroke],
+    later: &[Stroke],
+    carry: impl Fn([f32; 2]) -> Option<[f32; 2]>,
+    tolerance: f32,
+) -> (f64, usize) {
+    let by_id: std::collections::HashMap<u32, [f32; 2]> =
+        later.iter().map(|s| (s.id, s.center)).collect();
+    let (mut kept, mut n) = (0usize, 0usize);
+    for s in earlier {
+        let Some(to) = carry(s.center) else {
+            continue;
+        };
+        n += 1;
+        if let Some(c) = by_id.get(&s.id) {
+            let d = (c[0] - to[0]).hypot(c[1] - to[1]);
+            kept += usize::from(d <= tolerance);
+        }
+    }
+    (
+        if n == 0 {
+            f64::NAN
+        } else {
+            100.0 * kept as f64 / n as f64
+        },
+        n,
+    )
+}
+
+/// Both metrics between two frames of a rigid scene, with the exact motion field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coherence {
+    pub difference: f64,
+    pub pixels: usize,
+    pub persistence_pct: f64,
+    pub strokes: usize,
+}
+
+/// The stroke-persistence tolerance in pixels: half a pixel of surface motion either way.
+pub const PERSISTENCE_TOLERANCE: f32 = 0.5;
+
+pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
+    let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, b.from(a));
+    let (persistence_pct, strokes) = persistence(
+        &a.strokes,
+        &b.strokes,
+        |c| {
+            let p = a.surface_point(c[0], c[1])?;
+            b.visible_at(p)
+        },
+        PERSISTENCE_TOLERANCE,
+    );
+    Coherence {
+        difference,
+        pixels,
+        persistence_pct,
+        strokes,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gradient(w: u32, h: u32, offset: u8) -> image::RgbaImage {
+        image::RgbaImage::from_fn(w, h, |x, y| {
+            image::Rgba([
+                (x * 7 % 200) as u8 + offset,
+                (y * 5 % 200) as u8 + offset,
+                90 + offset,
+                255,
+            ])
+        })
+    }
+
+    #[test]
+    fn a_shifted_image_with_its_motion_field_has_no_difference() {
+        let a = gradient(40, 30, 0);
+        // b(x, y) = a(x - 3, y - 2): the content moved by (3, 2).
+        let b = image::RgbaImage::from_fn(40, 30, |x, y| {
+            *a.get_pixel(x.saturating_sub(3).min(39), y.saturating_sub(2).min(29))
+        });
+        let mask: Vec<bool> = (0..40 * 30).map(|i| i % 40 >= 3 && i / 40 >= 2).collect();
+        let warp = |x: u32, y: u32| Some([x as f32 - 3.0 + 0.5, y as f32 - 2.0 + 0.5]);
+        let (d, n) = warped_difference(&a, &b, &mask, warp);
+        assert_eq!(n, 37 * 28);
+        assert!(d < 1e-6, "{d}");
+        // Without motion compensation the same pair differs.
+        let (still, _) =
+            warped_difference(&a, &b, &mask, |x, y| Some([x as f32 + 0.5, y as f32 + 0.5]));
+        assert!(still > 5.0, "{still}");
+        // A brightness step of 10 levels on top: exactly 10.
+        let brighter = image::RgbaImage::from_fn(40, 30, |x, y| {
+            let p = b.get_pixel(x, y).0;
+            image::Rgba([p[0] + 10, p[1] + 10, p[2] + 10, 255])
+        });
+        let (d, _) = warped_difference(&a, &brighter, &mask, warp);
+        assert!((d - 10.0).abs() < 1e-4, "{d}");
+    }
+
+    fn stroke(id: u32, x: f32, y: f32) -> Stroke {
+        Stroke {
+            center: [x, y],
+            id,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn persistence_counts_strokes_carried_with_the_surface() {
+        let earlier = [
+            stroke(0, 10.0, 10.0),
+            stroke(1, 20.0, 10.0),
+            stroke(2, 30.0, 10.0),
+            stroke(3, 40.0, 10.0),
+            stroke(4, 90.0, 10.0), // its surface point leaves the view: not counted
+        ];
+        // The surface moved 5 px right. Strokes 0 and 1 moved with it (one within tolerance),
+        // stroke 2 stayed on the screen (a shower door), stroke 3 is gone.
+        let later = [
+            stroke(0, 15.0, 10.0),
+            stroke(1, 25.3, 10.2),
+            stroke(2, 30.0, 10.0),
+        ];
+        let carry = |c: [f32; 2]| (c[0] < 80.0).then_some([c[0] + 5.0, c[1]]);
+        let (share, n) = persistence(&earlier, &later, carry, 0.5);
+        assert_eq!(n, 4);
+        assert!((share - 50.0).abs() < 1e-9, "{share}");
+        // A still camera: everything persists.
+        let (share, _) = persistence(&earlier, &earlier, Some, 0.5);
+        assert_eq!(share, 100.0);
+    }
+}

@@ -1,0 +1,147 @@
+//! `painterly bench --effects`: what each effect costs, on against off, on the default scene.
+//! Every row is the default frame with one effect off (and one with every effect off); frames
+//! of all rows are interleaved round by round; times are medians of GPU timestamps per pass.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+
+use crate::settings::effects::{DirectionSource, Effect};
+use crate::settings::scene_file::SceneSpec;
+use crate::{Readback, Renderer, Scene};
+
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub label: String,
+    pub frame_ms: f64,
+    pub passes: Vec<(&'static str, f64)>,
+    pub strokes: u32,
+}
+
+/// The rows: all on, each effect off, all on again (the noise floor), the image direction
+/// instead of the mesh's, all off.
+fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
+    let mut out = Vec::new();
+    let mut push = |label: String, f: &dyn Fn(&mut crate::RenderSettings)| -> Result<()> {
+        let mut spec = SceneSpec::builtin("knot")?;
+        if quick {
+            spec.settings.width = 320;
+            spec.settings.height = 180;
+        }
+        f(&mut spec.settings);
+        let scene = spec.build()?.0;
+        out.push((label, scene, spec.settings));
+        Ok(())
+    };
+    push("all on".into(), &|_| {})?;
+    for e in Effect::ALL {
+        push(format!("{e:?} off"), &|s| s.effects.set(e, false))?;
+    }
+    // The baseline again, as its own row: its difference from the first is the noise floor.
+    push("all on (again)".into(), &|_| {})?;
+    push("direction image".into(), &|s| {
+        s.effects.direction = DirectionSource::Image
+    })?;
+    push("all off".into(), &|s| {
+        for e in Effect::ALL {
+            s.effects.set(e, false);
+        }
+    })?;
+    Ok(out)
+}
+
+pub fn run(
+    renderer: &Renderer,
+    quick: bool,
+    frames: usize,
+    mut progress: impl FnMut(String),
+) -> Result<Vec<Row>> {
+    let cases = cases(quick)?;
+    let refs: Vec<(&Scene, &crate::RenderSettings)> =
+        cases.iter().map(|(_, c, s)| (c, s)).collect();
+    let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
+        progress(format!("effects: round {round} of {frames}"))
+    })?;
+    cases
+        .iter()
+        .zip(&times)
+        .map(|((label, scene, s), t)| {
+            let passes = crate::measure::sweep::pass_medians(t);
+            Ok(Row {
+                label: label.clone(),
+                // The sum of the per-pass medians, so that the columns add up.
+                frame_ms: passes.iter().map(|(_, ms)| ms).sum(),
+                passes,
+                strokes: renderer
+                    .render(scene, s, Readback::NONE)?
+                    .args
+                    .instance_count,
+            })
+        })
+        .collect()
+}
+
+pub fn table(rows: &[Row]) -> String {
+    let names: Vec<&'static str> = rows[0].passes.iter().map(|(n, _)| *n).collect();
+    let mut t = format!(
+        "| frame | strokes | {} | total ms | saved vs all on |\n|---|---:|{}---:|---:|\n",
+        names.join(" ms | ") + " ms",
+        "---:|".repeat(names.len())
+    );
+    let base = &rows[0];
+    for r in rows {
+        let cells: Vec<String> = r
+            .passes
+            .iter()
+            .zip(&base.passes)
+            .map(|((_, ms), (_, b))| {
+                if r.label == base.label {
+                    format!("{ms:.2}")
+                } else {
+                    format!("{ms:.2} ({:+.2})", ms - b)
+                }
+            })
+            .collect();
+        let saved = base.frame_ms - r.frame_ms;
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {:.2} | {} |",
+            r.label,
+            r.strokes,
+            cells.join(" | "),
+            r.frame_ms,
+            if r.label == base.label {
+                "-".to_string()
+            } else {
+                format!("{saved:+.2} ms ({:+.1} %)", 100.0 * saved / base.frame_ms)
+            }
+        );
+    }
+    t.push_str("\nIn brackets: the pass's change against all on (negative is faster).\n");
+    t
+}
+
+pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut csv = String::from("date,adapter,frame,pass,median_ms\n");
+    for r in rows {
+        for (n, ms) in r
+            .passes
+            .iter()
+            .chain(std::iter::once(&("total", r.frame_ms)))
+        {
+            let _ = writeln!(csv, "{date},\"{adapter}\",{},{n},{ms:.4}", r.label);
+        }
+    }
+    let csv_path = dir.join("effects.csv");
+    std::fs::write(&csv_path, csv)
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    let md_path = dir.join("effects.md");
+    std::fs::write(
+        &md_path,
+        format!("Adapter: {adapter}; date {date}.\n\n{}", table(rows)),
+    )
+    .with_context(|| format!("cannot write {}", md_path.display()))?;
+    Ok(vec![csv_path, md_path])
+}

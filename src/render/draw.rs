@@ -1,0 +1,112 @@
+//! What one frame draws: a camera, a list of objects (mesh handle, transform, colour) and the
+//! render settings ([`Frame`]), into a colour target ([`Target`]).
+
+use glam::{Mat4, Vec3};
+
+use super::mesh::MeshHandle;
+use crate::frame::types::ObjectUniforms;
+use crate::scene::camera::Camera;
+use crate::settings::RenderSettings;
+
+/// One object of a frame.
+#[derive(Clone, Debug)]
+pub struct Object<'a> {
+    pub mesh: &'a MeshHandle,
+    /// Object to world.
+    pub transform: Mat4,
+    /// The object's diffuse colour `kd` for its Gooch tones; `None`: the settings'
+    /// `gooch.object_color`.
+    pub color: Option<Vec3>,
+}
+
+impl<'a> Object<'a> {
+    /// `mesh` where it is, in the settings' colour.
+    pub fn new(mesh: &'a MeshHandle) -> Self {
+        Self {
+            mesh,
+            transform: Mat4::IDENTITY,
+            color: None,
+        }
+    }
+
+    /// The same object moved by `transform` (object to world).
+    pub fn with_transform(mut self, transform: Mat4) -> Self {
+        self.transform = transform;
+        self
+    }
+
+    /// The same object in diffuse colour `kd` (linear 0..1 per channel).
+    pub fn with_color(mut self, kd: Vec3) -> Self {
+        self.color = Some(kd);
+        self
+    }
+
+    /// The G-buffer's uniform for this object under `settings`.
+    pub(crate) fn uniforms(&self, settings: &RenderSettings) -> ObjectUniforms {
+        let mut gooch = settings.gooch.clone();
+        if let Some(kd) = self.color {
+            gooch.object_color = kd;
+        }
+        // A singular transform (a zero scale) has no inverse: its normals keep the plain matrix.
+        let m = glam::Mat3::from_mat4(self.transform);
+        let n = if m.determinant().abs() > f32::MIN_POSITIVE {
+            m.inverse().transpose()
+        } else {
+            m
+        };
+        let normal = Mat4::from_mat3(n);
+        ObjectUniforms {
+            model: self.transform.to_cols_array_2d(),
+            normal: normal.to_cols_array_2d(),
+            k_cool: gooch.cool().extend(0.0).to_array(),
+            k_warm: gooch.warm().extend(0.0).to_array(),
+        }
+    }
+}
+
+/// Everything one frame draws.
+#[derive(Clone, Debug)]
+pub struct Frame<'a> {
+    pub camera: Camera,
+    pub objects: &'a [Object<'a>],
+    /// Every parameter of the frame; its `width` and `height` are the target's when the frame
+    /// is encoded into a caller's [`Target`].
+    pub settings: &'a RenderSettings,
+}
+
+/// A caller's colour target: a view of a texture with `RENDER_ATTACHMENT` usage, in one of
+/// [`super::passes::paint::TARGET_FORMATS`], and its size. Paint clears it to the background.
+#[derive(Clone, Copy, Debug)]
+pub struct Target<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl<'a> Target<'a> {
+    /// `view` of `texture`, in the texture's own format.
+    pub fn new(texture: &wgpu::Texture, view: &'a wgpu::TextureView) -> Self {
+        Self {
+            view,
+            format: texture.format(),
+            width: texture.width(),
+            height: texture.height(),
+        }
+    }
+}
+
+impl<'a> Frame<'a> {
+    /// One object seen by an orbit camera, for a frame of the settings' size.
+    pub fn orbit(
+        objects: &'a [Object<'a>],
+        camera: &crate::scene::camera::OrbitCamera,
+        settings: &'a RenderSettings,
+    ) -> Self {
+        Self {
+            camera: camera.camera(settings.width as f32 / settings.height.max(1) as f32),
+            objects,
+            settings,
+        }
+    }
+}

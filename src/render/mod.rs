@@ -1,0 +1,752 @@
+//! The renderer: long-lived pipelines (one per shader variant and target format) in
+//! [`Renderer`], created from a caller's device or painterly's own; meshes uploaded once into
+//! [`MeshHandle`]s; a frame ([`Frame`]: camera, objects, settings) encoded into a caller's
+//! command encoder and colour target ([`Renderer::encode`]), or rendered and read back in one
+//! call ([`Renderer::render_frame`], [`Renderer::render`]).
+//!
+//! A frame records G-buffer, Generate count, Compact, Generate emit and Paint. Its textures,
+//! buffers, uniforms and bind groups ([`resources`]) are kept for the next frame of the same
+//! size, variant and brush; uniforms are written only when they change.
+
+mod draw;
+mod mesh;
+pub mod passes;
+mod resources;
+pub mod shaders;
+
+pub use draw::{Frame, Object, Target};
+pub use mesh::{MeshHandle, UploadError};
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+use anyhow::{Context, Result, bail};
+use wgpu::util::DeviceExt;
+
+use crate::cpu::GBufferImages;
+use crate::frame::layout::FrameLayout;
+use crate::frame::types::{DrawArgs, FrameUniforms, ObjectUniforms, Stroke, StrokeParams};
+use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
+use crate::render::passes::{
+    baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
+    gbuffer::GBufferPass, generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
+};
+use crate::scene::camera::Camera;
+use crate::settings::effects::{GBufferVariant, GenerateVariant, Precision};
+use crate::{Pipeline, RenderSettings, Scene};
+use resources::{FrameKey, FrameResources};
+
+/// The passes of the vertex pipeline (`--pipeline vertex`), as timed.
+pub const VERTEX_PASSES: &[&str] = &["gbuffer", "paint"];
+
+/// The passes of the compute pipeline in frame order, as timed.
+pub const PASSES: &[&str] = &[
+    "gbuffer",
+    "generate.count",
+    "compact",
+    "generate.emit",
+    "paint",
+];
+
+/// The compute pipeline's passes followed by the benchmark's floors and atomic-append variant.
+pub const BENCH_PASSES: &[&str] = &[
+    "gbuffer",
+    "generate.count",
+    "compact",
+    "generate.emit",
+    "paint",
+    "floor.load",
+    "atomic.emit",
+    "floor.paint",
+];
+
+/// What to read back to the CPU.
+#[derive(Clone, Copy, Debug)]
+pub struct Readback {
+    /// The painted picture ([`FrameOutput::image`]; else an empty image, and only the GPU
+    /// texture [`FrameOutput::canvas`] holds it).
+    pub image: bool,
+    /// The G-buffer textures, as Generate reads them.
+    pub gbuffer: bool,
+    /// The stroke instances that were drawn.
+    pub strokes: bool,
+}
+
+impl Default for Readback {
+    /// The picture only.
+    fn default() -> Self {
+        Self {
+            image: true,
+            gbuffer: false,
+            strokes: false,
+        }
+    }
+}
+
+impl Readback {
+    /// The picture, the G-buffer and the strokes.
+    pub const ALL: Readback = Readback {
+        image: true,
+        gbuffer: true,
+        strokes: true,
+    };
+    /// Nothing: the picture stays on the GPU (the viewer draws it from there).
+    pub const NONE: Readback = Readback {
+        image: false,
+        gbuffer: false,
+        strokes: false,
+    };
+}
+
+/// What an encoded frame is: its sizes, the Generate uniform and variant.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameInfo {
+    pub layout: FrameLayout,
+    pub params: StrokeParams,
+    /// The Generate variant that ran (None for the vertex pipeline).
+    pub generate: Option<GenerateVariant>,
+}
+
+/// The result of one frame rendered by [`Renderer::render_frame`].
+pub struct FrameOutput {
+    /// The picture, if [`Readback::image`]; else 0x0.
+    pub image: image::RgbaImage,
+    /// The canvas texture the picture was painted into (Rgba8Unorm, COPY_SRC and TEXTURE_BINDING).
+    /// The renderer paints its next frame of the same size into it again: read it before that.
+    pub canvas: wgpu::Texture,
+    /// The frame's sizes and dispatch counts.
+    pub layout: FrameLayout,
+    /// The uniform Generate and Compact read.
+    pub params: StrokeParams,
+    /// The Generate variant that ran (None for the vertex pipeline).
+    pub generate: Option<GenerateVariant>,
+    /// The draw arguments Compact wrote (strokes drawn, strokes kept).
+    pub args: DrawArgs,
+    /// Per-pass GPU time, or the frame's wall time.
+    pub timings: Timings,
+    /// The G-buffer, if [`Readback::gbuffer`].
+    pub gbuffer: Option<GBufferImages>,
+    /// The drawn strokes in draw order, if [`Readback::strokes`] (compute pipeline only).
+    pub strokes: Option<Vec<Stroke>>,
+}
+
+/// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UploadStats {
+    /// Meshes uploaded ([`Renderer::upload_mesh`]).
+    pub meshes: u64,
+    /// Vertex and index bytes uploaded.
+    pub mesh_bytes: u64,
+    /// Uniform bytes written (only those that changed since the last frame).
+    pub uniform_bytes: u64,
+}
+
+#[derive(Default)]
+struct UploadCounters {
+    meshes: AtomicU64,
+    mesh_bytes: AtomicU64,
+    uniform_bytes: AtomicU64,
+}
+
+/// Pipelines built on first use, one per shader variant.
+type Cache<K, V> = Mutex<HashMap<K, Arc<V>>>;
+
+fn cached<K: std::hash::Hash + Eq + Copy, V>(
+    cache: &Cache<K, V>,
+    k: K,
+    make: impl FnOnce() -> V,
+) -> Arc<V> {
+    let mut cache = cache.lock().unwrap_or_else(|e| e.into_inner());
+    cache.entry(k).or_insert_with(|| Arc::new(make())).clone()
+}
+
+/// The long-lived half of painterly: pipelines and layouts, and the last frame's resources.
+pub struct Renderer {
+    pub gpu: Gpu,
+    gbuffer: Cache<GBufferVariant, GBufferPass>,
+    generate: Cache<GenerateVariant, GeneratePass>,
+    baseline: Cache<wgpu::TextureFormat, BaselinePass>,
+    compact: CompactPass,
+    paint: PaintPass,
+    /// Built on first use by [`Renderer::render_bench`].
+    bench: std::sync::OnceLock<BenchPasses>,
+    /// The last frame's resources. A frame takes them out and puts its own back, so renders
+    /// on several threads never share a texture (a concurrent one builds its own).
+    frame_cache: Mutex<Option<FrameResources>>,
+    uploads: UploadCounters,
+}
+
+impl Renderer {
+    /// A renderer on a caller's device and queue. Its limits (those it was created with) size
+    /// the stroke buffer; with `TIMESTAMP_QUERY` enabled, [`Renderer::render_frame`] times
+    /// each pass.
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        Self::from_gpu(Gpu::from_device(device, queue))
+    }
+
+    /// A renderer on `gpu` (for example painterly's own choice of adapter, [`Gpu::new`]).
+    pub fn from_gpu(gpu: Gpu) -> Self {
+        let d = &gpu.device;
+        Self {
+            gbuffer: Default::default(),
+            generate: Default::default(),
+            baseline: Default::default(),
+            compact: CompactPass::new(d),
+            paint: PaintPass::new(d),
+            bench: Default::default(),
+            frame_cache: Default::default(),
+            uploads: Default::default(),
+            gpu,
+        }
+    }
+
+    /// The device and queue the renderer draws with.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// Uploads a prepared mesh once; frames refer to the handle.
+    pub fn upload_mesh(
+        &self,
+        mesh: &crate::scene::mesh::PreparedMesh,
+    ) -> Result<MeshHandle, UploadError> {
+        let handle = MeshHandle::new(&self.gpu.device, mesh, self.gpu.limits.max_buffer_size)?;
+        self.uploads.meshes.fetch_add(1, Ordering::Relaxed);
+        self.uploads
+            .mesh_bytes
+            .fetch_add(handle.bytes(), Ordering::Relaxed);
+        Ok(handle)
+    }
+
+    /// What the renderer has uploaded so far.
+    pub fn upload_stats(&self) -> UploadStats {
+        UploadStats {
+            meshes: self.uploads.meshes.load(Ordering::Relaxed),
+            mesh_bytes: self.uploads.mesh_bytes.load(Ordering::Relaxed),
+            uniform_bytes: self.uploads.uniform_bytes.load(Ordering::Relaxed),
+        }
+    }
+
+    /// The G-buffer pipeline of a variant, built on first use.
+    pub fn gbuffer_pass(&self, v: GBufferVariant) -> Arc<GBufferPass> {
+        cached(&self.gbuffer, v, || GBufferPass::new(&self.gpu.device, v))
+    }
+
+    /// The Generate pipelines of a variant, built on first use.
+    pub fn generate_pass(&self, v: GenerateVariant) -> Arc<GeneratePass> {
+        cached(&self.generate, v, || GeneratePass::new(&self.gpu.device, v))
+    }
+
+    /// The frame uniform of the G-buffer and paint passes.
+    pub fn frame_uniforms(camera: &Camera, s: &RenderSettings) -> FrameUniforms {
+        let light = s.light_dir.try_normalize().unwrap_or(glam::Vec3::Z);
+        FrameUniforms {
+            view_proj: camera.view_projection().to_cols_array_2d(),
+            view: camera.view.to_cols_array_2d(),
+            light_dir: light.extend(0.0).to_array(),
+            highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
+            viewport: [s.width as f32, s.height as f32, 0.0, 0.0],
+            background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
+        }
+    }
+
+    /// The frame's sizes for `s` on this device.
+    pub fn layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
+        Ok(FrameLayout::new(
+            s.width,
+            s.height,
+            s.cell,
+            s.max_strokes,
+            &self.gpu.limits,
+        )?)
+    }
+
+    /// One frame of a one-mesh scene, read back as `readback` says. Uploads the mesh each
+    /// call: a program that draws a mesh more than once keeps a handle
+    /// ([`Renderer::upload_mesh`]) and calls [`Renderer::render_frame`].
+    pub fn render(
+        &self,
+        scene: &Scene,
+        s: &RenderSettings,
+        readback: Readback,
+    ) -> Result<FrameOutput> {
+        let mesh = self.upload_mesh(&scene.mesh)?;
+        let objects = [Object::new(&mesh)];
+        self.render_frame(&Frame::orbit(&objects, &scene.camera, s), readback)
+    }
+
+    /// A frame with the benchmark's extra passes (compute pipeline only; see [`BENCH_PASSES`]);
+    /// the picture is the normal frame's.
+    pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
+        self.render_with(frame, Readback::default(), true)
+    }
+
+    /// One frame into painterly's own canvas (Rgba8Unorm, the settings' size), submitted and
+    /// waited for, timed per pass where the device can, and read back as `readback` says.
+    pub fn render_frame(&self, frame: &Frame<'_>, readback: Readback) -> Result<FrameOutput> {
+        self.render_with(frame, readback, false)
+    }
+
+    /// Records a frame into `encoder`, painting into the caller's `target` (cleared to the
+    /// background; its size overrides the settings'). Nothing is submitted or read back: the
+    /// caller submits, and may then read the target ([`crate::gpu::read_rgba8`]).
+    ///
+    /// The frame's uniforms are written through the queue, so submit each encoded frame before
+    /// encoding the next one with this renderer.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target<'_>,
+        frame: &Frame<'_>,
+    ) -> Result<FrameInfo> {
+        if !paint::TARGET_FORMATS.contains(&target.format) {
+            bail!(
+                "painterly paints into {:?} targets, not {:?}; use a view in the non-sRGB format \
+                 (format.remove_srgb_suffix())",
+                paint::TARGET_FORMATS,
+                target.format
+            );
+        }
+        let mut s = frame.settings.clone();
+        (s.width, s.height) = (target.width, target.height);
+        let frame = Frame {
+            settings: &s,
+            ..frame.clone()
+        };
+        let mut res = self.take_resources(&s)?;
+        let result = self.encode_into(&mut res, encoder, target, &frame, None, false);
+        self.put_back(res);
+        result
+    }
+
+    /// The last frame's resources if they fit `s`, else new ones.
+    fn take_resources(&self, s: &RenderSettings) -> Result<FrameResources> {
+        let layout = self.layout(s)?;
+        let key = FrameKey {
+            layout,
+            gbuffer: GBufferVariant::of(&s.effects, &s.accuracy),
+            brush: s.brush.clone(),
+        };
+        let cached = self
+            .frame_cache
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+            .filter(|r| r.key == key);
+        Ok(match cached {
+            Some(r) => r,
+            None => {
+                let brush = s.brush.mask()?;
+                let gbuffer = self.gbuffer_pass(key.gbuffer);
+                FrameResources::new(
+                    &self.gpu.device,
+                    &self.gpu.queue,
+                    key,
+                    &brush,
+                    &resources::Passes {
+                        gbuffer: &gbuffer,
+                        compact: &self.compact,
+                        paint: &self.paint,
+                    },
+                )
+            }
+        })
+    }
+
+    fn put_back(&self, res: FrameResources) {
+        *self.frame_cache.lock().unwrap_or_else(|e| e.into_inner()) = Some(res);
+    }
+
+    /// Records the frame's passes; `frame.settings` has the target's size.
+    fn encode_into(
+        &self,
+        res: &mut FrameResources,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &Target<'_>,
+        frame: &Frame<'_>,
+        timer: Option<&PassTimer>,
+        bench: bool,
+    ) -> Result<FrameInfo> {
+        let s = frame.settings;
+        let device = &self.gpu.device;
+        let layout = res.key.layout;
+        let depth = frame.camera.depth_range()?;
+        let gbuffer_pass = self.gbuffer_pass(res.key.gbuffer);
+        let generate_pass = self.generate_pass(GenerateVariant::of(&s.effects, &s.accuracy));
+        let vertex = s.pipeline == Pipeline::Vertex;
+        if bench && (vertex || generate_pass.variant != GenerateVariant::full()) {
+            bail!("the benchmark's extra passes need the compute pipeline with every effect on");
+        }
+        let params = layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth);
+        let objects: Vec<ObjectUniforms> = frame.objects.iter().map(|o| o.uniforms(s)).collect();
+        let written = res.write_uniforms(
+            device,
+            &self.gpu.queue,
+            &gbuffer_pass,
+            Self::frame_uniforms(&frame.camera, s),
+            params,
+            &objects,
+        );
+        self.uploads
+            .uniform_bytes
+            .fetch_add(written, Ordering::Relaxed);
+
+        let ts_c = |name| timer.map(|t| t.compute(name));
+        let ts_r = |name| timer.map(|t| t.render(name));
+        let draws: Vec<gbuffer::ObjectDraw> = frame
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| gbuffer::ObjectDraw {
+                vertices: o.mesh.vertices(),
+                indices: o.mesh.indices(),
+                index_count: o.mesh.index_count(),
+                slot: i as u32,
+            })
+            .collect();
+        gbuffer_pass.encode(
+            encoder,
+            &res.targets,
+            &res.gbuffer_bg,
+            &res.object_bg,
+            &draws,
+            s.background,
+            ts_r("gbuffer"),
+        );
+        if !vertex {
+            let generate_bg = res
+                .generate_bind_group(device, &generate_pass)
+                .map_err(anyhow::Error::msg)?
+                .clone();
+            generate_pass.encode_count(
+                encoder,
+                &generate_bg,
+                layout.generate_groups,
+                ts_c("generate.count"),
+            );
+            self.compact
+                .encode(encoder, &res.compact_bg, ts_c("compact"));
+            generate_pass.encode_emit(
+                encoder,
+                &generate_bg,
+                layout.generate_groups,
+                ts_c("generate.emit"),
+            );
+            // The benchmark's compute passes go straight after Generate: on llvmpipe, compute
+            // passes recorded after a render pass reported near-zero times (0.03 ms for 921,600
+            // cells).
+            if bench {
+                self.encode_bench(encoder, res, &generate_bg, s, timer);
+            }
+        }
+        let grid = vertex.then(|| {
+            let (corners, quad_indices) = baseline::build_grid(&layout, &s.style, s.seed);
+            let init = |label: &str, contents: &[u8], usage| {
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+            };
+            let c = init(
+                "painterly.baseline.corners",
+                bytemuck::cast_slice(&corners),
+                wgpu::BufferUsages::VERTEX,
+            );
+            let i = init(
+                "painterly.baseline.indices",
+                bytemuck::cast_slice(&quad_indices),
+                wgpu::BufferUsages::INDEX,
+            );
+            (c, i, quad_indices.len() as u32)
+        });
+        let baseline_pass = vertex.then(|| {
+            cached(&self.baseline, target.format, || {
+                BaselinePass::new(device, &self.paint, target.format)
+            })
+        });
+        let source = match (&grid, &baseline_pass) {
+            (Some((corners, quad_indices, index_count)), Some(b)) => StrokeSource::Baseline {
+                pipeline: &b.pipeline,
+                vertices: corners,
+                indices: quad_indices,
+                index_count: *index_count,
+            },
+            _ => StrokeSource::Indirect {
+                strokes: &res.strokes,
+                draw_args: &res.draw_args,
+                pipeline: None,
+            },
+        };
+        PaintPass::encode(
+            &self.paint.pipelines(device, target.format),
+            encoder,
+            target.view,
+            &res.paint_bg,
+            s.background,
+            s.effects.underpainting,
+            ts_r("paint"),
+            source,
+        );
+        Ok(FrameInfo {
+            layout,
+            params,
+            generate: (!vertex).then_some(generate_pass.variant),
+        })
+    }
+
+    fn render_with(
+        &self,
+        frame: &Frame<'_>,
+        readback: Readback,
+        bench: bool,
+    ) -> Result<FrameOutput> {
+        let s = frame.settings;
+        let device = &self.gpu.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let mut res = self.take_resources(s)?;
+        let canvas = res
+            .canvas
+            .get_or_insert_with(|| {
+                paint::canvas_texture(device, "painterly.canvas", s.width, s.height)
+            })
+            .clone();
+        let canvas_view = canvas.create_view(&Default::default());
+        let vertex = s.pipeline == Pipeline::Vertex;
+        let names = match (vertex, bench) {
+            (true, _) => VERTEX_PASSES,
+            (false, true) => BENCH_PASSES,
+            (false, false) => PASSES,
+        };
+        let timer = PassTimer::new(&self.gpu, names);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("painterly.frame"),
+        });
+        let info = self.encode_into(
+            &mut res,
+            &mut encoder,
+            &Target::new(&canvas, &canvas_view),
+            frame,
+            timer.as_ref(),
+            bench,
+        );
+        let info = match info {
+            Ok(info) => info,
+            Err(e) => {
+                self.put_back(res);
+                return Err(e);
+            }
+        };
+        if let Some(t) = &timer {
+            t.resolve(&mut encoder);
+        }
+        let start = std::time::Instant::now();
+        self.gpu.queue.submit([encoder.finish()]);
+        self.gpu.wait()?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            bail!(
+                "the GPU ran out of memory for a {}x{} frame: {e}",
+                s.width,
+                s.height
+            );
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            bail!("GPU validation error: {e}");
+        }
+        let timings = match &timer {
+            Some(t) => t.read(&self.gpu)?,
+            None => Timings::Wall(wall_ms),
+        };
+        let layout = info.layout;
+        let args: DrawArgs = if vertex {
+            // Every quad of the grid is drawn; its fragments decide what shows.
+            DrawArgs {
+                vertex_count: 6,
+                instance_count: layout.candidates,
+                kept: layout.candidates,
+                ..Default::default()
+            }
+        } else {
+            bytemuck::pod_read_unaligned(&read_buffer(
+                &self.gpu,
+                &res.draw_args,
+                size_of::<DrawArgs>() as u64,
+            )?)
+        };
+        if args.kept > layout.capacity {
+            log::warn!(
+                "{} strokes survived but the instance buffer holds {}: the last {} were dropped",
+                args.kept,
+                layout.capacity,
+                args.kept - layout.capacity
+            );
+        }
+        let image = if readback.image {
+            let pixels = read_texture(&self.gpu, &canvas, wgpu::TextureAspect::All, 4)?;
+            image::RgbaImage::from_raw(s.width, s.height, pixels)
+                .context("canvas readback has the wrong size")?
+        } else {
+            image::RgbaImage::new(0, 0)
+        };
+        let gbuffer = if readback.gbuffer {
+            Some(self.read_gbuffer(&res.targets, &res.key.gbuffer, s)?)
+        } else {
+            None
+        };
+        let strokes = if readback.strokes && !vertex {
+            let bytes = read_buffer(
+                &self.gpu,
+                &res.strokes,
+                args.instance_count as u64 * size_of::<Stroke>() as u64,
+            )?;
+            Some(bytemuck::pod_collect_to_vec(&bytes))
+        } else {
+            None
+        };
+        self.put_back(res);
+        Ok(FrameOutput {
+            image,
+            canvas,
+            layout,
+            params: info.params,
+            generate: info.generate,
+            args,
+            timings,
+            gbuffer,
+            strokes,
+        })
+    }
+
+    fn encode_bench(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        res: &FrameResources,
+        generate_bg: &wgpu::BindGroup,
+        s: &RenderSettings,
+        timer: Option<&PassTimer>,
+    ) {
+        let device = &self.gpu.device;
+        let layout = &res.key.layout;
+        let passes = self.bench.get_or_init(|| {
+            BenchPasses::new(
+                device,
+                &self.generate_pass(GenerateVariant::full()),
+                &self.paint,
+            )
+        });
+        let storage = |label, size, extra| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
+                mapped_at_creation: false,
+            })
+        };
+        let sink = storage("painterly.bench.sink", 4, wgpu::BufferUsages::empty());
+        let counter = storage(
+            "painterly.bench.append_count",
+            4,
+            wgpu::BufferUsages::COPY_DST,
+        );
+        let appended = storage(
+            "painterly.bench.appended",
+            layout.stroke_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let bench_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.bench"),
+            layout: &passes.layout,
+            entries: &passes::entries(&[
+                sink.as_entire_binding(),
+                counter.as_entire_binding(),
+                appended.as_entire_binding(),
+            ]),
+        });
+        encoder.clear_buffer(&counter, 0, None);
+        for (name, pipeline) in [
+            ("floor.load", &passes.floor_load),
+            ("atomic.emit", &passes.atomic_emit),
+        ] {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(name),
+                timestamp_writes: timer.map(|t| t.compute(name)),
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, generate_bg, &[]);
+            pass.set_bind_group(1, &bench_bg, &[]);
+            pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
+        }
+        let scratch = paint::canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
+        PaintPass::encode(
+            &self.paint.pipelines(device, paint::CANVAS_FORMAT),
+            encoder,
+            &scratch.create_view(&Default::default()),
+            &res.paint_bg,
+            s.background,
+            false,
+            timer.map(|t| t.render("floor.paint")),
+            StrokeSource::Indirect {
+                strokes: &res.strokes,
+                draw_args: &res.draw_args,
+                pipeline: Some(&passes.floor_paint),
+            },
+        );
+    }
+
+    fn read_gbuffer(
+        &self,
+        t: &gbuffer::GBufferTargets,
+        v: &GBufferVariant,
+        s: &RenderSettings,
+    ) -> Result<GBufferImages> {
+        let color = match v.precision {
+            Precision::U8 => read_texture(&self.gpu, &t.color, wgpu::TextureAspect::All, 4)?
+                .iter()
+                .map(|&b| b as f32 / 255.0)
+                .collect(),
+            Precision::F16 => halves(&read_texture(
+                &self.gpu,
+                &t.color,
+                wgpu::TextureAspect::All,
+                8,
+            )?),
+            Precision::F32 => bytemuck::pod_collect_to_vec(&read_texture(
+                &self.gpu,
+                &t.color,
+                wgpu::TextureAspect::All,
+                16,
+            )?),
+        };
+        let direction = match &t.direction {
+            None => Vec::new(),
+            Some(d) if v.precision == Precision::F32 => bytemuck::pod_collect_to_vec(
+                &read_texture(&self.gpu, d, wgpu::TextureAspect::All, 8)?,
+            ),
+            Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
+        };
+        let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
+        let color: Vec<f32> = color;
+        let direction: Vec<f32> = direction;
+        Ok(GBufferImages {
+            width: s.width,
+            height: s.height,
+            color: color
+                .chunks_exact(4)
+                .map(|c| [c[0], c[1], c[2], c[3]])
+                .collect(),
+            direction: direction.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            depth: bytemuck::pod_collect_to_vec(&depth),
+        })
+    }
+}
+
+/// Half floats (little-endian texel bytes) widened to f32.
+fn halves(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .chunks_exact(2)
+        .map(|h| half::f16::from_le_bytes([h[0], h[1]]).to_f32())
+        .collect()
+}

@@ -1,0 +1,294 @@
+//! G-buffer pass (raster): reads each object's mesh, the frame uniform (group 0) and the
+//! object's slot of the object uniform buffer (group 1, a dynamic offset: model and normal
+//! matrices, Gooch tones); writes
+//! - `color` (**Rgba8Unorm** by default; Rgba16Float or Rgba32Float at `precision` f16/f32): Gooch
+//!   colour with the highlight; alpha is coverage (cleared to 0, 1 on the object), so background
+//!   rejection never depends on the background colour. Eight bits match the 8-bit output and
+//!   the stroke colour packing.
+//! - `direction` (**Rg16Float**; Rg32Float at f32), only when the frame aligns strokes to the
+//!   mesh's field: the screen-space stroke direction as a doubled-angle vector
+//!   `c (cos 2a, sin 2a)`, c the confidence. A line field needs no sign, interpolates without
+//!   cancelling opposite directions, and two half floats hold angle and confidence (≈0.03° steps).
+//! - `depth`, **Depth32Float**: the depth test, and the depth Generate linearises for its scale.
+//!
+//! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
+//! attribute, no projection code, no second colour target.
+
+use crate::frame::types::{OBJECT_STRIDE, ObjectUniforms, Vertex};
+use crate::settings::effects::GBufferVariant;
+
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+
+/// The G-buffer pipeline of one variant and its two bind group layouts.
+pub struct GBufferPass {
+    /// Group 0: the frame uniform.
+    pub layout: wgpu::BindGroupLayout,
+    /// Group 1: one object's uniform slot, at a dynamic offset.
+    pub object_layout: wgpu::BindGroupLayout,
+    pub variant: GBufferVariant,
+    pipeline: wgpu::RenderPipeline,
+}
+
+/// One object's draw: its mesh buffers and its slot in the object uniform buffer.
+pub struct ObjectDraw<'a> {
+    pub vertices: &'a wgpu::Buffer,
+    pub indices: &'a wgpu::Buffer,
+    pub index_count: u32,
+    /// Index of the object's [`OBJECT_STRIDE`] slot.
+    pub slot: u32,
+}
+
+/// The G-buffer textures of one frame.
+pub struct GBufferTargets {
+    pub color: wgpu::Texture,
+    /// Absent when the variant writes no direction.
+    pub direction: Option<wgpu::Texture>,
+    pub depth: wgpu::Texture,
+}
+
+fn target(
+    device: &wgpu::Device,
+    label: &str,
+    format: wgpu::TextureFormat,
+    w: u32,
+    h: u32,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+impl GBufferTargets {
+    pub fn new(device: &wgpu::Device, v: &GBufferVariant, width: u32, height: u32) -> Self {
+        Self {
+            color: target(
+                device,
+                "painterly.gbuffer.color",
+                v.precision.color_format(),
+                width,
+                height,
+            ),
+            direction: v.direction.then(|| {
+                target(
+                    device,
+                    "painterly.gbuffer.direction",
+                    v.precision.direction_format(),
+                    width,
+                    height,
+                )
+            }),
+            depth: target(
+                device,
+                "painterly.gbuffer.depth",
+                DEPTH_FORMAT,
+                width,
+                height,
+            ),
+        }
+    }
+}
+
+impl GBufferPass {
+    pub fn new(device: &wgpu::Device, variant: GBufferVariant) -> Self {
+        let (layout, object_layout) = Self::bind_group_layouts(device);
+        let module = super::shader(
+            device,
+            "painterly.gbuffer",
+            &crate::render::shaders::gbuffer(&variant),
+        );
+        let attributes = if variant.direction {
+            &VERTEX_ATTRIBUTES[..]
+        } else {
+            &VERTEX_ATTRIBUTES[..2]
+        };
+        let color = Some(variant.precision.color_format().into());
+        let direction = Some(variant.precision.direction_format().into());
+        let targets = if variant.direction {
+            &[color, direction][..]
+        } else {
+            &[color][..]
+        };
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.gbuffer"),
+            bind_group_layouts: &[Some(&layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("painterly.gbuffer"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes,
+                })],
+            },
+            // No culling: real meshes have holes and mixed winding; back faces are shaded with
+            // the flipped normal.
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            layout,
+            object_layout,
+            variant,
+            pipeline,
+        }
+    }
+
+    /// The layouts of group 0 (frame uniform) and group 1 (object slot): the same for every
+    /// variant, so one pair of bind groups serves them all.
+    pub fn bind_group_layouts(
+        device: &wgpu::Device,
+    ) -> (wgpu::BindGroupLayout, wgpu::BindGroupLayout) {
+        let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.gbuffer.frame"),
+            entries: &[super::uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
+        });
+        let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.gbuffer.object"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(size_of::<ObjectUniforms>() as u64),
+                },
+                count: None,
+            }],
+        });
+        (frame, object)
+    }
+
+    /// The pass's bind groups: the frame uniform, and the object uniform buffer seen one
+    /// slot at a time.
+    pub fn bind_groups(
+        &self,
+        device: &wgpu::Device,
+        frame: &wgpu::Buffer,
+        objects: &wgpu::Buffer,
+    ) -> (wgpu::BindGroup, wgpu::BindGroup) {
+        let frame_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.gbuffer.frame"),
+            layout: &self.layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame.as_entire_binding(),
+            }],
+        });
+        let object_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.gbuffer.object"),
+            layout: &self.object_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: objects,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size_of::<ObjectUniforms>() as u64),
+                }),
+            }],
+        });
+        (frame_bg, object_bg)
+    }
+
+    #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &GBufferTargets,
+        frame_bg: &wgpu::BindGroup,
+        object_bg: &wgpu::BindGroup,
+        objects: &[ObjectDraw<'_>],
+        background: glam::Vec3,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let (color, direction, depth) = (
+            view(&targets.color),
+            targets.direction.as_ref().map(view),
+            view(&targets.depth),
+        );
+        let clear_color = wgpu::Color {
+            r: background.x as f64,
+            g: background.y as f64,
+            b: background.z as f64,
+            a: 0.0,
+        };
+        let attachment = |v, clear| {
+            Some(wgpu::RenderPassColorAttachment {
+                view: v,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.gbuffer"),
+            color_attachments: &match &direction {
+                Some(d) => vec![
+                    attachment(&color, clear_color),
+                    attachment(d, wgpu::Color::TRANSPARENT),
+                ],
+                None => vec![attachment(&color, clear_color)],
+            },
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, frame_bg, &[]);
+        for o in objects {
+            let offset = (o.slot as u64 * OBJECT_STRIDE) as u32;
+            pass.set_bind_group(1, object_bg, &[offset]);
+            pass.set_vertex_buffer(0, o.vertices.slice(..));
+            pass.set_index_buffer(o.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..o.index_count, 0, 0..1);
+        }
+    }
+}

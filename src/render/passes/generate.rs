@@ -1,0 +1,208 @@
+//! Generate (compute), one invocation per grid cell, two entry points of `shaders/generate.wgsl`:
+//! - `count` reads the G-buffer colour (coverage only) and writes kept cells per block;
+//! - `emit`, after Compact, reads the G-buffer colour, direction and depth and the block
+//!   offsets, and writes each surviving stroke at `offset + lane prefix`, never past capacity.
+//!
+//! One pair of pipelines per [`GenerateVariant`]: the direction binding exists only when the
+//! variant reads the direction attachment, the depth binding only with the depth scale; binding
+//! numbers stay fixed (a variant leaves gaps).
+//!
+//! Background rejection: a stroke exists iff the pixel under its centre is covered. A stroke
+//! that straddles the silhouette keeps its full size; its brush mask fades its edge, and it
+//! is coloured from its (covered) centre, never from the background, so no "shadow" forms.
+//! CPU twin: `src/cpu/generate.rs`.
+
+use wgpu::{ShaderStages, TextureSampleType};
+
+use super::{compute_pipeline, storage_entry, texture_entry, uniform_entry};
+use crate::settings::effects::GenerateVariant;
+
+/// A binding of `shaders/generate.wgsl`, by what it holds; its number is [`GenerateBinding::number`].
+/// [`GenerateBinding::of`] is the one statement of which bindings a variant has: the layout, the
+/// bind group and the shader validation test all read it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GenerateBinding {
+    /// `StrokeParams` uniform.
+    Params,
+    /// G-buffer colour (coverage in alpha).
+    Color,
+    /// G-buffer direction, when the variant reads the direction attachment.
+    Direction,
+    /// G-buffer depth, when the variant scales strokes by depth.
+    Depth,
+    /// Kept cells per block (written by `count`).
+    BlockCounts,
+    /// Exclusive prefix of the block counts (written by Compact).
+    BlockOffsets,
+    /// The stroke instances.
+    Strokes,
+}
+
+impl GenerateBinding {
+    /// The bindings of `variant`, in binding order.
+    pub fn of(variant: &GenerateVariant) -> Vec<GenerateBinding> {
+        use GenerateBinding::*;
+        [
+            Some(Params),
+            Some(Color),
+            variant.reads_direction_texture().then_some(Direction),
+            variant.depth_scale.then_some(Depth),
+            Some(BlockCounts),
+            Some(BlockOffsets),
+            Some(Strokes),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// Its `@binding` number (fixed: a variant leaves gaps).
+    pub fn number(self) -> u32 {
+        self as u32
+    }
+
+    fn layout_entry(self) -> wgpu::BindGroupLayoutEntry {
+        let float = TextureSampleType::Float { filterable: false };
+        let n = self.number();
+        match self {
+            Self::Params => uniform_entry(n, ShaderStages::COMPUTE),
+            Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
+            Self::Depth => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Depth),
+            Self::BlockCounts | Self::Strokes => storage_entry(n, false),
+            Self::BlockOffsets => storage_entry(n, true),
+        }
+    }
+}
+
+/// What Generate's bindings are bound to.
+pub struct GenerateResources<'a> {
+    pub params: &'a wgpu::Buffer,
+    pub color: &'a wgpu::TextureView,
+    pub direction: Option<&'a wgpu::TextureView>,
+    pub depth: &'a wgpu::TextureView,
+    pub block_counts: &'a wgpu::Buffer,
+    pub block_offsets: &'a wgpu::Buffer,
+    pub strokes: &'a wgpu::Buffer,
+}
+
+/// The `count` and `emit` pipelines of one variant.
+pub struct GeneratePass {
+    pub layout: wgpu::BindGroupLayout,
+    pub variant: GenerateVariant,
+    count: wgpu::ComputePipeline,
+    emit: wgpu::ComputePipeline,
+}
+
+impl GeneratePass {
+    pub fn new(device: &wgpu::Device, variant: GenerateVariant) -> Self {
+        let entries: Vec<_> = GenerateBinding::of(&variant)
+            .into_iter()
+            .map(GenerateBinding::layout_entry)
+            .collect();
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.generate"),
+            entries: &entries,
+        });
+        let module = super::shader(
+            device,
+            "painterly.generate",
+            &crate::render::shaders::generate(&variant),
+        );
+        Self {
+            count: compute_pipeline(
+                device,
+                "painterly.generate.count",
+                &layout,
+                &module,
+                "count",
+            ),
+            emit: compute_pipeline(device, "painterly.generate.emit", &layout, &module, "emit"),
+            layout,
+            variant,
+        }
+    }
+
+    /// The variant's bind group; errors if it reads a direction the G-buffer did not write.
+    pub fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        r: &GenerateResources<'_>,
+    ) -> Result<wgpu::BindGroup, &'static str> {
+        use wgpu::BindingResource as R;
+        let mut entries = Vec::new();
+        for b in GenerateBinding::of(&self.variant) {
+            let resource =
+                match b {
+                    GenerateBinding::Params => r.params.as_entire_binding(),
+                    GenerateBinding::Color => R::TextureView(r.color),
+                    GenerateBinding::Direction => R::TextureView(r.direction.ok_or(
+                        "the Generate variant reads a direction the G-buffer does not write",
+                    )?),
+                    GenerateBinding::Depth => R::TextureView(r.depth),
+                    GenerateBinding::BlockCounts => r.block_counts.as_entire_binding(),
+                    GenerateBinding::BlockOffsets => r.block_offsets.as_entire_binding(),
+                    GenerateBinding::Strokes => r.strokes.as_entire_binding(),
+                };
+            entries.push(wgpu::BindGroupEntry {
+                binding: b.number(),
+                resource,
+            });
+        }
+        Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.generate"),
+            layout: &self.layout,
+            entries: &entries,
+        }))
+    }
+
+    fn dispatch(
+        encoder: &mut wgpu::CommandEncoder,
+        label: &str,
+        pipeline: &wgpu::ComputePipeline,
+        bind_group: &wgpu::BindGroup,
+        groups: [u32; 2],
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some(label),
+            timestamp_writes: timestamps,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.dispatch_workgroups(groups[0], groups[1], 1);
+    }
+
+    pub fn encode_count(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bind_group: &wgpu::BindGroup,
+        groups: [u32; 2],
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        Self::dispatch(
+            encoder,
+            "painterly.generate.count",
+            &self.count,
+            bind_group,
+            groups,
+            timestamps,
+        );
+    }
+
+    pub fn encode_emit(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bind_group: &wgpu::BindGroup,
+        groups: [u32; 2],
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        Self::dispatch(
+            encoder,
+            "painterly.generate.emit",
+            &self.emit,
+            bind_group,
+            groups,
+            timestamps,
+        );
+    }
+}

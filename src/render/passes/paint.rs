@@ -1,0 +1,359 @@
+//! Paint (raster) into the canvas (**Rgba8Unorm**, cleared to the opaque background):
+//! 1. with the Gooch underpainting, a full-screen triangle blends the G-buffer colour over the
+//!    background by its coverage;
+//! 2. `draw_indirect` of the strokes: four-vertex strips instanced from the stroke buffer (read
+//!    as a per-instance vertex buffer), brush-textured and alpha blended in buffer order.
+//!
+//! Reads the frame uniform (viewport), the G-buffer colour, the brush mask, the strokes and the
+//! draw arguments; writes the canvas.
+
+use wgpu::{ShaderStages, TextureSampleType};
+
+use super::{texture_entry, uniform_entry};
+use crate::frame::types::Stroke;
+use crate::scene::brush::BrushMask;
+
+/// The format of painterly's own canvas ([`crate::Renderer::render`]).
+pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The colour target formats the paint pass can draw into. Both hold the painting's display
+/// values as they are (no sRGB encoding): a caller with an sRGB surface paints into a view of
+/// it in the matching non-sRGB format (`format.remove_srgb_suffix()`, listed in the surface's
+/// `view_formats`).
+pub const TARGET_FORMATS: &[wgpu::TextureFormat] = &[
+    wgpu::TextureFormat::Rgba8Unorm,
+    wgpu::TextureFormat::Bgra8Unorm,
+];
+
+/// A canvas the paint pass draws into and the frame reads back.
+pub fn canvas_texture(
+    device: &wgpu::Device,
+    label: &str,
+    width: u32,
+    height: u32,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: CANVAS_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    })
+}
+
+/// The per-instance attributes `stroke_vs` reads from a [`Stroke`].
+pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32x2,
+        offset: 0,
+        shader_location: 0,
+    },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32x2,
+        offset: 8,
+        shader_location: 1,
+    },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32,
+        offset: 16,
+        shader_location: 2,
+    },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Unorm8x4,
+        offset: 24,
+        shader_location: 3,
+    },
+];
+
+/// The paint pass: its bind group layout and sampler, and its pipelines for each target format
+/// (built on first use).
+pub struct PaintPass {
+    pub layout: wgpu::BindGroupLayout,
+    /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
+    pub pipeline_layout: wgpu::PipelineLayout,
+    pub sampler: wgpu::Sampler,
+    module: wgpu::ShaderModule,
+    pipelines: std::sync::Mutex<
+        std::collections::HashMap<wgpu::TextureFormat, std::sync::Arc<PaintPipelines>>,
+    >,
+}
+
+/// The paint pass's pipelines for one target format.
+pub struct PaintPipelines {
+    pub format: wgpu::TextureFormat,
+    underpaint: wgpu::RenderPipeline,
+    strokes: wgpu::RenderPipeline,
+}
+
+pub(crate) fn blended_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    entry: (&str, &str),
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    topology: wgpu::PrimitiveTopology,
+    format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(entry.0),
+            compilation_options: Default::default(),
+            buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            topology,
+            ..Default::default()
+        },
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(entry.1),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+impl PaintPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let frag = ShaderStages::FRAGMENT;
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.paint"),
+            entries: &[
+                uniform_entry(0, ShaderStages::VERTEX_FRAGMENT),
+                texture_entry(
+                    1,
+                    ShaderStages::VERTEX_FRAGMENT,
+                    TextureSampleType::Float { filterable: false },
+                ),
+                texture_entry(2, frag, TextureSampleType::Float { filterable: true }),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: frag,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let module = super::shader(device, "painterly.paint", crate::render::shaders::PAINT);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.paint"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("painterly.paint.brush"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        Self {
+            layout,
+            pipeline_layout,
+            sampler,
+            module,
+            pipelines: Default::default(),
+        }
+    }
+
+    /// The pipelines that paint into `format` (one of [`TARGET_FORMATS`]), built on first use.
+    pub fn pipelines(
+        &self,
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+    ) -> std::sync::Arc<PaintPipelines> {
+        let mut cache = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
+        cache
+            .entry(format)
+            .or_insert_with(|| {
+                std::sync::Arc::new(PaintPipelines {
+                    format,
+                    underpaint: blended_pipeline(
+                        device,
+                        "painterly.paint.underpaint",
+                        &self.pipeline_layout,
+                        &self.module,
+                        ("underpaint_vs", "underpaint_fs"),
+                        &[],
+                        wgpu::PrimitiveTopology::TriangleList,
+                        format,
+                    ),
+                    strokes: blended_pipeline(
+                        device,
+                        "painterly.paint.strokes",
+                        &self.pipeline_layout,
+                        &self.module,
+                        ("stroke_vs", "stroke_fs"),
+                        &[Some(wgpu::VertexBufferLayout {
+                            array_stride: size_of::<Stroke>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &STROKE_ATTRIBUTES,
+                        })],
+                        wgpu::PrimitiveTopology::TriangleStrip,
+                        format,
+                    ),
+                })
+            })
+            .clone()
+    }
+
+    /// The pass's bind group: frame uniform, G-buffer colour, brush mask and its sampler.
+    pub fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        frame: &wgpu::Buffer,
+        gbuffer_color: &wgpu::TextureView,
+        brush: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
+        use wgpu::BindingResource as R;
+        let resources = [
+            frame.as_entire_binding(),
+            R::TextureView(gbuffer_color),
+            R::TextureView(brush),
+            R::Sampler(&self.sampler),
+        ];
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.paint"),
+            layout: &self.layout,
+            entries: &super::entries(&resources),
+        })
+    }
+
+    /// The brush mask as an R8Unorm texture.
+    pub fn brush_texture(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mask: &BrushMask,
+    ) -> wgpu::Texture {
+        let size = wgpu::Extent3d {
+            width: mask.width,
+            height: mask.height,
+            depth_or_array_layers: 1,
+        };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.paint.brush"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::R8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        queue.write_texture(
+            texture.as_image_copy(),
+            &mask.texels,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(mask.width),
+                rows_per_image: Some(mask.height),
+            },
+            size,
+        );
+        texture
+    }
+
+    #[allow(clippy::too_many_arguments)] // reason: every argument is a distinct resource
+    pub fn encode(
+        pipelines: &PaintPipelines,
+        encoder: &mut wgpu::CommandEncoder,
+        canvas: &wgpu::TextureView,
+        bind_group: &wgpu::BindGroup,
+        background: glam::Vec3,
+        underpaint: bool,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        strokes: StrokeSource<'_>,
+    ) {
+        let clear = wgpu::Color {
+            r: background.x as f64,
+            g: background.y as f64,
+            b: background.z as f64,
+            a: 1.0,
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.paint"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: canvas,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, bind_group, &[]);
+        if underpaint {
+            pass.push_debug_group("underpaint");
+            pass.set_pipeline(&pipelines.underpaint);
+            pass.draw(0..3, 0..1);
+            pass.pop_debug_group();
+        }
+        pass.push_debug_group("strokes");
+        match strokes {
+            StrokeSource::Indirect {
+                strokes,
+                draw_args,
+                pipeline,
+            } => {
+                pass.set_pipeline(pipeline.unwrap_or(&pipelines.strokes));
+                pass.set_vertex_buffer(0, strokes.slice(..));
+                pass.draw_indirect(draw_args, 0);
+            }
+            StrokeSource::Baseline {
+                pipeline,
+                vertices,
+                indices,
+                index_count,
+            } => {
+                pass.set_pipeline(pipeline);
+                pass.set_vertex_buffer(0, vertices.slice(..));
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..index_count, 0, 0..1);
+            }
+        }
+        pass.pop_debug_group();
+    }
+}
+
+/// What the paint pass draws after the underpainting.
+pub enum StrokeSource<'a> {
+    /// The compute pipeline's instances and indirect arguments; `pipeline` overrides the
+    /// textured stroke pipeline (the benchmark's constant-colour floor).
+    Indirect {
+        strokes: &'a wgpu::Buffer,
+        draw_args: &'a wgpu::Buffer,
+        pipeline: Option<&'a wgpu::RenderPipeline>,
+    },
+    /// The seed project's CPU-built quads (`passes::baseline`).
+    Baseline {
+        pipeline: &'a wgpu::RenderPipeline,
+        vertices: &'a wgpu::Buffer,
+        indices: &'a wgpu::Buffer,
+        index_count: u32,
+    },
+}

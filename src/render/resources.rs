@@ -1,0 +1,243 @@
+//! A frame's textures, buffers, uniforms and bind groups, kept by the renderer for the next
+//! frame of the same [`FrameKey`] (the viewer's and the benchmarks' steady state). Every
+//! texture and storage buffer is cleared or fully rewritten by each frame; the uniforms are
+//! written only when their bytes change, and the bind groups are built once.
+
+use std::collections::HashMap;
+
+use crate::frame::layout::FrameLayout;
+use crate::frame::types::{DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectUniforms, StrokeParams};
+use crate::render::passes::generate::{GeneratePass, GenerateResources};
+use crate::render::passes::{gbuffer, paint};
+use crate::scene::brush::BrushKind;
+use crate::settings::effects::{GBufferVariant, GenerateVariant};
+
+/// What the frame's textures and buffers depend on: a frame with the same key reuses them.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct FrameKey {
+    /// Size, grid, blocks and capacity.
+    pub layout: FrameLayout,
+    pub gbuffer: GBufferVariant,
+    pub brush: BrushKind,
+}
+
+pub(crate) struct FrameResources {
+    pub key: FrameKey,
+    pub targets: gbuffer::GBufferTargets,
+    pub color_view: wgpu::TextureView,
+    pub direction_view: Option<wgpu::TextureView>,
+    pub depth_view: wgpu::TextureView,
+    pub block_counts: wgpu::Buffer,
+    pub block_offsets: wgpu::Buffer,
+    pub strokes: wgpu::Buffer,
+    pub draw_args: wgpu::Buffer,
+    pub frame_uniforms: wgpu::Buffer,
+    pub stroke_params: wgpu::Buffer,
+    /// `object_slots` slots of [`OBJECT_STRIDE`] bytes.
+    pub objects: wgpu::Buffer,
+    pub object_slots: usize,
+    pub gbuffer_bg: wgpu::BindGroup,
+    pub object_bg: wgpu::BindGroup,
+    pub compact_bg: wgpu::BindGroup,
+    pub paint_bg: wgpu::BindGroup,
+    /// Generate's bind group for each variant that ran on these resources.
+    pub generate_bg: HashMap<GenerateVariant, wgpu::BindGroup>,
+    /// painterly's own canvas, made on the first [`crate::Renderer::render`] of this size.
+    pub canvas: Option<wgpu::Texture>,
+    /// What the uniform buffers hold now (None: nothing written yet).
+    written: Option<(FrameUniforms, StrokeParams, Vec<ObjectUniforms>)>,
+    _brush: wgpu::Texture,
+}
+
+fn storage(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    extra: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
+        mapped_at_creation: false,
+    })
+}
+
+fn uniform(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+fn object_buffer(device: &wgpu::Device, slots: usize) -> wgpu::Buffer {
+    uniform(
+        device,
+        "painterly.objects",
+        slots.max(1) as u64 * OBJECT_STRIDE,
+    )
+}
+
+/// The passes whose bind groups the resources hold.
+pub(crate) struct Passes<'a> {
+    pub gbuffer: &'a gbuffer::GBufferPass,
+    pub compact: &'a crate::render::passes::compact::CompactPass,
+    pub paint: &'a paint::PaintPass,
+}
+
+impl FrameResources {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        key: FrameKey,
+        brush: &crate::scene::brush::BrushMask,
+        passes: &Passes<'_>,
+    ) -> Self {
+        let layout = &key.layout;
+        let targets =
+            gbuffer::GBufferTargets::new(device, &key.gbuffer, layout.width, layout.height);
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let block_counts = storage(
+            device,
+            "painterly.block_counts",
+            layout.block_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let block_offsets = storage(
+            device,
+            "painterly.block_offsets",
+            layout.block_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let strokes = storage(
+            device,
+            "painterly.strokes",
+            layout.stroke_buffer_bytes(),
+            wgpu::BufferUsages::VERTEX,
+        );
+        let draw_args = storage(
+            device,
+            "painterly.draw_args",
+            size_of::<DrawArgs>() as u64,
+            wgpu::BufferUsages::INDIRECT,
+        );
+        let frame_uniforms = uniform(device, "painterly.frame", size_of::<FrameUniforms>() as u64);
+        let stroke_params = uniform(
+            device,
+            "painterly.stroke_params",
+            size_of::<StrokeParams>() as u64,
+        );
+        let objects = object_buffer(device, 1);
+        let brush_texture = paint::PaintPass::brush_texture(device, queue, brush);
+        let (gbuffer_bg, object_bg) = passes
+            .gbuffer
+            .bind_groups(device, &frame_uniforms, &objects);
+        let color_view = view(&targets.color);
+        let compact_bg = passes.compact.bind_group(
+            device,
+            &stroke_params,
+            &block_counts,
+            &block_offsets,
+            &draw_args,
+        );
+        let paint_bg =
+            passes
+                .paint
+                .bind_group(device, &frame_uniforms, &color_view, &view(&brush_texture));
+        Self {
+            direction_view: targets.direction.as_ref().map(view),
+            depth_view: view(&targets.depth),
+            color_view,
+            targets,
+            block_counts,
+            block_offsets,
+            strokes,
+            draw_args,
+            frame_uniforms,
+            stroke_params,
+            objects,
+            object_slots: 1,
+            gbuffer_bg,
+            object_bg,
+            compact_bg,
+            paint_bg,
+            generate_bg: HashMap::new(),
+            canvas: None,
+            written: None,
+            _brush: brush_texture,
+            key,
+        }
+    }
+
+    /// Generate's bind group for `pass`'s variant, built the first time the variant runs here.
+    pub fn generate_bind_group(
+        &mut self,
+        device: &wgpu::Device,
+        pass: &GeneratePass,
+    ) -> Result<&wgpu::BindGroup, &'static str> {
+        if !self.generate_bg.contains_key(&pass.variant) {
+            let bg = pass.bind_group(
+                device,
+                &GenerateResources {
+                    params: &self.stroke_params,
+                    color: &self.color_view,
+                    direction: self.direction_view.as_ref(),
+                    depth: &self.depth_view,
+                    block_counts: &self.block_counts,
+                    block_offsets: &self.block_offsets,
+                    strokes: &self.strokes,
+                },
+            )?;
+            self.generate_bg.insert(pass.variant, bg);
+        }
+        Ok(&self.generate_bg[&pass.variant])
+    }
+
+    /// Writes the uniforms whose bytes differ from what the buffers hold (growing the object
+    /// buffer, and rebuilding its bind group, past its slots); returns the bytes written.
+    pub fn write_uniforms(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        gbuffer: &gbuffer::GBufferPass,
+        frame: FrameUniforms,
+        params: StrokeParams,
+        objects: &[ObjectUniforms],
+    ) -> u64 {
+        if objects.len() > self.object_slots {
+            self.object_slots = objects.len().next_power_of_two();
+            self.objects = object_buffer(device, self.object_slots);
+            (self.gbuffer_bg, self.object_bg) =
+                gbuffer.bind_groups(device, &self.frame_uniforms, &self.objects);
+            self.written = None;
+        }
+        let mut bytes = 0;
+        let old = self.written.take();
+        let (old_frame, old_params, old_objects) = match &old {
+            Some((f, p, o)) => (Some(f), Some(p), o.as_slice()),
+            None => (None, None, &[][..]),
+        };
+        if old_frame != Some(&frame) {
+            queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&frame));
+            bytes += size_of::<FrameUniforms>() as u64;
+        }
+        if old_params != Some(&params) {
+            queue.write_buffer(&self.stroke_params, 0, bytemuck::bytes_of(&params));
+            bytes += size_of::<StrokeParams>() as u64;
+        }
+        for (i, o) in objects.iter().enumerate() {
+            if old_objects.get(i) != Some(o) {
+                queue.write_buffer(
+                    &self.objects,
+                    i as u64 * OBJECT_STRIDE,
+                    bytemuck::bytes_of(o),
+                );
+                bytes += size_of::<ObjectUniforms>() as u64;
+            }
+        }
+        self.written = Some((frame, params, objects.to_vec()));
+        bytes
+    }
+}

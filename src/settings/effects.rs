@@ -1,0 +1,368 @@
+//! The effects a scene switches on, the accuracy knobs, and the shader variants they select.
+//!
+//! An effect that is off costs nothing: its code is not in the shader, its attachment or binding
+//! does not exist, and its pass is not recorded. WGSL has no conditional compilation and a
+//! pipeline-overridable constant can only change a value (it cannot remove a binding, a vertex
+//! attribute or a fragment output), so each pass's shader is cut into a variant by the `#if`
+//! lines of [`crate::render::shaders::preprocess`] and built as its own pipeline, cached by variant.
+//! Numbers that do not change what is bound (the tensor radius, the footprint sample count) are
+//! uniforms.
+
+use serde::{Deserialize, Serialize};
+
+/// Where the strokes' direction field comes from when `tangent_align` is on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum DirectionSource {
+    /// UV tangents (MikkTSpace) where the mesh has UVs, the surface direction elsewhere.
+    #[default]
+    Auto,
+    /// UV tangents only; vertices without one get no direction (the fallback angle).
+    Uv,
+    /// The largest principal curvature direction, even where the mesh has UVs.
+    Surface,
+    /// The isophotes of the Gooch image: strokes run across its luminance gradient.
+    Image,
+    /// No field: every stroke at the fallback angle (the same plan as `tangent_align = false`).
+    Fixed,
+}
+
+/// The effects of a frame; each one off removes its code and resources.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Effects {
+    /// Align strokes to the direction field (else: the fallback angle plus its variance).
+    pub tangent_align: bool,
+    /// Scale strokes by their depth (else: every stroke at the reference size; depth is not read).
+    pub depth_scale: bool,
+    /// Jitter each stroke's colour per channel.
+    pub color_variance: bool,
+    /// The Blinn-Phong highlight in the Gooch shading.
+    pub highlight: bool,
+    /// Paint the strokes over the Gooch image (else over the flat background).
+    pub underpainting: bool,
+    /// The direction field `tangent_align` follows.
+    pub direction: DirectionSource,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Self {
+            tangent_align: true,
+            depth_scale: true,
+            color_variance: true,
+            highlight: true,
+            underpainting: true,
+            direction: DirectionSource::Auto,
+        }
+    }
+}
+
+/// The on/off effects by name, as the command line and the scene file spell them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[cfg_attr(feature = "app", clap(rename_all = "snake_case"))]
+pub enum Effect {
+    TangentAlign,
+    DepthScale,
+    ColorVariance,
+    Highlight,
+    Underpainting,
+}
+
+impl Effect {
+    pub const ALL: [Effect; 5] = [
+        Effect::TangentAlign,
+        Effect::DepthScale,
+        Effect::ColorVariance,
+        Effect::Highlight,
+        Effect::Underpainting,
+    ];
+}
+
+impl Effects {
+    pub fn set(&mut self, effect: Effect, on: bool) {
+        match effect {
+            Effect::TangentAlign => self.tangent_align = on,
+            Effect::DepthScale => self.depth_scale = on,
+            Effect::ColorVariance => self.color_variance = on,
+            Effect::Highlight => self.highlight = on,
+            Effect::Underpainting => self.underpainting = on,
+        }
+    }
+
+    /// The direction the frame actually reads: `Fixed` when alignment is off.
+    pub fn direction_read(&self) -> DirectionSource {
+        if self.tangent_align {
+            self.direction
+        } else {
+            DirectionSource::Fixed
+        }
+    }
+
+    /// Whether the G-buffer pass writes the direction attachment (the mesh's field is used).
+    pub fn direction_attachment(&self) -> bool {
+        matches!(
+            self.direction_read(),
+            DirectionSource::Auto | DirectionSource::Uv | DirectionSource::Surface
+        )
+    }
+
+    /// Which per-vertex directions the mesh needs (`None`: skip computing them).
+    pub fn mesh_directions(&self) -> Option<crate::scene::mesh::DirectionSource> {
+        use crate::scene::mesh::DirectionSource as M;
+        match self.direction_read() {
+            DirectionSource::Auto => Some(M::Auto),
+            DirectionSource::Uv => Some(M::Uv),
+            DirectionSource::Surface => Some(M::Surface),
+            DirectionSource::Image | DirectionSource::Fixed => None,
+        }
+    }
+}
+
+/// How Generate reads the direction field at a stroke's centre.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum DirectionSampling {
+    /// The texel under the centre.
+    #[default]
+    Nearest,
+    /// The four texels around the centre, weighted bilinearly (covered texels only).
+    Bilinear,
+    /// The mean doubled-angle vector over a disc of `tensor_radius` texels: the dominant
+    /// orientation of the structure tensor of the field (covered texels only).
+    Tensor,
+}
+
+/// How Generate picks a stroke's colour.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum ColorSampling {
+    /// The texel under the centre.
+    #[default]
+    Center,
+    /// The mean of `color_samples` covered texels over the stroke's rectangle.
+    Footprint,
+}
+
+/// Formats of the G-buffer colour and direction attachments.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+pub enum Precision {
+    /// Rgba8Unorm colour, Rg16Float direction.
+    #[default]
+    #[serde(rename = "u8")]
+    #[cfg_attr(feature = "app", value(name = "u8"))]
+    U8,
+    /// Rgba16Float colour, Rg16Float direction.
+    #[serde(rename = "f16")]
+    #[cfg_attr(feature = "app", value(name = "f16"))]
+    F16,
+    /// Rgba32Float colour, Rg32Float direction.
+    #[serde(rename = "f32")]
+    #[cfg_attr(feature = "app", value(name = "f32"))]
+    F32,
+}
+
+impl Precision {
+    pub fn color_format(self) -> wgpu::TextureFormat {
+        match self {
+            Precision::U8 => wgpu::TextureFormat::Rgba8Unorm,
+            Precision::F16 => wgpu::TextureFormat::Rgba16Float,
+            Precision::F32 => wgpu::TextureFormat::Rgba32Float,
+        }
+    }
+    pub fn direction_format(self) -> wgpu::TextureFormat {
+        match self {
+            Precision::U8 | Precision::F16 => wgpu::TextureFormat::Rg16Float,
+            Precision::F32 => wgpu::TextureFormat::Rg32Float,
+        }
+    }
+}
+
+/// The accuracy knobs (each has a measured price: `painterly bench --accuracy`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Accuracy {
+    pub direction_sampling: DirectionSampling,
+    /// Disc radius in texels of `tensor` sampling, and of the image source's gradient tensor.
+    pub tensor_radius: u32,
+    pub color_sampling: ColorSampling,
+    /// Samples of `footprint` colour sampling, the centre included.
+    pub color_samples: u32,
+    pub precision: Precision,
+}
+
+impl Default for Accuracy {
+    fn default() -> Self {
+        Self {
+            direction_sampling: DirectionSampling::Nearest,
+            tensor_radius: 2,
+            color_sampling: ColorSampling::Center,
+            color_samples: 8,
+            precision: Precision::U8,
+        }
+    }
+}
+
+/// Largest accepted `tensor_radius` (a disc of 317 texels).
+pub const MAX_TENSOR_RADIUS: u32 = 10;
+/// Largest accepted `color_samples`.
+pub const MAX_COLOR_SAMPLES: u32 = 64;
+
+/// The G-buffer shader and pipeline a frame needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct GBufferVariant {
+    /// Project the mesh's directions and write the direction attachment.
+    pub direction: bool,
+    pub highlight: bool,
+    pub precision: Precision,
+}
+
+/// How Generate orients strokes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DirectionRead {
+    /// Every stroke at the fallback angle: no direction binding or code.
+    Fixed,
+    /// The G-buffer's direction attachment, sampled so.
+    Texture(DirectionSampling),
+    /// The colour's luminance gradient: at the centre, or its tensor over `tensor_radius`.
+    Image { tensor: bool },
+}
+
+/// The Generate shader and pipelines a frame needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct GenerateVariant {
+    pub direction: DirectionRead,
+    /// Read depth and scale strokes by it.
+    pub depth_scale: bool,
+    pub color_jitter: bool,
+    pub color_footprint: bool,
+}
+
+impl GBufferVariant {
+    pub fn of(e: &Effects, a: &Accuracy) -> Self {
+        Self {
+            direction: e.direction_attachment(),
+            highlight: e.highlight,
+            precision: a.precision,
+        }
+    }
+
+    /// The `#if` names of `shaders/gbuffer.wgsl` this variant keeps.
+    pub fn defines(&self) -> Vec<&'static str> {
+        let mut d = Vec::new();
+        if self.direction {
+            d.push("DIRECTION");
+        }
+        if self.highlight {
+            d.push("HIGHLIGHT");
+        }
+        d
+    }
+
+    /// Every variant, for validation.
+    pub fn all() -> Vec<Self> {
+        let mut v = Vec::new();
+        for direction in [false, true] {
+            for highlight in [false, true] {
+                for precision in [Precision::U8, Precision::F16, Precision::F32] {
+                    v.push(Self {
+                        direction,
+                        highlight,
+                        precision,
+                    });
+                }
+            }
+        }
+        v
+    }
+}
+
+impl GenerateVariant {
+    pub fn of(e: &Effects, a: &Accuracy) -> Self {
+        let direction = match e.direction_read() {
+            DirectionSource::Fixed => DirectionRead::Fixed,
+            DirectionSource::Image => DirectionRead::Image {
+                tensor: a.direction_sampling == DirectionSampling::Tensor,
+            },
+            _ => DirectionRead::Texture(a.direction_sampling),
+        };
+        Self {
+            direction,
+            depth_scale: e.depth_scale,
+            color_jitter: e.color_variance,
+            color_footprint: a.color_sampling == ColorSampling::Footprint,
+        }
+    }
+
+    /// The variant of the default settings, which the benchmark's extra passes are built for.
+    pub fn full() -> Self {
+        Self::of(&Effects::default(), &Accuracy::default())
+    }
+
+    /// The `#if` names of `shaders/generate.wgsl` this variant keeps.
+    pub fn defines(&self) -> Vec<&'static str> {
+        let mut d = Vec::new();
+        match self.direction {
+            DirectionRead::Fixed => {}
+            DirectionRead::Texture(s) => {
+                d.push("DIRECTION_TEXTURE");
+                match s {
+                    DirectionSampling::Nearest => {}
+                    DirectionSampling::Bilinear => d.push("SAMPLE_BILINEAR"),
+                    DirectionSampling::Tensor => d.push("SAMPLE_TENSOR"),
+                }
+            }
+            DirectionRead::Image { tensor } => {
+                d.push("DIRECTION_IMAGE");
+                if tensor {
+                    d.push("SAMPLE_TENSOR");
+                }
+            }
+        }
+        if self.depth_scale {
+            d.push("DEPTH_SCALE");
+        }
+        if self.color_jitter {
+            d.push("COLOR_JITTER");
+        }
+        if self.color_footprint {
+            d.push("COLOR_FOOTPRINT");
+        }
+        d
+    }
+
+    /// Every variant, for validation and the GPU-against-CPU tests.
+    pub fn all() -> Vec<Self> {
+        let mut reads = vec![DirectionRead::Fixed];
+        for s in [
+            DirectionSampling::Nearest,
+            DirectionSampling::Bilinear,
+            DirectionSampling::Tensor,
+        ] {
+            reads.push(DirectionRead::Texture(s));
+        }
+        reads.push(DirectionRead::Image { tensor: false });
+        reads.push(DirectionRead::Image { tensor: true });
+        let mut v = Vec::new();
+        for direction in reads {
+            for bits in 0..8u32 {
+                v.push(Self {
+                    direction,
+                    depth_scale: bits & 1 != 0,
+                    color_jitter: bits & 2 != 0,
+                    color_footprint: bits & 4 != 0,
+                });
+            }
+        }
+        v
+    }
+
+    pub fn reads_direction_texture(&self) -> bool {
+        matches!(self.direction, DirectionRead::Texture(_))
+    }
+}

@@ -1,0 +1,232 @@
+//! How a frame is drawn: every parameter of a frame, the effects it simulates and the scene
+//! files that set them.
+
+pub mod effects;
+pub mod scene_file;
+
+use glam::Vec3;
+
+use crate::scene::brush::BrushKind;
+use crate::settings::effects::{Accuracy, Effects};
+
+/// Gooch et al. 1998 warm-cool palette and the highlight.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gooch {
+    /// Strength of the blue in the cool colour (`k_blue = (0, 0, b)`).
+    pub k_blue: f32,
+    /// Strength of the yellow in the warm colour (`k_yellow = (y, y, 0)`).
+    pub k_yellow: f32,
+    /// Share of the object colour in the cool colour.
+    pub alpha: f32,
+    /// Share of the object colour in the warm colour.
+    pub beta: f32,
+    /// The object's diffuse colour `kd`.
+    pub object_color: Vec3,
+    /// Highlight strength (0 turns it off) and Blinn-Phong exponent.
+    pub highlight: f32,
+    pub shininess: f32,
+}
+
+impl Default for Gooch {
+    fn default() -> Self {
+        // b, y, alpha, beta as in the Gooch paper's figures; a muted brick-red object.
+        Self {
+            k_blue: 0.4,
+            k_yellow: 0.4,
+            alpha: 0.2,
+            beta: 0.6,
+            object_color: Vec3::new(0.75, 0.3, 0.2),
+            highlight: 0.6,
+            shininess: 40.0,
+        }
+    }
+}
+
+impl Gooch {
+    pub fn cool(&self) -> Vec3 {
+        Vec3::new(0.0, 0.0, self.k_blue) + self.alpha * self.object_color
+    }
+    pub fn warm(&self) -> Vec3 {
+        Vec3::new(self.k_yellow, self.k_yellow, 0.0) + self.beta * self.object_color
+    }
+}
+
+/// How strokes are sized, oriented and coloured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrokeStyle {
+    /// Stroke length in grid cells at the reference depth.
+    pub length: f32,
+    /// Stroke width as a fraction of its length.
+    pub width_ratio: f32,
+    /// Relative size variance (the seed's ±delta/3 is 1/3).
+    pub size_variance: f32,
+    /// Angle variance in degrees (seed: 15).
+    pub angle_variance_deg: f32,
+    /// Per-channel colour variance (seed: 0.05).
+    pub color_variance: f32,
+    /// Angle where the direction is not trusted, degrees, counter-clockwise (seed: -30).
+    pub fallback_angle_deg: f32,
+    /// Confidence below which the fallback angle is used.
+    pub confidence_min: f32,
+    /// Depth scale `clamp((depth_ref / z)^gamma, min, max)`.
+    pub depth_gamma: f32,
+    pub depth_scale_min: f32,
+    pub depth_scale_max: f32,
+}
+
+impl Default for StrokeStyle {
+    fn default() -> Self {
+        Self {
+            length: 3.0,
+            width_ratio: 0.45,
+            size_variance: 1.0 / 3.0,
+            angle_variance_deg: 15.0,
+            color_variance: 0.05,
+            fallback_angle_deg: -30.0,
+            confidence_min: 0.3,
+            depth_gamma: 1.0,
+            depth_scale_min: 0.5,
+            depth_scale_max: 2.0,
+        }
+    }
+}
+
+/// How strokes are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum Pipeline {
+    /// Generated, culled, aligned and compacted by compute shaders; one indirect instanced draw.
+    Compute,
+    /// The seed project's approach: a CPU-built grid of quads coloured in the vertex shader.
+    Vertex,
+}
+
+/// Every parameter of one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub seed: u32,
+    /// Grid cell edge in pixels: one candidate stroke per cell.
+    pub cell: u32,
+    pub style: StrokeStyle,
+    pub gooch: Gooch,
+    /// Direction towards the light in view space (x right, y up, z towards the viewer).
+    pub light_dir: Vec3,
+    pub background: Vec3,
+    pub brush: BrushKind,
+    /// Cap on the instance buffer below the device's limit.
+    pub max_strokes: Option<u32>,
+    pub pipeline: Pipeline,
+    /// Which effects the frame simulates; an effect that is off costs nothing.
+    pub effects: Effects,
+    /// The accuracy knobs.
+    pub accuracy: Accuracy,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            width: 1280,
+            height: 720,
+            seed: 1,
+            cell: 5,
+            style: StrokeStyle::default(),
+            gooch: Gooch::default(),
+            light_dir: Vec3::new(-0.4, 0.7, 0.6),
+            background: Vec3::new(0.93, 0.91, 0.86),
+            brush: BrushKind::Bristle,
+            max_strokes: None,
+            pipeline: Pipeline::Compute,
+            effects: Effects::default(),
+            accuracy: Accuracy::default(),
+        }
+    }
+}
+
+impl RenderSettings {
+    /// Range checks of every value, naming its scene-file key and command-line option.
+    pub fn check(&self) -> anyhow::Result<()> {
+        use anyhow::bail;
+        let within = |key: &str, v: f32, lo: f32, hi: f32| -> anyhow::Result<()> {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                bail!("{key} must be within {lo}..={hi} (got {v})");
+            }
+            Ok(())
+        };
+        let st = &self.style;
+        within("brush.size (--brush-size)", st.length, 0.01, 1000.0)?;
+        within("brush.width (--brush-width)", st.width_ratio, 0.01, 100.0)?;
+        within(
+            "strokes.size_variance (--size-variance)",
+            st.size_variance,
+            0.0,
+            0.9,
+        )?;
+        within(
+            "strokes.angle_variance (--angle-variance)",
+            st.angle_variance_deg,
+            0.0,
+            180.0,
+        )?;
+        within(
+            "strokes.color_variance (--color-variance)",
+            st.color_variance,
+            0.0,
+            1.0,
+        )?;
+        within(
+            "strokes.fallback_angle (--fallback-angle)",
+            st.fallback_angle_deg,
+            -360.0,
+            360.0,
+        )?;
+        within("strokes.confidence_min", st.confidence_min, 0.0, 1.0)?;
+        within("strokes.depth_gamma", st.depth_gamma, 0.0, 8.0)?;
+        within("strokes.depth_scale_min", st.depth_scale_min, 0.01, 100.0)?;
+        within(
+            "strokes.depth_scale_max",
+            st.depth_scale_max,
+            st.depth_scale_min,
+            100.0,
+        )?;
+        let g = &self.gooch;
+        within("gooch.k_blue (--k-blue)", g.k_blue, 0.0, 1.0)?;
+        within("gooch.k_yellow (--k-yellow)", g.k_yellow, 0.0, 1.0)?;
+        within("gooch.alpha (--alpha)", g.alpha, 0.0, 1.0)?;
+        within("gooch.beta (--beta)", g.beta, 0.0, 1.0)?;
+        within("gooch.highlight (--highlight)", g.highlight, 0.0, 1.0)?;
+        within("gooch.shininess", g.shininess, 1.0, 10000.0)?;
+        for (key, v) in [
+            ("gooch.object_color (--object-color)", g.object_color),
+            ("image.background (--background)", self.background),
+        ] {
+            if !(v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= 1.0) {
+                bail!("{key} must be three numbers within 0..=1 (got {v})");
+            }
+        }
+        if !self.light_dir.is_finite() || self.light_dir.length_squared() == 0.0 {
+            bail!(
+                "light.direction (--light) must be a finite, non-zero vector (got {})",
+                self.light_dir
+            );
+        }
+        let a = &self.accuracy;
+        if a.tensor_radius > crate::settings::effects::MAX_TENSOR_RADIUS {
+            bail!(
+                "accuracy.tensor_radius (--tensor-radius) must be within 0..={} (got {})",
+                crate::settings::effects::MAX_TENSOR_RADIUS,
+                a.tensor_radius
+            );
+        }
+        if a.color_samples == 0 || a.color_samples > crate::settings::effects::MAX_COLOR_SAMPLES {
+            bail!(
+                "accuracy.color_samples (--color-samples) must be within 1..={} (got {})",
+                crate::settings::effects::MAX_COLOR_SAMPLES,
+                a.color_samples
+            );
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,470 @@
+//! Scene files (TOML): the model, camera, light, Gooch palette, brush, strokes, effects and
+//! accuracy of a frame. Every table and key is optional and falls back to the defaults that
+//! `scenes/knot.toml` spells out; an unknown key or a bad value is an error that names it.
+//! The built-in scenes are the files in `scenes/`, compiled in.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use glam::Vec3;
+use serde::Deserialize;
+
+use crate::scene::brush::BrushKind;
+use crate::scene::camera::OrbitCamera;
+use crate::scene::mesh::{load_obj, shapes::Builtin};
+use crate::settings::effects::{Accuracy, Effects};
+use crate::{Pipeline, RenderSettings, Scene};
+
+/// The built-in scenes, by name, as their files read.
+pub const BUILTIN_SCENES: &[(&str, &str)] = &[
+    ("knot", include_str!("../../scenes/knot.toml")),
+    ("torus", include_str!("../../scenes/torus.toml")),
+    ("sphere", include_str!("../../scenes/sphere.toml")),
+    ("plane", include_str!("../../scenes/plane.toml")),
+];
+
+/// Where the mesh comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelSource {
+    Builtin(Builtin),
+    /// An OBJ file (a relative path in a scene file is relative to that file).
+    File(PathBuf),
+}
+
+/// The orbit camera as a scene asks for it; what is not given is fitted to the model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSpec {
+    /// Degrees around the vertical axis (default: the model's own view).
+    pub yaw: Option<f32>,
+    /// Degrees above the horizon (default: the model's own view).
+    pub pitch: Option<f32>,
+    /// Vertical field of view in degrees.
+    pub fov: f32,
+    /// Point looked at (default: the centre of the model's bounds).
+    pub target: Option<Vec3>,
+    /// Distance from the target (default: the nearest at which the model fills 90 % of the frame).
+    pub distance: Option<f32>,
+}
+
+impl Default for CameraSpec {
+    fn default() -> Self {
+        Self {
+            yaw: None,
+            pitch: None,
+            fov: 35.0,
+            target: None,
+            distance: None,
+        }
+    }
+}
+
+/// A sequence: a turntable around the vertical axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnimationSpec {
+    /// Camera yaw added per frame, degrees.
+    pub degrees_per_frame: f32,
+    /// Frames of the whole sequence (`animate` renders 0..frames unless told a range).
+    pub frames: u32,
+}
+
+impl Default for AnimationSpec {
+    fn default() -> Self {
+        Self {
+            degrees_per_frame: 3.0,
+            frames: 120,
+        }
+    }
+}
+
+/// A resolved scene: what to load, how to look at it, and every frame parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneSpec {
+    pub model: ModelSource,
+    pub camera: CameraSpec,
+    pub settings: RenderSettings,
+    pub animation: AnimationSpec,
+}
+
+// The file's shape. Every field optional: a file says only what differs from the defaults.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct FileDoc {
+    model: Option<ModelTable>,
+    camera: Option<CameraTable>,
+    light: Option<LightTable>,
+    gooch: Option<GoochTable>,
+    image: Option<ImageTable>,
+    brush: Option<BrushTable>,
+    strokes: Option<StrokesTable>,
+    effects: Option<Effects>,
+    accuracy: Option<Accuracy>,
+    animation: Option<AnimationTable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnimationTable {
+    degrees_per_frame: Option<f32>,
+    frames: Option<u32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelTable {
+    builtin: Option<String>,
+    file: Option<PathBuf>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraTable {
+    yaw: Option<f32>,
+    pitch: Option<f32>,
+    fov: Option<f32>,
+    target: Option<[f32; 3]>,
+    distance: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightTable {
+    direction: Option<[f32; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GoochTable {
+    k_blue: Option<f32>,
+    k_yellow: Option<f32>,
+    alpha: Option<f32>,
+    beta: Option<f32>,
+    object_color: Option<[f32; 3]>,
+    highlight: Option<f32>,
+    shininess: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ImageTable {
+    width: Option<u32>,
+    height: Option<u32>,
+    seed: Option<u32>,
+    background: Option<[f32; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BrushTable {
+    kind: Option<String>,
+    size: Option<f32>,
+    width: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrokesTable {
+    cell: Option<u32>,
+    size_variance: Option<f32>,
+    angle_variance: Option<f32>,
+    color_variance: Option<f32>,
+    fallback_angle: Option<f32>,
+    confidence_min: Option<f32>,
+    depth_gamma: Option<f32>,
+    depth_scale_min: Option<f32>,
+    depth_scale_max: Option<f32>,
+    max_strokes: Option<u32>,
+    pipeline: Option<Pipeline>,
+}
+
+fn set<T>(slot: &mut T, value: Option<T>) {
+    if let Some(v) = value {
+        *slot = v;
+    }
+}
+
+pub fn parse_builtin(name: &str) -> Result<Builtin> {
+    Builtin::ALL
+        .into_iter()
+        .find(|b| b.name().eq_ignore_ascii_case(name))
+        .ok_or_else(|| {
+            anyhow::anyhow!("unknown built-in model '{name}': use sphere, torus, knot or plane")
+        })
+}
+
+impl SceneSpec {
+    /// A built-in scene by name (`knot`, `torus`, `sphere`, `plane`).
+    pub fn builtin(name: &str) -> Result<Self> {
+        let (_, text) = BUILTIN_SCENES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .with_context(|| {
+                let names: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
+                format!(
+                    "no built-in scene '{name}': the built-in scenes are {}",
+                    names.join(", ")
+                )
+            })?;
+        Self::parse(text, &format!("scenes/{name}.toml"), Path::new("."))
+    }
+
+    /// A scene file from disk, or a built-in scene by name when no such file exists.
+    pub fn load(path_or_name: &str) -> Result<Self> {
+        let path = Path::new(path_or_name);
+        if !path.exists() && BUILTIN_SCENES.iter().any(|(n, _)| *n == path_or_name) {
+            return Self::builtin(path_or_name);
+        }
+        let text = std::fs::read_to_string(path).with_context(|| {
+            format!("cannot read the scene file {path_or_name} (or give a built-in scene: knot, torus, sphere, plane)")
+        })?;
+        Self::parse(&text, path_or_name, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Parses a scene file's text; relative paths in it are relative to `base`.
+    pub fn parse(text: &str, name: &str, base: &Path) -> Result<Self> {
+        let doc: FileDoc = toml::from_str(text).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+        let mut spec = SceneSpec {
+            model: ModelSource::Builtin(Builtin::Knot),
+            camera: CameraSpec::default(),
+            settings: RenderSettings::default(),
+            animation: AnimationSpec::default(),
+        };
+        if let Some(m) = doc.model {
+            spec.model = match (m.builtin, m.file) {
+                (Some(_), Some(_)) => {
+                    bail!("{name}: [model] gives both builtin and file; keep one")
+                }
+                (Some(b), None) => ModelSource::Builtin(
+                    parse_builtin(&b).with_context(|| format!("{name}: model.builtin"))?,
+                ),
+                (None, Some(f)) => ModelSource::File(base.join(f)),
+                (None, None) => bail!("{name}: [model] needs builtin = \"...\" or file = \"...\""),
+            };
+        }
+        let s = &mut spec.settings;
+        if let Some(c) = doc.camera {
+            spec.camera = CameraSpec {
+                yaw: c.yaw,
+                pitch: c.pitch,
+                fov: c.fov.unwrap_or(spec.camera.fov),
+                target: c.target.map(Vec3::from),
+                distance: c.distance,
+            };
+        }
+        if let Some(l) = doc.light {
+            set(&mut s.light_dir, l.direction.map(Vec3::from));
+        }
+        if let Some(g) = doc.gooch {
+            set(&mut s.gooch.k_blue, g.k_blue);
+            set(&mut s.gooch.k_yellow, g.k_yellow);
+            set(&mut s.gooch.alpha, g.alpha);
+            set(&mut s.gooch.beta, g.beta);
+            set(&mut s.gooch.object_color, g.object_color.map(Vec3::from));
+            set(&mut s.gooch.highlight, g.highlight);
+            set(&mut s.gooch.shininess, g.shininess);
+        }
+        if let Some(i) = doc.image {
+            set(&mut s.width, i.width);
+            set(&mut s.height, i.height);
+            set(&mut s.seed, i.seed);
+            set(&mut s.background, i.background.map(Vec3::from));
+        }
+        if let Some(b) = doc.brush {
+            if let Some(kind) = b.kind {
+                let kind: BrushKind = kind
+                    .parse()
+                    .map_err(|e| anyhow::anyhow!("{name}: brush.kind: {e}"))?;
+                s.brush = match kind {
+                    BrushKind::File(p) => BrushKind::File(base.join(p)),
+                    k => k,
+                };
+            }
+            set(&mut s.style.length, b.size);
+            set(&mut s.style.width_ratio, b.width);
+        }
+        if let Some(t) = doc.strokes {
+            set(&mut s.cell, t.cell);
+            set(&mut s.style.size_variance, t.size_variance);
+            set(&mut s.style.angle_variance_deg, t.angle_variance);
+            set(&mut s.style.color_variance, t.color_variance);
+            set(&mut s.style.fallback_angle_deg, t.fallback_angle);
+            set(&mut s.style.confidence_min, t.confidence_min);
+            set(&mut s.style.depth_gamma, t.depth_gamma);
+            set(&mut s.style.depth_scale_min, t.depth_scale_min);
+            set(&mut s.style.depth_scale_max, t.depth_scale_max);
+            if t.max_strokes.is_some() {
+                s.max_strokes = t.max_strokes;
+            }
+            set(&mut s.pipeline, t.pipeline);
+        }
+        if let Some(a) = doc.animation {
+            set(&mut spec.animation.degrees_per_frame, a.degrees_per_frame);
+            set(&mut spec.animation.frames, a.frames);
+        }
+        let s = &mut spec.settings;
+        set(&mut s.effects, doc.effects);
+        set(&mut s.accuracy, doc.accuracy);
+        spec.check()
+            .with_context(|| format!("{name} has a bad value"))?;
+        Ok(spec)
+    }
+
+    /// Range checks of every value, naming the key (and the command-line option that sets it).
+    pub fn check(&self) -> Result<()> {
+        self.settings.check()?;
+        let c = &self.camera;
+        let finite_in = |key: &str, v: f32, lo: f32, hi: f32| -> Result<()> {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                bail!("{key} must be within {lo}..={hi} (got {v})");
+            }
+            Ok(())
+        };
+        finite_in("camera.fov (--fov)", c.fov, 0.01, 179.0)?;
+        if let Some(y) = c.yaw {
+            finite_in("camera.yaw (--yaw)", y, -3600.0, 3600.0)?;
+        }
+        if let Some(p) = c.pitch {
+            finite_in("camera.pitch (--pitch)", p, -90.0, 90.0)?;
+        }
+        if let Some(d) = c.distance {
+            finite_in("camera.distance (--distance)", d, 1e-6, 1e12)?;
+        }
+        if let Some(t) = c.target
+            && !t.is_finite()
+        {
+            bail!("camera.target must be three finite numbers (got {t})");
+        }
+        finite_in(
+            "animation.degrees_per_frame (--step)",
+            self.animation.degrees_per_frame,
+            -360.0,
+            360.0,
+        )?;
+        if self.animation.frames == 0 {
+            bail!("animation.frames must be at least 1");
+        }
+        Ok(())
+    }
+
+    /// Loads the mesh (computing only the directions the effects need) and places the camera.
+    pub fn build(&self) -> Result<(Scene, String)> {
+        let s = &self.settings;
+        let (mesh, name, view) = match &self.model {
+            ModelSource::File(path) => (load_obj(path)?, path.display().to_string(), (-50.0, 15.0)),
+            ModelSource::Builtin(b) => {
+                (b.mesh(), format!("built-in {b:?}").to_lowercase(), b.view())
+            }
+        };
+        let mesh = mesh
+            .prepare_with(s.effects.mesh_directions())
+            .with_context(|| format!("{name} cannot be rendered"))?;
+        let aspect = s.width as f32 / s.height as f32;
+        let c = &self.camera;
+        let mut camera = OrbitCamera::fit(
+            &mesh.bounds,
+            c.yaw.unwrap_or(view.0),
+            c.pitch.unwrap_or(view.1),
+            c.fov,
+            aspect,
+        );
+        if let Some(t) = c.target {
+            // The clip planes must still bracket the whole model.
+            camera.radius += (t - camera.target).length();
+            camera.target = t;
+        }
+        if let Some(d) = c.distance {
+            camera.distance = d;
+        }
+        Ok((Scene { mesh, camera }, name))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn knot_scene_file_spells_out_the_defaults() {
+        let spec = SceneSpec::builtin("knot").unwrap();
+        assert_eq!(spec.settings, RenderSettings::default());
+        assert_eq!(spec.model, ModelSource::Builtin(Builtin::Knot));
+        assert_eq!(spec.camera.fov, CameraSpec::default().fov);
+    }
+
+    #[test]
+    fn every_builtin_scene_parses() {
+        for (name, _) in BUILTIN_SCENES {
+            let spec = SceneSpec::builtin(name).unwrap();
+            assert_eq!(
+                spec.model,
+                ModelSource::Builtin(parse_builtin(name).unwrap())
+            );
+        }
+    }
+
+    #[test]
+    fn an_empty_file_is_the_defaults() {
+        let spec = SceneSpec::parse("", "empty.toml", Path::new(".")).unwrap();
+        assert_eq!(spec.settings, RenderSettings::default());
+    }
+
+    fn error(text: &str) -> String {
+        format!(
+            "{:#}",
+            SceneSpec::parse(text, "bad.toml", Path::new(".")).unwrap_err()
+        )
+    }
+
+    #[test]
+    fn unknown_keys_are_named() {
+        let e = error("[strokes]\ncel = 4\n");
+        assert!(e.contains("cel") && e.contains("line 2"), "{e}");
+        let e = error("[effect]\ndepth_scale = false\n");
+        assert!(e.contains("effect"), "{e}");
+        let e = error("[effects]\ndepth_scael = false\n");
+        assert!(e.contains("depth_scael"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let e = error("[strokes]\nsize_variance = 2.0\n");
+        assert!(e.contains("strokes.size_variance"), "{e}");
+        let e = error("[effects]\ndirection = \"sideways\"\n");
+        assert!(e.contains("sideways") && e.contains("direction"), "{e}");
+        let e = error("[effects]\ndepth_scale = \"yes\"\n");
+        assert!(e.contains("depth_scale"), "{e}");
+        let e = error("[image]\nwidth = -3\n");
+        assert!(e.contains("width"), "{e}");
+        let e = error("[camera]\nfov = 0\n");
+        assert!(e.contains("camera.fov"), "{e}");
+        let e = error("[model]\nbuiltin = \"teapot\"\n");
+        assert!(e.contains("model.builtin") && e.contains("teapot"), "{e}");
+        let e = error("[accuracy]\ncolor_samples = 0\n");
+        assert!(e.contains("accuracy.color_samples"), "{e}");
+    }
+
+    #[test]
+    fn values_are_read() {
+        let spec = SceneSpec::parse(
+            "[model]\nfile = \"m.obj\"\n[effects]\ndepth_scale = false\ndirection = \"image\"\n\
+             [accuracy]\ndirection_sampling = \"tensor\"\ntensor_radius = 3\nprecision = \"f32\"\n\
+             [strokes]\ncell = 7\n[camera]\ndistance = 4.5\n",
+            "s.toml",
+            Path::new("dir"),
+        )
+        .unwrap();
+        assert_eq!(spec.model, ModelSource::File(PathBuf::from("dir/m.obj")));
+        let s = &spec.settings;
+        assert!(!s.effects.depth_scale && s.effects.highlight);
+        assert_eq!(
+            s.effects.direction,
+            crate::settings::effects::DirectionSource::Image
+        );
+        assert_eq!(s.accuracy.tensor_radius, 3);
+        assert_eq!(
+            s.accuracy.precision,
+            crate::settings::effects::Precision::F32
+        );
+        assert_eq!(s.cell, 7);
+        assert_eq!(spec.camera.distance, Some(4.5));
+    }
+}
