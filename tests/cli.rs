@@ -33,6 +33,55 @@ fn the_default_run_writes_a_1280x720_png() {
 }
 
 #[test]
+fn render_options_work_without_the_render_command_and_a_good_run_prints_no_error() {
+    let dir = tempfile::tempdir().unwrap();
+    // Where XDG_RUNTIME_DIR is unset (CI, containers), a successful run prints no error line.
+    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args([
+            "--builtin",
+            "sphere",
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--out",
+            "s.png",
+        ])
+        .env_remove("XDG_RUNTIME_DIR")
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        !stderr.to_lowercase().contains("error") && !stderr.to_lowercase().contains("warn"),
+        "a successful run printed:\n{stderr}"
+    );
+    let img = image::open(dir.path().join("s.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (96, 64));
+    // The same options after `render` write the same picture.
+    let again = painterly(
+        dir.path(),
+        &[
+            "render",
+            "--builtin",
+            "sphere",
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--out",
+            "r.png",
+        ],
+    );
+    assert!(again.status.success());
+    assert_eq!(
+        image::open(dir.path().join("r.png")).unwrap().to_rgba8(),
+        img.to_rgba8()
+    );
+}
+
+#[test]
 fn bad_arguments_fail_with_a_clear_message_and_no_output() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("bad.toml"), "[strokes]\ncel = 4\n").unwrap();

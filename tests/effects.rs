@@ -11,6 +11,7 @@ use painterly::scene::mesh::shapes::Builtin;
 use painterly::settings::effects::{
     Accuracy, ColorSampling, DirectionSampling, DirectionSource, Effect, Effects, Precision,
 };
+use painterly::settings::scene_file::SceneSpec;
 use painterly::{RenderSettings, Scene};
 
 fn with_effects(base: &RenderSettings, off: &[Effect]) -> RenderSettings {
@@ -257,13 +258,36 @@ fn underpainting_off_paints_strokes_on_the_background() {
 
 #[test]
 fn the_scene_defaults_are_every_effect_on() {
-    assert_eq!(
-        (Effects::default(), Accuracy::default()),
-        (
-            RenderSettings::default().effects,
-            RenderSettings::default().accuracy
-        )
-    );
-    let e = Effects::default();
-    assert!(e.tangent_align && e.depth_scale && e.color_variance && e.highlight && e.underpainting);
+    // The default scene file, an empty scene file and the code's defaults agree: every effect
+    // on, the automatic direction field, the same accuracy knobs.
+    let file = SceneSpec::builtin("knot").unwrap().settings;
+    let empty = SceneSpec::parse("", "empty.toml", std::path::Path::new("."))
+        .unwrap()
+        .settings;
+    let flags = |e: &Effects| {
+        [
+            e.tangent_align,
+            e.depth_scale,
+            e.color_variance,
+            e.highlight,
+            e.underpainting,
+        ]
+    };
+    for (name, s) in [
+        ("knot.toml", &file),
+        ("an empty file", &empty),
+        ("RenderSettings::default()", &RenderSettings::default()),
+    ] {
+        assert_eq!(flags(&s.effects), [true; 5], "{name}: {:?}", s.effects);
+        assert_eq!(s.effects.direction, DirectionSource::Auto, "{name}");
+        assert_eq!(s.accuracy, Accuracy::default(), "{name}");
+    }
+    // Each effect switched off clears its own flag and no other.
+    for (i, effect) in Effect::ALL.into_iter().enumerate() {
+        let mut e = file.effects;
+        e.set(effect, false);
+        let mut want = [true; 5];
+        want[i] = false;
+        assert_eq!(flags(&e), want, "{effect:?} off");
+    }
 }

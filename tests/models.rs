@@ -1,23 +1,17 @@
 //! Every real model in ../shared/models renders with strokes on it and no NaN in any stroke
-//! attribute. Skipped, with a printed reason, where that folder is absent.
+//! attribute. Skipped, with a printed reason, where that folder is absent (a failure under CI).
 
 mod common;
-
-use std::path::Path;
 
 use painterly::scene::mesh::load_obj;
 use painterly::{RenderSettings, Scene};
 
 #[test]
 fn every_shared_model_renders_with_finite_strokes() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!(
-            "SKIPPED: {} is absent; the real-model test needs it",
-            dir.display()
-        );
+    let Some(dir) = common::shared_models() else {
         return;
     };
+    let entries = std::fs::read_dir(&dir).unwrap();
     let mut paths: Vec<_> = entries
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "obj"))

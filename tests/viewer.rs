@@ -10,10 +10,14 @@ fn painterly() -> Command {
 }
 
 /// `painterly ARGS` inside a fresh virtual X server, or None (with the reason printed) where
-/// xvfb-run is not installed.
+/// xvfb-run is not installed; under CI (`CI` set) that is a failure instead.
 fn under_xvfb(dir: &Path, args: &[&str]) -> Option<Output> {
     if Command::new("xvfb-run").arg("--help").output().is_err() {
-        eprintln!("skipped: xvfb-run is not installed (apt-get install xvfb; .ci/run does)");
+        let reason = "xvfb-run is not installed (apt-get install xvfb; .ci/run does)";
+        if std::env::var_os("CI").is_some() {
+            panic!("{reason} (CI is set: the viewer test must run)");
+        }
+        eprintln!("SKIPPED: {reason}");
         return None;
     }
     let out = Command::new("xvfb-run")

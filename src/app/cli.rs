@@ -22,12 +22,22 @@ use crate::{Readback, Renderer};
 /// A painterly renderer: Gooch warm-cool shading repainted by brush strokes that a compute
 /// shader generates, aligns to the surface, scales by depth and varies.
 ///
-/// With no command, renders the built-in default scene to painterly.png.
+/// With no command, renders like `painterly render` (the built-in default scene to
+/// painterly.png unless options say otherwise): `painterly --model m.obj --out m.png`.
 #[derive(Parser)]
-#[command(version, about, long_about)]
+#[command(
+    version,
+    about,
+    long_about,
+    args_conflicts_with_subcommands = true,
+    allow_negative_numbers = true
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// The render options, for `painterly [OPTIONS]` without a command.
+    #[command(flatten)]
+    render: RenderArgs,
 }
 
 #[derive(Subcommand)]
@@ -647,10 +657,9 @@ fn bench(args: &BenchArgs) -> Result<()> {
 pub fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
-    let command = cli.command.unwrap_or_else(|| {
-        let Cli { command } = Cli::parse_from(["painterly", "render"]);
-        command.expect("render parses with its defaults")
-    });
+    let command = cli
+        .command
+        .unwrap_or_else(|| Command::Render(Box::new(cli.render)));
     let result = match &command {
         Command::Render(args) => render(args),
         Command::View(args) => view(args),

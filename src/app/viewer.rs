@@ -1,6 +1,7 @@
 //! `painterly view`: a window to turn the model in while the strokes follow, with a live
 //! parameter panel (egui), an overlay of fps, strokes and per-pass GPU time, screenshots and a
-//! vsync switch. Each frame is the headless renderer's frame ([`Renderer::render`], nothing read
+//! vsync switch. Each frame is the headless renderer's frame ([`Renderer::render_frame`] of the mesh
+//! uploaded once, nothing read
 //! back), drawn onto the window by the blit pass, with egui on top.
 //!
 //! Mouse: left drag orbits, right or middle drag pans, the wheel zooms. Keys: arrows orbit,

@@ -42,9 +42,23 @@ impl Gpu {
     }
 
     async fn new_async() -> Result<Self, GpuError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        Ok(Self::request(&instance, None).await?.1)
+        let descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env;
+        if wgpu::Backends::from_env().is_none() {
+            // Vulkan, Metal or DX12 first, GL only if none of them has an adapter: merely
+            // creating the GL backend probes EGL's Wayland platform, which prints
+            // "error: XDG_RUNTIME_DIR is invalid or not set" where that variable is unset (CI,
+            // containers) on a run that then succeeds on Vulkan.
+            let primary = wgpu::InstanceDescriptor {
+                backends: wgpu::Backends::PRIMARY,
+                ..descriptor()
+            };
+            if let Ok((_, gpu)) = Self::request(&wgpu::Instance::new(primary), None).await {
+                return Ok(gpu);
+            }
+        }
+        Ok(Self::request(&wgpu::Instance::new(descriptor()), None)
+            .await?
+            .1)
     }
 
     /// A caller's device and queue (cheap handles, cloned): its features decide whether passes

@@ -18,6 +18,29 @@ pub fn renderer() -> &'static Renderer {
     })
 }
 
+/// Where a test's input is missing here: prints why the test skips, or fails under CI (where
+/// `CI` is set), so CI never passes by skipping.
+pub fn skip_or_fail(reason: &str) {
+    if std::env::var_os("CI").is_some() {
+        panic!("{reason} (CI is set: the test must run)");
+    }
+    eprintln!("SKIPPED: {reason}");
+}
+
+/// `../shared/models`, the real models, if present (else see [`skip_or_fail`]).
+pub fn shared_models() -> Option<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        skip_or_fail(&format!(
+            "{} is absent; the real-model test needs it",
+            dir.display()
+        ));
+        None
+    }
+}
+
 pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
     RenderSettings {
         width,

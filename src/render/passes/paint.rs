@@ -94,6 +94,7 @@ pub struct PaintPipelines {
     strokes: wgpu::RenderPipeline,
 }
 
+#[allow(clippy::too_many_arguments)] // reason: each argument is a distinct part of the pipeline
 pub(crate) fn blended_pipeline(
     device: &wgpu::Device,
     label: &str,
