@@ -18,11 +18,15 @@ use crate::{FrameOutput, Readback, RenderSettings, Renderer, Scene};
 
 /// A scene and its turntable.
 pub struct Sequence {
+    /// The scene at frame 0 (its camera is turned for each frame).
     pub scene: Scene,
+    /// The scene's name, for messages.
     pub name: String,
+    /// Every frame parameter.
     pub settings: RenderSettings,
     /// Frame 0's camera.
     pub base: OrbitCamera,
+    /// Camera yaw added per frame, degrees.
     pub degrees_per_frame: f32,
 }
 
@@ -32,6 +36,7 @@ pub fn frame_name(n: u32) -> String {
 }
 
 impl Sequence {
+    /// The sequence a scene describes, its camera fitted once.
     pub fn new(spec: &SceneSpec) -> Result<Self> {
         let (scene, name) = spec.build()?;
         Ok(Self {
@@ -54,6 +59,7 @@ impl Sequence {
         }
     }
 
+    /// Renders frame `n`.
     pub fn render(
         &mut self,
         renderer: &Renderer,

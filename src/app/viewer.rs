@@ -52,6 +52,7 @@ pub struct ViewOptions {
 /// Largest window side asked for (X11 sizes are 16-bit; GPUs rarely draw more than this).
 pub const MAX_WINDOW_SIDE: u32 = 16384;
 
+/// Opens the window and runs until it is closed (or `options.frames` are done).
 pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
     let (w, h) = (spec.settings.width, spec.settings.height);
     if !(1..=MAX_WINDOW_SIDE).contains(&w) || !(1..=MAX_WINDOW_SIDE).contains(&h) {

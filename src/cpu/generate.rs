@@ -11,6 +11,7 @@ pub const MAX_DIRECTION_SQ: f32 = 4.0;
 /// `MIN_GRADIENT_SQ` of `shaders/generate.wgsl`.
 pub const MIN_GRADIENT_SQ: f32 = 1e-6;
 
+/// The hash every random attribute of stroke `id` derives from (seeded).
 pub fn stroke_hash(p: &StrokeParams, id: u32) -> u32 {
     pcg(id.wrapping_add(pcg(p.seed)))
 }
@@ -18,10 +19,13 @@ pub fn stroke_hash(p: &StrokeParams, id: u32) -> u32 {
 /// `Sample` of the shader: the pixel under the centre and the centre.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
+    /// The pixel under the stroke centre.
     pub px: (u32, u32),
+    /// The stroke centre in pixels, inside that pixel.
     pub pos: [f32; 2],
 }
 
+/// Where candidate `id` samples the G-buffer: its cell's pixel and the jittered centre.
 pub fn sample_point(p: &StrokeParams, id: u32, h: u32) -> Sample {
     let origin = ((id % p.grid_w) * p.cell, (id / p.grid_w) * p.cell);
     let span = (
@@ -39,6 +43,7 @@ pub fn sample_point(p: &StrokeParams, id: u32, h: u32) -> Sample {
     }
 }
 
+/// Whether the G-buffer's coverage is set at pixel `(x, y)`.
 pub fn covered(g: &GBufferImages, (x, y): (u32, u32)) -> bool {
     g.color[g.index(x, y)][3] > 0.5
 }
@@ -51,6 +56,7 @@ fn covered_at(g: &GBufferImages, (x, y): (i32, i32)) -> bool {
         && covered(g, (x as u32, y as u32))
 }
 
+/// The linear view depth of depth-buffer value `d` (Generate's `linear_depth`).
 pub fn linear_depth(p: &StrokeParams, d: f32) -> f32 {
     p.near * p.far / (p.far - d * (p.far - p.near))
 }
@@ -177,6 +183,7 @@ pub fn footprint_color(
     sum.map(|c| c / n)
 }
 
+/// The stroke Generate `emit` writes for candidate `id` (loop for loop as in the WGSL).
 pub fn make_stroke(
     p: &StrokeParams,
     v: &GenerateVariant,
@@ -248,6 +255,7 @@ pub fn make_stroke(
     }
 }
 
+/// 1 if Generate `count` keeps candidate `id`, else 0.
 pub fn keep_flag(p: &StrokeParams, g: &GBufferImages, id: u32) -> u32 {
     if id >= p.candidates {
         return 0;

@@ -1,5 +1,6 @@
 //! The PCG hash of `shaders/shared.wgsl`, bit for bit.
 
+/// PCG hash, as `pcg` in `shaders/shared.wgsl`.
 pub fn pcg(v: u32) -> u32 {
     let state = v.wrapping_mul(747796405).wrapping_add(2891336453);
     let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);

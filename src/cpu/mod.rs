@@ -12,7 +12,9 @@ use crate::settings::effects::GenerateVariant;
 /// The G-buffer as Generate reads it, read back from the GPU.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GBufferImages {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
     /// Gooch colour with coverage in alpha, as the texture holds it (8-bit texels as k / 255).
     pub color: Vec<[f32; 4]>,
@@ -24,6 +26,7 @@ pub struct GBufferImages {
 }
 
 impl GBufferImages {
+    /// Row-major index of texel `(x, y)`.
     pub fn index(&self, x: u32, y: u32) -> usize {
         (y * self.width + x) as usize
     }

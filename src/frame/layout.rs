@@ -7,13 +7,29 @@ use crate::frame::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum LayoutError {
     #[error("image size {width}x{height} is impossible: --width and --height must be at least 1")]
-    Empty { width: u32, height: u32 },
+    /// Nothing to draw or read.
+    Empty {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+    },
     #[error(
         "image size {width}x{height} exceeds this GPU's maximum texture size of {max} pixels per side; choose a smaller --width/--height"
     )]
-    TooLarge { width: u32, height: u32, max: u32 },
+    /// Past the device's limit.
+    TooLarge {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+        /// The device's limit.
+        max: u32,
+    },
+    /// The grid cell is zero pixels.
     #[error("--cell must be at least 1 pixel (got {0})")]
     Cell(u32),
+    /// More grid cells than 32-bit stroke ids.
     #[error("{0} grid cells exceed the 2^32 stroke ids; choose a larger --cell")]
     TooManyCells(u64),
 }
@@ -21,13 +37,18 @@ pub enum LayoutError {
 /// The device limits the layout depends on.
 #[derive(Clone, Copy, Debug)]
 pub struct DeviceLimits {
+    /// Largest texture side.
     pub max_texture_dimension_2d: u32,
+    /// Largest storage buffer binding, bytes.
     pub max_storage_buffer_binding_size: u64,
+    /// Largest buffer, bytes.
     pub max_buffer_size: u64,
+    /// Largest dispatch per dimension, workgroups.
     pub max_compute_workgroups_per_dimension: u32,
 }
 
 impl DeviceLimits {
+    /// The limits painterly reads from a device's `wgpu::Limits`.
     pub fn from_wgpu(limits: &wgpu::Limits) -> Self {
         Self {
             max_texture_dimension_2d: limits.max_texture_dimension_2d,
@@ -41,10 +62,15 @@ impl DeviceLimits {
 /// Sizes and counts of one frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrameLayout {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
+    /// Grid cell edge in pixels.
     pub cell: u32,
+    /// Grid columns.
     pub grid_w: u32,
+    /// Grid rows.
     pub grid_h: u32,
     /// Grid cells: one Generate invocation and at most one stroke each.
     pub candidates: u32,
@@ -158,8 +184,11 @@ impl FrameLayout {
 /// The camera's clip range and the depth at which the depth scale is 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DepthRange {
+    /// Near clip plane distance.
     pub near: f32,
+    /// Far clip plane distance.
     pub far: f32,
+    /// View depth at which the depth scale is 1.
     pub reference: f32,
 }
 

@@ -16,6 +16,7 @@ use crate::{Pipeline, RenderSettings};
 /// A texture or buffer a pass touches.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resource {
+    /// The resource's label.
     pub name: &'static str,
     /// Format (textures) or element layout (buffers).
     pub format: String,
@@ -23,26 +24,37 @@ pub struct Resource {
     pub bytes: u64,
 }
 
+/// One pass of the plan: what it is, reads and writes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PassPlan {
     /// The name the pass is timed under.
     pub name: &'static str,
     /// "raster" or "compute", with its draw or dispatch.
     pub kind: String,
+    /// Resources the pass reads.
     pub reads: Vec<Resource>,
+    /// Resources the pass writes.
     pub writes: Vec<Resource>,
 }
 
+/// What a frame builds and runs, as `render --explain` prints it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
+    /// Compute or vertex pipeline.
     pub pipeline: Pipeline,
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
+    /// Candidate strokes (grid cells).
     pub candidates: u32,
+    /// Strokes the instance buffer holds.
     pub capacity: u32,
+    /// The G-buffer variant.
     pub gbuffer: GBufferVariant,
     /// None for the vertex pipeline.
     pub generate: Option<GenerateVariant>,
+    /// The passes in frame order.
     pub passes: Vec<PassPlan>,
     /// What the effects that are off removed, one line each.
     pub removed: Vec<String>,
@@ -69,6 +81,7 @@ fn buffer(name: &'static str, layout: impl Into<String>, bytes: u64) -> Resource
 }
 
 impl Plan {
+    /// The plan of a frame of `s` with `mesh`.
     pub fn new(s: &RenderSettings, layout: &FrameLayout, mesh: &PreparedMesh) -> Self {
         let (w, h) = (s.width, s.height);
         let gv = GBufferVariant::of(&s.effects, &s.accuracy);
@@ -256,6 +269,7 @@ impl Plan {
         self.passes[0].writes.iter().map(|r| r.name).collect()
     }
 
+    /// The passes' names in order.
     pub fn pass_names(&self) -> Vec<&'static str> {
         self.passes.iter().map(|p| p.name).collect()
     }

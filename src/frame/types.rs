@@ -10,7 +10,9 @@ pub const WORKGROUP_SIZE: u32 = 256;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Vertex {
+    /// Object-space position.
     pub position: [f32; 3],
+    /// Object-space normal (unit).
     pub normal: [f32; 3],
     /// World-space stroke direction (xyz, unit or zero) and its confidence in w (0..=1).
     pub direction: [f32; 4],
@@ -20,7 +22,9 @@ pub struct Vertex {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct FrameUniforms {
+    /// World to clip.
     pub view_proj: [[f32; 4]; 4],
+    /// World to view.
     pub view: [[f32; 4]; 4],
     /// View-space direction towards the light (unit), w unused.
     pub light_dir: [f32; 4],
@@ -58,21 +62,29 @@ pub const OBJECT_STRIDE: u64 = 256;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct StrokeParams {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
+    /// Grid columns.
     pub grid_w: u32,
+    /// Grid rows.
     pub grid_h: u32,
     /// Grid cell edge in pixels.
     pub cell: u32,
+    /// Grid cells: candidate strokes.
     pub candidates: u32,
     /// Strokes the instance buffer holds; the drawn count is clamped to it.
     pub capacity: u32,
+    /// Seed of every random attribute.
     pub seed: u32,
+    /// Blocks of `WORKGROUP_SIZE` candidates.
     pub num_blocks: u32,
     /// Disc radius in texels of tensor direction sampling and of the image source's tensor.
     pub tensor_radius: u32,
     /// Samples of footprint colour sampling, the centre included (at least 1).
     pub color_samples: u32,
+    /// Padding.
     pub _pad0: u32,
     /// Stroke length in pixels before depth scale and variance.
     pub length_px: f32,
@@ -90,11 +102,17 @@ pub struct StrokeParams {
     pub conf_min_sq: f32,
     /// Exponent of the depth-scale curve `(depth_ref / z)^gamma`.
     pub depth_gamma: f32,
+    /// View depth at which the depth scale is 1.
     pub depth_ref: f32,
+    /// Smallest depth scale.
     pub scale_min: f32,
+    /// Largest depth scale.
     pub scale_max: f32,
+    /// Near clip plane distance.
     pub near: f32,
+    /// Far clip plane distance.
     pub far: f32,
+    /// Padding to a 16-byte multiple.
     pub _pad1: [f32; 3],
 }
 
@@ -122,12 +140,17 @@ pub struct Stroke {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct DrawArgs {
+    /// Vertices per instance (4: a strip).
     pub vertex_count: u32,
+    /// Strokes drawn (kept, clamped to capacity).
     pub instance_count: u32,
+    /// Always 0.
     pub first_vertex: u32,
+    /// Always 0.
     pub first_instance: u32,
     /// Strokes that passed background rejection, before clamping to capacity.
     pub kept: u32,
+    /// Padding.
     pub _pad: [u32; 3],
 }
 

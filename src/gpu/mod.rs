@@ -8,6 +8,7 @@ pub use timing::{PassTimer, Timings};
 
 use crate::frame::layout::DeviceLimits;
 
+/// Why no GPU could be used.
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
     #[error(
@@ -15,9 +16,17 @@ pub enum GpuError {
          Vulkan driver (Debian/Ubuntu: `apt-get install mesa-vulkan-drivers`); WGPU_BACKEND=vulkan|gl \
          selects a backend"
     )]
+    /// No adapter (the reason wgpu gave).
     NoAdapter(String),
     #[error("the GPU adapter '{adapter}' refused a device: {reason}")]
-    NoDevice { adapter: String, reason: String },
+    /// The adapter refused a device.
+    NoDevice {
+        /// The adapter's name.
+        adapter: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// Any other wgpu failure.
     #[error("GPU error: {0}")]
     Wgpu(String),
 }
@@ -26,11 +35,15 @@ pub enum GpuError {
 /// ([`Gpu::new`]) or a caller's device ([`Gpu::from_device`]).
 #[derive(Clone)]
 pub struct Gpu {
+    /// The device.
     pub device: wgpu::Device,
+    /// Its queue.
     pub queue: wgpu::Queue,
+    /// The adapter behind the device.
     pub info: wgpu::AdapterInfo,
     /// Whether passes carry timestamp queries.
     pub timestamps: bool,
+    /// The limits the device was created with.
     pub limits: DeviceLimits,
 }
 

@@ -91,6 +91,7 @@ impl PassTimer {
             .expect("pass is named in the timer") as u32
     }
 
+    /// The timestamp writes of compute pass `pass`.
     pub fn compute(&self, pass: &str) -> wgpu::ComputePassTimestampWrites<'_> {
         let i = self.index(pass);
         wgpu::ComputePassTimestampWrites {
@@ -100,6 +101,7 @@ impl PassTimer {
         }
     }
 
+    /// The timestamp writes of render pass `pass`.
     pub fn render(&self, pass: &str) -> wgpu::RenderPassTimestampWrites<'_> {
         let i = self.index(pass);
         wgpu::RenderPassTimestampWrites {

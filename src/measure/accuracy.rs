@@ -61,9 +61,13 @@ pub fn screen_angle(view_proj: &Mat4, viewport: (f32, f32), p: Vec3, t: Vec3) ->
 /// One knob setting to measure.
 #[derive(Clone, Debug)]
 pub struct Case {
+    /// The knob measured.
     pub knob: &'static str,
+    /// Its setting, as the report prints it.
     pub option: String,
+    /// The frame's settings.
     pub settings: RenderSettings,
+    /// The field the orientation is compared with.
     pub truth: Truth,
     /// Each vertex direction turned about its normal by up to this many degrees (a hash of
     /// the vertex index): a noisy field, as curvature from a scanned mesh is.
@@ -73,30 +77,39 @@ pub struct Case {
 /// One measured row.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// The knob measured.
     pub knob: &'static str,
+    /// Its setting.
     pub option: String,
+    /// Strokes drawn.
     pub strokes: u32,
     /// Median GPU ms of the whole frame and of each pass.
     pub frame_ms: f64,
+    /// Median milliseconds per pass.
     pub passes: Vec<(&'static str, f64)>,
     /// Half the interquartile range over the timed frames of the knob's time (its noise).
     pub knob_spread_ms: f64,
     /// The uncertainty of the median knob time: 0.93 IQR / sqrt(frames) (the standard error of
     /// a median for a normal spread).
     pub knob_error_ms: f64,
+    /// Orientation error against the analytic field.
     pub orientation: AngleError,
     /// The orientation error of the strokes that took their angle from the field.
     pub orientation_trusted: AngleError,
     /// % of strokes whose angle came from the field (the rest took the fallback angle).
     pub trusted_pct: f64,
+    /// Coverage gaps and spill.
     pub coverage: Coverage,
     /// Mean CIEDE2000 over the object, both images blurred at the stroke scale.
     pub delta_e: f64,
+    /// The accuracy knobs of the frame.
     pub accuracy: Accuracy,
+    /// Grid cell edge in pixels.
     pub cell: u32,
 }
 
 impl Row {
+    /// Median milliseconds of pass `name` (0 if not timed).
     pub fn pass(&self, name: &str) -> f64 {
         self.passes
             .iter()
@@ -519,6 +532,7 @@ pub fn run(
     Ok(rows)
 }
 
+/// The report's table (Markdown).
 pub fn table(rows: &[Row]) -> String {
     let mut t = String::from(
         "| knob | option | strokes | frame ms | knob ms | orientation mean / p95 (deg) | trusted % | trusted mean / p95 (deg) | gaps % | spill % | dE00 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",

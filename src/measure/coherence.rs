@@ -22,7 +22,9 @@ use crate::frame::types::Stroke;
 
 /// What one frame contributes: its picture, depth, coverage, strokes and camera.
 pub struct FrameData {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
     /// RGBA8 picture.
     pub image: image::RgbaImage,
@@ -30,6 +32,7 @@ pub struct FrameData {
     pub depth: Vec<f32>,
     /// Object coverage per pixel.
     pub object: Vec<bool>,
+    /// The strokes drawn, in draw order.
     pub strokes: Vec<Stroke>,
     view_proj: Mat4,
     inv_view_proj: Mat4,
@@ -40,6 +43,7 @@ pub struct FrameData {
 pub const DEPTH_TOLERANCE: f32 = 0.01;
 
 impl FrameData {
+    /// A frame's data for the coherence metrics.
     #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct readback
     pub fn new(
         width: u32,
@@ -223,15 +227,20 @@ pub fn persistence(
 /// Both metrics between two frames of a rigid scene, with the exact motion field.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coherence {
+    /// Mean motion-compensated difference, 8-bit levels.
     pub difference: f64,
+    /// Pixels compared (visible in both frames).
     pub pixels: usize,
+    /// Share of strokes (by id) in both frames, percent.
     pub persistence_pct: f64,
+    /// Strokes in the later frame.
     pub strokes: usize,
 }
 
 /// The stroke-persistence tolerance in pixels: half a pixel of surface motion either way.
 pub const PERSISTENCE_TOLERANCE: f32 = 0.5;
 
+/// The coherence of frame `b` against the earlier frame `a`.
 pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
     let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, b.from(a));
     let (persistence_pct, strokes) = persistence(

@@ -11,11 +11,16 @@ use crate::settings::effects::{DirectionSource, Effect};
 use crate::settings::scene_file::SceneSpec;
 use crate::{Readback, Renderer, Scene};
 
+/// One measured combination of effects.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// Which effect is off (or the all-on rows).
     pub label: String,
+    /// Median frame milliseconds.
     pub frame_ms: f64,
+    /// Median milliseconds per pass.
     pub passes: Vec<(&'static str, f64)>,
+    /// Strokes drawn.
     pub strokes: u32,
 }
 
@@ -51,6 +56,7 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
     Ok(out)
 }
 
+/// Measures each effect off against all on, interleaved; `progress` gets one line per row.
 pub fn run(
     renderer: &Renderer,
     quick: bool,
@@ -82,6 +88,7 @@ pub fn run(
         .collect()
 }
 
+/// The rows as a Markdown table.
 pub fn table(rows: &[Row]) -> String {
     let names: Vec<&'static str> = rows[0].passes.iter().map(|(n, _)| *n).collect();
     let mut t = format!(
@@ -122,6 +129,7 @@ pub fn table(rows: &[Row]) -> String {
     t
 }
 
+/// Writes effects.csv and effects.md into `dir`; returns the paths.
 pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut csv = String::from("date,adapter,frame,pass,median_ms\n");

@@ -18,10 +18,14 @@ pub fn line_angle_error_deg(a: f32, b: f32) -> f64 {
     d.min(std::f64::consts::PI - d).to_degrees()
 }
 
+/// Angle error statistics, degrees.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AngleError {
+    /// Mean.
     pub mean_deg: f64,
+    /// 95th percentile.
     pub p95_deg: f64,
+    /// Angles compared.
     pub count: usize,
 }
 
@@ -44,6 +48,7 @@ pub fn orientation_error(measured: &[f32], truth: &[f32]) -> AngleError {
     }
 }
 
+/// Coverage of the object by strokes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coverage {
     /// % of object pixels whose centre no stroke covers.
@@ -132,12 +137,16 @@ pub fn coverage(
 
 /// An RGB image as f32 channels, sRGB-encoded (as the textures and PNGs hold colour).
 pub struct RgbImage {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// Row-major pixels.
     pub pixels: Vec<[f32; 3]>,
 }
 
 impl RgbImage {
+    /// An 8-bit picture as 0..1 values (alpha dropped).
     pub fn from_rgba8(img: &image::RgbaImage) -> Self {
         Self {
             width: img.width(),

@@ -23,12 +23,16 @@ use crate::{Readback, Renderer};
 /// buffers pass 128 MiB and it is left out of the sweep.
 pub const VERTEX_MAX_CELLS: u32 = 1 << 20;
 
+/// One configuration of the sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
     /// Target share of the frame the object covers.
     pub coverage: f32,
+    /// Grid cell edge in pixels.
     pub cell: u32,
 }
 
@@ -66,21 +70,30 @@ pub fn configs(quick: bool, max_texture: u32) -> Vec<Config> {
 /// Median, minimum and maximum of one pass over the measured frames, in ms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PassStats {
+    /// The pass.
     pub name: &'static str,
+    /// Median milliseconds.
     pub median: f64,
+    /// Fastest frame's milliseconds.
     pub min: f64,
+    /// Slowest frame's milliseconds.
     pub max: f64,
 }
 
 /// One pipeline on one configuration.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// Compute or vertex.
     pub pipeline: Pipeline,
+    /// The configuration.
     pub config: Config,
+    /// Share of pixels the object covers.
     pub coverage_measured: f32,
+    /// Grid cells.
     pub candidates: u32,
     /// Strokes drawn (compute) or quads whose cell centre lies on the object (vertex).
     pub visible: u32,
+    /// Per-pass statistics.
     pub passes: Vec<PassStats>,
     /// Median over frames of the pipeline's own passes (the floors and the atomic variant excluded).
     pub frame_ms: f64,
@@ -89,6 +102,7 @@ pub struct Row {
 }
 
 impl Row {
+    /// Median milliseconds of pass `name`, if timed.
     pub fn pass(&self, name: &str) -> Option<f64> {
         self.passes
             .iter()

@@ -11,6 +11,7 @@ use crate::settings::RenderSettings;
 /// One object of a frame.
 #[derive(Clone, Debug)]
 pub struct Object<'a> {
+    /// The mesh, uploaded once.
     pub mesh: &'a MeshHandle,
     /// Object to world.
     pub transform: Mat4,
@@ -67,7 +68,9 @@ impl<'a> Object<'a> {
 /// Everything one frame draws.
 #[derive(Clone, Debug)]
 pub struct Frame<'a> {
+    /// The camera.
     pub camera: Camera,
+    /// What is drawn, in order.
     pub objects: &'a [Object<'a>],
     /// Every parameter of the frame; its `width` and `height` are the target's when the frame
     /// is encoded into a caller's [`Target`].
@@ -78,9 +81,13 @@ pub struct Frame<'a> {
 /// [`super::passes::paint::TARGET_FORMATS`], and its size. Paint clears it to the background.
 #[derive(Clone, Copy, Debug)]
 pub struct Target<'a> {
+    /// The view painted into.
     pub view: &'a wgpu::TextureView,
+    /// The view's format.
     pub format: wgpu::TextureFormat,
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
 }
 

@@ -21,15 +21,20 @@ struct GpuMesh {
 /// Why a mesh cannot go to the GPU.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum UploadError {
+    /// No triangles.
     #[error("the mesh has no triangles to draw")]
     Empty,
     #[error(
         "the mesh's {what} buffer needs {bytes} bytes, past this device's {max}-byte buffer limit; \
          decimate the mesh"
     )]
+    /// A buffer past the device's limit.
     TooLarge {
+        /// Which buffer.
         what: &'static str,
+        /// Bytes it needs.
         bytes: u64,
+        /// The device's limit.
         max: u64,
     },
 }

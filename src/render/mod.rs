@@ -5,7 +5,7 @@
 //! call ([`Renderer::render_frame`], [`Renderer::render`]).
 //!
 //! A frame records G-buffer, Generate count, Compact, Generate emit and Paint. Its textures,
-//! buffers, uniforms and bind groups ([`resources`]) are kept for the next frame of the same
+//! buffers, uniforms and bind groups (`resources.rs`) are kept for the next frame of the same
 //! size, variant and brush; uniforms are written only when they change.
 
 mod draw;
@@ -102,7 +102,9 @@ impl Readback {
 /// What an encoded frame is: its sizes, the Generate uniform and variant.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameInfo {
+    /// The frame's sizes and dispatch counts.
     pub layout: FrameLayout,
+    /// The uniform Generate and Compact read.
     pub params: StrokeParams,
     /// The Generate variant that ran (None for the vertex pipeline).
     pub generate: Option<GenerateVariant>,
@@ -163,6 +165,7 @@ fn cached<K: std::hash::Hash + Eq + Copy, V>(
 
 /// The long-lived half of painterly: pipelines and layouts, and the last frame's resources.
 pub struct Renderer {
+    /// The device and queue.
     pub gpu: Gpu,
     gbuffer: Cache<GBufferVariant, GBufferPass>,
     generate: Cache<GenerateVariant, GeneratePass>,

@@ -5,6 +5,7 @@
 
 use crate::settings::effects::{GBufferVariant, GenerateVariant};
 
+/// The structs and helpers every pass shares.
 pub const SHARED: &str = include_str!("../../shaders/shared.wgsl");
 
 macro_rules! compose {
@@ -17,11 +18,15 @@ macro_rules! compose {
 pub const GBUFFER_SOURCE: &str = compose!("shared.wgsl", "gbuffer.wgsl");
 /// Before [`preprocess`]: use [`generate`].
 pub const GENERATE_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl");
+/// Compact's shader.
 pub const COMPACT: &str = compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
+/// Paint's shader.
 pub const PAINT: &str = compose!("shared.wgsl", "paint.wgsl");
+/// The vertex baseline's shader.
 pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
-/// Before [`preprocess`]: use [`bench`].
+/// Before [`preprocess`]: use [`bench()`].
 pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.wgsl");
+/// The benchmark's paint floor.
 pub const BENCH_PAINT: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 /// The viewer's canvas-to-surface copy.
 pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
@@ -84,10 +89,12 @@ pub fn preprocess(source: &str, defines: &[&str]) -> String {
     out
 }
 
+/// The G-buffer shader of variant `v`.
 pub fn gbuffer(v: &GBufferVariant) -> String {
     preprocess(GBUFFER_SOURCE, &v.defines())
 }
 
+/// The Generate shader of variant `v`.
 pub fn generate(v: &GenerateVariant) -> String {
     preprocess(GENERATE_SOURCE, &v.defines())
 }

@@ -43,24 +43,39 @@ impl std::str::FromStr for BrushKind {
 /// A single-channel coverage mask.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BrushMask {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// Coverage, one byte per texel, row-major.
     pub texels: Vec<u8>,
 }
 
+/// Why a brush image cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum BrushError {
     #[error("brush {path}: cannot be read as an image: {reason}")]
-    Unreadable { path: String, reason: String },
+    /// The file cannot be read as an image.
+    Unreadable {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// Nothing to draw or read.
     #[error("brush {path}: the image is empty ({width}x{height})")]
     Empty {
+        /// The file.
         path: String,
+        /// Width in pixels.
         width: u32,
+        /// Height in pixels.
         height: u32,
     },
 }
 
 impl BrushKind {
+    /// The brush's mask (procedural, or read from its file).
     pub fn mask(&self) -> Result<BrushMask, BrushError> {
         match self {
             BrushKind::Bristle => Ok(generate(bristle)),

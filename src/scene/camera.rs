@@ -13,7 +13,14 @@ pub enum CameraError {
         "the projection is not a perspective projection with depth 0 at the near plane and 1 at \
          a finite far plane (near {near}, far {far}); build it with glam's Mat4::perspective_rh"
     )]
-    Projection { near: f32, far: f32 },
+    /// Not a usable perspective projection.
+    Projection {
+        /// Near plane read from the matrix.
+        near: f32,
+        /// Far plane read from the matrix.
+        far: f32,
+    },
+    /// A matrix with NaN or infinity.
     #[error("the view or projection matrix has a non-finite element")]
     NonFinite,
 }
@@ -22,7 +29,9 @@ pub enum CameraError {
 /// depth at which strokes have their nominal size (the depth scale is 1 there).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// World to view.
     pub view: Mat4,
+    /// View to clip.
     pub projection: Mat4,
     /// Linear view depth at which the depth scale is 1.
     pub reference_depth: f32,
@@ -66,10 +75,15 @@ impl Camera {
 /// view; [`OrbitCamera::camera`] gives its matrices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OrbitCamera {
+    /// The point orbited and looked at.
     pub target: Vec3,
+    /// Distance from the target.
     pub distance: f32,
+    /// Degrees around the vertical axis.
     pub yaw_deg: f32,
+    /// Degrees above the horizon.
     pub pitch_deg: f32,
+    /// Vertical field of view, degrees.
     pub fov_y_deg: f32,
     /// Radius of the bounding sphere being looked at; sets the clip planes.
     pub radius: f32,
@@ -127,6 +141,7 @@ impl OrbitCamera {
         }
     }
 
+    /// The camera position.
     pub fn eye(&self) -> Vec3 {
         let (yaw, pitch) = (self.yaw_deg.to_radians(), self.pitch_deg.to_radians());
         let dir = Vec3::new(
@@ -137,6 +152,7 @@ impl OrbitCamera {
         self.target + dir * self.distance
     }
 
+    /// World to view.
     pub fn view(&self) -> Mat4 {
         Mat4::look_at_rh(self.eye(), self.target, self.up())
     }
@@ -152,6 +168,7 @@ impl OrbitCamera {
         }
     }
 
+    /// View to clip for a frame of `aspect` (width / height).
     pub fn projection(&self, aspect: f32) -> Mat4 {
         let d = self.depth_range();
         Mat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, d.near, d.far)

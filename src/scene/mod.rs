@@ -9,7 +9,9 @@ use mesh::PreparedMesh;
 
 /// A mesh ready for the GPU and the camera that looks at it.
 pub struct Scene {
+    /// The mesh, prepared on the CPU.
     pub mesh: PreparedMesh,
+    /// The camera looking at it.
     pub camera: OrbitCamera,
 }
 

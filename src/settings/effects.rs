@@ -64,14 +64,20 @@ impl Default for Effects {
 #[cfg_attr(feature = "app", derive(clap::ValueEnum))]
 #[cfg_attr(feature = "app", clap(rename_all = "snake_case"))]
 pub enum Effect {
+    /// Align strokes to the direction field.
     TangentAlign,
+    /// Scale strokes by depth.
     DepthScale,
+    /// Jitter stroke colours.
     ColorVariance,
+    /// The Gooch highlight.
     Highlight,
+    /// Paint over the Gooch image.
     Underpainting,
 }
 
 impl Effect {
+    /// Every effect, in the order the command line lists them.
     pub const ALL: [Effect; 5] = [
         Effect::TangentAlign,
         Effect::DepthScale,
@@ -82,6 +88,7 @@ impl Effect {
 }
 
 impl Effects {
+    /// Switches `effect` on or off.
     pub fn set(&mut self, effect: Effect, on: bool) {
         match effect {
             Effect::TangentAlign => self.tangent_align = on,
@@ -168,6 +175,7 @@ pub enum Precision {
 }
 
 impl Precision {
+    /// The G-buffer colour attachment's format.
     pub fn color_format(self) -> wgpu::TextureFormat {
         match self {
             Precision::U8 => wgpu::TextureFormat::Rgba8Unorm,
@@ -175,6 +183,7 @@ impl Precision {
             Precision::F32 => wgpu::TextureFormat::Rgba32Float,
         }
     }
+    /// The G-buffer direction attachment's format.
     pub fn direction_format(self) -> wgpu::TextureFormat {
         match self {
             Precision::U8 | Precision::F16 => wgpu::TextureFormat::Rg16Float,
@@ -187,12 +196,15 @@ impl Precision {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Accuracy {
+    /// How the direction is read.
     pub direction_sampling: DirectionSampling,
     /// Disc radius in texels of `tensor` sampling, and of the image source's gradient tensor.
     pub tensor_radius: u32,
+    /// How a stroke's colour is picked.
     pub color_sampling: ColorSampling,
     /// Samples of `footprint` colour sampling, the centre included.
     pub color_samples: u32,
+    /// G-buffer formats.
     pub precision: Precision,
 }
 
@@ -218,7 +230,9 @@ pub const MAX_COLOR_SAMPLES: u32 = 64;
 pub struct GBufferVariant {
     /// Project the mesh's directions and write the direction attachment.
     pub direction: bool,
+    /// With the highlight code.
     pub highlight: bool,
+    /// Attachment formats.
     pub precision: Precision,
 }
 
@@ -230,20 +244,28 @@ pub enum DirectionRead {
     /// The G-buffer's direction attachment, sampled so.
     Texture(DirectionSampling),
     /// The colour's luminance gradient: at the centre, or its tensor over `tensor_radius`.
-    Image { tensor: bool },
+    /// From the colour's luminance gradient.
+    Image {
+        /// The tensor over a disc (else the gradient at the centre).
+        tensor: bool,
+    },
 }
 
 /// The Generate shader and pipelines a frame needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct GenerateVariant {
+    /// Where the direction comes from.
     pub direction: DirectionRead,
     /// Read depth and scale strokes by it.
     pub depth_scale: bool,
+    /// With colour jitter.
     pub color_jitter: bool,
+    /// With footprint colour sampling.
     pub color_footprint: bool,
 }
 
 impl GBufferVariant {
+    /// The variant a frame with these effects and knobs needs.
     pub fn of(e: &Effects, a: &Accuracy) -> Self {
         Self {
             direction: e.direction_attachment(),
@@ -283,6 +305,7 @@ impl GBufferVariant {
 }
 
 impl GenerateVariant {
+    /// The variant a frame with these effects and knobs needs.
     pub fn of(e: &Effects, a: &Accuracy) -> Self {
         let direction = match e.direction_read() {
             DirectionSource::Fixed => DirectionRead::Fixed,
@@ -362,6 +385,7 @@ impl GenerateVariant {
         v
     }
 
+    /// Whether it binds the G-buffer's direction attachment.
     pub fn reads_direction_texture(&self) -> bool {
         matches!(self.direction, DirectionRead::Texture(_))
     }

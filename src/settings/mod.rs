@@ -24,6 +24,7 @@ pub struct Gooch {
     pub object_color: Vec3,
     /// Highlight strength (0 turns it off) and Blinn-Phong exponent.
     pub highlight: f32,
+    /// Blinn-Phong exponent of the highlight.
     pub shininess: f32,
 }
 
@@ -43,9 +44,11 @@ impl Default for Gooch {
 }
 
 impl Gooch {
+    /// The cool colour `k_blue + alpha * kd`.
     pub fn cool(&self) -> Vec3 {
         Vec3::new(0.0, 0.0, self.k_blue) + self.alpha * self.object_color
     }
+    /// The warm colour `k_yellow + beta * kd`.
     pub fn warm(&self) -> Vec3 {
         Vec3::new(self.k_yellow, self.k_yellow, 0.0) + self.beta * self.object_color
     }
@@ -70,7 +73,9 @@ pub struct StrokeStyle {
     pub confidence_min: f32,
     /// Depth scale `clamp((depth_ref / z)^gamma, min, max)`.
     pub depth_gamma: f32,
+    /// Smallest depth scale.
     pub depth_scale_min: f32,
+    /// Largest depth scale.
     pub depth_scale_max: f32,
 }
 
@@ -105,19 +110,27 @@ pub enum Pipeline {
 /// Every parameter of one frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// Seed of every random stroke attribute.
     pub seed: u32,
     /// Grid cell edge in pixels: one candidate stroke per cell.
     pub cell: u32,
+    /// Stroke size, orientation and colour.
     pub style: StrokeStyle,
+    /// The Gooch palette.
     pub gooch: Gooch,
     /// Direction towards the light in view space (x right, y up, z towards the viewer).
     pub light_dir: Vec3,
+    /// Background colour (0..1 per channel).
     pub background: Vec3,
+    /// The brush mask.
     pub brush: BrushKind,
     /// Cap on the instance buffer below the device's limit.
     pub max_strokes: Option<u32>,
+    /// Compute or vertex pipeline.
     pub pipeline: Pipeline,
     /// Which effects the frame simulates; an effect that is off costs nothing.
     pub effects: Effects,

@@ -26,6 +26,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
 /// Where the mesh comes from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelSource {
+    /// A built-in procedural mesh.
     Builtin(Builtin),
     /// An OBJ file (a relative path in a scene file is relative to that file).
     File(PathBuf),
@@ -79,9 +80,13 @@ impl Default for AnimationSpec {
 /// A resolved scene: what to load, how to look at it, and every frame parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneSpec {
+    /// What to load.
     pub model: ModelSource,
+    /// How to look at it.
     pub camera: CameraSpec,
+    /// Every frame parameter.
     pub settings: RenderSettings,
+    /// The turntable.
     pub animation: AnimationSpec,
 }
 
@@ -182,6 +187,7 @@ fn set<T>(slot: &mut T, value: Option<T>) {
     }
 }
 
+/// A built-in model by name (case-insensitive).
 pub fn parse_builtin(name: &str) -> Result<Builtin> {
     Builtin::ALL
         .into_iter()

@@ -22,8 +22,11 @@ pub const REJECT_TOLERANCE: f32 = 0.02;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Corner {
+    /// Pixel position.
     pub position: [f32; 2],
+    /// Brush texture coordinate.
     pub uv: [f32; 2],
+    /// Colour jitter (rgb), w unused.
     pub jitter: [f32; 4],
 }
 
@@ -67,7 +70,9 @@ pub fn build_grid(layout: &FrameLayout, style: &StrokeStyle, seed: u32) -> (Vec<
     (corners, indices)
 }
 
+/// The baseline's pipeline for one target format.
 pub struct BaselinePass {
+    /// Draws the grid's quads inside the paint pass.
     pub pipeline: wgpu::RenderPipeline,
 }
 

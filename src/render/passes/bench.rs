@@ -8,14 +8,20 @@
 
 use super::{compute_pipeline_with, storage_entry};
 
+/// The benchmark's pipelines.
 pub struct BenchPasses {
+    /// Group 1 of the compute variants: sink, counter, appended strokes.
     pub layout: wgpu::BindGroupLayout,
+    /// Loads what Generate loads, writes nothing: the load floor.
     pub floor_load: wgpu::ComputePipeline,
+    /// Generate emit by atomic append instead of the prefix sum.
     pub atomic_emit: wgpu::ComputePipeline,
+    /// The stroke quads in a constant colour: the paint floor.
     pub floor_paint: wgpu::RenderPipeline,
 }
 
 impl BenchPasses {
+    /// Builds them against Generate's layout and the paint pass's.
     pub fn new(
         device: &wgpu::Device,
         generate: &super::generate::GeneratePass,

@@ -6,12 +6,14 @@ use wgpu::{ShaderStages, TextureSampleType};
 
 use super::texture_entry;
 
+/// The viewer's canvas-to-surface copy.
 pub struct BlitPass {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
 }
 
 impl BlitPass {
+    /// The copy into a surface of `surface_format`.
     pub fn new(device: &wgpu::Device, surface_format: wgpu::TextureFormat) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.blit"),
@@ -56,6 +58,7 @@ impl BlitPass {
         Self { layout, pipeline }
     }
 
+    /// Records the copy of `canvas` onto `target`.
     pub fn encode(
         &self,
         device: &wgpu::Device,

@@ -8,12 +8,15 @@ use wgpu::ShaderStages;
 
 use super::{compute_pipeline, storage_entry, uniform_entry};
 
+/// The Compact pipeline.
 pub struct CompactPass {
+    /// Its bind group layout.
     pub layout: wgpu::BindGroupLayout,
     pipeline: wgpu::ComputePipeline,
 }
 
 impl CompactPass {
+    /// Builds the pipeline.
     pub fn new(device: &wgpu::Device) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.compact"),
@@ -51,6 +54,7 @@ impl CompactPass {
         })
     }
 
+    /// Records the pass (one workgroup).
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,

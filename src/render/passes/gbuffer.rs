@@ -17,6 +17,7 @@
 use crate::frame::types::{OBJECT_STRIDE, ObjectUniforms, Vertex};
 use crate::settings::effects::GBufferVariant;
 
+/// The depth attachment's format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
@@ -28,14 +29,18 @@ pub struct GBufferPass {
     pub layout: wgpu::BindGroupLayout,
     /// Group 1: one object's uniform slot, at a dynamic offset.
     pub object_layout: wgpu::BindGroupLayout,
+    /// The variant it was built for.
     pub variant: GBufferVariant,
     pipeline: wgpu::RenderPipeline,
 }
 
 /// One object's draw: its mesh buffers and its slot in the object uniform buffer.
 pub struct ObjectDraw<'a> {
+    /// The mesh's vertex buffer.
     pub vertices: &'a wgpu::Buffer,
+    /// The mesh's index buffer.
     pub indices: &'a wgpu::Buffer,
+    /// Indices drawn.
     pub index_count: u32,
     /// Index of the object's [`OBJECT_STRIDE`] slot.
     pub slot: u32,
@@ -43,9 +48,11 @@ pub struct ObjectDraw<'a> {
 
 /// The G-buffer textures of one frame.
 pub struct GBufferTargets {
+    /// Gooch colour, coverage in alpha.
     pub color: wgpu::Texture,
     /// Absent when the variant writes no direction.
     pub direction: Option<wgpu::Texture>,
+    /// Depth (Depth32Float).
     pub depth: wgpu::Texture,
 }
 
@@ -75,6 +82,7 @@ fn target(
 }
 
 impl GBufferTargets {
+    /// The targets of variant `v` at `width` x `height`.
     pub fn new(device: &wgpu::Device, v: &GBufferVariant, width: u32, height: u32) -> Self {
         Self {
             color: target(
@@ -105,6 +113,7 @@ impl GBufferTargets {
 }
 
 impl GBufferPass {
+    /// Builds the pipeline of `variant`.
     pub fn new(device: &wgpu::Device, variant: GBufferVariant) -> Self {
         let (layout, object_layout) = Self::bind_group_layouts(device);
         let module = super::shader(
@@ -226,6 +235,7 @@ impl GBufferPass {
         (frame_bg, object_bg)
     }
 
+    /// Records the pass: clears the targets, draws each object at its uniform slot.
     #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
     pub fn encode(
         &self,

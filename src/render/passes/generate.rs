@@ -76,24 +76,34 @@ impl GenerateBinding {
 
 /// What Generate's bindings are bound to.
 pub struct GenerateResources<'a> {
+    /// The StrokeParams uniform.
     pub params: &'a wgpu::Buffer,
+    /// G-buffer colour.
     pub color: &'a wgpu::TextureView,
+    /// G-buffer direction, if written.
     pub direction: Option<&'a wgpu::TextureView>,
+    /// G-buffer depth.
     pub depth: &'a wgpu::TextureView,
+    /// Kept candidates per block.
     pub block_counts: &'a wgpu::Buffer,
+    /// Prefix of the block counts.
     pub block_offsets: &'a wgpu::Buffer,
+    /// The stroke instances.
     pub strokes: &'a wgpu::Buffer,
 }
 
 /// The `count` and `emit` pipelines of one variant.
 pub struct GeneratePass {
+    /// Its bind group layout.
     pub layout: wgpu::BindGroupLayout,
+    /// The variant it was built for.
     pub variant: GenerateVariant,
     count: wgpu::ComputePipeline,
     emit: wgpu::ComputePipeline,
 }
 
 impl GeneratePass {
+    /// Builds the pipelines of `variant`.
     pub fn new(device: &wgpu::Device, variant: GenerateVariant) -> Self {
         let entries: Vec<_> = GenerateBinding::of(&variant)
             .into_iter()
@@ -172,6 +182,7 @@ impl GeneratePass {
         pass.dispatch_workgroups(groups[0], groups[1], 1);
     }
 
+    /// Records `count`.
     pub fn encode_count(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -189,6 +200,7 @@ impl GeneratePass {
         );
     }
 
+    /// Records `emit`.
     pub fn encode_emit(
         &self,
         encoder: &mut wgpu::CommandEncoder,

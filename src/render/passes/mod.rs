@@ -1,6 +1,6 @@
 //! The passes of a frame, in order: [`gbuffer`], [`generate`] (count), [`compact`], [`generate`]
 //! (emit), [`paint`]; [`baseline`] is the seed's vertex-shader alternative to the compute
-//! passes, [`bench`] the benchmark's extra passes, [`blit`] the viewer's copy to its window.
+//! passes, [`bench`](mod@bench) the benchmark's extra passes, [`blit`] the viewer's copy to its window.
 //! Each file's shader has the same name under `shaders/`; each pass builds its own bind groups.
 
 pub mod baseline;

@@ -77,9 +77,11 @@ pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
 /// The paint pass: its bind group layout and sampler, and its pipelines for each target format
 /// (built on first use).
 pub struct PaintPass {
+    /// The bind group layout.
     pub layout: wgpu::BindGroupLayout,
     /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
     pub pipeline_layout: wgpu::PipelineLayout,
+    /// The brush mask's sampler.
     pub sampler: wgpu::Sampler,
     module: wgpu::ShaderModule,
     pipelines: std::sync::Mutex<
@@ -89,6 +91,7 @@ pub struct PaintPass {
 
 /// The paint pass's pipelines for one target format.
 pub struct PaintPipelines {
+    /// The target format.
     pub format: wgpu::TextureFormat,
     underpaint: wgpu::RenderPipeline,
     strokes: wgpu::RenderPipeline,
@@ -136,6 +139,7 @@ pub(crate) fn blended_pipeline(
 }
 
 impl PaintPass {
+    /// The layouts, sampler and shader (pipelines come per format).
     pub fn new(device: &wgpu::Device) -> Self {
         let frag = ShaderStages::FRAGMENT;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -274,6 +278,7 @@ impl PaintPass {
         texture
     }
 
+    /// Records the pass into `canvas`: clear, underpainting, strokes.
     #[allow(clippy::too_many_arguments)] // reason: every argument is a distinct resource
     pub fn encode(
         pipelines: &PaintPipelines,
@@ -346,15 +351,22 @@ pub enum StrokeSource<'a> {
     /// The compute pipeline's instances and indirect arguments; `pipeline` overrides the
     /// textured stroke pipeline (the benchmark's constant-colour floor).
     Indirect {
+        /// The stroke instances.
         strokes: &'a wgpu::Buffer,
+        /// The draw arguments Compact wrote.
         draw_args: &'a wgpu::Buffer,
+        /// Another stroke pipeline, if any.
         pipeline: Option<&'a wgpu::RenderPipeline>,
     },
     /// The seed project's CPU-built quads (`passes::baseline`).
     Baseline {
+        /// The baseline's pipeline.
         pipeline: &'a wgpu::RenderPipeline,
+        /// The grid's corners.
         vertices: &'a wgpu::Buffer,
+        /// The grid's indices.
         indices: &'a wgpu::Buffer,
+        /// Indices drawn.
         index_count: u32,
     },
 }

@@ -28,8 +28,11 @@ pub enum DirectionSource {
 /// How the directions of a mesh were obtained.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DirectionStats {
+    /// Vertices whose direction is a UV tangent.
     pub from_uv: usize,
+    /// Vertices whose direction is a curvature direction.
     pub from_surface: usize,
+    /// Mean confidence over all vertices.
     pub mean_confidence: f32,
 }
 

@@ -10,27 +10,65 @@ use super::Mesh;
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
     #[error("{path}: no such file")]
-    NotFound { path: String },
+    /// No such file.
+    NotFound {
+        /// The file.
+        path: String,
+    },
     #[error("{path}: is a directory, not an OBJ file")]
-    IsDirectory { path: String },
+    /// A folder, not a file.
+    IsDirectory {
+        /// The file.
+        path: String,
+    },
     #[error("{path}: cannot be read as OBJ: {reason}")]
-    Parse { path: String, reason: String },
+    /// Not valid OBJ.
+    Parse {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        reason: String,
+    },
     #[error("{path}: {what}; an OBJ file needs 'v x y z' lines and at least one 'f a b c' face")]
-    Empty { path: String, what: &'static str },
+    /// Nothing to draw or read.
+    Empty {
+        /// The file.
+        path: String,
+        /// What is missing.
+        what: &'static str,
+    },
+    /// A bad face line.
     #[error("{path}:{line}: {problem}")]
     Face {
+        /// The file.
         path: String,
+        /// Line number (from 1).
         line: usize,
+        /// What is wrong with the face.
         problem: String,
     },
+    /// No vertices.
     #[error("the mesh has no vertices")]
     NoVertices,
+    /// No faces.
     #[error("the mesh has vertices but no faces (need at least one triangle)")]
     NoFaces,
     #[error("vertex {vertex} has a non-finite coordinate {value:?}")]
-    NonFinite { vertex: usize, value: [f32; 3] },
+    /// A NaN or infinite coordinate.
+    NonFinite {
+        /// Vertex index.
+        vertex: usize,
+        /// Its coordinates.
+        value: [f32; 3],
+    },
     #[error("face index {index} is out of range: the mesh has {vertices} vertices")]
-    IndexOutOfRange { index: usize, vertices: usize },
+    /// A face index past the vertices.
+    IndexOutOfRange {
+        /// The index.
+        index: usize,
+        /// Vertices in the mesh.
+        vertices: usize,
+    },
 }
 
 /// Loads an OBJ file. A missing material library is only a warning: materials are not used.

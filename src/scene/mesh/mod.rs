@@ -16,6 +16,7 @@ use crate::frame::types::Vertex;
 /// An indexed triangle mesh as loaded or generated.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
+    /// Vertex positions.
     pub positions: Vec<Vec3>,
     /// Per-vertex normals; empty when the source had none.
     pub normals: Vec<Vec3>,
@@ -28,11 +29,14 @@ pub struct Mesh {
 /// Axis-aligned bounds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
+    /// Smallest corner.
     pub min: Vec3,
+    /// Largest corner.
     pub max: Vec3,
 }
 
 impl Bounds {
+    /// The bounds of `points`.
     pub fn of(points: &[Vec3]) -> Self {
         let init = Bounds {
             min: Vec3::splat(f32::INFINITY),
@@ -43,9 +47,11 @@ impl Bounds {
             max: b.max.max(p),
         })
     }
+    /// The box's centre.
     pub fn center(&self) -> Vec3 {
         0.5 * (self.min + self.max)
     }
+    /// The box's diagonal length.
     pub fn diagonal(&self) -> f32 {
         (self.max - self.min).length()
     }
@@ -54,9 +60,13 @@ impl Bounds {
 /// A mesh ready for the G-buffer pass.
 #[derive(Clone, Debug)]
 pub struct PreparedMesh {
+    /// One vertex record each (position, normal, direction).
     pub vertices: Vec<Vertex>,
+    /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// Object-space bounds.
     pub bounds: Bounds,
+    /// Where the directions came from.
     pub directions: DirectionStats,
     /// True when the normals were computed here rather than read from the source.
     pub computed_normals: bool,

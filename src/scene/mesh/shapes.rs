@@ -88,8 +88,11 @@ pub fn plane(n: u32) -> Mesh {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "app", derive(clap::ValueEnum))]
 pub enum Builtin {
+    /// A UV sphere.
     Sphere,
+    /// A torus.
     Torus,
+    /// A (2, 3) torus knot.
     Knot,
     /// A square facing the camera: every pixel at the same depth.
     Plane,
