@@ -104,17 +104,31 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
             &["render", "--out", "no/such/folder/x.png"],
             "does not exist",
         ),
-        (&["render", "--width", "100000"], "maximum texture size"),
-        (&["render", "--cell", "0"], "--cell must be at least 1"),
+        (&["render", "--width", "60000"], "maximum texture size"),
+        (
+            &["render", "--width", "100000"],
+            "image.width (--width) must be a whole number within 1..=65536",
+        ),
+        (
+            &["render", "--cell", "0"],
+            "(--cell) must be a whole number within 1..=256",
+        ),
+        (
+            &["render", "--cell", "2.5"],
+            "(--cell) must be a whole number",
+        ),
         (&["render", "--frobnicate"], "--frobnicate"),
         (
             &["render", "--brush-size", "-1"],
-            "(--brush-size) must be within",
+            "(--brush-size) must be a number within",
         ),
-        (&["render", "--alpha", "NaN"], "(--alpha) must be within"),
+        (
+            &["render", "--alpha", "NaN"],
+            "(--alpha) must be a number within",
+        ),
         (
             &["render", "--color-variance", "-0.1"],
-            "(--color-variance) must be within",
+            "(--color-variance) must be a number within",
         ),
         (
             &["render", "--out", "/proc/painterly-test.png"],
@@ -128,7 +142,7 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
         (&["render", "--scene", "bad.toml"], "unknown field `cel`"),
         (
             &["render", "--scene", "range.toml"],
-            "strokes.size_variance (--size-variance) must be within",
+            "strokes.size_variance (--size-variance) must be a number within",
         ),
         (
             &["render", "--off", "depth_scale", "--on", "depth_scale"],

@@ -116,14 +116,20 @@ fn the_viewer_survives_resizes_down_to_nothing() {
 
 #[test]
 fn an_impossible_window_size_is_an_error_not_a_panic() {
-    for size in ["0", "100000"] {
+    // Outside the parameter's range, and inside it but past what a window can be (winit
+    // panicked in X11 window creation past 16 bits).
+    for (size, expected) in [
+        ("0", "(--width) must be a whole number within"),
+        ("100000", "(--width) must be a whole number within"),
+        ("20000", "window is impossible"),
+    ] {
         let out = painterly()
             .args(["view", "--frames", "1", "--width", size])
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{size}");
-        assert!(stderr.contains("window is impossible"), "{size}: {stderr}");
+        assert!(stderr.contains(expected), "{size}: {stderr}");
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }

@@ -16,6 +16,7 @@ use crate::scene::mesh::shapes::Builtin;
 use crate::settings::effects::{
     ColorSampling, DirectionSampling, DirectionSource, Effect, Precision,
 };
+use crate::settings::params::{PARAMS, Param};
 use crate::settings::scene_file::{ModelSource, SceneSpec};
 use crate::{Readback, Renderer};
 
@@ -168,66 +169,24 @@ struct SceneArgs {
     /// options below override it; scenes/knot.toml documents every key and its default.
     #[arg(long)]
     scene: Option<String>,
+    /// The scalar parameters (settings/params.rs: one row each).
+    #[command(flatten)]
+    params: ParamArgs,
     /// OBJ model to render instead of the scene's (the camera is fitted to its bounds).
     #[arg(long, conflicts_with = "builtin")]
     model: Option<PathBuf>,
     /// Built-in procedural model instead of the scene's.
     #[arg(long, value_enum)]
     builtin: Option<Builtin>,
-    /// Image width in pixels [scene default: 1280].
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height in pixels [scene default: 720].
-    #[arg(long)]
-    height: Option<u32>,
-    /// Seed of every random stroke attribute: the same seed gives the same picture [1].
-    #[arg(long)]
-    seed: Option<u32>,
-    /// Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser [5].
-    #[arg(long)]
-    cell: Option<u32>,
-    /// Stroke length in grid cells at the model's centre depth [3].
-    #[arg(long)]
-    brush_size: Option<f32>,
-    /// Stroke width as a fraction of its length [0.45].
-    #[arg(long)]
-    brush_width: Option<f32>,
-    /// Relative size variance: each stroke is scaled by 1 ± this, 0..0.9 [0.333].
-    #[arg(long)]
-    size_variance: Option<f32>,
-    /// Angle variance in degrees, full where the surface direction is not trusted [15].
-    #[arg(long)]
-    angle_variance: Option<f32>,
-    /// Per-channel colour variance, 0..1 (with the color_variance effect on) [0.05].
-    #[arg(long)]
-    color_variance: Option<f32>,
-    /// Stroke angle in degrees (counter-clockwise) where there is no trusted direction [-30].
-    #[arg(long)]
-    fallback_angle: Option<f32>,
     /// Brush: bristle, flat, splatter, or a PNG file (its alpha, or its luminance if opaque) [bristle].
     #[arg(long)]
     brush: Option<BrushKind>,
     /// Direction towards the light in view space, "x,y,z" (x right, y up, z towards the viewer) [-0.4,0.7,0.6].
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     light: Option<Vec3>,
-    /// Gooch: blue in the cool colour [0.4].
-    #[arg(long)]
-    k_blue: Option<f32>,
-    /// Gooch: yellow in the warm colour [0.4].
-    #[arg(long)]
-    k_yellow: Option<f32>,
-    /// Gooch: share of the object colour in the cool colour [0.2].
-    #[arg(long)]
-    alpha: Option<f32>,
-    /// Gooch: share of the object colour in the warm colour [0.6].
-    #[arg(long)]
-    beta: Option<f32>,
     /// Object colour "r,g,b" in 0..1 [0.75,0.3,0.2].
     #[arg(long, value_parser = parse_vec3)]
     object_color: Option<Vec3>,
-    /// Highlight strength, 0..1 (with the highlight effect on) [0.6].
-    #[arg(long)]
-    highlight: Option<f32>,
     /// Background colour "r,g,b" in 0..1 [0.93,0.91,0.86].
     #[arg(long, value_parser = parse_vec3)]
     background: Option<Vec3>,
@@ -273,6 +232,53 @@ struct SceneArgs {
     /// G-buffer precision: u8 (Rgba8Unorm colour, Rg16Float direction), f16, f32 [u8].
     #[arg(long, value_enum)]
     precision: Option<Precision>,
+}
+
+/// The command-line options of [`PARAMS`], built from its rows: flag, help (doc, default,
+/// range) and value; the values given, in table order.
+#[derive(Debug, Default)]
+struct ParamArgs(Vec<(&'static Param, f64)>);
+
+impl clap::FromArgMatches for ParamArgs {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut a = Self::default();
+        a.update_from_arg_matches(m)?;
+        Ok(a)
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        for p in PARAMS {
+            if let Some(flag) = p.flag
+                && let Some(&v) = m.get_one::<f64>(flag)
+            {
+                self.0.retain(|(q, _)| q.key != p.key);
+                self.0.push((p, v));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl clap::Args for ParamArgs {
+    fn augment_args(mut cmd: clap::Command) -> clap::Command {
+        for p in PARAMS {
+            if let Some(flag) = p.flag {
+                cmd = cmd.arg(
+                    clap::Arg::new(flag)
+                        .long(flag)
+                        .value_name(if p.integer { "N" } else { "X" })
+                        .value_parser(clap::value_parser!(f64))
+                        .allow_negative_numbers(true)
+                        .help(p.help()),
+                );
+            }
+        }
+        cmd
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
 }
 
 fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -329,24 +335,12 @@ impl SceneArgs {
             c.distance = self.distance;
         }
         let s = &mut spec.settings;
-        put(&mut s.width, &self.width);
-        put(&mut s.height, &self.height);
-        put(&mut s.seed, &self.seed);
-        put(&mut s.cell, &self.cell);
-        put(&mut s.style.length, &self.brush_size);
-        put(&mut s.style.width_ratio, &self.brush_width);
-        put(&mut s.style.size_variance, &self.size_variance);
-        put(&mut s.style.angle_variance_deg, &self.angle_variance);
-        put(&mut s.style.color_variance, &self.color_variance);
-        put(&mut s.style.fallback_angle_deg, &self.fallback_angle);
+        for &(p, v) in &self.params.0 {
+            p.set(s, v)?;
+        }
         put(&mut s.brush, &self.brush);
         put(&mut s.light_dir, &self.light);
-        put(&mut s.gooch.k_blue, &self.k_blue);
-        put(&mut s.gooch.k_yellow, &self.k_yellow);
-        put(&mut s.gooch.alpha, &self.alpha);
-        put(&mut s.gooch.beta, &self.beta);
         put(&mut s.gooch.object_color, &self.object_color);
-        put(&mut s.gooch.highlight, &self.highlight);
         put(&mut s.background, &self.background);
         if self.max_strokes.is_some() {
             s.max_strokes = self.max_strokes;

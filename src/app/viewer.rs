@@ -29,6 +29,7 @@ use crate::render::{Frame, MeshHandle, Object};
 use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
 use crate::settings::effects::{DirectionSource, Effect};
+use crate::settings::params::Param;
 use crate::settings::scene_file::SceneSpec;
 use crate::{Readback, RenderSettings, Renderer, Scene};
 
@@ -524,6 +525,21 @@ struct UiState {
     reset: bool,
 }
 
+/// A slider over a parameter's whole valid range (logarithmic where it spans two decades).
+fn param_slider(ui: &mut egui::Ui, s: &mut RenderSettings, p: &Param, label: &str) {
+    let mut v = p.get(s);
+    let mut slider = egui::Slider::new(&mut v, p.min..=p.max)
+        .text(label)
+        .logarithmic(p.min > 0.0 && p.max / p.min >= 100.0);
+    if p.integer {
+        slider = slider.integer();
+    }
+    if ui.add(slider).on_hover_text(p.doc).changed() {
+        // The slider stays inside the range; a whole number where one is needed.
+        let _ = p.set(s, if p.integer { v.round() } else { v });
+    }
+}
+
 fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
     egui::Area::new(egui::Id::unique("painterly.overlay"))
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
@@ -539,14 +555,16 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
         let st = &mut s.settings;
         ui.heading("painterly");
         ui.label("Strokes");
-        ui.add(egui::Slider::new(&mut st.cell, 1..=32).text("cell (density)"));
-        ui.add(egui::Slider::new(&mut st.style.length, 0.5..=10.0).text("brush size"));
-        ui.add(egui::Slider::new(&mut st.style.width_ratio, 0.05..=2.0).text("brush width"));
-        ui.add(egui::Slider::new(&mut st.style.size_variance, 0.0..=0.9).text("size variance"));
-        ui.add(
-            egui::Slider::new(&mut st.style.angle_variance_deg, 0.0..=90.0).text("angle variance"),
-        );
-        ui.add(egui::Slider::new(&mut st.style.color_variance, 0.0..=0.3).text("colour variance"));
+        for (key, label) in [
+            ("strokes.cell", "cell (density)"),
+            ("brush.size", "brush size"),
+            ("brush.width", "brush width"),
+            ("strokes.size_variance", "size variance"),
+            ("strokes.angle_variance", "angle variance"),
+            ("strokes.color_variance", "colour variance"),
+        ] {
+            param_slider(ui, st, Param::by_key(key), label);
+        }
         egui::ComboBox::from_label("brush")
             .selected_text(match &st.brush {
                 BrushKind::Bristle => "bristle".to_string(),

@@ -2,6 +2,7 @@
 //! files that set them.
 
 pub mod effects;
+pub mod params;
 pub mod scene_file;
 
 use glam::Vec3;
@@ -29,17 +30,10 @@ pub struct Gooch {
 }
 
 impl Default for Gooch {
+    /// The scalar values of [`params::PARAMS`] (b, y, alpha, beta as in the Gooch paper's
+    /// figures) and a muted brick-red object.
     fn default() -> Self {
-        // b, y, alpha, beta as in the Gooch paper's figures; a muted brick-red object.
-        Self {
-            k_blue: 0.4,
-            k_yellow: 0.4,
-            alpha: 0.2,
-            beta: 0.6,
-            object_color: Vec3::new(0.75, 0.3, 0.2),
-            highlight: 0.6,
-            shininess: 40.0,
-        }
+        RenderSettings::default().gooch
     }
 }
 
@@ -80,19 +74,9 @@ pub struct StrokeStyle {
 }
 
 impl Default for StrokeStyle {
+    /// The values of [`params::PARAMS`].
     fn default() -> Self {
-        Self {
-            length: 3.0,
-            width_ratio: 0.45,
-            size_variance: 1.0 / 3.0,
-            angle_variance_deg: 15.0,
-            color_variance: 0.05,
-            fallback_angle_deg: -30.0,
-            confidence_min: 0.3,
-            depth_gamma: 1.0,
-            depth_scale_min: 0.5,
-            depth_scale_max: 2.0,
-        }
+        RenderSettings::default().style
     }
 }
 
@@ -139,14 +123,35 @@ pub struct RenderSettings {
 }
 
 impl Default for RenderSettings {
+    /// Every scalar from its row in [`params::PARAMS`]; the colours, light, brush and
+    /// pipeline as written here.
     fn default() -> Self {
-        Self {
-            width: 1280,
-            height: 720,
-            seed: 1,
-            cell: 5,
-            style: StrokeStyle::default(),
-            gooch: Gooch::default(),
+        let mut s = Self {
+            width: 0,
+            height: 0,
+            seed: 0,
+            cell: 0,
+            style: StrokeStyle {
+                length: 0.0,
+                width_ratio: 0.0,
+                size_variance: 0.0,
+                angle_variance_deg: 0.0,
+                color_variance: 0.0,
+                fallback_angle_deg: 0.0,
+                confidence_min: 0.0,
+                depth_gamma: 0.0,
+                depth_scale_min: 0.0,
+                depth_scale_max: 0.0,
+            },
+            gooch: Gooch {
+                k_blue: 0.0,
+                k_yellow: 0.0,
+                alpha: 0.0,
+                beta: 0.0,
+                object_color: Vec3::new(0.75, 0.3, 0.2),
+                highlight: 0.0,
+                shininess: 0.0,
+            },
             light_dir: Vec3::new(-0.4, 0.7, 0.6),
             background: Vec3::new(0.93, 0.91, 0.86),
             brush: BrushKind::Bristle,
@@ -154,7 +159,12 @@ impl Default for RenderSettings {
             pipeline: Pipeline::Compute,
             effects: Effects::default(),
             accuracy: Accuracy::default(),
+        };
+        for p in params::PARAMS {
+            p.set(&mut s, p.default)
+                .expect("every default lies in its range (a unit test checks)");
         }
+        s
     }
 }
 
@@ -168,36 +178,10 @@ impl RenderSettings {
             }
             Ok(())
         };
+        for p in params::PARAMS {
+            p.check(self)?;
+        }
         let st = &self.style;
-        within("brush.size (--brush-size)", st.length, 0.01, 1000.0)?;
-        within("brush.width (--brush-width)", st.width_ratio, 0.01, 100.0)?;
-        within(
-            "strokes.size_variance (--size-variance)",
-            st.size_variance,
-            0.0,
-            0.9,
-        )?;
-        within(
-            "strokes.angle_variance (--angle-variance)",
-            st.angle_variance_deg,
-            0.0,
-            180.0,
-        )?;
-        within(
-            "strokes.color_variance (--color-variance)",
-            st.color_variance,
-            0.0,
-            1.0,
-        )?;
-        within(
-            "strokes.fallback_angle (--fallback-angle)",
-            st.fallback_angle_deg,
-            -360.0,
-            360.0,
-        )?;
-        within("strokes.confidence_min", st.confidence_min, 0.0, 1.0)?;
-        within("strokes.depth_gamma", st.depth_gamma, 0.0, 8.0)?;
-        within("strokes.depth_scale_min", st.depth_scale_min, 0.01, 100.0)?;
         within(
             "strokes.depth_scale_max",
             st.depth_scale_max,
@@ -205,12 +189,6 @@ impl RenderSettings {
             100.0,
         )?;
         let g = &self.gooch;
-        within("gooch.k_blue (--k-blue)", g.k_blue, 0.0, 1.0)?;
-        within("gooch.k_yellow (--k-yellow)", g.k_yellow, 0.0, 1.0)?;
-        within("gooch.alpha (--alpha)", g.alpha, 0.0, 1.0)?;
-        within("gooch.beta (--beta)", g.beta, 0.0, 1.0)?;
-        within("gooch.highlight (--highlight)", g.highlight, 0.0, 1.0)?;
-        within("gooch.shininess", g.shininess, 1.0, 10000.0)?;
         for (key, v) in [
             ("gooch.object_color (--object-color)", g.object_color),
             ("image.background (--background)", self.background),

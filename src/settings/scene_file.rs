@@ -13,7 +13,8 @@ use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::{load_obj, shapes::Builtin};
 use crate::settings::effects::{Accuracy, Effects};
-use crate::{Pipeline, RenderSettings, Scene};
+use crate::settings::params::{BrushTable, GoochTable, ImageTable, StrokesTable};
+use crate::{RenderSettings, Scene};
 
 /// The built-in scenes, by name, as their files read.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
@@ -136,51 +137,6 @@ struct LightTable {
     direction: Option<[f32; 3]>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct GoochTable {
-    k_blue: Option<f32>,
-    k_yellow: Option<f32>,
-    alpha: Option<f32>,
-    beta: Option<f32>,
-    object_color: Option<[f32; 3]>,
-    highlight: Option<f32>,
-    shininess: Option<f32>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ImageTable {
-    width: Option<u32>,
-    height: Option<u32>,
-    seed: Option<u32>,
-    background: Option<[f32; 3]>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BrushTable {
-    kind: Option<String>,
-    size: Option<f32>,
-    width: Option<f32>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct StrokesTable {
-    cell: Option<u32>,
-    size_variance: Option<f32>,
-    angle_variance: Option<f32>,
-    color_variance: Option<f32>,
-    fallback_angle: Option<f32>,
-    confidence_min: Option<f32>,
-    depth_gamma: Option<f32>,
-    depth_scale_min: Option<f32>,
-    depth_scale_max: Option<f32>,
-    max_strokes: Option<u32>,
-    pipeline: Option<Pipeline>,
-}
-
 fn set<T>(slot: &mut T, value: Option<T>) {
     if let Some(v) = value {
         *slot = v;
@@ -260,21 +216,15 @@ impl SceneSpec {
             set(&mut s.light_dir, l.direction.map(Vec3::from));
         }
         if let Some(g) = doc.gooch {
-            set(&mut s.gooch.k_blue, g.k_blue);
-            set(&mut s.gooch.k_yellow, g.k_yellow);
-            set(&mut s.gooch.alpha, g.alpha);
-            set(&mut s.gooch.beta, g.beta);
+            g.apply(s);
             set(&mut s.gooch.object_color, g.object_color.map(Vec3::from));
-            set(&mut s.gooch.highlight, g.highlight);
-            set(&mut s.gooch.shininess, g.shininess);
         }
         if let Some(i) = doc.image {
-            set(&mut s.width, i.width);
-            set(&mut s.height, i.height);
-            set(&mut s.seed, i.seed);
+            i.apply(s);
             set(&mut s.background, i.background.map(Vec3::from));
         }
         if let Some(b) = doc.brush {
+            b.apply(s);
             if let Some(kind) = b.kind {
                 let kind: BrushKind = kind
                     .parse()
@@ -284,19 +234,9 @@ impl SceneSpec {
                     k => k,
                 };
             }
-            set(&mut s.style.length, b.size);
-            set(&mut s.style.width_ratio, b.width);
         }
         if let Some(t) = doc.strokes {
-            set(&mut s.cell, t.cell);
-            set(&mut s.style.size_variance, t.size_variance);
-            set(&mut s.style.angle_variance_deg, t.angle_variance);
-            set(&mut s.style.color_variance, t.color_variance);
-            set(&mut s.style.fallback_angle_deg, t.fallback_angle);
-            set(&mut s.style.confidence_min, t.confidence_min);
-            set(&mut s.style.depth_gamma, t.depth_gamma);
-            set(&mut s.style.depth_scale_min, t.depth_scale_min);
-            set(&mut s.style.depth_scale_max, t.depth_scale_max);
+            t.apply(s);
             if t.max_strokes.is_some() {
                 s.max_strokes = t.max_strokes;
             }
@@ -403,6 +343,29 @@ mod tests {
             assert_eq!(
                 spec.model,
                 ModelSource::Builtin(parse_builtin(name).unwrap())
+            );
+        }
+    }
+
+    #[test]
+    fn knot_scene_file_writes_every_parameter_row_with_its_default() {
+        let (_, text) = BUILTIN_SCENES[0];
+        let doc: toml::Table = toml::from_str(text).unwrap();
+        for p in crate::settings::params::PARAMS {
+            let (table, key) = p.key.split_once('.').unwrap();
+            let v = doc
+                .get(table)
+                .and_then(|t| t.get(key))
+                .unwrap_or_else(|| panic!("scenes/knot.toml does not write {}", p.key));
+            let v = v
+                .as_float()
+                .or(v.as_integer().map(|i| i as f64))
+                .unwrap_or_else(|| panic!("{} is not a number in knot.toml", p.key));
+            assert!(
+                (v - p.default).abs() <= 1e-6 * p.default.abs().max(1.0),
+                "{}: knot.toml says {v}, the row says {}",
+                p.key,
+                p.default
             );
         }
     }

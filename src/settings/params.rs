@@ -1,0 +1,280 @@
+//! Every scalar parameter of a frame, one row each: its scene-file key, its command-line flag,
+//! its default, its valid range and one line of doc. The rows are the only place these are
+//! written: [`crate::RenderSettings::default`], [`crate::RenderSettings::check`], the scene
+//! file's tables (`scene_file.rs`), the command line's options and help, and the viewer's
+//! sliders all read them. (Colours, vectors, names and the accuracy knobs have types of their
+//! own and stay with them.)
+
+use crate::RenderSettings;
+
+/// One scalar parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct Param {
+    /// The scene-file key, `table.key`.
+    pub key: &'static str,
+    /// The command-line option (without the leading `--`), if there is one.
+    pub flag: Option<&'static str>,
+    /// The default value.
+    pub default: f64,
+    /// Smallest valid value.
+    pub min: f64,
+    /// Largest valid value.
+    pub max: f64,
+    /// Whether only whole numbers are valid.
+    pub integer: bool,
+    /// One line of documentation.
+    pub doc: &'static str,
+    get: fn(&RenderSettings) -> f64,
+    put: fn(&mut RenderSettings, f64),
+}
+
+/// A value outside its parameter's range (or not a whole number where one is needed).
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("{name} must be {what} within {min}..={max} (got {value})")]
+pub struct ParamError {
+    /// The key, with the flag in brackets where there is one.
+    pub name: String,
+    /// "a number" or "a whole number".
+    pub what: &'static str,
+    /// Smallest valid value.
+    pub min: f64,
+    /// Largest valid value.
+    pub max: f64,
+    /// The value given.
+    pub value: f64,
+}
+
+impl Param {
+    /// The value in `s`.
+    pub fn get(&self, s: &RenderSettings) -> f64 {
+        (self.get)(s)
+    }
+
+    /// The key and the flag, as error messages name a parameter: `brush.size (--brush-size)`.
+    pub fn name(&self) -> String {
+        match self.flag {
+            Some(f) => format!("{} (--{f})", self.key),
+            None => self.key.to_string(),
+        }
+    }
+
+    /// Whether `v` is a valid value.
+    pub fn valid(&self, v: f64) -> bool {
+        v.is_finite() && v >= self.min && v <= self.max && (!self.integer || v.fract() == 0.0)
+    }
+
+    /// Checks `v` and stores it in `s`.
+    pub fn set(&self, s: &mut RenderSettings, v: f64) -> Result<(), ParamError> {
+        self.check_value(v)?;
+        (self.put)(s, v);
+        Ok(())
+    }
+
+    /// Checks the value `s` holds.
+    pub fn check(&self, s: &RenderSettings) -> Result<(), ParamError> {
+        self.check_value(self.get(s))
+    }
+
+    fn check_value(&self, v: f64) -> Result<(), ParamError> {
+        if self.valid(v) {
+            return Ok(());
+        }
+        Err(ParamError {
+            name: self.name(),
+            what: if self.integer {
+                "a whole number"
+            } else {
+                "a number"
+            },
+            min: self.min,
+            max: self.max,
+            value: v,
+        })
+    }
+
+    /// The parameter with scene-file key `key`.
+    ///
+    /// # Panics
+    /// If there is none: keys are written in code, so a wrong one is a bug.
+    pub fn by_key(key: &str) -> &'static Param {
+        PARAMS
+            .iter()
+            .find(|p| p.key == key)
+            .unwrap_or_else(|| panic!("no parameter {key}"))
+    }
+
+    /// The command-line help: the doc line, the default and the range.
+    pub fn help(&self) -> String {
+        format!(
+            "{} [{}; {}..={}]",
+            self.doc,
+            fmt_value(self.default),
+            fmt_value(self.min),
+            fmt_value(self.max)
+        )
+    }
+}
+
+/// A value as the help prints it (no trailing zeros; 3 decimals at most).
+pub fn fmt_value(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Whether a parameter type holds only whole numbers.
+trait Scalar {
+    const INTEGER: bool;
+}
+impl Scalar for f32 {
+    const INTEGER: bool = false;
+}
+impl Scalar for u32 {
+    const INTEGER: bool = true;
+}
+
+/// Rows grouped by scene-file table. Each table becomes the serde struct of that table (its
+/// scalar keys from the rows, its other keys listed after the table's name) with `apply`,
+/// which copies the keys a file gives into the settings.
+macro_rules! params {
+    ($(
+        [$table:ident] $Table:ident { $($extra:ident : $xty:ty),* $(,)? }
+        $( $key:ident : $ty:ty = $default:expr, $lo:expr => $hi:expr, $flag:expr,
+           $($path:ident).+ ; $doc:literal )*
+    )*) => {
+        /// Every scalar parameter, grouped by scene-file table.
+        pub const PARAMS: &[Param] = &[$($(Param {
+            key: concat!(stringify!($table), ".", stringify!($key)),
+            flag: $flag,
+            default: $default as f64,
+            min: $lo as f64,
+            max: $hi as f64,
+            integer: <$ty as Scalar>::INTEGER,
+            doc: $doc,
+            get: |s| s.$($path).+ as f64,
+            put: |s, v| s.$($path).+ = v as $ty,
+        },)*)*];
+
+        $(
+            #[derive(serde::Deserialize, Default)]
+            #[serde(deny_unknown_fields)]
+            pub(crate) struct $Table {
+                $(pub $extra: $xty,)*
+                $(pub $key: Option<$ty>,)*
+            }
+
+            impl $Table {
+                /// Copies the scalar keys the file gives into `s` (checked later, with the rest).
+                pub(crate) fn apply(&self, s: &mut RenderSettings) {
+                    $(if let Some(v) = self.$key {
+                        s.$($path).+ = v;
+                    })*
+                }
+            }
+        )*
+    };
+}
+
+params! {
+    [image] ImageTable { background: Option<[f32; 3]> }
+    width: u32 = 1280, 1 => 65536, Some("width"), width;
+        "Image width in pixels (the GPU's texture limit may be lower)"
+    height: u32 = 720, 1 => 65536, Some("height"), height;
+        "Image height in pixels (the GPU's texture limit may be lower)"
+    seed: u32 = 1, 0 => u32::MAX, Some("seed"), seed;
+        "Seed of every random stroke attribute: the same seed gives the same picture"
+
+    [brush] BrushTable { kind: Option<String> }
+    size: f32 = 3.0, 0.1 => 20.0, Some("brush-size"), style.length;
+        "Stroke length in grid cells at the model's centre depth"
+    width: f32 = 0.45, 0.05 => 4.0, Some("brush-width"), style.width_ratio;
+        "Stroke width as a fraction of its length"
+
+    [strokes] StrokesTable { max_strokes: Option<u32>, pipeline: Option<crate::Pipeline> }
+    cell: u32 = 5, 1 => 256, Some("cell"), cell;
+        "Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser"
+    size_variance: f32 = 1.0 / 3.0, 0.0 => 0.9, Some("size-variance"), style.size_variance;
+        "Relative size variance: each stroke is scaled by 1 +- this"
+    angle_variance: f32 = 15.0, 0.0 => 180.0, Some("angle-variance"), style.angle_variance_deg;
+        "Angle variance in degrees, full where the surface direction is not trusted"
+    color_variance: f32 = 0.05, 0.0 => 1.0, Some("color-variance"), style.color_variance;
+        "Per-channel colour variance (with the color_variance effect on)"
+    fallback_angle: f32 = -30.0, -360.0 => 360.0, Some("fallback-angle"), style.fallback_angle_deg;
+        "Stroke angle in degrees (counter-clockwise) where there is no trusted direction"
+    confidence_min: f32 = 0.3, 0.0 => 1.0, None, style.confidence_min;
+        "Direction confidence below which the fallback angle is used"
+    depth_gamma: f32 = 1.0, 0.0 => 8.0, None, style.depth_gamma;
+        "Exponent of the depth scale (reference depth / depth)^gamma"
+    depth_scale_min: f32 = 0.5, 0.01 => 100.0, None, style.depth_scale_min;
+        "Smallest depth scale"
+    depth_scale_max: f32 = 2.0, 0.01 => 100.0, None, style.depth_scale_max;
+        "Largest depth scale (at least depth_scale_min)"
+
+    [gooch] GoochTable { object_color: Option<[f32; 3]> }
+    k_blue: f32 = 0.4, 0.0 => 1.0, Some("k-blue"), gooch.k_blue;
+        "Gooch: blue in the cool colour"
+    k_yellow: f32 = 0.4, 0.0 => 1.0, Some("k-yellow"), gooch.k_yellow;
+        "Gooch: yellow in the warm colour"
+    alpha: f32 = 0.2, 0.0 => 1.0, Some("alpha"), gooch.alpha;
+        "Gooch: share of the object colour in the cool colour"
+    beta: f32 = 0.6, 0.0 => 1.0, Some("beta"), gooch.beta;
+        "Gooch: share of the object colour in the warm colour"
+    highlight: f32 = 0.6, 0.0 => 1.0, Some("highlight"), gooch.highlight;
+        "Highlight strength (with the highlight effect on)"
+    shininess: f32 = 40.0, 1.0 => 1000.0, None, gooch.shininess;
+        "Blinn-Phong exponent of the highlight"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_is_well_formed() {
+        let mut keys = std::collections::HashSet::new();
+        let mut flags = std::collections::HashSet::new();
+        for p in PARAMS {
+            assert!(keys.insert(p.key), "{} twice", p.key);
+            if let Some(f) = p.flag {
+                assert!(flags.insert(f), "--{f} twice");
+            }
+            assert!(p.min < p.max, "{}: empty range", p.key);
+            assert!(p.valid(p.default), "{}: default outside its range", p.key);
+            assert!(
+                !p.doc.is_empty() && !p.doc.ends_with('.'),
+                "{}: doc line",
+                p.key
+            );
+            // get and set address the same field.
+            let mut s = RenderSettings::default();
+            let v = if p.integer {
+                p.min + 1.0
+            } else {
+                0.5 * (p.min + p.max)
+            };
+            p.set(&mut s, v).unwrap();
+            assert_eq!(p.get(&s), (v as f32) as f64, "{}", p.key);
+        }
+    }
+
+    #[test]
+    fn bad_values_name_the_key_and_the_flag() {
+        let mut s = RenderSettings::default();
+        let size = Param::by_key("brush.size");
+        let e = size.set(&mut s, 1000.0).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "brush.size (--brush-size) must be a number within 0.1..=20 (got 1000)"
+        );
+        assert!(size.set(&mut s, f64::NAN).is_err());
+        let e = Param::by_key("strokes.cell")
+            .set(&mut s, 2.5)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("whole number"), "{e}");
+        assert_eq!(
+            s,
+            RenderSettings::default(),
+            "a refused value changed nothing"
+        );
+    }
+}
