@@ -4,6 +4,8 @@
 
 use painterly::settings::effects::{GBufferVariant, GenerateVariant};
 
+use painterly::render::passes::generate::GenerateBinding;
+
 fn parse(name: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
         .unwrap_or_else(|e| panic!("{name} does not parse:\n{}", e.emit_to_string(source)));
@@ -57,15 +59,42 @@ fn generate_variants_bind_only_what_they_read() {
     for v in GenerateVariant::all() {
         let source = painterly::render::shaders::generate(&v);
         let m = parse("generate", &source);
-        let mut expected = vec![0, 1];
-        if v.reads_direction_texture() {
-            expected.push(2);
-        }
-        if v.depth_scale {
-            expected.push(3);
-        }
-        expected.extend([4, 5, 6]);
+        // The one table of Generate's bindings (GenerateBinding::of) against the shader's own
+        // declarations: the same numbers, each of the kind the table says.
+        let table = GenerateBinding::of(&v);
+        let expected: Vec<u32> = table.iter().map(|b| b.number()).collect();
         assert_eq!(bindings(&m), expected, "{:?}", v.defines());
+        for b in table {
+            let (_, var) = m
+                .global_variables
+                .iter()
+                .find(|(_, g)| {
+                    g.binding
+                        .as_ref()
+                        .is_some_and(|r| r.group == 0 && r.binding == b.number())
+                })
+                .unwrap();
+            let kind = match var.space {
+                naga::AddressSpace::Uniform => "uniform",
+                naga::AddressSpace::Handle => "texture",
+                naga::AddressSpace::Storage { access }
+                    if access.contains(naga::StorageAccess::STORE) =>
+                {
+                    "storage"
+                }
+                naga::AddressSpace::Storage { .. } => "read-only storage",
+                _ => "other",
+            };
+            let want = match b {
+                GenerateBinding::Params => "uniform",
+                GenerateBinding::Color | GenerateBinding::Direction | GenerateBinding::Depth => {
+                    "texture"
+                }
+                GenerateBinding::BlockOffsets => "read-only storage",
+                GenerateBinding::BlockCounts | GenerateBinding::Strokes => "storage",
+            };
+            assert_eq!(kind, want, "{b:?} in {:?}", v.defines());
+        }
         assert_eq!(
             source.contains("direction_tex"),
             v.reads_direction_texture()
