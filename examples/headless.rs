@@ -17,7 +17,7 @@ fn main() -> anyhow::Result<()> {
         ..Default::default()
     };
     let mesh = load_obj(model.as_ref())?.prepare()?;
-    let scene = Scene::fitted(mesh, 30.0, 15.0, 640.0 / 480.0);
+    let scene = Scene::fitted(mesh, 150.0, 10.0, 640.0 / 480.0);
     let frame = renderer.render(&scene, &settings, Readback::default())?;
     frame.image.save(&out)?;
     println!("{} strokes painted into {out}", frame.args.instance_count);

@@ -115,6 +115,26 @@ impl Param {
     }
 }
 
+/// The rows as a Markdown table (docs/PARAMETERS.md is this, checked by a test).
+pub fn markdown_table() -> String {
+    let mut t = String::from(
+        "| scene key | option | default | range | what it is |\n|---|---|---|---|---|\n",
+    );
+    for p in PARAMS {
+        let flag = p.flag.map(|f| format!("`--{f}`")).unwrap_or_default();
+        t += &format!(
+            "| `{}` | {flag} | {} | {}..={}{} | {} |\n",
+            p.key,
+            fmt_value(p.default),
+            fmt_value(p.min),
+            fmt_value(p.max),
+            if p.integer { ", whole" } else { "" },
+            p.doc
+        );
+    }
+    t
+}
+
 /// A value as the help prints it (no trailing zeros; 3 decimals at most).
 pub fn fmt_value(v: f64) -> String {
     let s = format!("{v:.3}");
@@ -254,6 +274,27 @@ mod tests {
             p.set(&mut s, v).unwrap();
             assert_eq!(p.get(&s), (v as f32) as f64, "{}", p.key);
         }
+    }
+
+    /// docs/PARAMETERS.md is the table's own Markdown; `PAINTERLY_BLESS=1` rewrites it.
+    #[test]
+    fn the_docs_table_is_the_rows() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/PARAMETERS.md");
+        let want = format!(
+            "# Scalar parameters\n\nOne row each in `src/settings/params.rs`, which the defaults, the range \
+             checks, the scene file, the command line and the viewer's sliders read; this file is \
+             that table (`PAINTERLY_BLESS=1 cargo test --release --lib the_docs_table` rewrites \
+             it).\n\n{}",
+            markdown_table()
+        );
+        if std::env::var_os("PAINTERLY_BLESS").is_some() {
+            std::fs::write(path, &want).unwrap();
+        }
+        let have = std::fs::read_to_string(path).unwrap_or_default();
+        assert_eq!(
+            have, want,
+            "docs/PARAMETERS.md is stale: rerun with PAINTERLY_BLESS=1"
+        );
     }
 
     #[test]
