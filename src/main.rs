@@ -12,5 +12,11 @@ fn main() -> std::process::ExitCode {
         // SAFETY: the first statement of the process, before any other thread exists.
         unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
+    // A closed output pipe ends the program as it ends `cat`, instead of a panic in println!.
+    #[cfg(unix)]
+    // SAFETY: restores the default disposition of one signal, before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     painterly::app::cli::main()
 }

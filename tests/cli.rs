@@ -294,3 +294,29 @@ fn a_zero_sized_brush_image_is_refused() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_closed_output_pipe_is_no_panic() {
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args(["--explain", "--builtin", "sphere"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reader goes away before the program prints its first line (it loads the model and
+    // opens the GPU first), as `| head -0` would.
+    drop(child.stdout.take());
+    let mut stderr = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut stderr)
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_ne!(status.code(), Some(101), "exit code of a panic");
+}

@@ -139,6 +139,11 @@ impl Plan {
                 ),
                 buffer("mesh.indices", "u32", (mesh.indices.len() * 4) as u64),
                 frame_uniform.clone(),
+                buffer(
+                    "objects",
+                    "ObjectUniforms (160 B in a 256 B slot) x 1",
+                    crate::frame::types::OBJECT_STRIDE,
+                ),
             ],
             writes: gbuffer_writes,
         }];
