@@ -3,6 +3,7 @@
 mod direction;
 mod load;
 mod normals;
+pub mod seeds;
 pub mod shapes;
 
 pub use direction::{DirectionSource, DirectionStats, stroke_directions};

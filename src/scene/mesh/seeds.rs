@@ -1,0 +1,311 @@
+//! Surface seeds: points on a mesh stored as (triangle, barycentric coordinates), so a moving or
+//! deforming mesh carries them, each with a **rank** in [0, 1) for level of detail.
+//!
+//! - **Area-weighted, stratified**: seed `i` takes the triangle under `(i + u_i) / n` of the
+//!   cumulative area (one sample per equal-area stratum, in triangle order), and a uniform point
+//!   in it. Zero-area triangles have a zero stratum and get no seeds.
+//! - **Progressive rank** (a hierarchical stratification): seeds are visited in a random order,
+//!   and each takes the coarsest level `L` of a hierarchy of 3D grids (cell edge halving per
+//!   level) whose cell around it holds no seed of level `<= L` yet. Ranks order seeds by level,
+//!   then by the random order: every prefix by rank is all of the coarser levels (each a set with
+//!   at most one seed per cell, so no two closer than they must be) plus a random part of the
+//!   next. A prefix is therefore evenly spread at every size; the unit test measures the
+//!   nearest-neighbour distance's coefficient of variation against plain random sampling.
+//! - **Deterministic**: a function of the mesh, the count and the seed only.
+//!
+//! Sample elimination (Yuksel 2015) spreads a prefix more evenly still, at the cost of a kd-tree
+//! and a heap over all samples; this is a few hash-set probes per seed.
+
+use glam::Vec3;
+
+use crate::cpu::hash::{pcg, unit_float};
+
+/// One seed, 16 bytes: mirrored by `Seed` in `shaders/shared.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Seed {
+    /// The triangle (index into the mesh's triangles).
+    pub triangle: u32,
+    /// Barycentric weights of the triangle's second and third vertex (the first has
+    /// `1 - b1 - b2`).
+    pub bary: [f32; 2],
+    /// Level-of-detail rank in [0, 1): a frame keeps the seeds whose rank is below its target.
+    pub rank: f32,
+}
+
+/// Why a mesh has no seeds.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SeedError {
+    /// Every triangle has zero (or non-finite) area.
+    #[error(
+        "the mesh has no area: every triangle is degenerate, so no stroke can sit on its surface"
+    )]
+    NoArea,
+}
+
+/// A mesh's seeds, sorted by rank.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedSet {
+    /// The seeds, rank ascending.
+    pub seeds: Vec<Seed>,
+    /// The mesh's surface area (object space).
+    pub area: f64,
+}
+
+impl SeedSet {
+    /// Seeds per unit of object-space area.
+    pub fn density(&self) -> f64 {
+        self.seeds.len() as f64 / self.area
+    }
+}
+
+/// `n` seeds on the triangles `indices` of `positions`, from `seed`.
+pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<SeedSet, SeedError> {
+    let tri = |t: usize| {
+        let v = |k: usize| positions[indices[3 * t + k] as usize];
+        (v(0), v(1), v(2))
+    };
+    let triangles = indices.len() / 3;
+    // Cumulative area; degenerate or non-finite triangles add nothing.
+    let mut cumulative = Vec::with_capacity(triangles);
+    let mut total = 0.0f64;
+    for t in 0..triangles {
+        let (a, b, c) = tri(t);
+        let area = 0.5 * (b - a).cross(c - a).length() as f64;
+        if area.is_finite() {
+            total += area;
+        }
+        cumulative.push(total);
+    }
+    if !(total > 0.0) || n == 0 {
+        return Err(SeedError::NoArea);
+    }
+    let base = pcg(seed ^ 0x5eed_5eed);
+    let mut out: Vec<Seed> = (0..n)
+        .map(|i| {
+            let h = pcg(i.wrapping_add(base));
+            let (h1, h2, h3) = (pcg(h), pcg(pcg(h)), pcg(pcg(pcg(h))));
+            let target = (i as f64 + unit_float(h1) as f64) / n as f64 * total;
+            // The first triangle whose cumulative area passes the target (never a zero-area one:
+            // its cumulative value equals its predecessor's).
+            let t = cumulative
+                .partition_point(|&c| c <= target)
+                .min(triangles - 1);
+            // Uniform in the triangle: b1 = sqrt(r1) (1 - r2), b2 = sqrt(r1) r2.
+            let (r1, r2) = (unit_float(h2).sqrt(), unit_float(h3));
+            Seed {
+                triangle: t as u32,
+                bary: [r1 * (1.0 - r2), r1 * r2],
+                rank: 0.0,
+            }
+        })
+        .collect();
+    let points: Vec<Vec3> = out
+        .iter()
+        .map(|s| {
+            let (a, b, c) = tri(s.triangle as usize);
+            a * (1.0 - s.bary[0] - s.bary[1]) + b * s.bary[0] + c * s.bary[1]
+        })
+        .collect();
+    let levels = rank_levels(&points, total, base);
+    // Rank order: level, then the random visiting order.
+    let order_key = |i: usize| (levels[i], pcg(i as u32 ^ base));
+    let mut by_rank: Vec<usize> = (0..out.len()).collect();
+    by_rank.sort_by_key(|&i| order_key(i));
+    let mut sorted = Vec::with_capacity(out.len());
+    for (r, &i) in by_rank.iter().enumerate() {
+        let mut s = out[i];
+        s.rank = (r as f64 / n as f64) as f32;
+        sorted.push(s);
+    }
+    out = sorted;
+    Ok(SeedSet {
+        seeds: out,
+        area: total,
+    })
+}
+
+/// Each point's level in the grid hierarchy (see the module comment).
+fn rank_levels(points: &[Vec3], area: f64, base: u32) -> Vec<u32> {
+    let n = points.len();
+    // Level 0: cells of edge sqrt(area), about one per unit of the surface's extent; the finest
+    // level has about one seed per cell.
+    let finest = ((n as f64).log(4.0).ceil() as u32 + 1).min(20);
+    let edge0 = area.sqrt() as f32;
+    let mut levels = vec![u32::MAX; n];
+    let mut visit: Vec<usize> = (0..n).collect();
+    visit.sort_by_key(|&i| pcg(i as u32 ^ base));
+    let key = |p: Vec3, level: u32| -> u64 {
+        let q = (p / (edge0 / (1u32 << level) as f32)).floor();
+        // 21 bits per axis, wrapping: two cells that collide only cost evenness, not correctness.
+        let c = |v: f32| (v as i64 as u64) & 0x1f_ffff;
+        c(q.x) | (c(q.y) << 21) | (c(q.z) << 42)
+    };
+    let mut occupied = std::collections::HashSet::with_capacity_and_hasher(
+        n,
+        std::hash::BuildHasherDefault::<CellHasher>::default(),
+    );
+    for level in 0..=finest {
+        // The cells of this level that already hold a seed of a coarser level.
+        occupied.clear();
+        for (i, &l) in levels.iter().enumerate() {
+            if l < level {
+                occupied.insert(key(points[i], level));
+            }
+        }
+        for &i in &visit {
+            if levels[i] == u32::MAX && occupied.insert(key(points[i], level)) {
+                levels[i] = level;
+            }
+        }
+    }
+    for l in &mut levels {
+        *l = (*l).min(finest + 1);
+    }
+    levels
+}
+
+/// A multiplicative hash for packed cell keys (the keys are already well mixed per axis).
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (v ^ (v >> 29)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        self.0 ^= self.0 >> 32;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::mesh::shapes::uv_sphere;
+
+    fn nearest_cv(points: &[Vec3]) -> f64 {
+        // Brute force: the sets here are small.
+        let d: Vec<f64> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, q)| (*p - *q).length() as f64)
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / d.len() as f64;
+        var.sqrt() / mean
+    }
+
+    fn point(m: &crate::scene::mesh::Mesh, s: &Seed) -> Vec3 {
+        let v = |k: usize| m.positions[m.indices[3 * s.triangle as usize + k] as usize];
+        v(0) * (1.0 - s.bary[0] - s.bary[1]) + v(1) * s.bary[0] + v(2) * s.bary[1]
+    }
+
+    #[test]
+    fn every_prefix_is_evenly_spread() {
+        let m = uv_sphere(64, 32);
+        let set = seeds(&m.positions, &m.indices, 4000, 7).unwrap();
+        assert_eq!(set.seeds.len(), 4000);
+        assert!(set.seeds.windows(2).all(|w| w[0].rank < w[1].rank));
+        // Plain random sampling of the same surface for comparison: area-weighted, uniform in
+        // each triangle, independent points (no strata, no ranks).
+        let areas: Vec<f32> = m
+            .indices
+            .chunks_exact(3)
+            .map(|t| {
+                let v = |k: usize| m.positions[t[k] as usize];
+                0.5 * (v(1) - v(0)).cross(v(2) - v(0)).length()
+            })
+            .collect();
+        let total: f32 = areas.iter().sum();
+        let random_point = |i: u32| {
+            let h = pcg(i ^ 0xabcd);
+            let mut target = unit_float(h) * total;
+            let t = areas
+                .iter()
+                .position(|&a| {
+                    target -= a;
+                    target < 0.0
+                })
+                .unwrap_or(areas.len() - 1);
+            let (r1, r2) = (unit_float(pcg(h)).sqrt(), unit_float(pcg(pcg(h))));
+            point(
+                &m,
+                &Seed {
+                    triangle: t as u32,
+                    bary: [r1 * (1.0 - r2), r1 * r2],
+                    rank: 0.0,
+                },
+            )
+        };
+        for k in [250, 1000, 4000] {
+            let ours: Vec<Vec3> = set.seeds[..k].iter().map(|s| point(&m, s)).collect();
+            let theirs: Vec<Vec3> = (0..k as u32).map(random_point).collect();
+            let (a, b) = (nearest_cv(&ours), nearest_cv(&theirs));
+            eprintln!("prefix {k}: nearest-neighbour CV {a:.3} (random {b:.3})");
+            assert!(a < 0.8 * b, "prefix {k}: CV {a:.3} vs random {b:.3}");
+        }
+    }
+
+    #[test]
+    fn seeds_are_area_weighted_and_deterministic() {
+        // Two triangles, one three times the other's area: a quarter of the seeds on the first.
+        let positions = [
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(10.0, 0.0, 0.0),
+            Vec3::new(13.0, 0.0, 0.0),
+            Vec3::new(10.0, 1.0, 0.0),
+        ];
+        let indices = [0, 1, 2, 3, 4, 5];
+        let set = seeds(&positions, &indices, 1000, 1).unwrap();
+        let first = set.seeds.iter().filter(|s| s.triangle == 0).count();
+        assert!((first as i32 - 250).abs() <= 1, "{first}");
+        assert!(set.seeds.iter().all(|s| {
+            let [b1, b2] = s.bary;
+            b1 >= 0.0 && b2 >= 0.0 && b1 + b2 <= 1.0 && s.rank >= 0.0 && s.rank < 1.0
+        }));
+        assert_eq!(set, seeds(&positions, &indices, 1000, 1).unwrap());
+        assert_ne!(set, seeds(&positions, &indices, 1000, 2).unwrap());
+    }
+
+    #[test]
+    fn degenerate_triangles_get_no_seeds_and_no_area_is_an_error() {
+        let positions = [
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(5.0, 5.0, 5.0),
+            Vec3::new(f32::NAN, 0.0, 0.0),
+        ];
+        // A needle (collinear), a zero-area point triangle, a NaN one and a good one.
+        let indices = [0, 1, 1, 3, 3, 3, 4, 0, 1, 0, 1, 2];
+        let set = seeds(&positions, &indices, 500, 3).unwrap();
+        assert!(
+            set.seeds.iter().all(|s| s.triangle == 3),
+            "seeds on degenerate triangles"
+        );
+        assert!(
+            set.seeds
+                .iter()
+                .all(|s| s.bary.iter().all(|b| b.is_finite()))
+        );
+        assert_eq!(
+            seeds(&positions, &indices[..9], 500, 3),
+            Err(SeedError::NoArea)
+        );
+    }
+}
