@@ -77,7 +77,7 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
         }
         cumulative.push(total);
     }
-    if !(total > 0.0) || n == 0 {
+    if total.is_nan() || total <= 0.0 || n == 0 {
         return Err(SeedError::NoArea);
     }
     let base = pcg(seed ^ 0x5eed_5eed);
