@@ -36,7 +36,7 @@ fn atomic_emit(
     @builtin(num_workgroups) groups: vec3<u32>,
 ) {
     let id = (wid.x + wid.y * groups.x) * WG + lane;
-    if (keep_flag(id) == 1u) {
+    if (candidate(id).keep == 1u) {
         let index = atomicAdd(&append_count, 1u);
         if (index < params.capacity) {
             let h = stroke_hash(id);

@@ -5,19 +5,29 @@
 // Variants (src/settings/effects.rs): DIRECTION_TEXTURE reads the direction attachment (nearest, or
 // SAMPLE_BILINEAR, or SAMPLE_TENSOR); DIRECTION_IMAGE takes the isophotes of the colour instead;
 // with neither, strokes take the fallback angle. DEPTH_SCALE reads depth; COLOR_JITTER varies
-// colour; COLOR_FOOTPRINT averages the colour over the stroke's rectangle.
+// colour; COLOR_FOOTPRINT averages the colour over the stroke's rectangle. SURFACE takes the
+// candidates from the object's surface seeds instead of a screen grid (one dispatch per object;
+// DEPTH_TEXTURE is then always on, for their visibility), LOD_FADE fades them in over a band of
+// rank.
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var color_tex: texture_2d<f32>;
 #if DIRECTION_TEXTURE
 @group(0) @binding(2) var direction_tex: texture_2d<f32>;
 #endif
-#if DEPTH_SCALE
+#if DEPTH_TEXTURE
 @group(0) @binding(3) var depth_tex: texture_depth_2d;
 #endif
 @group(0) @binding(4) var<storage, read_write> block_counts: array<u32>;
 @group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
 @group(0) @binding(6) var<storage, read_write> strokes: array<Stroke>;
+#if SURFACE
+@group(0) @binding(7) var<storage, read> seeds: array<Seed>;
+// The mesh's Vertex records (10 floats: position, normal, direction) and triangle indices.
+@group(0) @binding(8) var<storage, read> vertices: array<f32>;
+@group(0) @binding(9) var<storage, read> indices: array<u32>;
+@group(0) @binding(10) var<uniform> surface: SurfaceParams;
+#endif
 
 const MAX_DIRECTION_SQ: f32 = 4.0;
 
@@ -177,7 +187,7 @@ fn image_direction(s: Sample) -> vec2<f32> {
 }
 #endif
 
-#if DEPTH_SCALE
+#if DEPTH_TEXTURE
 fn linear_depth(d: f32) -> f32 {
     return params.near * params.far / (params.far - d * (params.far - params.near));
 }
@@ -276,12 +286,106 @@ fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     return out;
 }
 
-// 1 where the cell `id` yields a stroke, else 0 (also for the padding past the last cell).
-fn keep_flag(id: u32) -> u32 {
-    if (id >= params.candidates) {
-        return 0u;
+// One candidate: whether it yields a stroke, its id (every random attribute derives from it),
+// where it samples the G-buffer, and its opacity (the level-of-detail fade).
+struct Candidate {
+    keep: u32,
+    id: u32,
+    s: Sample,
+    alpha: f32,
+}
+
+#if SURFACE
+fn vertex_position(i: u32) -> vec3<f32> {
+    let b = i * 10u;
+    return vec3<f32>(vertices[b], vertices[b + 1u], vertices[b + 2u]);
+}
+
+// Seed `local` of this dispatch's object: its point on the current mesh, projected; kept if on
+// screen, within the view's density (rank below the target: the triangle's area on screen over
+// its seeds), on a covered pixel and not behind the G-buffer's surface there by more than the
+// tolerance plus the surface's depth change over a pixel.
+fn seed_candidate(local: u32) -> Candidate {
+    var c: Candidate;
+    c.keep = 0u;
+    c.alpha = 0.0;
+    c.id = surface.id_base + local;
+    if (local >= surface.seed_count) {
+        return c;
     }
-    return select(0u, 1u, covered(sample_point(id, stroke_hash(id)).px));
+    let seed = seeds[local];
+    let t = seed.triangle * 3u;
+    let a = vertex_position(indices[t]);
+    let b = vertex_position(indices[t + 1u]);
+    let d = vertex_position(indices[t + 2u]);
+    let p = a + (b - a) * seed.bary.x + (d - a) * seed.bary.y;
+    let clip = surface.mvp * vec4<f32>(p, 1.0);
+    if (!(clip.w > 0.0)) {
+        return c;
+    }
+    let ndc = clip.xyz / clip.w;
+    let size = vec2<f32>(f32(params.width), f32(params.height));
+    let pos = vec2<f32>((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y);
+    if (!(pos.x >= 0.0 && pos.y >= 0.0 && pos.x < size.x && pos.y < size.y && ndc.z >= 0.0 && ndc.z <= 1.0)) {
+        return c;
+    }
+    c.s.px = vec2<u32>(pos);
+    c.s.pos = pos;
+    // The projection's derivative at the seed carries the triangle's edges to pixels (quotient
+    // rule of the perspective divide): twice the screen area, against twice the mesh area.
+    let e1 = surface.mvp * vec4<f32>(b - a, 0.0);
+    let e2 = surface.mvp * vec4<f32>(d - a, 0.0);
+    let k = 0.5 * size / (clip.w * clip.w);
+    let s1 = (e1.xy * clip.w - clip.xy * e1.w) * k;
+    let s2 = (e2.xy * clip.w - clip.xy * e2.w) * k;
+    let det = s1.x * s2.y - s1.y * s2.x;
+    let area = length(cross(b - a, d - a));
+    let keep_below = abs(det) / (area * surface.density) * surface.inv_cell_sq;
+    if (!(seed.rank < keep_below) || !covered(c.s.px)) {
+        return c;
+    }
+    // The view depth's gradient over the screen, from g . s1 = dz1 and g . s2 = dz2.
+    let g = vec2<f32>(e1.w * s2.y - e2.w * s1.y, e2.w * s1.x - e1.w * s2.x) / det;
+    let z_surface = linear_depth(textureLoad(depth_tex, c.s.px, 0));
+    let slack = z_surface * surface.depth_tolerance + length(g);
+    if (!(clip.w <= z_surface + slack)) {
+        return c;
+    }
+    c.keep = 1u;
+#if LOD_FADE
+    c.alpha = clamp((keep_below - seed.rank) / (surface.fade_band * keep_below), 0.0, 1.0);
+#else
+    c.alpha = 1.0;
+#endif
+    return c;
+}
+#endif
+
+fn candidate(local: u32) -> Candidate {
+#if SURFACE
+    return seed_candidate(local);
+#else
+    // Grid cell `local`: a stroke iff the pixel under its sample is covered (none for the
+    // padding past the last cell).
+    var c: Candidate;
+    c.keep = 0u;
+    c.id = local;
+    c.alpha = 1.0;
+    if (local < params.candidates) {
+        c.s = sample_point(local, stroke_hash(local));
+        c.keep = select(0u, 1u, covered(c.s.px));
+    }
+    return c;
+#endif
+}
+
+// This dispatch's first block in the frame's block buffers, and its number of blocks.
+fn block_range() -> vec2<u32> {
+#if SURFACE
+    return vec2<u32>(surface.block_base, surface.num_blocks);
+#else
+    return vec2<u32>(0u, params.num_blocks);
+#endif
 }
 
 @compute @workgroup_size(WG)
@@ -291,9 +395,10 @@ fn count(
     @builtin(num_workgroups) groups: vec3<u32>,
 ) {
     let block = wid.x + wid.y * groups.x;
-    let total = keep_prefix(lane, keep_flag(block * WG + lane)).y;
-    if (lane == 0u && block < params.num_blocks) {
-        block_counts[block] = total;
+    let range = block_range();
+    let total = keep_prefix(lane, candidate(block * WG + lane).keep).y;
+    if (lane == 0u && block < range.y) {
+        block_counts[range.x + block] = total;
     }
 }
 
@@ -304,14 +409,17 @@ fn emit(
     @builtin(num_workgroups) groups: vec3<u32>,
 ) {
     let block = wid.x + wid.y * groups.x;
-    let id = block * WG + lane;
-    let keep = keep_flag(id);
-    let local = keep_prefix(lane, keep).x;
-    if (keep == 1u && block < params.num_blocks) {
-        let index = block_offsets[block] + local;
+    let range = block_range();
+    let c = candidate(block * WG + lane);
+    let local = keep_prefix(lane, c.keep).x;
+    if (c.keep == 1u && block < range.y) {
+        let index = block_offsets[range.x + block] + local;
         if (index < params.capacity) {
-            let h = stroke_hash(id);
-            strokes[index] = make_stroke(id, h, sample_point(id, h));
+            var stroke = make_stroke(c.id, stroke_hash(c.id), c.s);
+#if LOD_FADE
+            stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
+#endif
+            strokes[index] = stroke;
         }
     }
 }

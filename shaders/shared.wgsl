@@ -61,6 +61,27 @@ struct Stroke {
     id: u32,
 }
 
+// One surface seed (src/scene/mesh/seeds.rs): barycentric weights of the triangle's second and
+// third vertex, the triangle, the level-of-detail rank.
+struct Seed {
+    bary: vec2<f32>,
+    triangle: u32,
+    rank: f32,
+}
+
+// One object's surface-anchor uniform (src/frame/types.rs SurfaceParams).
+struct SurfaceParams {
+    mvp: mat4x4<f32>,
+    seed_count: u32,
+    block_base: u32,
+    id_base: u32,
+    num_blocks: u32,
+    density: f32,
+    inv_cell_sq: f32,
+    fade_band: f32,
+    depth_tolerance: f32,
+}
+
 struct DrawArgs {
     vertex_count: u32,
     instance_count: u32,

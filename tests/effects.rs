@@ -271,6 +271,7 @@ fn the_scene_defaults_are_every_effect_on() {
             e.color_variance,
             e.highlight,
             e.underpainting,
+            e.lod_fade,
         ]
     };
     for (name, s) in [
@@ -278,7 +279,7 @@ fn the_scene_defaults_are_every_effect_on() {
         ("an empty file", &empty),
         ("RenderSettings::default()", &RenderSettings::default()),
     ] {
-        assert_eq!(flags(&s.effects), [true; 5], "{name}: {:?}", s.effects);
+        assert_eq!(flags(&s.effects), [true; 6], "{name}: {:?}", s.effects);
         assert_eq!(s.effects.direction, DirectionSource::Auto, "{name}");
         assert_eq!(s.accuracy, Accuracy::default(), "{name}");
     }
@@ -286,7 +287,7 @@ fn the_scene_defaults_are_every_effect_on() {
     for (i, effect) in Effect::ALL.into_iter().enumerate() {
         let mut e = file.effects;
         e.set(effect, false);
-        let mut want = [true; 5];
+        let mut want = [true; 6];
         want[i] = false;
         assert_eq!(flags(&e), want, "{effect:?} off");
     }

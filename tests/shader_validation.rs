@@ -56,7 +56,7 @@ fn bindings(m: &naga::Module) -> Vec<u32> {
 
 #[test]
 fn generate_variants_bind_only_what_they_read() {
-    for v in GenerateVariant::all() {
+    for v in GenerateVariant::every() {
         let source = painterly::render::shaders::generate(&v);
         let m = parse("generate", &source);
         // The one table of Generate's bindings (GenerateBinding::of) against the shader's own
@@ -86,11 +86,14 @@ fn generate_variants_bind_only_what_they_read() {
                 _ => "other",
             };
             let want = match b {
-                GenerateBinding::Params => "uniform",
+                GenerateBinding::Params | GenerateBinding::Surface => "uniform",
                 GenerateBinding::Color | GenerateBinding::Direction | GenerateBinding::Depth => {
                     "texture"
                 }
-                GenerateBinding::BlockOffsets => "read-only storage",
+                GenerateBinding::BlockOffsets
+                | GenerateBinding::Seeds
+                | GenerateBinding::Vertices
+                | GenerateBinding::Indices => "read-only storage",
                 GenerateBinding::BlockCounts | GenerateBinding::Strokes => "storage",
             };
             assert_eq!(kind, want, "{b:?} in {:?}", v.defines());
@@ -99,7 +102,12 @@ fn generate_variants_bind_only_what_they_read() {
             source.contains("direction_tex"),
             v.reads_direction_texture()
         );
-        assert_eq!(source.contains("linear_depth"), v.depth_scale);
+        assert_eq!(source.contains("linear_depth"), v.reads_depth());
+        assert_eq!(source.contains("seed_candidate"), v.surface.is_some());
+        assert_eq!(
+            source.contains("fade_band *"),
+            v.surface.is_some_and(|s| s.fade)
+        );
         assert_eq!(source.contains("params.color_var"), v.color_jitter);
         assert_eq!(source.contains("footprint_color"), v.color_footprint);
     }

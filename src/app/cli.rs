@@ -14,7 +14,7 @@ use crate::gpu::Gpu;
 use crate::scene::brush::BrushKind;
 use crate::scene::mesh::shapes::Builtin;
 use crate::settings::effects::{
-    ColorSampling, DirectionSampling, DirectionSource, Effect, Precision,
+    Anchor, ColorSampling, DirectionSampling, DirectionSource, Effect, Precision,
 };
 use crate::settings::params::{PARAMS, Param};
 use crate::settings::scene_file::{ModelSource, SceneSpec};
@@ -208,6 +208,9 @@ struct SceneArgs {
     /// compute: strokes generated on the GPU; vertex: the seed project's vertex-shader grid, for comparison [compute].
     #[arg(long, value_enum)]
     pipeline: Option<Pipeline>,
+    /// Where stroke candidates come from: screen (a jittered grid, dealt anew each frame) or surface (seeds on the mesh, carried with it) [screen].
+    #[arg(long, value_enum)]
+    anchor: Option<Anchor>,
     /// Switch an effect on (repeatable): tangent_align, depth_scale, color_variance, highlight, underpainting.
     #[arg(long = "on", value_enum, value_name = "EFFECT")]
     effects_on: Vec<Effect>,
@@ -346,6 +349,7 @@ impl SceneArgs {
             s.max_strokes = self.max_strokes;
         }
         put(&mut s.pipeline, &self.pipeline);
+        put(&mut s.anchor, &self.anchor);
         if let Some(e) = self
             .effects_on
             .iter()
@@ -403,7 +407,7 @@ fn render(args: &RenderArgs) -> Result<()> {
     let renderer = Renderer::from_gpu(Gpu::new()?);
     println!("adapter: {}", renderer.gpu.describe());
     if args.explain {
-        let layout = renderer.layout(settings)?;
+        let layout = renderer.plan_layout(settings)?;
         print!("{}", Plan::new(settings, &layout, &scene.mesh));
         return Ok(());
     }

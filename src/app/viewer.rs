@@ -28,7 +28,7 @@ use crate::render::passes::blit::BlitPass;
 use crate::render::{Frame, MeshHandle, Object};
 use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
-use crate::settings::effects::{DirectionSource, Effect};
+use crate::settings::effects::{Anchor, DirectionSource, Effect};
 use crate::settings::params::Param;
 use crate::settings::scene_file::SceneSpec;
 use crate::{Readback, RenderSettings, Renderer, Scene};
@@ -585,19 +585,20 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             (Effect::ColorVariance, "colour variance"),
             (Effect::Highlight, "highlight"),
             (Effect::Underpainting, "underpainting"),
+            (Effect::LodFade, "LOD fade (surface)"),
         ] {
             let e = &mut st.effects;
-            let mut on = match effect {
-                Effect::TangentAlign => e.tangent_align,
-                Effect::DepthScale => e.depth_scale,
-                Effect::ColorVariance => e.color_variance,
-                Effect::Highlight => e.highlight,
-                Effect::Underpainting => e.underpainting,
-            };
+            let mut on = e.get(effect);
             if ui.checkbox(&mut on, name).changed() {
                 e.set(effect, on);
             }
         }
+        egui::ComboBox::from_label("anchor")
+            .selected_text(format!("{:?}", st.anchor).to_lowercase())
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut st.anchor, Anchor::Screen, "screen");
+                ui.selectable_value(&mut st.anchor, Anchor::Surface, "surface");
+            });
         egui::ComboBox::from_label("direction")
             .selected_text(format!("{:?}", st.effects.direction).to_lowercase())
             .show_ui(ui, |ui| {

@@ -1,7 +1,7 @@
 //! The one place that computes grid sizes, buffer sizes, capacities and dispatch counts, so the
 //! uniform, the buffers and the dispatches cannot disagree.
 
-use crate::frame::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
+use crate::frame::types::{Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE};
 
 /// Errors in the size of a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -110,14 +110,8 @@ impl FrameLayout {
         let max_x = limits.max_compute_workgroups_per_dimension.max(1);
         let generate_groups = [num_blocks.min(max_x), num_blocks.div_ceil(max_x)];
 
-        let stroke_bytes = size_of::<Stroke>() as u64;
-        let device_capacity = (limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size)
-            / stroke_bytes)
-            .min(u32::MAX as u64) as u32;
         let capacity = candidates
-            .min(device_capacity)
+            .min(Self::device_capacity(limits))
             .min(max_strokes.unwrap_or(u32::MAX))
             .max(1);
         Ok(Self {
@@ -131,6 +125,80 @@ impl FrameLayout {
             generate_groups,
             capacity,
         })
+    }
+
+    /// The layout of a surface-anchored frame: one candidate per seed of each object
+    /// (`seed_counts`, in object order), their blocks back to back.
+    pub fn surface(
+        width: u32,
+        height: u32,
+        cell: u32,
+        seed_counts: &[u32],
+        max_strokes: Option<u32>,
+        limits: &DeviceLimits,
+    ) -> Result<Self, LayoutError> {
+        let mut l = Self::new(width, height, cell, max_strokes, limits)?;
+        let seeds: u64 = seed_counts.iter().map(|&n| n as u64).sum();
+        l.candidates = u32::try_from(seeds).map_err(|_| LayoutError::TooManyCells(seeds))?;
+        l.num_blocks = seed_counts.iter().map(|n| n.div_ceil(WORKGROUP_SIZE)).sum();
+        l.generate_groups = [0, 0];
+        l.capacity = l
+            .candidates
+            .min(Self::device_capacity(limits))
+            .min(max_strokes.unwrap_or(u32::MAX))
+            .max(1);
+        Ok(l)
+    }
+
+    /// Strokes one binding of the device holds.
+    fn device_capacity(limits: &DeviceLimits) -> u32 {
+        (limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size)
+            / size_of::<Stroke>() as u64)
+            .min(u32::MAX as u64) as u32
+    }
+
+    /// Each object's uniform for the surface anchor's Generate: where its blocks and ids
+    /// start (from every object's full seed count, so they do not move between frames), how
+    /// many of its seeds (a prefix by rank) can pass this view's density and are dispatched,
+    /// its seed density and the view's target density; `mvp` is object to clip.
+    #[allow(clippy::too_many_arguments)] // reason: the one place these values meet
+    pub fn surface_params(
+        &self,
+        seed_counts: &[u32],
+        object: usize,
+        mvp: glam::Mat4,
+        rank_bound: f64,
+        density: f64,
+        fade_band: f32,
+        depth_tolerance: f32,
+    ) -> SurfaceParams {
+        let before = &seed_counts[..object];
+        let all = seed_counts[object];
+        // Seeds are sorted by rank and rank i is i / n: those past the bound are never kept.
+        let dispatched = if rank_bound.is_finite() {
+            ((rank_bound.max(0.0) * all as f64).ceil() as u64 + 1).min(all as u64) as u32
+        } else {
+            all
+        };
+        SurfaceParams {
+            mvp: mvp.to_cols_array_2d(),
+            seed_count: dispatched,
+            block_base: before.iter().map(|n| n.div_ceil(WORKGROUP_SIZE)).sum(),
+            id_base: before.iter().sum(),
+            num_blocks: dispatched.div_ceil(WORKGROUP_SIZE),
+            density: density as f32,
+            inv_cell_sq: 1.0 / (self.cell as f32 * self.cell as f32),
+            fade_band,
+            depth_tolerance,
+        }
+    }
+
+    /// The workgroups of one object's Generate dispatches (folded into 2D like the grid's).
+    pub fn object_groups(p: &SurfaceParams, limits: &DeviceLimits) -> [u32; 2] {
+        let max_x = limits.max_compute_workgroups_per_dimension.max(1);
+        [p.num_blocks.min(max_x), p.num_blocks.div_ceil(max_x)]
     }
 
     /// Bytes of the stroke instance buffer (never zero).
@@ -179,6 +247,39 @@ impl FrameLayout {
             ..Default::default()
         }
     }
+}
+
+/// The largest rank a seed of an object can be kept with in this view (infinite where the
+/// object reaches the near plane): Generate keeps a seed below `area on screen / (area on the
+/// mesh x density x cell^2)`, and a triangle's area on screen is at most its mesh area times
+/// `s^2 fx fy / z^2` (`s` the transform's largest scale, `fx`, `fy` the focal lengths in pixels,
+/// `z` the nearest view depth of the object's bounding sphere).
+#[allow(clippy::too_many_arguments)] // reason: the one place these values meet
+pub fn surface_rank_bound(
+    view: glam::Mat4,
+    projection: glam::Mat4,
+    model: glam::Mat4,
+    bounds: &crate::scene::mesh::Bounds,
+    near: f32,
+    (width, height): (u32, u32),
+    cell: u32,
+    density: f64,
+) -> f64 {
+    let m = glam::Mat3::from_mat4(model);
+    let scale = m
+        .x_axis
+        .length()
+        .max(m.y_axis.length())
+        .max(m.z_axis.length()) as f64;
+    let centre = model.transform_point3(bounds.center());
+    let radius = 0.5 * bounds.diagonal() as f64 * scale;
+    let z = -(view.transform_point3(centre).z as f64) - radius;
+    if !(z > near as f64) {
+        return f64::INFINITY;
+    }
+    let fx = projection.x_axis.x.abs() as f64 * 0.5 * width as f64;
+    let fy = projection.y_axis.y.abs() as f64 * 0.5 * height as f64;
+    scale * scale * fx * fy / (z * z * density * (cell as f64).powi(2))
 }
 
 /// The camera's clip range and the depth at which the depth scale is 1.

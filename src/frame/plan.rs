@@ -86,7 +86,7 @@ impl Plan {
         let (w, h) = (s.width, s.height);
         let gv = GBufferVariant::of(&s.effects, &s.accuracy);
         let vertex = s.pipeline == Pipeline::Vertex;
-        let generate = (!vertex).then(|| GenerateVariant::of(&s.effects, &s.accuracy));
+        let generate = (!vertex).then(|| GenerateVariant::of_settings(s));
 
         let color = texture("gbuffer.color", gv.precision.color_format(), w, h);
         let direction = gv
@@ -149,19 +149,51 @@ impl Plan {
         }];
         let groups = layout.generate_groups;
         if let Some(v) = &generate {
+            let mut count_reads = vec![params.clone(), color.clone()];
             let mut emit_reads = vec![params.clone(), color.clone()];
             if v.reads_direction_texture() {
                 emit_reads.extend(direction.clone());
             }
-            if v.depth_scale {
+            if v.reads_depth() {
                 emit_reads.push(depth.clone());
             }
+            let count_kind = if v.surface.is_some() {
+                // Each object's seeds, a prefix by rank as the view's density allows.
+                let seeds = layout.candidates as u64;
+                let surface = [
+                    buffer(
+                        "mesh.seeds",
+                        format!("Seed (16 B) x {seeds}, made once per mesh"),
+                        seeds * size_of::<crate::scene::mesh::seeds::Seed>() as u64,
+                    ),
+                    buffer(
+                        "mesh.vertices",
+                        "Vertex (40 B; read as storage)",
+                        (mesh.vertices.len() * size_of::<Vertex>()) as u64,
+                    ),
+                    buffer("mesh.indices", "u32", (mesh.indices.len() * 4) as u64),
+                    buffer(
+                        "surface_params",
+                        "SurfaceParams, one per object",
+                        size_of::<crate::frame::types::SurfaceParams>() as u64,
+                    ),
+                    depth.clone(),
+                ];
+                count_reads.extend(surface.iter().cloned());
+                emit_reads.extend(surface.into_iter().take(4));
+                format!(
+                    "compute, one dispatch per object over at most {} seeds",
+                    layout.candidates
+                )
+            } else {
+                format!("compute, {} x {} workgroups of 256", groups[0], groups[1])
+            };
             emit_reads.push(offsets.clone());
             passes.extend([
                 PassPlan {
                     name: "generate.count",
-                    kind: format!("compute, {} x {} workgroups of 256", groups[0], groups[1]),
-                    reads: vec![params.clone(), color.clone()],
+                    kind: count_kind.clone(),
+                    reads: count_reads,
                     writes: vec![blocks.clone()],
                 },
                 PassPlan {
@@ -172,7 +204,7 @@ impl Plan {
                 },
                 PassPlan {
                     name: "generate.emit",
-                    kind: format!("compute, {} x {} workgroups of 256", groups[0], groups[1]),
+                    kind: count_kind,
                     reads: emit_reads,
                     writes: vec![strokes.clone()],
                 },
@@ -245,6 +277,14 @@ impl Plan {
         }
         if !e.underpainting {
             removed.push("underpainting off: no underpainting draw in paint".into());
+        }
+        match generate.and_then(|g| g.surface) {
+            None => removed
+                .push("anchor screen: no seeds, no mesh reads or surface code in generate".into()),
+            Some(sv) if !sv.fade => {
+                removed.push("lod_fade off: no fade code in generate (strokes pop)".into())
+            }
+            Some(_) => {}
         }
         Plan {
             pipeline: s.pipeline,

@@ -135,6 +135,31 @@ pub struct Stroke {
     pub id: u32,
 }
 
+/// One object's uniform of the surface anchor's Generate. Mirrors `SurfaceParams` in
+/// `shaders/shared.wgsl`. Built only by [`crate::frame::layout::FrameLayout::surface_params`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SurfaceParams {
+    /// Object to clip (projection x view x model).
+    pub mvp: [[f32; 4]; 4],
+    /// The object's seeds.
+    pub seed_count: u32,
+    /// Its first block in the frame's block counts and offsets.
+    pub block_base: u32,
+    /// Its first stroke id (the seeds of earlier objects come first).
+    pub id_base: u32,
+    /// Its blocks of `WORKGROUP_SIZE` seeds.
+    pub num_blocks: u32,
+    /// Seeds per unit of object-space area.
+    pub density: f32,
+    /// 1 / cell²: the target strokes per pixel.
+    pub inv_cell_sq: f32,
+    /// Share of the rank threshold over which a stroke fades in.
+    pub fade_band: f32,
+    /// Relative depth under which a seed is on the visible surface.
+    pub depth_tolerance: f32,
+}
+
 /// `DrawIndirectArgs` followed by the statistics Compact writes. Mirrors `DrawArgs` in
 /// `shaders/shared.wgsl`.
 #[repr(C)]
@@ -157,6 +182,7 @@ pub struct DrawArgs {
 #[cfg(test)]
 mod size_checks {
     use super::*;
+    use crate::scene::mesh::seeds::Seed;
     use std::mem::offset_of;
     // The WGSL side declares the same layouts; see shaders/shared.wgsl.
     const _: () = assert!(size_of::<Vertex>() == 40);
@@ -166,6 +192,8 @@ mod size_checks {
     const _: () = assert!(size_of::<StrokeParams>() == 112);
     const _: () = assert!(size_of::<Stroke>() == 32);
     const _: () = assert!(size_of::<DrawArgs>() == 32);
+    const _: () = assert!(size_of::<SurfaceParams>() == 96);
+    const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
 
     /// Each Rust struct's size, and the offset and size of each of its members, by the WGSL
     /// member name (padding members are named `_...` on both sides and checked through the
@@ -236,6 +264,22 @@ mod size_checks {
                 depth: f32,
                 color: u32,
                 id: u32,
+            }),
+            members!(SurfaceParams {
+                mvp: M4,
+                seed_count: u32,
+                block_base: u32,
+                id_base: u32,
+                num_blocks: u32,
+                density: f32,
+                inv_cell_sq: f32,
+                fade_band: f32,
+                depth_tolerance: f32,
+            }),
+            members!(Seed {
+                bary: [f32; 2],
+                triangle: u32,
+                rank: f32,
             }),
             members!(DrawArgs {
                 vertex_count: u32,

@@ -1,8 +1,11 @@
 //! Meshes on the GPU: uploaded once by [`crate::Renderer::upload_mesh`] into a handle the
 //! caller keeps; a frame refers to handles and never uploads vertex data again.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
+use glam::Vec3;
+
+use crate::scene::mesh::seeds::{SeedError, SeedSet, seeds};
 use crate::scene::mesh::{Bounds, PreparedMesh};
 
 /// A mesh's vertex and index buffers on the GPU. Cloning is cheap (a reference count); the
@@ -16,6 +19,22 @@ struct GpuMesh {
     indices: wgpu::Buffer,
     index_count: u32,
     bounds: Bounds,
+    /// Object-space positions and triangles, kept for the surface seeds.
+    positions: Vec<Vec3>,
+    triangles: Vec<u32>,
+    /// The seeds of the last (count, seed) asked for, made on first use.
+    seeds: Mutex<Option<Arc<GpuSeeds>>>,
+}
+
+/// A mesh's surface seeds on the GPU (and on the CPU, for the CPU twin).
+#[derive(Debug)]
+pub struct GpuSeeds {
+    /// The seeds, rank ascending.
+    pub set: SeedSet,
+    /// `Seed` records.
+    pub buffer: wgpu::Buffer,
+    /// The seed count and the seed they were made with.
+    pub key: (u32, u32),
 }
 
 /// Why a mesh cannot go to the GPU.
@@ -53,7 +72,8 @@ impl MeshHandle {
             bytes: std::mem::size_of_val(mesh.indices.as_slice()) as u64,
             max: max_buffer_size,
         })?;
-        let buffer = |what: &'static str, label: &str, bytes: &[u8], usage| {
+        // STORAGE too: the surface anchor's Generate reads the mesh.
+        let buffer = |what: &'static str, label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
             if bytes.len() as u64 > max_buffer_size {
                 return Err(UploadError::TooLarge {
                     what,
@@ -66,7 +86,7 @@ impl MeshHandle {
                 &wgpu::util::BufferInitDescriptor {
                     label: Some(label),
                     contents: bytes,
-                    usage,
+                    usage: usage | wgpu::BufferUsages::STORAGE,
                 },
             ))
         };
@@ -85,7 +105,44 @@ impl MeshHandle {
             )?,
             index_count,
             bounds: mesh.bounds,
+            positions: mesh
+                .vertices
+                .iter()
+                .map(|v| Vec3::from(v.position))
+                .collect(),
+            triangles: mesh.indices.clone(),
+            seeds: Mutex::new(None),
         })))
+    }
+
+    /// `count` surface seeds made from `seed`: made and uploaded on the first call with these
+    /// values (the bool says so), then kept.
+    pub fn seeds(
+        &self,
+        device: &wgpu::Device,
+        count: u32,
+        seed: u32,
+    ) -> Result<(Arc<GpuSeeds>, bool), SeedError> {
+        let mut cache = self.0.seeds.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(s) = cache.as_ref().filter(|s| s.key == (count, seed)) {
+            return Ok((s.clone(), false));
+        }
+        let set = seeds(&self.0.positions, &self.0.triangles, count, seed)?;
+        let buffer = wgpu::util::DeviceExt::create_buffer_init(
+            device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("painterly.mesh.seeds"),
+                contents: bytemuck::cast_slice(&set.seeds),
+                usage: wgpu::BufferUsages::STORAGE,
+            },
+        );
+        let s = Arc::new(GpuSeeds {
+            set,
+            buffer,
+            key: (count, seed),
+        });
+        *cache = Some(s.clone());
+        Ok((s, true))
     }
 
     /// The vertex buffer ([`crate::frame::types::Vertex`] records).

@@ -15,7 +15,7 @@ mod resources;
 pub mod shaders;
 
 pub use draw::{Frame, Object, Target};
-pub use mesh::{MeshHandle, UploadError};
+pub use mesh::{GpuSeeds, MeshHandle, UploadError};
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -142,6 +142,8 @@ pub struct UploadStats {
     pub mesh_bytes: u64,
     /// Uniform bytes written (only those that changed since the last frame).
     pub uniform_bytes: u64,
+    /// Surface-seed bytes uploaded (once per mesh and seed count).
+    pub seed_bytes: u64,
 }
 
 #[derive(Default)]
@@ -149,6 +151,7 @@ struct UploadCounters {
     meshes: AtomicU64,
     mesh_bytes: AtomicU64,
     uniform_bytes: AtomicU64,
+    seed_bytes: AtomicU64,
 }
 
 /// Pipelines built on first use, one per shader variant.
@@ -228,6 +231,7 @@ impl Renderer {
             meshes: self.uploads.meshes.load(Ordering::Relaxed),
             mesh_bytes: self.uploads.mesh_bytes.load(Ordering::Relaxed),
             uniform_bytes: self.uploads.uniform_bytes.load(Ordering::Relaxed),
+            seed_bytes: self.uploads.seed_bytes.load(Ordering::Relaxed),
         }
     }
 
@@ -263,6 +267,23 @@ impl Renderer {
             s.max_strokes,
             &self.gpu.limits,
         )?)
+    }
+
+    /// The sizes of a one-mesh frame of `s`, the surface anchor's seeds included (for the plan;
+    /// a mesh gets exactly `s.seeds` of them).
+    pub fn plan_layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
+        if s.anchor == crate::settings::effects::Anchor::Surface && s.pipeline == Pipeline::Compute
+        {
+            return Ok(FrameLayout::surface(
+                s.width,
+                s.height,
+                s.cell,
+                &[s.seeds],
+                s.max_strokes,
+                &self.gpu.limits,
+            )?);
+        }
+        self.layout(s)
     }
 
     /// One frame of a one-mesh scene, read back as `readback` says. Uploads the mesh each
@@ -317,15 +338,44 @@ impl Renderer {
             settings: &s,
             ..frame.clone()
         };
-        let mut res = self.take_resources(&s)?;
-        let result = self.encode_into(&mut res, encoder, target, &frame, None, false);
+        let (layout, seeds) = self.frame_layout(&frame)?;
+        let mut res = self.take_resources(&s, layout)?;
+        let result = self.encode_into(&mut res, encoder, target, &frame, &seeds, None, false);
         self.put_back(res);
         result
     }
 
-    /// The last frame's resources if they fit `s`, else new ones.
-    fn take_resources(&self, s: &RenderSettings) -> Result<FrameResources> {
-        let layout = self.layout(s)?;
+    /// The frame's sizes, and with the surface anchor each object's seeds (made and uploaded
+    /// on first use).
+    fn frame_layout(&self, frame: &Frame<'_>) -> Result<(FrameLayout, Vec<Arc<GpuSeeds>>)> {
+        let s = frame.settings;
+        if s.anchor != crate::settings::effects::Anchor::Surface || s.pipeline == Pipeline::Vertex {
+            return Ok((self.layout(s)?, Vec::new()));
+        }
+        let mut seeds = Vec::with_capacity(frame.objects.len());
+        for o in frame.objects {
+            let (set, new) = o.mesh.seeds(&self.gpu.device, s.seeds, s.seed)?;
+            if new {
+                self.uploads
+                    .seed_bytes
+                    .fetch_add(set.buffer.size(), Ordering::Relaxed);
+            }
+            seeds.push(set);
+        }
+        let counts: Vec<u32> = seeds.iter().map(|g| g.set.seeds.len() as u32).collect();
+        let layout = FrameLayout::surface(
+            s.width,
+            s.height,
+            s.cell,
+            &counts,
+            s.max_strokes,
+            &self.gpu.limits,
+        )?;
+        Ok((layout, seeds))
+    }
+
+    /// The last frame's resources if they fit `s` and `layout`, else new ones.
+    fn take_resources(&self, s: &RenderSettings, layout: FrameLayout) -> Result<FrameResources> {
         let key = FrameKey {
             layout,
             gbuffer: GBufferVariant::of(&s.effects, &s.accuracy),
@@ -361,13 +411,16 @@ impl Renderer {
         *self.frame_cache.lock().unwrap_or_else(|e| e.into_inner()) = Some(res);
     }
 
-    /// Records the frame's passes; `frame.settings` has the target's size.
+    /// Records the frame's passes; `frame.settings` has the target's size; `seeds` are the
+    /// objects' seeds with the surface anchor (else empty).
+    #[allow(clippy::too_many_arguments)] // reason: two call sites; each is a distinct input
     fn encode_into(
         &self,
         res: &mut FrameResources,
         encoder: &mut wgpu::CommandEncoder,
         target: &Target<'_>,
         frame: &Frame<'_>,
+        seeds: &[Arc<GpuSeeds>],
         timer: Option<&PassTimer>,
         bench: bool,
     ) -> Result<FrameInfo> {
@@ -376,7 +429,7 @@ impl Renderer {
         let layout = res.key.layout;
         let depth = frame.camera.depth_range()?;
         let gbuffer_pass = self.gbuffer_pass(res.key.gbuffer);
-        let generate_pass = self.generate_pass(GenerateVariant::of(&s.effects, &s.accuracy));
+        let generate_pass = self.generate_pass(GenerateVariant::of_settings(s));
         let vertex = s.pipeline == Pipeline::Vertex;
         if bench && (vertex || generate_pass.variant != GenerateVariant::full()) {
             bail!("the benchmark's extra passes need the compute pipeline with every effect on");
@@ -417,7 +470,9 @@ impl Renderer {
             s.background,
             ts_r("gbuffer"),
         );
-        if !vertex {
+        if !vertex && generate_pass.variant.surface.is_some() {
+            self.encode_surface(encoder, res, &generate_pass, frame, seeds, timer)?;
+        } else if !vertex {
             let generate_bg = res
                 .generate_bind_group(device, &generate_pass)
                 .map_err(anyhow::Error::msg)?
@@ -499,6 +554,70 @@ impl Renderer {
         })
     }
 
+    /// The surface anchor's Generate: count per object, one Compact over every object's
+    /// blocks, emit per object; stroke order is object order, then seed (rank) order.
+    fn encode_surface(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        res: &mut FrameResources,
+        pass: &GeneratePass,
+        frame: &Frame<'_>,
+        seeds: &[Arc<GpuSeeds>],
+        timer: Option<&PassTimer>,
+    ) -> Result<()> {
+        let s = frame.settings;
+        let device = &self.gpu.device;
+        let layout = res.key.layout;
+        let counts: Vec<u32> = seeds.iter().map(|g| g.set.seeds.len() as u32).collect();
+        let view_proj = frame.camera.view_projection();
+        let near = frame.camera.depth_range()?.near;
+        let mut groups = Vec::with_capacity(seeds.len());
+        for (k, (o, g)) in frame.objects.iter().zip(seeds).enumerate() {
+            let bound = crate::frame::layout::surface_rank_bound(
+                frame.camera.view,
+                frame.camera.projection,
+                o.transform,
+                &o.mesh.bounds(),
+                near,
+                (s.width, s.height),
+                s.cell,
+                g.set.density(),
+            );
+            let params = layout.surface_params(
+                &counts,
+                k,
+                view_proj * o.transform,
+                bound,
+                g.set.density(),
+                s.fade_band,
+                s.depth_tolerance,
+            );
+            let (bg, written) = res
+                .surface_bind_group(device, &self.gpu.queue, pass, k, &g.buffer, o.mesh, params)
+                .map_err(anyhow::Error::msg)?;
+            self.uploads
+                .uniform_bytes
+                .fetch_add(written, Ordering::Relaxed);
+            groups.push((bg, FrameLayout::object_groups(&params, &self.gpu.limits)));
+        }
+        // The blocks past each object's dispatched prefix hold no strokes this frame.
+        encoder.clear_buffer(&res.block_counts, 0, None);
+        // One timestamp pair per pass name: the first object's dispatch carries it.
+        let ts = |name, k: usize| timer.filter(|_| k == 0).map(|t| t.compute(name));
+        for (k, (bg, g)) in groups.iter().enumerate() {
+            pass.encode_count(encoder, bg, *g, ts("generate.count", k));
+        }
+        self.compact.encode(
+            encoder,
+            &res.compact_bg,
+            timer.map(|t| t.compute("compact")),
+        );
+        for (k, (bg, g)) in groups.iter().enumerate() {
+            pass.encode_emit(encoder, bg, *g, ts("generate.emit", k));
+        }
+        Ok(())
+    }
+
     fn render_with(
         &self,
         frame: &Frame<'_>,
@@ -509,7 +628,8 @@ impl Renderer {
         let device = &self.gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let mut res = self.take_resources(s)?;
+        let (layout, seeds) = self.frame_layout(frame)?;
+        let mut res = self.take_resources(s, layout)?;
         let canvas = res
             .canvas
             .get_or_insert_with(|| {
@@ -532,6 +652,7 @@ impl Renderer {
             &mut encoder,
             &Target::new(&canvas, &canvas_view),
             frame,
+            &seeds,
             timer.as_ref(),
             bench,
         );

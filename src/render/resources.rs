@@ -6,8 +6,10 @@
 use std::collections::HashMap;
 
 use crate::frame::layout::FrameLayout;
-use crate::frame::types::{DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectUniforms, StrokeParams};
-use crate::render::passes::generate::{GeneratePass, GenerateResources};
+use crate::frame::types::{
+    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectUniforms, StrokeParams, SurfaceParams,
+};
+use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
 use crate::render::passes::{gbuffer, paint};
 use crate::scene::brush::BrushKind;
 use crate::settings::effects::{GBufferVariant, GenerateVariant};
@@ -42,6 +44,11 @@ pub(crate) struct FrameResources {
     pub paint_bg: wgpu::BindGroup,
     /// Generate's bind group for each variant that ran on these resources.
     pub generate_bg: HashMap<GenerateVariant, wgpu::BindGroup>,
+    /// Surface anchor: each object's `SurfaceParams` buffer and what it holds.
+    pub surface_uniforms: Vec<(wgpu::Buffer, Option<SurfaceParams>)>,
+    /// Surface anchor: Generate's bind group per (variant, object), with the seed and mesh
+    /// buffers it was made for.
+    pub surface_bg: HashMap<(GenerateVariant, usize), (SurfaceKey, wgpu::BindGroup)>,
     /// painterly's own canvas, made on the first [`crate::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// What the uniform buffers hold now (None: nothing written yet).
@@ -80,6 +87,13 @@ fn object_buffer(device: &wgpu::Device, slots: usize) -> wgpu::Buffer {
     )
 }
 
+/// The buffers an object's surface bind group was made for (wgpu handles compare by identity).
+#[derive(Clone, PartialEq)]
+pub(crate) struct SurfaceKey {
+    seeds: wgpu::Buffer,
+    vertices: wgpu::Buffer,
+}
+
 /// The passes whose bind groups the resources hold.
 pub(crate) struct Passes<'a> {
     pub gbuffer: &'a gbuffer::GBufferPass,
@@ -103,7 +117,7 @@ impl FrameResources {
             device,
             "painterly.block_counts",
             layout.block_buffer_bytes(),
-            wgpu::BufferUsages::empty(),
+            wgpu::BufferUsages::COPY_DST,
         );
         let block_offsets = storage(
             device,
@@ -164,6 +178,8 @@ impl FrameResources {
             compact_bg,
             paint_bg,
             generate_bg: HashMap::new(),
+            surface_uniforms: Vec::new(),
+            surface_bg: HashMap::new(),
             canvas: None,
             written: None,
             _brush: brush_texture,
@@ -188,11 +204,74 @@ impl FrameResources {
                     block_counts: &self.block_counts,
                     block_offsets: &self.block_offsets,
                     strokes: &self.strokes,
+                    surface: None,
                 },
             )?;
             self.generate_bg.insert(pass.variant, bg);
         }
         Ok(&self.generate_bg[&pass.variant])
+    }
+
+    /// Surface anchor: object `k`'s bind group for `pass`'s variant, with its seeds and mesh
+    /// (rebuilt when they change), after writing its uniform if it changed; returns the bind
+    /// group and the uniform bytes written.
+    #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
+    pub fn surface_bind_group(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pass: &GeneratePass,
+        k: usize,
+        seeds: &wgpu::Buffer,
+        mesh: &crate::render::MeshHandle,
+        params: SurfaceParams,
+    ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+        while self.surface_uniforms.len() <= k {
+            self.surface_uniforms.push((
+                uniform(
+                    device,
+                    "painterly.surface_params",
+                    size_of::<SurfaceParams>() as u64,
+                ),
+                None,
+            ));
+        }
+        let mut written = 0;
+        let (buffer, held) = &mut self.surface_uniforms[k];
+        if *held != Some(params) {
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
+            *held = Some(params);
+            written = size_of::<SurfaceParams>() as u64;
+        }
+        let key = SurfaceKey {
+            seeds: seeds.clone(),
+            vertices: mesh.vertices().clone(),
+        };
+        if let Some((held, bg)) = self.surface_bg.get(&(pass.variant, k))
+            && *held == key
+        {
+            return Ok((bg.clone(), written));
+        }
+        let bg = pass.bind_group(
+            device,
+            &GenerateResources {
+                params: &self.stroke_params,
+                color: &self.color_view,
+                direction: self.direction_view.as_ref(),
+                depth: &self.depth_view,
+                block_counts: &self.block_counts,
+                block_offsets: &self.block_offsets,
+                strokes: &self.strokes,
+                surface: Some(SurfaceResources {
+                    seeds,
+                    vertices: mesh.vertices(),
+                    indices: mesh.indices(),
+                    params: &self.surface_uniforms[k].0,
+                }),
+            },
+        )?;
+        self.surface_bg.insert((pass.variant, k), (key, bg.clone()));
+        Ok((bg, written))
     }
 
     /// Writes the uniforms whose bytes differ from what the buffers hold (growing the object

@@ -42,6 +42,9 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "DEPTH_SCALE",
     "COLOR_JITTER",
     "COLOR_FOOTPRINT",
+    "DEPTH_TEXTURE",
+    "SURFACE",
+    "LOD_FADE",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept
@@ -120,7 +123,7 @@ pub fn all_modules() -> Vec<(String, String)> {
     for v in GBufferVariant::all() {
         all.push((format!("gbuffer {:?}", v.defines()), gbuffer(&v)));
     }
-    for v in GenerateVariant::all() {
+    for v in GenerateVariant::every() {
         all.push((format!("generate {:?}", v.defines()), generate(&v)));
     }
     all

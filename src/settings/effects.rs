@@ -28,6 +28,18 @@ pub enum DirectionSource {
     Fixed,
 }
 
+/// Where stroke candidates come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum Anchor {
+    /// A jittered screen grid, dealt anew each frame (the design's first generator).
+    #[default]
+    Screen,
+    /// Seeds on the mesh's surface, carried by it from frame to frame.
+    Surface,
+}
+
 /// The effects of a frame; each one off removes its code and resources.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -42,6 +54,9 @@ pub struct Effects {
     pub highlight: bool,
     /// Paint the strokes over the Gooch image (else over the flat background).
     pub underpainting: bool,
+    /// Surface anchor: fade strokes in and out over a band of rank as the view's density
+    /// changes (else they pop at the rank threshold).
+    pub lod_fade: bool,
     /// The direction field `tangent_align` follows.
     pub direction: DirectionSource,
 }
@@ -54,6 +69,7 @@ impl Default for Effects {
             color_variance: true,
             highlight: true,
             underpainting: true,
+            lod_fade: true,
             direction: DirectionSource::Auto,
         }
     }
@@ -74,20 +90,35 @@ pub enum Effect {
     Highlight,
     /// Paint over the Gooch image.
     Underpainting,
+    /// Fade surface-anchored strokes over a band of rank.
+    LodFade,
 }
 
 impl Effect {
     /// Every effect, in the order the command line lists them.
-    pub const ALL: [Effect; 5] = [
+    pub const ALL: [Effect; 6] = [
         Effect::TangentAlign,
         Effect::DepthScale,
         Effect::ColorVariance,
         Effect::Highlight,
         Effect::Underpainting,
+        Effect::LodFade,
     ];
 }
 
 impl Effects {
+    /// Whether `effect` is on.
+    pub fn get(&self, effect: Effect) -> bool {
+        match effect {
+            Effect::TangentAlign => self.tangent_align,
+            Effect::DepthScale => self.depth_scale,
+            Effect::ColorVariance => self.color_variance,
+            Effect::Highlight => self.highlight,
+            Effect::Underpainting => self.underpainting,
+            Effect::LodFade => self.lod_fade,
+        }
+    }
+
     /// Switches `effect` on or off.
     pub fn set(&mut self, effect: Effect, on: bool) {
         match effect {
@@ -96,6 +127,7 @@ impl Effects {
             Effect::ColorVariance => self.color_variance = on,
             Effect::Highlight => self.highlight = on,
             Effect::Underpainting => self.underpainting = on,
+            Effect::LodFade => self.lod_fade = on,
         }
     }
 
@@ -262,6 +294,15 @@ pub struct GenerateVariant {
     pub color_jitter: bool,
     /// With footprint colour sampling.
     pub color_footprint: bool,
+    /// Candidates are surface seeds (`Some`, with or without the fade) instead of grid cells.
+    pub surface: Option<SurfaceVariant>,
+}
+
+/// What the surface anchor adds to Generate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SurfaceVariant {
+    /// Fade strokes over a band of rank (the `lod_fade` effect).
+    pub fade: bool,
 }
 
 impl GBufferVariant {
@@ -319,7 +360,23 @@ impl GenerateVariant {
             depth_scale: e.depth_scale,
             color_jitter: e.color_variance,
             color_footprint: a.color_sampling == ColorSampling::Footprint,
+            surface: None,
         }
+    }
+
+    /// The variant of a frame of `s` (its anchor included).
+    pub fn of_settings(s: &crate::RenderSettings) -> Self {
+        Self {
+            surface: (s.anchor == Anchor::Surface).then_some(SurfaceVariant {
+                fade: s.effects.lod_fade,
+            }),
+            ..Self::of(&s.effects, &s.accuracy)
+        }
+    }
+
+    /// Whether it binds the G-buffer's depth (for the depth scale, or the seeds' visibility).
+    pub fn reads_depth(&self) -> bool {
+        self.depth_scale || self.surface.is_some()
     }
 
     /// The variant of the default settings, which the benchmark's extra passes are built for.
@@ -356,10 +413,33 @@ impl GenerateVariant {
         if self.color_footprint {
             d.push("COLOR_FOOTPRINT");
         }
+        if self.reads_depth() {
+            d.push("DEPTH_TEXTURE");
+        }
+        if let Some(sv) = self.surface {
+            d.push("SURFACE");
+            if sv.fade {
+                d.push("LOD_FADE");
+            }
+        }
         d
     }
 
-    /// Every variant, for validation and the GPU-against-CPU tests.
+    /// Every variant of both anchors, for validation.
+    pub fn every() -> Vec<Self> {
+        let mut v = Self::all();
+        for screen in Self::all() {
+            for fade in [false, true] {
+                v.push(Self {
+                    surface: Some(SurfaceVariant { fade }),
+                    ..screen
+                });
+            }
+        }
+        v
+    }
+
+    /// Every screen-anchor variant, for validation and the GPU-against-CPU tests.
     pub fn all() -> Vec<Self> {
         let mut reads = vec![DirectionRead::Fixed];
         for s in [
@@ -379,6 +459,7 @@ impl GenerateVariant {
                     depth_scale: bits & 1 != 0,
                     color_jitter: bits & 2 != 0,
                     color_footprint: bits & 4 != 0,
+                    surface: None,
                 });
             }
         }

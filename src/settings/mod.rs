@@ -116,6 +116,15 @@ pub struct RenderSettings {
     pub max_strokes: Option<u32>,
     /// Compute or vertex pipeline.
     pub pipeline: Pipeline,
+    /// Screen-grid or surface-seed stroke candidates (compute pipeline).
+    pub anchor: effects::Anchor,
+    /// Surface anchor: seeds per mesh (the densest view a frame can ask for needs this many).
+    pub seeds: u32,
+    /// Surface anchor: share of the rank threshold over which a stroke fades in.
+    pub fade_band: f32,
+    /// Surface anchor: relative depth difference under which a seed counts as on the visible
+    /// surface (plus the surface's depth slope over a pixel).
+    pub depth_tolerance: f32,
     /// Which effects the frame simulates; an effect that is off costs nothing.
     pub effects: Effects,
     /// The accuracy knobs.
@@ -157,6 +166,10 @@ impl Default for RenderSettings {
             brush: BrushKind::Bristle,
             max_strokes: None,
             pipeline: Pipeline::Compute,
+            anchor: effects::Anchor::Screen,
+            seeds: 0,
+            fade_band: 0.0,
+            depth_tolerance: 0.0,
             effects: Effects::default(),
             accuracy: Accuracy::default(),
         };

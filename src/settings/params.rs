@@ -209,7 +209,11 @@ params! {
     width: f32 = 0.45, 0.05 => 4.0, Some("brush-width"), style.width_ratio;
         "Stroke width as a fraction of its length"
 
-    [strokes] StrokesTable { max_strokes: Option<u32>, pipeline: Option<crate::Pipeline> }
+    [strokes] StrokesTable {
+        max_strokes: Option<u32>,
+        pipeline: Option<crate::Pipeline>,
+        anchor: Option<crate::settings::effects::Anchor>,
+    }
     cell: u32 = 5, 1 => 256, Some("cell"), cell;
         "Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser"
     size_variance: f32 = 1.0 / 3.0, 0.0 => 0.9, Some("size-variance"), style.size_variance;
@@ -228,6 +232,12 @@ params! {
         "Smallest depth scale"
     depth_scale_max: f32 = 2.0, 0.01 => 100.0, None, style.depth_scale_max;
         "Largest depth scale (at least depth_scale_min)"
+    seeds: u32 = 500_000, 1 => 16_777_216, Some("seeds"), seeds;
+        "Surface anchor: seeds per mesh; a view denser than they allow thins out, with a warning"
+    fade_band: f32 = 0.3, 0.01 => 1.0, Some("fade-band"), fade_band;
+        "Surface anchor: share of the rank threshold over which a stroke fades in (with lod_fade)"
+    depth_tolerance: f32 = 0.01, 0.0 => 0.5, Some("depth-tolerance"), depth_tolerance;
+        "Surface anchor: relative depth under which a seed is on the visible surface (plus its slope)"
 
     [gooch] GoochTable { object_color: Option<[f32; 3]> }
     k_blue: f32 = 0.4, 0.0 => 1.0, Some("k-blue"), gooch.k_blue;

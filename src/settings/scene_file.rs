@@ -241,6 +241,7 @@ impl SceneSpec {
                 s.max_strokes = t.max_strokes;
             }
             set(&mut s.pipeline, t.pipeline);
+            set(&mut s.anchor, t.anchor);
         }
         if let Some(a) = doc.animation {
             set(&mut spec.animation.degrees_per_frame, a.degrees_per_frame);

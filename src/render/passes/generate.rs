@@ -36,6 +36,14 @@ pub enum GenerateBinding {
     BlockOffsets,
     /// The stroke instances.
     Strokes,
+    /// Surface anchor: the object's seeds.
+    Seeds,
+    /// Surface anchor: the object's vertices, read as floats.
+    Vertices,
+    /// Surface anchor: the object's triangle indices.
+    Indices,
+    /// Surface anchor: the object's `SurfaceParams` uniform.
+    Surface,
 }
 
 impl GenerateBinding {
@@ -46,10 +54,14 @@ impl GenerateBinding {
             Some(Params),
             Some(Color),
             variant.reads_direction_texture().then_some(Direction),
-            variant.depth_scale.then_some(Depth),
+            variant.reads_depth().then_some(Depth),
             Some(BlockCounts),
             Some(BlockOffsets),
             Some(Strokes),
+            variant.surface.map(|_| Seeds),
+            variant.surface.map(|_| Vertices),
+            variant.surface.map(|_| Indices),
+            variant.surface.map(|_| Surface),
         ]
         .into_iter()
         .flatten()
@@ -65,11 +77,13 @@ impl GenerateBinding {
         let float = TextureSampleType::Float { filterable: false };
         let n = self.number();
         match self {
-            Self::Params => uniform_entry(n, ShaderStages::COMPUTE),
+            Self::Params | Self::Surface => uniform_entry(n, ShaderStages::COMPUTE),
             Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
             Self::Depth => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Depth),
             Self::BlockCounts | Self::Strokes => storage_entry(n, false),
-            Self::BlockOffsets => storage_entry(n, true),
+            Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices => {
+                storage_entry(n, true)
+            }
         }
     }
 }
@@ -90,6 +104,21 @@ pub struct GenerateResources<'a> {
     pub block_offsets: &'a wgpu::Buffer,
     /// The stroke instances.
     pub strokes: &'a wgpu::Buffer,
+    /// Surface anchor: the object's seeds, vertices, indices and uniform.
+    pub surface: Option<SurfaceResources<'a>>,
+}
+
+/// One object's buffers for the surface anchor.
+#[derive(Clone, Copy)]
+pub struct SurfaceResources<'a> {
+    /// Its seeds.
+    pub seeds: &'a wgpu::Buffer,
+    /// Its vertex buffer.
+    pub vertices: &'a wgpu::Buffer,
+    /// Its index buffer.
+    pub indices: &'a wgpu::Buffer,
+    /// Its `SurfaceParams`.
+    pub params: &'a wgpu::Buffer,
 }
 
 /// The `count` and `emit` pipelines of one variant.
@@ -152,6 +181,21 @@ impl GeneratePass {
                     GenerateBinding::BlockCounts => r.block_counts.as_entire_binding(),
                     GenerateBinding::BlockOffsets => r.block_offsets.as_entire_binding(),
                     GenerateBinding::Strokes => r.strokes.as_entire_binding(),
+                    GenerateBinding::Seeds
+                    | GenerateBinding::Vertices
+                    | GenerateBinding::Indices
+                    | GenerateBinding::Surface => {
+                        let o = r
+                            .surface
+                            .ok_or("the surface anchor's Generate needs an object's seeds")?;
+                        match b {
+                            GenerateBinding::Seeds => o.seeds,
+                            GenerateBinding::Vertices => o.vertices,
+                            GenerateBinding::Indices => o.indices,
+                            _ => o.params,
+                        }
+                        .as_entire_binding()
+                    }
                 };
             entries.push(wgpu::BindGroupEntry {
                 binding: b.number(),

@@ -24,11 +24,11 @@ use crate::cpu::hash::{pcg, unit_float};
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Seed {
-    /// The triangle (index into the mesh's triangles).
-    pub triangle: u32,
     /// Barycentric weights of the triangle's second and third vertex (the first has
     /// `1 - b1 - b2`).
     pub bary: [f32; 2],
+    /// The triangle (index into the mesh's triangles).
+    pub triangle: u32,
     /// Level-of-detail rank in [0, 1): a frame keeps the seeds whose rank is below its target.
     pub rank: f32,
 }
