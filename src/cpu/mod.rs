@@ -5,6 +5,7 @@
 pub mod compact;
 pub mod generate;
 pub mod hash;
+pub mod surface;
 
 use crate::frame::types::{DrawArgs, Stroke, StrokeParams};
 use crate::settings::effects::GenerateVariant;

@@ -26,7 +26,9 @@ use wgpu::util::DeviceExt;
 
 use crate::cpu::GBufferImages;
 use crate::frame::layout::FrameLayout;
-use crate::frame::types::{DrawArgs, FrameUniforms, ObjectUniforms, Stroke, StrokeParams};
+use crate::frame::types::{
+    DrawArgs, FrameUniforms, ObjectUniforms, Stroke, StrokeParams, SurfaceParams,
+};
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::render::passes::{
     baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
@@ -100,7 +102,7 @@ impl Readback {
 }
 
 /// What an encoded frame is: its sizes, the Generate uniform and variant.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct FrameInfo {
     /// The frame's sizes and dispatch counts.
     pub layout: FrameLayout,
@@ -108,6 +110,8 @@ pub struct FrameInfo {
     pub params: StrokeParams,
     /// The Generate variant that ran (None for the vertex pipeline).
     pub generate: Option<GenerateVariant>,
+    /// Surface anchor: each object's uniform (empty for the screen anchor).
+    pub surface: Vec<SurfaceParams>,
 }
 
 /// The result of one frame rendered by [`Renderer::render_frame`].
@@ -131,6 +135,8 @@ pub struct FrameOutput {
     pub gbuffer: Option<GBufferImages>,
     /// The drawn strokes in draw order, if [`Readback::strokes`] (compute pipeline only).
     pub strokes: Option<Vec<Stroke>>,
+    /// Surface anchor: each object's Generate uniform (empty for the screen anchor).
+    pub surface: Vec<SurfaceParams>,
 }
 
 /// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.
@@ -470,8 +476,9 @@ impl Renderer {
             s.background,
             ts_r("gbuffer"),
         );
+        let mut surface = Vec::new();
         if !vertex && generate_pass.variant.surface.is_some() {
-            self.encode_surface(encoder, res, &generate_pass, frame, seeds, timer)?;
+            surface = self.encode_surface(encoder, res, &generate_pass, frame, seeds, timer)?;
         } else if !vertex {
             let generate_bg = res
                 .generate_bind_group(device, &generate_pass)
@@ -551,6 +558,7 @@ impl Renderer {
             layout,
             params,
             generate: (!vertex).then_some(generate_pass.variant),
+            surface,
         })
     }
 
@@ -564,7 +572,7 @@ impl Renderer {
         frame: &Frame<'_>,
         seeds: &[Arc<GpuSeeds>],
         timer: Option<&PassTimer>,
-    ) -> Result<()> {
+    ) -> Result<Vec<SurfaceParams>> {
         let s = frame.settings;
         let device = &self.gpu.device;
         let layout = res.key.layout;
@@ -572,6 +580,7 @@ impl Renderer {
         let view_proj = frame.camera.view_projection();
         let near = frame.camera.depth_range()?.near;
         let mut groups = Vec::with_capacity(seeds.len());
+        let mut all = Vec::with_capacity(seeds.len());
         for (k, (o, g)) in frame.objects.iter().zip(seeds).enumerate() {
             let bound = crate::frame::layout::surface_rank_bound(
                 frame.camera.view,
@@ -599,6 +608,7 @@ impl Renderer {
                 .uniform_bytes
                 .fetch_add(written, Ordering::Relaxed);
             groups.push((bg, FrameLayout::object_groups(&params, &self.gpu.limits)));
+            all.push(params);
         }
         // The blocks past each object's dispatched prefix hold no strokes this frame.
         encoder.clear_buffer(&res.block_counts, 0, None);
@@ -615,7 +625,7 @@ impl Renderer {
         for (k, (bg, g)) in groups.iter().enumerate() {
             pass.encode_emit(encoder, bg, *g, ts("generate.emit", k));
         }
-        Ok(())
+        Ok(all)
     }
 
     fn render_with(
@@ -741,6 +751,7 @@ impl Renderer {
             timings,
             gbuffer,
             strokes,
+            surface: info.surface,
         })
     }
 

@@ -1,0 +1,150 @@
+//! CPU twin of the surface anchor's Generate (`seed_candidate`, `count`, `emit` of
+//! `shaders/generate.wgsl` with `SURFACE`), taking each object's uniform, seeds, vertices and
+//! indices in binding order. The stroke itself is [`super::generate::make_stroke`], as on the GPU.
+
+use super::GBufferImages;
+use super::generate::{Sample, covered, linear_depth, make_stroke, stroke_hash};
+use crate::frame::types::{DrawArgs, Stroke, StrokeParams, SurfaceParams, Vertex, WORKGROUP_SIZE};
+use crate::scene::mesh::seeds::Seed;
+use crate::settings::effects::GenerateVariant;
+use glam::{Mat4, Vec2, Vec3, Vec4};
+
+/// One object's inputs, in binding order (7 to 10).
+#[derive(Clone, Copy)]
+pub struct SurfaceObject<'a> {
+    /// Its seeds, rank ascending.
+    pub seeds: &'a [Seed],
+    /// Its vertices.
+    pub vertices: &'a [Vertex],
+    /// Its triangle indices.
+    pub indices: &'a [u32],
+    /// Its uniform.
+    pub params: SurfaceParams,
+}
+
+/// A candidate seed: kept or not, its id, where it samples, its opacity.
+#[derive(Clone, Copy, Debug)]
+pub struct Candidate {
+    /// Whether it yields a stroke.
+    pub keep: bool,
+    /// Its stroke id.
+    pub id: u32,
+    /// Where it samples the G-buffer.
+    pub s: Sample,
+    /// Its opacity (the level-of-detail fade).
+    pub alpha: f32,
+}
+
+/// `seed_candidate` of the shader, line for line.
+pub fn seed_candidate(
+    p: &StrokeParams,
+    g: &GBufferImages,
+    o: &SurfaceObject<'_>,
+    fade: bool,
+    local: u32,
+) -> Candidate {
+    let sp = &o.params;
+    let mut c = Candidate {
+        keep: false,
+        id: sp.id_base + local,
+        s: Sample {
+            px: (0, 0),
+            pos: [0.0, 0.0],
+        },
+        alpha: 0.0,
+    };
+    if local >= sp.seed_count {
+        return c;
+    }
+    let seed = o.seeds[local as usize];
+    let t = seed.triangle as usize * 3;
+    let v = |k: usize| Vec3::from(o.vertices[o.indices[t + k] as usize].position);
+    let (a, b, d) = (v(0), v(1), v(2));
+    let pt = a + (b - a) * seed.bary[0] + (d - a) * seed.bary[1];
+    let mvp = Mat4::from_cols_array_2d(&sp.mvp);
+    let clip = mvp * pt.extend(1.0);
+    if !(clip.w > 0.0) {
+        return c;
+    }
+    let ndc = clip.truncate() / clip.w;
+    let size = Vec2::new(p.width as f32, p.height as f32);
+    let pos = Vec2::new((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y);
+    if !(pos.x >= 0.0
+        && pos.y >= 0.0
+        && pos.x < size.x
+        && pos.y < size.y
+        && ndc.z >= 0.0
+        && ndc.z <= 1.0)
+    {
+        return c;
+    }
+    c.s = Sample {
+        px: (pos.x as u32, pos.y as u32),
+        pos: pos.to_array(),
+    };
+    let e1 = mvp * Vec4::from((b - a, 0.0));
+    let e2 = mvp * Vec4::from((d - a, 0.0));
+    let k = 0.5 * size / (clip.w * clip.w);
+    let s1 = (e1.truncate().truncate() * clip.w - clip.truncate().truncate() * e1.w) * k;
+    let s2 = (e2.truncate().truncate() * clip.w - clip.truncate().truncate() * e2.w) * k;
+    let det = s1.x * s2.y - s1.y * s2.x;
+    let area = (b - a).cross(d - a).length();
+    let keep_below = det.abs() / (area * sp.density) * sp.inv_cell_sq;
+    if !(seed.rank < keep_below) || !covered(g, c.s.px) {
+        return c;
+    }
+    let grad = Vec2::new(e1.w * s2.y - e2.w * s1.y, e2.w * s1.x - e1.w * s2.x) / det;
+    let z_surface = linear_depth(p, g.depth[g.index(c.s.px.0, c.s.px.1)]);
+    let slack = z_surface * sp.depth_tolerance + grad.length();
+    if !(clip.w <= z_surface + slack) {
+        return c;
+    }
+    c.keep = true;
+    c.alpha = if fade {
+        ((keep_below - seed.rank) / (sp.fade_band * keep_below)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    c
+}
+
+/// Count, Compact and emit over every object: the instance buffer and the draw arguments.
+pub fn strokes(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    objects: &[SurfaceObject<'_>],
+) -> (Vec<Stroke>, DrawArgs) {
+    let fade = v.surface.is_some_and(|s| s.fade);
+    let mut counts = vec![0u32; p.num_blocks.max(1) as usize];
+    for o in objects {
+        for block in 0..o.params.num_blocks {
+            counts[(o.params.block_base + block) as usize] = (0..WORKGROUP_SIZE)
+                .filter(|lane| seed_candidate(p, g, o, fade, block * WORKGROUP_SIZE + lane).keep)
+                .count() as u32;
+        }
+    }
+    let (offsets, args) = super::compact::scan(p, &counts);
+    let mut out = vec![Stroke::default(); args.instance_count as usize];
+    for o in objects {
+        for block in 0..o.params.num_blocks {
+            let mut local = 0;
+            for lane in 0..WORKGROUP_SIZE {
+                let c = seed_candidate(p, g, o, fade, block * WORKGROUP_SIZE + lane);
+                if c.keep {
+                    let index = offsets[(o.params.block_base + block) as usize] + local;
+                    if index < p.capacity {
+                        let mut s = make_stroke(p, v, g, c.id, stroke_hash(p, c.id), &c.s);
+                        if fade {
+                            let a = (c.alpha * 255.0).round_ties_even() as u32;
+                            s.color = (s.color & 0x00ff_ffff) | (a << 24);
+                        }
+                        out[index as usize] = s;
+                    }
+                    local += 1;
+                }
+            }
+        }
+    }
+    (out, args)
+}
