@@ -320,3 +320,32 @@ fn a_closed_output_pipe_is_no_panic() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_ne!(status.code(), Some(101), "exit code of a panic");
 }
+
+#[test]
+fn too_few_surface_seeds_for_the_view_is_a_warning_and_the_first_seeds_are_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = painterly(
+        dir.path(),
+        &[
+            "--anchor",
+            "surface",
+            "--seeds",
+            "300",
+            "--builtin",
+            "sphere",
+            "--width",
+            "160",
+            "--height",
+            "100",
+            "--cell",
+            "2",
+            "--out",
+            "s.png",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("raise strokes.seeds (--seeds)"), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("300 candidates"), "{stdout}");
+}

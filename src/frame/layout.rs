@@ -253,7 +253,9 @@ impl FrameLayout {
 /// object reaches the near plane): Generate keeps a seed below `area on screen / (area on the
 /// mesh x density x cell^2)`, and a triangle's area on screen is at most its mesh area times
 /// `s^2 fx fy / z^2` (`s` the transform's largest scale, `fx`, `fy` the focal lengths in pixels,
-/// `z` the nearest view depth of the object's bounding sphere).
+/// `z` the nearest view depth of the object's bounding sphere). With `margin` 0 instead of 1,
+/// `z` is the depth of the sphere's centre: the rank a surface facing the camera there needs
+/// (past 1, the view asks for more seeds than the mesh has).
 #[allow(clippy::too_many_arguments)] // reason: the one place these values meet
 pub fn surface_rank_bound(
     view: glam::Mat4,
@@ -264,6 +266,7 @@ pub fn surface_rank_bound(
     (width, height): (u32, u32),
     cell: u32,
     density: f64,
+    margin: f64,
 ) -> f64 {
     let m = glam::Mat3::from_mat4(model);
     let scale = m
@@ -273,7 +276,7 @@ pub fn surface_rank_bound(
         .max(m.z_axis.length()) as f64;
     let centre = model.transform_point3(bounds.center());
     let radius = 0.5 * bounds.diagonal() as f64 * scale;
-    let z = -(view.transform_point3(centre).z as f64) - radius;
+    let z = -(view.transform_point3(centre).z as f64) - margin * radius;
     if !(z > near as f64) {
         return f64::INFINITY;
     }

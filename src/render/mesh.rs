@@ -35,6 +35,8 @@ pub struct GpuSeeds {
     pub buffer: wgpu::Buffer,
     /// The seed count and the seed they were made with.
     pub key: (u32, u32),
+    /// Whether a frame has warned that a view needs more of them.
+    pub warned: std::sync::atomic::AtomicBool,
 }
 
 /// Why a mesh cannot go to the GPU.
@@ -140,6 +142,7 @@ impl MeshHandle {
             set,
             buffer,
             key: (count, seed),
+            warned: Default::default(),
         });
         *cache = Some(s.clone());
         Ok((s, true))

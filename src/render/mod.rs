@@ -582,16 +582,28 @@ impl Renderer {
         let mut groups = Vec::with_capacity(seeds.len());
         let mut all = Vec::with_capacity(seeds.len());
         for (k, (o, g)) in frame.objects.iter().zip(seeds).enumerate() {
-            let bound = crate::frame::layout::surface_rank_bound(
-                frame.camera.view,
-                frame.camera.projection,
-                o.transform,
-                &o.mesh.bounds(),
-                near,
-                (s.width, s.height),
-                s.cell,
-                g.set.density(),
-            );
+            let rank = |margin| {
+                crate::frame::layout::surface_rank_bound(
+                    frame.camera.view,
+                    frame.camera.projection,
+                    o.transform,
+                    &o.mesh.bounds(),
+                    near,
+                    (s.width, s.height),
+                    s.cell,
+                    g.set.density(),
+                    margin,
+                )
+            };
+            let bound = rank(1.0);
+            let needed = rank(0.0);
+            if needed > 1.0 && !g.warned.swap(true, Ordering::Relaxed) {
+                log::warn!(
+                    "this view asks for about {needed:.1} times the {} seeds of a mesh near its \
+                     centre: its strokes thin out there; raise strokes.seeds (--seeds)",
+                    g.set.seeds.len()
+                );
+            }
             let params = layout.surface_params(
                 &counts,
                 k,
