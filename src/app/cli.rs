@@ -80,8 +80,12 @@ struct BenchArgs {
     accuracy: bool,
     /// Instead of the sweep: the cost of each effect, on against off, on the default scene;
     /// writes effects.csv and effects.md.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "accuracy")]
     effects: bool,
+    /// Instead of the sweep: the screen grid against surface seeds (a sweep of seed counts up
+    /// to 4 million, and a dolly for screen-density flatness); writes anchors.csv and anchors.md.
+    #[arg(long, conflicts_with_all = ["accuracy", "effects"])]
+    anchors: bool,
     /// Where `--accuracy` writes its report.
     #[arg(long, default_value = "docs/ACCURACY.md")]
     report: PathBuf,
@@ -518,12 +522,13 @@ fn animate(args: &AnimateArgs) -> Result<()> {
         frame_name(range.end - 1)
     );
     if args.coherence {
-        let mut csv =
-            String::from("from,to,degrees,difference_8bit,pixels,persistence_pct,strokes\n");
-        println!(
-            "\n| frames | motion-compensated difference (8-bit levels) | stroke persistence |"
+        let mut csv = String::from(
+            "from,to,degrees,difference_8bit,pixels,persistence_pct,strokes,births_pct,deaths_pct,sliding_px\n",
         );
-        println!("|---|---:|---:|");
+        println!(
+            "\n| frames | motion-compensated difference (8-bit levels) | stroke persistence | births | deaths | sliding |"
+        );
+        println!("|---|---:|---:|---:|---:|---:|");
         for (a, b, c) in &rows {
             let persistence = if c.strokes == 0 {
                 "n/a (no strokes read back)".to_string()
@@ -531,12 +536,19 @@ fn animate(args: &AnimateArgs) -> Result<()> {
                 format!("{:.1} % of {}", c.persistence_pct, c.strokes)
             };
             println!(
-                "| {a} -> {b} | {:.2} over {} px | {persistence} |",
-                c.difference, c.pixels
+                "| {a} -> {b} | {:.2} over {} px | {persistence} | {:.1} % | {:.1} % | {:.3} px |",
+                c.difference, c.pixels, c.births_pct, c.deaths_pct, c.sliding_px
             );
             csv.push_str(&format!(
-                "{a},{b},{},{:.4},{},{:.3},{}\n",
-                seq.degrees_per_frame, c.difference, c.pixels, c.persistence_pct, c.strokes
+                "{a},{b},{},{:.4},{},{:.3},{},{:.3},{:.3},{:.4}\n",
+                seq.degrees_per_frame,
+                c.difference,
+                c.pixels,
+                c.persistence_pct,
+                c.strokes,
+                c.births_pct,
+                c.deaths_pct,
+                c.sliding_px
             ));
         }
         if !rows.is_empty() {
@@ -548,7 +560,16 @@ fn animate(args: &AnimateArgs) -> Result<()> {
             } else {
                 format!("{mean_p:.1} %")
             };
-            println!("| mean of {} pairs | {mean_d:.2} | {mean_p} |", rows.len());
+            let mean = |f: fn(&crate::measure::coherence::Coherence) -> f64| {
+                rows.iter().map(|r| f(&r.2)).sum::<f64>() / k
+            };
+            println!(
+                "| mean of {} pairs | {mean_d:.2} | {mean_p} | {:.1} % | {:.1} % | {:.3} px |",
+                rows.len(),
+                mean(|c| c.births_pct),
+                mean(|c| c.deaths_pct),
+                mean(|c| c.sliding_px)
+            );
             println!(
                 "wrote {} (the first pair's difference, x16; blue: newly visible surface)",
                 dir.join(format!("coherence-{:05}-{:05}.png", rows[0].0, rows[0].1))
@@ -616,6 +637,22 @@ fn bench(args: &BenchArgs) -> Result<()> {
             (base.width, base.height),
         )?;
         for path in written {
+            println!("wrote {}", path.display());
+        }
+        return Ok(());
+    }
+    if args.anchors {
+        let rows =
+            crate::measure::anchors::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
+        let dolly = crate::measure::anchors::dolly(&renderer, args.quick)?;
+        println!("\n{}", crate::measure::anchors::table(&rows, &dolly));
+        for path in crate::measure::anchors::write_outputs(
+            &rows,
+            &dolly,
+            &args.out_dir,
+            &gpu.info.name,
+            &date,
+        )? {
             println!("wrote {}", path.display());
         }
         return Ok(());

@@ -224,9 +224,61 @@ pub fn persistence(
     )
 }
 
+/// Births, deaths and sliding between two frames' strokes, by id: births are the later strokes
+/// whose id the earlier frame had not (% of the later), deaths the earlier strokes whose surface
+/// point stays in view but whose id the later frame has not (% of those), sliding the mean
+/// distance in pixels between a stroke's centre in the later frame and where the surface
+/// carried its earlier centre (over the ids in both; NaN with none).
+pub fn lifecycle(
+    earlier: &[Stroke],
+    later: &[Stroke],
+    carry: impl Fn([f32; 2]) -> Option<[f32; 2]>,
+) -> (f64, f64, f64) {
+    let pct = |k: usize, n: usize| {
+        if n == 0 {
+            f64::NAN
+        } else {
+            100.0 * k as f64 / n as f64
+        }
+    };
+    let before: std::collections::HashSet<u32> = earlier.iter().map(|s| s.id).collect();
+    let after: std::collections::HashMap<u32, [f32; 2]> =
+        later.iter().map(|s| (s.id, s.center)).collect();
+    let births = later.iter().filter(|s| !before.contains(&s.id)).count();
+    let (mut deaths, mut in_view, mut slide, mut both) = (0usize, 0usize, 0.0f64, 0usize);
+    for s in earlier {
+        let Some(to) = carry(s.center) else {
+            continue;
+        };
+        in_view += 1;
+        match after.get(&s.id) {
+            Some(c) => {
+                slide += (c[0] - to[0]).hypot(c[1] - to[1]) as f64;
+                both += 1;
+            }
+            None => deaths += 1,
+        }
+    }
+    (
+        pct(births, later.len()),
+        pct(deaths, in_view),
+        if both == 0 {
+            f64::NAN
+        } else {
+            slide / both as f64
+        },
+    )
+}
+
 /// Both metrics between two frames of a rigid scene, with the exact motion field.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coherence {
+    /// Strokes whose id is new, % of the later frame's.
+    pub births_pct: f64,
+    /// Strokes whose surface stays in view but whose id is gone, % of those.
+    pub deaths_pct: f64,
+    /// Mean distance (px) between a persisting id's centre and where the surface carried it.
+    pub sliding_px: f64,
     /// Mean motion-compensated difference, 8-bit levels.
     pub difference: f64,
     /// Pixels compared (visible in both frames).
@@ -243,16 +295,17 @@ pub const PERSISTENCE_TOLERANCE: f32 = 0.5;
 /// The coherence of frame `b` against the earlier frame `a`.
 pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
     let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, b.from(a));
-    let (persistence_pct, strokes) = persistence(
-        &a.strokes,
-        &b.strokes,
-        |c| {
-            let p = a.surface_point(c[0], c[1])?;
-            b.visible_at(p)
-        },
-        PERSISTENCE_TOLERANCE,
-    );
+    let carry = |c: [f32; 2]| {
+        let p = a.surface_point(c[0], c[1])?;
+        b.visible_at(p)
+    };
+    let (persistence_pct, strokes) =
+        persistence(&a.strokes, &b.strokes, carry, PERSISTENCE_TOLERANCE);
+    let (births_pct, deaths_pct, sliding_px) = lifecycle(&a.strokes, &b.strokes, carry);
     Coherence {
+        births_pct,
+        deaths_pct,
+        sliding_px,
         difference,
         pixels,
         persistence_pct,
@@ -306,6 +359,28 @@ mod tests {
             id,
             ..Default::default()
         }
+    }
+
+    #[test]
+    fn births_deaths_and_sliding_by_id() {
+        let earlier = [
+            stroke(0, 10.0, 10.0),
+            stroke(1, 20.0, 10.0),
+            stroke(2, 90.0, 10.0),
+        ];
+        // Surface moved 5 px right; 0 moved with it, 1 slid 3 px short, 2 left the view, 7 is new.
+        let later = [
+            stroke(0, 15.0, 10.0),
+            stroke(1, 22.0, 10.0),
+            stroke(7, 50.0, 10.0),
+        ];
+        let carry = |c: [f32; 2]| (c[0] < 80.0).then_some([c[0] + 5.0, c[1]]);
+        let (births, deaths, slide) = lifecycle(&earlier, &later, carry);
+        assert!((births - 100.0 / 3.0).abs() < 1e-9, "{births}");
+        assert_eq!(deaths, 0.0);
+        assert!((slide - 1.5).abs() < 1e-6, "{slide}");
+        let (_, deaths, _) = lifecycle(&earlier, &later[..1], carry);
+        assert_eq!(deaths, 50.0);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! ([`metrics`]) and temporal coherence ([`coherence`]).
 
 pub mod accuracy;
+pub mod anchors;
 pub mod coherence;
 pub mod effect_cost;
 pub mod metrics;

@@ -1,0 +1,246 @@
+//! `painterly bench --anchors`: the screen grid against surface seeds on the default scene.
+//! Timing rows (interleaved round by round, medians of GPU timestamps): the screen grid, then
+//! the surface anchor with a sweep of seed counts, so that Generate's cost per seed and per
+//! drawn stroke can be read off; a dolly from 0.5x to 4x the fitted distance gives each
+//! anchor's strokes per covered pixel and their coefficient of variation (screen-density
+//! flatness).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+
+use crate::render::{Frame, Object};
+use crate::settings::effects::Anchor;
+use crate::settings::scene_file::SceneSpec;
+use crate::{Readback, RenderSettings, Renderer, Scene};
+
+/// One timed configuration.
+#[derive(Clone, Debug)]
+pub struct Row {
+    /// Screen, or surface with its seed count.
+    pub label: String,
+    /// Seeds per mesh (0 for the screen grid).
+    pub seeds: u32,
+    /// Candidates Generate ran over (grid cells, or the seeds the view could keep).
+    pub dispatched: u32,
+    /// Strokes drawn.
+    pub strokes: u32,
+    /// Median milliseconds per pass.
+    pub passes: Vec<(&'static str, f64)>,
+}
+
+impl Row {
+    /// Sum of the per-pass medians.
+    pub fn frame_ms(&self) -> f64 {
+        self.passes.iter().map(|(_, ms)| ms).sum()
+    }
+
+    /// Generate count + Compact + Generate emit.
+    pub fn generate_ms(&self) -> f64 {
+        self.passes
+            .iter()
+            .filter(|(n, _)| n.starts_with("generate") || *n == "compact")
+            .map(|(_, ms)| ms)
+            .sum()
+    }
+}
+
+/// One dolly position: strokes per covered pixel for each anchor.
+#[derive(Clone, Debug)]
+pub struct DollyRow {
+    /// Distance as a multiple of the fitted one.
+    pub factor: f32,
+    /// Screen grid: strokes per covered pixel.
+    pub screen: f64,
+    /// Surface anchor: strokes per covered pixel.
+    pub surface: f64,
+}
+
+fn base(quick: bool) -> Result<(Scene, RenderSettings)> {
+    let mut spec = SceneSpec::builtin("knot")?;
+    if quick {
+        spec.settings.width = 320;
+        spec.settings.height = 180;
+    }
+    let scene = spec.build()?.0;
+    Ok((scene, spec.settings))
+}
+
+/// The seed counts of the sweep.
+pub fn seed_counts(quick: bool) -> Vec<u32> {
+    if quick {
+        vec![50_000, 200_000]
+    } else {
+        vec![250_000, 500_000, 1_000_000, 2_000_000, 4_000_000]
+    }
+}
+
+/// Times the screen grid and each seed count, interleaved; `progress` gets a line per round.
+pub fn run(
+    renderer: &Renderer,
+    quick: bool,
+    frames: usize,
+    mut progress: impl FnMut(String),
+) -> Result<Vec<Row>> {
+    let (scene, s) = base(quick)?;
+    let mut cases = vec![("screen".to_string(), 0, s.clone())];
+    for n in seed_counts(quick) {
+        cases.push((
+            format!("surface, {n} seeds"),
+            n,
+            RenderSettings {
+                anchor: Anchor::Surface,
+                seeds: n,
+                ..s.clone()
+            },
+        ));
+    }
+    let refs: Vec<(&Scene, &RenderSettings)> = cases.iter().map(|(_, _, c)| (&scene, c)).collect();
+    let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
+        progress(format!("anchors: round {round} of {frames}"))
+    })?;
+    let mesh = renderer.upload_mesh(&scene.mesh)?;
+    let objects = [Object::new(&mesh)];
+    cases
+        .iter()
+        .zip(&times)
+        .map(|((label, seeds, c), t)| {
+            let f =
+                renderer.render_frame(&Frame::orbit(&objects, &scene.camera, c), Readback::NONE)?;
+            Ok(Row {
+                label: label.clone(),
+                seeds: *seeds,
+                dispatched: f
+                    .surface
+                    .first()
+                    .map_or(f.layout.candidates, |p| p.seed_count),
+                strokes: f.args.instance_count,
+                passes: crate::measure::sweep::pass_medians(t),
+            })
+        })
+        .collect()
+}
+
+/// Strokes per covered pixel at each dolly factor, both anchors (default seed count).
+pub fn dolly(renderer: &Renderer, quick: bool) -> Result<Vec<DollyRow>> {
+    let (scene, s) = base(quick)?;
+    let mesh = renderer.upload_mesh(&scene.mesh)?;
+    let objects = [Object::new(&mesh)];
+    let per_pixel = |factor: f32, anchor: Anchor| -> Result<f64> {
+        let cam = crate::scene::camera::OrbitCamera {
+            distance: scene.camera.distance * factor,
+            ..scene.camera
+        };
+        let c = RenderSettings {
+            anchor,
+            ..s.clone()
+        };
+        let f = renderer.render_frame(
+            &Frame::orbit(&objects, &cam, &c),
+            Readback {
+                gbuffer: true,
+                ..Readback::NONE
+            },
+        )?;
+        let g = f.gbuffer.context("G-buffer readback")?;
+        let covered = g.color.iter().filter(|t| t[3] > 0.5).count().max(1);
+        Ok(f.args.instance_count as f64 / covered as f64)
+    };
+    [0.5f32, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0]
+        .into_iter()
+        .map(|factor| {
+            Ok(DollyRow {
+                factor,
+                screen: per_pixel(factor, Anchor::Screen)?,
+                surface: per_pixel(factor, Anchor::Surface)?,
+            })
+        })
+        .collect()
+}
+
+/// Coefficient of variation of `v`.
+pub fn cv(v: &[f64]) -> f64 {
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt() / mean
+}
+
+/// Both tables as Markdown.
+pub fn table(rows: &[Row], dolly: &[DollyRow]) -> String {
+    let mut t = String::from(
+        "| candidates | dispatched | strokes | generate ms | frame ms | vs screen | generate ns per dispatched | per stroke |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    let screen = &rows[0];
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {:.2} | {:.2} | {:.2}x | {:.1} | {:.0} |",
+            r.label,
+            r.dispatched,
+            r.strokes,
+            r.generate_ms(),
+            r.frame_ms(),
+            r.frame_ms() / screen.frame_ms(),
+            1e6 * r.generate_ms() / r.dispatched.max(1) as f64,
+            1e6 * r.generate_ms() / r.strokes.max(1) as f64,
+        );
+    }
+    t.push_str("\n| dolly (x fitted distance) | screen: strokes per covered px | surface |\n|---:|---:|---:|\n");
+    for d in dolly {
+        let _ = writeln!(t, "| {} | {:.4} | {:.4} |", d.factor, d.screen, d.surface);
+    }
+    let s: Vec<f64> = dolly.iter().map(|d| d.screen).collect();
+    let f: Vec<f64> = dolly.iter().map(|d| d.surface).collect();
+    let _ = writeln!(
+        t,
+        "| CV | {:.1} % | {:.1} % |",
+        100.0 * cv(&s),
+        100.0 * cv(&f)
+    );
+    t
+}
+
+/// Writes anchors.csv and anchors.md into `dir`; returns the paths.
+pub fn write_outputs(
+    rows: &[Row],
+    dolly: &[DollyRow],
+    dir: &Path,
+    adapter: &str,
+    date: &str,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut csv = String::from("date,adapter,candidates,seeds,dispatched,strokes,pass,median_ms\n");
+    for r in rows {
+        for (n, ms) in r
+            .passes
+            .iter()
+            .chain(std::iter::once(&("total", r.frame_ms())))
+        {
+            let _ = writeln!(
+                csv,
+                "{date},\"{adapter}\",{},{},{},{},{n},{ms:.4}",
+                r.label, r.seeds, r.dispatched, r.strokes
+            );
+        }
+    }
+    for d in dolly {
+        let _ = writeln!(
+            csv,
+            "{date},\"{adapter}\",dolly {},0,0,0,screen_strokes_per_px,{:.6}\n{date},\"{adapter}\",dolly {},0,0,0,surface_strokes_per_px,{:.6}",
+            d.factor, d.screen, d.factor, d.surface
+        );
+    }
+    let csv_path = dir.join("anchors.csv");
+    std::fs::write(&csv_path, csv)
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    let md_path = dir.join("anchors.md");
+    std::fs::write(
+        &md_path,
+        format!(
+            "Measured by `painterly bench --anchors` on {adapter}, {date}.\n\n{}",
+            table(rows, dolly)
+        ),
+    )
+    .with_context(|| format!("cannot write {}", md_path.display()))?;
+    Ok(vec![csv_path, md_path])
+}
