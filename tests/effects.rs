@@ -89,11 +89,14 @@ fn the_plan_builds_only_what_the_effects_need() {
         assert_eq!(g.defines().contains(&"DEPTH_SCALE"), e.depth_scale);
         assert_eq!(g.defines().contains(&"COLOR_JITTER"), e.color_variance);
         assert_eq!(p.gbuffer.defines().contains(&"HIGHLIGHT"), e.highlight);
+        // One line per effect off (two for tangent_align: its attachment and its code), and
+        // one for the screen anchor (no seeds, no surface code).
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align),
+            off.len() + usize::from(!e.tangent_align) + 1,
             "{label}"
         );
+        assert!(p.removed.iter().any(|r| r.starts_with("anchor screen")), "{label}");
         // Bytes written: the direction attachment is 4 B per pixel.
         let full = plan(&base, &scene).bytes_written();
         let direction_bytes = if e.tangent_align { 0 } else { 160 * 120 * 4 };

@@ -36,6 +36,7 @@ pub struct Candidate {
 }
 
 /// `seed_candidate` of the shader, line for line.
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // reason: a NaN must fail each test, as in the WGSL
 pub fn seed_candidate(
     p: &StrokeParams,
     g: &GBufferImages,

@@ -277,7 +277,7 @@ pub fn surface_rank_bound(
     let centre = model.transform_point3(bounds.center());
     let radius = 0.5 * bounds.diagonal() as f64 * scale;
     let z = -(view.transform_point3(centre).z as f64) - margin * radius;
-    if !(z > near as f64) {
+    if z.is_nan() || z <= near as f64 {
         return f64::INFINITY;
     }
     let fx = projection.x_axis.x.abs() as f64 * 0.5 * width as f64;
