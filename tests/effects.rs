@@ -96,7 +96,10 @@ fn the_plan_builds_only_what_the_effects_need() {
             off.len() + usize::from(!e.tangent_align) + 1,
             "{label}"
         );
-        assert!(p.removed.iter().any(|r| r.starts_with("anchor screen")), "{label}");
+        assert!(
+            p.removed.iter().any(|r| r.starts_with("anchor screen")),
+            "{label}"
+        );
         // Bytes written: the direction attachment is 4 B per pixel.
         let full = plan(&base, &scene).bytes_written();
         let direction_bytes = if e.tangent_align { 0 } else { 160 * 120 * 4 };

@@ -272,3 +272,26 @@ fn hard_cases_stay_finite_or_fail_clearly() {
     assert!(ids.iter().any(|&i| i < 20_000) && ids.iter().any(|&i| i >= 20_000));
     assert!(ids.windows(2).all(|w| w[0] < w[1]));
 }
+
+#[test]
+fn the_plan_lists_the_seeds_and_what_the_fade_costs() {
+    let (mesh, _) = knot();
+    let s = settings(123_456);
+    let layout = renderer().plan_layout(&s).unwrap();
+    let plan = painterly::frame::plan::Plan::new(&s, &layout, &mesh);
+    let count = plan
+        .passes
+        .iter()
+        .find(|p| p.name == "generate.count")
+        .unwrap();
+    let seeds = count.reads.iter().find(|r| r.name == "mesh.seeds").unwrap();
+    assert_eq!(seeds.bytes, 123_456 * 16);
+    assert!(plan.generate.unwrap().defines().contains(&"SURFACE"));
+    assert!(plan.generate.unwrap().defines().contains(&"LOD_FADE"));
+    assert!(plan.removed.iter().all(|r| !r.starts_with("anchor screen")));
+    let mut no_fade = s.clone();
+    no_fade.effects.lod_fade = false;
+    let plan = painterly::frame::plan::Plan::new(&no_fade, &layout, &mesh);
+    assert!(!plan.generate.unwrap().defines().contains(&"LOD_FADE"));
+    assert!(plan.removed.iter().any(|r| r.starts_with("lod_fade off")));
+}
