@@ -293,6 +293,8 @@ struct Candidate {
     id: u32,
     s: Sample,
     alpha: f32,
+    // Surface anchor: the seed's own view depth (the paint pass tests strokes by it).
+    z: f32,
 }
 
 #if SURFACE
@@ -352,6 +354,7 @@ fn seed_candidate(local: u32) -> Candidate {
         return c;
     }
     c.keep = 1u;
+    c.z = clip.w;
 #if LOD_FADE
     c.alpha = clamp((keep_below - seed.rank) / (surface.fade_band * keep_below), 0.0, 1.0);
 #else
@@ -416,6 +419,9 @@ fn emit(
         let index = block_offsets[range.x + block] + local;
         if (index < params.capacity) {
             var stroke = make_stroke(c.id, stroke_hash(c.id), c.s);
+#if SURFACE
+            stroke.depth = c.z;
+#endif
 #if LOD_FADE
             stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
 #endif

@@ -28,6 +28,20 @@ struct StrokeIn {
     @location(1) half_size: vec2<f32>,
     @location(2) angle: f32,
     @location(3) color: vec4<f32>,
+    @location(4) depth: f32,
+}
+
+// Where a stroke's linear view depth lies in the depth buffer, pulled towards the camera by
+// STROKE_DEPTH_PULL of itself (a flat quad over a curved or slanted surface); 0 without a depth.
+const STROKE_DEPTH_PULL: f32 = 0.03;
+fn stroke_depth(z: f32) -> f32 {
+    let near = frame.viewport.z;
+    let far = frame.viewport.w;
+    if (!(z > 0.0) || !(far > near)) {
+        return 0.0;
+    }
+    let zp = max(z * (1.0 - STROKE_DEPTH_PULL), near);
+    return clamp(far * (zp - near) / (zp * (far - near)), 0.0, 1.0);
 }
 
 struct StrokeOut {
@@ -47,6 +61,7 @@ fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut
     let px = vec2<f32>(s.center.x + offset.x, s.center.y - offset.y);
     var out: StrokeOut;
     out.clip = pixel_to_clip(px, frame.viewport.xy);
+    out.clip.z = stroke_depth(s.depth);
     out.uv = corner * 0.5 + 0.5;
     out.color = s.color;
     return out;

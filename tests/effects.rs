@@ -278,6 +278,7 @@ fn the_scene_defaults_are_every_effect_on() {
             e.highlight,
             e.underpainting,
             e.lod_fade,
+            e.stroke_occlusion,
         ]
     };
     for (name, s) in [
@@ -285,7 +286,7 @@ fn the_scene_defaults_are_every_effect_on() {
         ("an empty file", &empty),
         ("RenderSettings::default()", &RenderSettings::default()),
     ] {
-        assert_eq!(flags(&s.effects), [true; 6], "{name}: {:?}", s.effects);
+        assert_eq!(flags(&s.effects), [true; 7], "{name}: {:?}", s.effects);
         assert_eq!(s.effects.direction, DirectionSource::Auto, "{name}");
         assert_eq!(s.accuracy, Accuracy::default(), "{name}");
     }
@@ -293,7 +294,7 @@ fn the_scene_defaults_are_every_effect_on() {
     for (i, effect) in Effect::ALL.into_iter().enumerate() {
         let mut e = file.effects;
         e.set(effect, false);
-        let mut want = [true; 6];
+        let mut want = [true; 7];
         want[i] = false;
         assert_eq!(flags(&e), want, "{effect:?} off");
     }

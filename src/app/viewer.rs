@@ -586,6 +586,7 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             (Effect::Highlight, "highlight"),
             (Effect::Underpainting, "underpainting"),
             (Effect::LodFade, "LOD fade (surface)"),
+            (Effect::StrokeOcclusion, "stroke occlusion (surface)"),
         ] {
             let e = &mut st.effects;
             let mut on = e.get(effect);

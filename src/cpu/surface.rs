@@ -33,6 +33,8 @@ pub struct Candidate {
     pub s: Sample,
     /// Its opacity (the level-of-detail fade).
     pub alpha: f32,
+    /// The seed's view depth (the stroke's depth).
+    pub z: f32,
 }
 
 /// `seed_candidate` of the shader, line for line.
@@ -53,6 +55,7 @@ pub fn seed_candidate(
             pos: [0.0, 0.0],
         },
         alpha: 0.0,
+        z: 0.0,
     };
     if local >= sp.seed_count {
         return c;
@@ -101,6 +104,7 @@ pub fn seed_candidate(
         return c;
     }
     c.keep = true;
+    c.z = clip.w;
     c.alpha = if fade {
         ((keep_below - seed.rank) / (sp.fade_band * keep_below)).clamp(0.0, 1.0)
     } else {
@@ -136,6 +140,7 @@ pub fn strokes(
                     let index = offsets[(o.params.block_base + block) as usize] + local;
                     if index < p.capacity {
                         let mut s = make_stroke(p, v, g, c.id, stroke_hash(p, c.id), &c.s);
+                        s.depth = c.z;
                         if fade {
                             let a = (c.alpha * 255.0).round_ties_even() as u32;
                             s.color = (s.color & 0x00ff_ffff) | (a << 24);

@@ -211,6 +211,10 @@ impl Plan {
             ]);
         }
         let mut paint_reads = vec![frame_uniform];
+        if generate.is_some_and(|g| g.surface.is_some()) && s.effects.stroke_occlusion {
+            // A read-only depth attachment: strokes are tested against the G-buffer's depth.
+            paint_reads.push(depth.clone());
+        }
         if s.effects.underpainting {
             paint_reads.push(color.clone());
         }
@@ -281,10 +285,15 @@ impl Plan {
         match generate.and_then(|g| g.surface) {
             None => removed
                 .push("anchor screen: no seeds, no mesh reads or surface code in generate".into()),
-            Some(sv) if !sv.fade => {
-                removed.push("lod_fade off: no fade code in generate (strokes pop)".into())
+            Some(sv) => {
+                if !sv.fade {
+                    removed.push("lod_fade off: no fade code in generate (strokes pop)".into());
+                }
+                if !e.stroke_occlusion {
+                    removed
+                        .push("stroke_occlusion off: no depth attachment or test in paint".into());
+                }
             }
-            Some(_) => {}
         }
         Plan {
             pipeline: s.pipeline,

@@ -30,7 +30,7 @@ pub struct FrameUniforms {
     pub light_dir: [f32; 4],
     /// x: highlight strength, y: shininess exponent, zw unused.
     pub highlight: [f32; 4],
-    /// x: width, y: height in pixels, zw unused.
+    /// x: width, y: height in pixels, z: near, w: far clip plane.
     pub viewport: [f32; 4],
     /// Background colour (rgb) and, in w, the vertex pipeline's colour-distance rejection tolerance.
     pub background: [f32; 4],

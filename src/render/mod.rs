@@ -254,12 +254,14 @@ impl Renderer {
     /// The frame uniform of the G-buffer and paint passes.
     pub fn frame_uniforms(camera: &Camera, s: &RenderSettings) -> FrameUniforms {
         let light = s.light_dir.try_normalize().unwrap_or(glam::Vec3::Z);
+        // The clip planes, for the paint pass's stroke depth (0 where the camera has none).
+        let (near, far) = camera.depth_range().map_or((0.0, 0.0), |d| (d.near, d.far));
         FrameUniforms {
             view_proj: camera.view_projection().to_cols_array_2d(),
             view: camera.view.to_cols_array_2d(),
             light_dir: light.extend(0.0).to_array(),
             highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
-            viewport: [s.width as f32, s.height as f32, 0.0, 0.0],
+            viewport: [s.width as f32, s.height as f32, near, far],
             background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
         }
     }
@@ -544,10 +546,14 @@ impl Renderer {
                 pipeline: None,
             },
         };
+        // Surface anchor: a farther surface's strokes never paint over a nearer one.
+        let depth_test =
+            generate_pass.variant.surface.is_some() && !vertex && s.effects.stroke_occlusion;
         PaintPass::encode(
-            &self.paint.pipelines(device, target.format),
+            &self.paint.pipelines(device, target.format, depth_test),
             encoder,
             target.view,
+            &res.depth_view,
             &res.paint_bg,
             s.background,
             s.effects.underpainting,
@@ -828,9 +834,10 @@ impl Renderer {
         }
         let scratch = paint::canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
         PaintPass::encode(
-            &self.paint.pipelines(device, paint::CANVAS_FORMAT),
+            &self.paint.pipelines(device, paint::CANVAS_FORMAT, false),
             encoder,
             &scratch.create_view(&Default::default()),
+            &res.depth_view,
             &res.paint_bg,
             s.background,
             false,

@@ -57,6 +57,9 @@ pub struct Effects {
     /// Surface anchor: fade strokes in and out over a band of rank as the view's density
     /// changes (else they pop at the rank threshold).
     pub lod_fade: bool,
+    /// Surface anchor: strokes are depth-tested against the G-buffer in the paint pass, so a
+    /// farther surface's strokes never paint over a nearer one (else seed order alone decides).
+    pub stroke_occlusion: bool,
     /// The direction field `tangent_align` follows.
     pub direction: DirectionSource,
 }
@@ -70,6 +73,7 @@ impl Default for Effects {
             highlight: true,
             underpainting: true,
             lod_fade: true,
+            stroke_occlusion: true,
             direction: DirectionSource::Auto,
         }
     }
@@ -92,17 +96,20 @@ pub enum Effect {
     Underpainting,
     /// Fade surface-anchored strokes over a band of rank.
     LodFade,
+    /// Depth-test surface-anchored strokes against the G-buffer.
+    StrokeOcclusion,
 }
 
 impl Effect {
     /// Every effect, in the order the command line lists them.
-    pub const ALL: [Effect; 6] = [
+    pub const ALL: [Effect; 7] = [
         Effect::TangentAlign,
         Effect::DepthScale,
         Effect::ColorVariance,
         Effect::Highlight,
         Effect::Underpainting,
         Effect::LodFade,
+        Effect::StrokeOcclusion,
     ];
 }
 
@@ -116,6 +123,7 @@ impl Effects {
             Effect::Highlight => self.highlight,
             Effect::Underpainting => self.underpainting,
             Effect::LodFade => self.lod_fade,
+            Effect::StrokeOcclusion => self.stroke_occlusion,
         }
     }
 
@@ -128,6 +136,7 @@ impl Effects {
             Effect::Highlight => self.highlight = on,
             Effect::Underpainting => self.underpainting = on,
             Effect::LodFade => self.lod_fade = on,
+            Effect::StrokeOcclusion => self.stroke_occlusion = on,
         }
     }
 

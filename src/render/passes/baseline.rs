@@ -101,6 +101,7 @@ impl BaselinePass {
             })],
             wgpu::PrimitiveTopology::TriangleList,
             format,
+            None,
         );
         Self { pipeline }
     }

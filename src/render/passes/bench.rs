@@ -69,6 +69,7 @@ impl BenchPasses {
             })],
             wgpu::PrimitiveTopology::TriangleStrip,
             super::paint::CANVAS_FORMAT,
+            None,
         );
         Self {
             layout,

@@ -51,7 +51,7 @@ pub fn canvas_texture(
 }
 
 /// The per-instance attributes `stroke_vs` reads from a [`Stroke`].
-pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
+pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = [
     wgpu::VertexAttribute {
         format: wgpu::VertexFormat::Float32x2,
         offset: 0,
@@ -72,6 +72,11 @@ pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
         offset: 24,
         shader_location: 3,
     },
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Float32,
+        offset: 20,
+        shader_location: 4,
+    },
 ];
 
 /// The paint pass: its bind group layout and sampler, and its pipelines for each target format
@@ -85,7 +90,7 @@ pub struct PaintPass {
     pub sampler: wgpu::Sampler,
     module: wgpu::ShaderModule,
     pipelines: std::sync::Mutex<
-        std::collections::HashMap<wgpu::TextureFormat, std::sync::Arc<PaintPipelines>>,
+        std::collections::HashMap<(wgpu::TextureFormat, bool), std::sync::Arc<PaintPipelines>>,
     >,
 }
 
@@ -93,6 +98,8 @@ pub struct PaintPass {
 pub struct PaintPipelines {
     /// The target format.
     pub format: wgpu::TextureFormat,
+    /// Whether the strokes are tested against the G-buffer's depth.
+    pub depth_test: bool,
     underpaint: wgpu::RenderPipeline,
     strokes: wgpu::RenderPipeline,
 }
@@ -107,6 +114,7 @@ pub(crate) fn blended_pipeline(
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
     topology: wgpu::PrimitiveTopology,
     format: wgpu::TextureFormat,
+    depth: Option<wgpu::CompareFunction>,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
@@ -121,7 +129,14 @@ pub(crate) fn blended_pipeline(
             topology,
             ..Default::default()
         },
-        depth_stencil: None,
+        // Tested against the G-buffer's depth, never written.
+        depth_stencil: depth.map(|compare| wgpu::DepthStencilState {
+            format: super::gbuffer::DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module,
@@ -181,15 +196,25 @@ impl PaintPass {
         }
     }
 
-    /// The pipelines that paint into `format` (one of [`TARGET_FORMATS`]), built on first use.
+    /// The pipelines that paint into `format` (one of [`TARGET_FORMATS`]), with strokes
+    /// tested against the G-buffer's depth if `depth_test`, built on first use.
     pub fn pipelines(
         &self,
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
+        depth_test: bool,
     ) -> std::sync::Arc<PaintPipelines> {
         let mut cache = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
+        let (under, strokes) = if depth_test {
+            (
+                Some(wgpu::CompareFunction::Always),
+                Some(wgpu::CompareFunction::LessEqual),
+            )
+        } else {
+            (None, None)
+        };
         cache
-            .entry(format)
+            .entry((format, depth_test))
             .or_insert_with(|| {
                 std::sync::Arc::new(PaintPipelines {
                     format,
@@ -202,6 +227,7 @@ impl PaintPass {
                         &[],
                         wgpu::PrimitiveTopology::TriangleList,
                         format,
+                        under,
                     ),
                     strokes: blended_pipeline(
                         device,
@@ -216,7 +242,9 @@ impl PaintPass {
                         })],
                         wgpu::PrimitiveTopology::TriangleStrip,
                         format,
+                        strokes,
                     ),
+                    depth_test,
                 })
             })
             .clone()
@@ -284,6 +312,7 @@ impl PaintPass {
         pipelines: &PaintPipelines,
         encoder: &mut wgpu::CommandEncoder,
         canvas: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
         bind_group: &wgpu::BindGroup,
         background: glam::Vec3,
         underpaint: bool,
@@ -307,7 +336,14 @@ impl PaintPass {
                     store: wgpu::StoreOp::Store,
                 },
             })],
-            depth_stencil_attachment: None,
+            // Read only: the strokes are tested against the G-buffer's depth, never write it.
+            depth_stencil_attachment: pipelines.depth_test.then_some(
+                wgpu::RenderPassDepthStencilAttachment {
+                    view: depth,
+                    depth_ops: None,
+                    stencil_ops: None,
+                },
+            ),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
