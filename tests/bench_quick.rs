@@ -150,3 +150,34 @@ fn quick_effects_bench_prices_every_effect() {
         assert!(md.contains(&format!("| {row} |")), "{row}:\n{md}");
     }
 }
+
+#[test]
+fn quick_anchors_bench_times_both_generators_and_the_dolly() {
+    let dir = tempfile::tempdir().unwrap();
+    let (stdout, _) = quick_bench(&["--anchors"], dir.path(), &[]);
+    let md = std::fs::read_to_string(dir.path().join("anchors.md")).unwrap();
+    for row in [
+        "| screen |",
+        "| surface, 50000 seeds |",
+        "| surface, 200000 seeds |",
+        "| CV |",
+    ] {
+        assert!(md.contains(row), "{row}:\n{md}");
+    }
+    // The same number of seeds is dispatched for both counts: the bound depends on the
+    // surface's area, not on how many seeds cover it.
+    let dispatched: Vec<u64> = md
+        .lines()
+        .filter(|l| l.starts_with("| surface"))
+        .map(|l| l.split('|').nth(2).unwrap().trim().parse().unwrap())
+        .collect();
+    assert_eq!(dispatched.len(), 2);
+    let (a, b) = (dispatched[0] as f64, dispatched[1] as f64);
+    assert!((a - b).abs() <= 0.02 * a.max(b), "{dispatched:?}");
+    assert!(
+        stdout.contains("| knot |") && stdout.contains("CPU seconds"),
+        "{stdout}"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("anchors.csv")).unwrap();
+    assert!(csv.lines().count() > 10, "{csv}");
+}

@@ -645,10 +645,13 @@ fn bench(args: &BenchArgs) -> Result<()> {
         let rows =
             crate::measure::anchors::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
         let dolly = crate::measure::anchors::dolly(&renderer, args.quick)?;
+        let prep = crate::measure::anchors::seed_prep(args.quick)?;
         println!("\n{}", crate::measure::anchors::table(&rows, &dolly));
+        println!("{}", crate::measure::anchors::seed_table(&prep));
         for path in crate::measure::anchors::write_outputs(
             &rows,
             &dolly,
+            &prep,
             &args.out_dir,
             &gpu.info.name,
             &date,

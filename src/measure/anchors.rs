@@ -159,6 +159,68 @@ pub fn dolly(renderer: &Renderer, quick: bool) -> Result<Vec<DollyRow>> {
         .collect()
 }
 
+/// One seed preparation: the time and memory of making a mesh's seeds on the CPU.
+#[derive(Clone, Debug)]
+pub struct SeedPrep {
+    /// The mesh.
+    pub mesh: String,
+    /// Its triangles.
+    pub triangles: usize,
+    /// Seeds made.
+    pub seeds: u32,
+    /// Wall time, seconds.
+    pub seconds: f64,
+    /// Bytes of the seed buffer (on the GPU, and its CPU copy).
+    pub bytes: u64,
+}
+
+/// Seed preparation on the default knot at the sweep's largest count, and on a 2-million-
+/// triangle sphere at the default count.
+pub fn seed_prep(quick: bool) -> Result<Vec<SeedPrep>> {
+    use crate::scene::mesh::shapes::{Builtin, uv_sphere};
+    let largest = *seed_counts(quick).last().expect("a sweep");
+    let sphere_side = if quick { 128 } else { 1024 };
+    let mut out = Vec::new();
+    for (name, mesh, n) in [
+        ("knot".to_string(), Builtin::Knot.mesh(), largest),
+        (
+            format!("sphere {sphere_side}x{sphere_side}"),
+            uv_sphere(sphere_side, sphere_side),
+            RenderSettings::default().seeds,
+        ),
+    ] {
+        let start = std::time::Instant::now();
+        let set = crate::scene::mesh::seeds::seeds(&mesh.positions, &mesh.indices, n, 1)?;
+        out.push(SeedPrep {
+            mesh: name,
+            triangles: mesh.indices.len() / 3,
+            seeds: n,
+            seconds: start.elapsed().as_secs_f64(),
+            bytes: std::mem::size_of_val(set.seeds.as_slice()) as u64,
+        });
+    }
+    Ok(out)
+}
+
+/// The seed preparations as Markdown.
+pub fn seed_table(prep: &[SeedPrep]) -> String {
+    let mut t = String::from(
+        "| mesh | triangles | seeds | CPU seconds | seed bytes |\n|---|---:|---:|---:|---:|\n",
+    );
+    for p in prep {
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {:.2} | {:.1} MiB |",
+            p.mesh,
+            p.triangles,
+            p.seeds,
+            p.seconds,
+            p.bytes as f64 / (1u64 << 20) as f64
+        );
+    }
+    t
+}
+
 /// Coefficient of variation of `v`.
 pub fn cv(v: &[f64]) -> f64 {
     let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -204,6 +266,7 @@ pub fn table(rows: &[Row], dolly: &[DollyRow]) -> String {
 pub fn write_outputs(
     rows: &[Row],
     dolly: &[DollyRow],
+    prep: &[SeedPrep],
     dir: &Path,
     adapter: &str,
     date: &str,
@@ -237,8 +300,10 @@ pub fn write_outputs(
     std::fs::write(
         &md_path,
         format!(
-            "Measured by `painterly bench --anchors` on {adapter}, {date}.\n\n{}",
-            table(rows, dolly)
+            "Measured by `painterly bench --anchors` on {adapter}, {date}.\n\n{}\nSeed preparation \
+             (CPU, once per mesh and seed count):\n\n{}",
+            table(rows, dolly),
+            seed_table(prep)
         ),
     )
     .with_context(|| format!("cannot write {}", md_path.display()))?;
