@@ -187,6 +187,23 @@ impl FrameResources {
         }
     }
 
+    /// What Generate binds: these resources, and an object's with the surface anchor.
+    fn generate_resources<'a>(
+        &'a self,
+        surface: Option<SurfaceResources<'a>>,
+    ) -> GenerateResources<'a> {
+        GenerateResources {
+            params: &self.stroke_params,
+            color: &self.color_view,
+            direction: self.direction_view.as_ref(),
+            depth: &self.depth_view,
+            block_counts: &self.block_counts,
+            block_offsets: &self.block_offsets,
+            strokes: &self.strokes,
+            surface,
+        }
+    }
+
     /// Generate's bind group for `pass`'s variant, built the first time the variant runs here.
     pub fn generate_bind_group(
         &mut self,
@@ -194,19 +211,7 @@ impl FrameResources {
         pass: &GeneratePass,
     ) -> Result<&wgpu::BindGroup, &'static str> {
         if !self.generate_bg.contains_key(&pass.variant) {
-            let bg = pass.bind_group(
-                device,
-                &GenerateResources {
-                    params: &self.stroke_params,
-                    color: &self.color_view,
-                    direction: self.direction_view.as_ref(),
-                    depth: &self.depth_view,
-                    block_counts: &self.block_counts,
-                    block_offsets: &self.block_offsets,
-                    strokes: &self.strokes,
-                    surface: None,
-                },
-            )?;
+            let bg = pass.bind_group(device, &self.generate_resources(None))?;
             self.generate_bg.insert(pass.variant, bg);
         }
         Ok(&self.generate_bg[&pass.variant])
@@ -254,21 +259,12 @@ impl FrameResources {
         }
         let bg = pass.bind_group(
             device,
-            &GenerateResources {
-                params: &self.stroke_params,
-                color: &self.color_view,
-                direction: self.direction_view.as_ref(),
-                depth: &self.depth_view,
-                block_counts: &self.block_counts,
-                block_offsets: &self.block_offsets,
-                strokes: &self.strokes,
-                surface: Some(SurfaceResources {
-                    seeds,
-                    vertices: mesh.vertices(),
-                    indices: mesh.indices(),
-                    params: &self.surface_uniforms[k].0,
-                }),
-            },
+            &self.generate_resources(Some(SurfaceResources {
+                seeds,
+                vertices: mesh.vertices(),
+                indices: mesh.indices(),
+                params: &self.surface_uniforms[k].0,
+            })),
         )?;
         self.surface_bg.insert((pass.variant, k), (key, bg.clone()));
         Ok((bg, written))
