@@ -281,7 +281,7 @@ pub fn write_outputs(
         {
             let _ = writeln!(
                 csv,
-                "{date},\"{adapter}\",{},{},{},{},{n},{ms:.4}",
+                "{date},\"{adapter}\",\"{}\",{},{},{},{n},{ms:.4}",
                 r.label, r.seeds, r.dispatched, r.strokes
             );
         }
