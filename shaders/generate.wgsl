@@ -21,6 +21,9 @@
 @group(0) @binding(4) var<storage, read_write> block_counts: array<u32>;
 @group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
 @group(0) @binding(6) var<storage, read_write> strokes: array<Stroke>;
+// `count`'s keep flags, WG / 32 words per block: `emit` reads them instead of deciding again,
+// and builds only the kept candidates.
+@group(0) @binding(11) var<storage, read_write> keep_words: array<u32>;
 #if SURFACE
 @group(0) @binding(7) var<storage, read> seeds: array<Seed>;
 // The mesh's Vertex records (10 floats: position, normal, direction) and triangle indices.
@@ -400,8 +403,13 @@ fn count(
     let block = wid.x + wid.y * groups.x;
     let range = block_range();
     let total = keep_prefix(lane, candidate(block * WG + lane).keep).y;
-    if (lane == 0u && block < range.y) {
-        block_counts[range.x + block] = total;
+    if (block < range.y) {
+        if (lane == 0u) {
+            block_counts[range.x + block] = total;
+        }
+        if (lane < WG / 32u) {
+            keep_words[(range.x + block) * (WG / 32u) + lane] = atomicLoad(&keep_bits[lane]);
+        }
     }
 }
 
@@ -413,19 +421,30 @@ fn emit(
 ) {
     let block = wid.x + wid.y * groups.x;
     let range = block_range();
+    if (block >= range.y) {
+        return;
+    }
+    // The lane's keep flag and its prefix in the block, from count's words.
+    let base = (range.x + block) * (WG / 32u);
+    let word = keep_words[base + lane / 32u];
+    if (((word >> (lane % 32u)) & 1u) == 0u) {
+        return;
+    }
+    var local = countOneBits(word & ((1u << (lane % 32u)) - 1u));
+    for (var w = 0u; w < lane / 32u; w = w + 1u) {
+        local = local + countOneBits(keep_words[base + w]);
+    }
+    let index = block_offsets[range.x + block] + local;
+    if (index >= params.capacity) {
+        return;
+    }
     let c = candidate(block * WG + lane);
-    let local = keep_prefix(lane, c.keep).x;
-    if (c.keep == 1u && block < range.y) {
-        let index = block_offsets[range.x + block] + local;
-        if (index < params.capacity) {
-            var stroke = make_stroke(c.id, stroke_hash(c.id), c.s);
+    var stroke = make_stroke(c.id, stroke_hash(c.id), c.s);
 #if SURFACE
-            stroke.depth = c.z;
+    stroke.depth = c.z;
 #endif
 #if LOD_FADE
-            stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
+    stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
 #endif
-            strokes[index] = stroke;
-        }
-    }
+    strokes[index] = stroke;
 }

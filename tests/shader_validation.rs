@@ -94,7 +94,9 @@ fn generate_variants_bind_only_what_they_read() {
                 | GenerateBinding::Seeds
                 | GenerateBinding::Vertices
                 | GenerateBinding::Indices => "read-only storage",
-                GenerateBinding::BlockCounts | GenerateBinding::Strokes => "storage",
+                GenerateBinding::BlockCounts
+                | GenerateBinding::Strokes
+                | GenerateBinding::KeepWords => "storage",
             };
             assert_eq!(kind, want, "{b:?} in {:?}", v.defines());
         }

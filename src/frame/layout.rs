@@ -206,6 +206,12 @@ impl FrameLayout {
         self.capacity as u64 * size_of::<Stroke>() as u64
     }
 
+    /// Bytes of Generate's keep flags: one bit per candidate, `WORKGROUP_SIZE / 32` words per
+    /// block (never zero).
+    pub fn keep_buffer_bytes(&self) -> u64 {
+        self.block_buffer_bytes() * (WORKGROUP_SIZE / 32) as u64
+    }
+
     /// Bytes of each per-block buffer (counts, offsets; never zero).
     pub fn block_buffer_bytes(&self) -> u64 {
         self.num_blocks.max(1) as u64 * 4

@@ -111,6 +111,14 @@ impl Plan {
             layout.block_buffer_bytes(),
         );
         let args = buffer("draw_args", "DrawArgs", size_of::<DrawArgs>() as u64);
+        let keep = buffer(
+            "keep_words",
+            format!(
+                "{} x u32 (a bit per candidate)",
+                layout.keep_buffer_bytes() / 4
+            ),
+            layout.keep_buffer_bytes(),
+        );
         let most = layout.candidates.min(layout.capacity) as u64;
         let strokes = buffer(
             "strokes",
@@ -189,12 +197,13 @@ impl Plan {
                 format!("compute, {} x {} workgroups of 256", groups[0], groups[1])
             };
             emit_reads.push(offsets.clone());
+            emit_reads.push(keep.clone());
             passes.extend([
                 PassPlan {
                     name: "generate.count",
                     kind: count_kind.clone(),
                     reads: count_reads,
-                    writes: vec![blocks.clone()],
+                    writes: vec![blocks.clone(), keep.clone()],
                 },
                 PassPlan {
                     name: "compact",

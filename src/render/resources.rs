@@ -32,6 +32,7 @@ pub(crate) struct FrameResources {
     pub block_counts: wgpu::Buffer,
     pub block_offsets: wgpu::Buffer,
     pub strokes: wgpu::Buffer,
+    pub keep_words: wgpu::Buffer,
     pub draw_args: wgpu::Buffer,
     pub frame_uniforms: wgpu::Buffer,
     pub stroke_params: wgpu::Buffer,
@@ -131,6 +132,12 @@ impl FrameResources {
             layout.stroke_buffer_bytes(),
             wgpu::BufferUsages::VERTEX,
         );
+        let keep_words = storage(
+            device,
+            "painterly.keep_words",
+            layout.keep_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
         let draw_args = storage(
             device,
             "painterly.draw_args",
@@ -168,6 +175,7 @@ impl FrameResources {
             block_counts,
             block_offsets,
             strokes,
+            keep_words,
             draw_args,
             frame_uniforms,
             stroke_params,
@@ -200,6 +208,7 @@ impl FrameResources {
             block_counts: &self.block_counts,
             block_offsets: &self.block_offsets,
             strokes: &self.strokes,
+            keep_words: &self.keep_words,
             surface,
         }
     }

@@ -44,6 +44,8 @@ pub enum GenerateBinding {
     Indices,
     /// Surface anchor: the object's `SurfaceParams` uniform.
     Surface,
+    /// `count`'s keep flags, `WORKGROUP_SIZE / 32` words per block, read by `emit`.
+    KeepWords,
 }
 
 impl GenerateBinding {
@@ -62,6 +64,7 @@ impl GenerateBinding {
             variant.surface.map(|_| Vertices),
             variant.surface.map(|_| Indices),
             variant.surface.map(|_| Surface),
+            Some(KeepWords),
         ]
         .into_iter()
         .flatten()
@@ -80,7 +83,7 @@ impl GenerateBinding {
             Self::Params | Self::Surface => uniform_entry(n, ShaderStages::COMPUTE),
             Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
             Self::Depth => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Depth),
-            Self::BlockCounts | Self::Strokes => storage_entry(n, false),
+            Self::BlockCounts | Self::Strokes | Self::KeepWords => storage_entry(n, false),
             Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices => {
                 storage_entry(n, true)
             }
@@ -104,6 +107,8 @@ pub struct GenerateResources<'a> {
     pub block_offsets: &'a wgpu::Buffer,
     /// The stroke instances.
     pub strokes: &'a wgpu::Buffer,
+    /// `count`'s keep flags.
+    pub keep_words: &'a wgpu::Buffer,
     /// Surface anchor: the object's seeds, vertices, indices and uniform.
     pub surface: Option<SurfaceResources<'a>>,
 }
@@ -181,6 +186,7 @@ impl GeneratePass {
                     GenerateBinding::BlockCounts => r.block_counts.as_entire_binding(),
                     GenerateBinding::BlockOffsets => r.block_offsets.as_entire_binding(),
                     GenerateBinding::Strokes => r.strokes.as_entire_binding(),
+                    GenerateBinding::KeepWords => r.keep_words.as_entire_binding(),
                     GenerateBinding::Seeds
                     | GenerateBinding::Vertices
                     | GenerateBinding::Indices
