@@ -81,7 +81,7 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
         return Err(SeedError::NoArea);
     }
     let base = pcg(seed ^ 0x5eed_5eed);
-    let mut out: Vec<Seed> = (0..n)
+    let unranked: Vec<Seed> = (0..n)
         .map(|i| {
             let h = pcg(i.wrapping_add(base));
             let (h1, h2, h3) = (pcg(h), pcg(pcg(h)), pcg(pcg(pcg(h))));
@@ -100,7 +100,7 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
             }
         })
         .collect();
-    let points: Vec<Vec3> = out
+    let points: Vec<Vec3> = unranked
         .iter()
         .map(|s| {
             let (a, b, c) = tri(s.triangle as usize);
@@ -110,19 +110,17 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
     let levels = rank_levels(&points, total, base);
     // Rank order: level, then the random visiting order.
     let order_key = |i: usize| (levels[i], pcg(i as u32 ^ base));
-    let mut by_rank: Vec<usize> = (0..out.len()).collect();
+    let mut by_rank: Vec<usize> = (0..unranked.len()).collect();
     by_rank.sort_by_key(|&i| order_key(i));
-    let mut sorted = Vec::with_capacity(out.len());
-    for (r, &i) in by_rank.iter().enumerate() {
-        let mut s = out[i];
-        s.rank = (r as f64 / n as f64) as f32;
-        sorted.push(s);
-    }
-    out = sorted;
-    Ok(SeedSet {
-        seeds: out,
-        area: total,
-    })
+    let seeds = by_rank
+        .iter()
+        .enumerate()
+        .map(|(r, &i)| Seed {
+            rank: (r as f64 / n as f64) as f32,
+            ..unranked[i]
+        })
+        .collect();
+    Ok(SeedSet { seeds, area: total })
 }
 
 /// Each point's level in the grid hierarchy (see the module comment).
