@@ -126,8 +126,36 @@ fn quick_accuracy_bench_writes_its_report_table_and_plot() {
             assert!(num(10) < 1.0, "{r:?}");
         }
     }
+    // The temporal knobs: the surface anchor's strokes persist across a 1-degree turn, the
+    // screen grid's (re-dealt every frame) mostly do not; the bilinear brush is the noisier.
+    let csv = std::fs::read_to_string(dir.path().join("accuracy-temporal.csv")).unwrap();
+    let rows: Vec<Vec<String>> = csv.lines().skip(1).map(fields).collect();
+    let get = |knob: &str, option: &str, k: usize| -> f64 {
+        let r = rows
+            .iter()
+            .find(|r| r[2] == knob && r[3] == option)
+            .unwrap_or_else(|| panic!("no {knob} {option} row:\n{csv}"));
+        r[k].parse().unwrap()
+    };
+    for knob in ["fade band", "depth tolerance", "seeds"] {
+        assert!(rows.iter().any(|r| r[2] == knob), "no {knob} row:\n{csv}");
+    }
+    assert!(get("anchor", "surface", 7) > 95.0, "{csv}");
+    assert!(
+        get("anchor", "screen", 7) < get("anchor", "surface", 7),
+        "{csv}"
+    );
+    assert!(
+        get("brush filter", "bilinear", 6) > get("brush filter", "anisotropic", 6),
+        "{csv}"
+    );
+    for r in &rows {
+        let num = |k: usize| r[k].parse::<f64>().unwrap();
+        assert!(num(5) > 0.0 && num(6) >= 0.0 && num(6) < 20.0, "{r:?}");
+    }
     let md = std::fs::read_to_string(&report).unwrap();
     assert!(md.contains("**preview**") && md.contains("**final**") && md.contains("accuracy.png"));
+    assert!(md.contains("## The knobs that decide how a sequence moves"));
     let png = image::open(dir.path().join("accuracy.png")).unwrap();
     assert_eq!((png.width(), png.height()), (1200, 560));
 }

@@ -239,11 +239,14 @@ fn an_effect_without_influence_changes_nothing_when_off() {
 }
 
 /// The underpainting off leaves only strokes on the background colour: where no stroke lands
-/// the canvas is the background; the plan has no underpainting draw.
+/// the canvas is the background (within 2 levels: a mipmapped brush leaves a trace of coverage
+/// to the edges of its quad); the plan has no underpainting draw.
 #[test]
 fn underpainting_off_paints_strokes_on_the_background() {
     let mut s = settings(160, 120, 2);
     s.cell = 8;
+    // Strokes as long as a cell: sparse enough to leave gaps wherever they are placed.
+    s.style.length = 1.0;
     s.effects.underpainting = false;
     let scene = builtin_scene(Builtin::Sphere, &s);
     let frame = render(&scene, &s);
@@ -251,7 +254,8 @@ fn underpainting_off_paints_strokes_on_the_background() {
     let g = frame.gbuffer.as_ref().unwrap();
     let mut object_bg = 0;
     for (i, p) in frame.image.pixels().enumerate() {
-        if g.color[i][3] == 1.0 && p.0[..3] == bg {
+        let near = p.0[..3].iter().zip(&bg).all(|(a, b)| a.abs_diff(*b) <= 2);
+        if g.color[i][3] == 1.0 && near {
             object_bg += 1;
         }
     }

@@ -9,7 +9,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use glam::Mat4;
 
 use crate::measure::coherence::FrameData;
 use crate::scene::camera::OrbitCamera;
@@ -72,20 +71,7 @@ impl Sequence {
 
     /// What the coherence metrics need from a frame rendered with [`Readback::ALL`].
     pub fn frame_data(&self, n: u32, frame: FrameOutput) -> Result<FrameData> {
-        let g = frame.gbuffer.context("G-buffer readback")?;
-        let camera = self.camera(n);
-        let aspect = self.settings.width as f32 / self.settings.height as f32;
-        let u = Renderer::frame_uniforms(&camera.camera(aspect), &self.settings);
-        Ok(FrameData::new(
-            g.width,
-            g.height,
-            frame.image,
-            g.depth,
-            g.color.iter().map(|c| c[3] > 0.5).collect(),
-            frame.strokes.unwrap_or_default(),
-            Mat4::from_cols_array_2d(&u.view_proj),
-            camera.depth_range(),
-        ))
+        FrameData::of_frame(frame, &self.camera(n), &self.settings)
     }
 }
 

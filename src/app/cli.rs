@@ -14,7 +14,7 @@ use crate::gpu::Gpu;
 use crate::scene::brush::BrushKind;
 use crate::scene::mesh::shapes::Builtin;
 use crate::settings::effects::{
-    Anchor, ColorSampling, DirectionSampling, DirectionSource, Effect, Precision,
+    Anchor, BrushFilter, ColorSampling, DirectionSampling, DirectionSource, Effect, Precision,
 };
 use crate::settings::params::{PARAMS, Param};
 use crate::settings::scene_file::{ModelSource, SceneSpec};
@@ -239,6 +239,9 @@ struct SceneArgs {
     /// G-buffer precision: u8 (Rgba8Unorm colour, Rg16Float direction), f16, f32 [u8].
     #[arg(long, value_enum)]
     precision: Option<Precision>,
+    /// Brush mask sampling: bilinear (no mipmaps), trilinear or anisotropic [anisotropic].
+    #[arg(long, value_enum)]
+    brush_filter: Option<BrushFilter>,
 }
 
 /// The command-line options of [`PARAMS`], built from its rows: flag, help (doc, default,
@@ -374,6 +377,7 @@ impl SceneArgs {
         put(&mut a.color_sampling, &self.color_sampling);
         put(&mut a.color_samples, &self.color_samples);
         put(&mut a.precision, &self.precision);
+        put(&mut a.brush_filter, &self.brush_filter);
         spec.check()?;
         Ok(spec)
     }
@@ -626,15 +630,23 @@ fn bench(args: &BenchArgs) -> Result<()> {
         let rows =
             crate::measure::accuracy::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
         println!("\n{}", crate::measure::accuracy::table(&rows));
+        let temporal =
+            crate::measure::temporal::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
+        println!("{}", crate::measure::temporal::table(&temporal));
         let base = crate::measure::accuracy::base_settings(args.quick)?;
         let written = crate::measure::accuracy::write_outputs(
             &rows,
+            &temporal,
             &args.out_dir,
             &args.report,
             &gpu.info.name,
             &date,
             frames,
             (base.width, base.height),
+            (
+                crate::measure::temporal::size(args.quick),
+                crate::measure::temporal::pairs(args.quick),
+            ),
         )?;
         for path in written {
             println!("wrote {}", path.display());

@@ -711,15 +711,19 @@ fn plot(rows: &[Row], path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Writes `accuracy.csv` and `accuracy.png` into `dir` and the report to `report`.
+/// Writes `accuracy.csv`, `accuracy.png` and `accuracy-temporal.csv` into `dir` and the report
+/// to `report`.
+#[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
 pub fn write_outputs(
     rows: &[Row],
+    temporal: &[crate::measure::temporal::Row],
     dir: &Path,
     report: &Path,
     adapter: &str,
     date: &str,
     frames: usize,
     size: (u32, u32),
+    (temporal_size, temporal_pairs): ((u32, u32), u32),
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut csv = String::from(
@@ -740,7 +744,13 @@ pub fn write_outputs(
     std::fs::write(&csv_path, csv)
         .with_context(|| format!("cannot write {}", csv_path.display()))?;
     let png = dir.join("accuracy.png");
-    let mut written = vec![csv_path];
+    let temporal_csv = dir.join("accuracy-temporal.csv");
+    std::fs::write(
+        &temporal_csv,
+        crate::measure::temporal::csv(temporal, date, adapter),
+    )
+    .with_context(|| format!("cannot write {}", temporal_csv.display()))?;
+    let mut written = vec![csv_path, temporal_csv];
     match plot(rows, &png) {
         Ok(()) => written.push(png.clone()),
         Err(e) => log::warn!("no plot written: {e:#}"),
@@ -811,14 +821,29 @@ pub fn write_outputs(
            colour over the background), both blurred in linear RGB with a Gaussian of sigma = half \
            the default stroke length (7.5 px at 960 wide), so that it measures colour at the \
            stroke scale, not brush texture.\n\
-         - Each metric has a test with a known answer in `src/metrics.rs` (a field rotated by 10 \
+         - Each metric has a test with a known answer in `src/measure/metrics.rs` (a field rotated by 10 \
            degrees gives 10 degrees; a stroke half on the object gives 50 % spill; a lightness \
-           step gives the CIEDE2000 of the formula; a checkerboard blurs to its mean).\n",
+           step gives the CIEDE2000 of the formula; a checkerboard blurs to its mean).\n\n\
+         ## The knobs that decide how a sequence moves\n\n\
+         The anchor, the brush filter and the surface anchor's fade band, depth tolerance and \
+         seed count, on the default scene (the knot) at {}x{}: frame time (medians of GPU \
+         timestamps, {frames} interleaved frames after a warm-up) against the coherence of a \
+         {}-degree turntable (`painterly animate --coherence`'s metrics, docs/COHERENCE.md: the \
+         mean over {} consecutive pairs of the motion-compensated difference in 8-bit levels, \
+         the stroke persistence and the sliding) and the first frame's coverage (gaps and \
+         spill as above). Each knob is swept with the others at their defaults; the surface \
+         anchor's own knobs with the surface anchor. Code: `src/measure/temporal.rs`; CSV: \
+         `accuracy-temporal.csv`.\n\n{}",
         TIME_NOISE * 100.0,
         price_list(rows),
         table(rows),
         size.0,
         size.1,
+        temporal_size.0,
+        temporal_size.1,
+        crate::measure::temporal::STEP_DEG,
+        temporal_pairs,
+        crate::measure::temporal::table(temporal),
     );
     std::fs::write(report, md).with_context(|| format!("cannot write {}", report.display()))?;
     written.push(report.to_path_buf());

@@ -68,6 +68,28 @@ impl FrameData {
         }
     }
 
+    /// A frame rendered with [`crate::Readback::ALL`] by the orbit camera `camera` and the
+    /// settings `s`.
+    pub fn of_frame(
+        frame: crate::FrameOutput,
+        camera: &crate::scene::camera::OrbitCamera,
+        s: &crate::RenderSettings,
+    ) -> anyhow::Result<Self> {
+        let g = anyhow::Context::context(frame.gbuffer, "G-buffer readback")?;
+        let aspect = s.width as f32 / s.height as f32;
+        let u = crate::Renderer::frame_uniforms(&camera.camera(aspect), s);
+        Ok(Self::new(
+            g.width,
+            g.height,
+            frame.image,
+            g.depth,
+            g.color.iter().map(|c| c[3] > 0.5).collect(),
+            frame.strokes.unwrap_or_default(),
+            Mat4::from_cols_array_2d(&u.view_proj),
+            camera.depth_range(),
+        ))
+    }
+
     fn index(&self, x: u32, y: u32) -> usize {
         (y * self.width + x) as usize
     }

@@ -1,6 +1,7 @@
 //! Measurements: the stroke-count sweep ([`sweep`]), what each effect costs ([`effect_cost`]),
 //! every accuracy knob's error and time ([`accuracy`]), the image metrics they use
-//! ([`metrics`]) and temporal coherence ([`coherence`]).
+//! ([`metrics`]), temporal coherence ([`coherence`]), the knobs priced against it
+//! ([`temporal`]) and the two anchors side by side ([`anchors`]).
 
 pub mod accuracy;
 pub mod anchors;
@@ -8,3 +9,4 @@ pub mod coherence;
 pub mod effect_cost;
 pub mod metrics;
 pub mod sweep;
+pub mod temporal;

@@ -388,6 +388,7 @@ impl Renderer {
             layout,
             gbuffer: GBufferVariant::of(&s.effects, &s.accuracy),
             brush: s.brush.clone(),
+            brush_filter: s.accuracy.brush_filter,
         };
         let cached = self
             .frame_cache

@@ -12,7 +12,7 @@ use crate::frame::types::{
 use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
 use crate::render::passes::{gbuffer, paint};
 use crate::scene::brush::BrushKind;
-use crate::settings::effects::{GBufferVariant, GenerateVariant};
+use crate::settings::effects::{BrushFilter, GBufferVariant, GenerateVariant};
 
 /// What the frame's textures and buffers depend on: a frame with the same key reuses them.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +21,7 @@ pub(crate) struct FrameKey {
     pub layout: FrameLayout,
     pub gbuffer: GBufferVariant,
     pub brush: BrushKind,
+    pub brush_filter: BrushFilter,
 }
 
 pub(crate) struct FrameResources {
@@ -163,10 +164,13 @@ impl FrameResources {
             &block_offsets,
             &draw_args,
         );
-        let paint_bg =
-            passes
-                .paint
-                .bind_group(device, &frame_uniforms, &color_view, &view(&brush_texture));
+        let paint_bg = passes.paint.bind_group(
+            device,
+            &frame_uniforms,
+            &color_view,
+            &view(&brush_texture),
+            key.brush_filter,
+        );
         Self {
             direction_view: targets.direction.as_ref().map(view),
             depth_view: view(&targets.depth),

@@ -74,6 +74,61 @@ pub enum BrushError {
     },
 }
 
+impl BrushMask {
+    /// The mask and its mipmaps down to 1x1, each level a 2x2 box filter of the one above
+    /// (an odd side folds its last texel into the previous one's average). Strokes are drawn
+    /// 5 to 20 px wide from a 128-texel mask: sampled without mipmaps, the bristles alias, and
+    /// the aliasing changes with every sub-pixel move of a stroke, so a still model's strokes
+    /// shimmer as it turns.
+    pub fn mip_chain(&self) -> Vec<BrushMask> {
+        let mut levels = vec![self.clone()];
+        while let Some(last) = levels.last() {
+            if last.width == 1 && last.height == 1 {
+                break;
+            }
+            let next = last.half();
+            levels.push(next);
+        }
+        levels
+    }
+
+    /// The next mip level: each texel the mean of the 2x2 (or, on an odd edge, 2x3, 3x2 or
+    /// 3x3) block above it.
+    fn half(&self) -> BrushMask {
+        let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
+        // Source texels [lo, hi) that map to destination texel i of n along a side of `side`.
+        let span = |i: u32, n: u32, side: u32| {
+            let lo = (i * side / n).min(side - 1);
+            let hi = if i + 1 == n {
+                side
+            } else {
+                ((i + 1) * side / n).max(lo + 1)
+            };
+            (lo, hi)
+        };
+        let mut texels = Vec::with_capacity((w * h) as usize);
+        for y in 0..h {
+            let (y0, y1) = span(y, h, self.height);
+            for x in 0..w {
+                let (x0, x1) = span(x, w, self.width);
+                let mut sum = 0u32;
+                for sy in y0..y1 {
+                    for sx in x0..x1 {
+                        sum += self.texels[(sy * self.width + sx) as usize] as u32;
+                    }
+                }
+                let n = (y1 - y0) * (x1 - x0);
+                texels.push(((sum + n / 2) / n) as u8);
+            }
+        }
+        BrushMask {
+            width: w,
+            height: h,
+            texels,
+        }
+    }
+}
+
 impl BrushKind {
     /// The brush's mask (procedural, or read from its file).
     pub fn mask(&self) -> Result<BrushMask, BrushError> {
@@ -193,6 +248,48 @@ mod tests {
             // The corner texel is outside every brush.
             assert!(m.texels[0] < 16, "{kind:?} corner {}", m.texels[0]);
         }
+    }
+
+    #[test]
+    fn mip_chains_keep_the_mean_and_end_at_one_texel() {
+        // Odd sides: a constant mask stays constant down to one texel.
+        let odd = BrushMask {
+            width: 5,
+            height: 3,
+            texels: vec![77; 15],
+        };
+        let chain = odd.mip_chain();
+        assert_eq!(
+            chain
+                .iter()
+                .map(|m| (m.width, m.height))
+                .collect::<Vec<_>>(),
+            [(5, 3), (2, 1), (1, 1)]
+        );
+        assert!(chain.iter().all(|m| m.texels.iter().all(|&t| t == 77)));
+        // A power-of-two brush keeps its mean coverage at every level (up to rounding).
+        let chain = BrushKind::Bristle.mask().unwrap().mip_chain();
+        assert_eq!(chain.len(), 8);
+        let mean =
+            |m: &BrushMask| m.texels.iter().map(|&t| t as f64).sum::<f64>() / m.texels.len() as f64;
+        for m in &chain {
+            assert_eq!(m.texels.len(), (m.width * m.height) as usize);
+            assert!(
+                (mean(m) - mean(&chain[0])).abs() < 2.0,
+                "{}: {}",
+                m.width,
+                mean(m)
+            );
+        }
+        // The 2x2 blocks of a checkerboard average to grey.
+        let checker = BrushMask {
+            width: 4,
+            height: 4,
+            texels: (0..16)
+                .map(|i| if (i % 4 + i / 4) % 2 == 0 { 255 } else { 0 })
+                .collect(),
+        };
+        assert_eq!(checker.mip_chain()[1].texels, vec![128; 4]);
     }
 
     #[test]

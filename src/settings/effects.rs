@@ -196,6 +196,30 @@ pub enum ColorSampling {
     Footprint,
 }
 
+/// How the paint pass samples the brush mask (a 128-texel mask drawn a few pixels wide).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum BrushFilter {
+    /// The full-size mask, bilinear: its bristles alias, and shimmer as strokes move.
+    Bilinear,
+    /// Mipmaps, trilinear: no aliasing; the mip is chosen by the stroke's longer side, so
+    /// the bristles blur along it.
+    Trilinear,
+    /// Mipmaps, anisotropic (up to 16 taps): no aliasing, and detail kept along the stroke.
+    #[default]
+    Anisotropic,
+}
+
+impl BrushFilter {
+    /// Every filter, in the order of their samplers.
+    pub const ALL: [BrushFilter; 3] = [
+        BrushFilter::Bilinear,
+        BrushFilter::Trilinear,
+        BrushFilter::Anisotropic,
+    ];
+}
+
 /// Formats of the G-buffer colour and direction attachments.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "app", derive(clap::ValueEnum))]
@@ -247,6 +271,8 @@ pub struct Accuracy {
     pub color_samples: u32,
     /// G-buffer formats.
     pub precision: Precision,
+    /// How the brush mask is sampled.
+    pub brush_filter: BrushFilter,
 }
 
 impl Default for Accuracy {
@@ -257,6 +283,7 @@ impl Default for Accuracy {
             color_sampling: ColorSampling::Center,
             color_samples: 8,
             precision: Precision::U8,
+            brush_filter: BrushFilter::Anisotropic,
         }
     }
 }

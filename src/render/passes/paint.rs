@@ -12,6 +12,7 @@ use wgpu::{ShaderStages, TextureSampleType};
 use super::{texture_entry, uniform_entry};
 use crate::frame::types::Stroke;
 use crate::scene::brush::BrushMask;
+use crate::settings::effects::BrushFilter;
 
 /// The format of painterly's own canvas ([`crate::Renderer::render`]).
 pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -87,7 +88,7 @@ pub struct PaintPass {
     /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
     pub pipeline_layout: wgpu::PipelineLayout,
     /// The brush mask's sampler.
-    pub sampler: wgpu::Sampler,
+    pub samplers: [wgpu::Sampler; 3],
     module: wgpu::ShaderModule,
     pipelines: std::sync::Mutex<
         std::collections::HashMap<(wgpu::TextureFormat, bool), std::sync::Arc<PaintPipelines>>,
@@ -181,16 +182,23 @@ impl PaintPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("painterly.paint.brush"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
+        let samplers = BrushFilter::ALL.map(|f| {
+            let mipmaps = f != BrushFilter::Bilinear;
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(&format!("painterly.paint.brush.{f:?}")),
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                // Bilinear reads the full-size level only.
+                lod_max_clamp: if mipmaps { 32.0 } else { 0.0 },
+                anisotropy_clamp: if f == BrushFilter::Anisotropic { 16 } else { 1 },
+                ..Default::default()
+            })
         });
         Self {
             layout,
             pipeline_layout,
-            sampler,
+            samplers,
             module,
             pipelines: Default::default(),
         }
@@ -257,13 +265,14 @@ impl PaintPass {
         frame: &wgpu::Buffer,
         gbuffer_color: &wgpu::TextureView,
         brush: &wgpu::TextureView,
+        filter: BrushFilter,
     ) -> wgpu::BindGroup {
         use wgpu::BindingResource as R;
         let resources = [
             frame.as_entire_binding(),
             R::TextureView(gbuffer_color),
             R::TextureView(brush),
-            R::Sampler(&self.sampler),
+            R::Sampler(&self.samplers[filter as usize]),
         ];
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("painterly.paint"),
@@ -272,37 +281,48 @@ impl PaintPass {
         })
     }
 
-    /// The brush mask as an R8Unorm texture.
+    /// The brush mask and its mipmaps ([`BrushMask::mip_chain`]) as an R8Unorm texture.
     pub fn brush_texture(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         mask: &BrushMask,
     ) -> wgpu::Texture {
-        let size = wgpu::Extent3d {
-            width: mask.width,
-            height: mask.height,
-            depth_or_array_layers: 1,
-        };
+        let chain = mask.mip_chain();
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("painterly.paint.brush"),
-            size,
-            mip_level_count: 1,
+            size: wgpu::Extent3d {
+                width: mask.width,
+                height: mask.height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: chain.len() as u32,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: wgpu::TextureFormat::R8Unorm,
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
-        queue.write_texture(
-            texture.as_image_copy(),
-            &mask.texels,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(mask.width),
-                rows_per_image: Some(mask.height),
-            },
-            size,
-        );
+        for (level, m) in chain.iter().enumerate() {
+            queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: level as u32,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                &m.texels,
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(m.width),
+                    rows_per_image: Some(m.height),
+                },
+                wgpu::Extent3d {
+                    width: m.width,
+                    height: m.height,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
         texture
     }
 
