@@ -67,6 +67,7 @@ fn cpu_generate(c: &mut Criterion) {
         max_storage_buffer_binding_size: 128 << 20,
         max_buffer_size: 256 << 20,
         max_compute_workgroups_per_dimension: 65535,
+        min_storage_buffer_offset_alignment: 256,
     };
     let depth = DepthRange {
         near: 1.0,

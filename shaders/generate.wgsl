@@ -21,6 +21,10 @@
 @group(0) @binding(4) var<storage, read_write> block_counts: array<u32>;
 @group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
 @group(0) @binding(6) var<storage, read_write> strokes: array<Stroke>;
+#if SPLIT_STROKES
+// The strokes past the first binding's (the same buffer, from params.split on).
+@group(0) @binding(12) var<storage, read_write> strokes_high: array<Stroke>;
+#endif
 // `count`'s keep flags, WG / 32 words per block: `emit` reads them instead of deciding again,
 // and builds only the kept candidates.
 @group(0) @binding(11) var<storage, read_write> keep_words: array<u32>;
@@ -219,6 +223,29 @@ fn footprint_color(s: Sample, angle: f32, half_len: f32, half_wid: f32) -> vec3<
 }
 #endif
 
+#if SURFACE
+// The colour at the seed's sub-pixel position: bilinear over the four texels around it,
+// covered texels only. A seed moves continuously with its surface, and so does this colour;
+// the texel under it would jump by a pixel's colour change whenever it crossed into the next.
+fn bilinear_color(s: Sample) -> vec3<f32> {
+    let q = s.pos - vec2<f32>(0.5);
+    let base = vec2<i32>(floor(q));
+    let f = q - floor(q);
+    var sum = vec3<f32>(0.0);
+    var weight = 0.0;
+    for (var k = 0u; k < 4u; k = k + 1u) {
+        let o = vec2<i32>(i32(k & 1u), i32(k >> 1u));
+        let t = base + o;
+        if (covered_at(t)) {
+            let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+            sum = sum + w * textureLoad(color_tex, vec2<u32>(t), 0).rgb;
+            weight = weight + w;
+        }
+    }
+    return sum / weight;
+}
+#endif
+
 fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
@@ -270,7 +297,11 @@ fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
 #if COLOR_FOOTPRINT
     var rgb = footprint_color(s, angle, 0.5 * len, 0.5 * wid);
 #else
+#if SURFACE
+    var rgb = bilinear_color(s);
+#else
     var rgb = textureLoad(color_tex, s.px, 0).rgb;
+#endif
 #endif
 #if COLOR_JITTER
     let h6 = pcg(h5);
@@ -446,5 +477,13 @@ fn emit(
 #if LOD_FADE
     stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
 #endif
+#if SPLIT_STROKES
+    if (index < params.split) {
+        strokes[index] = stroke;
+    } else {
+        strokes_high[index - params.split] = stroke;
+    }
+#else
     strokes[index] = stroke;
+#endif
 }

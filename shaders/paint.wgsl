@@ -70,5 +70,9 @@ fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut
 @fragment
 fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
     let coverage = textureSample(brush_tex, brush_sampler, in.uv).r;
-    return vec4<f32>(in.color.rgb, in.color.a * coverage);
+    // The quad's own edge, antialiased: a fragment's distance in pixels to the nearest edge,
+    // from the screen derivatives of uv, fades its coverage over the last pixel.
+    let to_edge = min(in.uv, 1.0 - in.uv) / max(fwidth(in.uv), vec2<f32>(1e-6));
+    let edge = clamp(min(to_edge.x, to_edge.y), 0.0, 1.0);
+    return vec4<f32>(in.color.rgb, in.color.a * coverage * edge);
 }

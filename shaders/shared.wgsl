@@ -32,7 +32,7 @@ struct StrokeParams {
     num_blocks: u32,
     tensor_radius: u32,
     color_samples: u32,
-    _pad0c: u32,
+    split: u32,
     length_px: f32,
     width_ratio: f32,
     size_var: f32,

@@ -28,6 +28,7 @@ fn plan(s: &RenderSettings, scene: &Scene) -> Plan {
         max_storage_buffer_binding_size: 128 << 20,
         max_buffer_size: 256 << 20,
         max_compute_workgroups_per_dimension: 65535,
+        min_storage_buffer_offset_alignment: 256,
     };
     let layout = FrameLayout::new(s.width, s.height, s.cell, None, &limits).unwrap();
     Plan::new(s, &layout, &scene.mesh)

@@ -96,6 +96,7 @@ fn generate_variants_bind_only_what_they_read() {
                 | GenerateBinding::Indices => "read-only storage",
                 GenerateBinding::BlockCounts
                 | GenerateBinding::Strokes
+                | GenerateBinding::StrokesHigh
                 | GenerateBinding::KeepWords => "storage",
             };
             assert_eq!(kind, want, "{b:?} in {:?}", v.defines());
@@ -106,6 +107,7 @@ fn generate_variants_bind_only_what_they_read() {
         );
         assert_eq!(source.contains("linear_depth"), v.reads_depth());
         assert_eq!(source.contains("seed_candidate"), v.surface.is_some());
+        assert_eq!(source.contains("strokes_high"), v.split_strokes);
         assert_eq!(
             source.contains("fade_band *"),
             v.surface.is_some_and(|s| s.fade)

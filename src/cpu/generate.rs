@@ -79,6 +79,34 @@ fn disc(r: i32) -> impl Iterator<Item = (i32, i32)> {
         .filter(move |(dx, dy)| dx * dx + dy * dy <= r * r)
 }
 
+/// The bilinear mean of `texel` over the four texels around `s.pos`, covered texels only
+/// (the bilinear paths of `sample_direction` and `bilinear_color` in the shader).
+fn bilinear_covered<const N: usize>(
+    g: &GBufferImages,
+    s: &Sample,
+    texel: impl Fn((i32, i32)) -> [f32; N],
+) -> [f32; N] {
+    let q = [s.pos[0] - 0.5, s.pos[1] - 0.5];
+    let base = (q[0].floor() as i32, q[1].floor() as i32);
+    let f = [q[0] - q[0].floor(), q[1] - q[1].floor()];
+    let (mut sum, mut weight) = ([0.0f32; N], 0.0f32);
+    for k in 0..4 {
+        let o = (k & 1, k >> 1);
+        let t = (base.0 + o.0, base.1 + o.1);
+        if covered_at(g, t) {
+            let wx = if o.0 == 1 { f[0] } else { 1.0 - f[0] };
+            let wy = if o.1 == 1 { f[1] } else { 1.0 - f[1] };
+            let w = wx * wy;
+            let d = texel(t);
+            for c in 0..N {
+                sum[c] += w * d[c];
+            }
+            weight += w;
+        }
+    }
+    sum.map(|x| x / weight)
+}
+
 /// `sample_direction` of the shader.
 pub fn sample_direction(
     p: &StrokeParams,
@@ -90,25 +118,7 @@ pub fn sample_direction(
     let c = (s.px.0 as i32, s.px.1 as i32);
     match sampling {
         DirectionSampling::Nearest => texel(c),
-        DirectionSampling::Bilinear => {
-            let q = [s.pos[0] - 0.5, s.pos[1] - 0.5];
-            let base = (q[0].floor() as i32, q[1].floor() as i32);
-            let f = [q[0] - q[0].floor(), q[1] - q[1].floor()];
-            let (mut sum, mut weight) = ([0.0f32; 2], 0.0f32);
-            for k in 0..4 {
-                let o = (k & 1, k >> 1);
-                let t = (base.0 + o.0, base.1 + o.1);
-                if covered_at(g, t) {
-                    let wx = if o.0 == 1 { f[0] } else { 1.0 - f[0] };
-                    let wy = if o.1 == 1 { f[1] } else { 1.0 - f[1] };
-                    let w = wx * wy;
-                    let d = texel(t);
-                    sum = add2(sum, [w * d[0], w * d[1]]);
-                    weight += w;
-                }
-            }
-            [sum[0] / weight, sum[1] / weight]
-        }
+        DirectionSampling::Bilinear => bilinear_covered(g, s, texel),
         DirectionSampling::Tensor => {
             let (mut sum, mut n) = ([0.0f32; 2], 0.0f32);
             for (dx, dy) in disc(p.tensor_radius as i32) {
@@ -232,6 +242,11 @@ pub fn make_stroke(
 
     let mut rgb = if v.color_footprint {
         footprint_color(p, g, s, angle, 0.5 * len, 0.5 * wid)
+    } else if v.surface.is_some() {
+        bilinear_covered(g, s, |(x, y)| {
+            let c = g.color[g.index(x as u32, y as u32)];
+            [c[0], c[1], c[2]]
+        })
     } else {
         let c = g.color[i];
         [c[0], c[1], c[2]]

@@ -32,6 +32,20 @@ pub enum LayoutError {
     /// More grid cells than 32-bit stroke ids.
     #[error("{0} grid cells exceed the 2^32 stroke ids; choose a larger --cell")]
     TooManyCells(u64),
+    /// A buffer the surface anchor's Generate binds is larger than one storage binding.
+    #[error(
+        "the surface anchor binds {what} of {bytes} bytes, past this GPU's storage binding limit of {max} bytes; {hint}"
+    )]
+    BindingTooLarge {
+        /// The buffer.
+        what: &'static str,
+        /// Its size.
+        bytes: u64,
+        /// The device's limit.
+        max: u64,
+        /// What to do.
+        hint: String,
+    },
 }
 
 /// The device limits the layout depends on.
@@ -45,6 +59,8 @@ pub struct DeviceLimits {
     pub max_buffer_size: u64,
     /// Largest dispatch per dimension, workgroups.
     pub max_compute_workgroups_per_dimension: u32,
+    /// Alignment of a storage binding's offset, bytes.
+    pub min_storage_buffer_offset_alignment: u32,
 }
 
 impl DeviceLimits {
@@ -55,9 +71,14 @@ impl DeviceLimits {
             max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,
             max_buffer_size: limits.max_buffer_size,
             max_compute_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
+            min_storage_buffer_offset_alignment: limits.min_storage_buffer_offset_alignment,
         }
     }
 }
+
+/// Storage bindings the stroke buffer may be written through (one buffer, consecutive
+/// ranges): at 32 bytes a stroke and a 128 MiB binding limit, 8,388,608 strokes.
+pub const STROKE_BINDINGS: u64 = 2;
 
 /// Sizes and counts of one frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,6 +101,9 @@ pub struct FrameLayout {
     pub generate_groups: [u32; 2],
     /// Strokes the instance buffer holds.
     pub capacity: u32,
+    /// Strokes in the buffer's first storage binding: `capacity`, or where one binding cannot
+    /// hold them all, as many as it can, the rest in a second binding of the same buffer.
+    pub split: u32,
 }
 
 impl FrameLayout {
@@ -110,10 +134,7 @@ impl FrameLayout {
         let max_x = limits.max_compute_workgroups_per_dimension.max(1);
         let generate_groups = [num_blocks.min(max_x), num_blocks.div_ceil(max_x)];
 
-        let capacity = candidates
-            .min(Self::device_capacity(limits))
-            .min(max_strokes.unwrap_or(u32::MAX))
-            .max(1);
+        let (capacity, split) = Self::capacity(candidates, max_strokes, limits);
         Ok(Self {
             width,
             height,
@@ -124,6 +145,7 @@ impl FrameLayout {
             num_blocks,
             generate_groups,
             capacity,
+            split,
         })
     }
 
@@ -142,21 +164,73 @@ impl FrameLayout {
         l.candidates = u32::try_from(seeds).map_err(|_| LayoutError::TooManyCells(seeds))?;
         l.num_blocks = seed_counts.iter().map(|n| n.div_ceil(WORKGROUP_SIZE)).sum();
         l.generate_groups = [0, 0];
-        l.capacity = l
-            .candidates
-            .min(Self::device_capacity(limits))
-            .min(max_strokes.unwrap_or(u32::MAX))
-            .max(1);
+        (l.capacity, l.split) = Self::capacity(l.candidates, max_strokes, limits);
         Ok(l)
     }
 
-    /// Strokes one binding of the device holds.
-    fn device_capacity(limits: &DeviceLimits) -> u32 {
-        (limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size)
-            / size_of::<Stroke>() as u64)
-            .min(u32::MAX as u64) as u32
+    /// The stroke buffer's capacity for `candidates` and the strokes of its first binding:
+    /// at most [`STROKE_BINDINGS`] bindings' worth, within the device's buffer size.
+    fn capacity(candidates: u32, max_strokes: Option<u32>, limits: &DeviceLimits) -> (u32, u32) {
+        let stroke = size_of::<Stroke>() as u64;
+        // A binding's size is a whole number of strokes, and the second binding's offset
+        // (the first's size) a multiple of the storage offset alignment.
+        let align = limits.min_storage_buffer_offset_alignment.max(1) as u64;
+        let per_binding =
+            limits.max_storage_buffer_binding_size / stroke * stroke / align * align / stroke;
+        let device = (per_binding * STROKE_BINDINGS)
+            .min(limits.max_buffer_size / stroke)
+            .min(u32::MAX as u64) as u32;
+        let capacity = candidates
+            .min(device)
+            .min(max_strokes.unwrap_or(u32::MAX))
+            .max(1);
+        (capacity, capacity.min(per_binding.max(1) as u32))
+    }
+
+    /// Checks that the buffers the surface anchor's Generate binds for one object (its
+    /// `seeds` records, its vertex and index buffers of the given sizes) each fit one storage
+    /// binding of the device.
+    pub fn check_surface_bindings(
+        seeds: u32,
+        vertex_bytes: u64,
+        index_bytes: u64,
+        limits: &DeviceLimits,
+    ) -> Result<(), LayoutError> {
+        let max = limits.max_storage_buffer_binding_size;
+        let seed_bytes = seeds as u64 * size_of::<crate::scene::mesh::seeds::Seed>() as u64;
+        let per_seed = size_of::<crate::scene::mesh::seeds::Seed>() as u64;
+        for (what, bytes, hint) in [
+            (
+                "the seeds",
+                seed_bytes,
+                format!("use at most --seeds {}", max / per_seed),
+            ),
+            (
+                "the vertices",
+                vertex_bytes,
+                "simplify the mesh, or use --anchor screen".to_string(),
+            ),
+            (
+                "the triangle indices",
+                index_bytes,
+                "simplify the mesh, or use --anchor screen".to_string(),
+            ),
+        ] {
+            if bytes > max {
+                return Err(LayoutError::BindingTooLarge {
+                    what,
+                    bytes,
+                    max,
+                    hint,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the stroke buffer needs its second binding.
+    pub fn split_strokes(&self) -> bool {
+        self.split < self.capacity
     }
 
     /// Each object's uniform for the surface anchor's Generate: where its blocks and ids
@@ -233,6 +307,7 @@ impl FrameLayout {
             cell: self.cell,
             candidates: self.candidates,
             capacity: self.capacity,
+            split: self.split,
             seed,
             num_blocks: self.num_blocks,
             tensor_radius: accuracy.tensor_radius,
@@ -319,6 +394,7 @@ mod tests {
             max_storage_buffer_binding_size: 128 << 20,
             max_buffer_size: 256 << 20,
             max_compute_workgroups_per_dimension: 65535,
+            min_storage_buffer_offset_alignment: 256,
         }
     }
 
@@ -334,9 +410,34 @@ mod tests {
 
     #[test]
     fn capacity_follows_the_binding_limit() {
-        // 8192^2 cells of 1 px = 67 M candidates; 128 MiB / 32 B = 4,194,304 strokes.
+        // 8192^2 cells of 1 px = 67 M candidates; 128 MiB / 32 B = 4,194,304 strokes a
+        // binding, two bindings, within the 256 MiB buffer.
         let l = FrameLayout::new(8192, 8192, 1, None, &limits()).unwrap();
-        assert_eq!(l.capacity, 4_194_304);
+        assert_eq!((l.capacity, l.split), (8_388_608, 4_194_304));
+        assert!(l.split_strokes());
+        assert_eq!(l.stroke_buffer_bytes(), 256 << 20);
+        // A 4K frame at one stroke per pixel fits: 8,294,400 strokes.
+        let k4 = FrameLayout::new(3840, 2160, 1, None, &limits()).unwrap();
+        assert_eq!((k4.capacity, k4.split), (8_294_400, 4_194_304));
+        // The buffer size caps it too: a 160 MiB buffer holds 5,242,880.
+        let small = DeviceLimits {
+            max_buffer_size: 160 << 20,
+            ..limits()
+        };
+        let l = FrameLayout::new(8192, 8192, 1, None, &small).unwrap();
+        assert_eq!((l.capacity, l.split), (5_242_880, 4_194_304));
+        // What one binding holds needs no second one.
+        let one = FrameLayout::new(1920, 1080, 1, None, &limits()).unwrap();
+        assert_eq!((one.capacity, one.split), (2_073_600, 2_073_600));
+        assert!(!one.split_strokes());
+        // A binding limit that is not a multiple of the alignment: the split is aligned.
+        let odd = DeviceLimits {
+            max_storage_buffer_binding_size: (128 << 20) - 100,
+            ..limits()
+        };
+        let l = FrameLayout::new(8192, 8192, 1, None, &odd).unwrap();
+        assert_eq!(l.split as u64 * 32 % 256, 0);
+        assert!(l.split as u64 * 32 <= (128 << 20) - 100);
         assert_eq!(l.generate_groups, [65535, (l.num_blocks).div_ceil(65535)]);
         assert!(l.generate_groups[0] as u64 * l.generate_groups[1] as u64 >= l.num_blocks as u64);
         let capped = FrameLayout::new(64, 64, 1, Some(10), &limits()).unwrap();

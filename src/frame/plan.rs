@@ -86,7 +86,7 @@ impl Plan {
         let (w, h) = (s.width, s.height);
         let gv = GBufferVariant::of(&s.effects, &s.accuracy);
         let vertex = s.pipeline == Pipeline::Vertex;
-        let generate = (!vertex).then(|| GenerateVariant::of_settings(s));
+        let generate = (!vertex).then(|| GenerateVariant::of_frame(s, layout));
 
         let color = texture("gbuffer.color", gv.precision.color_format(), w, h);
         let direction = gv
@@ -122,10 +122,18 @@ impl Plan {
         let most = layout.candidates.min(layout.capacity) as u64;
         let strokes = buffer(
             "strokes",
-            format!(
-                "Stroke (32 B), at most {most} of capacity {}",
-                layout.capacity
-            ),
+            if layout.split_strokes() {
+                format!(
+                    "Stroke (32 B), at most {most} of capacity {}, written through two bindings \
+                     (the first {} strokes, then the rest)",
+                    layout.capacity, layout.split
+                )
+            } else {
+                format!(
+                    "Stroke (32 B), at most {most} of capacity {}",
+                    layout.capacity
+                )
+            },
             most * size_of::<Stroke>() as u64,
         );
 

@@ -84,8 +84,10 @@ pub struct StrokeParams {
     pub tensor_radius: u32,
     /// Samples of footprint colour sampling, the centre included (at least 1).
     pub color_samples: u32,
-    /// Padding.
-    pub _pad0: u32,
+    /// Strokes in the instance buffer's first storage binding: Generate writes the rest
+    /// through a second binding of the same buffer (`SPLIT_STROKES`), so the buffer can hold
+    /// more strokes than one binding may (`capacity` where one binding holds them all).
+    pub split: u32,
     /// Stroke length in pixels before depth scale and variance.
     pub length_px: f32,
     /// Stroke width as a fraction of its length.
@@ -243,6 +245,7 @@ mod size_checks {
                 num_blocks: u32,
                 tensor_radius: u32,
                 color_samples: u32,
+                split: u32,
                 length_px: f32,
                 width_ratio: f32,
                 size_var: f32,

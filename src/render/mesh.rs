@@ -117,6 +117,11 @@ impl MeshHandle {
         })))
     }
 
+    /// Bytes of its vertex and index buffers.
+    pub fn buffer_sizes(&self) -> (u64, u64) {
+        (self.0.vertices.size(), self.0.indices.size())
+    }
+
     /// `count` surface seeds made from `seed`: made and uploaded on the first call with these
     /// values (the bool says so), then kept.
     pub fn seeds(

@@ -362,6 +362,8 @@ impl Renderer {
         }
         let mut seeds = Vec::with_capacity(frame.objects.len());
         for o in frame.objects {
+            let (vertices, indices) = o.mesh.buffer_sizes();
+            FrameLayout::check_surface_bindings(s.seeds, vertices, indices, &self.gpu.limits)?;
             let (set, new) = o.mesh.seeds(&self.gpu.device, s.seeds, s.seed)?;
             if new {
                 self.uploads
@@ -438,7 +440,7 @@ impl Renderer {
         let layout = res.key.layout;
         let depth = frame.camera.depth_range()?;
         let gbuffer_pass = self.gbuffer_pass(res.key.gbuffer);
-        let generate_pass = self.generate_pass(GenerateVariant::of_settings(s));
+        let generate_pass = self.generate_pass(GenerateVariant::of_frame(s, &layout));
         let vertex = s.pipeline == Pipeline::Vertex;
         if bench && (vertex || generate_pass.variant != GenerateVariant::full()) {
             bail!("the benchmark's extra passes need the compute pipeline with every effect on");

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectUniforms, StrokeParams, SurfaceParams,
+    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectUniforms, Stroke, StrokeParams, SurfaceParams,
 };
 use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
 use crate::render::passes::{gbuffer, paint};
@@ -212,6 +212,7 @@ impl FrameResources {
             block_counts: &self.block_counts,
             block_offsets: &self.block_offsets,
             strokes: &self.strokes,
+            split_bytes: self.key.layout.split as u64 * size_of::<Stroke>() as u64,
             keep_words: &self.keep_words,
             surface,
         }

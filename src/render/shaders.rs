@@ -45,6 +45,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "DEPTH_TEXTURE",
     "SURFACE",
     "LOD_FADE",
+    "SPLIT_STROKES",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

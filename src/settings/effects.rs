@@ -332,6 +332,9 @@ pub struct GenerateVariant {
     pub color_footprint: bool,
     /// Candidates are surface seeds (`Some`, with or without the fade) instead of grid cells.
     pub surface: Option<SurfaceVariant>,
+    /// The stroke buffer holds more strokes than one storage binding: emit writes those past
+    /// the first binding's through a second (`FrameLayout::split_strokes`).
+    pub split_strokes: bool,
 }
 
 /// What the surface anchor adds to Generate.
@@ -397,6 +400,7 @@ impl GenerateVariant {
             color_jitter: e.color_variance,
             color_footprint: a.color_sampling == ColorSampling::Footprint,
             surface: None,
+            split_strokes: false,
         }
     }
 
@@ -407,6 +411,15 @@ impl GenerateVariant {
                 fade: s.effects.lod_fade,
             }),
             ..Self::of(&s.effects, &s.accuracy)
+        }
+    }
+
+    /// The variant of a frame of `s` with `layout` (whose capacity may need a second stroke
+    /// binding).
+    pub fn of_frame(s: &crate::RenderSettings, layout: &crate::frame::layout::FrameLayout) -> Self {
+        Self {
+            split_strokes: layout.split_strokes(),
+            ..Self::of_settings(s)
         }
     }
 
@@ -458,10 +471,13 @@ impl GenerateVariant {
                 d.push("LOD_FADE");
             }
         }
+        if self.split_strokes {
+            d.push("SPLIT_STROKES");
+        }
         d
     }
 
-    /// Every variant of both anchors, for validation.
+    /// Every variant of both anchors, each with one and two stroke bindings, for validation.
     pub fn every() -> Vec<Self> {
         let mut v = Self::all();
         for screen in Self::all() {
@@ -472,6 +488,14 @@ impl GenerateVariant {
                 });
             }
         }
+        let split: Vec<Self> = v
+            .iter()
+            .map(|x| Self {
+                split_strokes: true,
+                ..*x
+            })
+            .collect();
+        v.extend(split);
         v
     }
 
@@ -496,6 +520,7 @@ impl GenerateVariant {
                     color_jitter: bits & 2 != 0,
                     color_footprint: bits & 4 != 0,
                     surface: None,
+                    split_strokes: false,
                 });
             }
         }

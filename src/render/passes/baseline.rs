@@ -119,6 +119,7 @@ mod tests {
             max_storage_buffer_binding_size: 1 << 27,
             max_buffer_size: 1 << 28,
             max_compute_workgroups_per_dimension: 65535,
+            min_storage_buffer_offset_alignment: 256,
         };
         // 200x200 cells: past the seed's 16-bit cap of 128x128 quads.
         let layout = FrameLayout::new(400, 400, 2, None, &limits).unwrap();

@@ -46,6 +46,9 @@ pub enum GenerateBinding {
     Surface,
     /// `count`'s keep flags, `WORKGROUP_SIZE / 32` words per block, read by `emit`.
     KeepWords,
+    /// The stroke instances past the first binding's (`SPLIT_STROKES`): the same buffer
+    /// from `StrokeParams::split` strokes on.
+    StrokesHigh,
 }
 
 impl GenerateBinding {
@@ -65,6 +68,7 @@ impl GenerateBinding {
             variant.surface.map(|_| Indices),
             variant.surface.map(|_| Surface),
             Some(KeepWords),
+            variant.split_strokes.then_some(StrokesHigh),
         ]
         .into_iter()
         .flatten()
@@ -83,7 +87,9 @@ impl GenerateBinding {
             Self::Params | Self::Surface => uniform_entry(n, ShaderStages::COMPUTE),
             Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
             Self::Depth => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Depth),
-            Self::BlockCounts | Self::Strokes | Self::KeepWords => storage_entry(n, false),
+            Self::BlockCounts | Self::Strokes | Self::KeepWords | Self::StrokesHigh => {
+                storage_entry(n, false)
+            }
             Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices => {
                 storage_entry(n, true)
             }
@@ -107,6 +113,8 @@ pub struct GenerateResources<'a> {
     pub block_offsets: &'a wgpu::Buffer,
     /// The stroke instances.
     pub strokes: &'a wgpu::Buffer,
+    /// Bytes of `strokes` in the first binding (the second starts there).
+    pub split_bytes: u64,
     /// `count`'s keep flags.
     pub keep_words: &'a wgpu::Buffer,
     /// Surface anchor: the object's seeds, vertices, indices and uniform.
@@ -185,7 +193,19 @@ impl GeneratePass {
                     GenerateBinding::Depth => R::TextureView(r.depth),
                     GenerateBinding::BlockCounts => r.block_counts.as_entire_binding(),
                     GenerateBinding::BlockOffsets => r.block_offsets.as_entire_binding(),
+                    GenerateBinding::Strokes if self.variant.split_strokes => {
+                        R::Buffer(wgpu::BufferBinding {
+                            buffer: r.strokes,
+                            offset: 0,
+                            size: wgpu::BufferSize::new(r.split_bytes),
+                        })
+                    }
                     GenerateBinding::Strokes => r.strokes.as_entire_binding(),
+                    GenerateBinding::StrokesHigh => R::Buffer(wgpu::BufferBinding {
+                        buffer: r.strokes,
+                        offset: r.split_bytes,
+                        size: None,
+                    }),
                     GenerateBinding::KeepWords => r.keep_words.as_entire_binding(),
                     GenerateBinding::Seeds
                     | GenerateBinding::Vertices
