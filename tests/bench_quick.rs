@@ -146,7 +146,7 @@ fn quick_accuracy_bench_writes_its_report_table_and_plot() {
         "{csv}"
     );
     assert!(
-        get("brush filter", "bilinear", 6) > get("brush filter", "anisotropic", 6),
+        get("brush filter", "bilinear", 6) > get("brush filter", "trilinear", 6),
         "{csv}"
     );
     for r in &rows {

@@ -74,8 +74,9 @@ struct BenchArgs {
     #[arg(long, default_value = "docs/bench")]
     out_dir: PathBuf,
     /// Instead of the sweep: the error and time of every accuracy knob (direction sampling,
-    /// colour sampling, G-buffer precision, density) on the torus; writes accuracy.csv,
-    /// accuracy.png and the report (--report).
+    /// colour sampling, G-buffer precision, density) on the torus, and of the temporal knobs
+    /// (anchor, brush filter, fade band, depth tolerance, seeds) against coherence on the knot;
+    /// writes accuracy.csv, accuracy-temporal.csv, accuracy.png and the report (--report).
     #[arg(long, conflicts_with = "effects")]
     accuracy: bool,
     /// Instead of the sweep: the cost of each effect, on against off, on the default scene;
@@ -239,7 +240,7 @@ struct SceneArgs {
     /// G-buffer precision: u8 (Rgba8Unorm colour, Rg16Float direction), f16, f32 [u8].
     #[arg(long, value_enum)]
     precision: Option<Precision>,
-    /// Brush mask sampling: bilinear (no mipmaps), trilinear or anisotropic [anisotropic].
+    /// Brush mask sampling: bilinear (no mipmaps), trilinear or anisotropic [trilinear].
     #[arg(long, value_enum)]
     brush_filter: Option<BrushFilter>,
 }

@@ -91,10 +91,15 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
             s.anchor = anchor
         });
     }
+    // The default first: the table prices the others against it.
     let filters: &[BrushFilter] = if quick {
-        &[BrushFilter::Bilinear, BrushFilter::Anisotropic]
+        &[BrushFilter::Trilinear, BrushFilter::Bilinear]
     } else {
-        &BrushFilter::ALL
+        &[
+            BrushFilter::Trilinear,
+            BrushFilter::Bilinear,
+            BrushFilter::Anisotropic,
+        ]
     };
     for &f in filters {
         add("brush filter", format!("{f:?}").to_lowercase(), &|s| {

@@ -204,10 +204,11 @@ pub enum BrushFilter {
     /// The full-size mask, bilinear: its bristles alias, and shimmer as strokes move.
     Bilinear,
     /// Mipmaps, trilinear: no aliasing; the mip is chosen by the stroke's longer side, so
-    /// the bristles blur along it.
+    /// the bristles blur along it. The default: as coherent as anisotropic on the default
+    /// scene at about half its paint cost on llvmpipe (docs/ACCURACY.md).
+    #[default]
     Trilinear,
     /// Mipmaps, anisotropic (up to 16 taps): no aliasing, and detail kept along the stroke.
-    #[default]
     Anisotropic,
 }
 
@@ -283,7 +284,7 @@ impl Default for Accuracy {
             color_sampling: ColorSampling::Center,
             color_samples: 8,
             precision: Precision::U8,
-            brush_filter: BrushFilter::Anisotropic,
+            brush_filter: BrushFilter::Trilinear,
         }
     }
 }
