@@ -349,3 +349,52 @@ fn too_few_surface_seeds_for_the_view_is_a_warning_and_the_first_seeds_are_kept(
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("300 candidates"), "{stdout}");
 }
+
+/// wgpu's GL backend (llvmpipe through EGL here) cannot compile the compute pipeline: the CLI
+/// says so and what to use instead, with a non-zero exit and no PNG, never a panic; the vertex
+/// pipeline it suggests renders there.
+#[test]
+fn the_gl_backend_is_a_clear_error_or_a_picture_never_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let gl = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_painterly"))
+            .args(args)
+            .env("WGPU_BACKEND", "gl")
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let out = gl(&["--width", "160", "--height", "90", "--out", "compute.png"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    if out.status.success() {
+        // A backend that translates the compute shaders renders instead.
+        assert!(dir.path().join("compute.png").is_file());
+    } else {
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains("Gl backend") && stderr.contains("--pipeline vertex"),
+            "{stderr}"
+        );
+        assert!(!dir.path().join("compute.png").exists());
+    }
+    let out = gl(&[
+        "--pipeline",
+        "vertex",
+        "--width",
+        "160",
+        "--height",
+        "90",
+        "--out",
+        "vertex.png",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("(Gl,"), "not the GL adapter:\n{stdout}");
+    let img = image::open(dir.path().join("vertex.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (160, 90));
+}

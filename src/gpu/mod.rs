@@ -132,6 +132,42 @@ impl Gpu {
         Ok((adapter, gpu))
     }
 
+    /// Runs `make` (pipeline creation) inside validation and internal error scopes: an error
+    /// this backend raises there (a shader it cannot translate) is returned, naming the
+    /// backend, the adapter and `what` was being built, instead of reaching wgpu's default
+    /// handler, which panics.
+    pub fn checked<V>(&self, what: &str, make: impl FnOnce() -> V) -> anyhow::Result<V> {
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let v = make();
+        let internal = pollster::block_on(internal.pop());
+        let validation = pollster::block_on(validation.pop());
+        let Some(e) = internal.or(validation) else {
+            return Ok(v);
+        };
+        // The innermost cause says what failed ("Internal error: WGSL `textureLoad` from
+        // depth textures is not supported in GLSL"); the outer ones only wrap it.
+        let mut cause = e.to_string();
+        let mut source = std::error::Error::source(&e);
+        while let Some(s) = source {
+            cause = s.to_string();
+            source = s.source();
+        }
+        let hint = if self.info.backend == wgpu::Backend::Gl {
+            "; wgpu's GL backend cannot translate painterly's compute shaders (naga's GLSL \
+             output has no textureLoad of a depth texture): use --pipeline vertex, which runs \
+             on GL, or a Vulkan, Metal or DX12 adapter (WGPU_BACKEND=vulkan)"
+        } else {
+            ""
+        };
+        anyhow::bail!(
+            "the {:?} backend ({}) cannot build {what}: {}{hint}",
+            self.info.backend,
+            self.info.name,
+            cause.trim()
+        )
+    }
+
     /// One line naming the adapter, its backend and driver.
     pub fn describe(&self) -> String {
         let i = &self.info;

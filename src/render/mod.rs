@@ -246,9 +246,19 @@ impl Renderer {
         cached(&self.gbuffer, v, || GBufferPass::new(&self.gpu.device, v))
     }
 
-    /// The Generate pipelines of a variant, built on first use.
-    pub fn generate_pass(&self, v: GenerateVariant) -> Arc<GeneratePass> {
-        cached(&self.generate, v, || GeneratePass::new(&self.gpu.device, v))
+    /// The Generate pipelines of a variant, built on first use; an error where this backend
+    /// cannot build them (wgpu's GL backend: naga's GLSL output has no `textureLoad` of a
+    /// depth texture), naming the backend and what to use instead.
+    pub fn generate_pass(&self, v: GenerateVariant) -> Result<Arc<GeneratePass>> {
+        let mut cache = self.generate.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = cache.get(&v) {
+            return Ok(p.clone());
+        }
+        let pass = Arc::new(self.gpu.checked("the Generate compute pipelines", || {
+            GeneratePass::new(&self.gpu.device, v)
+        })?);
+        cache.insert(v, pass.clone());
+        Ok(pass)
     }
 
     /// The frame uniform of the G-buffer and paint passes.
@@ -440,9 +450,17 @@ impl Renderer {
         let layout = res.key.layout;
         let depth = frame.camera.depth_range()?;
         let gbuffer_pass = self.gbuffer_pass(res.key.gbuffer);
-        let generate_pass = self.generate_pass(GenerateVariant::of_frame(s, &layout));
         let vertex = s.pipeline == Pipeline::Vertex;
-        if bench && (vertex || generate_pass.variant != GenerateVariant::full()) {
+        // The vertex pipeline builds no Generate (a backend that cannot compile it can still
+        // run the vertex pipeline).
+        let generate_pass = if vertex {
+            None
+        } else {
+            Some(self.generate_pass(GenerateVariant::of_frame(s, &layout))?)
+        };
+        let variant = generate_pass.as_ref().map(|p| p.variant);
+        let surface_anchor = variant.is_some_and(|v| v.surface.is_some());
+        if bench && variant != Some(GenerateVariant::full()) {
             bail!("the benchmark's extra passes need the compute pipeline with every effect on");
         }
         let params = layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth);
@@ -482,11 +500,11 @@ impl Renderer {
             ts_r("gbuffer"),
         );
         let mut surface = Vec::new();
-        if !vertex && generate_pass.variant.surface.is_some() {
-            surface = self.encode_surface(encoder, res, &generate_pass, frame, seeds, timer)?;
-        } else if !vertex {
+        if let Some(generate_pass) = generate_pass.as_deref().filter(|_| surface_anchor) {
+            surface = self.encode_surface(encoder, res, generate_pass, frame, seeds, timer)?;
+        } else if let Some(generate_pass) = generate_pass.as_deref() {
             let generate_bg = res
-                .generate_bind_group(device, &generate_pass)
+                .generate_bind_group(device, generate_pass)
                 .map_err(anyhow::Error::msg)?
                 .clone();
             generate_pass.encode_count(
@@ -507,7 +525,7 @@ impl Renderer {
             // passes recorded after a render pass reported near-zero times (0.03 ms for 921,600
             // cells).
             if bench {
-                self.encode_bench(encoder, res, &generate_bg, s, timer);
+                self.encode_bench(encoder, res, &generate_bg, s, timer)?;
             }
         }
         let grid = vertex.then(|| {
@@ -550,8 +568,7 @@ impl Renderer {
             },
         };
         // Surface anchor: a farther surface's strokes never paint over a nearer one.
-        let depth_test =
-            generate_pass.variant.surface.is_some() && !vertex && s.effects.stroke_occlusion;
+        let depth_test = surface_anchor && s.effects.stroke_occlusion;
         PaintPass::encode(
             &self.paint.pipelines(device, target.format, depth_test),
             encoder,
@@ -566,7 +583,7 @@ impl Renderer {
         Ok(FrameInfo {
             layout,
             params,
-            generate: (!vertex).then_some(generate_pass.variant),
+            generate: variant,
             surface,
         })
     }
@@ -783,16 +800,13 @@ impl Renderer {
         generate_bg: &wgpu::BindGroup,
         s: &RenderSettings,
         timer: Option<&PassTimer>,
-    ) {
+    ) -> Result<()> {
         let device = &self.gpu.device;
         let layout = &res.key.layout;
-        let passes = self.bench.get_or_init(|| {
-            BenchPasses::new(
-                device,
-                &self.generate_pass(GenerateVariant::full()),
-                &self.paint,
-            )
-        });
+        let generate = self.generate_pass(GenerateVariant::full())?;
+        let passes = self
+            .bench
+            .get_or_init(|| BenchPasses::new(device, &generate, &self.paint));
         let storage = |label, size, extra| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
@@ -851,6 +865,7 @@ impl Renderer {
                 pipeline: Some(&passes.floor_paint),
             },
         );
+        Ok(())
     }
 
     fn read_gbuffer(
