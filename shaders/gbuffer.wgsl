@@ -1,7 +1,8 @@
 // G-buffer pass: Gooch colour with a highlight, coverage in alpha, the screen-space stroke
 // direction as a doubled-angle vector scaled by confidence, and depth. See src/render/passes/gbuffer.rs.
 // Variants (src/settings/effects.rs): DIRECTION keeps the direction attribute, its projection and the
-// direction attachment; HIGHLIGHT keeps the highlight.
+// direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
+// attachment too (backends whose compute shaders cannot load a depth texture).
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(1) @binding(0) var<uniform> object: ObjectUniforms;
@@ -29,6 +30,14 @@ struct GBufferOut {
     @location(0) color: vec4<f32>,
 #if DIRECTION
     @location(1) direction: vec2<f32>,
+#endif
+    // The depth again, as a colour, for Generate on backends that cannot load a depth texture.
+#if DEPTH_COPY
+#if DIRECTION
+    @location(2) depth_copy: u32,
+#else
+    @location(1) depth_copy: u32,
+#endif
 #endif
 }
 
@@ -102,6 +111,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     out.color = vec4<f32>(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 #if DIRECTION
     out.direction = in.doubled;
+#endif
+#if DEPTH_COPY
+    out.depth_copy = bitcast<u32>(in.clip.z);
 #endif
     return out;
 }

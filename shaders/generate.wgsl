@@ -16,7 +16,20 @@
 @group(0) @binding(2) var direction_tex: texture_2d<f32>;
 #endif
 #if DEPTH_TEXTURE
+#if DEPTH_COPY
+// The G-buffer's depth, its bits copied into an R32Uint attachment, for backends whose shader
+// translation cannot load a depth texture (wgpu's GL backend, where R32Float cannot be
+// rendered to): the same values as the depth texture, bit for bit.
+@group(0) @binding(3) var depth_tex: texture_2d<u32>;
+fn depth_at(px: vec2<u32>) -> f32 {
+    return bitcast<f32>(textureLoad(depth_tex, px, 0).r);
+}
+#else
 @group(0) @binding(3) var depth_tex: texture_depth_2d;
+fn depth_at(px: vec2<u32>) -> f32 {
+    return textureLoad(depth_tex, px, 0);
+}
+#endif
 #endif
 @group(0) @binding(4) var<storage, read_write> block_counts: array<u32>;
 @group(0) @binding(5) var<storage, read> block_offsets: array<u32>;
@@ -254,7 +267,7 @@ fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
 #if DEPTH_SCALE
     // A depth outside [near, far] (or NaN, or a negative from an infinite depth) is clamped,
     // with NaN and non-positive values read as the far plane.
-    let z_raw = linear_depth(textureLoad(depth_tex, s.px, 0));
+    let z_raw = linear_depth(depth_at(s.px));
     var z = params.far;
     if (z_raw > 0.0) {
         z = clamp(z_raw, params.near, params.far);
@@ -382,7 +395,7 @@ fn seed_candidate(local: u32) -> Candidate {
     }
     // The view depth's gradient over the screen, from g . s1 = dz1 and g . s2 = dz2.
     let g = vec2<f32>(e1.w * s2.y - e2.w * s1.y, e2.w * s1.x - e1.w * s2.x) / det;
-    let z_surface = linear_depth(textureLoad(depth_tex, c.s.px, 0));
+    let z_surface = linear_depth(depth_at(c.s.px));
     let slack = z_surface * surface.depth_tolerance + length(g);
     if (!(clip.w <= z_surface + slack)) {
         return c;
@@ -444,6 +457,22 @@ fn count(
     }
 }
 
+// The bit position of the n-th (from 0) set bit of `word`, which has more than n set bits.
+fn nth_set_bit(word: u32, n: u32) -> u32 {
+    var w = word;
+    var k = n;
+    var pos = 0u;
+    for (var width = 16u; width > 0u; width = width / 2u) {
+        let low = countOneBits(w & ((1u << width) - 1u));
+        if (k >= low) {
+            k = k - low;
+            w = w >> width;
+            pos = pos + width;
+        }
+    }
+    return pos;
+}
+
 @compute @workgroup_size(WG)
 fn emit(
     @builtin(local_invocation_index) lane: u32,
@@ -455,21 +484,29 @@ fn emit(
     if (block >= range.y) {
         return;
     }
-    // The lane's keep flag and its prefix in the block, from count's words.
+    // Lane j builds the block's j-th kept candidate (found in count's keep words), so the kept
+    // work is packed into the first lanes: a SIMD group of lanes runs together, and with one
+    // candidate in ten kept, each lane building its own candidate left most groups running for
+    // one or two strokes. Stroke order is still candidate order.
     let base = (range.x + block) * (WG / 32u);
-    let word = keep_words[base + lane / 32u];
-    if (((word >> (lane % 32u)) & 1u) == 0u) {
+    var before = 0u;
+    var found = WG;
+    for (var w = 0u; w < WG / 32u; w = w + 1u) {
+        let word = keep_words[base + w];
+        let ones = countOneBits(word);
+        if (found == WG && lane < before + ones) {
+            found = w * 32u + nth_set_bit(word, lane - before);
+        }
+        before = before + ones;
+    }
+    if (found == WG) {
         return;
     }
-    var local = countOneBits(word & ((1u << (lane % 32u)) - 1u));
-    for (var w = 0u; w < lane / 32u; w = w + 1u) {
-        local = local + countOneBits(keep_words[base + w]);
-    }
-    let index = block_offsets[range.x + block] + local;
+    let index = block_offsets[range.x + block] + lane;
     if (index >= params.capacity) {
         return;
     }
-    let c = candidate(block * WG + lane);
+    let c = candidate(block * WG + found);
     var stroke = make_stroke(c.id, stroke_hash(c.id), c.s);
 #if SURFACE
     stroke.depth = c.z;

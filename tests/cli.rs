@@ -350,51 +350,51 @@ fn too_few_surface_seeds_for_the_view_is_a_warning_and_the_first_seeds_are_kept(
     assert!(stdout.contains("300 candidates"), "{stdout}");
 }
 
-/// wgpu's GL backend (llvmpipe through EGL here) cannot compile the compute pipeline: the CLI
-/// says so and what to use instead, with a non-zero exit and no PNG, never a panic; the vertex
-/// pipeline it suggests renders there.
+/// wgpu's GL backend (llvmpipe through EGL here): both pipelines render, never a panic. Its
+/// compute shaders cannot load a depth texture, so Generate reads the G-buffer's depth copy
+/// there; the frame keeps the Vulkan frame's strokes.
 #[test]
-fn the_gl_backend_is_a_clear_error_or_a_picture_never_a_panic() {
+fn the_gl_backend_renders_both_pipelines() {
     let dir = tempfile::tempdir().unwrap();
-    let gl = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_painterly"))
+    let run = |backend: &str, args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+            .args(["--width", "160", "--height", "90"])
             .args(args)
-            .env("WGPU_BACKEND", "gl")
+            .env("WGPU_BACKEND", backend)
             .current_dir(dir.path())
             .output()
-            .unwrap()
-    };
-    let out = gl(&["--width", "160", "--height", "90", "--out", "compute.png"]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    if out.status.success() {
-        // A backend that translates the compute shaders renders instead.
-        assert!(dir.path().join("compute.png").is_file());
-    } else {
-        assert_eq!(out.status.code(), Some(1), "{stderr}");
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+        let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(
-            stderr.contains("Gl backend") && stderr.contains("--pipeline vertex"),
-            "{stderr}"
+            out.status.success(),
+            "{backend} {args:?}: {stdout}\n{stderr}"
         );
-        assert!(!dir.path().join("compute.png").exists());
+        stdout
+    };
+    let strokes = |stdout: &str| {
+        stdout
+            .lines()
+            .find(|l| l.starts_with("strokes:"))
+            .unwrap_or_else(|| panic!("no strokes line in {stdout}"))
+            .to_string()
+    };
+    for anchor in ["screen", "surface"] {
+        let gl = run("gl", &["--anchor", anchor, "--out", "gl.png"]);
+        assert!(gl.contains("(Gl,"), "not the GL adapter:\n{gl}");
+        let vulkan = run("vulkan", &["--anchor", anchor, "--out", "vulkan.png"]);
+        assert_eq!(strokes(&gl), strokes(&vulkan), "{anchor}");
+        let (a, b) = (
+            image::open(dir.path().join("gl.png")).unwrap().to_rgba8(),
+            image::open(dir.path().join("vulkan.png"))
+                .unwrap()
+                .to_rgba8(),
+        );
+        // The two rasterisers may differ on a few edge pixels, not on the strokes.
+        let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+        assert!(differ < 160 * 90 / 100, "{anchor}: {differ} pixels differ");
     }
-    let out = gl(&[
-        "--pipeline",
-        "vertex",
-        "--width",
-        "160",
-        "--height",
-        "90",
-        "--out",
-        "vertex.png",
-    ]);
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(stdout.contains("(Gl,"), "not the GL adapter:\n{stdout}");
+    run("gl", &["--pipeline", "vertex", "--out", "vertex.png"]);
     let img = image::open(dir.path().join("vertex.png")).unwrap();
     assert_eq!((img.width(), img.height()), (160, 90));
 }

@@ -131,10 +131,11 @@ fn gbuffer_variants_write_only_what_is_needed() {
         let outputs = struct_len(fs.function.result.as_ref().unwrap().ty);
         assert_eq!(
             outputs,
-            if v.direction { 2 } else { 1 },
+            1 + v.direction as usize + v.depth_copy as usize,
             "{:?}",
             v.defines()
         );
+        assert_eq!(source.contains("depth_copy"), v.depth_copy);
         let vs = entry("vs_main");
         let inputs = struct_len(vs.function.arguments[0].ty);
         assert_eq!(inputs, if v.direction { 3 } else { 2 }, "{:?}", v.defines());

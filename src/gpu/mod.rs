@@ -145,26 +145,24 @@ impl Gpu {
         let Some(e) = internal.or(validation) else {
             return Ok(v);
         };
-        // The innermost cause says what failed ("Internal error: WGSL `textureLoad` from
-        // depth textures is not supported in GLSL"); the outer ones only wrap it.
-        let mut cause = e.to_string();
-        let mut source = std::error::Error::source(&e);
-        while let Some(s) = source {
-            cause = s.to_string();
-            source = s.source();
-        }
-        let hint = if self.info.backend == wgpu::Backend::Gl {
-            "; wgpu's GL backend cannot translate painterly's compute shaders (naga's GLSL \
-             output has no textureLoad of a depth texture): use --pipeline vertex, which runs \
-             on GL, or a Vulkan, Metal or DX12 adapter (WGPU_BACKEND=vulkan)"
-        } else {
-            ""
-        };
+        let cause = innermost_cause(&e);
         anyhow::bail!(
-            "the {:?} backend ({}) cannot build {what}: {}{hint}",
+            "the {:?} backend ({}) cannot build {what}: {}; --pipeline vertex needs no compute \
+             shaders, or choose another backend with WGPU_BACKEND (vulkan, metal, dx12, gl)",
             self.info.backend,
             self.info.name,
             cause.trim()
+        )
+    }
+
+    /// The `what` of a validation or out-of-memory error a frame's scope caught, with the
+    /// backend named.
+    pub fn describe_error(&self, e: &wgpu::Error) -> String {
+        format!(
+            "{} (on the {:?} backend, {})",
+            innermost_cause(e).trim(),
+            self.info.backend,
+            self.info.name
         )
     }
 
@@ -184,4 +182,20 @@ impl Gpu {
             .map(|_| ())
             .map_err(|e| GpuError::Wgpu(e.to_string()))
     }
+}
+
+/// The innermost cause of a wgpu error, which says what failed ("Internal error: WGSL
+/// `textureLoad` from depth textures is not supported in GLSL"); the outer ones only wrap it
+/// ("Validation Error").
+fn innermost_cause(e: &wgpu::Error) -> String {
+    let mut cause = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        let text = s.to_string();
+        if !text.trim().is_empty() {
+            cause = text;
+        }
+        source = s.source();
+    }
+    cause
 }

@@ -218,6 +218,32 @@ impl Renderer {
         &self.gpu
     }
 
+    /// Whether Generate reads depth through the G-buffer's R32Uint copy on this device:
+    /// wgpu's GL backend cannot load a depth texture in a compute shader (naga's GLSL output
+    /// lacks it); every other backend reads the depth texture itself.
+    pub fn needs_depth_copy(&self) -> bool {
+        self.gpu.info.backend == wgpu::Backend::Gl
+    }
+
+    /// The G-buffer variant of a frame of `s` on this device.
+    pub fn gbuffer_variant(&self, s: &RenderSettings) -> GBufferVariant {
+        GBufferVariant {
+            depth_copy: self.needs_depth_copy()
+                && s.pipeline != Pipeline::Vertex
+                && GenerateVariant::of_settings(s).reads_depth(),
+            ..GBufferVariant::of(&s.effects, &s.accuracy)
+        }
+    }
+
+    /// The Generate variant of a frame of `s` with `layout` on this device.
+    pub fn generate_variant(&self, s: &RenderSettings, layout: &FrameLayout) -> GenerateVariant {
+        let v = GenerateVariant::of_frame(s, layout);
+        GenerateVariant {
+            depth_copy: self.needs_depth_copy() && v.reads_depth(),
+            ..v
+        }
+    }
+
     /// Uploads a prepared mesh once; frames refer to the handle.
     pub fn upload_mesh(
         &self,
@@ -398,7 +424,7 @@ impl Renderer {
     fn take_resources(&self, s: &RenderSettings, layout: FrameLayout) -> Result<FrameResources> {
         let key = FrameKey {
             layout,
-            gbuffer: GBufferVariant::of(&s.effects, &s.accuracy),
+            gbuffer: self.gbuffer_variant(s),
             brush: s.brush.clone(),
             brush_filter: s.accuracy.brush_filter,
         };
@@ -456,7 +482,7 @@ impl Renderer {
         let generate_pass = if vertex {
             None
         } else {
-            Some(self.generate_pass(GenerateVariant::of_frame(s, &layout))?)
+            Some(self.generate_pass(self.generate_variant(s, &layout))?)
         };
         let variant = generate_pass.as_ref().map(|p| p.variant);
         let surface_anchor = variant.is_some_and(|v| v.surface.is_some());
@@ -726,7 +752,7 @@ impl Renderer {
             );
         }
         if let Some(e) = pollster::block_on(scope.pop()) {
-            bail!("GPU validation error: {e}");
+            bail!("GPU validation error: {}", self.gpu.describe_error(&e));
         }
         let timings = match &timer {
             Some(t) => t.read(&self.gpu)?,

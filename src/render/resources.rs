@@ -30,6 +30,7 @@ pub(crate) struct FrameResources {
     pub color_view: wgpu::TextureView,
     pub direction_view: Option<wgpu::TextureView>,
     pub depth_view: wgpu::TextureView,
+    pub depth_copy_view: Option<wgpu::TextureView>,
     pub block_counts: wgpu::Buffer,
     pub block_offsets: wgpu::Buffer,
     pub strokes: wgpu::Buffer,
@@ -174,6 +175,7 @@ impl FrameResources {
         Self {
             direction_view: targets.direction.as_ref().map(view),
             depth_view: view(&targets.depth),
+            depth_copy_view: targets.depth_copy.as_ref().map(view),
             color_view,
             targets,
             block_counts,
@@ -209,6 +211,7 @@ impl FrameResources {
             color: &self.color_view,
             direction: self.direction_view.as_ref(),
             depth: &self.depth_view,
+            depth_copy: self.depth_copy_view.as_ref(),
             block_counts: &self.block_counts,
             block_offsets: &self.block_offsets,
             strokes: &self.strokes,

@@ -46,6 +46,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "SURFACE",
     "LOD_FADE",
     "SPLIT_STROKES",
+    "DEPTH_COPY",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -303,6 +303,9 @@ pub struct GBufferVariant {
     pub highlight: bool,
     /// Attachment formats.
     pub precision: Precision,
+    /// Also write the depth's bits to an R32Uint colour attachment, for a Generate that reads
+    /// it (`GenerateVariant::depth_copy`).
+    pub depth_copy: bool,
 }
 
 /// How Generate orients strokes.
@@ -336,6 +339,10 @@ pub struct GenerateVariant {
     /// The stroke buffer holds more strokes than one storage binding: emit writes those past
     /// the first binding's through a second (`FrameLayout::split_strokes`).
     pub split_strokes: bool,
+    /// Read the depth from the G-buffer's R32Uint copy instead of the depth texture: for
+    /// backends whose shader translation cannot load a depth texture (wgpu's GL backend, where
+    /// naga's GLSL output lacks it). Only where the variant reads depth.
+    pub depth_copy: bool,
 }
 
 /// What the surface anchor adds to Generate.
@@ -352,6 +359,7 @@ impl GBufferVariant {
             direction: e.direction_attachment(),
             highlight: e.highlight,
             precision: a.precision,
+            depth_copy: false,
         }
     }
 
@@ -364,6 +372,9 @@ impl GBufferVariant {
         if self.highlight {
             d.push("HIGHLIGHT");
         }
+        if self.depth_copy {
+            d.push("DEPTH_COPY");
+        }
         d
     }
 
@@ -373,11 +384,14 @@ impl GBufferVariant {
         for direction in [false, true] {
             for highlight in [false, true] {
                 for precision in [Precision::U8, Precision::F16, Precision::F32] {
-                    v.push(Self {
-                        direction,
-                        highlight,
-                        precision,
-                    });
+                    for depth_copy in [false, true] {
+                        v.push(Self {
+                            direction,
+                            highlight,
+                            precision,
+                            depth_copy,
+                        });
+                    }
                 }
             }
         }
@@ -402,6 +416,7 @@ impl GenerateVariant {
             color_footprint: a.color_sampling == ColorSampling::Footprint,
             surface: None,
             split_strokes: false,
+            depth_copy: false,
         }
     }
 
@@ -475,6 +490,9 @@ impl GenerateVariant {
         if self.split_strokes {
             d.push("SPLIT_STROKES");
         }
+        if self.depth_copy && self.reads_depth() {
+            d.push("DEPTH_COPY");
+        }
         d
     }
 
@@ -496,7 +514,16 @@ impl GenerateVariant {
                 ..*x
             })
             .collect();
+        let copy: Vec<Self> = v
+            .iter()
+            .filter(|x| x.reads_depth())
+            .map(|x| Self {
+                depth_copy: true,
+                ..*x
+            })
+            .collect();
         v.extend(split);
+        v.extend(copy);
         v
     }
 
@@ -522,6 +549,7 @@ impl GenerateVariant {
                     color_footprint: bits & 4 != 0,
                     surface: None,
                     split_strokes: false,
+                    depth_copy: false,
                 });
             }
         }

@@ -19,6 +19,9 @@ use crate::settings::effects::GBufferVariant;
 
 /// The depth attachment's format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The format of the depth's colour copy (`GBufferVariant::depth_copy`): the depth's f32 bits,
+/// since wgpu's GL backend cannot render to R32Float.
+pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
@@ -54,6 +57,8 @@ pub struct GBufferTargets {
     pub direction: Option<wgpu::Texture>,
     /// Depth (Depth32Float).
     pub depth: wgpu::Texture,
+    /// The depth's bits again as R32Uint, where the variant writes them (`depth_copy`).
+    pub depth_copy: Option<wgpu::Texture>,
 }
 
 fn target(
@@ -108,6 +113,15 @@ impl GBufferTargets {
                 width,
                 height,
             ),
+            depth_copy: v.depth_copy.then(|| {
+                target(
+                    device,
+                    "painterly.gbuffer.depth_copy",
+                    DEPTH_COPY_FORMAT,
+                    width,
+                    height,
+                )
+            }),
         }
     }
 }
@@ -128,11 +142,13 @@ impl GBufferPass {
         };
         let color = Some(variant.precision.color_format().into());
         let direction = Some(variant.precision.direction_format().into());
-        let targets = if variant.direction {
-            &[color, direction][..]
-        } else {
-            &[color][..]
-        };
+        let mut targets = vec![color];
+        if variant.direction {
+            targets.push(direction);
+        }
+        if variant.depth_copy {
+            targets.push(Some(DEPTH_COPY_FORMAT.into()));
+        }
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.gbuffer"),
             bind_group_layouts: &[Some(&layout), Some(&object_layout)],
@@ -166,7 +182,7 @@ impl GBufferPass {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets,
+                targets: &targets,
             }),
             multiview_mask: None,
             cache: None,
@@ -248,10 +264,11 @@ impl GBufferPass {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
-        let (color, direction, depth) = (
+        let (color, direction, depth, depth_copy) = (
             view(&targets.color),
             targets.direction.as_ref().map(view),
             view(&targets.depth),
+            targets.depth_copy.as_ref().map(view),
         );
         let clear_color = wgpu::Color {
             r: background.x as f64,
@@ -272,13 +289,23 @@ impl GBufferPass {
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.gbuffer"),
-            color_attachments: &match &direction {
-                Some(d) => vec![
-                    attachment(&color, clear_color),
-                    attachment(d, wgpu::Color::TRANSPARENT),
-                ],
-                None => vec![attachment(&color, clear_color)],
-            },
+            color_attachments: &[
+                Some(attachment(&color, clear_color)),
+                direction
+                    .as_ref()
+                    .map(|d| attachment(d, wgpu::Color::TRANSPARENT)),
+                // The background's depth, as the depth attachment clears to: 1.0's bits.
+                depth_copy.as_ref().map(|d| {
+                    let one = wgpu::Color {
+                        r: 1.0f32.to_bits() as f64,
+                        ..wgpu::Color::TRANSPARENT
+                    };
+                    attachment(d, one)
+                }),
+            ]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>(),
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &depth,
                 depth_ops: Some(wgpu::Operations {

@@ -80,12 +80,15 @@ impl GenerateBinding {
         self as u32
     }
 
-    fn layout_entry(self) -> wgpu::BindGroupLayoutEntry {
+    fn layout_entry(self, variant: &GenerateVariant) -> wgpu::BindGroupLayoutEntry {
         let float = TextureSampleType::Float { filterable: false };
         let n = self.number();
         match self {
             Self::Params | Self::Surface => uniform_entry(n, ShaderStages::COMPUTE),
             Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
+            Self::Depth if variant.depth_copy => {
+                texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint)
+            }
             Self::Depth => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Depth),
             Self::BlockCounts | Self::Strokes | Self::KeepWords | Self::StrokesHigh => {
                 storage_entry(n, false)
@@ -107,6 +110,8 @@ pub struct GenerateResources<'a> {
     pub direction: Option<&'a wgpu::TextureView>,
     /// G-buffer depth.
     pub depth: &'a wgpu::TextureView,
+    /// Its R32Float copy, if written.
+    pub depth_copy: Option<&'a wgpu::TextureView>,
     /// Kept candidates per block.
     pub block_counts: &'a wgpu::Buffer,
     /// Prefix of the block counts.
@@ -149,7 +154,7 @@ impl GeneratePass {
     pub fn new(device: &wgpu::Device, variant: GenerateVariant) -> Self {
         let entries: Vec<_> = GenerateBinding::of(&variant)
             .into_iter()
-            .map(GenerateBinding::layout_entry)
+            .map(|b| b.layout_entry(&variant))
             .collect();
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.generate"),
@@ -190,6 +195,11 @@ impl GeneratePass {
                     GenerateBinding::Direction => R::TextureView(r.direction.ok_or(
                         "the Generate variant reads a direction the G-buffer does not write",
                     )?),
+                    GenerateBinding::Depth if self.variant.depth_copy => {
+                        R::TextureView(r.depth_copy.ok_or(
+                            "the Generate variant reads a depth copy the G-buffer does not write",
+                        )?)
+                    }
                     GenerateBinding::Depth => R::TextureView(r.depth),
                     GenerateBinding::BlockCounts => r.block_counts.as_entire_binding(),
                     GenerateBinding::BlockOffsets => r.block_offsets.as_entire_binding(),
