@@ -488,6 +488,10 @@ fn emit(
     // work is packed into the first lanes: a SIMD group of lanes runs together, and with one
     // candidate in ten kept, each lane building its own candidate left most groups running for
     // one or two strokes. Stroke order is still candidate order.
+    // count wrote the block's total: the lanes past it have nothing to build.
+    if (lane >= block_counts[range.x + block]) {
+        return;
+    }
     let base = (range.x + block) * (WG / 32u);
     var before = 0u;
     var found = WG;
