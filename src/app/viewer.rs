@@ -245,6 +245,10 @@ impl App {
         let Some(gfx) = self.gfx.as_ref() else {
             return Ok(());
         };
+        // An error of the last frame's window half (blit, UI, present), or a lost device.
+        if let Some(e) = gfx.renderer.gpu.take_error() {
+            anyhow::bail!("{e}");
+        }
         // Scripted resizes advance on every redraw, drawn or not (a minimised window draws none).
         self.ticks += 1;
         if let Some(&(w, h)) = self.options.resizes.get(self.ticks as usize - 1) {

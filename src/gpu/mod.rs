@@ -45,6 +45,9 @@ pub struct Gpu {
     pub timestamps: bool,
     /// The limits the device was created with.
     pub limits: DeviceLimits,
+    /// On a device painterly made: the first error no error scope caught, or the device's
+    /// loss, as a message ([`Gpu::take_error`]). wgpu's default handler would panic instead.
+    escaped: std::sync::Arc<std::sync::Mutex<Option<String>>>,
 }
 
 impl Gpu {
@@ -84,6 +87,8 @@ impl Gpu {
             limits: DeviceLimits::from_wgpu(&limits),
             device: device.clone(),
             queue: queue.clone(),
+            // The caller's device keeps the caller's error handlers.
+            escaped: Default::default(),
         }
     }
 
@@ -122,12 +127,39 @@ impl Gpu {
                 adapter: info.name.clone(),
                 reason: e.to_string(),
             })?;
+        let escaped: std::sync::Arc<std::sync::Mutex<Option<String>>> = Default::default();
+        let keep = |slot: &std::sync::Arc<std::sync::Mutex<Option<String>>>, message: String| {
+            log::error!("{message}");
+            let mut first = slot.lock().unwrap_or_else(|e| e.into_inner());
+            first.get_or_insert(message);
+        };
+        let (slot, backend, name) = (escaped.clone(), info.backend, info.name.clone());
+        device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| {
+            keep(
+                &slot,
+                format!(
+                    "GPU error: {} (on the {backend:?} backend, {name})",
+                    innermost_cause(&e).trim()
+                ),
+            );
+        }));
+        let (slot, backend, name) = (escaped.clone(), info.backend, info.name.clone());
+        device.set_device_lost_callback(move |reason, message| {
+            // Dropping the device at exit is a loss too, and no error.
+            if reason != wgpu::DeviceLostReason::Destroyed {
+                keep(
+                    &slot,
+                    format!("the GPU device was lost ({reason:?}: {message}) on the {backend:?} backend, {name}"),
+                );
+            }
+        });
         let gpu = Self {
             device,
             queue,
             info,
             timestamps,
             limits: DeviceLimits::from_wgpu(&required_limits),
+            escaped,
         };
         Ok((adapter, gpu))
     }
@@ -164,6 +196,15 @@ impl Gpu {
             self.info.backend,
             self.info.name
         )
+    }
+
+    /// The first error that escaped every error scope, or the device's loss, since the last
+    /// call (on a device painterly made; a caller's device keeps the caller's handlers).
+    pub fn take_error(&self) -> Option<String> {
+        self.escaped
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
     }
 
     /// One line naming the adapter, its backend and driver.

@@ -754,6 +754,9 @@ impl Renderer {
         if let Some(e) = pollster::block_on(scope.pop()) {
             bail!("GPU validation error: {}", self.gpu.describe_error(&e));
         }
+        if let Some(e) = self.gpu.take_error() {
+            bail!("{e}");
+        }
         let timings = match &timer {
             Some(t) => t.read(&self.gpu)?,
             None => Timings::Wall(wall_ms),
