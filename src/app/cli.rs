@@ -541,8 +541,12 @@ fn animate(args: &AnimateArgs) -> Result<()> {
                 format!("{:.1} % of {}", c.persistence_pct, c.strokes)
             };
             println!(
-                "| {a} -> {b} | {:.2} over {} px | {persistence} | {:.1} % | {:.1} % | {:.3} px |",
-                c.difference, c.pixels, c.births_pct, c.deaths_pct, c.sliding_px
+                "| {a} -> {b} | {:.2} over {} px | {persistence} | {:.1} % | {:.1} % | {} |",
+                c.difference,
+                c.pixels,
+                c.births_pct,
+                c.deaths_pct,
+                sliding(c.sliding_px)
             );
             csv.push_str(&format!(
                 "{a},{b},{},{:.4},{},{:.3},{},{:.3},{:.3},{:.4}\n",
@@ -568,12 +572,23 @@ fn animate(args: &AnimateArgs) -> Result<()> {
             let mean = |f: fn(&crate::measure::coherence::Coherence) -> f64| {
                 rows.iter().map(|r| f(&r.2)).sum::<f64>() / k
             };
+            // Sliding is defined only for pairs with strokes in both frames.
+            let slides: Vec<f64> = rows
+                .iter()
+                .map(|r| r.2.sliding_px)
+                .filter(|v| v.is_finite())
+                .collect();
+            let mean_slide = if slides.is_empty() {
+                f64::NAN
+            } else {
+                slides.iter().sum::<f64>() / slides.len() as f64
+            };
             println!(
-                "| mean of {} pairs | {mean_d:.2} | {mean_p} | {:.1} % | {:.1} % | {:.3} px |",
+                "| mean of {} pairs | {mean_d:.2} | {mean_p} | {:.1} % | {:.1} % | {} |",
                 rows.len(),
                 mean(|c| c.births_pct),
                 mean(|c| c.deaths_pct),
-                mean(|c| c.sliding_px)
+                sliding(mean_slide)
             );
             println!(
                 "wrote {} (the first pair's difference, x16; blue: newly visible surface)",
@@ -604,6 +619,16 @@ fn today() -> String {
     let month = if mp < 10 { mp + 3 } else { mp - 9 };
     let year = yoe + era * 400 + i64::from(month <= 2);
     format!("{year:04}-{month:02}-{day:02}")
+}
+
+/// A sliding distance as the coherence table prints it: "n/a" where no stroke was in both
+/// frames.
+fn sliding(px: f64) -> String {
+    if px.is_finite() {
+        format!("{px:.3} px")
+    } else {
+        "n/a".to_string()
+    }
 }
 
 fn bench(args: &BenchArgs) -> Result<()> {
