@@ -119,24 +119,40 @@ fn covered_at(p: vec2<i32>) -> bool {
     return covered(vec2<u32>(p));
 }
 
+// Tap k (0..4) of bilinear sampling at the sample's position: one of the four texels around
+// it, its bilinear weight, and whether it is inside the image and covered (bilinear direction
+// sampling and the surface anchor's colour read both use it).
+struct BilinearTap {
+    texel: vec2<u32>,
+    weight: f32,
+    covered: bool,
+}
+
+fn bilinear_tap(s: Sample, k: u32) -> BilinearTap {
+    let q = s.pos - vec2<f32>(0.5);
+    let f = q - floor(q);
+    let o = vec2<i32>(i32(k & 1u), i32(k >> 1u));
+    let t = vec2<i32>(floor(q)) + o;
+    var tap: BilinearTap;
+    tap.covered = covered_at(t);
+    tap.texel = vec2<u32>(max(t, vec2<i32>(0)));
+    tap.weight = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+    return tap;
+}
+
 #if DIRECTION_TEXTURE
 // The doubled-angle direction at the sample, read as the variant says.
 fn sample_direction(s: Sample) -> vec2<f32> {
 #if SAMPLE_BILINEAR
     // Bilinear over the four texels around the position, covered texels only, renormalised.
     // The texel under the centre is covered and weighs at least 1/4, so the sum is positive.
-    let q = s.pos - vec2<f32>(0.5);
-    let base = vec2<i32>(floor(q));
-    let f = q - floor(q);
     var sum = vec2<f32>(0.0);
     var weight = 0.0;
     for (var k = 0u; k < 4u; k = k + 1u) {
-        let o = vec2<i32>(i32(k & 1u), i32(k >> 1u));
-        let t = base + o;
-        if (covered_at(t)) {
-            let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
-            sum = sum + w * textureLoad(direction_tex, vec2<u32>(t), 0).xy;
-            weight = weight + w;
+        let tap = bilinear_tap(s, k);
+        if (tap.covered) {
+            sum = sum + tap.weight * textureLoad(direction_tex, tap.texel, 0).xy;
+            weight = weight + tap.weight;
         }
     }
     return sum / weight;
@@ -241,18 +257,13 @@ fn footprint_color(s: Sample, angle: f32, half_len: f32, half_wid: f32) -> vec3<
 // covered texels only. A seed moves continuously with its surface, and so does this colour;
 // the texel under it would jump by a pixel's colour change whenever it crossed into the next.
 fn bilinear_color(s: Sample) -> vec3<f32> {
-    let q = s.pos - vec2<f32>(0.5);
-    let base = vec2<i32>(floor(q));
-    let f = q - floor(q);
     var sum = vec3<f32>(0.0);
     var weight = 0.0;
     for (var k = 0u; k < 4u; k = k + 1u) {
-        let o = vec2<i32>(i32(k & 1u), i32(k >> 1u));
-        let t = base + o;
-        if (covered_at(t)) {
-            let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
-            sum = sum + w * textureLoad(color_tex, vec2<u32>(t), 0).rgb;
-            weight = weight + w;
+        let tap = bilinear_tap(s, k);
+        if (tap.covered) {
+            sum = sum + tap.weight * textureLoad(color_tex, tap.texel, 0).rgb;
+            weight = weight + tap.weight;
         }
     }
     return sum / weight;
