@@ -2,16 +2,46 @@
 // direction as a doubled-angle vector scaled by confidence, and depth. See src/render/passes/gbuffer.rs.
 // Variants (src/settings/effects.rs): DIRECTION keeps the direction attribute, its projection and the
 // direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
-// attachment too (backends whose compute shaders cannot load a depth texture).
+// attachment too (backends whose compute shaders cannot load a depth texture); VERTEX_COLOR and
+// TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
+// (either one binds the material vertex buffer).
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(1) @binding(0) var<uniform> object: ObjectUniforms;
+#if TEXTURE
+// One layer per texture of the mesh, all at the largest one's size, mipmapped; the wrap mode
+// is applied here (per vertex: the layer's sampler), the filter chosen by its magnification.
+@group(2) @binding(0) var albedo_texture: texture_2d_array<f32>;
+@group(2) @binding(1) var albedo_linear: sampler;
+@group(2) @binding(2) var albedo_nearest: sampler;
+
+const NO_TEXTURE: u32 = 0xffffffffu;
+
+// glTF's wrap modes: 0 repeat, 1 clamp to edge, 2 mirrored repeat (MaterialVertex::sampling).
+fn wrap(t: f32, mode: u32) -> f32 {
+    if (mode == 1u) {
+        return clamp(t, 0.0, 1.0);
+    }
+    if (mode == 2u) {
+        return 1.0 - abs(fract(t * 0.5) * 2.0 - 1.0);
+    }
+    return fract(t);
+}
+#endif
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
 #if DIRECTION
     @location(2) direction: vec4<f32>,
+#endif
+#if VERTEX_COLOR
+    @location(3) color: vec4<f32>,
+#endif
+#if TEXTURE
+    @location(4) uv: vec2<f32>,
+    @location(5) layer: u32,
+    @location(6) sampling: u32,
 #endif
 }
 
@@ -23,6 +53,14 @@ struct VertexOut {
     // interpolate without cancelling; c is the confidence.
 #if DIRECTION
     @location(2) doubled: vec2<f32>,
+#endif
+#if VERTEX_COLOR
+    @location(3) color: vec3<f32>,
+#endif
+#if TEXTURE
+    @location(4) uv: vec2<f32>,
+    @location(5) @interpolate(flat) layer: u32,
+    @location(6) @interpolate(flat) sampling: u32,
 #endif
 }
 
@@ -81,11 +119,40 @@ fn vs_main(v: VertexIn) -> VertexOut {
     let tangent = (object.model * vec4<f32>(v.direction.xyz, 0.0)).xyz;
     out.doubled = project_direction(out.clip, tangent, clamp(v.direction.w, 0.0, 1.0));
 #endif
+#if VERTEX_COLOR
+    out.color = v.color.rgb;
+#endif
+#if TEXTURE
+    out.uv = v.uv;
+    out.layer = v.layer;
+    out.sampling = v.sampling;
+#endif
     return out;
 }
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
+    // The albedo: the object's kd times the vertex colour times the texture.
+    var albedo = object.kd.rgb;
+#if VERTEX_COLOR
+    albedo = albedo * in.color;
+#endif
+#if TEXTURE
+    // The derivatives of the unwrapped uv (in uniform control flow) pick the mip, so a wrap
+    // seam does not jump to the smallest level.
+    let uv_dx = dpdx(in.uv);
+    let uv_dy = dpdy(in.uv);
+    if (in.layer != NO_TEXTURE) {
+        let uv = vec2<f32>(wrap(in.uv.x, in.sampling & 3u), wrap(in.uv.y, (in.sampling >> 2u) & 3u));
+        var texel: vec4<f32>;
+        if ((in.sampling & 16u) != 0u) {
+            texel = textureSampleGrad(albedo_texture, albedo_nearest, uv, in.layer, uv_dx, uv_dy);
+        } else {
+            texel = textureSampleGrad(albedo_texture, albedo_linear, uv, in.layer, uv_dx, uv_dy);
+        }
+        albedo = albedo * texel.rgb;
+    }
+#endif
     var n = in.view_normal;
     let n_len = length(n);
     let to_eye = normalize(-in.view_pos);
@@ -98,9 +165,12 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
         n = -n;
     }
     let l = frame.light_dir.xyz;
-    // Gooch, Gooch, Shirley and Cohen 1998: blend cool to warm by (1 + n.l) / 2.
+    // Gooch, Gooch, Shirley and Cohen 1998: blend cool to warm by (1 + n.l) / 2, each tone
+    // made of the pixel's albedo.
+    let k_cool = vec3<f32>(0.0, 0.0, object.gooch.x) + object.gooch.z * albedo;
+    let k_warm = vec3<f32>(object.gooch.y, object.gooch.y, 0.0) + object.gooch.w * albedo;
     let t = clamp((1.0 + dot(n, l)) * 0.5, 0.0, 1.0);
-    var color = mix(object.k_cool.rgb, object.k_warm.rgb, t);
+    var color = mix(k_cool, k_warm, t);
 #if HIGHLIGHT
     // A small Blinn-Phong highlight, blended towards white.
     let h = normalize(l + to_eye);

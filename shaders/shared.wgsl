@@ -16,8 +16,10 @@ struct FrameUniforms {
 struct ObjectUniforms {
     model: mat4x4<f32>,
     normal: mat4x4<f32>,
-    k_cool: vec4<f32>,
-    k_warm: vec4<f32>,
+    // The object's diffuse colour (rgb); the albedo is kd x vertex colour x texture.
+    kd: vec4<f32>,
+    // Gooch constants: k_blue, k_yellow, alpha, beta.
+    gooch: vec4<f32>,
 }
 
 struct StrokeParams {

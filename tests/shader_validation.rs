@@ -138,8 +138,23 @@ fn gbuffer_variants_write_only_what_is_needed() {
         assert_eq!(source.contains("depth_copy"), v.depth_copy);
         let vs = entry("vs_main");
         let inputs = struct_len(vs.function.arguments[0].ty);
-        assert_eq!(inputs, if v.direction { 3 } else { 2 }, "{:?}", v.defines());
+        let material_inputs = v.vertex_color as usize + 3 * v.texture as usize;
+        assert_eq!(
+            inputs,
+            2 + v.direction as usize + material_inputs,
+            "{:?}",
+            v.defines()
+        );
         assert_eq!(source.contains("project_direction"), v.direction);
         assert_eq!(source.contains("frame.highlight"), v.highlight);
+        // Material code and bindings only where the mesh has them.
+        assert_eq!(source.contains("in.color"), v.vertex_color);
+        assert_eq!(source.contains("albedo_texture"), v.texture);
+        let group2 = m
+            .global_variables
+            .iter()
+            .filter(|(_, g)| g.binding.as_ref().is_some_and(|b| b.group == 2))
+            .count();
+        assert_eq!(group2, 3 * v.texture as usize, "{:?}", v.defines());
     }
 }

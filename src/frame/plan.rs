@@ -137,6 +137,37 @@ impl Plan {
             most * size_of::<Stroke>() as u64,
         );
 
+        // The material code of the one mesh the plan is made for.
+        let (colors, textured) = mesh
+            .material
+            .as_ref()
+            .map_or((false, false), |m| (m.has_colors, !m.textures.is_empty()));
+        let mv = gv.for_mesh(colors, textured);
+        let mut material_reads = Vec::new();
+        if let Some(m) = mesh.material.as_ref().filter(|_| mv.material()) {
+            material_reads.push(buffer(
+                "mesh.material",
+                "MaterialVertex (32 B: colour, uv, layer, sampling)",
+                (m.vertices.len() * size_of::<crate::frame::types::MaterialVertex>()) as u64,
+            ));
+        }
+        if let Some(m) = mesh.material.as_ref().filter(|_| mv.texture) {
+            let (tw, th) = m.layer_size();
+            let texels: u64 = m
+                .layer_mips()
+                .iter()
+                .flatten()
+                .map(|l| l.width() as u64 * l.height() as u64)
+                .sum();
+            material_reads.push(Resource {
+                name: "mesh.texture",
+                format: format!(
+                    "Rgba8Unorm {tw}x{th} x {} layer(s), mipmapped",
+                    m.textures.len()
+                ),
+                bytes: texels * 4,
+            });
+        }
         let mut gbuffer_writes = vec![color.clone()];
         gbuffer_writes.extend(direction.clone());
         gbuffer_writes.push(depth.clone());
@@ -154,13 +185,18 @@ impl Plan {
                     (mesh.vertices.len() * size_of::<Vertex>()) as u64,
                 ),
                 buffer("mesh.indices", "u32", (mesh.indices.len() * 4) as u64),
+            ]
+            .into_iter()
+            .chain(material_reads)
+            .chain([
                 frame_uniform.clone(),
                 buffer(
                     "objects",
                     "ObjectUniforms (160 B in a 256 B slot) x 1",
                     crate::frame::types::OBJECT_STRIDE,
                 ),
-            ],
+            ])
+            .collect(),
             writes: gbuffer_writes,
         }];
         let groups = layout.generate_groups;
@@ -299,6 +335,29 @@ impl Plan {
         if !e.underpainting {
             removed.push("underpainting off: no underpainting draw in paint".into());
         }
+        if !mv.vertex_color {
+            removed.push(format!(
+                "vertex_color {}: no colour attribute or code in gbuffer",
+                if e.vertex_color {
+                    "unused (the mesh has no vertex colours)"
+                } else {
+                    "off"
+                }
+            ));
+        }
+        if !mv.texture {
+            removed.push(format!(
+                "texture {}: no texture, sampler, uv or sampling code in gbuffer",
+                if e.texture {
+                    "unused (the mesh has no texture)"
+                } else {
+                    "off"
+                }
+            ));
+        }
+        if !mv.material() {
+            removed.push("no material vertex buffer".into());
+        }
         match generate.and_then(|g| g.surface) {
             None => removed
                 .push("anchor screen: no seeds, no mesh reads or surface code in generate".into()),
@@ -318,7 +377,7 @@ impl Plan {
             height: h,
             candidates: layout.candidates,
             capacity: layout.capacity,
-            gbuffer: gv,
+            gbuffer: mv,
             generate,
             passes,
             removed,

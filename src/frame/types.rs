@@ -18,6 +18,33 @@ pub struct Vertex {
     pub direction: [f32; 4],
 }
 
+/// A vertex's surface colour as the G-buffer pass reads it, in a second vertex buffer that
+/// exists only for meshes with vertex colours or a texture (the `vertex_color` and `texture`
+/// effects). Mirrors the `@location(3..=6)` inputs of `shaders/gbuffer.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MaterialVertex {
+    /// Albedo multiplier (RGB, display-referred like every painterly colour; alpha unused).
+    pub color: [f32; 4],
+    /// Texture coordinates of the base-colour texture.
+    pub uv: [f32; 2],
+    /// Layer of the mesh's texture array, or [`NO_TEXTURE`].
+    pub layer: u32,
+    /// How the layer is sampled: [`MaterialVertex::sampling`] bits.
+    pub sampling: u32,
+}
+
+/// `MaterialVertex::layer` of a vertex without a texture.
+pub const NO_TEXTURE: u32 = u32::MAX;
+
+impl MaterialVertex {
+    /// The `sampling` bits: wrap mode of u in bits 0-1, of v in bits 2-3 (0 repeat, 1 clamp to
+    /// edge, 2 mirrored repeat), bit 4 set for nearest (else linear) filtering.
+    pub fn sampling(wrap_u: u32, wrap_v: u32, nearest: bool) -> u32 {
+        (wrap_u & 3) | (wrap_v & 3) << 2 | u32::from(nearest) << 4
+    }
+}
+
 /// Per-frame uniform of the G-buffer pass. Mirrors `FrameUniforms` in `shaders/shared.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -47,10 +74,12 @@ pub struct ObjectUniforms {
     /// Inverse transpose of the model matrix's upper 3x3 (in a 4x4, w row and column zero):
     /// carries normals under non-uniform scale.
     pub normal: [[f32; 4]; 4],
-    /// Gooch cool colour `k_blue + alpha * kd`, w unused.
-    pub k_cool: [f32; 4],
-    /// Gooch warm colour `k_yellow + beta * kd`, w unused.
-    pub k_warm: [f32; 4],
+    /// The object's diffuse colour `kd` (RGB; w unused), multiplied per pixel by the vertex
+    /// colour and the texture into the albedo the Gooch tones are made of.
+    pub kd: [f32; 4],
+    /// Gooch constants: x `k_blue`, y `k_yellow`, z `alpha`, w `beta` (cool = (0, 0, k_blue) +
+    /// alpha * albedo, warm = (k_yellow, k_yellow, 0) + beta * albedo).
+    pub gooch: [f32; 4],
 }
 
 /// Bytes between two objects' slots in the object uniform buffer: a multiple of every device's
@@ -188,6 +217,7 @@ mod size_checks {
     use std::mem::offset_of;
     // The WGSL side declares the same layouts; see shaders/shared.wgsl.
     const _: () = assert!(size_of::<Vertex>() == 40);
+    const _: () = assert!(size_of::<MaterialVertex>() == 32);
     const _: () = assert!(size_of::<FrameUniforms>() == 192);
     const _: () = assert!(size_of::<ObjectUniforms>() == 160);
     const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
@@ -230,8 +260,8 @@ mod size_checks {
             members!(ObjectUniforms {
                 model: M4,
                 normal: M4,
-                k_cool: V4,
-                k_warm: V4,
+                kd: V4,
+                gooch: V4,
             }),
             members!(StrokeParams {
                 width: u32,

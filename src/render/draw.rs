@@ -42,12 +42,16 @@ impl<'a> Object<'a> {
         self
     }
 
-    /// The G-buffer's uniform for this object under `settings`.
-    pub(crate) fn uniforms(&self, settings: &RenderSettings) -> ObjectUniforms {
-        let mut gooch = settings.gooch.clone();
-        if let Some(kd) = self.color {
-            gooch.object_color = kd;
-        }
+    /// The G-buffer's uniform for this object under `settings`; `material` says whether its
+    /// draw multiplies in the mesh's own colours (vertex colours or a texture), which then
+    /// stand for the object colour: `kd` is white unless the object sets its own.
+    pub(crate) fn uniforms(&self, settings: &RenderSettings, material: bool) -> ObjectUniforms {
+        let g = &settings.gooch;
+        let kd = match (self.color, material) {
+            (Some(kd), _) => kd,
+            (None, true) => Vec3::ONE,
+            (None, false) => g.object_color,
+        };
         // A singular transform (a zero scale) has no inverse: its normals keep the plain matrix.
         let m = glam::Mat3::from_mat4(self.transform);
         let n = if m.determinant().abs() > f32::MIN_POSITIVE {
@@ -59,8 +63,8 @@ impl<'a> Object<'a> {
         ObjectUniforms {
             model: self.transform.to_cols_array_2d(),
             normal: normal.to_cols_array_2d(),
-            k_cool: gooch.cool().extend(0.0).to_array(),
-            k_warm: gooch.warm().extend(0.0).to_array(),
+            kd: kd.extend(0.0).to_array(),
+            gooch: [g.k_blue, g.k_yellow, g.alpha, g.beta],
         }
     }
 }

@@ -24,6 +24,16 @@ struct GpuMesh {
     triangles: Vec<u32>,
     /// The seeds of the last (count, seed) asked for, made on first use.
     seeds: Mutex<Option<Arc<GpuSeeds>>>,
+    /// Vertex colours and textures, where the mesh has them.
+    material: Option<GpuMaterial>,
+}
+
+/// A mesh's material on the GPU: the second vertex buffer and the texture array.
+#[derive(Debug)]
+struct GpuMaterial {
+    vertices: wgpu::Buffer,
+    has_colors: bool,
+    texture: Option<wgpu::Texture>,
 }
 
 /// A mesh's surface seeds on the GPU (and on the CPU, for the CPU twin).
@@ -63,6 +73,7 @@ pub enum UploadError {
 impl MeshHandle {
     pub(crate) fn new(
         device: &wgpu::Device,
+        queue: &wgpu::Queue,
         mesh: &PreparedMesh,
         max_buffer_size: u64,
     ) -> Result<Self, UploadError> {
@@ -92,7 +103,21 @@ impl MeshHandle {
                 },
             ))
         };
+        let material = match &mesh.material {
+            None => None,
+            Some(m) => Some(GpuMaterial {
+                vertices: buffer(
+                    "material",
+                    "painterly.mesh.material",
+                    bytemuck::cast_slice(&m.vertices),
+                    wgpu::BufferUsages::VERTEX,
+                )?,
+                has_colors: m.has_colors,
+                texture: (!m.textures.is_empty()).then(|| texture_array(device, queue, m)),
+            }),
+        };
         Ok(Self(Arc::new(GpuMesh {
+            material,
             vertices: buffer(
                 "vertex",
                 "painterly.mesh.vertices",
@@ -173,8 +198,70 @@ impl MeshHandle {
         self.0.bounds
     }
 
-    /// Bytes of vertex and index data on the GPU.
+    /// Bytes of vertex, index and material data on the GPU.
     pub fn bytes(&self) -> u64 {
-        self.0.vertices.size() + self.0.indices.size()
+        let material = self.0.material.as_ref().map_or(0, |m| {
+            m.vertices.size()
+                + m.texture.as_ref().map_or(0, |t| {
+                    (0..t.mip_level_count())
+                        .map(|l| {
+                            let e = t.size().mip_level_size(l, wgpu::TextureDimension::D2);
+                            4 * e.width as u64 * e.height as u64 * e.depth_or_array_layers as u64
+                        })
+                        .sum()
+                })
+        });
+        self.0.vertices.size() + self.0.indices.size() + material
     }
+
+    /// The material vertex buffer ([`crate::frame::types::MaterialVertex`] records), where the
+    /// mesh has vertex colours or a texture.
+    pub fn material_vertices(&self) -> Option<&wgpu::Buffer> {
+        self.0.material.as_ref().map(|m| &m.vertices)
+    }
+
+    /// Whether the mesh has vertex colours other than white.
+    pub fn has_colors(&self) -> bool {
+        self.0.material.as_ref().is_some_and(|m| m.has_colors)
+    }
+
+    /// The base-colour texture array (Rgba8Unorm, one layer per texture, mipmapped).
+    pub fn texture(&self) -> Option<&wgpu::Texture> {
+        self.0.material.as_ref().and_then(|m| m.texture.as_ref())
+    }
+}
+
+/// The mesh's textures as one mipmapped 2D array.
+fn texture_array(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    m: &crate::scene::mesh::material::MaterialData,
+) -> wgpu::Texture {
+    let (w, h) = m.layer_size();
+    let mips = m.layer_mips();
+    let data: Vec<u8> = mips
+        .iter()
+        .flatten()
+        .flat_map(|l| l.as_raw().iter().copied())
+        .collect();
+    wgpu::util::DeviceExt::create_texture_with_data(
+        device,
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("painterly.mesh.texture"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: mips.len() as u32,
+            },
+            mip_level_count: mips[0].len() as u32,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &data,
+    )
 }

@@ -249,7 +249,12 @@ impl Renderer {
         &self,
         mesh: &crate::scene::mesh::PreparedMesh,
     ) -> Result<MeshHandle, UploadError> {
-        let handle = MeshHandle::new(&self.gpu.device, mesh, self.gpu.limits.max_buffer_size)?;
+        let handle = MeshHandle::new(
+            &self.gpu.device,
+            &self.gpu.queue,
+            mesh,
+            self.gpu.limits.max_buffer_size,
+        )?;
         self.uploads.meshes.fetch_add(1, Ordering::Relaxed);
         self.uploads
             .mesh_bytes
@@ -490,7 +495,39 @@ impl Renderer {
             bail!("the benchmark's extra passes need the compute pipeline with every effect on");
         }
         let params = layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth);
-        let objects: Vec<ObjectUniforms> = frame.objects.iter().map(|o| o.uniforms(s)).collect();
+        // Each object's G-buffer variant: the frame's, with material code only for the
+        // meshes that have vertex colours or a texture.
+        let object_passes: Vec<Arc<GBufferPass>> = frame
+            .objects
+            .iter()
+            .map(|o| {
+                let v = res
+                    .key
+                    .gbuffer
+                    .for_mesh(o.mesh.has_colors(), o.mesh.texture().is_some());
+                if v == gbuffer_pass.variant {
+                    gbuffer_pass.clone()
+                } else {
+                    self.gbuffer_pass(v)
+                }
+            })
+            .collect();
+        let material_bgs: Vec<Option<wgpu::BindGroup>> = frame
+            .objects
+            .iter()
+            .zip(&object_passes)
+            .map(|(o, p)| {
+                o.mesh
+                    .texture()
+                    .and_then(|t| p.material_bind_group(device, t))
+            })
+            .collect();
+        let objects: Vec<ObjectUniforms> = frame
+            .objects
+            .iter()
+            .zip(&object_passes)
+            .map(|(o, p)| o.uniforms(s, p.variant.material()))
+            .collect();
         let written = res.write_uniforms(
             device,
             &self.gpu.queue,
@@ -510,13 +547,19 @@ impl Renderer {
             .iter()
             .enumerate()
             .map(|(i, o)| gbuffer::ObjectDraw {
+                pipeline: object_passes[i].pipeline(),
+                material: o
+                    .mesh
+                    .material_vertices()
+                    .filter(|_| object_passes[i].variant.material()),
+                material_bg: material_bgs[i].as_ref(),
                 vertices: o.mesh.vertices(),
                 indices: o.mesh.indices(),
                 index_count: o.mesh.index_count(),
                 slot: i as u32,
             })
             .collect();
-        gbuffer_pass.encode(
+        GBufferPass::encode(
             encoder,
             &res.targets,
             &res.gbuffer_bg,

@@ -47,6 +47,8 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "LOD_FADE",
     "SPLIT_STROKES",
     "DEPTH_COPY",
+    "VERTEX_COLOR",
+    "TEXTURE",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

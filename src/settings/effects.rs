@@ -60,6 +60,11 @@ pub struct Effects {
     /// Surface anchor: strokes are depth-tested against the G-buffer in the paint pass, so a
     /// farther surface's strokes never paint over a nearer one (else seed order alone decides).
     pub stroke_occlusion: bool,
+    /// Multiply the albedo by the mesh's vertex colours (a glTF material's base colour factor
+    /// times `COLOR_0`, an OBJ material's `Kd`). Only meshes that have them read them.
+    pub vertex_color: bool,
+    /// Multiply the albedo by the mesh's base-colour textures. Only textured meshes sample.
+    pub texture: bool,
     /// The direction field `tangent_align` follows.
     pub direction: DirectionSource,
 }
@@ -74,6 +79,8 @@ impl Default for Effects {
             underpainting: true,
             lod_fade: true,
             stroke_occlusion: true,
+            vertex_color: true,
+            texture: true,
             direction: DirectionSource::Auto,
         }
     }
@@ -98,11 +105,15 @@ pub enum Effect {
     LodFade,
     /// Depth-test surface-anchored strokes against the G-buffer.
     StrokeOcclusion,
+    /// Multiply the albedo by vertex colours.
+    VertexColor,
+    /// Multiply the albedo by base-colour textures.
+    Texture,
 }
 
 impl Effect {
     /// Every effect, in the order the command line lists them.
-    pub const ALL: [Effect; 7] = [
+    pub const ALL: [Effect; 9] = [
         Effect::TangentAlign,
         Effect::DepthScale,
         Effect::ColorVariance,
@@ -110,6 +121,8 @@ impl Effect {
         Effect::Underpainting,
         Effect::LodFade,
         Effect::StrokeOcclusion,
+        Effect::VertexColor,
+        Effect::Texture,
     ];
 }
 
@@ -124,6 +137,8 @@ impl Effects {
             Effect::Underpainting => self.underpainting,
             Effect::LodFade => self.lod_fade,
             Effect::StrokeOcclusion => self.stroke_occlusion,
+            Effect::VertexColor => self.vertex_color,
+            Effect::Texture => self.texture,
         }
     }
 
@@ -137,6 +152,8 @@ impl Effects {
             Effect::Underpainting => self.underpainting = on,
             Effect::LodFade => self.lod_fade = on,
             Effect::StrokeOcclusion => self.stroke_occlusion = on,
+            Effect::VertexColor => self.vertex_color = on,
+            Effect::Texture => self.texture = on,
         }
     }
 
@@ -306,6 +323,10 @@ pub struct GBufferVariant {
     /// Also write the depth's bits to an R32Uint colour attachment, for a Generate that reads
     /// it (`GenerateVariant::depth_copy`).
     pub depth_copy: bool,
+    /// Read the material vertex buffer's colour into the albedo.
+    pub vertex_color: bool,
+    /// Sample the mesh's texture array into the albedo (group 2, the material buffer's uv).
+    pub texture: bool,
 }
 
 /// How Generate orients strokes.
@@ -360,7 +381,24 @@ impl GBufferVariant {
             highlight: e.highlight,
             precision: a.precision,
             depth_copy: false,
+            vertex_color: e.vertex_color,
+            texture: e.texture,
         }
+    }
+
+    /// The variant one object's draw uses: the frame's, with the material code only where the
+    /// object's mesh has vertex colours (`colors`) or a texture (`textured`).
+    pub fn for_mesh(self, colors: bool, textured: bool) -> Self {
+        Self {
+            vertex_color: self.vertex_color && colors,
+            texture: self.texture && textured,
+            ..self
+        }
+    }
+
+    /// Whether a draw of this variant reads the material vertex buffer.
+    pub fn material(&self) -> bool {
+        self.vertex_color || self.texture
     }
 
     /// The `#if` names of `shaders/gbuffer.wgsl` this variant keeps.
@@ -375,6 +413,12 @@ impl GBufferVariant {
         if self.depth_copy {
             d.push("DEPTH_COPY");
         }
+        if self.vertex_color {
+            d.push("VERTEX_COLOR");
+        }
+        if self.texture {
+            d.push("TEXTURE");
+        }
         d
     }
 
@@ -385,12 +429,18 @@ impl GBufferVariant {
             for highlight in [false, true] {
                 for precision in [Precision::U8, Precision::F16, Precision::F32] {
                     for depth_copy in [false, true] {
-                        v.push(Self {
-                            direction,
-                            highlight,
-                            precision,
-                            depth_copy,
-                        });
+                        for (vertex_color, texture) in
+                            [(false, false), (true, false), (false, true), (true, true)]
+                        {
+                            v.push(Self {
+                                direction,
+                                highlight,
+                                precision,
+                                depth_copy,
+                                vertex_color,
+                                texture,
+                            });
+                        }
                     }
                 }
             }

@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
-use crate::scene::mesh::{load_obj, shapes::Builtin};
+use crate::scene::mesh::{load_model, shapes::Builtin};
 use crate::settings::effects::{Accuracy, Effects};
 use crate::settings::params::{BrushTable, GoochTable, ImageTable, StrokesTable};
 use crate::{RenderSettings, Scene};
@@ -296,7 +296,11 @@ impl SceneSpec {
     pub fn build(&self) -> Result<(Scene, String)> {
         let s = &self.settings;
         let (mesh, name, view) = match &self.model {
-            ModelSource::File(path) => (load_obj(path)?, path.display().to_string(), (-50.0, 15.0)),
+            ModelSource::File(path) => (
+                load_model(path)?.mesh,
+                path.display().to_string(),
+                (-50.0, 15.0),
+            ),
             ModelSource::Builtin(b) => {
                 (b.mesh(), format!("built-in {b:?}").to_lowercase(), b.view())
             }

@@ -14,7 +14,7 @@
 //! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
 //! attribute, no projection code, no second colour target.
 
-use crate::frame::types::{OBJECT_STRIDE, ObjectUniforms, Vertex};
+use crate::frame::types::{MaterialVertex, OBJECT_STRIDE, ObjectUniforms, Vertex};
 use crate::settings::effects::GBufferVariant;
 
 /// The depth attachment's format.
@@ -25,6 +25,10 @@ pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+/// The material vertex buffer's attributes ([`MaterialVertex`]): colour, then uv, layer and
+/// sampling.
+const MATERIAL_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+    wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x2, 5 => Uint32, 6 => Uint32];
 
 /// The G-buffer pipeline of one variant and its two bind group layouts.
 pub struct GBufferPass {
@@ -32,13 +36,24 @@ pub struct GBufferPass {
     pub layout: wgpu::BindGroupLayout,
     /// Group 1: one object's uniform slot, at a dynamic offset.
     pub object_layout: wgpu::BindGroupLayout,
+    /// Group 2 of the texture variant: the mesh's texture array and its two samplers.
+    pub material_layout: Option<wgpu::BindGroupLayout>,
     /// The variant it was built for.
     pub variant: GBufferVariant,
     pipeline: wgpu::RenderPipeline,
+    /// Bilinear (and trilinear between mips) and nearest-magnification samplers, repeating:
+    /// the shader applies the file's wrap modes itself.
+    samplers: Option<[wgpu::Sampler; 2]>,
 }
 
-/// One object's draw: its mesh buffers and its slot in the object uniform buffer.
+/// One object's draw: its pipeline, mesh buffers and its slot in the object uniform buffer.
 pub struct ObjectDraw<'a> {
+    /// The pipeline of the object's variant ([`GBufferVariant::for_mesh`]).
+    pub pipeline: &'a wgpu::RenderPipeline,
+    /// The material vertex buffer, where the variant reads it.
+    pub material: Option<&'a wgpu::Buffer>,
+    /// Group 2 (the texture), where the variant samples it.
+    pub material_bg: Option<&'a wgpu::BindGroup>,
     /// The mesh's vertex buffer.
     pub vertices: &'a wgpu::Buffer,
     /// The mesh's index buffer.
@@ -140,6 +155,65 @@ impl GBufferPass {
         } else {
             &VERTEX_ATTRIBUTES[..2]
         };
+        let material_attributes = match (variant.vertex_color, variant.texture) {
+            (true, true) => &MATERIAL_ATTRIBUTES[..],
+            (true, false) => &MATERIAL_ATTRIBUTES[..1],
+            (false, _) => &MATERIAL_ATTRIBUTES[1..],
+        };
+        let material_layout = variant.texture.then(|| {
+            let texture = wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2Array,
+                    multisampled: false,
+                },
+                count: None,
+            };
+            let sampler = |binding| wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            };
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("painterly.gbuffer.material"),
+                entries: &[texture, sampler(1), sampler(2)],
+            })
+        });
+        let samplers = variant.texture.then(|| {
+            let sampler = |label, mag| {
+                device.create_sampler(&wgpu::SamplerDescriptor {
+                    label: Some(label),
+                    address_mode_u: wgpu::AddressMode::Repeat,
+                    address_mode_v: wgpu::AddressMode::Repeat,
+                    mag_filter: mag,
+                    min_filter: wgpu::FilterMode::Linear,
+                    mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                    ..Default::default()
+                })
+            };
+            [
+                sampler("painterly.gbuffer.albedo_linear", wgpu::FilterMode::Linear),
+                sampler(
+                    "painterly.gbuffer.albedo_nearest",
+                    wgpu::FilterMode::Nearest,
+                ),
+            ]
+        });
+        let mut buffers = vec![Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes,
+        })];
+        if variant.material() {
+            buffers.push(Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<MaterialVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: material_attributes,
+            }));
+        }
         let color = Some(variant.precision.color_format().into());
         let direction = Some(variant.precision.direction_format().into());
         let mut targets = vec![color];
@@ -151,7 +225,11 @@ impl GBufferPass {
         }
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.gbuffer"),
-            bind_group_layouts: &[Some(&layout), Some(&object_layout)],
+            bind_group_layouts: &[
+                Some(&layout),
+                Some(&object_layout),
+                material_layout.as_ref(),
+            ],
             immediate_size: 0,
         });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -161,11 +239,7 @@ impl GBufferPass {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes,
-                })],
+                buffers: &buffers,
             },
             // No culling: real meshes have holes and mixed winding; back faces are shaded with
             // the flipped normal.
@@ -190,9 +264,48 @@ impl GBufferPass {
         Self {
             layout,
             object_layout,
+            material_layout,
             variant,
             pipeline,
+            samplers,
         }
+    }
+
+    /// The pipeline of this variant, for an [`ObjectDraw`].
+    pub fn pipeline(&self) -> &wgpu::RenderPipeline {
+        &self.pipeline
+    }
+
+    /// Group 2 for a mesh's texture array (`None` for a variant that samples no texture).
+    pub fn material_bind_group(
+        &self,
+        device: &wgpu::Device,
+        texture: &wgpu::Texture,
+    ) -> Option<wgpu::BindGroup> {
+        let (layout, [linear, nearest]) = (self.material_layout.as_ref()?, self.samplers.as_ref()?);
+        let view = texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("painterly.mesh.texture"),
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.gbuffer.material"),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(linear),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(nearest),
+                },
+            ],
+        }))
     }
 
     /// The layouts of group 0 (frame uniform) and group 1 (object slot): the same for every
@@ -251,10 +364,10 @@ impl GBufferPass {
         (frame_bg, object_bg)
     }
 
-    /// Records the pass: clears the targets, draws each object at its uniform slot.
+    /// Records the pass: clears the targets, draws each object with its pipeline at its
+    /// uniform slot.
     #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
     pub fn encode(
-        &self,
         encoder: &mut wgpu::CommandEncoder,
         targets: &GBufferTargets,
         frame_bg: &wgpu::BindGroup,
@@ -318,12 +431,18 @@ impl GBufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, frame_bg, &[]);
         for o in objects {
+            pass.set_pipeline(o.pipeline);
+            pass.set_bind_group(0, frame_bg, &[]);
             let offset = (o.slot as u64 * OBJECT_STRIDE) as u32;
             pass.set_bind_group(1, object_bg, &[offset]);
+            if let Some(bg) = o.material_bg {
+                pass.set_bind_group(2, bg, &[]);
+            }
             pass.set_vertex_buffer(0, o.vertices.slice(..));
+            if let Some(m) = o.material {
+                pass.set_vertex_buffer(1, m.slice(..));
+            }
             pass.set_index_buffer(o.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..o.index_count, 0, 0..1);
         }

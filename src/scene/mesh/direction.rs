@@ -28,7 +28,7 @@ pub enum DirectionSource {
 /// How the directions of a mesh were obtained.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DirectionStats {
-    /// Vertices whose direction is a UV tangent.
+    /// Vertices whose direction is a UV tangent (the file's or MikkTSpace's).
     pub from_uv: usize,
     /// Vertices whose direction is a curvature direction.
     pub from_surface: usize,
@@ -45,9 +45,19 @@ pub fn stroke_directions(mesh: &Mesh, source: DirectionSource) -> (Vec<[f32; 4]>
     let n = mesh.positions.len();
     let mut out = vec![[0.0f32; 4]; n];
     let mut have = vec![false; n];
-    if source != DirectionSource::Surface && mesh.uvs.len() == n {
+    // The file's own tangents first (glTF TANGENT): what its author meant by the u direction.
+    if source != DirectionSource::Surface && mesh.tangents.len() == n {
+        for (i, t) in mesh.tangents.iter().enumerate() {
+            let t = t.truncate();
+            if t.is_finite() && t.length_squared() > 1e-12 {
+                out[i] = t.normalize().extend(1.0).to_array();
+                have[i] = true;
+            }
+        }
+    }
+    if source != DirectionSource::Surface && mesh.uvs.len() == n && have.iter().any(|h| !h) {
         for (i, t) in uv_tangents(mesh).into_iter().enumerate() {
-            if let Some(t) = t {
+            if let (Some(t), false) = (t, have[i]) {
                 out[i] = [t.x, t.y, t.z, 1.0];
                 have[i] = true;
             }

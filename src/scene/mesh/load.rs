@@ -61,6 +61,22 @@ pub enum MeshError {
         /// Its coordinates.
         value: [f32; 3],
     },
+    #[error("vertex attribute {name}: {problem}")]
+    /// A per-vertex attribute of the wrong length or with a non-finite value.
+    Attribute {
+        /// Which attribute.
+        name: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+    #[error("{path}: {reason}")]
+    /// A glTF file that cannot be used.
+    Gltf {
+        /// The file.
+        path: String,
+        /// What is wrong, and where in the file.
+        reason: String,
+    },
     #[error("face index {index} is out of range: the mesh has {vertices} vertices")]
     /// A face index past the vertices.
     IndexOutOfRange {

@@ -1,16 +1,49 @@
 //! Mesh preparation, once per model on the CPU: load, validate, normals, stroke directions.
 
 mod direction;
+pub mod gltf;
 mod load;
+pub mod material;
 mod normals;
 pub mod seeds;
 pub mod shapes;
 
 pub use direction::{DirectionSource, DirectionStats, stroke_directions};
 pub use load::{MeshError, load_obj, parse_obj};
+
+/// A model file's mesh and its cameras (glTF; an OBJ file has none).
+pub struct LoadedModel {
+    /// Everything the file draws, as one mesh.
+    pub mesh: Mesh,
+    /// The file's cameras.
+    pub cameras: Vec<gltf::FileCamera>,
+}
+
+/// Loads an OBJ, `.gltf` or `.glb` file, by its extension (anything else is read as OBJ).
+pub fn load_model(path: &std::path::Path) -> Result<LoadedModel, MeshError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("gltf" | "glb") => {
+            let scene = gltf::load_gltf(path)?;
+            Ok(LoadedModel {
+                mesh: scene.mesh,
+                cameras: scene.cameras,
+            })
+        }
+        _ => Ok(LoadedModel {
+            mesh: load_obj(path)?,
+            cameras: Vec::new(),
+        }),
+    }
+}
 pub use normals::smooth_normals;
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
+
+use material::{AlbedoTexture, MaterialData};
 
 use crate::frame::types::Vertex;
 
@@ -25,6 +58,17 @@ pub struct Mesh {
     pub uvs: Vec<Vec2>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// Per-vertex albedo multiplier (RGB display-referred, alpha unused: a material's base
+    /// colour times its vertex colour); empty when the source had none.
+    pub colors: Vec<Vec4>,
+    /// Per-vertex tangents from the file (xyz, w the bitangent's handedness): stroke
+    /// directions with confidence 1 where non-zero; empty when the source had none.
+    pub tangents: Vec<Vec4>,
+    /// Base-colour textures.
+    pub textures: Vec<AlbedoTexture>,
+    /// Per-vertex index into `textures` ([`crate::frame::types::NO_TEXTURE`]: untextured);
+    /// empty when `textures` is.
+    pub texture_of: Vec<u32>,
 }
 
 /// Axis-aligned bounds.
@@ -71,6 +115,8 @@ pub struct PreparedMesh {
     pub directions: DirectionStats,
     /// True when the normals were computed here rather than read from the source.
     pub computed_normals: bool,
+    /// Vertex colours and textures; `None` when the mesh has neither.
+    pub material: Option<MaterialData>,
 }
 
 impl Mesh {
@@ -95,7 +141,102 @@ impl Mesh {
                 vertices: n,
             });
         }
+        let attribute = |name: &'static str, len: usize, finite: Option<usize>| {
+            if len != 0 && len != n {
+                return Err(MeshError::Attribute {
+                    name,
+                    problem: format!("{len} values for {n} vertices"),
+                });
+            }
+            match finite {
+                Some(v) => Err(MeshError::Attribute {
+                    name,
+                    problem: format!("vertex {v} has a non-finite value"),
+                }),
+                None => Ok(()),
+            }
+        };
+        attribute(
+            "uv",
+            self.uvs.len(),
+            self.uvs.iter().position(|t| !t.is_finite()),
+        )?;
+        attribute(
+            "colour",
+            self.colors.len(),
+            self.colors.iter().position(|c| !c.is_finite()),
+        )?;
+        attribute(
+            "tangent",
+            self.tangents.len(),
+            self.tangents.iter().position(|t| !t.is_finite()),
+        )?;
+        attribute("texture", self.texture_of.len(), None)?;
+        let textures = self.textures.len() as u32;
+        if let Some(v) = self
+            .texture_of
+            .iter()
+            .position(|&t| t != crate::frame::types::NO_TEXTURE && t >= textures)
+        {
+            return Err(MeshError::Attribute {
+                name: "texture",
+                problem: format!(
+                    "vertex {v} names texture {} of {textures}",
+                    self.texture_of[v]
+                ),
+            });
+        }
         Ok(())
+    }
+
+    /// Adds `other`'s triangles to this mesh. An attribute only one side has is filled on the
+    /// other with its neutral value (white, no tangent, no texture), so every present attribute
+    /// keeps one value per vertex.
+    pub fn append(&mut self, mut other: Mesh) {
+        let (n, m) = (self.positions.len(), other.positions.len());
+        let base = n as u32;
+        fn merge<T: Clone>(a: &mut Vec<T>, b: Vec<T>, n: usize, m: usize, neutral: T) {
+            if a.is_empty() && b.is_empty() {
+                return;
+            }
+            if a.len() != n {
+                a.clear();
+                a.resize(n, neutral.clone());
+            }
+            if b.len() == m {
+                a.extend(b);
+            } else {
+                a.resize(n + m, neutral);
+            }
+        }
+        // Normals and uvs have no neutral value: they stay only where both sides have them.
+        if self.normals.len() == n && other.normals.len() == m {
+            self.normals.append(&mut other.normals);
+        } else {
+            self.normals.clear();
+        }
+        let textured = !self.textures.is_empty() || !other.textures.is_empty();
+        if (self.uvs.len() == n || n == 0) && other.uvs.len() == m {
+            self.uvs.append(&mut other.uvs);
+        } else if textured {
+            merge(&mut self.uvs, other.uvs, n, m, Vec2::ZERO);
+        } else {
+            self.uvs.clear();
+        }
+        merge(&mut self.colors, other.colors, n, m, Vec4::ONE);
+        merge(&mut self.tangents, other.tangents, n, m, Vec4::ZERO);
+        let shift = self.textures.len() as u32;
+        let none = crate::frame::types::NO_TEXTURE;
+        let theirs: Vec<u32> = other
+            .texture_of
+            .iter()
+            .map(|&t| if t == none { none } else { t + shift })
+            .collect();
+        merge(&mut self.texture_of, theirs, n, m, none);
+        self.textures.append(&mut other.textures);
+        self.positions.append(&mut other.positions);
+        self.indices
+            .extend(other.indices.iter().map(|&i| base.saturating_add(i)));
     }
 
     /// Validates, fills in missing normals, computes stroke directions (UV tangents where
@@ -127,6 +268,13 @@ impl Mesh {
                 DirectionStats::default(),
             ),
         };
+        let material = MaterialData::new(
+            self.positions.len(),
+            &self.colors,
+            &self.uvs,
+            &self.texture_of,
+            std::mem::take(&mut self.textures),
+        );
         let vertices = self
             .positions
             .iter()
@@ -144,6 +292,7 @@ impl Mesh {
             bounds,
             directions,
             computed_normals,
+            material,
         })
     }
 }
