@@ -10,10 +10,10 @@
 @group(1) @binding(0) var<uniform> object: ObjectUniforms;
 #if TEXTURE
 // One layer per texture of the mesh, all at the largest one's size, mipmapped; the wrap mode
-// is applied here (per vertex: the layer's sampler), the filter chosen by its magnification.
+// is applied here (per vertex: its layer's), the sampler is the mesh's (bilinear, or nearest
+// where every texture asks for it).
 @group(2) @binding(0) var albedo_texture: texture_2d_array<f32>;
-@group(2) @binding(1) var albedo_linear: sampler;
-@group(2) @binding(2) var albedo_nearest: sampler;
+@group(2) @binding(1) var albedo_sampler: sampler;
 
 const NO_TEXTURE: u32 = 0xffffffffu;
 
@@ -144,12 +144,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     let uv_dy = dpdy(in.uv);
     if (in.layer != NO_TEXTURE) {
         let uv = vec2<f32>(wrap(in.uv.x, in.sampling & 3u), wrap(in.uv.y, (in.sampling >> 2u) & 3u));
-        var texel: vec4<f32>;
-        if ((in.sampling & 16u) != 0u) {
-            texel = textureSampleGrad(albedo_texture, albedo_nearest, uv, in.layer, uv_dx, uv_dy);
-        } else {
-            texel = textureSampleGrad(albedo_texture, albedo_linear, uv, in.layer, uv_dx, uv_dy);
-        }
+        let texel = textureSampleGrad(albedo_texture, albedo_sampler, uv, in.layer, uv_dx, uv_dy);
         albedo = albedo * texel.rgb;
     }
 #endif

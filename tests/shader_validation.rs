@@ -155,6 +155,6 @@ fn gbuffer_variants_write_only_what_is_needed() {
             .iter()
             .filter(|(_, g)| g.binding.as_ref().is_some_and(|b| b.group == 2))
             .count();
-        assert_eq!(group2, 3 * v.texture as usize, "{:?}", v.defines());
+        assert_eq!(group2, 2 * v.texture as usize, "{:?}", v.defines());
     }
 }

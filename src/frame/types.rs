@@ -39,9 +39,9 @@ pub const NO_TEXTURE: u32 = u32::MAX;
 
 impl MaterialVertex {
     /// The `sampling` bits: wrap mode of u in bits 0-1, of v in bits 2-3 (0 repeat, 1 clamp to
-    /// edge, 2 mirrored repeat), bit 4 set for nearest (else linear) filtering.
-    pub fn sampling(wrap_u: u32, wrap_v: u32, nearest: bool) -> u32 {
-        (wrap_u & 3) | (wrap_v & 3) << 2 | u32::from(nearest) << 4
+    /// edge, 2 mirrored repeat).
+    pub fn sampling(wrap_u: u32, wrap_v: u32) -> u32 {
+        (wrap_u & 3) | (wrap_v & 3) << 2
     }
 }
 

@@ -34,6 +34,8 @@ struct GpuMaterial {
     vertices: wgpu::Buffer,
     has_colors: bool,
     texture: Option<wgpu::Texture>,
+    /// Every texture asks for nearest magnification.
+    nearest: bool,
 }
 
 /// A mesh's surface seeds on the GPU (and on the CPU, for the CPU twin).
@@ -114,6 +116,7 @@ impl MeshHandle {
                 )?,
                 has_colors: m.has_colors,
                 texture: (!m.textures.is_empty()).then(|| texture_array(device, queue, m)),
+                nearest: m.textures.iter().all(|t| t.nearest),
             }),
         };
         Ok(Self(Arc::new(GpuMesh {
@@ -223,6 +226,12 @@ impl MeshHandle {
     /// Whether the mesh has vertex colours other than white.
     pub fn has_colors(&self) -> bool {
         self.0.material.as_ref().is_some_and(|m| m.has_colors)
+    }
+
+    /// Whether the texture array is magnified nearest (every texture asks so) rather than
+    /// bilinearly.
+    pub fn texture_nearest(&self) -> bool {
+        self.0.material.as_ref().is_some_and(|m| m.nearest)
     }
 
     /// The base-colour texture array (Rgba8Unorm, one layer per texture, mipmapped).

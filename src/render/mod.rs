@@ -443,7 +443,7 @@ impl Renderer {
             Some(r) => r,
             None => {
                 let brush = s.brush.mask()?;
-                let gbuffer = self.gbuffer_pass(key.gbuffer);
+                let gbuffer = self.gbuffer_pass(key.gbuffer.for_mesh(false, false));
                 FrameResources::new(
                     &self.gpu.device,
                     &self.gpu.queue,
@@ -480,7 +480,9 @@ impl Renderer {
         let device = &self.gpu.device;
         let layout = res.key.layout;
         let depth = frame.camera.depth_range()?;
-        let gbuffer_pass = self.gbuffer_pass(res.key.gbuffer);
+        // The frame's variant without material code; an object whose mesh has colours or a
+        // texture draws with its own (the key keeps which material effects are on).
+        let gbuffer_pass = self.gbuffer_pass(res.key.gbuffer.for_mesh(false, false));
         let vertex = s.pipeline == Pipeline::Vertex;
         // The vertex pipeline builds no Generate (a backend that cannot compile it can still
         // run the vertex pipeline).
@@ -519,7 +521,7 @@ impl Renderer {
             .map(|(o, p)| {
                 o.mesh
                     .texture()
-                    .and_then(|t| p.material_bind_group(device, t))
+                    .and_then(|t| p.material_bind_group(device, t, o.mesh.texture_nearest()))
             })
             .collect();
         let objects: Vec<ObjectUniforms> = frame

@@ -36,13 +36,14 @@ pub struct GBufferPass {
     pub layout: wgpu::BindGroupLayout,
     /// Group 1: one object's uniform slot, at a dynamic offset.
     pub object_layout: wgpu::BindGroupLayout,
-    /// Group 2 of the texture variant: the mesh's texture array and its two samplers.
+    /// Group 2 of the texture variant: the mesh's texture array and its sampler.
     pub material_layout: Option<wgpu::BindGroupLayout>,
     /// The variant it was built for.
     pub variant: GBufferVariant,
     pipeline: wgpu::RenderPipeline,
-    /// Bilinear (and trilinear between mips) and nearest-magnification samplers, repeating:
-    /// the shader applies the file's wrap modes itself.
+    /// Bilinear (trilinear between mips) and nearest-magnification samplers, repeating: the
+    /// shader applies the file's wrap modes itself. One is bound per mesh (wgpu's GL backend
+    /// cannot sample one texture through two samplers).
     samplers: Option<[wgpu::Sampler; 2]>,
 }
 
@@ -179,7 +180,7 @@ impl GBufferPass {
             };
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("painterly.gbuffer.material"),
-                entries: &[texture, sampler(1), sampler(2)],
+                entries: &[texture, sampler(1)],
             })
         });
         let samplers = variant.texture.then(|| {
@@ -276,13 +277,15 @@ impl GBufferPass {
         &self.pipeline
     }
 
-    /// Group 2 for a mesh's texture array (`None` for a variant that samples no texture).
+    /// Group 2 for a mesh's texture array, magnified `nearest` or bilinearly (`None` for a
+    /// variant that samples no texture).
     pub fn material_bind_group(
         &self,
         device: &wgpu::Device,
         texture: &wgpu::Texture,
+        nearest: bool,
     ) -> Option<wgpu::BindGroup> {
-        let (layout, [linear, nearest]) = (self.material_layout.as_ref()?, self.samplers.as_ref()?);
+        let (layout, [linear, near]) = (self.material_layout.as_ref()?, self.samplers.as_ref()?);
         let view = texture.create_view(&wgpu::TextureViewDescriptor {
             label: Some("painterly.mesh.texture"),
             dimension: Some(wgpu::TextureViewDimension::D2Array),
@@ -298,11 +301,7 @@ impl GBufferPass {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::Sampler(linear),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(nearest),
+                    resource: wgpu::BindingResource::Sampler(if nearest { near } else { linear }),
                 },
             ],
         }))

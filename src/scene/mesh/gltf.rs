@@ -92,8 +92,12 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         reason,
     };
     check_glb_header(bytes).map_err(fail)?;
-    let gltf::Gltf { document, mut blob } =
-        gltf::Gltf::from_slice(bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    let gltf::Gltf { document, mut blob } = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    let json = document.into_json();
+    check_position_accessors(&json).map_err(fail)?;
+    let document =
+        gltf::Document::from_json(json).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let mut buffers = Vec::new();
     for b in document.buffers() {
         if let (gltf::buffer::Source::Uri(uri), None) = (b.source(), base) {
@@ -207,10 +211,14 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         }
     }
     if out.mesh.indices.is_empty() {
-        return Err(MeshError::Empty {
-            path: name.to_string(),
-            what: "no triangles in its default scene",
-        });
+        return Err(fail(format!(
+            "no triangles in its default scene{}",
+            if out.skipped.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} non-triangle primitive(s) skipped)", out.skipped.len())
+            }
+        )));
     }
     let Builder {
         mut mesh,
@@ -238,6 +246,29 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         cameras,
         skipped,
     })
+}
+
+/// Every primitive's `POSITION` accessor exists: gltf-json 1.4.1's validation indexes the
+/// accessors with it unchecked (and panics on a bad index), so this runs first.
+fn check_position_accessors(json: &gltf::json::Root) -> Result<(), String> {
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            for (semantic, index) in &prim.attributes {
+                let semantic = match semantic {
+                    gltf::json::validation::Checked::Valid(s) => format!("{s:?}"),
+                    gltf::json::validation::Checked::Invalid => "(unknown)".into(),
+                };
+                if index.value() >= json.accessors.len() {
+                    return Err(format!(
+                        "not a valid glTF file: mesh {m} primitive {p}: attribute {semantic:?} names accessor {}, but the file has {}",
+                        index.value(),
+                        json.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A `.glb` whose header claims more bytes than the file has, or fewer than a header, is

@@ -49,7 +49,8 @@ pub struct AlbedoTexture {
     pub image: image::RgbaImage,
     /// Wrap mode of u and of v.
     pub wrap: [Wrap; 2],
-    /// Nearest-texel magnification (else bilinear).
+    /// Nearest-texel magnification (else bilinear); a mesh's textures are magnified nearest only
+    /// when all of them ask for it.
     pub nearest: bool,
 }
 
@@ -91,11 +92,7 @@ impl MaterialData {
                 let (uv, layer, sampling) = match textured.then(|| texture_of[i]) {
                     Some(t) if t != NO_TEXTURE => {
                         let tex = &textures[t as usize];
-                        let bits = MaterialVertex::sampling(
-                            tex.wrap[0].bits(),
-                            tex.wrap[1].bits(),
-                            tex.nearest,
-                        );
+                        let bits = MaterialVertex::sampling(tex.wrap[0].bits(), tex.wrap[1].bits());
                         (uvs[i].to_array(), t, bits)
                     }
                     _ => ([0.0; 2], NO_TEXTURE, 0),
