@@ -489,3 +489,55 @@ fn broken_gltf_files_are_clear_errors() {
     let e = mesh.prepare().unwrap_err().to_string();
     assert!(e.contains("non-finite"), "{e}");
 }
+
+#[test]
+fn obj_materials_give_kd_colours_and_map_kd_textures() {
+    let dir = tempfile::tempdir().unwrap();
+    let green = image::RgbaImage::from_pixel(4, 4, image::Rgba([20, 200, 40, 255]));
+    green.save(dir.path().join("green.png")).unwrap();
+    std::fs::write(
+        dir.path().join("two.mtl"),
+        "newmtl red\nKd 0.9 0.1 0.1\nnewmtl leaf\nKd 1 1 1\nmap_Kd green.png\n",
+    )
+    .unwrap();
+    // Two unit quads side by side, facing +z: the left one red, the right one textured.
+    let obj = "mtllib two.mtl\n\
+        v -1 -0.5 0\nv 0 -0.5 0\nv 0 0.5 0\nv -1 0.5 0\n\
+        v 0 -0.5 0\nv 1 -0.5 0\nv 1 0.5 0\nv 0 0.5 0\n\
+        vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+        usemtl red\nf 1/1 2/2 3/3 4/4\n\
+        usemtl leaf\nf 5/1 6/2 7/3 8/4\n";
+    let path = dir.path().join("two.obj");
+    std::fs::write(&path, obj).unwrap();
+    let mesh = load_model(&path).unwrap().mesh;
+    assert_eq!(mesh.textures.len(), 1);
+    assert_eq!(mesh.colors.len(), mesh.positions.len());
+    let s = albedo_settings();
+    let prepared = mesh.prepare().unwrap();
+    let scene = Scene::fitted(prepared, 0.0, 0.0, s.width as f32 / s.height as f32);
+    let frame = common::render(&scene, &s);
+    let mean = |x0: u32, x1: u32| {
+        let (mut sum, mut n) = (Vec3::ZERO, 0.0);
+        for y in s.height / 2 - 10..s.height / 2 + 10 {
+            for x in x0..x1 {
+                let p = frame.image.get_pixel(x, y).0;
+                sum += Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) / 255.0;
+                n += 1.0;
+            }
+        }
+        sum / n
+    };
+    let (w, _) = (s.width, s.height);
+    let left = mean(w / 2 - w / 6 - 10, w / 2 - w / 6 + 10);
+    let right = mean(w / 2 + w / 6 - 10, w / 2 + w / 6 + 10);
+    eprintln!("left {left:.3} right {right:.3}");
+    assert!(
+        (left - Vec3::new(0.9, 0.1, 0.1)).abs().max_element() < FACE_TOLERANCE,
+        "{left}"
+    );
+    let leaf = Vec3::new(20.0, 200.0, 40.0) / 255.0;
+    assert!(
+        (right - leaf).abs().max_element() < FACE_TOLERANCE,
+        "{right}"
+    );
+}

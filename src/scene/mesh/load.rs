@@ -1,10 +1,14 @@
-//! OBJ loading through tobj: polygons triangulated, all models of a file merged into one mesh.
+//! OBJ loading through tobj: polygons triangulated, all models of a file merged into one mesh;
+//! each material's diffuse colour (`Kd`, taken as display-referred like every painterly colour)
+//! becomes its vertices' colour and its `map_Kd` a texture.
 
 use std::path::Path;
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::Mesh;
+use super::material::{AlbedoTexture, Wrap};
+use crate::frame::types::NO_TEXTURE;
 
 /// Everything that makes a mesh unusable, with what to do about it where that is not obvious.
 #[derive(Debug, thiserror::Error)]
@@ -87,7 +91,8 @@ pub enum MeshError {
     },
 }
 
-/// Loads an OBJ file. A missing material library is only a warning: materials are not used.
+/// Loads an OBJ file. A missing material library or texture is only a warning: the mesh is drawn
+/// in the scene's object colour instead.
 pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
     let shown = path.display().to_string();
     if path.is_dir() {
@@ -125,9 +130,38 @@ pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Resul
                 reason: e.to_string(),
             },
         )?;
-    if let Err(e) = materials {
+    let materials = materials.unwrap_or_else(|e| {
         log::warn!("{shown}: material library not loaded ({e}); rendering without it");
+        Vec::new()
+    });
+    // Each material's Kd, and its map_Kd decoded (a texture that cannot be read is a warning).
+    let mut textures: Vec<AlbedoTexture> = Vec::new();
+    let mut texture_of_material = Vec::with_capacity(materials.len());
+    for m in &materials {
+        let texture = m.diffuse_texture.as_ref().and_then(|file| {
+            let path = material_dir?.join(file.trim());
+            match image::open(&path) {
+                Ok(img) => {
+                    textures.push(AlbedoTexture {
+                        image: img.to_rgba8(),
+                        wrap: [Wrap::Repeat; 2],
+                        nearest: false,
+                    });
+                    Some(textures.len() as u32 - 1)
+                }
+                Err(e) => {
+                    log::warn!(
+                        "{shown}: material '{}': map_Kd {} not loaded ({e}); drawn untextured",
+                        m.name,
+                        path.display()
+                    );
+                    None
+                }
+            }
+        });
+        texture_of_material.push(texture.unwrap_or(NO_TEXTURE));
     }
+    let has_kd = materials.iter().any(|m| m.diffuse.is_some());
     let mut mesh = Mesh::default();
     let mut all_normals = true;
     let mut all_uvs = true;
@@ -155,6 +189,20 @@ pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Resul
         }
         mesh.indices
             .extend(m.indices.iter().map(|&i| base.saturating_add(i)));
+        let material = m.material_id.and_then(|id| materials.get(id));
+        if has_kd {
+            let kd = material.and_then(|m| m.diffuse).map_or(Vec4::ONE, |d| {
+                Vec4::new(d[0], d[1], d[2], 1.0).clamp(Vec4::ZERO, Vec4::ONE)
+            });
+            mesh.colors.extend(std::iter::repeat_n(kd, count));
+        }
+        if !textures.is_empty() {
+            let t = m
+                .material_id
+                .and_then(|id| texture_of_material.get(id).copied())
+                .unwrap_or(NO_TEXTURE);
+            mesh.texture_of.extend(std::iter::repeat_n(t, count));
+        }
     }
     if mesh.indices.is_empty() {
         // tobj drops vertices that no face uses: tell the two cases apart from the text.
@@ -173,6 +221,20 @@ pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Resul
     }
     if !all_uvs {
         mesh.uvs.clear();
+    }
+    if !textures.is_empty() {
+        if mesh.uvs.is_empty() {
+            log::warn!(
+                "{shown}: its materials have map_Kd textures but it has no UVs; drawn untextured"
+            );
+            mesh.texture_of.clear();
+        } else {
+            // OBJ's v runs up the image; painterly's (glTF's) runs down.
+            for t in &mut mesh.uvs {
+                t.y = 1.0 - t.y;
+            }
+            mesh.textures = textures;
+        }
     }
     Ok(mesh)
 }

@@ -54,7 +54,8 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     /// Per-vertex normals; empty when the source had none.
     pub normals: Vec<Vec3>,
-    /// Per-vertex texture coordinates; empty when the source had none.
+    /// Per-vertex texture coordinates, v running down the image (glTF's convention; an OBJ
+    /// with textures has its v flipped on load); empty when the source had none.
     pub uvs: Vec<Vec2>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
