@@ -541,3 +541,54 @@ fn obj_materials_give_kd_colours_and_map_kd_textures() {
         "{right}"
     );
 }
+
+/// `--camera N`: the file's perspective camera is reproduced exactly (same pixels for the
+/// model's corners as the file's own view and projection), its orthographic one to within a
+/// pixel (a 1° perspective from far away); a camera index past the file's is a clear error.
+#[test]
+fn file_cameras_are_looked_through() {
+    use painterly::scene::camera::project;
+    use painterly::settings::scene_file::{CameraSpec, ModelSource, SceneSpec};
+    let Some(dir) = gltf_dir() else { return };
+    let path = dir.join("Cameras.gltf");
+    let model = load_model(&path).unwrap();
+    let corners: Vec<Vec3> = model.mesh.positions.clone();
+    let mut spec = SceneSpec::builtin("knot").unwrap();
+    spec.model = ModelSource::File(path);
+    spec.settings.width = 400;
+    spec.settings.height = 300;
+    let viewport = (400.0, 300.0);
+    let aspect = 400.0 / 300.0;
+    for (i, fc) in model.cameras.iter().enumerate() {
+        spec.camera = CameraSpec {
+            file: Some(i),
+            ..CameraSpec::default()
+        };
+        let scene = spec.build().unwrap().0;
+        let ours = scene.camera.camera(aspect).view_projection();
+        let theirs = match fc.projection {
+            FileProjection::Perspective { yfov, znear, .. } => {
+                glam::Mat4::perspective_rh(yfov, aspect, znear, 100.0) * fc.view
+            }
+            FileProjection::Orthographic { ymag, .. } => {
+                glam::Mat4::orthographic_rh(-ymag * aspect, ymag * aspect, -ymag, ymag, 0.01, 100.0)
+                    * fc.view
+            }
+        };
+        for &p in &corners {
+            let a = project(&ours, viewport, p).unwrap().0;
+            let b = project(&theirs, viewport, p).unwrap().0;
+            let err = Vec2::from(a).distance(Vec2::from(b));
+            eprintln!("camera {i}: {p} at {a:?}, the file's {b:?}");
+            let bound = if matches!(fc.projection, FileProjection::Perspective { .. }) {
+                0.05
+            } else {
+                1.0
+            };
+            assert!(err < bound, "camera {i}: corner {p} {err} px off");
+        }
+    }
+    spec.camera.file = Some(2);
+    let e = spec.build().err().expect("no third camera").to_string();
+    assert!(e.contains("has 2 camera(s)"), "{e}");
+}

@@ -207,6 +207,9 @@ struct SceneArgs {
     /// Camera distance from its target [fitted to the model].
     #[arg(long)]
     distance: Option<f32>,
+    /// Look through the model file's camera N (glTF, from 0); --yaw and --pitch then turn from it.
+    #[arg(long, value_name = "N")]
+    camera: Option<usize>,
     /// Cap on the stroke buffer below the device's limit (extra strokes are dropped with a warning).
     #[arg(long)]
     max_strokes: Option<u32>,
@@ -344,6 +347,9 @@ impl SceneArgs {
         put(&mut c.fov, &self.fov);
         if self.distance.is_some() {
             c.distance = self.distance;
+        }
+        if self.camera.is_some() {
+            c.file = self.camera;
         }
         let s = &mut spec.settings;
         for &(p, v) in &self.params.0 {

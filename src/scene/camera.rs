@@ -5,6 +5,7 @@ use glam::{Mat4, Vec3, Vec4};
 
 use crate::frame::layout::DepthRange;
 use crate::scene::mesh::Bounds;
+use crate::scene::mesh::gltf::{FileCamera, FileProjection};
 
 /// What is wrong with a [`Camera`].
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -131,6 +132,41 @@ impl OrbitCamera {
         }
         cam.distance = distance.max(radius * 1.02);
         cam
+    }
+
+    /// The orbit camera closest to a model file's camera: the same eye, direction and vertical
+    /// field of view, orbiting the point of its line of sight nearest the centre of `bounds`
+    /// (a file camera's roll is dropped: the orbit keeps +y up). An orthographic camera becomes
+    /// a 1° perspective from far enough to see its `ymag`: orthographic to within 0.02 % in
+    /// scale across a model that fits its view, since the depth scale needs a perspective.
+    pub fn from_file(camera: &FileCamera, bounds: &Bounds) -> Self {
+        let to_world = camera.view.inverse();
+        let mut eye = to_world.transform_point3(Vec3::ZERO);
+        let forward = to_world.transform_vector3(-Vec3::Z).normalize_or(-Vec3::Z);
+        let centre = bounds.center();
+        let size = (0.5 * (bounds.max - bounds.min).length()).max(f32::MIN_POSITIVE);
+        let fov_y_deg = match camera.projection {
+            FileProjection::Perspective { yfov, .. } => yfov.to_degrees().clamp(0.01, 179.0),
+            FileProjection::Orthographic { ymag, .. } => {
+                const ORTHO_FOV: f32 = 1.0;
+                // Back off along the line of sight until ymag fills the view at the model.
+                let along = (centre - eye).dot(forward);
+                let d = ymag.abs().max(1e-6) / (0.5 * ORTHO_FOV).to_radians().tan();
+                eye += forward * (along - d);
+                ORTHO_FOV
+            }
+        };
+        let distance = (centre - eye).dot(forward).max(size * 1e-3);
+        let target = eye + forward * distance;
+        let dir = -forward;
+        Self {
+            target,
+            distance,
+            yaw_deg: dir.x.atan2(dir.z).to_degrees(),
+            pitch_deg: dir.y.clamp(-1.0, 1.0).asin().to_degrees(),
+            fov_y_deg,
+            radius: size + (target - centre).length(),
+        }
     }
 
     fn up(&self) -> Vec3 {

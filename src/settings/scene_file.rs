@@ -46,6 +46,10 @@ pub struct CameraSpec {
     pub target: Option<Vec3>,
     /// Distance from the target (default: the nearest at which the model fills 90 % of the frame).
     pub distance: Option<f32>,
+    /// A camera of the model file (glTF), by its index among the scene's cameras: its place,
+    /// direction and field of view replace the fitted ones (yaw, pitch and distance then add
+    /// to it: the turntable orbits from the file's view).
+    pub file: Option<usize>,
 }
 
 impl Default for CameraSpec {
@@ -56,6 +60,7 @@ impl Default for CameraSpec {
             fov: 35.0,
             target: None,
             distance: None,
+            file: None,
         }
     }
 }
@@ -129,6 +134,7 @@ struct CameraTable {
     fov: Option<f32>,
     target: Option<[f32; 3]>,
     distance: Option<f32>,
+    file: Option<usize>,
 }
 
 #[derive(Deserialize)]
@@ -210,6 +216,7 @@ impl SceneSpec {
                 fov: c.fov.unwrap_or(spec.camera.fov),
                 target: c.target.map(Vec3::from),
                 distance: c.distance,
+                file: c.file,
             };
         }
         if let Some(l) = doc.light {
@@ -295,15 +302,17 @@ impl SceneSpec {
     /// Loads the mesh (computing only the directions the effects need) and places the camera.
     pub fn build(&self) -> Result<(Scene, String)> {
         let s = &self.settings;
-        let (mesh, name, view) = match &self.model {
-            ModelSource::File(path) => (
-                load_model(path)?.mesh,
-                path.display().to_string(),
-                (-50.0, 15.0),
-            ),
-            ModelSource::Builtin(b) => {
-                (b.mesh(), format!("built-in {b:?}").to_lowercase(), b.view())
+        let (mesh, cameras, name, view) = match &self.model {
+            ModelSource::File(path) => {
+                let m = load_model(path)?;
+                (m.mesh, m.cameras, path.display().to_string(), (-50.0, 15.0))
             }
+            ModelSource::Builtin(b) => (
+                b.mesh(),
+                Vec::new(),
+                format!("built-in {b:?}").to_lowercase(),
+                b.view(),
+            ),
         };
         let mesh = mesh
             .prepare_with(s.effects.mesh_directions())
@@ -317,6 +326,21 @@ impl SceneSpec {
             c.fov,
             aspect,
         );
+        if let Some(i) = c.file {
+            let Some(fc) = cameras.get(i) else {
+                bail!(
+                    "{name} has {} camera(s); --camera {i} names none (cameras count from 0)",
+                    cameras.len()
+                );
+            };
+            camera = OrbitCamera::from_file(fc, &mesh.bounds);
+            if let Some(y) = c.yaw {
+                camera.yaw_deg += y;
+            }
+            if let Some(p) = c.pitch {
+                camera.pitch_deg = (camera.pitch_deg + p).clamp(-90.0, 90.0);
+            }
+        }
         if let Some(t) = c.target {
             // The clip planes must still bracket the whole model.
             camera.radius += (t - camera.target).length();
