@@ -63,6 +63,19 @@ struct Stroke {
     id: u32,
 }
 
+// A vertex's joints and weights (src/frame/types.rs SkinVertex).
+struct SkinVertex {
+    joints: vec4<u32>,
+    weights: vec4<f32>,
+}
+
+// The skinning pass's uniform (src/frame/types.rs SkinParams).
+struct SkinParams {
+    vertex_count: u32,
+    palette_len: u32,
+    _pad: vec2<u32>,
+}
+
 // One surface seed (src/scene/mesh/seeds.rs): barycentric weights of the triangle's second and
 // third vertex, the triangle, the level-of-detail rank.
 struct Seed {

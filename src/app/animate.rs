@@ -2,8 +2,9 @@
 //! metrics between consecutive frames ([`crate::measure::coherence`]).
 //!
 //! A frame depends only on its number: its camera is the scene's frame-0 camera (fitted once,
-//! the same way in every process) turned by `number x degrees_per_frame`, and every stroke
-//! attribute is a hash of (stroke id, seed). So any split of a range across processes or
+//! the same way in every process) turned by `number x degrees_per_frame`, an animated model's
+//! pose is its animation at `start + number / fps` seconds, and every stroke attribute is a hash
+//! of (stroke id, seed). So any split of a range across processes or
 //! machines writes the same bytes for each frame.
 
 use std::path::{Path, PathBuf};
@@ -27,6 +28,9 @@ pub struct Sequence {
     pub base: OrbitCamera,
     /// Camera yaw added per frame, degrees.
     pub degrees_per_frame: f32,
+    /// The model's animation clock: (start seconds, frames per second); `None` keeps the
+    /// model at its first pose.
+    pub clock: Option<(f32, f32)>,
 }
 
 /// The file name of frame `n`: five digits at least, so names sort in frame order.
@@ -44,6 +48,14 @@ impl Sequence {
             name,
             settings: spec.settings.clone(),
             degrees_per_frame: spec.animation.degrees_per_frame,
+            clock: None,
+        })
+    }
+
+    /// Frame `n`'s animation time in seconds: `start + n / fps`, computed from n alone.
+    pub fn time(&self, n: u32) -> f32 {
+        self.clock.map_or(0.0, |(start, fps)| {
+            (start as f64 + n as f64 / fps as f64) as f32
         })
     }
 
@@ -66,12 +78,27 @@ impl Sequence {
         readback: Readback,
     ) -> Result<FrameOutput> {
         self.scene.camera = self.camera(n);
+        self.scene.time = self.time(n);
         renderer.render(&self.scene, &self.settings, readback)
     }
 
     /// What the coherence metrics need from a frame rendered with [`Readback::ALL`].
     pub fn frame_data(&self, n: u32, frame: FrameOutput) -> Result<FrameData> {
-        FrameData::of_frame(frame, &self.camera(n), &self.settings)
+        let data = FrameData::of_frame(frame, &self.camera(n), &self.settings)?;
+        let mesh = &self.scene.mesh;
+        Ok(match &mesh.skin {
+            // The surface's true motion: the pose of frame n, from the CPU twin of skinning.
+            Some(k) => {
+                let posed = crate::scene::mesh::rig::skin_vertices(
+                    &mesh.vertices,
+                    &k.vertices,
+                    &k.rig.palette(self.time(n)),
+                );
+                let positions = posed.iter().map(|v| glam::Vec3::from(v.position)).collect();
+                data.with_pose(positions, mesh.indices.clone())
+            }
+            None => data,
+        })
     }
 }
 

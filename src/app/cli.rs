@@ -143,13 +143,35 @@ struct AnimateArgs {
     /// Folder for the frames (frame-00000.png, ...); made if missing.
     #[arg(long, short)]
     out: PathBuf,
-    /// Turntable step: camera yaw per frame in degrees [3].
+    /// Turntable step: camera yaw per frame in degrees [3; 0 with --time].
     #[arg(long, allow_hyphen_values = true)]
     step: Option<f32>,
+    /// The model's animation from A to B seconds, both included where they fall on a frame
+    /// (e.g. 0..1.25); frame n shows time A + n / fps. Needs an animated glTF model.
+    #[arg(long, value_parser = parse_time_range, requires = "fps")]
+    time: Option<(f32, f32)>,
+    /// Frames per second of the model's animation, with --time.
+    #[arg(long, requires = "time")]
+    fps: Option<f32>,
     /// Also measure the temporal coherence of consecutive frames (motion-compensated pixel
     /// difference, stroke persistence); prints a table and writes coherence.csv in --out.
     #[arg(long)]
     coherence: bool,
+}
+
+fn parse_time_range(s: &str) -> Result<(f32, f32), String> {
+    let bad = || format!("'{s}' is not a time range in seconds like 0..1.25");
+    let (a, b) = s.split_once("..").ok_or_else(bad)?;
+    let (a, b): (f32, f32) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if !(a.is_finite() && b.is_finite() && a >= 0.0 && b >= a) {
+        return Err(format!(
+            "'{s}': times must be finite, from 0, and the end not before the start"
+        ));
+    }
+    Ok((a, b))
 }
 
 fn parse_range(s: &str) -> Result<std::ops::Range<u32>, String> {
@@ -478,21 +500,53 @@ fn view(args: &ViewArgs) -> Result<()> {
 fn animate(args: &AnimateArgs) -> Result<()> {
     use crate::app::animate::{Sequence, frame_name, prepare_dir};
     let mut spec = args.scene.spec()?;
+    if args.time.is_some() && args.step.is_none() {
+        spec.animation.degrees_per_frame = 0.0;
+    }
     if let Some(step) = args.step {
         spec.animation.degrees_per_frame = step;
         spec.check()?;
     }
+    let clock = match (args.time, args.fps) {
+        (Some((a, b)), Some(fps)) => {
+            if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+                bail!("--fps must be a number of frames per second in (0, 1000] (got {fps})");
+            }
+            // Both ends included where they fall on a frame.
+            let count = ((b - a) as f64 * fps as f64 + 1e-6).floor() as u32 + 1;
+            spec.animation.frames = count;
+            Some((a, fps))
+        }
+        _ => None,
+    };
     let range = args.frames.clone().unwrap_or(0..spec.animation.frames);
     let dir = prepare_dir(&args.out)?;
     let mut seq = Sequence::new(&spec)?;
+    if let Some((start, fps)) = clock {
+        if seq.scene.mesh.skin.is_none() {
+            bail!(
+                "{} has no animation: --time needs an animated glTF model (the turntable alone is --step)",
+                seq.name
+            );
+        }
+        seq.clock = Some((start, fps));
+    }
     let renderer = Renderer::from_gpu(Gpu::new()?);
     println!("adapter: {}", renderer.gpu.describe());
     println!(
-        "{}: frames {}..{} at {} degrees per frame into {}",
+        "{}: frames {}..{} at {} degrees per frame{} into {}",
         seq.name,
         range.start,
         range.end,
         seq.degrees_per_frame,
+        match seq.clock {
+            Some((a, fps)) => format!(
+                ", animation from {a} s at {fps} frames per second ({:.3} s to {:.3} s)",
+                seq.time(range.start),
+                seq.time(range.end.saturating_sub(1))
+            ),
+            None => String::new(),
+        },
         dir.display()
     );
     let bar = indicatif::ProgressBar::new(u64::from(range.end - range.start));

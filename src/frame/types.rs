@@ -34,6 +34,29 @@ pub struct MaterialVertex {
     pub sampling: u32,
 }
 
+/// A vertex's joints and weights for the skinning pass: palette indices and their blend weights
+/// (non-negative, summing to 1). Mirrors `SkinVertex` in `shaders/shared.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SkinVertex {
+    /// Indices into the joint palette.
+    pub joints: [u32; 4],
+    /// Their weights.
+    pub weights: [f32; 4],
+}
+
+/// The skinning pass's uniform. Mirrors `SkinParams` in `shaders/shared.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SkinParams {
+    /// Vertices to skin.
+    pub vertex_count: u32,
+    /// Entries in the palette (a joint index at or past it counts as the identity).
+    pub palette_len: u32,
+    /// Padding to 16 bytes.
+    pub _pad: [u32; 2],
+}
+
 /// `MaterialVertex::layer` of a vertex without a texture.
 pub const NO_TEXTURE: u32 = u32::MAX;
 
@@ -218,6 +241,8 @@ mod size_checks {
     // The WGSL side declares the same layouts; see shaders/shared.wgsl.
     const _: () = assert!(size_of::<Vertex>() == 40);
     const _: () = assert!(size_of::<MaterialVertex>() == 32);
+    const _: () = assert!(size_of::<SkinVertex>() == 32);
+    const _: () = assert!(size_of::<SkinParams>() == 16);
     const _: () = assert!(size_of::<FrameUniforms>() == 192);
     const _: () = assert!(size_of::<ObjectUniforms>() == 160);
     const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
@@ -308,6 +333,14 @@ mod size_checks {
                 inv_cell_sq: f32,
                 fade_band: f32,
                 depth_tolerance: f32,
+            }),
+            members!(SkinVertex {
+                joints: [u32; 4],
+                weights: [f32; 4],
+            }),
+            members!(SkinParams {
+                vertex_count: u32,
+                palette_len: u32,
             }),
             members!(Seed {
                 bary: [f32; 2],

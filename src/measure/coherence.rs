@@ -11,7 +11,10 @@
 //!    `tolerance` pixels of where the surface carried that point. The share, in per cent.
 //!
 //! The motion field is exact for a rigid scene and a moving camera (a turntable): it is the
-//! two cameras' projections of the depth buffer, no optical flow.
+//! two cameras' projections of the depth buffer, no optical flow. For an animated mesh
+//! ([`FrameData::with_pose`]) it is the surface's own motion: a pixel's point is found on the
+//! posed mesh (triangle and barycentric weights, by a CPU rasterisation) and carried to the
+//! other frame's pose of the same triangle.
 
 use glam::{Mat4, Vec3};
 
@@ -37,6 +40,92 @@ pub struct FrameData {
     view_proj: Mat4,
     inv_view_proj: Mat4,
     depth_range: DepthRange,
+    /// For an animated mesh: its posed vertices and what is under each pixel.
+    pose: Option<Pose>,
+}
+
+/// An animated frame's surface: the posed vertices (world space) and, per pixel, the triangle
+/// and barycentric weights of the nearest surface, from a CPU rasterisation of the pose. Two
+/// frames of the same mesh carry a point from one pose to the other by its triangle and
+/// weights: the true motion of the surface, not only the camera's.
+struct Pose {
+    positions: Vec<Vec3>,
+    triangles: Vec<u32>,
+    /// Per pixel: the triangle under its centre (`u32::MAX`: none).
+    under: Vec<u32>,
+}
+
+/// Screen positions (pixels, y down), 1 / w and depth z / w of a triangle's corners, if all
+/// three are in front of the camera.
+fn screen_triangle(
+    clip: [glam::Vec4; 3],
+    (w, h): (u32, u32),
+) -> Option<([glam::Vec2; 3], [f32; 3], [f32; 3])> {
+    if clip.iter().any(|c| c.w <= 1e-6) {
+        return None;
+    }
+    let s = clip.map(|c| {
+        glam::Vec2::new(
+            (c.x / c.w + 1.0) * 0.5 * w as f32,
+            (1.0 - c.y / c.w) * 0.5 * h as f32,
+        )
+    });
+    Some((s, clip.map(|c| 1.0 / c.w), clip.map(|c| c.z / c.w)))
+}
+
+/// Screen-space barycentric weights of `p` in the triangle `s` (negative outside).
+fn screen_weights(s: &[glam::Vec2; 3], p: glam::Vec2) -> Option<[f32; 3]> {
+    let area = (s[1] - s[0]).perp_dot(s[2] - s[0]);
+    if area.abs() < 1e-12 {
+        return None;
+    }
+    let b1 = (p - s[0]).perp_dot(s[2] - s[0]) / area;
+    let b2 = (s[1] - s[0]).perp_dot(p - s[0]) / area;
+    Some([1.0 - b1 - b2, b1, b2])
+}
+
+/// The triangle nearest the camera under each pixel centre (`u32::MAX`: none).
+fn rasterise(
+    positions: &[Vec3],
+    triangles: &[u32],
+    view_proj: &Mat4,
+    (w, h): (u32, u32),
+) -> Vec<u32> {
+    let mut under = vec![u32::MAX; (w * h) as usize];
+    let mut depth = vec![f32::INFINITY; (w * h) as usize];
+    let clip: Vec<glam::Vec4> = positions
+        .iter()
+        .map(|p| *view_proj * p.extend(1.0))
+        .collect();
+    for (t, tri) in triangles.chunks_exact(3).enumerate() {
+        let Some((s, _, z)) = screen_triangle([0, 1, 2].map(|k| clip[tri[k] as usize]), (w, h))
+        else {
+            continue;
+        };
+        let lo = s[0].min(s[1]).min(s[2]).max(glam::Vec2::ZERO);
+        let hi = s[0]
+            .max(s[1])
+            .max(s[2])
+            .min(glam::Vec2::new(w as f32 - 1.0, h as f32 - 1.0));
+        if hi.x < lo.x || hi.y < lo.y {
+            continue;
+        }
+        for y in lo.y.floor() as u32..=hi.y.ceil() as u32 {
+            for x in lo.x.floor() as u32..=hi.x.ceil() as u32 {
+                let p = glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let Some(b) = screen_weights(&s, p).filter(|b| b.iter().all(|&b| b >= 0.0)) else {
+                    continue;
+                };
+                let d = b[0] * z[0] + b[1] * z[1] + b[2] * z[2];
+                let i = (y * w + x) as usize;
+                if x < w && y < h && d < depth[i] {
+                    depth[i] = d;
+                    under[i] = t as u32;
+                }
+            }
+        }
+    }
+    under
 }
 
 /// Relative depth difference under which a reprojected point counts as the visible surface.
@@ -65,7 +154,51 @@ impl FrameData {
             view_proj,
             inv_view_proj: view_proj.inverse(),
             depth_range,
+            pose: None,
         }
+    }
+
+    /// The same frame of an animated mesh posed at `positions` (world space, one per vertex of
+    /// `triangles`' mesh): its points are carried to another frame of the same mesh by the
+    /// surface, not by depth alone.
+    pub fn with_pose(mut self, positions: Vec<Vec3>, triangles: Vec<u32>) -> Self {
+        let under = rasterise(
+            &positions,
+            &triangles,
+            &self.view_proj,
+            (self.width, self.height),
+        );
+        self.pose = Some(Pose {
+            positions,
+            triangles,
+            under,
+        });
+        self
+    }
+
+    /// Where the surface point under pixel position `(x, y)` of this frame is at the time of
+    /// `other`: the same point of the posed mesh in `other`'s pose when both frames have one,
+    /// else the unprojected point (a rigid scene).
+    fn carried(&self, x: f32, y: f32, other: &FrameData) -> Option<Vec3> {
+        if let (Some(a), Some(b_pose)) = (&self.pose, &other.pose) {
+            if !self.inside([x, y]) || a.positions.len() != b_pose.positions.len() {
+                return None;
+            }
+            let t = a.under[self.index(x as u32, y as u32)];
+            if t == u32::MAX {
+                return None;
+            }
+            let tri = &a.triangles[3 * t as usize..3 * t as usize + 3];
+            // Perspective-correct weights of the exact position (x, y) in this frame's pose.
+            let clip = [0, 1, 2].map(|k| self.view_proj * a.positions[tri[k] as usize].extend(1.0));
+            let (s, inv_w, _) = screen_triangle(clip, (self.width, self.height))?;
+            let b = screen_weights(&s, glam::Vec2::new(x, y))?;
+            let q = [b[0] * inv_w[0], b[1] * inv_w[1], b[2] * inv_w[2]];
+            let sum = q[0] + q[1] + q[2];
+            let p = |k: usize| b_pose.positions[tri[k] as usize] * (q[k] / sum);
+            return Some(p(0) + p(1) + p(2));
+        }
+        self.surface_point(x, y)
     }
 
     /// A frame rendered with [`crate::Readback::ALL`] by the orbit camera `camera` and the
@@ -128,7 +261,7 @@ impl FrameData {
     /// The motion field from this frame back to `earlier`: where the surface under each pixel
     /// of this frame was in `earlier`, if it was visible there.
     fn from(&self, earlier: &FrameData) -> impl Fn(u32, u32) -> Option<[f32; 2]> {
-        move |x, y| earlier.visible_at(self.surface_point(x as f32 + 0.5, y as f32 + 0.5)?)
+        move |x, y| earlier.visible_at(self.carried(x as f32 + 0.5, y as f32 + 0.5, earlier)?)
     }
 }
 
@@ -318,7 +451,7 @@ pub const PERSISTENCE_TOLERANCE: f32 = 0.5;
 pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
     let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, b.from(a));
     let carry = |c: [f32; 2]| {
-        let p = a.surface_point(c[0], c[1])?;
+        let p = a.carried(c[0], c[1], b)?;
         b.visible_at(p)
     };
     let (persistence_pct, strokes) =

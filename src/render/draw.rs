@@ -18,6 +18,9 @@ pub struct Object<'a> {
     /// The object's diffuse colour `kd` for its Gooch tones; `None`: the settings'
     /// `gooch.object_color`.
     pub color: Option<Vec3>,
+    /// Seconds into an animated mesh's first animation: the pose drawn (ignored for a static
+    /// mesh). A mesh drawn twice in one frame is drawn in one pose, the last object's.
+    pub time: f32,
 }
 
 impl<'a> Object<'a> {
@@ -27,7 +30,14 @@ impl<'a> Object<'a> {
             mesh,
             transform: Mat4::IDENTITY,
             color: None,
+            time: 0.0,
         }
+    }
+
+    /// The same object posed at `seconds` into its mesh's animation.
+    pub fn at_time(mut self, seconds: f32) -> Self {
+        self.time = seconds;
+        self
     }
 
     /// The same object moved by `transform` (object to world).

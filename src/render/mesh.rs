@@ -26,6 +26,23 @@ struct GpuMesh {
     seeds: Mutex<Option<Arc<GpuSeeds>>>,
     /// Vertex colours and textures, where the mesh has them.
     material: Option<GpuMaterial>,
+    /// Joints, weights, the rig and the posed vertex buffer, where the mesh is animated.
+    skin: Option<GpuSkin>,
+}
+
+/// An animated mesh on the GPU: what the skinning pass reads and the buffer it writes.
+#[derive(Debug)]
+struct GpuSkin {
+    /// `SkinVertex` records.
+    weights: wgpu::Buffer,
+    /// The palette of the pose being drawn (64 bytes a joint).
+    palette: wgpu::Buffer,
+    /// `SkinParams`.
+    params: wgpu::Buffer,
+    /// The posed vertices: what the G-buffer draws and Generate reads.
+    posed: wgpu::Buffer,
+    rig: crate::scene::mesh::rig::Rig,
+    vertex_count: u32,
 }
 
 /// A mesh's material on the GPU: the second vertex buffer and the texture array.
@@ -119,8 +136,55 @@ impl MeshHandle {
                 nearest: m.textures.iter().all(|t| t.nearest),
             }),
         };
+        let skin = match &mesh.skin {
+            None => None,
+            Some(k) => {
+                let palette_len = k.rig.palette.len().max(1);
+                let posed = crate::scene::mesh::rig::skin_vertices(
+                    &mesh.vertices,
+                    &k.vertices,
+                    &k.rig.palette(0.0),
+                );
+                let params = crate::frame::types::SkinParams {
+                    vertex_count: mesh.vertices.len() as u32,
+                    palette_len: k.rig.palette.len() as u32,
+                    _pad: [0; 2],
+                };
+                Some(GpuSkin {
+                    weights: buffer(
+                        "skin",
+                        "painterly.mesh.skin",
+                        bytemuck::cast_slice(&k.vertices),
+                        wgpu::BufferUsages::empty(),
+                    )?,
+                    palette: device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("painterly.mesh.palette"),
+                        size: 64 * palette_len as u64,
+                        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    }),
+                    params: wgpu::util::DeviceExt::create_buffer_init(
+                        device,
+                        &wgpu::util::BufferInitDescriptor {
+                            label: Some("painterly.mesh.skin_params"),
+                            contents: bytemuck::bytes_of(&params),
+                            usage: wgpu::BufferUsages::UNIFORM,
+                        },
+                    ),
+                    posed: buffer(
+                        "posed vertex",
+                        "painterly.mesh.posed",
+                        bytemuck::cast_slice(&posed),
+                        wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC,
+                    )?,
+                    rig: k.rig.clone(),
+                    vertex_count: mesh.vertices.len() as u32,
+                })
+            }
+        };
         Ok(Self(Arc::new(GpuMesh {
             material,
+            skin,
             vertices: buffer(
                 "vertex",
                 "painterly.mesh.vertices",
@@ -181,9 +245,58 @@ impl MeshHandle {
         Ok((s, true))
     }
 
-    /// The vertex buffer ([`crate::frame::types::Vertex`] records).
+    /// The vertex buffer drawn ([`crate::frame::types::Vertex`] records): the posed vertices
+    /// of an animated mesh (as its last frame's skinning pass left them), else the mesh's own.
     pub fn vertices(&self) -> &wgpu::Buffer {
+        self.0.skin.as_ref().map_or(&self.0.vertices, |k| &k.posed)
+    }
+
+    /// The vertices as uploaded (an animated mesh's rest pose).
+    pub fn rest_vertices(&self) -> &wgpu::Buffer {
         &self.0.vertices
+    }
+
+    /// Whether the mesh is animated (its vertices are posed by the skinning pass each frame).
+    pub fn is_skinned(&self) -> bool {
+        self.0.skin.is_some()
+    }
+
+    /// The animation's rig, where the mesh is animated.
+    pub fn rig(&self) -> Option<&crate::scene::mesh::rig::Rig> {
+        self.0.skin.as_ref().map(|k| &k.rig)
+    }
+
+    /// Records the skinning pass for the pose at `time` seconds (nothing for a static mesh).
+    pub(crate) fn encode_skin(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        pass: &crate::render::passes::skin::SkinPass,
+        time: f32,
+    ) {
+        let Some(k) = &self.0.skin else { return };
+        let palette: Vec<[[f32; 4]; 4]> = k
+            .rig
+            .palette(time)
+            .iter()
+            .map(|m| m.to_cols_array_2d())
+            .collect();
+        if !palette.is_empty() {
+            queue.write_buffer(&k.palette, 0, bytemuck::cast_slice(&palette));
+        }
+        pass.encode(
+            device,
+            encoder,
+            &crate::render::passes::skin::SkinBuffers {
+                params: &k.params,
+                rest: &self.0.vertices,
+                skin: &k.weights,
+                palette: &k.palette,
+                skinned: &k.posed,
+            },
+            k.vertex_count,
+        );
     }
 
     /// The index buffer (u32, three per triangle).

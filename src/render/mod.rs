@@ -33,6 +33,7 @@ use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::render::passes::{
     baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
     gbuffer::GBufferPass, generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
+    skin::SkinPass,
 };
 use crate::scene::camera::Camera;
 use crate::settings::effects::{GBufferVariant, GenerateVariant, Precision};
@@ -183,6 +184,8 @@ pub struct Renderer {
     paint: PaintPass,
     /// Built on first use by [`Renderer::render_bench`].
     bench: std::sync::OnceLock<BenchPasses>,
+    /// Built on first use by a frame with an animated mesh.
+    skin: std::sync::OnceLock<SkinPass>,
     /// The last frame's resources. A frame takes them out and puts its own back, so renders
     /// on several threads never share a texture (a concurrent one builds its own).
     frame_cache: Mutex<Option<FrameResources>>,
@@ -207,6 +210,7 @@ impl Renderer {
             compact: CompactPass::new(d),
             paint: PaintPass::new(d),
             bench: Default::default(),
+            skin: Default::default(),
             frame_cache: Default::default(),
             uploads: Default::default(),
             gpu,
@@ -345,7 +349,7 @@ impl Renderer {
         readback: Readback,
     ) -> Result<FrameOutput> {
         let mesh = self.upload_mesh(&scene.mesh)?;
-        let objects = [Object::new(&mesh)];
+        let objects = [Object::new(&mesh).at_time(scene.time)];
         self.render_frame(&Frame::orbit(&objects, &scene.camera, s), readback)
     }
 
@@ -561,6 +565,12 @@ impl Renderer {
                 slot: i as u32,
             })
             .collect();
+        // Animated meshes first: their posed vertices are what the G-buffer draws.
+        for o in frame.objects.iter().filter(|o| o.mesh.is_skinned()) {
+            let skin = self.skin.get_or_init(|| SkinPass::new(device));
+            o.mesh
+                .encode_skin(device, &self.gpu.queue, encoder, skin, o.time);
+        }
         GBufferPass::encode(
             encoder,
             &res.targets,

@@ -30,6 +30,8 @@ pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.w
 pub const BENCH_PAINT: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 /// The viewer's canvas-to-surface copy.
 pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
+/// The skinning pass's shader.
+pub const SKIN: &str = compose!("shared.wgsl", "skin.wgsl");
 
 /// Every `#if` name the shaders may use; any other is a typo, and [`preprocess`] panics on it.
 pub const KNOWN_DEFINES: &[&str] = &[
@@ -115,6 +117,7 @@ pub fn bench() -> String {
 pub fn all_modules() -> Vec<(String, String)> {
     let mut all: Vec<(String, String)> = [
         ("compact", COMPACT),
+        ("skin", SKIN),
         ("paint", PAINT),
         ("baseline", BASELINE),
         ("bench_paint", BENCH_PAINT),

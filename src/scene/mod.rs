@@ -13,6 +13,8 @@ pub struct Scene {
     pub mesh: PreparedMesh,
     /// The camera looking at it.
     pub camera: OrbitCamera,
+    /// Seconds into an animated mesh's animation (its pose); ignored for a static mesh.
+    pub time: f32,
 }
 
 impl Scene {
@@ -20,6 +22,10 @@ impl Scene {
     /// (width / height), seen from `yaw`/`pitch` degrees.
     pub fn fitted(mesh: PreparedMesh, yaw_deg: f32, pitch_deg: f32, aspect: f32) -> Self {
         let camera = OrbitCamera::fit(&mesh.bounds, yaw_deg, pitch_deg, 35.0, aspect);
-        Self { mesh, camera }
+        Self {
+            mesh,
+            camera,
+            time: 0.0,
+        }
     }
 }

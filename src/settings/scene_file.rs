@@ -349,7 +349,14 @@ impl SceneSpec {
         if let Some(d) = c.distance {
             camera.distance = d;
         }
-        Ok((Scene { mesh, camera }, name))
+        Ok((
+            Scene {
+                mesh,
+                camera,
+                time: 0.0,
+            },
+            name,
+        ))
     }
 }
 

@@ -1,6 +1,7 @@
 //! The passes of a frame, in order: [`gbuffer`], [`generate`] (count), [`compact`], [`generate`]
 //! (emit), [`paint`]; [`baseline`] is the seed's vertex-shader alternative to the compute
-//! passes, [`bench`](mod@bench) the benchmark's extra passes, [`blit`] the viewer's copy to its window.
+//! passes, [`bench`](mod@bench) the benchmark's extra passes, [`blit`] the viewer's copy to its window,
+//! [`skin`] the pose of an animated mesh (before the G-buffer).
 //! Each file's shader has the same name under `shaders/`; each pass builds its own bind groups.
 
 pub mod baseline;
@@ -10,6 +11,7 @@ pub mod compact;
 pub mod gbuffer;
 pub mod generate;
 pub mod paint;
+pub mod skin;
 
 /// Bind group entries numbered 0, 1, 2, ... in order.
 pub(crate) fn entries<'a>(

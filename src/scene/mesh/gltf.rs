@@ -11,10 +11,11 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
 
 use super::material::{AlbedoTexture, Wrap, linear_to_srgb};
 use super::normals::smooth_normals;
+use super::rig::{Channel, Clip, Interpolation, Local, PaletteEntry, Property, Rig};
 use super::{Mesh, MeshError};
 use crate::frame::types::NO_TEXTURE;
 
@@ -148,6 +149,35 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         .or_else(|| document.scenes().next())
         .ok_or_else(|| fail("the file has no scene to draw".into()))?;
 
+    // A file with animations or skins keeps its vertices in their own space with the joints
+    // that move them (the skinning pass poses them each frame); any other is placed once.
+    let node_count = document.nodes().count();
+    let rigged = document.animations().next().is_some() || document.skins().next().is_some();
+    let mut rig = rigged.then(|| Rig {
+        parents: vec![None; node_count],
+        nodes: document
+            .nodes()
+            .map(|n| match n.transform() {
+                gltf::scene::Transform::Matrix { matrix } => {
+                    Local::Matrix(Mat4::from_cols_array_2d(&matrix))
+                }
+                gltf::scene::Transform::Decomposed {
+                    translation,
+                    rotation,
+                    scale,
+                } => Local::Trs(
+                    Vec3::from(translation),
+                    Quat::from_array(rotation),
+                    Vec3::from(scale),
+                ),
+            })
+            .collect(),
+        order: Vec::new(),
+        palette: Vec::new(),
+        clips: Vec::new(),
+    });
+    let mut rigid_slot: HashMap<usize, u32> = HashMap::new();
+    let mut skin_base: HashMap<usize, (u32, u32)> = HashMap::new();
     let mut out = Builder::default();
     let mut images: Option<Vec<gltf::image::Data>> = None;
     let mut visited = vec![false; document.nodes().count()];
@@ -162,6 +192,12 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         }
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
         let world = parent * local;
+        if let Some(r) = rig.as_mut() {
+            r.order.push(node.index());
+            for child in node.children() {
+                r.parents[child.index()] = Some(node.index());
+            }
+        }
         if !world.is_finite() {
             return Err(fail(format!(
                 "node {}'s transform is not finite",
@@ -202,7 +238,32 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
                     out.skipped.push(why);
                     continue;
                 }
-                out.primitive(&prim, world, &buffers, &mut images, &document, base)
+                let placement = match (rig.as_mut(), node.skin()) {
+                    (None, _) => Placement::Baked(world),
+                    (Some(r), None) => {
+                        let slot = *rigid_slot.entry(node.index()).or_insert_with(|| {
+                            r.palette.push(PaletteEntry {
+                                node: node.index(),
+                                inverse_bind: Mat4::IDENTITY,
+                            });
+                            r.palette.len() as u32 - 1
+                        });
+                        Placement::Rigid(slot)
+                    }
+                    (Some(r), Some(skin)) => {
+                        let (base, count) = match skin_base.get(&skin.index()) {
+                            Some(&b) => b,
+                            None => {
+                                let b = add_skin(r, &skin, &buffers)
+                                    .map_err(|e| fail(format!("skin {}: {e}", skin.index())))?;
+                                skin_base.insert(skin.index(), b);
+                                b
+                            }
+                        };
+                        Placement::Skinned { base, count }
+                    }
+                };
+                out.primitive(&prim, placement, &buffers, &mut images, &document, base)
                     .map_err(|e| fail(format!("{at}: {e}")))?;
             }
         }
@@ -210,6 +271,14 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             stack.push((child, world));
         }
     }
+    if let Some(r) = rig.as_mut() {
+        for a in document.animations() {
+            r.clips.push(
+                clip(&a, &buffers).map_err(|e| fail(format!("animation {}: {e}", a.index())))?,
+            );
+        }
+    }
+    out.mesh.rig = rig;
     if out.mesh.indices.is_empty() {
         return Err(fail(format!(
             "no triangles in its default scene{}",
@@ -304,6 +373,184 @@ fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
+/// Where a primitive's vertices go.
+#[derive(Clone, Copy)]
+enum Placement {
+    /// Moved by this matrix once, on load (a file without animation or skins).
+    Baked(Mat4),
+    /// Moved each frame by one palette entry (its node's world matrix).
+    Rigid(u32),
+    /// Skinned by the palette entries `base..base + count` (its skin's joints).
+    Skinned {
+        /// The skin's first palette entry.
+        base: u32,
+        /// Its joints.
+        count: u32,
+    },
+}
+
+/// Adds a skin's joints to the palette: (first entry, joint count).
+fn add_skin(
+    r: &mut Rig,
+    skin: &gltf::Skin,
+    buffers: &[gltf::buffer::Data],
+) -> Result<(u32, u32), String> {
+    let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+    let ibm: Vec<Mat4> = match skin.inverse_bind_matrices() {
+        Some(a) => {
+            check_accessor(&a, "inverseBindMatrices")?;
+            let reader = skin.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+            let m: Vec<Mat4> = reader
+                .read_inverse_bind_matrices()
+                .ok_or("its inverse bind matrices cannot be read")?
+                .map(|m| Mat4::from_cols_array_2d(&m))
+                .collect();
+            if m.len() < joints.len() {
+                return Err(format!(
+                    "{} inverse bind matrices for {} joints",
+                    m.len(),
+                    joints.len()
+                ));
+            }
+            if m.iter().any(|m| !m.is_finite()) {
+                return Err("an inverse bind matrix is not finite".into());
+            }
+            m
+        }
+        None => vec![Mat4::IDENTITY; joints.len()],
+    };
+    let base = r.palette.len() as u32;
+    for (&node, &inverse_bind) in joints.iter().zip(&ibm) {
+        r.palette.push(PaletteEntry { node, inverse_bind });
+    }
+    Ok((base, joints.len() as u32))
+}
+
+/// Per-vertex palette indices and their weights.
+type JointsAndWeights = (Vec<[u32; 4]>, Vec<[f32; 4]>);
+
+/// A skinned primitive's JOINTS_0 and WEIGHTS_0 as palette indices and normalised weights.
+fn skin_weights(
+    joints: Option<Vec<[u16; 4]>>,
+    weights: Option<Vec<[f32; 4]>>,
+    n: usize,
+    base: u32,
+    count: u32,
+) -> Result<JointsAndWeights, String> {
+    let joints = joints.ok_or("it is skinned but has no JOINTS_0")?;
+    let weights = weights.ok_or("it is skinned but has no WEIGHTS_0")?;
+    if joints.len() != n || weights.len() != n {
+        return Err(format!(
+            "JOINTS_0 / WEIGHTS_0 have {} / {} values for {n} positions",
+            joints.len(),
+            weights.len()
+        ));
+    }
+    let mut out_j = Vec::with_capacity(n);
+    let mut out_w = Vec::with_capacity(n);
+    for (v, (j, w)) in joints.iter().zip(&weights).enumerate() {
+        if let Some(k) = (0..4).find(|&k| !w[k].is_finite() || w[k] < 0.0) {
+            return Err(format!(
+                "vertex {v} has weight {} (weights must be finite and not negative)",
+                w[k]
+            ));
+        }
+        let sum: f32 = w.iter().sum();
+        if sum <= 0.0 {
+            return Err(format!("vertex {v}'s weights sum to 0"));
+        }
+        let mut pj = [0u32; 4];
+        for k in 0..4 {
+            if w[k] > 0.0 && j[k] as u32 >= count {
+                return Err(format!(
+                    "vertex {v} names joint {} of a skin with {count} joints",
+                    j[k]
+                ));
+            }
+            pj[k] = base + (j[k] as u32).min(count.saturating_sub(1));
+        }
+        out_j.push(pj);
+        out_w.push(w.map(|x| x / sum));
+    }
+    Ok((out_j, out_w))
+}
+
+/// An animation's translation, rotation and scale channels (morph weights are skipped with a
+/// warning).
+fn clip(a: &gltf::Animation, buffers: &[gltf::buffer::Data]) -> Result<Clip, String> {
+    let mut channels = Vec::new();
+    for (i, c) in a.channels().enumerate() {
+        let sampler = c.sampler();
+        check_accessor(&sampler.input(), "its key times")?;
+        check_accessor(&sampler.output(), "its key values")?;
+        let reader = c.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+        let times: Vec<f32> = reader
+            .read_inputs()
+            .ok_or("its key times cannot be read")?
+            .collect();
+        if times.iter().any(|t| !t.is_finite()) || times.windows(2).any(|w| w[1] < w[0]) {
+            return Err(format!(
+                "channel {i}: key times must be finite and increasing"
+            ));
+        }
+        use gltf::animation::util::ReadOutputs;
+        let (path, values): (Property, Vec<f32>) = match reader
+            .read_outputs()
+            .ok_or("its key values cannot be read")?
+        {
+            ReadOutputs::Translations(v) => (Property::Translation, v.flatten().collect()),
+            ReadOutputs::Rotations(v) => (Property::Rotation, v.into_f32().flatten().collect()),
+            ReadOutputs::Scales(v) => (Property::Scale, v.flatten().collect()),
+            ReadOutputs::MorphTargetWeights(_) => {
+                log::warn!(
+                    "animation {}: channel {i} animates morph target weights, which are not drawn",
+                    a.index()
+                );
+                continue;
+            }
+        };
+        let interpolation = match sampler.interpolation() {
+            gltf::animation::Interpolation::Step => Interpolation::Step,
+            gltf::animation::Interpolation::Linear => Interpolation::Linear,
+            gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+        };
+        let width = if path == Property::Rotation { 4 } else { 3 };
+        let per_key = if interpolation == Interpolation::CubicSpline {
+            3 * width
+        } else {
+            width
+        };
+        if values.len() != times.len() * per_key {
+            return Err(format!(
+                "channel {i}: {} values for {} keys ({per_key} a key)",
+                values.len(),
+                times.len()
+            ));
+        }
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(format!("channel {i}: a key value is not finite"));
+        }
+        channels.push(Channel {
+            node: c.target().node().index(),
+            path,
+            interpolation,
+            times,
+            values,
+        });
+    }
+    let duration = channels
+        .iter()
+        .filter_map(|c| c.times.last())
+        .fold(0.0f32, |a, &b| a.max(b));
+    Ok(Clip {
+        name: a
+            .name()
+            .map_or_else(|| format!("animation {}", a.index()), str::to_string),
+        channels,
+        duration,
+    })
+}
+
 #[derive(Default)]
 struct Builder {
     mesh: Mesh,
@@ -391,7 +638,7 @@ impl Builder {
     fn primitive(
         &mut self,
         prim: &gltf::Primitive,
-        world: Mat4,
+        placement: Placement,
         buffers: &[gltf::buffer::Data],
         images: &mut Option<Vec<gltf::image::Data>>,
         document: &gltf::Document,
@@ -427,6 +674,23 @@ impl Builder {
                 indices.len()
             ));
         }
+        // Placed vertices move by their node's world matrix now; rigged ones stay in their
+        // own space, with the palette entries that move them.
+        let world = match placement {
+            Placement::Baked(world) => world,
+            _ => Mat4::IDENTITY,
+        };
+        let (joints, weights) = match placement {
+            Placement::Baked(_) => (Vec::new(), Vec::new()),
+            Placement::Rigid(slot) => (vec![[slot, 0, 0, 0]; n], vec![[1.0, 0.0, 0.0, 0.0]; n]),
+            Placement::Skinned { base, count } => skin_weights(
+                reader.read_joints(0).map(|j| j.into_u16().collect()),
+                reader.read_weights(0).map(|w| w.into_f32().collect()),
+                n,
+                base,
+                count,
+            )?,
+        };
         let normal_matrix = {
             let m = Mat3::from_mat4(world);
             if m.determinant().abs() > f32::MIN_POSITIVE {
@@ -515,10 +779,13 @@ impl Builder {
             tangents,
             textures: Vec::new(),
             texture_of: vec![texture; n],
+            ..Mesh::default()
         };
         // Attributes line up one per vertex on both sides, so a plain append keeps them.
         let m = &mut self.mesh;
         let base_index = m.positions.len() as u32;
+        m.joints.extend(joints);
+        m.weights.extend(weights);
         m.positions.extend(part.positions);
         m.normals.extend(part.normals);
         m.uvs.extend(part.uvs);

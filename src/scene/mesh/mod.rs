@@ -5,6 +5,7 @@ pub mod gltf;
 mod load;
 pub mod material;
 mod normals;
+pub mod rig;
 pub mod seeds;
 pub mod shapes;
 
@@ -70,6 +71,13 @@ pub struct Mesh {
     /// Per-vertex index into `textures` ([`crate::frame::types::NO_TEXTURE`]: untextured);
     /// empty when `textures` is.
     pub texture_of: Vec<u32>,
+    /// Per-vertex palette indices of the joints that move it (animated and skinned files);
+    /// empty for a static mesh.
+    pub joints: Vec<[u32; 4]>,
+    /// Their weights (non-negative, summing to 1), one set per vertex with `joints`.
+    pub weights: Vec<[f32; 4]>,
+    /// The hierarchy, animations and joint palette the joints index; `None` for a static mesh.
+    pub rig: Option<rig::Rig>,
 }
 
 /// Axis-aligned bounds.
@@ -118,7 +126,23 @@ pub struct PreparedMesh {
     pub computed_normals: bool,
     /// Vertex colours and textures; `None` when the mesh has neither.
     pub material: Option<MaterialData>,
+    /// Joints, weights and the rig that poses the vertices; `None` for a static mesh. The
+    /// vertices are then in their rest (bind) space, and `bounds` holds every pose of the
+    /// rig's first animation.
+    pub skin: Option<SkinData>,
 }
+
+/// A posed mesh's skinning data, ready for the GPU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkinData {
+    /// One record per vertex.
+    pub vertices: Vec<crate::frame::types::SkinVertex>,
+    /// The hierarchy, animation and palette.
+    pub rig: rig::Rig,
+}
+
+/// Poses sampled across an animation for the bounds of a skinned mesh.
+const BOUNDS_POSES: usize = 33;
 
 impl Mesh {
     /// Checks the mesh can be drawn: at least one triangle, indices in range, finite positions.
@@ -173,6 +197,39 @@ impl Mesh {
             self.tangents.iter().position(|t| !t.is_finite()),
         )?;
         attribute("texture", self.texture_of.len(), None)?;
+        attribute(
+            "weights",
+            self.weights.len(),
+            self.weights
+                .iter()
+                .position(|w| w.iter().any(|x| !x.is_finite() || *x < 0.0)),
+        )?;
+        if self.joints.len() != self.weights.len() {
+            return Err(MeshError::Attribute {
+                name: "joints",
+                problem: format!(
+                    "{} joint sets for {} weight sets",
+                    self.joints.len(),
+                    self.weights.len()
+                ),
+            });
+        }
+        if !self.joints.is_empty() {
+            let palette = self.rig.as_ref().map_or(0, |r| r.palette.len()) as u32;
+            if let Some(v) = self
+                .joints
+                .iter()
+                .position(|j| j.iter().any(|&j| j >= palette))
+            {
+                return Err(MeshError::Attribute {
+                    name: "joints",
+                    problem: format!(
+                        "vertex {v} names joint {:?} of a palette of {palette}",
+                        self.joints[v]
+                    ),
+                });
+            }
+        }
         let textures = self.textures.len() as u32;
         if let Some(v) = self
             .texture_of
@@ -188,56 +245,6 @@ impl Mesh {
             });
         }
         Ok(())
-    }
-
-    /// Adds `other`'s triangles to this mesh. An attribute only one side has is filled on the
-    /// other with its neutral value (white, no tangent, no texture), so every present attribute
-    /// keeps one value per vertex.
-    pub fn append(&mut self, mut other: Mesh) {
-        let (n, m) = (self.positions.len(), other.positions.len());
-        let base = n as u32;
-        fn merge<T: Clone>(a: &mut Vec<T>, b: Vec<T>, n: usize, m: usize, neutral: T) {
-            if a.is_empty() && b.is_empty() {
-                return;
-            }
-            if a.len() != n {
-                a.clear();
-                a.resize(n, neutral.clone());
-            }
-            if b.len() == m {
-                a.extend(b);
-            } else {
-                a.resize(n + m, neutral);
-            }
-        }
-        // Normals and uvs have no neutral value: they stay only where both sides have them.
-        if self.normals.len() == n && other.normals.len() == m {
-            self.normals.append(&mut other.normals);
-        } else {
-            self.normals.clear();
-        }
-        let textured = !self.textures.is_empty() || !other.textures.is_empty();
-        if (self.uvs.len() == n || n == 0) && other.uvs.len() == m {
-            self.uvs.append(&mut other.uvs);
-        } else if textured {
-            merge(&mut self.uvs, other.uvs, n, m, Vec2::ZERO);
-        } else {
-            self.uvs.clear();
-        }
-        merge(&mut self.colors, other.colors, n, m, Vec4::ONE);
-        merge(&mut self.tangents, other.tangents, n, m, Vec4::ZERO);
-        let shift = self.textures.len() as u32;
-        let none = crate::frame::types::NO_TEXTURE;
-        let theirs: Vec<u32> = other
-            .texture_of
-            .iter()
-            .map(|&t| if t == none { none } else { t + shift })
-            .collect();
-        merge(&mut self.texture_of, theirs, n, m, none);
-        self.textures.append(&mut other.textures);
-        self.positions.append(&mut other.positions);
-        self.indices
-            .extend(other.indices.iter().map(|&i| base.saturating_add(i)));
     }
 
     /// Validates, fills in missing normals, computes stroke directions (UV tangents where
@@ -276,7 +283,7 @@ impl Mesh {
             &self.texture_of,
             std::mem::take(&mut self.textures),
         );
-        let vertices = self
+        let vertices: Vec<Vertex> = self
             .positions
             .iter()
             .zip(&self.normals)
@@ -287,10 +294,38 @@ impl Mesh {
                 direction: *d,
             })
             .collect();
+        let skin = self
+            .rig
+            .take()
+            .filter(|_| !self.joints.is_empty())
+            .map(|rig| SkinData {
+                vertices: self
+                    .joints
+                    .iter()
+                    .zip(&self.weights)
+                    .map(|(&joints, &weights)| crate::frame::types::SkinVertex { joints, weights })
+                    .collect(),
+                rig,
+            });
+        let bounds = match &skin {
+            None => bounds,
+            Some(k) => {
+                let d = k.rig.duration();
+                let posed: Vec<Vec3> = (0..BOUNDS_POSES)
+                    .flat_map(|i| {
+                        let t = d * i as f32 / (BOUNDS_POSES - 1) as f32;
+                        rig::skin_vertices(&vertices, &k.vertices, &k.rig.palette(t))
+                    })
+                    .map(|v| Vec3::from(v.position))
+                    .collect();
+                Bounds::of(&posed)
+            }
+        };
         Ok(PreparedMesh {
             vertices,
             indices: self.indices,
             bounds,
+            skin,
             directions,
             computed_normals,
             material,
