@@ -90,11 +90,12 @@ fn the_plan_builds_only_what_the_effects_need() {
         assert_eq!(g.defines().contains(&"DEPTH_SCALE"), e.depth_scale);
         assert_eq!(g.defines().contains(&"COLOR_JITTER"), e.color_variance);
         assert_eq!(p.gbuffer.defines().contains(&"HIGHLIGHT"), e.highlight);
-        // One line per effect off (two for tangent_align: its attachment and its code), and
-        // one for the screen anchor (no seeds, no surface code).
+        // One line per effect off (two for tangent_align: its attachment and its code), one
+        // for the screen anchor (no seeds, no surface code), and three for the knot's lack of
+        // vertex colours, texture and so material buffer.
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1,
+            off.len() + usize::from(!e.tangent_align) + 1 + 3,
             "{label}"
         );
         assert!(
@@ -284,6 +285,8 @@ fn the_scene_defaults_are_every_effect_on() {
             e.underpainting,
             e.lod_fade,
             e.stroke_occlusion,
+            e.vertex_color,
+            e.texture,
         ]
     };
     for (name, s) in [
@@ -291,7 +294,7 @@ fn the_scene_defaults_are_every_effect_on() {
         ("an empty file", &empty),
         ("RenderSettings::default()", &RenderSettings::default()),
     ] {
-        assert_eq!(flags(&s.effects), [true; 7], "{name}: {:?}", s.effects);
+        assert_eq!(flags(&s.effects), [true; 9], "{name}: {:?}", s.effects);
         assert_eq!(s.effects.direction, DirectionSource::Auto, "{name}");
         assert_eq!(s.accuracy, Accuracy::default(), "{name}");
     }
@@ -299,7 +302,7 @@ fn the_scene_defaults_are_every_effect_on() {
     for (i, effect) in Effect::ALL.into_iter().enumerate() {
         let mut e = file.effects;
         e.set(effect, false);
-        let mut want = [true; 7];
+        let mut want = [true; 9];
         want[i] = false;
         assert_eq!(flags(&e), want, "{effect:?} off");
     }
