@@ -441,6 +441,18 @@ fn broken_gltf_files_are_clear_errors() {
             "past the 36 bytes",
         ),
         (
+            "an accessor with no elements (found by cargo fuzz: the gltf crate underflows)",
+            triangle_json(Some("tri.bin"), 0, 4, ONE_NODE).into_bytes(),
+            "declares no elements",
+        ),
+        (
+            "an attribute of the wrong type",
+            triangle_json(Some("tri.bin"), 3, 4, ONE_NODE)
+                .replace(r#""type": "VEC3""#, r#""type": "VEC2""#)
+                .into_bytes(),
+            "does not allow there",
+        ),
+        (
             "a huge declared count",
             triangle_json(Some("tri.bin"), u32::MAX as u64, 4, ONE_NODE).into_bytes(),
             "past the 36 bytes",

@@ -87,6 +87,11 @@ struct BenchArgs {
     /// to 4 million, and a dolly for screen-density flatness); writes anchors.csv and anchors.md.
     #[arg(long, conflicts_with_all = ["accuracy", "effects"])]
     anchors: bool,
+    /// Instead of the sweep: what real scenes cost (skinning per 1,000 vertices, 1/10/100
+    /// objects of the same triangle count, texture sampling against a flat colour); writes
+    /// scenes.csv and scenes.md.
+    #[arg(long, conflicts_with_all = ["accuracy", "effects", "anchors"])]
+    scenes: bool,
     /// Where `--accuracy` writes its report.
     #[arg(long, default_value = "docs/ACCURACY.md")]
     report: PathBuf,
@@ -696,13 +701,13 @@ fn bench(args: &BenchArgs) -> Result<()> {
         bail!("--frames must be at least 1");
     }
     // Effects and accuracy differences are a few per cent: they need more frames than the sweep.
-    let frames = args
-        .frames
-        .unwrap_or(match (args.quick, args.accuracy || args.effects) {
+    let frames = args.frames.unwrap_or(
+        match (args.quick, args.accuracy || args.effects || args.scenes) {
             (true, _) => 3,
             (false, false) => 5,
             (false, true) => 41,
-        });
+        },
+    );
     let renderer = Renderer::from_gpu(Gpu::new()?);
     let gpu = &renderer.gpu;
     println!("adapter: {}", gpu.describe());
@@ -750,6 +755,24 @@ fn bench(args: &BenchArgs) -> Result<()> {
             &rows,
             &dolly,
             &prep,
+            &args.out_dir,
+            &gpu.info.name,
+            &date,
+        )? {
+            println!("wrote {}", path.display());
+        }
+        return Ok(());
+    }
+    if args.scenes {
+        use crate::measure::scenes;
+        let skin = scenes::skinning(&renderer, args.quick, frames)?;
+        let objects = scenes::objects(&renderer, args.quick, frames)?;
+        let texture = scenes::texture(&renderer, args.quick, frames)?;
+        println!("\n{}", scenes::table(&skin, &objects, &texture));
+        for path in scenes::write_outputs(
+            &skin,
+            &objects,
+            &texture,
             &args.out_dir,
             &gpu.info.name,
             &date,

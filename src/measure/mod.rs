@@ -1,12 +1,14 @@
 //! Measurements: the stroke-count sweep ([`sweep`]), what each effect costs ([`effect_cost`]),
 //! every accuracy knob's error and time ([`accuracy`]), the image metrics they use
 //! ([`metrics`]), temporal coherence ([`coherence`]), the knobs priced against it
-//! ([`temporal`]) and the two anchors side by side ([`anchors`]).
+//! ([`temporal`]), the two anchors side by side ([`anchors`]) and what real scenes cost
+//! ([`scenes`]: skinning, objects, textures).
 
 pub mod accuracy;
 pub mod anchors;
 pub mod coherence;
 pub mod effect_cost;
 pub mod metrics;
+pub mod scenes;
 pub mod sweep;
 pub mod temporal;

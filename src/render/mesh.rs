@@ -274,6 +274,7 @@ impl MeshHandle {
         encoder: &mut wgpu::CommandEncoder,
         pass: &crate::render::passes::skin::SkinPass,
         time: f32,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
         let Some(k) = &self.0.skin else { return };
         let palette: Vec<[[f32; 4]; 4]> = k
@@ -296,6 +297,7 @@ impl MeshHandle {
                 skinned: &k.posed,
             },
             k.vertex_count,
+            timestamps,
         );
     }
 

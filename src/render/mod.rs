@@ -353,6 +353,39 @@ impl Renderer {
         self.render_frame(&Frame::orbit(&objects, &scene.camera, s), readback)
     }
 
+    /// GPU milliseconds of the skinning pass of `mesh` posed at `time`, one value per
+    /// repetition (empty where the device has no timestamp queries or the mesh is static). The
+    /// frame's own skinning is not timed per pass: this is its measured price.
+    pub fn time_skinning(&self, mesh: &MeshHandle, time: f32, reps: usize) -> Result<Vec<f64>> {
+        static NAMES: &[&str] = &["skin"];
+        if !mesh.is_skinned() || !self.gpu.timestamps {
+            return Ok(Vec::new());
+        }
+        let Some(timer) = PassTimer::new(&self.gpu, NAMES) else {
+            return Ok(Vec::new());
+        };
+        let device = &self.gpu.device;
+        let skin = self.skin.get_or_init(|| SkinPass::new(device));
+        let mut out = Vec::with_capacity(reps);
+        for _ in 0..reps {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("painterly.skin.timed"),
+            });
+            mesh.encode_skin(
+                device,
+                &self.gpu.queue,
+                &mut encoder,
+                skin,
+                time,
+                Some(timer.compute("skin")),
+            );
+            timer.resolve(&mut encoder);
+            self.gpu.queue.submit([encoder.finish()]);
+            out.push(timer.read(&self.gpu)?.pass_ms("skin").unwrap_or(0.0));
+        }
+        Ok(out)
+    }
+
     /// A frame with the benchmark's extra passes (compute pipeline only; see [`BENCH_PASSES`]);
     /// the picture is the normal frame's.
     pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
@@ -569,7 +602,7 @@ impl Renderer {
         for o in frame.objects.iter().filter(|o| o.mesh.is_skinned()) {
             let skin = self.skin.get_or_init(|| SkinPass::new(device));
             o.mesh
-                .encode_skin(device, &self.gpu.queue, encoder, skin, o.time);
+                .encode_skin(device, &self.gpu.queue, encoder, skin, o.time, None);
         }
         GBufferPass::encode(
             encoder,

@@ -54,6 +54,7 @@ impl SkinPass {
         encoder: &mut wgpu::CommandEncoder,
         b: &SkinBuffers<'_>,
         vertex_count: u32,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
         let resources = [
             b.params.as_entire_binding(),
@@ -69,7 +70,7 @@ impl SkinPass {
         });
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("painterly.skin"),
-            timestamp_writes: None,
+            timestamp_writes: timestamps,
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &bind_group, &[]);

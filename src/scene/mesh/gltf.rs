@@ -399,6 +399,12 @@ fn add_skin(
     let ibm: Vec<Mat4> = match skin.inverse_bind_matrices() {
         Some(a) => {
             check_accessor(&a, "inverseBindMatrices")?;
+            check_type(
+                &a,
+                "inverseBindMatrices",
+                &[gltf::accessor::Dimensions::Mat4],
+                &[gltf::accessor::DataType::F32],
+            )?;
             let reader = skin.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
             let m: Vec<Mat4> = reader
                 .read_inverse_bind_matrices()
@@ -483,6 +489,17 @@ fn clip(a: &gltf::Animation, buffers: &[gltf::buffer::Data]) -> Result<Clip, Str
         let sampler = c.sampler();
         check_accessor(&sampler.input(), "its key times")?;
         check_accessor(&sampler.output(), "its key values")?;
+        {
+            use gltf::accessor::{DataType as T, Dimensions as D};
+            use gltf::animation::Property as P;
+            check_type(&sampler.input(), "its key times", &[D::Scalar], &[T::F32])?;
+            let (dims, types): (&[D], &[T]) = match c.target().property() {
+                P::Translation | P::Scale => (&[D::Vec3], &[T::F32]),
+                P::Rotation => (&[D::Vec4], &[T::F32, T::I8, T::U8, T::I16, T::U16]),
+                P::MorphTargetWeights => (&[D::Scalar], &[T::F32, T::I8, T::U8, T::I16, T::U16]),
+            };
+            check_type(&sampler.output(), "its key values", dims, types)?;
+        }
         let reader = c.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
         let times: Vec<f32> = reader
             .read_inputs()
@@ -563,6 +580,46 @@ struct Builder {
     has_uv: bool,
 }
 
+/// Checks that an accessor has one of the shapes the reader of `what` expects (the `gltf`
+/// crate's readers assume it, and read garbage or assert otherwise).
+fn check_type(
+    a: &gltf::Accessor,
+    what: &str,
+    dims: &[gltf::accessor::Dimensions],
+    types: &[gltf::accessor::DataType],
+) -> Result<(), String> {
+    if dims.contains(&a.dimensions()) && types.contains(&a.data_type()) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} (accessor {}) is {:?} of {:?}, which glTF does not allow there",
+            a.index(),
+            a.dimensions(),
+            a.data_type()
+        ))
+    }
+}
+
+/// The shapes glTF 2.0 allows for a vertex attribute.
+type Shape = (
+    &'static [gltf::accessor::Dimensions],
+    &'static [gltf::accessor::DataType],
+);
+
+/// The shapes glTF 2.0 allows for a vertex attribute.
+fn attribute_shape(semantic: &gltf::Semantic) -> Shape {
+    use gltf::Semantic as S;
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    match semantic {
+        S::Positions | S::Normals => (&[D::Vec3], &[T::F32]),
+        S::Tangents => (&[D::Vec4], &[T::F32]),
+        S::TexCoords(_) => (&[D::Vec2], &[T::F32, T::U8, T::U16]),
+        S::Colors(_) => (&[D::Vec3, D::Vec4], &[T::F32, T::U8, T::U16]),
+        S::Joints(_) => (&[D::Vec4], &[T::U8, T::U16]),
+        S::Weights(_) => (&[D::Vec4], &[T::F32, T::U8, T::U16]),
+    }
+}
+
 /// Checks that `accessor`'s elements all lie inside its buffer view.
 fn check_accessor(a: &gltf::Accessor, what: &str) -> Result<(), String> {
     if a.sparse().is_some() {
@@ -577,6 +634,19 @@ fn check_accessor(a: &gltf::Accessor, what: &str) -> Result<(), String> {
     let elem = a.size() as u64;
     let stride = view.stride().map_or(elem, |s| s as u64);
     let count = a.count() as u64;
+    if count == 0 {
+        return Err(format!(
+            "{what} (accessor {}) declares no elements",
+            a.index()
+        ));
+    }
+    if stride < elem {
+        return Err(format!(
+            "{what} (accessor {}): buffer view {} has a {stride}-byte stride, less than its {elem}-byte elements",
+            a.index(),
+            view.index()
+        ));
+    }
     let end = match count {
         0 => Some(0),
         c => (c - 1)
@@ -649,10 +719,20 @@ impl Builder {
             .ok_or("it has no POSITION attribute")?;
         check_accessor(&position, "POSITION")?;
         for (semantic, a) in prim.attributes() {
-            check_accessor(&a, &format!("{semantic:?}"))?;
+            let what = format!("{semantic:?}");
+            check_accessor(&a, &what)?;
+            let (dims, types) = attribute_shape(&semantic);
+            check_type(&a, &what, dims, types)?;
         }
         if let Some(a) = prim.indices() {
             check_accessor(&a, "indices")?;
+            use gltf::accessor::DataType as T;
+            check_type(
+                &a,
+                "indices",
+                &[gltf::accessor::Dimensions::Scalar],
+                &[T::U8, T::U16, T::U32],
+            )?;
         }
         let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
         let positions: Vec<Vec3> = reader
