@@ -604,3 +604,82 @@ fn file_cameras_are_looked_through() {
     let e = spec.build().err().expect("no third camera").to_string();
     assert!(e.contains("has 2 camera(s)"), "{e}");
 }
+
+/// A scene file with a model and two `[[object]]` entries: each object drawn where its
+/// transform puts it, in its own colour; a bad entry is a clear error.
+#[test]
+fn scene_file_objects_take_their_own_place_and_colour() {
+    use painterly::settings::scene_file::SceneSpec;
+    let text = r#"
+        [model]
+        builtin = "sphere"
+        [[object]]
+        builtin = "sphere"
+        translation = [3.0, 0.0, 0.0]
+        scale = [0.8, 0.8, 0.8]
+        color = [0.1, 0.8, 0.2]
+        [[object]]
+        builtin = "torus"
+        translation = [-3.0, 0.0, 0.0]
+        rotation = [90.0, 0.0, 0.0]
+        color = [0.2, 0.3, 0.9]
+        [gooch]
+        object_color = [0.9, 0.2, 0.1]
+        [camera]
+        yaw = 0.0
+        pitch = 0.0
+    "#;
+    let mut spec = SceneSpec::parse(text, "objects.toml", std::path::Path::new(".")).unwrap();
+    assert_eq!(spec.objects.len(), 2);
+    let s = albedo_settings();
+    spec.settings = RenderSettings {
+        gooch: painterly::Gooch {
+            object_color: spec.settings.gooch.object_color,
+            ..s.gooch.clone()
+        },
+        ..s.clone()
+    };
+    let (scene, _) = spec.build().unwrap();
+    assert_eq!(scene.others.len(), 2);
+    let frame = common::render(&scene, &spec.settings);
+    let g = frame.gbuffer.as_ref().unwrap();
+    let aspect = s.width as f32 / s.height as f32;
+    let vp = scene.camera.camera(aspect).view_projection();
+    // Where each object's centre (the torus: a point on its ring) lands, and its colour.
+    let probes = [
+        (Vec3::ZERO, Vec3::new(0.9, 0.2, 0.1)),
+        (Vec3::new(3.0, 0.0, 0.0), Vec3::new(0.1, 0.8, 0.2)),
+        (Vec3::new(-2.0, 0.0, 0.0), Vec3::new(0.2, 0.3, 0.9)),
+    ];
+    for (p, want) in probes {
+        let (at, _) =
+            painterly::scene::camera::project(&vp, (s.width as f32, s.height as f32), p).unwrap();
+        let (x, y) = (at[0] as u32, at[1] as u32);
+        let c = g.color[(y * g.width + x) as usize];
+        let got = Vec3::new(c[0], c[1], c[2]);
+        eprintln!("object at {p}: pixel ({x}, {y}) albedo {got:.3}, want {want}");
+        assert!(c[3] > 0.5, "{p} is covered");
+        assert!(
+            (got - want).abs().max_element() < 0.02,
+            "{p}: {got} vs {want}"
+        );
+    }
+    let e = SceneSpec::parse(
+        "[[object]]\nbuiltin = \"cube\"\n",
+        "bad.toml",
+        std::path::Path::new("."),
+    )
+    .err()
+    .expect("an unknown built-in")
+    .to_string();
+    assert!(e.contains("[[object]] 1"), "{e}");
+    let e = SceneSpec::parse(
+        "[[object]]\nbuiltin = \"knot\"\nscale = [0, 1, 1]\n",
+        "bad.toml",
+        std::path::Path::new("."),
+    )
+    .err()
+    .expect("a zero scale")
+    .to_string();
+    assert!(e.contains("scale above 0"), "{e}");
+}

@@ -25,7 +25,7 @@ use winit::window::{Window, WindowId};
 use crate::Pipeline;
 use crate::gpu::{Gpu, Timings, read_texture};
 use crate::render::passes::blit::BlitPass;
-use crate::render::{Frame, MeshHandle, Object};
+use crate::render::{Frame, MeshHandle};
 use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
 use crate::settings::effects::{Anchor, DirectionSource, Effect};
@@ -74,6 +74,7 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
         name,
         scene,
         mesh: None,
+        others: Vec::new(),
         options,
         gfx: None,
         drag: None,
@@ -122,6 +123,8 @@ struct App {
     scene: Scene,
     /// The scene's mesh on the GPU, uploaded once per prepared mesh.
     mesh: Option<MeshHandle>,
+    /// The scene's other objects, uploaded with the model.
+    others: Vec<MeshHandle>,
     home: OrbitCamera,
     /// What the panel edits; width and height follow the window.
     settings: RenderSettings,
@@ -265,8 +268,18 @@ impl App {
         let gfx = self.gfx.as_mut().expect("checked above");
         if self.mesh.is_none() {
             self.mesh = Some(gfx.renderer.upload_mesh(&self.scene.mesh)?);
+            self.others = self
+                .scene
+                .others
+                .iter()
+                .map(|o| gfx.renderer.upload_mesh(&o.mesh))
+                .collect::<Result<_, _>>()?;
         }
-        let objects = [Object::new(self.mesh.as_ref().expect("uploaded above"))];
+        let objects = crate::render::scene_objects(
+            &self.scene,
+            self.mesh.as_ref().expect("uploaded above"),
+            &self.others,
+        );
         let frame = gfx.renderer.render_frame(
             &Frame::orbit(&objects, &self.scene.camera, &self.settings),
             Readback::NONE,

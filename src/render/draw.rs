@@ -79,6 +79,25 @@ impl<'a> Object<'a> {
     }
 }
 
+/// The objects of `scene` drawn from its uploaded meshes: the model at the origin, then each
+/// other object at its transform and in its colour, all at the scene's time.
+pub fn scene_objects<'a>(
+    scene: &crate::Scene,
+    model: &'a MeshHandle,
+    others: &'a [MeshHandle],
+) -> Vec<Object<'a>> {
+    let mut objects = vec![Object::new(model).at_time(scene.time)];
+    for (o, handle) in scene.others.iter().zip(others) {
+        objects.push(Object {
+            color: o.color,
+            ..Object::new(handle)
+                .with_transform(o.transform)
+                .at_time(scene.time)
+        });
+    }
+    objects
+}
+
 /// Everything one frame draws.
 #[derive(Clone, Debug)]
 pub struct Frame<'a> {

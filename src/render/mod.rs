@@ -14,7 +14,7 @@ pub mod passes;
 mod resources;
 pub mod shaders;
 
-pub use draw::{Frame, Object, Target};
+pub use draw::{Frame, Object, Target, scene_objects};
 pub use mesh::{GpuSeeds, MeshHandle, UploadError};
 
 use std::collections::HashMap;
@@ -339,8 +339,8 @@ impl Renderer {
         self.layout(s)
     }
 
-    /// One frame of a one-mesh scene, read back as `readback` says. Uploads the mesh each
-    /// call: a program that draws a mesh more than once keeps a handle
+    /// One frame of a scene (its model and its other objects), read back as `readback` says.
+    /// Uploads the meshes each call: a program that draws a mesh more than once keeps a handle
     /// ([`Renderer::upload_mesh`]) and calls [`Renderer::render_frame`].
     pub fn render(
         &self,
@@ -349,7 +349,12 @@ impl Renderer {
         readback: Readback,
     ) -> Result<FrameOutput> {
         let mesh = self.upload_mesh(&scene.mesh)?;
-        let objects = [Object::new(&mesh).at_time(scene.time)];
+        let others = scene
+            .others
+            .iter()
+            .map(|o| self.upload_mesh(&o.mesh))
+            .collect::<Result<Vec<_>, _>>()?;
+        let objects = draw::scene_objects(scene, &mesh, &others);
         self.render_frame(&Frame::orbit(&objects, &scene.camera, s), readback)
     }
 

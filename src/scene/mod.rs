@@ -15,6 +15,36 @@ pub struct Scene {
     pub camera: OrbitCamera,
     /// Seconds into an animated mesh's animation (its pose); ignored for a static mesh.
     pub time: f32,
+    /// Further objects drawn with the model (a scene file's `[[object]]` entries).
+    pub others: Vec<SceneObject>,
+}
+
+/// An object of a scene beside its model: a mesh, where it is and its colour.
+pub struct SceneObject {
+    /// The mesh, prepared on the CPU.
+    pub mesh: PreparedMesh,
+    /// Object to world.
+    pub transform: glam::Mat4,
+    /// Its diffuse colour `kd`; `None`: its own material, else the scene's object colour.
+    pub color: Option<glam::Vec3>,
+}
+
+impl SceneObject {
+    /// The world-space box around its mesh's bounds.
+    pub fn world_bounds(&self) -> mesh::Bounds {
+        let (a, b) = (self.mesh.bounds.min, self.mesh.bounds.max);
+        let corners: Vec<glam::Vec3> = (0..8)
+            .map(|i| {
+                let pick = |bit: u32, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
+                self.transform.transform_point3(glam::Vec3::new(
+                    pick(1, a.x, b.x),
+                    pick(2, a.y, b.y),
+                    pick(4, a.z, b.z),
+                ))
+            })
+            .collect();
+        mesh::Bounds::of(&corners)
+    }
 }
 
 impl Scene {
@@ -26,6 +56,7 @@ impl Scene {
             mesh,
             camera,
             time: 0.0,
+            others: Vec::new(),
         }
     }
 }

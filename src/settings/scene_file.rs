@@ -94,6 +94,35 @@ pub struct SceneSpec {
     pub settings: RenderSettings,
     /// The turntable.
     pub animation: AnimationSpec,
+    /// Further objects beside the model (`[[object]]` entries), each placed and coloured.
+    pub objects: Vec<ObjectSpec>,
+}
+
+/// One `[[object]]` entry: a model placed in the scene beside the `[model]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectSpec {
+    /// What to load.
+    pub model: ModelSource,
+    /// Where: translation.
+    pub translation: Vec3,
+    /// Rotation, degrees about x, then y, then z.
+    pub rotation: Vec3,
+    /// Scale per axis.
+    pub scale: Vec3,
+    /// Its diffuse colour `kd` (default: its own material, else the scene's object colour).
+    pub color: Option<Vec3>,
+}
+
+impl ObjectSpec {
+    /// Object to world.
+    pub fn transform(&self) -> glam::Mat4 {
+        let r = self.rotation.map(f32::to_radians);
+        glam::Mat4::from_scale_rotation_translation(
+            self.scale,
+            glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x),
+            self.translation,
+        )
+    }
 }
 
 // The file's shape. Every field optional: a file says only what differs from the defaults.
@@ -110,6 +139,18 @@ struct FileDoc {
     effects: Option<Effects>,
     accuracy: Option<Accuracy>,
     animation: Option<AnimationTable>,
+    object: Option<Vec<ObjectTable>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectTable {
+    builtin: Option<String>,
+    file: Option<PathBuf>,
+    translation: Option<[f32; 3]>,
+    rotation: Option<[f32; 3]>,
+    scale: Option<[f32; 3]>,
+    color: Option<[f32; 3]>,
 }
 
 #[derive(Deserialize)]
@@ -195,7 +236,37 @@ impl SceneSpec {
             camera: CameraSpec::default(),
             settings: RenderSettings::default(),
             animation: AnimationSpec::default(),
+            objects: Vec::new(),
         };
+        for (i, o) in doc.object.into_iter().flatten().enumerate() {
+            let at = format!("{name}: [[object]] {}", i + 1);
+            let model = match (o.builtin, o.file) {
+                (Some(_), Some(_)) => bail!("{at} gives both builtin and file; keep one"),
+                (Some(b), None) => {
+                    ModelSource::Builtin(parse_builtin(&b).with_context(|| at.clone())?)
+                }
+                (None, Some(f)) => ModelSource::File(base.join(f)),
+                (None, None) => bail!("{at} needs builtin = \"...\" or file = \"...\""),
+            };
+            let v = |x: Option<[f32; 3]>, d: f32| x.map_or(Vec3::splat(d), Vec3::from);
+            let object = ObjectSpec {
+                model,
+                translation: v(o.translation, 0.0),
+                rotation: v(o.rotation, 0.0),
+                scale: v(o.scale, 1.0),
+                color: o.color.map(Vec3::from),
+            };
+            let finite = [object.translation, object.rotation, object.scale]
+                .iter()
+                .chain(object.color.as_ref())
+                .all(|v| v.is_finite());
+            if !finite || object.scale.min_element() <= 0.0 {
+                bail!(
+                    "{at}: translation, rotation, scale and colour must be finite, the scale above 0"
+                );
+            }
+            spec.objects.push(object);
+        }
         if let Some(m) = doc.model {
             spec.model = match (m.builtin, m.file) {
                 (Some(_), Some(_)) => {
@@ -302,6 +373,20 @@ impl SceneSpec {
     /// Loads the mesh (computing only the directions the effects need) and places the camera.
     pub fn build(&self) -> Result<(Scene, String)> {
         let s = &self.settings;
+        let mut others = Vec::new();
+        for o in &self.objects {
+            let (mesh, label) = match &o.model {
+                ModelSource::File(path) => (load_model(path)?.mesh, path.display().to_string()),
+                ModelSource::Builtin(b) => (b.mesh(), format!("built-in {b:?}").to_lowercase()),
+            };
+            others.push(crate::scene::SceneObject {
+                mesh: mesh
+                    .prepare_with(s.effects.mesh_directions())
+                    .with_context(|| format!("[[object]] {label} cannot be rendered"))?,
+                transform: o.transform(),
+                color: o.color,
+            });
+        }
         let (mesh, cameras, name, view) = match &self.model {
             ModelSource::File(path) => {
                 let m = load_model(path)?;
@@ -319,8 +404,12 @@ impl SceneSpec {
             .with_context(|| format!("{name} cannot be rendered"))?;
         let aspect = s.width as f32 / s.height as f32;
         let c = &self.camera;
+        let mut fitted = mesh.bounds;
+        for o in &others {
+            fitted = fitted.union(&o.world_bounds());
+        }
         let mut camera = OrbitCamera::fit(
-            &mesh.bounds,
+            &fitted,
             c.yaw.unwrap_or(view.0),
             c.pitch.unwrap_or(view.1),
             c.fov,
@@ -354,6 +443,7 @@ impl SceneSpec {
                 mesh,
                 camera,
                 time: 0.0,
+                others,
             },
             name,
         ))

@@ -101,6 +101,13 @@ impl Bounds {
             max: b.max.max(p),
         })
     }
+    /// The smallest box holding both.
+    pub fn union(&self, other: &Bounds) -> Bounds {
+        Bounds {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
+    }
     /// The box's centre.
     pub fn center(&self) -> Vec3 {
         0.5 * (self.min + self.max)
