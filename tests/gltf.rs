@@ -669,8 +669,8 @@ fn scene_file_objects_take_their_own_place_and_colour() {
         "bad.toml",
         std::path::Path::new("."),
     )
-    .err()
-    .expect("an unknown built-in")
+    .map(|_| ())
+    .expect_err("an unknown built-in")
     .to_string();
     assert!(e.contains("[[object]] 1"), "{e}");
     let e = SceneSpec::parse(
@@ -678,8 +678,8 @@ fn scene_file_objects_take_their_own_place_and_colour() {
         "bad.toml",
         std::path::Path::new("."),
     )
-    .err()
-    .expect("a zero scale")
+    .map(|_| ())
+    .expect_err("a zero scale")
     .to_string();
     assert!(e.contains("scale above 0"), "{e}");
 }
