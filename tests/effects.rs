@@ -91,11 +91,11 @@ fn the_plan_builds_only_what_the_effects_need() {
         assert_eq!(g.defines().contains(&"COLOR_JITTER"), e.color_variance);
         assert_eq!(p.gbuffer.defines().contains(&"HIGHLIGHT"), e.highlight);
         // One line per effect off (two for tangent_align: its attachment and its code), one
-        // for the screen anchor (no seeds, no surface code), and three for the knot's lack of
-        // vertex colours, texture and so material buffer.
+        // for the screen anchor (no seeds, no surface code), three for the knot's lack of
+        // vertex colours, texture and so material buffer, and one for its lack of animation.
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1 + 3,
+            off.len() + usize::from(!e.tangent_align) + 1 + 4,
             "{label}"
         );
         assert!(

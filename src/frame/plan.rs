@@ -176,7 +176,11 @@ impl Plan {
             kind: format!("raster, {} triangles", mesh.indices.len() / 3),
             reads: vec![
                 buffer(
-                    "mesh.vertices",
+                    if mesh.skin.is_some() {
+                        "mesh.posed"
+                    } else {
+                        "mesh.vertices"
+                    },
                     if gv.direction {
                         "Vertex (40 B: position, normal, direction)"
                     } else {
@@ -199,6 +203,43 @@ impl Plan {
             .collect(),
             writes: gbuffer_writes,
         }];
+        if let Some(k) = &mesh.skin {
+            // The pose first: the G-buffer and Generate read the posed vertices.
+            let n = mesh.vertices.len() as u64;
+            passes.insert(
+                0,
+                PassPlan {
+                    name: "skin",
+                    kind: format!(
+                        "compute, {} workgroups of {} (one thread a vertex)",
+                        crate::render::passes::skin::skin_groups(n as u32),
+                        crate::frame::types::WORKGROUP_SIZE
+                    ),
+                    reads: vec![
+                        buffer(
+                            "mesh.vertices",
+                            "Vertex (rest pose)",
+                            n * size_of::<Vertex>() as u64,
+                        ),
+                        buffer(
+                            "mesh.skin",
+                            "SkinVertex (32 B: four joints, four weights)",
+                            n * size_of::<crate::frame::types::SkinVertex>() as u64,
+                        ),
+                        buffer(
+                            "mesh.palette",
+                            format!("{} x mat4x4<f32>", k.rig.palette.len()),
+                            64 * k.rig.palette.len() as u64,
+                        ),
+                    ],
+                    writes: vec![buffer(
+                        "mesh.posed",
+                        "Vertex (posed)",
+                        n * size_of::<Vertex>() as u64,
+                    )],
+                },
+            );
+        }
         let groups = layout.generate_groups;
         if let Some(v) = &generate {
             let mut count_reads = vec![params.clone(), color.clone()];
@@ -357,6 +398,9 @@ impl Plan {
         }
         if !mv.material() {
             removed.push("no material vertex buffer".into());
+        }
+        if mesh.skin.is_none() {
+            removed.push("a static mesh: no skinning pass, no posed vertex buffer".into());
         }
         match generate.and_then(|g| g.surface) {
             None => removed
