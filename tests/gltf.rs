@@ -683,3 +683,23 @@ fn scene_file_objects_take_their_own_place_and_colour() {
     .to_string();
     assert!(e.contains("scale above 0"), "{e}");
 }
+
+/// More textures than the device's texture array has layers: a clear upload error.
+#[test]
+fn more_textures_than_array_layers_is_a_clear_error() {
+    let r = common::renderer();
+    let layers = r.gpu().device.limits().max_texture_array_layers as usize;
+    let mut mesh = painterly::scene::mesh::shapes::Builtin::Plane.mesh();
+    let n = mesh.positions.len();
+    mesh.textures = (0..=layers)
+        .map(|_| AlbedoTexture {
+            image: image::RgbaImage::new(1, 1),
+            wrap: [painterly::scene::mesh::material::Wrap::Repeat; 2],
+            nearest: false,
+        })
+        .collect();
+    mesh.texture_of = (0..n as u32).map(|i| i % (layers as u32 + 1)).collect();
+    let prepared = mesh.prepare().unwrap();
+    let e = r.upload_mesh(&prepared).unwrap_err().to_string();
+    assert!(e.contains(&format!("{} textures", layers + 1)), "{e}");
+}

@@ -604,6 +604,8 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             (Effect::Underpainting, "underpainting"),
             (Effect::LodFade, "LOD fade (surface)"),
             (Effect::StrokeOcclusion, "stroke occlusion (surface)"),
+            (Effect::VertexColor, "vertex colours"),
+            (Effect::Texture, "textures"),
         ] {
             let e = &mut st.effects;
             let mut on = e.get(effect);

@@ -74,6 +74,28 @@ pub enum UploadError {
     /// No triangles.
     #[error("the mesh has no triangles to draw")]
     Empty,
+    /// More textures than the device's texture array holds.
+    #[error(
+        "the mesh has {textures} textures, past this device's {max} texture array layers; merge \
+         its materials' textures"
+    )]
+    TooManyTextures {
+        /// Textures the mesh has.
+        textures: usize,
+        /// The device's `max_texture_array_layers`.
+        max: u32,
+    },
+    /// An animated mesh past what one skinning dispatch covers.
+    #[error(
+        "the animated mesh has {vertices} vertices, past the {max} one skinning dispatch covers on \
+         this device; decimate the mesh"
+    )]
+    TooManySkinnedVertices {
+        /// Vertices of the mesh.
+        vertices: usize,
+        /// Workgroups per dimension times the workgroup size.
+        max: u64,
+    },
     #[error(
         "the mesh's {what} buffer needs {bytes} bytes, past this device's {max}-byte buffer limit; \
          decimate the mesh"
@@ -122,6 +144,23 @@ impl MeshHandle {
                 },
             ))
         };
+        let limits = device.limits();
+        if let Some(m) = &mesh.material {
+            if m.textures.len() > limits.max_texture_array_layers as usize {
+                return Err(UploadError::TooManyTextures {
+                    textures: m.textures.len(),
+                    max: limits.max_texture_array_layers,
+                });
+            }
+        }
+        let most_skinned = limits.max_compute_workgroups_per_dimension as u64
+            * crate::frame::types::WORKGROUP_SIZE as u64;
+        if mesh.skin.is_some() && mesh.vertices.len() as u64 > most_skinned {
+            return Err(UploadError::TooManySkinnedVertices {
+                vertices: mesh.vertices.len(),
+                max: most_skinned,
+            });
+        }
         let material = match &mesh.material {
             None => None,
             Some(m) => Some(GpuMaterial {
