@@ -84,6 +84,7 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
         ticks: 0,
         fps: 0.0,
         last_frame: None,
+        clock: Instant::now(),
         timings: None,
         strokes: 0,
         canvas: None,
@@ -140,6 +141,8 @@ struct App {
     ticks: u32,
     fps: f64,
     last_frame: Option<Instant>,
+    /// When the window opened: an animated model plays from there.
+    clock: Instant,
     timings: Option<Timings>,
     strokes: u32,
     /// The last painted picture (what a screenshot writes).
@@ -265,6 +268,13 @@ impl App {
         self.settings.width = size.width;
         self.settings.height = size.height;
         self.sync_scene()?;
+        // An animated model plays its first animation in a loop, in real time.
+        if let Some(k) = &self.scene.mesh.skin {
+            let d = k.rig.duration();
+            if d > 0.0 {
+                self.scene.time = self.clock.elapsed().as_secs_f32() % d;
+            }
+        }
         let gfx = self.gfx.as_mut().expect("checked above");
         if self.mesh.is_none() {
             self.mesh = Some(gfx.renderer.upload_mesh(&self.scene.mesh)?);
