@@ -19,12 +19,7 @@ fn gltf_dir() -> Option<std::path::PathBuf> {
 #[test]
 fn every_shared_gltf_model_renders_and_matches_the_cpu_twin() {
     let Some(dir) = gltf_dir() else { return };
-    let mut paths: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "gltf"))
-        .collect();
-    paths.sort();
+    let paths = common::files_with_extension(&dir, "gltf");
     assert_eq!(
         paths.len(),
         8,

@@ -11,12 +11,7 @@ fn every_shared_model_renders_with_finite_strokes() {
     let Some(dir) = common::shared_models() else {
         return;
     };
-    let entries = std::fs::read_dir(&dir).unwrap();
-    let mut paths: Vec<_> = entries
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "obj"))
-        .collect();
-    paths.sort();
+    let paths = common::files_with_extension(&dir, "obj");
     assert!(!paths.is_empty(), "no .obj in {}", dir.display());
     for path in paths {
         let mesh = load_obj(&path).unwrap().prepare().unwrap();

@@ -153,19 +153,14 @@ impl Plan {
         }
         if let Some(m) = mesh.material.as_ref().filter(|_| mv.texture) {
             let (tw, th) = m.layer_size();
-            let texels: u64 = m
-                .layer_mips()
-                .iter()
-                .flatten()
-                .map(|l| l.width() as u64 * l.height() as u64)
-                .sum();
+
             material_reads.push(Resource {
                 name: "mesh.texture",
                 format: format!(
                     "Rgba8Unorm {tw}x{th} x {} layer(s), mipmapped",
                     m.textures.len()
                 ),
-                bytes: texels * 4,
+                bytes: m.texture_bytes(),
             });
         }
         let mut gbuffer_writes = vec![color.clone()];

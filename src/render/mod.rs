@@ -545,15 +545,11 @@ impl Renderer {
             .objects
             .iter()
             .map(|o| {
-                let v = res
-                    .key
-                    .gbuffer
-                    .for_mesh(o.mesh.has_colors(), o.mesh.texture().is_some());
-                if v == gbuffer_pass.variant {
-                    gbuffer_pass.clone()
-                } else {
-                    self.gbuffer_pass(v)
-                }
+                self.gbuffer_pass(
+                    res.key
+                        .gbuffer
+                        .for_mesh(o.mesh.has_colors(), o.mesh.texture().is_some()),
+                )
             })
             .collect();
         let material_bgs: Vec<Option<wgpu::BindGroup>> = frame

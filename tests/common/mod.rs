@@ -41,6 +41,17 @@ pub fn shared_models() -> Option<std::path::PathBuf> {
     }
 }
 
+/// The files of `dir` ending in `.ext`, sorted.
+pub fn files_with_extension(dir: &std::path::Path, ext: &str) -> Vec<std::path::PathBuf> {
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .collect();
+    paths.sort();
+    paths
+}
+
 pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
     RenderSettings {
         width,

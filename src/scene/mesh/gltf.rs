@@ -71,17 +71,8 @@ pub struct GltfScene {
 
 /// Loads a `.gltf` or `.glb` file; external buffers and images are read relative to it.
 pub fn load_gltf(path: &Path) -> Result<GltfScene, MeshError> {
-    let shown = path.display().to_string();
-    if path.is_dir() {
-        return Err(MeshError::IsDirectory { path: shown });
-    }
-    if !path.exists() {
-        return Err(MeshError::NotFound { path: shown });
-    }
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Gltf {
-        path: shown.clone(),
-        reason: e.to_string(),
-    })?;
+    let (bytes, shown) =
+        super::load::read_model_file(path, |path, reason| MeshError::Gltf { path, reason })?;
     parse_gltf(&bytes, &shown, path.parent())
 }
 
@@ -850,30 +841,18 @@ impl Builder {
                 return Err(format!("{what} has {len} values for {n} positions"));
             }
         }
-        let part = Mesh {
-            positions,
-            normals,
-            uvs,
-            indices,
-            colors,
-            tangents,
-            textures: Vec::new(),
-            texture_of: vec![texture; n],
-            ..Mesh::default()
-        };
-        // Attributes line up one per vertex on both sides, so a plain append keeps them.
+        // Attributes line up one per vertex, so each extends the merged mesh's own.
         let m = &mut self.mesh;
         let base_index = m.positions.len() as u32;
         m.joints.extend(joints);
         m.weights.extend(weights);
-        m.positions.extend(part.positions);
-        m.normals.extend(part.normals);
-        m.uvs.extend(part.uvs);
-        m.colors.extend(part.colors);
-        m.tangents.extend(part.tangents);
-        m.texture_of.extend(part.texture_of);
-        m.indices
-            .extend(part.indices.iter().map(|&i| i + base_index));
+        m.positions.extend(positions);
+        m.normals.extend(normals);
+        m.uvs.extend(uvs);
+        m.colors.extend(colors);
+        m.tangents.extend(tangents);
+        m.texture_of.extend(std::iter::repeat_n(texture, n));
+        m.indices.extend(indices.iter().map(|&i| i + base_index));
         Ok(())
     }
 

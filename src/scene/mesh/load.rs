@@ -94,6 +94,16 @@ pub enum MeshError {
 /// Loads an OBJ file. A missing material library or texture is only a warning: the mesh is drawn
 /// in the scene's object colour instead.
 pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
+    let (bytes, shown) = read_model_file(path, |path, reason| MeshError::Parse { path, reason })?;
+    parse_obj(&bytes, &shown, path.parent())
+}
+
+/// A model file's bytes and its name for messages: a folder or a missing file is its own error,
+/// any other read failure the loader's (`read_error(path, reason)`).
+pub(super) fn read_model_file(
+    path: &Path,
+    read_error: impl FnOnce(String, String) -> MeshError,
+) -> Result<(Vec<u8>, String), MeshError> {
     let shown = path.display().to_string();
     if path.is_dir() {
         return Err(MeshError::IsDirectory { path: shown });
@@ -101,11 +111,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
     if !path.exists() {
         return Err(MeshError::NotFound { path: shown });
     }
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Parse {
-        path: shown.clone(),
-        reason: e.to_string(),
-    })?;
-    parse_obj(&bytes, &shown, path.parent())
+    match std::fs::read(path) {
+        Ok(bytes) => Ok((bytes, shown)),
+        Err(e) => Err(read_error(shown, e.to_string())),
+    }
 }
 
 /// Parses OBJ text; `name` labels errors, `material_dir` is where `mtllib` files are looked for

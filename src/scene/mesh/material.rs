@@ -130,6 +130,20 @@ impl MaterialData {
         (w.clamp(1, MAX_TEXTURE_SIDE), h.clamp(1, MAX_TEXTURE_SIDE))
     }
 
+    /// Bytes of the texture array with its mip chains (what [`MaterialData::layer_mips`] fills).
+    pub fn texture_bytes(&self) -> u64 {
+        let (mut w, mut h) = self.layer_size();
+        let mut texels = 0u64;
+        loop {
+            texels += w as u64 * h as u64;
+            if w == 1 && h == 1 {
+                break;
+            }
+            (w, h) = ((w / 2).max(1), (h / 2).max(1));
+        }
+        4 * texels * self.textures.len() as u64
+    }
+
     /// Each layer's mip chain at [`MaterialData::layer_size`] (level 0 first, each half the
     /// last, box-filtered, down to 1x1), as the GPU texture array holds them.
     pub fn layer_mips(&self) -> Vec<Vec<image::RgbaImage>> {
@@ -182,6 +196,27 @@ mod tests {
         assert!((Wrap::Mirror.apply(1.25) - 0.75).abs() < 1e-6);
         assert!((Wrap::Mirror.apply(0.25) - 0.25).abs() < 1e-6);
         assert!((Wrap::Mirror.apply(-0.25) - 0.25).abs() < 1e-6);
+    }
+
+    #[test]
+    fn texture_bytes_count_every_mip_of_every_layer() {
+        let tex = |w, h| AlbedoTexture {
+            image: image::RgbaImage::new(w, h),
+            wrap: [Wrap::Repeat; 2],
+            nearest: false,
+        };
+        let m = MaterialData {
+            vertices: Vec::new(),
+            has_colors: false,
+            textures: vec![tex(5, 3), tex(2, 2)],
+        };
+        let built: u64 = m
+            .layer_mips()
+            .iter()
+            .flatten()
+            .map(|l| 4 * l.width() as u64 * l.height() as u64)
+            .sum();
+        assert_eq!(m.texture_bytes(), built);
     }
 
     #[test]
