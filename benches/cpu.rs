@@ -58,6 +58,7 @@ fn synthetic_gbuffer(width: u32, height: u32) -> GBufferImages {
         color,
         direction,
         depth,
+        object: Vec::new(),
     }
 }
 
@@ -83,7 +84,7 @@ fn cpu_generate(c: &mut Criterion) {
         group.bench_with_input(
             BenchmarkId::from_parameter(format!("{w}x{h} {} cells", layout.candidates)),
             &(),
-            |b, _| b.iter(|| cpu::strokes(&p, &GenerateVariant::full(), &g)),
+            |b, _| b.iter(|| cpu::strokes(&p, &GenerateVariant::full(), &g, &[])),
         );
     }
     group.finish();

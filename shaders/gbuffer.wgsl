@@ -2,7 +2,8 @@
 // direction as a doubled-angle vector scaled by confidence, and depth. See src/render/passes/gbuffer.rs.
 // Variants (src/settings/effects.rs): DIRECTION keeps the direction attribute, its projection and the
 // direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
-// attachment too (backends whose compute shaders cannot load a depth texture); VERTEX_COLOR and
+// attachment too (backends whose compute shaders cannot load a depth texture); OBJECT_ID writes
+// the object's id (frames of several objects); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
 // (either one binds the material vertex buffer).
 
@@ -64,6 +65,7 @@ struct VertexOut {
 #endif
 }
 
+// Fixed locations: a variant leaves gaps (its pipeline's targets are None there).
 struct GBufferOut {
     @location(0) color: vec4<f32>,
 #if DIRECTION
@@ -71,11 +73,11 @@ struct GBufferOut {
 #endif
     // The depth again, as a colour, for Generate on backends that cannot load a depth texture.
 #if DEPTH_COPY
-#if DIRECTION
     @location(2) depth_copy: u32,
-#else
-    @location(1) depth_copy: u32,
 #endif
+    // The object's id (0 stays the background): frames of more than one object.
+#if OBJECT_ID
+    @location(3) object: u32,
 #endif
 }
 
@@ -179,6 +181,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
 #endif
 #if DEPTH_COPY
     out.depth_copy = bitcast<u32>(in.clip.z);
+#endif
+#if OBJECT_ID
+    out.object = object.id;
 #endif
     return out;
 }

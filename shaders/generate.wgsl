@@ -8,7 +8,9 @@
 // colour; COLOR_FOOTPRINT averages the colour over the stroke's rectangle. SURFACE takes the
 // candidates from the object's surface seeds instead of a screen grid (one dispatch per object;
 // DEPTH_TEXTURE is then always on, for their visibility), LOD_FADE fades them in over a band of
-// rank.
+// rank. OBJECT_ID (frames of several objects) reads the G-buffer's object ids: a stroke
+// belongs to the object under its centre (a seed's to its own), samples only that object's
+// texels and takes that object's style.
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var color_tex: texture_2d<f32>;
@@ -47,6 +49,12 @@ fn depth_at(px: vec2<u32>) -> f32 {
 @group(0) @binding(8) var<storage, read> vertices: array<f32>;
 @group(0) @binding(9) var<storage, read> indices: array<u32>;
 @group(0) @binding(10) var<uniform> surface: SurfaceParams;
+#endif
+
+#if OBJECT_ID
+// Each pixel's object id (0 the background), and each object's style at entry id - 1.
+@group(0) @binding(13) var object_tex: texture_2d<u32>;
+@group(0) @binding(14) var<storage, read> styles: array<ObjectStyle>;
 #endif
 
 const MAX_DIRECTION_SQ: f32 = 4.0;
@@ -91,6 +99,8 @@ fn stroke_hash(id: u32) -> u32 {
 struct Sample {
     px: vec2<u32>,
     pos: vec2<f32>,
+    // The stroke's object (see owner): only its texels are sampled.
+    object: u32,
 }
 
 fn sample_point(id: u32, h: u32) -> Sample {
@@ -102,21 +112,43 @@ fn sample_point(id: u32, h: u32) -> Sample {
     var s: Sample;
     s.px = origin + (fixed >> vec2<u32>(16u));
     s.pos = vec2<f32>(s.px) + vec2<f32>(fixed & vec2<u32>(0xffffu)) * (1.0 / 65536.0);
+    s.object = owner(s.px);
     return s;
 }
 
-// Background rejection: a stroke lives iff the pixel under its centre is covered by the object.
-fn covered(px: vec2<u32>) -> bool {
-    return textureLoad(color_tex, px, 0).a > 0.5;
+// The object under a pixel: its id with OBJECT_ID, else 1 where covered; 0 is the background.
+// Background rejection: a stroke lives iff the pixel under its centre has an owner.
+fn owner(px: vec2<u32>) -> u32 {
+#if OBJECT_ID
+    return textureLoad(object_tex, px, 0).r;
+#else
+    return select(0u, 1u, textureLoad(color_tex, px, 0).a > 0.5);
+#endif
 }
 
-// Whether a signed texel position is inside the image and covered.
-fn covered_at(p: vec2<i32>) -> bool {
+// Whether pixel px shows `object` (never 0 for a kept stroke).
+fn covered(px: vec2<u32>, object: u32) -> bool {
+    return owner(px) == object;
+}
+
+// Whether a signed texel position is inside the image and shows `object`.
+fn covered_at(p: vec2<i32>, object: u32) -> bool {
     let size = vec2<i32>(i32(params.width), i32(params.height));
     if (any(p < vec2<i32>(0)) || any(p >= size)) {
         return false;
     }
-    return covered(vec2<u32>(p));
+    return covered(vec2<u32>(p), object);
+}
+
+// The style of a stroke of `object`: its entry of the styles buffer with OBJECT_ID, else the
+// frame's own.
+fn style_of(object: u32) -> ObjectStyle {
+#if OBJECT_ID
+    return styles[object - 1u];
+#else
+    return ObjectStyle(params.length_px, params.width_ratio, params.size_var, params.angle_var,
+        params.color_var, params.fallback_angle, params.conf_min_sq, 0.0);
+#endif
 }
 
 // Tap k (0..4) of bilinear sampling at the sample's position: one of the four texels around
@@ -134,7 +166,7 @@ fn bilinear_tap(s: Sample, k: u32) -> BilinearTap {
     let o = vec2<i32>(i32(k & 1u), i32(k >> 1u));
     let t = vec2<i32>(floor(q)) + o;
     var tap: BilinearTap;
-    tap.covered = covered_at(t);
+    tap.covered = covered_at(t, s.object);
     tap.texel = vec2<u32>(max(t, vec2<i32>(0)));
     tap.weight = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
     return tap;
@@ -167,7 +199,7 @@ fn sample_direction(s: Sample) -> vec2<f32> {
     for (var dy = -r; dy <= r; dy = dy + 1) {
         for (var dx = -r; dx <= r; dx = dx + 1) {
             let t = c + vec2<i32>(dx, dy);
-            if (dx * dx + dy * dy <= r * r && covered_at(t)) {
+            if (dx * dx + dy * dy <= r * r && covered_at(t, s.object)) {
                 sum = sum + textureLoad(direction_tex, vec2<u32>(t), 0).xy;
                 n = n + 1.0;
             }
@@ -207,7 +239,7 @@ fn image_direction(s: Sample) -> vec2<f32> {
     for (var dy = -r; dy <= r; dy = dy + 1) {
         for (var dx = -r; dx <= r; dx = dx + 1) {
             let t = c + vec2<i32>(dx, dy);
-            if (dx * dx + dy * dy <= r * r && covered_at(t)) {
+            if (dx * dx + dy * dy <= r * r && covered_at(t, s.object)) {
                 let gx = 0.5 * (luminance(t + vec2<i32>(1, 0)) - luminance(t - vec2<i32>(1, 0)));
                 let gy = 0.5 * (luminance(t - vec2<i32>(0, 1)) - luminance(t + vec2<i32>(0, 1)));
                 j = j + vec3<f32>(gx * gx, gy * gy, gx * gy);
@@ -243,7 +275,7 @@ fn footprint_color(s: Sample, angle: f32, half_len: f32, half_wid: f32) -> vec3<
         let v = fract(f32(i - 1u) * 0.618034 + 0.5) * 2.0 - 1.0;
         let p = s.pos + along * (u * half_len) + across * (v * half_wid);
         let t = vec2<i32>(floor(p));
-        if (covered_at(t)) {
+        if (covered_at(t, s.object)) {
             sum = sum + textureLoad(color_tex, vec2<u32>(t), 0).rgb;
             n = n + 1.0;
         }
@@ -271,6 +303,7 @@ fn bilinear_color(s: Sample) -> vec3<f32> {
 #endif
 
 fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
+    let st = style_of(s.object);
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
     let h5 = pcg(h4);
@@ -297,26 +330,26 @@ fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     // Orientation: the direction field where it is trusted, else the fallback angle. A vector
     // longer than MAX_DIRECTION_SQ cannot come from a G-buffer (confidence <= 1): Inf, as NaN,
     // counts as untrusted.
-    var angle = params.fallback_angle + params.angle_var * signed_float(h3);
+    var angle = st.fallback_angle + st.angle_var * signed_float(h3);
 #if DIRECTION_TEXTURE
     let doubled = sample_direction(s);
     let conf_sq = dot(doubled, doubled);
-    if (conf_sq >= params.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
+    if (conf_sq >= st.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
         let conf = min(sqrt(conf_sq), 1.0);
-        angle = 0.5 * atan2(doubled.y, doubled.x) + params.angle_var * signed_float(h3) * (1.0 - conf);
+        angle = 0.5 * atan2(doubled.y, doubled.x) + st.angle_var * signed_float(h3) * (1.0 - conf);
     }
 #endif
 #if DIRECTION_IMAGE
     let doubled = image_direction(s);
     let conf_sq = dot(doubled, doubled);
-    if (conf_sq >= params.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
+    if (conf_sq >= st.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
         let conf = min(sqrt(conf_sq), 1.0);
-        angle = 0.5 * atan2(doubled.y, doubled.x) + params.angle_var * signed_float(h3) * (1.0 - conf);
+        angle = 0.5 * atan2(doubled.y, doubled.x) + st.angle_var * signed_float(h3) * (1.0 - conf);
     }
 #endif
 
-    let len = params.length_px * scale * max(1.0 + params.size_var * signed_float(h4), 0.1);
-    let wid = len * params.width_ratio * max(1.0 + params.size_var * signed_float(h5), 0.1);
+    let len = st.length_px * scale * max(1.0 + st.size_var * signed_float(h4), 0.1);
+    let wid = len * st.width_ratio * max(1.0 + st.size_var * signed_float(h5), 0.1);
 
 #if COLOR_FOOTPRINT
     var rgb = footprint_color(s, angle, 0.5 * len, 0.5 * wid);
@@ -331,7 +364,7 @@ fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     let h6 = pcg(h5);
     let h7 = pcg(h6);
     let h8 = pcg(h7);
-    rgb = rgb + vec3<f32>(signed_float(h6), signed_float(h7), signed_float(h8)) * params.color_var;
+    rgb = rgb + vec3<f32>(signed_float(h6), signed_float(h7), signed_float(h8)) * st.color_var;
 #endif
 
     var out: Stroke;
@@ -391,6 +424,11 @@ fn seed_candidate(local: u32) -> Candidate {
     }
     c.s.px = vec2<u32>(pos);
     c.s.pos = pos;
+#if OBJECT_ID
+    c.s.object = surface.object;
+#else
+    c.s.object = 1u;
+#endif
     // The projection's derivative at the seed carries the triangle's edges to pixels (quotient
     // rule of the perspective divide): twice the screen area, against twice the mesh area.
     let e1 = surface.mvp * vec4<f32>(b - a, 0.0);
@@ -401,7 +439,7 @@ fn seed_candidate(local: u32) -> Candidate {
     let det = s1.x * s2.y - s1.y * s2.x;
     let area = length(cross(b - a, d - a));
     let keep_below = abs(det) / (area * surface.density) * surface.inv_cell_sq;
-    if (!(seed.rank < keep_below) || !covered(c.s.px)) {
+    if (!(seed.rank < keep_below) || !covered(c.s.px, c.s.object)) {
         return c;
     }
     // The view depth's gradient over the screen, from g . s1 = dz1 and g . s2 = dz2.
@@ -434,7 +472,7 @@ fn candidate(local: u32) -> Candidate {
     c.alpha = 1.0;
     if (local < params.candidates) {
         c.s = sample_point(local, stroke_hash(local));
-        c.keep = select(0u, 1u, covered(c.s.px));
+        c.keep = select(0u, 1u, c.s.object != 0u);
     }
     return c;
 #endif

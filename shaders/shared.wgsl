@@ -16,8 +16,10 @@ struct FrameUniforms {
 struct ObjectUniforms {
     model: mat4x4<f32>,
     normal: mat4x4<f32>,
-    // The object's diffuse colour (rgb); the albedo is kd x vertex colour x texture.
-    kd: vec4<f32>,
+    // The object's diffuse colour; the albedo is kd x vertex colour x texture.
+    kd: vec3<f32>,
+    // Its id in the frame (slot + 1; 0 is the background): the object-id attachment's value.
+    id: u32,
     // Gooch constants: k_blue, k_yellow, alpha, beta.
     gooch: vec4<f32>,
 }
@@ -95,6 +97,24 @@ struct SurfaceParams {
     inv_cell_sq: f32,
     fade_band: f32,
     depth_tolerance: f32,
+    // The object's id: with OBJECT_ID a seed is seen only where the G-buffer shows it.
+    object: u32,
+    _pad_a: u32,
+    _pad_b: u32,
+    _pad_c: u32,
+}
+
+// One object's stroke style (src/frame/types.rs ObjectStyle): Generate reads entry id - 1 of
+// the styles buffer where the frame has object ids, else the same values from StrokeParams.
+struct ObjectStyle {
+    length_px: f32,
+    width_ratio: f32,
+    size_var: f32,
+    angle_var: f32,
+    color_var: f32,
+    fallback_angle: f32,
+    conf_min_sq: f32,
+    _pad: f32,
 }
 
 struct DrawArgs {

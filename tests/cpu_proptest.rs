@@ -33,6 +33,7 @@ fn gbuffer() -> impl Strategy<Value = GBufferImages> {
                 color: color.iter().map(|c| c.map(|b| b as f32 / 255.0)).collect(),
                 direction,
                 depth,
+                object: Vec::new(),
             })
     })
 }
@@ -55,7 +56,7 @@ proptest! {
             scale_min: 0.5, scale_max: 2.0, near: 0.5, far: 10.0, tensor_radius, color_samples,
             ..Default::default()
         };
-        let (strokes, args) = cpu::strokes(&p, &variant, &g);
+        let (strokes, args) = cpu::strokes(&p, &variant, &g, &[]);
         prop_assert_eq!(strokes.len() as u32, args.instance_count);
         prop_assert!(args.instance_count <= p.capacity);
         for s in &strokes {
@@ -85,6 +86,7 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
             color: vec![[0.8, 0.4, 0.2, 1.0]],
             direction: vec![[-0.8, dy]],
             depth: vec![0.5],
+            object: Vec::new(),
         };
         let p = StrokeParams {
             width: 1,
@@ -106,7 +108,7 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
             far: 10.0,
             ..Default::default()
         };
-        cpu::strokes(&p, &GenerateVariant::full(), &g).0[0].angle
+        cpu::strokes(&p, &GenerateVariant::full(), &g, &[]).0[0].angle
     };
     let (a, b) = (angle(0.0), angle(-0.0));
     assert!(a.is_finite() && b.is_finite());

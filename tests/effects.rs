@@ -31,7 +31,7 @@ fn plan(s: &RenderSettings, scene: &Scene) -> Plan {
         min_storage_buffer_offset_alignment: 256,
     };
     let layout = FrameLayout::new(s.width, s.height, s.cell, None, &limits).unwrap();
-    Plan::new(s, &layout, &scene.mesh)
+    Plan::new(s, &layout, &scene.mesh, 1 + scene.others.len())
 }
 
 fn reads(plan: &Plan, pass: &str) -> Vec<&'static str> {
@@ -92,10 +92,11 @@ fn the_plan_builds_only_what_the_effects_need() {
         assert_eq!(p.gbuffer.defines().contains(&"HIGHLIGHT"), e.highlight);
         // One line per effect off (two for tangent_align: its attachment and its code), one
         // for the screen anchor (no seeds, no surface code), three for the knot's lack of
-        // vertex colours, texture and so material buffer, and one for its lack of animation.
+        // vertex colours, texture and so material buffer, one for its lack of animation, and
+        // one for its being a lone object (no object ids).
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1 + 4,
+            off.len() + usize::from(!e.tangent_align) + 1 + 5,
             "{label}"
         );
         assert!(

@@ -87,10 +87,12 @@ fn generate_variants_bind_only_what_they_read() {
             };
             let want = match b {
                 GenerateBinding::Params | GenerateBinding::Surface => "uniform",
-                GenerateBinding::Color | GenerateBinding::Direction | GenerateBinding::Depth => {
-                    "texture"
-                }
+                GenerateBinding::Color
+                | GenerateBinding::Direction
+                | GenerateBinding::Depth
+                | GenerateBinding::ObjectIds => "texture",
                 GenerateBinding::BlockOffsets
+                | GenerateBinding::Styles
                 | GenerateBinding::Seeds
                 | GenerateBinding::Vertices
                 | GenerateBinding::Indices => "read-only storage",
@@ -112,7 +114,11 @@ fn generate_variants_bind_only_what_they_read() {
             source.contains("fade_band *"),
             v.surface.is_some_and(|s| s.fade)
         );
-        assert_eq!(source.contains("params.color_var"), v.color_jitter);
+        assert_eq!(source.contains("st.color_var"), v.color_jitter);
+        // Object ids: the id texture, the styles buffer and the per-object style lookup only
+        // in frames of several objects.
+        assert_eq!(source.contains("object_tex"), v.object_ids);
+        assert_eq!(source.contains("styles[object"), v.object_ids);
         assert_eq!(source.contains("footprint_color"), v.color_footprint);
     }
 }
@@ -131,11 +137,35 @@ fn gbuffer_variants_write_only_what_is_needed() {
         let outputs = struct_len(fs.function.result.as_ref().unwrap().ty);
         assert_eq!(
             outputs,
-            1 + v.direction as usize + v.depth_copy as usize,
+            1 + v.direction as usize + v.depth_copy as usize + v.object_ids as usize,
             "{:?}",
             v.defines()
         );
         assert_eq!(source.contains("depth_copy"), v.depth_copy);
+        assert_eq!(source.contains("out.object"), v.object_ids);
+        // Each output at the location whose attachment the pass binds (gaps are None there).
+        let formats = painterly::render::passes::gbuffer::attachment_formats(&v);
+        if let naga::TypeInner::Struct { members, .. } =
+            &m.types[fs.function.result.as_ref().unwrap().ty].inner
+        {
+            for member in members {
+                let Some(naga::Binding::Location { location, .. }) = member.binding else {
+                    panic!("{:?}: an output without a location", v.defines());
+                };
+                assert!(
+                    formats.get(location as usize).is_some_and(|f| f.is_some()),
+                    "{:?}: output {:?} at location {location} has no attachment",
+                    v.defines(),
+                    member.name
+                );
+            }
+            assert_eq!(
+                members.len(),
+                formats.iter().flatten().count(),
+                "{:?}",
+                v.defines()
+            );
+        }
         let vs = entry("vs_main");
         let inputs = struct_len(vs.function.arguments[0].ty);
         let material_inputs = v.vertex_color as usize + 3 * v.texture as usize;

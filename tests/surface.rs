@@ -76,7 +76,7 @@ fn check_against_cpu(
         params: f.surface[0],
     }];
     let variant = GenerateVariant::of_settings(s);
-    let (cpu, args) = cpu_strokes(&f.params, &variant, g, &objects);
+    let (cpu, args) = cpu_strokes(&f.params, &variant, g, &f.styles, &objects);
     let (a, b) = (by_id(gpu), by_id(&cpu));
     let differ = a.keys().filter(|k| !b.contains_key(k)).count()
         + b.keys().filter(|k| !a.contains_key(k)).count();
@@ -278,7 +278,7 @@ fn the_plan_lists_the_seeds_and_what_the_fade_costs() {
     let (mesh, _) = knot();
     let s = settings(123_456);
     let layout = renderer().plan_layout(&s).unwrap();
-    let plan = painterly::frame::plan::Plan::new(&s, &layout, &mesh);
+    let plan = painterly::frame::plan::Plan::new(&s, &layout, &mesh, 1);
     let count = plan
         .passes
         .iter()
@@ -291,7 +291,7 @@ fn the_plan_lists_the_seeds_and_what_the_fade_costs() {
     assert!(plan.removed.iter().all(|r| !r.starts_with("anchor screen")));
     let mut no_fade = s.clone();
     no_fade.effects.lod_fade = false;
-    let plan = painterly::frame::plan::Plan::new(&no_fade, &layout, &mesh);
+    let plan = painterly::frame::plan::Plan::new(&no_fade, &layout, &mesh, 1);
     assert!(!plan.generate.unwrap().defines().contains(&"LOD_FADE"));
     assert!(plan.removed.iter().any(|r| r.starts_with("lod_fade off")));
 }

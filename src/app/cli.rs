@@ -450,7 +450,10 @@ fn render(args: &RenderArgs) -> Result<()> {
     println!("adapter: {}", renderer.gpu.describe());
     if args.explain {
         let layout = renderer.plan_layout(settings)?;
-        print!("{}", Plan::new(settings, &layout, &scene.mesh));
+        print!(
+            "{}",
+            Plan::new(settings, &layout, &scene.mesh, 1 + scene.others.len())
+        );
         return Ok(());
     }
     let frame = renderer.render(&scene, settings, Readback::default())?;

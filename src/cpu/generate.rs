@@ -3,7 +3,7 @@
 
 use super::GBufferImages;
 use super::hash::{pcg, signed_float};
-use crate::frame::types::{Stroke, StrokeParams, WORKGROUP_SIZE};
+use crate::frame::types::{ObjectStyle, Stroke, StrokeParams, WORKGROUP_SIZE};
 use crate::settings::effects::{DirectionRead, DirectionSampling, GenerateVariant};
 
 /// `MAX_DIRECTION_SQ` of `shaders/generate.wgsl`.
@@ -23,10 +23,13 @@ pub struct Sample {
     pub px: (u32, u32),
     /// The stroke centre in pixels, inside that pixel.
     pub pos: [f32; 2],
+    /// The stroke's object ([`owner`]): only its texels are sampled.
+    pub object: u32,
 }
 
-/// Where candidate `id` samples the G-buffer: its cell's pixel and the jittered centre.
-pub fn sample_point(p: &StrokeParams, id: u32, h: u32) -> Sample {
+/// Where candidate `id` samples the G-buffer: its cell's pixel, the jittered centre and the
+/// object there.
+pub fn sample_point(p: &StrokeParams, g: &GBufferImages, id: u32, h: u32) -> Sample {
     let origin = ((id % p.grid_w) * p.cell, (id / p.grid_w) * p.cell);
     let span = (
         p.cell.min(p.width - origin.0),
@@ -40,20 +43,55 @@ pub fn sample_point(p: &StrokeParams, id: u32, h: u32) -> Sample {
     Sample {
         px,
         pos: [px.0 as f32 + frac(fixed.0), px.1 as f32 + frac(fixed.1)],
+        object: owner(g, px),
     }
 }
 
-/// Whether the G-buffer's coverage is set at pixel `(x, y)`.
-pub fn covered(g: &GBufferImages, (x, y): (u32, u32)) -> bool {
-    g.color[g.index(x, y)][3] > 0.5
+/// `owner` of the shader: the object id at pixel `(x, y)` where the G-buffer has ids, else 1
+/// where it is covered; 0 is the background.
+pub fn owner(g: &GBufferImages, (x, y): (u32, u32)) -> u32 {
+    let i = g.index(x, y);
+    if g.object.is_empty() {
+        (g.color[i][3] > 0.5) as u32
+    } else {
+        g.object[i]
+    }
 }
 
-fn covered_at(g: &GBufferImages, (x, y): (i32, i32)) -> bool {
+/// Whether pixel `(x, y)` shows `object`.
+pub fn covered(g: &GBufferImages, px: (u32, u32), object: u32) -> bool {
+    owner(g, px) == object
+}
+
+fn covered_at(g: &GBufferImages, (x, y): (i32, i32), object: u32) -> bool {
     x >= 0
         && y >= 0
         && x < g.width as i32
         && y < g.height as i32
-        && covered(g, (x as u32, y as u32))
+        && covered(g, (x as u32, y as u32), object)
+}
+
+/// `style_of` of the shader: the object's entry of `styles` with object ids, else the frame's.
+pub fn style_of(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    styles: &[ObjectStyle],
+    object: u32,
+) -> ObjectStyle {
+    if v.object_ids {
+        styles[object as usize - 1]
+    } else {
+        ObjectStyle {
+            length_px: p.length_px,
+            width_ratio: p.width_ratio,
+            size_var: p.size_var,
+            angle_var: p.angle_var,
+            color_var: p.color_var,
+            fallback_angle: p.fallback_angle,
+            conf_min_sq: p.conf_min_sq,
+            _pad: 0.0,
+        }
+    }
 }
 
 /// The linear view depth of depth-buffer value `d` (Generate's `linear_depth`).
@@ -93,7 +131,7 @@ fn bilinear_covered<const N: usize>(
     for k in 0..4 {
         let o = (k & 1, k >> 1);
         let t = (base.0 + o.0, base.1 + o.1);
-        if covered_at(g, t) {
+        if covered_at(g, t, s.object) {
             let wx = if o.0 == 1 { f[0] } else { 1.0 - f[0] };
             let wy = if o.1 == 1 { f[1] } else { 1.0 - f[1] };
             let w = wx * wy;
@@ -123,7 +161,7 @@ pub fn sample_direction(
             let (mut sum, mut n) = ([0.0f32; 2], 0.0f32);
             for (dx, dy) in disc(p.tensor_radius as i32) {
                 let t = (c.0 + dx, c.1 + dy);
-                if covered_at(g, t) {
+                if covered_at(g, t, s.object) {
                     sum = add2(sum, texel(t));
                     n += 1.0;
                 }
@@ -147,7 +185,7 @@ pub fn image_direction(p: &StrokeParams, g: &GBufferImages, tensor: bool, s: &Sa
     let (mut j, mut n) = ([0.0f32; 3], 0.0f32);
     for (dx, dy) in disc(r) {
         let t = (c.0 + dx, c.1 + dy);
-        if covered_at(g, t) {
+        if covered_at(g, t, s.object) {
             let gx = 0.5 * (luminance(g, (t.0 + 1, t.1)) - luminance(g, (t.0 - 1, t.1)));
             let gy = 0.5 * (luminance(g, (t.0, t.1 - 1)) - luminance(g, (t.0, t.1 + 1)));
             j = [j[0] + gx * gx, j[1] + gy * gy, j[2] + gx * gy];
@@ -184,7 +222,7 @@ pub fn footprint_color(
             s.pos[1] + along[1] * (u * half_len) + across[1] * (v * half_wid),
         ];
         let t = (q[0].floor() as i32, q[1].floor() as i32);
-        if covered_at(g, t) {
+        if covered_at(g, t, s.object) {
             let c = g.color[g.index(t.0 as u32, t.1 as u32)];
             sum = [sum[0] + c[0], sum[1] + c[1], sum[2] + c[2]];
             n += 1.0;
@@ -198,10 +236,12 @@ pub fn make_stroke(
     p: &StrokeParams,
     v: &GenerateVariant,
     g: &GBufferImages,
+    styles: &[ObjectStyle],
     id: u32,
     h: u32,
     s: &Sample,
 ) -> Stroke {
+    let st = style_of(p, v, styles, s.object);
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
     let h5 = pcg(h4);
@@ -223,7 +263,7 @@ pub fn make_stroke(
         (0.0, 1.0)
     };
 
-    let mut angle = p.fallback_angle + p.angle_var * signed_float(h3);
+    let mut angle = st.fallback_angle + st.angle_var * signed_float(h3);
     let doubled = match v.direction {
         DirectionRead::Fixed => None,
         DirectionRead::Texture(sampling) => Some(sample_direction(p, g, sampling, s)),
@@ -231,14 +271,14 @@ pub fn make_stroke(
     };
     if let Some(d) = doubled {
         let conf_sq = d[0] * d[0] + d[1] * d[1];
-        if conf_sq >= p.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ {
+        if conf_sq >= st.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ {
             let conf = conf_sq.sqrt().min(1.0);
-            angle = 0.5 * d[1].atan2(d[0]) + p.angle_var * signed_float(h3) * (1.0 - conf);
+            angle = 0.5 * d[1].atan2(d[0]) + st.angle_var * signed_float(h3) * (1.0 - conf);
         }
     }
 
-    let len = p.length_px * scale * (1.0 + p.size_var * signed_float(h4)).max(0.1);
-    let wid = len * p.width_ratio * (1.0 + p.size_var * signed_float(h5)).max(0.1);
+    let len = st.length_px * scale * (1.0 + st.size_var * signed_float(h4)).max(0.1);
+    let wid = len * st.width_ratio * (1.0 + st.size_var * signed_float(h5)).max(0.1);
 
     let mut rgb = if v.color_footprint {
         footprint_color(p, g, s, angle, 0.5 * len, 0.5 * wid)
@@ -256,7 +296,7 @@ pub fn make_stroke(
         let h7 = pcg(h6);
         let h8 = pcg(h7);
         let jitter = [signed_float(h6), signed_float(h7), signed_float(h8)];
-        rgb = std::array::from_fn(|c| rgb[c] + jitter[c] * p.color_var);
+        rgb = std::array::from_fn(|c| rgb[c] + jitter[c] * st.color_var);
     }
     let rgb = rgb.map(|c| c.clamp(0.0, 1.0));
 
@@ -275,7 +315,7 @@ pub fn keep_flag(p: &StrokeParams, g: &GBufferImages, id: u32) -> u32 {
     if id >= p.candidates {
         return 0;
     }
-    covered(g, sample_point(p, id, stroke_hash(p, id)).px) as u32
+    (sample_point(p, g, id, stroke_hash(p, id)).object != 0) as u32
 }
 
 /// The `count` entry point: kept cells per block.
@@ -295,6 +335,7 @@ pub fn emit(
     p: &StrokeParams,
     v: &GenerateVariant,
     g: &GBufferImages,
+    styles: &[ObjectStyle],
     block_offsets: &[u32],
     drawn: u32,
 ) -> Vec<Stroke> {
@@ -307,7 +348,8 @@ pub fn emit(
                 let index = block_offsets[block as usize] + local;
                 if index < p.capacity {
                     let h = stroke_hash(p, id);
-                    out[index as usize] = make_stroke(p, v, g, id, h, &sample_point(p, id, h));
+                    let s = sample_point(p, g, id, h);
+                    out[index as usize] = make_stroke(p, v, g, styles, id, h, &s);
                 }
                 local += 1;
             }

@@ -7,7 +7,7 @@ pub mod generate;
 pub mod hash;
 pub mod surface;
 
-use crate::frame::types::{DrawArgs, Stroke, StrokeParams};
+use crate::frame::types::{DrawArgs, ObjectStyle, Stroke, StrokeParams};
 use crate::settings::effects::GenerateVariant;
 
 /// The G-buffer as Generate reads it, read back from the GPU.
@@ -24,6 +24,9 @@ pub struct GBufferImages {
     pub direction: Vec<[f32; 2]>,
     /// Depth-buffer values in [0, 1].
     pub depth: Vec<f32>,
+    /// Each texel's object id (0 the background); empty when the frame writes none (a frame
+    /// of one object).
+    pub object: Vec<u32>,
 }
 
 impl GBufferImages {
@@ -34,13 +37,22 @@ impl GBufferImages {
 }
 
 /// Generate count, Compact, Generate emit: the instance buffer's contents and the draw arguments.
+/// `styles` is the styles buffer (each object's, by id - 1), read by variants with object ids.
 pub fn strokes(
     params: &StrokeParams,
     variant: &GenerateVariant,
     gbuffer: &GBufferImages,
+    styles: &[ObjectStyle],
 ) -> (Vec<Stroke>, DrawArgs) {
     let counts = generate::count(params, gbuffer);
     let (offsets, args) = compact::scan(params, &counts);
-    let strokes = generate::emit(params, variant, gbuffer, &offsets, args.instance_count);
+    let strokes = generate::emit(
+        params,
+        variant,
+        gbuffer,
+        styles,
+        &offsets,
+        args.instance_count,
+    );
     (strokes, args)
 }

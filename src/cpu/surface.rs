@@ -4,7 +4,9 @@
 
 use super::GBufferImages;
 use super::generate::{Sample, covered, linear_depth, make_stroke, stroke_hash};
-use crate::frame::types::{DrawArgs, Stroke, StrokeParams, SurfaceParams, Vertex, WORKGROUP_SIZE};
+use crate::frame::types::{
+    DrawArgs, ObjectStyle, Stroke, StrokeParams, SurfaceParams, Vertex, WORKGROUP_SIZE,
+};
 use crate::scene::mesh::seeds::Seed;
 use crate::settings::effects::GenerateVariant;
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -53,6 +55,7 @@ pub fn seed_candidate(
         s: Sample {
             px: (0, 0),
             pos: [0.0, 0.0],
+            object: 0,
         },
         alpha: 0.0,
         z: 0.0,
@@ -85,6 +88,7 @@ pub fn seed_candidate(
     c.s = Sample {
         px: (pos.x as u32, pos.y as u32),
         pos: pos.to_array(),
+        object: if g.object.is_empty() { 1 } else { sp.object },
     };
     let e1 = mvp * Vec4::from((b - a, 0.0));
     let e2 = mvp * Vec4::from((d - a, 0.0));
@@ -94,7 +98,7 @@ pub fn seed_candidate(
     let det = s1.x * s2.y - s1.y * s2.x;
     let area = (b - a).cross(d - a).length();
     let keep_below = det.abs() / (area * sp.density) * sp.inv_cell_sq;
-    if !(seed.rank < keep_below) || !covered(g, c.s.px) {
+    if !(seed.rank < keep_below) || !covered(g, c.s.px, c.s.object) {
         return c;
     }
     let grad = Vec2::new(e1.w * s2.y - e2.w * s1.y, e2.w * s1.x - e1.w * s2.x) / det;
@@ -118,6 +122,7 @@ pub fn strokes(
     p: &StrokeParams,
     v: &GenerateVariant,
     g: &GBufferImages,
+    styles: &[ObjectStyle],
     objects: &[SurfaceObject<'_>],
 ) -> (Vec<Stroke>, DrawArgs) {
     let fade = v.surface.is_some_and(|s| s.fade);
@@ -139,7 +144,7 @@ pub fn strokes(
                 if c.keep {
                     let index = offsets[(o.params.block_base + block) as usize] + local;
                     if index < p.capacity {
-                        let mut s = make_stroke(p, v, g, c.id, stroke_hash(p, c.id), &c.s);
+                        let mut s = make_stroke(p, v, g, styles, c.id, stroke_hash(p, c.id), &c.s);
                         s.depth = c.z;
                         if fade {
                             let a = (c.alpha * 255.0).round_ties_even() as u32;

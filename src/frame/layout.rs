@@ -1,7 +1,7 @@
 //! The one place that computes grid sizes, buffer sizes, capacities and dispatch counts, so the
 //! uniform, the buffers and the dispatches cannot disagree.
 
-use crate::frame::types::{Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE};
+use crate::frame::types::{ObjectStyle, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE};
 
 /// Errors in the size of a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -266,6 +266,8 @@ impl FrameLayout {
             inv_cell_sq: 1.0 / (self.cell as f32 * self.cell as f32),
             fade_band,
             depth_tolerance,
+            object: object as u32 + 1,
+            _pad: [0; 3],
         }
     }
 
@@ -299,6 +301,7 @@ impl FrameLayout {
         seed: u32,
         depth: &DepthRange,
     ) -> StrokeParams {
+        let st = ObjectStyle::of(style, self.cell);
         StrokeParams {
             width: self.width,
             height: self.height,
@@ -312,13 +315,13 @@ impl FrameLayout {
             num_blocks: self.num_blocks,
             tensor_radius: accuracy.tensor_radius,
             color_samples: accuracy.color_samples.max(1),
-            length_px: style.length * self.cell as f32,
-            width_ratio: style.width_ratio,
-            size_var: style.size_variance,
-            angle_var: style.angle_variance_deg.to_radians(),
-            color_var: style.color_variance,
-            fallback_angle: style.fallback_angle_deg.to_radians(),
-            conf_min_sq: style.confidence_min * style.confidence_min,
+            length_px: st.length_px,
+            width_ratio: st.width_ratio,
+            size_var: st.size_var,
+            angle_var: st.angle_var,
+            color_var: st.color_var,
+            fallback_angle: st.fallback_angle,
+            conf_min_sq: st.conf_min_sq,
             depth_gamma: style.depth_gamma,
             depth_ref: depth.reference,
             scale_min: style.depth_scale_min,

@@ -81,12 +81,37 @@ fn buffer(name: &'static str, layout: impl Into<String>, bytes: u64) -> Resource
 }
 
 impl Plan {
-    /// The plan of a frame of `s` with `mesh`.
-    pub fn new(s: &RenderSettings, layout: &FrameLayout, mesh: &PreparedMesh) -> Self {
+    /// The plan of a frame of `s` with `mesh` as its model, among `objects` objects in all
+    /// (the model's passes are listed; each further object adds a draw and, with the surface
+    /// anchor, a dispatch).
+    pub fn new(
+        s: &RenderSettings,
+        layout: &FrameLayout,
+        mesh: &PreparedMesh,
+        objects: usize,
+    ) -> Self {
         let (w, h) = (s.width, s.height);
-        let gv = GBufferVariant::of(&s.effects, &s.accuracy);
         let vertex = s.pipeline == Pipeline::Vertex;
-        let generate = (!vertex).then(|| GenerateVariant::of_frame(s, layout));
+        let gv = GBufferVariant::of(&s.effects, &s.accuracy).with_objects(if vertex {
+            1
+        } else {
+            objects
+        });
+        let generate =
+            (!vertex).then(|| GenerateVariant::of_frame(s, layout).with_objects(objects));
+        let object_ids = gv.object_ids.then(|| {
+            texture(
+                "gbuffer.object_ids",
+                crate::render::passes::gbuffer::OBJECT_ID_FORMAT,
+                w,
+                h,
+            )
+        });
+        let styles = buffer(
+            "styles",
+            format!("ObjectStyle (32 B) x {objects}"),
+            (objects * size_of::<crate::frame::types::ObjectStyle>()) as u64,
+        );
 
         let color = texture("gbuffer.color", gv.precision.color_format(), w, h);
         let direction = gv
@@ -166,6 +191,7 @@ impl Plan {
         let mut gbuffer_writes = vec![color.clone()];
         gbuffer_writes.extend(direction.clone());
         gbuffer_writes.push(depth.clone());
+        gbuffer_writes.extend(object_ids.clone());
         let mut passes = vec![PassPlan {
             name: "gbuffer",
             kind: format!("raster, {} triangles", mesh.indices.len() / 3),
@@ -191,8 +217,8 @@ impl Plan {
                 frame_uniform.clone(),
                 buffer(
                     "objects",
-                    "ObjectUniforms (160 B in a 256 B slot) x 1",
-                    crate::frame::types::OBJECT_STRIDE,
+                    format!("ObjectUniforms (160 B in a 256 B slot) x {objects}"),
+                    crate::frame::types::OBJECT_STRIDE * objects as u64,
                 ),
             ])
             .collect(),
@@ -239,6 +265,11 @@ impl Plan {
         if let Some(v) = &generate {
             let mut count_reads = vec![params.clone(), color.clone()];
             let mut emit_reads = vec![params.clone(), color.clone()];
+            if let Some(ids) = object_ids.as_ref().filter(|_| v.object_ids) {
+                count_reads.push(ids.clone());
+                emit_reads.push(ids.clone());
+                emit_reads.push(styles.clone());
+            }
             if v.reads_direction_texture() {
                 emit_reads.extend(direction.clone());
             }
@@ -393,6 +424,12 @@ impl Plan {
         }
         if !mv.material() {
             removed.push("no material vertex buffer".into());
+        }
+        if !gv.object_ids {
+            removed.push(
+                "one object: no object-id attachment, no styles buffer, no object test in generate"
+                    .into(),
+            );
         }
         if mesh.skin.is_none() {
             removed.push("a static mesh: no skinning pass, no posed vertex buffer".into());

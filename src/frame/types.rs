@@ -97,9 +97,12 @@ pub struct ObjectUniforms {
     /// Inverse transpose of the model matrix's upper 3x3 (in a 4x4, w row and column zero):
     /// carries normals under non-uniform scale.
     pub normal: [[f32; 4]; 4],
-    /// The object's diffuse colour `kd` (RGB; w unused), multiplied per pixel by the vertex
-    /// colour and the texture into the albedo the Gooch tones are made of.
-    pub kd: [f32; 4],
+    /// The object's diffuse colour `kd` (RGB), multiplied per pixel by the vertex colour and
+    /// the texture into the albedo the Gooch tones are made of.
+    pub kd: [f32; 3],
+    /// The object's id in the frame (its slot + 1; 0 is the background), written to the
+    /// G-buffer's object-id attachment where the frame has one.
+    pub id: u32,
     /// Gooch constants: x `k_blue`, y `k_yellow`, z `alpha`, w `beta` (cool = (0, 0, k_blue) +
     /// alpha * albedo, warm = (k_yellow, k_yellow, 0) + beta * albedo).
     pub gooch: [f32; 4],
@@ -212,6 +215,53 @@ pub struct SurfaceParams {
     pub fade_band: f32,
     /// Relative depth under which a seed is on the visible surface.
     pub depth_tolerance: f32,
+    /// The object's id (as [`ObjectUniforms::id`]): with object ids, a seed is seen only where
+    /// the G-buffer shows this object.
+    pub object: u32,
+    /// Padding.
+    pub _pad: [u32; 3],
+}
+
+/// One object's stroke style, as Generate reads it where the frame has object ids (the
+/// `styles` storage buffer, entry `id - 1`); without them the same values come from
+/// [`StrokeParams`]. Mirrors `ObjectStyle` in `shaders/shared.wgsl`. Built only by
+/// [`ObjectStyle::of`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ObjectStyle {
+    /// Stroke length in pixels at the reference depth.
+    pub length_px: f32,
+    /// Width over length.
+    pub width_ratio: f32,
+    /// Relative size variance.
+    pub size_var: f32,
+    /// Angle variance, radians.
+    pub angle_var: f32,
+    /// Per-channel colour variance.
+    pub color_var: f32,
+    /// Angle where the direction is not trusted, radians.
+    pub fallback_angle: f32,
+    /// Squared confidence below which the fallback angle is used.
+    pub conf_min_sq: f32,
+    /// Padding.
+    pub _pad: f32,
+}
+
+impl ObjectStyle {
+    /// `style` at grid cell `cell` pixels: the same values [`StrokeParams`] carries for the
+    /// frame's own style.
+    pub fn of(style: &crate::StrokeStyle, cell: u32) -> Self {
+        Self {
+            length_px: style.length * cell as f32,
+            width_ratio: style.width_ratio,
+            size_var: style.size_variance,
+            angle_var: style.angle_variance_deg.to_radians(),
+            color_var: style.color_variance,
+            fallback_angle: style.fallback_angle_deg.to_radians(),
+            conf_min_sq: style.confidence_min * style.confidence_min,
+            _pad: 0.0,
+        }
+    }
 }
 
 /// `DrawIndirectArgs` followed by the statistics Compact writes. Mirrors `DrawArgs` in
@@ -249,7 +299,8 @@ mod size_checks {
     const _: () = assert!(size_of::<StrokeParams>() == 112);
     const _: () = assert!(size_of::<Stroke>() == 32);
     const _: () = assert!(size_of::<DrawArgs>() == 32);
-    const _: () = assert!(size_of::<SurfaceParams>() == 96);
+    const _: () = assert!(size_of::<SurfaceParams>() == 112);
+    const _: () = assert!(size_of::<ObjectStyle>() == 32);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
 
     /// Each Rust struct's size, and the offset and size of each of its members, by the WGSL
@@ -285,7 +336,8 @@ mod size_checks {
             members!(ObjectUniforms {
                 model: M4,
                 normal: M4,
-                kd: V4,
+                kd: [f32; 3],
+                id: u32,
                 gooch: V4,
             }),
             members!(StrokeParams {
@@ -333,6 +385,16 @@ mod size_checks {
                 inv_cell_sq: f32,
                 fade_band: f32,
                 depth_tolerance: f32,
+                object: u32,
+            }),
+            members!(ObjectStyle {
+                length_px: f32,
+                width_ratio: f32,
+                size_var: f32,
+                angle_var: f32,
+                color_var: f32,
+                fallback_angle: f32,
+                conf_min_sq: f32,
             }),
             members!(SkinVertex {
                 joints: [u32; 4],

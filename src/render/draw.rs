@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3};
 use super::mesh::MeshHandle;
 use crate::frame::types::ObjectUniforms;
 use crate::scene::camera::Camera;
-use crate::settings::RenderSettings;
+use crate::settings::{RenderSettings, StrokeStyle};
 
 /// One object of a frame.
 #[derive(Clone, Debug)]
@@ -21,6 +21,10 @@ pub struct Object<'a> {
     /// Seconds into an animated mesh's first animation: the pose drawn (ignored for a static
     /// mesh). A mesh drawn twice in one frame is drawn in one pose, the last object's.
     pub time: f32,
+    /// The object's own stroke style; `None`: the settings' `style`. Takes effect in frames
+    /// of more than one object (which carry object ids; a lone object paints in the settings'
+    /// style, which a caller sets directly).
+    pub style: Option<StrokeStyle>,
 }
 
 impl<'a> Object<'a> {
@@ -31,7 +35,14 @@ impl<'a> Object<'a> {
             transform: Mat4::IDENTITY,
             color: None,
             time: 0.0,
+            style: None,
         }
+    }
+
+    /// The same object painted with its own stroke style.
+    pub fn with_style(mut self, style: StrokeStyle) -> Self {
+        self.style = Some(style);
+        self
     }
 
     /// The same object posed at `seconds` into its mesh's animation.
@@ -54,8 +65,14 @@ impl<'a> Object<'a> {
 
     /// The G-buffer's uniform for this object under `settings`; `material` says whether its
     /// draw multiplies in the mesh's own colours (vertex colours or a texture), which then
-    /// stand for the object colour: `kd` is white unless the object sets its own.
-    pub(crate) fn uniforms(&self, settings: &RenderSettings, material: bool) -> ObjectUniforms {
+    /// stand for the object colour: `kd` is white unless the object sets its own. `id` is its
+    /// object id (slot + 1).
+    pub(crate) fn uniforms(
+        &self,
+        settings: &RenderSettings,
+        material: bool,
+        id: u32,
+    ) -> ObjectUniforms {
         let g = &settings.gooch;
         let kd = match (self.color, material) {
             (Some(kd), _) => kd,
@@ -73,7 +90,8 @@ impl<'a> Object<'a> {
         ObjectUniforms {
             model: self.transform.to_cols_array_2d(),
             normal: normal.to_cols_array_2d(),
-            kd: kd.extend(0.0).to_array(),
+            kd: kd.to_array(),
+            id,
             gooch: [g.k_blue, g.k_yellow, g.alpha, g.beta],
         }
     }
@@ -90,6 +108,7 @@ pub fn scene_objects<'a>(
     for (o, handle) in scene.others.iter().zip(others) {
         objects.push(Object {
             color: o.color,
+            style: o.style.clone(),
             ..Object::new(handle)
                 .with_transform(o.transform)
                 .at_time(scene.time)

@@ -27,7 +27,7 @@ use wgpu::util::DeviceExt;
 use crate::cpu::GBufferImages;
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, ObjectUniforms, Stroke, StrokeParams, SurfaceParams,
+    DrawArgs, FrameUniforms, ObjectStyle, ObjectUniforms, Stroke, StrokeParams, SurfaceParams,
 };
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::render::passes::{
@@ -113,6 +113,9 @@ pub struct FrameInfo {
     pub generate: Option<GenerateVariant>,
     /// Surface anchor: each object's uniform (empty for the screen anchor).
     pub surface: Vec<SurfaceParams>,
+    /// Each object's style as the styles buffer holds it (read where the frame has object
+    /// ids, that is more than one object).
+    pub styles: Vec<ObjectStyle>,
 }
 
 /// The result of one frame rendered by [`Renderer::render_frame`].
@@ -138,6 +141,8 @@ pub struct FrameOutput {
     pub strokes: Option<Vec<Stroke>>,
     /// Surface anchor: each object's Generate uniform (empty for the screen anchor).
     pub surface: Vec<SurfaceParams>,
+    /// Each object's style, as Generate read it with object ids.
+    pub styles: Vec<ObjectStyle>,
 }
 
 /// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.
@@ -229,19 +234,31 @@ impl Renderer {
         self.gpu.info.backend == wgpu::Backend::Gl
     }
 
-    /// The G-buffer variant of a frame of `s` on this device.
-    pub fn gbuffer_variant(&self, s: &RenderSettings) -> GBufferVariant {
+    /// The G-buffer variant of a frame of `s` with `objects` objects on this device (object
+    /// ids only for the compute pipeline, whose Generate reads them).
+    pub fn gbuffer_variant(&self, s: &RenderSettings, objects: usize) -> GBufferVariant {
+        let compute = s.pipeline != Pipeline::Vertex;
         GBufferVariant {
             depth_copy: self.needs_depth_copy()
-                && s.pipeline != Pipeline::Vertex
+                && compute
                 && GenerateVariant::of_settings(s).reads_depth(),
-            ..GBufferVariant::of(&s.effects, &s.accuracy)
+            ..GBufferVariant::of(&s.effects, &s.accuracy).with_objects(if compute {
+                objects
+            } else {
+                1
+            })
         }
     }
 
-    /// The Generate variant of a frame of `s` with `layout` on this device.
-    pub fn generate_variant(&self, s: &RenderSettings, layout: &FrameLayout) -> GenerateVariant {
-        let v = GenerateVariant::of_frame(s, layout);
+    /// The Generate variant of a frame of `s` with `layout` and `objects` objects on this
+    /// device.
+    pub fn generate_variant(
+        &self,
+        s: &RenderSettings,
+        layout: &FrameLayout,
+        objects: usize,
+    ) -> GenerateVariant {
+        let v = GenerateVariant::of_frame(s, layout).with_objects(objects);
         GenerateVariant {
             depth_copy: self.needs_depth_copy() && v.reads_depth(),
             ..v
@@ -430,7 +447,7 @@ impl Renderer {
             ..frame.clone()
         };
         let (layout, seeds) = self.frame_layout(&frame)?;
-        let mut res = self.take_resources(&s, layout)?;
+        let mut res = self.take_resources(&s, layout, frame.objects.len())?;
         let result = self.encode_into(&mut res, encoder, target, &frame, &seeds, None, false);
         self.put_back(res);
         result
@@ -468,10 +485,21 @@ impl Renderer {
     }
 
     /// The last frame's resources if they fit `s` and `layout`, else new ones.
-    fn take_resources(&self, s: &RenderSettings, layout: FrameLayout) -> Result<FrameResources> {
+    fn take_resources(
+        &self,
+        s: &RenderSettings,
+        layout: FrameLayout,
+        objects: usize,
+    ) -> Result<FrameResources> {
+        if objects > gbuffer::MAX_OBJECTS {
+            bail!(
+                "a frame draws at most {} objects (its object ids are 16-bit); this one has {objects}",
+                gbuffer::MAX_OBJECTS
+            );
+        }
         let key = FrameKey {
             layout,
-            gbuffer: self.gbuffer_variant(s),
+            gbuffer: self.gbuffer_variant(s, objects),
             brush: s.brush.clone(),
             brush_filter: s.accuracy.brush_filter,
         };
@@ -531,7 +559,7 @@ impl Renderer {
         let generate_pass = if vertex {
             None
         } else {
-            Some(self.generate_pass(self.generate_variant(s, &layout))?)
+            Some(self.generate_pass(self.generate_variant(s, &layout, frame.objects.len()))?)
         };
         let variant = generate_pass.as_ref().map(|p| p.variant);
         let surface_anchor = variant.is_some_and(|v| v.surface.is_some());
@@ -566,8 +594,20 @@ impl Renderer {
             .objects
             .iter()
             .zip(&object_passes)
-            .map(|(o, p)| o.uniforms(s, p.variant.material()))
+            .enumerate()
+            .map(|(i, (o, p))| o.uniforms(s, p.variant.material(), i as u32 + 1))
             .collect();
+        // Each object's style, by id - 1 (read by a Generate with object ids).
+        let styles: Vec<ObjectStyle> = frame
+            .objects
+            .iter()
+            .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
+            .collect();
+        let written_styles = if variant.is_some_and(|v| v.object_ids) {
+            res.write_styles(device, &self.gpu.queue, &styles)
+        } else {
+            0
+        };
         let written = res.write_uniforms(
             device,
             &self.gpu.queue,
@@ -578,7 +618,7 @@ impl Renderer {
         );
         self.uploads
             .uniform_bytes
-            .fetch_add(written, Ordering::Relaxed);
+            .fetch_add(written + written_styles, Ordering::Relaxed);
 
         let ts_c = |name| timer.map(|t| t.compute(name));
         let ts_r = |name| timer.map(|t| t.render(name));
@@ -700,6 +740,7 @@ impl Renderer {
             params,
             generate: variant,
             surface,
+            styles,
         })
     }
 
@@ -792,7 +833,7 @@ impl Renderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let (layout, seeds) = self.frame_layout(frame)?;
-        let mut res = self.take_resources(s, layout)?;
+        let mut res = self.take_resources(s, layout, frame.objects.len())?;
         let canvas = res
             .canvas
             .get_or_insert_with(|| {
@@ -908,6 +949,7 @@ impl Renderer {
             gbuffer,
             strokes,
             surface: info.surface,
+            styles: info.styles,
         })
     }
 
@@ -1018,6 +1060,13 @@ impl Renderer {
             Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
         };
         let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
+        let object = match &t.object_ids {
+            None => Vec::new(),
+            Some(o) => read_texture(&self.gpu, o, wgpu::TextureAspect::All, 2)?
+                .chunks_exact(2)
+                .map(|b| u16::from_le_bytes([b[0], b[1]]) as u32)
+                .collect(),
+        };
         let color: Vec<f32> = color;
         let direction: Vec<f32> = direction;
         Ok(GBufferImages {
@@ -1029,6 +1078,7 @@ impl Renderer {
                 .collect(),
             direction: direction.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
             depth: bytemuck::pod_collect_to_vec(&depth),
+            object,
         })
     }
 }

@@ -7,7 +7,8 @@ use std::collections::HashMap;
 
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectUniforms, Stroke, StrokeParams, SurfaceParams,
+    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectStyle, ObjectUniforms, Stroke, StrokeParams,
+    SurfaceParams,
 };
 use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
 use crate::render::passes::{gbuffer, paint};
@@ -31,6 +32,11 @@ pub(crate) struct FrameResources {
     pub direction_view: Option<wgpu::TextureView>,
     pub depth_view: wgpu::TextureView,
     pub depth_copy_view: Option<wgpu::TextureView>,
+    pub object_ids_view: Option<wgpu::TextureView>,
+    /// Each object's `ObjectStyle` (read by Generate variants with object ids), `style_slots`
+    /// entries long.
+    pub styles: wgpu::Buffer,
+    pub style_slots: usize,
     pub block_counts: wgpu::Buffer,
     pub block_offsets: wgpu::Buffer,
     pub strokes: wgpu::Buffer,
@@ -56,6 +62,8 @@ pub(crate) struct FrameResources {
     pub canvas: Option<wgpu::Texture>,
     /// What the uniform buffers hold now (None: nothing written yet).
     written: Option<(FrameUniforms, StrokeParams, Vec<ObjectUniforms>)>,
+    /// What the styles buffer holds now.
+    written_styles: Vec<ObjectStyle>,
     _brush: wgpu::Texture,
 }
 
@@ -80,6 +88,15 @@ fn uniform(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
         usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })
+}
+
+fn style_buffer(device: &wgpu::Device, slots: usize) -> wgpu::Buffer {
+    storage(
+        device,
+        "painterly.styles",
+        slots.max(1) as u64 * size_of::<ObjectStyle>() as u64,
+        wgpu::BufferUsages::COPY_DST,
+    )
 }
 
 fn object_buffer(device: &wgpu::Device, slots: usize) -> wgpu::Buffer {
@@ -176,6 +193,10 @@ impl FrameResources {
             direction_view: targets.direction.as_ref().map(view),
             depth_view: view(&targets.depth),
             depth_copy_view: targets.depth_copy.as_ref().map(view),
+            object_ids_view: targets.object_ids.as_ref().map(view),
+            styles: style_buffer(device, 1),
+            style_slots: 1,
+            written_styles: Vec::new(),
             color_view,
             targets,
             block_counts,
@@ -218,6 +239,8 @@ impl FrameResources {
             split_bytes: self.key.layout.split as u64 * size_of::<Stroke>() as u64,
             keep_words: &self.keep_words,
             surface,
+            object_ids: self.object_ids_view.as_ref(),
+            styles: &self.styles,
         }
     }
 
@@ -285,6 +308,29 @@ impl FrameResources {
         )?;
         self.surface_bg.insert((pass.variant, k), (key, bg.clone()));
         Ok((bg, written))
+    }
+
+    /// Writes the objects' styles if they changed (growing the buffer past its slots, which
+    /// drops Generate's bind groups made for the old one); returns the bytes written.
+    pub fn write_styles(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        styles: &[ObjectStyle],
+    ) -> u64 {
+        if styles.len() > self.style_slots {
+            self.style_slots = styles.len().next_power_of_two();
+            self.styles = style_buffer(device, self.style_slots);
+            self.generate_bg.clear();
+            self.surface_bg.clear();
+            self.written_styles.clear();
+        }
+        if styles.is_empty() || self.written_styles == styles {
+            return 0;
+        }
+        queue.write_buffer(&self.styles, 0, bytemuck::cast_slice(styles));
+        self.written_styles = styles.to_vec();
+        std::mem::size_of_val(styles) as u64
     }
 
     /// Writes the uniforms whose bytes differ from what the buffers hold (growing the object

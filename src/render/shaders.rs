@@ -51,6 +51,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "DEPTH_COPY",
     "VERTEX_COLOR",
     "TEXTURE",
+    "OBJECT_ID",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -27,6 +27,8 @@ pub struct SceneObject {
     pub transform: glam::Mat4,
     /// Its diffuse colour `kd`; `None`: its own material, else the scene's object colour.
     pub color: Option<glam::Vec3>,
+    /// Its own stroke style; `None`: the frame's.
+    pub style: Option<crate::StrokeStyle>,
 }
 
 impl SceneObject {

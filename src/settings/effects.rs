@@ -327,6 +327,9 @@ pub struct GBufferVariant {
     pub vertex_color: bool,
     /// Sample the mesh's texture array into the albedo (group 2, the material buffer's uv).
     pub texture: bool,
+    /// Write each object's id to an R16Uint attachment: frames of more than one object, whose
+    /// strokes keep to their own object and take its style (`GenerateVariant::object_ids`).
+    pub object_ids: bool,
 }
 
 /// How Generate orients strokes.
@@ -364,6 +367,10 @@ pub struct GenerateVariant {
     /// backends whose shader translation cannot load a depth texture (wgpu's GL backend, where
     /// naga's GLSL output lacks it). Only where the variant reads depth.
     pub depth_copy: bool,
+    /// Read the G-buffer's object ids: a stroke belongs to the object under its centre (the
+    /// seed's own, with the surface anchor), reads only that object's texels and takes that
+    /// object's style from the styles buffer. Frames of more than one object.
+    pub object_ids: bool,
 }
 
 /// What the surface anchor adds to Generate.
@@ -383,6 +390,15 @@ impl GBufferVariant {
             depth_copy: false,
             vertex_color: e.vertex_color,
             texture: e.texture,
+            object_ids: false,
+        }
+    }
+
+    /// The variant of a frame of `objects` objects: object ids where there are several.
+    pub fn with_objects(self, objects: usize) -> Self {
+        Self {
+            object_ids: objects > 1,
+            ..self
         }
     }
 
@@ -419,6 +435,9 @@ impl GBufferVariant {
         if self.texture {
             d.push("TEXTURE");
         }
+        if self.object_ids {
+            d.push("OBJECT_ID");
+        }
         d
     }
 
@@ -432,14 +451,17 @@ impl GBufferVariant {
                         for (vertex_color, texture) in
                             [(false, false), (true, false), (false, true), (true, true)]
                         {
-                            v.push(Self {
-                                direction,
-                                highlight,
-                                precision,
-                                depth_copy,
-                                vertex_color,
-                                texture,
-                            });
+                            for object_ids in [false, true] {
+                                v.push(Self {
+                                    direction,
+                                    highlight,
+                                    precision,
+                                    depth_copy,
+                                    vertex_color,
+                                    texture,
+                                    object_ids,
+                                });
+                            }
                         }
                     }
                 }
@@ -467,6 +489,7 @@ impl GenerateVariant {
             surface: None,
             split_strokes: false,
             depth_copy: false,
+            object_ids: false,
         }
     }
 
@@ -486,6 +509,14 @@ impl GenerateVariant {
         Self {
             split_strokes: layout.split_strokes(),
             ..Self::of_settings(s)
+        }
+    }
+
+    /// The variant of a frame of `objects` objects: object ids where there are several.
+    pub fn with_objects(self, objects: usize) -> Self {
+        Self {
+            object_ids: objects > 1,
+            ..self
         }
     }
 
@@ -543,6 +574,9 @@ impl GenerateVariant {
         if self.depth_copy && self.reads_depth() {
             d.push("DEPTH_COPY");
         }
+        if self.object_ids {
+            d.push("OBJECT_ID");
+        }
         d
     }
 
@@ -572,8 +606,16 @@ impl GenerateVariant {
                 ..*x
             })
             .collect();
+        let objects: Vec<Self> = v
+            .iter()
+            .map(|x| Self {
+                object_ids: true,
+                ..*x
+            })
+            .collect();
         v.extend(split);
         v.extend(copy);
+        v.extend(objects);
         v
     }
 
@@ -600,6 +642,7 @@ impl GenerateVariant {
                     surface: None,
                     split_strokes: false,
                     depth_copy: false,
+                    object_ids: false,
                 });
             }
         }

@@ -111,6 +111,9 @@ pub struct ObjectSpec {
     pub scale: Vec3,
     /// Its diffuse colour `kd` (default: its own material, else the scene's object colour).
     pub color: Option<Vec3>,
+    /// Its own stroke style (the entry's `[object.brush]` and `[object.strokes]` keys over the
+    /// scene's style; default: the scene's style).
+    pub style: Option<crate::StrokeStyle>,
 }
 
 impl ObjectSpec {
@@ -151,6 +154,8 @@ struct ObjectTable {
     rotation: Option<[f32; 3]>,
     scale: Option<[f32; 3]>,
     color: Option<[f32; 3]>,
+    brush: Option<BrushTable>,
+    strokes: Option<StrokesTable>,
 }
 
 #[derive(Deserialize)]
@@ -188,6 +193,58 @@ fn set<T>(slot: &mut T, value: Option<T>) {
     if let Some(v) = value {
         *slot = v;
     }
+}
+
+/// An `[[object]]`'s style: its `brush` and `strokes` keys over `scene`'s style (`None` when it
+/// gives none). Only the per-stroke keys may differ per object; a frame-wide key (the grid
+/// cell, the seeds, the brush texture) is an error that says so.
+fn object_style(
+    scene: &RenderSettings,
+    brush: Option<BrushTable>,
+    strokes: Option<StrokesTable>,
+) -> Result<Option<crate::StrokeStyle>> {
+    if brush.is_none() && strokes.is_none() {
+        return Ok(None);
+    }
+    let mut s = scene.clone();
+    if let Some(b) = brush {
+        if b.kind.is_some() {
+            bail!("brush.kind is the whole frame's brush texture; it cannot differ per object");
+        }
+        b.apply(&mut s);
+    }
+    if let Some(t) = strokes {
+        if t.max_strokes.is_some() || t.pipeline.is_some() || t.anchor.is_some() {
+            bail!(
+                "strokes.max_strokes, pipeline and anchor apply to the whole frame, not to one object"
+            );
+        }
+        t.apply(&mut s);
+    }
+    let style = s.style.clone();
+    // The depth scale's keys stay the frame's (Generate reads them from StrokeParams).
+    s.style = crate::StrokeStyle {
+        depth_gamma: style.depth_gamma,
+        depth_scale_min: style.depth_scale_min,
+        depth_scale_max: style.depth_scale_max,
+        ..scene.style.clone()
+    };
+    if s != *scene {
+        let frame_wide: Vec<&str> = crate::settings::params::PARAMS
+            .iter()
+            .filter(|p| p.get(&s) != p.get(scene))
+            .map(|p| p.key)
+            .collect();
+        bail!(
+            "{} applies to the whole frame; per object only the stroke style can differ \
+             (brush.size, brush.width, strokes.size_variance, angle_variance, color_variance, \
+             fallback_angle, confidence_min)",
+            frame_wide.join(", ")
+        );
+    }
+    s.style = style;
+    s.check()?;
+    Ok(Some(s.style))
 }
 
 /// A built-in model by name (case-insensitive).
@@ -238,35 +295,6 @@ impl SceneSpec {
             animation: AnimationSpec::default(),
             objects: Vec::new(),
         };
-        for (i, o) in doc.object.into_iter().flatten().enumerate() {
-            let at = format!("{name}: [[object]] {}", i + 1);
-            let model = match (o.builtin, o.file) {
-                (Some(_), Some(_)) => bail!("{at} gives both builtin and file; keep one"),
-                (Some(b), None) => {
-                    ModelSource::Builtin(parse_builtin(&b).with_context(|| at.clone())?)
-                }
-                (None, Some(f)) => ModelSource::File(base.join(f)),
-                (None, None) => bail!("{at} needs builtin = \"...\" or file = \"...\""),
-            };
-            let v = |x: Option<[f32; 3]>, d: f32| x.map_or(Vec3::splat(d), Vec3::from);
-            let object = ObjectSpec {
-                model,
-                translation: v(o.translation, 0.0),
-                rotation: v(o.rotation, 0.0),
-                scale: v(o.scale, 1.0),
-                color: o.color.map(Vec3::from),
-            };
-            let finite = [object.translation, object.rotation, object.scale]
-                .iter()
-                .chain(object.color.as_ref())
-                .all(|v| v.is_finite());
-            if !finite || object.scale.min_element() <= 0.0 {
-                bail!(
-                    "{at}: translation, rotation, scale and colour must be finite, the scale above 0"
-                );
-            }
-            spec.objects.push(object);
-        }
         if let Some(m) = doc.model {
             spec.model = match (m.builtin, m.file) {
                 (Some(_), Some(_)) => {
@@ -328,6 +356,38 @@ impl SceneSpec {
         let s = &mut spec.settings;
         set(&mut s.effects, doc.effects);
         set(&mut s.accuracy, doc.accuracy);
+        // After the scene's own style: an object's keys override it.
+        for (i, o) in doc.object.into_iter().flatten().enumerate() {
+            let at = format!("{name}: [[object]] {}", i + 1);
+            let model = match (o.builtin, o.file) {
+                (Some(_), Some(_)) => bail!("{at} gives both builtin and file; keep one"),
+                (Some(b), None) => {
+                    ModelSource::Builtin(parse_builtin(&b).with_context(|| at.clone())?)
+                }
+                (None, Some(f)) => ModelSource::File(base.join(f)),
+                (None, None) => bail!("{at} needs builtin = \"...\" or file = \"...\""),
+            };
+            let v = |x: Option<[f32; 3]>, d: f32| x.map_or(Vec3::splat(d), Vec3::from);
+            let object = ObjectSpec {
+                model,
+                translation: v(o.translation, 0.0),
+                rotation: v(o.rotation, 0.0),
+                scale: v(o.scale, 1.0),
+                color: o.color.map(Vec3::from),
+                style: object_style(&spec.settings, o.brush, o.strokes)
+                    .with_context(|| at.clone())?,
+            };
+            let finite = [object.translation, object.rotation, object.scale]
+                .iter()
+                .chain(object.color.as_ref())
+                .all(|v| v.is_finite());
+            if !finite || object.scale.min_element() <= 0.0 {
+                bail!(
+                    "{at}: translation, rotation, scale and colour must be finite, the scale above 0"
+                );
+            }
+            spec.objects.push(object);
+        }
         spec.check()
             .with_context(|| format!("{name} has a bad value"))?;
         Ok(spec)
@@ -385,6 +445,7 @@ impl SceneSpec {
                     .with_context(|| format!("[[object]] {label} cannot be rendered"))?,
                 transform: o.transform(),
                 color: o.color,
+                style: o.style.clone(),
             });
         }
         let (mesh, cameras, name, view) = match &self.model {

@@ -168,6 +168,7 @@ pub fn check_against_cpu_within(label: &str, frame: &FrameOutput, outliers: f64)
         &frame.params,
         frame.generate.as_ref().expect("a compute frame"),
         frame.gbuffer.as_ref().unwrap(),
+        &frame.styles,
     );
     assert_eq!(frame.args, args, "{label}");
     assert_strokes_match_within(strokes, &cpu, outliers);

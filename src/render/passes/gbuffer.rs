@@ -10,6 +10,9 @@
 //!   `c (cos 2a, sin 2a)`, c the confidence. A line field needs no sign, interpolates without
 //!   cancelling opposite directions, and two half floats hold angle and confidence (≈0.03° steps).
 //! - `depth`, **Depth32Float**: the depth test, and the depth Generate linearises for its scale.
+//! - `object_ids`, **R16Uint**, only in frames of more than one object: each pixel's object
+//!   (slot + 1; 0 the background), so that Generate keeps a stroke's samples on its own object
+//!   and gives it that object's style. A lone object needs none: coverage says it all.
 //!
 //! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
 //! attribute, no projection code, no second colour target.
@@ -22,6 +25,29 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// The format of the depth's colour copy (`GBufferVariant::depth_copy`): the depth's f32 bits,
 /// since wgpu's GL backend cannot render to R32Float.
 pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+/// The object-id attachment's format (`GBufferVariant::object_ids`): 0 is the background, an
+/// object's id its slot + 1, so a frame holds up to [`MAX_OBJECTS`] objects.
+pub const OBJECT_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Uint;
+/// The most objects one frame draws (the object ids' range).
+pub const MAX_OBJECTS: usize = u16::MAX as usize;
+
+/// The colour attachments of `variant` at their fixed locations (colour 0, direction 1, depth
+/// copy 2, object id 3; `None` where the variant has none), trailing gaps dropped: the
+/// pipeline's targets and the pass's attachments both follow it.
+pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureFormat>> {
+    let mut f = vec![
+        Some(variant.precision.color_format()),
+        variant
+            .direction
+            .then(|| variant.precision.direction_format()),
+        variant.depth_copy.then_some(DEPTH_COPY_FORMAT),
+        variant.object_ids.then_some(OBJECT_ID_FORMAT),
+    ];
+    while f.last() == Some(&None) {
+        f.pop();
+    }
+    f
+}
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
@@ -75,6 +101,8 @@ pub struct GBufferTargets {
     pub depth: wgpu::Texture,
     /// The depth's bits again as R32Uint, where the variant writes them (`depth_copy`).
     pub depth_copy: Option<wgpu::Texture>,
+    /// Each pixel's object id (R16Uint, 0 the background), where the variant writes them.
+    pub object_ids: Option<wgpu::Texture>,
 }
 
 fn target(
@@ -134,6 +162,15 @@ impl GBufferTargets {
                     device,
                     "painterly.gbuffer.depth_copy",
                     DEPTH_COPY_FORMAT,
+                    width,
+                    height,
+                )
+            }),
+            object_ids: v.object_ids.then(|| {
+                target(
+                    device,
+                    "painterly.gbuffer.object_ids",
+                    OBJECT_ID_FORMAT,
                     width,
                     height,
                 )
@@ -215,15 +252,10 @@ impl GBufferPass {
                 attributes: material_attributes,
             }));
         }
-        let color = Some(variant.precision.color_format().into());
-        let direction = Some(variant.precision.direction_format().into());
-        let mut targets = vec![color];
-        if variant.direction {
-            targets.push(direction);
-        }
-        if variant.depth_copy {
-            targets.push(Some(DEPTH_COPY_FORMAT.into()));
-        }
+        let targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
+            .into_iter()
+            .map(|f| f.map(Into::into))
+            .collect();
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.gbuffer"),
             bind_group_layouts: &[
@@ -376,48 +408,54 @@ impl GBufferPass {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
-        let (color, direction, depth, depth_copy) = (
-            view(&targets.color),
-            targets.direction.as_ref().map(view),
-            view(&targets.depth),
-            targets.depth_copy.as_ref().map(view),
-        );
-        let clear_color = wgpu::Color {
-            r: background.x as f64,
-            g: background.y as f64,
-            b: background.z as f64,
-            a: 0.0,
-        };
-        let attachment = |v, clear| {
-            Some(wgpu::RenderPassColorAttachment {
-                view: v,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(clear),
-                    store: wgpu::StoreOp::Store,
-                },
+        let depth = view(&targets.depth);
+        // Location order (attachment_formats): colour, direction, depth copy, object id.
+        let views: Vec<Option<wgpu::TextureView>> = [
+            Some(&targets.color),
+            targets.direction.as_ref(),
+            targets.depth_copy.as_ref(),
+            targets.object_ids.as_ref(),
+        ]
+        .into_iter()
+        .map(|t| t.map(view))
+        .collect();
+        let clears = [
+            wgpu::Color {
+                r: background.x as f64,
+                g: background.y as f64,
+                b: background.z as f64,
+                a: 0.0,
+            },
+            wgpu::Color::TRANSPARENT,
+            // The background's depth, as the depth attachment clears to: 1.0's bits.
+            wgpu::Color {
+                r: 1.0f32.to_bits() as f64,
+                ..wgpu::Color::TRANSPARENT
+            },
+            // Object id 0: the background.
+            wgpu::Color::TRANSPARENT,
+        ];
+        let mut attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
+            .iter()
+            .zip(clears)
+            .map(|(v, clear)| {
+                v.as_ref().map(|v| wgpu::RenderPassColorAttachment {
+                    view: v,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })
             })
-        };
+            .collect();
+        while attachments.last().is_some_and(|a| a.is_none()) {
+            attachments.pop();
+        }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.gbuffer"),
-            color_attachments: &[
-                Some(attachment(&color, clear_color)),
-                direction
-                    .as_ref()
-                    .map(|d| attachment(d, wgpu::Color::TRANSPARENT)),
-                // The background's depth, as the depth attachment clears to: 1.0's bits.
-                depth_copy.as_ref().map(|d| {
-                    let one = wgpu::Color {
-                        r: 1.0f32.to_bits() as f64,
-                        ..wgpu::Color::TRANSPARENT
-                    };
-                    attachment(d, one)
-                }),
-            ]
-            .into_iter()
-            .flatten()
-            .collect::<Vec<_>>(),
+            color_attachments: &attachments,
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &depth,
                 depth_ops: Some(wgpu::Operations {

@@ -49,6 +49,10 @@ pub enum GenerateBinding {
     /// The stroke instances past the first binding's (`SPLIT_STROKES`): the same buffer
     /// from `StrokeParams::split` strokes on.
     StrokesHigh,
+    /// The G-buffer's object ids (frames of several objects).
+    ObjectIds,
+    /// Each object's `ObjectStyle`, by id - 1 (frames of several objects).
+    Styles,
 }
 
 impl GenerateBinding {
@@ -69,6 +73,8 @@ impl GenerateBinding {
             variant.surface.map(|_| Surface),
             Some(KeepWords),
             variant.split_strokes.then_some(StrokesHigh),
+            variant.object_ids.then_some(ObjectIds),
+            variant.object_ids.then_some(Styles),
         ]
         .into_iter()
         .flatten()
@@ -93,7 +99,8 @@ impl GenerateBinding {
             Self::BlockCounts | Self::Strokes | Self::KeepWords | Self::StrokesHigh => {
                 storage_entry(n, false)
             }
-            Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices => {
+            Self::ObjectIds => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint),
+            Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices | Self::Styles => {
                 storage_entry(n, true)
             }
         }
@@ -124,6 +131,10 @@ pub struct GenerateResources<'a> {
     pub keep_words: &'a wgpu::Buffer,
     /// Surface anchor: the object's seeds, vertices, indices and uniform.
     pub surface: Option<SurfaceResources<'a>>,
+    /// The G-buffer's object ids, if written.
+    pub object_ids: Option<&'a wgpu::TextureView>,
+    /// Each object's style (frames with object ids).
+    pub styles: &'a wgpu::Buffer,
 }
 
 /// One object's buffers for the surface anchor.
@@ -217,6 +228,10 @@ impl GeneratePass {
                         size: None,
                     }),
                     GenerateBinding::KeepWords => r.keep_words.as_entire_binding(),
+                    GenerateBinding::ObjectIds => R::TextureView(r.object_ids.ok_or(
+                        "the Generate variant reads object ids the G-buffer does not write",
+                    )?),
+                    GenerateBinding::Styles => r.styles.as_entire_binding(),
                     GenerateBinding::Seeds
                     | GenerateBinding::Vertices
                     | GenerateBinding::Indices
