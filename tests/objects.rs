@@ -342,3 +342,71 @@ fn the_plan_lists_object_ids_only_for_several_objects() {
     let layout = renderer().plan_layout(&vertex).unwrap();
     assert!(!Plan::new(&vertex, &layout, &t.mesh, 2).gbuffer.object_ids);
 }
+
+/// A static glTF file of two mesh nodes: two objects, each with its own id in the frame.
+#[test]
+fn a_gltf_files_mesh_nodes_are_objects() {
+    use painterly::settings::scene_file::SceneSpec;
+    let dir = tempfile::tempdir().unwrap();
+    // A unit quad (two triangles) in the xy plane, drawn by two nodes 3 apart.
+    let mut bin: Vec<u8> = [
+        0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0,
+    ]
+    .iter()
+    .flat_map(|f| f.to_le_bytes())
+    .collect();
+    bin.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    std::fs::write(dir.path().join("quad.bin"), &bin).unwrap();
+    let json = r#"{
+      "asset": {"version": "2.0"},
+      "scene": 0,
+      "scenes": [{"nodes": [0]}],
+      "nodes": [{"children": [1, 2]}, {"mesh": 0}, {"mesh": 0, "translation": [3, 0, 0]}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+      "buffers": [{"uri": "quad.bin", "byteLength": 60}],
+      "bufferViews": [
+        {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+        {"buffer": 0, "byteOffset": 48, "byteLength": 12}
+      ],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+         "min": [0, 0, 0], "max": [1, 1, 0]},
+        {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}
+      ]
+    }"#;
+    let path = dir.path().join("two.gltf");
+    std::fs::write(&path, json).unwrap();
+    let model = painterly::scene::mesh::load_model(&path).unwrap();
+    assert_eq!(model.parts, vec![0..6, 6..12]);
+    let parts = model.objects();
+    assert_eq!(parts.len(), 2);
+    assert!(
+        parts
+            .iter()
+            .all(|m| m.positions.len() == 4 && m.indices.len() == 6)
+    );
+    assert_eq!(parts[1].positions[1], Vec3::new(4.0, 0.0, 0.0));
+    let mut spec = SceneSpec::parse(
+        &format!(
+            "[model]\nfile = {:?}\n[camera]\nyaw = 0.0\npitch = 0.0\n",
+            path
+        ),
+        "two.toml",
+        dir.path(),
+    )
+    .unwrap();
+    spec.settings.width = 320;
+    spec.settings.height = 120;
+    let (scene, _) = spec.build().unwrap();
+    assert_eq!(
+        scene.others.len(),
+        1,
+        "the second node is an object of its own"
+    );
+    let f = common::render(&scene, &spec.settings);
+    let g = f.gbuffer.as_ref().unwrap();
+    let pixels = |id: u32| g.object.iter().filter(|&&o| o == id).count();
+    eprintln!("node 1: {} pixels, node 2: {} pixels", pixels(1), pixels(2));
+    assert!(pixels(1) > 500 && pixels(2) > 500);
+    common::check_against_cpu("two nodes", &f);
+}

@@ -434,35 +434,60 @@ impl SceneSpec {
     pub fn build(&self) -> Result<(Scene, String)> {
         let s = &self.settings;
         let mut others = Vec::new();
+        let prepare = |mesh: crate::scene::mesh::Mesh, label: &str| {
+            mesh.prepare_with(s.effects.mesh_directions())
+                .with_context(|| format!("{label} cannot be rendered"))
+        };
         for o in &self.objects {
-            let (mesh, label) = match &o.model {
-                ModelSource::File(path) => (load_model(path)?.mesh, path.display().to_string()),
-                ModelSource::Builtin(b) => (b.mesh(), format!("built-in {b:?}").to_lowercase()),
+            // A static glTF file's mesh nodes are objects of their own, placed together.
+            let (meshes, label) = match &o.model {
+                ModelSource::File(path) => {
+                    (load_model(path)?.objects(), path.display().to_string())
+                }
+                ModelSource::Builtin(b) => {
+                    (vec![b.mesh()], format!("built-in {b:?}").to_lowercase())
+                }
             };
-            others.push(crate::scene::SceneObject {
-                mesh: mesh
-                    .prepare_with(s.effects.mesh_directions())
-                    .with_context(|| format!("[[object]] {label} cannot be rendered"))?,
-                transform: o.transform(),
-                color: o.color,
-                style: o.style.clone(),
-            });
+            for mesh in meshes {
+                others.push(crate::scene::SceneObject {
+                    mesh: prepare(mesh, &format!("[[object]] {label}"))?,
+                    transform: o.transform(),
+                    color: o.color,
+                    style: o.style.clone(),
+                });
+            }
         }
-        let (mesh, cameras, name, view) = match &self.model {
+        let (mut meshes, cameras, name, view) = match &self.model {
             ModelSource::File(path) => {
                 let m = load_model(path)?;
-                (m.mesh, m.cameras, path.display().to_string(), (-50.0, 15.0))
+                (
+                    m.objects(),
+                    m.cameras,
+                    path.display().to_string(),
+                    (-50.0, 15.0),
+                )
             }
             ModelSource::Builtin(b) => (
-                b.mesh(),
+                vec![b.mesh()],
                 Vec::new(),
                 format!("built-in {b:?}").to_lowercase(),
                 b.view(),
             ),
         };
-        let mesh = mesh
-            .prepare_with(s.effects.mesh_directions())
-            .with_context(|| format!("{name} cannot be rendered"))?;
+        // The model's first node is the scene's mesh; its other nodes come first among the
+        // other objects.
+        let rest = meshes.split_off(1);
+        let mesh = prepare(meshes.remove(0), &name)?;
+        let mut parts = Vec::with_capacity(rest.len());
+        for m in rest {
+            parts.push(crate::scene::SceneObject {
+                mesh: prepare(m, &name)?,
+                transform: glam::Mat4::IDENTITY,
+                color: None,
+                style: None,
+            });
+        }
+        others.splice(0..0, parts);
         let aspect = s.width as f32 / s.height as f32;
         let c = &self.camera;
         let mut fitted = mesh.bounds;
@@ -483,7 +508,7 @@ impl SceneSpec {
                     cameras.len()
                 );
             };
-            camera = OrbitCamera::from_file(fc, &mesh.bounds);
+            camera = OrbitCamera::from_file(fc, &fitted);
             if let Some(y) = c.yaw {
                 camera.yaw_deg += y;
             }

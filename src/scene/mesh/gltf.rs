@@ -63,6 +63,10 @@ pub struct FileCamera {
 pub struct GltfScene {
     /// Every triangle primitive, in world space, as one mesh.
     pub mesh: Mesh,
+    /// The index ranges of `mesh` that are objects of their own: one per mesh node of a static
+    /// file (in node order), one over the whole mesh for an animated file (its nodes share the
+    /// rig that poses them).
+    pub parts: Vec<std::ops::Range<usize>>,
     /// The cameras of the scene, in node order.
     pub cameras: Vec<FileCamera>,
     /// Primitives that were not loaded, and why (already logged as warnings).
@@ -218,6 +222,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             });
         }
         if let Some(mesh) = node.mesh() {
+            let first = out.mesh.indices.len();
             for prim in mesh.primitives() {
                 let at = format!("mesh {} primitive {}", mesh.index(), prim.index());
                 if prim.mode() != gltf::mesh::Mode::Triangles {
@@ -257,6 +262,9 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
                 out.primitive(&prim, placement, &buffers, &mut images, &document, base)
                     .map_err(|e| fail(format!("{at}: {e}")))?;
             }
+            if out.mesh.indices.len() > first {
+                out.parts.push(first..out.mesh.indices.len());
+            }
         }
         for child in node.children().collect::<Vec<_>>().into_iter().rev() {
             stack.push((child, world));
@@ -286,8 +294,12 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         cameras,
         skipped,
         has_uv,
+        mut parts,
         ..
     } = out;
+    if rigged {
+        parts = std::iter::once(0..mesh.indices.len()).collect();
+    }
     if !has_uv {
         mesh.uvs.clear();
     }
@@ -303,6 +315,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
     }
     Ok(GltfScene {
         mesh,
+        parts,
         cameras,
         skipped,
     })
@@ -569,6 +582,8 @@ struct Builder {
     skipped: Vec<String>,
     /// Whether any primitive had texture coordinates (else the zeros are dropped).
     has_uv: bool,
+    /// Each mesh node's index range.
+    parts: Vec<std::ops::Range<usize>>,
 }
 
 /// Checks that an accessor has one of the shapes the reader of `what` expects (the `gltf`

@@ -16,8 +16,25 @@ pub use load::{MeshError, load_obj, parse_obj};
 pub struct LoadedModel {
     /// Everything the file draws, as one mesh.
     pub mesh: Mesh,
+    /// The index ranges of `mesh` that are objects of their own (a static glTF file's mesh
+    /// nodes); one range over the whole mesh otherwise.
+    pub parts: Vec<std::ops::Range<usize>>,
     /// The file's cameras.
     pub cameras: Vec<gltf::FileCamera>,
+}
+
+impl LoadedModel {
+    /// The file's objects: one mesh per part (a static glTF file's mesh nodes each get their
+    /// own object id and style), or the whole mesh.
+    pub fn objects(&self) -> Vec<Mesh> {
+        if self.parts.len() <= 1 {
+            return vec![self.mesh.clone()];
+        }
+        self.parts
+            .iter()
+            .map(|r| self.mesh.part(r.clone()))
+            .collect()
+    }
 }
 
 /// Loads an OBJ, `.gltf` or `.glb` file, by its extension (anything else is read as OBJ).
@@ -31,13 +48,18 @@ pub fn load_model(path: &std::path::Path) -> Result<LoadedModel, MeshError> {
             let scene = gltf::load_gltf(path)?;
             Ok(LoadedModel {
                 mesh: scene.mesh,
+                parts: scene.parts,
                 cameras: scene.cameras,
             })
         }
-        _ => Ok(LoadedModel {
-            mesh: load_obj(path)?,
-            cameras: Vec::new(),
-        }),
+        _ => {
+            let mesh = load_obj(path)?;
+            Ok(LoadedModel {
+                parts: std::iter::once(0..mesh.indices.len()).collect(),
+                mesh,
+                cameras: Vec::new(),
+            })
+        }
     }
 }
 pub use normals::smooth_normals;
@@ -78,6 +100,44 @@ pub struct Mesh {
     pub weights: Vec<[f32; 4]>,
     /// The hierarchy, animations and joint palette the joints index; `None` for a static mesh.
     pub rig: Option<rig::Rig>,
+}
+
+impl Mesh {
+    /// The triangles of `indices[range]` as a mesh of their own: the vertices they use (in
+    /// first-use order) with every per-vertex attribute the mesh has, its textures and rig.
+    pub fn part(&self, range: std::ops::Range<usize>) -> Mesh {
+        let mut map = std::collections::HashMap::new();
+        let mut used = Vec::new();
+        let indices = self.indices[range]
+            .iter()
+            .map(|&i| {
+                *map.entry(i).or_insert_with(|| {
+                    used.push(i as usize);
+                    used.len() as u32 - 1
+                })
+            })
+            .collect();
+        fn pick<T: Copy>(all: &[T], used: &[usize]) -> Vec<T> {
+            if all.is_empty() {
+                Vec::new()
+            } else {
+                used.iter().map(|&i| all[i]).collect()
+            }
+        }
+        Mesh {
+            positions: pick(&self.positions, &used),
+            normals: pick(&self.normals, &used),
+            uvs: pick(&self.uvs, &used),
+            indices,
+            colors: pick(&self.colors, &used),
+            tangents: pick(&self.tangents, &used),
+            textures: self.textures.clone(),
+            texture_of: pick(&self.texture_of, &used),
+            joints: pick(&self.joints, &used),
+            weights: pick(&self.weights, &used),
+            rig: self.rig.clone(),
+        }
+    }
 }
 
 /// Axis-aligned bounds.
