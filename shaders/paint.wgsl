@@ -1,11 +1,18 @@
 // Paint: the underpainting (the Gooch image over the background, where its coverage says so)
 // and then the strokes, one instanced brush quad each, alpha blended in buffer order.
 // See src/render/passes/paint.rs.
+// Variants (src/settings/effects.rs PaintVariant): CLIP keeps a stroke to its own object's
+// coverage (bleed 0: a fragment off it is discarded); CLIP_SOFT fades it over a distance past
+// the silhouette instead (0 < bleed < 1); OBJECT_ID takes the object from the G-buffer's ids
+// (frames of several objects) rather than its coverage. Bleed 1 has none of it.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;
 @group(0) @binding(2) var brush_tex: texture_2d<f32>;
 @group(0) @binding(3) var brush_sampler: sampler;
+#if OBJECT_ID
+@group(0) @binding(4) var object_ids: texture_2d<u32>;
+#endif
 
 struct UnderOut {
     @builtin(position) clip: vec4<f32>,
@@ -48,7 +55,39 @@ struct StrokeOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) uv: vec2<f32>,
     @location(1) color: vec4<f32>,
+#if CLIP
+    // The stroke's centre and its object (the owner of the pixel under the centre, which
+    // Generate kept it for).
+    @location(2) @interpolate(flat) center: vec2<f32>,
+    @location(3) @interpolate(flat) object: u32,
+#if CLIP_SOFT
+    // Pixels past the silhouette over which the stroke fades out.
+    @location(4) @interpolate(flat) fade: f32,
+#endif
+#endif
 }
+
+#if CLIP
+// The object under a pixel position: its id with OBJECT_ID, else 1 where covered; 0 off the
+// image or on the background (Generate's owner).
+fn paint_owner(p: vec2<f32>) -> u32 {
+    let size = vec2<i32>(frame.viewport.xy);
+    let px = vec2<i32>(floor(p));
+    if (any(px < vec2<i32>(0)) || any(px >= size)) {
+        return 0u;
+    }
+#if OBJECT_ID
+    return textureLoad(object_ids, vec2<u32>(px), 0).r;
+#else
+    return select(0u, 1u, textureLoad(gbuffer_color, vec2<u32>(px), 0).a > 0.5);
+#endif
+}
+#endif
+
+#if CLIP_SOFT
+// Taps from a fragment to its stroke's centre that measure how far outside its object it is.
+const CLIP_TAPS: u32 = 4u;
+#endif
 
 @vertex
 fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut {
@@ -64,6 +103,14 @@ fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut
     out.clip.z = stroke_depth(s.depth);
     out.uv = corner * 0.5 + 0.5;
     out.color = s.color;
+#if CLIP
+    out.center = s.center;
+    out.object = paint_owner(s.center);
+#if CLIP_SOFT
+    let b = frame.paint.x;
+    out.fade = s.half_size.y * b / max(1.0 - b, 1e-6);
+#endif
+#endif
     return out;
 }
 
@@ -74,5 +121,25 @@ fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
     // from the screen derivatives of uv, fades its coverage over the last pixel.
     let to_edge = min(in.uv, 1.0 - in.uv) / max(fwidth(in.uv), vec2<f32>(1e-6));
     let edge = clamp(min(to_edge.x, to_edge.y), 0.0, 1.0);
-    return vec4<f32>(in.color.rgb, in.color.a * coverage * edge);
+    var alpha = in.color.a * coverage * edge;
+#if CLIP
+#if CLIP_SOFT
+    // How far outside its object the fragment is: from the fragment towards the centre (which
+    // is on the object), the share of the way walked before the first tap on it.
+    let to_center = in.center - in.clip.xy;
+    var k = 0u;
+    for (; k < CLIP_TAPS; k = k + 1u) {
+        if (paint_owner(in.clip.xy + to_center * (f32(k) / f32(CLIP_TAPS))) == in.object) {
+            break;
+        }
+    }
+    let outside = length(to_center) * f32(k) / f32(CLIP_TAPS);
+    alpha = alpha * (1.0 - smoothstep(0.0, in.fade, outside));
+#else
+    if (paint_owner(in.clip.xy) != in.object) {
+        discard;
+    }
+#endif
+#endif
+    return vec4<f32>(in.color.rgb, alpha);
 }

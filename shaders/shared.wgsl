@@ -10,6 +10,8 @@ struct FrameUniforms {
     highlight: vec4<f32>,
     viewport: vec4<f32>,
     background: vec4<f32>,
+    // x: the paint pass's bleed (0: strokes clipped to their object, 1: free).
+    paint: vec4<f32>,
 }
 
 // One object's slot of the object uniform buffer (OBJECT_STRIDE apart).

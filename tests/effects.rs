@@ -93,10 +93,10 @@ fn the_plan_builds_only_what_the_effects_need() {
         // One line per effect off (two for tangent_align: its attachment and its code), one
         // for the screen anchor (no seeds, no surface code), three for the knot's lack of
         // vertex colours, texture and so material buffer, one for its lack of animation, and
-        // one for its being a lone object (no object ids).
+        // one for its being a lone object (no object ids), one for bleed 1 (no clip).
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1 + 5,
+            off.len() + usize::from(!e.tangent_align) + 1 + 6,
             "{label}"
         );
         assert!(

@@ -10,7 +10,9 @@ use crate::frame::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams, Vertex}
 use crate::render::passes::gbuffer::DEPTH_FORMAT;
 use crate::render::passes::paint::CANVAS_FORMAT;
 use crate::scene::mesh::PreparedMesh;
-use crate::settings::effects::{DirectionRead, GBufferVariant, GenerateVariant};
+use crate::settings::effects::{
+    Clip, DirectionRead, GBufferVariant, GenerateVariant, PaintVariant,
+};
 use crate::{Pipeline, RenderSettings};
 
 /// A texture or buffer a pass touches.
@@ -54,6 +56,8 @@ pub struct Plan {
     pub gbuffer: GBufferVariant,
     /// None for the vertex pipeline.
     pub generate: Option<GenerateVariant>,
+    /// The paint shader variant (the silhouette clip).
+    pub paint: PaintVariant,
     /// The passes in frame order.
     pub passes: Vec<PassPlan>,
     /// What the effects that are off removed, one line each.
@@ -362,6 +366,17 @@ impl Plan {
             paint_reads.push(args);
         }
         paint_reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
+        let clip = if vertex {
+            PaintVariant::FREE
+        } else {
+            PaintVariant::of(s.bleed, gv.object_ids)
+        };
+        if clip.object_ids {
+            paint_reads.extend(object_ids.clone());
+        } else if clip.clip != Clip::None && !s.effects.underpainting {
+            // The silhouette clip reads coverage (the underpainting reads the colour anyway).
+            paint_reads.push(color.clone());
+        }
         passes.push(PassPlan {
             name: "paint",
             kind: draws.into(),
@@ -425,6 +440,11 @@ impl Plan {
         if !mv.material() {
             removed.push("no material vertex buffer".into());
         }
+        if clip.clip == Clip::None {
+            removed.push(
+                "bleed 1: strokes paint past their silhouette freely; no clip code in paint".into(),
+            );
+        }
         if !gv.object_ids {
             removed.push(
                 "one object: no object-id attachment, no styles buffer, no object test in generate"
@@ -455,6 +475,7 @@ impl Plan {
             capacity: layout.capacity,
             gbuffer: mv,
             generate,
+            paint: clip,
             passes,
             removed,
         }
@@ -501,6 +522,7 @@ impl fmt::Display for Plan {
         if let Some(g) = &self.generate {
             writeln!(f, "  generate {:?}", g.defines())?;
         }
+        writeln!(f, "  paint    {:?}", self.paint.defines())?;
         writeln!(f, "passes:")?;
         for (i, p) in self.passes.iter().enumerate() {
             writeln!(f, "  {}. {} ({})", i + 1, p.name, p.kind)?;

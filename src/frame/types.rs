@@ -84,6 +84,8 @@ pub struct FrameUniforms {
     pub viewport: [f32; 4],
     /// Background colour (rgb) and, in w, the vertex pipeline's colour-distance rejection tolerance.
     pub background: [f32; 4],
+    /// x: the paint pass's bleed (0: strokes clipped to their object, 1: free), yzw unused.
+    pub paint: [f32; 4],
 }
 
 /// Per-object uniform of the G-buffer pass, one [`OBJECT_STRIDE`]-aligned slot per object in
@@ -293,7 +295,7 @@ mod size_checks {
     const _: () = assert!(size_of::<MaterialVertex>() == 32);
     const _: () = assert!(size_of::<SkinVertex>() == 32);
     const _: () = assert!(size_of::<SkinParams>() == 16);
-    const _: () = assert!(size_of::<FrameUniforms>() == 192);
+    const _: () = assert!(size_of::<FrameUniforms>() == 208);
     const _: () = assert!(size_of::<ObjectUniforms>() == 160);
     const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
     const _: () = assert!(size_of::<StrokeParams>() == 112);
@@ -332,6 +334,7 @@ mod size_checks {
                 highlight: V4,
                 viewport: V4,
                 background: V4,
+                paint: V4,
             }),
             members!(ObjectUniforms {
                 model: M4,

@@ -36,7 +36,7 @@ use crate::render::passes::{
     skin::SkinPass,
 };
 use crate::scene::camera::Camera;
-use crate::settings::effects::{GBufferVariant, GenerateVariant, Precision};
+use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant, Precision};
 use crate::{Pipeline, RenderSettings, Scene};
 use resources::{FrameKey, FrameResources};
 
@@ -325,6 +325,7 @@ impl Renderer {
             highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
             viewport: [s.width as f32, s.height as f32, near, far],
             background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
+            paint: [s.bleed, 0.0, 0.0, 0.0],
         }
     }
 
@@ -724,12 +725,24 @@ impl Renderer {
         };
         // Surface anchor: a farther surface's strokes never paint over a nearer one.
         let depth_test = surface_anchor && s.effects.stroke_occlusion;
+        // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
+        let paint_variant = if vertex {
+            PaintVariant::FREE
+        } else {
+            PaintVariant::of(s.bleed, res.key.gbuffer.object_ids)
+        };
+        let paint_bg = match (&res.paint_ids_bg, paint_variant.object_ids) {
+            (Some(bg), true) => bg,
+            _ => &res.paint_bg,
+        };
         PaintPass::encode(
-            &self.paint.pipelines(device, target.format, depth_test),
+            &self
+                .paint
+                .pipelines(device, target.format, depth_test, paint_variant),
             encoder,
             target.view,
             &res.depth_view,
-            &res.paint_bg,
+            paint_bg,
             s.background,
             s.effects.underpainting,
             ts_r("paint"),
@@ -1011,7 +1024,9 @@ impl Renderer {
         }
         let scratch = paint::canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
         PaintPass::encode(
-            &self.paint.pipelines(device, paint::CANVAS_FORMAT, false),
+            &self
+                .paint
+                .pipelines(device, paint::CANVAS_FORMAT, false, PaintVariant::FREE),
             encoder,
             &scratch.create_view(&Default::default()),
             &res.depth_view,

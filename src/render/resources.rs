@@ -51,6 +51,8 @@ pub(crate) struct FrameResources {
     pub object_bg: wgpu::BindGroup,
     pub compact_bg: wgpu::BindGroup,
     pub paint_bg: wgpu::BindGroup,
+    /// Paint's bind group with the object ids, where the G-buffer writes them.
+    pub paint_ids_bg: Option<wgpu::BindGroup>,
     /// Generate's bind group for each variant that ran on these resources.
     pub generate_bg: HashMap<GenerateVariant, wgpu::BindGroup>,
     /// Surface anchor: each object's `SurfaceParams` buffer and what it holds.
@@ -182,13 +184,24 @@ impl FrameResources {
             &block_offsets,
             &draw_args,
         );
+        let brush_view = view(&brush_texture);
         let paint_bg = passes.paint.bind_group(
             device,
             &frame_uniforms,
             &color_view,
-            &view(&brush_texture),
+            &brush_view,
             key.brush_filter,
         );
+        let paint_ids_bg = targets.object_ids.as_ref().map(|ids| {
+            passes.paint.ids_bind_group(
+                device,
+                &frame_uniforms,
+                &color_view,
+                &brush_view,
+                key.brush_filter,
+                &view(ids),
+            )
+        });
         Self {
             direction_view: targets.direction.as_ref().map(view),
             depth_view: view(&targets.depth),
@@ -212,6 +225,7 @@ impl FrameResources {
             object_bg,
             compact_bg,
             paint_bg,
+            paint_ids_bg,
             generate_bg: HashMap::new(),
             surface_uniforms: Vec::new(),
             surface_bg: HashMap::new(),

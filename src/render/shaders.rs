@@ -3,7 +3,7 @@
 //! scene's effects are cut into variants by [`preprocess`]. `tests/shader_validation.rs`
 //! validates every module of [`all_modules`] with naga, so a broken shader fails without a GPU.
 
-use crate::settings::effects::{GBufferVariant, GenerateVariant};
+use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant};
 
 /// The structs and helpers every pass shares.
 pub const SHARED: &str = include_str!("../../shaders/shared.wgsl");
@@ -20,14 +20,14 @@ pub const GBUFFER_SOURCE: &str = compose!("shared.wgsl", "gbuffer.wgsl");
 pub const GENERATE_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl");
 /// Compact's shader.
 pub const COMPACT: &str = compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
-/// Paint's shader.
-pub const PAINT: &str = compose!("shared.wgsl", "paint.wgsl");
+/// Before [`preprocess`]: use [`paint`].
+pub const PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl");
 /// The vertex baseline's shader.
 pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
 /// Before [`preprocess`]: use [`bench()`].
 pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.wgsl");
-/// The benchmark's paint floor.
-pub const BENCH_PAINT: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
+/// Before [`preprocess`]: use [`bench_paint`].
+pub const BENCH_PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 /// The viewer's canvas-to-surface copy.
 pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
 /// The skinning pass's shader.
@@ -52,6 +52,8 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "VERTEX_COLOR",
     "TEXTURE",
     "OBJECT_ID",
+    "CLIP",
+    "CLIP_SOFT",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept
@@ -109,6 +111,16 @@ pub fn generate(v: &GenerateVariant) -> String {
     preprocess(GENERATE_SOURCE, &v.defines())
 }
 
+/// The paint shader of variant `v`.
+pub fn paint(v: &PaintVariant) -> String {
+    preprocess(PAINT_SOURCE, &v.defines())
+}
+
+/// The benchmark's paint floor (on the unclipped paint shader).
+pub fn bench_paint() -> String {
+    preprocess(BENCH_PAINT_SOURCE, &PaintVariant::FREE.defines())
+}
+
 /// The benchmark's compute variants, built on the full Generate variant.
 pub fn bench() -> String {
     preprocess(BENCH_SOURCE, &GenerateVariant::full().defines())
@@ -119,15 +131,17 @@ pub fn all_modules() -> Vec<(String, String)> {
     let mut all: Vec<(String, String)> = [
         ("compact", COMPACT),
         ("skin", SKIN),
-        ("paint", PAINT),
         ("baseline", BASELINE),
-        ("bench_paint", BENCH_PAINT),
         ("blit", BLIT),
     ]
     .iter()
     .map(|(n, s)| (n.to_string(), s.to_string()))
     .collect();
     all.push(("bench".into(), bench()));
+    all.push(("bench_paint".into(), bench_paint()));
+    for v in PaintVariant::all() {
+        all.push((format!("paint {:?}", v.defines()), paint(&v)));
+    }
     for v in GBufferVariant::all() {
         all.push((format!("gbuffer {:?}", v.defines()), gbuffer(&v)));
     }

@@ -373,6 +373,75 @@ pub struct GenerateVariant {
     pub object_ids: bool,
 }
 
+/// How the paint pass keeps strokes to their object (`bleed`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Clip {
+    /// Bleed 1: strokes paint freely; no clip code.
+    None,
+    /// Bleed 0: a fragment off the stroke's object is discarded.
+    Hard,
+    /// 0 < bleed < 1: a fragment fades with its distance past the silhouette.
+    Soft,
+}
+
+/// The paint shader a frame needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PaintVariant {
+    /// The silhouette clip.
+    pub clip: Clip,
+    /// Read the object from the G-buffer's ids (frames of several objects; only with a clip).
+    pub object_ids: bool,
+}
+
+impl PaintVariant {
+    /// No clip: today's strokes, and the benchmark's and baseline's shared layout.
+    pub const FREE: Self = Self {
+        clip: Clip::None,
+        object_ids: false,
+    };
+
+    /// The variant of a frame with `bleed` whose G-buffer writes object ids if `object_ids`.
+    pub fn of(bleed: f32, object_ids: bool) -> Self {
+        let clip = if bleed >= 1.0 {
+            Clip::None
+        } else if bleed <= 0.0 {
+            Clip::Hard
+        } else {
+            Clip::Soft
+        };
+        Self {
+            clip,
+            object_ids: object_ids && clip != Clip::None,
+        }
+    }
+
+    /// The `#if` names of `shaders/paint.wgsl` this variant keeps.
+    pub fn defines(&self) -> Vec<&'static str> {
+        let mut d = Vec::new();
+        if self.clip != Clip::None {
+            d.push("CLIP");
+        }
+        if self.clip == Clip::Soft {
+            d.push("CLIP_SOFT");
+        }
+        if self.object_ids {
+            d.push("OBJECT_ID");
+        }
+        d
+    }
+
+    /// Every variant, for validation.
+    pub fn all() -> Vec<Self> {
+        let mut v = vec![Self::FREE];
+        for clip in [Clip::Hard, Clip::Soft] {
+            for object_ids in [false, true] {
+                v.push(Self { clip, object_ids });
+            }
+        }
+        v
+    }
+}
+
 /// What the surface anchor adds to Generate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SurfaceVariant {

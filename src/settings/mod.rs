@@ -104,6 +104,10 @@ pub struct RenderSettings {
     pub cell: u32,
     /// Stroke size, orientation and colour.
     pub style: StrokeStyle,
+    /// How far strokes paint past their object's silhouette: 0 clipped to its coverage in the
+    /// paint pass, 1 free (no clip code at all), between a soft falloff over `bleed / (1 -
+    /// bleed)` stroke half-widths.
+    pub bleed: f32,
     /// The Gooch palette.
     pub gooch: Gooch,
     /// Direction towards the light in view space (x right, y up, z towards the viewer).
@@ -140,6 +144,7 @@ impl Default for RenderSettings {
             height: 0,
             seed: 0,
             cell: 0,
+            bleed: 0.0,
             style: StrokeStyle {
                 length: 0.0,
                 width_ratio: 0.0,

@@ -54,7 +54,7 @@ impl BenchPasses {
         let paint_module = super::shader(
             device,
             "painterly.bench.paint",
-            crate::render::shaders::BENCH_PAINT,
+            &crate::render::shaders::bench_paint(),
         );
         let floor_paint = super::paint::blended_pipeline(
             device,

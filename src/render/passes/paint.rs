@@ -6,13 +6,20 @@
 //!
 //! Reads the frame uniform (viewport), the G-buffer colour, the brush mask, the strokes and the
 //! draw arguments; writes the canvas.
+//!
+//! With a bleed below 1 ([`PaintVariant`]), each stroke is kept to its own object in the
+//! fragment shader: the object under its centre (coverage, or the G-buffer's object ids in a
+//! frame of several objects, bound at 4) against the object under the fragment; at bleed 0 a
+//! fragment off it is discarded, in between it fades over `bleed / (1 - bleed)` stroke
+//! half-widths past the silhouette (the distance walked towards the centre before reaching the
+//! object, in four taps). Bleed 1 builds none of it.
 
 use wgpu::{ShaderStages, TextureSampleType};
 
 use super::{texture_entry, uniform_entry};
 use crate::frame::types::Stroke;
 use crate::scene::brush::BrushMask;
-use crate::settings::effects::BrushFilter;
+use crate::settings::effects::{BrushFilter, PaintVariant};
 
 /// The format of painterly's own canvas ([`crate::Renderer::render`]).
 pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -87,11 +94,17 @@ pub struct PaintPass {
     pub layout: wgpu::BindGroupLayout,
     /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
     pub pipeline_layout: wgpu::PipelineLayout,
+    /// The layout of variants that read object ids: `layout` and the ids at binding 4.
+    pub ids_layout: wgpu::BindGroupLayout,
+    ids_pipeline_layout: wgpu::PipelineLayout,
     /// The brush mask's sampler.
     pub samplers: [wgpu::Sampler; 3],
-    module: wgpu::ShaderModule,
+    modules: std::sync::Mutex<std::collections::HashMap<PaintVariant, wgpu::ShaderModule>>,
     pipelines: std::sync::Mutex<
-        std::collections::HashMap<(wgpu::TextureFormat, bool), std::sync::Arc<PaintPipelines>>,
+        std::collections::HashMap<
+            (wgpu::TextureFormat, bool, PaintVariant),
+            std::sync::Arc<PaintPipelines>,
+        >,
     >,
 }
 
@@ -101,6 +114,8 @@ pub struct PaintPipelines {
     pub format: wgpu::TextureFormat,
     /// Whether the strokes are tested against the G-buffer's depth.
     pub depth_test: bool,
+    /// The shader variant (the silhouette clip).
+    pub variant: PaintVariant,
     underpaint: wgpu::RenderPipeline,
     strokes: wgpu::RenderPipeline,
 }
@@ -158,28 +173,43 @@ impl PaintPass {
     /// The layouts, sampler and shader (pipelines come per format).
     pub fn new(device: &wgpu::Device) -> Self {
         let frag = ShaderStages::FRAGMENT;
+        let base = [
+            uniform_entry(0, ShaderStages::VERTEX_FRAGMENT),
+            texture_entry(
+                1,
+                ShaderStages::VERTEX_FRAGMENT,
+                TextureSampleType::Float { filterable: false },
+            ),
+            texture_entry(2, frag, TextureSampleType::Float { filterable: true }),
+            wgpu::BindGroupLayoutEntry {
+                binding: 3,
+                visibility: frag,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ];
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.paint"),
-            entries: &[
-                uniform_entry(0, ShaderStages::VERTEX_FRAGMENT),
-                texture_entry(
-                    1,
-                    ShaderStages::VERTEX_FRAGMENT,
-                    TextureSampleType::Float { filterable: false },
-                ),
-                texture_entry(2, frag, TextureSampleType::Float { filterable: true }),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: frag,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+            entries: &base,
         });
-        let module = super::shader(device, "painterly.paint", crate::render::shaders::PAINT);
+        let mut with_ids = base.to_vec();
+        with_ids.push(texture_entry(
+            4,
+            ShaderStages::VERTEX_FRAGMENT,
+            TextureSampleType::Uint,
+        ));
+        let ids_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.paint.ids"),
+            entries: &with_ids,
+        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.paint"),
             bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let ids_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.paint.ids"),
+            bind_group_layouts: &[Some(&ids_layout)],
             immediate_size: 0,
         });
         let samplers = BrushFilter::ALL.map(|f| {
@@ -198,20 +228,41 @@ impl PaintPass {
         Self {
             layout,
             pipeline_layout,
+            ids_layout,
+            ids_pipeline_layout,
             samplers,
-            module,
+            modules: Default::default(),
             pipelines: Default::default(),
         }
     }
 
     /// The pipelines that paint into `format` (one of [`TARGET_FORMATS`]), with strokes
-    /// tested against the G-buffer's depth if `depth_test`, built on first use.
+    /// tested against the G-buffer's depth if `depth_test`, clipped as `variant` says, built
+    /// on first use.
     pub fn pipelines(
         &self,
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
         depth_test: bool,
+        variant: PaintVariant,
     ) -> std::sync::Arc<PaintPipelines> {
+        let mut modules = self.modules.lock().unwrap_or_else(|e| e.into_inner());
+        let module = modules
+            .entry(variant)
+            .or_insert_with(|| {
+                super::shader(
+                    device,
+                    "painterly.paint",
+                    &crate::render::shaders::paint(&variant),
+                )
+            })
+            .clone();
+        drop(modules);
+        let layout = if variant.object_ids {
+            &self.ids_pipeline_layout
+        } else {
+            &self.pipeline_layout
+        };
         let mut cache = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
         let (under, strokes) = if depth_test {
             (
@@ -222,15 +273,15 @@ impl PaintPass {
             (None, None)
         };
         cache
-            .entry((format, depth_test))
+            .entry((format, depth_test, variant))
             .or_insert_with(|| {
                 std::sync::Arc::new(PaintPipelines {
                     format,
                     underpaint: blended_pipeline(
                         device,
                         "painterly.paint.underpaint",
-                        &self.pipeline_layout,
-                        &self.module,
+                        layout,
+                        &module,
                         ("underpaint_vs", "underpaint_fs"),
                         &[],
                         wgpu::PrimitiveTopology::TriangleList,
@@ -240,8 +291,8 @@ impl PaintPass {
                     strokes: blended_pipeline(
                         device,
                         "painterly.paint.strokes",
-                        &self.pipeline_layout,
-                        &self.module,
+                        layout,
+                        &module,
                         ("stroke_vs", "stroke_fs"),
                         &[Some(wgpu::VertexBufferLayout {
                             array_stride: size_of::<Stroke>() as u64,
@@ -253,6 +304,7 @@ impl PaintPass {
                         strokes,
                     ),
                     depth_test,
+                    variant,
                 })
             })
             .clone()
@@ -277,6 +329,32 @@ impl PaintPass {
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("painterly.paint"),
             layout: &self.layout,
+            entries: &super::entries(&resources),
+        })
+    }
+
+    /// The bind group of variants that read object ids: [`Self::bind_group`]'s resources and
+    /// the G-buffer's ids.
+    pub fn ids_bind_group(
+        &self,
+        device: &wgpu::Device,
+        frame: &wgpu::Buffer,
+        gbuffer_color: &wgpu::TextureView,
+        brush: &wgpu::TextureView,
+        filter: BrushFilter,
+        object_ids: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
+        use wgpu::BindingResource as R;
+        let resources = [
+            frame.as_entire_binding(),
+            R::TextureView(gbuffer_color),
+            R::TextureView(brush),
+            R::Sampler(&self.samplers[filter as usize]),
+            R::TextureView(object_ids),
+        ];
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.paint.ids"),
+            layout: &self.ids_layout,
             entries: &super::entries(&resources),
         })
     }
