@@ -4,7 +4,9 @@
 // Variants (src/settings/effects.rs PaintVariant): CLIP keeps a stroke to its own object's
 // coverage (bleed 0: a fragment off it is discarded); CLIP_SOFT fades it over a distance past
 // the silhouette instead (0 < bleed < 1); OBJECT_ID takes the object from the G-buffer's ids
-// (frames of several objects) rather than its coverage. Bleed 1 has none of it.
+// (frames of several objects) rather than its coverage. Bleed 1 has none of it. IMPASTO lights
+// the stroke's relief (the brush mask as a height field) by the scene's light; CANVAS lets a
+// weave fixed to the screen thin the paint and darken it in its valleys.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;
@@ -12,6 +14,10 @@
 @group(0) @binding(3) var brush_sampler: sampler;
 #if OBJECT_ID
 @group(0) @binding(4) var object_ids: texture_2d<u32>;
+#endif
+#if CANVAS
+@group(0) @binding(5) var canvas_tex: texture_2d<f32>;
+@group(0) @binding(6) var canvas_sampler: sampler;
 #endif
 
 struct UnderOut {
@@ -65,7 +71,16 @@ struct StrokeOut {
     @location(4) @interpolate(flat) fade: f32,
 #endif
 #endif
+#if IMPASTO
+    // The stroke's direction on screen (y up), to turn its relief from brush to screen.
+    @location(5) @interpolate(flat) along: vec2<f32>,
+#endif
 }
+
+#if IMPASTO
+// The relief's slope per brush texel of height difference, at relief 1.
+const RELIEF_SLOPE: f32 = 16.0;
+#endif
 
 #if CLIP
 // The object under a pixel position: its id with OBJECT_ID, else 1 where covered; 0 off the
@@ -103,6 +118,9 @@ fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut
     out.clip.z = stroke_depth(s.depth);
     out.uv = corner * 0.5 + 0.5;
     out.color = s.color;
+#if IMPASTO
+    out.along = along;
+#endif
 #if CLIP
     out.center = s.center;
     out.object = paint_owner(s.center);
@@ -122,6 +140,33 @@ fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
     let to_edge = min(in.uv, 1.0 - in.uv) / max(fwidth(in.uv), vec2<f32>(1e-6));
     let edge = clamp(min(to_edge.x, to_edge.y), 0.0, 1.0);
     var alpha = in.color.a * coverage * edge;
+    var rgb = in.color.rgb;
+#if IMPASTO
+    // The mask as a height field: central differences one texel apart along and across the
+    // stroke, turned to the screen; the tilted normal against the flat one, both under the
+    // scene's light (view space: x right, y up, z to the viewer).
+    let texel = 1.0 / vec2<f32>(textureDimensions(brush_tex, 0));
+    let dh = vec2<f32>(
+        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(texel.x, 0.0)).r
+            - textureSample(brush_tex, brush_sampler, in.uv - vec2<f32>(texel.x, 0.0)).r,
+        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(0.0, texel.y)).r
+            - textureSample(brush_tex, brush_sampler, in.uv - vec2<f32>(0.0, texel.y)).r,
+    );
+    let across = vec2<f32>(-in.along.y, in.along.x);
+    let slope = (in.along * dh.x + across * dh.y) * (RELIEF_SLOPE * frame.paint.y);
+    let n = normalize(vec3<f32>(-slope, 1.0));
+    let l = frame.light_dir.xyz;
+    let lit = (0.5 + 0.5 * dot(n, l)) / max(0.5 + 0.5 * l.z, 0.05);
+    rgb = rgb * clamp(lit, 0.5, 1.5);
+#endif
+#if CANVAS
+    // Fixed to the screen: the canvas is the support the picture is painted on, which stays
+    // put when the model turns (as the paper under a flipbook's drawings), one texel a pixel.
+    let weave = textureSample(canvas_tex, canvas_sampler, in.clip.xy / frame.paint.w).r;
+    let k = frame.paint.z;
+    alpha = alpha * mix(1.0, weave, k);
+    rgb = rgb * mix(1.0, 0.75 + 0.25 * weave, k);
+#endif
 #if CLIP
 #if CLIP_SOFT
     // How far outside its object the fragment is: from the fragment towards the centre (which
@@ -141,5 +186,5 @@ fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
     }
 #endif
 #endif
-    return vec4<f32>(in.color.rgb, alpha);
+    return vec4<f32>(clamp(rgb, vec3<f32>(0.0), vec3<f32>(1.0)), alpha);
 }

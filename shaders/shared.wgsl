@@ -10,7 +10,8 @@ struct FrameUniforms {
     highlight: vec4<f32>,
     viewport: vec4<f32>,
     background: vec4<f32>,
-    // x: the paint pass's bleed (0: strokes clipped to their object, 1: free).
+    // The paint pass: x bleed (0: strokes clipped to their object, 1: free), y impasto relief,
+    // z canvas strength, w canvas size in pixels.
     paint: vec4<f32>,
 }
 

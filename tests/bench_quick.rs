@@ -172,6 +172,8 @@ fn quick_effects_bench_prices_every_effect() {
         "ColorVariance off",
         "Highlight off",
         "Underpainting off",
+        "Impasto on",
+        "Canvas on",
         "all on (again)",
         "all off",
     ] {

@@ -616,6 +616,8 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             (Effect::StrokeOcclusion, "stroke occlusion (surface)"),
             (Effect::VertexColor, "vertex colours"),
             (Effect::Texture, "textures"),
+            (Effect::Impasto, "impasto"),
+            (Effect::Canvas, "canvas"),
         ] {
             let e = &mut st.effects;
             let mut on = e.get(effect);

@@ -369,8 +369,16 @@ impl Plan {
         let clip = if vertex {
             PaintVariant::FREE
         } else {
-            PaintVariant::of(s.bleed, gv.object_ids)
+            PaintVariant::of_settings(s, gv.object_ids)
         };
+        if clip.canvas {
+            let n = s.canvas_size as u64;
+            paint_reads.push(Resource {
+                name: "canvas",
+                format: format!("R8Unorm {n}x{n} weave, tiled"),
+                bytes: n * n,
+            });
+        }
         if clip.object_ids {
             paint_reads.extend(object_ids.clone());
         } else if clip.clip != Clip::None && !s.effects.underpainting {
@@ -444,6 +452,12 @@ impl Plan {
             removed.push(
                 "bleed 1: strokes paint past their silhouette freely; no clip code in paint".into(),
             );
+        }
+        if !clip.impasto {
+            removed.push("impasto off: no relief taps or lighting in paint".into());
+        }
+        if !clip.canvas {
+            removed.push("canvas off: no canvas texture, sampler or code in paint".into());
         }
         if !gv.object_ids {
             removed.push(

@@ -84,7 +84,8 @@ pub struct FrameUniforms {
     pub viewport: [f32; 4],
     /// Background colour (rgb) and, in w, the vertex pipeline's colour-distance rejection tolerance.
     pub background: [f32; 4],
-    /// x: the paint pass's bleed (0: strokes clipped to their object, 1: free), yzw unused.
+    /// The paint pass: x bleed (0: strokes clipped to their object, 1: free), y impasto
+    /// relief, z canvas strength, w canvas size in pixels.
     pub paint: [f32; 4],
 }
 

@@ -1,5 +1,6 @@
 //! `painterly bench --effects`: what each effect costs, on against off, on the default scene.
-//! Every row is the default frame with one effect off (and one with every effect off); frames
+//! Every row is the default frame with one effect switched (off where it is on by default, on
+//! where it is off), and one with every effect off; frames
 //! of all rows are interleaved round by round; times are medians of GPU timestamps per pass.
 
 use std::fmt::Write as _;
@@ -24,8 +25,8 @@ pub struct Row {
     pub strokes: u32,
 }
 
-/// The rows: all on, each effect off, all on again (the noise floor), the image direction
-/// instead of the mesh's, all off.
+/// The rows: all on (the defaults: every effect on but impasto and canvas), each effect
+/// switched, all on again (the noise floor), the image direction instead of the mesh's, all off.
 fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
     let mut out = Vec::new();
     let mut push = |label: String, f: &dyn Fn(&mut crate::RenderSettings)| -> Result<()> {
@@ -40,8 +41,12 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
         Ok(())
     };
     push("all on".into(), &|_| {})?;
+    // Each effect against the default: off where it is on by default, on where it is off.
+    let defaults = crate::settings::effects::Effects::default();
     for e in Effect::ALL {
-        push(format!("{e:?} off"), &|s| s.effects.set(e, false))?;
+        let on = defaults.get(e);
+        let label = format!("{e:?} {}", if on { "off" } else { "on" });
+        push(label, &|s| s.effects.set(e, !on))?;
     }
     // The baseline again, as its own row: its difference from the first is the noise floor.
     push("all on (again)".into(), &|_| {})?;

@@ -325,7 +325,7 @@ impl Renderer {
             highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
             viewport: [s.width as f32, s.height as f32, near, far],
             background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
-            paint: [s.bleed, 0.0, 0.0, 0.0],
+            paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
         }
     }
 
@@ -503,6 +503,7 @@ impl Renderer {
             gbuffer: self.gbuffer_variant(s, objects),
             brush: s.brush.clone(),
             brush_filter: s.accuracy.brush_filter,
+            canvas: s.effects.canvas.then_some(s.canvas_size),
         };
         let cached = self
             .frame_cache
@@ -710,6 +711,18 @@ impl Renderer {
                 BaselinePass::new(device, &self.paint, target.format)
             })
         });
+        // Surface anchor: a farther surface's strokes never paint over a nearer one.
+        let depth_test = surface_anchor && s.effects.stroke_occlusion;
+        // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
+        let paint_variant = if vertex {
+            PaintVariant::FREE
+        } else {
+            PaintVariant::of_settings(s, res.key.gbuffer.object_ids)
+        };
+        let paint_bg = res
+            .paint_bind_group(device, &self.paint, &paint_variant)
+            .map_err(anyhow::Error::msg)?
+            .clone();
         let source = match (&grid, &baseline_pass) {
             (Some((corners, quad_indices, index_count)), Some(b)) => StrokeSource::Baseline {
                 pipeline: &b.pipeline,
@@ -723,18 +736,6 @@ impl Renderer {
                 pipeline: None,
             },
         };
-        // Surface anchor: a farther surface's strokes never paint over a nearer one.
-        let depth_test = surface_anchor && s.effects.stroke_occlusion;
-        // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
-        let paint_variant = if vertex {
-            PaintVariant::FREE
-        } else {
-            PaintVariant::of(s.bleed, res.key.gbuffer.object_ids)
-        };
-        let paint_bg = match (&res.paint_ids_bg, paint_variant.object_ids) {
-            (Some(bg), true) => bg,
-            _ => &res.paint_bg,
-        };
         PaintPass::encode(
             &self
                 .paint
@@ -742,7 +743,7 @@ impl Renderer {
             encoder,
             target.view,
             &res.depth_view,
-            paint_bg,
+            &paint_bg,
             s.background,
             s.effects.underpainting,
             ts_r("paint"),

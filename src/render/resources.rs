@@ -23,6 +23,8 @@ pub(crate) struct FrameKey {
     pub gbuffer: GBufferVariant,
     pub brush: BrushKind,
     pub brush_filter: BrushFilter,
+    /// The canvas weave's size, with the canvas effect on.
+    pub canvas: Option<u32>,
 }
 
 pub(crate) struct FrameResources {
@@ -51,8 +53,11 @@ pub(crate) struct FrameResources {
     pub object_bg: wgpu::BindGroup,
     pub compact_bg: wgpu::BindGroup,
     pub paint_bg: wgpu::BindGroup,
-    /// Paint's bind group with the object ids, where the G-buffer writes them.
-    pub paint_ids_bg: Option<wgpu::BindGroup>,
+    /// Paint's bind groups of the variants past the plain one, by `PaintPass::slot`.
+    pub paint_bgs: HashMap<usize, wgpu::BindGroup>,
+    pub brush_view: wgpu::TextureView,
+    /// The canvas weave and its view, with the canvas effect on.
+    pub canvas_texture: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// Generate's bind group for each variant that ran on these resources.
     pub generate_bg: HashMap<GenerateVariant, wgpu::BindGroup>,
     /// Surface anchor: each object's `SurfaceParams` buffer and what it holds.
@@ -185,22 +190,30 @@ impl FrameResources {
             &draw_args,
         );
         let brush_view = view(&brush_texture);
-        let paint_bg = passes.paint.bind_group(
-            device,
-            &frame_uniforms,
-            &color_view,
-            &brush_view,
-            key.brush_filter,
-        );
-        let paint_ids_bg = targets.object_ids.as_ref().map(|ids| {
-            passes.paint.ids_bind_group(
+        let paint_bg = passes
+            .paint
+            .bind_group(
                 device,
-                &frame_uniforms,
-                &color_view,
-                &brush_view,
-                key.brush_filter,
-                &view(ids),
+                &crate::settings::effects::PaintVariant::FREE,
+                &paint::PaintInputs {
+                    frame: &frame_uniforms,
+                    gbuffer_color: &color_view,
+                    brush: &brush_view,
+                    filter: key.brush_filter,
+                    object_ids: None,
+                    canvas: None,
+                },
             )
+            .expect("the plain paint variant binds only what every frame has");
+        // The support is the same whatever the strokes' seed.
+        let canvas_texture = key.canvas.map(|size| {
+            let t = paint::PaintPass::canvas_texture(
+                device,
+                queue,
+                &crate::scene::canvas::CanvasTexture::weave(size, 1),
+            );
+            let v = view(&t);
+            (t, v)
         });
         Self {
             direction_view: targets.direction.as_ref().map(view),
@@ -225,7 +238,9 @@ impl FrameResources {
             object_bg,
             compact_bg,
             paint_bg,
-            paint_ids_bg,
+            paint_bgs: HashMap::new(),
+            brush_view,
+            canvas_texture,
             generate_bg: HashMap::new(),
             surface_uniforms: Vec::new(),
             surface_bg: HashMap::new(),
@@ -234,6 +249,35 @@ impl FrameResources {
             _brush: brush_texture,
             key,
         }
+    }
+
+    /// Paint's bind group for `variant` (built the first time it runs here).
+    pub fn paint_bind_group(
+        &mut self,
+        device: &wgpu::Device,
+        pass: &paint::PaintPass,
+        variant: &crate::settings::effects::PaintVariant,
+    ) -> Result<&wgpu::BindGroup, &'static str> {
+        let slot = paint::PaintPass::slot(variant);
+        if slot == 0 {
+            return Ok(&self.paint_bg);
+        }
+        if !self.paint_bgs.contains_key(&slot) {
+            let bg = pass.bind_group(
+                device,
+                variant,
+                &paint::PaintInputs {
+                    frame: &self.frame_uniforms,
+                    gbuffer_color: &self.color_view,
+                    brush: &self.brush_view,
+                    filter: self.key.brush_filter,
+                    object_ids: self.object_ids_view.as_ref(),
+                    canvas: self.canvas_texture.as_ref().map(|(_, v)| v),
+                },
+            )?;
+            self.paint_bgs.insert(slot, bg);
+        }
+        Ok(&self.paint_bgs[&slot])
     }
 
     /// What Generate binds: these resources, and an object's with the surface anchor.

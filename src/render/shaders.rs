@@ -54,6 +54,8 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "OBJECT_ID",
     "CLIP",
     "CLIP_SOFT",
+    "IMPASTO",
+    "CANVAS",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -2,6 +2,7 @@
 
 pub mod brush;
 pub mod camera;
+pub mod canvas;
 pub mod mesh;
 
 use camera::OrbitCamera;

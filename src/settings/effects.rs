@@ -65,6 +65,12 @@ pub struct Effects {
     pub vertex_color: bool,
     /// Multiply the albedo by the mesh's base-colour textures. Only textured meshes sample.
     pub texture: bool,
+    /// Paint has body: each brush texel's mask value is a height, lit by the scene's light
+    /// (`brush.relief` strong). Off by default.
+    pub impasto: bool,
+    /// Strokes lie on a canvas weave fixed to the screen, which thins their paint and darkens
+    /// it in its valleys (`canvas.size`, `canvas.strength`). Off by default.
+    pub canvas: bool,
     /// The direction field `tangent_align` follows.
     pub direction: DirectionSource,
 }
@@ -81,6 +87,8 @@ impl Default for Effects {
             stroke_occlusion: true,
             vertex_color: true,
             texture: true,
+            impasto: false,
+            canvas: false,
             direction: DirectionSource::Auto,
         }
     }
@@ -109,11 +117,15 @@ pub enum Effect {
     VertexColor,
     /// Multiply the albedo by base-colour textures.
     Texture,
+    /// Light each stroke's relief (brush mask as height).
+    Impasto,
+    /// Paint on a canvas weave.
+    Canvas,
 }
 
 impl Effect {
     /// Every effect, in the order the command line lists them.
-    pub const ALL: [Effect; 9] = [
+    pub const ALL: [Effect; 11] = [
         Effect::TangentAlign,
         Effect::DepthScale,
         Effect::ColorVariance,
@@ -123,6 +135,8 @@ impl Effect {
         Effect::StrokeOcclusion,
         Effect::VertexColor,
         Effect::Texture,
+        Effect::Impasto,
+        Effect::Canvas,
     ];
 }
 
@@ -139,6 +153,8 @@ impl Effects {
             Effect::StrokeOcclusion => self.stroke_occlusion,
             Effect::VertexColor => self.vertex_color,
             Effect::Texture => self.texture,
+            Effect::Impasto => self.impasto,
+            Effect::Canvas => self.canvas,
         }
     }
 
@@ -154,6 +170,8 @@ impl Effects {
             Effect::StrokeOcclusion => self.stroke_occlusion = on,
             Effect::VertexColor => self.vertex_color = on,
             Effect::Texture => self.texture = on,
+            Effect::Impasto => self.impasto = on,
+            Effect::Canvas => self.canvas = on,
         }
     }
 
@@ -391,6 +409,10 @@ pub struct PaintVariant {
     pub clip: Clip,
     /// Read the object from the G-buffer's ids (frames of several objects; only with a clip).
     pub object_ids: bool,
+    /// Light the stroke's relief (the `impasto` effect).
+    pub impasto: bool,
+    /// Sample the canvas weave (the `canvas` effect; binds it).
+    pub canvas: bool,
 }
 
 impl PaintVariant {
@@ -398,9 +420,21 @@ impl PaintVariant {
     pub const FREE: Self = Self {
         clip: Clip::None,
         object_ids: false,
+        impasto: false,
+        canvas: false,
     };
 
-    /// The variant of a frame with `bleed` whose G-buffer writes object ids if `object_ids`.
+    /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
+    pub fn of_settings(s: &crate::RenderSettings, object_ids: bool) -> Self {
+        Self {
+            impasto: s.effects.impasto,
+            canvas: s.effects.canvas,
+            ..Self::of(s.bleed, object_ids)
+        }
+    }
+
+    /// The clip of a frame with `bleed` whose G-buffer writes object ids if `object_ids`
+    /// (neither impasto nor canvas).
     pub fn of(bleed: f32, object_ids: bool) -> Self {
         let clip = if bleed >= 1.0 {
             Clip::None
@@ -412,6 +446,8 @@ impl PaintVariant {
         Self {
             clip,
             object_ids: object_ids && clip != Clip::None,
+            impasto: false,
+            canvas: false,
         }
     }
 
@@ -427,15 +463,35 @@ impl PaintVariant {
         if self.object_ids {
             d.push("OBJECT_ID");
         }
+        if self.impasto {
+            d.push("IMPASTO");
+        }
+        if self.canvas {
+            d.push("CANVAS");
+        }
         d
     }
 
     /// Every variant, for validation.
     pub fn all() -> Vec<Self> {
-        let mut v = vec![Self::FREE];
+        let mut clips = vec![Self::FREE];
         for clip in [Clip::Hard, Clip::Soft] {
             for object_ids in [false, true] {
-                v.push(Self { clip, object_ids });
+                clips.push(Self {
+                    clip,
+                    object_ids,
+                    ..Self::FREE
+                });
+            }
+        }
+        let mut v = Vec::new();
+        for c in clips {
+            for (impasto, canvas) in [(false, false), (true, false), (false, true), (true, true)] {
+                v.push(Self {
+                    impasto,
+                    canvas,
+                    ..c
+                });
             }
         }
         v

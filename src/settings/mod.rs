@@ -108,6 +108,12 @@ pub struct RenderSettings {
     /// paint pass, 1 free (no clip code at all), between a soft falloff over `bleed / (1 -
     /// bleed)` stroke half-widths.
     pub bleed: f32,
+    /// Impasto: how strongly the brush's relief is lit.
+    pub relief: f32,
+    /// Canvas: side of the weave texture in pixels (the frame repeats it).
+    pub canvas_size: u32,
+    /// Canvas: how much the weave thins and darkens the paint.
+    pub canvas_strength: f32,
     /// The Gooch palette.
     pub gooch: Gooch,
     /// Direction towards the light in view space (x right, y up, z towards the viewer).
@@ -145,6 +151,9 @@ impl Default for RenderSettings {
             seed: 0,
             cell: 0,
             bleed: 0.0,
+            relief: 0.0,
+            canvas_size: 0,
+            canvas_strength: 0.0,
             style: StrokeStyle {
                 length: 0.0,
                 width_ratio: 0.0,

@@ -210,6 +210,8 @@ params! {
         "Stroke width as a fraction of its length"
     bleed: f32 = 1.0, 0.0 => 1.0, Some("bleed"), bleed;
         "How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff"
+    relief: f32 = 0.5, 0.0 => 1.0, Some("relief"), relief;
+        "Impasto: how strongly the brush's relief is lit (with the impasto effect on)"
 
     [strokes] StrokesTable {
         max_strokes: Option<u32>,
@@ -240,6 +242,12 @@ params! {
         "Surface anchor: share of the rank threshold over which a stroke fades in (with lod_fade)"
     depth_tolerance: f32 = 0.01, 0.0 => 0.5, Some("depth-tolerance"), depth_tolerance;
         "Surface anchor: relative depth under which a seed is on the visible surface (plus its slope)"
+
+    [canvas] CanvasTable {}
+    size: u32 = 256, 1 => 4096, Some("canvas-size"), canvas_size;
+        "Canvas: side of the weave texture in pixels, tiled over the frame (with the canvas effect on)"
+    strength: f32 = 0.35, 0.0 => 1.0, Some("canvas-strength"), canvas_strength;
+        "Canvas: how much the weave thins and darkens the paint (with the canvas effect on)"
 
     [gooch] GoochTable { object_color: Option<[f32; 3]> }
     k_blue: f32 = 0.4, 0.0 => 1.0, Some("k-blue"), gooch.k_blue;

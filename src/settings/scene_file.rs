@@ -13,7 +13,7 @@ use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::{load_model, shapes::Builtin};
 use crate::settings::effects::{Accuracy, Effects};
-use crate::settings::params::{BrushTable, GoochTable, ImageTable, StrokesTable};
+use crate::settings::params::{BrushTable, CanvasTable, GoochTable, ImageTable, StrokesTable};
 use crate::{RenderSettings, Scene};
 
 /// The built-in scenes, by name, as their files read.
@@ -139,6 +139,7 @@ struct FileDoc {
     image: Option<ImageTable>,
     brush: Option<BrushTable>,
     strokes: Option<StrokesTable>,
+    canvas: Option<CanvasTable>,
     effects: Option<Effects>,
     accuracy: Option<Accuracy>,
     animation: Option<AnimationTable>,
@@ -348,6 +349,9 @@ impl SceneSpec {
             }
             set(&mut s.pipeline, t.pipeline);
             set(&mut s.anchor, t.anchor);
+        }
+        if let Some(c) = doc.canvas {
+            c.apply(&mut spec.settings);
         }
         if let Some(a) = doc.animation {
             set(&mut spec.animation.degrees_per_frame, a.degrees_per_frame);

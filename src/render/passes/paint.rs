@@ -94,11 +94,13 @@ pub struct PaintPass {
     pub layout: wgpu::BindGroupLayout,
     /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
     pub pipeline_layout: wgpu::PipelineLayout,
-    /// The layout of variants that read object ids: `layout` and the ids at binding 4.
-    pub ids_layout: wgpu::BindGroupLayout,
-    ids_pipeline_layout: wgpu::PipelineLayout,
+    /// Every variant's layouts by [`PaintPass::slot`] (what it binds past `layout`'s four:
+    /// object ids at 4, the canvas and its sampler at 5 and 6); slot 0 is `layout`.
+    layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
     /// The brush mask's sampler.
     pub samplers: [wgpu::Sampler; 3],
+    /// The canvas weave's sampler: repeating, bilinear.
+    canvas_sampler: wgpu::Sampler,
     modules: std::sync::Mutex<std::collections::HashMap<PaintVariant, wgpu::ShaderModule>>,
     pipelines: std::sync::Mutex<
         std::collections::HashMap<
@@ -188,29 +190,48 @@ impl PaintPass {
                 count: None,
             },
         ];
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.paint"),
-            entries: &base,
-        });
-        let mut with_ids = base.to_vec();
-        with_ids.push(texture_entry(
-            4,
-            ShaderStages::VERTEX_FRAGMENT,
-            TextureSampleType::Uint,
-        ));
-        let ids_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.paint.ids"),
-            entries: &with_ids,
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("painterly.paint"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let ids_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("painterly.paint.ids"),
-            bind_group_layouts: &[Some(&ids_layout)],
-            immediate_size: 0,
+        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..4)
+            .map(|slot| {
+                let mut entries = base.to_vec();
+                if slot & 1 != 0 {
+                    entries.push(texture_entry(
+                        4,
+                        ShaderStages::VERTEX_FRAGMENT,
+                        TextureSampleType::Uint,
+                    ));
+                }
+                if slot & 2 != 0 {
+                    entries.push(texture_entry(
+                        5,
+                        frag,
+                        TextureSampleType::Float { filterable: true },
+                    ));
+                    entries.push(wgpu::BindGroupLayoutEntry {
+                        binding: 6,
+                        visibility: frag,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    });
+                }
+                let bind = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some("painterly.paint"),
+                    entries: &entries,
+                });
+                let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("painterly.paint"),
+                    bind_group_layouts: &[Some(&bind)],
+                    immediate_size: 0,
+                });
+                (bind, pipeline)
+            })
+            .collect();
+        let canvas_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("painterly.paint.canvas"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
         });
         let samplers = BrushFilter::ALL.map(|f| {
             let mipmaps = f != BrushFilter::Bilinear;
@@ -226,10 +247,10 @@ impl PaintPass {
             })
         });
         Self {
-            layout,
-            pipeline_layout,
-            ids_layout,
-            ids_pipeline_layout,
+            layout: layouts[0].0.clone(),
+            pipeline_layout: layouts[0].1.clone(),
+            layouts,
+            canvas_sampler,
             samplers,
             modules: Default::default(),
             pipelines: Default::default(),
@@ -258,11 +279,7 @@ impl PaintPass {
             })
             .clone();
         drop(modules);
-        let layout = if variant.object_ids {
-            &self.ids_pipeline_layout
-        } else {
-            &self.pipeline_layout
-        };
+        let layout = &self.layouts[Self::slot(&variant)].1;
         let mut cache = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
         let (under, strokes) = if depth_test {
             (
@@ -310,53 +327,94 @@ impl PaintPass {
             .clone()
     }
 
-    /// The pass's bind group: frame uniform, G-buffer colour, brush mask and its sampler.
+    /// Which of the layouts `variant` uses: bit 0 the object ids, bit 1 the canvas.
+    pub fn slot(variant: &PaintVariant) -> usize {
+        variant.object_ids as usize | (variant.canvas as usize) << 1
+    }
+
+    /// The pass's bind group for `variant`: frame uniform, G-buffer colour, brush mask and its
+    /// sampler, and where the variant reads them the object ids and the canvas; errors if one
+    /// it reads is not given.
     pub fn bind_group(
         &self,
         device: &wgpu::Device,
-        frame: &wgpu::Buffer,
-        gbuffer_color: &wgpu::TextureView,
-        brush: &wgpu::TextureView,
-        filter: BrushFilter,
-    ) -> wgpu::BindGroup {
+        variant: &PaintVariant,
+        inputs: &PaintInputs<'_>,
+    ) -> Result<wgpu::BindGroup, &'static str> {
         use wgpu::BindingResource as R;
         let resources = [
-            frame.as_entire_binding(),
-            R::TextureView(gbuffer_color),
-            R::TextureView(brush),
-            R::Sampler(&self.samplers[filter as usize]),
+            inputs.frame.as_entire_binding(),
+            R::TextureView(inputs.gbuffer_color),
+            R::TextureView(inputs.brush),
+            R::Sampler(&self.samplers[inputs.filter as usize]),
         ];
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
+        let mut entries = super::entries(&resources);
+        if variant.object_ids {
+            let ids = inputs
+                .object_ids
+                .ok_or("the paint variant reads object ids the G-buffer does not write")?;
+            entries.push(wgpu::BindGroupEntry {
+                binding: 4,
+                resource: R::TextureView(ids),
+            });
+        }
+        if variant.canvas {
+            let canvas = inputs
+                .canvas
+                .ok_or("the paint variant reads a canvas the frame did not make")?;
+            entries.push(wgpu::BindGroupEntry {
+                binding: 5,
+                resource: R::TextureView(canvas),
+            });
+            entries.push(wgpu::BindGroupEntry {
+                binding: 6,
+                resource: R::Sampler(&self.canvas_sampler),
+            });
+        }
+        Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("painterly.paint"),
-            layout: &self.layout,
-            entries: &super::entries(&resources),
-        })
+            layout: &self.layouts[Self::slot(variant)].0,
+            entries: &entries,
+        }))
     }
 
-    /// The bind group of variants that read object ids: [`Self::bind_group`]'s resources and
-    /// the G-buffer's ids.
-    pub fn ids_bind_group(
-        &self,
+    /// The canvas weave as an R8Unorm texture.
+    pub fn canvas_texture(
         device: &wgpu::Device,
-        frame: &wgpu::Buffer,
-        gbuffer_color: &wgpu::TextureView,
-        brush: &wgpu::TextureView,
-        filter: BrushFilter,
-        object_ids: &wgpu::TextureView,
-    ) -> wgpu::BindGroup {
-        use wgpu::BindingResource as R;
-        let resources = [
-            frame.as_entire_binding(),
-            R::TextureView(gbuffer_color),
-            R::TextureView(brush),
-            R::Sampler(&self.samplers[filter as usize]),
-            R::TextureView(object_ids),
-        ];
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.paint.ids"),
-            layout: &self.ids_layout,
-            entries: &super::entries(&resources),
-        })
+        queue: &wgpu::Queue,
+        canvas: &crate::scene::canvas::CanvasTexture,
+    ) -> wgpu::Texture {
+        let size = wgpu::Extent3d {
+            width: canvas.size,
+            height: canvas.size,
+            depth_or_array_layers: 1,
+        };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.paint.canvas"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::R8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            &canvas.texels,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(canvas.size),
+                rows_per_image: Some(canvas.size),
+            },
+            size,
+        );
+        texture
     }
 
     /// The brush mask and its mipmaps ([`BrushMask::mip_chain`]) as an R8Unorm texture.
@@ -478,6 +536,22 @@ impl PaintPass {
         }
         pass.pop_debug_group();
     }
+}
+
+/// What the paint pass's bind group is made of.
+pub struct PaintInputs<'a> {
+    /// The frame uniform.
+    pub frame: &'a wgpu::Buffer,
+    /// The G-buffer colour.
+    pub gbuffer_color: &'a wgpu::TextureView,
+    /// The brush mask.
+    pub brush: &'a wgpu::TextureView,
+    /// How it is sampled.
+    pub filter: BrushFilter,
+    /// The G-buffer's object ids, if written.
+    pub object_ids: Option<&'a wgpu::TextureView>,
+    /// The canvas weave, if the frame has one.
+    pub canvas: Option<&'a wgpu::TextureView>,
 }
 
 /// What the paint pass draws after the underpainting.
