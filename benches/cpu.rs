@@ -59,6 +59,7 @@ fn synthetic_gbuffer(width: u32, height: u32) -> GBufferImages {
         direction,
         depth,
         object: Vec::new(),
+        mips: Vec::new(),
     }
 }
 

@@ -10,7 +10,9 @@
 // DEPTH_TEXTURE is then always on, for their visibility), LOD_FADE fades them in over a band of
 // rank. OBJECT_ID (frames of several objects) reads the G-buffer's object ids: a stroke
 // belongs to the object under its centre (a seed's to its own), samples only that object's
-// texels and takes that object's style.
+// texels and takes that object's style. LAYERS (strokes.layers above 1) runs one dispatch
+// per coarse-to-fine layer, each over its own grid and blocks (LayerParams); a finer layer
+// keeps a cell only where the colour mips at its stroke scale and the coarser layer's differ.
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var color_tex: texture_2d<f32>;
@@ -51,6 +53,9 @@ fn depth_at(px: vec2<u32>) -> f32 {
 @group(0) @binding(10) var<uniform> surface: SurfaceParams;
 #endif
 
+#if LAYERS
+@group(0) @binding(15) var<uniform> layer: LayerParams;
+#endif
 #if OBJECT_ID
 // Each pixel's object id (0 the background), and each object's style at entry id - 1.
 @group(0) @binding(13) var object_tex: texture_2d<u32>;
@@ -103,9 +108,19 @@ struct Sample {
     object: u32,
 }
 
+// The grid's columns and cell edge: the layer's, or the frame's.
+fn grid_w_cell() -> vec2<u32> {
+#if LAYERS
+    return vec2<u32>(layer.grid_w, layer.cell);
+#else
+    return vec2<u32>(params.grid_w, params.cell);
+#endif
+}
+
 fn sample_point(id: u32, h: u32) -> Sample {
-    let origin = vec2<u32>(id % params.grid_w, id / params.grid_w) * params.cell;
-    let span = min(vec2<u32>(params.cell), vec2<u32>(params.width, params.height) - origin);
+    let g = grid_w_cell();
+    let origin = vec2<u32>(id % g.x, id / g.x) * g.y;
+    let span = min(vec2<u32>(g.y), vec2<u32>(params.width, params.height) - origin);
     let h1 = pcg(h);
     let h2 = pcg(h1);
     let fixed = vec2<u32>(h1 >> 16u, h2 >> 16u) * span;
@@ -302,8 +317,29 @@ fn bilinear_color(s: Sample) -> vec3<f32> {
 }
 #endif
 
+#if LAYERS
+// Whether a finer layer's cell has detail: the colour at its stroke scale (mip fine_level)
+// against the coarser layer's (coarse_level) differs by at least the threshold in some
+// channel (a threshold of 0 keeps every cell). The coarsest layer covers the object without a
+// test.
+fn detailed(s: Sample) -> bool {
+    if (layer.index == 0u) {
+        return true;
+    }
+    let fine = textureLoad(color_tex, s.px >> vec2<u32>(layer.fine_level), i32(layer.fine_level));
+    let coarse = textureLoad(color_tex, s.px >> vec2<u32>(layer.coarse_level), i32(layer.coarse_level));
+    let d = abs(fine.rgb - coarse.rgb);
+    return max(d.r, max(d.g, d.b)) >= layer.threshold;
+}
+#endif
+
 fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     let st = style_of(s.object);
+#if LAYERS
+    let length_px = st.length_px * layer.length_scale;
+#else
+    let length_px = st.length_px;
+#endif
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
     let h5 = pcg(h4);
@@ -348,7 +384,7 @@ fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
     }
 #endif
 
-    let len = st.length_px * scale * max(1.0 + st.size_var * signed_float(h4), 0.1);
+    let len = length_px * scale * max(1.0 + st.size_var * signed_float(h4), 0.1);
     let wid = len * st.width_ratio * max(1.0 + st.size_var * signed_float(h5), 0.1);
 
 #if COLOR_FOOTPRINT
@@ -468,12 +504,20 @@ fn candidate(local: u32) -> Candidate {
     // padding past the last cell).
     var c: Candidate;
     c.keep = 0u;
-    c.id = local;
     c.alpha = 1.0;
+#if LAYERS
+    c.id = layer.id_base + local;
+    if (local < layer.candidates) {
+        c.s = sample_point(local, stroke_hash(c.id));
+        c.keep = select(0u, 1u, c.s.object != 0u && detailed(c.s));
+    }
+#else
+    c.id = local;
     if (local < params.candidates) {
         c.s = sample_point(local, stroke_hash(local));
         c.keep = select(0u, 1u, c.s.object != 0u);
     }
+#endif
     return c;
 #endif
 }
@@ -483,7 +527,11 @@ fn block_range() -> vec2<u32> {
 #if SURFACE
     return vec2<u32>(surface.block_base, surface.num_blocks);
 #else
+#if LAYERS
+    return vec2<u32>(layer.block_base, layer.num_blocks);
+#else
     return vec2<u32>(0u, params.num_blocks);
+#endif
 #endif
 }
 

@@ -107,6 +107,22 @@ struct SurfaceParams {
     _pad_c: u32,
 }
 
+// One layer of a layered screen-anchor Generate (src/frame/types.rs LayerParams).
+struct LayerParams {
+    grid_w: u32,
+    grid_h: u32,
+    cell: u32,
+    candidates: u32,
+    block_base: u32,
+    num_blocks: u32,
+    id_base: u32,
+    index: u32,
+    fine_level: u32,
+    coarse_level: u32,
+    threshold: f32,
+    length_scale: f32,
+}
+
 // One object's stroke style (src/frame/types.rs ObjectStyle): Generate reads entry id - 1 of
 // the styles buffer where the frame has object ids, else the same values from StrokeParams.
 struct ObjectStyle {

@@ -34,6 +34,7 @@ fn gbuffer() -> impl Strategy<Value = GBufferImages> {
                 direction,
                 depth,
                 object: Vec::new(),
+                mips: Vec::new(),
             })
     })
 }
@@ -87,6 +88,7 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
             direction: vec![[-0.8, dy]],
             depth: vec![0.5],
             object: Vec::new(),
+            mips: Vec::new(),
         };
         let p = StrokeParams {
             width: 1,

@@ -94,10 +94,10 @@ fn the_plan_builds_only_what_the_effects_need() {
         // for the screen anchor (no seeds, no surface code), three for the knot's lack of
         // vertex colours, texture and so material buffer, one for its lack of animation, and
         // one for its being a lone object (no object ids), one for bleed 1 (no clip), and one
-        // each for impasto and canvas (off by default).
+        // each for impasto and canvas (off by default), one for a single layer.
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1 + 8,
+            off.len() + usize::from(!e.tangent_align) + 1 + 9,
             "{label}"
         );
         assert!(
@@ -271,41 +271,48 @@ fn underpainting_off_paints_strokes_on_the_background() {
 }
 
 #[test]
-fn the_scene_defaults_are_every_effect_on() {
+fn the_scene_defaults_are_every_effect_on_but_paint_and_canvas() {
     // The default scene file, an empty scene file and the code's defaults agree: every effect
-    // on, the automatic direction field, the same accuracy knobs.
+    // on but impasto and canvas (a frame's look stays the first version's unless a scene asks),
+    // the automatic direction field, the same accuracy knobs.
     let file = SceneSpec::builtin("knot").unwrap().settings;
     let empty = SceneSpec::parse("", "empty.toml", std::path::Path::new("."))
         .unwrap()
         .settings;
-    let flags = |e: &Effects| {
-        [
-            e.tangent_align,
-            e.depth_scale,
-            e.color_variance,
-            e.highlight,
-            e.underpainting,
-            e.lod_fade,
-            e.stroke_occlusion,
-            e.vertex_color,
-            e.texture,
-        ]
-    };
+    let flags = |e: &Effects| Effect::ALL.map(|x| e.get(x));
+    let defaults = Effect::ALL.map(|x| !matches!(x, Effect::Impasto | Effect::Canvas));
     for (name, s) in [
         ("knot.toml", &file),
         ("an empty file", &empty),
         ("RenderSettings::default()", &RenderSettings::default()),
     ] {
-        assert_eq!(flags(&s.effects), [true; 9], "{name}: {:?}", s.effects);
+        assert_eq!(flags(&s.effects), defaults, "{name}: {:?}", s.effects);
         assert_eq!(s.effects.direction, DirectionSource::Auto, "{name}");
         assert_eq!(s.accuracy, Accuracy::default(), "{name}");
     }
-    // Each effect switched off clears its own flag and no other.
+    // Each effect switched clears or sets its own flag and no other.
     for (i, effect) in Effect::ALL.into_iter().enumerate() {
         let mut e = file.effects;
-        e.set(effect, false);
-        let mut want = [true; 9];
-        want[i] = false;
-        assert_eq!(flags(&e), want, "{effect:?} off");
+        e.set(effect, !defaults[i]);
+        let mut want = defaults;
+        want[i] = !defaults[i];
+        assert_eq!(flags(&e), want, "{effect:?} switched");
     }
+    // The struct's fields and the list agree: each field is one effect's.
+    assert_eq!(
+        [
+            file.effects.tangent_align,
+            file.effects.depth_scale,
+            file.effects.color_variance,
+            file.effects.highlight,
+            file.effects.underpainting,
+            file.effects.lod_fade,
+            file.effects.stroke_occlusion,
+            file.effects.vertex_color,
+            file.effects.texture,
+            file.effects.impasto,
+            file.effects.canvas,
+        ],
+        defaults
+    );
 }

@@ -63,7 +63,10 @@ fn impasto_lights_the_strokes_relief_and_vanishes_at_zero_relief() {
     let plain = render(&settings());
     let lit = render(&with(Effect::Impasto, |_| {}));
     let flat = render(&with(Effect::Impasto, |s| s.relief = 0.0));
-    assert_eq!(plain.strokes, lit.strokes, "impasto changes paint, not strokes");
+    assert_eq!(
+        plain.strokes, lit.strokes,
+        "impasto changes paint, not strokes"
+    );
     let (differ, a, b) = compare(&plain, &lit);
     eprintln!("impasto: {differ} pixels differ, brightness {a} -> {b}");
     assert!(differ > 2_000, "impasto shows: {differ} pixels");
@@ -78,11 +81,17 @@ fn the_canvas_thins_and_darkens_paint_and_a_flat_one_is_invisible() {
     assert_eq!(plain.strokes, canvas.strokes);
     let (differ, a, b) = compare(&plain, &canvas);
     eprintln!("canvas: {differ} pixels differ, brightness {a} -> {b}");
-    assert!(differ > 2_000 && b < a, "the weave thins the paint: {a} -> {b}");
+    assert!(
+        differ > 2_000 && b < a,
+        "the weave thins the paint: {a} -> {b}"
+    );
     // A 1x1 canvas is flat (all thread tops), and strength 0 leaves the paint alone.
     for (label, s) in [
         ("1x1", with(Effect::Canvas, |s| s.canvas_size = 1)),
-        ("strength 0", with(Effect::Canvas, |s| s.canvas_strength = 0.0)),
+        (
+            "strength 0",
+            with(Effect::Canvas, |s| s.canvas_strength = 0.0),
+        ),
     ] {
         let f = render(&s);
         assert_eq!(compare(&plain, &f).0, 0, "{label}");
@@ -124,7 +133,10 @@ fn the_canvas_is_fixed_to_the_screen() {
         .collect();
     let agree = both.iter().filter(|(x, y)| (x - y).abs() < 0.2).count();
     let share = agree as f64 / both.len() as f64;
-    eprintln!("canvas fixed to the screen: {agree} of {} pixels agree ({share:.2})", both.len());
+    eprintln!(
+        "canvas fixed to the screen: {agree} of {} pixels agree ({share:.2})",
+        both.len()
+    );
     assert!(both.len() > 5_000 && share > 0.7, "{share}");
 }
 

@@ -86,7 +86,9 @@ fn generate_variants_bind_only_what_they_read() {
                 _ => "other",
             };
             let want = match b {
-                GenerateBinding::Params | GenerateBinding::Surface => "uniform",
+                GenerateBinding::Params | GenerateBinding::Surface | GenerateBinding::Layer => {
+                    "uniform"
+                }
                 GenerateBinding::Color
                 | GenerateBinding::Direction
                 | GenerateBinding::Depth

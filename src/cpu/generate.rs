@@ -3,7 +3,7 @@
 
 use super::GBufferImages;
 use super::hash::{pcg, signed_float};
-use crate::frame::types::{ObjectStyle, Stroke, StrokeParams, WORKGROUP_SIZE};
+use crate::frame::types::{LayerParams, ObjectStyle, Stroke, StrokeParams, WORKGROUP_SIZE};
 use crate::settings::effects::{DirectionRead, DirectionSampling, GenerateVariant};
 
 /// `MAX_DIRECTION_SQ` of `shaders/generate.wgsl`.
@@ -30,11 +30,19 @@ pub struct Sample {
 /// Where candidate `id` samples the G-buffer: its cell's pixel, the jittered centre and the
 /// object there.
 pub fn sample_point(p: &StrokeParams, g: &GBufferImages, id: u32, h: u32) -> Sample {
-    let origin = ((id % p.grid_w) * p.cell, (id / p.grid_w) * p.cell);
-    let span = (
-        p.cell.min(p.width - origin.0),
-        p.cell.min(p.height - origin.1),
-    );
+    sample_point_in(p, g, (p.grid_w, p.cell), id, h)
+}
+
+/// [`sample_point`] on a grid of `grid_w` columns of `cell` pixels (a layer's).
+pub fn sample_point_in(
+    p: &StrokeParams,
+    g: &GBufferImages,
+    (grid_w, cell): (u32, u32),
+    id: u32,
+    h: u32,
+) -> Sample {
+    let origin = ((id % grid_w) * cell, (id / grid_w) * cell);
+    let span = (cell.min(p.width - origin.0), cell.min(p.height - origin.1));
     let h1 = pcg(h);
     let h2 = pcg(h1);
     let fixed = ((h1 >> 16) * span.0, (h2 >> 16) * span.1);
@@ -356,4 +364,75 @@ pub fn emit(
         }
     }
     out
+}
+
+/// `detailed` of the shader: whether a finer layer's cell has detail (the coarsest always).
+pub fn detailed(g: &GBufferImages, layer: &LayerParams, s: &Sample) -> bool {
+    if layer.index == 0 {
+        return true;
+    }
+    let fine = g.color_at_level(s.px, layer.fine_level);
+    let coarse = g.color_at_level(s.px, layer.coarse_level);
+    let d = (0..3)
+        .map(|c| (fine[c] - coarse[c]).abs())
+        .fold(0.0f32, f32::max);
+    d >= layer.threshold
+}
+
+/// A layered frame (`LAYERS`): each layer's count, one Compact over all blocks, each layer's
+/// emit; the instance buffer and the draw arguments.
+pub fn layered_strokes(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    styles: &[ObjectStyle],
+    layers: &[LayerParams],
+) -> (Vec<Stroke>, super::DrawArgs) {
+    let candidate = |layer: &LayerParams, local: u32| -> Option<(u32, Sample)> {
+        if local >= layer.candidates {
+            return None;
+        }
+        let id = layer.id_base + local;
+        let s = sample_point_in(p, g, (layer.grid_w, layer.cell), local, stroke_hash(p, id));
+        (s.object != 0 && detailed(g, layer, &s)).then_some((id, s))
+    };
+    let mut counts = vec![0u32; p.num_blocks.max(1) as usize];
+    for layer in layers {
+        for block in 0..layer.num_blocks {
+            counts[(layer.block_base + block) as usize] = (0..WORKGROUP_SIZE)
+                .filter(|lane| candidate(layer, block * WORKGROUP_SIZE + lane).is_some())
+                .count() as u32;
+        }
+    }
+    let (offsets, args) = super::compact::scan(p, &counts);
+    let mut out = vec![Stroke::default(); args.instance_count as usize];
+    for layer in layers {
+        // The layer's strokes are `length_scale` the size: the same one multiplication as
+        // the shader's, on the frame's and every object's length.
+        let lp = StrokeParams {
+            length_px: p.length_px * layer.length_scale,
+            ..*p
+        };
+        let ls: Vec<ObjectStyle> = styles
+            .iter()
+            .map(|st| ObjectStyle {
+                length_px: st.length_px * layer.length_scale,
+                ..*st
+            })
+            .collect();
+        for block in 0..layer.num_blocks {
+            let mut local = 0;
+            for lane in 0..WORKGROUP_SIZE {
+                if let Some((id, s)) = candidate(layer, block * WORKGROUP_SIZE + lane) {
+                    let index = offsets[(layer.block_base + block) as usize] + local;
+                    if index < p.capacity {
+                        out[index as usize] =
+                            make_stroke(&lp, v, g, &ls, id, stroke_hash(p, id), &s);
+                    }
+                    local += 1;
+                }
+            }
+        }
+    }
+    (out, args)
 }

@@ -5,6 +5,7 @@
 pub mod compact;
 pub mod generate;
 pub mod hash;
+pub mod mips;
 pub mod surface;
 
 use crate::frame::types::{DrawArgs, ObjectStyle, Stroke, StrokeParams};
@@ -27,6 +28,30 @@ pub struct GBufferImages {
     /// Each texel's object id (0 the background); empty when the frame writes none (a frame
     /// of one object).
     pub object: Vec<u32>,
+    /// The colour's mip levels past the first (a layered frame; else empty), as stored.
+    pub mips: Vec<MipImage>,
+}
+
+/// One mip level of the G-buffer colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MipImage {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Coverage-weighted colour and coverage, row-major.
+    pub texels: Vec<[f32; 4]>,
+}
+
+impl GBufferImages {
+    /// The colour at mip `level` (0: the full size) of the texel above pixel `(x, y)`.
+    pub fn color_at_level(&self, (x, y): (u32, u32), level: u32) -> [f32; 4] {
+        if level == 0 {
+            return self.color[self.index(x, y)];
+        }
+        let m = &self.mips[level as usize - 1];
+        m.texels[((y >> level) * m.width + (x >> level)) as usize]
+    }
 }
 
 impl GBufferImages {

@@ -1,7 +1,9 @@
 //! The one place that computes grid sizes, buffer sizes, capacities and dispatch counts, so the
 //! uniform, the buffers and the dispatches cannot disagree.
 
-use crate::frame::types::{ObjectStyle, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE};
+use crate::frame::types::{
+    LayerParams, ObjectStyle, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE,
+};
 
 /// Errors in the size of a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -76,6 +78,32 @@ impl DeviceLimits {
     }
 }
 
+/// Most coarse-to-fine layers a frame paints (`strokes.layers`).
+pub const MAX_LAYERS: usize = 4;
+
+/// One layer's grid in a layered frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LayerGrid {
+    /// Cell edge in pixels.
+    pub cell: u32,
+    /// Columns.
+    pub grid_w: u32,
+    /// Rows.
+    pub grid_h: u32,
+    /// Cells.
+    pub candidates: u32,
+    /// First block in the frame's block buffers.
+    pub block_base: u32,
+    /// Blocks.
+    pub num_blocks: u32,
+    /// First stroke id.
+    pub id_base: u32,
+    /// Stroke size over the coarsest layer's.
+    pub length_scale: f32,
+    /// The colour mip at this layer's stroke scale.
+    pub level: u32,
+}
+
 /// Storage bindings the stroke buffer may be written through (one buffer, consecutive
 /// ranges): at 32 bytes a stroke and a 128 MiB binding limit, 8,388,608 strokes.
 pub const STROKE_BINDINGS: u64 = 2;
@@ -104,6 +132,12 @@ pub struct FrameLayout {
     /// Strokes in the buffer's first storage binding: `capacity`, or where one binding cannot
     /// hold them all, as many as it can, the rest in a second binding of the same buffer.
     pub split: u32,
+    /// Coarse-to-fine layers (1: today's single grid, `layers[0]` unused).
+    pub layer_count: u32,
+    /// Each layer's grid, coarsest first (the first `layer_count`).
+    pub layers: [LayerGrid; MAX_LAYERS],
+    /// Mip levels of the G-buffer colour (1: none past the full size; more with layers).
+    pub color_mips: u32,
 }
 
 impl FrameLayout {
@@ -146,7 +180,113 @@ impl FrameLayout {
             generate_groups,
             capacity,
             split,
+            layer_count: 1,
+            layers: [LayerGrid::default(); MAX_LAYERS],
+            color_mips: 1,
         })
+    }
+
+    /// The colour mip whose texels are about a stroke's size: a stroke `length_px` long is
+    /// compared at level round(log2(length_px)) - 1 (its half length), clamped to the chain.
+    pub fn stroke_level(length_px: f32, mips: u32) -> u32 {
+        let level = length_px.max(1.0).log2().round() as i64 - 1;
+        level.clamp(0, mips as i64 - 1) as u32
+    }
+
+    /// Full mip chain length of a `width` x `height` texture.
+    pub fn full_mips(width: u32, height: u32) -> u32 {
+        32 - width.max(height).max(1).leading_zeros()
+    }
+
+    /// The layout of a screen-anchor frame of `layers` coarse-to-fine layers (1: the same as
+    /// [`FrameLayout::new`]): layer `l` has strokes `scale^l` the size of the first layer's
+    /// (`length_cells` cells of `cell` pixels long) on a grid of cells `scale^l` as wide (at
+    /// least 1 pixel), its cells' blocks after the coarser layers'; the G-buffer colour gets
+    /// the mips up to the coarsest layer's stroke scale.
+    #[allow(clippy::too_many_arguments)] // reason: the one place these values meet
+    pub fn layered(
+        width: u32,
+        height: u32,
+        cell: u32,
+        layers: u32,
+        scale: f32,
+        length_cells: f32,
+        max_strokes: Option<u32>,
+        limits: &DeviceLimits,
+    ) -> Result<Self, LayoutError> {
+        let mut l = Self::new(width, height, cell, max_strokes, limits)?;
+        if layers <= 1 {
+            return Ok(l);
+        }
+        let layers = (layers as usize).min(MAX_LAYERS);
+        let full = Self::full_mips(width, height);
+        let coarsest = length_cells * cell as f32;
+        let mips = (Self::stroke_level(coarsest, full) + 1).min(full);
+        let (mut candidates, mut blocks) = (0u64, 0u32);
+        for k in 0..layers {
+            let length_scale = scale.powi(k as i32);
+            let c = ((cell as f32 * length_scale).round() as u32).max(1);
+            let (gw, gh) = (width.div_ceil(c), height.div_ceil(c));
+            let n = gw as u64 * gh as u64;
+            let id_base =
+                u32::try_from(candidates).map_err(|_| LayoutError::TooManyCells(candidates))?;
+            let n32 = u32::try_from(n).map_err(|_| LayoutError::TooManyCells(n))?;
+            l.layers[k] = LayerGrid {
+                cell: c,
+                grid_w: gw,
+                grid_h: gh,
+                candidates: n32,
+                block_base: blocks,
+                num_blocks: n32.div_ceil(WORKGROUP_SIZE),
+                id_base,
+                length_scale,
+                level: Self::stroke_level(coarsest * length_scale, mips),
+            };
+            candidates += n;
+            blocks += n32.div_ceil(WORKGROUP_SIZE);
+        }
+        l.layer_count = layers as u32;
+        l.candidates =
+            u32::try_from(candidates).map_err(|_| LayoutError::TooManyCells(candidates))?;
+        l.num_blocks = blocks;
+        l.color_mips = mips;
+        (l.capacity, l.split) = Self::capacity(l.candidates, max_strokes, limits);
+        Ok(l)
+    }
+
+    /// Whether the frame paints more than one layer.
+    pub fn layered_frame(&self) -> bool {
+        self.layer_count > 1
+    }
+
+    /// Layer `k`'s uniform, its detail test at `threshold` (none for the coarsest layer).
+    pub fn layer_params(&self, k: usize, threshold: f32) -> LayerParams {
+        let g = &self.layers[k];
+        LayerParams {
+            grid_w: g.grid_w,
+            grid_h: g.grid_h,
+            cell: g.cell,
+            candidates: g.candidates,
+            block_base: g.block_base,
+            num_blocks: g.num_blocks,
+            id_base: g.id_base,
+            index: k as u32,
+            fine_level: g.level,
+            coarse_level: if k == 0 {
+                g.level
+            } else {
+                self.layers[k - 1].level
+            },
+            threshold,
+            length_scale: g.length_scale,
+        }
+    }
+
+    /// The workgroups of layer `k`'s Generate dispatches (folded into 2D like the grid's).
+    pub fn layer_groups(&self, k: usize, limits: &DeviceLimits) -> [u32; 2] {
+        let n = self.layers[k].num_blocks;
+        let max_x = limits.max_compute_workgroups_per_dimension.max(1);
+        [n.min(max_x), n.div_ceil(max_x)]
     }
 
     /// The layout of a surface-anchored frame: one candidate per seed of each object

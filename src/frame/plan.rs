@@ -265,6 +265,38 @@ impl Plan {
                 },
             );
         }
+        if layout.layered_frame() {
+            let levels = layout.color_mips - 1;
+            let mip_bytes: u64 = (1..layout.color_mips)
+                .map(|k| {
+                    texture(
+                        "",
+                        gv.precision.color_format(),
+                        (w >> k).max(1),
+                        (h >> k).max(1),
+                    )
+                    .bytes
+                })
+                .sum();
+            let at = passes.iter().position(|p| p.name == "gbuffer").unwrap_or(0) + 1;
+            passes.insert(
+                at,
+                PassPlan {
+                    name: "mips",
+                    kind: format!("raster, {levels} full-screen triangle(s), one per mip level"),
+                    reads: vec![color.clone()],
+                    writes: vec![Resource {
+                        name: "gbuffer.color mips",
+                        format: format!(
+                            "{:?}, levels 1..{}",
+                            gv.precision.color_format(),
+                            layout.color_mips
+                        ),
+                        bytes: mip_bytes,
+                    }],
+                },
+            );
+        }
         let groups = layout.generate_groups;
         if let Some(v) = &generate {
             let mut count_reads = vec![params.clone(), color.clone()];
@@ -307,6 +339,20 @@ impl Plan {
                 format!(
                     "compute, one dispatch per object over at most {} seeds",
                     layout.candidates
+                )
+            } else if layout.layered_frame() {
+                let cells: Vec<String> = layout.layers[..layout.layer_count as usize]
+                    .iter()
+                    .map(|g| format!("{} cells of {} px", g.candidates, g.cell))
+                    .collect();
+                emit_reads.push(buffer(
+                    "layer_params",
+                    "LayerParams, one per layer",
+                    size_of::<crate::frame::types::LayerParams>() as u64,
+                ));
+                format!(
+                    "compute, one dispatch per layer ({}; a finer layer keeps detail only)",
+                    cells.join(", ")
                 )
             } else {
                 format!("compute, {} x {} workgroups of 256", groups[0], groups[1])
@@ -452,6 +498,9 @@ impl Plan {
             removed.push(
                 "bleed 1: strokes paint past their silhouette freely; no clip code in paint".into(),
             );
+        }
+        if !layout.layered_frame() {
+            removed.push("one layer: no colour mips, no layer dispatches or detail test".into());
         }
         if !clip.impasto {
             removed.push("impasto off: no relief taps or lighting in paint".into());

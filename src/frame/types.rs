@@ -225,6 +225,39 @@ pub struct SurfaceParams {
     pub _pad: [u32; 3],
 }
 
+/// One layer's uniform of a layered screen-anchor Generate (`LAYERS`, `strokes.layers` above 1).
+/// Mirrors `LayerParams` in `shaders/shared.wgsl`. Built only by
+/// [`crate::frame::layout::FrameLayout::layer_params`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct LayerParams {
+    /// The layer's grid columns.
+    pub grid_w: u32,
+    /// Its rows.
+    pub grid_h: u32,
+    /// Its cell edge in pixels.
+    pub cell: u32,
+    /// Its cells.
+    pub candidates: u32,
+    /// Its first block in the frame's block counts and offsets.
+    pub block_base: u32,
+    /// Its blocks.
+    pub num_blocks: u32,
+    /// Its first stroke id (the cells of coarser layers come first).
+    pub id_base: u32,
+    /// 0 for the coarsest layer, which covers the object without a detail test.
+    pub index: u32,
+    /// The colour mip at this layer's stroke scale.
+    pub fine_level: u32,
+    /// The colour mip at the coarser layer's stroke scale.
+    pub coarse_level: u32,
+    /// A cell of a finer layer is kept where the two mips differ by at least this (the
+    /// largest channel difference).
+    pub threshold: f32,
+    /// This layer's stroke size over the coarsest layer's.
+    pub length_scale: f32,
+}
+
 /// One object's stroke style, as Generate reads it where the frame has object ids (the
 /// `styles` storage buffer, entry `id - 1`); without them the same values come from
 /// [`StrokeParams`]. Mirrors `ObjectStyle` in `shaders/shared.wgsl`. Built only by
@@ -304,6 +337,7 @@ mod size_checks {
     const _: () = assert!(size_of::<DrawArgs>() == 32);
     const _: () = assert!(size_of::<SurfaceParams>() == 112);
     const _: () = assert!(size_of::<ObjectStyle>() == 32);
+    const _: () = assert!(size_of::<LayerParams>() == 48);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
 
     /// Each Rust struct's size, and the offset and size of each of its members, by the WGSL
@@ -390,6 +424,20 @@ mod size_checks {
                 fade_band: f32,
                 depth_tolerance: f32,
                 object: u32,
+            }),
+            members!(LayerParams {
+                grid_w: u32,
+                grid_h: u32,
+                cell: u32,
+                candidates: u32,
+                block_base: u32,
+                num_blocks: u32,
+                id_base: u32,
+                index: u32,
+                fine_level: u32,
+                coarse_level: u32,
+                threshold: f32,
+                length_scale: f32,
             }),
             members!(ObjectStyle {
                 length_px: f32,

@@ -37,7 +37,21 @@ pub fn read_texture(
     aspect: wgpu::TextureAspect,
     bytes_per_texel: u32,
 ) -> Result<Vec<u8>, GpuError> {
-    let (w, h) = (texture.width(), texture.height());
+    read_texture_level(gpu, texture, aspect, bytes_per_texel, 0)
+}
+
+/// The texels of mip `level` of a 2D texture, rows tightly packed.
+pub fn read_texture_level(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    aspect: wgpu::TextureAspect,
+    bytes_per_texel: u32,
+    level: u32,
+) -> Result<Vec<u8>, GpuError> {
+    let (w, h) = (
+        (texture.width() >> level).max(1),
+        (texture.height() >> level).max(1),
+    );
     let row = w * bytes_per_texel;
     let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
     let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -54,7 +68,7 @@ pub fn read_texture(
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
-            mip_level: 0,
+            mip_level: level,
             origin: wgpu::Origin3d::ZERO,
             aspect,
         },

@@ -27,13 +27,14 @@ use wgpu::util::DeviceExt;
 use crate::cpu::GBufferImages;
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, ObjectStyle, ObjectUniforms, Stroke, StrokeParams, SurfaceParams,
+    DrawArgs, FrameUniforms, LayerParams, ObjectStyle, ObjectUniforms, Stroke, StrokeParams,
+    SurfaceParams,
 };
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::render::passes::{
     baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
-    gbuffer::GBufferPass, generate::GeneratePass, paint, paint::PaintPass, paint::StrokeSource,
-    skin::SkinPass,
+    gbuffer::GBufferPass, generate::GeneratePass, mips::MipsPass, paint, paint::PaintPass,
+    paint::StrokeSource, skin::SkinPass,
 };
 use crate::scene::camera::Camera;
 use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant, Precision};
@@ -42,6 +43,16 @@ use resources::{FrameKey, FrameResources};
 
 /// The passes of the vertex pipeline (`--pipeline vertex`), as timed.
 pub const VERTEX_PASSES: &[&str] = &["gbuffer", "paint"];
+
+/// The passes of a layered frame (`strokes.layers` above 1) in frame order, as timed.
+pub const LAYERED_PASSES: &[&str] = &[
+    "gbuffer",
+    "mips",
+    "generate.count",
+    "compact",
+    "generate.emit",
+    "paint",
+];
 
 /// The passes of the compute pipeline in frame order, as timed.
 pub const PASSES: &[&str] = &[
@@ -116,6 +127,8 @@ pub struct FrameInfo {
     /// Each object's style as the styles buffer holds it (read where the frame has object
     /// ids, that is more than one object).
     pub styles: Vec<ObjectStyle>,
+    /// Layered frames: each layer's uniform (empty for one layer).
+    pub layers: Vec<LayerParams>,
 }
 
 /// The result of one frame rendered by [`Renderer::render_frame`].
@@ -143,6 +156,8 @@ pub struct FrameOutput {
     pub surface: Vec<SurfaceParams>,
     /// Each object's style, as Generate read it with object ids.
     pub styles: Vec<ObjectStyle>,
+    /// Layered frames: each layer's Generate uniform (empty for one layer).
+    pub layers: Vec<LayerParams>,
 }
 
 /// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.
@@ -185,6 +200,7 @@ pub struct Renderer {
     gbuffer: Cache<GBufferVariant, GBufferPass>,
     generate: Cache<GenerateVariant, GeneratePass>,
     baseline: Cache<wgpu::TextureFormat, BaselinePass>,
+    mips: Cache<wgpu::TextureFormat, MipsPass>,
     compact: CompactPass,
     paint: PaintPass,
     /// Built on first use by [`Renderer::render_bench`].
@@ -212,6 +228,7 @@ impl Renderer {
             gbuffer: Default::default(),
             generate: Default::default(),
             baseline: Default::default(),
+            mips: Default::default(),
             compact: CompactPass::new(d),
             paint: PaintPass::new(d),
             bench: Default::default(),
@@ -293,6 +310,13 @@ impl Renderer {
         }
     }
 
+    /// The colour mips pipeline of a colour format, built on first use.
+    pub fn mips_pass(&self, format: wgpu::TextureFormat) -> Arc<MipsPass> {
+        cached(&self.mips, format, || {
+            MipsPass::new(&self.gpu.device, format)
+        })
+    }
+
     /// The G-buffer pipeline of a variant, built on first use.
     pub fn gbuffer_pass(&self, v: GBufferVariant) -> Arc<GBufferPass> {
         cached(&self.gbuffer, v, || GBufferPass::new(&self.gpu.device, v))
@@ -331,10 +355,22 @@ impl Renderer {
 
     /// The frame's sizes for `s` on this device.
     pub fn layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
-        Ok(FrameLayout::new(
+        if s.pipeline == Pipeline::Vertex {
+            return Ok(FrameLayout::new(
+                s.width,
+                s.height,
+                s.cell,
+                s.max_strokes,
+                &self.gpu.limits,
+            )?);
+        }
+        Ok(FrameLayout::layered(
             s.width,
             s.height,
             s.cell,
+            s.layers,
+            s.layer_scale,
+            s.style.length,
             s.max_strokes,
             &self.gpu.limits,
         )?)
@@ -461,6 +497,12 @@ impl Renderer {
         if s.anchor != crate::settings::effects::Anchor::Surface || s.pipeline == Pipeline::Vertex {
             return Ok((self.layout(s)?, Vec::new()));
         }
+        if s.layers > 1 {
+            bail!(
+                "strokes.layers (--layers) above 1 paints coarse-to-fine screen-anchor layers; \
+                 the surface anchor's layers are not built yet: use --anchor screen or --layers 1"
+            );
+        }
         let mut seeds = Vec::with_capacity(frame.objects.len());
         for o in frame.objects {
             let (vertices, indices) = o.mesh.buffer_sizes();
@@ -516,6 +558,8 @@ impl Renderer {
             None => {
                 let brush = s.brush.mask()?;
                 let gbuffer = self.gbuffer_pass(key.gbuffer.for_mesh(false, false));
+                let mips = (key.layout.color_mips > 1)
+                    .then(|| self.mips_pass(key.gbuffer.precision.color_format()));
                 FrameResources::new(
                     &self.gpu.device,
                     &self.gpu.queue,
@@ -525,6 +569,7 @@ impl Renderer {
                         gbuffer: &gbuffer,
                         compact: &self.compact,
                         paint: &self.paint,
+                        mips: mips.as_deref(),
                     },
                 )
             }
@@ -656,9 +701,41 @@ impl Renderer {
             s.background,
             ts_r("gbuffer"),
         );
+        if let Some(levels) = &res.mip_levels {
+            self.mips_pass(res.key.gbuffer.precision.color_format())
+                .encode(encoder, levels, ts_r("mips"));
+        }
         let mut surface = Vec::new();
+        let mut layers = Vec::new();
         if let Some(generate_pass) = generate_pass.as_deref().filter(|_| surface_anchor) {
             surface = self.encode_surface(encoder, res, generate_pass, frame, seeds, timer)?;
+        } else if let Some(generate_pass) = generate_pass.as_deref().filter(|p| p.variant.layers) {
+            if bench {
+                bail!("the benchmark's extra passes need a single layer (--layers 1)");
+            }
+            // One count per layer, one Compact over every layer's blocks, one emit per layer:
+            // stroke order is layer order (coarse first), then cell order.
+            let mut groups = Vec::with_capacity(layout.layer_count as usize);
+            for k in 0..layout.layer_count as usize {
+                let params = layout.layer_params(k, s.layer_threshold);
+                let (bg, written) = res
+                    .layer_bind_group(device, &self.gpu.queue, generate_pass, k, params)
+                    .map_err(anyhow::Error::msg)?;
+                self.uploads
+                    .uniform_bytes
+                    .fetch_add(written, Ordering::Relaxed);
+                groups.push((bg, layout.layer_groups(k, &self.gpu.limits)));
+                layers.push(params);
+            }
+            let ts = |name, k: usize| timer.filter(|_| k == 0).map(|t| t.compute(name));
+            for (k, (bg, g)) in groups.iter().enumerate() {
+                generate_pass.encode_count(encoder, bg, *g, ts("generate.count", k));
+            }
+            self.compact
+                .encode(encoder, &res.compact_bg, ts_c("compact"));
+            for (k, (bg, g)) in groups.iter().enumerate() {
+                generate_pass.encode_emit(encoder, bg, *g, ts("generate.emit", k));
+            }
         } else if let Some(generate_pass) = generate_pass.as_deref() {
             let generate_bg = res
                 .generate_bind_group(device, generate_pass)
@@ -755,6 +832,7 @@ impl Renderer {
             generate: variant,
             surface,
             styles,
+            layers,
         })
     }
 
@@ -859,6 +937,7 @@ impl Renderer {
         let names = match (vertex, bench) {
             (true, _) => VERTEX_PASSES,
             (false, true) => BENCH_PASSES,
+            (false, false) if layout.layered_frame() => LAYERED_PASSES,
             (false, false) => PASSES,
         };
         let timer = PassTimer::new(&self.gpu, names);
@@ -964,6 +1043,7 @@ impl Renderer {
             strokes,
             surface: info.surface,
             styles: info.styles,
+            layers: info.layers,
         })
     }
 
@@ -1076,6 +1156,35 @@ impl Renderer {
             Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
         };
         let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
+        // The colour's mips past the first, in the colour's format.
+        let mut mips = Vec::new();
+        for level in 1..t.color.mip_level_count() {
+            let texel = match v.precision {
+                Precision::U8 => 4,
+                Precision::F16 => 8,
+                Precision::F32 => 16,
+            };
+            let bytes = crate::gpu::read_texture_level(
+                &self.gpu,
+                &t.color,
+                wgpu::TextureAspect::All,
+                texel,
+                level,
+            )?;
+            let values: Vec<f32> = match v.precision {
+                Precision::U8 => bytes.iter().map(|&b| b as f32 / 255.0).collect(),
+                Precision::F16 => halves(&bytes),
+                Precision::F32 => bytemuck::pod_collect_to_vec(&bytes),
+            };
+            mips.push(crate::cpu::MipImage {
+                width: (s.width >> level).max(1),
+                height: (s.height >> level).max(1),
+                texels: values
+                    .chunks_exact(4)
+                    .map(|c| [c[0], c[1], c[2], c[3]])
+                    .collect(),
+            });
+        }
         let object = match &t.object_ids {
             None => Vec::new(),
             Some(o) => read_texture(&self.gpu, o, wgpu::TextureAspect::All, 2)?
@@ -1095,6 +1204,7 @@ impl Renderer {
             direction: direction.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
             depth: bytemuck::pod_collect_to_vec(&depth),
             object,
+            mips,
         })
     }
 }

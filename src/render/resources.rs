@@ -7,8 +7,8 @@ use std::collections::HashMap;
 
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectStyle, ObjectUniforms, Stroke, StrokeParams,
-    SurfaceParams,
+    DrawArgs, FrameUniforms, LayerParams, OBJECT_STRIDE, ObjectStyle, ObjectUniforms, Stroke,
+    StrokeParams, SurfaceParams,
 };
 use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
 use crate::render::passes::{gbuffer, paint};
@@ -65,6 +65,12 @@ pub(crate) struct FrameResources {
     /// Surface anchor: Generate's bind group per (variant, object), with the seed and mesh
     /// buffers it was made for.
     pub surface_bg: HashMap<(GenerateVariant, usize), (SurfaceKey, wgpu::BindGroup)>,
+    /// Layered frames: each layer's `LayerParams` buffer and what it holds.
+    pub layer_uniforms: Vec<(wgpu::Buffer, Option<LayerParams>)>,
+    /// Layered frames: Generate's bind group per (variant, layer).
+    pub layer_bg: HashMap<(GenerateVariant, usize), wgpu::BindGroup>,
+    /// Layered frames: the colour mips' views and bind groups.
+    pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
     /// painterly's own canvas, made on the first [`crate::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// What the uniform buffers hold now (None: nothing written yet).
@@ -126,6 +132,8 @@ pub(crate) struct Passes<'a> {
     pub gbuffer: &'a gbuffer::GBufferPass,
     pub compact: &'a crate::render::passes::compact::CompactPass,
     pub paint: &'a paint::PaintPass,
+    /// The colour mips pass of the frame's colour format, in a layered frame.
+    pub mips: Option<&'a crate::render::passes::mips::MipsPass>,
 }
 
 impl FrameResources {
@@ -137,8 +145,13 @@ impl FrameResources {
         passes: &Passes<'_>,
     ) -> Self {
         let layout = &key.layout;
-        let targets =
-            gbuffer::GBufferTargets::new(device, &key.gbuffer, layout.width, layout.height);
+        let targets = gbuffer::GBufferTargets::new(
+            device,
+            &key.gbuffer,
+            layout.width,
+            layout.height,
+            layout.color_mips,
+        );
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let block_counts = storage(
             device,
@@ -205,6 +218,10 @@ impl FrameResources {
                 },
             )
             .expect("the plain paint variant binds only what every frame has");
+        let mip_levels = passes
+            .mips
+            .filter(|_| layout.color_mips > 1)
+            .map(|m| m.levels(device, &targets.color));
         // The support is the same whatever the strokes' seed.
         let canvas_texture = key.canvas.map(|size| {
             let t = paint::PaintPass::canvas_texture(
@@ -244,6 +261,9 @@ impl FrameResources {
             generate_bg: HashMap::new(),
             surface_uniforms: Vec::new(),
             surface_bg: HashMap::new(),
+            layer_uniforms: Vec::new(),
+            layer_bg: HashMap::new(),
+            mip_levels,
             canvas: None,
             written: None,
             _brush: brush_texture,
@@ -284,6 +304,7 @@ impl FrameResources {
     fn generate_resources<'a>(
         &'a self,
         surface: Option<SurfaceResources<'a>>,
+        layer: Option<&'a wgpu::Buffer>,
     ) -> GenerateResources<'a> {
         GenerateResources {
             params: &self.stroke_params,
@@ -299,6 +320,7 @@ impl FrameResources {
             surface,
             object_ids: self.object_ids_view.as_ref(),
             styles: &self.styles,
+            layer,
         }
     }
 
@@ -309,10 +331,48 @@ impl FrameResources {
         pass: &GeneratePass,
     ) -> Result<&wgpu::BindGroup, &'static str> {
         if !self.generate_bg.contains_key(&pass.variant) {
-            let bg = pass.bind_group(device, &self.generate_resources(None))?;
+            let bg = pass.bind_group(device, &self.generate_resources(None, None))?;
             self.generate_bg.insert(pass.variant, bg);
         }
         Ok(&self.generate_bg[&pass.variant])
+    }
+
+    /// Layered frames: layer `k`'s bind group for `pass`'s variant, after writing its uniform
+    /// if it changed; returns the bind group and the uniform bytes written.
+    pub fn layer_bind_group(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pass: &GeneratePass,
+        k: usize,
+        params: LayerParams,
+    ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+        while self.layer_uniforms.len() <= k {
+            self.layer_uniforms.push((
+                uniform(
+                    device,
+                    "painterly.layer_params",
+                    size_of::<LayerParams>() as u64,
+                ),
+                None,
+            ));
+        }
+        let mut written = 0;
+        let (buffer, held) = &mut self.layer_uniforms[k];
+        if *held != Some(params) {
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
+            *held = Some(params);
+            written = size_of::<LayerParams>() as u64;
+        }
+        if let Some(bg) = self.layer_bg.get(&(pass.variant, k)) {
+            return Ok((bg.clone(), written));
+        }
+        let bg = pass.bind_group(
+            device,
+            &self.generate_resources(None, Some(&self.layer_uniforms[k].0)),
+        )?;
+        self.layer_bg.insert((pass.variant, k), bg.clone());
+        Ok((bg, written))
     }
 
     /// Surface anchor: object `k`'s bind group for `pass`'s variant, with its seeds and mesh
@@ -357,12 +417,15 @@ impl FrameResources {
         }
         let bg = pass.bind_group(
             device,
-            &self.generate_resources(Some(SurfaceResources {
-                seeds,
-                vertices: mesh.vertices(),
-                indices: mesh.indices(),
-                params: &self.surface_uniforms[k].0,
-            })),
+            &self.generate_resources(
+                Some(SurfaceResources {
+                    seeds,
+                    vertices: mesh.vertices(),
+                    indices: mesh.indices(),
+                    params: &self.surface_uniforms[k].0,
+                }),
+                None,
+            ),
         )?;
         self.surface_bg.insert((pass.variant, k), (key, bg.clone()));
         Ok((bg, written))
@@ -381,6 +444,7 @@ impl FrameResources {
             self.styles = style_buffer(device, self.style_slots);
             self.generate_bg.clear();
             self.surface_bg.clear();
+            self.layer_bg.clear();
             self.written_styles.clear();
         }
         if styles.is_empty() || self.written_styles == styles {

@@ -30,6 +30,8 @@ pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.w
 pub const BENCH_PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 /// The viewer's canvas-to-surface copy.
 pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
+/// The colour mips pass's shader.
+pub const MIPS: &str = compose!("shared.wgsl", "mips.wgsl");
 /// The skinning pass's shader.
 pub const SKIN: &str = compose!("shared.wgsl", "skin.wgsl");
 
@@ -56,6 +58,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "CLIP_SOFT",
     "IMPASTO",
     "CANVAS",
+    "LAYERS",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept
@@ -133,6 +136,7 @@ pub fn all_modules() -> Vec<(String, String)> {
     let mut all: Vec<(String, String)> = [
         ("compact", COMPACT),
         ("skin", SKIN),
+        ("mips", MIPS),
         ("baseline", BASELINE),
         ("blit", BLIT),
     ]

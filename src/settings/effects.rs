@@ -389,6 +389,10 @@ pub struct GenerateVariant {
     /// seed's own, with the surface anchor), reads only that object's texels and takes that
     /// object's style from the styles buffer. Frames of more than one object.
     pub object_ids: bool,
+    /// One dispatch per coarse-to-fine layer over its own grid (`strokes.layers` above 1,
+    /// screen anchor): a finer layer keeps a cell only where the colour mips at its scale and
+    /// the coarser layer's differ.
+    pub layers: bool,
 }
 
 /// How the paint pass keeps strokes to their object (`bleed`).
@@ -615,6 +619,7 @@ impl GenerateVariant {
             split_strokes: false,
             depth_copy: false,
             object_ids: false,
+            layers: false,
         }
     }
 
@@ -633,6 +638,7 @@ impl GenerateVariant {
     pub fn of_frame(s: &crate::RenderSettings, layout: &crate::frame::layout::FrameLayout) -> Self {
         Self {
             split_strokes: layout.split_strokes(),
+            layers: layout.layered_frame(),
             ..Self::of_settings(s)
         }
     }
@@ -702,6 +708,9 @@ impl GenerateVariant {
         if self.object_ids {
             d.push("OBJECT_ID");
         }
+        if self.layers {
+            d.push("LAYERS");
+        }
         d
     }
 
@@ -738,9 +747,16 @@ impl GenerateVariant {
                 ..*x
             })
             .collect();
+        // Layers: screen anchor only.
+        let layers: Vec<Self> = v
+            .iter()
+            .filter(|x| x.surface.is_none())
+            .map(|x| Self { layers: true, ..*x })
+            .collect();
         v.extend(split);
         v.extend(copy);
         v.extend(objects);
+        v.extend(layers);
         v
     }
 
@@ -768,6 +784,7 @@ impl GenerateVariant {
                     split_strokes: false,
                     depth_copy: false,
                     object_ids: false,
+                    layers: false,
                 });
             }
         }

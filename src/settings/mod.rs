@@ -108,6 +108,13 @@ pub struct RenderSettings {
     /// paint pass, 1 free (no clip code at all), between a soft falloff over `bleed / (1 -
     /// bleed)` stroke half-widths.
     pub bleed: f32,
+    /// Coarse-to-fine layers (screen anchor; 1: a single layer).
+    pub layers: u32,
+    /// A finer layer's cell is painted where the colour mips at its stroke scale and the
+    /// coarser layer's differ by at least this (largest channel difference).
+    pub layer_threshold: f32,
+    /// Each layer's stroke size and cell over the coarser layer's.
+    pub layer_scale: f32,
     /// Impasto: how strongly the brush's relief is lit.
     pub relief: f32,
     /// Canvas: side of the weave texture in pixels (the frame repeats it).
@@ -151,6 +158,9 @@ impl Default for RenderSettings {
             seed: 0,
             cell: 0,
             bleed: 0.0,
+            layers: 0,
+            layer_threshold: 0.0,
+            layer_scale: 0.0,
             relief: 0.0,
             canvas_size: 0,
             canvas_strength: 0.0,

@@ -112,6 +112,17 @@ fn target(
     w: u32,
     h: u32,
 ) -> wgpu::Texture {
+    target_mips(device, label, format, w, h, 1)
+}
+
+fn target_mips(
+    device: &wgpu::Device,
+    label: &str,
+    format: wgpu::TextureFormat,
+    w: u32,
+    h: u32,
+    mips: u32,
+) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
@@ -119,7 +130,7 @@ fn target(
             height: h,
             depth_or_array_layers: 1,
         },
-        mip_level_count: 1,
+        mip_level_count: mips.max(1),
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format,
@@ -131,15 +142,23 @@ fn target(
 }
 
 impl GBufferTargets {
-    /// The targets of variant `v` at `width` x `height`.
-    pub fn new(device: &wgpu::Device, v: &GBufferVariant, width: u32, height: u32) -> Self {
+    /// The targets of variant `v` at `width` x `height`, the colour with `color_mips` mip
+    /// levels (1 but in a layered frame).
+    pub fn new(
+        device: &wgpu::Device,
+        v: &GBufferVariant,
+        width: u32,
+        height: u32,
+        color_mips: u32,
+    ) -> Self {
         Self {
-            color: target(
+            color: target_mips(
                 device,
                 "painterly.gbuffer.color",
                 v.precision.color_format(),
                 width,
                 height,
+                color_mips,
             ),
             direction: v.direction.then(|| {
                 target(
@@ -407,7 +426,13 @@ impl GBufferPass {
         background: glam::Vec3,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        // One mip level each: the colour's mips (a layered frame) come from the mips pass.
+        let view = |t: &wgpu::Texture| {
+            t.create_view(&wgpu::TextureViewDescriptor {
+                mip_level_count: Some(1),
+                ..Default::default()
+            })
+        };
         let depth = view(&targets.depth);
         // Location order (attachment_formats): colour, direction, depth copy, object id.
         let views: Vec<Option<wgpu::TextureView>> = [

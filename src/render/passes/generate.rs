@@ -53,6 +53,8 @@ pub enum GenerateBinding {
     ObjectIds,
     /// Each object's `ObjectStyle`, by id - 1 (frames of several objects).
     Styles,
+    /// The layer's `LayerParams` (layered frames).
+    Layer,
 }
 
 impl GenerateBinding {
@@ -75,6 +77,7 @@ impl GenerateBinding {
             variant.split_strokes.then_some(StrokesHigh),
             variant.object_ids.then_some(ObjectIds),
             variant.object_ids.then_some(Styles),
+            variant.layers.then_some(Layer),
         ]
         .into_iter()
         .flatten()
@@ -90,7 +93,7 @@ impl GenerateBinding {
         let float = TextureSampleType::Float { filterable: false };
         let n = self.number();
         match self {
-            Self::Params | Self::Surface => uniform_entry(n, ShaderStages::COMPUTE),
+            Self::Params | Self::Surface | Self::Layer => uniform_entry(n, ShaderStages::COMPUTE),
             Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
             Self::Depth if variant.depth_copy => {
                 texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint)
@@ -135,6 +138,8 @@ pub struct GenerateResources<'a> {
     pub object_ids: Option<&'a wgpu::TextureView>,
     /// Each object's style (frames with object ids).
     pub styles: &'a wgpu::Buffer,
+    /// The layer's uniform, in a layered frame.
+    pub layer: Option<&'a wgpu::Buffer>,
 }
 
 /// One object's buffers for the surface anchor.
@@ -232,6 +237,10 @@ impl GeneratePass {
                         "the Generate variant reads object ids the G-buffer does not write",
                     )?),
                     GenerateBinding::Styles => r.styles.as_entire_binding(),
+                    GenerateBinding::Layer => r
+                        .layer
+                        .ok_or("the layered Generate needs a layer's uniform")?
+                        .as_entire_binding(),
                     GenerateBinding::Seeds
                     | GenerateBinding::Vertices
                     | GenerateBinding::Indices

@@ -10,6 +10,7 @@ pub mod blit;
 pub mod compact;
 pub mod gbuffer;
 pub mod generate;
+pub mod mips;
 pub mod paint;
 pub mod skin;
 

@@ -1,0 +1,133 @@
+//! Colour mips (raster, a layered frame only): reads each level of the G-buffer colour and
+//! writes the next, `shaders/mips.wgsl` once per level (a full-screen triangle over the
+//! smaller level). A frame of one layer has no mips and never records this pass. CPU twin:
+//! `src/cpu/mips.rs`.
+
+use wgpu::{ShaderStages, TextureSampleType};
+
+use super::texture_entry;
+
+/// The mips pipeline for one colour format.
+pub struct MipsPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+/// One level's read view and its source's bind group, made once per frame's targets.
+pub struct MipLevels {
+    /// Per level from 1: (the level's render view, the bind group of the level above).
+    levels: Vec<(wgpu::TextureView, wgpu::BindGroup)>,
+}
+
+impl MipsPass {
+    /// The pipeline that writes `format` mips.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("painterly.mips"),
+            entries: &[texture_entry(
+                0,
+                ShaderStages::FRAGMENT,
+                TextureSampleType::Float { filterable: false },
+            )],
+        });
+        let module = super::shader(device, "painterly.mips", crate::render::shaders::MIPS);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.mips"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("painterly.mips"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { layout, pipeline }
+    }
+
+    /// The views and bind groups of every level of `color` past the first.
+    pub fn levels(&self, device: &wgpu::Device, color: &wgpu::Texture) -> MipLevels {
+        let level = |k: u32| {
+            color.create_view(&wgpu::TextureViewDescriptor {
+                label: Some("painterly.gbuffer.color.mip"),
+                base_mip_level: k,
+                mip_level_count: Some(1),
+                ..Default::default()
+            })
+        };
+        let levels = (1..color.mip_level_count())
+            .map(|k| {
+                let above = level(k - 1);
+                let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("painterly.mips"),
+                    layout: &self.layout,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&above),
+                    }],
+                });
+                (level(k), bg)
+            })
+            .collect();
+        MipLevels { levels }
+    }
+
+    /// Records one render pass per level, coarser after finer.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        levels: &MipLevels,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let last = levels.levels.len().saturating_sub(1);
+        for (k, (view, bg)) in levels.levels.iter().enumerate() {
+            // One timestamp pair over the whole chain: the first pass begins it, the last ends it.
+            let ts = timestamps
+                .as_ref()
+                .map(|t| wgpu::RenderPassTimestampWrites {
+                    query_set: t.query_set,
+                    beginning_of_pass_write_index: t
+                        .beginning_of_pass_write_index
+                        .filter(|_| k == 0),
+                    end_of_pass_write_index: t.end_of_pass_write_index.filter(|_| k == last),
+                })
+                .filter(|t| {
+                    t.beginning_of_pass_write_index.is_some() || t.end_of_pass_write_index.is_some()
+                });
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("painterly.mips"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: ts,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, bg, &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+}

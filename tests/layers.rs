@@ -1,0 +1,200 @@
+//! Coarse-to-fine layers: the first layer is today's frame, finer layers paint only where the
+//! colour mips at their scale and the coarser layer's differ; GPU = CPU twin (Generate and the
+//! mips pass); thresholds 0 and 1 keep every cell and none.
+
+mod common;
+
+use common::renderer;
+use painterly::cpu::MipImage;
+use painterly::cpu::generate::{layered_strokes, owner, sample_point_in, stroke_hash};
+use painterly::cpu::mips::next_level;
+use painterly::render::{Frame, Object};
+use painterly::scene::camera::OrbitCamera;
+use painterly::scene::mesh::shapes::Builtin;
+use painterly::{FrameOutput, Readback, RenderSettings};
+
+fn settings(layers: u32) -> RenderSettings {
+    RenderSettings {
+        width: 320,
+        height: 200,
+        cell: 8,
+        layers,
+        ..RenderSettings::default()
+    }
+}
+
+fn render(s: &RenderSettings) -> FrameOutput {
+    let mesh = Builtin::Knot.mesh().prepare().unwrap();
+    let handle = renderer().upload_mesh(&mesh).unwrap();
+    let camera = OrbitCamera::fit(&mesh.bounds, 20.0, 15.0, 35.0, 320.0 / 200.0);
+    let objects = [Object::new(&handle)];
+    renderer()
+        .render_frame(&Frame::orbit(&objects, &camera, s), Readback::ALL)
+        .expect("a layered frame renders")
+}
+
+fn per_layer(f: &FrameOutput) -> Vec<usize> {
+    let strokes = f.strokes.as_ref().unwrap();
+    f.layers
+        .iter()
+        .map(|l| {
+            strokes
+                .iter()
+                .filter(|s| s.id >= l.id_base && s.id < l.id_base + l.candidates)
+                .count()
+        })
+        .collect()
+}
+
+#[test]
+fn the_first_layer_is_todays_frame_and_finer_layers_add_detail() {
+    let one = render(&settings(1));
+    let three = render(&settings(3));
+    assert!(one.layers.is_empty() && three.layers.len() == 3);
+    assert!(three.generate.is_some_and(|v| v.layers));
+    let counts = per_layer(&three);
+    eprintln!(
+        "layers: {counts:?} strokes (one layer: {})",
+        one.args.instance_count
+    );
+    // Layer 0: the same strokes as the single-layer frame, first in the buffer.
+    let strokes = three.strokes.as_ref().unwrap();
+    assert_eq!(&strokes[..counts[0]], &one.strokes.as_ref().unwrap()[..]);
+    // Finer layers: smaller strokes, fewer than their grids' covered cells.
+    let l = &three.layers;
+    assert_eq!((l[0].cell, l[1].cell, l[2].cell), (8, 4, 2));
+    assert!(counts[1] > 0 && counts[2] > 0);
+    let g = three.gbuffer.as_ref().unwrap();
+    for (k, layer) in l.iter().enumerate().skip(1) {
+        let covered = (0..layer.candidates)
+            .filter(|&i| {
+                let id = layer.id_base + i;
+                let s = sample_point_in(
+                    &three.params,
+                    g,
+                    (layer.grid_w, layer.cell),
+                    i,
+                    stroke_hash(&three.params, id),
+                );
+                owner(g, s.px) != 0
+            })
+            .count();
+        eprintln!(
+            "layer {k}: {} of {covered} covered cells have detail",
+            counts[k]
+        );
+        assert!(
+            counts[k] < covered,
+            "layer {k} paints only where detail needs it"
+        );
+    }
+    // The whole picture with fewer strokes than one layer at the finest cell.
+    let fine = render(&RenderSettings {
+        cell: 2,
+        ..settings(1)
+    });
+    let total: usize = counts.iter().sum();
+    eprintln!(
+        "three layers {total} strokes, one layer at cell 2: {}",
+        fine.args.instance_count
+    );
+    assert!(total < fine.args.instance_count as usize / 2);
+    common::assert_finite("layers", strokes);
+}
+
+#[test]
+fn layered_strokes_match_the_cpu_twin() {
+    for s in [
+        settings(3),
+        RenderSettings {
+            layer_threshold: 0.1,
+            ..settings(4)
+        },
+    ] {
+        let f = render(&s);
+        let (cpu, args) = layered_strokes(
+            &f.params,
+            f.generate.as_ref().unwrap(),
+            f.gbuffer.as_ref().unwrap(),
+            &f.styles,
+            &f.layers,
+        );
+        assert_eq!(f.args, args);
+        common::assert_strokes_match_within(f.strokes.as_ref().unwrap(), &cpu, 0.0);
+    }
+}
+
+#[test]
+fn the_mips_pass_matches_its_cpu_twin() {
+    let f = render(&settings(3));
+    let g = f.gbuffer.as_ref().unwrap();
+    assert!(!g.mips.is_empty());
+    let mut above = MipImage {
+        width: g.width,
+        height: g.height,
+        texels: g.color.clone(),
+    };
+    for (k, gpu) in g.mips.iter().enumerate() {
+        let cpu = next_level(&above);
+        assert_eq!((cpu.width, cpu.height), (gpu.width, gpu.height));
+        let worst = cpu
+            .texels
+            .iter()
+            .zip(&gpu.texels)
+            .flat_map(|(a, b)| (0..4).map(move |c| (a[c] - b[c]).abs()))
+            .fold(0.0f32, f32::max);
+        eprintln!("mip {}: worst difference {worst}", k + 1);
+        // One 8-bit step: the texture stores each value to the nearest 1/255.
+        assert!(worst <= 1.0 / 255.0 + 1e-6, "mip {}: {worst}", k + 1);
+        above = gpu.clone();
+    }
+}
+
+#[test]
+fn threshold_zero_keeps_every_cell_and_one_keeps_none() {
+    let zero = render(&RenderSettings {
+        layer_threshold: 0.0,
+        ..settings(2)
+    });
+    let one = render(&RenderSettings {
+        layer_threshold: 1.0,
+        ..settings(2)
+    });
+    let (z, o) = (per_layer(&zero), per_layer(&one));
+    eprintln!("threshold 0: {z:?}, threshold 1: {o:?}");
+    // Threshold 0: every covered cell of the finer grid; 1 is past any difference here.
+    let g = zero.gbuffer.as_ref().unwrap();
+    let l = &zero.layers[1];
+    let covered = (0..l.candidates)
+        .filter(|&i| {
+            let s = sample_point_in(
+                &zero.params,
+                g,
+                (l.grid_w, l.cell),
+                i,
+                stroke_hash(&zero.params, l.id_base + i),
+            );
+            owner(g, s.px) != 0
+        })
+        .count();
+    assert_eq!(z[1], covered);
+    assert_eq!(o[1], 0);
+    assert_eq!(z[0], o[0], "the coarsest layer has no test");
+}
+
+#[test]
+fn layers_with_the_surface_anchor_are_a_clear_error() {
+    let s = RenderSettings {
+        anchor: painterly::settings::effects::Anchor::Surface,
+        ..settings(2)
+    };
+    let mesh = Builtin::Sphere.mesh().prepare().unwrap();
+    let handle = renderer().upload_mesh(&mesh).unwrap();
+    let camera = OrbitCamera::fit(&mesh.bounds, 0.0, 0.0, 35.0, 1.6);
+    let objects = [Object::new(&handle)];
+    let e = renderer()
+        .render_frame(&Frame::orbit(&objects, &camera, &s), Readback::ALL)
+        .map(|_| ())
+        .expect_err("not built for the surface anchor");
+    assert!(format!("{e:#}").contains("--anchor screen"), "{e:#}");
+}
