@@ -163,9 +163,9 @@ fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
     // Fixed to the screen: the canvas is the support the picture is painted on, which stays
     // put when the model turns (as the paper under a flipbook's drawings), one texel a pixel.
     let weave = textureSample(canvas_tex, canvas_sampler, in.clip.xy / frame.paint.w).r;
-    let k = frame.paint.z;
-    alpha = alpha * mix(1.0, weave, k);
-    rgb = rgb * mix(1.0, 0.75 + 0.25 * weave, k);
+    let strength = frame.paint.z;
+    alpha = alpha * mix(1.0, weave, strength);
+    rgb = rgb * mix(1.0, 0.75 + 0.25 * weave, strength);
 #endif
 #if CLIP
 #if CLIP_SOFT

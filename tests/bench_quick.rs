@@ -108,6 +108,8 @@ fn quick_accuracy_bench_writes_its_report_table_and_plot() {
         "colour",
         "precision",
         "density",
+        "layers",
+        "bleed",
         "recommended",
     ] {
         assert!(rows.iter().any(|r| r[2] == knob), "no {knob} row:\n{csv}");

@@ -272,6 +272,33 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
             s.cell = c
         });
     }
+    // Coarse-to-fine layers against one layer of the finest cell (the density rows): the
+    // same colour error for fewer strokes is the claim.
+    let layers: &[u32] = if quick { &[2] } else { &[2, 3, 4] };
+    for &n in layers {
+        add("layers", format!("{n} layers"), Truth::Tube, 0.0, &|s| {
+            s.layers = n
+        });
+    }
+    let thresholds: &[f32] = if quick { &[] } else { &[0.02, 0.08, 0.16] };
+    for &t in thresholds {
+        add(
+            "layer threshold",
+            format!("3 layers, {t}"),
+            Truth::Tube,
+            0.0,
+            &|s| {
+                s.layers = 3;
+                s.layer_threshold = t;
+            },
+        );
+    }
+    let bleeds: &[f32] = if quick { &[0.0] } else { &[0.0, 0.5] };
+    for &b in bleeds {
+        add("bleed", format!("bleed {b}"), Truth::Tube, 0.0, &|s| {
+            s.bleed = b
+        });
+    }
     Ok(out)
 }
 
