@@ -26,6 +26,6 @@ fn main(@builtin(local_invocation_index) lane: u32) {
         running = running + total;
     }
     if (lane == 0u) {
-        draw_args = DrawArgs(4u, min(running, params.capacity), 0u, 0u, running, 0u, 0u, 0u);
+        draw_args = DrawArgs(params.strip_vertices, min(running, params.capacity), 0u, 0u, running, 0u, 0u, 0u);
     }
 }

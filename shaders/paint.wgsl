@@ -15,6 +15,10 @@
 #if OBJECT_ID
 @group(0) @binding(4) var object_ids: texture_2d<u32>;
 #endif
+#if CURVE
+// Curve strokes: frame.curve.x control points per stroke, by instance.
+@group(0) @binding(7) var<storage, read> curves: array<vec2<f32>>;
+#endif
 #if CANVAS
 @group(0) @binding(5) var canvas_tex: texture_2d<f32>;
 @group(0) @binding(6) var canvas_sampler: sampler;
@@ -104,19 +108,67 @@ fn paint_owner(p: vec2<f32>) -> u32 {
 const CLIP_TAPS: u32 = 4u;
 #endif
 
+#if CURVE
+// A curve stroke's ribbon vertex `v` (two a control point, its sides across the curve's
+// tangent) of the stroke at `instance`: its pixel position and brush uv (u the arc length
+// over the ribbon's, v across it).
+struct Ribbon {
+    px: vec2<f32>,
+    uv: vec2<f32>,
+}
+
+fn ribbon(v: u32, instance: u32, s: StrokeIn) -> Ribbon {
+    let n = frame.curve.x;
+    let base = instance * n;
+    let j = min(v / 2u, n - 1u);
+    let side = f32(v & 1u) * 2.0 - 1.0;
+    let p = curves[base + j];
+    var t = curves[base + min(j + 1u, n - 1u)] - curves[base + select(j - 1u, 0u, j == 0u)];
+    let t_len = length(t);
+    if (t_len > 1e-4) {
+        t = t / t_len;
+    } else {
+        t = vec2<f32>(cos(s.angle), -sin(s.angle));
+    }
+    var before = 0.0;
+    var total = 0.0;
+    for (var i = 1u; i < n; i = i + 1u) {
+        let l = length(curves[base + i] - curves[base + i - 1u]);
+        total = total + l;
+        if (i <= j) {
+            before = before + l;
+        }
+    }
+    var r: Ribbon;
+    r.px = p + vec2<f32>(-t.y, t.x) * (side * s.half_size.y);
+    r.uv = vec2<f32>(select(0.5, before / total, total > 1e-4), side * 0.5 + 0.5);
+    return r;
+}
+#endif
+
 @vertex
-fn stroke_vs(@builtin(vertex_index) corner_index: u32, s: StrokeIn) -> StrokeOut {
+fn stroke_vs(
+    @builtin(vertex_index) corner_index: u32,
+    @builtin(instance_index) instance: u32,
+    s: StrokeIn,
+) -> StrokeOut {
+    let along = vec2<f32>(cos(s.angle), sin(s.angle));
+    var out: StrokeOut;
+#if CURVE
+    let r = ribbon(corner_index, instance, s);
+    out.clip = pixel_to_clip(r.px, frame.viewport.xy);
+    out.uv = r.uv;
+#else
     // Triangle-strip corners (-1,-1), (1,-1), (-1,1), (1,1): x along the stroke, y across it.
     let corner = vec2<f32>(f32(corner_index & 1u) * 2.0 - 1.0, f32(corner_index >> 1u) * 2.0 - 1.0);
-    let along = vec2<f32>(cos(s.angle), sin(s.angle));
     let across = vec2<f32>(-along.y, along.x);
     // The angle is y-up; pixels are y-down.
     let offset = along * (corner.x * s.half_size.x) + across * (corner.y * s.half_size.y);
     let px = vec2<f32>(s.center.x + offset.x, s.center.y - offset.y);
-    var out: StrokeOut;
     out.clip = pixel_to_clip(px, frame.viewport.xy);
-    out.clip.z = stroke_depth(s.depth);
     out.uv = corner * 0.5 + 0.5;
+#endif
+    out.clip.z = stroke_depth(s.depth);
     out.color = s.color;
 #if IMPASTO
     out.along = along;

@@ -13,6 +13,8 @@ struct FrameUniforms {
     // The paint pass: x bleed (0: strokes clipped to their object, 1: free), y impasto relief,
     // z canvas strength, w canvas size in pixels.
     paint: vec4<f32>,
+    // x: curve strokes' control points per stroke (0: dabs).
+    curve: vec4<u32>,
 }
 
 // One object's slot of the object uniform buffer (OBJECT_STRIDE apart).
@@ -53,9 +55,13 @@ struct StrokeParams {
     scale_max: f32,
     near: f32,
     far: f32,
-    _pad1a: f32,
-    _pad1b: f32,
-    _pad1c: f32,
+    strip_vertices: u32,
+    curve_points: u32,
+    curve_threshold: f32,
+    curve_length: f32,
+    _pad1a: u32,
+    _pad1b: u32,
+    _pad1c: u32,
 }
 
 // 32 bytes; also read as a per-instance vertex buffer by paint.wgsl.

@@ -94,10 +94,10 @@ fn the_plan_builds_only_what_the_effects_need() {
         // for the screen anchor (no seeds, no surface code), three for the knot's lack of
         // vertex colours, texture and so material buffer, one for its lack of animation, and
         // one for its being a lone object (no object ids), one for bleed 1 (no clip), and one
-        // each for impasto and canvas (off by default), one for a single layer.
+        // each for impasto and canvas (off by default), one for a single layer, one for dabs.
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1 + 9,
+            off.len() + usize::from(!e.tangent_align) + 1 + 10,
             "{label}"
         );
         assert!(

@@ -101,6 +101,7 @@ fn generate_variants_bind_only_what_they_read() {
                 GenerateBinding::BlockCounts
                 | GenerateBinding::Strokes
                 | GenerateBinding::StrokesHigh
+                | GenerateBinding::Curves
                 | GenerateBinding::KeepWords => "storage",
             };
             assert_eq!(kind, want, "{b:?} in {:?}", v.defines());

@@ -246,7 +246,10 @@ struct SceneArgs {
     /// Where stroke candidates come from: screen (a jittered grid, dealt anew each frame) or surface (seeds on the mesh, carried with it) [screen].
     #[arg(long, value_enum)]
     anchor: Option<Anchor>,
-    /// Switch an effect on (repeatable): tangent_align, depth_scale, color_variance, highlight, underpainting.
+    /// Stroke shape: dab (a brush quad) or curve (a ribbon traced along the direction field) [dab].
+    #[arg(long = "stroke", value_enum)]
+    shape: Option<crate::settings::StrokeShape>,
+    /// Switch an effect on (repeatable): tangent_align, depth_scale, color_variance, highlight, underpainting, ...
     #[arg(long = "on", value_enum, value_name = "EFFECT")]
     effects_on: Vec<Effect>,
     /// Switch an effect off (repeatable); an effect that is off is not built at all.
@@ -391,6 +394,7 @@ impl SceneArgs {
         }
         put(&mut s.pipeline, &self.pipeline);
         put(&mut s.anchor, &self.anchor);
+        put(&mut s.shape, &self.shape);
         if let Some(e) = self
             .effects_on
             .iter()

@@ -14,7 +14,7 @@ pub fn scan(p: &StrokeParams, block_counts: &[u32]) -> (Vec<u32>, DrawArgs) {
         })
         .collect();
     let args = DrawArgs {
-        vertex_count: 4,
+        vertex_count: p.strip_vertices,
         instance_count: running.min(p.capacity),
         first_vertex: 0,
         first_instance: 0,

@@ -436,3 +436,96 @@ pub fn layered_strokes(
     }
     (out, args)
 }
+
+/// `trusted_dir` of the shader: a doubled-angle value as a unit direction (pixels, y down)
+/// continuing `prev`, or `None` where it is not trusted.
+fn trusted_dir(doubled: [f32; 2], prev: [f32; 2], st: &ObjectStyle) -> Option<[f32; 2]> {
+    let conf_sq = doubled[0] * doubled[0] + doubled[1] * doubled[1];
+    if !(conf_sq >= st.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ) {
+        return None;
+    }
+    let a = 0.5 * doubled[1].atan2(doubled[0]);
+    let d = [a.cos(), -a.sin()];
+    Some(if d[0] * prev[0] + d[1] * prev[1] < 0.0 {
+        [-d[0], -d[1]]
+    } else {
+        d
+    })
+}
+
+/// `on_object` of the shader.
+fn on_object(p: &StrokeParams, g: &GBufferImages, q: [f32; 2], object: u32) -> bool {
+    q[0] >= 0.0
+        && q[1] >= 0.0
+        && q[0] < p.width as f32
+        && q[1] < p.height as f32
+        && covered(g, (q[0] as u32, q[1] as u32), object)
+}
+
+/// `trace` of the shader: the control points of a curve stroke (`curve_points` of them) from
+/// its centre sample `s` (whose `object` is the stroke's).
+pub fn trace(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    styles: &[ObjectStyle],
+    stroke: &Stroke,
+    s: &Sample,
+) -> Vec<[f32; 2]> {
+    let n = p.curve_points;
+    let m = n - 1;
+    let st = style_of(p, v, styles, s.object);
+    let step = 2.0 * stroke.half_size[0] * p.curve_length / m as f32;
+    let b = stroke.color.to_le_bytes();
+    let color = [b[0], b[1], b[2]].map(|c| c as f32 / 255.0);
+    let along = [stroke.angle.cos(), -stroke.angle.sin()];
+    let nb = m / 2;
+    let mut sides: [Vec<[f32; 2]>; 2] = [Vec::new(), Vec::new()];
+    for (side, points) in sides.iter_mut().enumerate() {
+        let mut q0 = s.pos;
+        let mut d = if side == 0 {
+            [-along[0], -along[1]]
+        } else {
+            along
+        };
+        let steps = if side == 0 { nb } else { m - nb };
+        for _ in 0..steps {
+            let at = Sample {
+                px: (q0[0] as u32, q0[1] as u32),
+                pos: q0,
+                object: s.object,
+            };
+            let field = match v.direction {
+                DirectionRead::Fixed => Some(d),
+                DirectionRead::Texture(sampling) => {
+                    trusted_dir(sample_direction(p, g, sampling, &at), d, &st)
+                }
+                DirectionRead::Image { tensor } => {
+                    trusted_dir(image_direction(p, g, tensor, &at), d, &st)
+                }
+            };
+            let Some(nd) = field else { break };
+            let q = [q0[0] + nd[0] * step, q0[1] + nd[1] * step];
+            if !on_object(p, g, q, s.object) {
+                break;
+            }
+            let c = g.color[g.index(q[0] as u32, q[1] as u32)];
+            let diff = (0..3)
+                .map(|k| (c[k] - color[k]).abs())
+                .fold(0.0f32, f32::max);
+            if diff > p.curve_threshold {
+                break;
+            }
+            q0 = q;
+            d = nd;
+            points.push(q);
+        }
+    }
+    let [back, fwd] = sides;
+    let mut out: Vec<[f32; 2]> = back.into_iter().rev().collect();
+    out.push(s.pos);
+    out.extend(fwd);
+    let last = *out.last().expect("the centre is a point");
+    out.resize(n as usize, last);
+    out
+}

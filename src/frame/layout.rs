@@ -138,6 +138,8 @@ pub struct FrameLayout {
     pub layers: [LayerGrid; MAX_LAYERS],
     /// Mip levels of the G-buffer colour (1: none past the full size; more with layers).
     pub color_mips: u32,
+    /// Curve strokes: control points per stroke in the curve buffer (0: dabs).
+    pub curve_points: u32,
 }
 
 impl FrameLayout {
@@ -183,7 +185,36 @@ impl FrameLayout {
             layer_count: 1,
             layers: [LayerGrid::default(); MAX_LAYERS],
             color_mips: 1,
+            curve_points: 0,
         })
+    }
+
+    /// The same layout with curve strokes of `segments` segments (0: dabs): their control
+    /// points in one storage binding, the capacity lowered to what it holds.
+    pub fn with_curves(mut self, segments: u32, limits: &DeviceLimits) -> Self {
+        if segments == 0 {
+            return self;
+        }
+        self.curve_points = segments + 1;
+        let per_stroke = self.curve_points as u64 * 8;
+        let most = (limits.max_storage_buffer_binding_size / per_stroke).max(1) as u32;
+        self.capacity = self.capacity.min(most);
+        self.split = self.split.min(self.capacity);
+        self
+    }
+
+    /// Bytes of the curve buffer (never zero).
+    pub fn curve_buffer_bytes(&self) -> u64 {
+        (self.capacity as u64 * self.curve_points as u64 * 8).max(8)
+    }
+
+    /// Vertices of one stroke's strip: a dab's quad, or a curve's ribbon.
+    pub fn strip_vertices(&self) -> u32 {
+        if self.curve_points == 0 {
+            4
+        } else {
+            2 * self.curve_points
+        }
     }
 
     /// The colour mip whose texels are about a stroke's size: a stroke `length_px` long is
@@ -468,6 +499,8 @@ impl FrameLayout {
             scale_max: style.depth_scale_max,
             near: depth.near,
             far: depth.far,
+            strip_vertices: self.strip_vertices(),
+            curve_points: self.curve_points,
             ..Default::default()
         }
     }

@@ -359,6 +359,14 @@ impl Plan {
             };
             emit_reads.push(offsets.clone());
             emit_reads.push(keep.clone());
+            let mut emit_writes = vec![strokes.clone()];
+            if layout.curve_points > 0 {
+                emit_writes.push(buffer(
+                    "curves",
+                    format!("{} points (8 B) per stroke", layout.curve_points),
+                    layout.curve_buffer_bytes(),
+                ));
+            }
             passes.extend([
                 PassPlan {
                     name: "generate.count",
@@ -376,7 +384,7 @@ impl Plan {
                     name: "generate.emit",
                     kind: count_kind,
                     reads: emit_reads,
-                    writes: vec![strokes.clone()],
+                    writes: emit_writes,
                 },
             ]);
         }
@@ -409,6 +417,16 @@ impl Plan {
             ));
         } else {
             paint_reads.push(strokes);
+            if layout.curve_points > 0 {
+                paint_reads.push(buffer(
+                    "curves",
+                    format!(
+                        "{} points (8 B) per stroke, read as ribbons",
+                        layout.curve_points
+                    ),
+                    layout.curve_buffer_bytes(),
+                ));
+            }
             paint_reads.push(args);
         }
         paint_reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
@@ -497,6 +515,11 @@ impl Plan {
         if clip.clip == Clip::None {
             removed.push(
                 "bleed 1: strokes paint past their silhouette freely; no clip code in paint".into(),
+            );
+        }
+        if layout.curve_points == 0 {
+            removed.push(
+                "shape dab: no curve trace in generate, no curve buffer, no ribbon in paint".into(),
             );
         }
         if !layout.layered_frame() {

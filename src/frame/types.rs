@@ -87,6 +87,8 @@ pub struct FrameUniforms {
     /// The paint pass: x bleed (0: strokes clipped to their object, 1: free), y impasto
     /// relief, z canvas strength, w canvas size in pixels.
     pub paint: [f32; 4],
+    /// x: curve strokes' control points per stroke (0: dabs), yzw unused.
+    pub curve: [u32; 4],
 }
 
 /// Per-object uniform of the G-buffer pass, one [`OBJECT_STRIDE`]-aligned slot per object in
@@ -172,8 +174,17 @@ pub struct StrokeParams {
     pub near: f32,
     /// Far clip plane distance.
     pub far: f32,
+    /// Vertices of one stroke's strip: 4 for a dab, 2 x `curve_points` for a curve (Compact
+    /// writes it into the draw arguments).
+    pub strip_vertices: u32,
+    /// Curve strokes: control points per stroke in the curve buffer (0: dabs).
+    pub curve_points: u32,
+    /// Curve strokes: the colour departure that stops a trace.
+    pub curve_threshold: f32,
+    /// Curve strokes: the longest trace in stroke lengths.
+    pub curve_length: f32,
     /// Padding to a 16-byte multiple.
-    pub _pad1: [f32; 3],
+    pub _pad1: [u32; 3],
 }
 
 /// One stroke instance, 32 bytes. Mirrors `Stroke` in `shaders/shared.wgsl`; also the
@@ -329,10 +340,10 @@ mod size_checks {
     const _: () = assert!(size_of::<MaterialVertex>() == 32);
     const _: () = assert!(size_of::<SkinVertex>() == 32);
     const _: () = assert!(size_of::<SkinParams>() == 16);
-    const _: () = assert!(size_of::<FrameUniforms>() == 208);
+    const _: () = assert!(size_of::<FrameUniforms>() == 224);
     const _: () = assert!(size_of::<ObjectUniforms>() == 160);
     const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
-    const _: () = assert!(size_of::<StrokeParams>() == 112);
+    const _: () = assert!(size_of::<StrokeParams>() == 128);
     const _: () = assert!(size_of::<Stroke>() == 32);
     const _: () = assert!(size_of::<DrawArgs>() == 32);
     const _: () = assert!(size_of::<SurfaceParams>() == 112);
@@ -370,6 +381,7 @@ mod size_checks {
                 viewport: V4,
                 background: V4,
                 paint: V4,
+                curve: [u32; 4],
             }),
             members!(ObjectUniforms {
                 model: M4,
@@ -404,6 +416,10 @@ mod size_checks {
                 scale_max: f32,
                 near: f32,
                 far: f32,
+                strip_vertices: u32,
+                curve_points: u32,
+                curve_threshold: f32,
+                curve_length: f32,
             }),
             members!(Stroke {
                 center: [f32; 2],

@@ -48,6 +48,13 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
         let label = format!("{e:?} {}", if on { "off" } else { "on" });
         push(label, &|s| s.effects.set(e, !on))?;
     }
+    // The price of curved strokes: the same strokes traced and drawn as ribbons.
+    for segments in [4u32, 8, 16] {
+        push(format!("curve, {segments} segments"), &|s| {
+            s.shape = crate::settings::StrokeShape::Curve;
+            s.max_segments = segments;
+        })?;
+    }
     // The baseline again, as its own row: its difference from the first is the noise floor.
     push("all on (again)".into(), &|_| {})?;
     push("direction image".into(), &|s| {

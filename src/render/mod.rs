@@ -156,6 +156,9 @@ pub struct FrameOutput {
     pub surface: Vec<SurfaceParams>,
     /// Each object's style, as Generate read it with object ids.
     pub styles: Vec<ObjectStyle>,
+    /// Curve strokes: each drawn stroke's `curve_points` control points in draw order, if
+    /// [`Readback::strokes`].
+    pub curves: Option<Vec<[f32; 2]>>,
     /// Layered frames: each layer's Generate uniform (empty for one layer).
     pub layers: Vec<LayerParams>,
 }
@@ -350,6 +353,17 @@ impl Renderer {
             viewport: [s.width as f32, s.height as f32, near, far],
             background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
             paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
+            curve: [
+                if s.shape == crate::settings::StrokeShape::Curve && s.pipeline != Pipeline::Vertex
+                {
+                    s.max_segments + 1
+                } else {
+                    0
+                },
+                0,
+                0,
+                0,
+            ],
         }
     }
 
@@ -364,6 +378,7 @@ impl Renderer {
                 &self.gpu.limits,
             )?);
         }
+        let segments = Self::curve_segments(s);
         Ok(FrameLayout::layered(
             s.width,
             s.height,
@@ -373,7 +388,17 @@ impl Renderer {
             s.style.length,
             s.max_strokes,
             &self.gpu.limits,
-        )?)
+        )?
+        .with_curves(segments, &self.gpu.limits))
+    }
+
+    /// Segments of a curve stroke of `s` (0: dabs).
+    fn curve_segments(s: &RenderSettings) -> u32 {
+        if s.shape == crate::settings::StrokeShape::Curve {
+            s.max_segments
+        } else {
+            0
+        }
     }
 
     /// The sizes of a one-mesh frame of `s`, the surface anchor's seeds included (for the plan;
@@ -388,7 +413,8 @@ impl Renderer {
                 &[s.seeds],
                 s.max_strokes,
                 &self.gpu.limits,
-            )?);
+            )?
+            .with_curves(Self::curve_segments(s), &self.gpu.limits));
         }
         self.layout(s)
     }
@@ -523,7 +549,8 @@ impl Renderer {
             &counts,
             s.max_strokes,
             &self.gpu.limits,
-        )?;
+        )?
+        .with_curves(Self::curve_segments(s), &self.gpu.limits);
         Ok((layout, seeds))
     }
 
@@ -613,7 +640,11 @@ impl Renderer {
         if bench && variant != Some(GenerateVariant::full()) {
             bail!("the benchmark's extra passes need the compute pipeline with every effect on");
         }
-        let params = layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth);
+        let params = StrokeParams {
+            curve_threshold: s.curve_threshold,
+            curve_length: s.curve_length,
+            ..layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth)
+        };
         // Each object's G-buffer variant: the frame's, with material code only for the
         // meshes that have vertex colours or a texture.
         let object_passes: Vec<Arc<GBufferPass>> = frame
@@ -1030,8 +1061,20 @@ impl Renderer {
         } else {
             None
         };
+        let curves = match (&res.curves, readback.strokes && !vertex) {
+            (Some(buffer), true) => {
+                let bytes = read_buffer(
+                    &self.gpu,
+                    buffer,
+                    args.instance_count as u64 * layout.curve_points as u64 * 8,
+                )?;
+                Some(bytemuck::pod_collect_to_vec(&bytes))
+            }
+            _ => None,
+        };
         self.put_back(res);
         Ok(FrameOutput {
+            curves,
             image,
             canvas,
             layout,

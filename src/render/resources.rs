@@ -43,6 +43,8 @@ pub(crate) struct FrameResources {
     pub block_offsets: wgpu::Buffer,
     pub strokes: wgpu::Buffer,
     pub keep_words: wgpu::Buffer,
+    /// Curve strokes: each stroke's control points.
+    pub curves: Option<wgpu::Buffer>,
     pub draw_args: wgpu::Buffer,
     pub frame_uniforms: wgpu::Buffer,
     pub stroke_params: wgpu::Buffer,
@@ -177,6 +179,14 @@ impl FrameResources {
             layout.keep_buffer_bytes(),
             wgpu::BufferUsages::empty(),
         );
+        let curves = (layout.curve_points > 0).then(|| {
+            storage(
+                device,
+                "painterly.curves",
+                layout.curve_buffer_bytes(),
+                wgpu::BufferUsages::empty(),
+            )
+        });
         let draw_args = storage(
             device,
             "painterly.draw_args",
@@ -215,6 +225,7 @@ impl FrameResources {
                     filter: key.brush_filter,
                     object_ids: None,
                     canvas: None,
+                    curves: None,
                 },
             )
             .expect("the plain paint variant binds only what every frame has");
@@ -246,6 +257,7 @@ impl FrameResources {
             block_offsets,
             strokes,
             keep_words,
+            curves,
             draw_args,
             frame_uniforms,
             stroke_params,
@@ -293,6 +305,7 @@ impl FrameResources {
                     filter: self.key.brush_filter,
                     object_ids: self.object_ids_view.as_ref(),
                     canvas: self.canvas_texture.as_ref().map(|(_, v)| v),
+                    curves: self.curves.as_ref(),
                 },
             )?;
             self.paint_bgs.insert(slot, bg);
@@ -321,6 +334,7 @@ impl FrameResources {
             object_ids: self.object_ids_view.as_ref(),
             styles: &self.styles,
             layer,
+            curves: self.curves.as_ref(),
         }
     }
 

@@ -59,6 +59,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "IMPASTO",
     "CANVAS",
     "LAYERS",
+    "CURVE",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -393,6 +393,8 @@ pub struct GenerateVariant {
     /// screen anchor): a finer layer keeps a cell only where the colour mips at its scale and
     /// the coarser layer's differ.
     pub layers: bool,
+    /// Curve strokes: emit traces each stroke along the field into the curve buffer.
+    pub curve: bool,
 }
 
 /// How the paint pass keeps strokes to their object (`bleed`).
@@ -417,6 +419,8 @@ pub struct PaintVariant {
     pub impasto: bool,
     /// Sample the canvas weave (the `canvas` effect; binds it).
     pub canvas: bool,
+    /// Draw each stroke as a ribbon through its curve points (binds the curve buffer).
+    pub curve: bool,
 }
 
 impl PaintVariant {
@@ -426,6 +430,7 @@ impl PaintVariant {
         object_ids: false,
         impasto: false,
         canvas: false,
+        curve: false,
     };
 
     /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
@@ -433,6 +438,7 @@ impl PaintVariant {
         Self {
             impasto: s.effects.impasto,
             canvas: s.effects.canvas,
+            curve: s.shape == crate::settings::StrokeShape::Curve,
             ..Self::of(s.bleed, object_ids)
         }
     }
@@ -452,6 +458,7 @@ impl PaintVariant {
             object_ids: object_ids && clip != Clip::None,
             impasto: false,
             canvas: false,
+            curve: false,
         }
     }
 
@@ -473,6 +480,9 @@ impl PaintVariant {
         if self.canvas {
             d.push("CANVAS");
         }
+        if self.curve {
+            d.push("CURVE");
+        }
         d
     }
 
@@ -491,11 +501,14 @@ impl PaintVariant {
         let mut v = Vec::new();
         for c in clips {
             for (impasto, canvas) in [(false, false), (true, false), (false, true), (true, true)] {
-                v.push(Self {
-                    impasto,
-                    canvas,
-                    ..c
-                });
+                for curve in [false, true] {
+                    v.push(Self {
+                        impasto,
+                        canvas,
+                        curve,
+                        ..c
+                    });
+                }
             }
         }
         v
@@ -620,6 +633,7 @@ impl GenerateVariant {
             depth_copy: false,
             object_ids: false,
             layers: false,
+            curve: false,
         }
     }
 
@@ -639,6 +653,7 @@ impl GenerateVariant {
         Self {
             split_strokes: layout.split_strokes(),
             layers: layout.layered_frame(),
+            curve: layout.curve_points > 0,
             ..Self::of_settings(s)
         }
     }
@@ -711,6 +726,9 @@ impl GenerateVariant {
         if self.layers {
             d.push("LAYERS");
         }
+        if self.curve {
+            d.push("CURVE");
+        }
         d
     }
 
@@ -755,8 +773,11 @@ impl GenerateVariant {
             .collect();
         v.extend(split);
         v.extend(copy);
+        // Curves: every direction read, both anchors (one per base variant).
+        let curves: Vec<Self> = v.iter().map(|x| Self { curve: true, ..*x }).collect();
         v.extend(objects);
         v.extend(layers);
+        v.extend(curves);
         v
     }
 
@@ -785,6 +806,7 @@ impl GenerateVariant {
                     depth_copy: false,
                     object_ids: false,
                     layers: false,
+                    curve: false,
                 });
             }
         }

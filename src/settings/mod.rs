@@ -80,6 +80,23 @@ impl Default for StrokeStyle {
     }
 }
 
+/// A stroke's shape.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
+pub enum StrokeShape {
+    /// A straight brush quad.
+    #[default]
+    Dab,
+    /// A ribbon of `brush.max_segments` segments traced from the stroke's centre along the
+    /// direction field both ways (Hertzmann's spline strokes), until the colour departs from
+    /// the stroke's, the length reaches `brush.curve_length` strokes, or the trace leaves the
+    /// object or the trusted field.
+    Curve,
+}
+
 /// How strokes are made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "app", derive(clap::ValueEnum))]
@@ -108,6 +125,15 @@ pub struct RenderSettings {
     /// paint pass, 1 free (no clip code at all), between a soft falloff over `bleed / (1 -
     /// bleed)` stroke half-widths.
     pub bleed: f32,
+    /// Dab or curve.
+    pub shape: StrokeShape,
+    /// Curve: segments of a ribbon.
+    pub max_segments: u32,
+    /// Curve: a trace stops where the image differs from the stroke's colour by more than this
+    /// (largest channel).
+    pub curve_threshold: f32,
+    /// Curve: a trace's longest length, in stroke lengths.
+    pub curve_length: f32,
     /// Coarse-to-fine layers (screen anchor; 1: a single layer).
     pub layers: u32,
     /// A finer layer's cell is painted where the colour mips at its stroke scale and the
@@ -158,6 +184,10 @@ impl Default for RenderSettings {
             seed: 0,
             cell: 0,
             bleed: 0.0,
+            shape: StrokeShape::Dab,
+            max_segments: 0,
+            curve_threshold: 0.0,
+            curve_length: 0.0,
             layers: 0,
             layer_threshold: 0.0,
             layer_scale: 0.0,

@@ -203,13 +203,19 @@ params! {
     seed: u32 = 1, 0 => u32::MAX, Some("seed"), seed;
         "Seed of every random stroke attribute: the same seed gives the same picture"
 
-    [brush] BrushTable { kind: Option<String> }
+    [brush] BrushTable { kind: Option<String>, shape: Option<crate::settings::StrokeShape> }
     size: f32 = 3.0, 0.1 => 20.0, Some("brush-size"), style.length;
         "Stroke length in grid cells at the model's centre depth"
     width: f32 = 0.45, 0.05 => 4.0, Some("brush-width"), style.width_ratio;
         "Stroke width as a fraction of its length"
     bleed: f32 = 1.0, 0.0 => 1.0, Some("bleed"), bleed;
         "How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff"
+    max_segments: u32 = 8, 1 => 16, Some("max-segments"), max_segments;
+        "Curve strokes: segments of each ribbon"
+    curve_threshold: f32 = 0.12, 0.0 => 1.0, Some("curve-threshold"), curve_threshold;
+        "Curve strokes: a trace stops where the image departs from the stroke's colour by more than this"
+    curve_length: f32 = 1.5, 0.0 => 4.0, Some("curve-length"), curve_length;
+        "Curve strokes: the longest trace, in stroke lengths"
     relief: f32 = 0.5, 0.0 => 1.0, Some("relief"), relief;
         "Impasto: how strongly the brush's relief is lit (with the impasto effect on)"
 

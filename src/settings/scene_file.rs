@@ -332,6 +332,7 @@ impl SceneSpec {
         }
         if let Some(b) = doc.brush {
             b.apply(s);
+            set(&mut s.shape, b.shape);
             if let Some(kind) = b.kind {
                 let kind: BrushKind = kind
                     .parse()

@@ -55,6 +55,8 @@ pub enum GenerateBinding {
     Styles,
     /// The layer's `LayerParams` (layered frames).
     Layer,
+    /// Curve strokes: each stroke's control points, `StrokeParams::curve_points` apiece.
+    Curves,
 }
 
 impl GenerateBinding {
@@ -78,6 +80,7 @@ impl GenerateBinding {
             variant.object_ids.then_some(ObjectIds),
             variant.object_ids.then_some(Styles),
             variant.layers.then_some(Layer),
+            variant.curve.then_some(Curves),
         ]
         .into_iter()
         .flatten()
@@ -99,9 +102,11 @@ impl GenerateBinding {
                 texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint)
             }
             Self::Depth => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Depth),
-            Self::BlockCounts | Self::Strokes | Self::KeepWords | Self::StrokesHigh => {
-                storage_entry(n, false)
-            }
+            Self::BlockCounts
+            | Self::Strokes
+            | Self::KeepWords
+            | Self::StrokesHigh
+            | Self::Curves => storage_entry(n, false),
             Self::ObjectIds => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint),
             Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices | Self::Styles => {
                 storage_entry(n, true)
@@ -140,6 +145,8 @@ pub struct GenerateResources<'a> {
     pub styles: &'a wgpu::Buffer,
     /// The layer's uniform, in a layered frame.
     pub layer: Option<&'a wgpu::Buffer>,
+    /// The curve buffer, with curve strokes.
+    pub curves: Option<&'a wgpu::Buffer>,
 }
 
 /// One object's buffers for the surface anchor.
@@ -237,6 +244,10 @@ impl GeneratePass {
                         "the Generate variant reads object ids the G-buffer does not write",
                     )?),
                     GenerateBinding::Styles => r.styles.as_entire_binding(),
+                    GenerateBinding::Curves => r
+                        .curves
+                        .ok_or("the curve Generate needs the curve buffer")?
+                        .as_entire_binding(),
                     GenerateBinding::Layer => r
                         .layer
                         .ok_or("the layered Generate needs a layer's uniform")?

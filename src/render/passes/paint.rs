@@ -190,7 +190,7 @@ impl PaintPass {
                 count: None,
             },
         ];
-        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..4)
+        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..8)
             .map(|slot| {
                 let mut entries = base.to_vec();
                 if slot & 1 != 0 {
@@ -210,6 +210,18 @@ impl PaintPass {
                         binding: 6,
                         visibility: frag,
                         ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    });
+                }
+                if slot & 4 != 0 {
+                    entries.push(wgpu::BindGroupLayoutEntry {
+                        binding: 7,
+                        visibility: ShaderStages::VERTEX,
+                        ty: wgpu::BindingType::Buffer {
+                            ty: wgpu::BufferBindingType::Storage { read_only: true },
+                            has_dynamic_offset: false,
+                            min_binding_size: None,
+                        },
                         count: None,
                     });
                 }
@@ -327,9 +339,10 @@ impl PaintPass {
             .clone()
     }
 
-    /// Which of the layouts `variant` uses: bit 0 the object ids, bit 1 the canvas.
+    /// Which of the layouts `variant` uses: bit 0 the object ids, bit 1 the canvas, bit 2 the
+    /// curve buffer.
     pub fn slot(variant: &PaintVariant) -> usize {
-        variant.object_ids as usize | (variant.canvas as usize) << 1
+        variant.object_ids as usize | (variant.canvas as usize) << 1 | (variant.curve as usize) << 2
     }
 
     /// The pass's bind group for `variant`: frame uniform, G-buffer colour, brush mask and its
@@ -369,6 +382,15 @@ impl PaintPass {
             entries.push(wgpu::BindGroupEntry {
                 binding: 6,
                 resource: R::Sampler(&self.canvas_sampler),
+            });
+        }
+        if variant.curve {
+            let curves = inputs
+                .curves
+                .ok_or("the paint variant reads curves the frame did not make")?;
+            entries.push(wgpu::BindGroupEntry {
+                binding: 7,
+                resource: curves.as_entire_binding(),
             });
         }
         Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -552,6 +574,8 @@ pub struct PaintInputs<'a> {
     pub object_ids: Option<&'a wgpu::TextureView>,
     /// The canvas weave, if the frame has one.
     pub canvas: Option<&'a wgpu::TextureView>,
+    /// Curve strokes' control points, if the frame has them.
+    pub curves: Option<&'a wgpu::Buffer>,
 }
 
 /// What the paint pass draws after the underpainting.
