@@ -410,3 +410,40 @@ fn a_gltf_files_mesh_nodes_are_objects() {
     assert!(pixels(1) > 500 && pixels(2) > 500);
     common::check_against_cpu("two nodes", &f);
 }
+
+/// An animated file of two mesh nodes (BoxAnimated): two objects, each posed by the whole rig.
+#[test]
+fn an_animated_files_mesh_nodes_are_objects_posed_together() {
+    use painterly::settings::scene_file::SceneSpec;
+    let Some(dir) = common::shared_models() else {
+        return;
+    };
+    let path = dir.join("gltf/BoxAnimated.gltf");
+    let model = painterly::scene::mesh::load_model(&path).unwrap();
+    let parts = model.objects();
+    assert_eq!(parts.len(), 2, "BoxAnimated has two mesh nodes");
+    assert!(
+        parts
+            .iter()
+            .all(|m| m.rig.is_some() && !m.joints.is_empty())
+    );
+    let mut spec = SceneSpec::parse(
+        &format!("[model]\nfile = {:?}\n", path),
+        "box.toml",
+        dir.as_path(),
+    )
+    .unwrap();
+    spec.settings.width = 320;
+    spec.settings.height = 200;
+    let (mut scene, _) = spec.build().unwrap();
+    assert_eq!(scene.others.len(), 1);
+    for t in [0.0, 1.5] {
+        scene.time = t;
+        let f = common::render(&scene, &spec.settings);
+        let g = f.gbuffer.as_ref().unwrap();
+        let pixels = |id: u32| g.object.iter().filter(|&&o| o == id).count();
+        eprintln!("t {t}: node pixels {} and {}", pixels(1), pixels(2));
+        assert!(pixels(1) > 100 && pixels(2) > 100, "t {t}");
+        common::check_against_cpu("BoxAnimated", &f);
+    }
+}

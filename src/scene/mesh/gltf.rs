@@ -63,9 +63,8 @@ pub struct FileCamera {
 pub struct GltfScene {
     /// Every triangle primitive, in world space, as one mesh.
     pub mesh: Mesh,
-    /// The index ranges of `mesh` that are objects of their own: one per mesh node of a static
-    /// file (in node order), one over the whole mesh for an animated file (its nodes share the
-    /// rig that poses them).
+    /// The index ranges of `mesh` that are objects of their own: one per mesh node, in node
+    /// order (an animated file's parts each keep the whole rig, which poses them together).
     pub parts: Vec<std::ops::Range<usize>>,
     /// The cameras of the scene, in node order.
     pub cameras: Vec<FileCamera>,
@@ -294,12 +293,9 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         cameras,
         skipped,
         has_uv,
-        mut parts,
+        parts,
         ..
     } = out;
-    if rigged {
-        parts = std::iter::once(0..mesh.indices.len()).collect();
-    }
     if !has_uv {
         mesh.uvs.clear();
     }

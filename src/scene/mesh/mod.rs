@@ -16,16 +16,16 @@ pub use load::{MeshError, load_obj, parse_obj};
 pub struct LoadedModel {
     /// Everything the file draws, as one mesh.
     pub mesh: Mesh,
-    /// The index ranges of `mesh` that are objects of their own (a static glTF file's mesh
-    /// nodes); one range over the whole mesh otherwise.
+    /// The index ranges of `mesh` that are objects of their own (a glTF file's mesh nodes); one
+    /// range over the whole mesh otherwise.
     pub parts: Vec<std::ops::Range<usize>>,
     /// The file's cameras.
     pub cameras: Vec<gltf::FileCamera>,
 }
 
 impl LoadedModel {
-    /// The file's objects: one mesh per part (a static glTF file's mesh nodes each get their
-    /// own object id and style), or the whole mesh.
+    /// The file's objects: one mesh per part (a glTF file's mesh nodes each get their own
+    /// object id; an animated file's parts each carry the whole rig), or the whole mesh.
     pub fn objects(&self) -> Vec<Mesh> {
         if self.parts.len() <= 1 {
             return vec![self.mesh.clone()];
