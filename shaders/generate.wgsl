@@ -11,8 +11,10 @@
 // rank. OBJECT_ID (frames of several objects) reads the G-buffer's object ids: a stroke
 // belongs to the object under its centre (a seed's to its own), samples only that object's
 // texels and takes that object's style. LAYERS (strokes.layers above 1) runs one dispatch
-// per coarse-to-fine layer, each over its own grid and blocks (LayerParams); a finer layer
-// keeps a cell only where the colour mips at its stroke scale and the coarser layer's differ.
+// per coarse-to-fine layer, each over its own grid and blocks (LayerParams; with SURFACE one
+// per layer and object, the seeds' uniform carrying the layer's blocks, ids and density); a
+// finer layer keeps a candidate only where the colour mips at its stroke scale and the
+// coarser layer's differ.
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var color_tex: texture_2d<f32>;
@@ -593,6 +595,12 @@ fn seed_candidate(local: u32) -> Candidate {
     if (!(clip.w <= z_surface + slack)) {
         return c;
     }
+#if LAYERS
+    // A finer layer's seed is kept only where it has detail, as a grid cell is.
+    if (!detailed(c.s)) {
+        return c;
+    }
+#endif
     c.keep = 1u;
     c.z = clip.w;
 #if LOD_FADE

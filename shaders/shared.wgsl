@@ -113,7 +113,7 @@ struct SurfaceParams {
     _pad_c: u32,
 }
 
-// One layer of a layered screen-anchor Generate (src/frame/types.rs LayerParams).
+// One layer of a layered Generate (src/frame/types.rs LayerParams).
 struct LayerParams {
     grid_w: u32,
     grid_h: u32,

@@ -183,18 +183,72 @@ fn threshold_zero_keeps_every_cell_and_one_keeps_none() {
 }
 
 #[test]
-fn layers_with_the_surface_anchor_are_a_clear_error() {
+fn surface_anchored_layers_match_the_cpu_twin() {
+    use painterly::cpu::surface::{SurfaceObject, layered_strokes as surface_layered};
     let s = RenderSettings {
         anchor: painterly::settings::effects::Anchor::Surface,
-        ..settings(2)
+        seeds: 60_000,
+        ..settings(3)
     };
-    let mesh = Builtin::Sphere.mesh().prepare().unwrap();
+    let mesh = Builtin::Knot.mesh().prepare().unwrap();
     let handle = renderer().upload_mesh(&mesh).unwrap();
-    let camera = OrbitCamera::fit(&mesh.bounds, 0.0, 0.0, 35.0, 1.6);
+    let camera = OrbitCamera::fit(&mesh.bounds, 20.0, 15.0, 35.0, 320.0 / 200.0);
     let objects = [Object::new(&handle)];
-    let e = renderer()
+    let f = renderer()
         .render_frame(&Frame::orbit(&objects, &camera, &s), Readback::ALL)
-        .map(|_| ())
-        .expect_err("not built for the surface anchor");
-    assert!(format!("{e:#}").contains("--anchor screen"), "{e:#}");
+        .unwrap();
+    let one = renderer()
+        .render_frame(
+            &Frame::orbit(
+                &objects,
+                &camera,
+                &RenderSettings {
+                    layers: 1,
+                    ..s.clone()
+                },
+            ),
+            Readback::ALL,
+        )
+        .unwrap();
+    let v = f.generate.unwrap();
+    assert!(v.layers && v.surface.is_some());
+    assert_eq!((f.layers.len(), f.surface.len()), (3, 3));
+    let counts = per_layer(&f);
+    eprintln!(
+        "surface layers: {counts:?} (one layer: {})",
+        one.args.instance_count
+    );
+    // Layer 0 is the single-layer frame; finer layers add strokes only where detail needs it.
+    let strokes = f.strokes.as_ref().unwrap();
+    assert_eq!(&strokes[..counts[0]], &one.strokes.as_ref().unwrap()[..]);
+    assert!(counts[1] > 0 && counts[2] > 0);
+    let seeds = handle
+        .seeds(&renderer().gpu.device, s.seeds, s.seed)
+        .unwrap()
+        .0;
+    let dispatches: Vec<SurfaceObject> = f
+        .surface
+        .iter()
+        .map(|&params| SurfaceObject {
+            seeds: &seeds.set.seeds,
+            vertices: &mesh.vertices,
+            indices: &mesh.indices,
+            params,
+        })
+        .collect();
+    let (cpu, _) = surface_layered(
+        &f.params,
+        &v,
+        f.gbuffer.as_ref().unwrap(),
+        &f.styles,
+        &dispatches,
+        &f.layers,
+    );
+    let ids = |l: &[painterly::frame::types::Stroke]| -> std::collections::HashSet<u32> {
+        l.iter().map(|s| s.id).collect()
+    };
+    let (a, b) = (ids(strokes), ids(&cpu));
+    let differ = a.symmetric_difference(&b).count();
+    eprintln!("{differ} of {} ids differ from the CPU twin", a.len());
+    assert!(differ as f64 <= 0.005 * a.len() as f64);
 }

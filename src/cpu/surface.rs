@@ -5,7 +5,7 @@
 use super::GBufferImages;
 use super::generate::{Sample, covered, linear_depth, make_stroke, stroke_hash};
 use crate::frame::types::{
-    DrawArgs, ObjectStyle, Stroke, StrokeParams, SurfaceParams, Vertex, WORKGROUP_SIZE,
+    DrawArgs, LayerParams, ObjectStyle, Stroke, StrokeParams, SurfaceParams, Vertex, WORKGROUP_SIZE,
 };
 use crate::scene::mesh::seeds::Seed;
 use crate::settings::effects::GenerateVariant;
@@ -46,6 +46,7 @@ pub fn seed_candidate(
     g: &GBufferImages,
     o: &SurfaceObject<'_>,
     fade: bool,
+    layer: Option<&LayerParams>,
     local: u32,
 ) -> Candidate {
     let sp = &o.params;
@@ -107,6 +108,11 @@ pub fn seed_candidate(
     if !(clip.w <= z_surface + slack) {
         return c;
     }
+    if let Some(l) = layer
+        && !super::generate::detailed(g, l, &c.s)
+    {
+        return c;
+    }
     c.keep = true;
     c.z = clip.w;
     c.alpha = if fade {
@@ -125,26 +131,65 @@ pub fn strokes(
     styles: &[ObjectStyle],
     objects: &[SurfaceObject<'_>],
 ) -> (Vec<Stroke>, DrawArgs) {
+    layered_strokes(p, v, g, styles, objects, &[])
+}
+
+/// [`strokes`] of a layered frame: `objects` holds one dispatch per (layer, object), layer
+/// after layer (each with its layer's uniform, as `FrameOutput::surface` lists them), and
+/// `layers` each layer's `LayerParams` (empty: one layer).
+pub fn layered_strokes(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    styles: &[ObjectStyle],
+    objects: &[SurfaceObject<'_>],
+    layers: &[LayerParams],
+) -> (Vec<Stroke>, DrawArgs) {
+    let per_layer = objects.len() / layers.len().max(1);
+    let layer_of = |d: usize| layers.get(d / per_layer.max(1));
     let fade = v.surface.is_some_and(|s| s.fade);
     let mut counts = vec![0u32; p.num_blocks.max(1) as usize];
-    for o in objects {
+    for (d, o) in objects.iter().enumerate() {
         for block in 0..o.params.num_blocks {
             counts[(o.params.block_base + block) as usize] = (0..WORKGROUP_SIZE)
-                .filter(|lane| seed_candidate(p, g, o, fade, block * WORKGROUP_SIZE + lane).keep)
+                .filter(|lane| {
+                    seed_candidate(p, g, o, fade, layer_of(d), block * WORKGROUP_SIZE + lane).keep
+                })
                 .count() as u32;
         }
     }
     let (offsets, args) = super::compact::scan(p, &counts);
     let mut out = vec![Stroke::default(); args.instance_count as usize];
-    for o in objects {
+    for (d, o) in objects.iter().enumerate() {
+        // A layer's strokes are its `length_scale` the size (the shader's one multiplication).
+        let scale = layer_of(d).map_or(1.0, |l| l.length_scale);
+        let lp = StrokeParams {
+            length_px: if layers.is_empty() {
+                p.length_px
+            } else {
+                p.length_px * scale
+            },
+            ..*p
+        };
+        let ls: Vec<ObjectStyle> = styles
+            .iter()
+            .map(|st| ObjectStyle {
+                length_px: if layers.is_empty() {
+                    st.length_px
+                } else {
+                    st.length_px * scale
+                },
+                ..*st
+            })
+            .collect();
         for block in 0..o.params.num_blocks {
             let mut local = 0;
             for lane in 0..WORKGROUP_SIZE {
-                let c = seed_candidate(p, g, o, fade, block * WORKGROUP_SIZE + lane);
+                let c = seed_candidate(p, g, o, fade, layer_of(d), block * WORKGROUP_SIZE + lane);
                 if c.keep {
                     let index = offsets[(o.params.block_base + block) as usize] + local;
                     if index < p.capacity {
-                        let mut s = make_stroke(p, v, g, styles, c.id, stroke_hash(p, c.id), &c.s);
+                        let mut s = make_stroke(&lp, v, g, &ls, c.id, stroke_hash(p, c.id), &c.s);
                         s.depth = c.z;
                         if fade {
                             let a = (c.alpha * 255.0).round_ties_even() as u32;

@@ -285,6 +285,15 @@ impl FrameLayout {
         Ok(l)
     }
 
+    /// Layer `k`'s cell edge (the frame's cell without layers).
+    pub fn layer_cell(&self, k: usize) -> u32 {
+        if self.layered_frame() {
+            self.layers[k].cell
+        } else {
+            self.cell
+        }
+    }
+
     /// Whether the frame paints more than one layer.
     pub fn layered_frame(&self) -> bool {
         self.layer_count > 1
@@ -335,6 +344,56 @@ impl FrameLayout {
         l.candidates = u32::try_from(seeds).map_err(|_| LayoutError::TooManyCells(seeds))?;
         l.num_blocks = seed_counts.iter().map(|n| n.div_ceil(WORKGROUP_SIZE)).sum();
         l.generate_groups = [0, 0];
+        (l.capacity, l.split) = Self::capacity(l.candidates, max_strokes, limits);
+        Ok(l)
+    }
+
+    /// The layout of a surface-anchored frame of `layers` coarse-to-fine layers (1: the same as
+    /// [`FrameLayout::surface`]): every layer dispatches every object's seeds again, at its own
+    /// density (cells `scale^k` as wide) and stroke size; layer `k`'s blocks and ids come after
+    /// the coarser layers' (each layer `sum of seeds` ids long), so every layer's strokes are
+    /// distinct and ordered coarse first.
+    #[allow(clippy::too_many_arguments)] // reason: the one place these values meet
+    pub fn surface_layered(
+        width: u32,
+        height: u32,
+        cell: u32,
+        seed_counts: &[u32],
+        layers: u32,
+        scale: f32,
+        length_cells: f32,
+        max_strokes: Option<u32>,
+        limits: &DeviceLimits,
+    ) -> Result<Self, LayoutError> {
+        let mut l = Self::surface(width, height, cell, seed_counts, max_strokes, limits)?;
+        if layers <= 1 {
+            return Ok(l);
+        }
+        let layers = (layers as usize).min(MAX_LAYERS);
+        let full = Self::full_mips(width, height);
+        let coarsest = length_cells * cell as f32;
+        let mips = (Self::stroke_level(coarsest, full) + 1).min(full);
+        let (seeds, blocks) = (l.candidates as u64, l.num_blocks);
+        for k in 0..layers {
+            let length_scale = scale.powi(k as i32);
+            let id_base = seeds * k as u64;
+            l.layers[k] = LayerGrid {
+                cell: ((cell as f32 * length_scale).round() as u32).max(1),
+                grid_w: 0,
+                grid_h: 0,
+                candidates: l.candidates,
+                block_base: blocks * k as u32,
+                num_blocks: blocks,
+                id_base: u32::try_from(id_base).map_err(|_| LayoutError::TooManyCells(id_base))?,
+                length_scale,
+                level: Self::stroke_level(coarsest * length_scale, mips),
+            };
+        }
+        let total = seeds * layers as u64;
+        l.layer_count = layers as u32;
+        l.candidates = u32::try_from(total).map_err(|_| LayoutError::TooManyCells(total))?;
+        l.num_blocks = blocks * layers as u32;
+        l.color_mips = mips;
         (l.capacity, l.split) = Self::capacity(l.candidates, max_strokes, limits);
         Ok(l)
     }
@@ -412,6 +471,7 @@ impl FrameLayout {
     pub fn surface_params(
         &self,
         seed_counts: &[u32],
+        layer: usize,
         object: usize,
         mvp: glam::Mat4,
         rank_bound: f64,
@@ -427,14 +487,25 @@ impl FrameLayout {
         } else {
             all
         };
+        // A layered frame's layer `layer`: its own blocks, ids and density.
+        let (block_base, id_base, cell) = if self.layered_frame() {
+            let g = &self.layers[layer];
+            (g.block_base, g.id_base, g.cell)
+        } else {
+            (0, 0, self.cell)
+        };
         SurfaceParams {
             mvp: mvp.to_cols_array_2d(),
             seed_count: dispatched,
-            block_base: before.iter().map(|n| n.div_ceil(WORKGROUP_SIZE)).sum(),
-            id_base: before.iter().sum(),
+            block_base: block_base
+                + before
+                    .iter()
+                    .map(|n| n.div_ceil(WORKGROUP_SIZE))
+                    .sum::<u32>(),
+            id_base: id_base + before.iter().sum::<u32>(),
             num_blocks: dispatched.div_ceil(WORKGROUP_SIZE),
             density: density as f32,
-            inv_cell_sq: 1.0 / (self.cell as f32 * self.cell as f32),
+            inv_cell_sq: 1.0 / (cell as f32 * cell as f32),
             fade_band,
             depth_tolerance,
             object: object as u32 + 1,

@@ -236,7 +236,8 @@ pub struct SurfaceParams {
     pub _pad: [u32; 3],
 }
 
-/// One layer's uniform of a layered screen-anchor Generate (`LAYERS`, `strokes.layers` above 1).
+/// One layer's uniform of a layered Generate (`LAYERS`, `strokes.layers` above 1); with the
+/// surface anchor only its detail test and size are read (the seeds' own uniform places them).
 /// Mirrors `LayerParams` in `shaders/shared.wgsl`. Built only by
 /// [`crate::frame::layout::FrameLayout::layer_params`].
 #[repr(C)]

@@ -406,11 +406,14 @@ impl Renderer {
     pub fn plan_layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
         if s.anchor == crate::settings::effects::Anchor::Surface && s.pipeline == Pipeline::Compute
         {
-            return Ok(FrameLayout::surface(
+            return Ok(FrameLayout::surface_layered(
                 s.width,
                 s.height,
                 s.cell,
                 &[s.seeds],
+                s.layers,
+                s.layer_scale,
+                s.style.length,
                 s.max_strokes,
                 &self.gpu.limits,
             )?
@@ -523,12 +526,7 @@ impl Renderer {
         if s.anchor != crate::settings::effects::Anchor::Surface || s.pipeline == Pipeline::Vertex {
             return Ok((self.layout(s)?, Vec::new()));
         }
-        if s.layers > 1 {
-            bail!(
-                "strokes.layers (--layers) above 1 paints coarse-to-fine screen-anchor layers; \
-                 the surface anchor's layers are not built yet: use --anchor screen or --layers 1"
-            );
-        }
+
         let mut seeds = Vec::with_capacity(frame.objects.len());
         for o in frame.objects {
             let (vertices, indices) = o.mesh.buffer_sizes();
@@ -542,11 +540,14 @@ impl Renderer {
             seeds.push(set);
         }
         let counts: Vec<u32> = seeds.iter().map(|g| g.set.seeds.len() as u32).collect();
-        let layout = FrameLayout::surface(
+        let layout = FrameLayout::surface_layered(
             s.width,
             s.height,
             s.cell,
             &counts,
+            s.layers,
+            s.layer_scale,
+            s.style.length,
             s.max_strokes,
             &self.gpu.limits,
         )?
@@ -740,6 +741,11 @@ impl Renderer {
         let mut layers = Vec::new();
         if let Some(generate_pass) = generate_pass.as_deref().filter(|_| surface_anchor) {
             surface = self.encode_surface(encoder, res, generate_pass, frame, seeds, timer)?;
+            if layout.layered_frame() {
+                layers = (0..layout.layer_count as usize)
+                    .map(|k| layout.layer_params(k, s.layer_threshold))
+                    .collect();
+            }
         } else if let Some(generate_pass) = generate_pass.as_deref().filter(|p| p.variant.layers) {
             if bench {
                 bail!("the benchmark's extra passes need a single layer (--layers 1)");
@@ -886,7 +892,13 @@ impl Renderer {
         let near = frame.camera.depth_range()?.near;
         let mut groups = Vec::with_capacity(seeds.len());
         let mut all = Vec::with_capacity(seeds.len());
-        for (k, (o, g)) in frame.objects.iter().zip(seeds).enumerate() {
+        let layered = layout.layered_frame();
+        // One dispatch per (layer, object), layer-major: dispatch `d` is layer d / objects's.
+        let dispatches = (0..layout.layer_count as usize)
+            .flat_map(|layer| (0..seeds.len()).map(move |k| (layer, k)));
+        for (d, (layer, k)) in dispatches.enumerate() {
+            let (o, g) = (&frame.objects[k], &seeds[k]);
+            let cell = layout.layer_cell(layer);
             let rank = |margin| {
                 crate::frame::layout::surface_rank_bound(
                     frame.camera.view,
@@ -895,7 +907,7 @@ impl Renderer {
                     &o.mesh.bounds(),
                     near,
                     (s.width, s.height),
-                    s.cell,
+                    cell,
                     g.set.density(),
                     margin,
                 )
@@ -911,6 +923,7 @@ impl Renderer {
             }
             let params = layout.surface_params(
                 &counts,
+                layer,
                 k,
                 view_proj * o.transform,
                 bound,
@@ -918,8 +931,18 @@ impl Renderer {
                 s.fade_band,
                 s.depth_tolerance,
             );
+            let layer_params = layered.then(|| layout.layer_params(layer, s.layer_threshold));
             let (bg, written) = res
-                .surface_bind_group(device, &self.gpu.queue, pass, k, &g.buffer, o.mesh, params)
+                .surface_bind_group(
+                    device,
+                    &self.gpu.queue,
+                    pass,
+                    d,
+                    &g.buffer,
+                    o.mesh,
+                    params,
+                    layer_params.map(|p| (layer, p)),
+                )
                 .map_err(anyhow::Error::msg)?;
             self.uploads
                 .uniform_bytes

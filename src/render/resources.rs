@@ -351,16 +351,15 @@ impl FrameResources {
         Ok(&self.generate_bg[&pass.variant])
     }
 
-    /// Layered frames: layer `k`'s bind group for `pass`'s variant, after writing its uniform
-    /// if it changed; returns the bind group and the uniform bytes written.
-    pub fn layer_bind_group(
+    /// Writes layer `k`'s uniform if it changed (making its buffer on first use); returns the
+    /// bytes written.
+    fn write_layer(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        pass: &GeneratePass,
         k: usize,
         params: LayerParams,
-    ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+    ) -> u64 {
         while self.layer_uniforms.len() <= k {
             self.layer_uniforms.push((
                 uniform(
@@ -371,13 +370,26 @@ impl FrameResources {
                 None,
             ));
         }
-        let mut written = 0;
         let (buffer, held) = &mut self.layer_uniforms[k];
-        if *held != Some(params) {
-            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
-            *held = Some(params);
-            written = size_of::<LayerParams>() as u64;
+        if *held == Some(params) {
+            return 0;
         }
+        queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
+        *held = Some(params);
+        size_of::<LayerParams>() as u64
+    }
+
+    /// Layered frames: layer `k`'s bind group for `pass`'s variant, after writing its uniform
+    /// if it changed; returns the bind group and the uniform bytes written.
+    pub fn layer_bind_group(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pass: &GeneratePass,
+        k: usize,
+        params: LayerParams,
+    ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+        let written = self.write_layer(device, queue, k, params);
         if let Some(bg) = self.layer_bg.get(&(pass.variant, k)) {
             return Ok((bg.clone(), written));
         }
@@ -402,7 +414,12 @@ impl FrameResources {
         seeds: &wgpu::Buffer,
         mesh: &crate::render::MeshHandle,
         params: SurfaceParams,
+        layer: Option<(usize, LayerParams)>,
     ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+        let mut layer_written = 0;
+        if let Some((l, lp)) = layer {
+            layer_written = self.write_layer(device, queue, l, lp);
+        }
         while self.surface_uniforms.len() <= k {
             self.surface_uniforms.push((
                 uniform(
@@ -424,6 +441,7 @@ impl FrameResources {
             seeds: seeds.clone(),
             vertices: mesh.vertices().clone(),
         };
+        let written = written + layer_written;
         if let Some((held, bg)) = self.surface_bg.get(&(pass.variant, k))
             && *held == key
         {
@@ -438,7 +456,7 @@ impl FrameResources {
                     indices: mesh.indices(),
                     params: &self.surface_uniforms[k].0,
                 }),
-                None,
+                layer.map(|(l, _)| &self.layer_uniforms[l].0),
             ),
         )?;
         self.surface_bg.insert((pass.variant, k), (key, bg.clone()));

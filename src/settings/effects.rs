@@ -389,9 +389,9 @@ pub struct GenerateVariant {
     /// seed's own, with the surface anchor), reads only that object's texels and takes that
     /// object's style from the styles buffer. Frames of more than one object.
     pub object_ids: bool,
-    /// One dispatch per coarse-to-fine layer over its own grid (`strokes.layers` above 1,
-    /// screen anchor): a finer layer keeps a cell only where the colour mips at its scale and
-    /// the coarser layer's differ.
+    /// One dispatch per coarse-to-fine layer (`strokes.layers` above 1) over its own grid, or
+    /// per layer and object over the seeds: a finer layer keeps a candidate only where the
+    /// colour mips at its scale and the coarser layer's differ.
     pub layers: bool,
     /// Curve strokes: emit traces each stroke along the field into the curve buffer.
     pub curve: bool,
@@ -765,12 +765,8 @@ impl GenerateVariant {
                 ..*x
             })
             .collect();
-        // Layers: screen anchor only.
-        let layers: Vec<Self> = v
-            .iter()
-            .filter(|x| x.surface.is_none())
-            .map(|x| Self { layers: true, ..*x })
-            .collect();
+        // Layers: both anchors.
+        let layers: Vec<Self> = v.iter().map(|x| Self { layers: true, ..*x }).collect();
         v.extend(split);
         v.extend(copy);
         // Curves: every direction read, both anchors (one per base variant).

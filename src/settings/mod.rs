@@ -134,7 +134,7 @@ pub struct RenderSettings {
     pub curve_threshold: f32,
     /// Curve: a trace's longest length, in stroke lengths.
     pub curve_length: f32,
-    /// Coarse-to-fine layers (screen anchor; 1: a single layer).
+    /// Coarse-to-fine layers (1: a single layer).
     pub layers: u32,
     /// A finer layer's cell is painted where the colour mips at its stroke scale and the
     /// coarser layer's differ by at least this (largest channel difference).

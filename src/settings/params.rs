@@ -243,7 +243,7 @@ params! {
     depth_scale_max: f32 = 2.0, 0.01 => 100.0, None, style.depth_scale_max;
         "Largest depth scale (at least depth_scale_min)"
     layers: u32 = 1, 1 => 4, Some("layers"), layers;
-        "Coarse-to-fine layers (screen anchor): the first covers the object, each finer one paints only where detail needs it"
+        "Coarse-to-fine layers: the first covers the object, each finer one paints only where detail needs it"
     layer_threshold: f32 = 0.04, 0.0 => 1.0, Some("layer-threshold"), layer_threshold;
         "A finer layer's cell is painted where the colour at its scale and the coarser layer's differ by at least this"
     layer_scale: f32 = 0.5, 0.1 => 0.9, Some("layer-scale"), layer_scale;
