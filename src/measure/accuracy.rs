@@ -72,7 +72,12 @@ pub struct Case {
     /// Each vertex direction turned about its normal by up to this many degrees (a hash of
     /// the vertex index): a noisy field, as curvature from a scanned mesh is.
     pub noise_deg: f32,
+    /// The torus painted with a checker texture ([`CHECKER`]): detail for the layers to find.
+    pub textured: bool,
 }
+
+/// Knob of the layers-against-density rows on the checker-textured torus.
+pub const CHECKER: &str = "layers vs density (checker texture)";
 
 /// One measured row.
 #[derive(Clone, Debug)]
@@ -193,6 +198,7 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
             settings: s,
             truth,
             noise_deg,
+            textured: false,
         });
     };
     let samplings: Vec<(String, DirectionSampling, u32)> = if quick {
@@ -293,10 +299,49 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
             },
         );
     }
+    // Curved strokes against the straight dabs of the same strokes (the colour rows' centre).
+    let segments: &[u32] = if quick { &[] } else { &[4, 8] };
+    for &n in segments {
+        add(
+            "stroke shape",
+            format!("curve, {n} segments"),
+            Truth::Tube,
+            0.0,
+            &|s| {
+                s.shape = crate::settings::StrokeShape::Curve;
+                s.max_segments = n;
+            },
+        );
+    }
     let bleeds: &[f32] = if quick { &[0.0] } else { &[0.0, 0.5] };
     for &b in bleeds {
         add("bleed", format!("bleed {b}"), Truth::Tube, 0.0, &|s| {
             s.bleed = b
+        });
+    }
+    // The claim of coarse-to-fine layers, where there is detail to find: the torus under a
+    // checker texture, one layer at finer and finer cells against layers over the default
+    // cell, at the same error measure.
+    let checker: &[(u32, u32)] = if quick {
+        &[(1, 5), (3, 5)]
+    } else {
+        &[(1, 5), (1, 3), (1, 2), (2, 5), (3, 5), (4, 5)]
+    };
+    for &(layers, cell) in checker {
+        let mut s = base.clone();
+        s.layers = layers;
+        s.cell = cell;
+        out.push(Case {
+            knob: CHECKER,
+            option: if layers == 1 {
+                format!("1 layer, cell {cell}")
+            } else {
+                format!("{layers} layers from cell {cell}")
+            },
+            settings: s,
+            truth: Truth::Tube,
+            noise_deg: 0.0,
+            textured: true,
         });
     }
     Ok(out)
@@ -513,6 +558,24 @@ fn scene_of(case: &Case) -> Result<Scene> {
     let mut spec = SceneSpec::builtin("torus")?;
     spec.settings = case.settings.clone();
     let mut scene = spec.build()?.0;
+    if case.textured {
+        // A 16 x 4 checker of cream and dark red around the torus (its UVs), nearest texels.
+        let image = image::RgbaImage::from_fn(64, 16, |x, y| {
+            if (x / 4 + y / 4) % 2 == 0 {
+                image::Rgba([235, 225, 200, 255])
+            } else {
+                image::Rgba([120, 30, 25, 255])
+            }
+        });
+        let mut mesh = crate::scene::mesh::shapes::Builtin::Torus.mesh();
+        mesh.texture_of = vec![0; mesh.positions.len()];
+        mesh.textures = vec![crate::scene::mesh::material::AlbedoTexture {
+            image,
+            wrap: Default::default(),
+            nearest: true,
+        }];
+        scene.mesh = mesh.prepare_with(case.settings.effects.mesh_directions())?;
+    }
     if case.noise_deg > 0.0 {
         for (i, v) in scene.mesh.vertices.iter_mut().enumerate() {
             let turn = case.noise_deg.to_radians()
@@ -552,6 +615,7 @@ pub fn run(
             settings: s,
             truth: Truth::Tube,
             noise_deg: 0.0,
+            textured: false,
         };
         picked.push((scene_of(&case)?, case));
     }
