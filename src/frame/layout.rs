@@ -224,6 +224,25 @@ impl FrameLayout {
         level.clamp(0, mips as i64 - 1) as u32
     }
 
+    /// A layered frame's coarsest stroke length in pixels and the colour mips it needs (up to
+    /// that stroke's level).
+    fn layer_mips(width: u32, height: u32, cell: u32, length_cells: f32) -> (f32, u32) {
+        let full = Self::full_mips(width, height);
+        let coarsest = length_cells * cell as f32;
+        (coarsest, (Self::stroke_level(coarsest, full) + 1).min(full))
+    }
+
+    /// Layer `k`'s cell edge, stroke size over the coarsest layer's, and colour mip level.
+    fn layer_scale(k: usize, scale: f32, cell: u32, coarsest: f32, mips: u32) -> (u32, f32, u32) {
+        let length_scale = scale.powi(k as i32);
+        let c = ((cell as f32 * length_scale).round() as u32).max(1);
+        (
+            c,
+            length_scale,
+            Self::stroke_level(coarsest * length_scale, mips),
+        )
+    }
+
     /// Full mip chain length of a `width` x `height` texture.
     pub fn full_mips(width: u32, height: u32) -> u32 {
         32 - width.max(height).max(1).leading_zeros()
@@ -250,13 +269,10 @@ impl FrameLayout {
             return Ok(l);
         }
         let layers = (layers as usize).min(MAX_LAYERS);
-        let full = Self::full_mips(width, height);
-        let coarsest = length_cells * cell as f32;
-        let mips = (Self::stroke_level(coarsest, full) + 1).min(full);
+        let (coarsest, mips) = Self::layer_mips(width, height, cell, length_cells);
         let (mut candidates, mut blocks) = (0u64, 0u32);
         for k in 0..layers {
-            let length_scale = scale.powi(k as i32);
-            let c = ((cell as f32 * length_scale).round() as u32).max(1);
+            let (c, length_scale, level) = Self::layer_scale(k, scale, cell, coarsest, mips);
             let (gw, gh) = (width.div_ceil(c), height.div_ceil(c));
             let n = gw as u64 * gh as u64;
             let id_base =
@@ -271,7 +287,7 @@ impl FrameLayout {
                 num_blocks: n32.div_ceil(WORKGROUP_SIZE),
                 id_base,
                 length_scale,
-                level: Self::stroke_level(coarsest * length_scale, mips),
+                level,
             };
             candidates += n;
             blocks += n32.div_ceil(WORKGROUP_SIZE);
@@ -370,15 +386,13 @@ impl FrameLayout {
             return Ok(l);
         }
         let layers = (layers as usize).min(MAX_LAYERS);
-        let full = Self::full_mips(width, height);
-        let coarsest = length_cells * cell as f32;
-        let mips = (Self::stroke_level(coarsest, full) + 1).min(full);
+        let (coarsest, mips) = Self::layer_mips(width, height, cell, length_cells);
         let (seeds, blocks) = (l.candidates as u64, l.num_blocks);
         for k in 0..layers {
-            let length_scale = scale.powi(k as i32);
+            let (c, length_scale, level) = Self::layer_scale(k, scale, cell, coarsest, mips);
             let id_base = seeds * k as u64;
             l.layers[k] = LayerGrid {
-                cell: ((cell as f32 * length_scale).round() as u32).max(1),
+                cell: c,
                 grid_w: 0,
                 grid_h: 0,
                 candidates: l.candidates,
@@ -386,7 +400,7 @@ impl FrameLayout {
                 num_blocks: blocks,
                 id_base: u32::try_from(id_base).map_err(|_| LayoutError::TooManyCells(id_base))?,
                 length_scale,
-                level: Self::stroke_level(coarsest * length_scale, mips),
+                level,
             };
         }
         let total = seeds * layers as u64;
@@ -689,6 +703,36 @@ mod tests {
         assert!(l.generate_groups[0] as u64 * l.generate_groups[1] as u64 >= l.num_blocks as u64);
         let capped = FrameLayout::new(64, 64, 1, Some(10), &limits()).unwrap();
         assert_eq!(capped.capacity, 10);
+    }
+
+    #[test]
+    fn layers_lay_their_grids_blocks_and_ids_end_to_end() {
+        let l = FrameLayout::layered(320, 200, 8, 3, 0.5, 3.0, None, &limits()).unwrap();
+        assert_eq!(l.layer_count, 3);
+        let g = &l.layers[..3];
+        assert_eq!((g[0].cell, g[1].cell, g[2].cell), (8, 4, 2));
+        assert_eq!(g[0].candidates, 40 * 25);
+        for k in 1..3 {
+            assert_eq!(g[k].block_base, g[k - 1].block_base + g[k - 1].num_blocks);
+            assert_eq!(g[k].id_base, g[k - 1].id_base + g[k - 1].candidates);
+        }
+        assert_eq!(l.num_blocks, g.iter().map(|x| x.num_blocks).sum::<u32>());
+        assert_eq!(l.candidates, g.iter().map(|x| x.candidates).sum::<u32>());
+        // A 24-pixel stroke is compared at level 4 (16-pixel texels), then 3 and 2.
+        assert_eq!((g[0].level, g[1].level, g[2].level), (4, 3, 2));
+        assert_eq!(l.color_mips, 5);
+        // One layer is the plain layout.
+        assert_eq!(
+            FrameLayout::layered(320, 200, 8, 1, 0.5, 3.0, None, &limits()).unwrap(),
+            FrameLayout::new(320, 200, 8, None, &limits()).unwrap()
+        );
+        // The surface anchor's layers repeat every object's seeds.
+        let s =
+            FrameLayout::surface_layered(320, 200, 8, &[1000, 300], 2, 0.5, 3.0, None, &limits())
+                .unwrap();
+        assert_eq!(s.candidates, 2 * 1300);
+        assert_eq!(s.layers[1].id_base, 1300);
+        assert_eq!(s.layers[1].block_base, 4 + 2);
     }
 
     #[test]
