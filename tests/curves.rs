@@ -4,14 +4,11 @@
 
 mod common;
 
-use common::renderer;
 use painterly::cpu::generate::{Sample, owner, trace};
-use painterly::render::{Frame, Object};
-use painterly::scene::camera::OrbitCamera;
 use painterly::scene::mesh::shapes::Builtin;
 use painterly::settings::StrokeShape;
 use painterly::settings::effects::DirectionSource;
-use painterly::{FrameOutput, Readback, RenderSettings};
+use painterly::{FrameOutput, RenderSettings};
 
 fn settings() -> RenderSettings {
     RenderSettings {
@@ -23,14 +20,9 @@ fn settings() -> RenderSettings {
     }
 }
 
+/// `b` seen from yaw 20, pitch 15.
 fn render(b: Builtin, s: &RenderSettings) -> FrameOutput {
-    let mesh = b.mesh().prepare().unwrap();
-    let handle = renderer().upload_mesh(&mesh).unwrap();
-    let camera = OrbitCamera::fit(&mesh.bounds, 20.0, 15.0, 35.0, 320.0 / 200.0);
-    let objects = [Object::new(&handle)];
-    renderer()
-        .render_frame(&Frame::orbit(&objects, &camera, s), Readback::ALL)
-        .expect("a curve frame renders")
+    common::render(&common::builtin_scene_from(b, s, 20.0, 15.0), s)
 }
 
 /// Each stroke's control points against the CPU twin's trace from the same G-buffer; returns

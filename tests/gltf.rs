@@ -90,11 +90,7 @@ fn albedo_settings() -> RenderSettings {
         cell: 3,
         ..RenderSettings::default()
     };
-    s.gooch.k_blue = 0.0;
-    s.gooch.k_yellow = 0.0;
-    s.gooch.alpha = 1.0;
-    s.gooch.beta = 1.0;
-    s.effects.highlight = false;
+    common::paint_the_albedo(&mut s);
     s.effects.color_variance = false;
     s
 }

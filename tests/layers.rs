@@ -23,14 +23,9 @@ fn settings(layers: u32) -> RenderSettings {
     }
 }
 
+/// The knot seen from yaw 20, pitch 15.
 fn render(s: &RenderSettings) -> FrameOutput {
-    let mesh = Builtin::Knot.mesh().prepare().unwrap();
-    let handle = renderer().upload_mesh(&mesh).unwrap();
-    let camera = OrbitCamera::fit(&mesh.bounds, 20.0, 15.0, 35.0, 320.0 / 200.0);
-    let objects = [Object::new(&handle)];
-    renderer()
-        .render_frame(&Frame::orbit(&objects, &camera, s), Readback::ALL)
-        .expect("a layered frame renders")
+    common::render(&common::builtin_scene_from(Builtin::Knot, s, 20.0, 15.0), s)
 }
 
 fn per_layer(f: &FrameOutput) -> Vec<usize> {
@@ -44,6 +39,19 @@ fn per_layer(f: &FrameOutput) -> Vec<usize> {
                 .count()
         })
         .collect()
+}
+
+/// The cells of a screen-anchor layer whose sample is on the object (a threshold of 0 keeps
+/// exactly these).
+fn covered_cells(f: &FrameOutput, layer: &painterly::frame::types::LayerParams) -> usize {
+    let g = f.gbuffer.as_ref().unwrap();
+    (0..layer.candidates)
+        .filter(|&i| {
+            let h = stroke_hash(&f.params, layer.id_base + i);
+            let s = sample_point_in(&f.params, g, (layer.grid_w, layer.cell), i, h);
+            owner(g, s.px) != 0
+        })
+        .count()
 }
 
 #[test]
@@ -64,21 +72,8 @@ fn the_first_layer_is_todays_frame_and_finer_layers_add_detail() {
     let l = &three.layers;
     assert_eq!((l[0].cell, l[1].cell, l[2].cell), (8, 4, 2));
     assert!(counts[1] > 0 && counts[2] > 0);
-    let g = three.gbuffer.as_ref().unwrap();
     for (k, layer) in l.iter().enumerate().skip(1) {
-        let covered = (0..layer.candidates)
-            .filter(|&i| {
-                let id = layer.id_base + i;
-                let s = sample_point_in(
-                    &three.params,
-                    g,
-                    (layer.grid_w, layer.cell),
-                    i,
-                    stroke_hash(&three.params, id),
-                );
-                owner(g, s.px) != 0
-            })
-            .count();
+        let covered = covered_cells(&three, layer);
         eprintln!(
             "layer {k}: {} of {covered} covered cells have detail",
             counts[k]
@@ -163,21 +158,7 @@ fn threshold_zero_keeps_every_cell_and_one_keeps_none() {
     let (z, o) = (per_layer(&zero), per_layer(&one));
     eprintln!("threshold 0: {z:?}, threshold 1: {o:?}");
     // Threshold 0: every covered cell of the finer grid; 1 is past any difference here.
-    let g = zero.gbuffer.as_ref().unwrap();
-    let l = &zero.layers[1];
-    let covered = (0..l.candidates)
-        .filter(|&i| {
-            let s = sample_point_in(
-                &zero.params,
-                g,
-                (l.grid_w, l.cell),
-                i,
-                stroke_hash(&zero.params, l.id_base + i),
-            );
-            owner(g, s.px) != 0
-        })
-        .count();
-    assert_eq!(z[1], covered);
+    assert_eq!(z[1], covered_cells(&zero, &zero.layers[1]));
     assert_eq!(o[1], 0);
     assert_eq!(z[0], o[0], "the coarsest layer has no test");
 }

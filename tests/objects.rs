@@ -32,11 +32,7 @@ fn settings(anchor: Anchor) -> RenderSettings {
         seeds: 80_000,
         ..RenderSettings::default()
     };
-    s.gooch.k_blue = 0.0;
-    s.gooch.k_yellow = 0.0;
-    s.gooch.alpha = 1.0;
-    s.gooch.beta = 1.0;
-    s.effects.highlight = false;
+    common::paint_the_albedo(&mut s);
     s.effects.color_variance = false;
     s.effects.depth_scale = false;
     s.style.size_variance = 0.0;

@@ -24,14 +24,9 @@ fn settings() -> RenderSettings {
     s
 }
 
+/// The knot seen from yaw 20, pitch 15.
 fn render(s: &RenderSettings) -> FrameOutput {
-    let mesh = Builtin::Knot.mesh().prepare().unwrap();
-    let handle = renderer().upload_mesh(&mesh).unwrap();
-    let camera = OrbitCamera::fit(&mesh.bounds, 20.0, 15.0, 35.0, 320.0 / 200.0);
-    let objects = [Object::new(&handle)];
-    renderer()
-        .render_frame(&Frame::orbit(&objects, &camera, s), Readback::ALL)
-        .expect("frame renders")
+    common::render(&common::builtin_scene_from(Builtin::Knot, s, 20.0, 15.0), s)
 }
 
 fn with(effect: Effect, f: impl Fn(&mut RenderSettings)) -> RenderSettings {
@@ -108,14 +103,11 @@ fn the_canvas_is_fixed_to_the_screen() {
         s.effects.canvas = canvas;
         s.canvas_size = 16;
         s.canvas_strength = 1.0;
-        let mesh = Builtin::Sphere.mesh().prepare().unwrap();
-        let handle = renderer().upload_mesh(&mesh).unwrap();
-        let camera = OrbitCamera::fit(&mesh.bounds, yaw, 15.0, 35.0, 320.0 / 200.0);
-        let objects = [Object::new(&handle)];
-        renderer()
-            .render_frame(&Frame::orbit(&objects, &camera, &s), Readback::ALL)
-            .unwrap()
-            .image
+        common::render(
+            &common::builtin_scene_from(Builtin::Sphere, &s, yaw, 15.0),
+            &s,
+        )
+        .image
     };
     let share = |yaw: f32| {
         let (plain, canvas) = (turned(yaw, false), turned(yaw, true));

@@ -111,11 +111,7 @@ fn bleed_zero_keeps_each_stroke_on_its_own_object() {
     ];
     let reddest_green_pixel = |bleed: f32| {
         let mut s = settings(bleed);
-        s.gooch.k_blue = 0.0;
-        s.gooch.k_yellow = 0.0;
-        s.gooch.alpha = 1.0;
-        s.gooch.beta = 1.0;
-        s.effects.highlight = false;
+        common::paint_the_albedo(&mut s);
         let f = renderer()
             .render_frame(&Frame::orbit(&objects, &camera, &s), Readback::ALL)
             .unwrap();

@@ -379,6 +379,27 @@ pub fn detailed(g: &GBufferImages, layer: &LayerParams, s: &Sample) -> bool {
     d >= layer.threshold
 }
 
+/// The frame's uniform and the objects' styles with every stroke length `scale` times as long:
+/// a layer's, as the shader multiplies `length_px * layer.length_scale` (1 leaves them exact).
+pub(crate) fn scaled(
+    p: &StrokeParams,
+    styles: &[ObjectStyle],
+    scale: f32,
+) -> (StrokeParams, Vec<ObjectStyle>) {
+    let lp = StrokeParams {
+        length_px: p.length_px * scale,
+        ..*p
+    };
+    let ls = styles
+        .iter()
+        .map(|st| ObjectStyle {
+            length_px: st.length_px * scale,
+            ..*st
+        })
+        .collect();
+    (lp, ls)
+}
+
 /// A layered frame (`LAYERS`): each layer's count, one Compact over all blocks, each layer's
 /// emit; the instance buffer and the draw arguments.
 pub fn layered_strokes(
@@ -407,19 +428,7 @@ pub fn layered_strokes(
     let (offsets, args) = super::compact::scan(p, &counts);
     let mut out = vec![Stroke::default(); args.instance_count as usize];
     for layer in layers {
-        // The layer's strokes are `length_scale` the size: the same one multiplication as
-        // the shader's, on the frame's and every object's length.
-        let lp = StrokeParams {
-            length_px: p.length_px * layer.length_scale,
-            ..*p
-        };
-        let ls: Vec<ObjectStyle> = styles
-            .iter()
-            .map(|st| ObjectStyle {
-                length_px: st.length_px * layer.length_scale,
-                ..*st
-            })
-            .collect();
+        let (lp, ls) = scaled(p, styles, layer.length_scale);
         for block in 0..layer.num_blocks {
             let mut local = 0;
             for lane in 0..WORKGROUP_SIZE {

@@ -161,27 +161,8 @@ pub fn layered_strokes(
     let (offsets, args) = super::compact::scan(p, &counts);
     let mut out = vec![Stroke::default(); args.instance_count as usize];
     for (d, o) in objects.iter().enumerate() {
-        // A layer's strokes are its `length_scale` the size (the shader's one multiplication).
-        let scale = layer_of(d).map_or(1.0, |l| l.length_scale);
-        let lp = StrokeParams {
-            length_px: if layers.is_empty() {
-                p.length_px
-            } else {
-                p.length_px * scale
-            },
-            ..*p
-        };
-        let ls: Vec<ObjectStyle> = styles
-            .iter()
-            .map(|st| ObjectStyle {
-                length_px: if layers.is_empty() {
-                    st.length_px
-                } else {
-                    st.length_px * scale
-                },
-                ..*st
-            })
-            .collect();
+        let (lp, ls) =
+            super::generate::scaled(p, styles, layer_of(d).map_or(1.0, |l| l.length_scale));
         for block in 0..o.params.num_blocks {
             let mut local = 0;
             for lane in 0..WORKGROUP_SIZE {

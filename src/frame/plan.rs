@@ -56,7 +56,7 @@ pub struct Plan {
     pub gbuffer: GBufferVariant,
     /// None for the vertex pipeline.
     pub generate: Option<GenerateVariant>,
-    /// The paint shader variant (the silhouette clip).
+    /// The paint shader variant (silhouette clip, impasto, canvas, ribbons).
     pub paint: PaintVariant,
     /// The passes in frame order.
     pub passes: Vec<PassPlan>,
@@ -430,12 +430,12 @@ impl Plan {
             paint_reads.push(args);
         }
         paint_reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
-        let clip = if vertex {
+        let paint_variant = if vertex {
             PaintVariant::FREE
         } else {
             PaintVariant::of_settings(s, gv.object_ids)
         };
-        if clip.canvas {
+        if paint_variant.canvas {
             let n = s.canvas_size as u64;
             paint_reads.push(Resource {
                 name: "canvas",
@@ -443,9 +443,9 @@ impl Plan {
                 bytes: n * n,
             });
         }
-        if clip.object_ids {
+        if paint_variant.object_ids {
             paint_reads.extend(object_ids.clone());
-        } else if clip.clip != Clip::None && !s.effects.underpainting {
+        } else if paint_variant.clip != Clip::None && !s.effects.underpainting {
             // The silhouette clip reads coverage (the underpainting reads the colour anyway).
             paint_reads.push(color.clone());
         }
@@ -512,7 +512,7 @@ impl Plan {
         if !mv.material() {
             removed.push("no material vertex buffer".into());
         }
-        if clip.clip == Clip::None {
+        if paint_variant.clip == Clip::None {
             removed.push(
                 "bleed 1: strokes paint past their silhouette freely; no clip code in paint".into(),
             );
@@ -525,10 +525,10 @@ impl Plan {
         if !layout.layered_frame() {
             removed.push("one layer: no colour mips, no layer dispatches or detail test".into());
         }
-        if !clip.impasto {
+        if !paint_variant.impasto {
             removed.push("impasto off: no relief taps or lighting in paint".into());
         }
-        if !clip.canvas {
+        if !paint_variant.canvas {
             removed.push("canvas off: no canvas texture, sampler or code in paint".into());
         }
         if !gv.object_ids {
@@ -561,7 +561,7 @@ impl Plan {
             capacity: layout.capacity,
             gbuffer: mv,
             generate,
-            paint: clip,
+            paint: paint_variant,
             passes,
             removed,
         }

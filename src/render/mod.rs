@@ -353,12 +353,11 @@ impl Renderer {
             viewport: [s.width as f32, s.height as f32, near, far],
             background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
             paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
+            // The layout's curve points (FrameLayout::with_curves), for the ribbon shader.
             curve: [
-                if s.shape == crate::settings::StrokeShape::Curve && s.pipeline != Pipeline::Vertex
-                {
-                    s.max_segments + 1
-                } else {
-                    0
+                match Self::curve_segments(s) {
+                    0 => 0,
+                    n => n + 1,
                 },
                 0,
                 0,
@@ -392,9 +391,10 @@ impl Renderer {
         .with_curves(segments, &self.gpu.limits))
     }
 
-    /// Segments of a curve stroke of `s` (0: dabs).
+    /// Segments of a curve stroke of `s` (0: dabs, and the vertex pipeline, which draws its
+    /// own quads).
     fn curve_segments(s: &RenderSettings) -> u32 {
-        if s.shape == crate::settings::StrokeShape::Curve {
+        if s.shape == crate::settings::StrokeShape::Curve && s.pipeline != Pipeline::Vertex {
             s.max_segments
         } else {
             0
@@ -1196,35 +1196,8 @@ impl Renderer {
         v: &GBufferVariant,
         s: &RenderSettings,
     ) -> Result<GBufferImages> {
-        let color = match v.precision {
-            Precision::U8 => read_texture(&self.gpu, &t.color, wgpu::TextureAspect::All, 4)?
-                .iter()
-                .map(|&b| b as f32 / 255.0)
-                .collect(),
-            Precision::F16 => halves(&read_texture(
-                &self.gpu,
-                &t.color,
-                wgpu::TextureAspect::All,
-                8,
-            )?),
-            Precision::F32 => bytemuck::pod_collect_to_vec(&read_texture(
-                &self.gpu,
-                &t.color,
-                wgpu::TextureAspect::All,
-                16,
-            )?),
-        };
-        let direction = match &t.direction {
-            None => Vec::new(),
-            Some(d) if v.precision == Precision::F32 => bytemuck::pod_collect_to_vec(
-                &read_texture(&self.gpu, d, wgpu::TextureAspect::All, 8)?,
-            ),
-            Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
-        };
-        let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
-        // The colour's mips past the first, in the colour's format.
-        let mut mips = Vec::new();
-        for level in 1..t.color.mip_level_count() {
+        // Mip `level` of the colour, in its format, as RGBA floats.
+        let color_level = |level: u32| -> Result<Vec<[f32; 4]>> {
             let texel = match v.precision {
                 Precision::U8 => 4,
                 Precision::F16 => 8,
@@ -1242,15 +1215,29 @@ impl Renderer {
                 Precision::F16 => halves(&bytes),
                 Precision::F32 => bytemuck::pod_collect_to_vec(&bytes),
             };
-            mips.push(crate::cpu::MipImage {
-                width: (s.width >> level).max(1),
-                height: (s.height >> level).max(1),
-                texels: values
-                    .chunks_exact(4)
-                    .map(|c| [c[0], c[1], c[2], c[3]])
-                    .collect(),
-            });
-        }
+            Ok(values
+                .chunks_exact(4)
+                .map(|c| [c[0], c[1], c[2], c[3]])
+                .collect())
+        };
+        let direction = match &t.direction {
+            None => Vec::new(),
+            Some(d) if v.precision == Precision::F32 => bytemuck::pod_collect_to_vec(
+                &read_texture(&self.gpu, d, wgpu::TextureAspect::All, 8)?,
+            ),
+            Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
+        };
+        let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
+        // The colour's mips past the first (a layered frame).
+        let mips = (1..t.color.mip_level_count())
+            .map(|level| {
+                Ok(crate::cpu::MipImage {
+                    width: (s.width >> level).max(1),
+                    height: (s.height >> level).max(1),
+                    texels: color_level(level)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let object = match &t.object_ids {
             None => Vec::new(),
             Some(o) => read_texture(&self.gpu, o, wgpu::TextureAspect::All, 2)?
@@ -1258,15 +1245,11 @@ impl Renderer {
                 .map(|b| u16::from_le_bytes([b[0], b[1]]) as u32)
                 .collect(),
         };
-        let color: Vec<f32> = color;
         let direction: Vec<f32> = direction;
         Ok(GBufferImages {
             width: s.width,
             height: s.height,
-            color: color
-                .chunks_exact(4)
-                .map(|c| [c[0], c[1], c[2], c[3]])
-                .collect(),
+            color: color_level(0)?,
             direction: direction.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
             depth: bytemuck::pod_collect_to_vec(&depth),
             object,

@@ -435,20 +435,9 @@ impl PaintVariant {
 
     /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
     pub fn of_settings(s: &crate::RenderSettings, object_ids: bool) -> Self {
-        Self {
-            impasto: s.effects.impasto,
-            canvas: s.effects.canvas,
-            curve: s.shape == crate::settings::StrokeShape::Curve,
-            ..Self::of(s.bleed, object_ids)
-        }
-    }
-
-    /// The clip of a frame with `bleed` whose G-buffer writes object ids if `object_ids`
-    /// (neither impasto nor canvas).
-    pub fn of(bleed: f32, object_ids: bool) -> Self {
-        let clip = if bleed >= 1.0 {
+        let clip = if s.bleed >= 1.0 {
             Clip::None
-        } else if bleed <= 0.0 {
+        } else if s.bleed <= 0.0 {
             Clip::Hard
         } else {
             Clip::Soft
@@ -456,9 +445,9 @@ impl PaintVariant {
         Self {
             clip,
             object_ids: object_ids && clip != Clip::None,
-            impasto: false,
-            canvas: false,
-            curve: false,
+            impasto: s.effects.impasto,
+            canvas: s.effects.canvas,
+            curve: s.shape == crate::settings::StrokeShape::Curve,
         }
     }
 

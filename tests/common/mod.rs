@@ -65,12 +65,27 @@ pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
 /// A built-in mesh with the directions `s.effects` asks for, seen from its own view.
 pub fn builtin_scene(b: Builtin, s: &RenderSettings) -> Scene {
     let (yaw, pitch) = b.view();
+    builtin_scene_from(b, s, yaw, pitch)
+}
+
+/// [`builtin_scene`] seen from `yaw` and `pitch` degrees.
+pub fn builtin_scene_from(b: Builtin, s: &RenderSettings, yaw: f32, pitch: f32) -> Scene {
     Scene::fitted(
         b.mesh().prepare_with(s.effects.mesh_directions()).unwrap(),
         yaw,
         pitch,
         s.width as f32 / s.height as f32,
     )
+}
+
+/// Gooch constants that make the shaded colour the albedo itself (no blue or yellow shift, the
+/// whole albedo in both tones) and no highlight: a painted colour is then the surface's own.
+pub fn paint_the_albedo(s: &mut RenderSettings) {
+    s.gooch.k_blue = 0.0;
+    s.gooch.k_yellow = 0.0;
+    s.gooch.alpha = 1.0;
+    s.gooch.beta = 1.0;
+    s.effects.highlight = false;
 }
 
 pub fn render(scene: &Scene, s: &RenderSettings) -> FrameOutput {
