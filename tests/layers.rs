@@ -5,9 +5,13 @@
 mod common;
 
 use common::renderer;
+use painterly::cpu::GBufferImages;
 use painterly::cpu::MipImage;
-use painterly::cpu::generate::{layered_strokes, owner, sample_point_in, stroke_hash};
+use painterly::cpu::generate::{
+    Sample, detailed, layered_strokes, owner, sample_point_in, stroke_hash,
+};
 use painterly::cpu::mips::next_level;
+use painterly::frame::types::LayerParams;
 use painterly::render::{Frame, Object};
 use painterly::scene::camera::OrbitCamera;
 use painterly::scene::mesh::shapes::Builtin;
@@ -232,4 +236,80 @@ fn surface_anchored_layers_match_the_cpu_twin() {
     let differ = a.symmetric_difference(&b).count();
     eprintln!("{differ} of {} ids differ from the CPU twin", a.len());
     assert!(differ as f64 <= 0.005 * a.len() as f64);
+}
+
+/// A 64 x 16 G-buffer of one colour per pixel column (`column(x)`), fully covered, with its
+/// mips down to 8-pixel texels.
+fn columns(column: impl Fn(u32) -> [f32; 3]) -> GBufferImages {
+    let (width, height) = (64, 16);
+    let color: Vec<[f32; 4]> = (0..width * height)
+        .map(|i| {
+            let c = column(i % width);
+            [c[0], c[1], c[2], 1.0]
+        })
+        .collect();
+    let mut mips = vec![next_level(&MipImage {
+        width,
+        height,
+        texels: color.clone(),
+    })];
+    for _ in 1..3 {
+        let below = next_level(mips.last().unwrap());
+        mips.push(below);
+    }
+    GBufferImages {
+        width,
+        height,
+        color,
+        direction: vec![],
+        depth: vec![],
+        object: vec![],
+        mips,
+    }
+}
+
+/// The columns whose pixels a layer at mips 2 against 3 (4- against 8-pixel texels) keeps.
+fn kept_columns(g: &GBufferImages, threshold: f32) -> Vec<u32> {
+    let layer = LayerParams {
+        index: 1,
+        fine_level: 2,
+        coarse_level: 3,
+        threshold,
+        ..Default::default()
+    };
+    (0..g.width)
+        .filter(|&x| {
+            let s = Sample {
+                px: (x, 8),
+                pos: [x as f32 + 0.5, 8.5],
+                object: 1,
+            };
+            detailed(g, &layer, &s)
+        })
+        .collect()
+}
+
+#[test]
+fn the_detail_test_finds_every_edge_and_ignores_smooth_shading() {
+    let (dark, light) = ([0.2, 0.1, 0.1], [0.9, 0.8, 0.7]);
+    // An edge on an 8-pixel texel boundary (x = 32): the texel above any 4-pixel texel there
+    // has its colour, so comparing the texels above a pixel would never see it.
+    let on_boundary = columns(|x| if x < 32 { dark } else { light });
+    let kept = kept_columns(&on_boundary, 0.04);
+    eprintln!("edge at 32: columns {kept:?} kept");
+    assert!(kept.contains(&31) && kept.contains(&32), "{kept:?}");
+    // A band about the reach of a coarser stroke (8 px either side), not the whole image.
+    assert!(kept.iter().all(|&x| (20..44).contains(&x)), "{kept:?}");
+    // An edge inside a texel (x = 36) is found as well.
+    let inside = kept_columns(&columns(|x| if x < 36 { dark } else { light }), 0.04);
+    assert!(inside.contains(&35) && inside.contains(&36), "{inside:?}");
+    // A linear ramp of shading (0.004 a pixel, a quarter of the range over the image) has no
+    // detail away from the image's edges, where the interpolation has one side only.
+    let ramp = columns(|x| [0.3 + 0.004 * x as f32; 3]);
+    let kept = kept_columns(&ramp, 0.02);
+    assert!(kept.iter().all(|&x| !(8..56).contains(&x)), "{kept:?}");
+    // Flat colour: nothing at any threshold above 0, everything at 0.
+    let flat = columns(|_| light);
+    assert!(kept_columns(&flat, 1e-4).is_empty());
+    assert_eq!(kept_columns(&flat, 0.0).len(), 64);
 }

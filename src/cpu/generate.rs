@@ -366,13 +366,45 @@ pub fn emit(
     out
 }
 
-/// `detailed` of the shader: whether a finer layer's cell has detail (the coarsest always).
+/// `color_between` of the shader: mip `level`'s coverage-weighted bilinear colour at the
+/// centre of pixel `px`.
+pub fn color_between(g: &GBufferImages, px: (u32, u32), level: u32) -> [f32; 3] {
+    let (w, h) = g.level_size(level);
+    let scale = (1u32 << level) as f32;
+    let at = [
+        (px.0 as f32 + 0.5) / scale - 0.5,
+        (px.1 as f32 + 0.5) / scale - 0.5,
+    ];
+    let base = [at[0].floor() as i64, at[1].floor() as i64];
+    let f = [at[0] - at[0].floor(), at[1] - at[1].floor()];
+    let mut sum = [0.0f32; 3];
+    let mut weight = 0.0f32;
+    for k in 0..4i64 {
+        let o = [k & 1, k >> 1];
+        let t = [base[0] + o[0], base[1] + o[1]];
+        if t[0] < 0 || t[1] < 0 || t[0] >= w as i64 || t[1] >= h as i64 {
+            continue;
+        }
+        let texel = g.texel_at_level((t[0] as u32, t[1] as u32), level);
+        let wx = if o[0] == 1 { f[0] } else { 1.0 - f[0] };
+        let wy = if o[1] == 1 { f[1] } else { 1.0 - f[1] };
+        let wt = wx * wy * texel[3];
+        for c in 0..3 {
+            sum[c] += texel[c] * wt;
+        }
+        weight += wt;
+    }
+    sum.map(|c| c / weight.max(1e-6))
+}
+
+/// `detailed` of the shader: whether a finer layer's cell has detail (the coarsest always):
+/// the colours at its scale and the coarser layer's, both interpolated at the sample's pixel.
 pub fn detailed(g: &GBufferImages, layer: &LayerParams, s: &Sample) -> bool {
     if layer.index == 0 {
         return true;
     }
-    let fine = g.color_at_level(s.px, layer.fine_level);
-    let coarse = g.color_at_level(s.px, layer.coarse_level);
+    let fine = color_between(g, s.px, layer.fine_level);
+    let coarse = color_between(g, s.px, layer.coarse_level);
     let d = (0..3)
         .map(|c| (fine[c] - coarse[c]).abs())
         .fold(0.0f32, f32::max);

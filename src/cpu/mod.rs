@@ -46,11 +46,27 @@ pub struct MipImage {
 impl GBufferImages {
     /// The colour at mip `level` (0: the full size) of the texel above pixel `(x, y)`.
     pub fn color_at_level(&self, (x, y): (u32, u32), level: u32) -> [f32; 4] {
+        self.texel_at_level((x >> level, y >> level), level)
+    }
+
+    /// Texel `(x, y)` of mip `level` (0: the full size).
+    pub fn texel_at_level(&self, (x, y): (u32, u32), level: u32) -> [f32; 4] {
         if level == 0 {
             return self.color[self.index(x, y)];
         }
         let m = &self.mips[level as usize - 1];
-        m.texels[((y >> level) * m.width + (x >> level)) as usize]
+        m.texels[(y * m.width + x) as usize]
+    }
+
+    /// Width and height in texels of mip `level` (0: the full size).
+    pub fn level_size(&self, level: u32) -> (u32, u32) {
+        match level {
+            0 => (self.width, self.height),
+            k => {
+                let m = &self.mips[k as usize - 1];
+                (m.width, m.height)
+            }
+        }
     }
 }
 

@@ -263,8 +263,8 @@ pub struct LayerParams {
     pub fine_level: u32,
     /// The colour mip at the coarser layer's stroke scale.
     pub coarse_level: u32,
-    /// A cell of a finer layer is kept where the two mips differ by at least this (the
-    /// largest channel difference).
+    /// A cell of a finer layer is kept where the two mips, each interpolated at its pixel,
+    /// differ by at least this (the largest channel difference).
     pub threshold: f32,
     /// This layer's stroke size over the coarsest layer's.
     pub length_scale: f32,

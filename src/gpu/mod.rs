@@ -168,7 +168,22 @@ impl Gpu {
     /// this backend raises there (a shader it cannot translate) is returned, naming the
     /// backend, the adapter and `what` was being built, instead of reaching wgpu's default
     /// handler, which panics.
+    ///
+    /// In a browser (wasm32) an error scope resolves only once control returns to the page's
+    /// event loop, so nothing can wait for one here: `make` runs unscoped and its errors reach
+    /// the device's uncaptured-error handler, which the embedding page installs.
     pub fn checked<V>(&self, what: &str, make: impl FnOnce() -> V) -> anyhow::Result<V> {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = what;
+            return Ok(make());
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.checked_native(what, make)
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn checked_native<V>(&self, what: &str, make: impl FnOnce() -> V) -> anyhow::Result<V> {
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
         let v = make();

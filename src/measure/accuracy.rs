@@ -78,6 +78,9 @@ pub struct Case {
 
 /// Knob of the layers-against-density rows on the checker-textured torus.
 pub const CHECKER: &str = "layers vs density (checker texture)";
+/// The same rows painted on the bare background (no underpainting), as Hertzmann's layers paint
+/// on a blank canvas.
+pub const CHECKER_BLANK: &str = "layers vs density (checker, no underpainting)";
 
 /// One measured row.
 #[derive(Clone, Debug)]
@@ -320,29 +323,48 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
         });
     }
     // The claim of coarse-to-fine layers, where there is detail to find: the torus under a
-    // checker texture, one layer at finer and finer cells against layers over the default
-    // cell, at the same error measure.
+    // checker texture, one layer at finer and finer cells against layers over a coarse cell,
+    // at the same error measure; over the Gooch underpainting (the default) and on the bare
+    // background, where the coarsest layer must cover the object by itself.
     let checker: &[(u32, u32)] = if quick {
         &[(1, 5), (3, 5)]
     } else {
         &[(1, 5), (1, 3), (1, 2), (2, 5), (3, 5), (4, 5)]
     };
-    for &(layers, cell) in checker {
-        let mut s = base.clone();
-        s.layers = layers;
-        s.cell = cell;
-        out.push(Case {
-            knob: CHECKER,
-            option: if layers == 1 {
-                format!("1 layer, cell {cell}")
-            } else {
-                format!("{layers} layers from cell {cell}")
-            },
-            settings: s,
-            truth: Truth::Tube,
-            noise_deg: 0.0,
-            textured: true,
-        });
+    let blank: &[(u32, u32)] = if quick {
+        &[(1, 5), (2, 8)]
+    } else {
+        &[
+            (1, 5),
+            (1, 8),
+            (1, 3),
+            (1, 2),
+            (2, 8),
+            (3, 8),
+            (2, 5),
+            (3, 5),
+        ]
+    };
+    let groups = [(CHECKER, checker, true), (CHECKER_BLANK, blank, false)];
+    for (knob, rows, underpainting) in groups {
+        for &(layers, cell) in rows {
+            let mut s = base.clone();
+            s.layers = layers;
+            s.cell = cell;
+            s.effects.underpainting = underpainting;
+            out.push(Case {
+                knob,
+                option: if layers == 1 {
+                    format!("1 layer, cell {cell}")
+                } else {
+                    format!("{layers} layers from cell {cell}")
+                },
+                settings: s,
+                truth: Truth::Tube,
+                noise_deg: 0.0,
+                textured: true,
+            });
+        }
     }
     Ok(out)
 }
@@ -802,6 +824,84 @@ fn plot(rows: &[Row], path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The layers' claim: colour error against frame time on the checker-textured torus, one
+/// layer at each density against coarse-to-fine layers, over the underpainting (left) and on
+/// the bare background (right).
+fn plot_layers(rows: &[Row], path: &Path) -> Result<()> {
+    use plotters::prelude::*;
+    crate::measure::sweep::register_font()?;
+    let root = BitMapBackend::new(path, (1200, 520)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(600);
+    for (area, knob, title) in [
+        (&left, CHECKER, "Over the Gooch underpainting"),
+        (&right, CHECKER_BLANK, "On the bare background"),
+    ] {
+        let (one, layered): (Vec<&Row>, Vec<&Row>) = rows
+            .iter()
+            .filter(|r| r.knob == knob)
+            .partition(|r| r.option.starts_with("1 layer"));
+        panel(
+            area,
+            title,
+            "ms per frame (GPU timestamps, llvmpipe)",
+            "mean CIEDE2000 (blurred at the stroke scale)",
+            &[("one layer", one), ("coarse-to-fine layers", layered)],
+            |r| r.frame_ms,
+            |r| r.delta_e,
+            0,
+        )?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// For each layered row of a checker group: its error, strokes and time against the cheapest
+/// one-layer row that is at least as accurate (or the statement that none is).
+pub fn layers_claim(rows: &[Row]) -> String {
+    let mut t = String::new();
+    for knob in [CHECKER, CHECKER_BLANK] {
+        let group: Vec<&Row> = rows.iter().filter(|r| r.knob == knob).collect();
+        let (one, layered): (Vec<&Row>, Vec<&Row>) =
+            group.iter().partition(|r| r.option.starts_with("1 layer"));
+        if layered.is_empty() {
+            continue;
+        }
+        let _ = writeln!(t, "- **{knob}**:");
+        for r in layered {
+            let matching = one
+                .iter()
+                .filter(|o| o.delta_e <= r.delta_e)
+                .min_by(|a, b| a.frame_ms.total_cmp(&b.frame_ms));
+            let _ = match matching {
+                Some(o) => writeln!(
+                    t,
+                    "  - {}: dE00 {:.2} with {} strokes in {:.1} ms; one layer first reaches \
+                     that error at {} ({:.2}, {} strokes, {:.1} ms): layers draw {:+.0} % \
+                     strokes in {:+.0} % time.",
+                    r.option,
+                    r.delta_e,
+                    r.strokes,
+                    r.frame_ms,
+                    o.option.trim_start_matches("1 layer, "),
+                    o.delta_e,
+                    o.strokes,
+                    o.frame_ms,
+                    100.0 * (r.strokes as f64 - o.strokes as f64) / o.strokes.max(1) as f64,
+                    100.0 * (r.frame_ms - o.frame_ms) / o.frame_ms.max(1e-9),
+                ),
+                None => writeln!(
+                    t,
+                    "  - {}: dE00 {:.2} with {} strokes in {:.1} ms; no one-layer density \
+                     measured reaches that error.",
+                    r.option, r.delta_e, r.strokes, r.frame_ms
+                ),
+            };
+        }
+    }
+    t
+}
+
 /// Writes `accuracy.csv`, `accuracy.png` and `accuracy-temporal.csv` into `dir` and the report
 /// to `report`.
 #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
@@ -846,12 +946,19 @@ pub fn write_outputs(
         Ok(()) => written.push(png.clone()),
         Err(e) => log::warn!("no plot written: {e:#}"),
     }
+    let layers_png = dir.join("accuracy-layers.png");
+    match plot_layers(rows, &layers_png) {
+        Ok(()) => written.push(layers_png.clone()),
+        Err(e) => log::warn!("no layers plot written: {e:#}"),
+    }
     let report_dir = report.parent().unwrap_or(Path::new("."));
-    let png_link = png
-        .strip_prefix(report_dir)
-        .unwrap_or(&png)
-        .display()
-        .to_string();
+    let link = |p: &Path| {
+        p.strip_prefix(report_dir)
+            .unwrap_or(p)
+            .display()
+            .to_string()
+    };
+    let (png_link, layers_link) = (link(&png), link(&layers_png));
     let recommended: Vec<&Row> = rows.iter().filter(|r| r.knob == "recommended").collect();
     let mut md = String::new();
     let _ = write!(
@@ -892,6 +999,20 @@ pub fn write_outputs(
          time with half its interquartile range over the timed frames: the spread of a single \
          frame on this machine. The median of {frames} frames is uncertain by roughly a third of \
          that (for a normal spread, 0.93 IQR / sqrt(frames)).\n\n{}\n\
+         ## Coarse-to-fine layers against one fine layer\n\n\
+         The torus under a 16 x 4 checker of cream and dark red (nearest texels): detail along every \
+         square's edge, flat colour inside (shaded). One layer at finer and finer cells against \
+         layers over a coarse cell, at the colour error below; twice: over the Gooch \
+         underpainting (the default) and on the bare background (`[effects] underpainting = \
+         false`), where the coarsest layer has to cover the object by itself, as the canvas of \
+         Hertzmann (1998) is blank.\n\n\
+         ![layers against density]({layers_link})\n\n{}\n\
+         Over the underpainting a gap between one layer's strokes shows the Gooch image itself, \
+         which is the reference the error is measured against; a finer layer's gaps show the \
+         coarser layer's strokes instead, whose colour came from up to half a coarse stroke away. \
+         On the bare background every gap costs, and one layer of small strokes (whose soft \
+         quad edges are a larger share of them) leaves more of it than a coarse layer under fine \
+         ones.\n\n\
          ## Measurements\n\n{}\n\
          ## How each number is measured\n\n\
          - **Scene**: the built-in torus (`scenes/torus.toml`) at {}x{}, no angle jitter, no colour \
@@ -927,6 +1048,7 @@ pub fn write_outputs(
          `accuracy-temporal.csv`.\n\n{}",
         TIME_NOISE * 100.0,
         price_list(rows),
+        layers_claim(rows),
         table(rows),
         size.0,
         size.1,

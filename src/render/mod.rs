@@ -129,6 +129,11 @@ pub struct FrameInfo {
     pub styles: Vec<ObjectStyle>,
     /// Layered frames: each layer's uniform (empty for one layer).
     pub layers: Vec<LayerParams>,
+    /// The compute pipeline's indirect draw arguments ([`DrawArgs`], with `instance_count` the
+    /// strokes drawn), for a caller that wants the count without blocking: copy it into its
+    /// own buffer in the same encoder and map that after submitting. `None` for the vertex
+    /// pipeline, which draws every quad.
+    pub draw_args: Option<wgpu::Buffer>,
 }
 
 /// The result of one frame rendered by [`Renderer::render_frame`].
@@ -870,6 +875,7 @@ impl Renderer {
             surface,
             styles,
             layers,
+            draw_args: (!vertex).then(|| res.draw_args.clone()),
         })
     }
 

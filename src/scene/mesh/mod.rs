@@ -39,26 +39,56 @@ impl LoadedModel {
 
 /// Loads an OBJ, `.gltf` or `.glb` file, by its extension (anything else is read as OBJ).
 pub fn load_model(path: &std::path::Path) -> Result<LoadedModel, MeshError> {
-    let ext = path
+    match model_kind(&path.to_string_lossy()) {
+        ModelKind::Gltf => Ok(gltf::load_gltf(path)?.into()),
+        ModelKind::Obj => Ok(load_obj(path)?.into()),
+    }
+}
+
+/// Parses the bytes of an OBJ, `.gltf` or `.glb` file called `name` (its extension decides,
+/// anything else is read as OBJ), with nothing else to read: a glTF file's buffers and images
+/// must be embedded (a `.glb`, or data URIs) and an OBJ's materials are left out. For a
+/// program without a file system, as in a browser.
+pub fn parse_model(bytes: &[u8], name: &str) -> Result<LoadedModel, MeshError> {
+    match model_kind(name) {
+        ModelKind::Gltf => Ok(gltf::parse_gltf(bytes, name, None)?.into()),
+        ModelKind::Obj => Ok(parse_obj(bytes, name, None)?.into()),
+    }
+}
+
+enum ModelKind {
+    Obj,
+    Gltf,
+}
+
+fn model_kind(name: &str) -> ModelKind {
+    let ext = std::path::Path::new(name)
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("gltf" | "glb") => {
-            let scene = gltf::load_gltf(path)?;
-            Ok(LoadedModel {
-                mesh: scene.mesh,
-                parts: scene.parts,
-                cameras: scene.cameras,
-            })
+        Some("gltf" | "glb") => ModelKind::Gltf,
+        _ => ModelKind::Obj,
+    }
+}
+
+impl From<gltf::GltfScene> for LoadedModel {
+    fn from(scene: gltf::GltfScene) -> Self {
+        Self {
+            mesh: scene.mesh,
+            parts: scene.parts,
+            cameras: scene.cameras,
         }
-        _ => {
-            let mesh = load_obj(path)?;
-            Ok(LoadedModel {
-                parts: std::iter::once(0..mesh.indices.len()).collect(),
-                mesh,
-                cameras: Vec::new(),
-            })
+    }
+}
+
+impl From<Mesh> for LoadedModel {
+    /// One object over the whole mesh, no cameras.
+    fn from(mesh: Mesh) -> Self {
+        Self {
+            parts: std::iter::once(0..mesh.indices.len()).collect(),
+            mesh,
+            cameras: Vec::new(),
         }
     }
 }
