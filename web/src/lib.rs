@@ -277,7 +277,7 @@ impl App {
         }
         self.frames += 1;
         self.window_frames += 1;
-        if self.frames % REPORT_EVERY == 0 {
+        if self.frames.is_multiple_of(REPORT_EVERY) {
             let t = now_ms();
             self.frame_ms = Some((t - self.window_start) / self.window_frames as f64);
             (self.window_start, self.window_frames) = (t, 0);
@@ -489,9 +489,12 @@ fn write_report(json: &str) {
     }
 }
 
+/// The animation-frame callback, which requests itself again.
+type Tick = Rc<RefCell<Option<Closure<dyn FnMut()>>>>;
+
 /// Requests frames from the browser, one at a time, forever.
 fn animate(app: Rc<RefCell<App>>) {
-    let tick: Rc<RefCell<Option<Closure<dyn FnMut()>>>> = Rc::new(RefCell::new(None));
+    let tick: Tick = Rc::new(RefCell::new(None));
     let again = tick.clone();
     *tick.borrow_mut() = Some(Closure::new(move || {
         app.borrow_mut().draw();
