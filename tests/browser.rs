@@ -5,7 +5,7 @@
 //! bytes: the rasterisers differ). A broken OBJ picked on the page shows its error there, and
 //! the page keeps painting.
 //!
-//! Needs Debian's chromium, Node.js with `web/test/node_modules` (`npm ci` there), the
+//! Needs Debian's chromium, Node.js with `web/node_modules` (`npm ci` there), the
 //! wasm32-unknown-unknown target and wasm-bindgen-cli at web/Cargo.lock's version (`.ci/run`
 //! installs them all); skips with the reason where one is missing, fails instead under CI.
 
@@ -44,10 +44,10 @@ fn missing_tool() -> Option<String> {
         return Some("no Node.js (node) on PATH".into());
     }
     if !root()
-        .join("web/test/node_modules/playwright-core")
+        .join("web/node_modules/playwright-core")
         .is_dir()
     {
-        return Some("web/test/node_modules lacks playwright-core (run npm ci in web/test)".into());
+        return Some("web/node_modules lacks playwright-core (run npm ci in web)".into());
     }
     if Command::new("wasm-bindgen")
         .arg("--version")

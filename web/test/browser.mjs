@@ -1,10 +1,11 @@
 // Loads the painterly page in headless Chromium with WebGPU on SwiftShader and records what it
 // drew, for tests/browser.rs:
 //   node web/test/browser.mjs URL OUT_DIR [SECONDS]
-// OUT_DIR/page.png: the canvas (overlay hidden) after the page reported 20 frames;
+// OUT_DIR/page.png: the canvas (overlay hidden) after the page reported 20 frames, and
+// page-full.png the whole page then;
 // OUT_DIR/report.json: the page's report then, and again after SECONDS (default 5) more, for
 // the frame rate; OUT_DIR/bad.json: the page after a broken OBJ was picked (the error it shows,
-// and its frames before and after, to show it kept painting).
+// and its frames before and after, to show it kept painting) with bad.png the page then.
 import { chromium } from 'playwright-core';
 import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -37,6 +38,7 @@ try {
   await framesAtLeast(20);
   const first = await report();
   if (first.ready === false) throw new Error(`the page did not start: ${first.error}`);
+  await page.screenshot({ path: join(out, 'page-full.png') });
   await page.addStyleTag({ content: '#overlay { display: none; }' });
   await page.waitForTimeout(500);
   await page.locator('#view').screenshot({ path: join(out, 'page.png') });
