@@ -43,10 +43,7 @@ fn missing_tool() -> Option<String> {
     if Command::new("node").arg("--version").output().is_err() {
         return Some("no Node.js (node) on PATH".into());
     }
-    if !root()
-        .join("web/node_modules/playwright-core")
-        .is_dir()
-    {
+    if !root().join("web/node_modules/playwright-core").is_dir() {
         return Some("web/node_modules lacks playwright-core (run npm ci in web)".into());
     }
     if Command::new("wasm-bindgen")
@@ -230,6 +227,22 @@ fn the_page_paints_what_the_native_renderer_paints() {
         "mean colour: page {mp:?}, native {mn:?}"
     );
     assert!(frames > 0.0, "the page stopped painting");
+
+    // The controls: the density slider reaches the frame (fewer, larger strokes at cell 8) and
+    // a drag across the canvas turns the model.
+    let controls = json(&out.join("controls.json"));
+    let coarse = &controls["coarse"];
+    assert_eq!(coarse["cell"].as_f64(), Some(8.0), "{controls:?}");
+    assert!(
+        coarse["strokes"].as_f64().unwrap() < page_strokes / 2.0,
+        "cell 8 draws {} strokes against {page_strokes} at cell 5",
+        coarse["strokes"]
+    );
+    assert_eq!(
+        controls["orbit_changed_picture"].as_bool(),
+        Some(true),
+        "dragging did not turn the model"
+    );
 
     // A broken OBJ: its error on the page, and the page still painting the knot.
     let bad = json(&out.join("bad.json"));

@@ -243,7 +243,12 @@ impl App {
             config,
             device,
             queue,
-            adapter: format!("{} ({:?})", info.name, info.backend),
+            // wgpu's WebGPU backend leaves the adapter's name empty (the browser hides it).
+            adapter: if info.name.is_empty() {
+                "WebGPU".to_string()
+            } else {
+                format!("{} (WebGPU)", info.name)
+            },
             renderer,
             meshes: vec![mesh],
             model_name: "built-in knot".into(),

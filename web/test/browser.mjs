@@ -5,7 +5,9 @@
 // page-full.png the whole page then;
 // OUT_DIR/report.json: the page's report then, and again after SECONDS (default 5) more, for
 // the frame rate; OUT_DIR/bad.json: the page after a broken OBJ was picked (the error it shows,
-// and its frames before and after, to show it kept painting) with bad.png the page then.
+// and its frames before and after, to show it kept painting) with bad.png the page then;
+// OUT_DIR/controls.json: the reports after the density slider moved to cell 8 and after a
+// drag across the canvas, and whether the drag changed the picture.
 import { chromium } from 'playwright-core';
 import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -55,6 +57,24 @@ try {
     join(out, 'report.json'),
     JSON.stringify({ browser: browserVersion, adapter, first, start, end, seconds: Number(seconds), log }, null, 2),
   );
+  // The controls: a coarser density through its slider, then a drag that orbits the camera.
+  const settled = async (check) => {
+    await page.waitForFunction(check, null, { timeout: 60000 });
+    const r = await report();
+    await page.waitForFunction((f) => JSON.parse(document.getElementById('report').textContent).frames >= f + 20, r.frames, { timeout: 60000 });
+    return report();
+  };
+  await page.$eval('#cell', (e) => { e.value = '8'; e.dispatchEvent(new Event('input')); });
+  const coarse = await settled(() => JSON.parse(document.getElementById('report').textContent).cell === 8);
+  const still = await page.locator('#view').screenshot();
+  const box = await page.locator('#view').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 120, box.y + box.height / 2, { steps: 6 });
+  await page.mouse.up();
+  const turned = await settled(() => true);
+  const orbited = await page.locator('#view').screenshot();
+  writeFileSync(join(out, 'controls.json'), JSON.stringify({ coarse, turned, orbit_changed_picture: !still.equals(orbited) }, null, 2));
   // A broken OBJ through the file picker: the page says why and keeps painting the knot.
   await page.setInputFiles('#file', {
     name: 'broken.obj', mimeType: 'text/plain', buffer: Buffer.from('v 0 0 0\nv 1 0 0\nf 1 2 9\n'),
