@@ -326,39 +326,57 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
     // checker texture, one layer at finer and finer cells against layers over a coarse cell,
     // at the same error measure; over the Gooch underpainting (the default) and on the bare
     // background, where the coarsest layer must cover the object by itself.
-    let checker: &[(u32, u32)] = if quick {
-        &[(1, 5), (3, 5)]
-    } else {
-        &[(1, 5), (1, 3), (1, 2), (2, 5), (3, 5), (4, 5)]
-    };
-    let blank: &[(u32, u32)] = if quick {
-        &[(1, 5), (2, 8)]
+    // (layers, cell, layer threshold; None: the default). Threshold 0 paints every finer cell:
+    // a whole finer layer over the coarse one, against that finer layer alone.
+    let checker: &[(u32, u32, Option<f32>)] = if quick {
+        &[(1, 5, None), (3, 5, None)]
     } else {
         &[
-            (1, 5),
-            (1, 8),
-            (1, 3),
-            (1, 2),
-            (2, 8),
-            (3, 8),
-            (2, 5),
-            (3, 5),
+            (1, 5, None),
+            (1, 3, None),
+            (1, 2, None),
+            (2, 5, None),
+            (3, 5, None),
+            (4, 5, None),
+            (2, 5, Some(0.0)),
+        ]
+    };
+    let blank: &[(u32, u32, Option<f32>)] = if quick {
+        &[(1, 5, None), (2, 8, None)]
+    } else {
+        &[
+            (1, 5, None),
+            (1, 8, None),
+            (1, 3, None),
+            (1, 2, None),
+            (2, 8, None),
+            (3, 8, None),
+            (2, 10, None),
+            (2, 12, None),
+            (3, 12, None),
+            (2, 5, None),
+            (3, 5, None),
         ]
     };
     let groups = [(CHECKER, checker, true), (CHECKER_BLANK, blank, false)];
     for (knob, rows, underpainting) in groups {
-        for &(layers, cell) in rows {
+        for &(layers, cell, threshold) in rows {
             let mut s = base.clone();
             s.layers = layers;
             s.cell = cell;
             s.effects.underpainting = underpainting;
+            let mut option = if layers == 1 {
+                format!("1 layer, cell {cell}")
+            } else {
+                format!("{layers} layers from cell {cell}")
+            };
+            if let Some(t) = threshold {
+                s.layer_threshold = t;
+                option = format!("{option}, threshold {t}");
+            }
             out.push(Case {
                 knob,
-                option: if layers == 1 {
-                    format!("1 layer, cell {cell}")
-                } else {
-                    format!("{layers} layers from cell {cell}")
-                },
+                option,
                 settings: s,
                 truth: Truth::Tube,
                 noise_deg: 0.0,
@@ -856,8 +874,27 @@ fn plot_layers(rows: &[Row], path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// For each layered row of a checker group: its error, strokes and time against the cheapest
-/// one-layer row that is at least as accurate (or the statement that none is).
+/// One layer at colour error `e`, interpolated between the two one-layer rows (sorted coarse
+/// to fine) whose errors bracket it: (strokes, frame ms), strokes interpolated in their
+/// logarithm, time linearly. `None` where no two adjacent densities bracket `e`.
+fn one_layer_at(one: &[&Row], e: f64) -> Option<(f64, f64)> {
+    let mut by_cell: Vec<&Row> = one.to_vec();
+    by_cell.sort_by_key(|r| std::cmp::Reverse(r.cell));
+    by_cell.windows(2).find_map(|w| {
+        let (a, b) = (w[0], w[1]);
+        let (lo, hi) = (a.delta_e.min(b.delta_e), a.delta_e.max(b.delta_e));
+        if !(lo..=hi).contains(&e) || hi == lo {
+            return None;
+        }
+        let f = (a.delta_e - e) / (a.delta_e - b.delta_e);
+        let strokes = (a.strokes.max(1) as f64).ln() * (1.0 - f) + (b.strokes.max(1) as f64).ln() * f;
+        Some((strokes.exp(), a.frame_ms * (1.0 - f) + b.frame_ms * f))
+    })
+}
+
+/// For each layered row of a checker group: one layer at the same colour error (interpolated
+/// between the measured densities around it, [`one_layer_at`]) against the layers' strokes and
+/// time, and the one-layer rows it beats on error, strokes and time at once.
 pub fn layers_claim(rows: &[Row]) -> String {
     let mut t = String::new();
     for knob in [CHECKER, CHECKER_BLANK] {
@@ -867,36 +904,41 @@ pub fn layers_claim(rows: &[Row]) -> String {
         if layered.is_empty() {
             continue;
         }
+        let best = one.iter().map(|r| r.delta_e).fold(f64::INFINITY, f64::min);
         let _ = writeln!(t, "- **{knob}**:");
         for r in layered {
-            let matching = one
-                .iter()
-                .filter(|o| o.delta_e <= r.delta_e)
-                .min_by(|a, b| a.frame_ms.total_cmp(&b.frame_ms));
-            let _ = match matching {
-                Some(o) => writeln!(
-                    t,
-                    "  - {}: dE00 {:.2} with {} strokes in {:.1} ms; one layer first reaches \
-                     that error at {} ({:.2}, {} strokes, {:.1} ms): layers draw {:+.0} % \
-                     strokes in {:+.0} % time.",
-                    r.option,
-                    r.delta_e,
-                    r.strokes,
-                    r.frame_ms,
-                    o.option.trim_start_matches("1 layer, "),
-                    o.delta_e,
-                    o.strokes,
-                    o.frame_ms,
-                    100.0 * (r.strokes as f64 - o.strokes as f64) / o.strokes.max(1) as f64,
-                    100.0 * (r.frame_ms - o.frame_ms) / o.frame_ms.max(1e-9),
+            let same = match one_layer_at(&one, r.delta_e) {
+                Some((strokes, ms)) => format!(
+                    "one layer at the same error: {strokes:.0} strokes in {ms:.1} ms \
+                     (layers: {:+.0} % strokes, {:+.0} % time)",
+                    100.0 * (r.strokes as f64 - strokes) / strokes,
+                    100.0 * (r.frame_ms - ms) / ms
                 ),
-                None => writeln!(
-                    t,
-                    "  - {}: dE00 {:.2} with {} strokes in {:.1} ms; no one-layer density \
-                     measured reaches that error.",
-                    r.option, r.delta_e, r.strokes, r.frame_ms
+                None if r.delta_e < best => format!(
+                    "below every one-layer density's error (the best: {best:.2})"
                 ),
+                None => "above the error of the one-layer densities around it".to_string(),
             };
+            let beaten: Vec<&str> = one
+                .iter()
+                .filter(|o| {
+                    o.delta_e >= r.delta_e && o.strokes >= r.strokes && o.frame_ms >= r.frame_ms
+                })
+                .map(|o| o.option.trim_start_matches("1 layer, "))
+                .collect();
+            let beats = if beaten.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; more accurate, with fewer strokes and in less time than one layer at {}",
+                    beaten.join(", ")
+                )
+            };
+            let _ = writeln!(
+                t,
+                "  - {}: dE00 {:.2} with {} strokes in {:.1} ms; {same}{beats}.",
+                r.option, r.delta_e, r.strokes, r.frame_ms
+            );
         }
     }
     t
@@ -1009,10 +1051,17 @@ pub fn write_outputs(
          ![layers against density]({layers_link})\n\n{}\n\
          Over the underpainting a gap between one layer's strokes shows the Gooch image itself, \
          which is the reference the error is measured against; a finer layer's gaps show the \
-         coarser layer's strokes instead, whose colour came from up to half a coarse stroke away. \
-         On the bare background every gap costs, and one layer of small strokes (whose soft \
-         quad edges are a larger share of them) leaves more of it than a coarse layer under fine \
-         ones.\n\n\
+         coarser layer's strokes instead, whose colour came from up to half a coarse stroke away \
+         (threshold 0 paints every cell of the finer layer over the coarse one, and still errs \
+         more than that finer layer alone). On the bare background every gap costs, and one \
+         layer of small strokes (whose soft quad edges are a larger share of them) leaves more \
+         of it than a coarse layer under fine ones. Time on this rasteriser follows the painted \
+         area more than the number of strokes (a coarse stroke covers four times a half-size \
+         one), and a layered frame also pays for its colour mips (the `mips` pass, a read of \
+         the whole G-buffer colour: about 10 ms of a 50 ms frame at 960x540 on llvmpipe, \
+         whatever the levels; writing only the levels the layers read, straight from level 0, \
+         and a branch-free 2x2 were both tried and measured no faster) and one Generate \
+         dispatch per layer.\n\n\
          ## Measurements\n\n{}\n\
          ## How each number is measured\n\n\
          - **Scene**: the built-in torus (`scenes/torus.toml`) at {}x{}, no angle jitter, no colour \
@@ -1084,6 +1133,28 @@ mod tests {
             let dphi = (-radial * phi.sin() + Vec3::Z * phi.cos()).normalize();
             assert!(tube.dot(dphi).abs() > 1.0 - 1e-5);
         }
+    }
+
+    #[test]
+    fn one_layer_is_interpolated_at_the_layers_error() {
+        let mut coarse = row(CHECKER, 8, 40.0, 3.0);
+        coarse.strokes = 1000;
+        let mut fine = row(CHECKER, 4, 60.0, 1.0);
+        fine.strokes = 4000;
+        let one = [&fine, &coarse];
+        // Half way in error: half way in time, the geometric mean in strokes.
+        let (strokes, ms) = one_layer_at(&one, 2.0).unwrap();
+        assert!((strokes - 2000.0).abs() < 1e-6 && (ms - 50.0).abs() < 1e-9);
+        assert!(one_layer_at(&one, 0.5).is_none() && one_layer_at(&one, 3.5).is_none());
+        // A layered row better on every count than the coarse one is said to beat it.
+        let mut layered = row(CHECKER, 8, 39.0, 2.5);
+        layered.option = "2 layers from cell 8".into();
+        layered.strokes = 900;
+        coarse.option = "1 layer, cell 8".into();
+        fine.option = "1 layer, cell 4".into();
+        let text = layers_claim(&[coarse, fine, layered]);
+        assert!(text.contains("2 layers from cell 8: dE00 2.50 with 900 strokes"), "{text}");
+        assert!(text.contains("than one layer at cell 8."), "{text}");
     }
 
     fn row(knob: &'static str, cell: u32, ms: f64, de: f64) -> Row {
