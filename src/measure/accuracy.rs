@@ -887,13 +887,14 @@ fn one_layer_at(one: &[&Row], e: f64) -> Option<(f64, f64)> {
             return None;
         }
         let f = (a.delta_e - e) / (a.delta_e - b.delta_e);
-        let strokes = (a.strokes.max(1) as f64).ln() * (1.0 - f) + (b.strokes.max(1) as f64).ln() * f;
+        let strokes =
+            (a.strokes.max(1) as f64).ln() * (1.0 - f) + (b.strokes.max(1) as f64).ln() * f;
         Some((strokes.exp(), a.frame_ms * (1.0 - f) + b.frame_ms * f))
     })
 }
 
 /// For each layered row of a checker group: one layer at the same colour error (interpolated
-/// between the measured densities around it, [`one_layer_at`]) against the layers' strokes and
+/// between the measured densities around it, `one_layer_at`) against the layers' strokes and
 /// time, and the one-layer rows it beats on error, strokes and time at once.
 pub fn layers_claim(rows: &[Row]) -> String {
     let mut t = String::new();
@@ -914,9 +915,9 @@ pub fn layers_claim(rows: &[Row]) -> String {
                     100.0 * (r.strokes as f64 - strokes) / strokes,
                     100.0 * (r.frame_ms - ms) / ms
                 ),
-                None if r.delta_e < best => format!(
-                    "below every one-layer density's error (the best: {best:.2})"
-                ),
+                None if r.delta_e < best => {
+                    format!("below every one-layer density's error (the best: {best:.2})")
+                }
                 None => "above the error of the one-layer densities around it".to_string(),
             };
             let beaten: Vec<&str> = one
@@ -1153,7 +1154,10 @@ mod tests {
         coarse.option = "1 layer, cell 8".into();
         fine.option = "1 layer, cell 4".into();
         let text = layers_claim(&[coarse, fine, layered]);
-        assert!(text.contains("2 layers from cell 8: dE00 2.50 with 900 strokes"), "{text}");
+        assert!(
+            text.contains("2 layers from cell 8: dE00 2.50 with 900 strokes"),
+            "{text}"
+        );
         assert!(text.contains("than one layer at cell 8."), "{text}");
     }
 
