@@ -211,7 +211,7 @@ fn the_page_paints_what_the_native_renderer_paints() {
     eprintln!(
         "browser: {} on {}: {page_strokes} strokes (native {native_strokes}), outline agreement {:.4}, \
          mean colour page {mp:.4?} native {mn:.4?} (largest difference {color_diff:.4}); \
-         {frames} frames in 5 s, {} ms a frame over the last 10",
+         {frames} frames in 5 s, {} ms a frame over the last half second",
         report["browser"], report["adapter"], agreement, end["frame_ms"]
     );
     assert!(

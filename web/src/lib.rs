@@ -32,8 +32,9 @@ const EFFECT_BOXES: [(&str, Effect); 6] = [
     ("canvas", Effect::Canvas),
 ];
 
-/// Frames between two updates of the overlay and the report.
-const REPORT_EVERY: u32 = 10;
+/// Milliseconds between two updates of the overlay and the report (the frame time is the mean
+/// over them).
+const REPORT_MS: f64 = 500.0;
 
 thread_local! {
     /// Errors the device raised outside any error scope (its uncaptured-error handler must be
@@ -282,8 +283,8 @@ impl App {
         }
         self.frames += 1;
         self.window_frames += 1;
-        if self.frames.is_multiple_of(REPORT_EVERY) {
-            let t = now_ms();
+        let t = now_ms();
+        if t - self.window_start >= REPORT_MS {
             self.frame_ms = Some((t - self.window_start) / self.window_frames as f64);
             (self.window_start, self.window_frames) = (t, 0);
             self.report();
