@@ -311,7 +311,22 @@ impl App {
             width: self.config.width,
             height: self.config.height,
         };
-        let objects: Vec<Object> = self.meshes.iter().map(Object::new).collect();
+        // An animated model plays its first clip over and over, on the page's clock.
+        let duration = self
+            .meshes
+            .iter()
+            .filter_map(|m| m.rig().map(|r| r.duration()))
+            .fold(0.0f32, f32::max);
+        let time = if duration > 0.0 {
+            ((now_ms() / 1000.0) as f32).rem_euclid(duration)
+        } else {
+            0.0
+        };
+        let objects: Vec<Object> = self
+            .meshes
+            .iter()
+            .map(|m| Object::new(m).at_time(time))
+            .collect();
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
