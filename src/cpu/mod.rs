@@ -44,11 +44,6 @@ pub struct MipImage {
 }
 
 impl GBufferImages {
-    /// The colour at mip `level` (0: the full size) of the texel above pixel `(x, y)`.
-    pub fn color_at_level(&self, (x, y): (u32, u32), level: u32) -> [f32; 4] {
-        self.texel_at_level((x >> level, y >> level), level)
-    }
-
     /// Texel `(x, y)` of mip `level` (0: the full size).
     pub fn texel_at_level(&self, (x, y): (u32, u32), level: u32) -> [f32; 4] {
         if level == 0 {
