@@ -53,6 +53,10 @@ fn depth_at(px: vec2<u32>) -> f32 {
 @group(0) @binding(8) var<storage, read> vertices: array<f32>;
 @group(0) @binding(9) var<storage, read> indices: array<u32>;
 @group(0) @binding(10) var<uniform> surface: SurfaceParams;
+// The dispatch's run table (src/frame/cull.rs): surface.run_count runs [first thread, first
+// seed], threads ascending (a run's threads take consecutive seeds of one cluster), then for
+// each workgroup the span [first run, one past its last] its threads fall in.
+@group(0) @binding(17) var<storage, read> runs: array<vec2<u32>>;
 #endif
 
 #if LAYERS
@@ -564,19 +568,39 @@ fn vertex_position(i: u32) -> vec3<f32> {
     return vec3<f32>(vertices[b], vertices[b + 1u], vertices[b + 2u]);
 }
 
-// Seed `local` of this dispatch's object: its point on the current mesh, projected; kept if on
-// screen, within the view's density (rank below the target: the triangle's area on screen over
-// its seeds), on a covered pixel and not behind the G-buffer's surface there by more than the
+// The seed thread `local` runs: the last run of its workgroup's span starting at or before it,
+// then along that run.
+fn seed_index(local: u32) -> u32 {
+    let span = runs[surface.run_count + local / WG];
+    var lo = span.x;
+    var hi = span.y;
+    while (hi - lo > 1u) {
+        let mid = (lo + hi) / 2u;
+        if (runs[mid].x <= local) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let run = runs[lo];
+    return run.y + (local - run.x);
+}
+
+// Thread `local` of this dispatch's object: its seed's point on the current mesh, projected;
+// kept if on screen, within the view's density (rank below the target: the triangle's area on
+// screen over its seeds), on a covered pixel and not behind the G-buffer's surface there by more than the
 // tolerance plus the surface's depth change over a pixel.
 fn seed_candidate(local: u32) -> Candidate {
     var c: Candidate;
     c.keep = 0u;
     c.alpha = 0.0;
-    c.id = surface.id_base + local;
+    c.id = surface.id_base;
     if (local >= surface.seed_count) {
         return c;
     }
-    let seed = seeds[local];
+    let index = seed_index(local);
+    c.id = surface.id_base + index;
+    let seed = seeds[index];
     let t = seed.triangle * 3u;
     let a = vertex_position(indices[t]);
     let b = vertex_position(indices[t + 1u]);

@@ -108,7 +108,8 @@ struct SurfaceParams {
     depth_tolerance: f32,
     // The object's id: with OBJECT_ID a seed is seen only where the G-buffer shows it.
     object: u32,
-    _pad_a: u32,
+    // Runs in the dispatch's run table (`runs`, Generate's binding 17).
+    run_count: u32,
     _pad_b: u32,
     _pad_c: u32,
 }

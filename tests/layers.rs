@@ -214,11 +214,13 @@ fn surface_anchored_layers_match_the_cpu_twin() {
     let dispatches: Vec<SurfaceObject> = f
         .surface
         .iter()
-        .map(|&params| SurfaceObject {
+        .zip(&f.surface_runs)
+        .map(|(&params, runs)| SurfaceObject {
             seeds: &seeds.set.seeds,
             vertices: &mesh.vertices,
             indices: &mesh.indices,
             params,
+            runs,
         })
         .collect();
     let (cpu, _) = surface_layered(

@@ -209,11 +209,13 @@ fn surface_strokes_keep_to_their_own_object_and_style() {
     let objects: Vec<SurfaceObject> = f
         .surface
         .iter()
-        .map(|&params| SurfaceObject {
+        .zip(&f.surface_runs)
+        .map(|(&params, runs)| SurfaceObject {
             seeds: &seeds.set.seeds,
             vertices: &t.mesh.vertices,
             indices: &t.mesh.indices,
             params,
+            runs,
         })
         .collect();
     let (cpu, _) = surface_strokes(&f.params, &v, g, &f.styles, &objects);

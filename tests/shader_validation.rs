@@ -97,7 +97,8 @@ fn generate_variants_bind_only_what_they_read() {
                 | GenerateBinding::Styles
                 | GenerateBinding::Seeds
                 | GenerateBinding::Vertices
-                | GenerateBinding::Indices => "read-only storage",
+                | GenerateBinding::Indices
+                | GenerateBinding::Runs => "read-only storage",
                 GenerateBinding::BlockCounts
                 | GenerateBinding::Strokes
                 | GenerateBinding::StrokesHigh

@@ -74,6 +74,7 @@ fn check_against_cpu(
         vertices: &mesh.vertices,
         indices: &mesh.indices,
         params: f.surface[0],
+        runs: &f.surface_runs[0],
     }];
     let variant = GenerateVariant::of_settings(s);
     let (cpu, args) = cpu_strokes(&f.params, &variant, g, &f.styles, &objects);
@@ -113,11 +114,41 @@ fn check_against_cpu(
             );
         }
     }
-    // Draw order is seed (rank) order: ids increase along the buffer.
+    // Draw order is seed order: ids increase along the buffer.
     assert!(
         gpu.windows(2).all(|w| w[0].id < w[1].id),
         "{name}: not in seed order"
     );
+    // The view's runs leave out only seeds it could not keep: every seed of every cluster run
+    // gives the same strokes, byte for byte.
+    // (Every cluster whole: a run's first thread is its first seed.)
+    let every = painterly::frame::cull::Runs {
+        runs: seeds
+            .set
+            .clusters
+            .iter()
+            .map(|c| [c.start, c.start])
+            .collect(),
+        threads: seeds.set.seeds.len() as u32,
+    };
+    let every_seed = SurfaceObject {
+        runs: &every.table(),
+        params: painterly::frame::types::SurfaceParams {
+            seed_count: seeds.set.seeds.len() as u32,
+            num_blocks: (seeds.set.seeds.len() as u32).div_ceil(256),
+            run_count: every.runs.len() as u32,
+            ..f.surface[0]
+        },
+        ..objects[0]
+    };
+    let (all, _) = cpu_strokes(&f.params, &variant, g, &f.styles, &[every_seed]);
+    assert!(
+        f.surface[0].seed_count < seeds.set.seeds.len() as u32 / 2,
+        "{name}: the view ran {} of {} seeds",
+        f.surface[0].seed_count,
+        seeds.set.seeds.len()
+    );
+    assert!(all == cpu, "{name}: culling changed the strokes");
 }
 
 #[test]

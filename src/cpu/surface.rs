@@ -11,7 +11,7 @@ use crate::scene::mesh::seeds::Seed;
 use crate::settings::effects::GenerateVariant;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-/// One object's inputs, in binding order (7 to 10).
+/// One object's inputs, in binding order (7 to 10, and the runs at 17).
 #[derive(Clone, Copy)]
 pub struct SurfaceObject<'a> {
     /// Its seeds, rank ascending.
@@ -22,6 +22,24 @@ pub struct SurfaceObject<'a> {
     pub indices: &'a [u32],
     /// Its uniform.
     pub params: SurfaceParams,
+    /// Its run table (`FrameOutput::surface_runs`).
+    pub runs: &'a [[u32; 2]],
+}
+
+/// `seed_index` of the shader: the seed thread `local` runs, from the run table `runs` of
+/// `run_count` runs ([`crate::frame::cull::Runs::table`]).
+pub fn seed_index(runs: &[[u32; 2]], run_count: u32, local: u32) -> u32 {
+    let [mut lo, mut hi] = runs[(run_count + local / WORKGROUP_SIZE) as usize];
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if runs[mid as usize][0] <= local {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let run = runs[lo as usize];
+    run[1] + (local - run[0])
 }
 
 /// A candidate seed: kept or not, its id, where it samples, its opacity.
@@ -52,7 +70,7 @@ pub fn seed_candidate(
     let sp = &o.params;
     let mut c = Candidate {
         keep: false,
-        id: sp.id_base + local,
+        id: sp.id_base,
         s: Sample {
             px: (0, 0),
             pos: [0.0, 0.0],
@@ -64,7 +82,9 @@ pub fn seed_candidate(
     if local >= sp.seed_count {
         return c;
     }
-    let seed = o.seeds[local as usize];
+    let index = seed_index(o.runs, sp.run_count, local);
+    c.id = sp.id_base + index;
+    let seed = o.seeds[index as usize];
     let t = seed.triangle as usize * 3;
     let v = |k: usize| Vec3::from(o.vertices[o.indices[t + k] as usize].position);
     let (a, b, d) = (v(0), v(1), v(2));

@@ -479,7 +479,7 @@ impl FrameLayout {
 
     /// Each object's uniform for the surface anchor's Generate: where its blocks and ids
     /// start (from every object's full seed count, so they do not move between frames), how
-    /// many of its seeds (a prefix by rank) can pass this view's density and are dispatched,
+    /// many of its seeds the view's runs dispatch (`runs`, from [`crate::frame::cull::runs`]),
     /// its seed density and the view's target density; `mvp` is object to clip.
     #[allow(clippy::too_many_arguments)] // reason: the one place these values meet
     pub fn surface_params(
@@ -488,19 +488,14 @@ impl FrameLayout {
         layer: usize,
         object: usize,
         mvp: glam::Mat4,
-        rank_bound: f64,
+        runs: &crate::frame::cull::Runs,
         density: f64,
         fade_band: f32,
         depth_tolerance: f32,
     ) -> SurfaceParams {
         let before = &seed_counts[..object];
-        let all = seed_counts[object];
-        // Seeds are sorted by rank and rank i is i / n: those past the bound are never kept.
-        let dispatched = if rank_bound.is_finite() {
-            ((rank_bound.max(0.0) * all as f64).ceil() as u64 + 1).min(all as u64) as u32
-        } else {
-            all
-        };
+        // A run never goes past its cluster, so the runs hold at most the object's seeds.
+        let dispatched = runs.threads.min(seed_counts[object]);
         // A layered frame's layer `layer`: its own blocks, ids and density.
         let (block_base, id_base, cell) = if self.layered_frame() {
             let g = &self.layers[layer];
@@ -523,8 +518,16 @@ impl FrameLayout {
             fade_band,
             depth_tolerance,
             object: object as u32 + 1,
-            _pad: [0; 3],
+            run_count: runs.runs.len() as u32,
+            _pad: [0; 2],
         }
+    }
+
+    /// Bytes of one dispatch's run table ([`crate::frame::cull::Runs::table`]) for an object
+    /// of `seeds` seeds in `clusters` clusters (never zero): a run per cluster at most and a
+    /// span per workgroup, 8 bytes each.
+    pub fn run_buffer_bytes(clusters: usize, seeds: u32) -> u64 {
+        (clusters + seeds.div_ceil(WORKGROUP_SIZE) as usize).max(1) as u64 * 8
     }
 
     /// The workgroups of one object's Generate dispatches (folded into 2D like the grid's).

@@ -1,6 +1,8 @@
 //! The one place for a frame's sizes, dispatch counts and GPU uniforms ([`layout`]), the structs
-//! the GPU reads and writes ([`types`]), and what a frame builds ([`plan`]).
+//! the GPU reads and writes ([`types`]), what a frame builds ([`plan`]), and which surface seeds
+//! a view runs ([`cull`]).
 
+pub mod cull;
 pub mod layout;
 pub mod plan;
 pub mod types;

@@ -313,8 +313,9 @@ impl Plan {
                 emit_reads.push(depth.clone());
             }
             let count_kind = if v.surface.is_some() {
-                // Each object's seeds, a prefix by rank as the view's density allows.
+                // Each object's seeds, each cluster's prefix by rank as the view allows.
                 let seeds = layout.candidates as u64;
+                let clusters = crate::scene::mesh::seeds::cluster_count(seeds as usize);
                 let surface = [
                     buffer(
                         "mesh.seeds",
@@ -332,12 +333,21 @@ impl Plan {
                         "SurfaceParams, one per object",
                         size_of::<crate::frame::types::SurfaceParams>() as u64,
                     ),
+                    buffer(
+                        "surface_runs",
+                        format!(
+                            "[u32; 2] (8 B) x ({clusters} clusters + a span per workgroup), \
+                             written per frame"
+                        ),
+                        FrameLayout::run_buffer_bytes(clusters, seeds as u32),
+                    ),
                     depth.clone(),
                 ];
                 count_reads.extend(surface.iter().cloned());
-                emit_reads.extend(surface.into_iter().take(4));
+                emit_reads.extend(surface.into_iter().take(5));
                 format!(
-                    "compute, one dispatch per object over at most {} seeds",
+                    "compute, one dispatch per object over the seeds of its clusters' prefixes \
+                     the view can keep (at most {} seeds)",
                     layout.candidates
                 )
             } else if layout.layered_frame() {

@@ -232,8 +232,11 @@ pub struct SurfaceParams {
     /// The object's id (as [`ObjectUniforms::id`]): with object ids, a seed is seen only where
     /// the G-buffer shows this object.
     pub object: u32,
+    /// Runs in the dispatch's run table: `[first thread, first seed]` each, the threads of a
+    /// run taking consecutive seeds of one cluster ([`crate::frame::cull`]).
+    pub run_count: u32,
     /// Padding.
-    pub _pad: [u32; 3],
+    pub _pad: [u32; 2],
 }
 
 /// One layer's uniform of a layered Generate (`LAYERS`, `strokes.layers` above 1); with the
@@ -441,6 +444,7 @@ mod size_checks {
                 fade_band: f32,
                 depth_tolerance: f32,
                 object: u32,
+                run_count: u32,
             }),
             members!(LayerParams {
                 grid_w: u32,

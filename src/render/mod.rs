@@ -113,6 +113,9 @@ impl Readback {
     };
 }
 
+/// A surface dispatch's run table ([`crate::frame::cull::Runs::table`]).
+pub type RunTable = Vec<[u32; 2]>;
+
 /// What an encoded frame is: its sizes, the Generate uniform and variant.
 #[derive(Clone, Debug)]
 pub struct FrameInfo {
@@ -122,8 +125,11 @@ pub struct FrameInfo {
     pub params: StrokeParams,
     /// The Generate variant that ran (None for the vertex pipeline).
     pub generate: Option<GenerateVariant>,
-    /// Surface anchor: each object's uniform (empty for the screen anchor).
+    /// Surface anchor: each dispatch's uniform (empty for the screen anchor).
     pub surface: Vec<SurfaceParams>,
+    /// Surface anchor: each dispatch's run table ([`crate::frame::cull::Runs::table`]),
+    /// beside its uniform.
+    pub surface_runs: Vec<RunTable>,
     /// Each object's style as the styles buffer holds it (read where the frame has object
     /// ids, that is more than one object).
     pub styles: Vec<ObjectStyle>,
@@ -157,8 +163,10 @@ pub struct FrameOutput {
     pub gbuffer: Option<GBufferImages>,
     /// The drawn strokes in draw order, if [`Readback::strokes`] (compute pipeline only).
     pub strokes: Option<Vec<Stroke>>,
-    /// Surface anchor: each object's Generate uniform (empty for the screen anchor).
+    /// Surface anchor: each dispatch's Generate uniform (empty for the screen anchor).
     pub surface: Vec<SurfaceParams>,
+    /// Surface anchor: each dispatch's run table, beside its uniform (the CPU twin's input).
+    pub surface_runs: Vec<RunTable>,
     /// Each object's style, as Generate read it with object ids.
     pub styles: Vec<ObjectStyle>,
     /// Curve strokes: each drawn stroke's `curve_points` control points in draw order, if
@@ -742,10 +750,11 @@ impl Renderer {
             self.mips_pass(res.key.gbuffer.precision.color_format())
                 .encode(encoder, levels, ts_r("mips"));
         }
-        let mut surface = Vec::new();
+        let (mut surface, mut surface_runs) = (Vec::new(), Vec::new());
         let mut layers = Vec::new();
         if let Some(generate_pass) = generate_pass.as_deref().filter(|_| surface_anchor) {
-            surface = self.encode_surface(encoder, res, generate_pass, frame, seeds, timer)?;
+            (surface, surface_runs) =
+                self.encode_surface(encoder, res, generate_pass, frame, seeds, timer)?;
             if layout.layered_frame() {
                 layers = (0..layout.layer_count as usize)
                     .map(|k| layout.layer_params(k, s.layer_threshold))
@@ -873,6 +882,7 @@ impl Renderer {
             params,
             generate: variant,
             surface,
+            surface_runs,
             styles,
             layers,
             draw_args: (!vertex).then(|| res.draw_args.clone()),
@@ -880,7 +890,9 @@ impl Renderer {
     }
 
     /// The surface anchor's Generate: count per object, one Compact over every object's
-    /// blocks, emit per object; stroke order is object order, then seed (rank) order.
+    /// blocks, emit per object; stroke order is object order, then seed order (cluster by
+    /// cluster, rank within one). Each dispatch runs the seed runs its view can keep
+    /// ([`crate::frame::cull`]); returns each dispatch's uniform and runs.
     fn encode_surface(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -889,7 +901,7 @@ impl Renderer {
         frame: &Frame<'_>,
         seeds: &[Arc<GpuSeeds>],
         timer: Option<&PassTimer>,
-    ) -> Result<Vec<SurfaceParams>> {
+    ) -> Result<(Vec<SurfaceParams>, Vec<RunTable>)> {
         let s = frame.settings;
         let device = &self.gpu.device;
         let layout = res.key.layout;
@@ -898,6 +910,7 @@ impl Renderer {
         let near = frame.camera.depth_range()?.near;
         let mut groups = Vec::with_capacity(seeds.len());
         let mut all = Vec::with_capacity(seeds.len());
+        let mut all_runs = Vec::with_capacity(seeds.len());
         let layered = layout.layered_frame();
         // One dispatch per (layer, object), layer-major: dispatch `d` is layer d / objects's.
         let dispatches = (0..layout.layer_count as usize)
@@ -918,7 +931,6 @@ impl Renderer {
                     margin,
                 )
             };
-            let bound = rank(1.0);
             let needed = rank(0.0);
             if needed > 1.0 && !g.warned.swap(true, Ordering::Relaxed) {
                 log::warn!(
@@ -927,17 +939,31 @@ impl Renderer {
                     g.set.seeds.len()
                 );
             }
+            let runs = crate::frame::cull::runs(
+                &g.set.seeds,
+                &g.set.clusters,
+                &crate::frame::cull::ClusterView {
+                    view_model: frame.camera.view * o.transform,
+                    projection: frame.camera.projection,
+                    near,
+                    size: (s.width, s.height),
+                    cell,
+                    density: g.set.density(),
+                    deforming: o.mesh.is_skinned().then(|| rank(1.0)),
+                },
+            );
             let params = layout.surface_params(
                 &counts,
                 layer,
                 k,
                 view_proj * o.transform,
-                bound,
+                &runs,
                 g.set.density(),
                 s.fade_band,
                 s.depth_tolerance,
             );
             let layer_params = layered.then(|| layout.layer_params(layer, s.layer_threshold));
+            let table = runs.table();
             let (bg, written) = res
                 .surface_bind_group(
                     device,
@@ -947,6 +973,8 @@ impl Renderer {
                     &g.buffer,
                     o.mesh,
                     params,
+                    &table,
+                    (g.set.clusters.len(), g.set.seeds.len() as u32),
                     layer_params.map(|p| (layer, p)),
                 )
                 .map_err(anyhow::Error::msg)?;
@@ -955,6 +983,7 @@ impl Renderer {
                 .fetch_add(written, Ordering::Relaxed);
             groups.push((bg, FrameLayout::object_groups(&params, &self.gpu.limits)));
             all.push(params);
+            all_runs.push(table);
         }
         // The blocks past each object's dispatched prefix hold no strokes this frame.
         encoder.clear_buffer(&res.block_counts, 0, None);
@@ -971,7 +1000,7 @@ impl Renderer {
         for (k, (bg, g)) in groups.iter().enumerate() {
             pass.encode_emit(encoder, bg, *g, ts("generate.emit", k));
         }
-        Ok(all)
+        Ok((all, all_runs))
     }
 
     fn render_with(
@@ -1114,6 +1143,7 @@ impl Renderer {
             gbuffer,
             strokes,
             surface: info.surface,
+            surface_runs: info.surface_runs,
             styles: info.styles,
             layers: info.layers,
         })

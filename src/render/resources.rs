@@ -64,6 +64,8 @@ pub(crate) struct FrameResources {
     pub generate_bg: HashMap<GenerateVariant, wgpu::BindGroup>,
     /// Surface anchor: each object's `SurfaceParams` buffer and what it holds.
     pub surface_uniforms: Vec<(wgpu::Buffer, Option<SurfaceParams>)>,
+    /// Surface anchor: each dispatch's run table buffer and the runs it holds.
+    pub surface_runs: Vec<(wgpu::Buffer, Vec<[u32; 2]>)>,
     /// Surface anchor: Generate's bind group per (variant, object), with the seed and mesh
     /// buffers it was made for.
     pub surface_bg: HashMap<(GenerateVariant, usize), (SurfaceKey, wgpu::BindGroup)>,
@@ -127,6 +129,7 @@ fn object_buffer(device: &wgpu::Device, slots: usize) -> wgpu::Buffer {
 pub(crate) struct SurfaceKey {
     seeds: wgpu::Buffer,
     vertices: wgpu::Buffer,
+    runs: wgpu::Buffer,
 }
 
 /// The passes whose bind groups the resources hold.
@@ -272,6 +275,7 @@ impl FrameResources {
             canvas_texture,
             generate_bg: HashMap::new(),
             surface_uniforms: Vec::new(),
+            surface_runs: Vec::new(),
             surface_bg: HashMap::new(),
             layer_uniforms: Vec::new(),
             layer_bg: HashMap::new(),
@@ -401,9 +405,10 @@ impl FrameResources {
         Ok((bg, written))
     }
 
-    /// Surface anchor: object `k`'s bind group for `pass`'s variant, with its seeds and mesh
-    /// (rebuilt when they change), after writing its uniform if it changed; returns the bind
-    /// group and the uniform bytes written.
+    /// Surface anchor: dispatch `k`'s bind group for `pass`'s variant, with its seeds and mesh
+    /// (rebuilt when they change), after writing its uniform and its run table (`runs`, of an
+    /// object of `clusters` seed clusters and `seed_count` seeds) if they changed; returns the
+    /// bind group and the bytes written.
     #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
     pub fn surface_bind_group(
         &mut self,
@@ -414,8 +419,37 @@ impl FrameResources {
         seeds: &wgpu::Buffer,
         mesh: &crate::render::MeshHandle,
         params: SurfaceParams,
+        runs: &[[u32; 2]],
+        (clusters, seed_count): (usize, u32),
         layer: Option<(usize, LayerParams)>,
     ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+        let bytes = FrameLayout::run_buffer_bytes(clusters, seed_count)
+            .max(std::mem::size_of_val(runs) as u64);
+        let run_buffer = |device: &wgpu::Device| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("painterly.surface_runs"),
+                size: bytes,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        while self.surface_runs.len() <= k {
+            self.surface_runs.push((run_buffer(device), Vec::new()));
+        }
+        let mut runs_written = 0;
+        let (run_buf, held_runs) = &mut self.surface_runs[k];
+        if run_buf.size() < bytes {
+            *run_buf = run_buffer(device);
+            held_runs.clear();
+        }
+        if held_runs.as_slice() != runs {
+            if !runs.is_empty() {
+                queue.write_buffer(run_buf, 0, bytemuck::cast_slice(runs));
+            }
+            held_runs.clear();
+            held_runs.extend_from_slice(runs);
+            runs_written = std::mem::size_of_val(runs) as u64;
+        }
         let mut layer_written = 0;
         if let Some((l, lp)) = layer {
             layer_written = self.write_layer(device, queue, l, lp);
@@ -440,8 +474,9 @@ impl FrameResources {
         let key = SurfaceKey {
             seeds: seeds.clone(),
             vertices: mesh.vertices().clone(),
+            runs: self.surface_runs[k].0.clone(),
         };
-        let written = written + layer_written;
+        let written = written + layer_written + runs_written;
         if let Some((held, bg)) = self.surface_bg.get(&(pass.variant, k))
             && *held == key
         {
@@ -455,6 +490,7 @@ impl FrameResources {
                     vertices: mesh.vertices(),
                     indices: mesh.indices(),
                     params: &self.surface_uniforms[k].0,
+                    runs: &self.surface_runs[k].0,
                 }),
                 layer.map(|(l, _)| &self.layer_uniforms[l].0),
             ),

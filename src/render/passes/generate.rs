@@ -57,6 +57,8 @@ pub enum GenerateBinding {
     Layer,
     /// Curve strokes: each stroke's control points, `StrokeParams::curve_points` apiece.
     Curves,
+    /// Surface anchor: the dispatch's run table (`[first thread, first seed]` each).
+    Runs,
 }
 
 impl GenerateBinding {
@@ -81,6 +83,7 @@ impl GenerateBinding {
             variant.object_ids.then_some(Styles),
             variant.layers.then_some(Layer),
             variant.curve.then_some(Curves),
+            variant.surface.map(|_| Runs),
         ]
         .into_iter()
         .flatten()
@@ -108,9 +111,12 @@ impl GenerateBinding {
             | Self::StrokesHigh
             | Self::Curves => storage_entry(n, false),
             Self::ObjectIds => texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint),
-            Self::BlockOffsets | Self::Seeds | Self::Vertices | Self::Indices | Self::Styles => {
-                storage_entry(n, true)
-            }
+            Self::BlockOffsets
+            | Self::Seeds
+            | Self::Vertices
+            | Self::Indices
+            | Self::Styles
+            | Self::Runs => storage_entry(n, true),
         }
     }
 }
@@ -160,6 +166,8 @@ pub struct SurfaceResources<'a> {
     pub indices: &'a wgpu::Buffer,
     /// Its `SurfaceParams`.
     pub params: &'a wgpu::Buffer,
+    /// The dispatch's run table.
+    pub runs: &'a wgpu::Buffer,
 }
 
 /// The `count` and `emit` pipelines of one variant.
@@ -255,7 +263,8 @@ impl GeneratePass {
                     GenerateBinding::Seeds
                     | GenerateBinding::Vertices
                     | GenerateBinding::Indices
-                    | GenerateBinding::Surface => {
+                    | GenerateBinding::Surface
+                    | GenerateBinding::Runs => {
                         let o = r
                             .surface
                             .ok_or("the surface anchor's Generate needs an object's seeds")?;
@@ -263,6 +272,7 @@ impl GeneratePass {
                             GenerateBinding::Seeds => o.seeds,
                             GenerateBinding::Vertices => o.vertices,
                             GenerateBinding::Indices => o.indices,
+                            GenerateBinding::Runs => o.runs,
                             _ => o.params,
                         }
                         .as_entire_binding()

@@ -13,6 +13,12 @@
 //!   nearest-neighbour distance's coefficient of variation against plain random sampling.
 //! - **Deterministic**: a function of the mesh, the count and the seed only.
 //!
+//! - **Clusters**: the seeds are stored cluster by cluster (rank ascending within each), where
+//!   a cluster is a leaf of a median split of the seeds by position and normal; each carries a
+//!   bounding sphere of its points and a cone of its triangles' normals, from which a frame
+//!   bounds the rank any of its seeds can be kept with ([`crate::frame::cull`]), so Generate runs
+//!   over each cluster's keepable prefix instead of the whole mesh's.
+//!
 //! Sample elimination (Yuksel 2015) spreads a prefix more evenly still, at the cost of a kd-tree
 //! and a heap over all samples; this is a few hash-set probes per seed.
 
@@ -43,11 +49,42 @@ pub enum SeedError {
     NoArea,
 }
 
-/// A mesh's seeds, sorted by rank.
+/// Most clusters a mesh's seeds are split into.
+pub const MAX_CLUSTERS: usize = 1024;
+/// Fewest seeds a cluster is made for (a smaller set gets fewer clusters).
+pub const CLUSTER_SEEDS: usize = 256;
+
+/// The clusters `n` seeds are split into: the largest power of two up to [`MAX_CLUSTERS`]
+/// that leaves [`CLUSTER_SEEDS`] seeds or more to each (one for fewer seeds).
+pub fn cluster_count(n: usize) -> usize {
+    1 << (n / CLUSTER_SEEDS).clamp(1, MAX_CLUSTERS).ilog2()
+}
+
+/// A run of seeds close together on the surface, with bounds a frame culls it by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cluster {
+    /// Its first seed (index into [`SeedSet::seeds`]).
+    pub start: u32,
+    /// One past its last seed.
+    pub end: u32,
+    /// Centre of a sphere holding its seeds' points (object space).
+    pub center: Vec3,
+    /// That sphere's radius.
+    pub radius: f32,
+    /// Unit axis of a cone holding its seeds' triangles' unit normals (either winding).
+    pub axis: Vec3,
+    /// Cosine of that cone's half-angle: every normal `n` has `n . axis >= cos_spread` (-1: no
+    /// cone).
+    pub cos_spread: f32,
+}
+
+/// A mesh's seeds, cluster by cluster, rank ascending within a cluster.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeedSet {
-    /// The seeds, rank ascending.
+    /// The seeds.
     pub seeds: Vec<Seed>,
+    /// The clusters, in seed order, covering every seed.
+    pub clusters: Vec<Cluster>,
     /// The mesh's surface area (object space).
     pub area: f64,
 }
@@ -112,15 +149,101 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
     let order_key = |i: usize| (levels[i], pcg(i as u32 ^ base));
     let mut by_rank: Vec<usize> = (0..unranked.len()).collect();
     by_rank.sort_by_key(|&i| order_key(i));
-    let seeds = by_rank
+    let mut ranked: Vec<Seed> = unranked.clone();
+    for (r, &i) in by_rank.iter().enumerate() {
+        ranked[i].rank = (r as f64 / n as f64) as f32;
+    }
+    let normals: Vec<Vec3> = unranked
         .iter()
-        .enumerate()
-        .map(|(r, &i)| Seed {
-            rank: (r as f64 / n as f64) as f32,
-            ..unranked[i]
+        .map(|s| {
+            let (a, b, c) = tri(s.triangle as usize);
+            (b - a).cross(c - a).normalize_or_zero()
         })
         .collect();
-    Ok(SeedSet { seeds, area: total })
+    let (seeds, clusters) = cluster(&ranked, &points, &normals);
+    Ok(SeedSet {
+        seeds,
+        clusters,
+        area: total,
+    })
+}
+
+/// The seeds reordered cluster by cluster (rank ascending within each), and the clusters: the
+/// leaves of a median split on position and normal (the normal weighted by a quarter of the
+/// points' extent, so that a leaf is a patch of similar facing), as many as a power of two up
+/// to [`MAX_CLUSTERS`] allows with [`CLUSTER_SEEDS`] seeds each.
+fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec<Cluster>) {
+    let n = seeds.len();
+    let leaves = cluster_count(n);
+    let extent = super::Bounds::of(points).diagonal();
+    let w = 0.25 * extent;
+    let key = |i: usize, axis: usize| -> f32 {
+        if axis < 3 {
+            points[i][axis]
+        } else {
+            normals[i][axis - 3] * w
+        }
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    // Split each range at its median along its widest of the six axes, `leaves` times over.
+    let mut ranges = vec![(0usize, n)];
+    while ranges.len() < leaves {
+        let mut next = Vec::with_capacity(ranges.len() * 2);
+        for (lo, hi) in ranges {
+            let part = &mut order[lo..hi];
+            let spread = |axis: usize| {
+                let (mn, mx) = part.iter().fold((f32::MAX, f32::MIN), |(a, b), &i| {
+                    let k = key(i, axis);
+                    (a.min(k), b.max(k))
+                });
+                mx - mn
+            };
+            let axis = (0..6)
+                .max_by(|&a, &b| spread(a).total_cmp(&spread(b)))
+                .unwrap_or(0);
+            let mid = part.len() / 2;
+            if mid > 0 {
+                part.select_nth_unstable_by(mid, |&a, &b| {
+                    key(a, axis).total_cmp(&key(b, axis)).then(a.cmp(&b))
+                });
+            }
+            next.push((lo, lo + mid));
+            next.push((lo + mid, hi));
+        }
+        ranges = next;
+    }
+    let mut out = Vec::with_capacity(n);
+    let mut clusters = Vec::with_capacity(ranges.len());
+    for (lo, hi) in ranges {
+        let part = &mut order[lo..hi];
+        part.sort_by(|&a, &b| seeds[a].rank.total_cmp(&seeds[b].rank));
+        let start = out.len() as u32;
+        out.extend(part.iter().map(|&i| seeds[i]));
+        let bounds = super::Bounds::of(&part.iter().map(|&i| points[i]).collect::<Vec<_>>());
+        let center = bounds.center();
+        let radius = part
+            .iter()
+            .map(|&i| points[i].distance(center))
+            .fold(0.0f32, f32::max);
+        let mean: Vec3 = part.iter().map(|&i| normals[i]).sum();
+        let axis = mean.normalize_or_zero();
+        let cos_spread = if axis == Vec3::ZERO {
+            -1.0
+        } else {
+            part.iter()
+                .map(|&i| normals[i].dot(axis))
+                .fold(1.0f32, f32::min)
+        };
+        clusters.push(Cluster {
+            start,
+            end: out.len() as u32,
+            center,
+            radius,
+            axis,
+            cos_spread,
+        });
+    }
+    (out, clusters)
 }
 
 /// Each point's level in the grid hierarchy (see the module comment).
@@ -216,7 +339,9 @@ mod tests {
         let m = uv_sphere(64, 32);
         let set = seeds(&m.positions, &m.indices, 4000, 7).unwrap();
         assert_eq!(set.seeds.len(), 4000);
-        assert!(set.seeds.windows(2).all(|w| w[0].rank < w[1].rank));
+        let mut by_rank = set.seeds.clone();
+        by_rank.sort_by(|a, b| a.rank.total_cmp(&b.rank));
+        assert!(by_rank.windows(2).all(|w| w[0].rank < w[1].rank));
         // Plain random sampling of the same surface for comparison: area-weighted, uniform in
         // each triangle, independent points (no strata, no ranks).
         let areas: Vec<f32> = m
@@ -249,7 +374,7 @@ mod tests {
             )
         };
         for k in [250, 1000, 4000] {
-            let ours: Vec<Vec3> = set.seeds[..k].iter().map(|s| point(&m, s)).collect();
+            let ours: Vec<Vec3> = by_rank[..k].iter().map(|s| point(&m, s)).collect();
             let theirs: Vec<Vec3> = (0..k as u32).map(random_point).collect();
             let (a, b) = (nearest_cv(&ours), nearest_cv(&theirs));
             eprintln!("prefix {k}: nearest-neighbour CV {a:.3} (random {b:.3})");
@@ -278,6 +403,44 @@ mod tests {
         }));
         assert_eq!(set, seeds(&positions, &indices, 1000, 1).unwrap());
         assert_ne!(set, seeds(&positions, &indices, 1000, 2).unwrap());
+    }
+
+    #[test]
+    fn clusters_cover_the_seeds_and_bound_their_points_and_normals() {
+        let m = uv_sphere(64, 32);
+        let set = seeds(&m.positions, &m.indices, 20_000, 5).unwrap();
+        // 20,000 / 256 = 78 clusters at most, a power of two: 64.
+        assert_eq!(set.clusters.len(), 64);
+        assert_eq!(set.clusters[0].start, 0);
+        assert_eq!(set.clusters.last().unwrap().end, 20_000);
+        let mut widest = 1.0f32;
+        for (k, c) in set.clusters.iter().enumerate() {
+            if k > 0 {
+                assert_eq!(c.start, set.clusters[k - 1].end);
+            }
+            assert!(c.end - c.start >= 312 && c.end - c.start <= 313, "{c:?}");
+            let run = &set.seeds[c.start as usize..c.end as usize];
+            assert!(run.windows(2).all(|w| w[0].rank < w[1].rank));
+            for s in run {
+                assert!(point(&m, s).distance(c.center) <= c.radius * (1.0 + 1e-6));
+                let t = s.triangle as usize * 3;
+                let v = |k: usize| m.positions[m.indices[t + k] as usize];
+                let n = (v(1) - v(0)).cross(v(2) - v(0)).normalize();
+                assert!(n.dot(c.axis) >= c.cos_spread - 1e-6);
+            }
+            widest = widest.min(c.cos_spread);
+        }
+        // A sphere's patches of 1/64 of its area face within about 30 degrees of their axis.
+        assert!(widest > 0.8, "widest cone cos {widest}");
+        // Every seed is in exactly one cluster: the ranks are those of a plain ranking.
+        let mut ranks: Vec<f32> = set.seeds.iter().map(|s| s.rank).collect();
+        ranks.sort_by(f32::total_cmp);
+        assert!(
+            ranks
+                .iter()
+                .enumerate()
+                .all(|(i, &r)| r == (i as f64 / 20_000.0) as f32)
+        );
     }
 
     #[test]
