@@ -193,11 +193,13 @@ fn quick_anchors_bench_times_both_generators_and_the_dolly() {
         "| surface, 50000 seeds |",
         "| surface, 200000 seeds |",
         "| CV |",
+        "| 150° |",
+        "| mean |",
     ] {
         assert!(md.contains(row), "{row}:\n{md}");
     }
-    // The same number of seeds is dispatched for both counts: the bound depends on the
-    // surface's area, not on how many seeds cover it.
+    // Four times the seeds dispatch no more: the bound depends on the surface's area, not on
+    // how many seeds cover it (and the finer clusters of the larger set bound it tighter).
     let dispatched: Vec<u64> = md
         .lines()
         .filter(|l| l.starts_with("| surface"))
@@ -205,7 +207,7 @@ fn quick_anchors_bench_times_both_generators_and_the_dolly() {
         .collect();
     assert_eq!(dispatched.len(), 2);
     let (a, b) = (dispatched[0] as f64, dispatched[1] as f64);
-    assert!((a - b).abs() <= 0.02 * a.max(b), "{dispatched:?}");
+    assert!(b <= 1.02 * a && a < 25_000.0, "{dispatched:?}");
     assert!(
         stdout.contains("| knot |") && stdout.contains("CPU seconds"),
         "{stdout}"

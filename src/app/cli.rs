@@ -755,12 +755,15 @@ fn bench(args: &BenchArgs) -> Result<()> {
         let rows =
             crate::measure::anchors::run(&renderer, args.quick, frames, |l| eprintln!("{l}"))?;
         let dolly = crate::measure::anchors::dolly(&renderer, args.quick)?;
+        let coverage = crate::measure::anchors::coverage(&renderer, args.quick)?;
         let prep = crate::measure::anchors::seed_prep(args.quick)?;
         println!("\n{}", crate::measure::anchors::table(&rows, &dolly));
+        println!("{}", crate::measure::anchors::coverage_table(&coverage));
         println!("{}", crate::measure::anchors::seed_table(&prep));
         for path in crate::measure::anchors::write_outputs(
             &rows,
             &dolly,
+            &coverage,
             &prep,
             &args.out_dir,
             &gpu.info.name,

@@ -3,7 +3,9 @@
 //! the surface anchor with a sweep of seed counts, so that Generate's cost per seed and per
 //! drawn stroke can be read off; a dolly from 0.5x to 4x the fitted distance gives each
 //! anchor's strokes per covered pixel and their coefficient of variation (screen-density
-//! flatness).
+//! flatness); seven views around the model give each anchor's coverage gaps, the surface
+//! anchor's also at the screen grid's stroke count (its faintest strokes, those the fade is
+//! bringing in, left out), so that the two are compared at the same number of strokes.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -14,6 +16,23 @@ use crate::render::{Frame, Object};
 use crate::settings::effects::Anchor;
 use crate::settings::scene_file::SceneSpec;
 use crate::{Readback, RenderSettings, Renderer, Scene};
+
+/// One view's coverage gaps (% of object pixels no stroke covers, [`crate::measure::metrics`]).
+#[derive(Clone, Debug)]
+pub struct CoverageRow {
+    /// The camera's turn from the fitted view, degrees.
+    pub yaw_deg: f32,
+    /// Screen grid: strokes drawn.
+    pub screen_strokes: u32,
+    /// Screen grid: gaps %.
+    pub screen_gaps: f64,
+    /// Surface anchor: strokes drawn.
+    pub surface_strokes: u32,
+    /// Surface anchor: gaps %.
+    pub surface_gaps: f64,
+    /// Surface anchor with only the screen grid's number of strokes (the faintest left out).
+    pub surface_gaps_same: f64,
+}
 
 /// One timed configuration.
 #[derive(Clone, Debug)]
@@ -221,6 +240,91 @@ pub fn seed_table(prep: &[SeedPrep]) -> String {
     t
 }
 
+/// The coverage of both anchors from seven views around the default scene (640x360; 320x180
+/// quick).
+pub fn coverage(renderer: &Renderer, quick: bool) -> Result<Vec<CoverageRow>> {
+    let (scene, mut s) = base(quick)?;
+    if !quick {
+        (s.width, s.height) = (640, 360);
+    }
+    let mesh = renderer.upload_mesh(&scene.mesh)?;
+    let objects = [Object::new(&mesh)];
+    let mask = s.brush.mask()?;
+    let frame =
+        |yaw: f32, anchor: Anchor| -> Result<(Vec<bool>, Vec<crate::frame::types::Stroke>)> {
+            let camera = crate::scene::camera::OrbitCamera {
+                yaw_deg: scene.camera.yaw_deg + yaw,
+                ..scene.camera
+            };
+            let c = RenderSettings {
+                anchor,
+                ..s.clone()
+            };
+            let f = renderer.render_frame(&Frame::orbit(&objects, &camera, &c), Readback::ALL)?;
+            let g = f.gbuffer.context("G-buffer readback")?;
+            let object = g.color.iter().map(|t| t[3] > 0.5).collect();
+            Ok((object, f.strokes.context("stroke readback")?))
+        };
+    let gaps = |object: &[bool], strokes: &[crate::frame::types::Stroke]| {
+        crate::measure::metrics::coverage(strokes, &mask, object, s.width, s.height).gaps_pct
+    };
+    [0.0f32, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0]
+        .into_iter()
+        .map(|yaw| {
+            let (object, screen) = frame(yaw, Anchor::Screen)?;
+            let (_, surface) = frame(yaw, Anchor::Surface)?;
+            // The faintest strokes (alpha in the colour's top byte) are the first a sparser
+            // view would not draw.
+            let mut by_alpha: Vec<usize> = (0..surface.len()).collect();
+            by_alpha.sort_by_key(|&i| std::cmp::Reverse(surface[i].color >> 24));
+            let same: Vec<_> = by_alpha
+                .iter()
+                .take(screen.len())
+                .map(|&i| surface[i])
+                .collect();
+            Ok(CoverageRow {
+                yaw_deg: yaw,
+                screen_strokes: screen.len() as u32,
+                screen_gaps: gaps(&object, &screen),
+                surface_strokes: surface.len() as u32,
+                surface_gaps: gaps(&object, &surface),
+                surface_gaps_same: gaps(&object, &same),
+            })
+        })
+        .collect()
+}
+
+/// The coverage rows as Markdown, with their means.
+pub fn coverage_table(rows: &[CoverageRow]) -> String {
+    let mut t = String::from(
+        "| view (yaw from fitted) | screen strokes | screen gaps | surface strokes | surface gaps | surface gaps at the screen's count |\n|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "| {}° | {} | {:.2} % | {} | {:.2} % | {:.2} % |",
+            r.yaw_deg,
+            r.screen_strokes,
+            r.screen_gaps,
+            r.surface_strokes,
+            r.surface_gaps,
+            r.surface_gaps_same
+        );
+    }
+    let n = rows.len().max(1) as f64;
+    let mean = |f: fn(&CoverageRow) -> f64| rows.iter().map(f).sum::<f64>() / n;
+    let _ = writeln!(
+        t,
+        "| mean | {:.0} | {:.2} % | {:.0} | {:.2} % | {:.2} % |",
+        mean(|r| r.screen_strokes as f64),
+        mean(|r| r.screen_gaps),
+        mean(|r| r.surface_strokes as f64),
+        mean(|r| r.surface_gaps),
+        mean(|r| r.surface_gaps_same)
+    );
+    t
+}
+
 /// Coefficient of variation of `v`.
 pub fn cv(v: &[f64]) -> f64 {
     let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -266,6 +370,7 @@ pub fn table(rows: &[Row], dolly: &[DollyRow]) -> String {
 pub fn write_outputs(
     rows: &[Row],
     dolly: &[DollyRow],
+    coverage: &[CoverageRow],
     prep: &[SeedPrep],
     dir: &Path,
     adapter: &str,
@@ -293,6 +398,23 @@ pub fn write_outputs(
             d.factor, d.screen, d.factor, d.surface
         );
     }
+    for c in coverage {
+        for (anchor, strokes, gaps) in [
+            ("screen", c.screen_strokes, c.screen_gaps),
+            ("surface", c.surface_strokes, c.surface_gaps),
+            (
+                "surface at the screen's count",
+                c.screen_strokes,
+                c.surface_gaps_same,
+            ),
+        ] {
+            let _ = writeln!(
+                csv,
+                "{date},\"{adapter}\",\"coverage yaw {} {anchor}\",0,0,{strokes},gaps_pct,{gaps:.4}",
+                c.yaw_deg
+            );
+        }
+    }
     let csv_path = dir.join("anchors.csv");
     std::fs::write(&csv_path, csv)
         .with_context(|| format!("cannot write {}", csv_path.display()))?;
@@ -300,9 +422,11 @@ pub fn write_outputs(
     std::fs::write(
         &md_path,
         format!(
-            "Measured by `painterly bench --anchors` on {adapter}, {date}.\n\n{}\nSeed preparation \
+            "Measured by `painterly bench --anchors` on {adapter}, {date}.\n\n{}\nCoverage gaps \
+             (% of object pixels no stroke covers) from seven views:\n\n{}\nSeed preparation \
              (CPU, once per mesh and seed count):\n\n{}",
             table(rows, dolly),
+            coverage_table(coverage),
             seed_table(prep)
         ),
     )

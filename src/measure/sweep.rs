@@ -123,16 +123,24 @@ pub(crate) fn timed_rounds(
     mut progress: impl FnMut(usize),
 ) -> Result<Vec<Vec<PassTimes>>> {
     let mut times = vec![Vec::new(); cases.len()];
+    // A renderer per case on the same device: a renderer keeps the last frame's resources, and
+    // one shared by interleaved cases of different sizes would make them anew every frame (a
+    // fresh texture's first writes cost page faults inside the timed passes).
+    let renderers: Vec<Renderer> = cases
+        .iter()
+        .map(|_| Renderer::from_gpu(renderer.gpu().clone()))
+        .collect();
     // Each scene's mesh goes to the GPU once; the rounds only draw.
     let meshes = cases
         .iter()
-        .map(|(scene, _)| renderer.upload_mesh(&scene.mesh))
+        .zip(&renderers)
+        .map(|((scene, _), r)| r.upload_mesh(&scene.mesh))
         .collect::<Result<Vec<_>, _>>()?;
     for round in 0..=frames {
         for (i, (scene, s)) in cases.iter().enumerate() {
             let objects = [Object::new(&meshes[i])];
-            let frame =
-                renderer.render_frame(&Frame::orbit(&objects, &scene.camera, s), Readback::NONE)?;
+            let frame = renderers[i]
+                .render_frame(&Frame::orbit(&objects, &scene.camera, s), Readback::NONE)?;
             if round > 0 {
                 times[i].push(match frame.timings {
                     crate::gpu::Timings::Gpu(p) => p,
