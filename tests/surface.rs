@@ -119,16 +119,10 @@ fn check_against_cpu(
         gpu.windows(2).all(|w| w[0].id < w[1].id),
         "{name}: not in seed order"
     );
-    // The view's runs leave out only seeds it could not keep: every seed of every cluster run
-    // gives the same strokes, byte for byte.
-    // (Every cluster whole: a run's first thread is its first seed.)
+    // The view's runs leave out only seeds it could not keep: every seed run, in seed order
+    // (one run), gives the same strokes, byte for byte.
     let every = painterly::frame::cull::Runs {
-        runs: seeds
-            .set
-            .clusters
-            .iter()
-            .map(|c| [c.start, c.start])
-            .collect(),
+        runs: vec![[0, 0]],
         threads: seeds.set.seeds.len() as u32,
     };
     let every_seed = SurfaceObject {

@@ -1,7 +1,7 @@
 //! Which of an object's surface seeds a frame's Generate runs over: for each seed cluster (see
 //! [`crate::scene::mesh::seeds`]) the largest rank any of its seeds can be kept with in this
-//! view, and from it the cluster's prefix (its seeds are rank ascending) as a **run** of
-//! threads. Generate looks a thread's seed up in the run table (`seed_index` in
+//! view, and from it the prefix of each of the cluster's spans (one per rank band, rank
+//! ascending within one) as a **run** of threads. Generate looks a thread's seed up in the run table (`seed_index` in
 //! `shaders/generate.wgsl`, `cpu::surface::seed_index` on the CPU): the runs, then for each
 //! workgroup the span of runs its threads fall in, so a thread searches one or two runs, not
 //! all of them. A seed keeps its id, its place in the draw order and its look whichever runs
@@ -66,16 +66,23 @@ impl Runs {
     }
 }
 
-/// The runs of `clusters` (of `seeds`) in view `v`.
+/// The runs of `clusters` (of `seeds`) in view `v`: rank band by rank band, cluster by
+/// cluster, each span's seeds below its cluster's bound (the seeds' own order).
 pub fn runs(seeds: &[Seed], clusters: &[Cluster], v: &ClusterView) -> Runs {
+    let bounds: Vec<f64> = clusters
+        .iter()
+        .map(|c| v.deforming.unwrap_or_else(|| cluster_bound(c, v)))
+        .collect();
     let mut out = Runs::default();
-    for c in clusters {
-        let bound = v.deforming.unwrap_or_else(|| cluster_bound(c, v));
-        let run = &seeds[c.start as usize..c.end as usize];
-        let n = run.partition_point(|s| (s.rank as f64) < bound) as u32;
-        if n > 0 {
-            out.runs.push([out.threads, c.start]);
-            out.threads += n;
+    for band in 0..crate::scene::mesh::seeds::RANK_BANDS {
+        for (c, &bound) in clusters.iter().zip(&bounds) {
+            let [start, end] = c.spans[band];
+            let span = &seeds[start as usize..end as usize];
+            let n = span.partition_point(|s| (s.rank as f64) < bound) as u32;
+            if n > 0 {
+                out.runs.push([out.threads, start]);
+                out.threads += n;
+            }
         }
     }
     out
@@ -267,6 +274,12 @@ mod tests {
         let r = runs(&set.seeds, &set.clusters, &v);
         let half = set.seeds.iter().filter(|s| s.rank < 0.5).count();
         assert_eq!(r.threads as usize, half);
-        assert_eq!(r.runs.len(), set.clusters.len());
+        let spans = set
+            .clusters
+            .iter()
+            .flat_map(|c| c.spans[..crate::scene::mesh::seeds::RANK_BANDS - 1].iter())
+            .filter(|s| s[1] > s[0])
+            .count();
+        assert_eq!(r.runs.len(), spans);
     }
 }

@@ -524,10 +524,11 @@ impl FrameLayout {
     }
 
     /// Bytes of one dispatch's run table ([`crate::frame::cull::Runs::table`]) for an object
-    /// of `seeds` seeds in `clusters` clusters (never zero): a run per cluster at most and a
-    /// span per workgroup, 8 bytes each.
+    /// of `seeds` seeds in `clusters` clusters (never zero): a run per cluster and rank band at
+    /// most and a span per workgroup, 8 bytes each.
     pub fn run_buffer_bytes(clusters: usize, seeds: u32) -> u64 {
-        (clusters + seeds.div_ceil(WORKGROUP_SIZE) as usize).max(1) as u64 * 8
+        let runs = clusters * crate::scene::mesh::seeds::RANK_BANDS;
+        (runs + seeds.div_ceil(WORKGROUP_SIZE) as usize).max(1) as u64 * 8
     }
 
     /// The workgroups of one object's Generate dispatches (folded into 2D like the grid's).

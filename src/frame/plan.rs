@@ -336,8 +336,9 @@ impl Plan {
                     buffer(
                         "surface_runs",
                         format!(
-                            "[u32; 2] (8 B) x ({clusters} clusters + a span per workgroup), \
-                             written per frame"
+                            "[u32; 2] (8 B) x ({clusters} clusters x {} rank bands + a span per \
+                             workgroup), written per frame",
+                            crate::scene::mesh::seeds::RANK_BANDS
                         ),
                         FrameLayout::run_buffer_bytes(clusters, seeds as u32),
                     ),

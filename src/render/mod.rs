@@ -890,8 +890,8 @@ impl Renderer {
     }
 
     /// The surface anchor's Generate: count per object, one Compact over every object's
-    /// blocks, emit per object; stroke order is object order, then seed order (cluster by
-    /// cluster, rank within one). Each dispatch runs the seed runs its view can keep
+    /// blocks, emit per object; stroke order is object order, then seed order (rank band,
+    /// cluster, rank). Each dispatch runs the seed runs its view can keep
     /// ([`crate::frame::cull`]); returns each dispatch's uniform and runs.
     fn encode_surface(
         &self,

@@ -18,11 +18,15 @@
 //!   random order.
 //! - **Deterministic**: a function of the mesh, the count and the seed only.
 //!
-//! - **Clusters**: the seeds are stored cluster by cluster (rank ascending within each), where
-//!   a cluster is a leaf of a median split of the seeds by position and normal; each carries a
-//!   bounding sphere of its points and a cone of its triangles' normals, from which a frame
-//!   bounds the rank any of its seeds can be kept with ([`crate::frame::cull`]), so Generate runs
-//!   over each cluster's keepable prefix instead of the whole mesh's.
+//! - **Clusters and rank bands**: a cluster is a leaf of a median split of the seeds by
+//!   position and normal, with a bounding sphere of its points and a cone of its triangles'
+//!   normals, from which a frame bounds the rank any of its seeds can be kept with
+//!   ([`crate::frame::cull`]), so Generate runs over each cluster's keepable seeds instead of the
+//!   whole mesh's. The seeds are stored by rank band (octaves of rank: [0.5, 1), [0.25, 0.5),
+//!   ..., coarsest first), then cluster, then rank: a cluster's keepable seeds are a prefix of
+//!   each of its spans, and the draw order (seed order) still paints coarse to fine, band by
+//!   band. (Cluster by cluster instead, a 1-degree turn of the knot measured 1.05 levels of
+//!   difference against 0.95 in rank order: the order strokes are blended in shows.)
 //!
 //! Sample elimination (Yuksel 2015) spreads a prefix more evenly still, at the cost of a kd-tree
 //! and a heap over all samples; this is a few hash-map probes per seed and level.
@@ -71,13 +75,25 @@ pub fn cluster_count(n: usize) -> usize {
     1 << (n / CLUSTER_SEEDS).clamp(1, MAX_CLUSTERS).ilog2()
 }
 
-/// A run of seeds close together on the surface, with bounds a frame culls it by.
+/// Rank bands the seeds are stored by: band 0 holds ranks below 2^-(RANK_BANDS - 1), band
+/// `k > 0` ranks in [2^(k - RANK_BANDS), 2^(k + 1 - RANK_BANDS)).
+pub const RANK_BANDS: usize = 16;
+
+/// The rank band of `rank` (see [`RANK_BANDS`]).
+pub fn rank_band(rank: f32) -> usize {
+    if rank > 0.0 {
+        (rank.log2().floor() as i32 + RANK_BANDS as i32).clamp(0, RANK_BANDS as i32 - 1) as usize
+    } else {
+        0
+    }
+}
+
+/// Seeds close together on the surface, with bounds a frame culls them by.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cluster {
-    /// Its first seed (index into [`SeedSet::seeds`]).
-    pub start: u32,
-    /// One past its last seed.
-    pub end: u32,
+    /// Its seeds of each rank band: `[first, one past the last]` in [`SeedSet::seeds`], rank
+    /// ascending within a span.
+    pub spans: [[u32; 2]; RANK_BANDS],
     /// Centre of a sphere holding its seeds' points (object space).
     pub center: Vec3,
     /// That sphere's radius.
@@ -89,12 +105,12 @@ pub struct Cluster {
     pub cos_spread: f32,
 }
 
-/// A mesh's seeds, cluster by cluster, rank ascending within a cluster.
+/// A mesh's seeds, by rank band, then cluster, then rank.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeedSet {
     /// The seeds.
     pub seeds: Vec<Seed>,
-    /// The clusters, in seed order, covering every seed.
+    /// The clusters; their spans cover every seed once.
     pub clusters: Vec<Cluster>,
     /// The mesh's surface area (object space).
     pub area: f64,
@@ -179,7 +195,7 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
     })
 }
 
-/// The seeds reordered cluster by cluster (rank ascending within each), and the clusters: the
+/// The seeds reordered by rank band, cluster and rank, and the clusters (with their spans): the
 /// leaves of a median split on position and normal (the normal weighted by a quarter of the
 /// points' extent, so that a leaf is a patch of similar facing), as many as a power of two up
 /// to [`MAX_CLUSTERS`] allows with [`CLUSTER_SEEDS`] seeds each.
@@ -223,13 +239,13 @@ fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec
         }
         ranges = next;
     }
-    let mut out = Vec::with_capacity(n);
+    let mut leaf = vec![0u32; n];
     let mut clusters = Vec::with_capacity(ranges.len());
-    for (lo, hi) in ranges {
-        let part = &mut order[lo..hi];
-        part.sort_by(|&a, &b| seeds[a].rank.total_cmp(&seeds[b].rank));
-        let start = out.len() as u32;
-        out.extend(part.iter().map(|&i| seeds[i]));
+    for (c, &(lo, hi)) in ranges.iter().enumerate() {
+        let part = &order[lo..hi];
+        for &i in part {
+            leaf[i] = c as u32;
+        }
         let bounds = super::Bounds::of(&part.iter().map(|&i| points[i]).collect::<Vec<_>>());
         let center = bounds.center();
         let radius = part
@@ -246,13 +262,31 @@ fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec
                 .fold(1.0f32, f32::min)
         };
         clusters.push(Cluster {
-            start,
-            end: out.len() as u32,
+            spans: [[0, 0]; RANK_BANDS],
             center,
             radius,
             axis,
             cos_spread,
         });
+    }
+    // Band, then cluster, then rank; each (band, cluster) a span.
+    let mut by_band: Vec<usize> = (0..n).collect();
+    by_band.sort_by(|&a, &b| {
+        rank_band(seeds[a].rank)
+            .cmp(&rank_band(seeds[b].rank))
+            .then(leaf[a].cmp(&leaf[b]))
+            .then(seeds[a].rank.total_cmp(&seeds[b].rank))
+    });
+    let out: Vec<Seed> = by_band.iter().map(|&i| seeds[i]).collect();
+    let mut k = 0;
+    for band in 0..RANK_BANDS {
+        for (c, cluster) in clusters.iter_mut().enumerate() {
+            let start = k;
+            while k < n && rank_band(out[k].rank) == band && leaf[by_band[k]] == c as u32 {
+                k += 1;
+            }
+            cluster.spans[band] = [start as u32, k as u32];
+        }
     }
     (out, clusters)
 }
@@ -475,28 +509,36 @@ mod tests {
         let set = seeds(&m.positions, &m.indices, 20_000, 5).unwrap();
         // 20,000 / 256 = 78 clusters at most, a power of two: 64.
         assert_eq!(set.clusters.len(), 64);
-        assert_eq!(set.clusters[0].start, 0);
-        assert_eq!(set.clusters.last().unwrap().end, 20_000);
-        let mut widest = 1.0f32;
-        for (k, c) in set.clusters.iter().enumerate() {
-            if k > 0 {
-                assert_eq!(c.start, set.clusters[k - 1].end);
+        // The spans tile the seeds in order: band by band, cluster by cluster.
+        let mut next = 0;
+        for band in 0..RANK_BANDS {
+            for c in &set.clusters {
+                assert_eq!(c.spans[band][0], next);
+                next = c.spans[band][1];
             }
-            assert!(c.end - c.start >= 312 && c.end - c.start <= 313, "{c:?}");
-            let run = &set.seeds[c.start as usize..c.end as usize];
-            assert!(run.windows(2).all(|w| w[0].rank < w[1].rank));
-            for s in run {
-                assert!(point(&m, s).distance(c.center) <= c.radius * (1.0 + 1e-6));
-                let t = s.triangle as usize * 3;
-                let v = |k: usize| m.positions[m.indices[t + k] as usize];
-                let n = (v(1) - v(0)).cross(v(2) - v(0)).normalize();
-                assert!(n.dot(c.axis) >= c.cos_spread - 1e-6);
+        }
+        assert_eq!(next, 20_000);
+        let mut widest = 1.0f32;
+        for c in &set.clusters {
+            let size: u32 = c.spans.iter().map(|s| s[1] - s[0]).sum();
+            assert!((312..=313).contains(&size), "{size}");
+            for (band, span) in c.spans.iter().enumerate() {
+                let run = &set.seeds[span[0] as usize..span[1] as usize];
+                assert!(run.windows(2).all(|w| w[0].rank < w[1].rank));
+                for s in run {
+                    assert_eq!(rank_band(s.rank), band);
+                    assert!(point(&m, s).distance(c.center) <= c.radius * (1.0 + 1e-6));
+                    let t = s.triangle as usize * 3;
+                    let v = |k: usize| m.positions[m.indices[t + k] as usize];
+                    let n = (v(1) - v(0)).cross(v(2) - v(0)).normalize();
+                    assert!(n.dot(c.axis) >= c.cos_spread - 1e-6);
+                }
             }
             widest = widest.min(c.cos_spread);
         }
         // A sphere's patches of 1/64 of its area face within about 30 degrees of their axis.
         assert!(widest > 0.8, "widest cone cos {widest}");
-        // Every seed is in exactly one cluster: the ranks are those of a plain ranking.
+        // Every seed is in exactly one span: the ranks are those of a plain ranking.
         let mut ranks: Vec<f32> = set.seeds.iter().map(|s| s.rank).collect();
         ranks.sort_by(f32::total_cmp);
         assert!(
@@ -505,6 +547,11 @@ mod tests {
                 .enumerate()
                 .all(|(i, &r)| r == (i as f64 / 20_000.0) as f32)
         );
+        assert_eq!(
+            (rank_band(0.0), rank_band(0.75), rank_band(0.3)),
+            (0, 15, 14)
+        );
+        assert_eq!(rank_band(1e-9), 0);
     }
 
     #[test]
