@@ -588,8 +588,8 @@ fn seed_index(local: u32) -> u32 {
 
 // Thread `local` of this dispatch's object: its seed's point on the current mesh, projected;
 // kept if on screen, within the view's density (rank below the target: the triangle's area on
-// screen over its seeds), on a covered pixel and not behind the G-buffer's surface there by more than the
-// tolerance plus the surface's depth change over a pixel.
+// screen over its seeds), on a covered pixel and not behind the G-buffer's surface there by
+// more than the tolerance plus the surface's depth change over a pixel.
 fn seed_candidate(local: u32) -> Candidate {
     var c: Candidate;
     c.keep = 0u;

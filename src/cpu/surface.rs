@@ -14,7 +14,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 /// One object's inputs, in binding order (7 to 10, and the runs at 17).
 #[derive(Clone, Copy)]
 pub struct SurfaceObject<'a> {
-    /// Its seeds, rank ascending.
+    /// Its seeds, in their stored order (rank band, cluster, rank).
     pub seeds: &'a [Seed],
     /// Its vertices.
     pub vertices: &'a [Vertex],

@@ -58,7 +58,7 @@ struct GpuMaterial {
 /// A mesh's surface seeds on the GPU (and on the CPU, for the CPU twin).
 #[derive(Debug)]
 pub struct GpuSeeds {
-    /// The seeds, rank ascending.
+    /// The seeds, by rank band, cluster and rank ([`SeedSet`]).
     pub set: SeedSet,
     /// `Seed` records.
     pub buffer: wgpu::Buffer,

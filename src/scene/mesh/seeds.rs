@@ -212,21 +212,22 @@ fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec
         }
     };
     let mut order: Vec<usize> = (0..n).collect();
-    // Split each range at its median along its widest of the six axes, `leaves` times over.
+    // Split every range at its median along its widest of the six axes until there are
+    // `leaves`.
     let mut ranges = vec![(0usize, n)];
     while ranges.len() < leaves {
         let mut next = Vec::with_capacity(ranges.len() * 2);
         for (lo, hi) in ranges {
             let part = &mut order[lo..hi];
-            let spread = |axis: usize| {
+            let spread: [f32; 6] = std::array::from_fn(|axis| {
                 let (mn, mx) = part.iter().fold((f32::MAX, f32::MIN), |(a, b), &i| {
                     let k = key(i, axis);
                     (a.min(k), b.max(k))
                 });
                 mx - mn
-            };
+            });
             let axis = (0..6)
-                .max_by(|&a, &b| spread(a).total_cmp(&spread(b)))
+                .max_by(|&a, &b| spread[a].total_cmp(&spread[b]))
                 .unwrap_or(0);
             let mid = part.len() / 2;
             if mid > 0 {
@@ -303,7 +304,8 @@ fn rank_levels(points: &[Vec3], area: f64, base: u32) -> Vec<u32> {
     let mut levels = vec![u32::MAX; n];
     let mut visit: Vec<usize> = (0..n).collect();
     visit.sort_by_key(|&i| pcg(i as u32 ^ base));
-    // floor() without a libm call (the coordinates are far inside i32).
+    // floor() without a libm call (the cast saturates: a coordinate past i32 only makes cells
+    // collide, as the key's wrapping does).
     let floor = |v: f32| {
         let t = v as i32;
         (t - i32::from(v < t as f32)) as i64
