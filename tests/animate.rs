@@ -104,6 +104,62 @@ fn a_still_camera_is_perfectly_coherent_and_a_turntable_is_not() {
     }
 }
 
+/// The floor's rows: (shift x, shift y, difference, persistence, sliding).
+fn floor_rows(dir: &Path) -> Vec<[f64; 5]> {
+    let csv = std::fs::read_to_string(dir.join("coherence-floor.csv")).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            [f[1], f[2], f[3], f[5], f[7]]
+        })
+        .collect()
+}
+
+#[test]
+fn the_floor_carries_surface_strokes_exactly_and_lies_below_a_turn() {
+    // Surface-anchored strokes under a sub-pixel shift of the view: the strokes are carried
+    // with their surface (same id, no sliding; at 200x150 a per cent or so are born or die on
+    // the silhouette, where a seed's pixel becomes background), yet the metric reads a
+    // difference: its own resampling of the picture, which a turn of 3 degrees exceeds.
+    let dir = tempfile::tempdir().unwrap();
+    let mut args = vec![
+        "animate",
+        "--anchor",
+        "surface",
+        "--frames",
+        "0..2",
+        "--step",
+        "3",
+        "--coherence",
+        "--out",
+        "seq",
+    ];
+    args.extend(SMALL);
+    let text = ok(&painterly(dir.path(), &args));
+    assert!(text.contains("| floor: frame 0"), "{text}");
+    assert!(text.contains("difference above the floor"), "{text}");
+    let floor = floor_rows(&dir.path().join("seq"));
+    assert_eq!(floor.len(), 4);
+    assert_eq!(
+        floor.iter().map(|r| [r[0], r[1]]).collect::<Vec<_>>(),
+        [
+            [0.125, 0.375],
+            [0.375, 0.875],
+            [0.625, 0.125],
+            [0.875, 0.625]
+        ]
+    );
+    for [_, _, difference, persistence, sliding] in &floor {
+        assert!(*difference > 0.0, "{floor:?}");
+        assert!(*persistence >= 98.0, "{floor:?}");
+        assert!(*sliding <= 0.01, "{floor:?}");
+    }
+    let mean = floor.iter().map(|r| r[2]).sum::<f64>() / 4.0;
+    let turn = coherence_rows(&dir.path().join("seq"))[0].0;
+    assert!(mean < turn, "floor {mean} against the turn's {turn}");
+}
+
 #[test]
 fn bad_ranges_and_outputs_are_errors() {
     let dir = tempfile::tempdir().unwrap();

@@ -31,7 +31,20 @@ pub struct Sequence {
     /// The model's animation clock: (start seconds, frames per second); `None` keeps the
     /// model at its first pose.
     pub clock: Option<(f32, f32)>,
+    /// Every frame's view moved by this many pixels (right, down) at the camera's target,
+    /// nothing turned: zero but while [`Sequence::floor`] measures.
+    pub shift_px: [f32; 2],
 }
+
+/// The sub-pixel shifts of [`Sequence::floor`], in pixels: a four-rook pattern over a pixel
+/// (each quarter of x and of y once), so that their mean stands for the fractional parts of
+/// a motion, which a turntable spreads evenly.
+pub const FLOOR_SHIFTS: [[f32; 2]; 4] = [
+    [0.125, 0.375],
+    [0.375, 0.875],
+    [0.625, 0.125],
+    [0.875, 0.625],
+];
 
 /// The file name of frame `n`: five digits at least, so names sort in frame order.
 pub fn frame_name(n: u32) -> String {
@@ -49,6 +62,7 @@ impl Sequence {
             settings: spec.settings.clone(),
             degrees_per_frame: spec.animation.degrees_per_frame,
             clock: None,
+            shift_px: [0.0; 2],
         })
     }
 
@@ -60,13 +74,30 @@ impl Sequence {
     }
 
     /// Frame `n`'s camera. The yaw is summed in f64 and reduced modulo 360, so it is the same
-    /// value for frame n whichever frames came before.
+    /// value for frame n whichever frames came before. With a [`Sequence::shift_px`], the
+    /// camera and its target move together in the view plane, so the picture moves by that
+    /// many pixels at the target's depth (a little more nearer, less farther).
     pub fn camera(&self, n: u32) -> OrbitCamera {
         let yaw =
             (self.base.yaw_deg as f64 + self.degrees_per_frame as f64 * n as f64).rem_euclid(360.0);
-        OrbitCamera {
+        let turned = OrbitCamera {
             yaw_deg: yaw as f32,
             ..self.base
+        };
+        if self.shift_px == [0.0; 2] {
+            return turned;
+        }
+        let pixel = 2.0 * turned.distance * (turned.fov_y_deg.to_radians() * 0.5).tan()
+            / self.settings.height as f32;
+        let view = turned.view();
+        // The view matrix's rows are the camera's axes in world space.
+        let right = view.row(0).truncate();
+        let up = view.row(1).truncate();
+        // The camera moves against the picture.
+        let by = (right * -self.shift_px[0] + up * self.shift_px[1]) * pixel;
+        OrbitCamera {
+            target: turned.target + by,
+            ..turned
         }
     }
 
@@ -100,6 +131,33 @@ impl Sequence {
             None => data,
         })
     }
+
+    /// The coherence metric's floor at frame `n`: frame n against itself moved by each of
+    /// [`FLOOR_SHIFTS`], nothing turned and the pose the same. Every surface-anchored stroke is
+    /// carried exactly and the shading does not change, yet the difference is not 0: the
+    /// metric compares each pixel with the earlier picture resampled between pixels, and a
+    /// picture's own sub-pixel content (stroke edges, bristles, the aliased detail of the
+    /// model) does not survive the resampling. No picture of the same content carried with its
+    /// surface scores less under the metric. (For the screen grid, whose strokes stay on the
+    /// screen, the shifts measure its shower door as well.)
+    pub fn floor(
+        &mut self,
+        renderer: &Renderer,
+        n: u32,
+    ) -> Result<Vec<([f32; 2], crate::measure::coherence::Coherence)>> {
+        let frame = self.render(renderer, n, Readback::ALL)?;
+        let still = self.frame_data(n, frame)?;
+        let mut out = Vec::with_capacity(FLOOR_SHIFTS.len());
+        for shift in FLOOR_SHIFTS {
+            self.shift_px = shift;
+            let moved = self
+                .render(renderer, n, Readback::ALL)
+                .and_then(|frame| self.frame_data(n, frame));
+            self.shift_px = [0.0; 2];
+            out.push((shift, crate::measure::coherence::between(&still, &moved?)));
+        }
+        Ok(out)
+    }
 }
 
 /// Makes `dir` (and its parents) and checks a file can be written there.
@@ -110,4 +168,46 @@ pub fn prepare_dir(dir: &Path) -> Result<PathBuf> {
         anyhow::bail!("{} is not a folder", dir.display());
     }
     Ok(dir.to_path_buf())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::camera::project;
+
+    #[test]
+    fn a_shift_moves_the_picture_by_that_many_pixels_at_the_target() {
+        let mut seq = Sequence::new(&SceneSpec::builtin("torus").unwrap()).unwrap();
+        let (w, h) = (seq.settings.width as f32, seq.settings.height as f32);
+        let at = |seq: &Sequence, n: u32, p: glam::Vec3| {
+            let cam = seq.camera(n).camera(w / h);
+            project(&cam.view_projection(), (w, h), p).unwrap().0
+        };
+        for n in [0, 7] {
+            // The target of the unshifted camera, and a point nearer the camera than it.
+            let target = seq.camera(n).target;
+            let near = target + (seq.camera(n).eye() - target) * 0.3;
+            let (before, near_before) = (at(&seq, n, target), at(&seq, n, near));
+            seq.shift_px = [0.375, 0.875];
+            let (after, near_after) = (at(&seq, n, target), at(&seq, n, near));
+            seq.shift_px = [0.0; 2];
+            assert!(
+                (after[0] - before[0] - 0.375).abs() < 1e-3,
+                "{before:?} {after:?}"
+            );
+            assert!(
+                (after[1] - before[1] - 0.875).abs() < 1e-3,
+                "{before:?} {after:?}"
+            );
+            // Nearer points move more (parallax), in the same direction.
+            assert!(near_after[0] - near_before[0] > 0.375 + 1e-3);
+            // The yaw is the turntable's, unchanged by the shift.
+            assert_eq!(seq.camera(n).yaw_deg, {
+                seq.shift_px = [0.5, 0.5];
+                let yaw = seq.camera(n).yaw_deg;
+                seq.shift_px = [0.0; 2];
+                yaw
+            });
+        }
+    }
 }

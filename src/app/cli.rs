@@ -159,7 +159,9 @@ struct AnimateArgs {
     #[arg(long, requires = "time")]
     fps: Option<f32>,
     /// Also measure the temporal coherence of consecutive frames (motion-compensated pixel
-    /// difference, stroke persistence); prints a table and writes coherence.csv in --out.
+    /// difference, stroke persistence); prints a table and writes coherence.csv in --out, and
+    /// the metric's floor (the first frame against itself moved by under a pixel) into
+    /// coherence-floor.csv.
     #[arg(long)]
     coherence: bool,
 }
@@ -592,6 +594,16 @@ fn animate(args: &AnimateArgs) -> Result<()> {
         bar.inc(1);
     }
     bar.finish_and_clear();
+    let floor = if args.coherence {
+        println!(
+            "the metric's floor: frame {} moved by {} sub-pixel shifts, nothing turned",
+            range.start,
+            crate::app::animate::FLOOR_SHIFTS.len()
+        );
+        seq.floor(&renderer, range.start)?
+    } else {
+        Vec::new()
+    };
     println!(
         "wrote {} frames: {} .. {}",
         range.end - range.start,
@@ -633,34 +645,29 @@ fn animate(args: &AnimateArgs) -> Result<()> {
             ));
         }
         if !rows.is_empty() {
-            let k = rows.len() as f64;
-            let mean_d = rows.iter().map(|r| r.2.difference).sum::<f64>() / k;
-            let mean_p = rows.iter().map(|r| r.2.persistence_pct).sum::<f64>() / k;
-            let mean_p = if mean_p.is_nan() {
-                "n/a".to_string()
-            } else {
-                format!("{mean_p:.1} %")
-            };
+            let mean_d = finite_mean(rows.iter().map(|r| r.2.difference));
             let mean = |f: fn(&crate::measure::coherence::Coherence) -> f64| {
-                rows.iter().map(|r| f(&r.2)).sum::<f64>() / k
-            };
-            // Sliding is defined only for pairs with strokes in both frames.
-            let slides: Vec<f64> = rows
-                .iter()
-                .map(|r| r.2.sliding_px)
-                .filter(|v| v.is_finite())
-                .collect();
-            let mean_slide = if slides.is_empty() {
-                f64::NAN
-            } else {
-                slides.iter().sum::<f64>() / slides.len() as f64
+                finite_mean(rows.iter().map(|r| f(&r.2)))
             };
             println!(
-                "| mean of {} pairs | {mean_d:.2} | {mean_p} | {:.1} % | {:.1} % | {} |",
+                "| mean of {} pairs | {mean_d:.2} | {} | {} | {} | {} |",
                 rows.len(),
-                mean(|c| c.births_pct),
-                mean(|c| c.deaths_pct),
-                sliding(mean_slide)
+                percent(mean(|c| c.persistence_pct)),
+                percent(mean(|c| c.births_pct)),
+                percent(mean(|c| c.deaths_pct)),
+                sliding(mean(|c| c.sliding_px))
+            );
+            let floor_d = finite_mean(floor.iter().map(|r| r.1.difference));
+            println!(
+                "| floor: frame {} shifted {} times by under a pixel, nothing turned | {floor_d:.2} | {} | | | {} |",
+                range.start,
+                floor.len(),
+                percent(finite_mean(floor.iter().map(|r| r.1.persistence_pct))),
+                sliding(finite_mean(floor.iter().map(|r| r.1.sliding_px)))
+            );
+            println!(
+                "difference above the floor: {:.2} levels (what the turn changed beyond resampling the picture)",
+                mean_d - floor_d
             );
             println!(
                 "wrote {} (the first pair's difference, x16; blue: newly visible surface)",
@@ -671,6 +678,18 @@ fn animate(args: &AnimateArgs) -> Result<()> {
         let path = dir.join("coherence.csv");
         std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
         println!("wrote {}", path.display());
+        let mut csv = String::from(
+            "frame,shift_x_px,shift_y_px,difference_8bit,pixels,persistence_pct,strokes,sliding_px\n",
+        );
+        for ([x, y], c) in &floor {
+            csv.push_str(&format!(
+                "{},{x},{y},{:.4},{},{:.3},{},{:.4}\n",
+                range.start, c.difference, c.pixels, c.persistence_pct, c.strokes, c.sliding_px
+            ));
+        }
+        let path = dir.join("coherence-floor.csv");
+        std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {} (the floor, shift by shift)", path.display());
     }
     Ok(())
 }
@@ -691,6 +710,23 @@ fn today() -> String {
     let month = if mp < 10 { mp + 3 } else { mp - 9 };
     let year = yoe + era * 400 + i64::from(month <= 2);
     format!("{year:04}-{month:02}-{day:02}")
+}
+
+/// The mean of the finite values (a pair without strokes in view has NaN shares); NaN if none.
+fn finite_mean(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values
+        .filter(|v| v.is_finite())
+        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    if n == 0 { f64::NAN } else { sum / n as f64 }
+}
+
+/// A share as the coherence table prints it: "n/a" where it is not defined.
+fn percent(pct: f64) -> String {
+    if pct.is_finite() {
+        format!("{pct:.1} %")
+    } else {
+        "n/a".to_string()
+    }
 }
 
 /// A sliding distance as the coherence table prints it: "n/a" where no stroke was in both
