@@ -88,6 +88,8 @@ fn a_still_camera_is_perfectly_coherent_and_a_turntable_is_not() {
     // door), so few persist and the picture changes.
     let mut turn = vec![
         "animate",
+        "--anchor",
+        "screen",
         "--frames",
         "0..3",
         "--step",

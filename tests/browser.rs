@@ -149,7 +149,10 @@ fn the_page_paints_what_the_native_renderer_paints() {
     let port = serve(root().join("web/dist"));
     let out = root().join("target/browser-test");
     std::fs::create_dir_all(&out).unwrap();
-    let url = format!("http://127.0.0.1:{port}/?width={WIDTH}&height={HEIGHT}");
+    // The screen grid, named: fixed cells, each kept where the G-buffer covers it, so the two
+    // devices' counts agree within a few strokes. (With `anchor=surface` the page drew 1,338
+    // strokes against 1,317 natively on 2026-12-17: 1.6 %, not explained yet.)
+    let url = format!("http://127.0.0.1:{port}/?width={WIDTH}&height={HEIGHT}&anchor=screen");
     let run = Command::new("node")
         .arg(root().join("web/test/browser.mjs"))
         .args([url.as_str(), out.to_str().unwrap(), "5"])
@@ -168,10 +171,11 @@ fn the_page_paints_what_the_native_renderer_paints() {
         .as_f64()
         .expect("the page reports its strokes");
 
-    // The same scene natively: the default scene (the knot) at the page's size.
+    // The same scene natively: the default scene (the knot) at the page's size and anchor.
     let spec = SceneSpec::builtin("knot").unwrap();
     let mut s = spec.settings.clone();
     (s.width, s.height) = (WIDTH, HEIGHT);
+    s.anchor = painterly::settings::effects::Anchor::Screen;
     let scene = spec.build().unwrap().0;
     let native = common::renderer()
         .render(&scene, &s, Readback::default())

@@ -464,12 +464,21 @@ fn render(args: &RenderArgs) -> Result<()> {
     }
     let frame = renderer.render(&scene, settings, Readback::default())?;
     let l = &frame.layout;
+    let candidates = if frame.surface.is_empty() {
+        format!(
+            "{} candidates ({}x{} cells of {} px)",
+            l.candidates, l.grid_w, l.grid_h, l.cell
+        )
+    } else {
+        // Each object's (and each layer's) dispatch: the seeds its clusters' bounds keep.
+        let run: u32 = frame.surface.iter().map(|p| p.seed_count).sum();
+        format!(
+            "{run} candidates (the surface seeds run of {} a mesh, the rest culled by cluster)",
+            settings.seeds
+        )
+    };
     println!(
-        "strokes: {} candidates ({}x{} cells of {} px), {} drawn{}",
-        l.candidates,
-        l.grid_w,
-        l.grid_h,
-        l.cell,
+        "strokes: {candidates}, {} drawn{}",
         frame.args.instance_count,
         if frame.args.kept > frame.args.instance_count {
             format!(" ({} survived; capacity {})", frame.args.kept, l.capacity)

@@ -174,9 +174,12 @@ fn knob_time(knob: &str, passes: &[(&'static str, f64)]) -> f64 {
     }
 }
 
-/// The base of every case: the torus scene with no angle or colour jitter.
+/// The base of every case: the torus scene with no angle or colour jitter, on the screen grid
+/// (one candidate per cell, so every knob is priced on the same strokes; the temporal table
+/// sets each anchor itself).
 pub fn base_settings(quick: bool) -> Result<RenderSettings> {
     let mut s = SceneSpec::builtin("torus")?.settings;
+    s.anchor = crate::settings::effects::Anchor::Screen;
     (s.width, s.height) = if quick { (320, 180) } else { (960, 540) };
     s.style.angle_variance_deg = 0.0;
     s.effects.color_variance = false;

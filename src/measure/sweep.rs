@@ -15,7 +15,7 @@ use glam::Vec3;
 use crate::render::{Frame, Object};
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::shapes::uv_sphere;
-use crate::settings::effects::Effects;
+use crate::settings::effects::{Anchor, Effects};
 use crate::{Pipeline, RenderSettings, Scene, StrokeStyle};
 use crate::{Readback, Renderer};
 
@@ -246,6 +246,10 @@ pub fn run(
                 depth_scale_max: 1.0,
                 ..StrokeStyle::default()
             },
+            // The grid of cells both pipelines share: the sweep compares the compute pipeline
+            // with the seed project's vertex-shader grid (the surface anchor's own sweep is
+            // `bench --anchors`).
+            anchor: Anchor::Screen,
             ..RenderSettings::default()
         };
         // The warm-up frame also measures coverage and the cells whose centre is covered.
