@@ -34,11 +34,14 @@ fn camera() -> Camera {
     .camera(W as f32 / H as f32)
 }
 
+/// The screen grid: its one uniform that follows the view is the frame's (the surface anchor
+/// also writes each object's projection and run table).
 fn settings() -> RenderSettings {
     RenderSettings {
         width: W,
         height: H,
         cell: 3,
+        anchor: painterly::settings::effects::Anchor::Screen,
         effects: Effects {
             color_variance: false,
             ..Effects::default()

@@ -34,6 +34,7 @@ fn every_shared_gltf_model_renders_and_matches_the_cpu_twin() {
             width: 320,
             height: 240,
             cell: 3,
+            anchor: painterly::settings::effects::Anchor::Screen,
             ..RenderSettings::default()
         };
         let scene = Scene::fitted(mesh, 30.0, 15.0, 320.0 / 240.0);

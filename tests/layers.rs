@@ -23,6 +23,8 @@ fn settings(layers: u32) -> RenderSettings {
         height: 200,
         cell: 8,
         layers,
+        // The screen grid's layers, which the CPU twin follows cell by cell.
+        anchor: painterly::settings::effects::Anchor::Screen,
         ..RenderSettings::default()
     }
 }

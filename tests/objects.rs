@@ -395,6 +395,8 @@ fn a_gltf_files_mesh_nodes_are_objects() {
     .unwrap();
     spec.settings.width = 320;
     spec.settings.height = 120;
+    // Compared with the screen grid's CPU twin.
+    spec.settings.anchor = painterly::settings::effects::Anchor::Screen;
     let (scene, _) = spec.build().unwrap();
     assert_eq!(
         scene.others.len(),
@@ -433,6 +435,8 @@ fn an_animated_files_mesh_nodes_are_objects_posed_together() {
     .unwrap();
     spec.settings.width = 320;
     spec.settings.height = 200;
+    // Compared with the screen grid's CPU twin.
+    spec.settings.anchor = painterly::settings::effects::Anchor::Screen;
     let (mut scene, _) = spec.build().unwrap();
     assert_eq!(scene.others.len(), 1);
     for t in [0.0, 1.5] {

@@ -18,6 +18,7 @@ fn settings(bleed: f32) -> RenderSettings {
         cell: 4,
         bleed,
         background: Vec3::ZERO,
+        anchor: painterly::settings::effects::Anchor::Screen,
         ..RenderSettings::default()
     };
     s.effects.underpainting = false;

@@ -245,7 +245,7 @@ struct SceneArgs {
     /// compute: strokes generated on the GPU; vertex: the seed project's vertex-shader grid, for comparison [compute].
     #[arg(long, value_enum)]
     pipeline: Option<Pipeline>,
-    /// Where stroke candidates come from: screen (a jittered grid, dealt anew each frame) or surface (seeds on the mesh, carried with it) [screen].
+    /// Where stroke candidates come from: screen (a jittered grid, dealt anew each frame) or surface (seeds on the mesh, carried with it) [surface].
     #[arg(long, value_enum)]
     anchor: Option<Anchor>,
     /// Stroke shape: dab (a brush quad) or curve (a ribbon traced along the direction field) [dab].

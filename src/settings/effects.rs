@@ -34,9 +34,9 @@ pub enum DirectionSource {
 #[serde(rename_all = "lowercase")]
 pub enum Anchor {
     /// A jittered screen grid, dealt anew each frame (the design's first generator).
-    #[default]
     Screen,
-    /// Seeds on the mesh's surface, carried by it from frame to frame.
+    /// Seeds on the mesh's surface, carried by it from frame to frame (the default).
+    #[default]
     Surface,
 }
 

@@ -220,7 +220,7 @@ impl Default for RenderSettings {
             brush: BrushKind::Bristle,
             max_strokes: None,
             pipeline: Pipeline::Compute,
-            anchor: effects::Anchor::Screen,
+            anchor: effects::Anchor::Surface,
             seeds: 0,
             fade_band: 0.0,
             depth_tolerance: 0.0,

@@ -52,12 +52,14 @@ pub fn files_with_extension(dir: &std::path::Path, ext: &str) -> Vec<std::path::
     paths
 }
 
+/// Small frames on the screen grid, whose every cell the CPU twin (`cpu::generate`) follows.
 pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
     RenderSettings {
         width,
         height,
         seed,
         cell: 3,
+        anchor: painterly::settings::effects::Anchor::Screen,
         ..RenderSettings::default()
     }
 }
