@@ -31,9 +31,6 @@ pub struct Sequence {
     /// The model's animation clock: (start seconds, frames per second); `None` keeps the
     /// model at its first pose.
     pub clock: Option<(f32, f32)>,
-    /// Every frame's view moved by this many pixels (right, down) at the camera's target,
-    /// nothing turned: zero but while [`Sequence::floor`] measures.
-    pub shift_px: [f32; 2],
 }
 
 /// The sub-pixel shifts of [`Sequence::floor`], in pixels: a four-rook pattern over a pixel
@@ -62,7 +59,6 @@ impl Sequence {
             settings: spec.settings.clone(),
             degrees_per_frame: spec.animation.degrees_per_frame,
             clock: None,
-            shift_px: [0.0; 2],
         })
     }
 
@@ -74,17 +70,22 @@ impl Sequence {
     }
 
     /// Frame `n`'s camera. The yaw is summed in f64 and reduced modulo 360, so it is the same
-    /// value for frame n whichever frames came before. With a [`Sequence::shift_px`], the
-    /// camera and its target move together in the view plane, so the picture moves by that
-    /// many pixels at the target's depth (a little more nearer, less farther).
+    /// value for frame n whichever frames came before.
     pub fn camera(&self, n: u32) -> OrbitCamera {
+        self.shifted_camera(n, [0.0; 2])
+    }
+
+    /// Frame `n`'s camera with the view moved by `shift_px` pixels (right, down), nothing
+    /// turned: camera and target move together in the view plane, so the picture moves by
+    /// that many pixels at the target's depth (a little more nearer, less farther).
+    pub fn shifted_camera(&self, n: u32, shift_px: [f32; 2]) -> OrbitCamera {
         let yaw =
             (self.base.yaw_deg as f64 + self.degrees_per_frame as f64 * n as f64).rem_euclid(360.0);
         let turned = OrbitCamera {
             yaw_deg: yaw as f32,
             ..self.base
         };
-        if self.shift_px == [0.0; 2] {
+        if shift_px == [0.0; 2] {
             return turned;
         }
         let pixel = 2.0 * turned.distance * (turned.fov_y_deg.to_radians() * 0.5).tan()
@@ -94,7 +95,7 @@ impl Sequence {
         let right = view.row(0).truncate();
         let up = view.row(1).truncate();
         // The camera moves against the picture.
-        let by = (right * -self.shift_px[0] + up * self.shift_px[1]) * pixel;
+        let by = (right * -shift_px[0] + up * shift_px[1]) * pixel;
         OrbitCamera {
             target: turned.target + by,
             ..turned
@@ -108,14 +109,35 @@ impl Sequence {
         n: u32,
         readback: Readback,
     ) -> Result<FrameOutput> {
-        self.scene.camera = self.camera(n);
+        self.render_from(renderer, n, self.camera(n), readback)
+    }
+
+    /// Renders frame `n` (its time, its pose) seen by `camera`.
+    fn render_from(
+        &mut self,
+        renderer: &Renderer,
+        n: u32,
+        camera: OrbitCamera,
+        readback: Readback,
+    ) -> Result<FrameOutput> {
+        self.scene.camera = camera;
         self.scene.time = self.time(n);
         renderer.render(&self.scene, &self.settings, readback)
     }
 
     /// What the coherence metrics need from a frame rendered with [`Readback::ALL`].
     pub fn frame_data(&self, n: u32, frame: FrameOutput) -> Result<FrameData> {
-        let data = FrameData::of_frame(frame, &self.camera(n), &self.settings)?;
+        self.frame_data_from(n, &self.camera(n), frame)
+    }
+
+    /// [`Sequence::frame_data`] of frame `n` rendered by `camera`.
+    fn frame_data_from(
+        &self,
+        n: u32,
+        camera: &OrbitCamera,
+        frame: FrameOutput,
+    ) -> Result<FrameData> {
+        let data = FrameData::of_frame(frame, camera, &self.settings)?;
         let mesh = &self.scene.mesh;
         Ok(match &mesh.skin {
             // The surface's true motion: the pose of frame n, from the CPU twin of skinning.
@@ -132,7 +154,8 @@ impl Sequence {
         })
     }
 
-    /// The coherence metric's floor at frame `n`: frame n against itself moved by each of
+    /// The coherence metric's floor at frame `n` (`still`: its data, as [`Sequence::frame_data`]
+    /// gave it): frame n against itself moved by each of
     /// [`FLOOR_SHIFTS`], nothing turned and the pose the same. Every surface-anchored stroke is
     /// carried exactly and the shading does not change, yet the difference is not 0: the
     /// metric compares each pixel with the earlier picture resampled between pixels, and a
@@ -144,17 +167,14 @@ impl Sequence {
         &mut self,
         renderer: &Renderer,
         n: u32,
+        still: &FrameData,
     ) -> Result<Vec<([f32; 2], crate::measure::coherence::Coherence)>> {
-        let frame = self.render(renderer, n, Readback::ALL)?;
-        let still = self.frame_data(n, frame)?;
         let mut out = Vec::with_capacity(FLOOR_SHIFTS.len());
         for shift in FLOOR_SHIFTS {
-            self.shift_px = shift;
-            let moved = self
-                .render(renderer, n, Readback::ALL)
-                .and_then(|frame| self.frame_data(n, frame));
-            self.shift_px = [0.0; 2];
-            out.push((shift, crate::measure::coherence::between(&still, &moved?)));
+            let camera = self.shifted_camera(n, shift);
+            let frame = self.render_from(renderer, n, camera, Readback::ALL)?;
+            let moved = self.frame_data_from(n, &camera, frame)?;
+            out.push((shift, crate::measure::coherence::between(still, &moved)));
         }
         Ok(out)
     }
@@ -177,20 +197,18 @@ mod tests {
 
     #[test]
     fn a_shift_moves_the_picture_by_that_many_pixels_at_the_target() {
-        let mut seq = Sequence::new(&SceneSpec::builtin("torus").unwrap()).unwrap();
+        let seq = Sequence::new(&SceneSpec::builtin("torus").unwrap()).unwrap();
         let (w, h) = (seq.settings.width as f32, seq.settings.height as f32);
-        let at = |seq: &Sequence, n: u32, p: glam::Vec3| {
-            let cam = seq.camera(n).camera(w / h);
+        let at = |n: u32, shift: [f32; 2], p: glam::Vec3| {
+            let cam = seq.shifted_camera(n, shift).camera(w / h);
             project(&cam.view_projection(), (w, h), p).unwrap().0
         };
         for n in [0, 7] {
             // The target of the unshifted camera, and a point nearer the camera than it.
             let target = seq.camera(n).target;
             let near = target + (seq.camera(n).eye() - target) * 0.3;
-            let (before, near_before) = (at(&seq, n, target), at(&seq, n, near));
-            seq.shift_px = [0.375, 0.875];
-            let (after, near_after) = (at(&seq, n, target), at(&seq, n, near));
-            seq.shift_px = [0.0; 2];
+            let (before, near_before) = (at(n, [0.0; 2], target), at(n, [0.0; 2], near));
+            let (after, near_after) = (at(n, [0.375, 0.875], target), at(n, [0.375, 0.875], near));
             assert!(
                 (after[0] - before[0] - 0.375).abs() < 1e-3,
                 "{before:?} {after:?}"
@@ -202,12 +220,10 @@ mod tests {
             // Nearer points move more (parallax), in the same direction.
             assert!(near_after[0] - near_before[0] > 0.375 + 1e-3);
             // The yaw is the turntable's, unchanged by the shift.
-            assert_eq!(seq.camera(n).yaw_deg, {
-                seq.shift_px = [0.5, 0.5];
-                let yaw = seq.camera(n).yaw_deg;
-                seq.shift_px = [0.0; 2];
-                yaw
-            });
+            assert_eq!(
+                seq.camera(n).yaw_deg,
+                seq.shifted_camera(n, [0.5, 0.5]).yaw_deg
+            );
         }
     }
 }

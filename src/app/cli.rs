@@ -585,6 +585,8 @@ fn animate(args: &AnimateArgs) -> Result<()> {
         Readback::default()
     };
     let mut previous: Option<(u32, crate::measure::coherence::FrameData)> = None;
+    // The first frame's data again, for the floor (against its shifted copies).
+    let mut first: Option<crate::measure::coherence::FrameData> = None;
     let mut rows = Vec::new();
     for n in range.clone() {
         let frame = seq.render(&renderer, n, readback)?;
@@ -598,18 +600,21 @@ fn animate(args: &AnimateArgs) -> Result<()> {
                 }
                 rows.push((*m, n, crate::measure::coherence::between(prev, &data)));
             }
+            if first.is_none() {
+                first = Some(data.clone());
+            }
             previous = Some((n, data));
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let floor = if args.coherence {
+    let floor = if let Some(still) = &first {
         println!(
             "the metric's floor: frame {} moved by {} sub-pixel shifts, nothing turned",
             range.start,
             crate::app::animate::FLOOR_SHIFTS.len()
         );
-        seq.floor(&renderer, range.start)?
+        seq.floor(&renderer, range.start, still)?
     } else {
         Vec::new()
     };

@@ -24,6 +24,7 @@ use crate::scene::camera::{project, unproject};
 use crate::frame::types::Stroke;
 
 /// What one frame contributes: its picture, depth, coverage, strokes and camera.
+#[derive(Clone)]
 pub struct FrameData {
     /// Frame width in pixels.
     pub width: u32,
@@ -48,6 +49,7 @@ pub struct FrameData {
 /// and barycentric weights of the nearest surface, from a CPU rasterisation of the pose. Two
 /// frames of the same mesh carry a point from one pose to the other by its triangle and
 /// weights: the true motion of the surface, not only the camera's.
+#[derive(Clone)]
 struct Pose {
     positions: Vec<Vec3>,
     triangles: Vec<u32>,
