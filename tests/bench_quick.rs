@@ -16,7 +16,7 @@ fn fields(line: &str) -> Vec<String> {
     out
 }
 
-/// `painterly bench --quick --frames 1 EXTRA --out-dir DIR MORE`, which must succeed; its
+/// `painterly bench --quick --frames 1 [BENCH] --out-dir DIR MORE`, which must succeed; its
 /// stdout and stderr.
 fn quick_bench(
     extra: &[&str],
@@ -94,7 +94,7 @@ fn quick_accuracy_bench_writes_its_report_table_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("ACCURACY.md");
     quick_bench(
-        &["--accuracy"],
+        &["accuracy"],
         dir.path(),
         &["--report".as_ref(), report.as_os_str()],
     );
@@ -165,7 +165,7 @@ fn quick_accuracy_bench_writes_its_report_table_and_plot() {
 #[test]
 fn quick_effects_bench_prices_every_effect() {
     let dir = tempfile::tempdir().unwrap();
-    quick_bench(&["--effects"], dir.path(), &[]);
+    quick_bench(&["effects"], dir.path(), &[]);
     let md = std::fs::read_to_string(dir.path().join("effects.md")).unwrap();
     for row in [
         "all on",
@@ -186,7 +186,7 @@ fn quick_effects_bench_prices_every_effect() {
 #[test]
 fn quick_anchors_bench_times_both_generators_and_the_dolly() {
     let dir = tempfile::tempdir().unwrap();
-    let (stdout, _) = quick_bench(&["--anchors"], dir.path(), &[]);
+    let (stdout, _) = quick_bench(&["anchors"], dir.path(), &[]);
     let md = std::fs::read_to_string(dir.path().join("anchors.md")).unwrap();
     for row in [
         "| screen |",

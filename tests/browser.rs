@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use painterly::Readback;
+use painterly::settings::params::{PARAMS, Param};
 use painterly::settings::scene_file::SceneSpec;
 
 const WIDTH: u32 = 480;
@@ -232,6 +233,21 @@ fn the_page_paints_what_the_native_renderer_paints() {
     );
     assert!(frames > 0.0, "the page stopped painting");
 
+    // The page's sliders carry their parameter rows' ranges, steps and defaults.
+    let sliders = end["controls"]
+        .as_array()
+        .expect("the page reports its sliders");
+    assert_eq!(sliders.len(), 3, "{sliders:?}");
+    for c in sliders {
+        let p = Param::by_key(c["key"].as_str().unwrap());
+        let number = |k: &str| c[k].as_str().and_then(|v| v.parse::<f64>().ok());
+        assert_eq!(number("min"), Some(p.min), "{c}");
+        assert_eq!(number("max"), Some(p.max), "{c}");
+        assert_eq!(number("default"), Some(p.default), "{c}");
+        let step = if p.integer { "1" } else { "any" };
+        assert_eq!(c["step"].as_str(), Some(step), "{c}");
+    }
+
     // The controls: the density slider reaches the frame (fewer, larger strokes at cell 8) and
     // a drag across the canvas turns the model.
     let controls = json(&out.join("controls.json"));
@@ -259,5 +275,58 @@ fn the_page_paints_what_the_native_renderer_paints() {
     assert!(
         bad["after"]["frames"].as_f64() > bad["before"]["frames"].as_f64(),
         "the page stopped painting after the broken file: {bad:?}"
+    );
+}
+
+/// The page states no range of its own: each slider in web/index.html names a row of the
+/// parameter table (`data-param`) and has no `min`, `max`, `step` or `value` (the page sets
+/// them from the row), and web/src/lib.rs's slider list names the same rows. Runs without a
+/// browser.
+#[test]
+fn the_page_takes_its_slider_ranges_from_the_table() {
+    let html = std::fs::read_to_string(root().join("web/index.html")).unwrap();
+    let code = std::fs::read_to_string(root().join("web/src/lib.rs")).unwrap();
+    let mut named = Vec::new();
+    for tag in html.split('<').filter(|t| t.starts_with("input")) {
+        let tag = &tag[..tag.find('>').unwrap()];
+        if !tag.contains("type=\"range\"") {
+            continue;
+        }
+        for attr in ["min=", "max=", "step=", "value="] {
+            assert!(
+                !tag.contains(attr),
+                "web/index.html states its own {attr}: <{tag}>"
+            );
+        }
+        let key = tag
+            .split("data-param=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .unwrap_or_else(|| panic!("a slider without data-param: <{tag}>"));
+        assert!(
+            PARAMS.iter().any(|p| p.key == key),
+            "web/index.html: no parameter {key}"
+        );
+        let id = tag
+            .split("id=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .unwrap();
+        assert!(
+            code.contains(&format!("(\"{id}\", \"{key}\")")),
+            "web/src/lib.rs's SLIDERS lacks (\"{id}\", \"{key}\")"
+        );
+        named.push(key.to_string());
+    }
+    assert_eq!(named.len(), 3, "{named:?}");
+    let list = code
+        .split("const SLIDERS")
+        .nth(1)
+        .and_then(|r| r.split("];").next())
+        .expect("web/src/lib.rs has its SLIDERS list");
+    assert_eq!(
+        list.matches("(\"").count(),
+        named.len(),
+        "web/src/lib.rs lists sliders that web/index.html lacks: {list}"
     );
 }

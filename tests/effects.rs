@@ -111,7 +111,16 @@ fn the_plan_builds_only_what_the_effects_need() {
 
         // The frame that runs is the plan's.
         let frame = render(&scene, &s);
-        assert_eq!(frame.generate, p.generate, "{label}");
+        // The Generate module the frame compiled holds the code of the effects that are on,
+        // and none of the others'.
+        let source = painterly::render::shaders::generate(&frame.generate.unwrap());
+        assert_eq!(
+            source.contains("sample_direction("),
+            e.tangent_align,
+            "{label}"
+        );
+        assert_eq!(source.contains("raw_scale"), e.depth_scale, "{label}");
+        assert_eq!(source.contains("st.color_var"), e.color_variance, "{label}");
         let g = frame.gbuffer.as_ref().unwrap();
         assert_eq!(g.direction.is_empty(), !e.tangent_align, "{label}");
         if let painterly::gpu::Timings::Gpu(passes) = &frame.timings {

@@ -5,6 +5,8 @@
 use painterly::settings::effects::{GBufferVariant, GenerateVariant};
 
 use painterly::render::passes::generate::GenerateBinding;
+use painterly::render::passes::paint::PaintBinding;
+use painterly::settings::effects::PaintVariant;
 
 fn parse(name: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
@@ -39,6 +41,19 @@ fn every_shader_file_is_used() {
             || stem == "scan";
         assert!(used, "shaders/{name} is not composed into any module");
     }
+    // Generate's parts: each file of shaders/generate/ is one of the parts it is composed of.
+    let parts = painterly::render::shaders::GENERATE_PARTS;
+    let files: Vec<String> = std::fs::read_dir(format!("{dir}/generate"))
+        .unwrap()
+        .map(|e| format!("generate/{}", e.unwrap().file_name().into_string().unwrap()))
+        .collect();
+    assert_eq!(files.len(), parts.len(), "{files:?}");
+    for f in &files {
+        assert!(
+            parts.iter().any(|(name, _, _)| name == f),
+            "shaders/{f} is not one of Generate's parts"
+        );
+    }
 }
 
 /// The binding numbers of group 0 a module declares.
@@ -54,59 +69,79 @@ fn bindings(m: &naga::Module) -> Vec<u32> {
     b
 }
 
+/// A module's group-0 bindings against a bind group layout's entries, by naga's reflection: the
+/// same binding numbers, and each of its entry's kind and type (a uniform; a storage buffer,
+/// read-only or not; a texture of the entry's sample type, depth included; a sampler).
+fn check_layout(name: &str, m: &naga::Module, entries: &[wgpu::BindGroupLayoutEntry]) {
+    use naga::{AddressSpace as A, ImageClass as I, ScalarKind as K, TypeInner as T};
+    use wgpu::{BindingType as B, BufferBindingType as U, TextureSampleType as S};
+    let mut numbers: Vec<u32> = entries.iter().map(|e| e.binding).collect();
+    numbers.sort();
+    assert_eq!(bindings(m), numbers, "{name}: binding numbers");
+    for e in entries {
+        let (_, var) = m
+            .global_variables
+            .iter()
+            .find(|(_, g)| {
+                g.binding
+                    .as_ref()
+                    .is_some_and(|r| r.group == 0 && r.binding == e.binding)
+            })
+            .unwrap();
+        let inner = &m.types[var.ty].inner;
+        let agrees = match (e.ty, var.space, inner) {
+            (B::Buffer { ty: U::Uniform, .. }, A::Uniform, _) => true,
+            (
+                B::Buffer {
+                    ty: U::Storage { read_only },
+                    ..
+                },
+                A::Storage { access },
+                _,
+            ) => read_only != access.contains(naga::StorageAccess::STORE),
+            (B::Texture { sample_type, .. }, A::Handle, T::Image { class, .. }) => matches!(
+                (sample_type, class),
+                (S::Float { .. }, I::Sampled { kind: K::Float, .. })
+                    | (S::Uint, I::Sampled { kind: K::Uint, .. })
+                    | (S::Sint, I::Sampled { kind: K::Sint, .. })
+                    | (S::Depth, I::Depth { .. })
+            ),
+            (B::Sampler(_), A::Handle, T::Sampler { comparison: false }) => true,
+            _ => false,
+        };
+        assert!(
+            agrees,
+            "{name}: binding {} ({:?}) is {:?} in the table but {:?} {inner:?} in the shader",
+            e.binding, var.name, e.ty, var.space
+        );
+    }
+}
+
+#[test]
+fn paint_variants_bind_what_their_table_says() {
+    for v in PaintVariant::all() {
+        let source = painterly::render::shaders::paint(&v);
+        let m = parse("paint", &source);
+        let entries: Vec<_> = PaintBinding::of(&v)
+            .into_iter()
+            .map(PaintBinding::layout_entry)
+            .collect();
+        check_layout(&format!("paint {:?}", v.defines()), &m, &entries);
+    }
+}
+
 #[test]
 fn generate_variants_bind_only_what_they_read() {
     for v in GenerateVariant::every() {
         let source = painterly::render::shaders::generate(&v);
         let m = parse("generate", &source);
         // The one table of Generate's bindings (GenerateBinding::of) against the shader's own
-        // declarations: the same numbers, each of the kind the table says.
-        let table = GenerateBinding::of(&v);
-        let expected: Vec<u32> = table.iter().map(|b| b.number()).collect();
-        assert_eq!(bindings(&m), expected, "{:?}", v.defines());
-        for b in table {
-            let (_, var) = m
-                .global_variables
-                .iter()
-                .find(|(_, g)| {
-                    g.binding
-                        .as_ref()
-                        .is_some_and(|r| r.group == 0 && r.binding == b.number())
-                })
-                .unwrap();
-            let kind = match var.space {
-                naga::AddressSpace::Uniform => "uniform",
-                naga::AddressSpace::Handle => "texture",
-                naga::AddressSpace::Storage { access }
-                    if access.contains(naga::StorageAccess::STORE) =>
-                {
-                    "storage"
-                }
-                naga::AddressSpace::Storage { .. } => "read-only storage",
-                _ => "other",
-            };
-            let want = match b {
-                GenerateBinding::Params | GenerateBinding::Surface | GenerateBinding::Layer => {
-                    "uniform"
-                }
-                GenerateBinding::Color
-                | GenerateBinding::Direction
-                | GenerateBinding::Depth
-                | GenerateBinding::ObjectIds => "texture",
-                GenerateBinding::BlockOffsets
-                | GenerateBinding::Styles
-                | GenerateBinding::Seeds
-                | GenerateBinding::Vertices
-                | GenerateBinding::Indices
-                | GenerateBinding::Runs => "read-only storage",
-                GenerateBinding::BlockCounts
-                | GenerateBinding::Strokes
-                | GenerateBinding::StrokesHigh
-                | GenerateBinding::Curves
-                | GenerateBinding::KeepWords => "storage",
-            };
-            assert_eq!(kind, want, "{b:?} in {:?}", v.defines());
-        }
+        // declarations, by reflection: the same numbers, kinds and types.
+        let entries: Vec<_> = GenerateBinding::of(&v)
+            .into_iter()
+            .map(|b| b.layout_entry(&v))
+            .collect();
+        check_layout(&format!("generate {:?}", v.defines()), &m, &entries);
         assert_eq!(
             source.contains("direction_tex"),
             v.reads_direction_texture()

@@ -1,4 +1,4 @@
-//! CPU twin of `shaders/generate.wgsl`, every variant: the `#if` blocks of the shader are the
+//! CPU twin of Generate (`shaders/generate/`), every variant: the `#if` blocks of the shader are the
 //! `if variant...` branches here.
 
 use super::GBufferImages;
@@ -6,9 +6,9 @@ use super::hash::{pcg, signed_float};
 use crate::frame::types::{LayerParams, ObjectStyle, Stroke, StrokeParams, WORKGROUP_SIZE};
 use crate::settings::effects::{DirectionRead, DirectionSampling, GenerateVariant};
 
-/// `MAX_DIRECTION_SQ` of `shaders/generate.wgsl`.
+/// `MAX_DIRECTION_SQ` of `shaders/generate/candidates.wgsl`.
 pub const MAX_DIRECTION_SQ: f32 = 4.0;
-/// `MIN_GRADIENT_SQ` of `shaders/generate.wgsl`.
+/// `MIN_GRADIENT_SQ` of `shaders/generate/isophotes.wgsl`.
 pub const MIN_GRADIENT_SQ: f32 = 1e-6;
 
 /// The hash every random attribute of stroke `id` derives from (seeded).

@@ -1,5 +1,5 @@
 //! CPU twin of the surface anchor's Generate (`seed_candidate`, `count`, `emit` of
-//! `shaders/generate.wgsl` with `SURFACE`), taking each object's uniform, seeds, vertices and
+//! `shaders/generate/surface.wgsl`), taking each object's uniform, seeds, vertices and
 //! indices in binding order. The stroke itself is [`super::generate::make_stroke`], as on the GPU.
 
 use super::GBufferImages;

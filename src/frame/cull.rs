@@ -2,7 +2,7 @@
 //! [`crate::scene::mesh::seeds`]) the largest rank any of its seeds can be kept with in this
 //! view, and from it the prefix of each of the cluster's spans (one per rank band, rank
 //! ascending within one) as a **run** of threads. Generate looks a thread's seed up in the run table (`seed_index` in
-//! `shaders/generate.wgsl`, `cpu::surface::seed_index` on the CPU): the runs, then for each
+//! `shaders/generate/surface.wgsl`, `cpu::surface::seed_index` on the CPU): the runs, then for each
 //! workgroup the span of runs its threads fall in, so a thread searches one or two runs, not
 //! all of them. A seed keeps its id, its place in the draw order and its look whichever runs
 //! a view dispatches.

@@ -79,7 +79,7 @@ impl DeviceLimits {
 }
 
 /// Most coarse-to-fine layers a frame paints (`strokes.layers`).
-pub const MAX_LAYERS: usize = 4;
+pub const MAX_LAYERS: usize = crate::settings::params::MAX_LAYERS as usize;
 
 /// One layer's grid in a layered frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

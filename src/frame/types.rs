@@ -355,15 +355,49 @@ mod size_checks {
     const _: () = assert!(size_of::<LayerParams>() == 48);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
 
-    /// Each Rust struct's size, and the offset and size of each of its members, by the WGSL
-    /// member name (padding members are named `_...` on both sides and checked through the
-    /// offsets after them and the total size).
+    /// The scalar a plain-data member is made of, and so must be on the WGSL side.
+    trait Scalar {
+        const KIND: naga::ScalarKind;
+    }
+    impl Scalar for f32 {
+        const KIND: naga::ScalarKind = naga::ScalarKind::Float;
+    }
+    impl Scalar for u32 {
+        const KIND: naga::ScalarKind = naga::ScalarKind::Uint;
+    }
+    impl Scalar for i32 {
+        const KIND: naga::ScalarKind = naga::ScalarKind::Sint;
+    }
+    impl<T: Scalar, const N: usize> Scalar for [T; N] {
+        const KIND: naga::ScalarKind = T::KIND;
+    }
+
+    /// A member's size and scalar kind, read off the member's own Rust type.
+    fn field<S, F: Scalar>(_: fn(&S) -> &F) -> (usize, naga::ScalarKind) {
+        (size_of::<F>(), F::KIND)
+    }
+
+    /// The scalar kind a WGSL type is made of (a vector's, matrix's, array's or atomic's).
+    fn wgsl_scalar(module: &naga::Module, ty: naga::Handle<naga::Type>) -> naga::ScalarKind {
+        match &module.types[ty].inner {
+            naga::TypeInner::Scalar(s)
+            | naga::TypeInner::Vector { scalar: s, .. }
+            | naga::TypeInner::Matrix { scalar: s, .. }
+            | naga::TypeInner::Atomic(s) => s.kind,
+            naga::TypeInner::Array { base, .. } => wgsl_scalar(module, *base),
+            other => panic!("not plain data: {other:?}"),
+        }
+    }
+
+    /// Each Rust struct's size, and the offset, size and scalar kind of each of its members
+    /// (from the members' own types), by the WGSL member name (padding members are named
+    /// `_...` on both sides and checked through the offsets after them and the total size).
     macro_rules! members {
-        ($t:ty { $($field:ident: $fty:ty),* $(,)? }) => {
+        ($t:ty { $($field:ident),* $(,)? }) => {
             (
                 stringify!($t),
                 size_of::<$t>(),
-                vec![$((stringify!($field), offset_of!($t, $field), size_of::<$fty>())),*],
+                vec![$((stringify!($field), offset_of!($t, $field), field::<$t, _>(|s| &s.$field))),*],
             )
         };
     }
@@ -374,120 +408,115 @@ mod size_checks {
             .expect("shared.wgsl parses");
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).unwrap();
-        type M4 = [[f32; 4]; 4];
-        type V4 = [f32; 4];
         let structs = [
             members!(FrameUniforms {
-                view_proj: M4,
-                view: M4,
-                light_dir: V4,
-                highlight: V4,
-                viewport: V4,
-                background: V4,
-                paint: V4,
-                curve: [u32; 4],
+                view_proj,
+                view,
+                light_dir,
+                highlight,
+                viewport,
+                background,
+                paint,
+                curve,
             }),
             members!(ObjectUniforms {
-                model: M4,
-                normal: M4,
-                kd: [f32; 3],
-                id: u32,
-                gooch: V4,
+                model,
+                normal,
+                kd,
+                id,
+                gooch,
             }),
             members!(StrokeParams {
-                width: u32,
-                height: u32,
-                grid_w: u32,
-                grid_h: u32,
-                cell: u32,
-                candidates: u32,
-                capacity: u32,
-                seed: u32,
-                num_blocks: u32,
-                tensor_radius: u32,
-                color_samples: u32,
-                split: u32,
-                length_px: f32,
-                width_ratio: f32,
-                size_var: f32,
-                angle_var: f32,
-                color_var: f32,
-                fallback_angle: f32,
-                conf_min_sq: f32,
-                depth_gamma: f32,
-                depth_ref: f32,
-                scale_min: f32,
-                scale_max: f32,
-                near: f32,
-                far: f32,
-                strip_vertices: u32,
-                curve_points: u32,
-                curve_threshold: f32,
-                curve_length: f32,
+                width,
+                height,
+                grid_w,
+                grid_h,
+                cell,
+                candidates,
+                capacity,
+                seed,
+                num_blocks,
+                tensor_radius,
+                color_samples,
+                split,
+                length_px,
+                width_ratio,
+                size_var,
+                angle_var,
+                color_var,
+                fallback_angle,
+                conf_min_sq,
+                depth_gamma,
+                depth_ref,
+                scale_min,
+                scale_max,
+                near,
+                far,
+                strip_vertices,
+                curve_points,
+                curve_threshold,
+                curve_length,
             }),
             members!(Stroke {
-                center: [f32; 2],
-                half_size: [f32; 2],
-                angle: f32,
-                depth: f32,
-                color: u32,
-                id: u32,
+                center,
+                half_size,
+                angle,
+                depth,
+                color,
+                id,
             }),
             members!(SurfaceParams {
-                mvp: M4,
-                seed_count: u32,
-                block_base: u32,
-                id_base: u32,
-                num_blocks: u32,
-                density: f32,
-                inv_cell_sq: f32,
-                fade_band: f32,
-                depth_tolerance: f32,
-                object: u32,
-                run_count: u32,
+                mvp,
+                seed_count,
+                block_base,
+                id_base,
+                num_blocks,
+                density,
+                inv_cell_sq,
+                fade_band,
+                depth_tolerance,
+                object,
+                run_count,
             }),
             members!(LayerParams {
-                grid_w: u32,
-                grid_h: u32,
-                cell: u32,
-                candidates: u32,
-                block_base: u32,
-                num_blocks: u32,
-                id_base: u32,
-                index: u32,
-                fine_level: u32,
-                coarse_level: u32,
-                threshold: f32,
-                length_scale: f32,
+                grid_w,
+                grid_h,
+                cell,
+                candidates,
+                block_base,
+                num_blocks,
+                id_base,
+                index,
+                fine_level,
+                coarse_level,
+                threshold,
+                length_scale,
             }),
             members!(ObjectStyle {
-                length_px: f32,
-                width_ratio: f32,
-                size_var: f32,
-                angle_var: f32,
-                color_var: f32,
-                fallback_angle: f32,
-                conf_min_sq: f32,
+                length_px,
+                width_ratio,
+                size_var,
+                angle_var,
+                color_var,
+                fallback_angle,
+                conf_min_sq,
             }),
-            members!(SkinVertex {
-                joints: [u32; 4],
-                weights: [f32; 4],
-            }),
+            members!(SkinVertex { joints, weights }),
             members!(SkinParams {
-                vertex_count: u32,
-                palette_len: u32,
+                vertex_count,
+                palette_len,
             }),
             members!(Seed {
-                bary: [f32; 2],
-                triangle: u32,
-                rank: f32,
+                bary,
+                triangle,
+                rank,
             }),
             members!(DrawArgs {
-                vertex_count: u32,
-                instance_count: u32,
-                first_vertex: u32,
-                first_instance: u32,
-                kept: u32,
+                vertex_count,
+                instance_count,
+                first_vertex,
+                first_instance,
+                kept,
             }),
         ];
         for (name, size, fields) in structs {
@@ -510,10 +539,15 @@ mod size_checks {
                 "{name}: WGSL has {:?}",
                 named.iter().map(|m| m.name.clone()).collect::<Vec<_>>()
             );
-            for (m, (field, offset, bytes)) in named.iter().zip(&fields) {
+            for (m, (field, offset, (bytes, kind))) in named.iter().zip(&fields) {
                 assert_eq!(m.name.as_deref(), Some(*field), "{name}: member order");
                 assert_eq!(m.offset as usize, *offset, "{name}.{field}: offset");
                 assert_eq!(layouter[m.ty].size as usize, *bytes, "{name}.{field}: size");
+                assert_eq!(
+                    wgsl_scalar(&module, m.ty),
+                    *kind,
+                    "{name}.{field}: scalar type (Rust against WGSL)"
+                );
             }
         }
     }

@@ -1,4 +1,4 @@
-//! `painterly bench --accuracy`: every accuracy knob's error and time, measured in the same run,
+//! `painterly bench accuracy`: every accuracy knob's error and time, measured in the same run,
 //! on a torus whose true directions are known analytically (its UV tangent runs around the ring,
 //! its largest principal curvature around the tube). Frames of all rows are interleaved round by
 //! round, so drift on the machine hits every row alike; times are medians of GPU timestamps.
@@ -395,7 +395,7 @@ pub const PREVIEW_FACTOR: f64 = 2.0;
 /// Final accepts a cheaper option within this multiple of the least error.
 pub const FINAL_FACTOR: f64 = 1.05;
 /// Time differences below this share are taken for noise when picking (the two identical
-/// "all on" rows of `bench --effects` differ by up to about 4 % per pass on llvmpipe), and
+/// "all on" rows of `bench effects` differ by up to about 4 % per pass on llvmpipe), and
 /// below twice the measured uncertainty of the difference, whichever is larger.
 pub const TIME_NOISE: f64 = 0.05;
 
@@ -1010,7 +1010,7 @@ pub fn write_outputs(
     let _ = write!(
         md,
         "# The price of accuracy\n\n\
-         Written by `painterly bench --accuracy` on {date}, adapter {adapter}; {frames} timed frames \
+         Written by `painterly bench accuracy` on {date}, adapter {adapter}; {frames} timed frames \
          per row after a warm-up round, all rows interleaved round by round; times are medians of \
          GPU timestamps. On this software rasteriser a time is only meaningful as a ratio to \
          another row of the same run.\n\n\

@@ -1,4 +1,4 @@
-//! `painterly bench --anchors`: the screen grid against surface seeds on the default scene.
+//! `painterly bench anchors`: the screen grid against surface seeds on the default scene.
 //! Timing rows (interleaved round by round, medians of GPU timestamps): the screen grid, then
 //! the surface anchor with a sweep of seed counts, so that Generate's cost per seed and per
 //! drawn stroke can be read off; a dolly from 0.5x to 4x the fitted distance gives each
@@ -422,7 +422,7 @@ pub fn write_outputs(
     std::fs::write(
         &md_path,
         format!(
-            "Measured by `painterly bench --anchors` on {adapter}, {date}.\n\n{}\nCoverage gaps \
+            "Measured by `painterly bench anchors` on {adapter}, {date}.\n\n{}\nCoverage gaps \
              (% of object pixels no stroke covers) from seven views:\n\n{}\nSeed preparation \
              (CPU, once per mesh and seed count):\n\n{}",
             table(rows, dolly),

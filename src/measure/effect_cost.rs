@@ -1,4 +1,4 @@
-//! `painterly bench --effects`: what each effect costs, on against off, on the default scene.
+//! `painterly bench effects`: what each effect costs, on against off, on the default scene.
 //! Every row is the default frame with one effect switched (off where it is on by default, on
 //! where it is off), and one with every effect off; frames
 //! of all rows are interleaved round by round; times are medians of GPU timestamps per pass.

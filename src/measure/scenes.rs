@@ -1,4 +1,4 @@
-//! `painterly bench --scenes`: what real scenes cost. Three tables, each measured side by side in
+//! `painterly bench scenes`: what real scenes cost. Three tables, each measured side by side in
 //! one run (medians of GPU timestamps):
 //! - **skinning** per 1,000 vertices: the skinning pass alone on spheres of 33k to 525k
 //!   vertices bent by a two-joint rig (the slope is the price of a vertex);
@@ -330,7 +330,7 @@ pub fn write_outputs(
     std::fs::write(
         &md_path,
         format!(
-            "# Real-scene costs\n\n`painterly bench --scenes` on {adapter}, {date}.\n\n{}",
+            "# Real-scene costs\n\n`painterly bench scenes` on {adapter}, {date}.\n\n{}",
             table(skin, objects, texture)
         ),
     )?;

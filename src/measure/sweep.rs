@@ -248,7 +248,7 @@ pub fn run(
             },
             // The grid of cells both pipelines share: the sweep compares the compute pipeline
             // with the seed project's vertex-shader grid (the surface anchor's own sweep is
-            // `bench --anchors`).
+            // `bench anchors`).
             anchor: Anchor::Screen,
             ..RenderSettings::default()
         };

@@ -1,4 +1,4 @@
-//! `painterly bench --accuracy`, its second table: the knobs that decide how a sequence moves
+//! `painterly bench accuracy`, its second table: the knobs that decide how a sequence moves
 //! (the anchor, the brush filter, the surface anchor's fade band, depth tolerance and seed
 //! count), each priced in frame time against the coherence metrics of a 1-degree turntable
 //! ([`crate::measure::coherence`]) and the coverage of its first frame

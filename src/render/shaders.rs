@@ -1,6 +1,7 @@
 //! WGSL sources, composed exactly as the pipelines compile them. Each pass's file is prefixed
-//! with `shared.wgsl` (and Compact's with `scan.wgsl`); the passes whose code depends on the
-//! scene's effects are cut into variants by [`preprocess`]. `tests/shader_validation.rs`
+//! with `shared.wgsl` (and Compact's with `scan.wgsl`); Generate is composed of the parts in
+//! `shaders/generate/` that its variant's features need ([`GENERATE_PARTS`]); the passes whose
+//! code depends on the scene's effects are cut into variants by [`preprocess`]. `tests/shader_validation.rs`
 //! validates every module of [`all_modules`] with naga, so a broken shader fails without a GPU.
 
 use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant};
@@ -16,16 +17,59 @@ macro_rules! compose {
 
 /// Before [`preprocess`]: use [`gbuffer`].
 pub const GBUFFER_SOURCE: &str = compose!("shared.wgsl", "gbuffer.wgsl");
-/// Before [`preprocess`]: use [`generate`].
-pub const GENERATE_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl");
+/// Generate's parts (`shaders/generate/`), in module order, each with the `#if` name that
+/// includes it (`None`: every variant). [`generate`] composes a variant's module from the parts
+/// its features need, so a variant's source holds only its own features.
+pub const GENERATE_PARTS: [(&str, Option<&str>, &str); 8] = [
+    (
+        "generate/stroke.wgsl",
+        None,
+        include_str!("../../shaders/generate/stroke.wgsl"),
+    ),
+    (
+        "generate/bindings.wgsl",
+        None,
+        include_str!("../../shaders/generate/bindings.wgsl"),
+    ),
+    (
+        "generate/candidates.wgsl",
+        None,
+        include_str!("../../shaders/generate/candidates.wgsl"),
+    ),
+    (
+        "generate/direction.wgsl",
+        Some("DIRECTION_TEXTURE"),
+        include_str!("../../shaders/generate/direction.wgsl"),
+    ),
+    (
+        "generate/isophotes.wgsl",
+        Some("DIRECTION_IMAGE"),
+        include_str!("../../shaders/generate/isophotes.wgsl"),
+    ),
+    (
+        "generate/surface.wgsl",
+        Some("SURFACE"),
+        include_str!("../../shaders/generate/surface.wgsl"),
+    ),
+    (
+        "generate/layers.wgsl",
+        Some("LAYERS"),
+        include_str!("../../shaders/generate/layers.wgsl"),
+    ),
+    (
+        "generate/curves.wgsl",
+        Some("CURVE"),
+        include_str!("../../shaders/generate/curves.wgsl"),
+    ),
+];
+/// The benchmark's extra compute entry points, appended to the full Generate variant.
+const BENCH_WGSL: &str = include_str!("../../shaders/bench.wgsl");
 /// Compact's shader.
 pub const COMPACT: &str = compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
 /// Before [`preprocess`]: use [`paint`].
 pub const PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl");
 /// The vertex baseline's shader.
 pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
-/// Before [`preprocess`]: use [`bench()`].
-pub const BENCH_SOURCE: &str = compose!("shared.wgsl", "generate.wgsl", "bench.wgsl");
 /// Before [`preprocess`]: use [`bench_paint`].
 pub const BENCH_PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
 /// The viewer's canvas-to-surface copy.
@@ -63,37 +107,59 @@ pub const KNOWN_DEFINES: &[&str] = &[
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept
-/// when NAME is (or is not) in `defines`; `#else` and `#endif` work as in C; blocks nest.
-/// Dropped lines and the directives become empty lines, so naga's line numbers stay those of
-/// the file.
+/// when NAME is (or is not) in `defines`; `#elif [!]NAME`, `#else` and `#endif` work as in C
+/// (the first branch whose condition holds is kept); blocks nest. Dropped lines and the
+/// directives become empty lines, so naga's line numbers stay those of the file.
 ///
 /// # Panics
 /// On an unknown name or unbalanced directives: a bug in a shader, caught by the validation test.
 pub fn preprocess(source: &str, defines: &[&str]) -> String {
+    /// One open block: whether the current branch is kept, whether an enclosing block is
+    /// dropped, and whether a branch of this block was already kept.
+    struct Block {
+        keep: bool,
+        outer_dropped: bool,
+        taken: bool,
+    }
+    let holds = |cond: &str, n: usize| {
+        let cond = cond.trim();
+        let (negate, name) = match cond.strip_prefix('!') {
+            Some(name) => (true, name.trim()),
+            None => (false, cond),
+        };
+        assert!(
+            KNOWN_DEFINES.contains(&name),
+            "line {}: unknown shader define {name}",
+            n + 1
+        );
+        defines.contains(&name) != negate
+    };
     let mut out = String::with_capacity(source.len());
-    // Per open block: (this branch is kept, an enclosing block is dropped).
-    let mut stack: Vec<(bool, bool)> = Vec::new();
-    let live = |stack: &[(bool, bool)]| stack.last().is_none_or(|&(keep, outer)| keep && !outer);
+    let mut stack: Vec<Block> = Vec::new();
+    let live = |stack: &[Block]| stack.last().is_none_or(|b| b.keep && !b.outer_dropped);
     for (n, line) in source.lines().enumerate() {
         let t = line.trim();
         if let Some(cond) = t.strip_prefix("#if ") {
-            let cond = cond.trim();
-            let (negate, name) = match cond.strip_prefix('!') {
-                Some(name) => (true, name.trim()),
-                None => (false, cond),
-            };
-            assert!(
-                KNOWN_DEFINES.contains(&name),
-                "line {}: unknown shader define {name}",
-                n + 1
-            );
+            let keep = holds(cond, n);
             let outer_dropped = !live(&stack);
-            stack.push((defines.contains(&name) != negate, outer_dropped));
+            stack.push(Block {
+                keep,
+                outer_dropped,
+                taken: keep,
+            });
+        } else if let Some(cond) = t.strip_prefix("#elif ") {
+            let holds = holds(cond, n);
+            let top = stack
+                .last_mut()
+                .unwrap_or_else(|| panic!("line {}: #elif without #if", n + 1));
+            top.keep = !top.taken && holds;
+            top.taken |= top.keep;
         } else if t == "#else" {
             let top = stack
                 .last_mut()
                 .unwrap_or_else(|| panic!("line {}: #else without #if", n + 1));
-            top.0 = !top.0;
+            top.keep = !top.taken;
+            top.taken = true;
         } else if t == "#endif" {
             stack
                 .pop()
@@ -112,9 +178,23 @@ pub fn gbuffer(v: &GBufferVariant) -> String {
     preprocess(GBUFFER_SOURCE, &v.defines())
 }
 
+/// Generate's module for variant `v` before [`preprocess`]: `shared.wgsl`, then the parts of
+/// [`GENERATE_PARTS`] its features include.
+pub fn generate_source(v: &GenerateVariant) -> String {
+    let defines = v.defines();
+    let mut source = format!("{SHARED}\n");
+    for (_, feature, part) in GENERATE_PARTS {
+        if feature.is_none_or(|f| defines.contains(&f)) {
+            source.push_str(part);
+            source.push('\n');
+        }
+    }
+    source
+}
+
 /// The Generate shader of variant `v`.
 pub fn generate(v: &GenerateVariant) -> String {
-    preprocess(GENERATE_SOURCE, &v.defines())
+    preprocess(&generate_source(v), &v.defines())
 }
 
 /// The paint shader of variant `v`.
@@ -129,7 +209,27 @@ pub fn bench_paint() -> String {
 
 /// The benchmark's compute variants, built on the full Generate variant.
 pub fn bench() -> String {
-    preprocess(BENCH_SOURCE, &GenerateVariant::full().defines())
+    let full = GenerateVariant::full();
+    preprocess(
+        &format!("{}{BENCH_WGSL}\n", generate_source(&full)),
+        &full.defines(),
+    )
+}
+
+/// Every shader file as written (before composition), by its path under `shaders/`.
+pub fn all_sources() -> Vec<(&'static str, &'static str)> {
+    let mut all = vec![
+        ("shared.wgsl", SHARED),
+        ("gbuffer.wgsl", include_str!("../../shaders/gbuffer.wgsl")),
+        ("paint.wgsl", include_str!("../../shaders/paint.wgsl")),
+        ("bench.wgsl", BENCH_WGSL),
+    ];
+    all.extend(
+        GENERATE_PARTS
+            .iter()
+            .map(|(name, _, source)| (*name, *source)),
+    );
+    all
 }
 
 /// Every module the program can compile, by a name that says which pass and variant.
@@ -177,6 +277,34 @@ mod tests {
         assert_eq!(lines(preprocess(src, &["DIRECTION"])), "aef");
         // Line numbers are kept.
         assert_eq!(preprocess(src, &[]).lines().count(), src.lines().count());
+    }
+
+    #[test]
+    fn elif_keeps_the_first_branch_that_holds() {
+        let src = "#if HIGHLIGHT\na\n#elif DIRECTION\nb\n#elif !CURVE\nc\n#else\nd\n#endif\n";
+        let kept = |d: &[&str]| preprocess(src, d).replace('\n', "");
+        assert_eq!(kept(&["HIGHLIGHT", "DIRECTION"]), "a");
+        assert_eq!(kept(&["DIRECTION"]), "b");
+        assert_eq!(kept(&[]), "c");
+        assert_eq!(kept(&["CURVE"]), "d");
+        // Inside a dropped block, no branch is kept.
+        let nested = "#if LAYERS\n#if HIGHLIGHT\na\n#elif !CURVE\nb\n#else\nc\n#endif\n#endif\n";
+        assert_eq!(preprocess(nested, &[]).replace('\n', ""), "");
+        assert_eq!(preprocess(nested, &["LAYERS"]).replace('\n', ""), "b");
+    }
+
+    #[test]
+    fn no_shader_has_an_else_if_ladder() {
+        for (name, source) in super::all_sources() {
+            let lines: Vec<&str> = source.lines().map(str::trim).collect();
+            for w in lines.windows(2) {
+                assert!(
+                    !(w[0] == "#else" && w[1].starts_with("#if ")),
+                    "{name}: `#else` then `{}`: use #elif",
+                    w[1]
+                );
+            }
+        }
     }
 
     #[test]

@@ -293,7 +293,7 @@ impl Precision {
     }
 }
 
-/// The accuracy knobs (each has a measured price: `painterly bench --accuracy`).
+/// The accuracy knobs (each has a measured price: `painterly bench accuracy`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Accuracy {
@@ -665,7 +665,7 @@ impl GenerateVariant {
         Self::of(&Effects::default(), &Accuracy::default())
     }
 
-    /// The `#if` names of `shaders/generate.wgsl` this variant keeps.
+    /// The `#if` names of `shaders/generate/` this variant keeps (and the parts it includes).
     pub fn defines(&self) -> Vec<&'static str> {
         let mut d = Vec::new();
         match self.direction {

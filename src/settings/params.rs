@@ -103,6 +103,26 @@ impl Param {
             .unwrap_or_else(|| panic!("no parameter {key}"))
     }
 
+    /// The parameter's one-word name, as a keyword argument (Python) or a form field names it:
+    /// the flag with `_` for `-` (`brush_size`), or the key's last part where there is no flag
+    /// (`confidence_min`). Unique over [`PARAMS`].
+    pub fn ident(&self) -> String {
+        match self.flag {
+            Some(f) => f.replace('-', "_"),
+            None => self.key.rsplit('.').next().unwrap_or(self.key).to_string(),
+        }
+    }
+
+    /// The nearest valid value to `v` (NaN gives the default): what a front end with a slider
+    /// or a text field sets when its input is out of range.
+    pub fn clamp(&self, v: f64) -> f64 {
+        if v.is_nan() {
+            return self.default;
+        }
+        let v = v.clamp(self.min, self.max);
+        if self.integer { v.round() } else { v }
+    }
+
     /// The command-line help: the doc line, the default and the range.
     pub fn help(&self) -> String {
         format!(
@@ -135,11 +155,96 @@ pub fn markdown_table() -> String {
     t
 }
 
+/// One row of [`PARAMS`] as `painterly params --json` writes it.
+#[derive(serde::Serialize)]
+struct JsonRow<'a> {
+    name: String,
+    key: &'a str,
+    flag: Option<String>,
+    default: f64,
+    min: f64,
+    max: f64,
+    integer: bool,
+    doc: &'a str,
+}
+
+/// The table as JSON: `{"params": [{"name", "key", "flag", "default", "min", "max", "integer",
+/// "doc"}, ...]}` in table order, the flag with its leading `--` (or null). What
+/// `painterly params --json` prints and every front end that is not Rust reads (docs/PARAMETERS.md).
+pub fn json() -> String {
+    let rows: Vec<JsonRow> = PARAMS
+        .iter()
+        .map(|p| JsonRow {
+            name: p.ident(),
+            key: p.key,
+            flag: p.flag.map(|f| format!("--{f}")),
+            default: p.default,
+            min: p.min,
+            max: p.max,
+            integer: p.integer,
+            doc: p.doc,
+        })
+        .collect();
+    #[derive(serde::Serialize)]
+    struct Table<'a> {
+        params: Vec<JsonRow<'a>>,
+    }
+    let mut out =
+        serde_json::to_string_pretty(&Table { params: rows }).expect("plain data serialises");
+    out.push('\n');
+    out
+}
+
+/// The table as aligned text columns (name, flag, scene key, default, range, doc), as
+/// `painterly params` prints it.
+pub fn text_table() -> String {
+    let rows: Vec<[String; 6]> = PARAMS
+        .iter()
+        .map(|p| {
+            [
+                p.ident(),
+                p.flag
+                    .map(|f| format!("--{f}"))
+                    .unwrap_or_else(|| "-".into()),
+                p.key.to_string(),
+                fmt_value(p.default),
+                format!(
+                    "{}..={}{}",
+                    fmt_value(p.min),
+                    fmt_value(p.max),
+                    if p.integer { " whole" } else { "" }
+                ),
+                p.doc.to_string(),
+            ]
+        })
+        .collect();
+    let head = ["name", "flag", "scene key", "default", "range", "doc"].map(String::from);
+    let mut widths = [0usize; 5];
+    for r in std::iter::once(&head).chain(&rows) {
+        for (w, c) in widths.iter_mut().zip(r) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let mut out = String::new();
+    for r in std::iter::once(&head).chain(&rows) {
+        for (w, c) in widths.iter().zip(r) {
+            out += &format!("{c:<w$}  ");
+        }
+        out += &r[5];
+        out.push('\n');
+    }
+    out
+}
+
 /// A value as the help prints it (no trailing zeros; 3 decimals at most).
 pub fn fmt_value(v: f64) -> String {
     let s = format!("{v:.3}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
+
+/// The most coarse-to-fine layers a frame paints (`strokes.layers`' range; the frame layout's
+/// per-layer tables are this long).
+pub const MAX_LAYERS: u32 = 4;
 
 /// Whether a parameter type holds only whole numbers.
 trait Scalar {
@@ -242,7 +347,7 @@ params! {
         "Smallest depth scale"
     depth_scale_max: f32 = 2.0, 0.01 => 100.0, None, style.depth_scale_max;
         "Largest depth scale (at least depth_scale_min)"
-    layers: u32 = 1, 1 => 4, Some("layers"), layers;
+    layers: u32 = 1, 1 => MAX_LAYERS, Some("layers"), layers;
         "Coarse-to-fine layers: the first covers the object, each finer one paints only where detail needs it"
     layer_threshold: f32 = 0.04, 0.0 => 1.0, Some("layer-threshold"), layer_threshold;
         "A finer layer's cell is painted where the colour at its scale and the coarser layer's differ by at least this"
@@ -327,6 +432,51 @@ mod tests {
             have, want,
             "docs/PARAMETERS.md is stale: rerun with PAINTERLY_BLESS=1"
         );
+    }
+
+    #[test]
+    fn names_are_unique_and_the_json_is_the_rows() {
+        let names: std::collections::HashSet<String> = PARAMS.iter().map(Param::ident).collect();
+        assert_eq!(names.len(), PARAMS.len(), "two parameters share a name");
+        let v: serde_json::Value = serde_json::from_str(&json()).unwrap();
+        let rows = v["params"].as_array().unwrap();
+        assert_eq!(rows.len(), PARAMS.len());
+        for (r, p) in rows.iter().zip(PARAMS) {
+            assert_eq!(r["key"], p.key);
+            assert_eq!(r["name"], p.ident());
+            assert_eq!(r["default"].as_f64(), Some(p.default), "{}", p.key);
+            assert_eq!(r["min"].as_f64(), Some(p.min), "{}", p.key);
+            assert_eq!(r["max"].as_f64(), Some(p.max), "{}", p.key);
+            assert_eq!(r["integer"], p.integer);
+        }
+        assert_eq!(Param::by_key("brush.size").ident(), "brush_size");
+        assert_eq!(
+            Param::by_key("strokes.confidence_min").ident(),
+            "confidence_min"
+        );
+        assert_eq!(text_table().lines().count(), PARAMS.len() + 1);
+    }
+
+    #[test]
+    fn clamp_gives_the_nearest_valid_value() {
+        let cell = Param::by_key("strokes.cell");
+        assert_eq!(cell.clamp(0.0), 1.0);
+        assert_eq!(cell.clamp(1e9), 256.0);
+        assert_eq!(cell.clamp(7.6), 8.0);
+        assert_eq!(cell.clamp(f64::NAN), cell.default);
+        for p in PARAMS {
+            for v in [
+                f64::NEG_INFINITY,
+                -1e30,
+                p.min,
+                p.default,
+                p.max,
+                1e30,
+                f64::INFINITY,
+            ] {
+                assert!(p.valid(p.clamp(v)), "{}: {v}", p.key);
+            }
+        }
     }
 
     #[test]

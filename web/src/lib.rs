@@ -16,6 +16,7 @@ use painterly::render::{Frame, MeshHandle, Object, Target};
 use painterly::scene::camera::OrbitCamera;
 use painterly::scene::mesh::{LoadedModel, parse_model};
 use painterly::settings::effects::{Anchor, Effect};
+use painterly::settings::params::Param;
 use painterly::settings::scene_file::SceneSpec;
 use painterly::{RenderSettings, Renderer};
 use wasm_bindgen::JsCast;
@@ -214,15 +215,13 @@ impl App {
         let spec = SceneSpec::builtin("knot").map_err(|e| format!("{e:#}"))?;
         let mut settings = spec.settings.clone();
         (settings.width, settings.height) = (width, height);
-        if let Some(cell) = query("cell") {
-            settings.cell = cell;
+        // The sliders' query values, each clamped into its row's range.
+        for (id, p) in sliders() {
+            if let Some(v) = query::<f64>(id) {
+                p.set(&mut settings, p.clamp(v)).map_err(|e| e.to_string())?;
+            }
         }
-        if let Some(size) = query("size") {
-            settings.style.length = size;
-        }
-        if let Some(layers) = query("layers") {
-            settings.layers = layers;
-        }
+        configure_sliders()?;
         if let Some(anchor) = query::<String>("anchor") {
             settings.anchor = anchor_named(&anchor)?;
         }
@@ -393,7 +392,8 @@ impl App {
         }
         write_report(&format!(
             "{{\"ready\": true, \"adapter\": {}, \"model\": {}, \"width\": {}, \"height\": {}, \
-             \"cell\": {}, \"frames\": {}, \"frame_ms\": {:.3}, \"strokes\": {}, \"error\": {}}}",
+             \"cell\": {}, \"frames\": {}, \"frame_ms\": {:.3}, \"strokes\": {}, \"error\": {}, \
+             \"controls\": {}}}",
             json_string(&self.adapter),
             json_string(&self.model_name),
             self.config.width,
@@ -405,6 +405,7 @@ impl App {
             self.error
                 .as_deref()
                 .map_or("null".to_string(), json_string),
+            controls_json(),
         ));
     }
 
@@ -451,9 +452,10 @@ impl App {
         let number = |id: &str| -> Result<f64, String> {
             element::<HtmlInputElement>(id).map(|e| e.value_as_number())
         };
-        self.settings.cell = number("cell")?.round().clamp(1.0, 64.0) as u32;
-        self.settings.style.length = number("size")? as f32;
-        self.settings.layers = number("layers")?.round().clamp(1.0, 4.0) as u32;
+        for (id, p) in sliders() {
+            p.set(&mut self.settings, p.clamp(number(id)?))
+                .map_err(|e| e.to_string())?;
+        }
         self.settings.anchor = anchor_named(&element::<HtmlSelectElement>("anchor")?.value())?;
         for (id, effect) in EFFECT_BOXES {
             let on = element::<HtmlInputElement>(id)?.checked();
@@ -467,9 +469,9 @@ impl App {
         let set = |id: &str, v: f64| -> Result<(), String> {
             element::<HtmlInputElement>(id).map(|e| e.set_value_as_number(v))
         };
-        set("cell", self.settings.cell as f64)?;
-        set("size", self.settings.style.length as f64)?;
-        set("layers", self.settings.layers as f64)?;
+        for (id, p) in sliders() {
+            set(id, p.get(&self.settings))?;
+        }
         element::<HtmlSelectElement>("anchor")?.set_value(match self.settings.anchor {
             Anchor::Surface => "surface",
             _ => "screen",
@@ -479,6 +481,60 @@ impl App {
         }
         Ok(())
     }
+}
+
+/// The page's sliders: each input's id and the parameter row (settings/params.rs) it sets.
+/// index.html names the row in each slider's `data-param`; the page takes the slider's range,
+/// step and default from that row, and clamps what it sets into the range.
+const SLIDERS: [(&str, &str); 3] = [
+    ("cell", "strokes.cell"),
+    ("size", "brush.size"),
+    ("layers", "strokes.layers"),
+];
+
+fn sliders() -> impl Iterator<Item = (&'static str, &'static Param)> {
+    SLIDERS.iter().map(|&(id, key)| (id, Param::by_key(key)))
+}
+
+/// Gives each slider its row's range and step (whole numbers step by 1), checking that the
+/// page's `data-param` names the same row.
+fn configure_sliders() -> Result<(), String> {
+    for (id, p) in sliders() {
+        let e: HtmlInputElement = element(id)?;
+        let named = e.get_attribute("data-param").unwrap_or_default();
+        if named != p.key {
+            return Err(format!(
+                "the page's slider #{id} names '{named}', the page's code {}",
+                p.key
+            ));
+        }
+        e.set_min(&p.min.to_string());
+        e.set_max(&p.max.to_string());
+        e.set_step(if p.integer { "1" } else { "any" });
+        e.set_default_value(&p.default.to_string());
+    }
+    Ok(())
+}
+
+/// The sliders as the page set them, for the report: `[{"id", "key", "min", "max", "step",
+/// "default"}, ...]` read back from the page's elements.
+fn controls_json() -> String {
+    let rows: Vec<String> = sliders()
+        .filter_map(|(id, p)| {
+            let e: HtmlInputElement = element(id).ok()?;
+            let attr = |name: &str| json_string(&e.get_attribute(name).unwrap_or_default());
+            Some(format!(
+                "{{\"id\": {}, \"key\": {}, \"min\": {}, \"max\": {}, \"step\": {}, \"default\": {}}}",
+                json_string(id),
+                json_string(p.key),
+                attr("min"),
+                attr("max"),
+                attr("step"),
+                attr("value"),
+            ))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 fn anchor_named(name: &str) -> Result<Anchor, String> {

@@ -1,4 +1,4 @@
-//! Generate (compute), one invocation per grid cell, two entry points of `shaders/generate.wgsl`:
+//! Generate (compute), one invocation per grid cell, two entry points of `shaders/generate/` (stroke.wgsl and the parts it is composed with):
 //! - `count` reads the G-buffer colour (coverage only) and writes kept cells per block;
 //! - `emit`, after Compact, reads the G-buffer colour, direction and depth and the block
 //!   offsets, and writes each surviving stroke at `offset + lane prefix`, never past capacity.
@@ -17,7 +17,7 @@ use wgpu::{ShaderStages, TextureSampleType};
 use super::{compute_pipeline, storage_entry, texture_entry, uniform_entry};
 use crate::settings::effects::GenerateVariant;
 
-/// A binding of `shaders/generate.wgsl`, by what it holds; its number is [`GenerateBinding::number`].
+/// A binding of Generate (`shaders/generate/`), by what it holds; its number is [`GenerateBinding::number`].
 /// [`GenerateBinding::of`] is the one statement of which bindings a variant has: the layout, the
 /// bind group and the shader validation test all read it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,7 +95,8 @@ impl GenerateBinding {
         self as u32
     }
 
-    fn layout_entry(self, variant: &GenerateVariant) -> wgpu::BindGroupLayoutEntry {
+    /// Its layout entry in `variant`.
+    pub fn layout_entry(self, variant: &GenerateVariant) -> wgpu::BindGroupLayoutEntry {
         let float = TextureSampleType::Float { filterable: false };
         let n = self.number();
         match self {

@@ -171,60 +171,103 @@ pub(crate) fn blended_pipeline(
     })
 }
 
+/// A binding of `shaders/paint.wgsl`, by what it holds; its number is [`PaintBinding::number`].
+/// [`PaintBinding::of`] is the one statement of which bindings a variant has: the layouts, the
+/// bind group and the shader validation test all read it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PaintBinding {
+    /// `FrameUniforms`.
+    Frame,
+    /// The G-buffer colour (the underpainting, and each stroke's coverage test).
+    GBufferColor,
+    /// The brush mask (mipmapped).
+    Brush,
+    /// The brush mask's sampler (its filter is an accuracy knob).
+    BrushSampler,
+    /// The G-buffer's object ids (frames of several objects).
+    ObjectIds,
+    /// The canvas weave (the canvas effect).
+    Canvas,
+    /// The canvas's sampler (tiling).
+    CanvasSampler,
+    /// Curve strokes' control points.
+    Curves,
+}
+
+impl PaintBinding {
+    /// The bindings of `variant`, in binding order.
+    pub fn of(variant: &PaintVariant) -> Vec<PaintBinding> {
+        Self::of_flags(variant.object_ids, variant.canvas, variant.curve)
+    }
+
+    /// The bindings of a variant with (or without) object ids, the canvas and curves: the only
+    /// fields of a [`PaintVariant`] that add bindings.
+    fn of_flags(object_ids: bool, canvas: bool, curve: bool) -> Vec<PaintBinding> {
+        use PaintBinding::*;
+        [
+            Some(Frame),
+            Some(GBufferColor),
+            Some(Brush),
+            Some(BrushSampler),
+            object_ids.then_some(ObjectIds),
+            canvas.then_some(Canvas),
+            canvas.then_some(CanvasSampler),
+            curve.then_some(Curves),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// Its `@binding` number (fixed: a variant leaves gaps).
+    pub fn number(self) -> u32 {
+        self as u32
+    }
+
+    /// Its layout entry.
+    pub fn layout_entry(self) -> wgpu::BindGroupLayoutEntry {
+        let frag = ShaderStages::FRAGMENT;
+        let both = ShaderStages::VERTEX_FRAGMENT;
+        let n = self.number();
+        let filterable = TextureSampleType::Float { filterable: true };
+        let sampler = |n| wgpu::BindGroupLayoutEntry {
+            binding: n,
+            visibility: frag,
+            ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            count: None,
+        };
+        match self {
+            Self::Frame => uniform_entry(n, both),
+            Self::GBufferColor => {
+                texture_entry(n, both, TextureSampleType::Float { filterable: false })
+            }
+            Self::Brush | Self::Canvas => texture_entry(n, frag, filterable),
+            Self::BrushSampler | Self::CanvasSampler => sampler(n),
+            Self::ObjectIds => texture_entry(n, both, TextureSampleType::Uint),
+            Self::Curves => wgpu::BindGroupLayoutEntry {
+                binding: n,
+                visibility: ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+        }
+    }
+}
+
 impl PaintPass {
     /// The layouts, sampler and shader (pipelines come per format).
     pub fn new(device: &wgpu::Device) -> Self {
-        let frag = ShaderStages::FRAGMENT;
-        let base = [
-            uniform_entry(0, ShaderStages::VERTEX_FRAGMENT),
-            texture_entry(
-                1,
-                ShaderStages::VERTEX_FRAGMENT,
-                TextureSampleType::Float { filterable: false },
-            ),
-            texture_entry(2, frag, TextureSampleType::Float { filterable: true }),
-            wgpu::BindGroupLayoutEntry {
-                binding: 3,
-                visibility: frag,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            },
-        ];
         let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..8)
             .map(|slot| {
-                let mut entries = base.to_vec();
-                if slot & 1 != 0 {
-                    entries.push(texture_entry(
-                        4,
-                        ShaderStages::VERTEX_FRAGMENT,
-                        TextureSampleType::Uint,
-                    ));
-                }
-                if slot & 2 != 0 {
-                    entries.push(texture_entry(
-                        5,
-                        frag,
-                        TextureSampleType::Float { filterable: true },
-                    ));
-                    entries.push(wgpu::BindGroupLayoutEntry {
-                        binding: 6,
-                        visibility: frag,
-                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                        count: None,
-                    });
-                }
-                if slot & 4 != 0 {
-                    entries.push(wgpu::BindGroupLayoutEntry {
-                        binding: 7,
-                        visibility: ShaderStages::VERTEX,
-                        ty: wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Storage { read_only: true },
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                        count: None,
-                    });
-                }
+                let entries: Vec<_> =
+                    PaintBinding::of_flags(slot & 1 != 0, slot & 2 != 0, slot & 4 != 0)
+                        .into_iter()
+                        .map(PaintBinding::layout_entry)
+                        .collect();
                 let bind = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                     label: Some("painterly.paint"),
                     entries: &entries,
@@ -355,42 +398,32 @@ impl PaintPass {
         inputs: &PaintInputs<'_>,
     ) -> Result<wgpu::BindGroup, &'static str> {
         use wgpu::BindingResource as R;
-        let resources = [
-            inputs.frame.as_entire_binding(),
-            R::TextureView(inputs.gbuffer_color),
-            R::TextureView(inputs.brush),
-            R::Sampler(&self.samplers[inputs.filter as usize]),
-        ];
-        let mut entries = super::entries(&resources);
-        if variant.object_ids {
-            let ids = inputs
-                .object_ids
-                .ok_or("the paint variant reads object ids the G-buffer does not write")?;
+        let mut entries = Vec::new();
+        for b in PaintBinding::of(variant) {
+            let resource = match b {
+                PaintBinding::Frame => inputs.frame.as_entire_binding(),
+                PaintBinding::GBufferColor => R::TextureView(inputs.gbuffer_color),
+                PaintBinding::Brush => R::TextureView(inputs.brush),
+                PaintBinding::BrushSampler => R::Sampler(&self.samplers[inputs.filter as usize]),
+                PaintBinding::ObjectIds => R::TextureView(
+                    inputs
+                        .object_ids
+                        .ok_or("the paint variant reads object ids the G-buffer does not write")?,
+                ),
+                PaintBinding::Canvas => R::TextureView(
+                    inputs
+                        .canvas
+                        .ok_or("the paint variant reads a canvas the frame did not make")?,
+                ),
+                PaintBinding::CanvasSampler => R::Sampler(&self.canvas_sampler),
+                PaintBinding::Curves => inputs
+                    .curves
+                    .ok_or("the paint variant reads curves the frame did not make")?
+                    .as_entire_binding(),
+            };
             entries.push(wgpu::BindGroupEntry {
-                binding: 4,
-                resource: R::TextureView(ids),
-            });
-        }
-        if variant.canvas {
-            let canvas = inputs
-                .canvas
-                .ok_or("the paint variant reads a canvas the frame did not make")?;
-            entries.push(wgpu::BindGroupEntry {
-                binding: 5,
-                resource: R::TextureView(canvas),
-            });
-            entries.push(wgpu::BindGroupEntry {
-                binding: 6,
-                resource: R::Sampler(&self.canvas_sampler),
-            });
-        }
-        if variant.curve {
-            let curves = inputs
-                .curves
-                .ok_or("the paint variant reads curves the frame did not make")?;
-            entries.push(wgpu::BindGroupEntry {
-                binding: 7,
-                resource: curves.as_entire_binding(),
+                binding: b.number(),
+                resource,
             });
         }
         Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {

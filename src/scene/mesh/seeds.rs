@@ -13,7 +13,7 @@
 //!   next, itself at most about as many seeds again. The unit test measures the nearest-neighbour
 //!   distance's coefficient of variation of prefixes against plain random sampling (on a sphere:
 //!   0.12 and 0.18 for 250 and 1,000 of 4,000 seeds, random 0.54 and 0.51; the grid cells alone,
-//!   halving, gave 0.36 and 0.34), and `painterly bench --anchors` what it does to coverage.
+//!   halving, gave 0.36 and 0.34), and `painterly bench anchors` what it does to coverage.
 //!   The seeds no level places (the crowded quarter or so of the random points) come last, in
 //!   random order.
 //! - **Deterministic**: a function of the mesh, the count and the seed only.

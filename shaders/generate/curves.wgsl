@@ -1,0 +1,105 @@
+// Generate's curve strokes (CURVE): emit traces each stroke along the direction field into
+// the curve buffer.
+
+// Curve strokes: params.curve_points control points per stroke, at the stroke's index.
+@group(0) @binding(16) var<storage, read_write> curves: array<vec2<f32>>;
+const MAX_CURVE_POINTS: u32 = 17u;
+
+// A doubled-angle field value as a unit direction (pixels, y down) signed to continue `prev`,
+// or zero where it is not trusted (the trace stops).
+fn trusted_dir(doubled: vec2<f32>, prev: vec2<f32>, st: ObjectStyle) -> vec2<f32> {
+    let conf_sq = dot(doubled, doubled);
+    if (!(conf_sq >= st.conf_min_sq && conf_sq <= MAX_DIRECTION_SQ)) {
+        return vec2<f32>(0.0);
+    }
+    let a = 0.5 * atan2(doubled.y, doubled.x);
+    var d = vec2<f32>(cos(a), -sin(a));
+    if (dot(d, prev) < 0.0) {
+        d = -d;
+    }
+    return d;
+}
+
+// Whether position p is inside the image and shows `object`.
+fn on_object(p: vec2<f32>, object: u32) -> bool {
+    let size = vec2<f32>(f32(params.width), f32(params.height));
+    return all(p >= vec2<f32>(0.0)) && all(p < size) && covered(vec2<u32>(p), object);
+}
+
+// The field's direction at p (on the object) for a stroke of `object`, continuing `prev`;
+// without a field read, `prev` itself: a straight trace.
+fn field_dir(p: vec2<f32>, object: u32, prev: vec2<f32>, st: ObjectStyle) -> vec2<f32> {
+    var s: Sample;
+    s.px = vec2<u32>(p);
+    s.pos = p;
+    s.object = object;
+#if DIRECTION_TEXTURE
+    return trusted_dir(sample_direction(s), prev, st);
+#elif DIRECTION_IMAGE
+    return trusted_dir(image_direction(s), prev, st);
+#else
+    return prev;
+#endif
+}
+
+// Traces stroke `index` from its centre both ways along the field, a step of curve_length
+// stroke lengths over the segments at a time (the forward half of the steps along the
+// stroke's angle, the rest against it), stopping where the field is untrusted, the trace
+// leaves the object, or the image departs from the stroke's colour by more than
+// curve_threshold; writes the points in order, the last repeated to curve_points.
+fn trace(stroke: Stroke, s: Sample, index: u32) {
+    let n = params.curve_points;
+    let m = n - 1u;
+    let st = style_of(s.object);
+    let step = 2.0 * stroke.half_size.x * params.curve_length / f32(m);
+    let color = unpack4x8unorm(stroke.color).rgb;
+    let along = vec2<f32>(cos(stroke.angle), -sin(stroke.angle));
+    let nb = m / 2u;
+    var back: array<vec2<f32>, MAX_CURVE_POINTS>;
+    var fwd: array<vec2<f32>, MAX_CURVE_POINTS>;
+    var counts = vec2<u32>(0u);
+    for (var side = 0u; side < 2u; side = side + 1u) {
+        var p = s.pos;
+        var d = select(along, -along, side == 0u);
+        let steps = select(m - nb, nb, side == 0u);
+        for (var i = 0u; i < steps; i = i + 1u) {
+            let nd = field_dir(p, s.object, d, st);
+            if (all(nd == vec2<f32>(0.0))) {
+                break;
+            }
+            let q = p + nd * step;
+            if (!on_object(q, s.object)) {
+                break;
+            }
+            let diff = abs(textureLoad(color_tex, vec2<u32>(q), 0).rgb - color);
+            if (max(diff.r, max(diff.g, diff.b)) > params.curve_threshold) {
+                break;
+            }
+            p = q;
+            d = nd;
+            if (side == 0u) {
+                back[i] = q;
+            } else {
+                fwd[i] = q;
+            }
+            counts[side] = i + 1u;
+        }
+    }
+    let base = index * n;
+    var j = 0u;
+    for (var i = counts.x; i > 0u; i = i - 1u) {
+        curves[base + j] = back[i - 1u];
+        j = j + 1u;
+    }
+    curves[base + j] = s.pos;
+    j = j + 1u;
+    var last = s.pos;
+    for (var i = 0u; i < counts.y; i = i + 1u) {
+        curves[base + j] = fwd[i];
+        last = fwd[i];
+        j = j + 1u;
+    }
+    for (; j < n; j = j + 1u) {
+        curves[base + j] = last;
+    }
+}

@@ -1,0 +1,99 @@
+//! `painterly render`: one picture to a PNG file (or, with `--explain`, what its frame builds).
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+
+use super::args::SceneArgs;
+use crate::app::output::{output_dir, write_png};
+use crate::frame::plan::Plan;
+use crate::gpu::Gpu;
+use crate::settings::effects::DirectionSource;
+use crate::{Readback, Renderer};
+#[derive(Args, Debug)]
+pub(super) struct RenderArgs {
+    #[command(flatten)]
+    pub(super) scene: SceneArgs,
+    /// Print what the frame builds (passes, attachments and formats, buffers and sizes, shader
+    /// variants, bytes written per frame) and exit without rendering.
+    #[arg(long)]
+    explain: bool,
+    /// Output PNG file.
+    #[arg(long, short, default_value = "painterly.png")]
+    out: PathBuf,
+}
+
+pub(super) fn run(args: &RenderArgs) -> Result<()> {
+    let spec = args.scene.spec()?;
+    let settings = &spec.settings;
+    if !args.explain {
+        output_dir(&args.out)?;
+    }
+    let (scene, name) = spec.build()?;
+    let m = &scene.mesh;
+    println!(
+        "model: {name}: {} vertices, {} triangles; directions from UVs {}, from surface {} (mean confidence {:.2}){}",
+        m.vertices.len(),
+        m.indices.len() / 3,
+        m.directions.from_uv,
+        m.directions.from_surface,
+        m.directions.mean_confidence,
+        if m.computed_normals {
+            "; normals computed"
+        } else {
+            ""
+        }
+    );
+    if settings.effects.tangent_align
+        && settings.effects.direction == DirectionSource::Uv
+        && m.directions.from_uv == 0
+    {
+        log::warn!(
+            "direction = uv, but {name} has no UV tangents: every stroke takes the fallback angle"
+        );
+    }
+    let renderer = Renderer::from_gpu(Gpu::new()?);
+    println!("adapter: {}", renderer.gpu.describe());
+    if args.explain {
+        let layout = renderer.plan_layout(settings)?;
+        print!(
+            "{}",
+            Plan::new(settings, &layout, &scene.mesh, 1 + scene.others.len())
+        );
+        return Ok(());
+    }
+    let frame = renderer.render(&scene, settings, Readback::default())?;
+    let l = &frame.layout;
+    let candidates = if frame.surface.is_empty() {
+        format!(
+            "{} candidates ({}x{} cells of {} px)",
+            l.candidates, l.grid_w, l.grid_h, l.cell
+        )
+    } else {
+        // Each object's (and each layer's) dispatch: the seeds its clusters' bounds keep.
+        let run: u32 = frame.surface.iter().map(|p| p.seed_count).sum();
+        format!(
+            "{run} candidates (the surface seeds run of {} a mesh, the rest culled by cluster)",
+            settings.seeds
+        )
+    };
+    println!(
+        "strokes: {candidates}, {} drawn{}",
+        frame.args.instance_count,
+        if frame.args.kept > frame.args.instance_count {
+            format!(" ({} survived; capacity {})", frame.args.kept, l.capacity)
+        } else {
+            String::new()
+        }
+    );
+    println!("time: {}", frame.timings);
+    write_png(&frame.image, &args.out)?;
+    println!(
+        "wrote {} ({}x{})",
+        args.out.display(),
+        settings.width,
+        settings.height
+    );
+    Ok(())
+}

@@ -1,0 +1,349 @@
+//! glTF 2.0 loading (`.gltf` with embedded or external buffers, and `.glb`) through the `gltf`
+//! crate: every triangle primitive of the default scene, placed by the node hierarchy, merged
+//! into one [`Mesh`] with its normals, tangents, UVs, vertex colours and base-colour textures,
+//! and the file's cameras.
+//!
+//! A file is checked before anything is read from it: the binary header against the file's
+//! length, every buffer against its declared length, every accessor against its buffer view and
+//! every view against its buffer, the node graph for cycles, so a broken file is an error that
+//! names the file and the element, never a panic or a read past the end.//!
+//! The file's parts: [`accessors`] checks what the `gltf` crate would trust, [`primitives`]
+//! reads each triangle primitive into the merged mesh, [`skins`] reads joints, weights and
+//! animation clips into the rig.
+
+mod accessors;
+mod primitives;
+mod skins;
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use glam::{Mat4, Quat, Vec3};
+
+use super::rig::{Local, PaletteEntry, Rig};
+use super::{Mesh, MeshError};
+use accessors::{check_glb_header, check_position_accessors};
+use primitives::Builder;
+use skins::{Placement, add_skin, clip};
+
+/// How a file camera projects.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FileProjection {
+    /// A perspective camera: vertical field of view (radians), the file's aspect ratio (width
+    /// / height, `None`: the frame's), near plane and far plane (`None`: infinite).
+    Perspective {
+        /// Vertical field of view, radians.
+        yfov: f32,
+        /// Width over height, when the file gives it.
+        aspect: Option<f32>,
+        /// Near plane.
+        znear: f32,
+        /// Far plane; `None` in the file means infinite.
+        zfar: Option<f32>,
+    },
+    /// An orthographic camera: half-width and half-height of the view volume, near and far.
+    Orthographic {
+        /// Half the view's width.
+        xmag: f32,
+        /// Half the view's height.
+        ymag: f32,
+        /// Near plane.
+        znear: f32,
+        /// Far plane.
+        zfar: f32,
+    },
+}
+
+/// A camera placed in the file's default scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileCamera {
+    /// The camera's name in the file, or `camera N`.
+    pub name: String,
+    /// World to view: the inverse of the camera node's world transform.
+    pub view: Mat4,
+    /// Its projection.
+    pub projection: FileProjection,
+}
+
+/// What a glTF file's default scene holds.
+#[derive(Clone, Debug)]
+pub struct GltfScene {
+    /// Every triangle primitive, in world space, as one mesh.
+    pub mesh: Mesh,
+    /// The index ranges of `mesh` that are objects of their own: one per mesh node, in node
+    /// order (an animated file's parts each keep the whole rig, which poses them together).
+    pub parts: Vec<std::ops::Range<usize>>,
+    /// The cameras of the scene, in node order.
+    pub cameras: Vec<FileCamera>,
+    /// Primitives that were not loaded, and why (already logged as warnings).
+    pub skipped: Vec<String>,
+}
+
+/// Loads a `.gltf` or `.glb` file; external buffers and images are read relative to it.
+pub fn load_gltf(path: &Path) -> Result<GltfScene, MeshError> {
+    let (bytes, shown) =
+        super::load::read_model_file(path, |path, reason| MeshError::Gltf { path, reason })?;
+    parse_gltf(&bytes, &shown, path.parent())
+}
+
+/// Parses glTF JSON or GLB bytes; `name` labels errors, `base` is where external buffers and
+/// images are looked for (`None`: only embedded data can be used).
+pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfScene, MeshError> {
+    let fail = |reason: String| MeshError::Gltf {
+        path: name.to_string(),
+        reason,
+    };
+    check_glb_header(bytes).map_err(fail)?;
+    let gltf::Gltf { document, mut blob } = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    let json = document.into_json();
+    check_position_accessors(&json).map_err(fail)?;
+    let document =
+        gltf::Document::from_json(json).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    let buffers = read_buffers(&document, base, &mut blob).map_err(fail)?;
+    let scene = document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+        .ok_or_else(|| fail("the file has no scene to draw".into()))?;
+
+    let mut rig = new_rig(&document);
+    let mut rigid_slot: HashMap<usize, u32> = HashMap::new();
+    let mut skin_base: HashMap<usize, (u32, u32)> = HashMap::new();
+    let mut out = Builder::default();
+    let mut images: Option<Vec<gltf::image::Data>> = None;
+    let mut visited = vec![false; document.nodes().count()];
+    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+    stack.reverse();
+    while let Some((node, parent)) = stack.pop() {
+        if std::mem::replace(&mut visited[node.index()], true) {
+            return Err(fail(format!(
+                "node {} is reached twice from the scene's roots (a node cycle, or a node with two parents)",
+                node.index()
+            )));
+        }
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        let world = parent * local;
+        if let Some(r) = rig.as_mut() {
+            r.order.push(node.index());
+            for child in node.children() {
+                r.parents[child.index()] = Some(node.index());
+            }
+        }
+        if !world.is_finite() {
+            return Err(fail(format!(
+                "node {}'s transform is not finite",
+                node.index()
+            )));
+        }
+        if let Some(camera) = node.camera() {
+            out.cameras.push(file_camera(&camera, world));
+        }
+        if let Some(mesh) = node.mesh() {
+            let first = out.mesh.indices.len();
+            for prim in mesh.primitives() {
+                let at = format!("mesh {} primitive {}", mesh.index(), prim.index());
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    let why = format!(
+                        "{name}: {at} skipped: its mode is {:?}; only triangles are drawn",
+                        prim.mode()
+                    );
+                    log::warn!("{why}");
+                    out.skipped.push(why);
+                    continue;
+                }
+                let placement = match (rig.as_mut(), node.skin()) {
+                    (None, _) => Placement::Baked(world),
+                    (Some(r), None) => {
+                        let slot = *rigid_slot.entry(node.index()).or_insert_with(|| {
+                            r.palette.push(PaletteEntry {
+                                node: node.index(),
+                                inverse_bind: Mat4::IDENTITY,
+                            });
+                            r.palette.len() as u32 - 1
+                        });
+                        Placement::Rigid(slot)
+                    }
+                    (Some(r), Some(skin)) => {
+                        let (base, count) = match skin_base.get(&skin.index()) {
+                            Some(&b) => b,
+                            None => {
+                                let b = add_skin(r, &skin, &buffers)
+                                    .map_err(|e| fail(format!("skin {}: {e}", skin.index())))?;
+                                skin_base.insert(skin.index(), b);
+                                b
+                            }
+                        };
+                        Placement::Skinned { base, count }
+                    }
+                };
+                out.primitive(&prim, placement, &buffers, &mut images, &document, base)
+                    .map_err(|e| fail(format!("{at}: {e}")))?;
+            }
+            if out.mesh.indices.len() > first {
+                out.parts.push(first..out.mesh.indices.len());
+            }
+        }
+        for child in node.children().collect::<Vec<_>>().into_iter().rev() {
+            stack.push((child, world));
+        }
+    }
+    if let Some(r) = rig.as_mut() {
+        for a in document.animations() {
+            r.clips.push(
+                clip(&a, &buffers).map_err(|e| fail(format!("animation {}: {e}", a.index())))?,
+            );
+        }
+    }
+    finish(out, rig).map_err(fail)
+}
+
+/// Every buffer of the file, each checked against its declared length, and every buffer view
+/// against its buffer.
+fn read_buffers(
+    document: &gltf::Document,
+    base: Option<&Path>,
+    blob: &mut Option<Vec<u8>>,
+) -> Result<Vec<gltf::buffer::Data>, String> {
+    let mut buffers = Vec::new();
+    for b in document.buffers() {
+        if let (gltf::buffer::Source::Uri(uri), None) = (b.source(), base) {
+            if !uri.starts_with("data:") {
+                return Err(format!(
+                    "buffer {} refers to the external file '{uri}', and no folder was given to read it from",
+                    b.index()
+                ));
+            }
+        }
+        let data =
+            gltf::buffer::Data::from_source_and_blob(b.source(), base, blob).map_err(|e| {
+                let what = match b.source() {
+                    gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
+                        format!("its external file '{uri}'")
+                    }
+                    gltf::buffer::Source::Uri(_) => "its embedded data".to_string(),
+                    gltf::buffer::Source::Bin => "the .glb's binary chunk".to_string(),
+                };
+                format!("buffer {} cannot be read from {what}: {e}", b.index())
+            })?;
+        if data.len() < b.length() {
+            return Err(format!(
+                "buffer {} declares {} bytes but holds {}",
+                b.index(),
+                b.length(),
+                data.len()
+            ));
+        }
+        buffers.push(data);
+    }
+    for v in document.views() {
+        let end = v.offset() as u64 + v.length() as u64;
+        let len = buffers[v.buffer().index()].len() as u64;
+        if end > len {
+            return Err(format!(
+                "buffer view {} reaches byte {end} of buffer {}, which has {len}",
+                v.index(),
+                v.buffer().index()
+            ));
+        }
+    }
+    Ok(buffers)
+}
+
+/// The rig of a file with animations or skins (its vertices stay in their own space, with the
+/// joints that move them: the skinning pass poses them each frame); `None` for any other file,
+/// whose vertices are placed once.
+fn new_rig(document: &gltf::Document) -> Option<Rig> {
+    let node_count = document.nodes().count();
+    let rigged = document.animations().next().is_some() || document.skins().next().is_some();
+    rigged.then(|| Rig {
+        parents: vec![None; node_count],
+        nodes: document
+            .nodes()
+            .map(|n| match n.transform() {
+                gltf::scene::Transform::Matrix { matrix } => {
+                    Local::Matrix(Mat4::from_cols_array_2d(&matrix))
+                }
+                gltf::scene::Transform::Decomposed {
+                    translation,
+                    rotation,
+                    scale,
+                } => Local::Trs(
+                    Vec3::from(translation),
+                    Quat::from_array(rotation),
+                    Vec3::from(scale),
+                ),
+            })
+            .collect(),
+        order: Vec::new(),
+        palette: Vec::new(),
+        clips: Vec::new(),
+    })
+}
+
+/// A camera node's camera, at its node's world transform.
+fn file_camera(camera: &gltf::Camera, world: Mat4) -> FileCamera {
+    FileCamera {
+        name: camera
+            .name()
+            .map_or_else(|| format!("camera {}", camera.index()), str::to_string),
+        view: world.inverse(),
+        projection: match camera.projection() {
+            gltf::camera::Projection::Perspective(p) => FileProjection::Perspective {
+                yfov: p.yfov(),
+                aspect: p.aspect_ratio(),
+                znear: p.znear(),
+                zfar: p.zfar(),
+            },
+            gltf::camera::Projection::Orthographic(o) => FileProjection::Orthographic {
+                xmag: o.xmag(),
+                ymag: o.ymag(),
+                znear: o.znear(),
+                zfar: o.zfar(),
+            },
+        },
+    }
+}
+
+/// The merged mesh with what its primitives lacked dropped (UVs, textures, colours, tangents
+/// no primitive had), and the rig; an error if no triangle was read.
+fn finish(mut out: Builder, rig: Option<Rig>) -> Result<GltfScene, String> {
+    out.mesh.rig = rig;
+    if out.mesh.indices.is_empty() {
+        return Err(format!(
+            "no triangles in its default scene{}",
+            if out.skipped.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} non-triangle primitive(s) skipped)", out.skipped.len())
+            }
+        ));
+    }
+    let Builder {
+        mut mesh,
+        textures,
+        cameras,
+        skipped,
+        has_uv,
+        parts,
+        ..
+    } = out;
+    if !has_uv {
+        mesh.uvs.clear();
+    }
+    mesh.textures = textures;
+    if mesh.textures.is_empty() {
+        mesh.texture_of.clear();
+    }
+    if mesh.colors.iter().all(|c| c.truncate() == Vec3::ONE) {
+        mesh.colors.clear();
+    }
+    if mesh.tangents.iter().all(|t| t.truncate() == Vec3::ZERO) {
+        mesh.tangents.clear();
+    }
+    Ok(GltfScene {
+        mesh,
+        parts,
+        cameras,
+        skipped,
+    })
+}

@@ -1,0 +1,247 @@
+//! One triangle primitive of a glTF file into the merged mesh: its positions, normals,
+//! tangents, UVs, colours (times the base-colour factor) and base-colour texture.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+use super::super::Mesh;
+use super::super::material::{AlbedoTexture, Wrap, linear_to_srgb};
+use super::super::normals::smooth_normals;
+use super::FileCamera;
+use super::skins::{Placement, skin_weights};
+use crate::frame::types::NO_TEXTURE;
+
+/// The merged mesh as the primitives are read, with what the file adds beside it.
+#[derive(Default)]
+pub(super) struct Builder {
+    pub(super) mesh: Mesh,
+    pub(super) textures: Vec<AlbedoTexture>,
+    /// (image, wrap u, wrap v, nearest) to its index in `textures`.
+    pub(super) texture_index: HashMap<(usize, [Wrap; 2], bool), u32>,
+    pub(super) cameras: Vec<FileCamera>,
+    pub(super) skipped: Vec<String>,
+    /// Whether any primitive had texture coordinates (else the zeros are dropped).
+    pub(super) has_uv: bool,
+    /// Each mesh node's index range.
+    pub(super) parts: Vec<std::ops::Range<usize>>,
+}
+
+fn wrap(mode: gltf::texture::WrappingMode) -> Wrap {
+    match mode {
+        gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
+        gltf::texture::WrappingMode::ClampToEdge => Wrap::Clamp,
+        gltf::texture::WrappingMode::MirroredRepeat => Wrap::Mirror,
+    }
+}
+
+/// An image of the file as 8-bit RGBA.
+fn rgba(data: &gltf::image::Data) -> Result<image::RgbaImage, String> {
+    use gltf::image::Format;
+    let (w, h) = (data.width, data.height);
+    let px = &data.pixels;
+    let expand = |channels: usize| -> Vec<u8> {
+        px.chunks_exact(channels)
+            .flat_map(|c| match channels {
+                1 => [c[0], c[0], c[0], 255],
+                2 => [c[0], c[0], c[0], c[1]],
+                3 => [c[0], c[1], c[2], 255],
+                _ => [c[0], c[1], c[2], c[3]],
+            })
+            .collect()
+    };
+    let raw = match data.format {
+        Format::R8 => expand(1),
+        Format::R8G8 => expand(2),
+        Format::R8G8B8 => expand(3),
+        Format::R8G8B8A8 => expand(4),
+        other => {
+            return Err(format!(
+                "its image format {other:?} is not supported (8-bit images only)"
+            ));
+        }
+    };
+    image::RgbaImage::from_raw(w, h, raw)
+        .ok_or_else(|| format!("its {w}x{h} image has the wrong number of pixels"))
+}
+
+impl Builder {
+    #[allow(clippy::too_many_arguments)] // reason: one call site; the file's parts, read once
+    pub(super) fn primitive(
+        &mut self,
+        prim: &gltf::Primitive,
+        placement: Placement,
+        buffers: &[gltf::buffer::Data],
+        images: &mut Option<Vec<gltf::image::Data>>,
+        document: &gltf::Document,
+        base: Option<&Path>,
+    ) -> Result<(), String> {
+        super::accessors::check_primitive(prim)?;
+        let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+        let positions: Vec<Vec3> = reader
+            .read_positions()
+            .ok_or("its POSITION accessor cannot be read as three floats")?
+            .map(Vec3::from)
+            .collect();
+        let n = positions.len();
+        let indices: Vec<u32> = match reader.read_indices() {
+            Some(i) => i.into_u32().collect(),
+            None => (0..n as u32).collect(),
+        };
+        if let Some(&i) = indices.iter().find(|&&i| i as usize >= n) {
+            return Err(format!("index {i} is past its {n} vertices"));
+        }
+        if indices.len() % 3 != 0 {
+            return Err(format!(
+                "{} indices is not a whole number of triangles",
+                indices.len()
+            ));
+        }
+        // Placed vertices move by their node's world matrix now; rigged ones stay in their
+        // own space, with the palette entries that move them.
+        let world = match placement {
+            Placement::Baked(world) => world,
+            _ => Mat4::IDENTITY,
+        };
+        let (joints, weights) = match placement {
+            Placement::Baked(_) => (Vec::new(), Vec::new()),
+            Placement::Rigid(slot) => (vec![[slot, 0, 0, 0]; n], vec![[1.0, 0.0, 0.0, 0.0]; n]),
+            Placement::Skinned { base, count } => skin_weights(
+                reader.read_joints(0).map(|j| j.into_u16().collect()),
+                reader.read_weights(0).map(|w| w.into_f32().collect()),
+                n,
+                base,
+                count,
+            )?,
+        };
+        let normal_matrix = {
+            let m = Mat3::from_mat4(world);
+            if m.determinant().abs() > f32::MIN_POSITIVE {
+                m.inverse().transpose()
+            } else {
+                m
+            }
+        };
+        let positions: Vec<Vec3> = positions
+            .iter()
+            .map(|&p| world.transform_point3(p))
+            .collect();
+        let normals: Vec<Vec3> = match reader.read_normals() {
+            Some(it) => it
+                .map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero())
+                .collect(),
+            None => smooth_normals(&positions, &indices),
+        };
+        if normals.len() != n {
+            return Err(format!(
+                "NORMAL has {} values for {n} positions",
+                normals.len()
+            ));
+        }
+        let tangents: Vec<Vec4> = match reader.read_tangents() {
+            Some(it) => it
+                .map(|t| {
+                    let d = world
+                        .transform_vector3(Vec3::new(t[0], t[1], t[2]))
+                        .normalize_or_zero();
+                    d.extend(t[3])
+                })
+                .collect(),
+            None => vec![Vec4::ZERO; n],
+        };
+        let material = prim.material();
+        let pbr = material.pbr_metallic_roughness();
+        let factor = Vec4::from(pbr.base_color_factor());
+        let encode = |c: Vec4| {
+            Vec4::new(
+                linear_to_srgb(c.x),
+                linear_to_srgb(c.y),
+                linear_to_srgb(c.z),
+                1.0,
+            )
+        };
+        let colors: Vec<Vec4> = match reader.read_colors(0) {
+            Some(it) => it
+                .into_rgba_f32()
+                .map(|c| encode(factor * Vec4::from(c)))
+                .collect(),
+            None => vec![encode(factor); n],
+        };
+        let mut texture = NO_TEXTURE;
+        let mut uvs = vec![Vec2::ZERO; n];
+        if let Some(info) = pbr.base_color_texture() {
+            let set = info.tex_coord();
+            if let Some(it) = reader.read_tex_coords(set) {
+                uvs = it.into_f32().map(Vec2::from).collect();
+                self.has_uv = true;
+                texture = self.texture(&info.texture(), images, document, buffers, base)?;
+            } else {
+                log::warn!(
+                    "its base colour texture uses TEXCOORD_{set}, which it lacks: drawn untextured"
+                );
+            }
+        } else if let Some(it) = reader.read_tex_coords(0) {
+            uvs = it.into_f32().map(Vec2::from).collect();
+            self.has_uv = true;
+        }
+        for (what, len) in [
+            ("TANGENT", tangents.len()),
+            ("COLOR_0", colors.len()),
+            ("TEXCOORD", uvs.len()),
+        ] {
+            if len != n {
+                return Err(format!("{what} has {len} values for {n} positions"));
+            }
+        }
+        // Attributes line up one per vertex, so each extends the merged mesh's own.
+        let m = &mut self.mesh;
+        let base_index = m.positions.len() as u32;
+        m.joints.extend(joints);
+        m.weights.extend(weights);
+        m.positions.extend(positions);
+        m.normals.extend(normals);
+        m.uvs.extend(uvs);
+        m.colors.extend(colors);
+        m.tangents.extend(tangents);
+        m.texture_of.extend(std::iter::repeat_n(texture, n));
+        m.indices.extend(indices.iter().map(|&i| i + base_index));
+        Ok(())
+    }
+
+    /// The index of `texture` in the mesh's textures, decoding the file's images on first use.
+    fn texture(
+        &mut self,
+        texture: &gltf::Texture,
+        images: &mut Option<Vec<gltf::image::Data>>,
+        document: &gltf::Document,
+        buffers: &[gltf::buffer::Data],
+        base: Option<&Path>,
+    ) -> Result<u32, String> {
+        let sampler = texture.sampler();
+        let key = (
+            texture.source().index(),
+            [wrap(sampler.wrap_s()), wrap(sampler.wrap_t())],
+            sampler.mag_filter() == Some(gltf::texture::MagFilter::Nearest),
+        );
+        if let Some(&i) = self.texture_index.get(&key) {
+            return Ok(i);
+        }
+        if images.is_none() {
+            *images = Some(
+                gltf::import_images(document, base, buffers)
+                    .map_err(|e| format!("its images cannot be decoded: {e}"))?,
+            );
+        }
+        let data = &images.as_ref().expect("decoded above")[key.0];
+        let image = rgba(data).map_err(|e| format!("image {}: {e}", key.0))?;
+        let i = self.textures.len() as u32;
+        self.textures.push(AlbedoTexture {
+            image,
+            wrap: key.1,
+            nearest: key.2,
+        });
+        self.texture_index.insert(key, i);
+        Ok(i)
+    }
+}
