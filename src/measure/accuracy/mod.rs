@@ -284,6 +284,7 @@ fn describe(a: &Accuracy, cell: u32) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::report::{front, one_layer_at};
     use super::*;
 
     #[test]

@@ -68,7 +68,7 @@ pub fn price_list(rows: &[Row]) -> String {
 }
 
 /// Rows on the Pareto front of (x, error): none faster and at least as accurate.
-fn front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+pub(super) fn front(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let mut p: Vec<(f64, f64)> = points.to_vec();
     p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -217,7 +217,7 @@ fn plot_layers(rows: &[Row], path: &Path) -> Result<()> {
 /// One layer at colour error `e`, interpolated between the two one-layer rows (sorted coarse
 /// to fine) whose errors bracket it: (strokes, frame ms), strokes interpolated in their
 /// logarithm, time linearly. `None` where no two adjacent densities bracket `e`.
-fn one_layer_at(one: &[&Row], e: f64) -> Option<(f64, f64)> {
+pub(super) fn one_layer_at(one: &[&Row], e: f64) -> Option<(f64, f64)> {
     let mut by_cell: Vec<&Row> = one.to_vec();
     by_cell.sort_by_key(|r| std::cmp::Reverse(r.cell));
     by_cell.windows(2).find_map(|w| {
