@@ -1,0 +1,291 @@
+//! The outputs: a frame rendered, submitted and read back (the picture, and what the
+//! [`Readback`] asks for: the G-buffer, the strokes), and the skinning pass timed alone.
+
+use super::*;
+
+impl Renderer {
+    /// One frame of a scene (its model and its other objects), read back as `readback` says.
+    /// Uploads the meshes each call: a program that draws a mesh more than once keeps a handle
+    /// ([`Renderer::upload_mesh`]) and calls [`Renderer::render_frame`].
+    pub fn render(
+        &self,
+        scene: &Scene,
+        s: &RenderSettings,
+        readback: Readback,
+    ) -> Result<FrameOutput> {
+        let mesh = self.upload_mesh(&scene.mesh)?;
+        let others = scene
+            .others
+            .iter()
+            .map(|o| self.upload_mesh(&o.mesh))
+            .collect::<Result<Vec<_>, _>>()?;
+        let objects = draw::scene_objects(scene, &mesh, &others);
+        self.render_frame(&Frame::orbit(&objects, &scene.camera, s), readback)
+    }
+
+    /// GPU milliseconds of the skinning pass of `mesh` posed at `time`, one value per
+    /// repetition (empty where the device has no timestamp queries or the mesh is static). The
+    /// frame's own skinning is not timed per pass: this is its measured price.
+    pub fn time_skinning(&self, mesh: &MeshHandle, time: f32, reps: usize) -> Result<Vec<f64>> {
+        static NAMES: &[&str] = &["skin"];
+        if !mesh.is_skinned() || !self.gpu.timestamps {
+            return Ok(Vec::new());
+        }
+        let Some(timer) = PassTimer::new(&self.gpu, NAMES) else {
+            return Ok(Vec::new());
+        };
+        let device = &self.gpu.device;
+        let skin = self.skin.get_or_init(|| SkinPass::new(device));
+        let mut out = Vec::with_capacity(reps);
+        for _ in 0..reps {
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("painterly.skin.timed"),
+            });
+            mesh.encode_skin(
+                device,
+                &self.gpu.queue,
+                &mut encoder,
+                skin,
+                time,
+                Some(timer.compute("skin")),
+            );
+            timer.resolve(&mut encoder);
+            self.gpu.queue.submit([encoder.finish()]);
+            out.push(timer.read(&self.gpu)?.pass_ms("skin").unwrap_or(0.0));
+        }
+        Ok(out)
+    }
+
+    /// A frame with the benchmark's extra passes (compute pipeline only; see [`BENCH_PASSES`]);
+    /// the picture is the normal frame's.
+    pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
+        self.render_with(frame, Readback::default(), true)
+    }
+
+    /// One frame into painterly's own canvas (Rgba8Unorm, the settings' size), submitted and
+    /// waited for, timed per pass where the device can, and read back as `readback` says.
+    pub fn render_frame(&self, frame: &Frame<'_>, readback: Readback) -> Result<FrameOutput> {
+        self.render_with(frame, readback, false)
+    }
+
+    pub(super) fn render_with(
+        &self,
+        frame: &Frame<'_>,
+        readback: Readback,
+        bench: bool,
+    ) -> Result<FrameOutput> {
+        let s = frame.settings;
+        let device = &self.gpu.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let (layout, seeds) = self.frame_layout(frame)?;
+        let mut res = self.take_resources(s, layout, frame.objects.len())?;
+        let canvas = res
+            .canvas
+            .get_or_insert_with(|| {
+                paint::canvas_texture(device, "painterly.canvas", s.width, s.height)
+            })
+            .clone();
+        let canvas_view = canvas.create_view(&Default::default());
+        let vertex = s.pipeline == Pipeline::Vertex;
+        let names = match (vertex, bench) {
+            (true, _) => VERTEX_PASSES,
+            (false, true) => BENCH_PASSES,
+            (false, false) if layout.layered_frame() => LAYERED_PASSES,
+            (false, false) => PASSES,
+        };
+        let timer = PassTimer::new(&self.gpu, names);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("painterly.frame"),
+        });
+        let info = self.encode_into(
+            &mut res,
+            &mut encoder,
+            &Target::new(&canvas, &canvas_view),
+            frame,
+            &seeds,
+            timer.as_ref(),
+            bench,
+        );
+        let info = match info {
+            Ok(info) => info,
+            Err(e) => {
+                self.put_back(res);
+                return Err(e);
+            }
+        };
+        if let Some(t) = &timer {
+            t.resolve(&mut encoder);
+        }
+        let start = std::time::Instant::now();
+        self.gpu.queue.submit([encoder.finish()]);
+        self.gpu.wait()?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            bail!(
+                "the GPU ran out of memory for a {}x{} frame: {e}",
+                s.width,
+                s.height
+            );
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            bail!("GPU validation error: {}", self.gpu.describe_error(&e));
+        }
+        if let Some(e) = self.gpu.take_error() {
+            bail!("{e}");
+        }
+        let timings = match &timer {
+            Some(t) => t.read(&self.gpu)?,
+            None => Timings::Wall(wall_ms),
+        };
+        let layout = info.layout;
+        let args: DrawArgs = if vertex {
+            // Every quad of the grid is drawn; its fragments decide what shows.
+            DrawArgs {
+                vertex_count: 6,
+                instance_count: layout.candidates,
+                kept: layout.candidates,
+                ..Default::default()
+            }
+        } else {
+            bytemuck::pod_read_unaligned(&read_buffer(
+                &self.gpu,
+                &res.draw_args,
+                size_of::<DrawArgs>() as u64,
+            )?)
+        };
+        if args.kept > layout.capacity {
+            log::warn!(
+                "{} strokes survived but the instance buffer holds {}: the last {} were dropped",
+                args.kept,
+                layout.capacity,
+                args.kept - layout.capacity
+            );
+        }
+        let image = if readback.image {
+            let pixels = read_texture(&self.gpu, &canvas, wgpu::TextureAspect::All, 4)?;
+            image::RgbaImage::from_raw(s.width, s.height, pixels)
+                .context("canvas readback has the wrong size")?
+        } else {
+            image::RgbaImage::new(0, 0)
+        };
+        let gbuffer = if readback.gbuffer {
+            Some(self.read_gbuffer(&res.targets, &res.key.gbuffer, s)?)
+        } else {
+            None
+        };
+        let strokes = if readback.strokes && !vertex {
+            let bytes = read_buffer(
+                &self.gpu,
+                &res.strokes,
+                args.instance_count as u64 * size_of::<Stroke>() as u64,
+            )?;
+            Some(bytemuck::pod_collect_to_vec(&bytes))
+        } else {
+            None
+        };
+        let curves = match (&res.curves, readback.strokes && !vertex) {
+            (Some(buffer), true) => {
+                let bytes = read_buffer(
+                    &self.gpu,
+                    buffer,
+                    args.instance_count as u64 * layout.curve_points as u64 * 8,
+                )?;
+                Some(bytemuck::pod_collect_to_vec(&bytes))
+            }
+            _ => None,
+        };
+        self.put_back(res);
+        Ok(FrameOutput {
+            curves,
+            image,
+            canvas,
+            layout,
+            params: info.params,
+            generate: info.generate,
+            args,
+            timings,
+            gbuffer,
+            strokes,
+            surface: info.surface,
+            surface_runs: info.surface_runs,
+            styles: info.styles,
+            layers: info.layers,
+        })
+    }
+
+    pub(super) fn read_gbuffer(
+        &self,
+        t: &gbuffer::GBufferTargets,
+        v: &GBufferVariant,
+        s: &RenderSettings,
+    ) -> Result<GBufferImages> {
+        // Mip `level` of the colour, in its format, as RGBA floats.
+        let color_level = |level: u32| -> Result<Vec<[f32; 4]>> {
+            let texel = match v.precision {
+                Precision::U8 => 4,
+                Precision::F16 => 8,
+                Precision::F32 => 16,
+            };
+            let bytes = crate::gpu::read_texture_level(
+                &self.gpu,
+                &t.color,
+                wgpu::TextureAspect::All,
+                texel,
+                level,
+            )?;
+            let values: Vec<f32> = match v.precision {
+                Precision::U8 => bytes.iter().map(|&b| b as f32 / 255.0).collect(),
+                Precision::F16 => halves(&bytes),
+                Precision::F32 => bytemuck::pod_collect_to_vec(&bytes),
+            };
+            Ok(values
+                .chunks_exact(4)
+                .map(|c| [c[0], c[1], c[2], c[3]])
+                .collect())
+        };
+        let direction = match &t.direction {
+            None => Vec::new(),
+            Some(d) if v.precision == Precision::F32 => bytemuck::pod_collect_to_vec(
+                &read_texture(&self.gpu, d, wgpu::TextureAspect::All, 8)?,
+            ),
+            Some(d) => halves(&read_texture(&self.gpu, d, wgpu::TextureAspect::All, 4)?),
+        };
+        let depth = read_texture(&self.gpu, &t.depth, wgpu::TextureAspect::DepthOnly, 4)?;
+        // The colour's mips past the first (a layered frame).
+        let mips = (1..t.color.mip_level_count())
+            .map(|level| {
+                Ok(crate::cpu::MipImage {
+                    width: (s.width >> level).max(1),
+                    height: (s.height >> level).max(1),
+                    texels: color_level(level)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let object = match &t.object_ids {
+            None => Vec::new(),
+            Some(o) => read_texture(&self.gpu, o, wgpu::TextureAspect::All, 2)?
+                .chunks_exact(2)
+                .map(|b| u16::from_le_bytes([b[0], b[1]]) as u32)
+                .collect(),
+        };
+        let direction: Vec<f32> = direction;
+        Ok(GBufferImages {
+            width: s.width,
+            height: s.height,
+            color: color_level(0)?,
+            direction: direction.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            depth: bytemuck::pod_collect_to_vec(&depth),
+            object,
+            mips,
+        })
+    }
+}
+
+/// Half floats (little-endian texel bytes) widened to f32.
+fn halves(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .chunks_exact(2)
+        .map(|h| half::f16::from_le_bytes([h[0], h[1]]).to_f32())
+        .collect()
+}

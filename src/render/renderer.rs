@@ -1,0 +1,211 @@
+//! The long-lived half of the renderer: its pipelines by variant, mesh uploads, the frame's
+//! layout and uniforms.
+
+use super::*;
+
+impl Renderer {
+    /// A renderer on a caller's device and queue. Its limits (those it was created with) size
+    /// the stroke buffer; with `TIMESTAMP_QUERY` enabled, [`Renderer::render_frame`] times
+    /// each pass.
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        Self::from_gpu(Gpu::from_device(device, queue))
+    }
+
+    /// A renderer on `gpu` (for example painterly's own choice of adapter, [`Gpu::new`]).
+    pub fn from_gpu(gpu: Gpu) -> Self {
+        let d = &gpu.device;
+        Self {
+            gbuffer: Default::default(),
+            generate: Default::default(),
+            baseline: Default::default(),
+            mips: Default::default(),
+            compact: CompactPass::new(d),
+            paint: PaintPass::new(d),
+            bench: Default::default(),
+            skin: Default::default(),
+            frame_cache: Default::default(),
+            uploads: Default::default(),
+            gpu,
+        }
+    }
+
+    /// The device and queue the renderer draws with.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// Whether Generate reads depth through the G-buffer's R32Uint copy on this device:
+    /// wgpu's GL backend cannot load a depth texture in a compute shader (naga's GLSL output
+    /// lacks it); every other backend reads the depth texture itself.
+    pub fn needs_depth_copy(&self) -> bool {
+        self.gpu.info.backend == wgpu::Backend::Gl
+    }
+
+    /// The G-buffer variant of a frame of `s` with `objects` objects on this device (object
+    /// ids only for the compute pipeline, whose Generate reads them).
+    pub fn gbuffer_variant(&self, s: &RenderSettings, objects: usize) -> GBufferVariant {
+        let compute = s.pipeline != Pipeline::Vertex;
+        GBufferVariant {
+            depth_copy: self.needs_depth_copy()
+                && compute
+                && GenerateVariant::of_settings(s).reads_depth(),
+            ..GBufferVariant::of(&s.effects, &s.accuracy).with_objects(if compute {
+                objects
+            } else {
+                1
+            })
+        }
+    }
+
+    /// The Generate variant of a frame of `s` with `layout` and `objects` objects on this
+    /// device.
+    pub fn generate_variant(
+        &self,
+        s: &RenderSettings,
+        layout: &FrameLayout,
+        objects: usize,
+    ) -> GenerateVariant {
+        let v = GenerateVariant::of_frame(s, layout).with_objects(objects);
+        GenerateVariant {
+            depth_copy: self.needs_depth_copy() && v.reads_depth(),
+            ..v
+        }
+    }
+
+    /// Uploads a prepared mesh once; frames refer to the handle.
+    pub fn upload_mesh(
+        &self,
+        mesh: &crate::scene::mesh::PreparedMesh,
+    ) -> Result<MeshHandle, UploadError> {
+        let handle = MeshHandle::new(
+            &self.gpu.device,
+            &self.gpu.queue,
+            mesh,
+            self.gpu.limits.max_buffer_size,
+        )?;
+        self.uploads.meshes.fetch_add(1, Ordering::Relaxed);
+        self.uploads
+            .mesh_bytes
+            .fetch_add(handle.bytes(), Ordering::Relaxed);
+        Ok(handle)
+    }
+
+    /// What the renderer has uploaded so far.
+    pub fn upload_stats(&self) -> UploadStats {
+        UploadStats {
+            meshes: self.uploads.meshes.load(Ordering::Relaxed),
+            mesh_bytes: self.uploads.mesh_bytes.load(Ordering::Relaxed),
+            uniform_bytes: self.uploads.uniform_bytes.load(Ordering::Relaxed),
+            seed_bytes: self.uploads.seed_bytes.load(Ordering::Relaxed),
+        }
+    }
+
+    /// The colour mips pipeline of a colour format, built on first use.
+    pub fn mips_pass(&self, format: wgpu::TextureFormat) -> Arc<MipsPass> {
+        cached(&self.mips, format, || {
+            MipsPass::new(&self.gpu.device, format)
+        })
+    }
+
+    /// The G-buffer pipeline of a variant, built on first use.
+    pub fn gbuffer_pass(&self, v: GBufferVariant) -> Arc<GBufferPass> {
+        cached(&self.gbuffer, v, || GBufferPass::new(&self.gpu.device, v))
+    }
+
+    /// The Generate pipelines of a variant, built on first use; an error where this backend
+    /// cannot build them (wgpu's GL backend: naga's GLSL output has no `textureLoad` of a
+    /// depth texture), naming the backend and what to use instead.
+    pub fn generate_pass(&self, v: GenerateVariant) -> Result<Arc<GeneratePass>> {
+        let mut cache = self.generate.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = cache.get(&v) {
+            return Ok(p.clone());
+        }
+        let pass = Arc::new(self.gpu.checked("the Generate compute pipelines", || {
+            GeneratePass::new(&self.gpu.device, v)
+        })?);
+        cache.insert(v, pass.clone());
+        Ok(pass)
+    }
+
+    /// The frame uniform of the G-buffer and paint passes.
+    pub fn frame_uniforms(camera: &Camera, s: &RenderSettings) -> FrameUniforms {
+        let light = s.light_dir.try_normalize().unwrap_or(glam::Vec3::Z);
+        // The clip planes, for the paint pass's stroke depth (0 where the camera has none).
+        let (near, far) = camera.depth_range().map_or((0.0, 0.0), |d| (d.near, d.far));
+        FrameUniforms {
+            view_proj: camera.view_projection().to_cols_array_2d(),
+            view: camera.view.to_cols_array_2d(),
+            light_dir: light.extend(0.0).to_array(),
+            highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
+            viewport: [s.width as f32, s.height as f32, near, far],
+            background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
+            paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
+            // The layout's curve points (FrameLayout::with_curves), for the ribbon shader.
+            curve: [
+                match Self::curve_segments(s) {
+                    0 => 0,
+                    n => n + 1,
+                },
+                0,
+                0,
+                0,
+            ],
+        }
+    }
+
+    /// The frame's sizes for `s` on this device.
+    pub fn layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
+        if s.pipeline == Pipeline::Vertex {
+            return Ok(FrameLayout::new(
+                s.width,
+                s.height,
+                s.cell,
+                s.max_strokes,
+                &self.gpu.limits,
+            )?);
+        }
+        let segments = Self::curve_segments(s);
+        Ok(FrameLayout::layered(
+            s.width,
+            s.height,
+            s.cell,
+            s.layers,
+            s.layer_scale,
+            s.style.length,
+            s.max_strokes,
+            &self.gpu.limits,
+        )?
+        .with_curves(segments, &self.gpu.limits))
+    }
+
+    /// Segments of a curve stroke of `s` (0: dabs, and the vertex pipeline, which draws its
+    /// own quads).
+    pub(super) fn curve_segments(s: &RenderSettings) -> u32 {
+        if s.shape == crate::settings::StrokeShape::Curve && s.pipeline != Pipeline::Vertex {
+            s.max_segments
+        } else {
+            0
+        }
+    }
+
+    /// The sizes of a one-mesh frame of `s`, the surface anchor's seeds included (for the plan;
+    /// a mesh gets exactly `s.seeds` of them).
+    pub fn plan_layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
+        if s.anchor == crate::settings::effects::Anchor::Surface && s.pipeline == Pipeline::Compute
+        {
+            return Ok(FrameLayout::surface_layered(
+                s.width,
+                s.height,
+                s.cell,
+                &[s.seeds],
+                s.layers,
+                s.layer_scale,
+                s.style.length,
+                s.max_strokes,
+                &self.gpu.limits,
+            )?
+            .with_curves(Self::curve_segments(s), &self.gpu.limits));
+        }
+        self.layout(s)
+    }
+}
