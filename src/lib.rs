@@ -63,6 +63,7 @@
 pub mod cpu;
 pub mod frame;
 pub mod gpu;
+pub mod hash;
 pub mod render;
 pub mod scene;
 pub mod settings;

@@ -12,9 +12,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use crate::measure::coherence::FrameData;
+use crate::render::FrameOutput;
+use crate::render::Readback;
+use crate::render::Renderer;
+use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
+use crate::settings::RenderSettings;
 use crate::settings::scene_file::SceneSpec;
-use crate::{FrameOutput, Readback, RenderSettings, Renderer, Scene};
 
 /// A scene and its turntable.
 pub struct Sequence {

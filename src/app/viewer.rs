@@ -22,16 +22,19 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 use winit::window::{Window, WindowId};
 
-use crate::Pipeline;
 use crate::gpu::{Gpu, Timings, read_texture};
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::render::passes::blit::BlitPass;
 use crate::render::{Frame, MeshHandle};
+use crate::scene::Scene;
 use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
+use crate::settings::Pipeline;
+use crate::settings::RenderSettings;
 use crate::settings::effects::{Anchor, DirectionSource, Effect};
 use crate::settings::params::Param;
 use crate::settings::scene_file::SceneSpec;
-use crate::{Readback, RenderSettings, Renderer, Scene};
 
 /// How the viewer runs.
 #[derive(Clone, Debug, Default)]

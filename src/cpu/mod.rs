@@ -4,7 +4,9 @@
 
 pub mod compact;
 pub mod generate;
-pub mod hash;
+/// The PCG hash, at the crate's ground floor (`crate::hash`): the CPU twins and the scene's
+/// seeds, brushes and canvas share it.
+pub use crate::hash;
 pub mod mips;
 pub mod surface;
 

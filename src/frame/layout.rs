@@ -556,7 +556,7 @@ impl FrameLayout {
     /// The uniform of Generate and Compact, with the sizes filled in from this layout.
     pub fn stroke_params(
         &self,
-        style: &crate::StrokeStyle,
+        style: &crate::settings::StrokeStyle,
         accuracy: &crate::settings::effects::Accuracy,
         seed: u32,
         depth: &DepthRange,

@@ -10,10 +10,11 @@ use crate::frame::types::{DrawArgs, FrameUniforms, Stroke, StrokeParams, Vertex}
 use crate::render::passes::gbuffer::DEPTH_FORMAT;
 use crate::render::passes::paint::CANVAS_FORMAT;
 use crate::scene::mesh::PreparedMesh;
+use crate::settings::Pipeline;
+use crate::settings::RenderSettings;
 use crate::settings::effects::{
     Clip, DirectionRead, GBufferVariant, GenerateVariant, PaintVariant,
 };
-use crate::{Pipeline, RenderSettings};
 
 /// A texture or buffer a pass touches.
 #[derive(Clone, Debug, PartialEq)]

@@ -301,7 +301,7 @@ pub struct ObjectStyle {
 impl ObjectStyle {
     /// `style` at grid cell `cell` pixels: the same values [`StrokeParams`] carries for the
     /// frame's own style.
-    pub fn of(style: &crate::StrokeStyle, cell: u32) -> Self {
+    pub fn of(style: &crate::settings::StrokeStyle, cell: u32) -> Self {
         Self {
             length_px: style.length * cell as f32,
             width_ratio: style.width_ratio,

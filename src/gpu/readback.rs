@@ -113,7 +113,7 @@ fn map_read(gpu: &Gpu, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
 }
 
 /// The picture in an 8-bit RGBA or BGRA colour texture (with `COPY_SRC` usage), as RGBA: the
-/// readback helper for a target that [`crate::Renderer::encode`] painted, after its submission.
+/// readback helper for a target that [`crate::render::Renderer::encode`] painted, after its submission.
 pub fn read_rgba8(gpu: &Gpu, texture: &wgpu::Texture) -> Result<image::RgbaImage, GpuError> {
     use wgpu::TextureFormat as F;
     let bgra = match texture.format() {

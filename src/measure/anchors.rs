@@ -12,10 +12,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::render::{Frame, Object};
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
 use crate::settings::effects::Anchor;
 use crate::settings::scene_file::SceneSpec;
-use crate::{Readback, RenderSettings, Renderer, Scene};
 
 /// One view's coverage gaps (% of object pixels no stroke covers, [`crate::measure::metrics`]).
 #[derive(Clone, Debug)]

@@ -203,16 +203,16 @@ impl FrameData {
         self.surface_point(x, y)
     }
 
-    /// A frame rendered with [`crate::Readback::ALL`] by the orbit camera `camera` and the
+    /// A frame rendered with [`crate::render::Readback::ALL`] by the orbit camera `camera` and the
     /// settings `s`.
     pub fn of_frame(
-        frame: crate::FrameOutput,
+        frame: crate::render::FrameOutput,
         camera: &crate::scene::camera::OrbitCamera,
-        s: &crate::RenderSettings,
+        s: &crate::settings::RenderSettings,
     ) -> anyhow::Result<Self> {
         let g = anyhow::Context::context(frame.gbuffer, "G-buffer readback")?;
         let aspect = s.width as f32 / s.height as f32;
-        let u = crate::Renderer::frame_uniforms(&camera.camera(aspect), s);
+        let u = crate::render::Renderer::frame_uniforms(&camera.camera(aspect), s);
         Ok(Self::new(
             g.width,
             g.height,

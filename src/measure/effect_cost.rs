@@ -8,9 +8,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use crate::render::Readback;
+use crate::render::Renderer;
+use crate::scene::Scene;
 use crate::settings::effects::{DirectionSource, Effect};
 use crate::settings::scene_file::SceneSpec;
-use crate::{Readback, Renderer, Scene};
 
 /// One measured combination of effects.
 #[derive(Clone, Debug)]
@@ -27,19 +29,20 @@ pub struct Row {
 
 /// The rows: all on (the defaults: every effect on but impasto and canvas), each effect
 /// switched, all on again (the noise floor), the image direction instead of the mesh's, all off.
-fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::RenderSettings)>> {
+fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSettings)>> {
     let mut out = Vec::new();
-    let mut push = |label: String, f: &dyn Fn(&mut crate::RenderSettings)| -> Result<()> {
-        let mut spec = SceneSpec::builtin("knot")?;
-        if quick {
-            spec.settings.width = 320;
-            spec.settings.height = 180;
-        }
-        f(&mut spec.settings);
-        let scene = spec.build()?.0;
-        out.push((label, scene, spec.settings));
-        Ok(())
-    };
+    let mut push =
+        |label: String, f: &dyn Fn(&mut crate::settings::RenderSettings)| -> Result<()> {
+            let mut spec = SceneSpec::builtin("knot")?;
+            if quick {
+                spec.settings.width = 320;
+                spec.settings.height = 180;
+            }
+            f(&mut spec.settings);
+            let scene = spec.build()?.0;
+            out.push((label, scene, spec.settings));
+            Ok(())
+        };
     push("all on".into(), &|_| {})?;
     // Each effect against the default: off where it is on by default, on where it is off.
     let defaults = crate::settings::effects::Effects::default();
@@ -76,7 +79,7 @@ pub fn run(
     mut progress: impl FnMut(String),
 ) -> Result<Vec<Row>> {
     let cases = cases(quick)?;
-    let refs: Vec<(&Scene, &crate::RenderSettings)> =
+    let refs: Vec<(&Scene, &crate::settings::RenderSettings)> =
         cases.iter().map(|(_, c, s)| (c, s)).collect();
     let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
         progress(format!("effects: round {round} of {frames}"))

@@ -13,12 +13,14 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use glam::{Mat4, Quat, Vec3};
 
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::render::{Frame, Object};
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::material::{AlbedoTexture, Wrap};
 use crate::scene::mesh::rig::{Channel, Clip, Interpolation, Local, PaletteEntry, Property, Rig};
 use crate::scene::mesh::{Bounds, Mesh, shapes};
-use crate::{Readback, RenderSettings, Renderer};
+use crate::settings::RenderSettings;
 
 /// One skinning measurement.
 #[derive(Clone, Debug)]

@@ -12,12 +12,16 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use glam::Vec3;
 
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::render::{Frame, Object};
+use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::shapes::uv_sphere;
+use crate::settings::Pipeline;
+use crate::settings::RenderSettings;
+use crate::settings::StrokeStyle;
 use crate::settings::effects::{Anchor, Effects};
-use crate::{Pipeline, RenderSettings, Scene, StrokeStyle};
-use crate::{Readback, Renderer};
 
 /// The vertex pipeline builds 4 corners (128 B) per cell on the CPU; past this many cells its
 /// buffers pass 128 MiB and it is left out of the sweep.

@@ -15,11 +15,14 @@ use anyhow::Result;
 
 use crate::measure::coherence::{self, FrameData};
 use crate::measure::metrics::{self, Coverage};
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::render::{Frame, Object};
+use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
+use crate::settings::RenderSettings;
 use crate::settings::effects::{Anchor, BrushFilter};
 use crate::settings::scene_file::SceneSpec;
-use crate::{Readback, RenderSettings, Renderer, Scene};
 
 /// One knob setting to measure.
 #[derive(Clone, Debug)]

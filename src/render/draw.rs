@@ -100,7 +100,7 @@ impl<'a> Object<'a> {
 /// The objects of `scene` drawn from its uploaded meshes: the model at the origin, then each
 /// other object at its transform and in its colour, all at the scene's time.
 pub fn scene_objects<'a>(
-    scene: &crate::Scene,
+    scene: &crate::scene::Scene,
     model: &'a MeshHandle,
     others: &'a [MeshHandle],
 ) -> Vec<Object<'a>> {

@@ -1,4 +1,4 @@
-//! Meshes on the GPU: uploaded once by [`crate::Renderer::upload_mesh`] into a handle the
+//! Meshes on the GPU: uploaded once by [`crate::render::Renderer::upload_mesh`] into a handle the
 //! caller keeps; a frame refers to handles and never uploads vertex data again.
 
 use std::sync::{Arc, Mutex};

@@ -39,9 +39,11 @@ use crate::render::passes::{
     gbuffer::GBufferPass, generate::GeneratePass, mips::MipsPass, paint, paint::PaintPass,
     paint::StrokeSource, skin::SkinPass,
 };
+use crate::scene::Scene;
 use crate::scene::camera::Camera;
+use crate::settings::Pipeline;
+use crate::settings::RenderSettings;
 use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant, Precision};
-use crate::{Pipeline, RenderSettings, Scene};
 use resources::{FrameKey, FrameResources};
 
 /// The passes of the vertex pipeline (`--pipeline vertex`), as timed.

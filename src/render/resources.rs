@@ -75,7 +75,7 @@ pub(crate) struct FrameResources {
     pub layer_bg: HashMap<(GenerateVariant, usize), wgpu::BindGroup>,
     /// Layered frames: the colour mips' views and bind groups.
     pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
-    /// painterly's own canvas, made on the first [`crate::Renderer::render`] of this size.
+    /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// What the uniform buffers hold now (None: nothing written yet).
     written: Option<(FrameUniforms, StrokeParams, Vec<ObjectUniforms>)>,

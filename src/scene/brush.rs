@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cpu::hash::{pcg, unit_float};
+use crate::hash::{pcg, unit_float};
 
 /// Side of the generated brush masks in texels.
 pub const BRUSH_SIZE: u32 = 128;

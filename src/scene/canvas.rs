@@ -2,7 +2,7 @@
 //! pass samples it one texel per pixel, tiled over the frame, and lets it thin each stroke's
 //! paint and darken it in the weave's valleys.
 
-use crate::cpu::hash::{pcg, unit_float};
+use crate::hash::{pcg, unit_float};
 
 /// Threads across the canvas texture (each way) at the default size.
 const THREADS: u32 = 64;

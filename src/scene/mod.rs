@@ -29,7 +29,7 @@ pub struct SceneObject {
     /// Its diffuse colour `kd`; `None`: its own material, else the scene's object colour.
     pub color: Option<glam::Vec3>,
     /// Its own stroke style; `None`: the frame's.
-    pub style: Option<crate::StrokeStyle>,
+    pub style: Option<crate::settings::StrokeStyle>,
 }
 
 impl SceneObject {

@@ -434,7 +434,7 @@ impl PaintVariant {
     };
 
     /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
-    pub fn of_settings(s: &crate::RenderSettings, object_ids: bool) -> Self {
+    pub fn of_settings(s: &crate::settings::RenderSettings, object_ids: bool) -> Self {
         let clip = if s.bleed >= 1.0 {
             Clip::None
         } else if s.bleed <= 0.0 {
@@ -627,7 +627,7 @@ impl GenerateVariant {
     }
 
     /// The variant of a frame of `s` (its anchor included).
-    pub fn of_settings(s: &crate::RenderSettings) -> Self {
+    pub fn of_settings(s: &crate::settings::RenderSettings) -> Self {
         Self {
             surface: (s.anchor == Anchor::Surface).then_some(SurfaceVariant {
                 fade: s.effects.lod_fade,
@@ -638,7 +638,10 @@ impl GenerateVariant {
 
     /// The variant of a frame of `s` with `layout` (whose capacity may need a second stroke
     /// binding).
-    pub fn of_frame(s: &crate::RenderSettings, layout: &crate::frame::layout::FrameLayout) -> Self {
+    pub fn of_frame(
+        s: &crate::settings::RenderSettings,
+        layout: &crate::frame::layout::FrameLayout,
+    ) -> Self {
         Self {
             split_strokes: layout.split_strokes(),
             layers: layout.layered_frame(),

@@ -1,11 +1,11 @@
 //! Every scalar parameter of a frame, one row each: its scene-file key, its command-line flag,
 //! its default, its valid range and one line of doc. The rows are the only place these are
-//! written: [`crate::RenderSettings::default`], [`crate::RenderSettings::check`], the scene
+//! written: [`crate::settings::RenderSettings::default`], [`crate::settings::RenderSettings::check`], the scene
 //! file's tables (`scene_file.rs`), the command line's options and help, and the viewer's
 //! sliders all read them. (Colours, vectors, names and the accuracy knobs have types of their
 //! own and stay with them.)
 
-use crate::RenderSettings;
+use crate::settings::RenderSettings;
 
 /// One scalar parameter.
 #[derive(Clone, Copy, Debug)]
@@ -326,7 +326,7 @@ params! {
 
     [strokes] StrokesTable {
         max_strokes: Option<u32>,
-        pipeline: Option<crate::Pipeline>,
+        pipeline: Option<crate::settings::Pipeline>,
         anchor: Option<crate::settings::effects::Anchor>,
     }
     cell: u32 = 5, 1 => 256, Some("cell"), cell;

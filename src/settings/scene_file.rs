@@ -9,12 +9,13 @@ use anyhow::{Context, Result, bail};
 use glam::Vec3;
 use serde::Deserialize;
 
+use crate::scene::Scene;
 use crate::scene::brush::BrushKind;
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::{load_model, shapes::Builtin};
+use crate::settings::RenderSettings;
 use crate::settings::effects::{Accuracy, Effects};
 use crate::settings::params::{BrushTable, CanvasTable, GoochTable, ImageTable, StrokesTable};
-use crate::{RenderSettings, Scene};
 
 /// The built-in scenes, by name, as their files read.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
@@ -113,7 +114,7 @@ pub struct ObjectSpec {
     pub color: Option<Vec3>,
     /// Its own stroke style (the entry's `[object.brush]` and `[object.strokes]` keys over the
     /// scene's style; default: the scene's style).
-    pub style: Option<crate::StrokeStyle>,
+    pub style: Option<crate::settings::StrokeStyle>,
 }
 
 impl ObjectSpec {
@@ -203,7 +204,7 @@ fn object_style(
     scene: &RenderSettings,
     brush: Option<BrushTable>,
     strokes: Option<StrokesTable>,
-) -> Result<Option<crate::StrokeStyle>> {
+) -> Result<Option<crate::settings::StrokeStyle>> {
     if brush.is_none() && strokes.is_none() {
         return Ok(None);
     }
@@ -224,7 +225,7 @@ fn object_style(
     }
     let style = s.style.clone();
     // The depth scale's keys stay the frame's (Generate reads them from StrokeParams).
-    s.style = crate::StrokeStyle {
+    s.style = crate::settings::StrokeStyle {
         depth_gamma: style.depth_gamma,
         depth_scale_min: style.depth_scale_min,
         depth_scale_max: style.depth_scale_max,

@@ -7,12 +7,12 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 
 use super::args::{SceneArgs, parse_range, parse_time_range};
-use crate::Readback;
-use crate::Renderer;
 use crate::app::animate::{FLOOR_SHIFTS, Sequence, frame_name, prepare_dir};
 use crate::app::output::write_png;
 use crate::gpu::Gpu;
 use crate::measure::coherence::{self, Coherence, FrameData};
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::settings::scene_file::SceneSpec;
 
 #[derive(Args, Debug)]

@@ -5,9 +5,9 @@ use anyhow::{Result, bail};
 use clap::Args;
 use glam::Vec3;
 
-use crate::Pipeline;
 use crate::scene::brush::BrushKind;
 use crate::scene::mesh::shapes::Builtin;
+use crate::settings::Pipeline;
 use crate::settings::effects::{
     Anchor, BrushFilter, ColorSampling, DirectionSampling, DirectionSource, Effect, Precision,
 };

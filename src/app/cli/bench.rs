@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 
-use crate::Renderer;
 use crate::gpu::Gpu;
 use crate::measure::{accuracy, anchors, effect_cost, scenes, sweep, temporal};
+use crate::render::Renderer;
 
 #[derive(Args, Debug)]
 #[command(args_conflicts_with_subcommands = false)]

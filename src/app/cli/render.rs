@@ -9,8 +9,9 @@ use super::args::SceneArgs;
 use crate::app::output::{output_dir, write_png};
 use crate::frame::plan::Plan;
 use crate::gpu::Gpu;
+use crate::render::Readback;
+use crate::render::Renderer;
 use crate::settings::effects::DirectionSource;
-use crate::{Readback, Renderer};
 #[derive(Args, Debug)]
 pub(super) struct RenderArgs {
     #[command(flatten)]

@@ -234,8 +234,8 @@ pub(super) fn scene_of(case: &Case) -> Result<Scene> {
     }
     if case.noise_deg > 0.0 {
         for (i, v) in scene.mesh.vertices.iter_mut().enumerate() {
-            let turn = case.noise_deg.to_radians()
-                * crate::cpu::hash::signed_float(crate::cpu::hash::pcg(i as u32));
+            let turn =
+                case.noise_deg.to_radians() * crate::hash::signed_float(crate::hash::pcg(i as u32));
             let n = Vec3::from(v.normal).normalize_or_zero();
             let d = Vec3::from_slice(&v.direction[..3]);
             let turned = glam::Quat::from_axis_angle(n, turn) * d;

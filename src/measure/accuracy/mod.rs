@@ -15,13 +15,15 @@ use glam::{Mat4, Vec3};
 
 use crate::scene::camera::unproject;
 
-use crate::RenderSettings;
 use crate::measure::metrics::{self, AngleError, Coverage, RgbImage};
+use crate::render::Readback;
+use crate::render::Renderer;
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
 use crate::settings::effects::{
     Accuracy, ColorSampling, DirectionSampling, DirectionSource, Precision,
 };
 use crate::settings::scene_file::SceneSpec;
-use crate::{Readback, Renderer, Scene};
 
 mod cases;
 mod report;

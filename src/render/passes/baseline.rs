@@ -11,9 +11,9 @@
 //! Reads the frame uniform, the G-buffer colour and the brush (the paint pass's bind group);
 //! writes the canvas, inside the paint pass.
 
-use crate::StrokeStyle;
-use crate::cpu::hash::{pcg, signed_float};
 use crate::frame::layout::FrameLayout;
+use crate::hash::{pcg, signed_float};
+use crate::settings::StrokeStyle;
 
 /// Colour distance (RGB, 0..1 units) under which a corner counts as background.
 pub const REJECT_TOLERANCE: f32 = 0.02;

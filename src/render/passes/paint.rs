@@ -21,7 +21,7 @@ use crate::frame::types::Stroke;
 use crate::scene::brush::BrushMask;
 use crate::settings::effects::{BrushFilter, PaintVariant};
 
-/// The format of painterly's own canvas ([`crate::Renderer::render`]).
+/// The format of painterly's own canvas ([`crate::render::Renderer::render`]).
 pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// The colour target formats the paint pass can draw into. Both hold the painting's display

@@ -33,7 +33,7 @@
 
 use glam::Vec3;
 
-use crate::cpu::hash::{pcg, unit_float};
+use crate::hash::{pcg, unit_float};
 
 /// One seed, 16 bytes: mirrored by `Seed` in `shaders/shared.wgsl`.
 #[repr(C)]
