@@ -1,4 +1,4 @@
-//! The `painterly` command line: the shared options ([`args`]) and one file per command.
+//! The `painterly` command line: the shared options (`args.rs`) and one file per command.
 
 mod animate;
 mod args;

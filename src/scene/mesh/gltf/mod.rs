@@ -7,8 +7,8 @@
 //! length, every buffer against its declared length, every accessor against its buffer view and
 //! every view against its buffer, the node graph for cycles, so a broken file is an error that
 //! names the file and the element, never a panic or a read past the end.//!
-//! The file's parts: [`accessors`] checks what the `gltf` crate would trust, [`primitives`]
-//! reads each triangle primitive into the merged mesh, [`skins`] reads joints, weights and
+//! The file's parts: `accessors` checks what the `gltf` crate would trust, `primitives`
+//! reads each triangle primitive into the merged mesh, `skins` reads joints, weights and
 //! animation clips into the rig.
 
 mod accessors;
