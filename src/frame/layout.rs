@@ -4,6 +4,7 @@
 use crate::frame::types::{
     LayerParams, ObjectStyle, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE,
 };
+use crate::settings::effects::GenerateVariant;
 
 /// Errors in the size of a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -551,6 +552,18 @@ impl FrameLayout {
     /// Bytes of each per-block buffer (counts, offsets; never zero).
     pub fn block_buffer_bytes(&self) -> u64 {
         self.num_blocks.max(1) as u64 * 4
+    }
+
+    /// The Generate variant of a frame of `s` with this layout: the settings' variant, with a
+    /// second stroke binding where the capacity needs one, layers and curves as the layout
+    /// sizes them. (The variant is derived here, in frame/, so that settings/ needs no layout.)
+    pub fn generate_variant(&self, s: &crate::settings::RenderSettings) -> GenerateVariant {
+        GenerateVariant {
+            split_strokes: self.split_strokes(),
+            layers: self.layered_frame(),
+            curve: self.curve_points > 0,
+            ..GenerateVariant::of_settings(s)
+        }
     }
 
     /// The uniform of Generate and Compact, with the sizes filled in from this layout.

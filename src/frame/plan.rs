@@ -102,8 +102,7 @@ impl Plan {
         } else {
             objects
         });
-        let generate =
-            (!vertex).then(|| GenerateVariant::of_frame(s, layout).with_objects(objects));
+        let generate = (!vertex).then(|| layout.generate_variant(s).with_objects(objects));
         let object_ids = gv.object_ids.then(|| {
             texture(
                 "gbuffer.object_ids",

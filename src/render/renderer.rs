@@ -65,7 +65,7 @@ impl Renderer {
         layout: &FrameLayout,
         objects: usize,
     ) -> GenerateVariant {
-        let v = GenerateVariant::of_frame(s, layout).with_objects(objects);
+        let v = layout.generate_variant(s).with_objects(objects);
         GenerateVariant {
             depth_copy: self.needs_depth_copy() && v.reads_depth(),
             ..v

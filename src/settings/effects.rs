@@ -379,7 +379,8 @@ pub struct GenerateVariant {
     /// Candidates are surface seeds (`Some`, with or without the fade) instead of grid cells.
     pub surface: Option<SurfaceVariant>,
     /// The stroke buffer holds more strokes than one storage binding: emit writes those past
-    /// the first binding's through a second (`FrameLayout::split_strokes`).
+    /// the first binding's through a second (`FrameLayout::split_strokes`; the frame layout
+    /// derives a frame's variant: `FrameLayout::generate_variant`).
     pub split_strokes: bool,
     /// Read the depth from the G-buffer's R32Uint copy instead of the depth texture: for
     /// backends whose shader translation cannot load a depth texture (wgpu's GL backend, where
@@ -633,20 +634,6 @@ impl GenerateVariant {
                 fade: s.effects.lod_fade,
             }),
             ..Self::of(&s.effects, &s.accuracy)
-        }
-    }
-
-    /// The variant of a frame of `s` with `layout` (whose capacity may need a second stroke
-    /// binding).
-    pub fn of_frame(
-        s: &crate::settings::RenderSettings,
-        layout: &crate::frame::layout::FrameLayout,
-    ) -> Self {
-        Self {
-            split_strokes: layout.split_strokes(),
-            layers: layout.layered_frame(),
-            curve: layout.curve_points > 0,
-            ..Self::of_settings(s)
         }
     }
 
