@@ -40,6 +40,14 @@ fn every_shader_file_is_used() {
             || stem == "shared"
             || stem == "scan";
         assert!(used, "shaders/{name} is not composed into any module");
+        if name.ends_with(".wgsl") {
+            assert!(
+                painterly::render::shaders::all_sources()
+                    .iter()
+                    .any(|(n, _)| *n == name),
+                "shaders/{name} is missing from render::shaders::all_sources"
+            );
+        }
     }
     // Generate's parts: each file of shaders/generate/ is one of the parts it is composed of.
     let parts = painterly::render::shaders::GENERATE_PARTS;

@@ -419,12 +419,11 @@ pub fn write_outputs(
         }
     }
     let csv_path = dir.join("anchors.csv");
-    std::fs::write(&csv_path, csv)
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    crate::measure::write_text(&csv_path, &csv)?;
     let md_path = dir.join("anchors.md");
-    std::fs::write(
+    crate::measure::write_text(
         &md_path,
-        format!(
+        &format!(
             "Measured by `painterly bench anchors` on {adapter}, {date}.\n\n{}\nCoverage gaps \
              (% of object pixels no stroke covers) from seven views:\n\n{}\nSeed preparation \
              (CPU, once per mesh and seed count):\n\n{}",
@@ -432,7 +431,6 @@ pub fn write_outputs(
             coverage_table(coverage),
             seed_table(prep)
         ),
-    )
-    .with_context(|| format!("cannot write {}", md_path.display()))?;
+    )?;
     Ok(vec![csv_path, md_path])
 }

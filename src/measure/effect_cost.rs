@@ -158,13 +158,11 @@ pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Res
         }
     }
     let csv_path = dir.join("effects.csv");
-    std::fs::write(&csv_path, csv)
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    crate::measure::write_text(&csv_path, &csv)?;
     let md_path = dir.join("effects.md");
-    std::fs::write(
+    crate::measure::write_text(
         &md_path,
-        format!("Adapter: {adapter}; date {date}.\n\n{}", table(rows)),
-    )
-    .with_context(|| format!("cannot write {}", md_path.display()))?;
+        &format!("Adapter: {adapter}; date {date}.\n\n{}", table(rows)),
+    )?;
     Ok(vec![csv_path, md_path])
 }

@@ -12,3 +12,9 @@ pub mod metrics;
 pub mod scenes;
 pub mod sweep;
 pub mod temporal;
+
+/// Writes a measurement's text output (CSV, Markdown) to `path`; the error names the file.
+pub(crate) fn write_text(path: &std::path::Path, text: &str) -> anyhow::Result<()> {
+    use anyhow::Context;
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}

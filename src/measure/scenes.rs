@@ -327,11 +327,11 @@ pub fn write_outputs(
         .unwrap();
     }
     let csv_path = dir.join("scenes.csv");
-    std::fs::write(&csv_path, csv)?;
+    crate::measure::write_text(&csv_path, &csv)?;
     let md_path = dir.join("scenes.md");
-    std::fs::write(
+    crate::measure::write_text(
         &md_path,
-        format!(
+        &format!(
             "# Real-scene costs\n\n`painterly bench scenes` on {adapter}, {date}.\n\n{}",
             table(skin, objects, texture)
         ),

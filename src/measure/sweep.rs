@@ -448,15 +448,13 @@ pub fn write_outputs(
         }
     }
     let csv_path = dir.join("passes.csv");
-    std::fs::write(&csv_path, csv)
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    crate::measure::write_text(&csv_path, &csv)?;
     let summary_path = dir.join("summary.md");
     let summary = format!(
         "Adapter: {adapter} ({driver}); date {date}.\n\n{}",
         table(rows)
     );
-    std::fs::write(&summary_path, summary)
-        .with_context(|| format!("cannot write {}", summary_path.display()))?;
+    crate::measure::write_text(&summary_path, &summary)?;
     let mut written = vec![csv_path, summary_path];
     match plot(rows, &dir.join("frame_time.png")) {
         Ok(p) => written.push(p),

@@ -218,12 +218,24 @@ pub fn bench() -> String {
 
 /// Every shader file as written (before composition), by its path under `shaders/`.
 pub fn all_sources() -> Vec<(&'static str, &'static str)> {
-    let mut all = vec![
-        ("shared.wgsl", SHARED),
-        ("gbuffer.wgsl", include_str!("../../shaders/gbuffer.wgsl")),
-        ("paint.wgsl", include_str!("../../shaders/paint.wgsl")),
-        ("bench.wgsl", BENCH_WGSL),
-    ];
+    macro_rules! files {
+        ($($file:literal),+) => {
+            vec![$(($file, include_str!(concat!("../../shaders/", $file)))),+]
+        };
+    }
+    let mut all = files!(
+        "shared.wgsl",
+        "gbuffer.wgsl",
+        "paint.wgsl",
+        "bench.wgsl",
+        "bench_paint.wgsl",
+        "baseline.wgsl",
+        "blit.wgsl",
+        "compact.wgsl",
+        "scan.wgsl",
+        "mips.wgsl",
+        "skin.wgsl"
+    );
     all.extend(
         GENERATE_PARTS
             .iter()

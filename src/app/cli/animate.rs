@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Args;
 
 use super::args::{SceneArgs, parse_range, parse_time_range};
@@ -221,7 +221,7 @@ fn report(
         summary(rows, floor, start, dir);
     }
     let path = dir.join("coherence.csv");
-    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    crate::measure::write_text(&path, &csv)?;
     println!("wrote {}", path.display());
     let mut csv = String::from(
         "frame,shift_x_px,shift_y_px,difference_8bit,pixels,persistence_pct,strokes,sliding_px\n",
@@ -233,7 +233,7 @@ fn report(
         ));
     }
     let path = dir.join("coherence-floor.csv");
-    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    crate::measure::write_text(&path, &csv)?;
     println!("wrote {} (the floor, shift by shift)", path.display());
     Ok(())
 }

@@ -12,7 +12,6 @@ use crate::measure::{accuracy, anchors, effect_cost, scenes, sweep, temporal};
 use crate::render::Renderer;
 
 #[derive(Args, Debug)]
-#[command(args_conflicts_with_subcommands = false)]
 pub(super) struct BenchArgs {
     #[command(subcommand)]
     what: Option<Bench>,
@@ -94,11 +93,12 @@ impl Run<'_> {
     fn adapter(&self) -> &str {
         &self.renderer.gpu.info.name
     }
+}
 
-    fn wrote(paths: Vec<PathBuf>) {
-        for path in paths {
-            println!("wrote {}", path.display());
-        }
+/// Names the files a benchmark wrote.
+fn wrote(paths: Vec<PathBuf>) {
+    for path in paths {
+        println!("wrote {}", path.display());
     }
 }
 
@@ -147,7 +147,7 @@ fn run_sweep(r: &Run) -> Result<()> {
     );
     let rows = sweep::run(&r.renderer, &configs, r.frames, |l| eprintln!("{l}"))?;
     println!("\n{}", sweep::table(&rows));
-    Run::wrote(sweep::write_outputs(
+    wrote(sweep::write_outputs(
         &rows,
         r.out_dir,
         r.adapter(),
@@ -160,7 +160,7 @@ fn run_sweep(r: &Run) -> Result<()> {
 fn run_effects(r: &Run) -> Result<()> {
     let rows = effect_cost::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
     println!("\n{}", effect_cost::table(&rows));
-    Run::wrote(effect_cost::write_outputs(
+    wrote(effect_cost::write_outputs(
         &rows,
         r.out_dir,
         r.adapter(),
@@ -175,7 +175,7 @@ fn run_accuracy(r: &Run, report: &Path) -> Result<()> {
     let temporal = temporal::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
     println!("{}", temporal::table(&temporal));
     let base = accuracy::base_settings(r.quick)?;
-    Run::wrote(accuracy::write_outputs(
+    wrote(accuracy::write_outputs(
         &rows,
         &temporal,
         r.out_dir,
@@ -197,7 +197,7 @@ fn run_anchors(r: &Run) -> Result<()> {
     println!("\n{}", anchors::table(&rows, &dolly));
     println!("{}", anchors::coverage_table(&coverage));
     println!("{}", anchors::seed_table(&prep));
-    Run::wrote(anchors::write_outputs(
+    wrote(anchors::write_outputs(
         &rows,
         &dolly,
         &coverage,
@@ -214,7 +214,7 @@ fn run_scenes(r: &Run) -> Result<()> {
     let objects = scenes::objects(&r.renderer, r.quick, r.frames)?;
     let texture = scenes::texture(&r.renderer, r.quick, r.frames)?;
     println!("\n{}", scenes::table(&skin, &objects, &texture));
-    Run::wrote(scenes::write_outputs(
+    wrote(scenes::write_outputs(
         &skin,
         &objects,
         &texture,

@@ -304,10 +304,6 @@ fn csv(rows: &[Row], date: &str, adapter: &str) -> String {
     csv
 }
 
-fn write_file(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
-}
-
 /// Writes `accuracy.csv`, `accuracy.png` and `accuracy-temporal.csv` into `dir` and the report
 /// to `report`.
 #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
@@ -324,10 +320,10 @@ pub fn write_outputs(
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let csv_path = dir.join("accuracy.csv");
-    write_file(&csv_path, &csv(rows, date, adapter))?;
+    crate::measure::write_text(&csv_path, &csv(rows, date, adapter))?;
     let png = dir.join("accuracy.png");
     let temporal_csv = dir.join("accuracy-temporal.csv");
-    write_file(
+    crate::measure::write_text(
         &temporal_csv,
         &crate::measure::temporal::csv(temporal, date, adapter),
     )?;
@@ -455,7 +451,7 @@ pub fn write_outputs(
         temporal_pairs,
         crate::measure::temporal::table(temporal),
     );
-    write_file(report, &md)?;
+    crate::measure::write_text(report, &md)?;
     written.push(report.to_path_buf());
     Ok(written)
 }
