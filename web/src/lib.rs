@@ -218,7 +218,8 @@ impl App {
         // The sliders' query values, each clamped into its row's range.
         for (id, p) in sliders() {
             if let Some(v) = query::<f64>(id) {
-                p.set(&mut settings, p.clamp(v)).map_err(|e| e.to_string())?;
+                p.set(&mut settings, p.clamp(v))
+                    .map_err(|e| e.to_string())?;
             }
         }
         configure_sliders()?;
