@@ -5,8 +5,8 @@ mod common;
 
 use common::*;
 use painterly::frame::layout::{DeviceLimits, FrameLayout};
-use painterly::frame::plan::Plan;
-use painterly::render::PASSES;
+use painterly::render::passes::node::{FrameShape, names};
+use painterly::render::plan::Plan;
 use painterly::scene::mesh::shapes::Builtin;
 use painterly::settings::effects::{
     Accuracy, ColorSampling, DirectionSampling, DirectionSource, Effect, Effects, Precision,
@@ -66,7 +66,7 @@ fn the_plan_builds_only_what_the_effects_need() {
         let p = plan(&s, &scene);
         let e = &s.effects;
         println!("{label}:\n{p}");
-        assert_eq!(p.pass_names(), PASSES, "{label}");
+        assert_eq!(p.pass_names(), names(&FrameShape::COMPUTE), "{label}");
         let attachments = p.attachments();
         assert_eq!(
             attachments.contains(&"gbuffer.direction"),

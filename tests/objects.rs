@@ -304,7 +304,7 @@ fn scene_files_give_objects_their_own_style() {
 
 #[test]
 fn the_plan_lists_object_ids_only_for_several_objects() {
-    use painterly::frame::plan::Plan;
+    use painterly::render::plan::Plan;
     let t = two_spheres();
     let s = settings(Anchor::Screen);
     let layout = renderer().plan_layout(&s).unwrap();

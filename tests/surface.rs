@@ -303,7 +303,7 @@ fn the_plan_lists_the_seeds_and_what_the_fade_costs() {
     let (mesh, _) = knot();
     let s = settings(123_456);
     let layout = renderer().plan_layout(&s).unwrap();
-    let plan = painterly::frame::plan::Plan::new(&s, &layout, &mesh, 1);
+    let plan = painterly::render::plan::Plan::new(&s, &layout, &mesh, 1);
     let count = plan
         .passes
         .iter()
@@ -316,7 +316,7 @@ fn the_plan_lists_the_seeds_and_what_the_fade_costs() {
     assert!(plan.removed.iter().all(|r| !r.starts_with("anchor screen")));
     let mut no_fade = s.clone();
     no_fade.effects.lod_fade = false;
-    let plan = painterly::frame::plan::Plan::new(&no_fade, &layout, &mesh, 1);
+    let plan = painterly::render::plan::Plan::new(&no_fade, &layout, &mesh, 1);
     assert!(!plan.generate.unwrap().defines().contains(&"LOD_FADE"));
     assert!(plan.removed.iter().any(|r| r.starts_with("lod_fade off")));
 }

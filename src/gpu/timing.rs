@@ -54,14 +54,14 @@ impl std::fmt::Display for Timings {
 
 /// A begin/end timestamp pair for each named pass.
 pub struct PassTimer {
-    names: &'static [&'static str],
+    names: Vec<&'static str>,
     query_set: wgpu::QuerySet,
     resolve: wgpu::Buffer,
 }
 
 impl PassTimer {
     /// `None` where the device has no timestamp queries.
-    pub fn new(gpu: &Gpu, names: &'static [&'static str]) -> Option<Self> {
+    pub fn new(gpu: &Gpu, names: &[&'static str]) -> Option<Self> {
         if !gpu.timestamps {
             return None;
         }
@@ -78,7 +78,7 @@ impl PassTimer {
             mapped_at_creation: false,
         });
         Some(Self {
-            names,
+            names: names.to_vec(),
             query_set,
             resolve,
         })

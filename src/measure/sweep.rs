@@ -14,6 +14,7 @@ use glam::Vec3;
 
 use crate::render::Readback;
 use crate::render::Renderer;
+use crate::render::passes::node::FrameShape;
 use crate::render::{Frame, Object};
 use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
@@ -301,10 +302,10 @@ pub fn run(
                 }
                 match &f.timings {
                     crate::gpu::Timings::Gpu(passes) => {
-                        let own = match pipeline {
-                            Pipeline::Compute => crate::render::PASSES,
-                            Pipeline::Vertex => crate::render::VERTEX_PASSES,
-                        };
+                        let own = crate::render::passes::node::names(match pipeline {
+                            Pipeline::Compute => &FrameShape::COMPUTE,
+                            Pipeline::Vertex => &FrameShape::VERTEX,
+                        });
                         totals.push(
                             passes
                                 .iter()

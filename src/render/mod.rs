@@ -4,7 +4,9 @@
 //! command encoder and colour target ([`Renderer::encode`]), or rendered and read back in one
 //! call ([`Renderer::render_frame`], [`Renderer::render`]).
 //!
-//! A frame records G-buffer, Generate count, Compact, Generate emit and Paint. Its textures,
+//! A frame records the passes of [`passes::node`]'s one list, in its order (G-buffer,
+//! Generate count, Compact, Generate emit and Paint, and what the settings add); [`plan`]
+//! describes them from the same list for `render --explain`. Its textures,
 //! buffers, uniforms and bind groups (`resources.rs`) are kept for the next frame of the same
 //! size, variant and brush; uniforms are written only when they change.
 
@@ -12,6 +14,7 @@ mod draw;
 mod encode;
 mod mesh;
 pub mod passes;
+pub mod plan;
 mod readback;
 mod renderer;
 mod resources;
@@ -25,7 +28,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result, bail};
-use wgpu::util::DeviceExt;
 
 use crate::cpu::GBufferImages;
 use crate::frame::layout::FrameLayout;
@@ -37,48 +39,14 @@ use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
 use crate::render::passes::{
     baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
     gbuffer::GBufferPass, generate::GeneratePass, mips::MipsPass, paint, paint::PaintPass,
-    paint::StrokeSource, skin::SkinPass,
+    skin::SkinPass,
 };
 use crate::scene::Scene;
 use crate::scene::camera::Camera;
 use crate::settings::Pipeline;
 use crate::settings::RenderSettings;
-use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant, Precision};
+use crate::settings::effects::{GBufferVariant, GenerateVariant, Precision};
 use resources::{FrameKey, FrameResources};
-
-/// The passes of the vertex pipeline (`--pipeline vertex`), as timed.
-pub const VERTEX_PASSES: &[&str] = &["gbuffer", "paint"];
-
-/// The passes of a layered frame (`strokes.layers` above 1) in frame order, as timed.
-pub const LAYERED_PASSES: &[&str] = &[
-    "gbuffer",
-    "mips",
-    "generate.count",
-    "compact",
-    "generate.emit",
-    "paint",
-];
-
-/// The passes of the compute pipeline in frame order, as timed.
-pub const PASSES: &[&str] = &[
-    "gbuffer",
-    "generate.count",
-    "compact",
-    "generate.emit",
-    "paint",
-];
-
-/// The compute pipeline's passes followed by the benchmark's floors and atomic-append variant.
-pub const BENCH_PASSES: &[&str] = &[
-    "gbuffer",
-    "generate.count",
-    "compact",
-    "generate.emit",
-    "paint",
-    "floor.load",
-    "atomic.emit",
-    "floor.paint",
-];
 
 /// What to read back to the CPU.
 #[derive(Clone, Copy, Debug)]

@@ -56,7 +56,7 @@ impl Renderer {
         Ok(out)
     }
 
-    /// A frame with the benchmark's extra passes (compute pipeline only; see [`BENCH_PASSES`]);
+    /// A frame with the benchmark's extra passes (compute pipeline only; [`passes::node::FrameShape::BENCH`] names them);
     /// the picture is the normal frame's.
     pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
         self.render_with(frame, Readback::default(), true)
@@ -88,13 +88,13 @@ impl Renderer {
             .clone();
         let canvas_view = canvas.create_view(&Default::default());
         let vertex = s.pipeline == Pipeline::Vertex;
-        let names = match (vertex, bench) {
-            (true, _) => VERTEX_PASSES,
-            (false, true) => BENCH_PASSES,
-            (false, false) if layout.layered_frame() => LAYERED_PASSES,
-            (false, false) => PASSES,
+        let shape = passes::node::FrameShape {
+            vertex,
+            skinned: false, // timed apart (Renderer::time_skinning)
+            layered: layout.color_mips > 1,
+            bench,
         };
-        let timer = PassTimer::new(&self.gpu, names);
+        let timer = PassTimer::new(&self.gpu, &passes::node::names(&shape));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.frame"),
         });

@@ -7,10 +7,10 @@ use clap::Args;
 
 use super::args::SceneArgs;
 use crate::app::output::{output_dir, write_png};
-use crate::frame::plan::Plan;
 use crate::gpu::Gpu;
 use crate::render::Readback;
 use crate::render::Renderer;
+use crate::render::plan::Plan;
 use crate::settings::effects::DirectionSource;
 #[derive(Args, Debug)]
 pub(super) struct RenderArgs {

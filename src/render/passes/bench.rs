@@ -6,7 +6,11 @@
 //! The compute variants bind Generate's group 0 plus a group 1 of their own (a sink, an append
 //! counter, the appended strokes); the paint variant binds the paint pass's group.
 
+use super::paint::{CANVAS_FORMAT, PaintPass, StrokeSource, canvas_texture};
 use super::{compute_pipeline_with, storage_entry};
+use crate::render::encode::FrameContext;
+use crate::render::plan::{PassPlan, PlanContext};
+use crate::settings::effects::{GenerateVariant, PaintVariant};
 
 /// The benchmark's pipelines.
 pub struct BenchPasses {
@@ -77,5 +81,107 @@ impl BenchPasses {
             atomic_emit,
             floor_paint,
         }
+    }
+}
+
+/// The benchmark's node, straight after Generate: on llvmpipe, compute passes recorded after
+/// a render pass reported near-zero times (0.03 ms for 921,600 cells).
+pub(crate) struct Node;
+
+impl super::node::PassNode for Node {
+    fn name(&self) -> &'static str {
+        "bench"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/bench.rs"
+    }
+    fn when(&self) -> &'static str {
+        "the benchmark (`painterly bench`) only"
+    }
+    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+        shape.bench && !shape.vertex
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["floor.load", "atomic.emit", "floor.paint"]
+    }
+    fn plan(&self, _: &PlanContext<'_>) -> Vec<PassPlan> {
+        // Never part of a rendered frame's plan.
+        Vec::new()
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        let (device, layout) = (&ctx.r.gpu.device, &ctx.res.key.layout);
+        let generate_bg = match ctx.dispatches.as_slice() {
+            [(bg, _)] => bg,
+            _ => anyhow::bail!("the benchmark's extra passes need a single Generate dispatch"),
+        };
+        let generate = ctx.r.generate_pass(GenerateVariant::full())?;
+        let passes = ctx
+            .r
+            .bench
+            .get_or_init(|| BenchPasses::new(device, &generate, &ctx.r.paint));
+        let storage = |label, size, extra| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
+                mapped_at_creation: false,
+            })
+        };
+        let sink = storage("painterly.bench.sink", 4, wgpu::BufferUsages::empty());
+        let counter = storage(
+            "painterly.bench.append_count",
+            4,
+            wgpu::BufferUsages::COPY_DST,
+        );
+        let appended = storage(
+            "painterly.bench.appended",
+            layout.stroke_buffer_bytes(),
+            wgpu::BufferUsages::empty(),
+        );
+        let bench_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("painterly.bench"),
+            layout: &passes.layout,
+            entries: &super::entries(&[
+                sink.as_entire_binding(),
+                counter.as_entire_binding(),
+                appended.as_entire_binding(),
+            ]),
+        });
+        ctx.encoder.clear_buffer(&counter, 0, None);
+        for (name, pipeline) in [
+            ("floor.load", &passes.floor_load),
+            ("atomic.emit", &passes.atomic_emit),
+        ] {
+            let mut pass = ctx
+                .encoder
+                .begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(name),
+                    timestamp_writes: ctx.timer.map(|t| t.compute(name)),
+                });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, generate_bg, &[]);
+            pass.set_bind_group(1, &bench_bg, &[]);
+            pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
+        }
+        let s = ctx.frame.settings;
+        let scratch = canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
+        PaintPass::encode(
+            &ctx.r
+                .paint
+                .pipelines(device, CANVAS_FORMAT, false, PaintVariant::FREE),
+            ctx.encoder,
+            &scratch.create_view(&Default::default()),
+            &ctx.res.depth_view,
+            &ctx.res.paint_bg,
+            s.background,
+            false,
+            ctx.timer.map(|t| t.render("floor.paint")),
+            StrokeSource::Indirect {
+                strokes: &ctx.res.strokes,
+                draw_args: &ctx.res.draw_args,
+                pipeline: Some(&passes.floor_paint),
+            },
+        );
+        Ok(())
     }
 }

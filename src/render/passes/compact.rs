@@ -7,6 +7,8 @@
 use wgpu::ShaderStages;
 
 use super::{compute_pipeline, storage_entry, uniform_entry};
+use crate::render::encode::FrameContext;
+use crate::render::plan::{PassPlan, PlanContext};
 
 /// The Compact pipeline.
 pub struct CompactPass {
@@ -68,5 +70,42 @@ impl CompactPass {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, bind_group, &[]);
         pass.dispatch_workgroups(1, 1, 1);
+    }
+}
+
+/// The frame's node: one Compact over every dispatch's blocks.
+pub(crate) struct Node;
+
+impl super::node::PassNode for Node {
+    fn name(&self) -> &'static str {
+        "compact"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/compact.rs"
+    }
+    fn when(&self) -> &'static str {
+        "the compute pipeline"
+    }
+    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+        !shape.vertex
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["compact"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        vec![PassPlan {
+            name: "compact",
+            kind: "compute, 1 workgroup of 256".into(),
+            reads: vec![p.params.clone(), p.blocks.clone()],
+            writes: vec![p.offsets.clone(), p.args.clone()],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        ctx.r.compact.encode(
+            ctx.encoder,
+            &ctx.res.compact_bg,
+            ctx.timer.map(|t| t.compute("compact")),
+        );
+        Ok(())
     }
 }

@@ -18,6 +18,8 @@
 //! attribute, no projection code, no second colour target.
 
 use crate::frame::types::{MaterialVertex, OBJECT_STRIDE, ObjectUniforms, Vertex};
+use crate::render::encode::FrameContext;
+use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::settings::effects::GBufferVariant;
 
 /// The depth attachment's format.
@@ -508,5 +510,112 @@ impl GBufferPass {
             pass.set_index_buffer(o.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..o.index_count, 0, 0..1);
         }
+    }
+}
+
+/// The frame's node: every object drawn into the G-buffer with its own variant.
+pub(crate) struct Node;
+
+impl super::node::PassNode for Node {
+    fn name(&self) -> &'static str {
+        "gbuffer"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/gbuffer.rs"
+    }
+    fn when(&self) -> &'static str {
+        "always"
+    }
+    fn runs(&self, _: &super::node::FrameShape) -> bool {
+        true
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["gbuffer"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let (mesh, gv, mv) = (p.mesh, p.gv, p.mv);
+        let mut reads = vec![
+            buffer(
+                if mesh.skin.is_some() {
+                    "mesh.posed"
+                } else {
+                    "mesh.vertices"
+                },
+                if gv.direction {
+                    "Vertex (40 B: position, normal, direction)"
+                } else {
+                    "Vertex (40 B; position and normal read, direction not)"
+                },
+                (mesh.vertices.len() * size_of::<Vertex>()) as u64,
+            ),
+            buffer("mesh.indices", "u32", (mesh.indices.len() * 4) as u64),
+        ];
+        if let Some(m) = mesh.material.as_ref().filter(|_| mv.material()) {
+            reads.push(buffer(
+                "mesh.material",
+                "MaterialVertex (32 B: colour, uv, layer, sampling)",
+                (m.vertices.len() * size_of::<MaterialVertex>()) as u64,
+            ));
+        }
+        if let Some(m) = mesh.material.as_ref().filter(|_| mv.texture) {
+            let (tw, th) = m.layer_size();
+            reads.push(Resource {
+                name: "mesh.texture",
+                format: format!(
+                    "Rgba8Unorm {tw}x{th} x {} layer(s), mipmapped",
+                    m.textures.len()
+                ),
+                bytes: m.texture_bytes(),
+            });
+        }
+        reads.push(p.frame_uniform.clone());
+        reads.push(buffer(
+            "objects",
+            format!("ObjectUniforms (160 B in a 256 B slot) x {}", p.objects),
+            OBJECT_STRIDE * p.objects as u64,
+        ));
+        let mut writes = vec![p.color.clone()];
+        writes.extend(p.direction.clone());
+        writes.push(p.depth.clone());
+        writes.extend(p.object_ids.clone());
+        vec![PassPlan {
+            name: "gbuffer",
+            kind: format!("raster, {} triangles", mesh.indices.len() / 3),
+            reads,
+            writes,
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        let draws: Vec<ObjectDraw> = ctx
+            .frame
+            .objects
+            .iter()
+            .zip(&ctx.object_passes)
+            .zip(&ctx.material_bgs)
+            .enumerate()
+            .map(|(i, ((o, pass), material_bg))| ObjectDraw {
+                pipeline: pass.pipeline(),
+                material: o
+                    .mesh
+                    .material_vertices()
+                    .filter(|_| pass.variant.material()),
+                material_bg: material_bg.as_ref(),
+                vertices: o.mesh.vertices(),
+                indices: o.mesh.indices(),
+                index_count: o.mesh.index_count(),
+                slot: i as u32,
+            })
+            .collect();
+        let res = &ctx.res;
+        GBufferPass::encode(
+            ctx.encoder,
+            &res.targets,
+            &res.gbuffer_bg,
+            &res.object_bg,
+            &draws,
+            ctx.frame.settings.background,
+            ctx.timer.map(|t| t.render("gbuffer")),
+        );
+        Ok(())
     }
 }

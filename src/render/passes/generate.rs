@@ -14,8 +14,17 @@
 
 use wgpu::{ShaderStages, TextureSampleType};
 
+use anyhow::Result;
+
+use super::node::FrameShape;
 use super::{compute_pipeline, storage_entry, texture_entry, uniform_entry};
+use crate::frame::layout::FrameLayout;
+use crate::gpu::PassTimer;
+use crate::render::encode::FrameContext;
+use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::settings::effects::GenerateVariant;
+
+mod surface;
 
 /// A binding of Generate (`shaders/generate/`), by what it holds; its number is [`GenerateBinding::number`].
 /// [`GenerateBinding::of`] is the one statement of which bindings a variant has: the layout, the
@@ -343,4 +352,221 @@ impl GeneratePass {
             timestamps,
         );
     }
+}
+
+/// The frame's first Generate node: binds every dispatch (one, one per layer, or one per
+/// (layer, object) with the surface anchor) and records `count` over each.
+pub(crate) struct Count;
+
+/// The frame's second Generate node: `emit` over the dispatches `count` bound, after Compact.
+pub(crate) struct Emit;
+
+impl super::node::PassNode for Count {
+    fn name(&self) -> &'static str {
+        "generate.count"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/generate.rs"
+    }
+    fn when(&self) -> &'static str {
+        "the compute pipeline"
+    }
+    fn runs(&self, shape: &FrameShape) -> bool {
+        !shape.vertex
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["generate.count"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let Some(rows) = plan_rows(p) else {
+            return Vec::new();
+        };
+        vec![PassPlan {
+            name: "generate.count",
+            kind: rows.kind,
+            reads: rows.count_reads,
+            writes: vec![p.blocks.clone(), p.keep.clone()],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass = ctx.generate_pass()?;
+        ctx.dispatches = if pass.variant.surface.is_some() {
+            surface::dispatches(ctx, &pass)?
+        } else if pass.variant.layers {
+            layer_dispatches(ctx, &pass)?
+        } else {
+            let bg = ctx
+                .res
+                .generate_bind_group(&ctx.r.gpu.device, &pass)
+                .map_err(anyhow::Error::msg)?;
+            vec![(bg.clone(), ctx.res.key.layout.generate_groups)]
+        };
+        let ts = first_dispatch_timer(ctx.timer, "generate.count");
+        for (k, (bg, g)) in ctx.dispatches.iter().enumerate() {
+            pass.encode_count(ctx.encoder, bg, *g, ts(k));
+        }
+        Ok(())
+    }
+}
+
+impl super::node::PassNode for Emit {
+    fn name(&self) -> &'static str {
+        "generate.emit"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/generate.rs"
+    }
+    fn when(&self) -> &'static str {
+        "the compute pipeline"
+    }
+    fn runs(&self, shape: &FrameShape) -> bool {
+        !shape.vertex
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["generate.emit"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let Some(rows) = plan_rows(p) else {
+            return Vec::new();
+        };
+        let mut writes = vec![p.strokes.clone()];
+        if p.layout.curve_points > 0 {
+            writes.push(buffer(
+                "curves",
+                format!("{} points (8 B) per stroke", p.layout.curve_points),
+                p.layout.curve_buffer_bytes(),
+            ));
+        }
+        vec![PassPlan {
+            name: "generate.emit",
+            kind: rows.kind,
+            reads: rows.emit_reads,
+            writes,
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass = ctx.generate_pass()?;
+        let ts = first_dispatch_timer(ctx.timer, "generate.emit");
+        for (k, (bg, g)) in ctx.dispatches.iter().enumerate() {
+            pass.encode_emit(ctx.encoder, bg, *g, ts(k));
+        }
+        Ok(())
+    }
+}
+
+/// One timestamp pair per pass name over several dispatches: the first carries it.
+fn first_dispatch_timer<'t>(
+    timer: Option<&'t PassTimer>,
+    name: &'static str,
+) -> impl Fn(usize) -> Option<wgpu::ComputePassTimestampWrites<'t>> {
+    move |k| timer.filter(|_| k == 0).map(|t| t.compute(name))
+}
+
+/// A layered frame: one dispatch per layer (stroke order is layer order, coarse first, then
+/// cell order), each with its layer's uniform.
+fn layer_dispatches(
+    ctx: &mut FrameContext<'_>,
+    pass: &GeneratePass,
+) -> Result<Vec<(wgpu::BindGroup, [u32; 2])>> {
+    let (s, layout, gpu) = (ctx.frame.settings, ctx.res.key.layout, &ctx.r.gpu);
+    let mut groups = Vec::with_capacity(layout.layer_count as usize);
+    for k in 0..layout.layer_count as usize {
+        let params = layout.layer_params(k, s.layer_threshold);
+        let (bg, written) = ctx
+            .res
+            .layer_bind_group(&gpu.device, &gpu.queue, pass, k, params)
+            .map_err(anyhow::Error::msg)?;
+        ctx.r.count_uniform_bytes(written);
+        groups.push((bg, layout.layer_groups(k, &gpu.limits)));
+        ctx.layers.push(params);
+    }
+    Ok(groups)
+}
+
+/// Generate's rows in the plan: the dispatch in words, and what `count` and `emit` read.
+struct PlanRows {
+    kind: String,
+    count_reads: Vec<Resource>,
+    emit_reads: Vec<Resource>,
+}
+
+fn plan_rows(p: &PlanContext<'_>) -> Option<PlanRows> {
+    let (v, layout, mesh) = (p.generate?, p.layout, p.mesh);
+    let mut count_reads = vec![p.params.clone(), p.color.clone()];
+    let mut emit_reads = vec![p.params.clone(), p.color.clone()];
+    if let Some(ids) = p.object_ids.as_ref().filter(|_| v.object_ids) {
+        count_reads.push(ids.clone());
+        emit_reads.push(ids.clone());
+        emit_reads.push(p.styles.clone());
+    }
+    if v.reads_direction_texture() {
+        emit_reads.extend(p.direction.clone());
+    }
+    if v.reads_depth() {
+        emit_reads.push(p.depth.clone());
+    }
+    let kind = if v.surface.is_some() {
+        // Each object's seeds, each cluster's prefix by rank as the view allows.
+        let seeds = layout.candidates as u64;
+        let clusters = crate::scene::mesh::seeds::cluster_count(seeds as usize);
+        let surface = [
+            buffer(
+                "mesh.seeds",
+                format!("Seed (16 B) x {seeds}, made once per mesh"),
+                seeds * size_of::<crate::scene::mesh::seeds::Seed>() as u64,
+            ),
+            buffer(
+                "mesh.vertices",
+                "Vertex (40 B; read as storage)",
+                (mesh.vertices.len() * size_of::<crate::frame::types::Vertex>()) as u64,
+            ),
+            buffer("mesh.indices", "u32", (mesh.indices.len() * 4) as u64),
+            buffer(
+                "surface_params",
+                "SurfaceParams, one per object",
+                size_of::<crate::frame::types::SurfaceParams>() as u64,
+            ),
+            buffer(
+                "surface_runs",
+                format!(
+                    "[u32; 2] (8 B) x ({clusters} clusters x {} rank bands + a span per \
+                     workgroup), written per frame",
+                    crate::scene::mesh::seeds::RANK_BANDS
+                ),
+                FrameLayout::run_buffer_bytes(clusters, seeds as u32),
+            ),
+            p.depth.clone(),
+        ];
+        count_reads.extend(surface.iter().cloned());
+        emit_reads.extend(surface.into_iter().take(5));
+        format!(
+            "compute, one dispatch per object over the seeds of its clusters' prefixes \
+             the view can keep (at most {} seeds)",
+            layout.candidates
+        )
+    } else if layout.layered_frame() {
+        let cells: Vec<String> = layout.layers[..layout.layer_count as usize]
+            .iter()
+            .map(|g| format!("{} cells of {} px", g.candidates, g.cell))
+            .collect();
+        emit_reads.push(buffer(
+            "layer_params",
+            "LayerParams, one per layer",
+            size_of::<crate::frame::types::LayerParams>() as u64,
+        ));
+        format!(
+            "compute, one dispatch per layer ({}; a finer layer keeps detail only)",
+            cells.join(", ")
+        )
+    } else {
+        let groups = layout.generate_groups;
+        format!("compute, {} x {} workgroups of 256", groups[0], groups[1])
+    };
+    emit_reads.push(p.offsets.clone());
+    emit_reads.push(p.keep.clone());
+    Some(PlanRows {
+        kind,
+        count_reads,
+        emit_reads,
+    })
 }

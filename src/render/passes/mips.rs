@@ -6,6 +6,8 @@
 use wgpu::{ShaderStages, TextureSampleType};
 
 use super::texture_entry;
+use crate::render::encode::FrameContext;
+use crate::render::plan::{PassPlan, PlanContext, Resource, texture};
 
 /// The mips pipeline for one colour format.
 pub struct MipsPass {
@@ -129,5 +131,56 @@ impl MipsPass {
             pass.set_bind_group(0, bg, &[]);
             pass.draw(0..3, 0..1);
         }
+    }
+}
+
+/// The frame's node: the colour's mips, for the coarser layers' samples.
+pub(crate) struct Node;
+
+impl super::node::PassNode for Node {
+    fn name(&self) -> &'static str {
+        "mips"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/mips.rs"
+    }
+    fn when(&self) -> &'static str {
+        "more than one layer (`strokes.layers`)"
+    }
+    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+        shape.layered
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["mips"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let (layout, format) = (p.layout, p.gv.precision.color_format());
+        let mip_bytes: u64 = (1..layout.color_mips)
+            .map(|k| {
+                let size = |n: u32| (n >> k).max(1);
+                texture("", format, size(p.s.width), size(p.s.height)).bytes
+            })
+            .sum();
+        vec![PassPlan {
+            name: "mips",
+            kind: format!(
+                "raster, {} full-screen triangle(s), one per mip level",
+                layout.color_mips - 1
+            ),
+            reads: vec![p.color.clone()],
+            writes: vec![Resource {
+                name: "gbuffer.color mips",
+                format: format!("{format:?}, levels 1..{}", layout.color_mips),
+                bytes: mip_bytes,
+            }],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        if let Some(levels) = &ctx.res.mip_levels {
+            ctx.r
+                .mips_pass(ctx.res.key.gbuffer.precision.color_format())
+                .encode(ctx.encoder, levels, ctx.timer.map(|t| t.render("mips")));
+        }
+        Ok(())
     }
 }

@@ -1,7 +1,8 @@
-//! The passes of a frame, in order: [`gbuffer`], [`generate`] (count), [`compact`], [`generate`]
-//! (emit), [`paint`]; [`baseline`] is the seed's vertex-shader alternative to the compute
-//! passes, [`bench`](mod@bench) the benchmark's extra passes, [`blit`] the viewer's copy to its window,
-//! [`skin`] the pose of an animated mesh (before the G-buffer).
+//! The passes of a frame, in the order [`node`]'s list gives: [`skin`] (the pose of an
+//! animated mesh), [`gbuffer`], [`mips`] (a layered frame), [`generate`] (count), [`compact`],
+//! [`generate`] (emit), [`bench`](mod@bench) (the benchmark's extra passes), [`paint`];
+//! [`baseline`] is the seed's vertex-shader alternative to the compute passes, drawn by the
+//! paint node, and [`blit`] the viewer's copy to its window.
 //! Each file's shader has the same name under `shaders/`; each pass builds its own bind groups.
 
 pub mod baseline;
@@ -11,6 +12,7 @@ pub mod compact;
 pub mod gbuffer;
 pub mod generate;
 pub mod mips;
+pub mod node;
 pub mod paint;
 pub mod skin;
 

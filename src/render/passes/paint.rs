@@ -21,6 +21,9 @@ use crate::frame::types::Stroke;
 use crate::scene::brush::BrushMask;
 use crate::settings::effects::{BrushFilter, PaintVariant};
 
+mod node;
+pub(crate) use node::Node;
+
 /// The format of painterly's own canvas ([`crate::render::Renderer::render`]).
 pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 

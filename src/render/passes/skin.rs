@@ -7,7 +7,9 @@
 use wgpu::ShaderStages;
 
 use super::{compute_pipeline, storage_entry, uniform_entry};
-use crate::frame::types::WORKGROUP_SIZE;
+use crate::frame::types::{SkinVertex, Vertex, WORKGROUP_SIZE};
+use crate::render::encode::FrameContext;
+use crate::render::plan::{PassPlan, PlanContext, buffer};
 
 /// The skinning pipeline.
 pub struct SkinPass {
@@ -81,4 +83,59 @@ impl SkinPass {
 /// Workgroups of the skinning dispatch for `vertex_count` vertices.
 pub fn skin_groups(vertex_count: u32) -> u32 {
     vertex_count.div_ceil(WORKGROUP_SIZE).max(1)
+}
+
+/// The frame's node: each animated object posed before the G-buffer draws it.
+pub(crate) struct Node;
+
+impl super::node::PassNode for Node {
+    fn name(&self) -> &'static str {
+        "skin"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/skin.rs"
+    }
+    fn when(&self) -> &'static str {
+        "an object's mesh is skinned or animated"
+    }
+    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+        shape.skinned
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let Some(k) = &p.mesh.skin else {
+            return Vec::new();
+        };
+        let n = p.mesh.vertices.len() as u64;
+        let vertices = n * size_of::<Vertex>() as u64;
+        vec![PassPlan {
+            name: "skin",
+            kind: format!(
+                "compute, {} workgroups of {WORKGROUP_SIZE} (one thread a vertex)",
+                skin_groups(n as u32),
+            ),
+            reads: vec![
+                buffer("mesh.vertices", "Vertex (rest pose)", vertices),
+                buffer(
+                    "mesh.skin",
+                    "SkinVertex (32 B: four joints, four weights)",
+                    n * size_of::<SkinVertex>() as u64,
+                ),
+                buffer(
+                    "mesh.palette",
+                    format!("{} x mat4x4<f32>", k.rig.palette.len()),
+                    64 * k.rig.palette.len() as u64,
+                ),
+            ],
+            writes: vec![buffer("mesh.posed", "Vertex (posed)", vertices)],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        let device = &ctx.r.gpu.device;
+        for o in ctx.frame.objects.iter().filter(|o| o.mesh.is_skinned()) {
+            let skin = ctx.r.skin.get_or_init(|| SkinPass::new(device));
+            o.mesh
+                .encode_skin(device, &ctx.r.gpu.queue, ctx.encoder, skin, o.time, None);
+        }
+        Ok(())
+    }
 }

@@ -1,0 +1,172 @@
+//! The frame's paint node: the strokes Generate wrote (an indirect instanced draw), or with
+//! the vertex pipeline the seed's CPU-built quad grid, over the underpainting.
+
+use wgpu::util::DeviceExt;
+
+use super::{PaintPass, StrokeSource};
+use crate::render::cached;
+use crate::render::encode::FrameContext;
+use crate::render::passes::baseline::{self, BaselinePass, Corner};
+use crate::render::passes::node::{FrameShape, PassNode};
+use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
+use crate::settings::effects::{Clip, PaintVariant};
+
+/// The paint pass as a node of the frame.
+pub(crate) struct Node;
+
+impl PassNode for Node {
+    fn name(&self) -> &'static str {
+        "paint"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/paint/node.rs"
+    }
+    fn when(&self) -> &'static str {
+        "always"
+    }
+    fn runs(&self, _: &FrameShape) -> bool {
+        true
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["paint"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let (s, layout, vertex) = (p.s, p.layout, p.generate.is_none());
+        let mut reads = vec![p.frame_uniform.clone()];
+        if p.generate.is_some_and(|g| g.surface.is_some()) && s.effects.stroke_occlusion {
+            // A read-only depth attachment: strokes are tested against the G-buffer's depth.
+            reads.push(p.depth.clone());
+        }
+        if s.effects.underpainting {
+            reads.push(p.color.clone());
+        }
+        let draws = match (vertex, s.effects.underpainting) {
+            (false, true) => "raster: underpainting triangle + indirect instanced stroke quads",
+            (false, false) => "raster: indirect instanced stroke quads",
+            (true, true) => "raster: underpainting triangle + the CPU-built quad grid",
+            (true, false) => "raster: the CPU-built quad grid",
+        };
+        if vertex {
+            let corners = layout.candidates as u64 * 4;
+            reads.push(p.color.clone());
+            reads.push(buffer(
+                "baseline.corners",
+                format!("{corners} x Corner"),
+                corners * size_of::<Corner>() as u64,
+            ));
+            reads.push(buffer(
+                "baseline.indices",
+                "u32",
+                layout.candidates as u64 * 6 * 4,
+            ));
+        } else {
+            reads.push(p.strokes.clone());
+            if layout.curve_points > 0 {
+                reads.push(buffer(
+                    "curves",
+                    format!(
+                        "{} points (8 B) per stroke, read as ribbons",
+                        layout.curve_points
+                    ),
+                    layout.curve_buffer_bytes(),
+                ));
+            }
+            reads.push(p.args.clone());
+        }
+        reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
+        if p.paint.canvas {
+            let n = s.canvas_size as u64;
+            reads.push(Resource {
+                name: "canvas",
+                format: format!("R8Unorm {n}x{n} weave, tiled"),
+                bytes: n * n,
+            });
+        }
+        if p.paint.object_ids {
+            reads.extend(p.object_ids.clone());
+        } else if p.paint.clip != Clip::None && !s.effects.underpainting {
+            // The silhouette clip reads coverage (the underpainting reads the colour anyway).
+            reads.push(p.color.clone());
+        }
+        vec![PassPlan {
+            name: "paint",
+            kind: draws.into(),
+            reads,
+            writes: vec![p.canvas.clone()],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        let (s, device, format) = (ctx.frame.settings, &ctx.r.gpu.device, ctx.target.format);
+        let vertex = ctx.generate.is_none();
+        // Surface anchor: a farther surface's strokes never paint over a nearer one.
+        let surface_anchor = ctx
+            .generate
+            .as_ref()
+            .is_some_and(|g| g.variant.surface.is_some());
+        let depth_test = surface_anchor && s.effects.stroke_occlusion;
+        // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
+        let variant = if vertex {
+            PaintVariant::FREE
+        } else {
+            PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids)
+        };
+        let bind_group = ctx
+            .res
+            .paint_bind_group(device, &ctx.r.paint, &variant)
+            .map_err(anyhow::Error::msg)?
+            .clone();
+        // The vertex pipeline's quads, built on the CPU each frame as the seed did.
+        let grid = vertex.then(|| {
+            let (corners, indices) = baseline::build_grid(&ctx.res.key.layout, &s.style, s.seed);
+            let init = |label: &str, contents: &[u8], usage| {
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+            };
+            let pass = cached(&ctx.r.baseline, format, || {
+                BaselinePass::new(device, &ctx.r.paint, format)
+            });
+            (
+                init(
+                    "painterly.baseline.corners",
+                    bytemuck::cast_slice(&corners),
+                    wgpu::BufferUsages::VERTEX,
+                ),
+                init(
+                    "painterly.baseline.indices",
+                    bytemuck::cast_slice(&indices),
+                    wgpu::BufferUsages::INDEX,
+                ),
+                indices.len() as u32,
+                pass,
+            )
+        });
+        let source = match &grid {
+            Some((corners, indices, index_count, pass)) => StrokeSource::Baseline {
+                pipeline: &pass.pipeline,
+                vertices: corners,
+                indices,
+                index_count: *index_count,
+            },
+            None => StrokeSource::Indirect {
+                strokes: &ctx.res.strokes,
+                draw_args: &ctx.res.draw_args,
+                pipeline: None,
+            },
+        };
+        PaintPass::encode(
+            &ctx.r.paint.pipelines(device, format, depth_test, variant),
+            ctx.encoder,
+            ctx.target.view,
+            &ctx.res.depth_view,
+            &bind_group,
+            s.background,
+            s.effects.underpainting,
+            ctx.timer.map(|t| t.render("paint")),
+            source,
+        );
+        Ok(())
+    }
+}
