@@ -278,38 +278,8 @@ impl App {
                 self.scene.time = self.clock.elapsed().as_secs_f32() % d;
             }
         }
+        let frame = self.render_scene()?;
         let gfx = self.gfx.as_mut().expect("checked above");
-        if self.mesh.is_none() {
-            self.mesh = Some(gfx.renderer.upload_mesh(&self.scene.mesh)?);
-            self.others = self
-                .scene
-                .others
-                .iter()
-                .map(|o| gfx.renderer.upload_mesh(&o.mesh))
-                .collect::<Result<_, _>>()?;
-        }
-        let objects = crate::render::scene_objects(
-            &self.scene,
-            self.mesh.as_ref().expect("uploaded above"),
-            &self.others,
-        );
-        let frame = gfx.renderer.render_frame(
-            &Frame::orbit(&objects, &self.scene.camera, &self.settings),
-            Readback::NONE,
-        )?;
-        self.strokes = frame.args.instance_count;
-        self.timings = Some(frame.timings.clone());
-        let now = Instant::now();
-        if let Some(last) = self.last_frame {
-            let dt = now.duration_since(last).as_secs_f64().max(1e-6);
-            self.fps = if self.fps == 0.0 {
-                1.0 / dt
-            } else {
-                0.9 * self.fps + 0.1 / dt
-            };
-        }
-        self.last_frame = Some(now);
-
         let surface_texture = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
@@ -385,20 +355,7 @@ impl App {
         queue.submit(extra.into_iter().chain([encoder.finish()]));
         let last = self.options.frames.is_some_and(|n| self.frames + 1 >= n);
         if let (true, Some(path)) = (last, &self.options.window_screenshot) {
-            let t = &surface_texture.texture;
-            let mut pixels = read_texture(&gfx.renderer.gpu, t, wgpu::TextureAspect::All, 4)?;
-            if matches!(
-                t.format(),
-                wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
-            ) {
-                for p in pixels.chunks_exact_mut(4) {
-                    p.swap(0, 2);
-                }
-            }
-            let image = image::RgbaImage::from_raw(t.width(), t.height(), pixels)
-                .context("window readback has the wrong size")?;
-            crate::app::output::write_png(&image, path)?;
-            println!("wrote {} (the window)", path.display());
+            write_window(&gfx.renderer.gpu, &surface_texture.texture, path)?;
         }
         gfx.window.pre_present_notify();
         queue.present(surface_texture);
@@ -408,7 +365,49 @@ impl App {
         self.canvas = Some(frame.canvas);
         self.frames += 1;
 
-        // What the panel changed.
+        self.apply_panel(ui_state, event_loop)
+    }
+
+    /// The scene's frame, painted into the renderer's canvas (the meshes uploaded on first
+    /// use), and the frame rate's running mean.
+    fn render_scene(&mut self) -> Result<crate::render::FrameOutput> {
+        let gfx = self.gfx.as_mut().context("no window yet")?;
+        if self.mesh.is_none() {
+            self.mesh = Some(gfx.renderer.upload_mesh(&self.scene.mesh)?);
+            self.others = self
+                .scene
+                .others
+                .iter()
+                .map(|o| gfx.renderer.upload_mesh(&o.mesh))
+                .collect::<Result<_, _>>()?;
+        }
+        let objects = crate::render::scene_objects(
+            &self.scene,
+            self.mesh.as_ref().expect("uploaded above"),
+            &self.others,
+        );
+        let frame = gfx.renderer.render_frame(
+            &Frame::orbit(&objects, &self.scene.camera, &self.settings),
+            Readback::NONE,
+        )?;
+        self.strokes = frame.args.instance_count;
+        self.timings = Some(frame.timings.clone());
+        let now = Instant::now();
+        if let Some(last) = self.last_frame {
+            let dt = now.duration_since(last).as_secs_f64().max(1e-6);
+            self.fps = if self.fps == 0.0 {
+                1.0 / dt
+            } else {
+                0.9 * self.fps + 0.1 / dt
+            };
+        }
+        self.last_frame = Some(now);
+
+        Ok(frame)
+    }
+
+    /// What the panel changed, and the end of a scripted run.
+    fn apply_panel(&mut self, mut ui_state: UiState, event_loop: &ActiveEventLoop) -> Result<()> {
         if ui_state.vsync != self.options.vsync {
             self.set_vsync(ui_state.vsync);
         }
@@ -749,4 +748,22 @@ impl ApplicationHandler for App {
             gfx.window.request_redraw();
         }
     }
+}
+
+/// Writes the window's surface texture `t` to `path` as a PNG (BGRA swapped to RGBA).
+fn write_window(gpu: &crate::gpu::Gpu, t: &wgpu::Texture, path: &std::path::Path) -> Result<()> {
+    let mut pixels = read_texture(gpu, t, wgpu::TextureAspect::All, 4)?;
+    if matches!(
+        t.format(),
+        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+    ) {
+        for p in pixels.chunks_exact_mut(4) {
+            p.swap(0, 2);
+        }
+    }
+    let image = image::RgbaImage::from_raw(t.width(), t.height(), pixels)
+        .context("window readback has the wrong size")?;
+    crate::app::output::write_png(&image, path)?;
+    println!("wrote {} (the window)", path.display());
+    Ok(())
 }
