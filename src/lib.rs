@@ -64,6 +64,7 @@ pub mod cpu;
 pub mod frame;
 pub mod gpu;
 pub mod hash;
+pub mod pod;
 pub mod render;
 pub mod scene;
 pub mod settings;

@@ -4,6 +4,7 @@
 use crate::frame::types::{
     LayerParams, ObjectStyle, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE,
 };
+pub use crate::pod::DepthRange;
 use crate::settings::effects::GenerateVariant;
 
 /// Errors in the size of a frame.
@@ -642,24 +643,6 @@ pub fn surface_rank_bound(
     let fx = projection.x_axis.x.abs() as f64 * 0.5 * width as f64;
     let fy = projection.y_axis.y.abs() as f64 * 0.5 * height as f64;
     scale * scale * fx * fy / (z * z * density * (cell as f64).powi(2))
-}
-
-/// The camera's clip range and the depth at which the depth scale is 1.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DepthRange {
-    /// Near clip plane distance.
-    pub near: f32,
-    /// Far clip plane distance.
-    pub far: f32,
-    /// View depth at which the depth scale is 1.
-    pub reference: f32,
-}
-
-impl DepthRange {
-    /// The linear view depth of depth-buffer value `d` (Generate's `linear_depth`).
-    pub fn linear(&self, d: f32) -> f32 {
-        self.near * self.far / (self.far - d * (self.far - self.near))
-    }
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::frame::layout::DepthRange;
+use crate::pod::DepthRange;
 use crate::scene::mesh::Bounds;
 use crate::scene::mesh::gltf::{FileCamera, FileProjection};
 

@@ -1,11 +1,11 @@
-//! The frame's passes as one ordered list. Each pass file holds a node ([`PassNode`]): when it
+//! The frame's passes as one ordered list. Each pass file holds a node (`PassNode`): when it
 //! runs ([`FrameShape`]), its timing labels, its `--explain` rows and its recording into the
-//! frame's encoder. [`ALL`] is the list; the renderer records [`frame_passes`] in order, the
+//! frame's encoder. `ALL` is the list; the renderer records `frame_passes` in order, the
 //! timer and the benchmark read [`names`], `render --explain` reads the same nodes' rows, and
 //! docs/ARCHITECTURE.md's pass table is [`pass_table`] (a test compares them).
 //!
-//! Adding a pass: a file here with its pipeline and a `Node` that implements [`PassNode`], and
-//! one line in [`ALL`] at its place in the frame.
+//! Adding a pass: a file here with its pipeline and a `Node` that implements `PassNode`, and
+//! one line in `ALL` at its place in the frame.
 
 use anyhow::Result;
 

@@ -8,7 +8,7 @@ use glam::{Vec2, Vec3, Vec4};
 
 use super::Mesh;
 use super::material::{AlbedoTexture, Wrap};
-use crate::frame::types::NO_TEXTURE;
+use crate::pod::NO_TEXTURE;
 
 /// Everything that makes a mesh unusable, with what to do about it where that is not obvious.
 #[derive(Debug, thiserror::Error)]

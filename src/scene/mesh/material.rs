@@ -9,7 +9,7 @@
 
 use glam::Vec4;
 
-use crate::frame::types::{MaterialVertex, NO_TEXTURE};
+use crate::pod::{MaterialVertex, NO_TEXTURE};
 
 /// How a texture coordinate outside 0..1 is brought back (glTF's sampler wrap modes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -98,7 +98,7 @@ use glam::{Vec2, Vec3, Vec4};
 
 use material::{AlbedoTexture, MaterialData};
 
-use crate::frame::types::Vertex;
+use crate::pod::Vertex;
 
 /// An indexed triangle mesh as loaded or generated.
 #[derive(Clone, Debug, Default)]
@@ -120,7 +120,7 @@ pub struct Mesh {
     pub tangents: Vec<Vec4>,
     /// Base-colour textures.
     pub textures: Vec<AlbedoTexture>,
-    /// Per-vertex index into `textures` ([`crate::frame::types::NO_TEXTURE`]: untextured);
+    /// Per-vertex index into `textures` ([`crate::pod::NO_TEXTURE`]: untextured);
     /// empty when `textures` is.
     pub texture_of: Vec<u32>,
     /// Per-vertex palette indices of the joints that move it (animated and skinned files);
@@ -233,7 +233,7 @@ pub struct PreparedMesh {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SkinData {
     /// One record per vertex.
-    pub vertices: Vec<crate::frame::types::SkinVertex>,
+    pub vertices: Vec<crate::pod::SkinVertex>,
     /// The hierarchy, animation and palette.
     pub rig: rig::Rig,
 }
@@ -331,7 +331,7 @@ impl Mesh {
         if let Some(v) = self
             .texture_of
             .iter()
-            .position(|&t| t != crate::frame::types::NO_TEXTURE && t >= textures)
+            .position(|&t| t != crate::pod::NO_TEXTURE && t >= textures)
         {
             return Err(MeshError::Attribute {
                 name: "texture",
@@ -400,7 +400,7 @@ impl Mesh {
                     .joints
                     .iter()
                     .zip(&self.weights)
-                    .map(|(&joints, &weights)| crate::frame::types::SkinVertex { joints, weights })
+                    .map(|(&joints, &weights)| crate::pod::SkinVertex { joints, weights })
                     .collect(),
                 rig,
             });

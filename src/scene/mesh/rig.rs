@@ -8,7 +8,7 @@
 
 use glam::{Mat4, Quat, Vec3};
 
-use crate::frame::types::{SkinVertex, Vertex};
+use crate::pod::{SkinVertex, Vertex};
 
 /// A node's transform relative to its parent.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -11,7 +11,7 @@ use super::super::material::{AlbedoTexture, Wrap, linear_to_srgb};
 use super::super::normals::smooth_normals;
 use super::FileCamera;
 use super::skins::{Placement, skin_weights};
-use crate::frame::types::NO_TEXTURE;
+use crate::pod::NO_TEXTURE;
 
 /// The merged mesh as the primitives are read, with what the file adds beside it.
 #[derive(Default)]
