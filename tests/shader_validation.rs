@@ -64,28 +64,38 @@ fn every_shader_file_is_used() {
     }
 }
 
-/// The binding numbers of group 0 a module declares.
-fn bindings(m: &naga::Module) -> Vec<u32> {
+/// The binding numbers of group `group` a module declares.
+fn bindings(m: &naga::Module, group: u32) -> Vec<u32> {
     let mut b: Vec<u32> = m
         .global_variables
         .iter()
         .filter_map(|(_, v)| v.binding.as_ref())
-        .filter(|b| b.group == 0)
+        .filter(|b| b.group == group)
         .map(|b| b.binding)
         .collect();
     b.sort();
     b
 }
 
-/// A module's group-0 bindings against a bind group layout's entries, by naga's reflection: the
-/// same binding numbers, and each of its entry's kind and type (a uniform; a storage buffer,
-/// read-only or not; a texture of the entry's sample type, depth included; a sampler).
+/// A module's group-0 bindings against a bind group layout's entries (see [`check_group`]).
 fn check_layout(name: &str, m: &naga::Module, entries: &[wgpu::BindGroupLayoutEntry]) {
+    check_group(name, m, 0, entries)
+}
+
+/// A module's bindings of group `group` against a bind group layout's entries, by naga's
+/// reflection: the same binding numbers, and each of its entry's kind and type (a uniform; a
+/// storage buffer, read-only or not; a texture of the entry's sample type and dimension,
+/// depth included; a sampler).
+fn check_group(name: &str, m: &naga::Module, group: u32, entries: &[wgpu::BindGroupLayoutEntry]) {
     use naga::{AddressSpace as A, ImageClass as I, ScalarKind as K, TypeInner as T};
     use wgpu::{BindingType as B, BufferBindingType as U, TextureSampleType as S};
     let mut numbers: Vec<u32> = entries.iter().map(|e| e.binding).collect();
     numbers.sort();
-    assert_eq!(bindings(m), numbers, "{name}: binding numbers");
+    assert_eq!(
+        bindings(m, group),
+        numbers,
+        "{name}: group {group}'s binding numbers"
+    );
     for e in entries {
         let (_, var) = m
             .global_variables
@@ -93,7 +103,7 @@ fn check_layout(name: &str, m: &naga::Module, entries: &[wgpu::BindGroupLayoutEn
             .find(|(_, g)| {
                 g.binding
                     .as_ref()
-                    .is_some_and(|r| r.group == 0 && r.binding == e.binding)
+                    .is_some_and(|r| r.group == group && r.binding == e.binding)
             })
             .unwrap();
         let inner = &m.types[var.ty].inner;
@@ -107,13 +117,32 @@ fn check_layout(name: &str, m: &naga::Module, entries: &[wgpu::BindGroupLayoutEn
                 A::Storage { access },
                 _,
             ) => read_only != access.contains(naga::StorageAccess::STORE),
-            (B::Texture { sample_type, .. }, A::Handle, T::Image { class, .. }) => matches!(
-                (sample_type, class),
-                (S::Float { .. }, I::Sampled { kind: K::Float, .. })
-                    | (S::Uint, I::Sampled { kind: K::Uint, .. })
-                    | (S::Sint, I::Sampled { kind: K::Sint, .. })
-                    | (S::Depth, I::Depth { .. })
-            ),
+            (
+                B::Texture {
+                    sample_type,
+                    view_dimension,
+                    ..
+                },
+                A::Handle,
+                T::Image {
+                    class,
+                    dim,
+                    arrayed,
+                },
+            ) => {
+                matches!(
+                    (sample_type, class),
+                    (S::Float { .. }, I::Sampled { kind: K::Float, .. })
+                        | (S::Uint, I::Sampled { kind: K::Uint, .. })
+                        | (S::Sint, I::Sampled { kind: K::Sint, .. })
+                        | (S::Depth, I::Depth { .. })
+                ) && (*dim, *arrayed)
+                    == match view_dimension {
+                        wgpu::TextureViewDimension::D2 => (naga::ImageDimension::D2, false),
+                        wgpu::TextureViewDimension::D2Array => (naga::ImageDimension::D2, true),
+                        other => panic!("{name}: no pass binds a {other:?} texture"),
+                    }
+            }
             (B::Sampler(_), A::Handle, T::Sampler { comparison: false }) => true,
             _ => false,
         };
@@ -122,6 +151,81 @@ fn check_layout(name: &str, m: &naga::Module, entries: &[wgpu::BindGroupLayoutEn
             "{name}: binding {} ({:?}) is {:?} in the table but {:?} {inner:?} in the shader",
             e.binding, var.name, e.ty, var.space
         );
+    }
+}
+
+/// The passes whose bindings do not vary by variant: each group's table against its shader.
+#[test]
+fn fixed_tables_bind_what_their_shaders_declare() {
+    use painterly::render::passes::{bench, blit, compact, gbuffer, layout_entries, mips, skin};
+    for (name, source, group, table) in [
+        (
+            "compact",
+            painterly::render::shaders::COMPACT.to_string(),
+            0,
+            compact::BINDINGS,
+        ),
+        (
+            "skin",
+            painterly::render::shaders::SKIN.to_string(),
+            0,
+            skin::BINDINGS,
+        ),
+        (
+            "mips",
+            painterly::render::shaders::MIPS.to_string(),
+            0,
+            mips::BINDINGS,
+        ),
+        (
+            "blit",
+            painterly::render::shaders::BLIT.to_string(),
+            0,
+            blit::BINDINGS,
+        ),
+        (
+            "bench",
+            painterly::render::shaders::bench(),
+            1,
+            bench::BINDINGS,
+        ),
+    ] {
+        check_group(name, &parse(name, &source), group, &layout_entries(table));
+    }
+    // Bench's group 0 is the full Generate's.
+    let full = GenerateVariant::full();
+    let entries: Vec<_> = GenerateBinding::of(&full)
+        .into_iter()
+        .map(|b| b.layout_entry(&full))
+        .collect();
+    check_layout(
+        "bench",
+        &parse("bench", &painterly::render::shaders::bench()),
+        &entries,
+    );
+    // The baseline and the paint floor draw with Paint's plain layout.
+    let free: Vec<_> = PaintBinding::of(&PaintVariant::FREE)
+        .into_iter()
+        .map(PaintBinding::layout_entry)
+        .collect();
+    for (name, source) in [
+        ("baseline", painterly::render::shaders::BASELINE.to_string()),
+        ("bench_paint", painterly::render::shaders::bench_paint()),
+    ] {
+        check_layout(name, &parse(name, &source), &free);
+    }
+    // The G-buffer: groups 0 and 1 in every variant, group 2 only where it samples a texture.
+    for v in GBufferVariant::all() {
+        let name = format!("gbuffer {:?}", v.defines());
+        let m = parse(&name, &painterly::render::shaders::gbuffer(&v));
+        check_group(&name, &m, 0, &layout_entries(gbuffer::FRAME_BINDINGS));
+        check_group(&name, &m, 1, &layout_entries(gbuffer::OBJECT_BINDINGS));
+        let material = if v.texture {
+            gbuffer::MATERIAL_BINDINGS
+        } else {
+            &[]
+        };
+        check_group(&name, &m, 2, &layout_entries(material));
     }
 }
 

@@ -7,10 +7,14 @@
 //! counter, the appended strokes); the paint variant binds the paint pass's group.
 
 use super::paint::{CANVAS_FORMAT, PaintPass, StrokeSource, canvas_texture};
-use super::{compute_pipeline_with, storage_entry};
+use super::{Slot, compute_pipeline_with};
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext};
 use crate::settings::effects::{GenerateVariant, PaintVariant};
+
+/// Group 1 of the benchmark's compute variants (group 0 is Generate's): a sink, the append
+/// counter, the appended strokes.
+pub const BINDINGS: &[Slot] = &[Slot::Storage { read_only: false }; 3];
 
 /// The benchmark's pipelines.
 pub struct BenchPasses {
@@ -31,14 +35,7 @@ impl BenchPasses {
         generate: &super::generate::GeneratePass,
         paint: &super::paint::PaintPass,
     ) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.bench"),
-            entries: &[
-                storage_entry(0, false),
-                storage_entry(1, false),
-                storage_entry(2, false),
-            ],
-        });
+        let layout = super::group_layout(device, "painterly.bench", BINDINGS);
         let module = super::shader(device, "painterly.bench", &crate::render::shaders::bench());
         let layouts = [&generate.layout, &layout];
         let floor_load = compute_pipeline_with(
@@ -138,15 +135,17 @@ impl super::node::PassNode for Node {
             layout.stroke_buffer_bytes(),
             wgpu::BufferUsages::empty(),
         );
-        let bench_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.bench"),
-            layout: &passes.layout,
-            entries: &super::entries(&[
+        let bench_bg = super::bind_group(
+            device,
+            "painterly.bench",
+            &passes.layout,
+            BINDINGS,
+            &[
                 sink.as_entire_binding(),
                 counter.as_entire_binding(),
                 appended.as_entire_binding(),
-            ]),
-        });
+            ],
+        );
         ctx.encoder.clear_buffer(&counter, 0, None);
         for (name, pipeline) in [
             ("floor.load", &passes.floor_load),

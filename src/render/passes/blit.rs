@@ -2,9 +2,10 @@
 //! texel (a full-screen triangle with `textureLoad`), decoding sRGB when the surface format
 //! encodes it. Reads the canvas; writes the surface texture.
 
-use wgpu::{ShaderStages, TextureSampleType};
+use super::Slot;
 
-use super::texture_entry;
+/// Blit's binding: the canvas, read with `textureLoad`.
+pub const BINDINGS: &[Slot] = &[Slot::FRAGMENT_LOAD];
 
 /// The viewer's canvas-to-surface copy.
 pub struct BlitPass {
@@ -15,14 +16,7 @@ pub struct BlitPass {
 impl BlitPass {
     /// The copy into a surface of `surface_format`.
     pub fn new(device: &wgpu::Device, surface_format: wgpu::TextureFormat) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.blit"),
-            entries: &[texture_entry(
-                0,
-                ShaderStages::FRAGMENT,
-                TextureSampleType::Float { filterable: false },
-            )],
-        });
+        let layout = super::group_layout(device, "painterly.blit", BINDINGS);
         let module = super::shader(device, "painterly.blit", crate::render::shaders::BLIT);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.blit"),
@@ -67,14 +61,13 @@ impl BlitPass {
         target: &wgpu::TextureView,
     ) {
         let view = canvas.create_view(&Default::default());
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.blit"),
-            layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&view),
-            }],
-        });
+        let bind_group = super::bind_group(
+            device,
+            "painterly.blit",
+            &self.layout,
+            BINDINGS,
+            &[wgpu::BindingResource::TextureView(&view)],
+        );
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.blit"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {

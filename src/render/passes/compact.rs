@@ -6,9 +6,17 @@
 
 use wgpu::ShaderStages;
 
-use super::{compute_pipeline, storage_entry, uniform_entry};
+use super::{Slot, compute_pipeline};
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext};
+
+/// Compact's bindings: stroke params, block counts, block offsets, draw arguments.
+pub const BINDINGS: &[Slot] = &[
+    Slot::Uniform(ShaderStages::COMPUTE),
+    Slot::Storage { read_only: true },
+    Slot::Storage { read_only: false },
+    Slot::Storage { read_only: false },
+];
 
 /// The Compact pipeline.
 pub struct CompactPass {
@@ -20,15 +28,7 @@ pub struct CompactPass {
 impl CompactPass {
     /// Builds the pipeline.
     pub fn new(device: &wgpu::Device) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.compact"),
-            entries: &[
-                uniform_entry(0, ShaderStages::COMPUTE),
-                storage_entry(1, true),
-                storage_entry(2, false),
-                storage_entry(3, false),
-            ],
-        });
+        let layout = super::group_layout(device, "painterly.compact", BINDINGS);
         let module = super::shader(device, "painterly.compact", crate::render::shaders::COMPACT);
         let pipeline = compute_pipeline(device, "painterly.compact", &layout, &module, "main");
         Self { layout, pipeline }
@@ -49,11 +49,13 @@ impl CompactPass {
             block_offsets.as_entire_binding(),
             draw_args.as_entire_binding(),
         ];
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.compact"),
-            layout: &self.layout,
-            entries: &super::entries(&resources),
-        })
+        super::bind_group(
+            device,
+            "painterly.compact",
+            &self.layout,
+            BINDINGS,
+            &resources,
+        )
     }
 
     /// Records the pass (one workgroup).

@@ -22,6 +22,29 @@ use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::settings::effects::GBufferVariant;
 
+/// Group 0: the frame uniform.
+pub const FRAME_BINDINGS: &[super::Slot] =
+    &[super::Slot::Uniform(wgpu::ShaderStages::VERTEX_FRAGMENT)];
+
+/// Group 1: the object uniform buffer, one [`OBJECT_STRIDE`] slot per object.
+pub const OBJECT_BINDINGS: &[super::Slot] = &[super::Slot::UniformSlot(
+    wgpu::ShaderStages::VERTEX_FRAGMENT,
+    size_of::<ObjectUniforms>() as u64,
+)];
+
+/// Group 2, textured variants only: the mesh's texture array and its sampler.
+pub const MATERIAL_BINDINGS: &[super::Slot] = &[
+    super::Slot::Texture(
+        wgpu::ShaderStages::FRAGMENT,
+        wgpu::TextureSampleType::Float { filterable: true },
+        wgpu::TextureViewDimension::D2Array,
+    ),
+    super::Slot::Sampler(
+        wgpu::ShaderStages::FRAGMENT,
+        wgpu::SamplerBindingType::Filtering,
+    ),
+];
+
 /// The depth attachment's format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// The format of the depth's colour copy (`GBufferVariant::depth_copy`): the depth's f32 bits,
@@ -219,28 +242,9 @@ impl GBufferPass {
             (true, false) => &MATERIAL_ATTRIBUTES[..1],
             (false, _) => &MATERIAL_ATTRIBUTES[1..],
         };
-        let material_layout = variant.texture.then(|| {
-            let texture = wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2Array,
-                    multisampled: false,
-                },
-                count: None,
-            };
-            let sampler = |binding| wgpu::BindGroupLayoutEntry {
-                binding,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            };
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("painterly.gbuffer.material"),
-                entries: &[texture, sampler(1)],
-            })
-        });
+        let material_layout = variant
+            .texture
+            .then(|| super::group_layout(device, "painterly.gbuffer.material", MATERIAL_BINDINGS));
         let samplers = variant.texture.then(|| {
             let sampler = |label, mag| {
                 device.create_sampler(&wgpu::SamplerDescriptor {
@@ -344,20 +348,16 @@ impl GBufferPass {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
         });
-        Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.gbuffer.material"),
+        Some(super::bind_group(
+            device,
+            "painterly.gbuffer.material",
             layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(if nearest { near } else { linear }),
-                },
+            MATERIAL_BINDINGS,
+            &[
+                wgpu::BindingResource::TextureView(&view),
+                wgpu::BindingResource::Sampler(if nearest { near } else { linear }),
             ],
-        }))
+        ))
     }
 
     /// The layouts of group 0 (frame uniform) and group 1 (object slot): the same for every
@@ -365,23 +365,8 @@ impl GBufferPass {
     pub fn bind_group_layouts(
         device: &wgpu::Device,
     ) -> (wgpu::BindGroupLayout, wgpu::BindGroupLayout) {
-        let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.gbuffer.frame"),
-            entries: &[super::uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT)],
-        });
-        let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.gbuffer.object"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<ObjectUniforms>() as u64),
-                },
-                count: None,
-            }],
-        });
+        let frame = super::group_layout(device, "painterly.gbuffer.frame", FRAME_BINDINGS);
+        let object = super::group_layout(device, "painterly.gbuffer.object", OBJECT_BINDINGS);
         (frame, object)
     }
 
@@ -393,26 +378,24 @@ impl GBufferPass {
         frame: &wgpu::Buffer,
         objects: &wgpu::Buffer,
     ) -> (wgpu::BindGroup, wgpu::BindGroup) {
-        let frame_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.gbuffer.frame"),
-            layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame.as_entire_binding(),
-            }],
-        });
-        let object_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.gbuffer.object"),
-            layout: &self.object_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: objects,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(size_of::<ObjectUniforms>() as u64),
-                }),
-            }],
-        });
+        let frame_bg = super::bind_group(
+            device,
+            "painterly.gbuffer.frame",
+            &self.layout,
+            FRAME_BINDINGS,
+            &[frame.as_entire_binding()],
+        );
+        let object_bg = super::bind_group(
+            device,
+            "painterly.gbuffer.object",
+            &self.object_layout,
+            OBJECT_BINDINGS,
+            &[wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: objects,
+                offset: 0,
+                size: wgpu::BufferSize::new(size_of::<ObjectUniforms>() as u64),
+            })],
+        );
         (frame_bg, object_bg)
     }
 

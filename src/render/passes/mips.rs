@@ -3,11 +3,12 @@
 //! smaller level). A frame of one layer has no mips and never records this pass. CPU twin:
 //! `src/cpu/mips.rs`.
 
-use wgpu::{ShaderStages, TextureSampleType};
-
-use super::texture_entry;
+use super::Slot;
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext, Resource, texture};
+
+/// The mips pass's binding: the level above, read with `textureLoad`.
+pub const BINDINGS: &[Slot] = &[Slot::FRAGMENT_LOAD];
 
 /// The mips pipeline for one colour format.
 pub struct MipsPass {
@@ -24,14 +25,7 @@ pub struct MipLevels {
 impl MipsPass {
     /// The pipeline that writes `format` mips.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.mips"),
-            entries: &[texture_entry(
-                0,
-                ShaderStages::FRAGMENT,
-                TextureSampleType::Float { filterable: false },
-            )],
-        });
+        let layout = super::group_layout(device, "painterly.mips", BINDINGS);
         let module = super::shader(device, "painterly.mips", crate::render::shaders::MIPS);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.mips"),
@@ -75,14 +69,13 @@ impl MipsPass {
         let levels = (1..color.mip_level_count())
             .map(|k| {
                 let above = level(k - 1);
-                let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("painterly.mips"),
-                    layout: &self.layout,
-                    entries: &[wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&above),
-                    }],
-                });
+                let bg = super::bind_group(
+                    device,
+                    "painterly.mips",
+                    &self.layout,
+                    BINDINGS,
+                    &[wgpu::BindingResource::TextureView(&above)],
+                );
                 (level(k), bg)
             })
             .collect();

@@ -16,6 +16,112 @@ pub mod node;
 pub mod paint;
 pub mod skin;
 
+/// One binding of a pass's group, by kind. A group's table lists its bindings in number
+/// order (0, 1, 2, ...) and is read by the group's layout ([`layout_entries`]), its bind group
+/// ([`bind_group`], which refuses a resource list of another length) and the naga-reflection
+/// test in `tests/shader_validation.rs`. Generate and Paint, whose bindings vary by variant,
+/// have their own tables ([`generate::GenerateBinding`], [`paint::PaintBinding`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// A uniform buffer.
+    Uniform(wgpu::ShaderStages),
+    /// A uniform buffer seen one slot of this many bytes at a time (a dynamic offset picks it).
+    UniformSlot(wgpu::ShaderStages, u64),
+    /// A storage buffer of a compute pass, read-only or not.
+    Storage {
+        /// Whether the shader only reads it.
+        read_only: bool,
+    },
+    /// A texture: its sample type and dimension.
+    Texture(
+        wgpu::ShaderStages,
+        wgpu::TextureSampleType,
+        wgpu::TextureViewDimension,
+    ),
+    /// A sampler.
+    Sampler(wgpu::ShaderStages, wgpu::SamplerBindingType),
+}
+
+impl Slot {
+    /// A fragment shader's 2D texture read with `textureLoad`.
+    pub const FRAGMENT_LOAD: Slot = Slot::Texture(
+        wgpu::ShaderStages::FRAGMENT,
+        wgpu::TextureSampleType::Float { filterable: false },
+        wgpu::TextureViewDimension::D2,
+    );
+
+    /// The layout entry of binding `binding`.
+    pub fn layout_entry(self, binding: u32) -> wgpu::BindGroupLayoutEntry {
+        let (visibility, ty) = match self {
+            Slot::Uniform(stages) => return uniform_entry(binding, stages),
+            Slot::Storage { read_only } => return storage_entry(binding, read_only),
+            Slot::UniformSlot(stages, size) => (
+                stages,
+                wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(size),
+                },
+            ),
+            Slot::Texture(stages, sample_type, view_dimension) => (
+                stages,
+                wgpu::BindingType::Texture {
+                    sample_type,
+                    view_dimension,
+                    multisampled: false,
+                },
+            ),
+            Slot::Sampler(stages, kind) => (stages, wgpu::BindingType::Sampler(kind)),
+        };
+        wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility,
+            ty,
+            count: None,
+        }
+    }
+}
+
+/// A group's layout entries, numbered in table order.
+pub fn layout_entries(table: &[Slot]) -> Vec<wgpu::BindGroupLayoutEntry> {
+    (0..)
+        .zip(table)
+        .map(|(i, slot)| slot.layout_entry(i))
+        .collect()
+}
+
+/// The bind group layout of `table`.
+pub(crate) fn group_layout(
+    device: &wgpu::Device,
+    label: &str,
+    table: &[Slot],
+) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &layout_entries(table),
+    })
+}
+
+/// A bind group of `table`'s layout: `resources` in table order, one per slot.
+pub(crate) fn bind_group(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    table: &[Slot],
+    resources: &[wgpu::BindingResource<'_>],
+) -> wgpu::BindGroup {
+    assert_eq!(
+        resources.len(),
+        table.len(),
+        "{label}: one resource per binding of its table"
+    );
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &entries(resources),
+    })
+}
+
 /// Bind group entries numbered 0, 1, 2, ... in order.
 pub(crate) fn entries<'a>(
     resources: &[wgpu::BindingResource<'a>],

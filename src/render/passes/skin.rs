@@ -6,10 +6,20 @@
 
 use wgpu::ShaderStages;
 
-use super::{compute_pipeline, storage_entry, uniform_entry};
+use super::{Slot, compute_pipeline};
 use crate::frame::types::{SkinVertex, Vertex, WORKGROUP_SIZE};
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext, buffer};
+
+/// Skin's bindings: `SkinParams`, rest vertices, joints and weights, the palette, the posed
+/// vertices.
+pub const BINDINGS: &[Slot] = &[
+    Slot::Uniform(ShaderStages::COMPUTE),
+    Slot::Storage { read_only: true },
+    Slot::Storage { read_only: true },
+    Slot::Storage { read_only: true },
+    Slot::Storage { read_only: false },
+];
 
 /// The skinning pipeline.
 pub struct SkinPass {
@@ -34,16 +44,7 @@ pub struct SkinBuffers<'a> {
 impl SkinPass {
     /// Builds the pipeline.
     pub fn new(device: &wgpu::Device) -> Self {
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("painterly.skin"),
-            entries: &[
-                uniform_entry(0, ShaderStages::COMPUTE),
-                storage_entry(1, true),
-                storage_entry(2, true),
-                storage_entry(3, true),
-                storage_entry(4, false),
-            ],
-        });
+        let layout = super::group_layout(device, "painterly.skin", BINDINGS);
         let module = super::shader(device, "painterly.skin", crate::render::shaders::SKIN);
         let pipeline = compute_pipeline(device, "painterly.skin", &layout, &module, "main");
         Self { layout, pipeline }
@@ -65,11 +66,8 @@ impl SkinPass {
             b.palette.as_entire_binding(),
             b.skinned.as_entire_binding(),
         ];
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("painterly.skin"),
-            layout: &self.layout,
-            entries: &super::entries(&resources),
-        });
+        let bind_group =
+            super::bind_group(device, "painterly.skin", &self.layout, BINDINGS, &resources);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("painterly.skin"),
             timestamp_writes: timestamps,
