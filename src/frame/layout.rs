@@ -205,6 +205,55 @@ impl FrameLayout {
         self
     }
 
+    /// The sizes of a frame of `s`: the vertex pipeline's grid; the compute pipeline's
+    /// layers, over the grid or (`seed_counts`, the surface anchor) each object's seeds; and
+    /// the curve buffer of curve strokes. The one call every frame's layout is made by.
+    pub fn of_settings(
+        s: &crate::settings::RenderSettings,
+        seed_counts: Option<&[u32]>,
+        limits: &DeviceLimits,
+    ) -> Result<Self, LayoutError> {
+        if s.pipeline == crate::settings::Pipeline::Vertex {
+            return Self::new(s.width, s.height, s.cell, s.max_strokes, limits);
+        }
+        let (cell, layers, scale, length) = (s.cell, s.layers, s.layer_scale, s.style.length);
+        let l = match seed_counts {
+            Some(counts) => Self::surface_layered(
+                s.width,
+                s.height,
+                cell,
+                counts,
+                layers,
+                scale,
+                length,
+                s.max_strokes,
+                limits,
+            )?,
+            None => Self::layered(
+                s.width,
+                s.height,
+                cell,
+                layers,
+                scale,
+                length,
+                s.max_strokes,
+                limits,
+            )?,
+        };
+        Ok(l.with_curves(Self::curve_segments(s), limits))
+    }
+
+    /// Segments of a curve stroke of `s` (0: dabs, and the vertex pipeline, which draws its
+    /// own quads).
+    pub fn curve_segments(s: &crate::settings::RenderSettings) -> u32 {
+        use crate::settings::{Pipeline, StrokeShape};
+        if s.shape == StrokeShape::Curve && s.pipeline != Pipeline::Vertex {
+            s.max_segments
+        } else {
+            0
+        }
+    }
+
     /// Bytes of the curve buffer (never zero).
     pub fn curve_buffer_bytes(&self) -> u64 {
         (self.capacity as u64 * self.curve_points as u64 * 8).max(8)

@@ -62,18 +62,7 @@ impl Renderer {
             seeds.push(set);
         }
         let counts: Vec<u32> = seeds.iter().map(|g| g.set.seeds.len() as u32).collect();
-        let layout = FrameLayout::surface_layered(
-            s.width,
-            s.height,
-            s.cell,
-            &counts,
-            s.layers,
-            s.layer_scale,
-            s.style.length,
-            s.max_strokes,
-            &self.gpu.limits,
-        )?
-        .with_curves(Self::curve_segments(s), &self.gpu.limits);
+        let layout = FrameLayout::of_settings(s, Some(&counts), &self.gpu.limits)?;
         Ok((layout, seeds))
     }
 

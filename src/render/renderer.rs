@@ -142,7 +142,7 @@ impl Renderer {
             paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
             // The layout's curve points (FrameLayout::with_curves), for the ribbon shader.
             curve: [
-                match Self::curve_segments(s) {
+                match FrameLayout::curve_segments(s) {
                     0 => 0,
                     n => n + 1,
                 },
@@ -155,57 +155,19 @@ impl Renderer {
 
     /// The frame's sizes for `s` on this device.
     pub fn layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
-        if s.pipeline == Pipeline::Vertex {
-            return Ok(FrameLayout::new(
-                s.width,
-                s.height,
-                s.cell,
-                s.max_strokes,
-                &self.gpu.limits,
-            )?);
-        }
-        let segments = Self::curve_segments(s);
-        Ok(FrameLayout::layered(
-            s.width,
-            s.height,
-            s.cell,
-            s.layers,
-            s.layer_scale,
-            s.style.length,
-            s.max_strokes,
-            &self.gpu.limits,
-        )?
-        .with_curves(segments, &self.gpu.limits))
-    }
-
-    /// Segments of a curve stroke of `s` (0: dabs, and the vertex pipeline, which draws its
-    /// own quads).
-    pub(super) fn curve_segments(s: &RenderSettings) -> u32 {
-        if s.shape == crate::settings::StrokeShape::Curve && s.pipeline != Pipeline::Vertex {
-            s.max_segments
-        } else {
-            0
-        }
+        Ok(FrameLayout::of_settings(s, None, &self.gpu.limits)?)
     }
 
     /// The sizes of a one-mesh frame of `s`, the surface anchor's seeds included (for the plan;
     /// a mesh gets exactly `s.seeds` of them).
     pub fn plan_layout(&self, s: &RenderSettings) -> Result<FrameLayout> {
-        if s.anchor == crate::settings::effects::Anchor::Surface && s.pipeline == Pipeline::Compute
-        {
-            return Ok(FrameLayout::surface_layered(
-                s.width,
-                s.height,
-                s.cell,
-                &[s.seeds],
-                s.layers,
-                s.layer_scale,
-                s.style.length,
-                s.max_strokes,
-                &self.gpu.limits,
-            )?
-            .with_curves(Self::curve_segments(s), &self.gpu.limits));
-        }
-        self.layout(s)
+        let surface = s.anchor == crate::settings::effects::Anchor::Surface
+            && s.pipeline == Pipeline::Compute;
+        let seeds = [s.seeds];
+        Ok(FrameLayout::of_settings(
+            s,
+            surface.then_some(&seeds[..]),
+            &self.gpu.limits,
+        )?)
     }
 }
