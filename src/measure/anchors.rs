@@ -7,6 +7,10 @@
 //! anchor's also at the screen grid's stroke count (its faintest strokes, those the fade is
 //! bringing in, left out), so that the two are compared at the same number of strokes.
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -226,21 +230,23 @@ pub fn seed_prep(quick: bool) -> Result<Vec<SeedPrep>> {
 
 /// The seed preparations as Markdown.
 pub fn seed_table(prep: &[SeedPrep]) -> String {
-    let mut t = String::from(
-        "| mesh | triangles | seeds | CPU seconds | seed bytes |\n|---|---:|---:|---:|---:|\n",
-    );
+    let mut t = Table::new(&[
+        L("mesh"),
+        R("triangles"),
+        R("seeds"),
+        R("CPU seconds"),
+        R("seed bytes"),
+    ]);
     for p in prep {
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {:.2} | {:.1} MiB |",
-            p.mesh,
-            p.triangles,
-            p.seeds,
-            p.seconds,
-            p.bytes as f64 / (1u64 << 20) as f64
-        );
+        t.row(vec![
+            p.mesh.to_string(),
+            p.triangles.to_string(),
+            p.seeds.to_string(),
+            format!("{:.2}", p.seconds),
+            format!("{:.1} MiB", p.bytes as f64 / (1u64 << 20) as f64),
+        ]);
     }
-    t
+    t.markdown()
 }
 
 /// The coverage of both anchors from seven views around the default scene (640x360; 320x180
@@ -299,33 +305,36 @@ pub fn coverage(renderer: &Renderer, quick: bool) -> Result<Vec<CoverageRow>> {
 
 /// The coverage rows as Markdown, with their means.
 pub fn coverage_table(rows: &[CoverageRow]) -> String {
-    let mut t = String::from(
-        "| view (yaw from fitted) | screen strokes | screen gaps | surface strokes | surface gaps | surface gaps at the screen's count |\n|---:|---:|---:|---:|---:|---:|\n",
-    );
+    let mut t = Table::new(&[
+        R("view (yaw from fitted)"),
+        R("screen strokes"),
+        R("screen gaps"),
+        R("surface strokes"),
+        R("surface gaps"),
+        R("surface gaps at the screen's count"),
+    ]);
+    let pct = |v: f64| format!("{v:.2} %");
     for r in rows {
-        let _ = writeln!(
-            t,
-            "| {}° | {} | {:.2} % | {} | {:.2} % | {:.2} % |",
-            r.yaw_deg,
-            r.screen_strokes,
-            r.screen_gaps,
-            r.surface_strokes,
-            r.surface_gaps,
-            r.surface_gaps_same
-        );
+        t.row(vec![
+            format!("{}°", r.yaw_deg),
+            r.screen_strokes.to_string(),
+            pct(r.screen_gaps),
+            r.surface_strokes.to_string(),
+            pct(r.surface_gaps),
+            pct(r.surface_gaps_same),
+        ]);
     }
     let n = rows.len().max(1) as f64;
     let mean = |f: fn(&CoverageRow) -> f64| rows.iter().map(f).sum::<f64>() / n;
-    let _ = writeln!(
-        t,
-        "| mean | {:.0} | {:.2} % | {:.0} | {:.2} % | {:.2} % |",
-        mean(|r| r.screen_strokes as f64),
-        mean(|r| r.screen_gaps),
-        mean(|r| r.surface_strokes as f64),
-        mean(|r| r.surface_gaps),
-        mean(|r| r.surface_gaps_same)
-    );
-    t
+    t.row(vec![
+        "mean".into(),
+        format!("{:.0}", mean(|r| r.screen_strokes as f64)),
+        pct(mean(|r| r.screen_gaps)),
+        format!("{:.0}", mean(|r| r.surface_strokes as f64)),
+        pct(mean(|r| r.surface_gaps)),
+        pct(mean(|r| r.surface_gaps_same)),
+    ]);
+    t.markdown()
 }
 
 /// Coefficient of variation of `v`.
@@ -336,37 +345,49 @@ pub fn cv(v: &[f64]) -> f64 {
 
 /// Both tables as Markdown.
 pub fn table(rows: &[Row], dolly: &[DollyRow]) -> String {
-    let mut t = String::from(
-        "| candidates | dispatched | strokes | generate ms | frame ms | vs screen | generate ns per dispatched | per stroke |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
+    let mut t = Table::new(&[
+        L("candidates"),
+        R("dispatched"),
+        R("strokes"),
+        R("generate ms"),
+        R("frame ms"),
+        R("vs screen"),
+        R("generate ns per dispatched"),
+        R("per stroke"),
+    ]);
     let screen = &rows[0];
     for r in rows {
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {:.2} | {:.2} | {:.2}x | {:.1} | {:.0} |",
-            r.label,
-            r.dispatched,
-            r.strokes,
-            r.generate_ms(),
-            r.frame_ms(),
-            r.frame_ms() / screen.frame_ms(),
-            1e6 * r.generate_ms() / r.dispatched.max(1) as f64,
-            1e6 * r.generate_ms() / r.strokes.max(1) as f64,
-        );
+        t.row(vec![
+            r.label.to_string(),
+            r.dispatched.to_string(),
+            r.strokes.to_string(),
+            format!("{:.2}", r.generate_ms()),
+            format!("{:.2}", r.frame_ms()),
+            format!("{:.2}x", r.frame_ms() / screen.frame_ms()),
+            format!("{:.1}", 1e6 * r.generate_ms() / r.dispatched.max(1) as f64),
+            format!("{:.0}", 1e6 * r.generate_ms() / r.strokes.max(1) as f64),
+        ]);
     }
-    t.push_str("\n| dolly (x fitted distance) | screen: strokes per covered px | surface |\n|---:|---:|---:|\n");
-    for d in dolly {
-        let _ = writeln!(t, "| {} | {:.4} | {:.4} |", d.factor, d.screen, d.surface);
+    let mut d = Table::new(&[
+        R("dolly (x fitted distance)"),
+        R("screen: strokes per covered px"),
+        R("surface"),
+    ]);
+    for r in dolly {
+        d.row(vec![
+            r.factor.to_string(),
+            format!("{:.4}", r.screen),
+            format!("{:.4}", r.surface),
+        ]);
     }
     let s: Vec<f64> = dolly.iter().map(|d| d.screen).collect();
     let f: Vec<f64> = dolly.iter().map(|d| d.surface).collect();
-    let _ = writeln!(
-        t,
-        "| CV | {:.1} % | {:.1} % |",
-        100.0 * cv(&s),
-        100.0 * cv(&f)
-    );
-    t
+    d.row(vec![
+        "CV".into(),
+        format!("{:.1} %", 100.0 * cv(&s)),
+        format!("{:.1} %", 100.0 * cv(&f)),
+    ]);
+    format!("{}\n{}", t.markdown(), d.markdown())
 }
 
 /// Writes anchors.csv and anchors.md into `dir`; returns the paths.

@@ -3,6 +3,10 @@
 //! where it is off), and one with every effect off; frames
 //! of all rows are interleaved round by round; times are medians of GPU timestamps per pass.
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -105,43 +109,35 @@ pub fn run(
 
 /// The rows as a Markdown table.
 pub fn table(rows: &[Row]) -> String {
-    let names: Vec<&'static str> = rows[0].passes.iter().map(|(n, _)| *n).collect();
-    let mut t = format!(
-        "| frame | strokes | {} | total ms | saved vs all on |\n|---|---:|{}---:|---:|\n",
-        names.join(" ms | ") + " ms",
-        "---:|".repeat(names.len())
-    );
+    let names: Vec<String> = rows[0]
+        .passes
+        .iter()
+        .map(|(n, _)| format!("{n} ms"))
+        .collect();
+    let mut columns = vec![L("frame"), R("strokes")];
+    columns.extend(names.iter().map(|n| R(n)));
+    columns.extend([R("total ms"), R("saved vs all on")]);
+    let mut t = Table::new(&columns);
     let base = &rows[0];
     for r in rows {
-        let cells: Vec<String> = r
-            .passes
-            .iter()
-            .zip(&base.passes)
-            .map(|((_, ms), (_, b))| {
-                if r.label == base.label {
-                    format!("{ms:.2}")
-                } else {
-                    format!("{ms:.2} ({:+.2})", ms - b)
-                }
-            })
-            .collect();
-        let saved = base.frame_ms - r.frame_ms;
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {:.2} | {} |",
-            r.label,
-            r.strokes,
-            cells.join(" | "),
-            r.frame_ms,
+        let mut cells = vec![r.label.to_string(), r.strokes.to_string()];
+        cells.extend(r.passes.iter().zip(&base.passes).map(|((_, ms), (_, b))| {
             if r.label == base.label {
-                "-".to_string()
+                format!("{ms:.2}")
             } else {
-                format!("{saved:+.2} ms ({:+.1} %)", 100.0 * saved / base.frame_ms)
+                format!("{ms:.2} ({:+.2})", ms - b)
             }
-        );
+        }));
+        let saved = base.frame_ms - r.frame_ms;
+        cells.push(format!("{:.2}", r.frame_ms));
+        cells.push(if r.label == base.label {
+            "-".to_string()
+        } else {
+            format!("{saved:+.2} ms ({:+.1} %)", 100.0 * saved / base.frame_ms)
+        });
+        t.row(cells);
     }
-    t.push_str("\nIn brackets: the pass's change against all on (negative is faster).\n");
-    t
+    t.markdown() + "\nIn brackets: the pass's change against all on (negative is faster).\n"
 }
 
 /// Writes effects.csv and effects.md into `dir`; returns the paths.

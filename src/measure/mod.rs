@@ -9,6 +9,7 @@ pub mod anchors;
 pub mod coherence;
 pub mod effect_cost;
 pub mod metrics;
+pub mod report;
 pub mod scenes;
 pub mod sweep;
 pub mod temporal;

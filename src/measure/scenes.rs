@@ -7,6 +7,10 @@
 //! - **texture sampling** against a flat colour: the knot with a 512x512 texture, with the
 //!   `texture` effect on and off.
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -275,11 +279,11 @@ pub fn texture(renderer: &Renderer, quick: bool, frames: usize) -> Result<Vec<Fr
 
 /// The three tables as Markdown.
 pub fn table(skin: &[SkinRow], objects: &[FrameRow], texture: &[FrameRow]) -> String {
-    let mut t = String::new();
-    writeln!(t, "| skinned vertices | skin pass (ms) |\n|---:|---:|").unwrap();
+    let mut skinning = Table::new(&[R("skinned vertices"), R("skin pass (ms)")]);
     for r in skin {
-        writeln!(t, "| {} | {:.3} |", r.vertices, r.ms).unwrap();
+        skinning.row(vec![r.vertices.to_string(), format!("{:.3}", r.ms)]);
     }
+    let mut t = skinning.markdown();
     match per_thousand(skin) {
         Some(k) => writeln!(
             t,
@@ -288,20 +292,23 @@ pub fn table(skin: &[SkinRow], objects: &[FrameRow], texture: &[FrameRow]) -> St
         .unwrap(),
         None => writeln!(t, "\nskinning: not timed (no timestamp queries)\n").unwrap(),
     }
-    writeln!(
-        t,
-        "| frame | objects | triangles | gbuffer (ms) | frame (ms) |\n|---|---:|---:|---:|---:|"
-    )
-    .unwrap();
+    let mut frames = Table::new(&[
+        L("frame"),
+        R("objects"),
+        R("triangles"),
+        R("gbuffer (ms)"),
+        R("frame (ms)"),
+    ]);
     for r in objects.iter().chain(texture) {
-        writeln!(
-            t,
-            "| {} | {} | {} | {:.2} | {:.2} |",
-            r.label, r.objects, r.triangles, r.gbuffer_ms, r.frame_ms
-        )
-        .unwrap();
+        frames.row(vec![
+            r.label.to_string(),
+            r.objects.to_string(),
+            r.triangles.to_string(),
+            format!("{:.2}", r.gbuffer_ms),
+            format!("{:.2}", r.frame_ms),
+        ]);
     }
-    t
+    t + &frames.markdown()
 }
 
 /// Writes scenes.csv and scenes.md into `dir`.

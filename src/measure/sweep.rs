@@ -6,6 +6,10 @@
 //! then draws strokes only, like its floor) and the depth scale is 1 (the vertex pipeline has none),
 //! so both pipelines draw the same grid of equally sized strokes.
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -371,12 +375,20 @@ pub fn generate_ms(r: &Row) -> Option<f64> {
 
 /// The summary table, one line per configuration.
 pub fn table(rows: &[Row]) -> String {
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "| resolution | coverage | cell | candidates | visible | compute ms | vertex ms | compute/vertex | Generate/floor(a) | Paint/floor(b) | prefix-sum/atomic | stroke ms per 1k |"
-    );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut out = Table::new(&[
+        L("resolution"),
+        R("coverage"),
+        R("cell"),
+        R("candidates"),
+        R("visible"),
+        R("compute ms"),
+        R("vertex ms"),
+        R("compute/vertex"),
+        R("Generate/floor(a)"),
+        R("Paint/floor(b)"),
+        R("prefix-sum/atomic"),
+        R("stroke ms per 1k"),
+    ]);
     for r in rows.iter().filter(|r| r.pipeline == Pipeline::Compute) {
         let c = r.config;
         let vertex = rows
@@ -390,25 +402,22 @@ pub fn table(rows: &[Row]) -> String {
             .zip(paint)
             .filter(|_| r.visible > 0)
             .map(|(g, p)| (g + p) / r.visible as f64 * 1000.0);
-        let _ = writeln!(
-            out,
-            "| {}x{} | {:.0} % | {} | {} | {} | {:.2} | {} | {} | {} | {} | {} | {} |",
-            c.width,
-            c.height,
-            r.coverage_measured * 100.0,
-            c.cell,
-            r.candidates,
-            r.visible,
-            r.frame_ms,
+        out.row(vec![
+            format!("{}x{}", c.width, c.height),
+            format!("{:.0} %", r.coverage_measured * 100.0),
+            c.cell.to_string(),
+            r.candidates.to_string(),
+            r.visible.to_string(),
+            format!("{:.2}", r.frame_ms),
             fmt(vertex.map(|v| v.frame_ms), 2),
             fmt(vertex.map(|v| r.frame_ms / v.frame_ms), 2),
             fmt(generate.zip(r.pass("floor.load")).map(|(g, f)| g / f), 2),
             fmt(paint.zip(r.pass("floor.paint")).map(|(p, f)| p / f), 2),
             fmt(generate.zip(r.pass("atomic.emit")).map(|(g, a)| g / a), 2),
             fmt(stroke_cost, 4),
-        );
+        ]);
     }
-    out
+    out.markdown()
 }
 
 /// Writes `passes.csv` (one line per pipeline, configuration and pass) and `summary.md`.

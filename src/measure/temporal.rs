@@ -9,6 +9,10 @@
 //! Times are medians of GPU timestamps over frames interleaved round by round, as in the first
 //! table.
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use std::fmt::Write as _;
 
 use anyhow::Result;
@@ -239,9 +243,18 @@ pub fn run(
 
 /// The table (Markdown), each row's time also against its knob's first row.
 pub fn table(rows: &[Row]) -> String {
-    let mut t = String::from(
-        "| knob | option | strokes | frame ms | time change | difference | persistence | sliding | gaps % | spill % |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
+    let mut t = Table::new(&[
+        L("knob"),
+        L("option"),
+        R("strokes"),
+        R("frame ms"),
+        R("time change"),
+        R("difference"),
+        R("persistence"),
+        R("sliding"),
+        R("gaps %"),
+        R("spill %"),
+    ]);
     for r in rows {
         let first = rows.iter().find(|f| f.knob == r.knob).unwrap_or(r);
         let change = if std::ptr::eq(first, r) {
@@ -249,21 +262,20 @@ pub fn table(rows: &[Row]) -> String {
         } else {
             format!("{:+.1} %", 100.0 * (r.frame_ms / first.frame_ms - 1.0))
         };
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {:.2} | {change} | {:.2} | {:.1} % | {:.3} px | {:.2} | {:.2} |",
-            r.knob,
-            r.option,
-            r.strokes,
-            r.frame_ms,
-            r.difference,
-            r.persistence_pct,
-            r.sliding_px,
-            r.coverage.gaps_pct,
-            r.coverage.spill_pct
-        );
+        t.row(vec![
+            r.knob.to_string(),
+            r.option.to_string(),
+            r.strokes.to_string(),
+            format!("{:.2}", r.frame_ms),
+            change,
+            format!("{:.2}", r.difference),
+            format!("{:.1} %", r.persistence_pct),
+            format!("{:.3} px", r.sliding_px),
+            format!("{:.2}", r.coverage.gaps_pct),
+            format!("{:.2}", r.coverage.spill_pct),
+        ]);
     }
-    t
+    t.markdown()
 }
 
 /// The CSV (a header and a row per measured row).

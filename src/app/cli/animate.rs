@@ -1,6 +1,10 @@
 //! `painterly animate`: a turntable (or the model's animation) as one PNG per frame, and
 //! optionally its temporal coherence.
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
@@ -188,24 +192,28 @@ fn report(
     let mut csv = String::from(
         "from,to,degrees,difference_8bit,pixels,persistence_pct,strokes,births_pct,deaths_pct,sliding_px\n",
     );
-    println!(
-        "\n| frames | motion-compensated difference (8-bit levels) | stroke persistence | births | deaths | sliding |"
-    );
-    println!("|---|---:|---:|---:|---:|---:|");
+    let mut t = Table::new(&[
+        L("frames"),
+        R("motion-compensated difference (8-bit levels)"),
+        R("stroke persistence"),
+        R("births"),
+        R("deaths"),
+        R("sliding"),
+    ]);
     for (a, b, c) in rows {
         let persistence = if c.strokes == 0 {
             "n/a (no strokes read back)".to_string()
         } else {
             format!("{:.1} % of {}", c.persistence_pct, c.strokes)
         };
-        println!(
-            "| {a} -> {b} | {:.2} over {} px | {persistence} | {:.1} % | {:.1} % | {} |",
-            c.difference,
-            c.pixels,
-            c.births_pct,
-            c.deaths_pct,
-            sliding(c.sliding_px)
-        );
+        t.row(vec![
+            format!("{a} -> {b}"),
+            format!("{:.2} over {} px", c.difference, c.pixels),
+            persistence,
+            format!("{:.1} %", c.births_pct),
+            format!("{:.1} %", c.deaths_pct),
+            sliding(c.sliding_px),
+        ]);
         csv.push_str(&format!(
             "{a},{b},{degrees},{:.4},{},{:.3},{},{:.3},{:.3},{:.4}\n",
             c.difference,
@@ -217,8 +225,10 @@ fn report(
             c.sliding_px
         ));
     }
-    if !rows.is_empty() {
-        summary(rows, floor, start, dir);
+    if rows.is_empty() {
+        println!("\n{}", t.markdown());
+    } else {
+        summary(t, rows, floor, start, dir);
     }
     let path = dir.join("coherence.csv");
     crate::measure::write_text(&path, &csv)?;
@@ -239,24 +249,30 @@ fn report(
 }
 
 /// The table's closing rows: the mean over the pairs, the floor, the difference above it.
-fn summary(rows: &Pairs, floor: &[([f32; 2], Coherence)], start: u32, dir: &Path) {
+fn summary(mut t: Table, rows: &Pairs, floor: &[([f32; 2], Coherence)], start: u32, dir: &Path) {
     let mean_d = finite_mean(rows.iter().map(|r| r.2.difference));
     let mean = |f: fn(&Coherence) -> f64| finite_mean(rows.iter().map(|r| f(&r.2)));
-    println!(
-        "| mean of {} pairs | {mean_d:.2} | {} | {} | {} | {} |",
-        rows.len(),
+    t.row(vec![
+        format!("mean of {} pairs", rows.len()),
+        format!("{mean_d:.2}"),
         percent(mean(|c| c.persistence_pct)),
         percent(mean(|c| c.births_pct)),
         percent(mean(|c| c.deaths_pct)),
-        sliding(mean(|c| c.sliding_px))
-    );
+        sliding(mean(|c| c.sliding_px)),
+    ]);
     let floor_d = finite_mean(floor.iter().map(|r| r.1.difference));
-    println!(
-        "| floor: frame {start} shifted {} times by under a pixel, nothing turned | {floor_d:.2} | {} | | | {} |",
-        floor.len(),
+    t.row(vec![
+        format!(
+            "floor: frame {start} shifted {} times by under a pixel, nothing turned",
+            floor.len()
+        ),
+        format!("{floor_d:.2}"),
         percent(finite_mean(floor.iter().map(|r| r.1.persistence_pct))),
-        sliding(finite_mean(floor.iter().map(|r| r.1.sliding_px)))
-    );
+        String::new(),
+        String::new(),
+        sliding(finite_mean(floor.iter().map(|r| r.1.sliding_px))),
+    ]);
+    println!("\n{}", t.markdown().trim_end());
     println!(
         "difference above the floor: {:.2} levels (what the turn changed beyond resampling the picture)",
         mean_d - floor_d
@@ -267,6 +283,7 @@ fn summary(rows: &Pairs, floor: &[([f32; 2], Coherence)], start: u32, dir: &Path
             .display()
     );
 }
+
 /// The mean of the finite values (a pair without strokes in view has NaN shares); NaN if none.
 fn finite_mean(values: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = values

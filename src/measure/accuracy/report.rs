@@ -2,40 +2,57 @@
 //! the CSV and docs/ACCURACY.md.
 
 use super::*;
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 
 /// The report's table (Markdown).
 pub fn table(rows: &[Row]) -> String {
-    let mut t = String::from(
-        "| knob | option | strokes | frame ms | knob ms | orientation mean / p95 (deg) | trusted % | trusted mean / p95 (deg) | gaps % | spill % | dE00 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
+    let mut t = Table::new(&[
+        L("knob"),
+        L("option"),
+        R("strokes"),
+        R("frame ms"),
+        R("knob ms"),
+        R("orientation mean / p95 (deg)"),
+        R("trusted %"),
+        R("trusted mean / p95 (deg)"),
+        R("gaps %"),
+        R("spill %"),
+        R("dE00"),
+    ]);
+    let f2 = |v: f64| format!("{v:.2}");
     for r in rows {
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {:.2} | {:.2} | {:.2} / {:.2} | {:.1} | {:.2} / {:.2} | {:.2} | {:.2} | {:.2} |",
-            r.knob,
-            r.option,
-            r.strokes,
-            r.frame_ms,
-            r.knob_ms(),
-            r.orientation.mean_deg,
-            r.orientation.p95_deg,
-            r.trusted_pct,
-            r.orientation_trusted.mean_deg,
-            r.orientation_trusted.p95_deg,
-            r.coverage.gaps_pct,
-            r.coverage.spill_pct,
-            r.delta_e
-        );
+        let (o, ot) = (&r.orientation, &r.orientation_trusted);
+        t.row(vec![
+            r.knob.to_string(),
+            r.option.to_string(),
+            r.strokes.to_string(),
+            f2(r.frame_ms),
+            f2(r.knob_ms()),
+            format!("{:.2} / {:.2}", o.mean_deg, o.p95_deg),
+            format!("{:.1}", r.trusted_pct),
+            format!("{:.2} / {:.2}", ot.mean_deg, ot.p95_deg),
+            f2(r.coverage.gaps_pct),
+            f2(r.coverage.spill_pct),
+            f2(r.delta_e),
+        ]);
     }
-    t
+    t.markdown()
 }
 
 /// For each knob, every option against the knob's first (default) option: the change in its
 /// judging error and in its time, in per cent.
 pub fn price_list(rows: &[Row]) -> String {
-    let mut t = String::from(
-        "| knob | option | error | error change | knob time change | knob ms (± half IQR over frames) |\n|---|---|---:|---:|---:|---:|\n",
-    );
+    let mut t = Table::new(&[
+        L("knob"),
+        L("option"),
+        R("error"),
+        R("error change"),
+        R("knob time change"),
+        R("knob ms (± half IQR over frames)"),
+    ]);
     let mut knobs: Vec<&str> = rows.iter().map(|r| r.knob).collect();
     knobs.dedup();
     for knob in knobs.into_iter().filter(|k| *k != "recommended") {
@@ -48,23 +65,27 @@ pub fn price_list(rows: &[Row]) -> String {
             } else {
                 "dE00"
             };
-            let _ = writeln!(
-                t,
-                "| {knob} | {} vs {} | {:.3} vs {:.3} {unit} | {:+.1} % | {:+.1} % | {:.2} ± {:.2} vs {:.2} ± {:.2} |",
-                r.option,
-                first.option,
-                r.primary_error(),
-                first.primary_error(),
-                pct(r.primary_error(), first.primary_error()),
-                pct(r.knob_ms(), first.knob_ms()),
-                r.knob_ms(),
-                r.knob_spread_ms,
-                first.knob_ms(),
-                first.knob_spread_ms,
-            );
+            t.row(vec![
+                knob.to_string(),
+                format!("{} vs {}", r.option, first.option),
+                format!(
+                    "{:.3} vs {:.3} {unit}",
+                    r.primary_error(),
+                    first.primary_error()
+                ),
+                format!("{:+.1} %", pct(r.primary_error(), first.primary_error())),
+                format!("{:+.1} %", pct(r.knob_ms(), first.knob_ms())),
+                format!(
+                    "{:.2} ± {:.2} vs {:.2} ± {:.2}",
+                    r.knob_ms(),
+                    r.knob_spread_ms,
+                    first.knob_ms(),
+                    first.knob_spread_ms
+                ),
+            ]);
         }
     }
-    t
+    t.markdown()
 }
 
 /// Rows on the Pareto front of (x, error): none faster and at least as accurate.
