@@ -110,7 +110,7 @@ pub fn pass_table() -> String {
             n.file(),
             n.when(),
             if timers.is_empty() {
-                "apart".to_string()
+                "timed alone".to_string()
             } else {
                 timers.join(", ")
             }
@@ -168,6 +168,17 @@ mod tests {
         };
         assert_eq!(frame_passes(&skinned)[0].name(), "skin");
         assert_eq!(names(&skinned), names(&FrameShape::COMPUTE));
+    }
+
+    #[test]
+    fn the_architecture_notes_show_the_list() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/ARCHITECTURE.md");
+        let notes = std::fs::read_to_string(path).unwrap();
+        let table = pass_table();
+        assert!(
+            notes.contains(&table),
+            "docs/ARCHITECTURE.md's pass list differs from the frame's; it should read:\n{table}"
+        );
     }
 
     #[test]
