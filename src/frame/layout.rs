@@ -658,42 +658,6 @@ impl FrameLayout {
     }
 }
 
-/// The largest rank a seed of an object can be kept with in this view (infinite where the
-/// object reaches the near plane): Generate keeps a seed below `area on screen / (area on the
-/// mesh x density x cell^2)`, and a triangle's area on screen is at most its mesh area times
-/// `s^2 fx fy / z^2` (`s` the transform's largest scale, `fx`, `fy` the focal lengths in pixels,
-/// `z` the nearest view depth of the object's bounding sphere). With `margin` 0 instead of 1,
-/// `z` is the depth of the sphere's centre: the rank a surface facing the camera there needs
-/// (past 1, the view asks for more seeds than the mesh has).
-#[allow(clippy::too_many_arguments)] // reason: the one place these values meet
-pub fn surface_rank_bound(
-    view: glam::Mat4,
-    projection: glam::Mat4,
-    model: glam::Mat4,
-    bounds: &crate::scene::mesh::Bounds,
-    near: f32,
-    (width, height): (u32, u32),
-    cell: u32,
-    density: f64,
-    margin: f64,
-) -> f64 {
-    let m = glam::Mat3::from_mat4(model);
-    let scale = m
-        .x_axis
-        .length()
-        .max(m.y_axis.length())
-        .max(m.z_axis.length()) as f64;
-    let centre = model.transform_point3(bounds.center());
-    let radius = 0.5 * bounds.diagonal() as f64 * scale;
-    let z = -(view.transform_point3(centre).z as f64) - margin * radius;
-    if z.is_nan() || z <= near as f64 {
-        return f64::INFINITY;
-    }
-    let fx = projection.x_axis.x.abs() as f64 * 0.5 * width as f64;
-    let fy = projection.y_axis.y.abs() as f64 * 0.5 * height as f64;
-    scale * scale * fx * fy / (z * z * density * (cell as f64).powi(2))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

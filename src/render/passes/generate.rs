@@ -19,7 +19,6 @@ use anyhow::Result;
 use super::node::FrameShape;
 use super::{compute_pipeline, storage_entry, texture_entry, uniform_entry};
 use crate::frame::layout::FrameLayout;
-use crate::gpu::PassTimer;
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::settings::effects::GenerateVariant;
@@ -354,64 +353,27 @@ impl GeneratePass {
     }
 }
 
-/// The frame's first Generate node: binds every dispatch (one, one per layer, or one per
-/// (layer, object) with the surface anchor) and records `count` over each.
-pub(crate) struct Count;
+/// Generate's two nodes of the frame: `count` binds every dispatch (one, one per layer, or
+/// one per (layer, object) with the surface anchor) and records `count` over each; `emit`
+/// records `emit` over the same dispatches, after Compact.
+pub(crate) struct Node(Stage);
 
-/// The frame's second Generate node: `emit` over the dispatches `count` bound, after Compact.
-pub(crate) struct Emit;
-
-impl super::node::PassNode for Count {
-    fn name(&self) -> &'static str {
-        "generate.count"
-    }
-    fn file(&self) -> &'static str {
-        "src/render/passes/generate.rs"
-    }
-    fn when(&self) -> &'static str {
-        "the compute pipeline"
-    }
-    fn runs(&self, shape: &FrameShape) -> bool {
-        !shape.vertex
-    }
-    fn timers(&self) -> &'static [&'static str] {
-        &["generate.count"]
-    }
-    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
-        let Some(rows) = plan_rows(p) else {
-            return Vec::new();
-        };
-        vec![PassPlan {
-            name: "generate.count",
-            kind: rows.kind,
-            reads: rows.count_reads,
-            writes: vec![p.blocks.clone(), p.keep.clone()],
-        }]
-    }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
-        let pass = ctx.generate_pass()?;
-        ctx.dispatches = if pass.variant.surface.is_some() {
-            surface::dispatches(ctx, &pass)?
-        } else if pass.variant.layers {
-            layer_dispatches(ctx, &pass)?
-        } else {
-            let bg = ctx
-                .res
-                .generate_bind_group(&ctx.r.gpu.device, &pass)
-                .map_err(anyhow::Error::msg)?;
-            vec![(bg.clone(), ctx.res.key.layout.generate_groups)]
-        };
-        let ts = first_dispatch_timer(ctx.timer, "generate.count");
-        for (k, (bg, g)) in ctx.dispatches.iter().enumerate() {
-            pass.encode_count(ctx.encoder, bg, *g, ts(k));
-        }
-        Ok(())
-    }
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    Count,
+    Emit,
 }
 
-impl super::node::PassNode for Emit {
+impl Node {
+    /// The count node.
+    pub(crate) const COUNT: Node = Node(Stage::Count);
+    /// The emit node.
+    pub(crate) const EMIT: Node = Node(Stage::Emit);
+}
+
+impl super::node::PassNode for Node {
     fn name(&self) -> &'static str {
-        "generate.emit"
+        self.timers()[0]
     }
     fn file(&self) -> &'static str {
         "src/render/passes/generate.rs"
@@ -423,43 +385,62 @@ impl super::node::PassNode for Emit {
         !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["generate.emit"]
+        match self.0 {
+            Stage::Count => &["generate.count"],
+            Stage::Emit => &["generate.emit"],
+        }
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         let Some(rows) = plan_rows(p) else {
             return Vec::new();
         };
-        let mut writes = vec![p.strokes.clone()];
-        if p.layout.curve_points > 0 {
-            writes.push(buffer(
-                "curves",
-                format!("{} points (8 B) per stroke", p.layout.curve_points),
-                p.layout.curve_buffer_bytes(),
-            ));
-        }
+        let (reads, writes) = match self.0 {
+            Stage::Count => (rows.count_reads, vec![p.blocks.clone(), p.keep.clone()]),
+            Stage::Emit => {
+                let mut writes = vec![p.strokes.clone()];
+                if p.layout.curve_points > 0 {
+                    writes.push(buffer(
+                        "curves",
+                        format!("{} points (8 B) per stroke", p.layout.curve_points),
+                        p.layout.curve_buffer_bytes(),
+                    ));
+                }
+                (rows.emit_reads, writes)
+            }
+        };
         vec![PassPlan {
-            name: "generate.emit",
+            name: self.name(),
             kind: rows.kind,
-            reads: rows.emit_reads,
+            reads,
             writes,
         }]
     }
     fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
         let pass = ctx.generate_pass()?;
-        let ts = first_dispatch_timer(ctx.timer, "generate.emit");
+        if self.0 == Stage::Count {
+            ctx.dispatches = if pass.variant.surface.is_some() {
+                surface::dispatches(ctx, &pass)?
+            } else if pass.variant.layers {
+                layer_dispatches(ctx, &pass)?
+            } else {
+                let bg = ctx
+                    .res
+                    .generate_bind_group(&ctx.r.gpu.device, &pass)
+                    .map_err(anyhow::Error::msg)?;
+                vec![(bg.clone(), ctx.res.key.layout.generate_groups)]
+            };
+        }
+        // One timestamp pair per pass name over several dispatches: the first carries it.
+        let (timer, name) = (ctx.timer, self.name());
         for (k, (bg, g)) in ctx.dispatches.iter().enumerate() {
-            pass.encode_emit(ctx.encoder, bg, *g, ts(k));
+            let ts = timer.filter(|_| k == 0).map(|t| t.compute(name));
+            match self.0 {
+                Stage::Count => pass.encode_count(ctx.encoder, bg, *g, ts),
+                Stage::Emit => pass.encode_emit(ctx.encoder, bg, *g, ts),
+            }
         }
         Ok(())
     }
-}
-
-/// One timestamp pair per pass name over several dispatches: the first carries it.
-fn first_dispatch_timer<'t>(
-    timer: Option<&'t PassTimer>,
-    name: &'static str,
-) -> impl Fn(usize) -> Option<wgpu::ComputePassTimestampWrites<'t>> {
-    move |k| timer.filter(|_| k == 0).map(|t| t.compute(name))
 }
 
 /// A layered frame: one dispatch per layer (stroke order is layer order, coarse first, then

@@ -77,9 +77,9 @@ pub(crate) static ALL: &[&dyn PassNode] = &[
     &skin::Node,
     &gbuffer::Node,
     &mips::Node,
-    &generate::Count,
+    &generate::Node::COUNT,
     &compact::Node,
-    &generate::Emit,
+    &generate::Node::EMIT,
     &bench::Node,
     &paint::Node,
 ];

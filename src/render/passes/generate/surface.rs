@@ -8,8 +8,8 @@ use std::sync::atomic::Ordering;
 use anyhow::Result;
 
 use super::GeneratePass;
-use crate::frame::cull::{self, ClusterView};
-use crate::frame::layout::{FrameLayout, surface_rank_bound};
+use crate::frame::cull::{self, ClusterView, surface_rank_bound};
+use crate::frame::layout::FrameLayout;
 use crate::render::encode::FrameContext;
 
 /// Binds every dispatch and clears the block counts (the blocks past each object's
