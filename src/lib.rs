@@ -50,6 +50,10 @@
 //! # }
 //! ```
 //!
+//! A frame read back with [`Readback::strokes`] exports its strokes, in paint order, as data
+//! or vectors: [`export::StrokeExport::of_frame`], then `to_json` (docs/STROKES.md) or
+//! `to_svg`.
+//!
 //! # Features
 //!
 //! With `default-features = false` the library builds without any window, UI, plotting,
@@ -61,6 +65,7 @@
 #![warn(missing_docs)]
 
 pub mod cpu;
+pub mod export;
 pub mod frame;
 pub mod gpu;
 pub mod hash;

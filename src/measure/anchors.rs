@@ -7,15 +7,15 @@
 //! anchor's also at the screen grid's stroke count (its faintest strokes, those the fade is
 //! bringing in, left out), so that the two are compared at the same number of strokes.
 
-use crate::measure::report::{
-    Col::{L, R},
-    Table,
-};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::render::{Frame, Object};

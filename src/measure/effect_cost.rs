@@ -3,15 +3,15 @@
 //! where it is off), and one with every effect off; frames
 //! of all rows are interleaved round by round; times are medians of GPU timestamps per pass.
 
-use crate::measure::report::{
-    Col::{L, R},
-    Table,
-};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::scene::Scene;

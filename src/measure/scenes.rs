@@ -7,16 +7,16 @@
 //! - **texture sampling** against a flat colour: the knot with a 512x512 texture, with the
 //!   `texture` effect on and off.
 
-use crate::measure::report::{
-    Col::{L, R},
-    Table,
-};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use glam::{Mat4, Quat, Vec3};
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::render::{Frame, Object};

@@ -6,16 +6,16 @@
 //! then draws strokes only, like its floor) and the depth scale is 1 (the vertex pipeline has none),
 //! so both pipelines draw the same grid of equally sized strokes.
 
-use crate::measure::report::{
-    Col::{L, R},
-    Table,
-};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use glam::Vec3;
 
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::render::passes::node::FrameShape;

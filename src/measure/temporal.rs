@@ -9,16 +9,16 @@
 //! Times are medians of GPU timestamps over frames interleaved round by round, as in the first
 //! table.
 
-use crate::measure::report::{
-    Col::{L, R},
-    Table,
-};
 use std::fmt::Write as _;
 
 use anyhow::Result;
 
 use crate::measure::coherence::{self, FrameData};
 use crate::measure::metrics::{self, Coverage};
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::render::{Frame, Object};

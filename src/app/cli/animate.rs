@@ -1,10 +1,6 @@
 //! `painterly animate`: a turntable (or the model's animation) as one PNG per frame, and
 //! optionally its temporal coherence.
 
-use crate::measure::report::{
-    Col::{L, R},
-    Table,
-};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
@@ -12,9 +8,14 @@ use clap::Args;
 
 use super::args::{SceneArgs, parse_range, parse_time_range};
 use crate::app::animate::{FLOOR_SHIFTS, Sequence, frame_name, prepare_dir};
-use crate::app::output::write_png;
+use crate::app::output::{StrokeFormat, write_png};
+use crate::export::StrokeExport;
 use crate::gpu::Gpu;
 use crate::measure::coherence::{self, Coherence, FrameData};
+use crate::measure::report::{
+    Col::{L, R},
+    Table,
+};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::settings::scene_file::SceneSpec;
@@ -46,6 +47,10 @@ pub(super) struct AnimateArgs {
     /// coherence-floor.csv.
     #[arg(long)]
     coherence: bool,
+    /// Also export each frame's strokes beside its PNG: frame-00000.json (data,
+    /// docs/STROKES.md) or frame-00000.svg (vectors).
+    #[arg(long, value_name = "FORMAT")]
+    strokes: Option<StrokeFormat>,
 }
 
 /// Consecutive pairs' coherence: (from, to, what was measured).
@@ -148,10 +153,18 @@ fn render_frames(
         )
         .expect("a valid template"),
     );
+    if args.strokes.is_some() && seq.settings.pipeline == crate::settings::Pipeline::Vertex {
+        bail!("--strokes exports the compute pipeline's strokes; drop --pipeline vertex");
+    }
     let readback = if args.coherence {
         Readback::ALL
     } else {
-        Readback::default()
+        Readback {
+            // The object ids name each stroke's object (screen anchor, several objects).
+            gbuffer: args.strokes.is_some() && !seq.scene.others.is_empty(),
+            strokes: args.strokes.is_some(),
+            ..Readback::default()
+        }
     };
     let mut previous: Option<(u32, FrameData)> = None;
     // The first frame's data again, for the floor (against its shifted copies).
@@ -159,7 +172,12 @@ fn render_frames(
     let mut rows = Vec::new();
     for n in range.clone() {
         let frame = seq.render(renderer, n, readback)?;
-        write_png(&frame.image, &dir.join(frame_name(n)))?;
+        let png = dir.join(frame_name(n));
+        write_png(&frame.image, &png)?;
+        if let Some(format) = args.strokes {
+            let export = StrokeExport::of_frame(&frame, seq.settings.background)?;
+            format.write(&export, &png.with_extension(format.extension()))?;
+        }
         if args.coherence {
             let data = seq.frame_data(n, frame)?;
             if let Some((m, prev)) = &previous {

@@ -6,7 +6,8 @@ use anyhow::Result;
 use clap::Args;
 
 use super::args::SceneArgs;
-use crate::app::output::{output_dir, write_png};
+use crate::app::output::{StrokeFormat, output_dir, write_png};
+use crate::export::StrokeExport;
 use crate::gpu::Gpu;
 use crate::render::Readback;
 use crate::render::Renderer;
@@ -23,11 +24,23 @@ pub(super) struct RenderArgs {
     /// Output PNG file.
     #[arg(long, short, default_value = "painterly.png")]
     out: PathBuf,
+    /// Also export every drawn stroke in paint order: FILE.json (id, object, layer, centre,
+    /// angle, size, colour, opacity, depth, a curve's points; docs/STROKES.md) or FILE.svg (each
+    /// stroke as a vector shape, for vector programs and plotters).
+    #[arg(long, value_name = "FILE")]
+    strokes: Option<PathBuf>,
 }
 
 pub(super) fn run(args: &RenderArgs) -> Result<()> {
     let spec = args.scene.spec()?;
     let settings = &spec.settings;
+    let strokes = match &args.strokes {
+        Some(path) if !args.explain => {
+            output_dir(path)?;
+            Some((path, StrokeFormat::of(path)?))
+        }
+        _ => None,
+    };
     if !args.explain {
         output_dir(&args.out)?;
     }
@@ -64,7 +77,19 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         );
         return Ok(());
     }
-    let frame = renderer.render(&scene, settings, Readback::default())?;
+    if strokes.is_some() && settings.pipeline == crate::settings::Pipeline::Vertex {
+        anyhow::bail!(
+            "--strokes exports the compute pipeline's strokes; the vertex pipeline draws a grid \
+             of quads it never stores (drop --pipeline vertex)"
+        );
+    }
+    let readback = Readback {
+        image: true,
+        // The object ids name each stroke's object (screen anchor, several objects).
+        gbuffer: strokes.is_some() && !scene.others.is_empty(),
+        strokes: strokes.is_some(),
+    };
+    let frame = renderer.render(&scene, settings, readback)?;
     let l = &frame.layout;
     let candidates = if frame.surface.is_empty() {
         format!(
@@ -96,5 +121,10 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         settings.width,
         settings.height
     );
+    if let Some((path, format)) = strokes {
+        let export = StrokeExport::of_frame(&frame, settings.background)?;
+        format.write(&export, path)?;
+        println!("wrote {} ({} strokes)", path.display(), export.count);
+    }
     Ok(())
 }

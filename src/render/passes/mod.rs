@@ -18,7 +18,7 @@ pub mod skin;
 
 /// One binding of a pass's group, by kind. A group's table lists its bindings in number
 /// order (0, 1, 2, ...) and is read by the group's layout ([`layout_entries`]), its bind group
-/// ([`bind_group`], which refuses a resource list of another length) and the naga-reflection
+/// (`bind_group`, which refuses a resource list of another length) and the naga-reflection
 /// test in `tests/shader_validation.rs`. Generate and Paint, whose bindings vary by variant,
 /// have their own tables ([`generate::GenerateBinding`], [`paint::PaintBinding`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
