@@ -82,6 +82,74 @@ fn render_options_work_without_the_render_command_and_a_good_run_prints_no_error
 }
 
 #[test]
+fn strokes_export_beside_the_picture_and_per_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let small = ["--width", "160", "--height", "90"];
+    let out = painterly(
+        dir.path(),
+        &[
+            &["render", "--strokes", "s.svg", "--out", "s.png"][..],
+            &small,
+        ]
+        .concat(),
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.path().join("s.svg")).unwrap();
+    let n = svg.matches("<ellipse ").count();
+    assert!(
+        stdout.contains(&format!("wrote s.svg ({n} strokes)")),
+        "{stdout}"
+    );
+    assert!(stdout.contains(&format!("{n} drawn")), "{stdout}");
+    let out = painterly(
+        dir.path(),
+        &[
+            &[
+                "animate",
+                "--frames",
+                "0..2",
+                "--out",
+                "seq",
+                "--strokes",
+                "json",
+            ][..],
+            &small,
+        ]
+        .concat(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in ["frame-00000", "frame-00001"] {
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(format!("seq/{f}.json"))).unwrap(),
+        )
+        .unwrap();
+        assert!(json["count"].as_u64().unwrap() > 50, "{f}");
+        assert!(dir.path().join(format!("seq/{f}.png")).is_file());
+    }
+    // No partial files are left behind.
+    let hidden = std::fs::read_dir(dir.path().join("seq"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with('.')
+        })
+        .count();
+    assert_eq!(hidden, 0);
+}
+
+#[test]
 fn bad_arguments_fail_with_a_clear_message_and_no_output() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("bad.toml"), "[strokes]\ncel = 4\n").unwrap();
@@ -118,6 +186,30 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
             "(--cell) must be a whole number",
         ),
         (&["render", "--frobnicate"], "--frobnicate"),
+        (
+            &["render", "--strokes", "strokes.txt"],
+            "give a .json (data) or .svg (vectors) file",
+        ),
+        (
+            &["render", "--strokes", "no/such/folder/s.svg"],
+            "does not exist",
+        ),
+        (
+            &["render", "--strokes", "s.json", "--pipeline", "vertex"],
+            "drop --pipeline vertex",
+        ),
+        (
+            &[
+                "animate",
+                "--frames",
+                "0..1",
+                "--out",
+                "seq",
+                "--strokes",
+                "pdf",
+            ],
+            "invalid value 'pdf'",
+        ),
         (
             &["render", "--brush-size", "-1"],
             "(--brush-size) must be a number within",
