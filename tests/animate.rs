@@ -193,3 +193,96 @@ fn bad_ranges_and_outputs_are_errors() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+/// Whether `tool` runs here; under CI (where `CI` is set) it must.
+fn tool_runs(tool: &str) -> bool {
+    let runs = Command::new(tool)
+        .arg("-version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !runs {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "{tool} is not installed (CI is set: the test must run; .ci/run installs ffmpeg)"
+        );
+        eprintln!("SKIPPED: {tool} (Debian ffmpeg) is not installed");
+    }
+    runs
+}
+
+#[test]
+fn the_video_holds_every_frame_at_its_rate() {
+    if !(tool_runs("ffmpeg") && tool_runs("ffprobe")) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // An odd size: the encoder pads it to even.
+    let args = [
+        &["animate", "--frames", "0..7", "--out", "seq", "--fps", "12"][..],
+        &[
+            "--video",
+            "seq/torus.mp4",
+            "--width",
+            "201",
+            "--height",
+            "151",
+        ],
+        &SMALL[..2],
+    ]
+    .concat();
+    let text = ok(&painterly(dir.path(), &args));
+    assert!(text.contains("wrote seq/torus.mp4 (7 frames)"), "{text}");
+    let probe = Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args([
+            "-show_entries",
+            "stream=nb_read_frames,r_frame_rate,codec_name",
+        ])
+        .args(["-of", "csv=p=0"])
+        .arg(dir.path().join("seq/torus.mp4"))
+        .output()
+        .unwrap();
+    let fields = String::from_utf8_lossy(&probe.stdout).trim().to_string();
+    assert_eq!(fields, "h264,12/1,7", "ffprobe: {fields}");
+    // The first decoded frame is frame 0's picture, within the encoder's loss.
+    let decoded = dir.path().join("decoded.png");
+    let status = Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(dir.path().join("seq/torus.mp4"))
+        .args(["-frames:v", "1", "-vf", "format=rgb24,crop=201:151:0:0"])
+        .arg(&decoded)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let a = image::open(&decoded).unwrap().to_rgb8();
+    let b = image::open(dir.path().join("seq/frame-00000.png"))
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(a.dimensions(), b.dimensions());
+    let diff: u64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| x.abs_diff(*y) as u64)
+        .sum();
+    let mean = diff as f64 / a.as_raw().len() as f64;
+    println!("decoded frame 0 against its PNG: mean difference {mean:.2} levels");
+    assert!(mean < 6.0, "mean difference {mean}");
+}
+
+#[test]
+fn a_video_without_ffmpeg_fails_before_any_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args([
+            "animate", "--frames", "0..2", "--out", "seq", "--video", "x.mp4",
+        ])
+        .env("PAINTERLY_FFMPEG", "/no/such/ffmpeg")
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("--video needs ffmpeg"), "{err}");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

@@ -1,7 +1,8 @@
 //! The `painterly` program: the command line ([`cli`]), the viewer ([`viewer`]), turntable
-//! sequences ([`animate`]) and PNG output ([`output`]). Behind the `app` feature.
+//! sequences ([`animate`]), PNG and text output ([`output`]) and video ([`video`]). Behind the `app` feature.
 
 pub mod animate;
 pub mod cli;
 pub mod output;
+pub mod video;
 pub mod viewer;

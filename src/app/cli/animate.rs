@@ -38,9 +38,13 @@ pub(super) struct AnimateArgs {
     /// (e.g. 0..1.25); frame n shows time A + n / fps. Needs an animated glTF model.
     #[arg(long, value_parser = parse_time_range, requires = "fps")]
     time: Option<(f32, f32)>,
-    /// Frames per second of the model's animation, with --time.
-    #[arg(long, requires = "time")]
+    /// Frames per second: of the model's animation with --time, and of the --video.
+    #[arg(long)]
     fps: Option<f32>,
+    /// Also encode the frames as an H.264 MP4 at --fps (24 without it), through ffmpeg (on
+    /// PATH, or PAINTERLY_FFMPEG); written beside its name and renamed when complete.
+    #[arg(long, value_name = "FILE.mp4")]
+    video: Option<PathBuf>,
     /// Also measure the temporal coherence of consecutive frames (motion-compensated pixel
     /// difference, stroke persistence); prints a table and writes coherence.csv in --out, and
     /// the metric's floor (the first frame against itself moved by under a pixel) into
@@ -66,11 +70,16 @@ fn sequence_spec(args: &AnimateArgs) -> Result<(SceneSpec, Option<(f32, f32)>)> 
         spec.animation.degrees_per_frame = step;
         spec.check()?;
     }
+    if let Some(fps) = args.fps
+        && !(fps.is_finite() && fps > 0.0 && fps <= 1000.0)
+    {
+        bail!("--fps must be a number of frames per second in (0, 1000] (got {fps})");
+    }
+    if args.fps.is_some() && args.time.is_none() && args.video.is_none() {
+        bail!("--fps is the frame rate of --time's animation or of --video: give one of them");
+    }
     let clock = match (args.time, args.fps) {
         (Some((a, b)), Some(fps)) => {
-            if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
-                bail!("--fps must be a number of frames per second in (0, 1000] (got {fps})");
-            }
             // Both ends included where they fall on a frame.
             let count = ((b - a) as f64 * fps as f64 + 1e-6).floor() as u32 + 1;
             spec.animation.frames = count;
@@ -84,7 +93,13 @@ fn sequence_spec(args: &AnimateArgs) -> Result<(SceneSpec, Option<(f32, f32)>)> 
 pub(super) fn run(args: &AnimateArgs) -> Result<()> {
     let (spec, clock) = sequence_spec(args)?;
     let range = args.frames.clone().unwrap_or(0..spec.animation.frames);
+    if args.video.is_some() {
+        crate::app::video::check_ffmpeg()?;
+    }
     let dir = prepare_dir(&args.out)?;
+    if let Some(path) = &args.video {
+        crate::app::output::output_dir(path)?;
+    }
     let mut seq = Sequence::new(&spec)?;
     if let Some((start, fps)) = clock {
         if seq.scene.mesh.skin.is_none() {
@@ -166,6 +181,14 @@ fn render_frames(
             ..Readback::default()
         }
     };
+    let mut video = match &args.video {
+        Some(path) => {
+            let size = (seq.settings.width, seq.settings.height);
+            let fps = args.fps.unwrap_or(crate::app::video::DEFAULT_FPS);
+            Some(crate::app::video::VideoWriter::start(path, size, fps)?)
+        }
+        None => None,
+    };
     let mut previous: Option<(u32, FrameData)> = None;
     // The first frame's data again, for the floor (against its shifted copies).
     let mut first: Option<FrameData> = None;
@@ -174,6 +197,9 @@ fn render_frames(
         let frame = seq.render(renderer, n, readback)?;
         let png = dir.join(frame_name(n));
         write_png(&frame.image, &png)?;
+        if let Some(v) = video.as_mut() {
+            v.push(&frame.image)?;
+        }
         if let Some(format) = args.strokes {
             let export = StrokeExport::of_frame(&frame, seq.settings.background)?;
             format.write(&export, &png.with_extension(format.extension()))?;
@@ -195,6 +221,14 @@ fn render_frames(
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if let Some(v) = video {
+        let path = v.finish()?;
+        println!(
+            "wrote {} ({} frames)",
+            path.display(),
+            range.end - range.start
+        );
+    }
     Ok((rows, first))
 }
 
