@@ -139,12 +139,14 @@ pub(super) fn run(args: &AnimateArgs) -> Result<()> {
     } else {
         Vec::new()
     };
-    println!(
-        "wrote {} frames: {} .. {}",
-        range.end - range.start,
-        dir.join(frame_name(range.start)).display(),
-        frame_name(range.end - 1)
-    );
+    match range.end - range.start {
+        1 => println!("wrote 1 frame: {}", dir.join(frame_name(range.start)).display()),
+        n => println!(
+            "wrote {n} frames: {} .. {}",
+            dir.join(frame_name(range.start)).display(),
+            frame_name(range.end - 1)
+        ),
+    }
     if args.coherence {
         report(&rows, &floor, range.start, seq.degrees_per_frame, &dir)?;
     }

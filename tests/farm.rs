@@ -1,0 +1,141 @@
+//! The farm jobs: the Open Job Description template (`jobs/painterly-sequence.yaml`, run with
+//! `openjd run`) and the Slurm array script (`jobs/slurm.sh`, run task by task) render a
+//! sequence in chunks that are byte for byte the frames of one process.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_painterly");
+const JOBS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/jobs");
+const SMALL: &str = "--width 160 --height 90";
+
+/// The frames one process writes for `0..frames` of the torus.
+fn reference(dir: &Path, frames: u32) -> Vec<Vec<u8>> {
+    let out = dir.join("one");
+    let status = Command::new(BIN)
+        .args([
+            "animate",
+            "--scene",
+            "torus",
+            "--frames",
+            &format!("0..{frames}"),
+        ])
+        .args(SMALL.split(' '))
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    read_frames(&out, frames)
+}
+
+fn read_frames(dir: &Path, frames: u32) -> Vec<Vec<u8>> {
+    (0..frames)
+        .map(|n| {
+            let p = dir.join(format!("frame-{n:05}.png"));
+            std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        })
+        .collect()
+}
+
+#[test]
+fn the_openjd_job_renders_the_frames_of_one_process() {
+    let openjd = std::env::var("PAINTERLY_OPENJD").unwrap_or_else(|_| "openjd".into());
+    if !Command::new(&openjd)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+    {
+        common::skip_or_fail(&format!(
+            "{openjd} does not run (pip install openjd-cli; .ci/run sets PAINTERLY_OPENJD)"
+        ));
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let chunks = dir.path().join("chunks");
+    // Frames 0 to 4 and 6 (a range expression with a gap) in chunks of at most three: a
+    // chunk never spans the gap, so frame 6 is a lone frame's chunk.
+    let out = Command::new(&openjd)
+        .arg("run")
+        .arg(format!("{JOBS}/painterly-sequence.yaml"))
+        .args([
+            "--step",
+            "Render",
+            "-p",
+            "Scene=torus",
+            "-p",
+            "Frames=0-4,6",
+        ])
+        .args(["-p", "ChunkSize=3", "-p", &format!("Painterly={BIN}")])
+        .args(["-p", &format!("ExtraArgs={SMALL}")])
+        .arg("-p")
+        .arg(format!("OutDir={}", chunks.display()))
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{log}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(log.contains("Chunks run: 3"), "{log}");
+    // The chunks (as openjd balances them) cover the frames once each, none over three.
+    let mut ranges: Vec<(u32, u32)> = log
+        .lines()
+        .filter_map(|l| {
+            l.split("frames ")
+                .nth(1)?
+                .split(" at ")
+                .next()?
+                .split_once("..")
+        })
+        .map(|(a, b)| (a.parse().unwrap(), b.parse().unwrap()))
+        .collect();
+    ranges.sort();
+    assert_eq!(ranges.len(), 3, "{ranges:?}");
+    let mut frames: Vec<u32> = ranges.iter().flat_map(|&(a, b)| a..b).collect();
+    frames.sort();
+    assert_eq!(frames, [0, 1, 2, 3, 4, 6], "{ranges:?}");
+    assert!(ranges.iter().all(|(a, b)| b - a <= 3), "{ranges:?}");
+    assert!(ranges.contains(&(6, 7)), "{ranges:?}");
+    let (got, want) = (read_frames(&chunks, 5), reference(dir.path(), 7));
+    assert_eq!(got, want[..5]);
+    assert_eq!(
+        std::fs::read(chunks.join("frame-00006.png")).unwrap(),
+        want[6]
+    );
+    assert!(!chunks.join("frame-00005.png").exists());
+}
+
+#[test]
+fn the_slurm_array_renders_the_frames_of_one_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let chunks = dir.path().join("chunks");
+    // Seven frames in chunks of two: array tasks 0..=3, the last one frame; task 4 has none.
+    for k in 0..5 {
+        let out = Command::new("bash")
+            .arg(format!("{JOBS}/slurm.sh"))
+            .args(["--scene", "torus"])
+            .args(SMALL.split(' '))
+            .env("SLURM_ARRAY_TASK_ID", k.to_string())
+            .env("FRAMES", "0..7")
+            .env("CHUNK", "2")
+            .env("OUT", &chunks)
+            .env("PAINTERLY", BIN)
+            .output()
+            .unwrap();
+        let log = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "task {k}: {log}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        if k == 4 {
+            assert!(log.contains("nothing to render"), "{log}");
+        }
+    }
+    assert_eq!(read_frames(&chunks, 7), reference(dir.path(), 7));
+    assert_eq!(std::fs::read_dir(&chunks).unwrap().count(), 7);
+}
