@@ -110,7 +110,8 @@ struct SurfaceParams {
     object: u32,
     // Runs in the dispatch's run table (`runs`, Generate's binding 17).
     run_count: u32,
-    _pad_b: u32,
+    // A power of two near sqrt(density): object-space edges times it are about a seed spacing.
+    edge_scale: f32,
     _pad_c: u32,
 }
 

@@ -96,8 +96,11 @@ fn seed_candidate(local: u32) -> Candidate {
     let s1 = (e1.xy * clip.w - clip.xy * e1.w) * k;
     let s2 = (e2.xy * clip.w - clip.xy * e2.w) * k;
     let det = s1.x * s2.y - s1.y * s2.x;
-    let area = length(cross(b - a, d - a));
-    let keep_below = abs(det) / (area * surface.density) * surface.inv_cell_sq;
+    // Twice the mesh area times the density, the edges scaled by a power of two first: the
+    // same product in any unit, neither overflowing nor underflowing f32.
+    let es = surface.edge_scale;
+    let area_density = length(cross((b - a) * es, (d - a) * es)) * (surface.density / (es * es));
+    let keep_below = abs(det) / area_density * surface.inv_cell_sq;
     if (!(seed.rank < keep_below) || !covered(c.s.px, c.s.object)) {
         return c;
     }

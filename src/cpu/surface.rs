@@ -117,8 +117,9 @@ pub fn seed_candidate(
     let s1 = (e1.truncate().truncate() * clip.w - clip.truncate().truncate() * e1.w) * k;
     let s2 = (e2.truncate().truncate() * clip.w - clip.truncate().truncate() * e2.w) * k;
     let det = s1.x * s2.y - s1.y * s2.x;
-    let area = (b - a).cross(d - a).length();
-    let keep_below = det.abs() / (area * sp.density) * sp.inv_cell_sq;
+    let es = sp.edge_scale;
+    let area_density = ((b - a) * es).cross((d - a) * es).length() * (sp.density / (es * es));
+    let keep_below = det.abs() / area_density * sp.inv_cell_sq;
     if !(seed.rank < keep_below) || !covered(g, c.s.px, c.s.object) {
         return c;
     }

@@ -570,7 +570,8 @@ impl FrameLayout {
             depth_tolerance,
             object: object as u32 + 1,
             run_count: runs.runs.len() as u32,
-            _pad: [0; 2],
+            edge_scale: (0.5 * density.log2()).round().exp2() as f32,
+            _pad: 0,
         }
     }
 

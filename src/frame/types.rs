@@ -187,8 +187,12 @@ pub struct SurfaceParams {
     /// Runs in the dispatch's run table: `[first thread, first seed]` each, the threads of a
     /// run taking consecutive seeds of one cluster ([`crate::frame::cull`]).
     pub run_count: u32,
+    /// A power of two near `sqrt(density)`: object-space edges times it are about a seed
+    /// spacing, so Generate's area test holds in f32 whatever the model's unit (a power of two
+    /// changes no rounding).
+    pub edge_scale: f32,
     /// Padding.
-    pub _pad: [u32; 2],
+    pub _pad: u32,
 }
 
 /// One layer's uniform of a layered Generate (`LAYERS`, `strokes.layers` above 1); with the
@@ -429,6 +433,7 @@ mod size_checks {
                 depth_tolerance,
                 object,
                 run_count,
+                edge_scale,
             }),
             members!(LayerParams {
                 grid_w,

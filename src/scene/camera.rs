@@ -107,7 +107,9 @@ impl OrbitCamera {
         let tx = ty * aspect;
         // Camera-space corners (rotation only, camera at the target); the corner at depth z
         // lies inside the frame from distance d when |x| <= tx (d - z) and |y| <= ty (d - z).
-        let rotation = Mat4::look_at_rh(cam.eye() - cam.target, Vec3::ZERO, cam.up());
+        // From the direction itself, not eye - target: far from the origin (a model in large
+        // units) the difference of two large coordinates loses the unit vector.
+        let rotation = Mat4::look_at_rh(cam.direction(), Vec3::ZERO, cam.up());
         let mut distance = radius * 1e-3;
         for i in 0..8 {
             let corner = Vec3::new(
@@ -177,15 +179,19 @@ impl OrbitCamera {
         }
     }
 
-    /// The camera position.
-    pub fn eye(&self) -> Vec3 {
+    /// The unit vector from the target towards the camera.
+    pub fn direction(&self) -> Vec3 {
         let (yaw, pitch) = (self.yaw_deg.to_radians(), self.pitch_deg.to_radians());
-        let dir = Vec3::new(
+        Vec3::new(
             pitch.cos() * yaw.sin(),
             pitch.sin(),
             pitch.cos() * yaw.cos(),
-        );
-        self.target + dir * self.distance
+        )
+    }
+
+    /// The camera position.
+    pub fn eye(&self) -> Vec3 {
+        self.target + self.direction() * self.distance
     }
 
     /// World to view.

@@ -140,7 +140,10 @@ pub(super) fn run(args: &AnimateArgs) -> Result<()> {
         Vec::new()
     };
     match range.end - range.start {
-        1 => println!("wrote 1 frame: {}", dir.join(frame_name(range.start)).display()),
+        1 => println!(
+            "wrote 1 frame: {}",
+            dir.join(frame_name(range.start)).display()
+        ),
         n => println!(
             "wrote {n} frames: {} .. {}",
             dir.join(frame_name(range.start)).display(),

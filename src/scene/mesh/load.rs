@@ -10,6 +10,11 @@ use super::Mesh;
 use super::material::{AlbedoTexture, Wrap};
 use crate::pod::NO_TEXTURE;
 
+/// The smallest model painterly paints, as its bounding box's diagonal in its own units.
+pub const MIN_MODEL_SIZE: f64 = 1e-16;
+/// The largest model painterly paints, as its bounding box's diagonal in its own units.
+pub const MAX_MODEL_SIZE: f64 = 1e18;
+
 /// Everything that makes a mesh unusable, with what to do about it where that is not obvious.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
@@ -64,6 +69,16 @@ pub enum MeshError {
         vertex: usize,
         /// Its coordinates.
         value: [f32; 3],
+    },
+    #[error(
+        "the model is {size:.1e} units across: painterly paints models from {MIN_MODEL_SIZE:.0e} \
+         to {MAX_MODEL_SIZE:.0e} units across (beyond, products of their coordinates leave f32's \
+         range); export it in other units"
+    )]
+    /// A model too small or too large for f32 arithmetic.
+    Scale {
+        /// The diagonal of its bounding box.
+        size: f64,
     },
     #[error("vertex attribute {name}: {problem}")]
     /// A per-vertex attribute of the wrong length or with a non-finite value.

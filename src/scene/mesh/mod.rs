@@ -256,6 +256,16 @@ impl Mesh {
                 value: self.positions[i].to_array(),
             });
         }
+        // A point (size 0) is a degenerate mesh, refused where it matters; a size outside the
+        // range is a unit f32 cannot carry through the frame's products.
+        let (lo, hi) = self.positions.iter().fold(
+            (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY),
+            |(lo, hi), p| (lo.min(p.as_dvec3()), hi.max(p.as_dvec3())),
+        );
+        let size = (hi - lo).length();
+        if size > 0.0 && !(load::MIN_MODEL_SIZE..=load::MAX_MODEL_SIZE).contains(&size) {
+            return Err(MeshError::Scale { size });
+        }
         let n = self.positions.len();
         if let Some(&i) = self.indices.iter().find(|&&i| i as usize >= n) {
             return Err(MeshError::IndexOutOfRange {

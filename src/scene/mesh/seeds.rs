@@ -123,6 +123,21 @@ impl SeedSet {
     }
 }
 
+/// The cross product of a triangle's edges `b - a` and `c - a`, both first scaled by the power
+/// of two that brings the larger coordinate near 1, and that scale squared. A power of two
+/// changes no rounding, so `cross / scale²` is the plain f32 product wherever that is finite;
+/// and in a model's own units (edges of 1e-16 or 1e16) the scaled product neither underflows
+/// nor overflows where the plain one does.
+fn edge_cross(a: Vec3, b: Vec3, c: Vec3) -> (Vec3, f32) {
+    let (u, v) = (b - a, c - a);
+    let m = u.abs().max_element().max(v.abs().max_element());
+    if !(m.is_finite() && m > 0.0) {
+        return (u.cross(v), 1.0);
+    }
+    let s = (-m.log2().round()).exp2();
+    ((u * s).cross(v * s), s * s)
+}
+
 /// `n` seeds on the triangles `indices` of `positions`, from `seed`.
 pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<SeedSet, SeedError> {
     let tri = |t: usize| {
@@ -135,7 +150,8 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
     let mut total = 0.0f64;
     for t in 0..triangles {
         let (a, b, c) = tri(t);
-        let area = 0.5 * (b - a).cross(c - a).length() as f64;
+        let (cross, s2) = edge_cross(a, b, c);
+        let area = 0.5 * (cross.length() / s2) as f64;
         if area.is_finite() {
             total += area;
         }
@@ -184,7 +200,7 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
         .iter()
         .map(|s| {
             let (a, b, c) = tri(s.triangle as usize);
-            (b - a).cross(c - a).normalize_or_zero()
+            edge_cross(a, b, c).0.normalize_or_zero()
         })
         .collect();
     let (seeds, clusters) = cluster(&ranked, &points, &normals);
