@@ -64,6 +64,8 @@
 
 #![warn(missing_docs)]
 
+#[cfg(feature = "exr")]
+pub mod aov;
 pub mod cpu;
 pub mod export;
 pub mod frame;

@@ -88,7 +88,15 @@ fn strokes_export_beside_the_picture_and_per_frame() {
     let out = painterly(
         dir.path(),
         &[
-            &["render", "--strokes", "s.svg", "--out", "s.png"][..],
+            &[
+                "render",
+                "--strokes",
+                "s.svg",
+                "--aov",
+                "s.exr",
+                "--out",
+                "s.png",
+            ][..],
             &small,
         ]
         .concat(),
@@ -106,6 +114,12 @@ fn strokes_export_beside_the_picture_and_per_frame() {
         "{stdout}"
     );
     assert!(stdout.contains(&format!("{n} drawn")), "{stdout}");
+    let channels = "R G B A base.R base.G base.B Z direction.X direction.Y object.id coverage";
+    assert!(
+        stdout.contains(&format!("wrote s.exr (channels {channels})")),
+        "{stdout}"
+    );
+    assert!(std::fs::metadata(dir.path().join("s.exr")).unwrap().len() > 1000);
     let out = painterly(
         dir.path(),
         &[
@@ -189,6 +203,15 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
         (
             &["render", "--strokes", "strokes.txt"],
             "give a .json (data) or .svg (vectors) file",
+        ),
+        (
+            &["render", "--aov", "a.exr", "--aov-layers", "color,normals"],
+            "no AOV layer 'normals'",
+        ),
+        (&["render", "--aov-layers", "color"], "--aov"),
+        (
+            &["render", "--aov", "no/such/folder/a.exr"],
+            "does not exist",
         ),
         (
             &["render", "--strokes", "no/such/folder/s.svg"],

@@ -47,7 +47,7 @@ pub fn write_text(text: &str, out: &Path) -> Result<()> {
 
 /// `write` fills a hidden file beside `out`, which is then renamed to `out`; on any failure the
 /// hidden file is removed and `out` is untouched.
-fn write_atomic(out: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+pub fn write_atomic(out: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let dir = output_dir(out)?;
     let name = out
         .file_name()

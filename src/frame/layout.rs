@@ -216,29 +216,11 @@ impl FrameLayout {
         if s.pipeline == crate::settings::Pipeline::Vertex {
             return Self::new(s.width, s.height, s.cell, s.max_strokes, limits);
         }
-        let (cell, layers, scale, length) = (s.cell, s.layers, s.layer_scale, s.style.length);
+        let (w, h, cell, most) = (s.width, s.height, s.cell, s.max_strokes);
+        let (layers, scale, len) = (s.layers, s.layer_scale, s.style.length);
         let l = match seed_counts {
-            Some(counts) => Self::surface_layered(
-                s.width,
-                s.height,
-                cell,
-                counts,
-                layers,
-                scale,
-                length,
-                s.max_strokes,
-                limits,
-            )?,
-            None => Self::layered(
-                s.width,
-                s.height,
-                cell,
-                layers,
-                scale,
-                length,
-                s.max_strokes,
-                limits,
-            )?,
+            Some(c) => Self::surface_layered(w, h, cell, c, layers, scale, len, most, limits)?,
+            None => Self::layered(w, h, cell, layers, scale, len, most, limits)?,
         };
         Ok(l.with_curves(Self::curve_segments(s), limits))
     }

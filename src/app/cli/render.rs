@@ -6,7 +6,8 @@ use anyhow::Result;
 use clap::Args;
 
 use super::args::SceneArgs;
-use crate::app::output::{StrokeFormat, output_dir, write_png};
+use crate::aov::AovLayer;
+use crate::app::output::{StrokeFormat, output_dir, write_atomic, write_png};
 use crate::export::StrokeExport;
 use crate::gpu::Gpu;
 use crate::render::Readback;
@@ -29,6 +30,19 @@ pub(super) struct RenderArgs {
     /// stroke as a vector shape, for vector programs and plotters).
     #[arg(long, value_name = "FILE")]
     strokes: Option<PathBuf>,
+    /// Also write the frame's layers for a compositor as one multichannel OpenEXR file:
+    /// R G B A (the painted frame, linear), base.R/G/B (the Gooch shading), Z (view-space
+    /// depth, background +inf), direction.X/Y, object.id, coverage.
+    #[arg(long, value_name = "FILE.exr")]
+    aov: Option<PathBuf>,
+    /// The layers --aov writes, comma-separated: color, base, depth, direction, object,
+    /// coverage [all].
+    #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layers)]
+    aov_layers: Option<Vec<AovLayer>>,
+}
+
+fn parse_aov_layers(s: &str) -> Result<Vec<AovLayer>, String> {
+    AovLayer::parse_list(s).map_err(|e| e.to_string())
 }
 
 pub(super) fn run(args: &RenderArgs) -> Result<()> {
@@ -43,6 +57,9 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
     };
     if !args.explain {
         output_dir(&args.out)?;
+        if let Some(path) = &args.aov {
+            output_dir(path)?;
+        }
     }
     let (scene, name) = spec.build()?;
     let m = &scene.mesh;
@@ -86,7 +103,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
     let readback = Readback {
         image: true,
         // The object ids name each stroke's object (screen anchor, several objects).
-        gbuffer: strokes.is_some() && !scene.others.is_empty(),
+        gbuffer: args.aov.is_some() || (strokes.is_some() && !scene.others.is_empty()),
         strokes: strokes.is_some(),
     };
     let frame = renderer.render(&scene, settings, readback)?;
@@ -121,6 +138,15 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         settings.width,
         settings.height
     );
+    if let Some(path) = &args.aov {
+        let layers = args.aov_layers.clone().unwrap_or(AovLayer::ALL.to_vec());
+        let mut names = Vec::new();
+        write_atomic(path, |tmp| {
+            names = crate::aov::write_exr(&frame, &layers, tmp)?;
+            Ok(())
+        })?;
+        println!("wrote {} (channels {})", path.display(), names.join(" "));
+    }
     if let Some((path, format)) = strokes {
         let export = StrokeExport::of_frame(&frame, settings.background)?;
         format.write(&export, path)?;

@@ -1,0 +1,229 @@
+//! A frame's layers for a compositor, as one multichannel OpenEXR file (`render --aov
+//! FILE.exr`): the painted frame in linear colour and the G-buffer behind it, channels named
+//! as Nuke and Blender's compositor expect. Only the layers asked for are written, and only
+//! those read back: a frame without `--aov` reads none of them.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use exr::prelude::*;
+
+use crate::render::FrameOutput;
+
+/// One layer of the EXR, a group of channels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AovLayer {
+    /// `R G B A`: the painted frame, linear (the PNG's bytes through the sRGB transfer), half
+    /// float; alpha 1 (the frame is opaque).
+    Color,
+    /// `base.R base.G base.B`: the Gooch shading before the strokes, linear, half float.
+    Base,
+    /// `Z`: view-space depth along the camera's axis (positive, float); the background is
+    /// +infinity.
+    Depth,
+    /// `direction.X direction.Y`: the screen-space stroke direction times its confidence,
+    /// x right and y up, with the angle in (-90°, 90°] (the field is a line field: a stroke
+    /// has no head); zero where the frame aligns no stroke to the mesh. Only in frames that
+    /// read the direction attachment.
+    Direction,
+    /// `object.id`: the object's index + 1 (the frame's object order, the model first), 0 the
+    /// background, as float.
+    Object,
+    /// `coverage`: 1 on the objects, 0 on the background (the G-buffer's alpha).
+    Coverage,
+}
+
+impl AovLayer {
+    /// Every layer, in file order.
+    pub const ALL: [AovLayer; 6] = [
+        Self::Color,
+        Self::Base,
+        Self::Depth,
+        Self::Direction,
+        Self::Object,
+        Self::Coverage,
+    ];
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Color => "color",
+            Self::Base => "base",
+            Self::Depth => "depth",
+            Self::Direction => "direction",
+            Self::Object => "object",
+            Self::Coverage => "coverage",
+        }
+    }
+
+    /// Its channels' names in the file.
+    pub fn channels(self) -> &'static [&'static str] {
+        match self {
+            Self::Color => &["R", "G", "B", "A"],
+            Self::Base => &["base.R", "base.G", "base.B"],
+            Self::Depth => &["Z"],
+            Self::Direction => &["direction.X", "direction.Y"],
+            Self::Object => &["object.id"],
+            Self::Coverage => &["coverage"],
+        }
+    }
+
+    /// The layers of a comma-separated list of names (`color,depth`), or an error naming the
+    /// ones there are.
+    pub fn parse_list(list: &str) -> Result<Vec<AovLayer>> {
+        list.split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(|name| {
+                Self::ALL
+                    .into_iter()
+                    .find(|l| l.name() == name)
+                    .with_context(|| {
+                        let names: Vec<_> = Self::ALL.iter().map(|l| l.name()).collect();
+                        format!("no AOV layer '{name}': the layers are {}", names.join(", "))
+                    })
+            })
+            .collect()
+    }
+}
+
+/// An 8-bit display-referred value (sRGB-encoded) as linear light.
+pub fn srgb_to_linear(v: f32) -> f32 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The channels of `layers` for `frame` (rendered with [`crate::Readback::ALL`]), each as its
+/// name and its samples in row order from the top: half floats for colour, floats for the
+/// rest. A layer the frame did not build (the direction without the direction attachment) is
+/// left out.
+pub fn channels(frame: &FrameOutput, layers: &[AovLayer]) -> Result<Vec<AnyChannel<FlatSamples>>> {
+    let Some(g) = &frame.gbuffer else {
+        bail!("the frame's G-buffer was not read back (Readback::gbuffer)");
+    };
+    let n = (g.width * g.height) as usize;
+    let half = |name: &str, v: Vec<f32>| {
+        AnyChannel::new(
+            name,
+            FlatSamples::F16(v.into_iter().map(f16::from_f32).collect()),
+        )
+    };
+    let float = |name: &str, v: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(v));
+    let (near, far) = (frame.params.near, frame.params.far);
+    let mut out = Vec::new();
+    for &layer in layers {
+        let names = layer.channels();
+        match layer {
+            AovLayer::Color => {
+                if frame.image.dimensions() != (g.width, g.height) {
+                    bail!("the frame's picture was not read back (Readback::image)");
+                }
+                let px = frame.image.as_raw();
+                for c in 0..3 {
+                    let v = (0..n).map(|i| srgb_to_linear(px[4 * i + c] as f32 / 255.0));
+                    out.push(half(names[c], v.collect()));
+                }
+                out.push(half(names[3], vec![1.0; n]));
+            }
+            AovLayer::Base => {
+                for (c, name) in names.iter().enumerate() {
+                    let v = g.color.iter().map(|t| srgb_to_linear(t[c]));
+                    out.push(half(name, v.collect()));
+                }
+            }
+            AovLayer::Depth => {
+                let z = g.depth.iter().zip(&g.color).map(|(&d, t)| {
+                    if t[3] > 0.5 {
+                        near * far / (far - d * (far - near))
+                    } else {
+                        f32::INFINITY
+                    }
+                });
+                out.push(float(names[0], z.collect()));
+            }
+            AovLayer::Direction if g.direction.is_empty() => {}
+            AovLayer::Direction => {
+                // The doubled angle c (cos 2a, sin 2a) halved, y flipped to point up.
+                let dir = |d: &[f32; 2]| {
+                    let c = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                    let a = 0.5 * d[1].atan2(d[0]);
+                    (c * a.cos(), -c * a.sin())
+                };
+                out.push(float(
+                    names[0],
+                    g.direction.iter().map(|d| dir(d).0).collect(),
+                ));
+                out.push(float(
+                    names[1],
+                    g.direction.iter().map(|d| dir(d).1).collect(),
+                ));
+            }
+            AovLayer::Object => {
+                let id: Vec<f32> = if g.object.is_empty() {
+                    // One object: the coverage says it all.
+                    g.color
+                        .iter()
+                        .map(|t| if t[3] > 0.5 { 1.0 } else { 0.0 })
+                        .collect()
+                } else {
+                    g.object.iter().map(|&o| o as f32).collect()
+                };
+                out.push(float(names[0], id));
+            }
+            AovLayer::Coverage => {
+                out.push(float(names[0], g.color.iter().map(|t| t[3]).collect()));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Writes `layers` of `frame` to `path` as one EXR layer of named channels (lossless ZIP
+/// compression); returns the channel names written.
+pub fn write_exr(frame: &FrameOutput, layers: &[AovLayer], path: &Path) -> Result<Vec<String>> {
+    let g = frame.gbuffer.as_ref().context("no G-buffer read back")?;
+    let channels = channels(frame, layers)?;
+    let names = channels.iter().map(|c| c.name.to_string()).collect();
+    let layer = Layer::new(
+        (g.width as usize, g.height as usize),
+        LayerAttributes::named("painterly"),
+        Encoding::SMALL_LOSSLESS,
+        AnyChannels::sort(channels.into()),
+    );
+    Image::from_layer(layer)
+        .write()
+        .to_file(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(names)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layer_lists_parse_and_refuse_unknown_names() {
+        assert_eq!(
+            AovLayer::parse_list("color, depth").unwrap(),
+            [AovLayer::Color, AovLayer::Depth]
+        );
+        let err = AovLayer::parse_list("color,normals")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("no AOV layer 'normals'") && err.contains("coverage"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn the_srgb_transfer_is_the_standard_one() {
+        assert_eq!(srgb_to_linear(0.0), 0.0);
+        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
+        // 50 % grey in sRGB is about 21.4 % linear light.
+        assert!((srgb_to_linear(0.5) - 0.2140).abs() < 1e-3);
+    }
+}
