@@ -286,3 +286,28 @@ fn a_video_without_ffmpeg_fails_before_any_frame() {
     assert!(err.contains("--video needs ffmpeg"), "{err}");
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn aov_writes_each_frames_layers_beside_its_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        &["animate", "--frames", "0..2", "--out", "seq", "--aov"][..],
+        &["--aov-layers", "color,depth"],
+        &SMALL[..],
+    ]
+    .concat();
+    ok(&painterly(dir.path(), &args));
+    for n in 0..2 {
+        let exr = std::fs::read(dir.path().join(format!("seq/frame-{n:05}.exr"))).unwrap();
+        // The OpenEXR magic number, and the two layers' channels in its header.
+        assert_eq!(exr[..4], [0x76, 0x2f, 0x31, 0x01], "frame {n}");
+        let header = String::from_utf8_lossy(&exr[..exr.len().min(2048)]).to_string();
+        for c in ["R\0", "G\0", "B\0", "A\0", "Z\0"] {
+            assert!(header.contains(c), "frame {n}: no channel {c:?}");
+        }
+        assert!(
+            !header.contains("coverage"),
+            "frame {n}: a layer not asked for"
+        );
+    }
+}

@@ -8,7 +8,7 @@ use clap::Args;
 
 use super::args::{SceneArgs, parse_range, parse_time_range};
 use crate::app::animate::{FLOOR_SHIFTS, Sequence, frame_name, prepare_dir};
-use crate::app::output::{StrokeFormat, write_png};
+use crate::app::output::{StrokeFormat, write_atomic, write_png};
 use crate::export::StrokeExport;
 use crate::gpu::Gpu;
 use crate::measure::coherence::{self, Coherence, FrameData};
@@ -55,6 +55,14 @@ pub(super) struct AnimateArgs {
     /// docs/STROKES.md) or frame-00000.svg (vectors).
     #[arg(long, value_name = "FORMAT")]
     strokes: Option<StrokeFormat>,
+    /// Also write each frame's layers for a compositor beside its PNG: frame-00000.exr (as
+    /// `render --aov`: R G B A, base, Z, direction, object.id, coverage).
+    #[arg(long)]
+    aov: bool,
+    /// The layers --aov writes, comma-separated: color, base, depth, direction, object,
+    /// coverage [all].
+    #[arg(long, value_name = "LIST", requires = "aov", value_parser = super::render::parse_aov_layer, value_delimiter = ',')]
+    aov_layers: Option<Vec<crate::aov::AovLayer>>,
 }
 
 /// Consecutive pairs' coherence: (from, to, what was measured).
@@ -181,7 +189,7 @@ fn render_frames(
     } else {
         Readback {
             // The object ids name each stroke's object (screen anchor, several objects).
-            gbuffer: args.strokes.is_some() && !seq.scene.others.is_empty(),
+            gbuffer: args.aov || (args.strokes.is_some() && !seq.scene.others.is_empty()),
             strokes: args.strokes.is_some(),
             ..Readback::default()
         }
@@ -204,6 +212,15 @@ fn render_frames(
         write_png(&frame.image, &png)?;
         if let Some(v) = video.as_mut() {
             v.push(&frame.image)?;
+        }
+        if args.aov {
+            let layers = args
+                .aov_layers
+                .clone()
+                .unwrap_or(crate::aov::AovLayer::ALL.to_vec());
+            write_atomic(&png.with_extension("exr"), |tmp| {
+                crate::aov::write_exr(&frame, &layers, tmp).map(|_| ())
+            })?;
         }
         if let Some(format) = args.strokes {
             let export = StrokeExport::of_frame(&frame, seq.settings.background)?;

@@ -37,12 +37,19 @@ pub(super) struct RenderArgs {
     aov: Option<PathBuf>,
     /// The layers --aov writes, comma-separated: color, base, depth, direction, object,
     /// coverage [all].
-    #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layers)]
+    #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
 }
 
-fn parse_aov_layers(s: &str) -> Result<Vec<AovLayer>, String> {
-    AovLayer::parse_list(s).map_err(|e| e.to_string())
+/// One AOV layer by name (clap splits the list on commas).
+pub(super) fn parse_aov_layer(s: &str) -> Result<AovLayer, String> {
+    match AovLayer::parse_list(s)
+        .map_err(|e| e.to_string())?
+        .as_slice()
+    {
+        [layer] => Ok(*layer),
+        _ => Err("give one layer name between commas".into()),
+    }
 }
 
 pub(super) fn run(args: &RenderArgs) -> Result<()> {
