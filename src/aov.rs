@@ -8,7 +8,9 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use exr::prelude::*;
 
+use crate::pod::DepthRange;
 use crate::render::FrameOutput;
+use crate::scene::mesh::material::srgb_to_linear;
 
 /// One layer of the EXR, a group of channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -87,15 +89,6 @@ impl AovLayer {
     }
 }
 
-/// An 8-bit display-referred value (sRGB-encoded) as linear light.
-pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 /// The channels of `layers` for `frame` (rendered with [`crate::Readback::ALL`]), each as its
 /// name and its samples in row order from the top: half floats for colour, floats for the
 /// rest. A layer the frame did not build (the direction without the direction attachment) is
@@ -112,7 +105,11 @@ pub fn channels(frame: &FrameOutput, layers: &[AovLayer]) -> Result<Vec<AnyChann
         )
     };
     let float = |name: &str, v: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(v));
-    let (near, far) = (frame.params.near, frame.params.far);
+    let depth = DepthRange {
+        near: frame.params.near,
+        far: frame.params.far,
+        reference: frame.params.depth_ref,
+    };
     let mut out = Vec::new();
     for &layer in layers {
         let names = layer.channels();
@@ -137,7 +134,7 @@ pub fn channels(frame: &FrameOutput, layers: &[AovLayer]) -> Result<Vec<AnyChann
             AovLayer::Depth => {
                 let z = g.depth.iter().zip(&g.color).map(|(&d, t)| {
                     if t[3] > 0.5 {
-                        near * far / (far - d * (far - near))
+                        depth.linear(d)
                     } else {
                         f32::INFINITY
                     }
@@ -217,13 +214,5 @@ mod tests {
             err.contains("no AOV layer 'normals'") && err.contains("coverage"),
             "{err}"
         );
-    }
-
-    #[test]
-    fn the_srgb_transfer_is_the_standard_one() {
-        assert_eq!(srgb_to_linear(0.0), 0.0);
-        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
-        // 50 % grey in sRGB is about 21.4 % linear light.
-        assert!((srgb_to_linear(0.5) - 0.2140).abs() < 1e-3);
     }
 }

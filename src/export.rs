@@ -89,12 +89,8 @@ impl StrokeExport {
             let layers = frame.layers.iter().map(|p| (p.id_base, p.index)).collect();
             (Vec::new(), layers)
         } else {
-            let at = |d: usize, p: &crate::frame::types::SurfaceParams| (p.id_base, d);
-            let mut by_id: Vec<(u32, usize)> = frame
-                .surface
-                .iter()
-                .enumerate()
-                .map(|(d, p)| at(d, p))
+            let mut by_id: Vec<(u32, usize)> = (frame.surface.iter().enumerate())
+                .map(|(d, p)| (p.id_base, d))
                 .collect();
             by_id.sort();
             let o = by_id

@@ -8,7 +8,8 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use painterly::aov::{AovLayer, srgb_to_linear, write_exr};
+use painterly::aov::{AovLayer, write_exr};
+use painterly::scene::mesh::material::{linear_to_srgb, srgb_to_linear};
 use painterly::scene::mesh::shapes::Builtin;
 use painterly::settings::effects::Anchor;
 use painterly::{Readback, RenderSettings};
@@ -55,12 +56,7 @@ fn read_back(py: &str, exr: &Path, dir: &Path) -> (serde_json::Value, impl Fn(&s
 }
 
 fn to_srgb_byte(linear: f32) -> u8 {
-    let v = if linear <= 0.0031308 {
-        12.92 * linear
-    } else {
-        1.055 * linear.powf(1.0 / 2.4) - 0.055
-    };
-    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+    (linear_to_srgb(linear) * 255.0).round() as u8
 }
 
 #[test]

@@ -43,11 +43,10 @@ pub fn check_ffmpeg() -> Result<()> {
 }
 
 impl VideoWriter {
-    /// Checks that ffmpeg runs and `out`'s folder exists, and starts it for `size` frames at
-    /// `fps`.
+    /// Starts ffmpeg for `size` frames at `fps` into `out` (whose folder must exist). Call
+    /// [`check_ffmpeg`] first to fail before any frame is rendered.
     pub fn start(out: &Path, size: (u32, u32), fps: f32) -> Result<Self> {
         let dir = crate::app::output::output_dir(out)?;
-        check_ffmpeg()?;
         let exe = ffmpeg();
         let name = out
             .file_name()
@@ -113,10 +112,10 @@ impl VideoWriter {
             let _ = std::fs::remove_file(&self.tmp);
             bail!("ffmpeg failed ({}): {}", output.0, output.1.trim());
         }
-        std::fs::rename(&self.tmp, &self.out).with_context(|| {
+        if let Err(e) = std::fs::rename(&self.tmp, &self.out) {
             let _ = std::fs::remove_file(&self.tmp);
-            format!("cannot write {}", self.out.display())
-        })?;
+            bail!("cannot write {}: {e}", self.out.display());
+        }
         Ok(self.out.clone())
     }
 

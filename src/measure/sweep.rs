@@ -296,6 +296,11 @@ pub fn run(
             let mut totals = Vec::new();
             let mut timestamps = true;
             let mut visible = centre_covered;
+            // The pipeline's own passes (the benchmark's floors are timed beside them).
+            let own = crate::render::passes::node::names(match pipeline {
+                Pipeline::Compute => &FrameShape::COMPUTE,
+                Pipeline::Vertex => &FrameShape::VERTEX,
+            });
             for _ in 0..frames {
                 let f = match pipeline {
                     Pipeline::Compute => renderer.render_bench(&frame)?,
@@ -306,10 +311,6 @@ pub fn run(
                 }
                 match &f.timings {
                     crate::gpu::Timings::Gpu(passes) => {
-                        let own = crate::render::passes::node::names(match pipeline {
-                            Pipeline::Compute => &FrameShape::COMPUTE,
-                            Pipeline::Vertex => &FrameShape::VERTEX,
-                        });
                         totals.push(
                             passes
                                 .iter()

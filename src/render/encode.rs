@@ -245,12 +245,8 @@ impl<'a> FrameContext<'a> {
             .iter()
             .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
             .collect();
-        let shape = FrameShape {
-            vertex,
-            skinned: frame.objects.iter().any(|o| o.mesh.is_skinned()),
-            layered: layout.color_mips > 1,
-            bench,
-        };
+        let skinned = frame.objects.iter().any(|o| o.mesh.is_skinned());
+        let shape = FrameShape::of(s, &layout, skinned, bench);
         Ok(Self {
             r,
             res,

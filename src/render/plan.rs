@@ -213,12 +213,7 @@ impl<'a> PlanContext<'a> {
 
     /// The frame's shape: which passes it records.
     fn shape(&self) -> FrameShape {
-        FrameShape {
-            vertex: self.generate.is_none(),
-            skinned: self.mesh.skin.is_some(),
-            layered: self.layout.color_mips > 1,
-            bench: false,
-        }
+        FrameShape::of(self.s, self.layout, self.mesh.skin.is_some(), false)
     }
 }
 

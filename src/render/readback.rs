@@ -88,12 +88,8 @@ impl Renderer {
             .clone();
         let canvas_view = canvas.create_view(&Default::default());
         let vertex = s.pipeline == Pipeline::Vertex;
-        let shape = passes::node::FrameShape {
-            vertex,
-            skinned: false, // timed apart (Renderer::time_skinning)
-            layered: layout.color_mips > 1,
-            bench,
-        };
+        // The pose is timed apart (Renderer::time_skinning): no timer of its own here.
+        let shape = passes::node::FrameShape::of(s, &layout, false, bench);
         let timer = PassTimer::new(&self.gpu, &passes::node::names(&shape));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.frame"),

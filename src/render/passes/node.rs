@@ -26,6 +26,22 @@ pub struct FrameShape {
 }
 
 impl FrameShape {
+    /// The shape of a frame of `s` with `layout`: `skinned` where an object's mesh is
+    /// animated, `bench` with the benchmark's passes.
+    pub fn of(
+        s: &crate::settings::RenderSettings,
+        layout: &crate::frame::layout::FrameLayout,
+        skinned: bool,
+        bench: bool,
+    ) -> Self {
+        Self {
+            vertex: s.pipeline == crate::settings::Pipeline::Vertex,
+            skinned,
+            layered: layout.color_mips > 1,
+            bench,
+        }
+    }
+
     /// A compute-pipeline frame of one layer and static meshes.
     pub const COMPUTE: FrameShape = FrameShape {
         vertex: false,

@@ -183,6 +183,16 @@ pub fn linear_to_srgb(c: f32) -> f32 {
     }
 }
 
+/// The linear light of an sRGB-encoded channel (IEC 61966-2-1): the inverse of
+/// [`linear_to_srgb`].
+pub fn srgb_to_linear(v: f32) -> f32 {
+    if v <= 0.040_45 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -224,5 +234,10 @@ mod tests {
         assert_eq!(linear_to_srgb(0.0), 0.0);
         assert!((linear_to_srgb(1.0) - 1.0).abs() < 1e-6);
         assert!((linear_to_srgb(0.214_041) - 0.5).abs() < 1e-3);
+        // The decode inverts it: 50 % grey in sRGB is about 21.4 % linear light.
+        assert!((srgb_to_linear(0.5) - 0.2140).abs() < 1e-3);
+        for v in [0.0, 0.02, 0.3, 0.7, 1.0] {
+            assert!((linear_to_srgb(srgb_to_linear(v)) - v).abs() < 1e-6, "{v}");
+        }
     }
 }
