@@ -3,7 +3,8 @@
 // Variants (src/settings/effects.rs): DIRECTION keeps the direction attribute, its projection and the
 // direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
 // attachment too (backends whose compute shaders cannot load a depth texture); OBJECT_ID writes
-// the object's id (frames of several objects); VERTEX_COLOR and
+// the object's id (frames of several objects); NORMAL writes the view-space normal (only for a
+// frame whose EXR asks for it: no pass reads it); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
 // (either one binds the material vertex buffer).
 
@@ -78,6 +79,10 @@ struct GBufferOut {
     // The object's id (0 stays the background): frames of more than one object.
 #if OBJECT_ID
     @location(3) object: u32,
+#endif
+    // The shaded normal in view space (x right, y up, z towards the camera), w 1 on the object.
+#if NORMAL
+    @location(4) normal: vec4<f32>,
 #endif
 }
 
@@ -184,6 +189,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
 #endif
 #if OBJECT_ID
     out.object = object.id;
+#endif
+#if NORMAL
+    out.normal = vec4<f32>(n, 1.0);
 #endif
     return out;
 }

@@ -6,7 +6,9 @@
 // the silhouette instead (0 < bleed < 1); OBJECT_ID takes the object from the G-buffer's ids
 // (frames of several objects) rather than its coverage. Bleed 1 has none of it. IMPASTO lights
 // the stroke's relief (the brush mask as a height field) by the scene's light; CANVAS lets a
-// weave fixed to the screen thin the paint and darken it in its valleys.
+// weave fixed to the screen thin the paint and darken it in its valleys. STROKE_ID adds
+// `stroke_id_fs`, the stroke-id pass's: the stroke's id + 1 where its brush covers at least half
+// (the EXR's `stroke.id`), built only for a frame that reads the ids back.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;
@@ -46,6 +48,9 @@ struct StrokeIn {
     @location(2) angle: f32,
     @location(3) color: vec4<f32>,
     @location(4) depth: f32,
+#if STROKE_ID
+    @location(5) id: u32,
+#endif
 }
 
 // Where a stroke's linear view depth lies in the depth buffer, pulled towards the camera by
@@ -78,6 +83,9 @@ struct StrokeOut {
 #if IMPASTO
     // The stroke's direction on screen (y up), to turn its relief from brush to screen.
     @location(5) @interpolate(flat) along: vec2<f32>,
+#endif
+#if STROKE_ID
+    @location(6) @interpolate(flat) id: u32,
 #endif
 }
 
@@ -173,6 +181,9 @@ fn stroke_vs(
 #if IMPASTO
     out.along = along;
 #endif
+#if STROKE_ID
+    out.id = s.id;
+#endif
 #if CLIP
     out.center = s.center;
     out.object = paint_owner(s.center);
@@ -184,8 +195,8 @@ fn stroke_vs(
     return out;
 }
 
-@fragment
-fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
+// A stroke's fragment: its colour and its alpha (the brush's coverage times the opacity).
+fn stroke_paint(in: StrokeOut) -> vec4<f32> {
     let coverage = textureSample(brush_tex, brush_sampler, in.uv).r;
     // The quad's own edge, antialiased: a fragment's distance in pixels to the nearest edge,
     // from the screen derivatives of uv, fades its coverage over the last pixel.
@@ -240,3 +251,21 @@ fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
 #endif
     return vec4<f32>(clamp(rgb, vec3<f32>(0.0), vec3<f32>(1.0)), alpha);
 }
+
+@fragment
+fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
+    return stroke_paint(in);
+}
+
+#if STROKE_ID
+// The stroke on top at a pixel is the last one drawn there whose brush covers at least half of
+// it (its alpha over its opacity): fainter fringes keep the id below.
+@fragment
+fn stroke_id_fs(in: StrokeOut) -> @location(0) u32 {
+    let alpha = stroke_paint(in).a;
+    if (!(in.color.a > 0.0) || alpha < 0.5 * in.color.a) {
+        discard;
+    }
+    return in.id + 1u;
+}
+#endif

@@ -1,16 +1,16 @@
 //! A frame's layers for a compositor, as one multichannel OpenEXR file (`render --aov
 //! FILE.exr`): the painted frame in linear colour and the G-buffer behind it, channels named
 //! as Nuke and Blender's compositor expect. Only the layers asked for are written, and only
-//! those read back: a frame without `--aov` reads none of them.
+//! those read back: a frame without `--aov` reads none of them, and the two layers no pass
+//! needs (the normals' attachment and the stroke-id pass) are built only for a frame whose
+//! list names them ([`AovLayer::readback`]).
+//!
+//! The layer list is always compiled (scene files name layers); writing the file needs the
+//! `exr` feature.
 
-use std::path::Path;
-
-use anyhow::{Context, Result, bail};
-use exr::prelude::*;
-
-use crate::pod::DepthRange;
-use crate::render::FrameOutput;
-use crate::scene::mesh::material::srgb_to_linear;
+use anyhow::{Context, Result};
+#[cfg(feature = "exr")]
+pub use write::{channels, write_exr};
 
 /// One layer of the EXR, a group of channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -28,23 +28,47 @@ pub enum AovLayer {
     /// has no head); zero where the frame aligns no stroke to the mesh. Only in frames that
     /// read the direction attachment.
     Direction,
+    /// `N.X N.Y N.Z`: the shaded normal in view space (x right, y up, z towards the camera;
+    /// facing the camera where a back face shows), half float; zero on the background. The
+    /// G-buffer writes it only for this layer.
+    Normal,
     /// `object.id`: the object's index + 1 (the frame's object order, the model first), 0 the
     /// background, as float.
     Object,
+    /// `stroke.id`: the id of the stroke on top at each pixel (the last drawn whose brush
+    /// covers at least half of it) + 1, 0 where none does, as float (exact below 2^24). The
+    /// id is the stroke's seed with the surface anchor (the same stroke keeps it from frame to
+    /// frame) and its grid cell with the screen anchor. Drawn by the stroke-id pass only for
+    /// this layer; compute pipeline only.
+    Stroke,
     /// `coverage`: 1 on the objects, 0 on the background (the G-buffer's alpha).
     Coverage,
 }
 
 impl AovLayer {
     /// Every layer, in file order.
-    pub const ALL: [AovLayer; 6] = [
+    pub const ALL: [AovLayer; 8] = [
         Self::Color,
         Self::Base,
         Self::Depth,
+        Self::Normal,
         Self::Direction,
         Self::Object,
+        Self::Stroke,
         Self::Coverage,
     ];
+
+    /// What a frame must read back to write `layers`: the picture and the G-buffer, and
+    /// the normals and stroke ids only where the list names them.
+    pub fn readback(layers: &[AovLayer]) -> crate::Readback {
+        crate::Readback {
+            image: true,
+            gbuffer: true,
+            normals: layers.contains(&Self::Normal),
+            stroke_ids: layers.contains(&Self::Stroke),
+            ..crate::Readback::NONE
+        }
+    }
 
     /// Its name on the command line.
     pub fn name(self) -> &'static str {
@@ -53,7 +77,9 @@ impl AovLayer {
             Self::Base => "base",
             Self::Depth => "depth",
             Self::Direction => "direction",
+            Self::Normal => "normal",
             Self::Object => "object",
+            Self::Stroke => "stroke",
             Self::Coverage => "coverage",
         }
     }
@@ -65,7 +91,9 @@ impl AovLayer {
             Self::Base => &["base.R", "base.G", "base.B"],
             Self::Depth => &["Z"],
             Self::Direction => &["direction.X", "direction.Y"],
+            Self::Normal => &["N.X", "N.Y", "N.Z"],
             Self::Object => &["object.id"],
+            Self::Stroke => &["stroke.id"],
             Self::Coverage => &["coverage"],
         }
     }
@@ -89,112 +117,144 @@ impl AovLayer {
     }
 }
 
-/// The channels of `layers` for `frame` (rendered with [`crate::Readback::ALL`]), each as its
-/// name and its samples in row order from the top: half floats for colour, floats for the
-/// rest. A layer the frame did not build (the direction without the direction attachment) is
-/// left out.
-pub fn channels(frame: &FrameOutput, layers: &[AovLayer]) -> Result<Vec<AnyChannel<FlatSamples>>> {
-    let Some(g) = &frame.gbuffer else {
-        bail!("the frame's G-buffer was not read back (Readback::gbuffer)");
-    };
-    let n = (g.width * g.height) as usize;
-    let half = |name: &str, v: Vec<f32>| {
-        AnyChannel::new(
-            name,
-            FlatSamples::F16(v.into_iter().map(f16::from_f32).collect()),
-        )
-    };
-    let float = |name: &str, v: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(v));
-    let depth = DepthRange {
-        near: frame.params.near,
-        far: frame.params.far,
-        reference: frame.params.depth_ref,
-    };
-    let mut out = Vec::new();
-    for &layer in layers {
-        let names = layer.channels();
-        match layer {
-            AovLayer::Color => {
-                if frame.image.dimensions() != (g.width, g.height) {
-                    bail!("the frame's picture was not read back (Readback::image)");
-                }
-                let px = frame.image.as_raw();
-                for c in 0..3 {
-                    let v = (0..n).map(|i| srgb_to_linear(px[4 * i + c] as f32 / 255.0));
-                    out.push(half(names[c], v.collect()));
-                }
-                out.push(half(names[3], vec![1.0; n]));
-            }
-            AovLayer::Base => {
-                for (c, name) in names.iter().enumerate() {
-                    let v = g.color.iter().map(|t| srgb_to_linear(t[c]));
-                    out.push(half(name, v.collect()));
-                }
-            }
-            AovLayer::Depth => {
-                let z = g.depth.iter().zip(&g.color).map(|(&d, t)| {
-                    if t[3] > 0.5 {
-                        depth.linear(d)
-                    } else {
-                        f32::INFINITY
+#[cfg(feature = "exr")]
+mod write {
+    use std::path::Path;
+
+    use anyhow::{Context, Result, bail};
+    use exr::prelude::*;
+
+    use super::AovLayer;
+    use crate::pod::DepthRange;
+    use crate::render::FrameOutput;
+    use crate::scene::mesh::material::srgb_to_linear;
+
+    /// The channels of `layers` for `frame` (rendered with [`AovLayer::readback`] of them), each
+    /// as its name and its samples in row order from the top: half floats for colour and
+    /// normals, floats for the rest. A layer the frame did not build (the direction without the
+    /// direction attachment, the stroke ids of the vertex pipeline) is left out.
+    pub fn channels(
+        frame: &FrameOutput,
+        layers: &[AovLayer],
+    ) -> Result<Vec<AnyChannel<FlatSamples>>> {
+        let Some(g) = &frame.gbuffer else {
+            bail!("the frame's G-buffer was not read back (Readback::gbuffer)");
+        };
+        let n = (g.width * g.height) as usize;
+        let half = |name: &str, v: Vec<f32>| {
+            AnyChannel::new(
+                name,
+                FlatSamples::F16(v.into_iter().map(f16::from_f32).collect()),
+            )
+        };
+        let float = |name: &str, v: Vec<f32>| AnyChannel::new(name, FlatSamples::F32(v));
+        let depth = DepthRange {
+            near: frame.params.near,
+            far: frame.params.far,
+            reference: frame.params.depth_ref,
+        };
+        let mut out = Vec::new();
+        for &layer in layers {
+            let names = layer.channels();
+            match layer {
+                AovLayer::Color => {
+                    if frame.image.dimensions() != (g.width, g.height) {
+                        bail!("the frame's picture was not read back (Readback::image)");
                     }
-                });
-                out.push(float(names[0], z.collect()));
-            }
-            AovLayer::Direction if g.direction.is_empty() => {}
-            AovLayer::Direction => {
-                // The doubled angle c (cos 2a, sin 2a) halved, y flipped to point up.
-                let dir = |d: &[f32; 2]| {
-                    let c = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                    let a = 0.5 * d[1].atan2(d[0]);
-                    (c * a.cos(), -c * a.sin())
-                };
-                out.push(float(
-                    names[0],
-                    g.direction.iter().map(|d| dir(d).0).collect(),
-                ));
-                out.push(float(
-                    names[1],
-                    g.direction.iter().map(|d| dir(d).1).collect(),
-                ));
-            }
-            AovLayer::Object => {
-                let id: Vec<f32> = if g.object.is_empty() {
-                    // One object: the coverage says it all.
-                    g.color
-                        .iter()
-                        .map(|t| if t[3] > 0.5 { 1.0 } else { 0.0 })
-                        .collect()
-                } else {
-                    g.object.iter().map(|&o| o as f32).collect()
-                };
-                out.push(float(names[0], id));
-            }
-            AovLayer::Coverage => {
-                out.push(float(names[0], g.color.iter().map(|t| t[3]).collect()));
+                    let px = frame.image.as_raw();
+                    for c in 0..3 {
+                        let v = (0..n).map(|i| srgb_to_linear(px[4 * i + c] as f32 / 255.0));
+                        out.push(half(names[c], v.collect()));
+                    }
+                    out.push(half(names[3], vec![1.0; n]));
+                }
+                AovLayer::Base => {
+                    for (c, name) in names.iter().enumerate() {
+                        let v = g.color.iter().map(|t| srgb_to_linear(t[c]));
+                        out.push(half(name, v.collect()));
+                    }
+                }
+                AovLayer::Depth => {
+                    let z = g.depth.iter().zip(&g.color).map(|(&d, t)| {
+                        if t[3] > 0.5 {
+                            depth.linear(d)
+                        } else {
+                            f32::INFINITY
+                        }
+                    });
+                    out.push(float(names[0], z.collect()));
+                }
+                AovLayer::Direction if g.direction.is_empty() => {}
+                AovLayer::Direction => {
+                    // The doubled angle c (cos 2a, sin 2a) halved, y flipped to point up.
+                    let dir = |d: &[f32; 2]| {
+                        let c = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                        let a = 0.5 * d[1].atan2(d[0]);
+                        (c * a.cos(), -c * a.sin())
+                    };
+                    out.push(float(
+                        names[0],
+                        g.direction.iter().map(|d| dir(d).0).collect(),
+                    ));
+                    out.push(float(
+                        names[1],
+                        g.direction.iter().map(|d| dir(d).1).collect(),
+                    ));
+                }
+                AovLayer::Object => {
+                    let id: Vec<f32> = if g.object.is_empty() {
+                        // One object: the coverage says it all.
+                        g.color
+                            .iter()
+                            .map(|t| if t[3] > 0.5 { 1.0 } else { 0.0 })
+                            .collect()
+                    } else {
+                        g.object.iter().map(|&o| o as f32).collect()
+                    };
+                    out.push(float(names[0], id));
+                }
+                AovLayer::Normal => {
+                    let n = frame
+                        .normals
+                        .as_ref()
+                        .context("the frame's normals were not read back (Readback::normals)")?;
+                    for (c, name) in names.iter().enumerate() {
+                        out.push(half(name, n.iter().map(|v| v[c]).collect()));
+                    }
+                }
+                AovLayer::Stroke => {
+                    if let Some(ids) = &frame.stroke_ids {
+                        out.push(float(names[0], ids.iter().map(|&i| i as f32).collect()));
+                    } else if frame.generate.is_some() {
+                        bail!("the frame's stroke ids were not read back (Readback::stroke_ids)");
+                    }
+                }
+                AovLayer::Coverage => {
+                    out.push(float(names[0], g.color.iter().map(|t| t[3]).collect()));
+                }
             }
         }
+        Ok(out)
     }
-    Ok(out)
-}
 
-/// Writes `layers` of `frame` to `path` as one EXR layer of named channels (lossless ZIP
-/// compression); returns the channel names written.
-pub fn write_exr(frame: &FrameOutput, layers: &[AovLayer], path: &Path) -> Result<Vec<String>> {
-    let g = frame.gbuffer.as_ref().context("no G-buffer read back")?;
-    let channels = channels(frame, layers)?;
-    let names = channels.iter().map(|c| c.name.to_string()).collect();
-    let layer = Layer::new(
-        (g.width as usize, g.height as usize),
-        LayerAttributes::named("painterly"),
-        Encoding::SMALL_LOSSLESS,
-        AnyChannels::sort(channels.into()),
-    );
-    Image::from_layer(layer)
-        .write()
-        .to_file(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(names)
+    /// Writes `layers` of `frame` to `path` as one EXR layer of named channels (lossless ZIP
+    /// compression); returns the channel names written.
+    pub fn write_exr(frame: &FrameOutput, layers: &[AovLayer], path: &Path) -> Result<Vec<String>> {
+        let g = frame.gbuffer.as_ref().context("no G-buffer read back")?;
+        let channels = channels(frame, layers)?;
+        let names = channels.iter().map(|c| c.name.to_string()).collect();
+        let layer = Layer::new(
+            (g.width as usize, g.height as usize),
+            LayerAttributes::named("painterly"),
+            Encoding::SMALL_LOSSLESS,
+            AnyChannels::sort(channels.into()),
+        );
+        Image::from_layer(layer)
+            .write()
+            .to_file(path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(names)
+    }
 }
 
 #[cfg(test)]

@@ -64,7 +64,6 @@
 
 #![warn(missing_docs)]
 
-#[cfg(feature = "exr")]
 pub mod aov;
 pub mod cpu;
 pub mod export;

@@ -1,7 +1,10 @@
 //! The compositor's layers (`painterly::aov`, `render --aov`): the EXR, read back by the
 //! OpenEXR Python package (an independent reader), has the channels compositors expect; its
 //! colour is the PNG's frame in linear light; its depth is the camera's known distance to a
-//! plane it faces; its object ids and coverage are the G-buffer's.
+//! plane it faces; its normals are a sphere's own; its stroke ids are the strokes on top, as
+//! a CPU rasterisation of the drawn strokes finds them; its object ids and coverage are the
+//! G-buffer's. The two layers no pass needs (normals, stroke ids) cost nothing when not asked
+//! for, and asking for them leaves the painting as it was.
 
 mod common;
 
@@ -70,7 +73,7 @@ fn the_exr_holds_the_frame_and_its_layers() {
     let mut scene = common::builtin_scene_from(Builtin::Plane, &s, 0.0, 0.0);
     scene.camera.distance *= 1.5;
     let frame = common::renderer()
-        .render(&scene, &s, Readback::ALL)
+        .render(&scene, &s, AovLayer::readback(&AovLayer::ALL))
         .unwrap();
     let dir = tempfile::tempdir().unwrap();
     let exr = dir.path().join("plane.exr");
@@ -95,7 +98,13 @@ fn the_exr_holds_the_frame_and_its_layers() {
         "base.G",
         "base.B",
         "Z",
+        "N.X",
+        "N.Y",
+        "N.Z",
+        "direction.X",
+        "direction.Y",
         "object.id",
+        "stroke.id",
         "coverage",
     ] {
         assert!(read.contains(&c), "no {c} in {read:?}");
@@ -140,6 +149,24 @@ fn the_exr_holds_the_frame_and_its_layers() {
             .zip(&coverage)
             .all(|(z, c)| *c > 0.5 || z.is_infinite())
     );
+    // The plane faces the camera: N is +z on it (half precision), zero off it.
+    let n = ["N.X", "N.Y", "N.Z"].map(&channel);
+    for (i, c) in coverage.iter().enumerate() {
+        let v = [n[0][i], n[1][i], n[2][i]];
+        if *c > 0.5 {
+            assert!(
+                v[0].abs() < 2e-3 && v[1].abs() < 2e-3 && (v[2] - 1.0).abs() < 2e-3,
+                "{v:?}"
+            );
+        } else {
+            assert_eq!(v, [0.0; 3]);
+        }
+    }
+    // Stroke ids are the frame's, as floats.
+    let ids_read = channel("stroke.id");
+    let ids_gpu = frame.stroke_ids.as_ref().unwrap();
+    assert!(ids_read.iter().zip(ids_gpu).all(|(a, b)| *a == *b as f32));
+    assert!(ids_gpu.iter().any(|&i| i > 0));
     // Object ids and coverage are the G-buffer's.
     // The base colour is the G-buffer's, linear, at half precision.
     let g = frame.gbuffer.as_ref().unwrap();
@@ -179,5 +206,269 @@ fn several_objects_have_their_ids_and_only_the_layers_asked_for_are_written() {
     assert!(ids.iter().zip(&g.object).all(|(a, b)| *a == *b as f32));
     for o in 0..=(1 + scene.others.len()) {
         assert!(ids.contains(&(o as f32)), "no pixel of object {o}");
+    }
+}
+
+#[test]
+fn normals_are_the_spheres_own() {
+    // Each covered pixel's view-space position from its depth, against the sphere's centre:
+    // the direction between them is the normal the surface has there.
+    let s = common::settings(160, 120, 3);
+    let scene = common::builtin_scene(Builtin::Sphere, &s);
+    let frame = common::renderer()
+        .render(&scene, &s, AovLayer::readback(&[AovLayer::Normal]))
+        .unwrap();
+    let n = frame.normals.as_ref().unwrap();
+    let g = frame.gbuffer.as_ref().unwrap();
+    let m = &scene.mesh.vertices;
+    let centre = m
+        .iter()
+        .map(|v| glam::Vec3::from(v.position))
+        .sum::<glam::Vec3>()
+        / m.len() as f32;
+    let view = scene.camera.view();
+    let inverse = scene.camera.projection(160.0 / 120.0).inverse();
+    let c = view.transform_point3(centre);
+    let mut angles = Vec::new();
+    for (i, t) in g.color.iter().enumerate() {
+        let got = glam::Vec3::from(n[i]);
+        if t[3] < 0.5 {
+            assert_eq!(got, glam::Vec3::ZERO, "pixel {i} is background");
+            continue;
+        }
+        let (x, y) = ((i % 160) as f32 + 0.5, (i / 160) as f32 + 0.5);
+        let ndc = glam::Vec3::new(x / 160.0 * 2.0 - 1.0, 1.0 - y / 120.0 * 2.0, g.depth[i]);
+        let want = (inverse.project_point3(ndc) - c).normalize();
+        angles.push(
+            got.normalize()
+                .dot(want)
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees(),
+        );
+    }
+    angles.sort_by(f32::total_cmp);
+    let mean = angles.iter().sum::<f32>() / angles.len() as f32;
+    let p99 = angles[angles.len() * 99 / 100];
+    println!(
+        "N against the sphere's own normal over {} pixels: mean {mean:.3} deg, 99th percentile {p99:.3} deg",
+        angles.len()
+    );
+    assert!(angles.len() > 3000);
+    assert!(mean < 0.5 && p99 < 2.0, "mean {mean}, p99 {p99}");
+}
+
+/// The brush mask's bilinear sample at `uv` (level 0, clamped to its edge), as the GPU's
+/// sampler reads it.
+fn bilinear(mask: &painterly::scene::brush::BrushMask, uv: glam::Vec2) -> f32 {
+    let (w, h) = (mask.width as i32, mask.height as i32);
+    let x = uv.x * w as f32 - 0.5;
+    let y = uv.y * h as f32 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let t = |i: i32, j: i32| {
+        mask.texels[(j.clamp(0, h - 1) * w + i.clamp(0, w - 1)) as usize] as f32 / 255.0
+    };
+    let (i, j) = (x0 as i32, y0 as i32);
+    let top = t(i, j) * (1.0 - fx) + t(i + 1, j) * fx;
+    let bottom = t(i, j + 1) * (1.0 - fx) + t(i + 1, j + 1) * fx;
+    top * (1.0 - fy) + bottom * fy
+}
+
+/// The top stroke at each pixel as the stroke-id pass defines it, on the CPU: every drawn
+/// stroke in paint order over the pixels its quad covers, keeping those where the brush
+/// (times the quad's antialiased edge) covers at least half.
+fn cpu_stroke_ids(
+    strokes: &[painterly::frame::types::Stroke],
+    mask: &painterly::scene::brush::BrushMask,
+    (w, h): (u32, u32),
+) -> Vec<u32> {
+    let mut ids = vec![0u32; (w * h) as usize];
+    for s in strokes {
+        let along = glam::Vec2::new(s.angle.cos(), s.angle.sin());
+        let across = glam::Vec2::new(-along.y, along.x);
+        let [hx, hy] = s.half_size;
+        // d(uv)/d(pixel), y down: the shader's fwidth.
+        let width = glam::Vec2::new(
+            (along.x.abs() + along.y.abs()) / (2.0 * hx),
+            (across.x.abs() + across.y.abs()) / (2.0 * hy),
+        );
+        let r = hx.max(hy).ceil() as i32 + 1;
+        let (cx, cy) = (s.center[0].floor() as i32, s.center[1].floor() as i32);
+        for y in (cy - r).max(0)..(cy + r + 1).min(h as i32) {
+            for x in (cx - r).max(0)..(cx + r + 1).min(w as i32) {
+                let o =
+                    glam::Vec2::new(x as f32 + 0.5 - s.center[0], s.center[1] - (y as f32 + 0.5));
+                let corner = glam::Vec2::new(o.dot(along) / hx, o.dot(across) / hy);
+                if corner.x.abs() >= 1.0 || corner.y.abs() >= 1.0 {
+                    continue;
+                }
+                let uv = corner * 0.5 + 0.5;
+                let to_edge = uv.min(glam::Vec2::ONE - uv) / width.max(glam::Vec2::splat(1e-6));
+                let edge = to_edge.x.min(to_edge.y).clamp(0.0, 1.0);
+                if bilinear(mask, uv) * edge >= 0.5 {
+                    ids[(y as u32 * w + x as u32) as usize] = s.id + 1;
+                }
+            }
+        }
+    }
+    ids
+}
+
+#[test]
+fn stroke_ids_are_the_strokes_on_top_and_cost_the_painting_nothing() {
+    use painterly::settings::effects::BrushFilter;
+    // Bleed 1 and the full-size mask: the CPU's rasterisation needs no silhouette clip and no
+    // mip chain to be the pass's twin.
+    let mut s = common::settings(200, 150, 7);
+    s.bleed = 1.0;
+    s.accuracy.brush_filter = BrushFilter::Bilinear;
+    let scene = common::builtin_scene(Builtin::Torus, &s);
+    let r = common::renderer();
+    let plain = r.render(&scene, &s, Readback::ALL).unwrap();
+    assert!(plain.stroke_ids.is_none() && plain.normals.is_none());
+    let frame = r
+        .render(
+            &scene,
+            &s,
+            Readback {
+                stroke_ids: true,
+                ..Readback::ALL
+            },
+        )
+        .unwrap();
+    assert_eq!(
+        frame.image.as_raw(),
+        plain.image.as_raw(),
+        "asking for the ids changed the painting"
+    );
+    let strokes = frame.strokes.as_ref().unwrap();
+    let gpu = frame.stroke_ids.as_ref().unwrap();
+    let cpu = cpu_stroke_ids(strokes, &s.brush.mask().unwrap(), (200, 150));
+    let ids: std::collections::HashSet<u32> = strokes.iter().map(|s| s.id + 1).collect();
+    assert!(
+        gpu.iter().all(|i| *i == 0 || ids.contains(i)),
+        "an id no drawn stroke has"
+    );
+    let either = gpu
+        .iter()
+        .zip(&cpu)
+        .filter(|(g, c)| **g > 0 || **c > 0)
+        .count();
+    let agree = gpu
+        .iter()
+        .zip(&cpu)
+        .filter(|(g, c)| **g == **c && **g > 0)
+        .count();
+    let share = agree as f64 / either as f64;
+    println!(
+        "stroke.id against the CPU rasterisation of {} strokes: {agree} of {either} pixels agree ({:.2} %)",
+        strokes.len(),
+        100.0 * share
+    );
+    assert!(either > 2000);
+    assert!(share > 0.98, "{share}");
+}
+
+#[test]
+fn stroke_ids_stay_with_their_strokes_as_the_camera_turns() {
+    // The surface anchor: a stroke is its seed's, so the same seed keeps its id from frame to
+    // frame: the strokes on top after a 1-degree turn are nearly all the same strokes, and a
+    // pixel's top stroke mostly the same one (the strokes move with the surface, so pixels at
+    // their edges change hands).
+    let mut s = common::settings(200, 150, 11);
+    s.anchor = Anchor::Surface;
+    let r = common::renderer();
+    let at = |yaw: f32| {
+        let scene = common::builtin_scene_from(Builtin::Sphere, &s, yaw, 20.0);
+        r.render(&scene, &s, AovLayer::readback(&[AovLayer::Stroke]))
+            .unwrap()
+            .stroke_ids
+            .unwrap()
+    };
+    let (a, b) = (at(30.0), at(31.0));
+    let on = a.iter().zip(&b).filter(|(x, y)| **x > 0 && **y > 0).count();
+    let same = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| **x > 0 && **x == **y)
+        .count();
+    let share = same as f64 / on as f64;
+    let set = |v: &[u32]| -> std::collections::HashSet<u32> {
+        v.iter().copied().filter(|&i| i > 0).collect()
+    };
+    let (sa, sb) = (set(&a), set(&b));
+    let kept = sa.intersection(&sb).count() as f64 / sa.len() as f64;
+    println!(
+        "stroke.id across a 1-degree turn: {} of {} strokes on top somewhere stay so ({:.1} %)",
+        sa.intersection(&sb).count(),
+        sa.len(),
+        100.0 * kept
+    );
+    assert!(kept > 0.9, "{kept}");
+    println!(
+        "stroke.id across a 1-degree turn: {same} of {on} pixels keep their stroke ({:.1} %)",
+        100.0 * share
+    );
+    assert!(on > 2000);
+    assert!(share > 0.8, "{share}");
+}
+
+#[test]
+fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
+    let Some(py) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("shot.toml");
+    std::fs::write(
+        &scene,
+        "[model]\nbuiltin = \"sphere\"\n[image]\nwidth = 96\nheight = 64\n\
+         [output]\naov = \"shot.exr\"\naov_layers = [\"depth\", \"stroke\"]\n",
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let png = dir.path().join("shot.png");
+    let stdout = run(&[
+        "render",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(stdout.contains("channels Z stroke.id"), "{stdout}");
+    let exr = dir.path().join("shot.exr");
+    let (report, _) = read_back(&py, &exr, dir.path());
+    let mut names: Vec<&String> = report["channels"].as_object().unwrap().keys().collect();
+    names.sort();
+    assert_eq!(names, ["Z", "stroke.id"]);
+    let seq = dir.path().join("seq");
+    run(&[
+        "animate",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--frames",
+        "0..2",
+        "--out",
+        seq.to_str().unwrap(),
+    ]);
+    for n in 0..2 {
+        let exr = seq.join(format!("frame-{n:05}.exr"));
+        let (report, _) = read_back(&py, &exr, dir.path());
+        assert_eq!(
+            report["channels"].as_object().unwrap().len(),
+            2,
+            "{}",
+            exr.display()
+        );
     }
 }

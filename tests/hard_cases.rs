@@ -103,6 +103,33 @@ fn reversed_winding_renders_the_same_picture() {
 }
 
 #[test]
+fn winding_against_the_files_normals_is_rewound() {
+    // The file's own normals point out but every triangle winds clockwise around them: each
+    // is rewound on load, so the picture is the correctly wound mesh's (not shaded from inside).
+    let s = settings(160, 120, 3);
+    let mesh = shapes::uv_sphere(48, 24);
+    let mut reversed = mesh.clone();
+    reversed
+        .indices
+        .chunks_exact_mut(3)
+        .for_each(|t| t.swap(1, 2));
+    let prepared = reversed.prepare().unwrap();
+    let triangles = mesh.indices.len() / 3;
+    // All but the poles' degenerate triangles, which have no winding.
+    assert!(
+        prepared.rewound + 2 * 48 >= triangles && prepared.rewound <= triangles,
+        "{} of {triangles} rewound",
+        prepared.rewound
+    );
+    let a = render(
+        &Scene::fitted(mesh.prepare().unwrap(), 0.0, 0.0, 4.0 / 3.0),
+        &s,
+    );
+    let b = render(&Scene::fitted(prepared, 0.0, 0.0, 4.0 / 3.0), &s);
+    assert_eq!(a.image.as_raw(), b.image.as_raw());
+}
+
+#[test]
 fn raster_extremes() {
     let scene_for = |s: &RenderSettings| sphere(s);
     let one = settings(1, 1, 1);

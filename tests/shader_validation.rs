@@ -239,6 +239,12 @@ fn paint_variants_bind_what_their_table_says() {
             .map(PaintBinding::layout_entry)
             .collect();
         check_layout(&format!("paint {:?}", v.defines()), &m, &entries);
+        // The stroke-id pass's entry point and the id it carries only in its own variant.
+        assert_eq!(
+            m.entry_points.iter().any(|e| e.name == "stroke_id_fs"),
+            v.stroke_id
+        );
+        assert_eq!(source.contains("out.id"), v.stroke_id);
     }
 }
 
@@ -288,12 +294,16 @@ fn gbuffer_variants_write_only_what_is_needed() {
         let outputs = struct_len(fs.function.result.as_ref().unwrap().ty);
         assert_eq!(
             outputs,
-            1 + v.direction as usize + v.depth_copy as usize + v.object_ids as usize,
+            1 + v.direction as usize
+                + v.depth_copy as usize
+                + v.object_ids as usize
+                + v.normals as usize,
             "{:?}",
             v.defines()
         );
         assert_eq!(source.contains("depth_copy"), v.depth_copy);
         assert_eq!(source.contains("out.object"), v.object_ids);
+        assert_eq!(source.contains("out.normal"), v.normals);
         // Each output at the location whose attachment the pass binds (gaps are None there).
         let formats = painterly::render::passes::gbuffer::attachment_formats(&v);
         if let naga::TypeInner::Struct { members, .. } =

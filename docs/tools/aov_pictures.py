@@ -1,7 +1,8 @@
 """The README's pictures of an AOV EXR's layers, in false colour: reads FILE.exr with the OpenEXR
 Python package and writes PREFIX-base.png (the Gooch shading, back to sRGB), PREFIX-depth.png
-(Z, near light to far dark, the background black), PREFIX-direction.png (the direction's angle as
-hue, its confidence as brightness) and PREFIX-object.png (one colour per object id).
+(Z, near light to far dark, the background black), PREFIX-normal.png (N mapped as 0.5 + 0.5 N),
+PREFIX-direction.png (the direction's angle as hue, its confidence as brightness),
+PREFIX-object.png (one colour per object id) and PREFIX-stroke.png (one colour per stroke id).
 
     python docs/tools/aov_pictures.py spot.exr docs/images/aov-spot
 """
@@ -66,8 +67,20 @@ angle = np.arctan2(dy, dx)  # (-90, 90] degrees: a line field
 hue = (angle / np.pi) % 1.0
 write_png(f"{prefix}-direction.png", (hsv(hue, np.ones_like(hue), np.clip(conf, 0, 1)) * 255).astype(np.uint8))
 
-ids = c["object.id"].astype(int)
-golden = (ids * 0.618034) % 1.0
-obj = hsv(golden, np.full(golden.shape, 0.65), np.where(ids > 0, 0.95, 0.0))
-write_png(f"{prefix}-object.png", (obj * 255).astype(np.uint8))
-print(f"wrote {prefix}-base.png, -depth.png (Z {near:.3f} to {far:.3f}), -direction.png, -object.png")
+n = np.stack([c["N.X"], c["N.Y"], c["N.Z"]], axis=-1)
+lit = np.linalg.norm(n, axis=-1) > 0
+write_png(f"{prefix}-normal.png", (np.where(lit[..., None], 0.5 + 0.5 * n, 0.0) * 255 + 0.5).astype(np.uint8))
+
+
+def false_colour(ids, saturation):
+    golden = (ids * 0.618034) % 1.0
+    return (hsv(golden, np.full(golden.shape, saturation), np.where(ids > 0, 0.95, 0.0)) * 255).astype(np.uint8)
+
+
+write_png(f"{prefix}-object.png", false_colour(c["object.id"].astype(np.int64), 0.65))
+strokes = c["stroke.id"].astype(np.int64)
+write_png(f"{prefix}-stroke.png", false_colour(strokes, 0.8))
+print(
+    f"wrote {prefix}-base.png, -depth.png (Z {near:.3f} to {far:.3f}), -normal.png, -direction.png, "
+    f"-object.png, -stroke.png ({len(np.unique(strokes[strokes > 0]))} strokes on top somewhere)"
+)

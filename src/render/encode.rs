@@ -32,7 +32,7 @@ impl Renderer {
             ..frame.clone()
         };
         let (layout, seeds) = self.frame_layout(&frame)?;
-        let mut res = self.take_resources(&s, layout, frame.objects.len())?;
+        let mut res = self.take_resources(&s, layout, frame.objects.len(), &Readback::NONE)?;
         let result = self.encode_into(&mut res, encoder, target, &frame, &seeds, None, false);
         self.put_back(res);
         result
@@ -66,12 +66,14 @@ impl Renderer {
         Ok((layout, seeds))
     }
 
-    /// The last frame's resources if they fit `s` and `layout`, else new ones.
+    /// The last frame's resources if they fit `s`, `layout` and the outputs `readback` asks
+    /// for (the normal attachment, the stroke-id target), else new ones.
     pub(super) fn take_resources(
         &self,
         s: &RenderSettings,
         layout: FrameLayout,
         objects: usize,
+        readback: &Readback,
     ) -> Result<FrameResources> {
         if objects > gbuffer::MAX_OBJECTS {
             bail!(
@@ -81,10 +83,14 @@ impl Renderer {
         }
         let key = FrameKey {
             layout,
-            gbuffer: self.gbuffer_variant(s, objects),
+            gbuffer: GBufferVariant {
+                normals: readback.normals,
+                ..self.gbuffer_variant(s, objects)
+            },
             brush: s.brush.clone(),
             brush_filter: s.accuracy.brush_filter,
             canvas: s.effects.canvas.then_some(s.canvas_size),
+            stroke_ids: readback.stroke_ids && s.pipeline != Pipeline::Vertex,
         };
         let cached = self
             .frame_cache
@@ -246,7 +252,7 @@ impl<'a> FrameContext<'a> {
             .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
             .collect();
         let skinned = frame.objects.iter().any(|o| o.mesh.is_skinned());
-        let shape = FrameShape::of(s, &layout, skinned, bench);
+        let shape = FrameShape::of(s, &layout, skinned, bench).with_stroke_ids(res.key.stroke_ids);
         Ok(Self {
             r,
             res,

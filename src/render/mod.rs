@@ -58,6 +58,12 @@ pub struct Readback {
     pub gbuffer: bool,
     /// The stroke instances that were drawn.
     pub strokes: bool,
+    /// The view-space normals ([`FrameOutput::normals`]): the G-buffer writes a normal
+    /// attachment only in a frame that asks for it.
+    pub normals: bool,
+    /// Each pixel's top stroke ([`FrameOutput::stroke_ids`]): the stroke-id pass runs only in a
+    /// frame that asks for it (compute pipeline).
+    pub stroke_ids: bool,
 }
 
 impl Default for Readback {
@@ -65,24 +71,28 @@ impl Default for Readback {
     fn default() -> Self {
         Self {
             image: true,
-            gbuffer: false,
-            strokes: false,
+            ..Self::NONE
         }
     }
 }
 
 impl Readback {
-    /// The picture, the G-buffer and the strokes.
+    /// The picture, the G-buffer and the strokes: what every frame makes anyway (no normal
+    /// attachment, no stroke-id pass).
     pub const ALL: Readback = Readback {
         image: true,
         gbuffer: true,
         strokes: true,
+        normals: false,
+        stroke_ids: false,
     };
     /// Nothing: the picture stays on the GPU (the viewer draws it from there).
     pub const NONE: Readback = Readback {
         image: false,
         gbuffer: false,
         strokes: false,
+        normals: false,
+        stroke_ids: false,
     };
 }
 
@@ -136,6 +146,12 @@ pub struct FrameOutput {
     pub gbuffer: Option<GBufferImages>,
     /// The drawn strokes in draw order, if [`Readback::strokes`] (compute pipeline only).
     pub strokes: Option<Vec<Stroke>>,
+    /// Each pixel's shaded view-space normal (x right, y up, z towards the camera; zero on the
+    /// background), row-major from the top, if [`Readback::normals`].
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// Each pixel's top stroke: its [`Stroke::id`] + 1, 0 where no stroke covers half of it;
+    /// row-major from the top, if [`Readback::stroke_ids`] (compute pipeline only).
+    pub stroke_ids: Option<Vec<u32>>,
     /// Surface anchor: each dispatch's Generate uniform (empty for the screen anchor).
     pub surface: Vec<SurfaceParams>,
     /// Surface anchor: each dispatch's run table, beside its uniform (the CPU twin's input).

@@ -79,7 +79,7 @@ impl Renderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let (layout, seeds) = self.frame_layout(frame)?;
-        let mut res = self.take_resources(s, layout, frame.objects.len())?;
+        let mut res = self.take_resources(s, layout, frame.objects.len(), &readback)?;
         let canvas = res
             .canvas
             .get_or_insert_with(|| {
@@ -89,7 +89,8 @@ impl Renderer {
         let canvas_view = canvas.create_view(&Default::default());
         let vertex = s.pipeline == Pipeline::Vertex;
         // The pose is timed apart (Renderer::time_skinning): no timer of its own here.
-        let shape = passes::node::FrameShape::of(s, &layout, false, bench);
+        let shape = passes::node::FrameShape::of(s, &layout, false, bench)
+            .with_stroke_ids(res.key.stroke_ids);
         let timer = PassTimer::new(&self.gpu, &passes::node::names(&shape));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.frame"),
@@ -191,8 +192,28 @@ impl Renderer {
             }
             _ => None,
         };
+        let normals = match (&res.targets.normals, readback.normals) {
+            (Some(t), true) => Some(
+                halves(&read_texture(&self.gpu, t, wgpu::TextureAspect::All, 8)?)
+                    .chunks_exact(4)
+                    .map(|n| [n[0], n[1], n[2]])
+                    .collect(),
+            ),
+            _ => None,
+        };
+        let stroke_ids = match &res.stroke_ids {
+            Some((t, _)) => Some(bytemuck::pod_collect_to_vec(&read_texture(
+                &self.gpu,
+                t,
+                wgpu::TextureAspect::All,
+                4,
+            )?)),
+            None => None,
+        };
         self.put_back(res);
         Ok(FrameOutput {
+            normals,
+            stroke_ids,
             curves,
             image,
             canvas,

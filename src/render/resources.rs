@@ -25,6 +25,8 @@ pub(crate) struct FrameKey {
     pub brush_filter: BrushFilter,
     /// The canvas weave's size, with the canvas effect on.
     pub canvas: Option<u32>,
+    /// The stroke-id target is made (a frame that reads the ids back).
+    pub stroke_ids: bool,
 }
 
 pub(crate) struct FrameResources {
@@ -75,6 +77,8 @@ pub(crate) struct FrameResources {
     pub layer_bg: HashMap<(GenerateVariant, usize), wgpu::BindGroup>,
     /// Layered frames: the colour mips' views and bind groups.
     pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
+    /// The stroke-id pass's target and view (`key.stroke_ids`).
+    pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// What the uniform buffers hold now (None: nothing written yet).
@@ -280,6 +284,9 @@ impl FrameResources {
             layer_uniforms: Vec::new(),
             layer_bg: HashMap::new(),
             mip_levels,
+            stroke_ids: key
+                .stroke_ids
+                .then(|| paint::stroke_id_target(device, layout.width, layout.height)),
             canvas: None,
             written: None,
             _brush: brush_texture,

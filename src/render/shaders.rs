@@ -98,6 +98,8 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "VERTEX_COLOR",
     "TEXTURE",
     "OBJECT_ID",
+    "NORMAL",
+    "STROKE_ID",
     "CLIP",
     "CLIP_SOFT",
     "IMPASTO",

@@ -348,6 +348,9 @@ pub struct GBufferVariant {
     /// Write each object's id to an R16Uint attachment: frames of more than one object, whose
     /// strokes keep to their own object and take its style (`GenerateVariant::object_ids`).
     pub object_ids: bool,
+    /// Write the view-space normal to an Rgba16Float attachment: only in a frame that reads
+    /// it back (`Readback::normals`, the EXR's `N` layer); no frame's passes read it.
+    pub normals: bool,
 }
 
 /// How Generate orients strokes.
@@ -422,6 +425,10 @@ pub struct PaintVariant {
     pub canvas: bool,
     /// Draw each stroke as a ribbon through its curve points (binds the curve buffer).
     pub curve: bool,
+    /// The stroke-id pass's variant: each stroke writes its id where its brush covers at
+    /// least half (`stroke_id_fs`), instead of its colour. Built only for a frame that reads
+    /// the ids back (`Readback::stroke_ids`).
+    pub stroke_id: bool,
 }
 
 impl PaintVariant {
@@ -432,6 +439,7 @@ impl PaintVariant {
         impasto: false,
         canvas: false,
         curve: false,
+        stroke_id: false,
     };
 
     /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
@@ -449,6 +457,15 @@ impl PaintVariant {
             impasto: s.effects.impasto,
             canvas: s.effects.canvas,
             curve: s.shape == crate::settings::StrokeShape::Curve,
+            stroke_id: false,
+        }
+    }
+
+    /// The stroke-id pass's variant of this one: the same quads, clip and canvas.
+    pub fn with_stroke_id(self) -> Self {
+        Self {
+            stroke_id: true,
+            ..self
         }
     }
 
@@ -473,6 +490,9 @@ impl PaintVariant {
         if self.curve {
             d.push("CURVE");
         }
+        if self.stroke_id {
+            d.push("STROKE_ID");
+        }
         d
     }
 
@@ -492,12 +512,15 @@ impl PaintVariant {
         for c in clips {
             for (impasto, canvas) in [(false, false), (true, false), (false, true), (true, true)] {
                 for curve in [false, true] {
-                    v.push(Self {
-                        impasto,
-                        canvas,
-                        curve,
-                        ..c
-                    });
+                    for stroke_id in [false, true] {
+                        v.push(Self {
+                            impasto,
+                            canvas,
+                            curve,
+                            stroke_id,
+                            ..c
+                        });
+                    }
                 }
             }
         }
@@ -523,6 +546,7 @@ impl GBufferVariant {
             vertex_color: e.vertex_color,
             texture: e.texture,
             object_ids: false,
+            normals: false,
         }
     }
 
@@ -570,6 +594,9 @@ impl GBufferVariant {
         if self.object_ids {
             d.push("OBJECT_ID");
         }
+        if self.normals {
+            d.push("NORMAL");
+        }
         d
     }
 
@@ -583,7 +610,9 @@ impl GBufferVariant {
                         for (vertex_color, texture) in
                             [(false, false), (true, false), (false, true), (true, true)]
                         {
-                            for object_ids in [false, true] {
+                            for (object_ids, normals) in
+                                [(false, false), (true, false), (false, true), (true, true)]
+                            {
                                 v.push(Self {
                                     direction,
                                     highlight,
@@ -592,6 +621,7 @@ impl GBufferVariant {
                                     vertex_color,
                                     texture,
                                     object_ids,
+                                    normals,
                                 });
                             }
                         }

@@ -97,6 +97,19 @@ pub struct SceneSpec {
     pub animation: AnimationSpec,
     /// Further objects beside the model (`[[object]]` entries), each placed and coloured.
     pub objects: Vec<ObjectSpec>,
+    /// What else a render writes (`[output]`); the command line's flags override it.
+    pub output: OutputSpec,
+}
+
+/// The `[output]` table: outputs beside the picture.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OutputSpec {
+    /// `aov = "FILE.exr"`: the frame's layers as one multichannel EXR (`render --aov`;
+    /// `animate` writes one per frame beside its PNG). Relative to the scene file.
+    pub aov: Option<PathBuf>,
+    /// `aov_layers = ["color", "depth", ...]`: the layers it holds (`--aov-layers`; all when
+    /// not given).
+    pub aov_layers: Option<Vec<crate::aov::AovLayer>>,
 }
 
 /// One `[[object]]` entry: a model placed in the scene beside the `[model]`.
@@ -145,6 +158,14 @@ struct FileDoc {
     accuracy: Option<Accuracy>,
     animation: Option<AnimationTable>,
     object: Option<Vec<ObjectTable>>,
+    output: Option<OutputTable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OutputTable {
+    aov: Option<PathBuf>,
+    aov_layers: Option<Vec<String>>,
 }
 
 #[derive(Deserialize)]
@@ -296,6 +317,7 @@ impl SceneSpec {
             settings: RenderSettings::default(),
             animation: AnimationSpec::default(),
             objects: Vec::new(),
+            output: OutputSpec::default(),
         };
         if let Some(m) = doc.model {
             spec.model = match (m.builtin, m.file) {
@@ -358,6 +380,19 @@ impl SceneSpec {
         if let Some(a) = doc.animation {
             set(&mut spec.animation.degrees_per_frame, a.degrees_per_frame);
             set(&mut spec.animation.frames, a.frames);
+        }
+        if let Some(o) = doc.output {
+            if o.aov_layers.is_some() && o.aov.is_none() {
+                bail!("{name}: output.aov_layers needs output.aov = \"FILE.exr\"");
+            }
+            spec.output = OutputSpec {
+                aov: o.aov.map(|p| base.join(p)),
+                aov_layers: o
+                    .aov_layers
+                    .map(|l| crate::aov::AovLayer::parse_list(&l.join(",")))
+                    .transpose()
+                    .with_context(|| format!("{name}: output.aov_layers"))?,
+            };
         }
         let s = &mut spec.settings;
         set(&mut s.effects, doc.effects);
@@ -552,6 +587,33 @@ mod tests {
         assert_eq!(spec.settings, RenderSettings::default());
         assert_eq!(spec.model, ModelSource::Builtin(Builtin::Knot));
         assert_eq!(spec.camera.fov, CameraSpec::default().fov);
+    }
+
+    #[test]
+    fn the_output_table_names_the_exr_and_its_layers() {
+        use crate::aov::AovLayer;
+        let spec = SceneSpec::parse(
+            "[output]\naov = \"out/frame.exr\"\naov_layers = [\"depth\", \"stroke\"]\n",
+            "t.toml",
+            Path::new("/jobs"),
+        )
+        .unwrap();
+        assert_eq!(spec.output.aov, Some(PathBuf::from("/jobs/out/frame.exr")));
+        assert_eq!(
+            spec.output.aov_layers,
+            Some(vec![AovLayer::Depth, AovLayer::Stroke])
+        );
+        let bad = |text: &str| {
+            SceneSpec::parse(text, "t.toml", Path::new("."))
+                .unwrap_err()
+                .to_string()
+        };
+        let e = bad("[output]\naov = \"a.exr\"\naov_layers = [\"depht\"]\n");
+        assert!(e.contains("output.aov_layers"), "{e}");
+        let e = bad("[output]\naov_layers = [\"depth\"]\n");
+        assert!(e.contains("needs output.aov"), "{e}");
+        let e = bad("[output]\nexr = \"a.exr\"\n");
+        assert!(e.contains("unknown field"), "{e}");
     }
 
     #[test]

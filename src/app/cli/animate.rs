@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 
 use super::args::{SceneArgs, parse_range, parse_time_range};
+use crate::aov::AovLayer;
 use crate::app::animate::{FLOOR_SHIFTS, Sequence, frame_name, prepare_dir};
 use crate::app::output::{StrokeFormat, write_atomic, write_png};
 use crate::export::StrokeExport;
@@ -56,13 +57,14 @@ pub(super) struct AnimateArgs {
     #[arg(long, value_name = "FORMAT")]
     strokes: Option<StrokeFormat>,
     /// Also write each frame's layers for a compositor beside its PNG: frame-00000.exr (as
-    /// `render --aov`: R G B A, base, Z, direction, object.id, coverage).
+    /// `render --aov`: R G B A, base, Z, N, direction, object.id, stroke.id, coverage); also
+    /// set by a scene file's `[output] aov`.
     #[arg(long)]
     aov: bool,
-    /// The layers --aov writes, comma-separated: color, base, depth, direction, object,
-    /// coverage [all].
+    /// The layers --aov writes, comma-separated: color, base, depth, normal, direction,
+    /// object, stroke, coverage [all].
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = super::render::parse_aov_layer, value_delimiter = ',')]
-    aov_layers: Option<Vec<crate::aov::AovLayer>>,
+    aov_layers: Option<Vec<AovLayer>>,
 }
 
 /// Consecutive pairs' coherence: (from, to, what was measured).
@@ -108,6 +110,13 @@ pub(super) fn run(args: &AnimateArgs) -> Result<()> {
     if let Some(path) = &args.video {
         crate::app::output::output_dir(path)?;
     }
+    // Each frame's EXR beside its PNG: the flags over the scene file's [output] table (its
+    // path names the single frame of `render`; a sequence numbers its frames).
+    let aov = (args.aov || spec.output.aov.is_some()).then(|| {
+        (args.aov_layers.clone())
+            .or(spec.output.aov_layers.clone())
+            .unwrap_or(AovLayer::ALL.to_vec())
+    });
     let mut seq = Sequence::new(&spec)?;
     if let Some((start, fps)) = clock {
         if seq.scene.mesh.skin.is_none() {
@@ -136,7 +145,7 @@ pub(super) fn run(args: &AnimateArgs) -> Result<()> {
         },
         dir.display()
     );
-    let (rows, first) = render_frames(args, &mut seq, &renderer, &range, &dir)?;
+    let (rows, first) = render_frames(args, aov.as_deref(), &mut seq, &renderer, &range, &dir)?;
     let floor = if let Some(still) = &first {
         println!(
             "the metric's floor: frame {} moved by {} sub-pixel shifts, nothing turned",
@@ -169,6 +178,7 @@ pub(super) fn run(args: &AnimateArgs) -> Result<()> {
 /// pairs and the first frame's data (for the floor).
 fn render_frames(
     args: &AnimateArgs,
+    aov: Option<&[AovLayer]>,
     seq: &mut Sequence,
     renderer: &Renderer,
     range: &std::ops::Range<u32>,
@@ -184,14 +194,19 @@ fn render_frames(
     if args.strokes.is_some() && seq.settings.pipeline == crate::settings::Pipeline::Vertex {
         bail!("--strokes exports the compute pipeline's strokes; drop --pipeline vertex");
     }
-    let readback = if args.coherence {
-        Readback::ALL
-    } else {
-        Readback {
-            // The object ids name each stroke's object (screen anchor, several objects).
-            gbuffer: args.aov || (args.strokes.is_some() && !seq.scene.others.is_empty()),
-            strokes: args.strokes.is_some(),
-            ..Readback::default()
+    let outputs = aov.map_or(Readback::NONE, AovLayer::readback);
+    let readback = Readback {
+        normals: outputs.normals,
+        stroke_ids: outputs.stroke_ids,
+        ..if args.coherence {
+            Readback::ALL
+        } else {
+            Readback {
+                // The object ids name each stroke's object (screen anchor, several objects).
+                gbuffer: aov.is_some() || (args.strokes.is_some() && !seq.scene.others.is_empty()),
+                strokes: args.strokes.is_some(),
+                ..Readback::default()
+            }
         }
     };
     let mut video = match &args.video {
@@ -213,13 +228,9 @@ fn render_frames(
         if let Some(v) = video.as_mut() {
             v.push(&frame.image)?;
         }
-        if args.aov {
-            let layers = args
-                .aov_layers
-                .clone()
-                .unwrap_or(crate::aov::AovLayer::ALL.to_vec());
+        if let Some(layers) = aov {
             write_atomic(&png.with_extension("exr"), |tmp| {
-                crate::aov::write_exr(&frame, &layers, tmp).map(|_| ())
+                crate::aov::write_exr(&frame, layers, tmp).map(|_| ())
             })?;
         }
         if let Some(format) = args.strokes {

@@ -32,11 +32,13 @@ pub(super) struct RenderArgs {
     strokes: Option<PathBuf>,
     /// Also write the frame's layers for a compositor as one multichannel OpenEXR file:
     /// R G B A (the painted frame, linear), base.R/G/B (the Gooch shading), Z (view-space
-    /// depth, background +inf), direction.X/Y, object.id, coverage.
+    /// depth, background +inf), N.X/Y/Z (view-space normal), direction.X/Y, object.id,
+    /// stroke.id (the top stroke's id + 1), coverage. A scene file's `[output] aov` sets it too.
     #[arg(long, value_name = "FILE.exr")]
     aov: Option<PathBuf>,
-    /// The layers --aov writes, comma-separated: color, base, depth, direction, object,
-    /// coverage [all].
+    /// The layers --aov writes, comma-separated: color, base, depth, normal, direction,
+    /// object, stroke, coverage [all]. Normal and stroke each cost a target (and stroke a
+    /// pass) that a frame without them never builds.
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
 }
@@ -62,9 +64,16 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         }
         _ => None,
     };
+    // The flags over the scene file's [output] table.
+    let aov = args.aov.clone().or(spec.output.aov.clone()).map(|path| {
+        let layers = (args.aov_layers.clone())
+            .or(spec.output.aov_layers.clone())
+            .unwrap_or(AovLayer::ALL.to_vec());
+        (path, layers)
+    });
     if !args.explain {
         output_dir(&args.out)?;
-        if let Some(path) = &args.aov {
+        if let Some((path, _)) = &aov {
             output_dir(path)?;
         }
     }
@@ -107,11 +116,14 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
              of quads it never stores (drop --pipeline vertex)"
         );
     }
+    let aov_readback = aov.as_ref().map(|(_, l)| AovLayer::readback(l));
     let readback = Readback {
         image: true,
         // The object ids name each stroke's object (screen anchor, several objects).
-        gbuffer: args.aov.is_some() || (strokes.is_some() && !scene.others.is_empty()),
+        gbuffer: aov.is_some() || (strokes.is_some() && !scene.others.is_empty()),
         strokes: strokes.is_some(),
+        normals: aov_readback.is_some_and(|r| r.normals),
+        stroke_ids: aov_readback.is_some_and(|r| r.stroke_ids),
     };
     let frame = renderer.render(&scene, settings, readback)?;
     let l = &frame.layout;
@@ -145,11 +157,10 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         settings.width,
         settings.height
     );
-    if let Some(path) = &args.aov {
-        let layers = args.aov_layers.clone().unwrap_or(AovLayer::ALL.to_vec());
+    if let Some((path, layers)) = &aov {
         let mut names = Vec::new();
         write_atomic(path, |tmp| {
-            names = crate::aov::write_exr(&frame, &layers, tmp)?;
+            names = crate::aov::write_exr(&frame, layers, tmp)?;
             Ok(())
         })?;
         println!("wrote {} (channels {})", path.display(), names.join(" "));

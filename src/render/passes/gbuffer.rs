@@ -13,6 +13,8 @@
 //! - `object_ids`, **R16Uint**, only in frames of more than one object: each pixel's object
 //!   (slot + 1; 0 the background), so that Generate keeps a stroke's samples on its own object
 //!   and gives it that object's style. A lone object needs none: coverage says it all.
+//! - `normals`, **Rgba16Float**, only in a frame that reads it back for the EXR's `N` layer
+//!   (`Readback::normals`): the shaded view-space normal, w 1 on the objects. No pass reads it.
 //!
 //! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
 //! attribute, no projection code, no second colour target.
@@ -53,11 +55,14 @@ pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 /// The object-id attachment's format (`GBufferVariant::object_ids`): 0 is the background, an
 /// object's id its slot + 1, so a frame holds up to [`MAX_OBJECTS`] objects.
 pub const OBJECT_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Uint;
+/// The normal attachment's format (`GBufferVariant::normals`): half floats, as the EXR holds
+/// them.
+pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// The most objects one frame draws (the object ids' range).
 pub const MAX_OBJECTS: usize = u16::MAX as usize;
 
 /// The colour attachments of `variant` at their fixed locations (colour 0, direction 1, depth
-/// copy 2, object id 3; `None` where the variant has none), trailing gaps dropped: the
+/// copy 2, object id 3, normal 4; `None` where the variant has none), trailing gaps dropped: the
 /// pipeline's targets and the pass's attachments both follow it.
 pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureFormat>> {
     let mut f = vec![
@@ -67,6 +72,7 @@ pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureF
             .then(|| variant.precision.direction_format()),
         variant.depth_copy.then_some(DEPTH_COPY_FORMAT),
         variant.object_ids.then_some(OBJECT_ID_FORMAT),
+        variant.normals.then_some(NORMAL_FORMAT),
     ];
     while f.last() == Some(&None) {
         f.pop();
@@ -128,9 +134,12 @@ pub struct GBufferTargets {
     pub depth_copy: Option<wgpu::Texture>,
     /// Each pixel's object id (R16Uint, 0 the background), where the variant writes them.
     pub object_ids: Option<wgpu::Texture>,
+    /// The view-space normal (Rgba16Float), where the variant writes it.
+    pub normals: Option<wgpu::Texture>,
 }
 
-fn target(
+/// A `w` x `h` render target of one mip level that passes read and the frame reads back.
+pub(crate) fn target(
     device: &wgpu::Device,
     label: &str,
     format: wgpu::TextureFormat,
@@ -215,6 +224,15 @@ impl GBufferTargets {
                     device,
                     "painterly.gbuffer.object_ids",
                     OBJECT_ID_FORMAT,
+                    width,
+                    height,
+                )
+            }),
+            normals: v.normals.then(|| {
+                target(
+                    device,
+                    "painterly.gbuffer.normals",
+                    NORMAL_FORMAT,
                     width,
                     height,
                 )
@@ -419,12 +437,13 @@ impl GBufferPass {
             })
         };
         let depth = view(&targets.depth);
-        // Location order (attachment_formats): colour, direction, depth copy, object id.
+        // Location order (attachment_formats): colour, direction, depth copy, object id, normal.
         let views: Vec<Option<wgpu::TextureView>> = [
             Some(&targets.color),
             targets.direction.as_ref(),
             targets.depth_copy.as_ref(),
             targets.object_ids.as_ref(),
+            targets.normals.as_ref(),
         ]
         .into_iter()
         .map(|t| t.map(view))
@@ -443,6 +462,8 @@ impl GBufferPass {
                 ..wgpu::Color::TRANSPARENT
             },
             // Object id 0: the background.
+            wgpu::Color::TRANSPARENT,
+            // No normal (and w 0) on the background.
             wgpu::Color::TRANSPARENT,
         ];
         let mut attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views

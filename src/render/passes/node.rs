@@ -23,6 +23,8 @@ pub struct FrameShape {
     pub layered: bool,
     /// The benchmark's extra passes ([`crate::Renderer::render_bench`]).
     pub bench: bool,
+    /// The stroke ids are read back ([`crate::Readback::stroke_ids`]): the stroke-id pass.
+    pub stroke_ids: bool,
 }
 
 impl FrameShape {
@@ -39,7 +41,13 @@ impl FrameShape {
             skinned,
             layered: layout.color_mips > 1,
             bench,
+            stroke_ids: false,
         }
+    }
+
+    /// This shape with the stroke-id pass if `stroke_ids`.
+    pub fn with_stroke_ids(self, stroke_ids: bool) -> Self {
+        Self { stroke_ids, ..self }
     }
 
     /// A compute-pipeline frame of one layer and static meshes.
@@ -48,6 +56,7 @@ impl FrameShape {
         skinned: false,
         layered: false,
         bench: false,
+        stroke_ids: false,
     };
     /// The vertex pipeline's frame.
     pub const VERTEX: FrameShape = FrameShape {
@@ -98,6 +107,7 @@ pub(crate) static ALL: &[&dyn PassNode] = &[
     &generate::Node::EMIT,
     &bench::Node,
     &paint::Node,
+    &paint::IdNode,
 ];
 
 /// The passes a frame of `shape` records, in order.

@@ -21,7 +21,9 @@ use crate::frame::types::Stroke;
 use crate::scene::brush::BrushMask;
 use crate::settings::effects::{BrushFilter, PaintVariant};
 
+mod ids;
 mod node;
+pub(crate) use ids::{IdNode, stroke_id_target};
 pub(crate) use node::Node;
 
 /// The format of painterly's own canvas ([`crate::render::Renderer::render`]).
@@ -90,6 +92,23 @@ pub(crate) const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = [
     },
 ];
 
+/// The stroke-id pass's attributes: the paint pass's and the stroke's id.
+pub(crate) const STROKE_ID_ATTRIBUTES: [wgpu::VertexAttribute; 6] = [
+    STROKE_ATTRIBUTES[0],
+    STROKE_ATTRIBUTES[1],
+    STROKE_ATTRIBUTES[2],
+    STROKE_ATTRIBUTES[3],
+    STROKE_ATTRIBUTES[4],
+    wgpu::VertexAttribute {
+        format: wgpu::VertexFormat::Uint32,
+        offset: 28,
+        shader_location: 5,
+    },
+];
+
+/// The stroke-id target's format: each pixel's top stroke id + 1, 0 where no stroke covers it.
+pub const STROKE_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+
 /// The paint pass: its bind group layout and sampler, and its pipelines for each target format
 /// (built on first use).
 pub struct PaintPass {
@@ -111,6 +130,9 @@ pub struct PaintPass {
             std::sync::Arc<PaintPipelines>,
         >,
     >,
+    /// The stroke-id pass's pipelines, by depth test and variant.
+    id_pipelines:
+        std::sync::Mutex<std::collections::HashMap<(bool, PaintVariant), wgpu::RenderPipeline>>,
 }
 
 /// The paint pass's pipelines for one target format.
@@ -312,6 +334,7 @@ impl PaintPass {
             samplers,
             modules: Default::default(),
             pipelines: Default::default(),
+            id_pipelines: Default::default(),
         }
     }
 
@@ -325,18 +348,7 @@ impl PaintPass {
         depth_test: bool,
         variant: PaintVariant,
     ) -> std::sync::Arc<PaintPipelines> {
-        let mut modules = self.modules.lock().unwrap_or_else(|e| e.into_inner());
-        let module = modules
-            .entry(variant)
-            .or_insert_with(|| {
-                super::shader(
-                    device,
-                    "painterly.paint",
-                    &crate::render::shaders::paint(&variant),
-                )
-            })
-            .clone();
-        drop(modules);
+        let module = self.module(device, variant);
         let layout = &self.layouts[Self::slot(&variant)].1;
         let mut cache = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
         let (under, strokes) = if depth_test {
@@ -383,6 +395,80 @@ impl PaintPass {
                 })
             })
             .clone()
+    }
+
+    /// The shader module of `variant`, built on first use.
+    fn module(&self, device: &wgpu::Device, variant: PaintVariant) -> wgpu::ShaderModule {
+        let mut modules = self.modules.lock().unwrap_or_else(|e| e.into_inner());
+        modules
+            .entry(variant)
+            .or_insert_with(|| {
+                super::shader(
+                    device,
+                    "painterly.paint",
+                    &crate::render::shaders::paint(&variant),
+                )
+            })
+            .clone()
+    }
+
+    /// The stroke-id pass's pipeline for the paint variant `variant` (its quads, clip and
+    /// canvas), into a [`STROKE_ID_FORMAT`] target, unblended: the last stroke drawn over a
+    /// pixel with at least half coverage keeps it. Tested against the G-buffer's depth if
+    /// `depth_test`, as the paint pass is.
+    pub fn id_pipeline(
+        &self,
+        device: &wgpu::Device,
+        depth_test: bool,
+        variant: PaintVariant,
+    ) -> wgpu::RenderPipeline {
+        let variant = variant.with_stroke_id();
+        let mut cache = self.id_pipelines.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = cache.get(&(depth_test, variant)) {
+            return p.clone();
+        }
+        let module = self.module(device, variant);
+        let layout = &self.layouts[Self::slot(&variant)].1;
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("painterly.paint.stroke_ids"),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("stroke_vs"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<Stroke>() as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &STROKE_ID_ATTRIBUTES,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleStrip,
+                ..Default::default()
+            },
+            depth_stencil: depth_test.then(|| wgpu::DepthStencilState {
+                format: super::gbuffer::DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("stroke_id_fs"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: STROKE_ID_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        cache.insert((depth_test, variant), pipeline.clone());
+        pipeline
     }
 
     /// Which of the layouts `variant` uses: bit 0 the object ids, bit 1 the canvas, bit 2 the

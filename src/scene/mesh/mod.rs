@@ -92,7 +92,7 @@ impl From<Mesh> for LoadedModel {
         }
     }
 }
-pub use normals::smooth_normals;
+pub use normals::{smooth_normals, wind_with_normals};
 
 use glam::{Vec2, Vec3, Vec4};
 
@@ -221,6 +221,9 @@ pub struct PreparedMesh {
     pub directions: DirectionStats,
     /// True when the normals were computed here rather than read from the source.
     pub computed_normals: bool,
+    /// Triangles that wound clockwise around the source's normals and were rewound
+    /// ([`wind_with_normals`]).
+    pub rewound: usize,
     /// Vertex colours and textures; `None` when the mesh has neither.
     pub material: Option<MaterialData>,
     /// Joints, weights and the rig that poses the vertices; `None` for a static mesh. The
@@ -373,8 +376,18 @@ impl Mesh {
                 .normals
                 .iter()
                 .any(|n| !n.is_finite() || n.length_squared() == 0.0);
-        if computed_normals {
+        let rewound = if computed_normals {
             self.normals = smooth_normals(&self.positions, &self.indices);
+            0
+        } else {
+            normals::wind_with_normals(&self.positions, &self.normals, &mut self.indices)
+        };
+        if rewound > 0 {
+            log::warn!(
+                "{rewound} of {} triangles wound clockwise around their own normals: rewound, \
+                 so their lit side faces the light",
+                self.indices.len() / 3
+            );
         }
         let (dirs, directions) = match source {
             Some(source) => stroke_directions(&self, source),
@@ -435,6 +448,7 @@ impl Mesh {
             skin,
             directions,
             computed_normals,
+            rewound,
             material,
         })
     }

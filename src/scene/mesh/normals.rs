@@ -37,6 +37,28 @@ pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
         .collect()
 }
 
+/// Rewinds each triangle that turns clockwise around its own vertex normals (swapping its last
+/// two corners) and returns how many it rewound. The G-buffer turns a back face's normal to
+/// the viewer, so a triangle wound against its normals is shaded from inside: a file whose
+/// normals and winding disagree (or a generator's slip) would paint its lit side in shadow.
+/// In f64, so a mesh's scale cannot underflow the cross product; degenerate triangles and
+/// those whose normals lie in their plane are left as they are.
+pub fn wind_with_normals(positions: &[Vec3], normals: &[Vec3], indices: &mut [u32]) -> usize {
+    let mut rewound = 0;
+    for tri in indices.chunks_exact_mut(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| positions[i as usize].as_dvec3());
+        let n = [tri[0], tri[1], tri[2]]
+            .map(|i| normals[i as usize].as_dvec3())
+            .iter()
+            .sum::<glam::DVec3>();
+        if (b - a).cross(c - a).dot(n) < 0.0 {
+            tri.swap(1, 2);
+            rewound += 1;
+        }
+    }
+    rewound
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -50,6 +72,47 @@ mod tests {
             assert!((n.length() - 1.0).abs() < 1e-5);
             assert!(n.dot(p.normalize()) > 0.99, "normal {n} at {p}");
         }
+    }
+
+    #[test]
+    fn every_builtin_winds_around_its_normals() {
+        for b in shapes::Builtin::ALL {
+            let mut m = b.mesh();
+            let rewound = wind_with_normals(&m.positions, &m.normals, &mut m.indices);
+            assert_eq!(
+                rewound, 0,
+                "{b:?}: {rewound} triangles wound against their normals"
+            );
+        }
+    }
+
+    #[test]
+    fn triangles_wound_against_their_normals_are_rewound() {
+        let mut m = shapes::uv_sphere(16, 8);
+        let before = m.indices.clone();
+        // Every other triangle turned inside out.
+        for t in m.indices.chunks_exact_mut(6) {
+            t.swap(1, 2);
+        }
+        let turned = before.len() / 6;
+        let rewound = wind_with_normals(&m.positions, &m.normals, &mut m.indices);
+        // The pole's degenerate triangles have no winding: they stay as they are.
+        assert!(
+            rewound <= turned && rewound + 16 >= turned,
+            "{rewound} of {turned}"
+        );
+        assert_eq!(
+            wind_with_normals(&m.positions, &m.normals, &mut m.indices),
+            0
+        );
+        // At 1e-15 of the size, the same.
+        let tiny: Vec<Vec3> = m.positions.iter().map(|p| *p * 1e-15).collect();
+        let mut inside_out = m.indices.clone();
+        for t in inside_out.chunks_exact_mut(3) {
+            t.swap(1, 2);
+        }
+        let n = wind_with_normals(&tiny, &m.normals, &mut inside_out);
+        assert!(n + 32 >= m.indices.len() / 3, "{n}");
     }
 
     #[test]

@@ -70,7 +70,9 @@ pub fn torus_knot(p: u32, q: u32, tube: f32, segments: u32, rings: u32) -> Mesh 
         let tangent = (curve(t + h) - curve(t - h)).normalize();
         let bend = curve(t + h) + curve(t - h) - 2.0 * c;
         let normal = (bend - tangent * bend.dot(tangent)).normalize();
-        let binormal = tangent.cross(normal);
+        // normal x tangent (not tangent x normal): the tube's v then runs so that the grid's
+        // triangles wind counter-clockwise around the outward normal, as the other shapes'.
+        let binormal = normal.cross(tangent);
         let phi = v * TAU;
         let n = normal * phi.cos() + binormal * phi.sin();
         (c + n * tube, n)

@@ -11,6 +11,25 @@ use crate::render::passes::node::{FrameShape, PassNode};
 use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::settings::effects::{Clip, PaintVariant};
 
+/// The frame's paint variant, and whether its strokes are tested against the G-buffer's
+/// depth (the stroke-id pass draws the same).
+pub(super) fn variant(ctx: &FrameContext<'_>) -> (bool, PaintVariant) {
+    let s = ctx.frame.settings;
+    // Surface anchor: a farther surface's strokes never paint over a nearer one.
+    let surface_anchor = ctx
+        .generate
+        .as_ref()
+        .is_some_and(|g| g.variant.surface.is_some());
+    let depth_test = surface_anchor && s.effects.stroke_occlusion;
+    // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
+    let variant = if ctx.generate.is_none() {
+        PaintVariant::FREE
+    } else {
+        PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids)
+    };
+    (depth_test, variant)
+}
+
 /// The paint pass as a node of the frame.
 pub(crate) struct Node;
 
@@ -98,18 +117,7 @@ impl PassNode for Node {
     fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
         let (s, device, format) = (ctx.frame.settings, &ctx.r.gpu.device, ctx.target.format);
         let vertex = ctx.generate.is_none();
-        // Surface anchor: a farther surface's strokes never paint over a nearer one.
-        let surface_anchor = ctx
-            .generate
-            .as_ref()
-            .is_some_and(|g| g.variant.surface.is_some());
-        let depth_test = surface_anchor && s.effects.stroke_occlusion;
-        // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
-        let variant = if vertex {
-            PaintVariant::FREE
-        } else {
-            PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids)
-        };
+        let (depth_test, variant) = variant(ctx);
         let bind_group = ctx
             .res
             .paint_bind_group(device, &ctx.r.paint, &variant)
