@@ -313,28 +313,7 @@ fn triangle_json(uri: Option<&str>, position_count: u64, mode: u32, nodes: &str)
 
 const ONE_NODE: &str = r#"[{"mesh": 0}]"#;
 
-fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
-    let mut j = json.as_bytes().to_vec();
-    while j.len() % 4 != 0 {
-        j.push(b' ');
-    }
-    let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
-        b.push(0);
-    }
-    let total = 12 + 8 + j.len() + 8 + b.len();
-    let mut out = Vec::new();
-    out.extend(b"glTF");
-    out.extend(2u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((j.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(j);
-    out.extend((b.len() as u32).to_le_bytes());
-    out.extend(b"BIN\0");
-    out.extend(b);
-    out
-}
+use common::glb;
 
 fn load(bytes: &[u8], dir: &std::path::Path) -> Result<Mesh, MeshError> {
     parse_gltf(bytes, "test.gltf", Some(dir)).map(|s| s.mesh)

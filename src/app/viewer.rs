@@ -386,8 +386,10 @@ impl App {
             self.mesh.as_ref().expect("uploaded above"),
             &self.others,
         );
+        // A file's light stays in the world as the view orbits.
+        let lit = self.scene.lit(&self.settings, &self.scene.camera.view());
         let frame = gfx.renderer.render_frame(
-            &Frame::orbit(&objects, &self.scene.camera, &self.settings),
+            &Frame::orbit(&objects, &self.scene.camera, &lit),
             Readback::NONE,
         )?;
         self.strokes = frame.args.instance_count;

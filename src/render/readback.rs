@@ -20,7 +20,8 @@ impl Renderer {
             .map(|o| self.upload_mesh(&o.mesh))
             .collect::<Result<Vec<_>, _>>()?;
         let objects = draw::scene_objects(scene, &mesh, &others);
-        self.render_frame(&Frame::orbit(&objects, &scene.camera, s), readback)
+        let s = scene.lit(s, &scene.camera.view());
+        self.render_frame(&Frame::orbit(&objects, &scene.camera, &s), readback)
     }
 
     /// GPU milliseconds of the skinning pass of `mesh` posed at `time`, one value per

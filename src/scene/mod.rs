@@ -18,6 +18,34 @@ pub struct Scene {
     pub time: f32,
     /// Further objects drawn with the model (a scene file's `[[object]]` entries).
     pub others: Vec<SceneObject>,
+    /// The model file's light that shades the scene (`KHR_lights_punctual`), in world space:
+    /// it stays where it is as the camera moves. `None`: the settings' `light_dir`, fixed to
+    /// the view.
+    pub light: Option<SceneLight>,
+}
+
+/// A scene's own light.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneLight {
+    /// Its name in the file.
+    pub name: String,
+    /// The direction towards it in world space (unit): against a directional light, towards
+    /// a point or spot light from the centre of the scene's bounds.
+    pub towards: glam::Vec3,
+}
+
+impl Scene {
+    /// `s` with its light as `camera` sees the scene's own light (unchanged without one).
+    pub fn lit(&self, s: &crate::RenderSettings, camera: &glam::Mat4) -> crate::RenderSettings {
+        let mut s = s.clone();
+        if let Some(l) = &self.light {
+            s.light_dir = camera
+                .transform_vector3(l.towards)
+                .try_normalize()
+                .unwrap_or(s.light_dir);
+        }
+        s
+    }
 }
 
 /// An object of a scene beside its model: a mesh, where it is and its colour.
@@ -60,6 +88,7 @@ impl Scene {
             camera,
             time: 0.0,
             others: Vec::new(),
+            light: None,
         }
     }
 }

@@ -99,6 +99,32 @@ pub struct SceneSpec {
     pub objects: Vec<ObjectSpec>,
     /// What else a render writes (`[output]`); the command line's flags override it.
     pub output: OutputSpec,
+    /// Which of the model file's lights shades the scene (`[light] file`, `--file-light`).
+    pub file_light: FileLightChoice,
+}
+
+/// Which of a glTF model's own lights (`KHR_lights_punctual`) shades the scene.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum FileLightChoice {
+    /// The first light of the file's scene, if it has one (the default).
+    #[default]
+    First,
+    /// The light of this name (an error if the file has none of it).
+    Named(String),
+    /// None: the settings' `light_dir` (what `--light` gives).
+    Off,
+}
+
+impl std::str::FromStr for FileLightChoice {
+    type Err = std::convert::Infallible;
+    /// `first`, `none`, or a light's name.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s {
+            "first" => Self::First,
+            "none" => Self::Off,
+            name => Self::Named(name.to_string()),
+        })
+    }
 }
 
 /// The `[output]` table: outputs beside the picture.
@@ -210,6 +236,7 @@ struct CameraTable {
 #[serde(deny_unknown_fields)]
 struct LightTable {
     direction: Option<[f32; 3]>,
+    file: Option<String>,
 }
 
 fn set<T>(slot: &mut T, value: Option<T>) {
@@ -318,6 +345,7 @@ impl SceneSpec {
             animation: AnimationSpec::default(),
             objects: Vec::new(),
             output: OutputSpec::default(),
+            file_light: FileLightChoice::First,
         };
         if let Some(m) = doc.model {
             spec.model = match (m.builtin, m.file) {
@@ -344,6 +372,9 @@ impl SceneSpec {
         }
         if let Some(l) = doc.light {
             set(&mut s.light_dir, l.direction.map(Vec3::from));
+            if let Some(f) = l.file {
+                spec.file_light = f.parse().unwrap_or_default();
+            }
         }
         if let Some(g) = doc.gooch {
             g.apply(s);
@@ -498,18 +529,21 @@ impl SceneSpec {
                 });
             }
         }
-        let (mut meshes, cameras, name, view) = match &self.model {
+        let (mut meshes, cameras, lights, name, view) = match &self.model {
             ModelSource::File(path) => {
                 let m = load_model(path)?;
+                let (cameras, lights) = (m.cameras.clone(), m.lights.clone());
                 (
                     m.objects(),
-                    m.cameras,
+                    cameras,
+                    lights,
                     path.display().to_string(),
                     (-50.0, 15.0),
                 )
             }
             ModelSource::Builtin(b) => (
                 vec![b.mesh()],
+                Vec::new(),
                 Vec::new(),
                 format!("built-in {b:?}").to_lowercase(),
                 b.view(),
@@ -565,12 +599,34 @@ impl SceneSpec {
         if let Some(d) = c.distance {
             camera.distance = d;
         }
+        let light = match &self.file_light {
+            FileLightChoice::Off => None,
+            FileLightChoice::First => lights.first(),
+            FileLightChoice::Named(n) => {
+                Some(lights.iter().find(|l| l.name == *n).with_context(|| {
+                    let names: Vec<&str> = lights.iter().map(|l| l.name.as_str()).collect();
+                    format!(
+                        "{name} has no light named '{n}' (its lights: {})",
+                        if names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            names.join(", ")
+                        }
+                    )
+                })?)
+            }
+        }
+        .map(|l| crate::scene::SceneLight {
+            name: l.name.clone(),
+            towards: l.towards(fitted.center()),
+        });
         Ok((
             Scene {
                 mesh,
                 camera,
                 time: 0.0,
                 others,
+                light,
             },
             name,
         ))

@@ -191,3 +191,27 @@ pub fn check_against_cpu_within(label: &str, frame: &FrameOutput, outliers: f64)
     assert_strokes_match_within(strokes, &cpu, outliers);
     eprintln!("{label}: {} strokes", strokes.len());
 }
+
+/// A `.glb` of `json` and the binary chunk `bin` (each padded to four bytes).
+pub fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
+    let mut j = json.as_bytes().to_vec();
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    let mut b = bin.to_vec();
+    while b.len() % 4 != 0 {
+        b.push(0);
+    }
+    let total = 12 + 8 + j.len() + 8 + b.len();
+    let mut out = Vec::new();
+    out.extend(b"glTF");
+    out.extend(2u32.to_le_bytes());
+    out.extend((total as u32).to_le_bytes());
+    out.extend((j.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(j);
+    out.extend((b.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(b);
+    out
+}

@@ -71,8 +71,14 @@ pub(super) struct SceneArgs {
     #[arg(long)]
     brush: Option<BrushKind>,
     /// Direction towards the light in view space, "x,y,z" (x right, y up, z towards the viewer) [-0.4,0.7,0.6].
+    /// Overrides a glTF model's own light.
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     light: Option<Vec3>,
+    /// Which of a glTF model's own lights (KHR_lights_punctual) shades the scene: its name,
+    /// `first` (the default: the file's first light, where it has one) or `none` (the view's
+    /// light, --light).
+    #[arg(long, value_name = "NAME")]
+    file_light: Option<crate::settings::scene_file::FileLightChoice>,
     /// Object colour "r,g,b" in 0..1 [0.75,0.3,0.2].
     #[arg(long, value_parser = parse_vec3)]
     object_color: Option<Vec3>,
@@ -244,6 +250,12 @@ impl SceneArgs {
         }
         put(&mut s.brush, &self.brush);
         put(&mut s.light_dir, &self.light);
+        if let Some(f) = &self.file_light {
+            spec.file_light = f.clone();
+        }
+        if self.light.is_some() {
+            spec.file_light = crate::settings::scene_file::FileLightChoice::Off;
+        }
         put(&mut s.gooch.object_color, &self.object_color);
         put(&mut s.background, &self.background);
         if self.max_strokes.is_some() {

@@ -21,6 +21,8 @@ pub struct LoadedModel {
     pub parts: Vec<std::ops::Range<usize>>,
     /// The file's cameras.
     pub cameras: Vec<gltf::FileCamera>,
+    /// The file's lights.
+    pub lights: Vec<gltf::FileLight>,
 }
 
 impl LoadedModel {
@@ -78,6 +80,7 @@ impl From<gltf::GltfScene> for LoadedModel {
             mesh: scene.mesh,
             parts: scene.parts,
             cameras: scene.cameras,
+            lights: scene.lights,
         }
     }
 }
@@ -89,6 +92,7 @@ impl From<Mesh> for LoadedModel {
             parts: std::iter::once(0..mesh.indices.len()).collect(),
             mesh,
             cameras: Vec::new(),
+            lights: Vec::new(),
         }
     }
 }

@@ -24,6 +24,33 @@ pub(super) fn check_position_accessors(json: &gltf::json::Root) -> Result<(), St
     Ok(())
 }
 
+/// Every animation channel's target checked as the `gltf` crate's validation does not (its
+/// `Animation` validates the samplers and each channel's sampler index, not the target): a
+/// node index past the file's nodes, or a `path` that is none of glTF's four, would panic in
+/// the crate's `Channel::target()`.
+pub(super) fn check_animation_targets(json: &gltf::json::Root) -> Result<(), String> {
+    use gltf::json::validation::Checked;
+    for (a, animation) in json.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            let t = &channel.target;
+            if t.node.value() >= json.nodes.len() {
+                return Err(format!(
+                    "not a valid glTF file: animation {a} channel {c} targets node {}, but the file has {}",
+                    t.node.value(),
+                    json.nodes.len()
+                ));
+            }
+            if let Checked::Invalid = t.path {
+                return Err(format!(
+                    "not a valid glTF file: animation {a} channel {c}'s target path is none of \
+                     translation, rotation, scale and weights"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A `.glb` whose header claims more bytes than the file has, or fewer than a header, is
 /// refused before the `gltf` crate reads its chunks.
 pub(super) fn check_glb_header(bytes: &[u8]) -> Result<(), String> {

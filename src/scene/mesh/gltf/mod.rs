@@ -1,7 +1,7 @@
 //! glTF 2.0 loading (`.gltf` with embedded or external buffers, and `.glb`) through the `gltf`
 //! crate: every triangle primitive of the default scene, placed by the node hierarchy, merged
 //! into one [`Mesh`] with its normals, tangents, UVs, vertex colours and base-colour textures,
-//! and the file's cameras.
+//! and the file's cameras and lights (`KHR_lights_punctual`).
 //!
 //! A file is checked before anything is read from it: the binary header against the file's
 //! length, every buffer against its declared length, every accessor against its buffer view and
@@ -12,6 +12,7 @@
 //! animation clips into the rig.
 
 mod accessors;
+mod extensions;
 mod primitives;
 mod skins;
 
@@ -65,6 +66,44 @@ pub struct FileCamera {
     pub projection: FileProjection,
 }
 
+/// The kind of a file light (`KHR_lights_punctual`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileLightKind {
+    /// Infinitely far, shining along its node's -z axis.
+    Directional,
+    /// From a point, in every direction.
+    Point,
+    /// From a point, in a cone along its node's -z axis.
+    Spot,
+}
+
+/// A light placed in the file's default scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileLight {
+    /// The light's name in the file, or `light N`.
+    pub name: String,
+    /// Its kind.
+    pub kind: FileLightKind,
+    /// Where it is, in world space (a directional light's node position, unused).
+    pub position: Vec3,
+    /// The way it shines, in world space (unit; a point light's is its node's -z, unused).
+    pub direction: Vec3,
+}
+
+impl FileLight {
+    /// The direction towards the light from `at`, in world space (unit): against a
+    /// directional light's direction, towards a point or spot light's position (+z where `at`
+    /// is the light's own position).
+    pub fn towards(&self, at: Vec3) -> Vec3 {
+        match self.kind {
+            FileLightKind::Directional => -self.direction,
+            FileLightKind::Point | FileLightKind::Spot => {
+                (self.position - at).try_normalize().unwrap_or(Vec3::Z)
+            }
+        }
+    }
+}
+
 /// What a glTF file's default scene holds.
 #[derive(Clone, Debug)]
 pub struct GltfScene {
@@ -75,6 +114,8 @@ pub struct GltfScene {
     pub parts: Vec<std::ops::Range<usize>>,
     /// The cameras of the scene, in node order.
     pub cameras: Vec<FileCamera>,
+    /// The lights of the scene (`KHR_lights_punctual`), in node order.
+    pub lights: Vec<FileLight>,
     /// Primitives that were not loaded, and why (already logged as warnings).
     pub skipped: Vec<String>,
 }
@@ -97,7 +138,9 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
     let gltf::Gltf { document, mut blob } = gltf::Gltf::from_slice_without_validation(bytes)
         .map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let json = document.into_json();
+    extensions::check_extensions(&json, name).map_err(fail)?;
     check_position_accessors(&json).map_err(fail)?;
+    accessors::check_animation_targets(&json).map_err(fail)?;
     let document =
         gltf::Document::from_json(json).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let buffers = read_buffers(&document, base, &mut blob).map_err(fail)?;
@@ -137,6 +180,9 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         }
         if let Some(camera) = node.camera() {
             out.cameras.push(file_camera(&camera, world));
+        }
+        if let Some(light) = node.light() {
+            out.lights.push(file_light(&light, world));
         }
         if let Some(mesh) = node.mesh() {
             let first = out.mesh.indices.len();
@@ -304,6 +350,25 @@ fn file_camera(camera: &gltf::Camera, world: Mat4) -> FileCamera {
     }
 }
 
+/// A light node's light, at its node's world transform.
+fn file_light(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> FileLight {
+    use gltf::khr_lights_punctual::Kind;
+    FileLight {
+        name: light
+            .name()
+            .map_or_else(|| format!("light {}", light.index()), str::to_string),
+        kind: match light.kind() {
+            Kind::Directional => FileLightKind::Directional,
+            Kind::Point => FileLightKind::Point,
+            Kind::Spot { .. } => FileLightKind::Spot,
+        },
+        position: world.w_axis.truncate(),
+        direction: (-world.z_axis.truncate())
+            .try_normalize()
+            .unwrap_or(-Vec3::Z),
+    }
+}
+
 /// The merged mesh with what its primitives lacked dropped (UVs, textures, colours, tangents
 /// no primitive had), and the rig; an error if no triangle was read.
 fn finish(mut out: Builder, rig: Option<Rig>) -> Result<GltfScene, String> {
@@ -322,6 +387,7 @@ fn finish(mut out: Builder, rig: Option<Rig>) -> Result<GltfScene, String> {
         mut mesh,
         textures,
         cameras,
+        lights,
         skipped,
         has_uv,
         parts,
@@ -344,6 +410,7 @@ fn finish(mut out: Builder, rig: Option<Rig>) -> Result<GltfScene, String> {
         mesh,
         parts,
         cameras,
+        lights,
         skipped,
     })
 }

@@ -21,6 +21,7 @@ pub(super) struct Builder {
     /// (image, wrap u, wrap v, nearest) to its index in `textures`.
     pub(super) texture_index: HashMap<(usize, [Wrap; 2], bool), u32>,
     pub(super) cameras: Vec<FileCamera>,
+    pub(super) lights: Vec<super::FileLight>,
     pub(super) skipped: Vec<String>,
     /// Whether any primitive had texture coordinates (else the zeros are dropped).
     pub(super) has_uv: bool,
