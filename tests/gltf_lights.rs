@@ -54,7 +54,11 @@ fn cube_bin() -> (Vec<u8>, usize, usize) {
     bin.extend(idx.iter().flat_map(|i| i.to_le_bytes()));
     // An animation's key: one time and one rotation (accessors 3 and 4).
     bin.extend([0u8; 2]);
-    bin.extend([0.0f32, 0.0, 0.0, 0.0, 1.0].iter().flat_map(|f| f.to_le_bytes()));
+    bin.extend(
+        [0.0f32, 0.0, 0.0, 0.0, 1.0]
+            .iter()
+            .flat_map(|f| f.to_le_bytes()),
+    );
     (bin, pos.len(), idx.len())
 }
 
@@ -293,4 +297,60 @@ fn animation_channels_the_gltf_crate_would_panic_on_are_errors() {
             .to_string();
         assert!(e.contains(want), "{path}: {e}");
     }
+}
+
+#[test]
+fn the_command_line_picks_or_overrides_the_files_light() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(
+        dir.path(),
+        "sun.glb",
+        &cube_gltf(
+            &[
+                r#"{"name": "Sun", "rotation": [-0.38, 0, 0, 0.92], "extensions": {"KHR_lights_punctual": {"light": 0}}}"#,
+            ],
+            &lights_extension(&[r#"{"name": "Sun", "type": "directional"}"#]),
+        ),
+    );
+    let run = |extra: &[&str], out: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_painterly"))
+            .args([
+                "render",
+                "--model",
+                path.to_str().unwrap(),
+                "--width",
+                "96",
+                "--height",
+                "72",
+            ])
+            .args(extra)
+            .args(["--out", dir.path().join(out).to_str().unwrap()])
+            .output()
+            .unwrap()
+    };
+    let png = |name: &str| std::fs::read(dir.path().join(name)).unwrap();
+    for (extra, out) in [
+        (&[][..], "file.png"),
+        (&["--file-light", "Sun"][..], "named.png"),
+        (&["--file-light", "none"][..], "none.png"),
+        (&["--light", "-0.4,0.7,0.6"][..], "light.png"),
+    ] {
+        let o = run(extra, out);
+        assert!(
+            o.status.success(),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    assert_eq!(png("file.png"), png("named.png"));
+    // --light is the view's light, as with no file light at all (the default direction).
+    assert_eq!(png("light.png"), png("none.png"));
+    assert_ne!(png("file.png"), png("none.png"));
+    let o = run(&["--file-light", "Moon"], "moon.png");
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("no light named 'Moon'") && e.contains("Sun"),
+        "{e}"
+    );
 }

@@ -77,6 +77,17 @@ impl Gpu {
             .1)
     }
 
+    /// An adapter of one of `backends` (`wgpu::Backends::VULKAN`, `GL`, ...), whatever
+    /// WGPU_BACKEND says: for a front end that lets its user choose (the Python package's
+    /// `Renderer(backend=...)`).
+    pub fn with_backends(backends: wgpu::Backends) -> Result<Self, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+        });
+        Ok(pollster::block_on(Self::request(&instance, None))?.1)
+    }
+
     /// A caller's device and queue (cheap handles, cloned): its features decide whether passes
     /// are timed, its limits (those it was created with) size the frame's buffers.
     pub fn from_device(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {

@@ -32,6 +32,37 @@ pub enum ModelSource {
     Builtin(Builtin),
     /// An OBJ file (a relative path in a scene file is relative to that file).
     File(PathBuf),
+    /// A model file's bytes, called `name` (its extension says OBJ or glTF): what
+    /// [`crate::scene::mesh::parse_model`] reads, with nothing beside it (a glTF file's buffers
+    /// embedded). A program's, never a scene file's.
+    Bytes {
+        /// The file's name, for its extension and for errors.
+        name: String,
+        /// Its contents.
+        bytes: std::sync::Arc<[u8]>,
+    },
+}
+
+impl ModelSource {
+    /// The model it names, loaded, and its name for messages.
+    fn load(&self) -> Result<(crate::scene::mesh::LoadedModel, String)> {
+        Ok(match self {
+            ModelSource::Builtin(b) => (b.mesh().into(), format!("built-in {b:?}").to_lowercase()),
+            ModelSource::File(path) => (load_model(path)?, path.display().to_string()),
+            ModelSource::Bytes { name, bytes } => {
+                (crate::scene::mesh::parse_model(bytes, name)?, name.clone())
+            }
+        })
+    }
+
+    /// The view a model is seen from when the scene gives none (yaw, pitch in degrees): a
+    /// built-in's own, a file's from the front left.
+    fn view(&self) -> (f32, f32) {
+        match self {
+            ModelSource::Builtin(b) => b.view(),
+            _ => (-50.0, 15.0),
+        }
+    }
 }
 
 /// The orbit camera as a scene asks for it; what is not given is fitted to the model.
@@ -512,15 +543,8 @@ impl SceneSpec {
         };
         for o in &self.objects {
             // A static glTF file's mesh nodes are objects of their own, placed together.
-            let (meshes, label) = match &o.model {
-                ModelSource::File(path) => {
-                    (load_model(path)?.objects(), path.display().to_string())
-                }
-                ModelSource::Builtin(b) => {
-                    (vec![b.mesh()], format!("built-in {b:?}").to_lowercase())
-                }
-            };
-            for mesh in meshes {
+            let (model, label) = o.model.load()?;
+            for mesh in model.objects() {
                 others.push(crate::scene::SceneObject {
                     mesh: prepare(mesh, &format!("[[object]] {label}"))?,
                     transform: o.transform(),
@@ -529,26 +553,10 @@ impl SceneSpec {
                 });
             }
         }
-        let (mut meshes, cameras, lights, name, view) = match &self.model {
-            ModelSource::File(path) => {
-                let m = load_model(path)?;
-                let (cameras, lights) = (m.cameras.clone(), m.lights.clone());
-                (
-                    m.objects(),
-                    cameras,
-                    lights,
-                    path.display().to_string(),
-                    (-50.0, 15.0),
-                )
-            }
-            ModelSource::Builtin(b) => (
-                vec![b.mesh()],
-                Vec::new(),
-                Vec::new(),
-                format!("built-in {b:?}").to_lowercase(),
-                b.view(),
-            ),
-        };
+        let (model, name) = self.model.load()?;
+        let view = self.model.view();
+        let mut meshes = model.objects();
+        let (cameras, lights) = (model.cameras, model.lights);
         // The model's first node is the scene's mesh; its other nodes come first among the
         // other objects.
         let rest = meshes.split_off(1);

@@ -1,0 +1,170 @@
+"""painterly from Python: the pictures are the command line's, the keywords are the parameter
+table's, bad input is painterly.Error, and the GPU renders with the GIL released.
+
+Needs the `painterly` binary for the cross-checks (PAINTERLY_BIN, else ../target/release/
+painterly from this file); without it those tests skip, and fail where CI is set."""
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import painterly
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = dict(width=128, height=96)
+
+
+def cli():
+    path = Path(os.environ.get("PAINTERLY_BIN", ROOT / "target" / "release" / "painterly"))
+    if not path.exists():
+        reason = f"no painterly binary at {path} (cargo build --release, or set PAINTERLY_BIN)"
+        if os.environ.get("CI"):
+            pytest.fail(reason)
+        pytest.skip(reason)
+    return path
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    return painterly.Renderer()
+
+
+def to_srgb_byte(linear):
+    v = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(np.maximum(linear, 0), 1 / 2.4) - 0.055)
+    return np.round(np.clip(v, 0, 1) * 255).astype(np.int32)
+
+
+def test_the_default_scene_is_an_rgba_array(renderer):
+    img = renderer.render(painterly.builtin("knot"), **SMALL)
+    assert img.shape == (96, 128, 4) and img.dtype == np.uint8
+    assert (img[..., 3] == 255).all()
+    # Painted, not blank: the background and the knot's colours.
+    assert len(np.unique(img.reshape(-1, 4), axis=0)) > 100
+
+
+def test_the_picture_and_strokes_are_the_command_lines(renderer, tmp_path):
+    # The same scene through `painterly render --aov --strokes`: its EXR's colour (read by
+    # OpenEXR) is the array within one 8-bit level (the EXR holds it in half floats), and its
+    # strokes are the same strokes.
+    import OpenEXR
+
+    exr, js = tmp_path / "t.exr", tmp_path / "t.json"
+    subprocess.run(
+        [cli(), "render", "--builtin", "torus", "--width", "128", "--height", "96", "--brush-size", "4",
+         "--seed", "3", "--aov", exr, "--aov-layers", "color", "--strokes", js, "--out", tmp_path / "t.png"],
+        check=True, capture_output=True,
+    )
+    got = renderer.render(painterly.builtin("torus"), brush_size=4, seed=3, strokes=True, **SMALL)
+    with OpenEXR.File(str(exr), separate_channels=True) as f:
+        ch = f.channels()
+        rgb = np.stack([to_srgb_byte(np.asarray(ch[c].pixels, dtype=np.float32)) for c in "RGB"], axis=-1)
+    worst = np.abs(rgb - got["image"][..., :3].astype(np.int32)).max()
+    assert worst <= 1, worst
+    cli_strokes = json.loads(js.read_text())["strokes"]
+    assert len(got["strokes"]) == len(cli_strokes) > 50
+    assert [s["id"] for s in got["strokes"]] == [s["id"] for s in cli_strokes]
+
+
+def test_every_parameter_is_a_keyword_with_its_range(renderer):
+    rows = painterly.params()
+    names = [p["name"] for p in rows]
+    assert "brush_size" in names and "cell" in names and len(names) == len(set(names))
+    knot = painterly.builtin("knot")
+    with pytest.raises(painterly.Error, match="no keyword 'brush_sise'") as e:
+        renderer.render(knot, brush_sise=3, **SMALL)
+    assert isinstance(e.value, ValueError) and "brush_size" in str(e.value)
+    cell = next(p for p in rows if p["name"] == "cell")
+    with pytest.raises(painterly.Error, match=r"strokes.cell \(--cell\) must be a whole number"):
+        renderer.render(knot, cell=cell["max"] + 1, **SMALL)
+    with pytest.raises(painterly.Error, match="must be a number"):
+        renderer.render(knot, brush_size="big", **SMALL)
+    with pytest.raises(painterly.Error, match="image.width"):
+        renderer.render(knot, width=0, height=10)
+    # A keyword changes the picture.
+    a = renderer.render(knot, **SMALL)
+    b = renderer.render(knot, brush_size=6, **SMALL)
+    assert (a != b).any()
+
+
+def test_the_stubs_are_the_tables():
+    stubs = (ROOT / "python" / "painterly.pyi").read_text()
+    generated = subprocess.run(
+        [sys.executable, ROOT / "python" / "tools" / "make_stubs.py"], check=True, capture_output=True, text=True
+    ).stdout
+    assert stubs == generated, "python/painterly.pyi is stale: python python/tools/make_stubs.py > python/painterly.pyi"
+    for p in painterly.params():
+        if p["name"] not in ("width", "height"):
+            assert f"        {p['name']}: " in stubs and p["doc"] in stubs
+
+
+def test_aov_layers_come_back_as_float_arrays(renderer):
+    out = renderer.render(painterly.builtin("sphere"), aov=["depth", "normal", "stroke", "coverage"], **SMALL)
+    aov = out["aov"]
+    assert sorted(aov) == ["N.X", "N.Y", "N.Z", "Z", "coverage", "stroke.id"]
+    on = aov["coverage"] > 0.5
+    assert on.sum() > 1000 and aov["Z"].dtype == np.float32 and aov["Z"].shape == (96, 128)
+    assert np.isfinite(aov["Z"][on]).all() and np.isinf(aov["Z"][~on]).all()
+    n = np.sqrt(aov["N.X"] ** 2 + aov["N.Y"] ** 2 + aov["N.Z"] ** 2)
+    assert np.abs(n[on] - 1).max() < 2e-3 and (aov["N.Z"][on] > -0.01).all()
+    assert len(np.unique(aov["stroke.id"][on])) > 50
+    with pytest.raises(painterly.Error, match="no AOV layer 'normals'"):
+        renderer.render(painterly.builtin("sphere"), aov=["normals"], **SMALL)
+    assert painterly.aov_layers()[0] == "color"
+
+
+def test_models_load_from_paths_and_bytes(renderer, tmp_path):
+    obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+    path = tmp_path / "tet.obj"
+    path.write_bytes(obj)
+    from_path = renderer.render(renderer.load(path), **SMALL)
+    from_bytes = renderer.render(renderer.load(obj), **SMALL)
+    assert (from_path == from_bytes).all()
+    assert renderer.load(str(path)).name == str(path)
+    with pytest.raises(painterly.Error, match="missing.obj: no such file"):
+        renderer.load(tmp_path / "missing.obj")
+    with pytest.raises(painterly.Error):
+        renderer.load(b"v 0 0 0\nf 1 2 3\n")
+    with pytest.raises(painterly.Error, match="takes a path"):
+        renderer.load(3.5)
+
+
+def test_the_camera_and_the_light_are_keywords(renderer):
+    knot = painterly.builtin("knot")
+    a = renderer.render(knot, camera={"yaw": 40, "pitch": 10}, **SMALL)
+    b = renderer.render(knot, **SMALL)
+    assert (a != b).any()
+    lit = renderer.render(knot, light=(1, 0, 0), **SMALL)
+    assert (lit != b).any()
+    with pytest.raises(painterly.Error, match="has no key 'roll'"):
+        renderer.render(knot, camera={"roll": 3}, **SMALL)
+    with pytest.raises(painterly.Error, match="camera"):
+        renderer.render(knot, camera=0, **SMALL)
+
+
+def test_the_gil_is_released_while_rendering(renderer):
+    # A Python thread keeps counting while another renders: with the GIL held it could not.
+    model = painterly.builtin("knot")
+    done = threading.Event()
+    ticks = 0
+
+    def render():
+        renderer.render(model, width=640, height=360)
+        done.set()
+
+    t = threading.Thread(target=render)
+    start = time.perf_counter()
+    t.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0)
+    t.join()
+    elapsed = time.perf_counter() - start
+    print(f"{ticks} ticks during a {elapsed:.2f} s render")
+    assert ticks > 1000 and elapsed > 0.05

@@ -1,0 +1,97 @@
+"""Writes python/painterly.pyi, the type stubs editors read, from the installed module's own
+parameter table (`painterly.params()`, the rows `painterly params --json` prints): every
+parameter is a keyword of `Renderer.render` with its default and its doc. tests/test_painterly.py
+checks the file in the tree is what this writes.
+
+    python python/tools/make_stubs.py > python/painterly.pyi
+"""
+import painterly
+
+HEAD = '''"""painterly: a real-time painterly renderer (Gooch shading repainted by GPU-generated brush
+strokes), from Python. Written by python/tools/make_stubs.py from the parameter table."""
+from os import PathLike
+from typing import Any, Literal, Optional, Sequence, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+class Error(ValueError):
+    """A bad model, scene, keyword or value, or no GPU: the message says which and what to do."""
+
+class Model:
+    """Something to render: a model with a scene's camera, light and parameters."""
+    @property
+    def name(self) -> str: ...
+
+def builtin(name: Literal["sphere", "torus", "knot", "plane"]) -> Model:
+    """A built-in model (the knot is the default scene itself)."""
+
+def scene(path_or_name: Union[str, PathLike]) -> Model:
+    """A scene file (TOML) or a built-in scene's name."""
+
+def params() -> list[dict[str, Any]]:
+    """Every parameter of the table: name, key, flag, default, min, max, integer, doc."""
+
+def aov_layers() -> list[str]:
+    """The names `aov=` takes."""
+
+Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
+
+class Renderer:
+    """painterly's renderer on a GPU of its own."""
+    def __init__(self, backend: Optional[Literal["vulkan", "gl", "metal", "dx12"]] = None) -> None: ...
+    @property
+    def adapter(self) -> str: ...
+    def load(self, path_or_bytes: Union[str, PathLike, bytes], name: Optional[str] = None) -> Model:
+        """A model from an OBJ, .gltf or .glb file's path or bytes, checked now."""
+'''
+
+SIGNATURE = '''
+    def render(
+        self,
+        model: Model,
+        *,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        camera: Camera = None,
+        time: float = 0.0,
+        light: Optional[Sequence[float]] = None,
+        aov: {aov} = None,
+        strokes: {strokes} = False,
+{params}
+    ) -> {ret}:
+        """{doc}"""
+'''
+
+DOC = """Renders `model`: a (height, width, 4) uint8 array, the bytes `painterly render` writes.
+
+        With `aov` (True or layer names) or `strokes=True`, a dict: `image`, `aov` (channel name
+        to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
+        camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
+        in view space, overriding a glTF file's light. Parameters (default: the scene's):
+
+{rows}
+        """
+
+
+def main():
+    rows = []
+    keywords = []
+    for p in painterly.params():
+        if p["name"] in ("width", "height"):
+            continue
+        kind = "int" if p["integer"] else "float"
+        default = int(p["default"]) if p["integer"] else p["default"]
+        keywords.append(f"        {p['name']}: {kind} = {default!r},")
+        rows.append(f"        {p['name']} ({p['min']:g}..{p['max']:g}): {p['doc']}.")
+    doc = DOC.format(rows="\n".join(rows))
+    out = HEAD
+    for aov, strokes, ret in [
+        ("None", "Literal[False]", "npt.NDArray[np.uint8]"),
+        ("Union[bool, Sequence[str]]", "bool", "Union[npt.NDArray[np.uint8], dict[str, Any]]"),
+    ]:
+        out += "    @overload" + SIGNATURE.format(aov=aov, strokes=strokes, params="\n".join(keywords), ret=ret, doc=doc)
+    print(out, end="")
+
+
+main()
