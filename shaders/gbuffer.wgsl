@@ -4,7 +4,8 @@
 // direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
 // attachment too (backends whose compute shaders cannot load a depth texture); OBJECT_ID writes
 // the object's id (frames of several objects); NORMAL writes the view-space normal (only for a
-// frame whose EXR asks for it: no pass reads it); VERTEX_COLOR and
+// frame whose EXR asks for it: no pass reads it); SHADOW compares each fragment with the shadow
+// pass's map (the `shadows` effect); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
 // (either one binds the material vertex buffer).
 
@@ -28,6 +29,29 @@ fn wrap(t: f32, mode: u32) -> f32 {
         return 1.0 - abs(fract(t * 0.5) * 2.0 - 1.0);
     }
     return fract(t);
+}
+#endif
+
+#if SHADOW
+@group(3) @binding(0) var<uniform> shadow: ShadowUniforms;
+@group(3) @binding(1) var shadow_map: texture_depth_2d;
+@group(3) @binding(2) var shadow_sampler: sampler_comparison;
+
+// How much of the light reaches a fragment at light clip position `c`: the shadow map compared
+// at four texels around it (each bilinearly, so 4x4 texels in all), 1 lit, 0 hidden. Outside the
+// map (nothing there to cast a shadow) it is lit.
+fn light_reaching(c: vec4<f32>) -> f32 {
+    let p = c.xyz / c.w;
+    let uv = vec2<f32>(p.x * 0.5 + 0.5, 0.5 - p.y * 0.5);
+    if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || p.z > 1.0) {
+        return 1.0;
+    }
+    var lit = 0.0;
+    for (var k = 0; k < 4; k = k + 1) {
+        let o = (vec2<f32>(f32(k & 1), f32(k >> 1u)) - 0.5) * shadow.texel;
+        lit = lit + textureSampleCompareLevel(shadow_map, shadow_sampler, uv + o, p.z - shadow.bias);
+    }
+    return lit * 0.25;
 }
 #endif
 
@@ -63,6 +87,9 @@ struct VertexOut {
     @location(4) uv: vec2<f32>,
     @location(5) @interpolate(flat) layer: u32,
     @location(6) @interpolate(flat) sampling: u32,
+#endif
+#if SHADOW
+    @location(7) light_clip: vec4<f32>,
 #endif
 }
 
@@ -122,6 +149,9 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.clip = frame.view_proj * world;
     out.view_pos = (frame.view * world).xyz;
     out.view_normal = (frame.view * (object.normal * vec4<f32>(v.normal, 0.0))).xyz;
+#if SHADOW
+    out.light_clip = shadow.light_view_proj * world;
+#endif
 #if DIRECTION
     let tangent = (object.model * vec4<f32>(v.direction.xyz, 0.0)).xyz;
     out.doubled = project_direction(out.clip, tangent, clamp(v.direction.w, 0.0, 1.0));
@@ -171,12 +201,23 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     // made of the pixel's albedo.
     let k_cool = vec3<f32>(0.0, 0.0, object.gooch.x) + object.gooch.z * albedo;
     let k_warm = vec3<f32>(object.gooch.y, object.gooch.y, 0.0) + object.gooch.w * albedo;
-    let t = clamp((1.0 + dot(n, l)) * 0.5, 0.0, 1.0);
+    var facing = dot(n, l);
+#if SHADOW
+    // Hidden from the light, a surface facing it takes the terminator's tone: the light's share
+    // scales only the facing side, so the side turned away (already cool) is unchanged and a
+    // grazing surface, whose two tones nearly agree, shows no acne.
+    let lit = light_reaching(in.light_clip);
+    facing = select(facing, facing * lit, facing > 0.0);
+#endif
+    let t = clamp((1.0 + facing) * 0.5, 0.0, 1.0);
     var color = mix(k_cool, k_warm, t);
 #if HIGHLIGHT
     // A small Blinn-Phong highlight, blended towards white.
     let h = normalize(l + to_eye);
-    let s = frame.highlight.x * pow(max(dot(n, h), 0.0), frame.highlight.y);
+    var s = frame.highlight.x * pow(max(dot(n, h), 0.0), frame.highlight.y);
+#if SHADOW
+    s = s * lit;
+#endif
     color = mix(color, vec3<f32>(1.0), clamp(s, 0.0, 1.0));
 #endif
     var out: GBufferOut;

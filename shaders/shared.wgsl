@@ -116,6 +116,13 @@ struct SurfaceParams {
 }
 
 // One layer of a layered Generate (src/frame/types.rs LayerParams).
+struct ShadowUniforms {
+    light_view_proj: mat4x4<f32>,
+    bias: f32,
+    texel: f32,
+    _pad: vec2<f32>,
+}
+
 struct LayerParams {
     grid_w: u32,
     grid_h: u32,

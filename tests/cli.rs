@@ -263,7 +263,7 @@ fn bad_arguments_fail_with_a_clear_message_and_no_output() {
             &["render", "--off", "depth_scale", "--on", "depth_scale"],
             "contradict",
         ),
-        (&["render", "--off", "shadows"], "invalid value 'shadows'"),
+        (&["render", "--off", "fog"], "invalid value 'fog'"),
         (
             &["render", "--tensor-radius", "99"],
             "accuracy.tensor_radius (--tensor-radius)",

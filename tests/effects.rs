@@ -94,10 +94,11 @@ fn the_plan_builds_only_what_the_effects_need() {
         // for the screen anchor (no seeds, no surface code), three for the knot's lack of
         // vertex colours, texture and so material buffer, one for its lack of animation, and
         // one for its being a lone object (no object ids), one for bleed 1 (no clip), and one
-        // each for impasto and canvas (off by default), one for a single layer, one for dabs.
+        // each for impasto, canvas and shadows (off by default), one for a single layer, one
+        // for dabs.
         assert_eq!(
             p.removed.len(),
-            off.len() + usize::from(!e.tangent_align) + 1 + 10,
+            off.len() + usize::from(!e.tangent_align) + 1 + 11,
             "{label}"
         );
         assert!(
@@ -289,7 +290,7 @@ fn the_scene_defaults_are_every_effect_on_but_paint_and_canvas() {
         .unwrap()
         .settings;
     let flags = |e: &Effects| Effect::ALL.map(|x| e.get(x));
-    let defaults = Effect::ALL.map(|x| !matches!(x, Effect::Impasto | Effect::Canvas));
+    let defaults = Effect::ALL.map(|x| !matches!(x, Effect::Impasto | Effect::Canvas | Effect::Shadows));
     for (name, s) in [
         ("knot.toml", &file),
         ("an empty file", &empty),
@@ -321,6 +322,7 @@ fn the_scene_defaults_are_every_effect_on_but_paint_and_canvas() {
             file.effects.texture,
             file.effects.impasto,
             file.effects.canvas,
+            file.effects.shadows,
         ],
         defaults
     );

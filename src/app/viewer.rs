@@ -622,6 +622,7 @@ fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             (Effect::Texture, "textures"),
             (Effect::Impasto, "impasto"),
             (Effect::Canvas, "canvas"),
+            (Effect::Shadows, "shadows"),
         ] {
             let e = &mut st.effects;
             let mut on = e.get(effect);

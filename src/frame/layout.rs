@@ -2,10 +2,41 @@
 //! uniform, the buffers and the dispatches cannot disagree.
 
 use crate::frame::types::{
-    LayerParams, ObjectStyle, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE,
+    LayerParams, ObjectStyle, ShadowUniforms, Stroke, StrokeParams, SurfaceParams, WORKGROUP_SIZE,
 };
 pub use crate::pod::DepthRange;
 use crate::settings::effects::GenerateVariant;
+
+/// The shadow map's side in texels (the `shadows` effect): 2048² Depth32Float, 16 MiB.
+pub const SHADOW_MAP_SIZE: u32 = 2048;
+
+/// The shadow uniform of a frame whose objects lie in the world box `min`..`max`, lit from
+/// `towards_light` (world space, towards the light): an orthographic view along the light
+/// that holds the box's bounding sphere, its depth over the sphere's diameter. The bias is
+/// three texels of depth: acne is left only where a surface grazes the light, where lit and
+/// shadowed tones nearly agree (the G-buffer scales the shadow by the surface's facing).
+/// An empty or non-finite box, or a zero light, falls back to the unit sphere and +z.
+pub fn shadow_uniforms(
+    min: glam::Vec3,
+    max: glam::Vec3,
+    towards_light: glam::Vec3,
+) -> ShadowUniforms {
+    use glam::{Mat4, Vec3};
+    let (mut c, mut r) = (0.5 * (min + max), 0.5 * (max - min).length());
+    if !(c.is_finite() && r.is_finite() && r > 0.0) {
+        (c, r) = (Vec3::ZERO, 1.0);
+    }
+    let l = towards_light.try_normalize().unwrap_or(Vec3::Z);
+    let up = if l.y.abs() < 0.99 { Vec3::Y } else { Vec3::Z };
+    let view = Mat4::look_at_rh(c + l * (2.0 * r), c, up);
+    let proj = Mat4::orthographic_rh(-r, r, -r, r, r, 3.0 * r);
+    ShadowUniforms {
+        light_view_proj: (proj * view).to_cols_array_2d(),
+        bias: 3.0 / SHADOW_MAP_SIZE as f32,
+        texel: 1.0 / SHADOW_MAP_SIZE as f32,
+        _pad: [0.0; 2],
+    }
+}
 
 /// Errors in the size of a frame.
 #[derive(Debug, thiserror::Error, PartialEq)]

@@ -195,6 +195,22 @@ pub struct SurfaceParams {
     pub _pad: u32,
 }
 
+/// The cast-shadow uniform (the `shadows` effect): the shadow pass draws depth through
+/// `light_view_proj`; the G-buffer compares against it. Mirrors `ShadowUniforms` in
+/// `shaders/shared.wgsl`. Built only by [`crate::frame::layout::shadow_uniforms`].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ShadowUniforms {
+    /// World to the light's clip space (orthographic, along the light, around the scene).
+    pub light_view_proj: [[f32; 4]; 4],
+    /// The depth the map's nearest surface may lie in front of a lit one (light clip units).
+    pub bias: f32,
+    /// One shadow-map texel in the map's uv, for the filter's taps.
+    pub texel: f32,
+    /// Padding to 16 bytes.
+    pub _pad: [f32; 2],
+}
+
 /// One layer's uniform of a layered Generate (`LAYERS`, `strokes.layers` above 1); with the
 /// surface anchor only its detail test and size are read (the seeds' own uniform places them).
 /// Mirrors `LayerParams` in `shaders/shared.wgsl`. Built only by
@@ -309,6 +325,7 @@ mod size_checks {
     const _: () = assert!(size_of::<SurfaceParams>() == 112);
     const _: () = assert!(size_of::<ObjectStyle>() == 32);
     const _: () = assert!(size_of::<LayerParams>() == 48);
+    const _: () = assert!(size_of::<ShadowUniforms>() == 80);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
 
     /// The scalar a plain-data member is made of, and so must be on the WGSL side.
@@ -434,6 +451,11 @@ mod size_checks {
                 object,
                 run_count,
                 edge_scale,
+            }),
+            members!(ShadowUniforms {
+                light_view_proj,
+                bias,
+                texel,
             }),
             members!(LayerParams {
                 grid_w,

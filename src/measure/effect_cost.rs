@@ -107,26 +107,29 @@ pub fn run(
         .collect()
 }
 
-/// The rows as a Markdown table.
+/// The rows as a Markdown table: a column per pass any row ran, in frame order (a pass only
+/// some rows run, as the shadow pass, shows "-" in the others).
 pub fn table(rows: &[Row]) -> String {
-    let names: Vec<String> = rows[0]
-        .passes
+    let ran = |name: &str| rows.iter().any(|r| r.passes.iter().any(|(n, _)| *n == name));
+    let names: Vec<&'static str> = crate::render::passes::node::ALL
         .iter()
-        .map(|(n, _)| format!("{n} ms"))
+        .flat_map(|n| n.timers().iter().copied())
+        .filter(|n| ran(n))
         .collect();
+    let headers: Vec<String> = names.iter().map(|n| format!("{n} ms")).collect();
     let mut columns = vec![L("frame"), R("strokes")];
-    columns.extend(names.iter().map(|n| R(n)));
+    columns.extend(headers.iter().map(|n| R(n)));
     columns.extend([R("total ms"), R("saved vs all on")]);
     let mut t = Table::new(&columns);
     let base = &rows[0];
+    let ms_of = |r: &Row, name: &str| r.passes.iter().find(|(n, _)| *n == name).map(|(_, ms)| *ms);
     for r in rows {
         let mut cells = vec![r.label.to_string(), r.strokes.to_string()];
-        cells.extend(r.passes.iter().zip(&base.passes).map(|((_, ms), (_, b))| {
-            if r.label == base.label {
-                format!("{ms:.2}")
-            } else {
-                format!("{ms:.2} ({:+.2})", ms - b)
-            }
+        cells.extend(names.iter().map(|n| match (ms_of(r, n), ms_of(base, n)) {
+            (None, _) => "-".to_string(),
+            (Some(ms), _) if r.label == base.label => format!("{ms:.2}"),
+            (Some(ms), Some(b)) => format!("{ms:.2} ({:+.2})", ms - b),
+            (Some(ms), None) => format!("{ms:.2} (new)"),
         }));
         let saved = base.frame_ms - r.frame_ms;
         cells.push(format!("{:.2}", r.frame_ms));

@@ -101,6 +101,7 @@ impl Renderer {
         Ok(match cached {
             Some(r) => r,
             None => {
+                let shadow = key.gbuffer.shadows.then(|| self.shadow_pass());
                 let brush = s.brush.mask()?;
                 let gbuffer = self.gbuffer_pass(key.gbuffer.for_mesh(false, false));
                 let mips = (key.layout.color_mips > 1)
@@ -115,6 +116,7 @@ impl Renderer {
                         compact: &self.compact,
                         paint: &self.paint,
                         mips: mips.as_deref(),
+                        shadow,
                     },
                 )
             }
@@ -301,11 +303,42 @@ impl<'a> FrameContext<'a> {
         // The frame's variant without material code (the object layout every variant shares).
         let gbuffer = r.gbuffer_pass(self.res.key.gbuffer.for_mesh(false, false));
         let frame_uniforms = Renderer::frame_uniforms(&self.frame.camera, s);
+        if let Some(shadow) = &self.res.shadow {
+            let u = self.shadow_uniforms(&frame_uniforms);
+            queue.write_buffer(&shadow.uniform, 0, bytemuck::bytes_of(&u));
+            r.count_uniform_bytes(size_of_val(&u) as u64);
+        }
         let written =
             self.res
                 .write_uniforms(device, queue, &gbuffer, frame_uniforms, params, &objects);
         r.count_uniform_bytes(written + styles);
         Ok(params)
+    }
+
+    /// The shadow uniform: the frame's light (view space) turned to the world, around the
+    /// world bounds of the frame's objects.
+    fn shadow_uniforms(&self, f: &FrameUniforms) -> crate::frame::types::ShadowUniforms {
+        let (mut min, mut max) = (
+            glam::Vec3::splat(f32::INFINITY),
+            glam::Vec3::splat(f32::NEG_INFINITY),
+        );
+        for o in self.frame.objects {
+            let b = o.mesh.bounds();
+            for k in 0..8 {
+                let corner = glam::Vec3::new(
+                    if k & 1 == 0 { b.min.x } else { b.max.x },
+                    if k & 2 == 0 { b.min.y } else { b.max.y },
+                    if k & 4 == 0 { b.min.z } else { b.max.z },
+                );
+                let p = o.transform.transform_point3(corner);
+                (min, max) = (min.min(p), max.max(p));
+            }
+        }
+        let view = glam::Mat4::from_cols_array_2d(&f.view);
+        let towards = view
+            .inverse()
+            .transform_vector3(glam::Vec4::from(f.light_dir).truncate());
+        crate::frame::layout::shadow_uniforms(min, max, towards)
     }
 
     /// Generate's pipelines: a node of the compute pipeline only.

@@ -212,6 +212,8 @@ pub struct Renderer {
     bench: std::sync::OnceLock<BenchPasses>,
     /// Built on first use by a frame with an animated mesh.
     skin: std::sync::OnceLock<SkinPass>,
+    /// Built on first use by a frame with the `shadows` effect.
+    shadow: std::sync::OnceLock<passes::shadow::ShadowPass>,
     /// The last frame's resources. A frame takes them out and puts its own back, so renders
     /// on several threads never share a texture (a concurrent one builds its own).
     frame_cache: Mutex<Option<FrameResources>>,

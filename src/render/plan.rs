@@ -351,6 +351,9 @@ fn removed(p: &PlanContext<'_>) -> Vec<String> {
     if !paint_variant.canvas {
         removed.push("canvas off: no canvas texture, sampler or code in paint".into());
     }
+    if !s.effects.shadows {
+        removed.push("shadows off: no shadow pass, shadow map or shadow code in gbuffer".into());
+    }
     if !gv.object_ids {
         removed.push(
             "one object: no object-id attachment, no styles buffer, no object test in generate"

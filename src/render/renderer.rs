@@ -23,6 +23,7 @@ impl Renderer {
             paint: PaintPass::new(d),
             bench: Default::default(),
             skin: Default::default(),
+            shadow: Default::default(),
             frame_cache: Default::default(),
             uploads: Default::default(),
             gpu,
@@ -105,6 +106,12 @@ impl Renderer {
         cached(&self.mips, format, || {
             MipsPass::new(&self.gpu.device, format)
         })
+    }
+
+    /// The shadow pass's pipeline, built on first use.
+    pub(crate) fn shadow_pass(&self) -> &crate::render::passes::shadow::ShadowPass {
+        self.shadow
+            .get_or_init(|| crate::render::passes::shadow::ShadowPass::new(&self.gpu.device))
     }
 
     /// The G-buffer pipeline of a variant, built on first use.

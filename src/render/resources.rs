@@ -77,6 +77,8 @@ pub(crate) struct FrameResources {
     pub layer_bg: HashMap<(GenerateVariant, usize), wgpu::BindGroup>,
     /// Layered frames: the colour mips' views and bind groups.
     pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
+    /// The `shadows` effect's map, uniform and bind groups (`key.gbuffer.shadows`).
+    pub shadow: Option<crate::render::passes::shadow::ShadowResources>,
     /// The stroke-id pass's target and view (`key.stroke_ids`).
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
@@ -143,6 +145,8 @@ pub(crate) struct Passes<'a> {
     pub paint: &'a paint::PaintPass,
     /// The colour mips pass of the frame's colour format, in a layered frame.
     pub mips: Option<&'a crate::render::passes::mips::MipsPass>,
+    /// The shadow pass, in a frame with the `shadows` effect.
+    pub shadow: Option<&'a crate::render::passes::shadow::ShadowPass>,
 }
 
 impl FrameResources {
@@ -153,6 +157,9 @@ impl FrameResources {
         brush: &crate::scene::brush::BrushMask,
         passes: &Passes<'_>,
     ) -> Self {
+        let shadow = passes
+            .shadow
+            .map(|p| crate::render::passes::shadow::ShadowResources::new(device, p));
         let layout = &key.layout;
         let targets = gbuffer::GBufferTargets::new(
             device,
@@ -284,6 +291,7 @@ impl FrameResources {
             layer_uniforms: Vec::new(),
             layer_bg: HashMap::new(),
             mip_levels,
+            shadow,
             stroke_ids: key
                 .stroke_ids
                 .then(|| paint::stroke_id_target(device, layout.width, layout.height)),

@@ -76,6 +76,8 @@ pub const BENCH_PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl", "benc
 pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
 /// The colour mips pass's shader.
 pub const MIPS: &str = compose!("shared.wgsl", "mips.wgsl");
+/// The shadow pass's shader.
+pub const SHADOW: &str = compose!("shared.wgsl", "shadow.wgsl");
 /// The skinning pass's shader.
 pub const SKIN: &str = compose!("shared.wgsl", "skin.wgsl");
 
@@ -99,6 +101,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "TEXTURE",
     "OBJECT_ID",
     "NORMAL",
+    "SHADOW",
     "STROKE_ID",
     "CLIP",
     "CLIP_SOFT",

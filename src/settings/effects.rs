@@ -71,6 +71,10 @@ pub struct Effects {
     /// Strokes lie on a canvas weave fixed to the screen, which thins their paint and darkens
     /// it in its valleys (`canvas.size`, `canvas.strength`). Off by default.
     pub canvas: bool,
+    /// Objects cast shadows from the light (a shadow map from the light over the frame's
+    /// objects): a surface facing the light but hidden from it takes the terminator's tone, so
+    /// the strokes paint the shadow. Off by default: then no shadow pass, map or code.
+    pub shadows: bool,
     /// The direction field `tangent_align` follows.
     pub direction: DirectionSource,
 }
@@ -89,6 +93,7 @@ impl Default for Effects {
             texture: true,
             impasto: false,
             canvas: false,
+            shadows: false,
             direction: DirectionSource::Auto,
         }
     }
@@ -121,11 +126,13 @@ pub enum Effect {
     Impasto,
     /// Paint on a canvas weave.
     Canvas,
+    /// Cast shadows from the light.
+    Shadows,
 }
 
 impl Effect {
     /// Every effect, in the order the command line lists them.
-    pub const ALL: [Effect; 11] = [
+    pub const ALL: [Effect; 12] = [
         Effect::TangentAlign,
         Effect::DepthScale,
         Effect::ColorVariance,
@@ -137,6 +144,7 @@ impl Effect {
         Effect::Texture,
         Effect::Impasto,
         Effect::Canvas,
+        Effect::Shadows,
     ];
 }
 
@@ -155,6 +163,7 @@ impl Effects {
             Effect::Texture => self.texture,
             Effect::Impasto => self.impasto,
             Effect::Canvas => self.canvas,
+            Effect::Shadows => self.shadows,
         }
     }
 
@@ -172,6 +181,7 @@ impl Effects {
             Effect::Texture => self.texture = on,
             Effect::Impasto => self.impasto = on,
             Effect::Canvas => self.canvas = on,
+            Effect::Shadows => self.shadows = on,
         }
     }
 
@@ -351,6 +361,8 @@ pub struct GBufferVariant {
     /// Write the view-space normal to an Rgba16Float attachment: only in a frame that reads
     /// it back (`Readback::normals`, the EXR's `N` layer); no frame's passes read it.
     pub normals: bool,
+    /// Compare each fragment with the shadow map (group 3; the `shadows` effect).
+    pub shadows: bool,
 }
 
 /// How Generate orients strokes.
@@ -547,6 +559,7 @@ impl GBufferVariant {
             texture: e.texture,
             object_ids: false,
             normals: false,
+            shadows: e.shadows,
         }
     }
 
@@ -597,6 +610,9 @@ impl GBufferVariant {
         if self.normals {
             d.push("NORMAL");
         }
+        if self.shadows {
+            d.push("SHADOW");
+        }
         d
     }
 
@@ -610,9 +626,14 @@ impl GBufferVariant {
                         for (vertex_color, texture) in
                             [(false, false), (true, false), (false, true), (true, true)]
                         {
-                            for (object_ids, normals) in
-                                [(false, false), (true, false), (false, true), (true, true)]
-                            {
+                            for (object_ids, normals, shadows) in [
+                                (false, false, false),
+                                (true, false, false),
+                                (false, true, false),
+                                (true, true, false),
+                                (false, false, true),
+                                (true, true, true),
+                            ] {
                                 v.push(Self {
                                     direction,
                                     highlight,
@@ -622,6 +643,7 @@ impl GBufferVariant {
                                     texture,
                                     object_ids,
                                     normals,
+                                    shadows,
                                 });
                             }
                         }

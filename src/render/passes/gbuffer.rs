@@ -299,12 +299,20 @@ impl GBufferPass {
             .into_iter()
             .map(|f| f.map(Into::into))
             .collect();
+        let shadow_layout = variant.shadows.then(|| {
+            super::group_layout(
+                device,
+                "painterly.gbuffer.shadow",
+                super::shadow::GBUFFER_BINDINGS,
+            )
+        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.gbuffer"),
             bind_group_layouts: &[
                 Some(&layout),
                 Some(&object_layout),
                 material_layout.as_ref(),
+                shadow_layout.as_ref(),
             ],
             immediate_size: 0,
         });
@@ -425,6 +433,7 @@ impl GBufferPass {
         targets: &GBufferTargets,
         frame_bg: &wgpu::BindGroup,
         object_bg: &wgpu::BindGroup,
+        shadow_bg: Option<&wgpu::BindGroup>,
         objects: &[ObjectDraw<'_>],
         background: glam::Vec3,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -506,6 +515,9 @@ impl GBufferPass {
             pass.set_bind_group(1, object_bg, &[offset]);
             if let Some(bg) = o.material_bg {
                 pass.set_bind_group(2, bg, &[]);
+            }
+            if let Some(bg) = shadow_bg {
+                pass.set_bind_group(3, bg, &[]);
             }
             pass.set_vertex_buffer(0, o.vertices.slice(..));
             if let Some(m) = o.material {
@@ -616,6 +628,7 @@ impl super::node::PassNode for Node {
             &res.targets,
             &res.gbuffer_bg,
             &res.object_bg,
+            res.shadow.as_ref().map(|s| &s.gbuffer_bg),
             &draws,
             ctx.frame.settings.background,
             ctx.timer.map(|t| t.render("gbuffer")),

@@ -1,5 +1,5 @@
 //! The passes of a frame, in the order [`node`]'s list gives: [`skin`] (the pose of an
-//! animated mesh), [`gbuffer`], [`mips`] (a layered frame), [`generate`] (count), [`compact`],
+//! animated mesh), [`shadow`] (the `shadows` effect), [`gbuffer`], [`mips`] (a layered frame), [`generate`] (count), [`compact`],
 //! [`generate`] (emit), [`bench`](mod@bench) (the benchmark's extra passes), [`paint`];
 //! [`baseline`] is the seed's vertex-shader alternative to the compute passes, drawn by the
 //! paint node, and [`blit`] the viewer's copy to its window.
@@ -14,6 +14,7 @@ pub mod generate;
 pub mod mips;
 pub mod node;
 pub mod paint;
+pub mod shadow;
 pub mod skin;
 
 /// One binding of a pass's group, by kind. A group's table lists its bindings in number

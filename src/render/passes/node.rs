@@ -25,6 +25,8 @@ pub struct FrameShape {
     pub bench: bool,
     /// The stroke ids are read back ([`crate::Readback::stroke_ids`]): the stroke-id pass.
     pub stroke_ids: bool,
+    /// The `shadows` effect: the shadow pass.
+    pub shadows: bool,
 }
 
 impl FrameShape {
@@ -42,6 +44,7 @@ impl FrameShape {
             layered: layout.color_mips > 1,
             bench,
             stroke_ids: false,
+            shadows: s.effects.shadows,
         }
     }
 
@@ -57,6 +60,7 @@ impl FrameShape {
         layered: false,
         bench: false,
         stroke_ids: false,
+        shadows: false,
     };
     /// The vertex pipeline's frame.
     pub const VERTEX: FrameShape = FrameShape {
@@ -95,11 +99,12 @@ pub(crate) trait PassNode: Sync {
     fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()>;
 }
 
-use super::{bench, compact, gbuffer, generate, mips, paint, skin};
+use super::{bench, compact, gbuffer, generate, mips, paint, shadow, skin};
 
 /// Every pass, in frame order.
 pub(crate) static ALL: &[&dyn PassNode] = &[
     &skin::Node,
+    &shadow::Node,
     &gbuffer::Node,
     &mips::Node,
     &generate::Node::COUNT,

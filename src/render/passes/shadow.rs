@@ -1,0 +1,234 @@
+//! Shadow pass (raster, depth only; the `shadows` effect, off by default and then not built):
+//! every object's depth as the light sees it, through an orthographic view along the light
+//! that holds the frame's objects ([`crate::frame::layout::shadow_uniforms`]), into a
+//! [`SHADOW_MAP_SIZE`]² Depth32Float map. The G-buffer's `SHADOW` variant compares each
+//! fragment with it (group 3): a surface that faces the light but is hidden from it takes the
+//! terminator's tone.
+//!
+//! Reads each object's mesh and uniform slot (the G-buffer's group 1) and the shadow uniform;
+//! writes the shadow map.
+
+use crate::frame::layout::SHADOW_MAP_SIZE;
+use crate::frame::types::{ShadowUniforms, Vertex};
+use crate::render::encode::FrameContext;
+use crate::render::passes::node::{FrameShape, PassNode};
+use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
+
+/// The shadow map's format.
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Group 0 of the shadow pass: the shadow uniform.
+pub const BINDINGS: &[super::Slot] = &[super::Slot::Uniform(wgpu::ShaderStages::VERTEX)];
+
+/// Group 3 of the G-buffer's `SHADOW` variant: the shadow uniform, the map and its comparison
+/// sampler.
+pub const GBUFFER_BINDINGS: &[super::Slot] = &[
+    super::Slot::Uniform(wgpu::ShaderStages::VERTEX_FRAGMENT),
+    super::Slot::Texture(
+        wgpu::ShaderStages::FRAGMENT,
+        wgpu::TextureSampleType::Depth,
+        wgpu::TextureViewDimension::D2,
+    ),
+    super::Slot::Sampler(
+        wgpu::ShaderStages::FRAGMENT,
+        wgpu::SamplerBindingType::Comparison,
+    ),
+];
+
+/// The shadow pass's pipeline.
+pub struct ShadowPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl ShadowPass {
+    /// The depth-only pipeline: positions through the shadow uniform and each object's model
+    /// matrix; a slope-scaled depth bias keeps a lit surface off its own texels.
+    pub fn new(device: &wgpu::Device) -> Self {
+        let layout = super::group_layout(device, "painterly.shadow", BINDINGS);
+        let (_, object_layout) = super::gbuffer::GBufferPass::bind_group_layouts(device);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.shadow"),
+            bind_group_layouts: &[Some(&layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let module = super::shader(device, "painterly.shadow", crate::render::shaders::SHADOW);
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("painterly.shadow"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                })],
+            },
+            // Both faces cast: open meshes and planes have no back to rely on.
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: wgpu::DepthBiasState {
+                    constant: 2,
+                    slope_scale: 2.0,
+                    clamp: 0.0,
+                },
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { layout, pipeline }
+    }
+}
+
+/// A frame's shadow map, its uniform and the bind groups that read them.
+pub(crate) struct ShadowResources {
+    pub uniform: wgpu::Buffer,
+    map_view: wgpu::TextureView,
+    pass_bg: wgpu::BindGroup,
+    /// The G-buffer's group 3.
+    pub gbuffer_bg: wgpu::BindGroup,
+    _map: wgpu::Texture,
+}
+
+impl ShadowResources {
+    /// The map, the uniform and their bind groups, for `pass`.
+    pub fn new(device: &wgpu::Device, pass: &ShadowPass) -> Self {
+        let map = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.shadow.map"),
+            size: wgpu::Extent3d {
+                width: SHADOW_MAP_SIZE,
+                height: SHADOW_MAP_SIZE,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let map_view = map.create_view(&Default::default());
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("painterly.shadow.uniform"),
+            size: size_of::<ShadowUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("painterly.shadow.sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        let pass_bg = super::bind_group(
+            device,
+            "painterly.shadow",
+            &pass.layout,
+            BINDINGS,
+            &[uniform.as_entire_binding()],
+        );
+        let gbuffer_layout =
+            super::group_layout(device, "painterly.gbuffer.shadow", GBUFFER_BINDINGS);
+        let gbuffer_bg = super::bind_group(
+            device,
+            "painterly.gbuffer.shadow",
+            &gbuffer_layout,
+            GBUFFER_BINDINGS,
+            &[
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&map_view),
+                wgpu::BindingResource::Sampler(&sampler),
+            ],
+        );
+        Self {
+            uniform,
+            map_view,
+            pass_bg,
+            gbuffer_bg,
+            _map: map,
+        }
+    }
+}
+
+/// The shadow pass as a node of the frame.
+pub(crate) struct Node;
+
+impl PassNode for Node {
+    fn name(&self) -> &'static str {
+        "shadow"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/shadow.rs"
+    }
+    fn when(&self) -> &'static str {
+        "the `shadows` effect"
+    }
+    fn runs(&self, shape: &FrameShape) -> bool {
+        shape.shadows
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["shadow"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        let n = SHADOW_MAP_SIZE as u64;
+        vec![PassPlan {
+            name: "shadow",
+            kind: format!(
+                "raster, depth only, {} triangles from the light",
+                p.mesh.indices.len() / 3
+            ),
+            reads: vec![buffer(
+                "shadow.uniform",
+                "ShadowUniforms",
+                size_of::<ShadowUniforms>() as u64,
+            )],
+            writes: vec![Resource {
+                name: "shadow.map",
+                format: format!("Depth32Float {n}x{n}"),
+                bytes: n * n * 4,
+            }],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        let pass = ctx.r.shadow_pass();
+        let shadow = ctx
+            .res
+            .shadow
+            .as_ref()
+            .ok_or_else(|| anyhow::anyhow!("the frame's resources have no shadow map"))?;
+        let mut rp = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.shadow"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &shadow.map_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: ctx.timer.map(|t| t.render("shadow")),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        rp.set_pipeline(&pass.pipeline);
+        rp.set_bind_group(0, &shadow.pass_bg, &[]);
+        for (i, o) in ctx.frame.objects.iter().enumerate() {
+            let offset = i as u64 * crate::frame::types::OBJECT_STRIDE;
+            rp.set_bind_group(1, &ctx.res.object_bg, &[offset as u32]);
+            rp.set_vertex_buffer(0, o.mesh.vertices().slice(..));
+            rp.set_index_buffer(o.mesh.indices().slice(..), wgpu::IndexFormat::Uint32);
+            rp.draw_indexed(0..o.mesh.index_count(), 0, 0..1);
+        }
+        Ok(())
+    }
+}
