@@ -290,7 +290,8 @@ fn the_scene_defaults_are_every_effect_on_but_paint_and_canvas() {
         .unwrap()
         .settings;
     let flags = |e: &Effects| Effect::ALL.map(|x| e.get(x));
-    let defaults = Effect::ALL.map(|x| !matches!(x, Effect::Impasto | Effect::Canvas | Effect::Shadows));
+    let defaults =
+        Effect::ALL.map(|x| !matches!(x, Effect::Impasto | Effect::Canvas | Effect::Shadows));
     for (name, s) in [
         ("knot.toml", &file),
         ("an empty file", &empty),

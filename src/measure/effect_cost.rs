@@ -110,7 +110,10 @@ pub fn run(
 /// The rows as a Markdown table: a column per pass any row ran, in frame order (a pass only
 /// some rows run, as the shadow pass, shows "-" in the others).
 pub fn table(rows: &[Row]) -> String {
-    let ran = |name: &str| rows.iter().any(|r| r.passes.iter().any(|(n, _)| *n == name));
+    let ran = |name: &str| {
+        rows.iter()
+            .any(|r| r.passes.iter().any(|(n, _)| *n == name))
+    };
     let names: Vec<&'static str> = crate::render::passes::node::ALL
         .iter()
         .flat_map(|n| n.timers().iter().copied())
