@@ -239,7 +239,8 @@ pub fn all_sources() -> Vec<(&'static str, &'static str)> {
         "compact.wgsl",
         "scan.wgsl",
         "mips.wgsl",
-        "skin.wgsl"
+        "skin.wgsl",
+        "shadow.wgsl"
     );
     all.extend(
         GENERATE_PARTS
@@ -254,6 +255,7 @@ pub fn all_modules() -> Vec<(String, String)> {
     let mut all: Vec<(String, String)> = [
         ("compact", COMPACT),
         ("skin", SKIN),
+        ("shadow", SHADOW),
         ("mips", MIPS),
         ("baseline", BASELINE),
         ("blit", BLIT),
