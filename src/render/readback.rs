@@ -193,24 +193,7 @@ impl Renderer {
             }
             _ => None,
         };
-        let normals = match (&res.targets.normals, readback.normals) {
-            (Some(t), true) => Some(
-                halves(&read_texture(&self.gpu, t, wgpu::TextureAspect::All, 8)?)
-                    .chunks_exact(4)
-                    .map(|n| [n[0], n[1], n[2]])
-                    .collect(),
-            ),
-            _ => None,
-        };
-        let stroke_ids = match &res.stroke_ids {
-            Some((t, _)) => Some(bytemuck::pod_collect_to_vec(&read_texture(
-                &self.gpu,
-                t,
-                wgpu::TextureAspect::All,
-                4,
-            )?)),
-            None => None,
-        };
+        let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
         self.put_back(res);
         Ok(FrameOutput {
             normals,
@@ -230,6 +213,35 @@ impl Renderer {
             styles: info.styles,
             layers: info.layers,
         })
+    }
+
+    /// The targets only an EXR asks for, where the frame made them: the view-space normals and
+    /// the stroke ids.
+    #[allow(clippy::type_complexity)] // reason: the two outputs, as FrameOutput holds them
+    fn read_outputs(
+        &self,
+        res: &FrameResources,
+        readback: Readback,
+    ) -> Result<(Option<Vec<[f32; 3]>>, Option<Vec<u32>>)> {
+        let normals = match (&res.targets.normals, readback.normals) {
+            (Some(t), true) => Some(
+                halves(&read_texture(&self.gpu, t, wgpu::TextureAspect::All, 8)?)
+                    .chunks_exact(4)
+                    .map(|n| [n[0], n[1], n[2]])
+                    .collect(),
+            ),
+            _ => None,
+        };
+        let stroke_ids = match &res.stroke_ids {
+            Some((t, _)) => Some(bytemuck::pod_collect_to_vec(&read_texture(
+                &self.gpu,
+                t,
+                wgpu::TextureAspect::All,
+                4,
+            )?)),
+            None => None,
+        };
+        Ok((normals, stroke_ids))
     }
 
     pub(super) fn read_gbuffer(
