@@ -11,6 +11,7 @@ use crate::frame::types::{
     StrokeParams, SurfaceParams,
 };
 use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
+use crate::render::passes::shadow::ShadowResources;
 use crate::render::passes::{gbuffer, paint};
 use crate::scene::brush::BrushKind;
 use crate::settings::effects::{BrushFilter, GBufferVariant, GenerateVariant};
@@ -78,7 +79,7 @@ pub(crate) struct FrameResources {
     /// Layered frames: the colour mips' views and bind groups.
     pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
     /// The `shadows` effect's map, uniform and bind groups (`key.gbuffer.shadows`).
-    pub shadow: Option<crate::render::passes::shadow::ShadowResources>,
+    pub shadow: Option<ShadowResources>,
     /// The stroke-id pass's target and view (`key.stroke_ids`).
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
@@ -157,9 +158,6 @@ impl FrameResources {
         brush: &crate::scene::brush::BrushMask,
         passes: &Passes<'_>,
     ) -> Self {
-        let shadow = passes
-            .shadow
-            .map(|p| crate::render::passes::shadow::ShadowResources::new(device, p));
         let layout = &key.layout;
         let targets = gbuffer::GBufferTargets::new(
             device,
@@ -291,7 +289,7 @@ impl FrameResources {
             layer_uniforms: Vec::new(),
             layer_bg: HashMap::new(),
             mip_levels,
-            shadow,
+            shadow: (passes.shadow).map(|p| ShadowResources::new(device, p)),
             stroke_ids: key
                 .stroke_ids
                 .then(|| paint::stroke_id_target(device, layout.width, layout.height)),
