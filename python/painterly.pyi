@@ -26,6 +26,23 @@ def params() -> list[dict[str, Any]]:
 def aov_layers() -> list[str]:
     """The names `aov=` takes."""
 
+def effects() -> list[tuple[str, bool]]:
+    """The effects `effects=` switches, each with its default."""
+
+class Mesh:
+    """A mesh on a renderer's GPU, made from arrays by `Renderer.mesh`."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def vertices(self) -> int: ...
+    @property
+    def triangles(self) -> int: ...
+    @property
+    def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]: ...
+
+ArrayLike = Any  # anything numpy.asarray takes
+Placed = Union[tuple[Mesh, ArrayLike], tuple[Mesh, ArrayLike, Optional[Sequence[float]]]]
+
 Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
 
 class Renderer:
@@ -35,16 +52,32 @@ class Renderer:
     def adapter(self) -> str: ...
     def load(self, path_or_bytes: Union[str, PathLike, bytes], name: Optional[str] = None) -> Model:
         """A model from an OBJ, .gltf or .glb file's path or bytes, checked now."""
+    def mesh(
+        self,
+        positions: ArrayLike,
+        indices: ArrayLike,
+        *,
+        normals: Optional[ArrayLike] = None,
+        uvs: Optional[ArrayLike] = None,
+        colors: Optional[ArrayLike] = None,
+        textures: Optional[Sequence[ArrayLike]] = None,
+        texture_of: Optional[ArrayLike] = None,
+        name: Optional[str] = None,
+    ) -> Mesh:
+        """Uploads a mesh of arrays once: positions (n, 3), indices (t, 3), per-vertex normals
+        (n, 3), uvs (n, 2; v down), colors (n, 3|4; sRGB), textures ((h, w, 4) uint8) and
+        texture_of (n; -1 none)."""
     @overload
     def render(
         self,
         model: Model,
         *,
+        camera: Camera = None,
         width: Optional[int] = None,
         height: Optional[int] = None,
-        camera: Camera = None,
         time: float = 0.0,
         light: Optional[Sequence[float]] = None,
+        effects: Optional[dict[str, bool]] = None,
         aov: None = None,
         strokes: Literal[False] = False,
         seed: int = 1,
@@ -84,7 +117,8 @@ class Renderer:
         With `aov` (True or layer names) or `strokes=True`, a dict: `image`, `aov` (channel name
         to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
-        in view space, overriding a glTF file's light. Parameters (default: the scene's):
+        in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
+        or off. Parameters (default: the scene's):
 
         seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
         brush_size (0.1..20): Stroke length in grid cells at the model's centre depth.
@@ -123,11 +157,12 @@ class Renderer:
         self,
         model: Model,
         *,
+        camera: Camera = None,
         width: Optional[int] = None,
         height: Optional[int] = None,
-        camera: Camera = None,
         time: float = 0.0,
         light: Optional[Sequence[float]] = None,
+        effects: Optional[dict[str, bool]] = None,
         aov: Union[bool, Sequence[str]] = None,
         strokes: bool = False,
         seed: int = 1,
@@ -167,7 +202,176 @@ class Renderer:
         With `aov` (True or layer names) or `strokes=True`, a dict: `image`, `aov` (channel name
         to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
-        in view space, overriding a glTF file's light. Parameters (default: the scene's):
+        in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
+        or off. Parameters (default: the scene's):
+
+        seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
+        brush_size (0.1..20): Stroke length in grid cells at the model's centre depth.
+        brush_width (0.05..4): Stroke width as a fraction of its length.
+        bleed (0..1): How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff.
+        max_segments (1..16): Curve strokes: segments of each ribbon.
+        curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
+        curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
+        relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
+        cell (1..256): Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser.
+        size_variance (0..0.9): Relative size variance: each stroke is scaled by 1 +- this.
+        angle_variance (0..180): Angle variance in degrees, full where the surface direction is not trusted.
+        color_variance (0..1): Per-channel colour variance (with the color_variance effect on).
+        fallback_angle (-360..360): Stroke angle in degrees (counter-clockwise) where there is no trusted direction.
+        confidence_min (0..1): Direction confidence below which the fallback angle is used.
+        depth_gamma (0..8): Exponent of the depth scale (reference depth / depth)^gamma.
+        depth_scale_min (0.01..100): Smallest depth scale.
+        depth_scale_max (0.01..100): Largest depth scale (at least depth_scale_min).
+        layers (1..4): Coarse-to-fine layers: the first covers the object, each finer one paints only where detail needs it.
+        layer_threshold (0..1): A finer layer's cell is painted where the colour at its scale and the coarser layer's differ by at least this.
+        layer_scale (0.1..0.9): Each layer's stroke size (and cell) over the coarser layer's.
+        seeds (1..1.67772e+07): Surface anchor: seeds per mesh; a view denser than they allow thins out, with a warning.
+        fade_band (0.01..1): Surface anchor: share of the rank threshold over which a stroke fades in (with lod_fade).
+        depth_tolerance (0..0.5): Surface anchor: relative depth under which a seed is on the visible surface (plus its slope).
+        canvas_size (1..4096): Canvas: side of the weave texture in pixels, tiled over the frame (with the canvas effect on).
+        canvas_strength (0..1): Canvas: how much the weave thins and darkens the paint (with the canvas effect on).
+        k_blue (0..1): Gooch: blue in the cool colour.
+        k_yellow (0..1): Gooch: yellow in the warm colour.
+        alpha (0..1): Gooch: share of the object colour in the cool colour.
+        beta (0..1): Gooch: share of the object colour in the warm colour.
+        highlight (0..1): Highlight strength (with the highlight effect on).
+        shininess (1..1000): Blinn-Phong exponent of the highlight.
+        """
+    @overload
+    def render_objects(
+        self,
+        objects: Sequence[Placed],
+        *,
+        view: ArrayLike,
+        projection: ArrayLike,
+        reference_depth: Optional[float] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        time: float = 0.0,
+        light: Optional[Sequence[float]] = None,
+        effects: Optional[dict[str, bool]] = None,
+        aov: None = None,
+        strokes: Literal[False] = False,
+        seed: int = 1,
+        brush_size: float = 3.0,
+        brush_width: float = 0.45,
+        bleed: float = 1.0,
+        max_segments: int = 8,
+        curve_threshold: float = 0.12,
+        curve_length: float = 1.5,
+        relief: float = 0.5,
+        cell: int = 5,
+        size_variance: float = 0.3333333333333333,
+        angle_variance: float = 15.0,
+        color_variance: float = 0.05,
+        fallback_angle: float = -30.0,
+        confidence_min: float = 0.3,
+        depth_gamma: float = 1.0,
+        depth_scale_min: float = 0.5,
+        depth_scale_max: float = 2.0,
+        layers: int = 1,
+        layer_threshold: float = 0.04,
+        layer_scale: float = 0.5,
+        seeds: int = 500000,
+        fade_band: float = 0.3,
+        depth_tolerance: float = 0.01,
+        canvas_size: int = 256,
+        canvas_strength: float = 0.35,
+        k_blue: float = 0.4,
+        k_yellow: float = 0.4,
+        alpha: float = 0.2,
+        beta: float = 0.6,
+        highlight: float = 0.6,
+        shininess: float = 40.0,
+    ) -> npt.NDArray[np.uint8]:
+        """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
+        depth 0..1), both row by row; the result is `render`'s. `reference_depth`: the view
+        depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
+        the default scene's):
+
+        seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
+        brush_size (0.1..20): Stroke length in grid cells at the model's centre depth.
+        brush_width (0.05..4): Stroke width as a fraction of its length.
+        bleed (0..1): How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff.
+        max_segments (1..16): Curve strokes: segments of each ribbon.
+        curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
+        curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
+        relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
+        cell (1..256): Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser.
+        size_variance (0..0.9): Relative size variance: each stroke is scaled by 1 +- this.
+        angle_variance (0..180): Angle variance in degrees, full where the surface direction is not trusted.
+        color_variance (0..1): Per-channel colour variance (with the color_variance effect on).
+        fallback_angle (-360..360): Stroke angle in degrees (counter-clockwise) where there is no trusted direction.
+        confidence_min (0..1): Direction confidence below which the fallback angle is used.
+        depth_gamma (0..8): Exponent of the depth scale (reference depth / depth)^gamma.
+        depth_scale_min (0.01..100): Smallest depth scale.
+        depth_scale_max (0.01..100): Largest depth scale (at least depth_scale_min).
+        layers (1..4): Coarse-to-fine layers: the first covers the object, each finer one paints only where detail needs it.
+        layer_threshold (0..1): A finer layer's cell is painted where the colour at its scale and the coarser layer's differ by at least this.
+        layer_scale (0.1..0.9): Each layer's stroke size (and cell) over the coarser layer's.
+        seeds (1..1.67772e+07): Surface anchor: seeds per mesh; a view denser than they allow thins out, with a warning.
+        fade_band (0.01..1): Surface anchor: share of the rank threshold over which a stroke fades in (with lod_fade).
+        depth_tolerance (0..0.5): Surface anchor: relative depth under which a seed is on the visible surface (plus its slope).
+        canvas_size (1..4096): Canvas: side of the weave texture in pixels, tiled over the frame (with the canvas effect on).
+        canvas_strength (0..1): Canvas: how much the weave thins and darkens the paint (with the canvas effect on).
+        k_blue (0..1): Gooch: blue in the cool colour.
+        k_yellow (0..1): Gooch: yellow in the warm colour.
+        alpha (0..1): Gooch: share of the object colour in the cool colour.
+        beta (0..1): Gooch: share of the object colour in the warm colour.
+        highlight (0..1): Highlight strength (with the highlight effect on).
+        shininess (1..1000): Blinn-Phong exponent of the highlight.
+        """
+    @overload
+    def render_objects(
+        self,
+        objects: Sequence[Placed],
+        *,
+        view: ArrayLike,
+        projection: ArrayLike,
+        reference_depth: Optional[float] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        time: float = 0.0,
+        light: Optional[Sequence[float]] = None,
+        effects: Optional[dict[str, bool]] = None,
+        aov: Union[bool, Sequence[str]] = None,
+        strokes: bool = False,
+        seed: int = 1,
+        brush_size: float = 3.0,
+        brush_width: float = 0.45,
+        bleed: float = 1.0,
+        max_segments: int = 8,
+        curve_threshold: float = 0.12,
+        curve_length: float = 1.5,
+        relief: float = 0.5,
+        cell: int = 5,
+        size_variance: float = 0.3333333333333333,
+        angle_variance: float = 15.0,
+        color_variance: float = 0.05,
+        fallback_angle: float = -30.0,
+        confidence_min: float = 0.3,
+        depth_gamma: float = 1.0,
+        depth_scale_min: float = 0.5,
+        depth_scale_max: float = 2.0,
+        layers: int = 1,
+        layer_threshold: float = 0.04,
+        layer_scale: float = 0.5,
+        seeds: int = 500000,
+        fade_band: float = 0.3,
+        depth_tolerance: float = 0.01,
+        canvas_size: int = 256,
+        canvas_strength: float = 0.35,
+        k_blue: float = 0.4,
+        k_yellow: float = 0.4,
+        alpha: float = 0.2,
+        beta: float = 0.6,
+        highlight: float = 0.6,
+        shininess: float = 40.0,
+    ) -> Union[npt.NDArray[np.uint8], dict[str, Any]]:
+        """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
+        depth 0..1), both row by row; the result is `render`'s. `reference_depth`: the view
+        depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
+        the default scene's):
 
         seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
         brush_size (0.1..20): Stroke length in grid cells at the model's centre depth.

@@ -4,6 +4,8 @@
 //! prints) is a keyword of `render`; the EXR layers come back as float arrays and the strokes
 //! as the export's records. The GIL is released while the GPU renders.
 
+mod frame;
+
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -102,6 +104,16 @@ fn params(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
         rows.append(d)?;
     }
     Ok(rows)
+}
+
+/// The effects `effects=` switches, each with its default: {name: on}.
+#[pyfunction]
+fn effects() -> Vec<(&'static str, bool)> {
+    let d = painterly_rs::settings::effects::Effects::default();
+    painterly_rs::settings::effects::Effect::ALL
+        .iter()
+        .map(|&e| (e.name(), d.get(e)))
+        .collect()
 }
 
 /// The names `aov=` takes, in file order.
@@ -304,12 +316,13 @@ impl Renderer {
     /// `camera`: None (the scene's: fitted to the model), a file camera's index, or a dict of
     /// yaw, pitch, fov (degrees), distance and target. `time`: seconds into an animated
     /// model's animation. `light`: the direction towards the light in view space (x right, y
-    /// up, z towards the viewer), overriding a glTF file's own light. `aov`: True or a list of
+    /// up, z towards the viewer), overriding a glTF file's own light. `effects`: a dict of
+    /// effect names (`effects()`) to True or False, over the scene's. `aov`: True or a list of
     /// layer names (`aov_layers()`) to get the EXR's layers too; `strokes`: True to get every
     /// drawn stroke too (docs/STROKES.md's records). With either, the result is a dict:
     /// `image`, `aov` (channel name to a (height, width) float32 array), `strokes` (a list).
     /// Every other keyword is a parameter of the table (`params()`), its default the scene's.
-    #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, aov=None, strokes=false, **params))]
+    #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, effects=None, aov=None, strokes=false, **params))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn render<'py>(
         &self,
@@ -320,22 +333,16 @@ impl Renderer {
         camera: Option<&Bound<'py, PyAny>>,
         time: f32,
         light: Option<[f32; 3]>,
+        effects: Option<&Bound<'py, PyDict>>,
         aov: Option<&Bound<'py, PyAny>>,
         strokes: bool,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let mut spec = model.spec.clone();
         let s = &mut spec.settings;
-        for (key, v) in [("width", width), ("height", height)] {
-            if let Some(v) = v {
-                let p = PARAMS
-                    .iter()
-                    .find(|p| p.ident() == key)
-                    .expect("a row of the table");
-                p.set(s, v as f64).map_err(err)?;
-            }
-        }
+        apply_size(s, width, height)?;
         apply_params(s, params)?;
+        frame::apply_effects(&mut s.effects, effects)?;
         if let Some(l) = light {
             s.light_dir = l.into();
             spec.file_light = FileLightChoice::Off;
@@ -343,48 +350,204 @@ impl Renderer {
         apply_camera(&mut spec.camera, camera)?;
         spec.check().map_err(anyhow_err)?;
         let layers = aov_list(aov)?;
-        if strokes && spec.settings.pipeline == painterly_rs::Pipeline::Vertex {
-            return Err(Error::new_err(
-                "strokes=True exports the compute pipeline's strokes; the vertex pipeline draws \
-                 a grid of quads it never stores",
-            ));
-        }
+        check_strokes(strokes, &spec.settings)?;
         let (mut scene, _) = spec.build().map_err(anyhow_err)?;
         scene.time = time;
-        let outputs = layers
-            .as_deref()
-            .map_or(painterly_rs::Readback::default(), AovLayer::readback);
-        let readback = painterly_rs::Readback {
-            strokes,
-            gbuffer: outputs.gbuffer || (strokes && !scene.others.is_empty()),
-            ..outputs
-        };
+        let readback = readback_for(layers.as_deref(), strokes, !scene.others.is_empty());
         let settings = &spec.settings;
         let frame = py
             .detach(|| self.inner.render(&scene, settings, readback))
             .map_err(anyhow_err)?;
-        let (w, h) = frame.image.dimensions();
-        let image = PyArray1::from_vec(py, frame.image.as_raw().clone())
-            .reshape([h as usize, w as usize, 4])?
-            .into_any();
-        if layers.is_none() && !strokes {
-            return Ok(image);
-        }
-        let out = PyDict::new(py);
-        out.set_item("image", image)?;
-        if let Some(layers) = &layers {
-            out.set_item("aov", aov_arrays(py, &frame, layers)?)?;
-        }
-        if strokes {
-            let export = painterly_rs::export::StrokeExport::of_frame(&frame, settings.background)
-                .map_err(anyhow_err)?;
-            let doc = py
-                .import("json")?
-                .call_method1("loads", (export.to_json(),))?;
-            out.set_item("strokes", doc.get_item("strokes")?)?;
-        }
-        Ok(out.into_any())
+        frame_result(py, &frame, layers.as_deref(), strokes, settings.background)
     }
+
+    /// Uploads a mesh made of arrays (anything `numpy.asarray` takes) once, for
+    /// `render_objects` to draw as often as wanted: `positions` (n, 3), `indices` (t, 3) into
+    /// them, counter-clockwise seen from outside; optional per-vertex `normals` (n, 3; computed
+    /// where absent), `uvs` (n, 2; v running down the image, as glTF's), `colors` (n, 3 or 4;
+    /// display-referred sRGB 0..1, multiplying the albedo), `textures` (a list of (h, w, 4)
+    /// uint8 base-colour images, display-referred as stored) with `texture_of` (n; each
+    /// vertex's texture, -1 none; default all the first). Stroke directions and surface seeds
+    /// come from the mesh as for a file's.
+    #[pyo3(signature = (positions, indices, *, normals=None, uvs=None, colors=None, textures=None, texture_of=None, name=None))]
+    #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
+    fn mesh<'py>(
+        &self,
+        py: Python<'py>,
+        positions: &Bound<'py, PyAny>,
+        indices: &Bound<'py, PyAny>,
+        normals: Option<&Bound<'py, PyAny>>,
+        uvs: Option<&Bound<'py, PyAny>>,
+        colors: Option<&Bound<'py, PyAny>>,
+        textures: Option<Vec<Bound<'py, PyAny>>>,
+        texture_of: Option<&Bound<'py, PyAny>>,
+        name: Option<String>,
+    ) -> PyResult<frame::GpuMesh> {
+        let mesh = frame::MeshArrays {
+            positions,
+            indices,
+            normals,
+            uvs,
+            colors,
+            textures,
+            texture_of,
+        }
+        .mesh()?;
+        let (vertices, triangles) = (mesh.positions.len(), mesh.indices.len() / 3);
+        let handle = py
+            .detach(|| -> anyhow::Result<_> {
+                let prepared = mesh.prepare()?;
+                Ok(self.inner.upload_mesh(&prepared)?)
+            })
+            .map_err(anyhow_err)?;
+        Ok(frame::GpuMesh {
+            handle,
+            name: name.unwrap_or_else(|| "mesh".into()),
+            vertices,
+            triangles,
+        })
+    }
+
+    /// Renders `objects` (a list of (mesh, transform) or (mesh, transform, (r, g, b)): a
+    /// `Mesh` from `mesh()`, its 4x4 object-to-world matrix given row by row, its albedo,
+    /// display-referred; default the Gooch object colour) through `view` (4x4 world to view,
+    /// right-handed, the camera looking down -z) and `projection` (4x4 view to clip: a
+    /// perspective one with depth 0 at the near plane and 1 at the far, as wgpu's and
+    /// Direct3D's). `reference_depth`: the view depth at which strokes have their nominal
+    /// size (default: the centre of the objects' bounds). The other keywords are
+    /// `render()`'s, and so is the result; the parameters' defaults are the default scene's.
+    #[pyo3(signature = (objects, *, view, projection, width=None, height=None, reference_depth=None, time=0.0, light=None, effects=None, aov=None, strokes=false, **params))]
+    #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
+    fn render_objects<'py>(
+        &self,
+        py: Python<'py>,
+        objects: &Bound<'py, PyAny>,
+        view: &Bound<'py, PyAny>,
+        projection: &Bound<'py, PyAny>,
+        width: Option<u32>,
+        height: Option<u32>,
+        reference_depth: Option<f32>,
+        time: f32,
+        light: Option<[f32; 3]>,
+        effects: Option<&Bound<'py, PyDict>>,
+        aov: Option<&Bound<'py, PyAny>>,
+        strokes: bool,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let mut s = SceneSpec::builtin("knot").map_err(anyhow_err)?.settings;
+        apply_size(&mut s, width, height)?;
+        apply_params(&mut s, params)?;
+        frame::apply_effects(&mut s.effects, effects)?;
+        if let Some(l) = light {
+            s.light_dir = l.into();
+        }
+        s.check().map_err(anyhow_err)?;
+        let placed = frame::Placed::list(objects)?;
+        let mut camera = painterly_rs::scene::camera::Camera {
+            view: frame::matrix(view, "view")?,
+            projection: frame::matrix(projection, "projection")?,
+            reference_depth: 0.0,
+        };
+        let near = camera.depth_range().map_err(err)?.near;
+        camera.reference_depth = match reference_depth {
+            Some(d) if d.is_finite() && d > 0.0 => d,
+            Some(d) => {
+                return Err(Error::new_err(format!(
+                    "reference_depth must be a positive view depth (got {d})"
+                )));
+            }
+            None => frame::Placed::reference_depth(&placed, camera.view, near),
+        };
+        let layers = aov_list(aov)?;
+        check_strokes(strokes, &s)?;
+        let readback = readback_for(layers.as_deref(), strokes, placed.len() > 1);
+        let objects = frame::Placed::objects(&placed, time);
+        let f = painterly_rs::render::Frame {
+            camera,
+            objects: &objects,
+            settings: &s,
+        };
+        let out = py
+            .detach(|| self.inner.render_frame(&f, readback))
+            .map_err(anyhow_err)?;
+        frame_result(py, &out, layers.as_deref(), strokes, s.background)
+    }
+}
+
+/// `width=` and `height=`, through their rows of the table.
+fn apply_size(
+    s: &mut painterly_rs::RenderSettings,
+    width: Option<u32>,
+    height: Option<u32>,
+) -> PyResult<()> {
+    for (key, v) in [("width", width), ("height", height)] {
+        if let Some(v) = v {
+            let p = PARAMS
+                .iter()
+                .find(|p| p.ident() == key)
+                .expect("a row of the table");
+            p.set(s, v as f64).map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+/// `strokes=True` needs the compute pipeline, which stores its strokes.
+fn check_strokes(strokes: bool, s: &painterly_rs::RenderSettings) -> PyResult<()> {
+    if strokes && s.pipeline == painterly_rs::Pipeline::Vertex {
+        return Err(Error::new_err(
+            "strokes=True exports the compute pipeline's strokes; the vertex pipeline draws \
+             a grid of quads it never stores",
+        ));
+    }
+    Ok(())
+}
+
+/// What a frame reads back for `aov=` and `strokes=`: a frame of several objects exports its
+/// strokes' objects from the G-buffer.
+fn readback_for(
+    layers: Option<&[AovLayer]>,
+    strokes: bool,
+    several: bool,
+) -> painterly_rs::Readback {
+    let outputs = layers.map_or(painterly_rs::Readback::default(), AovLayer::readback);
+    painterly_rs::Readback {
+        strokes,
+        gbuffer: outputs.gbuffer || (strokes && several),
+        ..outputs
+    }
+}
+
+/// The picture as a (height, width, 4) uint8 array or, with `aov=` or `strokes=True`, the
+/// dict of `image`, `aov` and `strokes`.
+fn frame_result<'py>(
+    py: Python<'py>,
+    frame: &painterly_rs::FrameOutput,
+    layers: Option<&[AovLayer]>,
+    strokes: bool,
+    background: glam::Vec3,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (w, h) = frame.image.dimensions();
+    let image = PyArray1::from_vec(py, frame.image.as_raw().clone())
+        .reshape([h as usize, w as usize, 4])?
+        .into_any();
+    if layers.is_none() && !strokes {
+        return Ok(image);
+    }
+    let out = PyDict::new(py);
+    out.set_item("image", image)?;
+    if let Some(layers) = layers {
+        out.set_item("aov", aov_arrays(py, frame, layers)?)?;
+    }
+    if strokes {
+        let export =
+            painterly_rs::export::StrokeExport::of_frame(frame, background).map_err(anyhow_err)?;
+        let doc = py
+            .import("json")?
+            .call_method1("loads", (export.to_json(),))?;
+        out.set_item("strokes", doc.get_item("strokes")?)?;
+    }
+    Ok(out.into_any())
 }
 
 /// painterly: a real-time painterly renderer (Gooch shading repainted by GPU-generated brush
@@ -393,6 +556,8 @@ impl Renderer {
 fn painterly(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Renderer>()?;
     m.add_class::<Model>()?;
+    m.add_class::<frame::GpuMesh>()?;
+    m.add_function(wrap_pyfunction!(effects, m)?)?;
     m.add_function(wrap_pyfunction!(builtin, m)?)?;
     m.add_function(wrap_pyfunction!(scene, m)?)?;
     m.add_function(wrap_pyfunction!(params, m)?)?;

@@ -168,3 +168,132 @@ def test_the_gil_is_released_while_rendering(renderer):
     elapsed = time.perf_counter() - start
     print(f"{ticks} ticks during a {elapsed:.2f} s render")
     assert ticks > 1000 and elapsed > 0.05
+
+
+# Meshes from arrays, through the caller's camera (what the Blender add-on uses).
+
+CUBE_POSITIONS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], np.float32)
+CUBE_FACES = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+CUBE_INDICES = [t for a, b, c, d in CUBE_FACES for t in ((a, b, c), (a, c, d))]
+
+
+def look_at(eye, target, up=(0, 1, 0)):
+    eye = np.asarray(eye, np.float64)
+    f = np.subtract(target, eye)
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def perspective(fov_y, aspect, near, far):
+    t = 1 / math.tan(fov_y / 2)
+    return np.array(
+        [[t / aspect, 0, 0, 0], [0, t, 0, 0], [0, 0, far / (near - far), near * far / (near - far)], [0, 0, -1, 0]]
+    )
+
+
+def hull_mask(points, width, height):
+    """Pixels whose centres lie inside the convex hull of 2D points (CPU, independent)."""
+    pts = sorted(map(tuple, points))
+
+    def half(seq):
+        h = []
+        for p in seq:
+            while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (p[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (p[0] - h[-2][0]) <= 0:
+                h.pop()
+            h.append(p)
+        return h
+
+    hull = half(pts)[:-1] + half(pts[::-1])[:-1]
+    ys, xs = np.mgrid[0:height, 0:width] + 0.5
+    inside = np.ones((height, width), bool)
+    for (x0, y0), (x1, y1) in zip(hull, hull[1:] + hull[:1]):
+        inside &= (x1 - x0) * (ys - y0) - (y1 - y0) * (xs - x0) >= 0
+    return inside
+
+
+def test_a_mesh_of_arrays_covers_its_projection(renderer):
+    w, h = 160, 120
+    cube = renderer.mesh(CUBE_POSITIONS, CUBE_INDICES, name="cube")
+    assert (cube.vertices, cube.triangles) == (8, 12)
+    assert cube.bounds == ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
+    view, proj = look_at((3.0, 2.2, 4.0), (0, 0, 0)), perspective(0.7, w / h, 0.1, 50)
+    out = renderer.render_objects([(cube, np.eye(4))], view=view, projection=proj, width=w, height=h, aov=["coverage", "depth"])
+    assert out["image"].shape == (h, w, 4)
+    clip = (proj @ view @ np.c_[CUBE_POSITIONS, np.ones(8)].T).T
+    ndc = clip[:, :2] / clip[:, 3:]
+    px = np.c_[(ndc[:, 0] + 1) / 2 * w, (1 - ndc[:, 1]) / 2 * h]
+    want = hull_mask(px, w, h)
+    got = out["aov"]["coverage"] > 0.5
+    iou = (got & want).sum() / (got | want).sum()
+    print(f"a cube of arrays against its CPU projection: IoU {iou:.4f}")
+    assert iou > 0.98
+    near = np.nanmin(np.where(got, out["aov"]["Z"], np.nan))
+    assert abs(near - np.min(-(view @ np.c_[CUBE_POSITIONS, np.ones(8)].T)[2])) < 0.05
+
+
+def test_placed_copies_carry_their_own_colour_and_id(renderer):
+    cube = renderer.mesh(CUBE_POSITIONS, CUBE_INDICES)
+    right = np.eye(4)
+    right[0, 3] = 2.6
+    view, proj = look_at((1.3, 3.0, 7.0), (1.3, 0, 0)), perspective(0.8, 4 / 3, 0.1, 50)
+    out = renderer.render_objects(
+        [(cube, np.eye(4), (0.9, 0.1, 0.1)), (cube, right, (0.1, 0.2, 0.9))],
+        view=view, projection=proj, aov=["object"], strokes=True, **SMALL,
+    )
+    ids = out["aov"]["object.id"]
+    assert {0.0, 1.0, 2.0} <= set(np.unique(ids))
+    img = out["image"][..., :3].astype(float)
+    a, b = img[ids == 1].mean(0), img[ids == 2].mean(0)
+    assert a[0] - a[2] > b[0] - b[2] + 40, (a, b)  # the first redder, the second bluer
+    assert {s["object"] for s in out["strokes"]} == {1, 2}  # docs/STROKES.md: the id layer's
+
+
+def test_a_texture_paints_where_its_uvs_say(renderer):
+    quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
+    uvs = np.array([[0, 1], [1, 1], [1, 0], [0, 0]], np.float32)  # v down the image
+    tex = np.zeros((2, 2, 4), np.uint8)
+    tex[:, 0] = (230, 30, 30, 255)  # left column red
+    tex[:, 1] = (30, 30, 230, 255)  # right column blue
+    m = renderer.mesh(quad, [(0, 1, 2), (0, 2, 3)], uvs=uvs, textures=[tex])
+    view, proj = look_at((0, 0, 3), (0, 0, 0)), perspective(0.9, 4 / 3, 0.1, 10)
+    img = renderer.render_objects([(m, np.eye(4))], view=view, projection=proj, **SMALL)[..., :3].astype(float)
+    left, right = img[30:66, 30:50].mean((0, 1)), img[30:66, 78:98].mean((0, 1))
+    assert left[0] > right[0] + 30 and right[2] > left[2] + 30, (left, right)
+
+
+def test_bad_arrays_and_cameras_are_errors_that_say_so(renderer):
+    cube = renderer.mesh(CUBE_POSITIONS, CUBE_INDICES)
+    view, proj = look_at((3, 2, 4), (0, 0, 0)), perspective(0.7, 4 / 3, 0.1, 50)
+    cases = [
+        (lambda: renderer.mesh(CUBE_POSITIONS[:, :2], CUBE_INDICES), r"positions must have shape \(n, 3\)"),
+        (lambda: renderer.mesh(CUBE_POSITIONS, [(0, 1, 9)]), "indices has 9, outside the 8 positions"),
+        (lambda: renderer.mesh(CUBE_POSITIONS, CUBE_INDICES, normals=np.ones((3, 3))), "normals has 3 rows"),
+        (lambda: renderer.mesh(CUBE_POSITIONS, CUBE_INDICES, textures=[np.zeros((2, 2, 4), np.uint8)]), "needs uvs"),
+        (lambda: renderer.mesh(CUBE_POSITIONS * np.nan, CUBE_INDICES), "finite"),
+        (lambda: renderer.render_objects([], view=view, projection=proj), "objects is empty"),
+        (lambda: renderer.render_objects([(1, np.eye(4))], view=view, projection=proj), r"objects\[0\] must be"),
+        (lambda: renderer.render_objects([(cube, np.eye(3))], view=view, projection=proj), "must be a 4x4 matrix"),
+        (lambda: renderer.render_objects([(cube, np.eye(4))], view=view, projection=np.eye(4)), "perspective"),
+        (lambda: renderer.render_objects([(cube, np.eye(4))], view=view, projection=proj, cell=0), "cell"),
+        (lambda: renderer.render_objects([(cube, np.eye(4))], view=view, projection=proj, effects={"shadow": True}), "no effect 'shadow'"),
+    ]
+    for call, message in cases:
+        with pytest.raises(painterly.Error, match=message):
+            call()
+
+
+def test_effects_switch_by_name(renderer):
+    names = dict(painterly.effects())
+    assert names["underpainting"] and not names["shadows"]
+    knot = painterly.builtin("knot")
+    a = renderer.render(knot, **SMALL)
+    b = renderer.render(knot, effects={"underpainting": False}, **SMALL)
+    assert (a != b).any()
+    with pytest.raises(painterly.Error, match="no effect 'glow'"):
+        renderer.render(knot, effects={"glow": True}, **SMALL)

@@ -35,6 +35,23 @@ def params() -> list[dict[str, Any]]:
 def aov_layers() -> list[str]:
     """The names `aov=` takes."""
 
+def effects() -> list[tuple[str, bool]]:
+    """The effects `effects=` switches, each with its default."""
+
+class Mesh:
+    """A mesh on a renderer's GPU, made from arrays by `Renderer.mesh`."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def vertices(self) -> int: ...
+    @property
+    def triangles(self) -> int: ...
+    @property
+    def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]: ...
+
+ArrayLike = Any  # anything numpy.asarray takes
+Placed = Union[tuple[Mesh, ArrayLike], tuple[Mesh, ArrayLike, Optional[Sequence[float]]]]
+
 Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
 
 class Renderer:
@@ -44,18 +61,31 @@ class Renderer:
     def adapter(self) -> str: ...
     def load(self, path_or_bytes: Union[str, PathLike, bytes], name: Optional[str] = None) -> Model:
         """A model from an OBJ, .gltf or .glb file's path or bytes, checked now."""
+    def mesh(
+        self,
+        positions: ArrayLike,
+        indices: ArrayLike,
+        *,
+        normals: Optional[ArrayLike] = None,
+        uvs: Optional[ArrayLike] = None,
+        colors: Optional[ArrayLike] = None,
+        textures: Optional[Sequence[ArrayLike]] = None,
+        texture_of: Optional[ArrayLike] = None,
+        name: Optional[str] = None,
+    ) -> Mesh:
+        """Uploads a mesh of arrays once: positions (n, 3), indices (t, 3), per-vertex normals
+        (n, 3), uvs (n, 2; v down), colors (n, 3|4; sRGB), textures ((h, w, 4) uint8) and
+        texture_of (n; -1 none)."""
 '''
 
 SIGNATURE = '''
-    def render(
+    def {name}(
         self,
-        model: Model,
-        *,
-        width: Optional[int] = None,
+{leading}        width: Optional[int] = None,
         height: Optional[int] = None,
-        camera: Camera = None,
         time: float = 0.0,
         light: Optional[Sequence[float]] = None,
+        effects: Optional[dict[str, bool]] = None,
         aov: {aov} = None,
         strokes: {strokes} = False,
 {params}
@@ -63,12 +93,36 @@ SIGNATURE = '''
         """{doc}"""
 '''
 
-DOC = """Renders `model`: a (height, width, 4) uint8 array, the bytes `painterly render` writes.
+RENDER = (
+    "render",
+    """        model: Model,
+        *,
+        camera: Camera = None,
+""",
+    """Renders `model`: a (height, width, 4) uint8 array, the bytes `painterly render` writes.
 
         With `aov` (True or layer names) or `strokes=True`, a dict: `image`, `aov` (channel name
         to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
-        in view space, overriding a glTF file's light. Parameters (default: the scene's):
+        in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
+        or off. Parameters (default: the scene's):""",
+)
+
+RENDER_OBJECTS = (
+    "render_objects",
+    """        objects: Sequence[Placed],
+        *,
+        view: ArrayLike,
+        projection: ArrayLike,
+        reference_depth: Optional[float] = None,
+""",
+    """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
+        depth 0..1), both row by row; the result is `render`'s. `reference_depth`: the view
+        depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
+        the default scene's):""",
+)
+
+DOC = """{head}
 
 {rows}
         """
@@ -84,13 +138,17 @@ def main():
         default = int(p["default"]) if p["integer"] else p["default"]
         keywords.append(f"        {p['name']}: {kind} = {default!r},")
         rows.append(f"        {p['name']} ({p['min']:g}..{p['max']:g}): {p['doc']}.")
-    doc = DOC.format(rows="\n".join(rows))
     out = HEAD
-    for aov, strokes, ret in [
-        ("None", "Literal[False]", "npt.NDArray[np.uint8]"),
-        ("Union[bool, Sequence[str]]", "bool", "Union[npt.NDArray[np.uint8], dict[str, Any]]"),
-    ]:
-        out += "    @overload" + SIGNATURE.format(aov=aov, strokes=strokes, params="\n".join(keywords), ret=ret, doc=doc)
+    for name, leading, head in (RENDER, RENDER_OBJECTS):
+        doc = DOC.format(head=head, rows="\n".join(rows))
+        for aov, strokes, ret in [
+            ("None", "Literal[False]", "npt.NDArray[np.uint8]"),
+            ("Union[bool, Sequence[str]]", "bool", "Union[npt.NDArray[np.uint8], dict[str, Any]]"),
+        ]:
+            out += "    @overload" + SIGNATURE.format(
+                name=name, leading=leading, aov=aov, strokes=strokes,
+                params="\n".join(keywords), ret=ret, doc=doc,
+            )
     print(out, end="")
 
 

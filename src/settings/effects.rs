@@ -146,6 +146,30 @@ impl Effect {
         Effect::Canvas,
         Effect::Shadows,
     ];
+
+    /// The effect's name, as the scene file's `[effects]` table, `--effects` and the Python
+    /// package spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Effect::TangentAlign => "tangent_align",
+            Effect::DepthScale => "depth_scale",
+            Effect::ColorVariance => "color_variance",
+            Effect::Highlight => "highlight",
+            Effect::Underpainting => "underpainting",
+            Effect::LodFade => "lod_fade",
+            Effect::StrokeOcclusion => "stroke_occlusion",
+            Effect::VertexColor => "vertex_color",
+            Effect::Texture => "texture",
+            Effect::Impasto => "impasto",
+            Effect::Canvas => "canvas",
+            Effect::Shadows => "shadows",
+        }
+    }
+
+    /// The effect called `name` ([`Effect::name`]).
+    pub fn from_name(name: &str) -> Option<Effect> {
+        Self::ALL.into_iter().find(|e| e.name() == name)
+    }
 }
 
 impl Effects {
@@ -843,5 +867,20 @@ impl GenerateVariant {
     /// Whether it binds the G-buffer's direction attachment.
     pub fn reads_direction_texture(&self) -> bool {
         matches!(self.direction, DirectionRead::Texture(_))
+    }
+}
+
+#[cfg(all(test, feature = "app"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn effect_names_are_the_command_lines_and_round_trip() {
+        for e in Effect::ALL {
+            let clap_name = clap::ValueEnum::to_possible_value(&e).expect("every effect is listed");
+            assert_eq!(clap_name.get_name(), e.name());
+            assert_eq!(Effect::from_name(e.name()), Some(e));
+        }
+        assert_eq!(Effect::from_name("shadow"), None);
     }
 }

@@ -92,6 +92,14 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
             ""
         }
     );
+    if let Some(l) = &scene.light {
+        let t = l.towards;
+        println!(
+            "light: the file's light '{}', towards ({:.2}, {:.2}, {:.2}) in world space \
+             (--light overrides it, --file-light none ignores it)",
+            l.name, t.x, t.y, t.z
+        );
+    }
     if settings.effects.tangent_align
         && settings.effects.direction == DirectionSource::Uv
         && m.directions.from_uv == 0

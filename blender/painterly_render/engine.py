@@ -1,0 +1,147 @@
+"""The PAINTERLY render engine: hands Blender's scene at the current frame to painterly
+and writes the painted frame, and the layers the view layer asks for, into Blender's render
+result.
+
+Passes, as Blender's own engines name them (View Layer properties > Passes): Combined (the
+painted frame, scene-linear: Blender's Standard view transform shows painterly's picture
+as `painterly render` writes it), Depth (`use_pass_z`: distance along the camera's axis,
+Blender units, 1e10 on the background as Cycles writes it), Normal (`use_pass_normal`:
+world-space shading normal), IndexOB (`use_pass_object_index`: each object's Pass Index),
+and painterly's own Stroke ID (the painterly panel: the id + 1 of the stroke on top at each
+pixel, the same stroke's in every frame of an animation). A pass that is off is not read
+back: painterly does not build the attachment or the pass that makes it.
+"""
+
+import bpy
+import numpy as np
+
+from . import scene as bscene
+
+_renderer = None
+_meshes = {}  # arrays key -> painterly.Mesh, kept across frames and renders
+
+
+def renderer():
+    """One painterly renderer for the Blender session: its GPU, pipelines and meshes stay
+    between frames, so an animation uploads each distinct mesh once."""
+    global _renderer
+    if _renderer is None:
+        import painterly
+
+        _renderer = painterly.Renderer()
+    return _renderer
+
+
+def _flip(a):
+    """Top row first (painterly) to bottom row first (Blender), as (pixels, channels)."""
+    a = a[::-1]
+    return np.ascontiguousarray(a.reshape(a.shape[0] * a.shape[1], -1), dtype=np.float32)
+
+
+class PainterlyRenderEngine(bpy.types.RenderEngine):
+    """painterly: Gooch shading repainted by GPU-generated brush strokes."""
+
+    bl_idname = "PAINTERLY"
+    bl_label = "painterly"
+    bl_use_preview = False
+    bl_use_postprocess = True
+
+    def update_render_passes(self, scene=None, renderlayer=None):
+        self.register_pass(scene, renderlayer, "Combined", 4, "RGBA", "COLOR")
+        if renderlayer.use_pass_z:
+            self.register_pass(scene, renderlayer, "Depth", 1, "Z", "VALUE")
+        if renderlayer.use_pass_normal:
+            self.register_pass(scene, renderlayer, "Normal", 3, "XYZ", "VECTOR")
+        if renderlayer.use_pass_object_index:
+            self.register_pass(scene, renderlayer, "IndexOB", 1, "X", "VALUE")
+        if scene.painterly.stroke_pass:
+            self.register_pass(scene, renderlayer, "Stroke ID", 1, "X", "VALUE")
+
+    def render(self, depsgraph):
+        try:
+            self._render(depsgraph)
+        except bscene.SceneError as e:
+            self.report({"ERROR"}, f"painterly: {e}")
+            raise
+        except Exception as e:  # painterly.Error and the rest: said, not swallowed
+            self.report({"ERROR"}, f"painterly: {e}")
+            raise
+
+    def _render(self, depsgraph):
+        scene = depsgraph.scene
+        layer = depsgraph.view_layer
+        settings = scene.painterly
+        scale = scene.render.resolution_percentage / 100
+        width = max(1, int(scene.render.resolution_x * scale))
+        height = max(1, int(scene.render.resolution_y * scale))
+        self.update_stats("", "painterly: reading the scene")
+        placed, arrays = bscene.mesh_objects(depsgraph)
+        r = renderer()
+        for key, a in arrays.items():
+            if key not in _meshes:
+                _meshes[key] = r.mesh(name=key, **a)
+        view, projection, camera_world = bscene.camera_matrices(depsgraph, depsgraph.scene_eval.camera, width, height)
+        kwargs = settings.params()
+        light = bscene.light_direction(depsgraph, settings.light, bscene.scene_bounds_centre(placed))
+        if light is not None:
+            kwargs["light"] = tuple((view.to_3x3() @ light).normalized())
+        aov = []
+        if layer.use_pass_object_index:
+            aov.append("object")
+        if layer.use_pass_z:
+            aov.append("depth")
+        if layer.use_pass_normal:
+            aov.append("normal")
+        if settings.stroke_pass:
+            aov.append("stroke")
+        film_transparent = scene.render.film_transparent
+        if film_transparent:
+            aov.append("coverage")
+        self.update_stats("", f"painterly: painting {len(placed)} objects")
+        if not placed:
+            out = None
+        else:
+            out = r.render_objects(
+                [(_meshes[p.key], p.matrix) for p in placed],
+                view=[list(row) for row in view],
+                projection=[list(row) for row in projection],
+                width=width,
+                height=height,
+                effects=settings.effects(),
+                aov=aov or None,
+                **kwargs,
+            )
+            if not aov:
+                out = {"image": out, "aov": {}}
+        self._write(out, placed, width, height, layer, camera_world, film_transparent)
+
+    def _write(self, out, placed, width, height, layer, camera_world, film_transparent):
+        result = self.begin_result(0, 0, width, height)
+        passes = result.layers[0].passes
+        if out is None:  # nothing to paint: the background
+            rgba = np.zeros((height, width, 4), np.float32)
+            rgba[..., 3] = 0.0 if film_transparent else 1.0
+            passes["Combined"].rect.foreach_set(_flip(rgba))
+            self.end_result(result)
+            return
+        image, aov = out["image"], out["aov"]
+        rgba = np.empty(image.shape, np.float32)
+        rgba[..., :3] = bscene.srgb_decode(image[..., :3] / 255.0)
+        rgba[..., 3] = aov["coverage"] if film_transparent else 1.0
+        if film_transparent:
+            rgba[..., :3] *= rgba[..., 3:]  # Blender's Combined is premultiplied
+        passes["Combined"].rect.foreach_set(_flip(rgba))
+        if "Depth" in passes and "Z" in aov:
+            z = np.where(np.isfinite(aov["Z"]), aov["Z"], 1e10)
+            passes["Depth"].rect.foreach_set(_flip(z[..., None]))
+        if "Normal" in passes and "N.X" in aov:
+            n = np.stack([aov["N.X"], aov["N.Y"], aov["N.Z"]], axis=-1)
+            rot = np.array(camera_world.to_3x3(), np.float32)
+            passes["Normal"].rect.foreach_set(_flip(n @ rot.T))
+        if "IndexOB" in passes and "object.id" in aov:
+            ids = aov["object.id"].astype(np.int64)
+            index = np.array([0] + [p.pass_index for p in placed], np.float32)
+            passes["IndexOB"].rect.foreach_set(_flip(index[ids][..., None]))
+        if "Stroke ID" in passes and "stroke.id" in aov:
+            passes["Stroke ID"].rect.foreach_set(_flip(aov["stroke.id"][..., None]))
+        self.end_result(result)

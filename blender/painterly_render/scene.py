@@ -1,0 +1,235 @@
+"""Blender's scene at the current frame in painterly's terms: every visible mesh object
+(modifiers applied) as arrays with its world matrix, its materials' base colours and textures,
+the active camera's view and projection (lens, sensor fit, shift, clip planes), and the
+direction towards the scene's light.
+
+Blender's world is Z-up and painterly's built-in views are Y-up, but nothing here converts
+axes: the camera is handed over as its own view matrix, so painterly sees the scene as the
+camera does whatever way is up. Lengths stay in Blender units (the unit scale only names
+them): strokes are sized against the view depth of the scene's centre, so a scene and its
+copy a thousand times larger paint alike (tests/blender.rs checks it)."""
+
+import hashlib
+
+import numpy as np
+from mathutils import Matrix, Vector
+
+# Blender's material-less surface, linear: Cycles' and Eevee's default grey.
+DEFAULT_ALBEDO = (0.8, 0.8, 0.8)
+
+# OpenGL's clip depth (-1..1) to wgpu's (0..1): what calc_matrix_camera gives to what
+# painterly takes.
+GL_TO_WGPU_DEPTH = Matrix(((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 0.5, 0.5), (0, 0, 0, 1)))
+
+
+class SceneError(Exception):
+    """Something in the scene painterly cannot render, said so it can be fixed."""
+
+
+def srgb_encode(linear):
+    """Linear colour values to sRGB-encoded ones (painterly's colours are display-referred)."""
+    c = np.clip(np.asarray(linear, np.float64), 0.0, 1.0)
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+
+
+def srgb_decode(encoded):
+    """sRGB-encoded values to linear ones (what Blender's Combined pass holds)."""
+    c = np.asarray(encoded, np.float32)
+    return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4)).astype(np.float32)
+
+
+def _texture_pixels(image):
+    """A Blender image as (h, w, 4) uint8, top row first, display-referred as painterly
+    samples it (byte images as stored; float images encoded to sRGB)."""
+    w, h = image.size
+    if w == 0 or h == 0:
+        raise SceneError(f"image '{image.name}' has no pixels (is its file missing?)")
+    px = np.empty(w * h * 4, np.float32)
+    image.pixels.foreach_get(px)
+    px = px.reshape(h, w, 4)[::-1]
+    if image.is_float:
+        px[..., :3] = srgb_encode(px[..., :3])
+    return np.ascontiguousarray(np.round(np.clip(px, 0, 1) * 255).astype(np.uint8))
+
+
+def material_albedo(material):
+    """(linear base colour, Blender image or None) of a material: a Principled BSDF's Base
+    Color (its value, or the image of an Image Texture node linked to it), else the
+    material's viewport colour; Blender's default grey for an empty slot."""
+    if material is None:
+        return DEFAULT_ALBEDO, None
+    if material.use_nodes and material.node_tree is not None:
+        for node in material.node_tree.nodes:
+            if node.type != "BSDF_PRINCIPLED":
+                continue
+            base = node.inputs["Base Color"]
+            if base.is_linked:
+                source = base.links[0].from_node
+                if source.type == "TEX_IMAGE" and source.image is not None:
+                    return (1.0, 1.0, 1.0), source.image
+            return tuple(base.default_value[:3]), None
+    return tuple(material.diffuse_color[:3]), None
+
+
+def mesh_arrays(obj):
+    """An evaluated mesh object's triangles as painterly's arrays (`Renderer.mesh`'s
+    keywords), or None where it has none. Corners that share a vertex, normal, uv and
+    material become one vertex, so smooth surfaces stay connected for the stroke directions
+    and flat or split edges stay sharp."""
+    me = obj.to_mesh()
+    try:
+        me.calc_loop_triangles()
+        nt = len(me.loop_triangles)
+        if nt == 0:
+            return None
+        if hasattr(me, "calc_normals_split"):
+            me.calc_normals_split()  # Blender < 4.1: custom and auto-smooth normals
+        nl = len(me.loops)
+        tri = np.empty(nt * 3, np.int32)
+        me.loop_triangles.foreach_get("loops", tri)
+        tri_material = np.empty(nt, np.int32)
+        me.loop_triangles.foreach_get("material_index", tri_material)
+        vertex_of = np.empty(nl, np.int32)
+        me.loops.foreach_get("vertex_index", vertex_of)
+        normal = np.empty(nl * 3, np.float32)
+        me.loops.foreach_get("normal", normal)
+        co = np.empty(len(me.vertices) * 3, np.float32)
+        me.vertices.foreach_get("co", co)
+        uv_layer = me.uv_layers.active
+        uv = None
+        if uv_layer is not None:
+            uv = np.empty(nl * 2, np.float32)
+            uv_layer.data.foreach_get("uv", uv)
+            uv = uv.reshape(-1, 2)[tri]
+        columns = [vertex_of[tri, None], normal.reshape(-1, 3)[tri], np.repeat(tri_material, 3)[:, None]]
+        if uv is not None:
+            columns.append(uv)
+        corners = np.concatenate([c.astype(np.float64) for c in columns], axis=1)
+        unique, inverse = np.unique(corners, axis=0, return_inverse=True)
+        materials = [s.material for s in obj.material_slots] or [None]
+        albedos = [material_albedo(m) for m in materials]
+        images = []
+        for _, image in albedos:
+            if image is not None and image not in images:
+                images.append(image)
+        slot = np.clip(unique[:, 4].astype(np.int64), 0, len(albedos) - 1)
+        out = {
+            "positions": co.reshape(-1, 3)[unique[:, 0].astype(np.int64)],
+            "indices": inverse.reshape(-1, 3).astype(np.int64),
+            "normals": unique[:, 1:4].astype(np.float32),
+        }
+        if obj.material_slots:
+            base = srgb_encode([a for a, _ in albedos])
+            out["colors"] = base[slot].astype(np.float32)
+        if uv is not None:
+            # Blender's v runs up the image, painterly's (glTF's) down.
+            out["uvs"] = np.column_stack([unique[:, 5], 1.0 - unique[:, 6]]).astype(np.float32)
+            if images:
+                which = np.array([images.index(i) if i is not None else -1 for _, i in albedos])
+                out["textures"] = [_texture_pixels(i) for i in images]
+                out["texture_of"] = which[slot]
+        return out
+    finally:
+        obj.to_mesh_clear()
+
+
+def arrays_key(arrays):
+    """A digest of a mesh's arrays: the same geometry gets the same uploaded mesh (and so the
+    same surface seeds and stroke ids) in every frame."""
+    h = hashlib.blake2b(digest_size=16)
+    for k in sorted(arrays):
+        v = arrays[k]
+        for a in v if isinstance(v, list) else [v]:
+            h.update(k.encode())
+            h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
+
+
+class Placed:
+    """One mesh object of the frame: its arrays' key, its world matrix, its pass index and
+    its world bounding-box corners."""
+
+    def __init__(self, name, key, matrix, pass_index, corners):
+        self.name, self.key, self.matrix = name, key, matrix
+        self.pass_index, self.corners = pass_index, corners
+
+
+def mesh_objects(depsgraph):
+    """The frame's mesh objects (modifiers applied; instances from collections, particles
+    and geometry nodes included) in a stable order, and the arrays of each distinct mesh by
+    key. An instance's data is valid only while the depsgraph iterates, so everything is
+    read here."""
+    placed, arrays, key_of = [], {}, {}
+    for inst in depsgraph.object_instances:
+        obj = inst.object
+        if obj.type not in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
+            continue
+        if not getattr(inst, "show_self", True):
+            continue
+        source = obj.original.name
+        if source not in key_of:
+            a = mesh_arrays(obj)
+            key_of[source] = None if a is None else arrays_key(a)
+            if a is not None:
+                arrays.setdefault(key_of[source], a)
+        key = key_of[source]
+        if key is None:
+            continue
+        matrix = inst.matrix_world.copy()
+        parent = inst.parent.original.name if inst.is_instance and inst.parent else ""
+        corners = [matrix @ Vector(c) for c in obj.bound_box]
+        order = (source, parent, inst.random_id if inst.is_instance else 0)
+        placed.append((order, Placed(source, key, matrix, obj.original.pass_index, corners)))
+    placed.sort(key=lambda p: p[0])
+    return [p for _, p in placed], arrays
+
+
+def camera_matrices(depsgraph, camera, width, height):
+    """The active camera's view (world to view, rigid) and projection (wgpu's clip depth),
+    as Blender renders through it: lens, sensor fit, shift and clip planes included."""
+    if camera is None:
+        raise SceneError("the scene has no active camera: add one (Add > Camera) and set it active")
+    if camera.data.type != "PERSP":
+        raise SceneError(
+            f"camera '{camera.name}' is {camera.data.type.lower()}: painterly renders through a "
+            "perspective camera (Camera properties > Lens > Type: Perspective)"
+        )
+    render = depsgraph.scene.render
+    gl = camera.calc_matrix_camera(
+        depsgraph, x=width, y=height, scale_x=render.pixel_aspect_x, scale_y=render.pixel_aspect_y
+    )
+    world = camera.matrix_world.normalized()
+    return world.inverted(), GL_TO_WGPU_DEPTH @ gl, world
+
+
+def scene_bounds_centre(placed):
+    """The centre of the placed objects' world bounding boxes."""
+    corners = [c for p in placed for c in p.corners]
+    if not corners:
+        return Vector((0, 0, 0))
+    lo = Vector(map(min, *corners)) if len(corners) > 1 else corners[0]
+    hi = Vector(map(max, *corners)) if len(corners) > 1 else corners[0]
+    return (lo + hi) / 2
+
+
+def light_direction(depsgraph, name, centre):
+    """The world direction towards the scene's light, or None without one: `name`'s light,
+    else the first light by name. A sun shines along its -Z; a point, spot or area
+    light from where it stands towards the scene's centre."""
+    lights = sorted(
+        (o for o in depsgraph.objects if o.type == "LIGHT"),
+        key=lambda o: o.name,
+    )
+    if name:
+        lights = [o for o in lights if o.name == name]
+        if not lights:
+            raise SceneError(f"no light called '{name}' (painterly panel > Light)")
+    if not lights:
+        return None
+    light = lights[0]
+    m = light.matrix_world
+    if light.data.type == "SUN":
+        d = m.to_3x3() @ Vector((0, 0, 1))
+    else:
+        d = m.translation - centre
+    return d.normalized() if d.length > 0 else None

@@ -1,0 +1,420 @@
+//! The Blender add-on (`blender/painterly_render`) in a real Blender: installed by
+//! `blender/install.sh` into a scripts folder of its own, a scene built by
+//! `tests/blender/make_scene.py` (several objects, a sun, a camera with its own lens, sensor
+//! fit and shift, turned 1 degree between two frames) is rendered with `-E PAINTERLY` and
+//! compared with Cycles' render of it: the objects' silhouettes (Pass Index), depth and
+//! normals agree, the picture has strokes, the second frame keeps the first one's strokes, and
+//! the scene a thousand times larger (unit scale 0.001) paints alike. Blender's own default
+//! scene, through its glTF exporter, renders with `painterly render --model` and its light.
+//!
+//! Needs `blender` (Debian's 3.4.1 with python3-numpy) and a Python with pip and maturin for
+//! install.sh (`PAINTERLY_PYTHON`, .ci/run's venv); without them it skips with the reason
+//! (and fails under CI).
+
+mod common;
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A multilayer EXR as Blender writes it: channels by full name ("ViewLayer.IndexOB.X").
+struct Exr {
+    width: usize,
+    channels: HashMap<String, Vec<f32>>,
+}
+
+impl Exr {
+    fn read(path: &Path) -> Exr {
+        use exr::prelude::*;
+        let image = read_first_flat_layer_from_file(path)
+            .unwrap_or_else(|e| panic!("{} does not read as EXR: {e}", path.display()));
+        let layer = image.layer_data;
+        let channels = layer
+            .channel_data
+            .list
+            .into_iter()
+            .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
+            .collect();
+        Exr {
+            width: layer.size.width(),
+            channels,
+        }
+    }
+
+    fn get(&self, name: &str) -> &[f32] {
+        self.channels.get(name).unwrap_or_else(|| {
+            panic!(
+                "no channel {name}; the file has {:?}",
+                self.channels.keys().collect::<Vec<_>>()
+            )
+        })
+    }
+
+    /// A pass of the view layer.
+    fn pass(&self, name: &str) -> &[f32] {
+        self.get(&format!("ViewLayer.{name}"))
+    }
+}
+
+fn run(cmd: &mut Command, what: &str) -> Output {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: cannot start: {e}"));
+    assert!(
+        out.status.success(),
+        "{what} failed ({}):\n{}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Blender and a Python that can build the module, or why not.
+fn ready() -> Result<String, String> {
+    let blender = Command::new("blender")
+        .arg("--version")
+        .output()
+        .map_err(|_| "no blender on PATH (apt-get install blender python3-numpy)".to_string())?;
+    let version = String::from_utf8_lossy(&blender.stdout)
+        .lines()
+        .next()
+        .unwrap_or("")
+        .to_string();
+    let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = Command::new(&py)
+        .args(["-c", "import maturin, pip"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        return Err(format!(
+            "{py} cannot import maturin and pip, which blender/install.sh needs (.ci/run sets PAINTERLY_PYTHON)"
+        ));
+    }
+    Ok(version)
+}
+
+struct Setup {
+    dir: PathBuf,
+    scripts: PathBuf,
+}
+
+/// One install and one scene for the binary's tests.
+fn setup() -> &'static Setup {
+    static S: std::sync::OnceLock<Setup> = std::sync::OnceLock::new();
+    S.get_or_init(Setup::new)
+}
+
+impl Setup {
+    fn new() -> Setup {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let dir = std::env::temp_dir().join(format!("painterly-blender-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let scripts = dir.join("scripts");
+        let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
+        run(
+            Command::new(root.join("blender/install.sh"))
+                .arg(&scripts)
+                .env("PYTHON", &py)
+                .env("CARGO_TARGET_DIR", root.join("target")),
+            "blender/install.sh",
+        );
+        let s = Setup { dir, scripts };
+        s.blender(
+            &[
+                "-b",
+                "--factory-startup",
+                "--addons",
+                "painterly_render",
+                "--python-exit-code",
+                "1",
+                "--python",
+            ],
+            &[
+                root.join("tests/blender/make_scene.py").to_str().unwrap(),
+                "--",
+                s.dir.to_str().unwrap(),
+            ],
+            "make_scene.py",
+        );
+        s
+    }
+
+    /// Blender with the installed add-on on its path.
+    fn blender(&self, args: &[&str], more: &[&str], what: &str) -> Output {
+        let t = std::time::Instant::now();
+        let out = run(
+            Command::new("blender")
+                .args(args)
+                .args(more)
+                .env("BLENDER_USER_SCRIPTS", &self.scripts)
+                .current_dir(&self.dir),
+            what,
+        );
+        println!("{what}: {:.1} s", t.elapsed().as_secs_f64());
+        out
+    }
+
+    /// Renders `blend` with the painterly engine: `-f 1` or `-a`.
+    fn painterly(&self, blend: &str, frames: &[&str]) {
+        // Blender reads a relative path against $PWD, not the working folder.
+        let path = self.dir.join(blend);
+        self.blender(
+            &[
+                "-b",
+                "--addons",
+                "painterly_render",
+                path.to_str().unwrap(),
+                "-E",
+                "PAINTERLY",
+            ],
+            frames,
+            &format!("blender -b {blend} -E PAINTERLY {}", frames.join(" ")),
+        );
+    }
+
+    fn exr(&self, name: &str) -> Exr {
+        let p = self.dir.join(name);
+        assert!(p.is_file(), "Blender did not write {}", p.display());
+        Exr::read(&p)
+    }
+}
+
+/// Per-pixel agreement of two object-index passes over the pixels either covers.
+fn label_agreement(a: &[f32], b: &[f32]) -> f64 {
+    let union = a.iter().zip(b).filter(|(x, y)| **x > 0.0 || **y > 0.0);
+    let (n, same) = union.fold((0usize, 0usize), |(n, s), (x, y)| {
+        (n + 1, s + (x == y) as usize)
+    });
+    same as f64 / n.max(1) as f64
+}
+
+/// Intersection over union of the pixels where `a` and `b` hold `k`.
+fn iou(a: &[f32], b: &[f32], k: f32) -> f64 {
+    let (mut i, mut u) = (0usize, 0usize);
+    for (x, y) in a.iter().zip(b) {
+        i += (*x == k && *y == k) as usize;
+        u += (*x == k || *y == k) as usize;
+    }
+    i as f64 / u.max(1) as f64
+}
+
+/// The strokes seen in a frame: (object's pass index, stroke id) of every pixel with one.
+fn strokes(e: &Exr) -> HashSet<(u32, u32)> {
+    let index = e.pass("IndexOB.X");
+    let ids = e.pass("Stroke ID.X");
+    index
+        .iter()
+        .zip(ids)
+        .filter(|(_, s)| **s > 0.0)
+        .map(|(i, s)| (*i as u32, *s as u32))
+        .collect()
+}
+
+#[test]
+fn blender_renders_with_painterly_as_cycles_sees_the_scene() {
+    let version = match ready() {
+        Ok(v) => v,
+        Err(reason) => {
+            common::skip_or_fail(&reason);
+            return;
+        }
+    };
+    println!("{version}");
+    let s = setup();
+    s.painterly("scene.blend", &["-f", "1"]);
+    let first = s.exr("painterly_0001.exr");
+    s.painterly("scene.blend", &["-a"]);
+    let (p1, p2) = (s.exr("painterly_0001.exr"), s.exr("painterly_0002.exr"));
+    let (c1, c2) = (s.exr("cycles_0001.exr"), s.exr("cycles_0002.exr"));
+    assert_eq!(p1.width, 480);
+
+    // The same frame from -f 1 and from -a: the add-on's state between frames changes nothing.
+    assert_eq!(first.pass("Stroke ID.X"), p1.pass("Stroke ID.X"));
+
+    for (frame, p, c) in [(1, &p1, &c1), (2, &p2, &c2)] {
+        let (pi, ci) = (p.pass("IndexOB.X"), c.pass("IndexOB.X"));
+        let agree = label_agreement(pi, ci);
+        let per: Vec<String> = (1..=4)
+            .map(|k| format!("{k}: {:.4}", iou(pi, ci, k as f32)))
+            .collect();
+        println!(
+            "frame {frame}: object index agrees with Cycles on {:.3} % of the covered pixels; IoU per pass index {}",
+            100.0 * agree,
+            per.join(", ")
+        );
+        assert!(agree >= 0.95, "frame {frame}: silhouettes agree on {agree}");
+        for k in 1..=4 {
+            let v = iou(pi, ci, k as f32);
+            assert!(v >= 0.95, "frame {frame}: object {k}'s IoU is {v}");
+        }
+    }
+
+    // Depth and normals where both see the same object.
+    let same: Vec<usize> = (0..p1.pass("IndexOB.X").len())
+        .filter(|&i| {
+            let (a, b) = (p1.pass("IndexOB.X")[i], c1.pass("IndexOB.X")[i]);
+            a > 0.0 && a == b
+        })
+        .collect();
+    let mut rel: Vec<f64> = same
+        .iter()
+        .map(|&i| {
+            let (a, b) = (p1.pass("Depth.Z")[i] as f64, c1.pass("Depth.Z")[i] as f64);
+            (a - b).abs() / b
+        })
+        .collect();
+    rel.sort_by(f64::total_cmp);
+    let dot = |i: usize| -> f64 {
+        ["X", "Y", "Z"]
+            .iter()
+            .map(|c| {
+                let n = format!("Normal.{c}");
+                p1.pass(&n)[i] as f64 * c1.pass(&n)[i] as f64
+            })
+            .sum()
+    };
+    let aligned = same.iter().filter(|&&i| dot(i) > 0.95).count() as f64 / same.len() as f64;
+    let median = rel[rel.len() / 2];
+    println!(
+        "depth: median relative difference from Cycles {median:.2e}; normals within 18 degrees of Cycles' on {:.1} % of pixels",
+        100.0 * aligned
+    );
+    assert!(median < 1e-3, "depth differs from Cycles by {median}");
+    assert!(aligned > 0.95, "normals agree on {aligned}");
+
+    // Strokes, and how many of frame 1's are still there after the 1-degree turn.
+    let (k1, k2) = (strokes(&p1), strokes(&p2));
+    let painted = p1.pass("Stroke ID.X").iter().filter(|s| **s > 0.0).count() as f64
+        / p1.pass("IndexOB.X").iter().filter(|i| **i > 0.0).count() as f64;
+    let kept = k1.intersection(&k2).count() as f64 / k1.len() as f64;
+    println!(
+        "strokes: {} seen in frame 1 ({:.1} % of the objects' pixels under one), {} in frame 2; {:.1} % of frame 1's persist",
+        k1.len(),
+        100.0 * painted,
+        k2.len(),
+        100.0 * kept
+    );
+    assert!(k1.len() > 1000 && painted > 0.8, "too few strokes");
+    assert!(kept >= 0.9, "only {kept} of frame 1's strokes persist");
+
+    // A thousand times larger, in millimetres: the same picture.
+    s.painterly("big.blend", &["-f", "1"]);
+    let big = s.exr("big_0001.exr");
+    let labels = label_agreement(big.pass("IndexOB.X"), p1.pass("IndexOB.X"));
+    let kb = strokes(&big);
+    let same_strokes = kb.intersection(&k1).count() as f64 / k1.len() as f64;
+    let diff = ["R", "G", "B"]
+        .iter()
+        .map(|c| {
+            let n = format!("Combined.{c}");
+            let (a, b) = (big.pass(&n), p1.pass(&n));
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs() as f64)
+                .sum::<f64>()
+                / a.len() as f64
+        })
+        .sum::<f64>()
+        / 3.0;
+    println!(
+        "x1000 at unit scale 0.001: labels agree on {:.3} %, {:.1} % of the strokes the same, mean |colour difference| {diff:.1e}",
+        100.0 * labels,
+        100.0 * same_strokes
+    );
+    assert!(labels > 0.999 && same_strokes > 0.99 && diff < 1e-3);
+}
+
+#[test]
+fn blender_errors_are_said() {
+    if let Err(reason) = ready() {
+        common::skip_or_fail(&reason);
+        return;
+    }
+    let s = setup();
+    // An orthographic camera: the engine says what to change, and the render fails.
+    let out = Command::new("blender")
+        .args([
+            "-b",
+            "--factory-startup",
+            "--addons",
+            "painterly_render",
+            "--python-exit-code",
+            "1",
+            "--python-expr",
+            "import bpy; s = bpy.context.scene; s.render.engine = 'PAINTERLY'; \
+             bpy.data.cameras['Camera'].type = 'ORTHO'; bpy.ops.render.render()",
+        ])
+        .env("BLENDER_USER_SCRIPTS", &s.scripts)
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "a render through an orthographic camera passed:\n{text}"
+    );
+    assert!(
+        text.contains("camera 'Camera' is ortho: painterly renders through a perspective camera"),
+        "{text}"
+    );
+}
+
+#[test]
+fn blenders_default_scene_renders_with_its_light() {
+    if let Err(reason) = ready() {
+        common::skip_or_fail(&reason);
+        return;
+    }
+    let s = setup();
+    let bin = env!("CARGO_BIN_EXE_painterly");
+    let plain = run(
+        Command::new(bin)
+            .args(["render", "--model", "default.glb", "-o", "default.png"])
+            .current_dir(&s.dir),
+        "painterly render --model default.glb",
+    );
+    assert!(!String::from_utf8_lossy(&plain.stdout).contains("light:"));
+    let lit = run(
+        Command::new(bin)
+            .args([
+                "render",
+                "--model",
+                "default_lit.glb",
+                "--camera",
+                "0",
+                "--width",
+                "320",
+                "--height",
+                "180",
+                "-o",
+                "lit.png",
+                "--aov",
+                "lit.exr",
+                "--aov-layers",
+                "coverage",
+            ])
+            .current_dir(&s.dir),
+        "painterly render --model default_lit.glb",
+    );
+    let text = String::from_utf8_lossy(&lit.stdout);
+    println!("{text}");
+    assert!(text.contains("light: the file's light 'Light'"), "{text}");
+    // Its camera frames the cube as Blender's does.
+    let ours = Exr::read(&s.dir.join("lit.exr"));
+    let cycles = Exr::read(&s.dir.join("default_cycles.exr"));
+    let a: Vec<f32> = ours
+        .get("coverage")
+        .iter()
+        .map(|c| (*c > 0.5) as u8 as f32)
+        .collect();
+    let b: Vec<f32> = cycles
+        .get("A")
+        .iter()
+        .map(|c| (*c > 0.5) as u8 as f32)
+        .collect();
+    let v = iou(&a, &b, 1.0);
+    println!("the default cube through Blender's camera: IoU with Cycles' alpha {v:.4}");
+    assert!(v > 0.95, "IoU {v}");
+}
