@@ -27,24 +27,17 @@ import bpy
 
 from . import engine, props
 
-# Blender's own panels that apply to any engine, shown for painterly too (Output format,
-# frame range, colour management, passes).
-SHARED_PANELS = [
-    "RENDER_PT_format",
-    "RENDER_PT_frame_range",
-    "RENDER_PT_output",
-    "RENDER_PT_color_management",
-    "RENDER_PT_film",
-    "VIEWLAYER_PT_layer_passes",
-    "VIEWLAYER_PT_layer_passes_data",
-    "CYCLES_RENDER_PT_passes_data",
-]
+# Blender's own panels for every engine (Output format, frame range, colour management,
+# ...) are the ones that list the old internal engine: they show for painterly too, as
+# Blender's custom render engine template does it. The passes panels are Eevee's and
+# Cycles' own: painterly draws its passes itself (View Layer > painterly passes).
+EXCLUDED = {"VIEWLAYER_PT_filter", "VIEWLAYER_PT_layer_passes"}
 
 
 def _shared_panels():
-    for name in SHARED_PANELS:
-        panel = getattr(bpy.types, name, None)
-        if panel is not None and hasattr(panel, "COMPAT_ENGINES"):
+    for panel in bpy.types.Panel.__subclasses__():
+        engines = getattr(panel, "COMPAT_ENGINES", None)
+        if engines is not None and "BLENDER_RENDER" in engines and panel.__name__ not in EXCLUDED:
             yield panel
 
 

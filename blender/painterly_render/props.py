@@ -46,19 +46,22 @@ def _annotations():
         description="Write the id + 1 of the stroke on top at each pixel as the pass 'Stroke ID' "
         "(the same stroke keeps its id across an animation's frames)",
     )
-    return notes, [p["name"] for p in rows], [name for name, _ in painterly.effects()]
+    groups = {}
+    for p in rows:  # the scene file's table names the group: brush.size is the brush's
+        groups.setdefault(p["key"].split(".")[0], []).append(p["name"])
+    return notes, list(groups.items()), [name for name, _ in painterly.effects()]
 
 
 class PainterlySettings(bpy.types.PropertyGroup):
     """painterly's parameters for a scene (`scene.painterly`); the annotations are made from
     the table at registration."""
 
-    param_names = []
+    param_groups = []  # (the scene file's table, its parameters)
     effect_names = []
 
     def params(self):
         """The parameters as `render_objects` keywords."""
-        return {name: getattr(self, name) for name in self.param_names}
+        return {n: getattr(self, n) for _, names in self.param_groups for n in names}
 
     def effects(self):
         """The effects as `render_objects`' `effects=`."""
@@ -81,9 +84,11 @@ class PAINTERLY_PT_settings(bpy.types.Panel):
         col = self.layout.column()
         col.use_property_split = True
         col.prop_search(s, "light", context.scene, "objects")
-        col.prop(s, "stroke_pass")
-        for name in s.param_names:
-            col.prop(s, name)
+        for group, names in s.param_groups:
+            col.separator()
+            col.label(text=group.capitalize())
+            for name in names:
+                col.prop(s, name)
 
 
 class PAINTERLY_PT_effects(bpy.types.Panel):
@@ -106,19 +111,45 @@ class PAINTERLY_PT_effects(bpy.types.Panel):
             col.prop(s, "effect_" + name)
 
 
+class PAINTERLY_PT_passes(bpy.types.Panel):
+    """The passes painterly writes, on the view layer (each off costs nothing)."""
+
+    bl_label = "painterly passes"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "view_layer"
+    COMPAT_ENGINES = {"PAINTERLY"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layer = context.view_layer
+        col = self.layout.column(heading="Include")
+        col.use_property_split = True
+        col.prop(layer, "use_pass_z")
+        col.prop(layer, "use_pass_normal")
+        col.prop(layer, "use_pass_object_index")
+        col.prop(context.scene.painterly, "stroke_pass")
+
+
+PANELS = (PAINTERLY_PT_settings, PAINTERLY_PT_effects, PAINTERLY_PT_passes)
+
+
 def register():
     notes, params, effects = _annotations()
     PainterlySettings.__annotations__ = notes
-    PainterlySettings.param_names = params
+    PainterlySettings.param_groups = params
     PainterlySettings.effect_names = effects
     bpy.utils.register_class(PainterlySettings)
     bpy.types.Scene.painterly = bpy.props.PointerProperty(type=PainterlySettings)
-    bpy.utils.register_class(PAINTERLY_PT_settings)
-    bpy.utils.register_class(PAINTERLY_PT_effects)
+    for panel in PANELS:
+        bpy.utils.register_class(panel)
 
 
 def unregister():
-    bpy.utils.unregister_class(PAINTERLY_PT_effects)
-    bpy.utils.unregister_class(PAINTERLY_PT_settings)
+    for panel in reversed(PANELS):
+        bpy.utils.unregister_class(panel)
     del bpy.types.Scene.painterly
     bpy.utils.unregister_class(PainterlySettings)
