@@ -251,6 +251,31 @@ fn blender_renders_with_painterly_as_cycles_sees_the_scene() {
         }
     }
 
+    // The torus's checker texture paints it in two colours (an untextured white torus would
+    // be one Gooch ramp): its yellow squares redder than green, its green ones greener.
+    let (r, g, index) = (
+        p1.pass("Combined.R"),
+        p1.pass("Combined.G"),
+        p1.pass("IndexOB.X"),
+    );
+    let torus: Vec<usize> = (0..index.len()).filter(|&i| index[i] == 4.0).collect();
+    let share = |f: &dyn Fn(usize) -> bool| {
+        torus.iter().filter(|&&i| f(i)).count() as f64 / torus.len() as f64
+    };
+    let (yellow, green) = (
+        share(&|i| r[i] > 1.15 * g[i]),
+        share(&|i| g[i] > 1.15 * r[i]),
+    );
+    println!(
+        "textured torus: {:.1} % of its pixels yellow, {:.1} % green",
+        100.0 * yellow,
+        100.0 * green
+    );
+    assert!(
+        yellow > 0.1 && green > 0.1,
+        "the torus's texture is missing"
+    );
+
     // Depth and normals where both see the same object.
     let same: Vec<usize> = (0..p1.pass("IndexOB.X").len())
         .filter(|&i| {
