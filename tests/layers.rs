@@ -244,7 +244,7 @@ fn surface_anchored_layers_match_the_cpu_twin() {
     assert_eq!(&strokes[..counts[0]], &one.strokes.as_ref().unwrap()[..]);
     assert!(counts[1] > 0 && counts[2] > 0);
     let seeds = handle
-        .seeds(&renderer().gpu.device, s.seeds, s.seed)
+        .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
     let dispatches: Vec<SurfaceObject> = f

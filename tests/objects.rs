@@ -203,7 +203,7 @@ fn surface_strokes_keep_to_their_own_object_and_style() {
     // G-buffer and uniforms.
     let seeds = t
         .handle
-        .seeds(&renderer().gpu.device, s.seeds, s.seed)
+        .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
     let objects: Vec<SurfaceObject> = f

@@ -66,7 +66,7 @@ fn check_against_cpu(
     let g = f.gbuffer.as_ref().unwrap();
     let gpu = f.strokes.as_ref().unwrap();
     let seeds = handle
-        .seeds(&renderer().gpu.device, s.seeds, s.seed)
+        .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
     let objects = [SurfaceObject {
@@ -190,7 +190,7 @@ fn strokes_stay_on_the_model_when_it_turns() {
         // Sliding: a persisting stroke sits where the surface carried its seed. Its centre in
         // frame b against its seed's point projected by frame b's camera on the CPU.
         let seeds = handle
-            .seeds(&renderer().gpu.device, s.seeds, s.seed)
+            .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
             .unwrap()
             .0;
         let vp = b.camera(W as f32 / H as f32).view_projection();
@@ -319,4 +319,36 @@ fn the_plan_lists_the_seeds_and_what_the_fade_costs() {
     let plan = painterly::render::plan::Plan::new(&no_fade, &layout, &mesh, 1);
     assert!(!plan.generate.unwrap().defines().contains(&"LOD_FADE"));
     assert!(plan.removed.iter().any(|r| r.starts_with("lod_fade off")));
+}
+
+/// A renderer with a seed cache reads back the seeds an earlier one made: the same strokes and
+/// picture, and the second renderer counts one hit.
+#[test]
+fn cached_seeds_paint_the_same_frame() {
+    use painterly::scene::mesh::seed_cache::SeedCache;
+    let dir = std::env::temp_dir().join(format!("painterly-surface-seeds-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let s = settings(60_000);
+    let mesh = Builtin::Knot.mesh().prepare().unwrap();
+    let cam = camera(&mesh, 30.0);
+    let frame = |r: &painterly::Renderer| {
+        let handle = r.upload_mesh(&mesh).unwrap();
+        let objects = [Object::new(&handle)];
+        let out = r
+            .render_frame(&Frame::orbit(&objects, &cam, &s), Readback::ALL)
+            .unwrap();
+        (out, r.upload_stats().seed_cache_hits)
+    };
+    let cached = || {
+        painterly::Renderer::from_gpu(renderer().gpu().clone())
+            .with_seed_cache(Some(SeedCache::new(&dir)))
+    };
+    let (plain, _) = frame(&painterly::Renderer::from_gpu(renderer().gpu().clone()));
+    let (made, hits_made) = frame(&cached());
+    let (read, hits_read) = frame(&cached());
+    assert_eq!((hits_made, hits_read), (0, 1));
+    assert_eq!(made.strokes, plain.strokes);
+    assert_eq!(read.strokes, plain.strokes);
+    assert_eq!(read.image.as_raw(), plain.image.as_raw());
+    let _ = std::fs::remove_dir_all(&dir);
 }

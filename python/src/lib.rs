@@ -251,11 +251,28 @@ fn aov_arrays<'py>(
 #[pymethods]
 impl Renderer {
     /// A renderer on its own GPU: the adapter painterly prefers (Vulkan, Metal or DX12 first;
-    /// WGPU_BACKEND honoured), or `backend` ("vulkan", "gl", "metal", "dx12").
+    /// WGPU_BACKEND honoured), or `backend` ("vulkan", "gl", "metal", "dx12"). `seed_cache`:
+    /// where the surface seeds of meshes are kept between runs (True: the user's cache
+    /// folder, or $PAINTERLY_CACHE; a path: that folder; False: made every time).
     #[new]
-    #[pyo3(signature = (backend=None))]
-    fn new(py: Python<'_>, backend: Option<&str>) -> PyResult<Self> {
+    #[pyo3(signature = (backend=None, seed_cache=None))]
+    fn new(
+        py: Python<'_>,
+        backend: Option<&str>,
+        seed_cache: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        use painterly_rs::scene::mesh::seed_cache::SeedCache;
         let chosen = backend.map(backends).transpose()?;
+        let cache = match seed_cache.filter(|c| !c.is_none()) {
+            None => SeedCache::user(),
+            Some(c) => match c.extract::<bool>() {
+                Ok(true) => SeedCache::user(),
+                Ok(false) => None,
+                Err(_) => Some(SeedCache::new(c.extract::<PathBuf>().map_err(|_| {
+                    Error::new_err("seed_cache must be True, False or a folder's path")
+                })?)),
+            },
+        };
         let gpu = py
             .detach(|| match chosen {
                 Some(b) => painterly_rs::gpu::Gpu::with_backends(b),
@@ -263,7 +280,7 @@ impl Renderer {
             })
             .map_err(err)?;
         Ok(Self {
-            inner: painterly_rs::Renderer::from_gpu(gpu),
+            inner: painterly_rs::Renderer::from_gpu(gpu).with_seed_cache(cache),
         })
     }
 

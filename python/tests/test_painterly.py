@@ -297,3 +297,15 @@ def test_effects_switch_by_name(renderer):
     assert (a != b).any()
     with pytest.raises(painterly.Error, match="no effect 'glow'"):
         renderer.render(knot, effects={"glow": True}, **SMALL)
+
+
+def test_surface_seeds_are_kept_in_the_seed_cache(tmp_path):
+    sphere = painterly.builtin("sphere")
+    a = painterly.Renderer(seed_cache=tmp_path).render(sphere, **SMALL)
+    assert len(list(tmp_path.glob("*.seeds"))) == 1
+    b = painterly.Renderer(seed_cache=tmp_path).render(sphere, **SMALL)  # read back
+    c = painterly.Renderer(seed_cache=False).render(sphere, **SMALL)  # made again
+    assert (a == b).all() and (a == c).all()
+    assert len(list(tmp_path.glob("*.seeds"))) == 1
+    with pytest.raises(painterly.Error, match="seed_cache must be"):
+        painterly.Renderer(seed_cache=3.5)

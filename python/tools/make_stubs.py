@@ -56,7 +56,13 @@ Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
 
 class Renderer:
     """painterly's renderer on a GPU of its own."""
-    def __init__(self, backend: Optional[Literal["vulkan", "gl", "metal", "dx12"]] = None) -> None: ...
+    def __init__(
+        self,
+        backend: Optional[Literal["vulkan", "gl", "metal", "dx12"]] = None,
+        seed_cache: Union[bool, str, PathLike, None] = None,
+    ) -> None:
+        """`seed_cache`: where surface seeds are kept between runs (True or None: the user's
+        cache folder or $PAINTERLY_CACHE; a path; False: none)."""
     @property
     def adapter(self) -> str: ...
     def load(self, path_or_bytes: Union[str, PathLike, bytes], name: Optional[str] = None) -> Model:

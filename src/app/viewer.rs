@@ -227,7 +227,8 @@ impl App {
             window,
             surface,
             config,
-            renderer: Renderer::from_gpu(gpu),
+            renderer: Renderer::from_gpu(gpu)
+                .with_seed_cache(crate::scene::mesh::seed_cache::SeedCache::user()),
             blit,
             egui,
             egui_state,

@@ -53,11 +53,16 @@ impl Renderer {
         for o in frame.objects {
             let (vertices, indices) = o.mesh.buffer_sizes();
             FrameLayout::check_surface_bindings(s.seeds, vertices, indices, &self.gpu.limits)?;
-            let (set, new) = o.mesh.seeds(&self.gpu.device, s.seeds, s.seed)?;
-            if new {
+            let (set, new) =
+                o.mesh
+                    .seeds(&self.gpu.device, s.seeds, s.seed, self.seed_cache.as_ref())?;
+            if let Some(outcome) = new {
                 self.uploads
                     .seed_bytes
                     .fetch_add(set.buffer.size(), Ordering::Relaxed);
+                if outcome == crate::scene::mesh::seed_cache::CacheOutcome::Hit {
+                    self.uploads.seed_cache_hits.fetch_add(1, Ordering::Relaxed);
+                }
             }
             seeds.push(set);
         }

@@ -5,6 +5,7 @@ use std::sync::{Arc, Mutex};
 
 use glam::Vec3;
 
+use crate::scene::mesh::seed_cache::{CacheOutcome, SeedCache};
 use crate::scene::mesh::seeds::{SeedError, SeedSet, seeds};
 use crate::scene::mesh::{Bounds, PreparedMesh};
 
@@ -253,19 +254,26 @@ impl MeshHandle {
         (self.0.vertices.size(), self.0.indices.size())
     }
 
-    /// `count` surface seeds made from `seed`: made and uploaded on the first call with these
-    /// values (the bool says so), then kept.
+    /// `count` surface seeds made from `seed`: made (or read from `disk`) and uploaded on the
+    /// first call with these values (then the outcome says which), then kept.
     pub fn seeds(
         &self,
         device: &wgpu::Device,
         count: u32,
         seed: u32,
-    ) -> Result<(Arc<GpuSeeds>, bool), SeedError> {
+        disk: Option<&SeedCache>,
+    ) -> Result<(Arc<GpuSeeds>, Option<CacheOutcome>), SeedError> {
         let mut cache = self.0.seeds.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(s) = cache.as_ref().filter(|s| s.key == (count, seed)) {
-            return Ok((s.clone(), false));
+            return Ok((s.clone(), None));
         }
-        let set = seeds(&self.0.positions, &self.0.triangles, count, seed)?;
+        let (set, outcome) = match disk {
+            Some(d) => d.seeds(&self.0.positions, &self.0.triangles, count, seed)?,
+            None => (
+                seeds(&self.0.positions, &self.0.triangles, count, seed)?,
+                CacheOutcome::Made,
+            ),
+        };
         let buffer = wgpu::util::DeviceExt::create_buffer_init(
             device,
             &wgpu::util::BufferInitDescriptor {
@@ -281,7 +289,7 @@ impl MeshHandle {
             warned: Default::default(),
         });
         *cache = Some(s.clone());
-        Ok((s, true))
+        Ok((s, Some(outcome)))
     }
 
     /// The vertex buffer drawn ([`crate::frame::types::Vertex`] records): the posed vertices

@@ -176,6 +176,9 @@ pub struct UploadStats {
     pub uniform_bytes: u64,
     /// Surface-seed bytes uploaded (once per mesh and seed count).
     pub seed_bytes: u64,
+    /// Seed sets read back from the seed cache ([`Renderer::with_seed_cache`]) instead of
+    /// made.
+    pub seed_cache_hits: u64,
 }
 
 #[derive(Default)]
@@ -184,6 +187,7 @@ struct UploadCounters {
     mesh_bytes: AtomicU64,
     uniform_bytes: AtomicU64,
     seed_bytes: AtomicU64,
+    seed_cache_hits: AtomicU64,
 }
 
 /// Pipelines built on first use, one per shader variant.
@@ -218,4 +222,6 @@ pub struct Renderer {
     /// on several threads never share a texture (a concurrent one builds its own).
     frame_cache: Mutex<Option<FrameResources>>,
     uploads: UploadCounters,
+    /// Where seed sets are kept between runs; none unless asked.
+    seed_cache: Option<crate::scene::mesh::seed_cache::SeedCache>,
 }

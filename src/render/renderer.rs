@@ -26,8 +26,21 @@ impl Renderer {
             shadow: Default::default(),
             frame_cache: Default::default(),
             uploads: Default::default(),
+            seed_cache: None,
             gpu,
         }
+    }
+
+    /// The same renderer, keeping the surface seeds it makes in `cache` and reading them back
+    /// from it (the seeds are the same either way; `None`: make them every time, the
+    /// default). The `painterly` program, the Python package and the Blender add-on use
+    /// [`SeedCache::user`](crate::scene::mesh::seed_cache::SeedCache::user).
+    pub fn with_seed_cache(
+        mut self,
+        cache: Option<crate::scene::mesh::seed_cache::SeedCache>,
+    ) -> Self {
+        self.seed_cache = cache;
+        self
     }
 
     /// The device and queue the renderer draws with.
@@ -98,6 +111,7 @@ impl Renderer {
             mesh_bytes: self.uploads.mesh_bytes.load(Ordering::Relaxed),
             uniform_bytes: self.uploads.uniform_bytes.load(Ordering::Relaxed),
             seed_bytes: self.uploads.seed_bytes.load(Ordering::Relaxed),
+            seed_cache_hits: self.uploads.seed_cache_hits.load(Ordering::Relaxed),
         }
     }
 

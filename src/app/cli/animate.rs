@@ -127,7 +127,8 @@ pub(super) fn run(args: &AnimateArgs) -> Result<()> {
         }
         seq.clock = Some((start, fps));
     }
-    let renderer = Renderer::from_gpu(Gpu::new()?);
+    let renderer = Renderer::from_gpu(Gpu::new()?)
+        .with_seed_cache(crate::scene::mesh::seed_cache::SeedCache::user());
     println!("adapter: {}", renderer.gpu.describe());
     println!(
         "{}: frames {}..{} at {} degrees per frame{} into {}",

@@ -108,7 +108,8 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
             "direction = uv, but {name} has no UV tangents: every stroke takes the fallback angle"
         );
     }
-    let renderer = Renderer::from_gpu(Gpu::new()?);
+    let renderer = Renderer::from_gpu(Gpu::new()?)
+        .with_seed_cache(crate::scene::mesh::seed_cache::SeedCache::user());
     println!("adapter: {}", renderer.gpu.describe());
     if args.explain {
         let layout = renderer.plan_layout(settings)?;

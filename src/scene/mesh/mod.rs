@@ -6,6 +6,7 @@ mod load;
 pub mod material;
 mod normals;
 pub mod rig;
+pub mod seed_cache;
 pub mod seeds;
 pub mod shapes;
 
