@@ -191,7 +191,7 @@ pub fn seeds(positions: &[Vec3], indices: &[u32], n: u32, seed: u32) -> Result<S
     // Rank order: level, then the random visiting order.
     let order_key = |i: usize| (levels[i], pcg(i as u32 ^ base));
     let mut by_rank: Vec<usize> = (0..unranked.len()).collect();
-    by_rank.sort_by_key(|&i| order_key(i));
+    by_rank.sort_by_cached_key(|&i| order_key(i));
     let mut ranked: Vec<Seed> = unranked.clone();
     for (r, &i) in by_rank.iter().enumerate() {
         ranked[i].rank = (r as f64 / n as f64) as f32;
@@ -229,33 +229,12 @@ fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec
     };
     let mut order: Vec<usize> = (0..n).collect();
     // Split every range at its median along its widest of the six axes until there are
-    // `leaves`.
-    let mut ranges = vec![(0usize, n)];
-    while ranges.len() < leaves {
-        let mut next = Vec::with_capacity(ranges.len() * 2);
-        for (lo, hi) in ranges {
-            let part = &mut order[lo..hi];
-            let spread: [f32; 6] = std::array::from_fn(|axis| {
-                let (mn, mx) = part.iter().fold((f32::MAX, f32::MIN), |(a, b), &i| {
-                    let k = key(i, axis);
-                    (a.min(k), b.max(k))
-                });
-                mx - mn
-            });
-            let axis = (0..6)
-                .max_by(|&a, &b| spread[a].total_cmp(&spread[b]))
-                .unwrap_or(0);
-            let mid = part.len() / 2;
-            if mid > 0 {
-                part.select_nth_unstable_by(mid, |&a, &b| {
-                    key(a, axis).total_cmp(&key(b, axis)).then(a.cmp(&b))
-                });
-            }
-            next.push((lo, lo + mid));
-            next.push((lo + mid, hi));
-        }
-        ranges = next;
-    }
+    // `leaves`: depth-first, the two halves of the first splits on threads of their own (the
+    // leaves come out in the same order either way).
+    let depth = leaves.trailing_zeros();
+    let threads = std::thread::available_parallelism().map_or(1, |p| p.get());
+    let mut ranges = Vec::with_capacity(leaves);
+    split(&mut order, 0, depth, threads, &key, &mut ranges);
     let mut leaf = vec![0u32; n];
     let mut clusters = Vec::with_capacity(ranges.len());
     for (c, &(lo, hi)) in ranges.iter().enumerate() {
@@ -286,14 +265,10 @@ fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec
             cos_spread,
         });
     }
-    // Band, then cluster, then rank; each (band, cluster) a span.
+    // Band, then cluster, then rank; each (band, cluster) a span. (A rank is in [0, 1), where
+    // the bits order as the values.)
     let mut by_band: Vec<usize> = (0..n).collect();
-    by_band.sort_by(|&a, &b| {
-        rank_band(seeds[a].rank)
-            .cmp(&rank_band(seeds[b].rank))
-            .then(leaf[a].cmp(&leaf[b]))
-            .then(seeds[a].rank.total_cmp(&seeds[b].rank))
-    });
+    by_band.sort_by_cached_key(|&i| (rank_band(seeds[i].rank), leaf[i], seeds[i].rank.to_bits()));
     let out: Vec<Seed> = by_band.iter().map(|&i| seeds[i]).collect();
     let mut k = 0;
     for band in 0..RANK_BANDS {
@@ -308,6 +283,51 @@ fn cluster(seeds: &[Seed], points: &[Vec3], normals: &[Vec3]) -> (Vec<Seed>, Vec
     (out, clusters)
 }
 
+/// Splits `part` (the seeds from `offset` on) at its median along its widest axis, `depth`
+/// times over, and appends the leaves' ranges in order; with `threads` > 1 the halves split
+/// at once.
+fn split(
+    part: &mut [usize],
+    offset: usize,
+    depth: u32,
+    threads: usize,
+    key: &(impl Fn(usize, usize) -> f32 + Sync),
+    out: &mut Vec<(usize, usize)>,
+) {
+    if depth == 0 {
+        out.push((offset, offset + part.len()));
+        return;
+    }
+    let spread: [f32; 6] = std::array::from_fn(|axis| {
+        let (mn, mx) = part.iter().fold((f32::MAX, f32::MIN), |(a, b), &i| {
+            let k = key(i, axis);
+            (a.min(k), b.max(k))
+        });
+        mx - mn
+    });
+    let axis = (0..6)
+        .max_by(|&a, &b| spread[a].total_cmp(&spread[b]))
+        .unwrap_or(0);
+    let mid = part.len() / 2;
+    if mid > 0 {
+        part.select_nth_unstable_by(mid, |&a, &b| {
+            key(a, axis).total_cmp(&key(b, axis)).then(a.cmp(&b))
+        });
+    }
+    let (low, high) = part.split_at_mut(mid);
+    if threads > 1 && low.len() > 4096 {
+        let mut right = Vec::new();
+        std::thread::scope(|s| {
+            s.spawn(|| split(high, offset + mid, depth - 1, threads / 2, key, &mut right));
+            split(low, offset, depth - 1, threads - threads / 2, key, out);
+        });
+        out.append(&mut right);
+    } else {
+        split(low, offset, depth - 1, 1, key, out);
+        split(high, offset + mid, depth - 1, 1, key, out);
+    }
+}
+
 /// Each point's level in the hierarchy of levels (see the module comment).
 fn rank_levels(points: &[Vec3], area: f64, base: u32) -> Vec<u32> {
     let n = points.len();
@@ -319,7 +339,7 @@ fn rank_levels(points: &[Vec3], area: f64, base: u32) -> Vec<u32> {
     let edge = |level: u32| edge0 * (-0.5 * level as f32).exp2();
     let mut levels = vec![u32::MAX; n];
     let mut visit: Vec<usize> = (0..n).collect();
-    visit.sort_by_key(|&i| pcg(i as u32 ^ base));
+    visit.sort_by_cached_key(|&i| pcg(i as u32 ^ base));
     // floor() without a libm call (the cast saturates: a coordinate past i32 only makes cells
     // collide, as the key's wrapping does).
     let floor = |v: f32| {
