@@ -1,6 +1,7 @@
 //! CPU-side benchmarks (criterion): mesh preparation of the Stanford bunny (from
-//! ../shared/models, skipped with a note where absent) and the CPU twin of Generate + Compact at
-//! three frame sizes. `cargo bench --bench cpu`.
+//! ../shared/models, skipped with a note where absent), the knot's surface seeds made and read
+//! back from the seed cache, and the CPU twin of Generate + Compact at three frame sizes.
+//! `cargo bench --bench cpu`.
 
 use std::path::Path;
 
@@ -23,6 +24,26 @@ fn mesh_preparation(c: &mut Criterion) {
         b.iter(|| load_obj(&path).unwrap().prepare().unwrap())
     });
     group.finish();
+}
+
+/// The default scene's seeds (the knot's 500,000): made, and read back from a seed cache.
+fn surface_seeds(c: &mut Criterion) {
+    use painterly::scene::mesh::seed_cache::SeedCache;
+    use painterly::scene::mesh::shapes::Builtin;
+    let m = Builtin::Knot.mesh();
+    let dir = std::env::temp_dir().join(format!("painterly-bench-seeds-{}", std::process::id()));
+    let cache = SeedCache::new(&dir);
+    cache.seeds(&m.positions, &m.indices, 500_000, 1).unwrap();
+    let mut group = c.benchmark_group("surface seeds, knot (49,152 triangles), 500,000");
+    group.sample_size(10);
+    group.bench_function("made", |b| {
+        b.iter(|| painterly::scene::mesh::seeds::seeds(&m.positions, &m.indices, 500_000, 1))
+    });
+    group.bench_function("read back from the seed cache", |b| {
+        b.iter(|| cache.seeds(&m.positions, &m.indices, 500_000, 1).unwrap())
+    });
+    group.finish();
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A G-buffer with a centred disc covering about half the frame, a smooth direction field and
@@ -95,6 +116,6 @@ criterion_group! {
     name = benches;
     // The tables are the result; criterion's own plots would need a font registered with plotters.
     config = Criterion::default().without_plots();
-    targets = mesh_preparation, cpu_generate
+    targets = mesh_preparation, surface_seeds, cpu_generate
 }
 criterion_main!(benches);

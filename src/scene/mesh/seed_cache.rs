@@ -26,7 +26,7 @@ use super::seeds::{Cluster, RANK_BANDS, Seed, SeedError, SeedSet, seeds};
 pub const SEEDS_VERSION: u32 = 1;
 
 /// Files the folder keeps (the newest by modification time).
-pub const KEEP: usize = 64;
+pub const KEEP: usize = 32;
 
 const MAGIC: &[u8; 16] = b"painterly.seeds1";
 const CLUSTER_BYTES: usize = RANK_BANDS * 8 + 32;
