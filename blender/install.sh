@@ -12,7 +12,7 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
     echo "usage: blender/install.sh [SCRIPTS_DIR]"
 }
 case "${1:-}" in -h|--help) usage; exit 0 ;; esac
