@@ -99,10 +99,20 @@ struct Setup {
     scripts: PathBuf,
 }
 
-/// One install and one scene for the binary's tests.
-fn setup() -> &'static Setup {
+/// One install and one scene for the binary's tests; `None` (after saying why, or failing
+/// under CI) without Blender or a Python to build the module.
+fn setup() -> Option<&'static Setup> {
     static S: std::sync::OnceLock<Setup> = std::sync::OnceLock::new();
-    S.get_or_init(Setup::new)
+    match ready() {
+        Ok(version) => Some(S.get_or_init(|| {
+            println!("{version}");
+            Setup::new()
+        })),
+        Err(reason) => {
+            common::skip_or_fail(&reason);
+            None
+        }
+    }
 }
 
 impl Setup {
@@ -214,15 +224,7 @@ fn strokes(e: &Exr) -> HashSet<(u32, u32)> {
 
 #[test]
 fn blender_renders_with_painterly_as_cycles_sees_the_scene() {
-    let version = match ready() {
-        Ok(v) => v,
-        Err(reason) => {
-            common::skip_or_fail(&reason);
-            return;
-        }
-    };
-    println!("{version}");
-    let s = setup();
+    let Some(s) = setup() else { return };
     s.painterly("scene.blend", &["-f", "1"]);
     let first = s.exr("painterly_0001.exr");
     s.painterly("scene.blend", &["-a"]);
@@ -353,11 +355,7 @@ fn blender_renders_with_painterly_as_cycles_sees_the_scene() {
 
 #[test]
 fn blender_errors_are_said() {
-    if let Err(reason) = ready() {
-        common::skip_or_fail(&reason);
-        return;
-    }
-    let s = setup();
+    let Some(s) = setup() else { return };
     // An orthographic camera: the engine says what to change, and the render fails.
     let out = Command::new("blender")
         .args([
@@ -388,11 +386,7 @@ fn blender_errors_are_said() {
 
 #[test]
 fn blenders_default_scene_renders_with_its_light() {
-    if let Err(reason) = ready() {
-        common::skip_or_fail(&reason);
-        return;
-    }
-    let s = setup();
+    let Some(s) = setup() else { return };
     let bin = env!("CARGO_BIN_EXE_painterly");
     let plain = run(
         Command::new(bin)

@@ -68,16 +68,21 @@ class PainterlySettings(bpy.types.PropertyGroup):
         return {name: getattr(self, "effect_" + name) for name in self.effect_names}
 
 
-class PAINTERLY_PT_settings(bpy.types.Panel):
-    bl_label = "painterly"
+class PainterlyPanel:
+    """A properties panel shown while painterly is the render engine."""
+
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
-    bl_context = "render"
     COMPAT_ENGINES = {"PAINTERLY"}
 
     @classmethod
     def poll(cls, context):
         return context.engine in cls.COMPAT_ENGINES
+
+
+class PAINTERLY_PT_settings(PainterlyPanel, bpy.types.Panel):
+    bl_label = "painterly"
+    bl_context = "render"
 
     def draw(self, context):
         s = context.scene.painterly
@@ -91,17 +96,10 @@ class PAINTERLY_PT_settings(bpy.types.Panel):
                 col.prop(s, name)
 
 
-class PAINTERLY_PT_effects(bpy.types.Panel):
+class PAINTERLY_PT_effects(PainterlyPanel, bpy.types.Panel):
     bl_label = "Effects"
     bl_parent_id = "PAINTERLY_PT_settings"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
     bl_context = "render"
-    COMPAT_ENGINES = {"PAINTERLY"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.engine in cls.COMPAT_ENGINES
 
     def draw(self, context):
         s = context.scene.painterly
@@ -111,18 +109,11 @@ class PAINTERLY_PT_effects(bpy.types.Panel):
             col.prop(s, "effect_" + name)
 
 
-class PAINTERLY_PT_passes(bpy.types.Panel):
+class PAINTERLY_PT_passes(PainterlyPanel, bpy.types.Panel):
     """The passes painterly writes, on the view layer (each off costs nothing)."""
 
     bl_label = "painterly passes"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
     bl_context = "view_layer"
-    COMPAT_ENGINES = {"PAINTERLY"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.engine in cls.COMPAT_ENGINES
 
     def draw(self, context):
         layer = context.view_layer
