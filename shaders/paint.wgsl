@@ -205,16 +205,16 @@ fn stroke_paint(in: StrokeOut) -> vec4<f32> {
     var alpha = in.color.a * coverage * edge;
     var rgb = in.color.rgb;
 #if IMPASTO
-    // The mask as a height field: central differences one texel apart along and across the
-    // stroke, turned to the screen; the tilted normal against the flat one, both under the
-    // scene's light (view space: x right, y up, z to the viewer).
+    // The mask as a height field: its change over two brush texels along and across the
+    // stroke (one tap a texel ahead on each axis against the coverage already sampled: the
+    // mipmapped mask is smooth over a texel, so the forward difference is the central one),
+    // turned to the screen; the tilted normal against the flat one, both under the scene's
+    // light (view space: x right, y up, z to the viewer).
     let texel = 1.0 / vec2<f32>(textureDimensions(brush_tex, 0));
-    let dh = vec2<f32>(
-        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(texel.x, 0.0)).r
-            - textureSample(brush_tex, brush_sampler, in.uv - vec2<f32>(texel.x, 0.0)).r,
-        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(0.0, texel.y)).r
-            - textureSample(brush_tex, brush_sampler, in.uv - vec2<f32>(0.0, texel.y)).r,
-    );
+    let dh = 2.0 * (vec2<f32>(
+        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(texel.x, 0.0)).r,
+        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(0.0, texel.y)).r,
+    ) - coverage);
     let across = vec2<f32>(-in.along.y, in.along.x);
     let slope = (in.along * dh.x + across * dh.y) * (RELIEF_SLOPE * frame.paint.y);
     let n = normalize(vec3<f32>(-slope, 1.0));
