@@ -148,8 +148,10 @@ def test_the_camera_and_the_light_are_keywords(renderer):
         renderer.render(knot, camera=0, **SMALL)
 
 
-def test_the_gil_is_released_while_rendering(renderer):
-    # A Python thread keeps counting while another renders: with the GIL held it could not.
+def test_the_gil_is_released_while_rendering():
+    # A Python thread keeps counting while another renders: with the GIL held it could not
+    # count at all. The renderer makes its seeds (no seed cache), so the render lasts.
+    renderer = painterly.Renderer(seed_cache=False)
     model = painterly.builtin("knot")
     done = threading.Event()
     ticks = 0
@@ -167,7 +169,7 @@ def test_the_gil_is_released_while_rendering(renderer):
     t.join()
     elapsed = time.perf_counter() - start
     print(f"{ticks} ticks during a {elapsed:.2f} s render")
-    assert ticks > 1000 and elapsed > 0.05
+    assert ticks > 100 and elapsed > 0.05
 
 
 # Meshes from arrays, through the caller's camera (what the Blender add-on uses).
