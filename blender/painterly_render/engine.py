@@ -60,10 +60,7 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
     def render(self, depsgraph):
         try:
             self._render(depsgraph)
-        except bscene.SceneError as e:
-            self.report({"ERROR"}, f"painterly: {e}")
-            raise
-        except Exception as e:  # painterly.Error and the rest: said, not swallowed
+        except Exception as e:  # a SceneError, a painterly.Error, the rest: said, not swallowed
             self.report({"ERROR"}, f"painterly: {e}")
             raise
 
@@ -77,8 +74,15 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
         self.update_stats("", "painterly: reading the scene")
         placed, arrays = bscene.mesh_objects(depsgraph)
         r = renderer()
+        # Upload what is new (a texture's pixels are read only then); let go of the meshes
+        # this frame no longer draws (a deforming mesh is a new one every frame).
+        for key in set(_meshes) - set(arrays):
+            del _meshes[key]
         for key, a in arrays.items():
             if key not in _meshes:
+                images = a.pop("textures", None)
+                if images:
+                    a["textures"] = [bscene.texture_pixels(i) for i in images]
                 _meshes[key] = r.mesh(name=key, **a)
         view, projection, camera_world = bscene.camera_matrices(depsgraph, depsgraph.scene_eval.camera, width, height)
         kwargs = settings.params()

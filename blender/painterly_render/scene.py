@@ -38,7 +38,7 @@ def srgb_decode(encoded):
     return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4)).astype(np.float32)
 
 
-def _texture_pixels(image):
+def texture_pixels(image):
     """A Blender image as (h, w, 4) uint8, top row first, display-referred as painterly
     samples it (byte images as stored; float images encoded to sRGB)."""
     w, h = image.size
@@ -73,7 +73,8 @@ def material_albedo(material):
 
 def mesh_arrays(obj):
     """An evaluated mesh object's triangles as painterly's arrays (`Renderer.mesh`'s
-    keywords), or None where it has none. Corners that share a vertex, normal, uv and
+    keywords, but `textures` the Blender images: their pixels are read only for an upload),
+    or None where it has none. Corners that share a vertex, normal, uv and
     material become one vertex, so smooth surfaces stay connected for the stroke directions
     and flat or split edges stay sharp."""
     me = obj.to_mesh()
@@ -126,7 +127,7 @@ def mesh_arrays(obj):
             out["uvs"] = np.column_stack([unique[:, 5], 1.0 - unique[:, 6]]).astype(np.float32)
             if images:
                 which = np.array([images.index(i) if i is not None else -1 for _, i in albedos])
-                out["textures"] = [_texture_pixels(i) for i in images]
+                out["textures"] = images  # Blender images: read on upload (engine.py)
                 out["texture_of"] = which[slot]
         return out
     finally:
@@ -134,14 +135,16 @@ def mesh_arrays(obj):
 
 
 def arrays_key(arrays):
-    """A digest of a mesh's arrays: the same geometry gets the same uploaded mesh (and so the
-    same surface seeds and stroke ids) in every frame."""
+    """A digest of a mesh's arrays (and its textures' names): the same geometry gets the same
+    uploaded mesh (and so the same surface seeds and stroke ids) in every frame."""
     h = hashlib.blake2b(digest_size=16)
     for k in sorted(arrays):
-        v = arrays[k]
-        for a in v if isinstance(v, list) else [v]:
-            h.update(k.encode())
-            h.update(np.ascontiguousarray(a).tobytes())
+        h.update(k.encode())
+        if k == "textures":
+            for image in arrays[k]:
+                h.update(image.name_full.encode())
+        else:
+            h.update(np.ascontiguousarray(arrays[k]).tobytes())
     return h.hexdigest()
 
 

@@ -146,17 +146,18 @@ impl MeshArrays<'_, '_> {
         let colors = match self.colors.filter(|c| !c.is_none()) {
             None => Vec::new(),
             Some(c) => {
-                let (shape, _) = array::<f32>(c, "float32", "colors")?;
-                if shape.last() == Some(&4) {
-                    per_vertex::<f32, 4>(Some(c), "float32", "colors", n)?
-                        .into_iter()
-                        .map(Vec4::from)
-                        .collect()
-                } else {
-                    per_vertex::<f32, 3>(Some(c), "float32", "colors", n)?
-                        .into_iter()
-                        .map(|c| Vec3::from(c).extend(1.0))
-                        .collect()
+                let (shape, v) = array::<f32>(c, "float32", "colors")?;
+                match shape.as_slice() {
+                    [m, k @ (3 | 4)] if *m == n => v
+                        .chunks_exact(*k)
+                        .map(|c| Vec4::new(c[0], c[1], c[2], c.get(3).copied().unwrap_or(1.0)))
+                        .collect(),
+                    _ => {
+                        return Err(Error::new_err(format!(
+                            "colors must have shape (n, 3) or (n, 4), a row per position (got \
+                             {shape:?}; the mesh has {n} positions)"
+                        )));
+                    }
                 }
             }
         };
@@ -333,21 +334,12 @@ impl Placed {
     /// The view depth of the centre of every object's world bounds: where strokes have their
     /// nominal size, as a fitted camera has it at the model's centre. At least `near`.
     pub fn reference_depth(list: &[Placed], view: Mat4, near: f32) -> f32 {
-        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for p in list {
-            let b = p.mesh.bounds();
-            for i in 0..8 {
-                let corner = Vec3::new(
-                    if i & 1 == 0 { b.min.x } else { b.max.x },
-                    if i & 2 == 0 { b.min.y } else { b.max.y },
-                    if i & 4 == 0 { b.min.z } else { b.max.z },
-                );
-                let w = p.transform.transform_point3(corner);
-                lo = lo.min(w);
-                hi = hi.max(w);
-            }
-        }
-        let depth = -view.transform_point3((lo + hi) * 0.5).z;
+        let world = list
+            .iter()
+            .map(|p| p.mesh.bounds().transformed(&p.transform))
+            .reduce(|a, b| a.union(&b))
+            .expect("objects is never empty");
+        let depth = -view.transform_point3(world.center()).z;
         if depth.is_finite() {
             depth.max(near)
         } else {

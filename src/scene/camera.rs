@@ -111,24 +111,7 @@ impl OrbitCamera {
         // units) the difference of two large coordinates loses the unit vector.
         let rotation = Mat4::look_at_rh(cam.direction(), Vec3::ZERO, cam.up());
         let mut distance = radius * 1e-3;
-        for i in 0..8 {
-            let corner = Vec3::new(
-                if i & 1 == 0 {
-                    bounds.min.x
-                } else {
-                    bounds.max.x
-                },
-                if i & 2 == 0 {
-                    bounds.min.y
-                } else {
-                    bounds.max.y
-                },
-                if i & 4 == 0 {
-                    bounds.min.z
-                } else {
-                    bounds.max.z
-                },
-            );
+        for corner in bounds.corners() {
             let c = rotation.transform_vector3(corner - cam.target);
             distance = distance.max(c.z + c.x.abs() / tx).max(c.z + c.y.abs() / ty);
         }

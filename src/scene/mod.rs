@@ -63,18 +63,7 @@ pub struct SceneObject {
 impl SceneObject {
     /// The world-space box around its mesh's bounds.
     pub fn world_bounds(&self) -> mesh::Bounds {
-        let (a, b) = (self.mesh.bounds.min, self.mesh.bounds.max);
-        let corners: Vec<glam::Vec3> = (0..8)
-            .map(|i| {
-                let pick = |bit: u32, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
-                self.transform.transform_point3(glam::Vec3::new(
-                    pick(1, a.x, b.x),
-                    pick(2, a.y, b.y),
-                    pick(4, a.z, b.z),
-                ))
-            })
-            .collect();
-        mesh::Bounds::of(&corners)
+        self.mesh.bounds.transformed(&self.transform)
     }
 }
 

@@ -23,14 +23,15 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{HtmlCanvasElement, HtmlInputElement, HtmlSelectElement};
 
-/// The effects the page offers as check boxes: (element id, effect).
-const EFFECT_BOXES: [(&str, Effect); 6] = [
-    ("underpainting", Effect::Underpainting),
-    ("tangent_align", Effect::TangentAlign),
-    ("depth_scale", Effect::DepthScale),
-    ("color_variance", Effect::ColorVariance),
-    ("impasto", Effect::Impasto),
-    ("canvas", Effect::Canvas),
+/// The effects the page offers as check boxes, each the element whose id is its name
+/// ([`Effect::name`]).
+const EFFECT_BOXES: [Effect; 6] = [
+    Effect::Underpainting,
+    Effect::TangentAlign,
+    Effect::DepthScale,
+    Effect::ColorVariance,
+    Effect::Impasto,
+    Effect::Canvas,
 ];
 
 /// Milliseconds between two updates of the overlay and the report (the frame time is the mean
@@ -458,8 +459,8 @@ impl App {
                 .map_err(|e| e.to_string())?;
         }
         self.settings.anchor = anchor_named(&element::<HtmlSelectElement>("anchor")?.value())?;
-        for (id, effect) in EFFECT_BOXES {
-            let on = element::<HtmlInputElement>(id)?.checked();
+        for effect in EFFECT_BOXES {
+            let on = element::<HtmlInputElement>(effect.name())?.checked();
             self.settings.effects.set(effect, on);
         }
         Ok(())
@@ -477,8 +478,9 @@ impl App {
             Anchor::Surface => "surface",
             _ => "screen",
         });
-        for (id, effect) in EFFECT_BOXES {
-            element::<HtmlInputElement>(id)?.set_checked(self.settings.effects.get(effect));
+        for effect in EFFECT_BOXES {
+            element::<HtmlInputElement>(effect.name())?
+                .set_checked(self.settings.effects.get(effect));
         }
         Ok(())
     }
@@ -656,7 +658,7 @@ fn listen(app: &Rc<RefCell<App>>) -> Result<(), String> {
         a.borrow_mut().camera.distance *= 1.1f32.powf(lines);
     })?;
     let mut ids: Vec<&str> = vec!["cell", "size", "layers", "anchor"];
-    ids.extend(EFFECT_BOXES.iter().map(|(id, _)| *id));
+    ids.extend(EFFECT_BOXES.iter().map(|e| e.name()));
     for id in ids {
         let a = app.clone();
         let target: web_sys::EventTarget = element::<web_sys::Element>(id)?.into();

@@ -211,6 +211,22 @@ impl Bounds {
     pub fn diagonal(&self) -> f32 {
         (self.max - self.min).length()
     }
+    /// Its eight corners: corner `i` takes the maximum on x where bit 0 of `i` is set, on y
+    /// for bit 1, on z for bit 2.
+    pub fn corners(&self) -> [Vec3; 8] {
+        let pick = |i: usize, bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
+        std::array::from_fn(|i| {
+            Vec3::new(
+                pick(i, 1, self.min.x, self.max.x),
+                pick(i, 2, self.min.y, self.max.y),
+                pick(i, 4, self.min.z, self.max.z),
+            )
+        })
+    }
+    /// The box around this one carried by `m` (object to world, say).
+    pub fn transformed(&self, m: &glam::Mat4) -> Bounds {
+        Bounds::of(&self.corners().map(|c| m.transform_point3(c)))
+    }
 }
 
 /// A mesh ready for the G-buffer pass.
