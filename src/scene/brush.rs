@@ -237,6 +237,49 @@ fn load(path: &Path) -> Result<BrushMask, BrushError> {
 mod tests {
     use super::*;
 
+    /// The share of its quad a mask level paints: the bounds of its nonzero texels, half a
+    /// texel wider each way (bilinear filtering reaches that far), clamped to the quad.
+    fn footprint(m: &BrushMask) -> f64 {
+        let (w, h) = (m.width as usize, m.height as usize);
+        let (mut x0, mut x1, mut y0, mut y1) = (w, 0, h, 0);
+        for (i, _) in m.texels.iter().enumerate().filter(|(_, t)| **t > 0) {
+            (x0, x1, y0, y1) = (x0.min(i % w), x1.max(i % w), y0.min(i / w), y1.max(i / w));
+        }
+        let span = |lo: usize, hi: usize, n: usize| {
+            ((hi + 1) as f64 + 0.5).min(n as f64) - (lo as f64 - 0.5).max(0.0)
+        };
+        span(x0, x1, w) * span(y0, y1, h) / (w * h) as f64
+    }
+
+    /// docs/PERFORMANCE.md's "Quads fitted to the brush": the built-in masks fill their quads
+    /// at the mip levels the default frame's strokes sample (3 and 4), so a quad trimmed to
+    /// the mask would paint every fragment it paints today.
+    #[test]
+    fn the_built_in_masks_fill_their_quads_where_strokes_sample_them() {
+        for kind in [BrushKind::Bristle, BrushKind::Flat, BrushKind::Splatter] {
+            let chain = kind.mask().unwrap().mip_chain();
+            let shares: Vec<String> = chain[..6]
+                .iter()
+                .map(|m| format!("{:.1} %", 100.0 * footprint(m)))
+                .collect();
+            println!("{kind:?}: footprint at levels 0-5 {}", shares.join(", "));
+            assert_eq!(footprint(&chain[4]), 1.0, "{kind:?} at level 4");
+        }
+        // Trimming at a threshold instead would cut paint: the bristle mask's level 4 has
+        // faint but nonzero edge columns.
+        let l4 = &BrushKind::Bristle.mask().unwrap().mip_chain()[4];
+        let w = l4.width as usize;
+        let edge: Vec<u8> = (0..l4.height as usize)
+            .flat_map(|y| [l4.texels[y * w], l4.texels[y * w + w - 1]])
+            .collect();
+        println!(
+            "bristle level 4 edge columns: {}..{} of 255",
+            edge.iter().min().unwrap(),
+            edge.iter().max().unwrap()
+        );
+        assert!(edge.iter().all(|&t| t > 0));
+    }
+
     #[test]
     fn generated_brushes_have_paint_and_clear_edges() {
         for kind in [BrushKind::Bristle, BrushKind::Flat, BrushKind::Splatter] {
