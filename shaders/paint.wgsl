@@ -4,8 +4,9 @@
 // Variants (src/settings/effects.rs PaintVariant): CLIP keeps a stroke to its own object's
 // coverage (bleed 0: a fragment off it is discarded); CLIP_SOFT fades it over a distance past
 // the silhouette instead (0 < bleed < 1); OBJECT_ID takes the object from the G-buffer's ids
-// (frames of several objects) rather than its coverage. Bleed 1 has none of it. IMPASTO lights
-// the stroke's relief (the brush mask as a height field) by the scene's light; CANVAS lets a
+// (frames of several objects) rather than its coverage. Bleed 1 has none of it. IMPASTO writes
+// the stroke's relief (its brush mask as a height, scaled to its size) into a second target,
+// blended as the colour is, for the relief pass to light (src/render/passes/relief.rs); CANVAS lets a
 // weave fixed to the screen thin the paint and darken it in its valleys. STROKE_ID adds
 // `stroke_id_fs`, the stroke-id pass's: the stroke's id + 1 where its brush covers at least half
 // (the EXR's `stroke.id`), built only for a frame that reads the ids back.
@@ -37,10 +38,28 @@ fn underpaint_vs(@builtin(vertex_index) i: u32) -> UnderOut {
     return out;
 }
 
+#if IMPASTO
+// The colour, and the height the relief pass lights: (height, -, -, how much of the height below
+// it replaces).
+struct PaintOut {
+    @location(0) color: vec4<f32>,
+    @location(1) height: vec4<f32>,
+}
+
+// The underpainting leaves the height alone (its target's writes are masked off).
+@fragment
+fn underpaint_fs(in: UnderOut) -> PaintOut {
+    var out: PaintOut;
+    out.color = textureLoad(gbuffer_color, vec2<u32>(in.clip.xy), 0);
+    out.height = vec4<f32>(0.0);
+    return out;
+}
+#else
 @fragment
 fn underpaint_fs(in: UnderOut) -> @location(0) vec4<f32> {
     return textureLoad(gbuffer_color, vec2<u32>(in.clip.xy), 0);
 }
+#endif
 
 struct StrokeIn {
     @location(0) center: vec2<f32>,
@@ -81,8 +100,8 @@ struct StrokeOut {
 #endif
 #endif
 #if IMPASTO
-    // The stroke's direction on screen (y up), to turn its relief from brush to screen.
-    @location(5) @interpolate(flat) along: vec2<f32>,
+    // The stroke's half width in pixels, for its height (stroke_height).
+    @location(5) @interpolate(flat) half_width: f32,
 #endif
 #if STROKE_ID
     @location(6) @interpolate(flat) id: u32,
@@ -92,6 +111,19 @@ struct StrokeOut {
 #if IMPASTO
 // The relief's slope per brush texel of height difference, at relief 1.
 const RELIEF_SLOPE: f32 = 16.0;
+
+// A stroke's height per unit of coverage. Lit per fragment (before the relief pass), the slope
+// was RELIEF_SLOPE times the mask's change over two of its texels; two texels across the stroke
+// are 4 half_size.y / mask width pixels, so this height has that slope across the stroke on the
+// screen. (Along it a texel is longer, and the per-fragment slope was steeper by the stroke's
+// length over its width; the screen's gradient has one scale both ways. The light's ratio has
+// about the spread it had: standard deviation 0.039 against 0.042 on the default scene, 0.087
+// against 0.072 on scenes/oil.toml.)
+// (From the fragment stage: the brush's binding is the fragment's.)
+fn stroke_height(half_width: f32) -> f32 {
+    let texels = f32(textureDimensions(brush_tex, 0).x);
+    return RELIEF_SLOPE * 4.0 * half_width / texels;
+}
 #endif
 
 #if CLIP
@@ -138,18 +170,13 @@ fn ribbon(v: u32, instance: u32, s: StrokeIn) -> Ribbon {
     } else {
         t = vec2<f32>(cos(s.angle), -sin(s.angle));
     }
-    var before = 0.0;
-    var total = 0.0;
-    for (var i = 1u; i < n; i = i + 1u) {
-        let l = length(curves[base + i] - curves[base + i - 1u]);
-        total = total + l;
-        if (i <= j) {
-            before = before + l;
-        }
-    }
+    // The brush's u is the arc length's share: Generate's trace takes steps of one length and
+    // repeats its last point to fill the ribbon, so the arc length to point j is min(j, k)
+    // steps, k the steps it took (written after the points).
+    let k = u32(curves[frame.curve.y + instance].x);
     var r: Ribbon;
     r.px = p + vec2<f32>(-t.y, t.x) * (side * s.half_size.y);
-    r.uv = vec2<f32>(select(0.5, before / total, total > 1e-4), side * 0.5 + 0.5);
+    r.uv = vec2<f32>(select(0.5, f32(min(j, k)) / f32(k), k > 0u), side * 0.5 + 0.5);
     return r;
 }
 #endif
@@ -179,7 +206,7 @@ fn stroke_vs(
     out.clip.z = stroke_depth(s.depth);
     out.color = s.color;
 #if IMPASTO
-    out.along = along;
+    out.half_width = s.half_size.y;
 #endif
 #if STROKE_ID
     out.id = s.id;
@@ -195,33 +222,15 @@ fn stroke_vs(
     return out;
 }
 
-// A stroke's fragment: its colour and its alpha (the brush's coverage times the opacity).
-fn stroke_paint(in: StrokeOut) -> vec4<f32> {
-    let coverage = textureSample(brush_tex, brush_sampler, in.uv).r;
+// A stroke's fragment: its colour and its alpha (the brush's `coverage` there times the
+// opacity).
+fn stroke_paint(in: StrokeOut, coverage: f32) -> vec4<f32> {
     // The quad's own edge, antialiased: a fragment's distance in pixels to the nearest edge,
     // from the screen derivatives of uv, fades its coverage over the last pixel.
     let to_edge = min(in.uv, 1.0 - in.uv) / max(fwidth(in.uv), vec2<f32>(1e-6));
     let edge = clamp(min(to_edge.x, to_edge.y), 0.0, 1.0);
     var alpha = in.color.a * coverage * edge;
     var rgb = in.color.rgb;
-#if IMPASTO
-    // The mask as a height field: its change over two brush texels along and across the
-    // stroke (one tap a texel ahead on each axis against the coverage already sampled: the
-    // mipmapped mask is smooth over a texel, so the forward difference is the central one),
-    // turned to the screen; the tilted normal against the flat one, both under the scene's
-    // light (view space: x right, y up, z to the viewer).
-    let texel = 1.0 / vec2<f32>(textureDimensions(brush_tex, 0));
-    let dh = 2.0 * (vec2<f32>(
-        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(texel.x, 0.0)).r,
-        textureSample(brush_tex, brush_sampler, in.uv + vec2<f32>(0.0, texel.y)).r,
-    ) - coverage);
-    let across = vec2<f32>(-in.along.y, in.along.x);
-    let slope = (in.along * dh.x + across * dh.y) * (RELIEF_SLOPE * frame.paint.y);
-    let n = normalize(vec3<f32>(-slope, 1.0));
-    let l = frame.light_dir.xyz;
-    let lit = (0.5 + 0.5 * dot(n, l)) / max(0.5 + 0.5 * l.z, 0.05);
-    rgb = rgb * clamp(lit, 0.5, 1.5);
-#endif
 #if CANVAS
     // Fixed to the screen: the canvas is the support the picture is painted on, which stays
     // put when the model turns (as the paper under a flipbook's drawings), one texel a pixel.
@@ -252,17 +261,37 @@ fn stroke_paint(in: StrokeOut) -> vec4<f32> {
     return vec4<f32>(clamp(rgb, vec3<f32>(0.0), vec3<f32>(1.0)), alpha);
 }
 
+// The brush's coverage at the fragment.
+fn brush_coverage(in: StrokeOut) -> f32 {
+    return textureSample(brush_tex, brush_sampler, in.uv).r;
+}
+
+#if IMPASTO
+// The colour, and the height: the brush's coverage times the stroke's height, replacing what is
+// below in proportion to twice the paint's alpha (the stroke's own relief shows where it covers
+// at least half, and its fringe fades into the paint below as the colour does).
+@fragment
+fn stroke_fs(in: StrokeOut) -> PaintOut {
+    let coverage = brush_coverage(in);
+    var out: PaintOut;
+    out.color = stroke_paint(in, coverage);
+    let h = coverage * stroke_height(in.half_width);
+    out.height = vec4<f32>(h, 0.0, 0.0, min(1.0, 2.0 * out.color.a));
+    return out;
+}
+#else
 @fragment
 fn stroke_fs(in: StrokeOut) -> @location(0) vec4<f32> {
-    return stroke_paint(in);
+    return stroke_paint(in, brush_coverage(in));
 }
+#endif
 
 #if STROKE_ID
 // The stroke on top at a pixel is the last one drawn there whose brush covers at least half of
 // it (its alpha over its opacity): fainter fringes keep the id below.
 @fragment
 fn stroke_id_fs(in: StrokeOut) -> @location(0) u32 {
-    let alpha = stroke_paint(in).a;
+    let alpha = stroke_paint(in, brush_coverage(in)).a;
     if (!(in.color.a > 0.0) || alpha < 0.5 * in.color.a) {
         discard;
     }

@@ -13,7 +13,8 @@ struct FrameUniforms {
     // The paint pass: x bleed (0: strokes clipped to their object, 1: free), y impasto relief,
     // z canvas strength, w canvas size in pixels.
     paint: vec4<f32>,
-    // x: curve strokes' control points per stroke (0: dabs).
+    // x: curve strokes' control points per stroke (0: dabs); y: where their step counts
+    // start in the curve buffer.
     curve: vec4<u32>,
 }
 

@@ -32,6 +32,8 @@ fn check_against_cpu(label: &str, f: &FrameOutput) -> Vec<f32> {
     let strokes = f.strokes.as_ref().unwrap();
     let curves = f.curves.as_ref().expect("curves read back");
     assert_eq!(curves.len(), strokes.len() * n, "{label}");
+    let steps = f.curve_steps.as_ref().expect("curve steps read back");
+    assert_eq!(steps.len(), strokes.len(), "{label}");
     let g = f.gbuffer.as_ref().unwrap();
     let v = f.generate.unwrap();
     let (mut worst, mut differ) = (0.0f32, 0usize);
@@ -49,6 +51,10 @@ fn check_against_cpu(label: &str, f: &FrameOutput) -> Vec<f32> {
             object: owner(g, px),
         };
         let cpu = trace(&f.params, &v, g, &f.styles, st, &s);
+        // The steps the ribbon's arc length is read from: the trace's points that are not the
+        // last one repeated, and the CPU twin's where its points agree.
+        let moved = |c: &[[f32; 2]]| c.windows(2).filter(|w| w[0] != w[1]).count() as u32;
+        assert_eq!(steps[k], moved(gpu), "{label}: stroke {k}: {gpu:?}");
         let d = gpu
             .iter()
             .zip(&cpu)
@@ -58,6 +64,7 @@ fn check_against_cpu(label: &str, f: &FrameOutput) -> Vec<f32> {
         if d > 1e-2 {
             differ += 1;
         } else {
+            assert_eq!(steps[k], moved(&cpu), "{label}: stroke {k}");
             worst = worst.max(d);
         }
         lengths.push(

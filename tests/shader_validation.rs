@@ -157,7 +157,9 @@ fn check_group(name: &str, m: &naga::Module, group: u32, entries: &[wgpu::BindGr
 /// The passes whose bindings do not vary by variant: each group's table against its shader.
 #[test]
 fn fixed_tables_bind_what_their_shaders_declare() {
-    use painterly::render::passes::{bench, blit, compact, gbuffer, layout_entries, mips, skin};
+    use painterly::render::passes::{
+        bench, blit, compact, gbuffer, layout_entries, mips, relief, skin,
+    };
     for (name, source, group, table) in [
         (
             "compact",
@@ -182,6 +184,12 @@ fn fixed_tables_bind_what_their_shaders_declare() {
             painterly::render::shaders::BLIT.to_string(),
             0,
             blit::BINDINGS,
+        ),
+        (
+            "relief",
+            painterly::render::shaders::RELIEF.to_string(),
+            0,
+            relief::BINDINGS,
         ),
         (
             "bench",

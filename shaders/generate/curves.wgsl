@@ -46,7 +46,9 @@ fn field_dir(p: vec2<f32>, object: u32, prev: vec2<f32>, st: ObjectStyle) -> vec
 // stroke lengths over the segments at a time (the forward half of the steps along the
 // stroke's angle, the rest against it), stopping where the field is untrusted, the trace
 // leaves the object, or the image departs from the stroke's colour by more than
-// curve_threshold; writes the points in order, the last repeated to curve_points.
+// curve_threshold; writes the points in order, the last repeated to curve_points, and the count
+// of steps taken past the points of every stroke (FrameLayout::curve_buffer_bytes): every step
+// is `step` long, so the ribbon's arc length to a point is its index up to that count.
 fn trace(stroke: Stroke, s: Sample, index: u32) {
     let n = params.curve_points;
     let m = n - 1u;
@@ -102,4 +104,7 @@ fn trace(stroke: Stroke, s: Sample, index: u32) {
     for (; j < n; j = j + 1u) {
         curves[base + j] = last;
     }
+    // (A trace of length 0 stays at its centre: no steps.)
+    let steps = select(0u, counts.x + counts.y, step > 0.0);
+    curves[params.capacity * n + index] = vec2<f32>(f32(steps), 0.0);
 }

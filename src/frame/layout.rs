@@ -223,13 +223,13 @@ impl FrameLayout {
     }
 
     /// The same layout with curve strokes of `segments` segments (0: dabs): their control
-    /// points in one storage binding, the capacity lowered to what it holds.
+    /// points and step counts in one storage binding, the capacity lowered to what it holds.
     pub fn with_curves(mut self, segments: u32, limits: &DeviceLimits) -> Self {
         if segments == 0 {
             return self;
         }
         self.curve_points = segments + 1;
-        let per_stroke = self.curve_points as u64 * 8;
+        let per_stroke = (self.curve_points as u64 + 1) * 8;
         let most = (limits.max_storage_buffer_binding_size / per_stroke).max(1) as u32;
         self.capacity = self.capacity.min(most);
         self.split = self.split.min(self.capacity);
@@ -267,9 +267,25 @@ impl FrameLayout {
         }
     }
 
-    /// Bytes of the curve buffer (never zero).
+    /// Bytes of the curve buffer (never zero): every stroke's `curve_points` control points
+    /// (`[f32; 2]` each), then from [`Self::curve_steps_at`] every stroke's count of real
+    /// steps (`[f32; 2]`, the count in x: the ribbon's arc length, without summing it).
     pub fn curve_buffer_bytes(&self) -> u64 {
-        (self.capacity as u64 * self.curve_points as u64 * 8).max(8)
+        match self.curve_points {
+            0 => 8,
+            n => self.capacity as u64 * (n as u64 + 1) * 8,
+        }
+    }
+
+    /// Where the step counts start in the curve buffer, in its `[f32; 2]` elements.
+    pub fn curve_steps_at(&self) -> u32 {
+        self.capacity * self.curve_points
+    }
+
+    /// The frame uniform's `curve`: control points per stroke (0: dabs) and
+    /// [`Self::curve_steps_at`].
+    pub fn curve_uniform(&self) -> [u32; 4] {
+        [self.curve_points, self.curve_steps_at(), 0, 0]
     }
 
     /// Vertices of one stroke's strip: a dab's quad, or a curve's ribbon.

@@ -39,7 +39,8 @@ pub struct FrameUniforms {
     /// The paint pass: x bleed (0: strokes clipped to their object, 1: free), y impasto
     /// relief, z canvas strength, w canvas size in pixels.
     pub paint: [f32; 4],
-    /// x: curve strokes' control points per stroke (0: dabs), yzw unused.
+    /// x: curve strokes' control points per stroke (0: dabs), y: where their step counts
+    /// start in the curve buffer (FrameLayout::curve_uniform); zw unused.
     pub curve: [u32; 4],
 }
 

@@ -3,7 +3,7 @@
 mod readback;
 mod timing;
 
-pub use readback::{read_buffer, read_rgba8, read_texture, read_texture_level};
+pub use readback::{read_buffer, read_buffer_at, read_rgba8, read_texture, read_texture_level};
 pub use timing::{PassTimer, Timings};
 
 use crate::frame::layout::DeviceLimits;

@@ -4,6 +4,17 @@ use super::{Gpu, GpuError};
 
 /// The bytes of `buffer[..size]`, through a staging buffer.
 pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+    read_buffer_at(gpu, buffer, 0, size)
+}
+
+/// `size` bytes of `buffer` from byte `offset` (a multiple of 4), copied to a mappable buffer
+/// and read back.
+pub fn read_buffer_at(
+    gpu: &Gpu,
+    buffer: &wgpu::Buffer,
+    offset: u64,
+    size: u64,
+) -> Result<Vec<u8>, GpuError> {
     let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("painterly.readback.buffer"),
         size: size.max(4).next_multiple_of(4),
@@ -18,10 +29,11 @@ pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8
     if size > 0 {
         encoder.copy_buffer_to_buffer(
             buffer,
-            0,
+            offset,
             &staging,
             0,
-            size.next_multiple_of(4).min(buffer.size()),
+            size.next_multiple_of(4)
+                .min(buffer.size().saturating_sub(offset)),
         );
     }
     gpu.queue.submit([encoder.finish()]);

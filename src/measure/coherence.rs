@@ -212,7 +212,7 @@ impl FrameData {
     ) -> anyhow::Result<Self> {
         let g = anyhow::Context::context(frame.gbuffer, "G-buffer readback")?;
         let aspect = s.width as f32 / s.height as f32;
-        let u = crate::render::Renderer::frame_uniforms(&camera.camera(aspect), s);
+        let view_proj = camera.camera(aspect).view_projection();
         Ok(Self::new(
             g.width,
             g.height,
@@ -220,7 +220,7 @@ impl FrameData {
             g.depth,
             g.color.iter().map(|c| c[3] > 0.5).collect(),
             frame.strokes.unwrap_or_default(),
-            Mat4::from_cols_array_2d(&u.view_proj),
+            view_proj,
             camera.depth_range(),
         ))
     }

@@ -96,6 +96,7 @@ impl Renderer {
             brush_filter: s.accuracy.brush_filter,
             canvas: s.effects.canvas.then_some(s.canvas_size),
             stroke_ids: readback.stroke_ids && s.pipeline != Pipeline::Vertex,
+            relief: s.effects.impasto && s.pipeline != Pipeline::Vertex,
         };
         let cached = self
             .frame_cache
@@ -107,6 +108,7 @@ impl Renderer {
             Some(r) => r,
             None => {
                 let shadow = key.gbuffer.shadows.then(|| self.shadow_pass());
+                let relief = key.relief.then(|| self.relief_pass());
                 let brush = s.brush.mask()?;
                 let gbuffer = self.gbuffer_pass(key.gbuffer.for_mesh(false, false));
                 let mips = (key.layout.color_mips > 1)
@@ -122,6 +124,7 @@ impl Renderer {
                         paint: &self.paint,
                         mips: mips.as_deref(),
                         shadow,
+                        relief,
                     },
                 )
             }
@@ -307,7 +310,7 @@ impl<'a> FrameContext<'a> {
         };
         // The frame's variant without material code (the object layout every variant shares).
         let gbuffer = r.gbuffer_pass(self.res.key.gbuffer.for_mesh(false, false));
-        let frame_uniforms = Renderer::frame_uniforms(&self.frame.camera, s);
+        let frame_uniforms = Renderer::frame_uniforms(&self.frame.camera, s, &layout);
         if let Some(shadow) = &self.res.shadow {
             let u = self.shadow_uniforms(&frame_uniforms);
             queue.write_buffer(&shadow.uniform, 0, bytemuck::bytes_of(&u));

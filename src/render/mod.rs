@@ -35,7 +35,7 @@ use crate::frame::types::{
     DrawArgs, FrameUniforms, LayerParams, ObjectStyle, ObjectUniforms, Stroke, StrokeParams,
     SurfaceParams,
 };
-use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_texture};
+use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_buffer_at, read_texture};
 use crate::render::passes::{
     baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
     gbuffer::GBufferPass, generate::GeneratePass, mips::MipsPass, paint, paint::PaintPass,
@@ -161,6 +161,10 @@ pub struct FrameOutput {
     /// Curve strokes: each drawn stroke's `curve_points` control points in draw order, if
     /// [`Readback::strokes`].
     pub curves: Option<Vec<[f32; 2]>>,
+    /// Curve strokes: each drawn stroke's count of steps its trace took (its points past the
+    /// first that are not the last repeated; the ribbon's arc length in steps), if
+    /// [`Readback::strokes`].
+    pub curve_steps: Option<Vec<u32>>,
     /// Layered frames: each layer's Generate uniform (empty for one layer).
     pub layers: Vec<LayerParams>,
 }
@@ -218,6 +222,8 @@ pub struct Renderer {
     skin: std::sync::OnceLock<SkinPass>,
     /// Built on first use by a frame with the `shadows` effect.
     shadow: std::sync::OnceLock<passes::shadow::ShadowPass>,
+    /// Built on first use by a frame with the `impasto` effect.
+    relief: std::sync::OnceLock<passes::relief::ReliefPass>,
     /// The last frame's resources. A frame takes them out and puts its own back, so renders
     /// on several threads never share a texture (a concurrent one builds its own).
     frame_cache: Mutex<Option<FrameResources>>,

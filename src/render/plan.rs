@@ -346,7 +346,7 @@ fn removed(p: &PlanContext<'_>) -> Vec<String> {
         removed.push("one layer: no colour mips, no layer dispatches or detail test".into());
     }
     if !paint_variant.impasto {
-        removed.push("impasto off: no relief taps or lighting in paint".into());
+        removed.push("impasto off: no height target, no height in paint, no relief pass".into());
     }
     if !paint_variant.canvas {
         removed.push("canvas off: no canvas texture, sampler or code in paint".into());

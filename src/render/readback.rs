@@ -182,16 +182,17 @@ impl Renderer {
         } else {
             None
         };
-        let curves = match (&res.curves, readback.strokes && !vertex) {
+        let (curves, curve_steps) = match (&res.curves, readback.strokes && !vertex) {
             (Some(buffer), true) => {
-                let bytes = read_buffer(
-                    &self.gpu,
-                    buffer,
-                    args.instance_count as u64 * layout.curve_points as u64 * 8,
-                )?;
-                Some(bytemuck::pod_collect_to_vec(&bytes))
+                let drawn = args.instance_count as u64;
+                let bytes = read_buffer(&self.gpu, buffer, drawn * layout.curve_points as u64 * 8)?;
+                let at = layout.curve_steps_at() as u64 * 8;
+                let steps = read_buffer_at(&self.gpu, buffer, at, drawn * 8)?;
+                let steps: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&steps);
+                let steps = steps.iter().map(|s| s[0] as u32).collect();
+                (Some(bytemuck::pod_collect_to_vec(&bytes)), Some(steps))
             }
-            _ => None,
+            _ => (None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
         self.put_back(res);
@@ -199,6 +200,7 @@ impl Renderer {
             normals,
             stroke_ids,
             curves,
+            curve_steps,
             image,
             canvas,
             layout,

@@ -24,6 +24,7 @@ impl Renderer {
             bench: Default::default(),
             skin: Default::default(),
             shadow: Default::default(),
+            relief: Default::default(),
             frame_cache: Default::default(),
             uploads: Default::default(),
             seed_cache: None,
@@ -122,6 +123,12 @@ impl Renderer {
         })
     }
 
+    /// The relief pass, built on first use.
+    pub(crate) fn relief_pass(&self) -> &crate::render::passes::relief::ReliefPass {
+        self.relief
+            .get_or_init(|| crate::render::passes::relief::ReliefPass::new(&self.gpu.device))
+    }
+
     /// The shadow pass's pipeline, built on first use.
     pub(crate) fn shadow_pass(&self) -> &crate::render::passes::shadow::ShadowPass {
         self.shadow
@@ -148,8 +155,13 @@ impl Renderer {
         Ok(pass)
     }
 
-    /// The frame uniform of the G-buffer and paint passes.
-    pub fn frame_uniforms(camera: &Camera, s: &RenderSettings) -> FrameUniforms {
+    /// The frame uniform of the G-buffer and paint passes of `s` seen by `camera`, in the
+    /// frame's `layout`.
+    pub fn frame_uniforms(
+        camera: &Camera,
+        s: &RenderSettings,
+        layout: &FrameLayout,
+    ) -> FrameUniforms {
         let light = s.light_dir.try_normalize().unwrap_or(glam::Vec3::Z);
         // The clip planes, for the paint pass's stroke depth (0 where the camera has none).
         let (near, far) = camera.depth_range().map_or((0.0, 0.0), |d| (d.near, d.far));
@@ -161,16 +173,7 @@ impl Renderer {
             viewport: [s.width as f32, s.height as f32, near, far],
             background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
             paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
-            // The layout's curve points (FrameLayout::with_curves), for the ribbon shader.
-            curve: [
-                match FrameLayout::curve_segments(s) {
-                    0 => 0,
-                    n => n + 1,
-                },
-                0,
-                0,
-                0,
-            ],
+            curve: layout.curve_uniform(),
         }
     }
 

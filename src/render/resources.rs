@@ -28,6 +28,8 @@ pub(crate) struct FrameKey {
     pub canvas: Option<u32>,
     /// The stroke-id target is made (a frame that reads the ids back).
     pub stroke_ids: bool,
+    /// The height target is made (the `impasto` effect, compute pipeline).
+    pub relief: bool,
 }
 
 pub(crate) struct FrameResources {
@@ -80,6 +82,8 @@ pub(crate) struct FrameResources {
     pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
     /// The `shadows` effect's map, uniform and bind groups (`key.gbuffer.shadows`).
     pub shadow: Option<ShadowResources>,
+    /// The `impasto` effect's height target and the relief pass's bind group (`key.relief`).
+    pub relief: Option<crate::render::passes::relief::ReliefResources>,
     /// The stroke-id pass's target and view (`key.stroke_ids`).
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
@@ -148,6 +152,8 @@ pub(crate) struct Passes<'a> {
     pub mips: Option<&'a crate::render::passes::mips::MipsPass>,
     /// The shadow pass, in a frame with the `shadows` effect.
     pub shadow: Option<&'a crate::render::passes::shadow::ShadowPass>,
+    /// The relief pass, in a frame with the `impasto` effect.
+    pub relief: Option<&'a crate::render::passes::relief::ReliefPass>,
 }
 
 impl FrameResources {
@@ -225,6 +231,15 @@ impl FrameResources {
             &draw_args,
         );
         let brush_view = view(&brush_texture);
+        let relief = passes.relief.map(|p| {
+            crate::render::passes::relief::ReliefResources::new(
+                device,
+                p,
+                &frame_uniforms,
+                layout.width,
+                layout.height,
+            )
+        });
         let paint_bg = passes
             .paint
             .bind_group(
@@ -290,6 +305,7 @@ impl FrameResources {
             layer_bg: HashMap::new(),
             mip_levels,
             shadow: (passes.shadow).map(|p| ShadowResources::new(device, p)),
+            relief,
             stroke_ids: key
                 .stroke_ids
                 .then(|| paint::stroke_id_target(device, layout.width, layout.height)),

@@ -76,6 +76,8 @@ pub const BENCH_PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl", "benc
 pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
 /// The colour mips pass's shader.
 pub const MIPS: &str = compose!("shared.wgsl", "mips.wgsl");
+/// The relief pass's shader.
+pub const RELIEF: &str = compose!("shared.wgsl", "relief.wgsl");
 /// The shadow pass's shader.
 pub const SHADOW: &str = compose!("shared.wgsl", "shadow.wgsl");
 /// The skinning pass's shader.
@@ -259,6 +261,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("mips", MIPS),
         ("baseline", BASELINE),
         ("blit", BLIT),
+        ("relief", RELIEF),
     ]
     .iter()
     .map(|(n, s)| (n.to_string(), s.to_string()))

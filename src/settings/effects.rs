@@ -455,7 +455,7 @@ pub struct PaintVariant {
     pub clip: Clip,
     /// Read the object from the G-buffer's ids (frames of several objects; only with a clip).
     pub object_ids: bool,
-    /// Light the stroke's relief (the `impasto` effect).
+    /// Write the strokes' heights for the relief pass to light (the `impasto` effect).
     pub impasto: bool,
     /// Sample the canvas weave (the `canvas` effect; binds it).
     pub canvas: bool,

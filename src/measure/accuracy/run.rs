@@ -57,8 +57,10 @@ fn measure(
 
         let g = frame.gbuffer.as_ref().context("G-buffer readback")?;
         let strokes = frame.strokes.as_ref().context("stroke readback")?;
-        let u = Renderer::frame_uniforms(&scene.camera.camera(s.width as f32 / s.height as f32), s);
-        let vp = Mat4::from_cols_array_2d(&u.view_proj);
+        let vp = scene
+            .camera
+            .camera(s.width as f32 / s.height as f32)
+            .view_projection();
         let inv = vp.inverse();
         let viewport = (s.width as f32, s.height as f32);
         let (mut measured, mut truth) = (Vec::new(), Vec::new());

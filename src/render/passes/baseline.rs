@@ -100,7 +100,7 @@ impl BaselinePass {
                 attributes: &ATTRIBUTES,
             })],
             wgpu::PrimitiveTopology::TriangleList,
-            format,
+            &[super::paint::blended(format)],
             None,
         );
         Self { pipeline }

@@ -69,7 +69,7 @@ impl BenchPasses {
                 attributes: &super::paint::STROKE_ATTRIBUTES,
             })],
             wgpu::PrimitiveTopology::TriangleStrip,
-            super::paint::CANVAS_FORMAT,
+            &[super::paint::blended(super::paint::CANVAS_FORMAT)],
             None,
         );
         Self {
@@ -170,6 +170,7 @@ impl super::node::PassNode for Node {
                 .pipelines(device, CANVAS_FORMAT, false, PaintVariant::FREE),
             ctx.encoder,
             &scratch.create_view(&Default::default()),
+            None,
             &ctx.res.depth_view,
             &ctx.res.paint_bg,
             s.background,

@@ -401,7 +401,10 @@ impl super::node::PassNode for Node {
                 if p.layout.curve_points > 0 {
                     writes.push(buffer(
                         "curves",
-                        format!("{} points (8 B) per stroke", p.layout.curve_points),
+                        format!(
+                            "{} points and the step count (8 B each) per stroke",
+                            p.layout.curve_points
+                        ),
                         p.layout.curve_buffer_bytes(),
                     ));
                 }

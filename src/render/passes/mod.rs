@@ -1,6 +1,7 @@
 //! The passes of a frame, in the order [`node`]'s list gives: [`skin`] (the pose of an
 //! animated mesh), [`shadow`] (the `shadows` effect), [`gbuffer`], [`mips`] (a layered frame), [`generate`] (count), [`compact`],
-//! [`generate`] (emit), [`bench`](mod@bench) (the benchmark's extra passes), [`paint`];
+//! [`generate`] (emit), [`bench`](mod@bench) (the benchmark's extra passes), [`paint`],
+//! [`relief`] (the `impasto` effect's lighting);
 //! [`baseline`] is the seed's vertex-shader alternative to the compute passes, drawn by the
 //! paint node, and [`blit`] the viewer's copy to its window.
 //! Each file's shader has the same name under `shaders/`; each pass builds its own bind groups.
@@ -14,6 +15,7 @@ pub mod generate;
 pub mod mips;
 pub mod node;
 pub mod paint;
+pub mod relief;
 pub mod shadow;
 pub mod skin;
 

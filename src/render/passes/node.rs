@@ -27,6 +27,8 @@ pub struct FrameShape {
     pub stroke_ids: bool,
     /// The `shadows` effect: the shadow pass.
     pub shadows: bool,
+    /// The `impasto` effect: the relief pass.
+    pub relief: bool,
 }
 
 impl FrameShape {
@@ -45,6 +47,7 @@ impl FrameShape {
             bench,
             stroke_ids: false,
             shadows: s.effects.shadows,
+            relief: s.effects.impasto,
         }
     }
 
@@ -61,6 +64,7 @@ impl FrameShape {
         bench: false,
         stroke_ids: false,
         shadows: false,
+        relief: false,
     };
     /// The vertex pipeline's frame.
     pub const VERTEX: FrameShape = FrameShape {
@@ -99,7 +103,7 @@ pub(crate) trait PassNode: Sync {
     fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()>;
 }
 
-use super::{bench, compact, gbuffer, generate, mips, paint, shadow, skin};
+use super::{bench, compact, gbuffer, generate, mips, paint, relief, shadow, skin};
 
 /// Every pass, in frame order.
 pub(crate) static ALL: &[&dyn PassNode] = &[
@@ -112,6 +116,7 @@ pub(crate) static ALL: &[&dyn PassNode] = &[
     &generate::Node::EMIT,
     &bench::Node,
     &paint::Node,
+    &relief::Node,
     &paint::IdNode,
 ];
 

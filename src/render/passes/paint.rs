@@ -156,7 +156,7 @@ pub(crate) fn blended_pipeline(
     entry: (&str, &str),
     buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
     topology: wgpu::PrimitiveTopology,
-    format: wgpu::TextureFormat,
+    targets: &[Option<wgpu::ColorTargetState>],
     depth: Option<wgpu::CompareFunction>,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -185,15 +185,49 @@ pub(crate) fn blended_pipeline(
             module,
             entry_point: Some(entry.1),
             compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets,
         }),
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// An alpha-blended target of `format`.
+pub(crate) fn blended(format: wgpu::TextureFormat) -> Option<wgpu::ColorTargetState> {
+    Some(wgpu::ColorTargetState {
+        format,
+        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+        write_mask: wgpu::ColorWrites::ALL,
+    })
+}
+
+/// The paint pass's targets for a canvas of `format`: with `impasto`, the height target too,
+/// blended as the colour is where `heights` (the strokes), masked off where not (the
+/// underpainting, which then leaves the canvas's alpha alone too: the relief pass reads it as
+/// the strokes' cover).
+fn paint_targets(
+    format: wgpu::TextureFormat,
+    impasto: bool,
+    heights: bool,
+) -> Vec<Option<wgpu::ColorTargetState>> {
+    let mut targets = vec![blended(format)];
+    if impasto && !heights {
+        targets[0] = Some(wgpu::ColorTargetState {
+            write_mask: wgpu::ColorWrites::COLOR,
+            ..blended(format).expect("a target")
+        });
+    }
+    if impasto {
+        targets.push(Some(wgpu::ColorTargetState {
+            write_mask: if heights {
+                wgpu::ColorWrites::ALL
+            } else {
+                wgpu::ColorWrites::empty()
+            },
+            ..blended(super::relief::HEIGHT_FORMAT).expect("a target")
+        }));
+    }
+    targets
 }
 
 /// A binding of `shaders/paint.wgsl`, by what it holds; its number is [`PaintBinding::number`].
@@ -372,7 +406,7 @@ impl PaintPass {
                         ("underpaint_vs", "underpaint_fs"),
                         &[],
                         wgpu::PrimitiveTopology::TriangleList,
-                        format,
+                        &paint_targets(format, variant.impasto, false),
                         under,
                     ),
                     strokes: blended_pipeline(
@@ -387,7 +421,7 @@ impl PaintPass {
                             attributes: &STROKE_ATTRIBUTES,
                         })],
                         wgpu::PrimitiveTopology::TriangleStrip,
-                        format,
+                        &paint_targets(format, variant.impasto, true),
                         strokes,
                     ),
                     depth_test,
@@ -606,12 +640,14 @@ impl PaintPass {
         texture
     }
 
-    /// Records the pass into `canvas`: clear, underpainting, strokes.
+    /// Records the pass into `canvas` (and with impasto, the strokes' heights into `heights`):
+    /// clear, underpainting, strokes.
     #[allow(clippy::too_many_arguments)] // reason: every argument is a distinct resource
     pub fn encode(
         pipelines: &PaintPipelines,
         encoder: &mut wgpu::CommandEncoder,
         canvas: &wgpu::TextureView,
+        heights: Option<&wgpu::TextureView>,
         depth: &wgpu::TextureView,
         bind_group: &wgpu::BindGroup,
         background: glam::Vec3,
@@ -619,23 +655,29 @@ impl PaintPass {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
         strokes: StrokeSource<'_>,
     ) {
+        // With impasto the canvas is the relief pass's, whose alpha counts the strokes' cover.
         let clear = wgpu::Color {
             r: background.x as f64,
             g: background.y as f64,
             b: background.z as f64,
-            a: 1.0,
+            a: if heights.is_some() { 0.0 } else { 1.0 },
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("painterly.paint"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: canvas,
+        let attachment = |view, clear| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(clear),
                     store: wgpu::StoreOp::Store,
                 },
-            })],
+            })
+        };
+        let mut attachments = vec![attachment(canvas, clear)];
+        attachments.extend(heights.map(|h| attachment(h, wgpu::Color::TRANSPARENT)));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.paint"),
+            color_attachments: &attachments,
             // Read only: the strokes are tested against the G-buffer's depth, never write it.
             depth_stencil_attachment: pipelines.depth_test.then_some(
                 wgpu::RenderPassDepthStencilAttachment {

@@ -84,7 +84,7 @@ impl PassNode for Node {
                 reads.push(buffer(
                     "curves",
                     format!(
-                        "{} points (8 B) per stroke, read as ribbons",
+                        "{} points and the step count (8 B each) per stroke, read as ribbons",
                         layout.curve_points
                     ),
                     layout.curve_buffer_bytes(),
@@ -107,15 +107,24 @@ impl PassNode for Node {
             // The silhouette clip reads coverage (the underpainting reads the colour anyway).
             reads.push(p.color.clone());
         }
+        use crate::render::passes::relief;
+        let writes = if p.paint.impasto {
+            vec![
+                relief::painted_resource(s.width, s.height),
+                relief::height_resource(s.width, s.height),
+            ]
+        } else {
+            vec![p.canvas.clone()]
+        };
         vec![PassPlan {
             name: "paint",
             kind: draws.into(),
             reads,
-            writes: vec![p.canvas.clone()],
+            writes,
         }]
     }
     fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let (s, device, format) = (ctx.frame.settings, &ctx.r.gpu.device, ctx.target.format);
+        let (s, device) = (ctx.frame.settings, &ctx.r.gpu.device);
         let vertex = ctx.generate.is_none();
         let (depth_test, variant) = variant(ctx);
         let bind_group = ctx
@@ -123,6 +132,16 @@ impl PassNode for Node {
             .paint_bind_group(device, &ctx.r.paint, &variant)
             .map_err(anyhow::Error::msg)?
             .clone();
+        // With impasto, the relief pass's canvas and the heights; it writes the target.
+        let (canvas, heights, format) = match (&ctx.res.relief, variant.impasto) {
+            (Some(relief), true) => (
+                &relief.painted_view,
+                Some(&relief.view),
+                super::CANVAS_FORMAT,
+            ),
+            (None, true) => anyhow::bail!("the frame's resources have no height target"),
+            (_, false) => (ctx.target.view, None, ctx.target.format),
+        };
         // The vertex pipeline's quads, built on the CPU each frame as the seed did.
         let grid = vertex.then(|| {
             let (corners, indices) = baseline::build_grid(&ctx.res.key.layout, &s.style, s.seed);
@@ -167,7 +186,8 @@ impl PassNode for Node {
         PaintPass::encode(
             &ctx.r.paint.pipelines(device, format, depth_test, variant),
             ctx.encoder,
-            ctx.target.view,
+            canvas,
+            heights,
             &ctx.res.depth_view,
             &bind_group,
             s.background,

@@ -1,0 +1,359 @@
+//! Relief (raster, the `impasto` effect): one full-screen pass that lights the paint's relief.
+//! With impasto the paint pass paints into this pass's canvas ([`ReliefResources`]) and writes
+//! each stroke's height into a [`HEIGHT_FORMAT`] target as it paints it (blended as the colour
+//! is, so the height at a pixel is the paint on top there); this pass reads the height's screen
+//! gradient as a normal and writes the painting times the light's ratio into the frame's
+//! target, once a pixel, however many strokes overlap there. Reads the painting, the height and
+//! the frame uniform; writes the frame's target.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use super::Slot;
+use crate::render::encode::FrameContext;
+use crate::render::passes::node::{FrameShape, PassNode};
+use crate::render::plan::{PassPlan, PlanContext, Resource};
+
+/// The height target's format: one blendable float channel (the stroke heights are a few
+/// pixels' worth of slope, and 8 bits would band their gradient).
+pub const HEIGHT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// The relief pass's bindings: the frame uniform (light, relief), the height target, the
+/// sampler its texels are gathered with, and the painting.
+pub const BINDINGS: &[Slot] = &[
+    Slot::Uniform(wgpu::ShaderStages::FRAGMENT),
+    Slot::FRAGMENT_LOAD,
+    Slot::Sampler(
+        wgpu::ShaderStages::FRAGMENT,
+        wgpu::SamplerBindingType::NonFiltering,
+    ),
+    Slot::FRAGMENT_LOAD,
+];
+
+/// The relief pass: its layout, shader and a pipeline per target format.
+pub struct ReliefPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
+}
+
+impl ReliefPass {
+    /// The pass's layout and shader.
+    pub fn new(device: &wgpu::Device) -> Self {
+        let layout = super::group_layout(device, "painterly.relief", BINDINGS);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("painterly.relief"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let module = super::shader(device, "painterly.relief", crate::render::shaders::RELIEF);
+        Self {
+            layout,
+            pipeline_layout,
+            module,
+            pipelines: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The pipeline that writes a target of `format`, built on first use.
+    fn pipeline(&self, device: &wgpu::Device, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+        let mut cache = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
+        cache
+            .entry(format)
+            .or_insert_with(|| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("painterly.relief"),
+                    layout: Some(&self.pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &self.module,
+                        entry_point: Some("relief_vs"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: Default::default(),
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &self.module,
+                        entry_point: Some("relief_fs"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(format.into())],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            })
+            .clone()
+    }
+
+    /// Records the pass: `relief`'s painting lit by its heights, into `canvas` (of `format`).
+    pub(crate) fn encode(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        canvas: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+        relief: &ReliefResources,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let pipeline = self.pipeline(device, format);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("painterly.relief"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: canvas,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    // Every pixel is written.
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &relief.bind_group, &[]);
+        pass.set_pipeline(&pipeline);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+/// A frame's height target, the canvas paint paints into before this pass lights it, their
+/// views and the relief pass's bind group over them.
+pub(crate) struct ReliefResources {
+    pub view: wgpu::TextureView,
+    pub bind_group: wgpu::BindGroup,
+    /// The height target (kept for its view; the test writes it).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub texture: wgpu::Texture,
+    _painted: wgpu::Texture,
+    pub painted_view: wgpu::TextureView,
+}
+
+impl ReliefResources {
+    /// The height target and the painting (a [`super::paint::CANVAS_FORMAT`] canvas) of a
+    /// `width` x `height` frame, read with the frame uniform `frame`.
+    pub fn new(
+        device: &wgpu::Device,
+        pass: &ReliefPass,
+        frame: &wgpu::Buffer,
+        width: u32,
+        height: u32,
+    ) -> Self {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("painterly.relief.height"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: HEIGHT_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        // Nearest texels, clamped at the edge (the defaults).
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("painterly.relief.height"),
+            ..Default::default()
+        });
+        let painted =
+            super::paint::canvas_texture(device, "painterly.relief.painted", width, height);
+        let painted_view = painted.create_view(&Default::default());
+        let bind_group = super::bind_group(
+            device,
+            "painterly.relief",
+            &pass.layout,
+            BINDINGS,
+            &[
+                frame.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&view),
+                wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&painted_view),
+            ],
+        );
+        Self {
+            view,
+            bind_group,
+            texture,
+            _painted: painted,
+            painted_view,
+        }
+    }
+}
+
+/// The height target as the plan lists it.
+pub(crate) fn height_resource(w: u32, h: u32) -> Resource {
+    crate::render::plan::texture("relief.height", HEIGHT_FORMAT, w, h)
+}
+
+/// The painting before the relief pass lights it, as the plan lists it.
+pub(crate) fn painted_resource(w: u32, h: u32) -> Resource {
+    crate::render::plan::texture("relief.painted", super::paint::CANVAS_FORMAT, w, h)
+}
+
+/// The relief pass as a node of the frame.
+pub(crate) struct Node;
+
+impl PassNode for Node {
+    fn name(&self) -> &'static str {
+        "relief"
+    }
+    fn file(&self) -> &'static str {
+        "src/render/passes/relief.rs"
+    }
+    fn when(&self) -> &'static str {
+        "`impasto` on, compute pipeline"
+    }
+    fn runs(&self, shape: &FrameShape) -> bool {
+        shape.relief && !shape.vertex
+    }
+    fn timers(&self) -> &'static [&'static str] {
+        &["relief"]
+    }
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
+        vec![PassPlan {
+            name: "relief",
+            kind: "raster: full-screen triangle, the painting times the relief's light".into(),
+            reads: vec![
+                p.frame_uniform.clone(),
+                height_resource(p.s.width, p.s.height),
+                painted_resource(p.s.width, p.s.height),
+            ],
+            writes: vec![p.canvas.clone()],
+        }]
+    }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+        let relief = ctx
+            .res
+            .relief
+            .as_ref()
+            .ok_or_else(|| anyhow::anyhow!("the frame's resources have no height target"))?;
+        ctx.r.relief_pass().encode(
+            &ctx.r.gpu.device,
+            ctx.encoder,
+            ctx.target.view,
+            ctx.target.format,
+            relief,
+            ctx.timer.map(|t| t.render("relief")),
+        );
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wgpu::util::DeviceExt;
+
+    /// The pass against its CPU twin: a canvas of one grey, painted over all or half of each
+    /// pixel (its alpha), under a field of bumps lit from the upper right; every pixel the grey
+    /// times the light's ratio weighted by the paint, rounded.
+    #[test]
+    fn relief_lights_a_height_field_as_the_cpu_does() {
+        let gpu = crate::gpu::Gpu::new().expect("a GPU adapter");
+        let (device, queue) = (&gpu.device, &gpu.queue);
+        let (w, h) = (48i32, 32i32);
+        let (light, relief, grey) = (glam::Vec3::new(0.6, 0.5, 0.62).normalize(), 1.3, 100.0f32);
+        // The heights as the target holds them (f16), clamped at the edge as the sampler is.
+        let at = |x: i32, y: i32| {
+            let (x, y) = (x.clamp(0, w - 1) as f32, y.clamp(0, h - 1) as f32);
+            half::f16::from_f32(3.0 * (0.4 * x).sin() * (0.3 * y).cos())
+        };
+        let texels: Vec<u8> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .flat_map(|(x, y)| at(x, y).to_le_bytes())
+            .collect();
+        let mut u: crate::frame::types::FrameUniforms = bytemuck::Zeroable::zeroed();
+        u.light_dir = light.extend(0.0).to_array();
+        u.paint = [0.0, relief, 0.0, 0.0];
+        let frame = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("painterly.test.frame"),
+            contents: bytemuck::bytes_of(&u),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let pass = ReliefPass::new(device);
+        let res = ReliefResources::new(device, &pass, &frame, w as u32, h as u32);
+        queue.write_texture(
+            res.texture.as_image_copy(),
+            &texels,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(w as u32 * 2),
+                rows_per_image: None,
+            },
+            res.texture.size(),
+        );
+        let canvas = super::super::paint::canvas_texture(
+            device,
+            "painterly.test.canvas",
+            w as u32,
+            h as u32,
+        );
+        let view = canvas.create_view(&Default::default());
+        let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+        for cover in [1.0f32, 0.5] {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            let g = grey as f64 / 255.0;
+            encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("painterly.test.clear"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &res.painted_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: g,
+                            g,
+                            b: g,
+                            a: cover as f64,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            pass.encode(device, &mut encoder, &view, canvas.format(), &res, None);
+            queue.submit([encoder.finish()]);
+            let image = crate::gpu::read_rgba8(&gpu, &canvas).unwrap();
+            let mut worst = 0.0f32;
+            for (x, y, p) in image.enumerate_pixels() {
+                let (x, y) = (x as i32, y as i32);
+                let d = |a: half::f16, b: half::f16| a.to_f32() - b.to_f32();
+                let slope = 0.5
+                    * glam::Vec2::new(d(at(x + 1, y), at(x - 1, y)), d(at(x, y - 1), at(x, y + 1)))
+                    * relief;
+                let n = (-slope).extend(1.0).normalize();
+                let lit =
+                    ((0.5 + 0.5 * n.dot(light)) / (0.5 + 0.5 * light.z).max(0.05)).clamp(0.5, 1.5);
+                // The cover as the canvas holds it (8 bits).
+                let stored = (cover * 255.0).round() / 255.0;
+                let want = grey * (1.0 + (lit - 1.0) * stored);
+                for c in 0..3 {
+                    worst = worst.max((p.0[c] as f32 - want).abs());
+                }
+                assert_eq!(p.0[3], 255, "the painting is opaque");
+                (lo, hi) = (lo.min(lit), hi.max(lit));
+            }
+            eprintln!("relief, cover {cover}: worst {worst:.2} levels from the CPU");
+            // The rounding to 8 bits only.
+            assert!(
+                worst <= 0.51,
+                "cover {cover}: {worst} levels from the CPU twin"
+            );
+        }
+        eprintln!("relief: light ratio {lo:.3} to {hi:.3}");
+        assert!(
+            lo < 0.8 && hi > 1.2,
+            "the field is lit and shaded: {lo} to {hi}"
+        );
+    }
+}
