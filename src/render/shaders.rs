@@ -242,7 +242,8 @@ pub fn all_sources() -> Vec<(&'static str, &'static str)> {
         "scan.wgsl",
         "mips.wgsl",
         "skin.wgsl",
-        "shadow.wgsl"
+        "shadow.wgsl",
+        "relief.wgsl"
     );
     all.extend(
         GENERATE_PARTS
