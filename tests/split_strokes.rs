@@ -28,6 +28,8 @@ fn small_binding_renderer(binding: u64) -> Renderer {
                     max_storage_buffer_binding_size: binding,
                     ..adapter.limits()
                 },
+                // Timed, as the benchmark's renderer is (where the adapter can).
+                required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
                 ..Default::default()
             })
             .await
@@ -97,4 +99,42 @@ fn seeds_past_one_binding_are_a_clear_error() {
         msg.contains("the seeds") && msg.contains("use at most --seeds 65536"),
         "{msg}"
     );
+}
+
+/// `painterly bench`'s sweep reaches frames whose strokes take two bindings (4K at cell 1 on
+/// llvmpipe): it times them without the floors and the atomic variant (which bind the
+/// stroke buffer once) instead of stopping, and keeps them where one binding holds the strokes.
+#[test]
+fn the_sweep_times_split_frames_without_its_extra_passes() {
+    use painterly::measure::sweep;
+    let small = small_binding_renderer(1 << 20);
+    // 320x180 at cells 16, 4 and 1: 57,600 strokes at cell 1 need the second binding.
+    let configs: Vec<_> = sweep::configs(true, 4096)
+        .into_iter()
+        .filter(|c| c.coverage == 0.5)
+        .collect();
+    let rows = sweep::run(&small, &configs, 1, |_| {}).unwrap();
+    let compute: Vec<_> = rows
+        .iter()
+        .filter(|r| r.pipeline == painterly::settings::Pipeline::Compute)
+        .collect();
+    assert_eq!(compute.len(), 3);
+    if !small.gpu().timestamps {
+        eprintln!("skipping the per-pass checks: the adapter has no timestamp queries");
+        return;
+    }
+    for r in compute {
+        let split = r.candidates > 32_768;
+        assert!(r.pass("paint").is_some() && r.visible > 0, "{:?}", r.config);
+        for extra in ["floor.load", "atomic.emit", "floor.paint"] {
+            assert_eq!(
+                r.pass(extra).is_none(),
+                split,
+                "{extra} at {} candidates",
+                r.candidates
+            );
+        }
+    }
+    let table = sweep::table(&rows);
+    assert!(table.contains("| 57600 |"), "{table}");
 }

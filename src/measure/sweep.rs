@@ -301,10 +301,14 @@ pub fn run(
                 Pipeline::Compute => &FrameShape::COMPUTE,
                 Pipeline::Vertex => &FrameShape::VERTEX,
             });
+            // The floors and the atomic variant bind the stroke buffer once: a frame whose
+            // strokes take two bindings (4K at cell 1 on llvmpipe) is timed without them.
+            let extras = pipeline == Pipeline::Compute && !l.split_strokes();
             for _ in 0..frames {
-                let f = match pipeline {
-                    Pipeline::Compute => renderer.render_bench(&frame)?,
-                    Pipeline::Vertex => renderer.render_frame(&frame, Readback::NONE)?,
+                let f = if extras {
+                    renderer.render_bench(&frame)?
+                } else {
+                    renderer.render_frame(&frame, Readback::NONE)?
                 };
                 if pipeline == Pipeline::Compute {
                     visible = f.args.instance_count;
