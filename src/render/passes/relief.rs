@@ -1,5 +1,5 @@
 //! Relief (raster, the `impasto` effect): one full-screen pass that lights the paint's relief.
-//! With impasto the paint pass paints into this pass's canvas ([`ReliefResources`]) and writes
+//! With impasto the paint pass paints into this pass's canvas (`ReliefResources`) and writes
 //! each stroke's height into a [`HEIGHT_FORMAT`] target as it paints it (blended as the colour
 //! is, so the height at a pixel is the paint on top there); this pass reads the height's screen
 //! gradient as a normal and writes the painting times the light's ratio into the frame's
