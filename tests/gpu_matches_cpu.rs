@@ -22,6 +22,31 @@ fn three_scenes_two_seeds_match_the_cpu_reference() {
     }
 }
 
+/// Every candidate kept: each of emit's blocks is full, where its lanes skip the search for
+/// their candidate (`shaders/generate/stroke.wgsl`), and a sphere seen from close by, at one
+/// stroke per pixel, beside a half-covered frame of the same sphere (full and partial blocks).
+#[test]
+fn full_blocks_and_partial_ones_match_the_cpu_reference() {
+    let mut s = settings(320, 240, 3);
+    s.cell = 1;
+    for (distance, full) in [(1.6, true), (2.5, false)] {
+        let mut scene = builtin_scene(Builtin::Sphere, &s);
+        scene.camera.distance = distance;
+        let frame = render(&scene, &s);
+        let (drawn, candidates) = (frame.args.instance_count, frame.layout.candidates);
+        assert_eq!(
+            drawn == candidates,
+            full,
+            "{drawn} of {candidates} at {distance}"
+        );
+        assert!(
+            drawn > candidates / 4,
+            "{drawn} of {candidates} at {distance}"
+        );
+        check_against_cpu(&format!("sphere at {distance}"), &frame);
+    }
+}
+
 #[test]
 fn capacity_clamps_the_count_and_keeps_the_first_strokes() {
     let mut s = settings(200, 150, 7);

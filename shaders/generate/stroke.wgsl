@@ -180,19 +180,24 @@ fn emit(
     if (lane >= block_counts[range.x + block]) {
         return;
     }
-    let base = (range.x + block) * (WG / 32u);
-    var before = 0u;
-    var found = WG;
-    for (var w = 0u; w < WG / 32u; w = w + 1u) {
-        let word = keep_words[base + w];
-        let ones = countOneBits(word);
-        if (found == WG && lane < before + ones) {
-            found = w * 32u + nth_set_bit(word, lane - before);
+    // A block whose every candidate is kept (inside the object) needs no search: lane j's
+    // candidate is the j-th (emit at full coverage, 1280x720 cell 1: 74.8 -> 32.3 ms).
+    var found = lane;
+    if (block_counts[range.x + block] != WG) {
+        let base = (range.x + block) * (WG / 32u);
+        var before = 0u;
+        found = WG;
+        for (var w = 0u; w < WG / 32u; w = w + 1u) {
+            let word = keep_words[base + w];
+            let ones = countOneBits(word);
+            if (found == WG && lane < before + ones) {
+                found = w * 32u + nth_set_bit(word, lane - before);
+            }
+            before = before + ones;
         }
-        before = before + ones;
-    }
-    if (found == WG) {
-        return;
+        if (found == WG) {
+            return;
+        }
     }
     let index = block_offsets[range.x + block] + lane;
     if (index >= params.capacity) {
