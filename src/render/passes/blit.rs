@@ -28,27 +28,14 @@ impl BlitPass {
         } else {
             "fs_copy"
         };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("painterly.blit"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(fragment),
-                compilation_options: Default::default(),
-                targets: &[Some(surface_format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = super::fullscreen_pipeline(
+            device,
+            "painterly.blit",
+            &pipeline_layout,
+            &module,
+            ("vs_main", fragment),
+            surface_format,
+        );
         Self { layout, pipeline }
     }
 

@@ -62,27 +62,14 @@ impl ReliefPass {
         cache
             .entry(format)
             .or_insert_with(|| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("painterly.relief"),
-                    layout: Some(&self.pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &self.module,
-                        entry_point: Some("relief_vs"),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    primitive: Default::default(),
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &self.module,
-                        entry_point: Some("relief_fs"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(format.into())],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+                super::fullscreen_pipeline(
+                    device,
+                    "painterly.relief",
+                    &self.pipeline_layout,
+                    &self.module,
+                    ("relief_vs", "relief_fs"),
+                    format,
+                )
             })
             .clone()
     }
@@ -98,23 +85,7 @@ impl ReliefPass {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let pipeline = self.pipeline(device, format);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("painterly.relief"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: canvas,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    // Every pixel is written.
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = super::fullscreen_pass(encoder, "painterly.relief", canvas, timestamps);
         pass.set_bind_group(0, &relief.bind_group, &[]);
         pass.set_pipeline(&pipeline);
         pass.draw(0..3, 0..1);
@@ -143,22 +114,15 @@ impl ReliefResources {
         width: u32,
         height: u32,
     ) -> Self {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("painterly.relief.height"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: HEIGHT_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+        let texture = super::texture_2d(
+            device,
+            "painterly.relief.height",
+            (width, height),
+            HEIGHT_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
+        );
         let view = texture.create_view(&Default::default());
         // Nearest texels, clamped at the edge (the defaults).
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
