@@ -156,23 +156,18 @@ pub(crate) struct Passes<'a> {
     pub relief: Option<&'a crate::render::passes::relief::ReliefPass>,
 }
 
-impl FrameResources {
-    pub fn new(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        key: FrameKey,
-        brush: &crate::scene::brush::BrushMask,
-        passes: &Passes<'_>,
-    ) -> Self {
-        let layout = &key.layout;
-        let targets = gbuffer::GBufferTargets::new(
-            device,
-            &key.gbuffer,
-            layout.width,
-            layout.height,
-            layout.color_mips,
-        );
-        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+/// The buffers Generate, Compact and paint share, sized by the frame's layout.
+struct StrokeBuffers {
+    block_counts: wgpu::Buffer,
+    block_offsets: wgpu::Buffer,
+    strokes: wgpu::Buffer,
+    keep_words: wgpu::Buffer,
+    curves: Option<wgpu::Buffer>,
+    draw_args: wgpu::Buffer,
+}
+
+impl StrokeBuffers {
+    fn new(device: &wgpu::Device, layout: &FrameLayout) -> Self {
         let block_counts = storage(
             device,
             "painterly.block_counts",
@@ -211,6 +206,42 @@ impl FrameResources {
             size_of::<DrawArgs>() as u64,
             wgpu::BufferUsages::INDIRECT,
         );
+        Self {
+            block_counts,
+            block_offsets,
+            strokes,
+            keep_words,
+            curves,
+            draw_args,
+        }
+    }
+}
+
+impl FrameResources {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        key: FrameKey,
+        brush: &crate::scene::brush::BrushMask,
+        passes: &Passes<'_>,
+    ) -> Self {
+        let layout = &key.layout;
+        let targets = gbuffer::GBufferTargets::new(
+            device,
+            &key.gbuffer,
+            layout.width,
+            layout.height,
+            layout.color_mips,
+        );
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let StrokeBuffers {
+            block_counts,
+            block_offsets,
+            strokes,
+            keep_words,
+            curves,
+            draw_args,
+        } = StrokeBuffers::new(device, layout);
         let frame_uniforms = uniform(device, "painterly.frame", size_of::<FrameUniforms>() as u64);
         let stroke_params = uniform(
             device,
