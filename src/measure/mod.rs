@@ -13,7 +13,6 @@ pub mod report;
 pub mod scenes;
 pub mod sweep;
 pub mod temporal;
-pub mod tiles;
 
 /// Writes a measurement's text output (CSV, Markdown) to `path`; the error names the file.
 pub(crate) fn write_text(path: &std::path::Path, text: &str) -> anyhow::Result<()> {

@@ -224,8 +224,6 @@ pub struct Renderer {
     shadow: std::sync::OnceLock<passes::shadow::ShadowPass>,
     /// Built on first use by a frame with the `impasto` effect.
     relief: std::sync::OnceLock<passes::relief::ReliefPass>,
-    /// Built on first use by a frame painted with `--paint tiles`.
-    tiles: std::sync::OnceLock<passes::tiles::TilesPass>,
     /// The last frame's resources. A frame takes them out and puts its own back, so renders
     /// on several threads never share a texture (a concurrent one builds its own).
     frame_cache: Mutex<Option<FrameResources>>,

@@ -25,7 +25,6 @@ impl Renderer {
             skin: Default::default(),
             shadow: Default::default(),
             relief: Default::default(),
-            tiles: Default::default(),
             frame_cache: Default::default(),
             uploads: Default::default(),
             seed_cache: None,
@@ -122,12 +121,6 @@ impl Renderer {
         cached(&self.mips, format, || {
             MipsPass::new(&self.gpu.device, format)
         })
-    }
-
-    /// The tile compositor (`--paint tiles`), built on first use.
-    pub(crate) fn tiles_pass(&self) -> &crate::render::passes::tiles::TilesPass {
-        self.tiles
-            .get_or_init(|| crate::render::passes::tiles::TilesPass::new(&self.gpu.device))
     }
 
     /// The relief pass, built on first use.

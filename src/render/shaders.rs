@@ -78,8 +78,6 @@ pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
 pub const MIPS: &str = compose!("shared.wgsl", "mips.wgsl");
 /// The relief pass's shader.
 pub const RELIEF: &str = compose!("shared.wgsl", "relief.wgsl");
-/// The tile compositor's shader (`--paint tiles`).
-pub const TILES: &str = compose!("shared.wgsl", "tiles.wgsl");
 /// The shadow pass's shader.
 pub const SHADOW: &str = compose!("shared.wgsl", "shadow.wgsl");
 /// The skinning pass's shader.
@@ -245,8 +243,7 @@ pub fn all_sources() -> Vec<(&'static str, &'static str)> {
         "mips.wgsl",
         "skin.wgsl",
         "shadow.wgsl",
-        "relief.wgsl",
-        "tiles.wgsl"
+        "relief.wgsl"
     );
     all.extend(
         GENERATE_PARTS
@@ -266,7 +263,6 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("baseline", BASELINE),
         ("blit", BLIT),
         ("relief", RELIEF),
-        ("tiles", TILES),
     ]
     .iter()
     .map(|(n, s)| (n.to_string(), s.to_string()))

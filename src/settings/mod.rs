@@ -108,20 +108,6 @@ pub enum Pipeline {
     Vertex,
 }
 
-/// How the compute pipeline's strokes reach the canvas.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[cfg_attr(feature = "app", derive(clap::ValueEnum))]
-#[serde(rename_all = "lowercase")]
-pub enum PaintMethod {
-    /// One indirect instanced draw of brush quads, alpha blended in stroke order.
-    #[default]
-    Draw,
-    /// An experiment (issue 26): strokes binned to 16-pixel screen tiles and composited front
-    /// to back in compute, each pixel stopping once opaque. The free variant only (no clip,
-    /// canvas, impasto, curves or stroke ids) into painterly's own canvas.
-    Tiles,
-}
-
 /// Every parameter of one frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
@@ -173,9 +159,6 @@ pub struct RenderSettings {
     pub max_strokes: Option<u32>,
     /// Compute or vertex pipeline.
     pub pipeline: Pipeline,
-    /// How the compute pipeline's strokes are painted: the indirect draw, or the tile
-    /// compositor experiment.
-    pub paint: PaintMethod,
     /// Screen-grid or surface-seed stroke candidates (compute pipeline).
     pub anchor: effects::Anchor,
     /// Surface anchor: seeds per mesh (the densest view a frame can ask for needs this many).
@@ -237,7 +220,6 @@ impl Default for RenderSettings {
             brush: BrushKind::Bristle,
             max_strokes: None,
             pipeline: Pipeline::Compute,
-            paint: PaintMethod::Draw,
             anchor: effects::Anchor::Surface,
             seeds: 0,
             fade_band: 0.0,

@@ -106,9 +106,6 @@ pub(super) struct SceneArgs {
     /// compute: strokes generated on the GPU; vertex: the seed project's vertex-shader grid, for comparison [compute].
     #[arg(long, value_enum)]
     pipeline: Option<Pipeline>,
-    /// How strokes are painted: draw (an indirect instanced draw) or tiles (an experiment: a tile compositor in compute) [draw].
-    #[arg(long, value_enum)]
-    paint: Option<crate::settings::PaintMethod>,
     /// Where stroke candidates come from: screen (a jittered grid, dealt anew each frame) or surface (seeds on the mesh, carried with it) [surface].
     #[arg(long, value_enum)]
     anchor: Option<Anchor>,
@@ -265,7 +262,6 @@ impl SceneArgs {
             s.max_strokes = self.max_strokes;
         }
         put(&mut s.pipeline, &self.pipeline);
-        put(&mut s.paint, &self.paint);
         put(&mut s.anchor, &self.anchor);
         put(&mut s.shape, &self.shape);
         if let Some(e) = self

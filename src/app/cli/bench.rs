@@ -59,9 +59,6 @@ enum Bench {
     /// triangle count, texture sampling against a flat colour); writes scenes.csv and
     /// scenes.md.
     Scenes,
-    /// Issue 26's experiment: the tile compositor (`--paint tiles`) against the indirect
-    /// draw, on the default frame and dense ones; writes tiles.csv and tiles.md.
-    Tiles,
 }
 
 /// Today's date (UTC) as YYYY-MM-DD, from the system clock.
@@ -137,18 +134,6 @@ pub(super) fn run(args: &BenchArgs) -> Result<()> {
         Bench::Accuracy { report } => run_accuracy(&r, report),
         Bench::Anchors => run_anchors(&r),
         Bench::Scenes => run_scenes(&r),
-        Bench::Tiles => {
-            let rows =
-                crate::measure::tiles::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
-            println!("\n{}", crate::measure::tiles::table(&rows));
-            wrote(crate::measure::tiles::write_outputs(
-                &rows,
-                r.out_dir,
-                r.adapter(),
-                &r.date,
-            )?);
-            Ok(())
-        }
     }
 }
 

@@ -18,7 +18,6 @@ pub mod paint;
 pub mod relief;
 pub mod shadow;
 pub mod skin;
-pub mod tiles;
 
 /// One binding of a pass's group, by kind. A group's table lists its bindings in number
 /// order (0, 1, 2, ...) and is read by the group's layout ([`layout_entries`]), its bind group

@@ -52,8 +52,7 @@ pub fn canvas_texture(
         CANVAS_FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::STORAGE_BINDING,
+            | wgpu::TextureUsages::TEXTURE_BINDING,
     )
 }
 

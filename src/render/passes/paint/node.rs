@@ -127,15 +127,6 @@ impl PassNode for Node {
         let (s, device) = (ctx.frame.settings, &ctx.r.gpu.device);
         let vertex = ctx.generate.is_none();
         let (depth_test, variant) = variant(ctx);
-        if s.paint == crate::settings::PaintMethod::Tiles {
-            use crate::render::passes::tiles;
-            if let Some(why) =
-                tiles::unsupported(s, &variant, ctx.shape.stroke_ids, ctx.target.format)
-            {
-                anyhow::bail!("--paint tiles cannot paint this frame: {why}");
-            }
-            return ctx.r.tiles_pass().encode(ctx, depth_test);
-        }
         let bind_group = ctx
             .res
             .paint_bind_group(device, &ctx.r.paint, &variant)
