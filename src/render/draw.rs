@@ -28,6 +28,34 @@ pub struct Object<'a> {
 }
 
 impl<'a> Object<'a> {
+    /// Whether no back face of the object can be the nearest surface in `camera`'s view, so
+    /// the G-buffer may skip them with the same picture: its mesh is closed and wound outwards
+    /// ([`MeshHandle::is_closed`]), static (a pose can leave the mesh's bounds and fold it), not
+    /// mirrored by the transform or the camera (the standard projections reverse handedness,
+    /// so their object-to-clip matrix has a negative determinant), and its bounds lie wholly
+    /// past the near plane (the eye is then outside it, and no near cut opens it).
+    pub fn back_faces_hidden(&self, camera: &Camera) -> bool {
+        if !self.mesh.is_closed() || self.mesh.is_skinned() {
+            return false;
+        }
+        let clip_from_object = camera.projection * camera.view * self.transform;
+        // (NaN, from a broken matrix, is not negative.)
+        if clip_from_object.determinant().partial_cmp(&0.0) != Some(std::cmp::Ordering::Less) {
+            return false;
+        }
+        let b = self.mesh.bounds();
+        (0..8).all(|k| {
+            let pick = |bit: u32, lo: f32, hi: f32| if k & bit == 0 { lo } else { hi };
+            let corner = Vec3::new(
+                pick(1, b.min.x, b.max.x),
+                pick(2, b.min.y, b.max.y),
+                pick(4, b.min.z, b.max.z),
+            );
+            let clip = clip_from_object * corner.extend(1.0);
+            clip.w > 0.0 && clip.z > 0.0
+        })
+    }
+
     /// `mesh` where it is, in the settings' colour.
     pub fn new(mesh: &'a MeshHandle) -> Self {
         Self {

@@ -243,7 +243,8 @@ impl<'a> FrameContext<'a> {
             .iter()
             .map(|o| {
                 let colors = o.mesh.has_colors();
-                r.gbuffer_pass(res.key.gbuffer.for_mesh(colors, o.mesh.texture().is_some()))
+                let variant = res.key.gbuffer.for_mesh(colors, o.mesh.texture().is_some());
+                r.gbuffer_pass(variant.culled(o.back_faces_hidden(&frame.camera)))
             })
             .collect();
         let material_bgs = frame

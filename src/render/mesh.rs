@@ -20,6 +20,9 @@ struct GpuMesh {
     indices: wgpu::Buffer,
     index_count: u32,
     bounds: Bounds,
+    /// A closed surface wound outwards ([`crate::scene::mesh::closed`]): seen from outside,
+    /// its back faces may be skipped.
+    closed: bool,
     /// Object-space positions and triangles, kept for the surface seeds.
     positions: Vec<Vec3>,
     triangles: Vec<u32>,
@@ -222,9 +225,16 @@ impl MeshHandle {
                 })
             }
         };
+        let positions: Vec<Vec3> = mesh
+            .vertices
+            .iter()
+            .map(|v| Vec3::from(v.position))
+            .collect();
+        let closed = crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices);
         Ok(Self(Arc::new(GpuMesh {
             material,
             skin,
+            closed,
             vertices: buffer(
                 "vertex",
                 "painterly.mesh.vertices",
@@ -239,11 +249,7 @@ impl MeshHandle {
             )?,
             index_count,
             bounds: mesh.bounds,
-            positions: mesh
-                .vertices
-                .iter()
-                .map(|v| Vec3::from(v.position))
-                .collect(),
+            positions,
             triangles: mesh.indices.clone(),
             seeds: Mutex::new(None),
         })))
@@ -306,6 +312,13 @@ impl MeshHandle {
     /// Whether the mesh is animated (its vertices are posed by the skinning pass each frame).
     pub fn is_skinned(&self) -> bool {
         self.0.skin.is_some()
+    }
+
+    /// Whether the mesh is a closed surface wound outwards (every edge shared by two
+    /// triangles running it in opposite directions, a positive volume): seen from outside, no
+    /// back face of it is ever the nearest surface ([`crate::scene::mesh::closed`]).
+    pub fn is_closed(&self) -> bool {
+        self.0.closed
     }
 
     /// The animation's rig, where the mesh is animated.

@@ -387,6 +387,10 @@ pub struct GBufferVariant {
     pub normals: bool,
     /// Compare each fragment with the shadow map (group 3; the `shadows` effect).
     pub shadows: bool,
+    /// Skip back faces (pipeline state, no shader code): only for an object whose mesh is a
+    /// closed surface wound outwards seen from outside, where no back face is ever the nearest
+    /// ([`crate::scene::mesh::closed`]); the picture is the same without them.
+    pub cull_back: bool,
 }
 
 /// How Generate orients strokes.
@@ -584,6 +588,7 @@ impl GBufferVariant {
             object_ids: false,
             normals: false,
             shadows: e.shadows,
+            cull_back: false,
         }
     }
 
@@ -603,6 +608,11 @@ impl GBufferVariant {
             texture: self.texture && textured,
             ..self
         }
+    }
+
+    /// The variant one object's draw uses when its back faces may be skipped (`cull_back`).
+    pub fn culled(self, cull_back: bool) -> Self {
+        Self { cull_back, ..self }
     }
 
     /// Whether a draw of this variant reads the material vertex buffer.
@@ -668,6 +678,7 @@ impl GBufferVariant {
                                     object_ids,
                                     normals,
                                     shadows,
+                                    cull_back: false,
                                 });
                             }
                         }

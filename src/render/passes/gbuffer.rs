@@ -325,9 +325,12 @@ impl GBufferPass {
                 compilation_options: Default::default(),
                 buffers: &buffers,
             },
-            // No culling: real meshes have holes and mixed winding; back faces are shaded with
-            // the flipped normal.
-            primitive: wgpu::PrimitiveState::default(),
+            // Back faces are drawn (shaded with the flipped normal: real meshes have holes and
+            // mixed winding) but for the objects whose variant may skip them.
+            primitive: wgpu::PrimitiveState {
+                cull_mode: variant.cull_back.then_some(wgpu::Face::Back),
+                ..Default::default()
+            },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(true),
@@ -596,7 +599,15 @@ impl super::node::PassNode for Node {
         writes.extend(p.object_ids.clone());
         vec![PassPlan {
             name: "gbuffer",
-            kind: format!("raster, {} triangles", mesh.indices.len() / 3),
+            kind: format!(
+                "raster, {} triangles, {}",
+                mesh.indices.len() / 3,
+                if mesh.skin.is_none() && closed_mesh(mesh) {
+                    "back faces skipped while the camera is outside (a closed mesh)"
+                } else {
+                    "back faces drawn (the mesh is open or animated)"
+                }
+            ),
             reads,
             writes,
         }]
@@ -635,4 +646,14 @@ impl super::node::PassNode for Node {
         );
         Ok(())
     }
+}
+
+/// Whether `mesh` is a closed surface wound outwards ([`crate::scene::mesh::closed`]).
+fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
+    let positions: Vec<glam::Vec3> = mesh
+        .vertices
+        .iter()
+        .map(|v| glam::Vec3::from(v.position))
+        .collect();
+    crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices)
 }

@@ -1,5 +1,6 @@
 //! Mesh preparation, once per model on the CPU: load, validate, normals, stroke directions.
 
+pub mod closed;
 mod direction;
 pub mod gltf;
 mod load;

@@ -3,7 +3,7 @@
 
 use std::f32::consts::TAU;
 
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use super::Mesh;
 
@@ -58,24 +58,35 @@ pub fn torus(major: f32, minor: f32, segments: u32, rings: u32) -> Mesh {
 
 /// A (p, q) torus knot swept by a tube; u runs along the knot, v around the tube.
 pub fn torus_knot(p: u32, q: u32, tube: f32, segments: u32, rings: u32) -> Mesh {
-    let (p, q) = (p as f32, q as f32);
-    let curve = move |t: f32| {
-        let r = 2.0 + (q * t).cos();
-        Vec3::new(r * (p * t).cos(), r * (p * t).sin(), -(q * t).sin())
+    let (p, q) = (f64::from(p), f64::from(q));
+    // The curve and its first two derivatives in closed form, in f64: the Frenet frame of a
+    // closed curve is periodic, so the tube's last ring is its first and the seam closes. (A
+    // frame from f32 finite differences turned by up to 16 degrees from one ring to the next
+    // and missed its first ring by 0.04 after a turn.)
+    let frame = move |t: f64| {
+        let (sp, cp) = (p * t).sin_cos();
+        let (sq, cq) = (q * t).sin_cos();
+        let (r, r1, r2) = (2.0 + cq, -q * sq, -q * q * cq);
+        let c = DVec3::new(r * cp, r * sp, -sq);
+        let d1 = DVec3::new(r1 * cp - p * r * sp, r1 * sp + p * r * cp, -q * cq);
+        let d2 = DVec3::new(
+            r2 * cp - 2.0 * p * r1 * sp - p * p * r * cp,
+            r2 * sp + 2.0 * p * r1 * cp - p * p * r * sp,
+            q * q * sq,
+        );
+        let tangent = d1.normalize();
+        let normal = (d2 - tangent * d2.dot(tangent)).normalize();
+        (c, tangent, normal)
     };
     grid(segments, rings, move |u, v| {
-        let t = u * TAU;
-        let h = 1e-3;
-        let c = curve(t);
-        let tangent = (curve(t + h) - curve(t - h)).normalize();
-        let bend = curve(t + h) + curve(t - h) - 2.0 * c;
-        let normal = (bend - tangent * bend.dot(tangent)).normalize();
+        // u = 1 is u = 0 again and v = 1 is v = 0, bit for bit.
+        let (c, tangent, normal) = frame(f64::from(u.fract()) * std::f64::consts::TAU);
         // normal x tangent (not tangent x normal): the tube's v then runs so that the grid's
         // triangles wind counter-clockwise around the outward normal, as the other shapes'.
         let binormal = normal.cross(tangent);
-        let phi = v * TAU;
+        let phi = f64::from(v.fract()) * std::f64::consts::TAU;
         let n = normal * phi.cos() + binormal * phi.sin();
-        (c + n * tube, n)
+        ((c + n * f64::from(tube)).as_vec3(), n.as_vec3())
     })
 }
 
