@@ -92,6 +92,7 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
         strokes: 0,
         canvas: None,
         status: String::new(),
+        overlay: Overlay::default(),
         panel: true,
         result: Ok(()),
     };
@@ -119,6 +120,42 @@ struct Gfx {
     egui: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
+    /// The panel and overlay as last drawn, kept until they change.
+    panel: Option<PanelLayer>,
+}
+
+/// The panel and the overlay drawn into a texture of the window's size and format
+/// (premultiplied, transparent around them), and what was drawn: the blit puts it over each
+/// frame's picture, and egui draws it again only when its triangles or textures change (on
+/// llvmpipe egui's pass cost about 22 ms of a 1280x720 frame).
+struct PanelLayer {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    jobs: Vec<egui::ClippedPrimitive>,
+    pixels_per_point: f32,
+}
+
+impl PanelLayer {
+    /// Whether it holds `jobs` at this size and scale already.
+    fn holds(
+        &self,
+        jobs: &[egui::ClippedPrimitive],
+        pixels_per_point: f32,
+        size: [u32; 2],
+    ) -> bool {
+        use egui::epaint::Primitive;
+        let same = |a: &egui::ClippedPrimitive, b: &egui::ClippedPrimitive| {
+            a.clip_rect == b.clip_rect
+                && match (&a.primitive, &b.primitive) {
+                    (Primitive::Mesh(x), Primitive::Mesh(y)) => x == y,
+                    _ => false,
+                }
+        };
+        self.pixels_per_point == pixels_per_point
+            && [self.texture.width(), self.texture.height()] == size
+            && self.jobs.len() == jobs.len()
+            && self.jobs.iter().zip(jobs).all(|(a, b)| same(a, b))
+    }
 }
 
 struct App {
@@ -151,6 +188,7 @@ struct App {
     /// The last painted picture (what a screenshot writes).
     canvas: Option<wgpu::Texture>,
     status: String,
+    overlay: Overlay,
     panel: bool,
     result: Result<()>,
 }
@@ -233,6 +271,7 @@ impl App {
             egui,
             egui_state,
             egui_renderer,
+            panel: None,
         })
     }
 
@@ -301,10 +340,7 @@ impl App {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.viewer"),
         });
-        gfx.blit
-            .encode(device, &mut encoder, &frame.canvas, &target);
-
-        // The panel and the overlay.
+        // The panel and the overlay: drawn into the panel layer when they changed.
         let input = gfx.egui_state.take_egui_input(&gfx.window);
         let mut ui_state = UiState {
             settings: self.settings.clone(),
@@ -313,46 +349,83 @@ impl App {
             screenshot: false,
             reset: false,
         };
-        let overlay = overlay_text(self.fps, self.strokes, self.timings.as_ref(), &self.status);
+        let overlay =
+            self.overlay
+                .text(self.fps, self.strokes, self.timings.as_ref(), &self.status);
         let output = gfx.egui.run_ui(input, |ui| {
-            draw_ui(ui, &mut ui_state, &overlay);
+            draw_ui(ui, &mut ui_state, overlay);
         });
         gfx.egui_state
             .handle_platform_output(&gfx.window, output.platform_output);
         let pixels_per_point = output.pixels_per_point;
         let jobs = gfx.egui.tessellate(output.shapes, pixels_per_point);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [gfx.config.width, gfx.config.height],
-            pixels_per_point,
-        };
-        for (id, deltas) in &output.textures_delta.set {
-            for delta in deltas {
-                gfx.egui_renderer.update_texture(device, queue, *id, delta);
+        let size = [gfx.config.width, gfx.config.height];
+        let mut extra = Vec::new();
+        let stale = !output.textures_delta.set.is_empty()
+            || !gfx
+                .panel
+                .as_ref()
+                .is_some_and(|l| l.holds(&jobs, pixels_per_point, size));
+        if stale {
+            let screen = egui_wgpu::ScreenDescriptor {
+                size_in_pixels: size,
+                pixels_per_point,
+            };
+            for (id, deltas) in &output.textures_delta.set {
+                for delta in deltas {
+                    gfx.egui_renderer.update_texture(device, queue, *id, delta);
+                }
             }
+            extra = gfx
+                .egui_renderer
+                .update_buffers(device, queue, &mut encoder, &jobs, &screen);
+            if gfx
+                .panel
+                .as_ref()
+                .is_none_or(|l| [l.texture.width(), l.texture.height()] != size)
+            {
+                let texture = crate::render::passes::texture_2d(
+                    device,
+                    "painterly.viewer.panel",
+                    (size[0], size[1]),
+                    gfx.config.format,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                );
+                let view = texture.create_view(&Default::default());
+                gfx.panel = Some(PanelLayer {
+                    texture,
+                    view,
+                    jobs: Vec::new(),
+                    pixels_per_point,
+                });
+            }
+            let layer = gfx.panel.as_mut().expect("made above");
+            {
+                let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("painterly.viewer.egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &layer.view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                gfx.egui_renderer
+                    .render(&mut pass.forget_lifetime(), &jobs, &screen);
+            }
+            layer.jobs = jobs;
+            layer.pixels_per_point = pixels_per_point;
         }
-        let extra = gfx
-            .egui_renderer
-            .update_buffers(device, queue, &mut encoder, &jobs, &screen);
-        {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("painterly.viewer.egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            gfx.egui_renderer
-                .render(&mut pass.forget_lifetime(), &jobs, &screen);
-        }
+        let layer = gfx.panel.as_ref().expect("drawn above");
+        gfx.blit
+            .encode(device, &mut encoder, &frame.canvas, &layer.view, &target);
         queue.submit(extra.into_iter().chain([encoder.finish()]));
         let last = self.options.frames.is_some_and(|n| self.frames + 1 >= n);
         if let (true, Some(path)) = (last, &self.options.window_screenshot) {
@@ -524,6 +597,31 @@ fn present_mode(vsync: bool) -> wgpu::PresentMode {
         wgpu::PresentMode::AutoVsync
     } else {
         wgpu::PresentMode::AutoNoVsync
+    }
+}
+
+/// The overlay's text, made again at most every [`Overlay::EVERY`] (or when the status
+/// changes): between, the panel layer stays as drawn.
+#[derive(Default)]
+struct Overlay {
+    text: String,
+    status: String,
+    made: Option<Instant>,
+}
+
+impl Overlay {
+    /// How long the overlay's figures stay up: long enough to read, and egui draws the panel
+    /// again only this often while nothing else changes.
+    const EVERY: std::time::Duration = std::time::Duration::from_millis(500);
+
+    fn text(&mut self, fps: f64, strokes: u32, timings: Option<&Timings>, status: &str) -> &str {
+        let due = self.made.is_none_or(|t| t.elapsed() >= Self::EVERY);
+        if due || status != self.status {
+            self.text = overlay_text(fps, strokes, timings, status);
+            self.status = status.to_string();
+            self.made = Some(Instant::now());
+        }
+        &self.text
     }
 }
 

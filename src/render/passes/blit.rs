@@ -1,11 +1,13 @@
 //! Blit (raster, viewer only): draws the painted canvas onto the window's surface texel for
 //! texel (a full-screen triangle with `textureLoad`), decoding sRGB when the surface format
-//! encodes it. Reads the canvas; writes the surface texture.
+//! encodes it, with the viewer's panel layer over it (premultiplied, in the surface's format:
+//! the panel is drawn into it only when it changes). Reads the canvas and the panel layer;
+//! writes the surface texture.
 
 use super::Slot;
 
-/// Blit's binding: the canvas, read with `textureLoad`.
-pub const BINDINGS: &[Slot] = &[Slot::FRAGMENT_LOAD];
+/// Blit's bindings: the canvas and the panel layer, read with `textureLoad`.
+pub const BINDINGS: &[Slot] = &[Slot::FRAGMENT_LOAD, Slot::FRAGMENT_LOAD];
 
 /// The viewer's canvas-to-surface copy.
 pub struct BlitPass {
@@ -39,12 +41,14 @@ impl BlitPass {
         Self { layout, pipeline }
     }
 
-    /// Records the copy of `canvas` onto `target`.
+    /// Records the copy of `canvas`, under `panel` (premultiplied, transparent where there
+    /// is no panel), onto `target`.
     pub fn encode(
         &self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
         canvas: &wgpu::Texture,
+        panel: &wgpu::TextureView,
         target: &wgpu::TextureView,
     ) {
         let view = canvas.create_view(&Default::default());
@@ -53,7 +57,10 @@ impl BlitPass {
             "painterly.blit",
             &self.layout,
             BINDINGS,
-            &[wgpu::BindingResource::TextureView(&view)],
+            &[
+                wgpu::BindingResource::TextureView(&view),
+                wgpu::BindingResource::TextureView(panel),
+            ],
         );
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.blit"),
