@@ -124,6 +124,74 @@ struct Gfx {
     panel: Option<PanelLayer>,
 }
 
+impl Gfx {
+    /// Draws egui's `jobs` into the panel layer (made anew at a new window size) unless it
+    /// holds them already; returns egui's extra command buffers, to submit before `encoder`.
+    fn draw_panel(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        jobs: Vec<egui::ClippedPrimitive>,
+        pixels_per_point: f32,
+        textures: &egui::TexturesDelta,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let size = [self.config.width, self.config.height];
+        let fresh = textures.set.is_empty()
+            && self
+                .panel
+                .as_ref()
+                .is_some_and(|l| l.holds(&jobs, pixels_per_point, size));
+        if fresh {
+            return Vec::new();
+        }
+        let (device, queue) = (&self.renderer.gpu.device, &self.renderer.gpu.queue);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: size,
+            pixels_per_point,
+        };
+        for (id, deltas) in &textures.set {
+            for delta in deltas {
+                self.egui_renderer.update_texture(device, queue, *id, delta);
+            }
+        }
+        let extra = self
+            .egui_renderer
+            .update_buffers(device, queue, encoder, &jobs, &screen);
+        let layer = match self.panel.take() {
+            Some(l) if [l.texture.width(), l.texture.height()] == size => l,
+            _ => {
+                let texture = crate::render::passes::texture_2d(
+                    device,
+                    "painterly.viewer.panel",
+                    (size[0], size[1]),
+                    self.config.format,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                );
+                let view = texture.create_view(&Default::default());
+                PanelLayer {
+                    texture,
+                    view,
+                    jobs: Vec::new(),
+                    pixels_per_point,
+                }
+            }
+        };
+        let pass = crate::render::passes::fullscreen_pass(
+            encoder,
+            "painterly.viewer.egui",
+            &layer.view,
+            None,
+        );
+        self.egui_renderer
+            .render(&mut pass.forget_lifetime(), &jobs, &screen);
+        self.panel = Some(PanelLayer {
+            jobs,
+            pixels_per_point,
+            ..layer
+        });
+        extra
+    }
+}
+
 /// The panel and the overlay drawn into a texture of the window's size and format
 /// (premultiplied, transparent around them), and what was drawn: the blit puts it over each
 /// frame's picture, and egui draws it again only when its triangles or textures change (on
@@ -335,11 +403,13 @@ impl App {
         let target = surface_texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
-        let device = &gfx.renderer.gpu.device;
-        let queue = &gfx.renderer.gpu.queue;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("painterly.viewer"),
-        });
+        let mut encoder =
+            gfx.renderer
+                .gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("painterly.viewer"),
+                });
         // The panel and the overlay: drawn into the panel layer when they changed.
         let input = gfx.egui_state.take_egui_input(&gfx.window);
         let mut ui_state = UiState {
@@ -359,70 +429,8 @@ impl App {
             .handle_platform_output(&gfx.window, output.platform_output);
         let pixels_per_point = output.pixels_per_point;
         let jobs = gfx.egui.tessellate(output.shapes, pixels_per_point);
-        let size = [gfx.config.width, gfx.config.height];
-        let mut extra = Vec::new();
-        let stale = !output.textures_delta.set.is_empty()
-            || !gfx
-                .panel
-                .as_ref()
-                .is_some_and(|l| l.holds(&jobs, pixels_per_point, size));
-        if stale {
-            let screen = egui_wgpu::ScreenDescriptor {
-                size_in_pixels: size,
-                pixels_per_point,
-            };
-            for (id, deltas) in &output.textures_delta.set {
-                for delta in deltas {
-                    gfx.egui_renderer.update_texture(device, queue, *id, delta);
-                }
-            }
-            extra = gfx
-                .egui_renderer
-                .update_buffers(device, queue, &mut encoder, &jobs, &screen);
-            if gfx
-                .panel
-                .as_ref()
-                .is_none_or(|l| [l.texture.width(), l.texture.height()] != size)
-            {
-                let texture = crate::render::passes::texture_2d(
-                    device,
-                    "painterly.viewer.panel",
-                    (size[0], size[1]),
-                    gfx.config.format,
-                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-                );
-                let view = texture.create_view(&Default::default());
-                gfx.panel = Some(PanelLayer {
-                    texture,
-                    view,
-                    jobs: Vec::new(),
-                    pixels_per_point,
-                });
-            }
-            let layer = gfx.panel.as_mut().expect("made above");
-            {
-                let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("painterly.viewer.egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &layer.view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                gfx.egui_renderer
-                    .render(&mut pass.forget_lifetime(), &jobs, &screen);
-            }
-            layer.jobs = jobs;
-            layer.pixels_per_point = pixels_per_point;
-        }
+        let extra = gfx.draw_panel(&mut encoder, jobs, pixels_per_point, &output.textures_delta);
+        let (device, queue) = (&gfx.renderer.gpu.device, &gfx.renderer.gpu.queue);
         let layer = gfx.panel.as_ref().expect("drawn above");
         gfx.blit
             .encode(device, &mut encoder, &frame.canvas, &layer.view, &target);
