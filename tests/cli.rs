@@ -32,6 +32,39 @@ fn the_default_run_writes_a_1280x720_png() {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
 
+/// A pipe (as `/dev/null` or `/dev/stdout` is a device) is written into, not replaced: a file
+/// renamed over it would take its place (as root, `-o /dev/null` replaced the null device).
+#[test]
+fn an_output_that_is_a_pipe_is_written_into_and_stays_a_pipe() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("out.png");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success(), "mkfifo");
+    // The reader: what comes through the pipe.
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    let out = painterly(
+        dir.path(),
+        &["render", "--width", "64", "--height", "48", "-o", "out.png"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // (Checked before joining the reader: with the pipe replaced, it would wait for a writer.)
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the pipe was replaced by {kind:?}");
+    let bytes = reader.join().unwrap();
+    let img = image::load_from_memory(&bytes).expect("a PNG through the pipe");
+    assert_eq!((img.width(), img.height()), (64, 48));
+    // Nothing else was left beside it.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
 #[test]
 fn render_options_work_without_the_render_command_and_a_good_run_prints_no_error() {
     let dir = tempfile::tempdir().unwrap();

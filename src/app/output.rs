@@ -45,9 +45,20 @@ pub fn write_text(text: &str, out: &Path) -> Result<()> {
     })
 }
 
+/// Whether `out` is there and is neither a regular file nor a folder: a device such as
+/// `/dev/null`, a pipe or a socket, which a file renamed over it would replace (as root,
+/// `-o /dev/null` would have turned the system's null device into a PNG).
+pub fn is_special(out: &Path) -> bool {
+    std::fs::metadata(out).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
 /// `write` fills a hidden file beside `out`, which is then renamed to `out`; on any failure the
-/// hidden file is removed and `out` is untouched.
+/// hidden file is removed and `out` is untouched. A device or pipe ([`is_special`]) is written
+/// into directly instead.
 pub fn write_atomic(out: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    if is_special(out) {
+        return write(out);
+    }
     let dir = output_dir(out)?;
     let name = out
         .file_name()

@@ -46,6 +46,12 @@ impl VideoWriter {
     /// Starts ffmpeg for `size` frames at `fps` into `out` (whose folder must exist). Call
     /// [`check_ffmpeg`] first to fail before any frame is rendered.
     pub fn start(out: &Path, size: (u32, u32), fps: f32) -> Result<Self> {
+        if crate::app::output::is_special(out) {
+            bail!(
+                "cannot write the video to {}: it is a device or a pipe, and an MP4 is written as a file (its index goes at the front when it is done); give a file name",
+                out.display()
+            );
+        }
         let dir = crate::app::output::output_dir(out)?;
         let exe = ffmpeg();
         let name = out
