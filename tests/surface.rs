@@ -177,7 +177,7 @@ fn strokes_stay_on_the_model_when_it_turns() {
     let (mesh, handle) = knot();
     let s = settings(100_000);
     // At this small size the silhouette holds a larger share of the strokes than at 1280x720,
-    // where docs/COHERENCE.md measures 98.9 % at 1 degree.
+    // where docs/COHERENCE.md measures 98.8 % at 1 degree.
     for (step, want) in [(1.0f32, 0.93), (3.0, 0.85)] {
         let (a, b) = (camera(&mesh, 0.0), camera(&mesh, step));
         let fa = render(&handle, &a, &s);
