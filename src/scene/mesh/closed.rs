@@ -5,8 +5,8 @@
 //! A ray from outside that meets a back face there is leaving the solid, so it entered through a
 //! nearer front face first. That holds for a surface whose every edge is shared by exactly two
 //! triangles that run it in opposite directions (so no hole, no fin and no flipped triangle), with
-//! a positive enclosed volume (counter-clockwise seen from outside). Vertices a millionth of the
-//! mesh's size apart are joined first, so the seams where a mesh splits a vertex for its UVs or
+//! a positive enclosed volume (counter-clockwise seen from outside). Vertices under a millionth of
+//! the mesh's size apart are joined first, so the seams where a mesh splits a vertex for its UVs or
 //! normals are not holes; a wider crack is.
 
 use glam::Vec3;
@@ -52,8 +52,8 @@ pub fn closed_outward(positions: &[Vec3], triangles: &[u32]) -> bool {
             .all(|(&(u, v), &n)| n == 1 && edges.get(&(v, u)) == Some(&1))
 }
 
-/// Joins vertices closer than `JOIN` of the mesh's bounding-box diagonal: each vertex's point
-/// is the first vertex within that distance of it. (A seam's twin vertices differ by the
+/// Joins vertices within half of `JOIN` times the mesh's bounding-box diagonal of each other:
+/// each vertex's point is the first vertex that close to it. (A seam's twin vertices differ by the
 /// rounding of what made them, as `sin(2 pi)` from `sin(0)`: about 1e-7 of the size in f32.)
 const JOIN: f32 = 1e-6;
 
