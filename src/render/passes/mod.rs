@@ -238,27 +238,17 @@ pub(crate) fn fullscreen_pipeline(
     entries: (&str, &str),
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module,
-            entry_point: Some(entries.0),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: Default::default(),
-        depth_stencil: None,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some(entries.1),
-            compilation_options: Default::default(),
-            targets: &[Some(format.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    paint::blended_pipeline(
+        device,
+        label,
+        layout,
+        module,
+        entries,
+        &[],
+        wgpu::PrimitiveTopology::TriangleList,
+        &[Some(format.into())],
+        None,
+    )
 }
 
 /// A full-screen pass into `view`, cleared to transparent first.

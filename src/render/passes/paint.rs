@@ -140,6 +140,10 @@ pub struct PaintPipelines {
     strokes: wgpu::RenderPipeline,
 }
 
+/// A raster pipeline of `module`'s `entry` (vertex, fragment) into `targets` (their blend
+/// states decide the blending), tested against the G-buffer's depth with `depth` if given:
+/// paint's, the stroke-id pass's, the baseline's, the benchmark floor's and, through
+/// [`super::fullscreen_pipeline`], the full-screen passes'.
 #[allow(clippy::too_many_arguments)] // reason: each argument is a distinct part of the pipeline
 pub(crate) fn blended_pipeline(
     device: &wgpu::Device,
