@@ -7,7 +7,8 @@
 // frame whose EXR asks for it: no pass reads it); SHADOW compares each fragment with the shadow
 // pass's map (the `shadows` effect); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
-// (either one binds the material vertex buffer).
+// (either one binds the material vertex buffer); UNDERPAINT writes the colour into the frame's
+// canvas too, as the paint pass's underpainting.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(1) @binding(0) var<uniform> object: ObjectUniforms;
@@ -110,6 +111,12 @@ struct GBufferOut {
     // The shaded normal in view space (x right, y up, z towards the camera), w 1 on the object.
 #if NORMAL
     @location(4) normal: vec4<f32>,
+#endif
+    // The colour again, into the frame's canvas: the paint pass's underpainting, written here
+    // rather than by a full-screen draw of its own. Its location is the one after the variant's
+    // others (src/render/shaders.rs fills it in), so it adds no gap.
+#if UNDERPAINT
+    @location(UNDERPAINT) underpaint: vec4<f32>,
 #endif
 }
 
@@ -233,6 +240,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
 #endif
 #if NORMAL
     out.normal = vec4<f32>(n, 1.0);
+#endif
+#if UNDERPAINT
+    out.underpaint = out.color;
 #endif
     return out;
 }

@@ -10,15 +10,16 @@
 //!    │
 //!    ▼
 //! G-buffer (raster)   each object at its transform: Gooch colour (+ highlight, coverage in
-//!                     alpha), depth, screen-space stroke direction + confidence
+//!                     alpha), depth, screen-space stroke direction + confidence; the colour
+//!                     again into the canvas, over the background: the underpainting
 //!    ▼
 //! Generate count      one thread per grid cell: keep it if the pixel under its centre is covered
 //! Compact             order-preserving prefix sum of the kept counts ─► DrawIndirectArgs
 //! Generate emit       orient (direction or fallback), scale by depth, vary size/angle/colour
 //!                     from a hash of the cell id ─► stroke instances (32 bytes each)
 //!    ▼
-//! Paint (raster)      underpainting, then draw_indirect of instanced brush quads, blended in
-//!                     stroke order, into the caller's colour target
+//! Paint (raster)      draw_indirect of instanced brush quads over the underpainting, blended
+//!                     in stroke order, into the caller's colour target
 //! ```
 //!
 //! Only what the frame's [`settings::effects::Effects`] ask for is built: a pass, attachment,

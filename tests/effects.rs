@@ -80,11 +80,10 @@ fn the_plan_builds_only_what_the_effects_need() {
             "{label}"
         );
         assert_eq!(emit.contains(&"gbuffer.depth"), e.depth_scale, "{label}");
-        assert_eq!(
-            reads(&p, "paint").contains(&"gbuffer.color"),
-            e.underpainting,
-            "{label}"
-        );
+        // The G-buffer writes the underpainting into the canvas; paint loads it, and reads
+        // no G-buffer colour to draw it.
+        assert_eq!(attachments.contains(&"canvas"), e.underpainting, "{label}");
+        assert!(!reads(&p, "paint").contains(&"gbuffer.color"), "{label}");
         let g = p.generate.unwrap();
         assert_eq!(g.defines().contains(&"DIRECTION_TEXTURE"), e.tangent_align);
         assert_eq!(g.defines().contains(&"DEPTH_SCALE"), e.depth_scale);
@@ -105,10 +104,15 @@ fn the_plan_builds_only_what_the_effects_need() {
             p.removed.iter().any(|r| r.starts_with("anchor screen")),
             "{label}"
         );
-        // Bytes written: the direction attachment is 4 B per pixel.
+        // Bytes written: the direction attachment and the G-buffer's canvas are 4 B per pixel.
         let full = plan(&base, &scene).bytes_written();
         let direction_bytes = if e.tangent_align { 0 } else { 160 * 120 * 4 };
-        assert_eq!(p.bytes_written(), full - direction_bytes, "{label}");
+        let canvas_bytes = if e.underpainting { 0 } else { 160 * 120 * 4 };
+        assert_eq!(
+            p.bytes_written(),
+            full - direction_bytes - canvas_bytes,
+            "{label}"
+        );
 
         // The frame that runs is the plan's.
         let frame = render(&scene, &s);

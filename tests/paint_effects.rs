@@ -153,3 +153,81 @@ fn a_16384_pixel_wide_frame_with_the_canvas_renders() {
         Err(e) => assert!(format!("{e:#}").contains("16384"), "{e:#}"),
     }
 }
+
+/// A renderer on wgpu's own adapter whose device allows only `attachments` colour attachments.
+fn renderer_with_attachments(attachments: u32) -> painterly::Renderer {
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::PRIMARY,
+        ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+    });
+    let adapter = pollster::block_on(instance.request_adapter(&Default::default()))
+        .expect("a GPU adapter (install mesa-vulkan-drivers)");
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("painterly.test.narrow_device"),
+        required_features: wgpu::Features::empty(),
+        required_limits: wgpu::Limits {
+            max_color_attachments: attachments,
+            ..adapter.limits()
+        },
+        ..Default::default()
+    }))
+    .expect("a device with fewer colour attachments");
+    painterly::Renderer::new(&device, &queue)
+}
+
+/// The underpainting is the same picture whichever pass paints it: the G-buffer pass, which
+/// writes it into the canvas beside its own colour, or, on a device whose colour attachments
+/// leave no room for the canvas there, the paint pass's full-screen triangle.
+#[test]
+fn the_underpainting_is_the_same_whichever_pass_paints_it() {
+    use painterly::render::passes::{gbuffer, paint::CANVAS_FORMAT};
+    use painterly::settings::effects::GBufferVariant;
+    // The G-buffer's colour and direction take both of its attachments.
+    let narrow = renderer_with_attachments(2);
+    let wide = renderer();
+    let base = RenderSettings {
+        width: 320,
+        height: 200,
+        ..RenderSettings::default()
+    };
+    let variant = GBufferVariant::of(&base.effects, &base.accuracy);
+    assert!(gbuffer::underpaint_fits(
+        &variant,
+        CANVAS_FORMAT,
+        &wide.gpu.device.limits()
+    ));
+    assert!(!gbuffer::underpaint_fits(
+        &variant,
+        CANVAS_FORMAT,
+        &narrow.gpu.device.limits()
+    ));
+    type Change = fn(&mut RenderSettings);
+    let cases: [(&str, Change); 4] = [
+        ("default", |_| {}),
+        ("impasto", |s| s.effects.impasto = true),
+        ("bleed 0", |s| s.bleed = 0.0),
+        ("vertex pipeline", |s| {
+            s.pipeline = painterly::settings::Pipeline::Vertex
+        }),
+    ];
+    for (name, change) in cases {
+        let mut s = base.clone();
+        change(&mut s);
+        let scene = common::builtin_scene_from(Builtin::Knot, &s, 20.0, 15.0);
+        let drawn = narrow.render(&scene, &s, Readback::default()).unwrap();
+        let written = wide.render(&scene, &s, Readback::default()).unwrap();
+        let (differ, _, _) = compare(&drawn, &written);
+        assert_eq!(
+            differ, 0,
+            "{name}: pixels differ between the two underpaintings"
+        );
+        // And the underpainting is there: without it the background shows between strokes.
+        s.effects.underpainting = false;
+        let bare = wide.render(&scene, &s, Readback::default()).unwrap();
+        let (bare_differ, _, _) = compare(&bare, &written);
+        assert!(
+            bare_differ > 1000,
+            "{name}: only {bare_differ} pixels show the underpainting"
+        );
+    }
+}

@@ -305,11 +305,21 @@ fn gbuffer_variants_write_only_what_is_needed() {
             1 + v.direction as usize
                 + v.depth_copy as usize
                 + v.object_ids as usize
-                + v.normals as usize,
+                + v.normals as usize
+                + v.underpaint.is_some() as usize,
             "{:?}",
             v.defines()
         );
         assert_eq!(source.contains("depth_copy"), v.depth_copy);
+        assert_eq!(source.contains("out.underpaint"), v.underpaint.is_some());
+        // The underpainting takes the last attachment, with no gap before it.
+        if let Some(location) = painterly::render::passes::gbuffer::underpaint_location(&v) {
+            let formats = painterly::render::passes::gbuffer::attachment_formats(&v);
+            assert_eq!(location as usize, formats.len() - 1);
+            assert!(location == 0 || formats[location as usize - 1].is_some());
+            assert_eq!(formats[location as usize], v.underpaint);
+            assert!(source.contains(&format!("@location({location}) underpaint")));
+        }
         assert_eq!(source.contains("out.object"), v.object_ids);
         assert_eq!(source.contains("out.normal"), v.normals);
         // Each output at the location whose attachment the pass binds (gaps are None there).

@@ -196,6 +196,9 @@ pub(crate) struct FrameContext<'a> {
     /// Each object's G-buffer variant: the frame's, with material code only for the meshes
     /// that have vertex colours or a texture.
     pub object_passes: Vec<Arc<GBufferPass>>,
+    /// Whether the G-buffer pass writes the underpainting into the canvas (in place of the
+    /// paint pass's full-screen draw).
+    pub underpaint_in_gbuffer: bool,
     /// Each object's texture bind group, where its variant samples one.
     pub material_bgs: Vec<Option<wgpu::BindGroup>>,
     /// Each object's style, by id - 1 (read by a Generate with object ids).
@@ -207,6 +210,41 @@ pub(crate) struct FrameContext<'a> {
     pub surface_runs: Vec<RunTable>,
     /// Layered frames: each layer's uniform.
     pub layers: Vec<LayerParams>,
+}
+
+/// The format of the canvas a frame paints into ([`Canvas`]).
+fn canvas_format(res: &FrameResources, target: &Target<'_>) -> wgpu::TextureFormat {
+    match res.relief {
+        Some(_) => paint::CANVAS_FORMAT,
+        None => target.format,
+    }
+}
+
+/// The canvas a frame paints into: the caller's target, or with impasto the relief pass's
+/// canvas and the strokes' heights beside it (the relief pass then writes the target).
+pub(crate) struct Canvas<'c> {
+    pub view: &'c wgpu::TextureView,
+    pub heights: Option<&'c wgpu::TextureView>,
+    pub format: wgpu::TextureFormat,
+}
+
+impl<'c> Canvas<'c> {
+    /// The canvas of a frame with `res` that paints into `target`.
+    pub fn of(res: &'c FrameResources, target: &'c Target<'c>) -> Self {
+        let format = canvas_format(res, target);
+        match &res.relief {
+            Some(relief) => Canvas {
+                view: &relief.painted_view,
+                heights: Some(&relief.view),
+                format,
+            },
+            None => Canvas {
+                view: target.view,
+                heights: None,
+                format,
+            },
+        }
+    }
 }
 
 impl<'a> FrameContext<'a> {
@@ -238,13 +276,21 @@ impl<'a> FrameContext<'a> {
         if bench && variant.is_some_and(|v| v.layers && v.surface.is_none()) {
             bail!("the benchmark's extra passes need a single layer (--layers 1)");
         }
+        let canvas_format = canvas_format(res, target);
+        let underpaint = (s.effects.underpainting
+            && gbuffer::underpaint_fits(&res.key.gbuffer, canvas_format, &device.limits()))
+        .then_some(canvas_format);
         let object_passes: Vec<Arc<GBufferPass>> = frame
             .objects
             .iter()
             .map(|o| {
                 let colors = o.mesh.has_colors();
                 let variant = res.key.gbuffer.for_mesh(colors, o.mesh.texture().is_some());
-                r.gbuffer_pass(variant.culled(o.back_faces_hidden(&frame.camera)))
+                r.gbuffer_pass(
+                    variant
+                        .culled(o.back_faces_hidden(&frame.camera))
+                        .underpainted(underpaint),
+                )
             })
             .collect();
         let material_bgs = frame
@@ -275,6 +321,7 @@ impl<'a> FrameContext<'a> {
             shape,
             generate,
             object_passes,
+            underpaint_in_gbuffer: underpaint.is_some(),
             material_bgs,
             styles,
             dispatches: Vec::new(),

@@ -116,6 +116,10 @@ pub(crate) struct PlanContext<'a> {
     pub keep: Resource,
     pub strokes: Resource,
     pub canvas: Resource,
+    /// The G-buffer pass writes the underpainting into the canvas: the frame has one, and the
+    /// G-buffer's attachments leave room for the canvas within WebGPU's default limits
+    /// (`gbuffer::underpaint_fits`; a frame decides by its device's own).
+    pub underpaint_in_gbuffer: bool,
 }
 
 impl<'a> PlanContext<'a> {
@@ -208,6 +212,12 @@ impl<'a> PlanContext<'a> {
             ),
             strokes,
             canvas: texture("canvas", CANVAS_FORMAT, w, h),
+            underpaint_in_gbuffer: s.effects.underpainting
+                && crate::render::passes::gbuffer::underpaint_fits(
+                    &gv,
+                    CANVAS_FORMAT,
+                    &wgpu::Limits::default(),
+                ),
         }
     }
 
@@ -307,7 +317,10 @@ fn removed(p: &PlanContext<'_>) -> Vec<String> {
         removed.push("highlight off: no highlight code in gbuffer".into());
     }
     if !e.underpainting {
-        removed.push("underpainting off: no underpainting draw in paint".into());
+        removed.push(
+            "underpainting off: no canvas attachment in gbuffer, no underpainting draw in paint"
+                .into(),
+        );
     }
     if !mv.vertex_color {
         removed.push(format!(

@@ -104,6 +104,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "OBJECT_ID",
     "NORMAL",
     "SHADOW",
+    "UNDERPAINT",
     "STROKE_ID",
     "CLIP",
     "CLIP_SOFT",
@@ -180,9 +181,14 @@ pub fn preprocess(source: &str, defines: &[&str]) -> String {
     out
 }
 
-/// The G-buffer shader of variant `v`.
+/// The G-buffer shader of variant `v` (its underpainting at the location after its other
+/// attachments: [`crate::render::passes::gbuffer::underpaint_location`]).
 pub fn gbuffer(v: &GBufferVariant) -> String {
-    preprocess(GBUFFER_SOURCE, &v.defines())
+    let source = preprocess(GBUFFER_SOURCE, &v.defines());
+    match crate::render::passes::gbuffer::underpaint_location(v) {
+        Some(n) => source.replace("@location(UNDERPAINT)", &format!("@location({n})")),
+        None => source,
+    }
 }
 
 /// Generate's module for variant `v` before [`preprocess`]: `shared.wgsl`, then the parts of

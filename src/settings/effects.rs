@@ -391,6 +391,11 @@ pub struct GBufferVariant {
     /// closed surface wound outwards seen from outside, where no back face is ever the nearest
     /// ([`crate::scene::mesh::closed`]); the picture is the same without them.
     pub cull_back: bool,
+    /// Also write the colour straight into the frame's canvas (of this format, at the location
+    /// after the variant's others), as the paint pass's underpainting: in place of paint's
+    /// full-screen draw, where the device's colour attachments leave room
+    /// (`render::passes::gbuffer::underpaint_fits`).
+    pub underpaint: Option<wgpu::TextureFormat>,
 }
 
 /// How Generate orients strokes.
@@ -589,6 +594,7 @@ impl GBufferVariant {
             normals: false,
             shadows: e.shadows,
             cull_back: false,
+            underpaint: None,
         }
     }
 
@@ -613,6 +619,11 @@ impl GBufferVariant {
     /// The variant one object's draw uses when its back faces may be skipped (`cull_back`).
     pub fn culled(self, cull_back: bool) -> Self {
         Self { cull_back, ..self }
+    }
+
+    /// The variant that also writes the underpainting into a canvas of `format` (`None`: not).
+    pub fn underpainted(self, underpaint: Option<wgpu::TextureFormat>) -> Self {
+        Self { underpaint, ..self }
     }
 
     /// Whether a draw of this variant reads the material vertex buffer.
@@ -647,6 +658,9 @@ impl GBufferVariant {
         if self.shadows {
             d.push("SHADOW");
         }
+        if self.underpaint.is_some() {
+            d.push("UNDERPAINT");
+        }
         d
     }
 
@@ -668,7 +682,7 @@ impl GBufferVariant {
                                 (false, false, true),
                                 (true, true, true),
                             ] {
-                                v.push(Self {
+                                let variant = Self {
                                     direction,
                                     highlight,
                                     precision,
@@ -679,7 +693,11 @@ impl GBufferVariant {
                                     normals,
                                     shadows,
                                     cull_back: false,
-                                });
+                                    underpaint: None,
+                                };
+                                v.push(variant);
+                                // The underpainting's location follows the others'.
+                                v.push(variant.underpainted(Some(wgpu::TextureFormat::Rgba8Unorm)));
                             }
                         }
                     }

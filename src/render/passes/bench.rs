@@ -6,7 +6,7 @@
 //! The compute variants bind Generate's group 0 plus a group 1 of their own (a sink, an append
 //! counter, the appended strokes); the paint variant binds the paint pass's group.
 
-use super::paint::{CANVAS_FORMAT, PaintPass, StrokeSource, canvas_texture};
+use super::paint::{CANVAS_FORMAT, PaintPass, StrokeSource, Underpainting, canvas_texture};
 use super::{Slot, compute_pipeline_with};
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext};
@@ -174,7 +174,7 @@ impl super::node::PassNode for Node {
             &ctx.res.depth_view,
             &ctx.res.paint_bg,
             s.background,
-            false,
+            Underpainting::None,
             ctx.timer.map(|t| t.render("floor.paint")),
             StrokeSource::Indirect {
                 strokes: &ctx.res.strokes,

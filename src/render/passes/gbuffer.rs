@@ -62,7 +62,8 @@ pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub const MAX_OBJECTS: usize = u16::MAX as usize;
 
 /// The colour attachments of `variant` at their fixed locations (colour 0, direction 1, depth
-/// copy 2, object id 3, normal 4; `None` where the variant has none), trailing gaps dropped: the
+/// copy 2, object id 3, normal 4; `None` where the variant has none), trailing gaps dropped, and
+/// then the canvas where the variant writes the underpainting ([`underpaint_location`]): the
 /// pipeline's targets and the pass's attachments both follow it.
 pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureFormat>> {
     let mut f = vec![
@@ -77,7 +78,37 @@ pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureF
     while f.last() == Some(&None) {
         f.pop();
     }
+    if let Some(canvas) = variant.underpaint {
+        f.push(Some(canvas));
+    }
     f
+}
+
+/// Where `variant` writes the underpainting: the location after its other attachments (so it
+/// adds no gap); `None` where it does not.
+pub fn underpaint_location(variant: &GBufferVariant) -> Option<u32> {
+    variant
+        .underpaint
+        .map(|_| attachment_formats(variant).len() as u32 - 1)
+}
+
+/// Whether `variant`'s attachments and a canvas of `canvas` format beside them fit `limits`:
+/// as many colour attachments as the device allows, and their bytes per sample counted as wgpu
+/// validates a pipeline's targets (each aligned to its component size, then its byte cost). Where
+/// they do not (WebGL2's four attachments in a frame of several objects, or 32-bit colour with the
+/// EXR's normals), the paint pass draws the underpainting itself.
+pub fn underpaint_fits(
+    variant: &GBufferVariant,
+    canvas: wgpu::TextureFormat,
+    limits: &wgpu::Limits,
+) -> bool {
+    let formats = attachment_formats(&variant.underpainted(Some(canvas)));
+    let bytes = formats.iter().flatten().fold(0u32, |total, f| {
+        let align = f.target_component_alignment().unwrap_or(1);
+        total.next_multiple_of(align) + f.target_pixel_byte_cost().unwrap_or(0)
+    });
+    formats.len() as u32 <= limits.max_color_attachments
+        && bytes <= limits.max_color_attachment_bytes_per_sample
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
@@ -295,10 +326,15 @@ impl GBufferPass {
                 attributes: material_attributes,
             }));
         }
-        let targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
+        let mut targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
             .into_iter()
             .map(|f| f.map(Into::into))
             .collect();
+        if let (Some(_), Some(Some(canvas))) = (variant.underpaint, targets.last_mut()) {
+            // The canvas keeps its cleared alpha: opaque, or with impasto 0, where the relief
+            // pass counts the strokes' cover.
+            canvas.write_mask = wgpu::ColorWrites::COLOR;
+        }
         let shadow_layout = variant.shadows.then(|| {
             super::group_layout(
                 device,
@@ -429,7 +465,9 @@ impl GBufferPass {
     }
 
     /// Records the pass: clears the targets, draws each object with its pipeline at its
-    /// uniform slot.
+    /// uniform slot. With `underpaint` (the canvas, and its alpha, opaque or 0 under impasto),
+    /// the objects' pipelines also write their colour into the canvas, cleared to the
+    /// background: the underpainting, for the paint pass to load.
     #[allow(clippy::too_many_arguments)] // reason: one call site; every argument is a distinct resource
     pub fn encode(
         encoder: &mut wgpu::CommandEncoder,
@@ -439,6 +477,7 @@ impl GBufferPass {
         shadow_bg: Option<&wgpu::BindGroup>,
         objects: &[ObjectDraw<'_>],
         background: glam::Vec3,
+        underpaint: Option<(&wgpu::TextureView, f64)>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         // One mip level each: the colour's mips (a layered frame) come from the mips pass.
@@ -495,6 +534,21 @@ impl GBufferPass {
             .collect();
         while attachments.last().is_some_and(|a| a.is_none()) {
             attachments.pop();
+        }
+        // After the others, as attachment_formats has it.
+        if let Some((canvas, alpha)) = underpaint {
+            attachments.push(Some(wgpu::RenderPassColorAttachment {
+                view: canvas,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        a: alpha,
+                        ..clears[0]
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            }));
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.gbuffer"),
@@ -597,6 +651,10 @@ impl super::node::PassNode for Node {
         writes.extend(p.direction.clone());
         writes.push(p.depth.clone());
         writes.extend(p.object_ids.clone());
+        if p.underpaint_in_gbuffer {
+            // The underpainting, into the canvas paint then loads.
+            writes.push(crate::render::passes::paint::canvas_resource(p));
+        }
         vec![PassPlan {
             name: "gbuffer",
             kind: format!(
@@ -633,6 +691,10 @@ impl super::node::PassNode for Node {
                 slot: i as u32,
             })
             .collect();
+        let canvas = crate::render::encode::Canvas::of(ctx.res, ctx.target);
+        // Under impasto the canvas's alpha is the strokes' cover (none yet).
+        let alpha = if canvas.heights.is_some() { 0.0 } else { 1.0 };
+        let underpaint = ctx.underpaint_in_gbuffer.then_some((canvas.view, alpha));
         let res = &ctx.res;
         GBufferPass::encode(
             ctx.encoder,
@@ -642,6 +704,7 @@ impl super::node::PassNode for Node {
             res.shadow.as_ref().map(|s| &s.gbuffer_bg),
             &draws,
             ctx.frame.settings.background,
+            underpaint,
             ctx.timer.map(|t| t.render("gbuffer")),
         );
         Ok(())
@@ -656,4 +719,54 @@ fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
         .map(|v| glam::Vec3::from(v.position))
         .collect();
     crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::effects::{Accuracy, Effects, Precision};
+
+    const CANVAS: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+    #[test]
+    fn the_underpainting_fits_where_the_attachments_leave_room() {
+        let web = wgpu::Limits::default();
+        let webgl2 = wgpu::Limits::downlevel_webgl2_defaults();
+        let default = GBufferVariant::of(&Effects::default(), &Accuracy::default());
+        // Colour 8 + direction 4 + canvas 8 bytes (wgpu's table: 8-bit RGBA costs 8), 3 of 8.
+        assert!(default.direction && default.precision == Precision::U8);
+        assert!(underpaint_fits(&default, CANVAS, &web));
+        assert!(underpaint_fits(&default, CANVAS, &webgl2));
+        // WebGL2 allows four attachments: its depth copy and a frame's object ids fill them.
+        let gl = GBufferVariant {
+            depth_copy: true,
+            ..default
+        };
+        assert!(underpaint_fits(&gl, CANVAS, &webgl2));
+        assert!(!underpaint_fits(&gl.with_objects(2), CANVAS, &webgl2));
+        // 32-bit colour with the EXR's normals: 16 + 8 + 8 + 8 bytes, over WebGPU's 32.
+        let wide = GBufferVariant {
+            precision: Precision::F32,
+            normals: true,
+            ..default
+        };
+        assert!(!underpaint_fits(&wide, CANVAS, &web));
+        assert!(underpaint_fits(
+            &wide,
+            CANVAS,
+            &wgpu::Limits {
+                max_color_attachment_bytes_per_sample: 64,
+                ..web
+            }
+        ));
+        // The canvas goes after the others, gaps and all.
+        let v = wide.underpainted(Some(CANVAS));
+        assert_eq!(underpaint_location(&v), Some(5));
+        assert_eq!(attachment_formats(&v)[5], Some(CANVAS));
+        assert_eq!(
+            underpaint_location(&default.underpainted(Some(CANVAS))),
+            Some(2)
+        );
+        assert_eq!(underpaint_location(&default), None);
+    }
 }

@@ -1,6 +1,8 @@
 //! Paint (raster) into the canvas (**Rgba8Unorm**, cleared to the opaque background):
-//! 1. with the Gooch underpainting, a full-screen triangle blends the G-buffer colour over the
-//!    background by its coverage;
+//! 1. the Gooch underpainting: the G-buffer pass wrote it into the canvas beside its own colour
+//!    (the canvas is loaded), or where the device's colour attachments leave no room for it
+//!    there ([`crate::render::passes::gbuffer::underpaint_fits`]), a full-screen triangle blends
+//!    the G-buffer colour over the background by its coverage ([`Underpainting`]);
 //! 2. `draw_indirect` of the strokes: four-vertex strips instanced from the stroke buffer (read
 //!    as a per-instance vertex buffer), brush-textured and alpha blended in buffer order.
 //!
@@ -187,6 +189,17 @@ pub(crate) fn blended_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The canvas paint draws into, as a frame's plan lists it: with impasto the relief pass's.
+pub(crate) fn canvas_resource(
+    p: &crate::render::plan::PlanContext<'_>,
+) -> crate::render::plan::Resource {
+    if p.paint.impasto {
+        super::relief::painted_resource(p.s.width, p.s.height)
+    } else {
+        p.canvas.clone()
+    }
 }
 
 /// An alpha-blended target of `format`.
@@ -638,7 +651,8 @@ impl PaintPass {
     }
 
     /// Records the pass into `canvas` (and with impasto, the strokes' heights into `heights`):
-    /// clear, underpainting, strokes.
+    /// the canvas cleared to the background or loaded with the underpainting the G-buffer pass
+    /// wrote (`underpainting`), the underpainting drawn where the G-buffer could not, strokes.
     #[allow(clippy::too_many_arguments)] // reason: every argument is a distinct resource
     pub fn encode(
         pipelines: &PaintPipelines,
@@ -648,7 +662,7 @@ impl PaintPass {
         depth: &wgpu::TextureView,
         bind_group: &wgpu::BindGroup,
         background: glam::Vec3,
-        underpaint: bool,
+        underpainting: Underpainting,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
         strokes: StrokeSource<'_>,
     ) {
@@ -659,19 +673,24 @@ impl PaintPass {
             b: background.z as f64,
             a: if heights.is_some() { 0.0 } else { 1.0 },
         };
-        let attachment = |view, clear| {
+        let attachment = |view, load| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(clear),
+                    load,
                     store: wgpu::StoreOp::Store,
                 },
             })
         };
-        let mut attachments = vec![attachment(canvas, clear)];
-        attachments.extend(heights.map(|h| attachment(h, wgpu::Color::TRANSPARENT)));
+        let canvas_load = match underpainting {
+            Underpainting::Written => wgpu::LoadOp::Load,
+            Underpainting::None | Underpainting::Draw => wgpu::LoadOp::Clear(clear),
+        };
+        let mut attachments = vec![attachment(canvas, canvas_load)];
+        attachments
+            .extend(heights.map(|h| attachment(h, wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT))));
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.paint"),
             color_attachments: &attachments,
@@ -688,7 +707,7 @@ impl PaintPass {
             multiview_mask: None,
         });
         pass.set_bind_group(0, bind_group, &[]);
-        if underpaint {
+        if underpainting == Underpainting::Draw {
             pass.push_debug_group("underpaint");
             pass.set_pipeline(&pipelines.underpaint);
             pass.draw(0..3, 0..1);
@@ -719,6 +738,20 @@ impl PaintPass {
         }
         pass.pop_debug_group();
     }
+}
+
+/// The underpainting, and who paints it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Underpainting {
+    /// None: the canvas is cleared to the background.
+    None,
+    /// The paint pass draws it: a full-screen triangle blends the G-buffer's colour over the
+    /// cleared canvas by its coverage.
+    Draw,
+    /// The G-buffer pass wrote it into the canvas beside its own colour (the same bytes: the
+    /// colour is opaque on the objects, and the background where the G-buffer is clear); the
+    /// paint pass loads it.
+    Written,
 }
 
 /// What the paint pass's bind group is made of.

@@ -3,7 +3,7 @@
 
 use wgpu::util::DeviceExt;
 
-use super::{PaintPass, StrokeSource};
+use super::{PaintPass, StrokeSource, Underpainting};
 use crate::render::cached;
 use crate::render::encode::FrameContext;
 use crate::render::passes::baseline::{self, BaselinePass, Corner};
@@ -56,14 +56,21 @@ impl PassNode for Node {
             // A read-only depth attachment: strokes are tested against the G-buffer's depth.
             reads.push(p.depth.clone());
         }
-        if s.effects.underpainting {
+        let draw_underpainting = s.effects.underpainting && !p.underpaint_in_gbuffer;
+        if draw_underpainting {
             reads.push(p.color.clone());
         }
-        let draws = match (vertex, s.effects.underpainting) {
-            (false, true) => "raster: underpainting triangle + indirect instanced stroke quads",
-            (false, false) => "raster: indirect instanced stroke quads",
-            (true, true) => "raster: underpainting triangle + the CPU-built quad grid",
-            (true, false) => "raster: the CPU-built quad grid",
+        let strokes = if vertex {
+            "the CPU-built quad grid"
+        } else {
+            "indirect instanced stroke quads"
+        };
+        let draws = if draw_underpainting {
+            format!("raster: underpainting triangle + {strokes}")
+        } else if s.effects.underpainting {
+            format!("raster: {strokes}, over the underpainting the G-buffer wrote")
+        } else {
+            format!("raster: {strokes}")
         };
         if vertex {
             let corners = layout.candidates as u64 * 4;
@@ -103,22 +110,19 @@ impl PassNode for Node {
         }
         if p.paint.object_ids {
             reads.extend(p.object_ids.clone());
-        } else if p.paint.clip != Clip::None && !s.effects.underpainting {
+        } else if p.paint.clip != Clip::None && !draw_underpainting {
             // The silhouette clip reads coverage (the underpainting reads the colour anyway).
             reads.push(p.color.clone());
         }
-        use crate::render::passes::relief;
-        let writes = if p.paint.impasto {
-            vec![
-                relief::painted_resource(s.width, s.height),
-                relief::height_resource(s.width, s.height),
-            ]
-        } else {
-            vec![p.canvas.clone()]
-        };
+        let mut writes = vec![super::canvas_resource(p)];
+        if p.paint.impasto {
+            writes.push(crate::render::passes::relief::height_resource(
+                s.width, s.height,
+            ));
+        }
         vec![PassPlan {
             name: "paint",
-            kind: draws.into(),
+            kind: draws,
             reads,
             writes,
         }]
@@ -133,14 +137,23 @@ impl PassNode for Node {
             .map_err(anyhow::Error::msg)?
             .clone();
         // With impasto, the relief pass's canvas and the heights; it writes the target.
-        let (canvas, heights, format) = match (&ctx.res.relief, variant.impasto) {
-            (Some(relief), true) => (
-                &relief.painted_view,
-                Some(&relief.view),
-                super::CANVAS_FORMAT,
-            ),
-            (None, true) => anyhow::bail!("the frame's resources have no height target"),
-            (_, false) => (ctx.target.view, None, ctx.target.format),
+        let canvas = crate::render::encode::Canvas::of(ctx.res, ctx.target);
+        if variant.impasto != canvas.heights.is_some() {
+            anyhow::bail!(
+                "the frame's resources {} a height target for a paint variant {} impasto",
+                if canvas.heights.is_some() {
+                    "have"
+                } else {
+                    "lack"
+                },
+                if variant.impasto { "with" } else { "without" }
+            );
+        }
+        let (heights, format) = (canvas.heights, canvas.format);
+        let underpainting = match (s.effects.underpainting, ctx.underpaint_in_gbuffer) {
+            (false, _) => Underpainting::None,
+            (true, false) => Underpainting::Draw,
+            (true, true) => Underpainting::Written,
         };
         // The vertex pipeline's quads, built on the CPU each frame as the seed did.
         let grid = vertex.then(|| {
@@ -186,12 +199,12 @@ impl PassNode for Node {
         PaintPass::encode(
             &ctx.r.paint.pipelines(device, format, depth_test, variant),
             ctx.encoder,
-            canvas,
+            canvas.view,
             heights,
             &ctx.res.depth_view,
             &bind_group,
             s.background,
-            s.effects.underpainting,
+            underpainting,
             ctx.timer.map(|t| t.render("paint")),
             source,
         );
