@@ -124,3 +124,63 @@ fn skipping_back_faces_keeps_the_g_buffer() {
         }
     }
 }
+
+/// The shadow pass skips the back faces the light would meet behind the front ones: the
+/// shadowed G-buffer is the one drawn with every face casting.
+#[test]
+fn skipping_back_faces_keeps_the_shadows() {
+    let r = renderer();
+    let mut s = RenderSettings {
+        anchor: painterly::settings::effects::Anchor::Screen,
+        ..common::settings(320, 240, 1)
+    };
+    s.effects.shadows = true;
+    for b in [Builtin::Torus, Builtin::Knot] {
+        let closed = mesh(b);
+        let (a, c) = (
+            r.upload_mesh(&closed).unwrap(),
+            r.upload_mesh(&opened(&closed)).unwrap(),
+        );
+        for yaw in [0.0, 150.0] {
+            let cam = camera(&closed, (yaw, b.view().1)).camera(4.0 / 3.0);
+            let frame = |h| {
+                let objects = [Object::new(h)];
+                r.render_frame(
+                    &Frame {
+                        camera: cam,
+                        objects: &objects,
+                        settings: &s,
+                    },
+                    Readback::ALL,
+                )
+                .unwrap()
+            };
+            let (culled, all) = (frame(&a), frame(&c));
+            // The shadows are there: the colours differ from the same frame unshadowed.
+            let mut unshadowed = s.clone();
+            unshadowed.effects.shadows = false;
+            let objects = [Object::new(&a)];
+            let plain = r
+                .render_frame(
+                    &Frame {
+                        camera: cam,
+                        objects: &objects,
+                        settings: &unshadowed,
+                    },
+                    Readback::ALL,
+                )
+                .unwrap();
+            let shadowed = differing(&culled, &plain);
+            let n = differing(&culled, &all);
+            eprintln!("{b:?} yaw {yaw}: {n} pixels differ ({shadowed} in shadow)");
+            assert!(
+                shadowed > 100,
+                "{b:?} at yaw {yaw}: only {shadowed} shadowed pixels"
+            );
+            assert!(
+                n <= 3,
+                "{b:?} at yaw {yaw}: {n} shadowed G-buffer pixels differ"
+            );
+        }
+    }
+}

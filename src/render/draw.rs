@@ -35,10 +35,16 @@ impl<'a> Object<'a> {
     /// so their object-to-clip matrix has a negative determinant), and its bounds lie wholly
     /// past the near plane (the eye is then outside it, and no near cut opens it).
     pub fn back_faces_hidden(&self, camera: &Camera) -> bool {
+        self.back_faces_hidden_through(camera.projection * camera.view)
+    }
+
+    /// As [`Object::back_faces_hidden`], for a view whose clip space is `clip_from_world` of the
+    /// world (the camera's projection times its view, or the shadow pass's light).
+    pub fn back_faces_hidden_through(&self, clip_from_world: Mat4) -> bool {
         if !self.mesh.is_closed() || self.mesh.is_skinned() {
             return false;
         }
-        let clip_from_object = camera.projection * camera.view * self.transform;
+        let clip_from_object = clip_from_world * self.transform;
         // (NaN, from a broken matrix, is not negative.)
         if clip_from_object.determinant().partial_cmp(&0.0) != Some(std::cmp::Ordering::Less) {
             return false;

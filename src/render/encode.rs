@@ -210,6 +210,9 @@ pub(crate) struct FrameContext<'a> {
     pub surface_runs: Vec<RunTable>,
     /// Layered frames: each layer's uniform.
     pub layers: Vec<LayerParams>,
+    /// With shadows: the light's clip space of the world, as the shadow uniform has it
+    /// (written with the uniforms).
+    pub light_clip_from_world: Option<glam::Mat4>,
 }
 
 /// The format of the canvas a frame paints into ([`Canvas`]).
@@ -328,6 +331,7 @@ impl<'a> FrameContext<'a> {
             surface: Vec::new(),
             surface_runs: Vec::new(),
             layers: Vec::new(),
+            light_clip_from_world: None,
         })
     }
 
@@ -361,6 +365,7 @@ impl<'a> FrameContext<'a> {
         let frame_uniforms = Renderer::frame_uniforms(&self.frame.camera, s, &layout);
         if let Some(shadow) = &self.res.shadow {
             let u = self.shadow_uniforms(&frame_uniforms);
+            self.light_clip_from_world = Some(glam::Mat4::from_cols_array_2d(&u.light_view_proj));
             queue.write_buffer(&shadow.uniform, 0, bytemuck::bytes_of(&u));
             r.count_uniform_bytes(size_of_val(&u) as u64);
         }

@@ -712,7 +712,7 @@ impl super::node::PassNode for Node {
 }
 
 /// Whether `mesh` is a closed surface wound outwards ([`crate::scene::mesh::closed`]).
-fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
+pub(super) fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
     let positions: Vec<glam::Vec3> = mesh
         .vertices
         .iter()

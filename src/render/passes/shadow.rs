@@ -35,14 +35,17 @@ pub const GBUFFER_BINDINGS: &[super::Slot] = &[
     ),
 ];
 
-/// The shadow pass's pipeline.
+/// The shadow pass's pipelines: every face, and front faces only.
 pub struct ShadowPass {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
+    /// For the objects whose back faces the light never sees first
+    /// ([`crate::render::Object::back_faces_hidden_through`]): the same map without them.
+    culled: wgpu::RenderPipeline,
 }
 
 impl ShadowPass {
-    /// The depth-only pipeline: positions through the shadow uniform and each object's model
+    /// The depth-only pipelines: positions through the shadow uniform and each object's model
     /// matrix; a slope-scaled depth bias keeps a lit surface off its own texels.
     pub fn new(device: &wgpu::Device) -> Self {
         let layout = super::group_layout(device, "painterly.shadow", BINDINGS);
@@ -53,38 +56,48 @@ impl ShadowPass {
             immediate_size: 0,
         });
         let module = super::shader(device, "painterly.shadow", crate::render::shaders::SHADOW);
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("painterly.shadow"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                })],
-            },
-            // Both faces cast: open meshes and planes have no back to rely on.
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: wgpu::DepthBiasState {
-                    constant: 2,
-                    slope_scale: 2.0,
-                    clamp: 0.0,
+        let pipeline = |label, cull_mode| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                    })],
                 },
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        Self { layout, pipeline }
+                // Both faces cast (open meshes and planes have no back to rely on) but for the
+                // closed meshes seen from outside.
+                primitive: wgpu::PrimitiveState {
+                    cull_mode,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: SHADOW_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: wgpu::DepthBiasState {
+                        constant: 2,
+                        slope_scale: 2.0,
+                        clamp: 0.0,
+                    },
+                }),
+                multisample: Default::default(),
+                fragment: None,
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        Self {
+            layout,
+            pipeline: pipeline("painterly.shadow", None),
+            culled: pipeline("painterly.shadow.culled", Some(wgpu::Face::Back)),
+        }
     }
 }
 
@@ -183,8 +196,13 @@ impl PassNode for Node {
         vec![PassPlan {
             name: "shadow",
             kind: format!(
-                "raster, depth only, {} triangles from the light",
-                p.mesh.indices.len() / 3
+                "raster, depth only, {} triangles from the light, {}",
+                p.mesh.indices.len() / 3,
+                if p.mesh.skin.is_none() && super::gbuffer::closed_mesh(p.mesh) {
+                    "back faces skipped (a closed mesh)"
+                } else {
+                    "back faces drawn (the mesh is open or animated)"
+                }
             ),
             reads: vec![buffer(
                 "shadow.uniform",
@@ -220,9 +238,16 @@ impl PassNode for Node {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        rp.set_pipeline(&pass.pipeline);
+        let light = ctx
+            .light_clip_from_world
+            .ok_or_else(|| anyhow::anyhow!("the shadow uniform was not written"))?;
         rp.set_bind_group(0, &shadow.pass_bg, &[]);
         for (i, o) in ctx.frame.objects.iter().enumerate() {
+            rp.set_pipeline(if o.back_faces_hidden_through(light) {
+                &pass.culled
+            } else {
+                &pass.pipeline
+            });
             let offset = i as u64 * crate::frame::types::OBJECT_STRIDE;
             rp.set_bind_group(1, &ctx.res.object_bg, &[offset as u32]);
             rp.set_vertex_buffer(0, o.mesh.vertices().slice(..));
