@@ -86,6 +86,25 @@ fn differing(a: &painterly::FrameOutput, b: &painterly::FrameOutput) -> usize {
         .count()
 }
 
+/// One frame of the object `h` through `cam`.
+fn render_one(
+    cam: painterly::scene::camera::Camera,
+    h: &painterly::render::MeshHandle,
+    s: &RenderSettings,
+) -> painterly::FrameOutput {
+    let objects = [Object::new(h)];
+    renderer()
+        .render_frame(
+            &Frame {
+                camera: cam,
+                objects: &objects,
+                settings: s,
+            },
+            Readback::ALL,
+        )
+        .unwrap()
+}
+
 #[test]
 fn skipping_back_faces_keeps_the_g_buffer() {
     let r = renderer();
@@ -101,18 +120,7 @@ fn skipping_back_faces_keeps_the_g_buffer() {
         );
         for yaw in [0.0, 60.0, 150.0] {
             let cam = camera(&closed, (yaw, b.view().1)).camera(4.0 / 3.0);
-            let frame = |h| {
-                let objects = [Object::new(h)];
-                r.render_frame(
-                    &Frame {
-                        camera: cam,
-                        objects: &objects,
-                        settings: &s,
-                    },
-                    Readback::ALL,
-                )
-                .unwrap()
-            };
+            let frame = |h| render_one(cam, h, &s);
             assert!(Object::new(&a).back_faces_hidden(&cam));
             let (culled, all) = (frame(&a), frame(&c));
             let n = differing(&culled, &all);
@@ -143,33 +151,12 @@ fn skipping_back_faces_keeps_the_shadows() {
         );
         for yaw in [0.0, 150.0] {
             let cam = camera(&closed, (yaw, b.view().1)).camera(4.0 / 3.0);
-            let frame = |h| {
-                let objects = [Object::new(h)];
-                r.render_frame(
-                    &Frame {
-                        camera: cam,
-                        objects: &objects,
-                        settings: &s,
-                    },
-                    Readback::ALL,
-                )
-                .unwrap()
-            };
+            let frame = |h| render_one(cam, h, &s);
             let (culled, all) = (frame(&a), frame(&c));
             // The shadows are there: the colours differ from the same frame unshadowed.
             let mut unshadowed = s.clone();
             unshadowed.effects.shadows = false;
-            let objects = [Object::new(&a)];
-            let plain = r
-                .render_frame(
-                    &Frame {
-                        camera: cam,
-                        objects: &objects,
-                        settings: &unshadowed,
-                    },
-                    Readback::ALL,
-                )
-                .unwrap();
+            let plain = render_one(cam, &a, &unshadowed);
             let shadowed = differing(&culled, &plain);
             let n = differing(&culled, &all);
             eprintln!("{b:?} yaw {yaw}: {n} pixels differ ({shadowed} in shadow)");
