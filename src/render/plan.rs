@@ -120,6 +120,9 @@ pub(crate) struct PlanContext<'a> {
     /// G-buffer's attachments leave room for the canvas within WebGPU's default limits
     /// (`gbuffer::underpaint_fits`; a frame decides by its device's own).
     pub underpaint_in_gbuffer: bool,
+    /// The model is a static closed surface wound outwards: the G-buffer and shadow passes skip
+    /// its back faces while it is seen from outside (checked once for the plan).
+    pub closed: bool,
 }
 
 impl<'a> PlanContext<'a> {
@@ -212,6 +215,7 @@ impl<'a> PlanContext<'a> {
             ),
             strokes,
             canvas: texture("canvas", CANVAS_FORMAT, w, h),
+            closed: mesh.skin.is_none() && crate::render::passes::gbuffer::closed_mesh(mesh),
             underpaint_in_gbuffer: s.effects.underpainting
                 && crate::render::passes::gbuffer::underpaint_fits(
                     &gv,

@@ -660,7 +660,7 @@ impl super::node::PassNode for Node {
             kind: format!(
                 "raster, {} triangles, {}",
                 mesh.indices.len() / 3,
-                if mesh.skin.is_none() && closed_mesh(mesh) {
+                if p.closed {
                     "back faces skipped while the camera is outside (a closed mesh)"
                 } else {
                     "back faces drawn (the mesh is open or animated)"
@@ -712,7 +712,7 @@ impl super::node::PassNode for Node {
 }
 
 /// Whether `mesh` is a closed surface wound outwards ([`crate::scene::mesh::closed`]).
-pub(super) fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
+pub(crate) fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
     let positions: Vec<glam::Vec3> = mesh
         .vertices
         .iter()

@@ -198,7 +198,7 @@ impl PassNode for Node {
             kind: format!(
                 "raster, depth only, {} triangles from the light, {}",
                 p.mesh.indices.len() / 3,
-                if p.mesh.skin.is_none() && super::gbuffer::closed_mesh(p.mesh) {
+                if p.closed {
                     "back faces skipped (a closed mesh)"
                 } else {
                     "back faces drawn (the mesh is open or animated)"
