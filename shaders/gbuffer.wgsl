@@ -8,7 +8,8 @@
 // pass's map (the `shadows` effect); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
 // (either one binds the material vertex buffer); UNDERPAINT writes the colour into the frame's
-// canvas too, as the paint pass's underpainting.
+// canvas too, as the paint pass's underpainting, with alpha 1 (opaque) or with UNDERPAINT_COVER 0
+// (impasto: the canvas's alpha counts the strokes' cover).
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(1) @binding(0) var<uniform> object: ObjectUniforms;
@@ -242,7 +243,12 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     out.normal = vec4<f32>(n, 1.0);
 #endif
 #if UNDERPAINT
-    out.underpaint = out.color;
+    // The canvas's alpha as it was cleared (all four channels written: no read-modify-write).
+#if UNDERPAINT_COVER
+    out.underpaint = vec4<f32>(out.color.rgb, 0.0);
+#else
+    out.underpaint = vec4<f32>(out.color.rgb, 1.0);
+#endif
 #endif
     return out;
 }

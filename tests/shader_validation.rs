@@ -317,8 +317,14 @@ fn gbuffer_variants_write_only_what_is_needed() {
             let formats = painterly::render::passes::gbuffer::attachment_formats(&v);
             assert_eq!(location as usize, formats.len() - 1);
             assert!(location == 0 || formats[location as usize - 1].is_some());
-            assert_eq!(formats[location as usize], v.underpaint);
+            let u = v.underpaint.expect("an underpainting location");
+            assert_eq!(formats[location as usize], Some(u.format));
             assert!(source.contains(&format!("@location({location}) underpaint")));
+            // All four channels written, the alpha as the canvas was cleared.
+            let alpha = if u.cover { "0.0" } else { "1.0" };
+            assert!(source.contains(&format!(
+                "out.underpaint = vec4<f32>(out.color.rgb, {alpha});"
+            )));
         }
         assert_eq!(source.contains("out.object"), v.object_ids);
         assert_eq!(source.contains("out.normal"), v.normals);

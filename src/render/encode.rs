@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::render::passes::node::FrameShape;
+use crate::settings::effects::Underpaint;
 
 impl Renderer {
     /// Records a frame into `encoder`, painting into the caller's `target` (cleared to the
@@ -279,10 +280,13 @@ impl<'a> FrameContext<'a> {
         if bench && variant.is_some_and(|v| v.layers && v.surface.is_none()) {
             bail!("the benchmark's extra passes need a single layer (--layers 1)");
         }
-        let canvas_format = canvas_format(res, target);
+        let canvas = Canvas::of(res, target);
         let underpaint = (s.effects.underpainting
-            && gbuffer::underpaint_fits(&res.key.gbuffer, canvas_format, &device.limits()))
-        .then_some(canvas_format);
+            && gbuffer::underpaint_fits(&res.key.gbuffer, canvas.format, &device.limits()))
+        .then_some(Underpaint {
+            format: canvas.format,
+            cover: canvas.heights.is_some(),
+        });
         let object_passes: Vec<Arc<GBufferPass>> = frame
             .objects
             .iter()

@@ -105,6 +105,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "NORMAL",
     "SHADOW",
     "UNDERPAINT",
+    "UNDERPAINT_COVER",
     "STROKE_ID",
     "CLIP",
     "CLIP_SOFT",

@@ -391,11 +391,33 @@ pub struct GBufferVariant {
     /// closed surface wound outwards seen from outside, where no back face is ever the nearest
     /// ([`crate::scene::mesh::closed`]); the picture is the same without them.
     pub cull_back: bool,
-    /// Also write the colour straight into the frame's canvas (of this format, at the location
-    /// after the variant's others), as the paint pass's underpainting: in place of paint's
-    /// full-screen draw, where the device's colour attachments leave room
+    /// Also write the colour straight into the frame's canvas (at the location after the
+    /// variant's others), as the paint pass's underpainting: in place of paint's full-screen
+    /// draw, where the device's colour attachments leave room
     /// (`render::passes::gbuffer::underpaint_fits`).
-    pub underpaint: Option<wgpu::TextureFormat>,
+    pub underpaint: Option<Underpaint>,
+}
+
+/// The canvas a G-buffer variant writes the underpainting into ([`GBufferVariant::underpaint`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Underpaint {
+    /// The canvas's format.
+    pub format: wgpu::TextureFormat,
+    /// Whether the canvas's alpha counts the strokes' cover (impasto's relief pass reads it),
+    /// so the underpainting writes it 0; else the canvas is opaque and it writes 1. Either way
+    /// it writes what the canvas was cleared to, all four channels: on llvmpipe a masked channel
+    /// makes every write a read-modify-write (the G-buffer pass about 2 ms slower at 1280x720).
+    pub cover: bool,
+}
+
+impl Underpaint {
+    /// An opaque canvas of `format` (no impasto).
+    pub fn opaque(format: wgpu::TextureFormat) -> Self {
+        Self {
+            format,
+            cover: false,
+        }
+    }
 }
 
 /// How Generate orients strokes.
@@ -621,8 +643,8 @@ impl GBufferVariant {
         Self { cull_back, ..self }
     }
 
-    /// The variant that also writes the underpainting into a canvas of `format` (`None`: not).
-    pub fn underpainted(self, underpaint: Option<wgpu::TextureFormat>) -> Self {
+    /// The variant that also writes the underpainting into `underpaint` (`None`: not).
+    pub fn underpainted(self, underpaint: Option<Underpaint>) -> Self {
         Self { underpaint, ..self }
     }
 
@@ -658,8 +680,11 @@ impl GBufferVariant {
         if self.shadows {
             d.push("SHADOW");
         }
-        if self.underpaint.is_some() {
+        if let Some(u) = self.underpaint {
             d.push("UNDERPAINT");
+            if u.cover {
+                d.push("UNDERPAINT_COVER");
+            }
         }
         d
     }
@@ -697,7 +722,12 @@ impl GBufferVariant {
                                 };
                                 v.push(variant);
                                 // The underpainting's location follows the others'.
-                                v.push(variant.underpainted(Some(wgpu::TextureFormat::Rgba8Unorm)));
+                                for cover in [false, true] {
+                                    v.push(variant.underpainted(Some(Underpaint {
+                                        format: wgpu::TextureFormat::Rgba8Unorm,
+                                        cover,
+                                    })));
+                                }
                             }
                         }
                     }

@@ -22,7 +22,7 @@
 use crate::frame::types::{MaterialVertex, OBJECT_STRIDE, ObjectUniforms, Vertex};
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
-use crate::settings::effects::GBufferVariant;
+use crate::settings::effects::{GBufferVariant, Underpaint};
 
 /// Group 0: the frame uniform.
 pub const FRAME_BINDINGS: &[super::Slot] =
@@ -79,7 +79,7 @@ pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureF
         f.pop();
     }
     if let Some(canvas) = variant.underpaint {
-        f.push(Some(canvas));
+        f.push(Some(canvas.format));
     }
     f
 }
@@ -102,7 +102,7 @@ pub fn underpaint_fits(
     canvas: wgpu::TextureFormat,
     limits: &wgpu::Limits,
 ) -> bool {
-    let formats = attachment_formats(&variant.underpainted(Some(canvas)));
+    let formats = attachment_formats(&variant.underpainted(Some(Underpaint::opaque(canvas))));
     let bytes = formats.iter().flatten().fold(0u32, |total, f| {
         let align = f.target_component_alignment().unwrap_or(1);
         total.next_multiple_of(align) + f.target_pixel_byte_cost().unwrap_or(0)
@@ -326,15 +326,10 @@ impl GBufferPass {
                 attributes: material_attributes,
             }));
         }
-        let mut targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
+        let targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
             .into_iter()
             .map(|f| f.map(Into::into))
             .collect();
-        if let (Some(_), Some(Some(canvas))) = (variant.underpaint, targets.last_mut()) {
-            // The canvas keeps its cleared alpha: opaque, or with impasto 0, where the relief
-            // pass counts the strokes' cover.
-            canvas.write_mask = wgpu::ColorWrites::COLOR;
-        }
         let shadow_layout = variant.shadows.then(|| {
             super::group_layout(
                 device,
@@ -760,11 +755,11 @@ mod tests {
             }
         ));
         // The canvas goes after the others, gaps and all.
-        let v = wide.underpainted(Some(CANVAS));
+        let v = wide.underpainted(Some(Underpaint::opaque(CANVAS)));
         assert_eq!(underpaint_location(&v), Some(5));
         assert_eq!(attachment_formats(&v)[5], Some(CANVAS));
         assert_eq!(
-            underpaint_location(&default.underpainted(Some(CANVAS))),
+            underpaint_location(&default.underpainted(Some(Underpaint::opaque(CANVAS)))),
             Some(2)
         );
         assert_eq!(underpaint_location(&default), None);
