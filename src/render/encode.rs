@@ -197,9 +197,9 @@ pub(crate) struct FrameContext<'a> {
     /// Each object's G-buffer variant: the frame's, with material code only for the meshes
     /// that have vertex colours or a texture.
     pub object_passes: Vec<Arc<GBufferPass>>,
-    /// Whether the G-buffer pass writes the underpainting into the canvas (in place of the
-    /// paint pass's full-screen draw).
-    pub underpaint_in_gbuffer: bool,
+    /// The canvas the G-buffer pass writes the underpainting into (in place of the paint
+    /// pass's full-screen draw); `None` where it does not.
+    pub underpaint: Option<Underpaint>,
     /// Each object's texture bind group, where its variant samples one.
     pub material_bgs: Vec<Option<wgpu::BindGroup>>,
     /// Each object's style, by id - 1 (read by a Generate with object ids).
@@ -328,7 +328,7 @@ impl<'a> FrameContext<'a> {
             shape,
             generate,
             object_passes,
-            underpaint_in_gbuffer: underpaint.is_some(),
+            underpaint,
             material_bgs,
             styles,
             dispatches: Vec::new(),

@@ -418,6 +418,12 @@ impl Underpaint {
             cover: false,
         }
     }
+
+    /// The alpha the canvas is cleared to and the underpainting writes: 0 where it counts the
+    /// strokes' cover (none yet), else 1.
+    pub fn alpha(&self) -> f64 {
+        if self.cover { 0.0 } else { 1.0 }
+    }
 }
 
 /// How Generate orients strokes.

@@ -687,9 +687,7 @@ impl super::node::PassNode for Node {
             })
             .collect();
         let canvas = crate::render::encode::Canvas::of(ctx.res, ctx.target);
-        // Under impasto the canvas's alpha is the strokes' cover (none yet).
-        let alpha = if canvas.heights.is_some() { 0.0 } else { 1.0 };
-        let underpaint = ctx.underpaint_in_gbuffer.then_some((canvas.view, alpha));
+        let underpaint = ctx.underpaint.map(|u| (canvas.view, u.alpha()));
         let res = &ctx.res;
         GBufferPass::encode(
             ctx.encoder,

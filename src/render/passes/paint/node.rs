@@ -150,7 +150,7 @@ impl PassNode for Node {
             );
         }
         let (heights, format) = (canvas.heights, canvas.format);
-        let underpainting = match (s.effects.underpainting, ctx.underpaint_in_gbuffer) {
+        let underpainting = match (s.effects.underpainting, ctx.underpaint.is_some()) {
             (false, _) => Underpainting::None,
             (true, false) => Underpainting::Draw,
             (true, true) => Underpainting::Written,
