@@ -157,11 +157,28 @@ struct Ribbon {
     uv: vec2<f32>,
 }
 
+// The trace's point that ribbon point `i` is drawn at: the i-th of the points Generate's trace
+// marked as drawn (`drawn`, bit j: point j; curves.wgsl drawn_points), and past the last of
+// them the trace's last point (k, after k steps), so the ribbon's remaining triangles have no
+// area and are not rasterised.
+fn ribbon_point(i: u32, k: u32, drawn: u32) -> u32 {
+    var m = drawn;
+    for (var c = 0u; c < i && m != 0u; c = c + 1u) {
+        m = m & (m - 1u);
+    }
+    return select(k, min(firstTrailingBit(m), k), m != 0u);
+}
+
 fn ribbon(v: u32, instance: u32, s: StrokeIn) -> Ribbon {
     let n = frame.curve.x;
     let base = instance * n;
-    let j = min(v / 2u, n - 1u);
     let side = f32(v & 1u) * 2.0 - 1.0;
+    // The brush's u is the arc length's share: Generate's trace takes steps of one length and
+    // repeats its last point to fill the ribbon, so the arc length to point j is min(j, k)
+    // steps, k the steps it took (written after the points, with the mask of those drawn).
+    let steps = curves[frame.curve.y + instance];
+    let k = u32(steps.x);
+    let j = min(ribbon_point(min(v / 2u, n - 1u), k, u32(steps.y)), n - 1u);
     let p = curves[base + j];
     var t = curves[base + min(j + 1u, n - 1u)] - curves[base + select(j - 1u, 0u, j == 0u)];
     let t_len = length(t);
@@ -170,10 +187,6 @@ fn ribbon(v: u32, instance: u32, s: StrokeIn) -> Ribbon {
     } else {
         t = vec2<f32>(cos(s.angle), -sin(s.angle));
     }
-    // The brush's u is the arc length's share: Generate's trace takes steps of one length and
-    // repeats its last point to fill the ribbon, so the arc length to point j is min(j, k)
-    // steps, k the steps it took (written after the points).
-    let k = u32(curves[frame.curve.y + instance].x);
     var r: Ribbon;
     r.px = p + vec2<f32>(-t.y, t.x) * (side * s.half_size.y);
     r.uv = vec2<f32>(select(0.5, f32(min(j, k)) / f32(k), k > 0u), side * 0.5 + 0.5);

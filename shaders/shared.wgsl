@@ -60,9 +60,9 @@ struct StrokeParams {
     curve_points: u32,
     curve_threshold: f32,
     curve_length: f32,
+    curve_tolerance: f32,
     _pad1a: u32,
     _pad1b: u32,
-    _pad1c: u32,
 }
 
 // 32 bytes; also read as a per-instance vertex buffer by paint.wgsl.

@@ -46,9 +46,10 @@ fn field_dir(p: vec2<f32>, object: u32, prev: vec2<f32>, st: ObjectStyle) -> vec
 // stroke lengths over the segments at a time (the forward half of the steps along the
 // stroke's angle, the rest against it), stopping where the field is untrusted, the trace
 // leaves the object, or the image departs from the stroke's colour by more than
-// curve_threshold; writes the points in order, the last repeated to curve_points, and the count
-// of steps taken past the points of every stroke (FrameLayout::curve_buffer_bytes): every step
-// is `step` long, so the ribbon's arc length to a point is its index up to that count.
+// curve_threshold; writes the points in order, the last repeated to curve_points, and past the
+// points of every stroke (FrameLayout::curve_buffer_bytes) the count of steps taken (every step
+// is `step` long, so the ribbon's arc length to a point is its index up to that count) and the
+// mask of the points its ribbon draws (drawn_points).
 fn trace(stroke: Stroke, s: Sample, index: u32) {
     let n = params.curve_points;
     let m = n - 1u;
@@ -87,24 +88,64 @@ fn trace(stroke: Stroke, s: Sample, index: u32) {
             counts[side] = i + 1u;
         }
     }
-    let base = index * n;
+    // The points in order along the stroke, the last repeated to n.
+    var pts: array<vec2<f32>, MAX_CURVE_POINTS>;
     var j = 0u;
     for (var i = counts.x; i > 0u; i = i - 1u) {
-        curves[base + j] = back[i - 1u];
+        pts[j] = back[i - 1u];
         j = j + 1u;
     }
-    curves[base + j] = s.pos;
+    pts[j] = s.pos;
     j = j + 1u;
-    var last = s.pos;
     for (var i = 0u; i < counts.y; i = i + 1u) {
-        curves[base + j] = fwd[i];
-        last = fwd[i];
+        pts[j] = fwd[i];
         j = j + 1u;
     }
     for (; j < n; j = j + 1u) {
-        curves[base + j] = last;
+        pts[j] = pts[j - 1u];
+    }
+    let base = index * n;
+    for (var i = 0u; i < n; i = i + 1u) {
+        curves[base + i] = pts[i];
     }
     // (A trace of length 0 stays at its centre: no steps.)
     let steps = select(0u, counts.x + counts.y, step > 0.0);
-    curves[params.capacity * n + index] = vec2<f32>(f32(steps), 0.0);
+    curves[params.capacity * n + index] = vec2<f32>(f32(steps), f32(drawn_points(&pts, steps)));
+}
+
+// Whether every point of `pts` strictly between a and c lies within curve_tolerance pixels of
+// the chord from point a to point c.
+fn chord_holds(pts: ptr<function, array<vec2<f32>, MAX_CURVE_POINTS>>, a: u32, c: u32) -> bool {
+    let p = (*pts)[a];
+    let d = (*pts)[c] - p;
+    let dd = dot(d, d);
+    for (var i = a + 1u; i < c; i = i + 1u) {
+        let q = (*pts)[i] - p;
+        let t = select(0.0, clamp(dot(q, d) / dd, 0.0, 1.0), dd > 0.0);
+        if (!(length(q - d * t) <= params.curve_tolerance)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// The points of a trace of `k` steps that its ribbon draws, as a mask (bit i: point i): the
+// first, then each time the farthest point whose chord from the last one drawn passes within
+// curve_tolerance pixels of the points between, up to the last (point k). Every point with a
+// tolerance of 0. (Below 2^24, so the curve buffer's f32 holds it exactly.)
+fn drawn_points(pts: ptr<function, array<vec2<f32>, MAX_CURVE_POINTS>>, k: u32) -> u32 {
+    if (!(params.curve_tolerance > 0.0)) {
+        return (2u << k) - 1u;
+    }
+    var mask = 1u;
+    var a = 0u;
+    while (a < k) {
+        var c = a + 1u;
+        while (c < k && chord_holds(pts, a, c + 1u)) {
+            c = c + 1u;
+        }
+        mask = mask | (1u << c);
+        a = c;
+    }
+    return mask;
 }

@@ -503,6 +503,43 @@ fn on_object(p: &StrokeParams, g: &GBufferImages, q: [f32; 2], object: u32) -> b
         && covered(g, (q[0] as u32, q[1] as u32), object)
 }
 
+/// `drawn_points` of the shader: the control points of a trace of `k` steps (`points`, the
+/// last repeated past point `k`) that its ribbon is drawn through, as a mask (bit i: point
+/// i). The first, then each time the farthest point whose chord from the last one drawn passes
+/// within `tolerance` pixels of every point between, up to point `k`; every point with a
+/// tolerance of 0 (or one that is not a number).
+pub fn drawn_points(points: &[[f32; 2]], k: u32, tolerance: f32) -> u32 {
+    let k = k.min(points.len().saturating_sub(1) as u32);
+    if tolerance.is_nan() || tolerance <= 0.0 {
+        return (2u32 << k) - 1;
+    }
+    let holds = |a: usize, c: usize| {
+        let p = points[a];
+        let d = [points[c][0] - p[0], points[c][1] - p[1]];
+        let dd = d[0] * d[0] + d[1] * d[1];
+        points[a + 1..c].iter().all(|q| {
+            let q = [q[0] - p[0], q[1] - p[1]];
+            let t = if dd > 0.0 {
+                ((q[0] * d[0] + q[1] * d[1]) / dd).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let e = [q[0] - d[0] * t, q[1] - d[1] * t];
+            (e[0] * e[0] + e[1] * e[1]).sqrt() <= tolerance
+        })
+    };
+    let (mut mask, mut a) = (1u32, 0usize);
+    while a < k as usize {
+        let mut c = a + 1;
+        while c < k as usize && holds(a, c + 1) {
+            c += 1;
+        }
+        mask |= 1 << c;
+        a = c;
+    }
+    mask
+}
+
 /// `trace` of the shader: the control points of a curve stroke (`curve_points` of them) from
 /// its centre sample `s` (whose `object` is the stroke's).
 pub fn trace(

@@ -136,8 +136,11 @@ pub struct StrokeParams {
     pub curve_threshold: f32,
     /// Curve strokes: the longest trace in stroke lengths.
     pub curve_length: f32,
+    /// Curve strokes: how far in pixels a ribbon may depart from its trace (0: every point
+    /// drawn).
+    pub curve_tolerance: f32,
     /// Padding to a 16-byte multiple.
-    pub _pad1: [u32; 3],
+    pub _pad1: [u32; 2],
 }
 
 /// One stroke instance, 32 bytes. Mirrors `Stroke` in `shaders/shared.wgsl`; also the
@@ -430,6 +433,7 @@ mod size_checks {
                 curve_points,
                 curve_threshold,
                 curve_length,
+                curve_tolerance,
             }),
             members!(Stroke {
                 center,

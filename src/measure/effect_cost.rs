@@ -62,6 +62,13 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
             s.max_segments = segments;
         })?;
     }
+    // The ribbons through every point of their traces (curve_tolerance 0), against the
+    // default's fewer: what the tolerance saves.
+    push("curve, 8 segments, every point".into(), &|s| {
+        s.shape = crate::settings::StrokeShape::Curve;
+        s.max_segments = 8;
+        s.curve_tolerance = 0.0;
+    })?;
     // The baseline again, as its own row: its difference from the first is the noise floor.
     push("all on (again)".into(), &|_| {})?;
     push("direction image".into(), &|s| {

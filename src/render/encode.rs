@@ -348,6 +348,7 @@ impl<'a> FrameContext<'a> {
         let depth = self.frame.camera.depth_range()?;
         let params = StrokeParams {
             curve_threshold: s.curve_threshold,
+            curve_tolerance: s.curve_tolerance,
             curve_length: s.curve_length,
             ..layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth)
         };

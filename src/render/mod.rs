@@ -165,6 +165,10 @@ pub struct FrameOutput {
     /// first that are not the last repeated; the ribbon's arc length in steps), if
     /// [`Readback::strokes`].
     pub curve_steps: Option<Vec<u32>>,
+    /// Curve strokes: each drawn stroke's mask of the control points its ribbon is drawn
+    /// through (bit i: point i; [`crate::cpu::generate::drawn_points`]), if
+    /// [`Readback::strokes`].
+    pub curve_drawn: Option<Vec<u32>>,
     /// Layered frames: each layer's Generate uniform (empty for one layer).
     pub layers: Vec<LayerParams>,
 }

@@ -182,17 +182,22 @@ impl Renderer {
         } else {
             None
         };
-        let (curves, curve_steps) = match (&res.curves, readback.strokes && !vertex) {
+        let (curves, curve_steps, curve_drawn) = match (&res.curves, readback.strokes && !vertex) {
             (Some(buffer), true) => {
                 let drawn = args.instance_count as u64;
                 let bytes = read_buffer(&self.gpu, buffer, drawn * layout.curve_points as u64 * 8)?;
                 let at = layout.curve_steps_at() as u64 * 8;
                 let steps = read_buffer_at(&self.gpu, buffer, at, drawn * 8)?;
                 let steps: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&steps);
+                let drawn = steps.iter().map(|s| s[1] as u32).collect();
                 let steps = steps.iter().map(|s| s[0] as u32).collect();
-                (Some(bytemuck::pod_collect_to_vec(&bytes)), Some(steps))
+                (
+                    Some(bytemuck::pod_collect_to_vec(&bytes)),
+                    Some(steps),
+                    Some(drawn),
+                )
             }
-            _ => (None, None),
+            _ => (None, None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
         self.put_back(res);
@@ -201,6 +206,7 @@ impl Renderer {
             stroke_ids,
             curves,
             curve_steps,
+            curve_drawn,
             image,
             canvas,
             layout,

@@ -129,6 +129,10 @@ pub struct RenderSettings {
     pub shape: StrokeShape,
     /// Curve: segments of a ribbon.
     pub max_segments: u32,
+    /// Curve: how far, in pixels, a ribbon may depart from its trace: a point of the trace
+    /// within this of the chord between the points drawn around it is not drawn (0: every
+    /// point), so a nearly straight trace is a ribbon of few segments.
+    pub curve_tolerance: f32,
     /// Curve: a trace stops where the image differs from the stroke's colour by more than this
     /// (largest channel).
     pub curve_threshold: f32,
@@ -186,6 +190,7 @@ impl Default for RenderSettings {
             bleed: 0.0,
             shape: StrokeShape::Dab,
             max_segments: 0,
+            curve_tolerance: 0.0,
             curve_threshold: 0.0,
             curve_length: 0.0,
             layers: 0,

@@ -317,6 +317,8 @@ params! {
         "How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff"
     max_segments: u32 = 8, 1 => 16, Some("max-segments"), max_segments;
         "Curve strokes: segments of each ribbon"
+    curve_tolerance: f32 = 0.25, 0.0 => 8.0, Some("curve-tolerance"), curve_tolerance;
+        "Curve strokes: how far in pixels a ribbon may depart from its trace (points that near the chord around them are not drawn; 0 draws every point)"
     curve_threshold: f32 = 0.12, 0.0 => 1.0, Some("curve-threshold"), curve_threshold;
         "Curve strokes: a trace stops where the image departs from the stroke's colour by more than this"
     curve_length: f32 = 1.5, 0.0 => 4.0, Some("curve-length"), curve_length;
