@@ -183,20 +183,7 @@ impl Renderer {
             None
         };
         let (curves, curve_steps, curve_drawn) = match (&res.curves, readback.strokes && !vertex) {
-            (Some(buffer), true) => {
-                let drawn = args.instance_count as u64;
-                let bytes = read_buffer(&self.gpu, buffer, drawn * layout.curve_points as u64 * 8)?;
-                let at = layout.curve_steps_at() as u64 * 8;
-                let steps = read_buffer_at(&self.gpu, buffer, at, drawn * 8)?;
-                let steps: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&steps);
-                let drawn = steps.iter().map(|s| s[1] as u32).collect();
-                let steps = steps.iter().map(|s| s[0] as u32).collect();
-                (
-                    Some(bytemuck::pod_collect_to_vec(&bytes)),
-                    Some(steps),
-                    Some(drawn),
-                )
-            }
+            (Some(buffer), true) => self.read_curves(buffer, &layout, args.instance_count)?,
             _ => (None, None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
@@ -221,6 +208,27 @@ impl Renderer {
             styles: info.styles,
             layers: info.layers,
         })
+    }
+
+    /// Curve strokes' buffer, for the first `drawn` strokes: their control points, their step
+    /// counts and the masks of the points their ribbons are drawn through.
+    #[allow(clippy::type_complexity)] // reason: the three outputs, as FrameOutput holds them
+    fn read_curves(
+        &self,
+        buffer: &wgpu::Buffer,
+        layout: &FrameLayout,
+        drawn: u32,
+    ) -> Result<(Option<Vec<[f32; 2]>>, Option<Vec<u32>>, Option<Vec<u32>>)> {
+        let drawn = drawn as u64;
+        let bytes = read_buffer(&self.gpu, buffer, drawn * layout.curve_points as u64 * 8)?;
+        let at = layout.curve_steps_at() as u64 * 8;
+        let steps: Vec<[f32; 2]> =
+            bytemuck::pod_collect_to_vec(&read_buffer_at(&self.gpu, buffer, at, drawn * 8)?);
+        Ok((
+            Some(bytemuck::pod_collect_to_vec(&bytes)),
+            Some(steps.iter().map(|s| s[0] as u32).collect()),
+            Some(steps.iter().map(|s| s[1] as u32).collect()),
+        ))
     }
 
     /// The targets only an EXR asks for, where the frame made them: the view-space normals and
