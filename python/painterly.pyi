@@ -91,6 +91,7 @@ class Renderer:
         brush_width: float = 0.45,
         bleed: float = 1.0,
         max_segments: int = 8,
+        curve_tolerance: float = 0.25,
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
@@ -131,6 +132,7 @@ class Renderer:
         brush_width (0.05..4): Stroke width as a fraction of its length.
         bleed (0..1): How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff.
         max_segments (1..16): Curve strokes: segments of each ribbon.
+        curve_tolerance (0..8): Curve strokes: how far in pixels a ribbon may depart from its trace (points that near the chord around them are not drawn; 0 draws every point).
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
@@ -176,6 +178,7 @@ class Renderer:
         brush_width: float = 0.45,
         bleed: float = 1.0,
         max_segments: int = 8,
+        curve_tolerance: float = 0.25,
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
@@ -216,6 +219,7 @@ class Renderer:
         brush_width (0.05..4): Stroke width as a fraction of its length.
         bleed (0..1): How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff.
         max_segments (1..16): Curve strokes: segments of each ribbon.
+        curve_tolerance (0..8): Curve strokes: how far in pixels a ribbon may depart from its trace (points that near the chord around them are not drawn; 0 draws every point).
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
@@ -263,6 +267,7 @@ class Renderer:
         brush_width: float = 0.45,
         bleed: float = 1.0,
         max_segments: int = 8,
+        curve_tolerance: float = 0.25,
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
@@ -300,6 +305,7 @@ class Renderer:
         brush_width (0.05..4): Stroke width as a fraction of its length.
         bleed (0..1): How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff.
         max_segments (1..16): Curve strokes: segments of each ribbon.
+        curve_tolerance (0..8): Curve strokes: how far in pixels a ribbon may depart from its trace (points that near the chord around them are not drawn; 0 draws every point).
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
@@ -347,6 +353,7 @@ class Renderer:
         brush_width: float = 0.45,
         bleed: float = 1.0,
         max_segments: int = 8,
+        curve_tolerance: float = 0.25,
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
@@ -384,6 +391,7 @@ class Renderer:
         brush_width (0.05..4): Stroke width as a fraction of its length.
         bleed (0..1): How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff.
         max_segments (1..16): Curve strokes: segments of each ribbon.
+        curve_tolerance (0..8): Curve strokes: how far in pixels a ribbon may depart from its trace (points that near the chord around them are not drawn; 0 draws every point).
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
