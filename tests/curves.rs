@@ -319,7 +319,8 @@ fn a_ribbon_paints_along_its_whole_trace() {
                 .fold(f32::INFINITY, f32::min)
         };
         let (first, last) = (to_end(trace[0]), to_end(trace[k as usize]));
-        let step = to_segment(trace[1], trace[0], trace[0]);
+        let step =
+            ((trace[1][0] - trace[0][0]).powi(2) + (trace[1][1] - trace[0][1]).powi(2)).sqrt();
         eprintln!(
             "tolerance {tolerance}: {k} steps of {step:.2} px, half width {h:.2}, drawn {:b}; \
              {} pixels painted, the farthest {off:.2} px off the trace, ends {first:.2} and \

@@ -58,8 +58,10 @@ fn trace(stroke: Stroke, s: Sample, index: u32) {
     let color = unpack4x8unorm(stroke.color).rgb;
     let along = vec2<f32>(cos(stroke.angle), -sin(stroke.angle));
     let nb = m / 2u;
+    // The back side's points as traced (outwards); then the points in order along the stroke,
+    // the forward side's written in place after the back side's and the centre.
     var back: array<vec2<f32>, MAX_CURVE_POINTS>;
-    var fwd: array<vec2<f32>, MAX_CURVE_POINTS>;
+    var pts: array<vec2<f32>, MAX_CURVE_POINTS>;
     var counts = vec2<u32>(0u);
     for (var side = 0u; side < 2u; side = side + 1u) {
         var p = s.pos;
@@ -83,25 +85,17 @@ fn trace(stroke: Stroke, s: Sample, index: u32) {
             if (side == 0u) {
                 back[i] = q;
             } else {
-                fwd[i] = q;
+                pts[counts.x + 1u + i] = q;
             }
             counts[side] = i + 1u;
         }
     }
-    // The points in order along the stroke, the last repeated to n.
-    var pts: array<vec2<f32>, MAX_CURVE_POINTS>;
-    var j = 0u;
-    for (var i = counts.x; i > 0u; i = i - 1u) {
-        pts[j] = back[i - 1u];
-        j = j + 1u;
+    for (var i = 0u; i < counts.x; i = i + 1u) {
+        pts[i] = back[counts.x - 1u - i];
     }
-    pts[j] = s.pos;
-    j = j + 1u;
-    for (var i = 0u; i < counts.y; i = i + 1u) {
-        pts[j] = fwd[i];
-        j = j + 1u;
-    }
-    for (; j < n; j = j + 1u) {
+    pts[counts.x] = s.pos;
+    // The last point repeated to n.
+    for (var j = counts.x + counts.y + 1u; j < n; j = j + 1u) {
         pts[j] = pts[j - 1u];
     }
     let base = index * n;

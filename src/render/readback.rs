@@ -183,7 +183,11 @@ impl Renderer {
             None
         };
         let (curves, curve_steps, curve_drawn) = match (&res.curves, readback.strokes && !vertex) {
-            (Some(buffer), true) => self.read_curves(buffer, &layout, args.instance_count)?,
+            (Some(buffer), true) => {
+                let (points, steps, drawn) =
+                    self.read_curves(buffer, &layout, args.instance_count)?;
+                (Some(points), Some(steps), Some(drawn))
+            }
             _ => (None, None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
@@ -212,22 +216,22 @@ impl Renderer {
 
     /// Curve strokes' buffer, for the first `drawn` strokes: their control points, their step
     /// counts and the masks of the points their ribbons are drawn through.
-    #[allow(clippy::type_complexity)] // reason: the three outputs, as FrameOutput holds them
+    #[allow(clippy::type_complexity)] // reason: the three lists, as FrameOutput holds them
     fn read_curves(
         &self,
         buffer: &wgpu::Buffer,
         layout: &FrameLayout,
         drawn: u32,
-    ) -> Result<(Option<Vec<[f32; 2]>>, Option<Vec<u32>>, Option<Vec<u32>>)> {
+    ) -> Result<(Vec<[f32; 2]>, Vec<u32>, Vec<u32>)> {
         let drawn = drawn as u64;
         let bytes = read_buffer(&self.gpu, buffer, drawn * layout.curve_points as u64 * 8)?;
         let at = layout.curve_steps_at() as u64 * 8;
         let steps: Vec<[f32; 2]> =
             bytemuck::pod_collect_to_vec(&read_buffer_at(&self.gpu, buffer, at, drawn * 8)?);
         Ok((
-            Some(bytemuck::pod_collect_to_vec(&bytes)),
-            Some(steps.iter().map(|s| s[0] as u32).collect()),
-            Some(steps.iter().map(|s| s[1] as u32).collect()),
+            bytemuck::pod_collect_to_vec(&bytes),
+            steps.iter().map(|s| s[0] as u32).collect(),
+            steps.iter().map(|s| s[1] as u32).collect(),
         ))
     }
 
