@@ -179,10 +179,16 @@ fn quick_effects_bench_prices_every_effect() {
         "Impasto on",
         "Canvas on",
         "all on (again)",
+        "all on, paint's floor beside",
         "all off",
     ] {
         assert!(md.contains(&format!("| {row} |")), "{row}:\n{md}");
     }
+    // The paint floor, timed in the frames of its row (the surface anchor's Generate).
+    assert!(
+        md.contains("Paint's floor, timed in the frames of \"all on, paint's floor beside\""),
+        "{md}"
+    );
 }
 
 #[test]

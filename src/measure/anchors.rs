@@ -123,7 +123,7 @@ pub fn run(
         ));
     }
     let refs: Vec<(&Scene, &RenderSettings)> = cases.iter().map(|(_, _, c)| (&scene, c)).collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
+    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &[], frames, |round| {
         progress(format!("anchors: round {round} of {frames}"))
     })?;
     let mesh = renderer.upload_mesh(&scene.mesh)?;

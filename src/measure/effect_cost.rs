@@ -29,7 +29,13 @@ pub struct Row {
     pub passes: Vec<(&'static str, f64)>,
     /// Strokes drawn.
     pub strokes: u32,
+    /// The paint floor's median milliseconds (`floor.paint`: the same strokes as flat quads),
+    /// where the row timed it beside its frame.
+    pub paint_floor_ms: Option<f64>,
 }
+
+/// The label of the row that times the paint floor beside the all-on frame.
+const FLOOR_ROW: &str = "all on, paint's floor beside";
 
 /// The rows: all on (the defaults: every effect on but impasto and canvas), each effect
 /// switched, all on again (the noise floor), the image direction instead of the mesh's, all off.
@@ -71,6 +77,9 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
     })?;
     // The baseline again, as its own row: its difference from the first is the noise floor.
     push("all on (again)".into(), &|_| {})?;
+    // And once more with the benchmark's passes beside it (src/render/passes/bench.rs): its
+    // paint floor is what the same strokes cost as flat quads.
+    push(FLOOR_ROW.into(), &|_| {})?;
     push("direction image".into(), &|s| {
         s.effects.direction = DirectionSource::Image
     })?;
@@ -92,15 +101,25 @@ pub fn run(
     let cases = cases(quick)?;
     let refs: Vec<(&Scene, &crate::settings::RenderSettings)> =
         cases.iter().map(|(_, c, s)| (c, s)).collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
+    let bench: Vec<usize> = (0..cases.len())
+        .filter(|&i| cases[i].0 == FLOOR_ROW)
+        .collect();
+    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &bench, frames, |round| {
         progress(format!("effects: round {round} of {frames}"))
     })?;
+    let extra = crate::render::passes::bench::TIMERS;
     cases
         .iter()
         .zip(&times)
         .map(|((label, scene, s), t)| {
-            let passes = crate::measure::sweep::pass_medians(t);
+            let (floors, passes): (Vec<_>, Vec<_>) = crate::measure::sweep::pass_medians(t)
+                .into_iter()
+                .partition(|(n, _)| extra.contains(n));
             Ok(Row {
+                paint_floor_ms: floors
+                    .iter()
+                    .find(|(n, _)| *n == "floor.paint")
+                    .map(|(_, ms)| *ms),
                 label: label.clone(),
                 // The sum of the per-pass medians, so that the columns add up.
                 frame_ms: passes.iter().map(|(_, ms)| ms).sum(),
@@ -150,7 +169,22 @@ pub fn table(rows: &[Row]) -> String {
         });
         t.row(cells);
     }
-    t.markdown() + "\nIn brackets: the pass's change against all on (negative is faster).\n"
+    let mut out =
+        t.markdown() + "\nIn brackets: the pass's change against all on (negative is faster).\n";
+    for r in rows {
+        let paint = r.passes.iter().find(|(n, _)| *n == "paint");
+        if let (Some(floor), Some((_, paint))) = (r.paint_floor_ms, paint) {
+            let _ = write!(
+                out,
+                "\nPaint's floor, timed in the frames of \"{}\": the same strokes drawn as quads of \
+                 one flat colour (no brush sample, edge fade or depth test), blended the same \
+                 way, {floor:.2} ms against that frame's paint of {paint:.2} ms ({:.2}x).\n",
+                r.label,
+                paint / floor
+            );
+        }
+    }
+    out
 }
 
 /// Writes effects.csv and effects.md into `dir`; returns the paths.
@@ -158,10 +192,12 @@ pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Res
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut csv = String::from("date,adapter,frame,pass,median_ms\n");
     for r in rows {
+        let floor = r.paint_floor_ms.map(|ms| ("floor.paint", ms));
         for (n, ms) in r
             .passes
             .iter()
             .chain(std::iter::once(&("total", r.frame_ms)))
+            .chain(floor.as_ref())
         {
             let _ = writeln!(csv, "{date},\"{adapter}\",{},{n},{ms:.4}", r.label);
         }

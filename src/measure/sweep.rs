@@ -125,9 +125,12 @@ pub(crate) type PassTimes = Vec<(&'static str, f64)>;
 
 /// Renders every `(scene, settings)` once per round, `frames` rounds after a warm-up round,
 /// interleaved so that drift on the machine hits all alike; returns each one's timed frames.
+/// The cases whose index is in `bench` are rendered with the benchmark's extra passes
+/// ([`Renderer::render_bench`]: their floors are timed in the same frames).
 pub(crate) fn timed_rounds(
     renderer: &Renderer,
     cases: &[(&Scene, &RenderSettings)],
+    bench: &[usize],
     frames: usize,
     mut progress: impl FnMut(usize),
 ) -> Result<Vec<Vec<PassTimes>>> {
@@ -148,8 +151,12 @@ pub(crate) fn timed_rounds(
     for round in 0..=frames {
         for (i, (scene, s)) in cases.iter().enumerate() {
             let objects = [Object::new(&meshes[i])];
-            let frame = renderers[i]
-                .render_frame(&Frame::orbit(&objects, &scene.camera, s), Readback::NONE)?;
+            let f = Frame::orbit(&objects, &scene.camera, s);
+            let frame = if bench.contains(&i) {
+                renderers[i].render_bench(&f)?
+            } else {
+                renderers[i].render_frame(&f, Readback::NONE)?
+            };
             if round > 0 {
                 times[i].push(match frame.timings {
                     crate::gpu::Timings::Gpu(p) => p,

@@ -177,7 +177,7 @@ pub fn run(
         })
         .collect();
     let refs: Vec<(&Scene, &RenderSettings)> = unique.iter().map(|s| (&scene, *s)).collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
+    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &[], frames, |round| {
         progress(format!(
             "temporal knobs: round {round} of {frames} timed ({} distinct frames)",
             unique.len()

@@ -274,11 +274,8 @@ impl<'a> FrameContext<'a> {
             Some(r.generate_pass(r.generate_variant(s, &layout, frame.objects.len()))?)
         };
         let variant = generate.as_ref().map(|p| p.variant);
-        if bench && variant != Some(GenerateVariant::full()) {
-            bail!("the benchmark's extra passes need the compute pipeline with every effect on");
-        }
-        if bench && variant.is_some_and(|v| v.layers && v.surface.is_none()) {
-            bail!("the benchmark's extra passes need a single layer (--layers 1)");
+        if bench && variant.is_none() {
+            bail!("the benchmark's extra passes need the compute pipeline");
         }
         let canvas = Canvas::of(res, target);
         let underpaint = (s.effects.underpainting

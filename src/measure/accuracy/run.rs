@@ -35,7 +35,7 @@ fn measure(
         .iter()
         .map(|&u| (&scenes[u].0, &scenes[u].1.settings))
         .collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, frames, |round| {
+    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &[], frames, |round| {
         progress(format!(
             "accuracy: round {round} of {frames} timed ({} distinct frames)",
             unique.len()

@@ -3,14 +3,19 @@
 //! - `atomic.emit` (compute): Generate with an atomic append, to price order-preserving compaction;
 //! - `floor.paint` (raster): the same stroke quads with a constant colour and no texture.
 //!
-//! The compute variants bind Generate's group 0 plus a group 1 of their own (a sink, an append
-//! counter, the appended strokes); the paint variant binds the paint pass's group.
+//! The compute variants bind the default Generate's group 0 plus a group 1 of their own (a sink,
+//! an append counter, the appended strokes), so they run in the frames of that Generate in one
+//! dispatch (the sweep's); the paint variant binds the paint pass's group and runs in every
+//! benchmark frame (`bench effects` times it beside the default scene's).
 
 use super::paint::{CANVAS_FORMAT, PaintPass, StrokeSource, Underpainting, canvas_texture};
 use super::{Slot, compute_pipeline_with};
 use crate::render::encode::FrameContext;
 use crate::render::plan::{PassPlan, PlanContext};
 use crate::settings::effects::{GenerateVariant, PaintVariant};
+
+/// The passes' timer names: the load floor, the atomic append, the paint floor.
+pub const TIMERS: [&str; 3] = ["floor.load", "atomic.emit", "floor.paint"];
 
 /// Group 1 of the benchmark's compute variants (group 0 is Generate's): a sink, the append
 /// counter, the appended strokes.
@@ -99,68 +104,28 @@ impl super::node::PassNode for Node {
         shape.bench && !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["floor.load", "atomic.emit", "floor.paint"]
+        &TIMERS
     }
     fn plan(&self, _: &PlanContext<'_>) -> Vec<PassPlan> {
         // Never part of a rendered frame's plan.
         Vec::new()
     }
     fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let (device, layout) = (&ctx.r.gpu.device, &ctx.res.key.layout);
-        let generate_bg = match ctx.dispatches.as_slice() {
-            [(bg, _)] => bg,
-            _ => anyhow::bail!("the benchmark's extra passes need a single Generate dispatch"),
-        };
+        let device = &ctx.r.gpu.device;
         let generate = ctx.r.generate_pass(GenerateVariant::full())?;
         let passes = ctx
             .r
             .bench
             .get_or_init(|| BenchPasses::new(device, &generate, &ctx.r.paint));
-        let storage = |label, size, extra| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
-                mapped_at_creation: false,
-            })
-        };
-        let sink = storage("painterly.bench.sink", 4, wgpu::BufferUsages::empty());
-        let counter = storage(
-            "painterly.bench.append_count",
-            4,
-            wgpu::BufferUsages::COPY_DST,
-        );
-        let appended = storage(
-            "painterly.bench.appended",
-            layout.stroke_buffer_bytes(),
-            wgpu::BufferUsages::empty(),
-        );
-        let bench_bg = super::bind_group(
-            device,
-            "painterly.bench",
-            &passes.layout,
-            BINDINGS,
-            &[
-                sink.as_entire_binding(),
-                counter.as_entire_binding(),
-                appended.as_entire_binding(),
-            ],
-        );
-        ctx.encoder.clear_buffer(&counter, 0, None);
-        for (name, pipeline) in [
-            ("floor.load", &passes.floor_load),
-            ("atomic.emit", &passes.atomic_emit),
-        ] {
-            let mut pass = ctx
-                .encoder
-                .begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some(name),
-                    timestamp_writes: ctx.timer.map(|t| t.compute(name)),
-                });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, generate_bg, &[]);
-            pass.set_bind_group(1, &bench_bg, &[]);
-            pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
+        // The compute floors bind the default Generate's group (the sweep's frames); a frame of
+        // another variant (the surface anchor of `bench effects`) times the paint floor only.
+        let default_generate = ctx
+            .generate
+            .as_ref()
+            .is_some_and(|g| g.variant == GenerateVariant::full());
+        if let ([(generate_bg, _)], true) = (ctx.dispatches.as_slice(), default_generate) {
+            let generate_bg = generate_bg.clone();
+            encode_compute_floors(ctx, passes, &generate_bg);
         }
         let s = ctx.frame.settings;
         let scratch = canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
@@ -183,5 +148,60 @@ impl super::node::PassNode for Node {
             },
         );
         Ok(())
+    }
+}
+
+/// The load floor and the atomic append, over the frame's one Generate dispatch.
+fn encode_compute_floors(
+    ctx: &mut FrameContext<'_>,
+    passes: &BenchPasses,
+    generate_bg: &wgpu::BindGroup,
+) {
+    let (device, layout) = (&ctx.r.gpu.device, &ctx.res.key.layout);
+    let storage = |label, size, extra| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
+            mapped_at_creation: false,
+        })
+    };
+    let sink = storage("painterly.bench.sink", 4, wgpu::BufferUsages::empty());
+    let counter = storage(
+        "painterly.bench.append_count",
+        4,
+        wgpu::BufferUsages::COPY_DST,
+    );
+    let appended = storage(
+        "painterly.bench.appended",
+        layout.stroke_buffer_bytes(),
+        wgpu::BufferUsages::empty(),
+    );
+    let bench_bg = super::bind_group(
+        device,
+        "painterly.bench",
+        &passes.layout,
+        BINDINGS,
+        &[
+            sink.as_entire_binding(),
+            counter.as_entire_binding(),
+            appended.as_entire_binding(),
+        ],
+    );
+    ctx.encoder.clear_buffer(&counter, 0, None);
+    for (name, pipeline) in [
+        ("floor.load", &passes.floor_load),
+        ("atomic.emit", &passes.atomic_emit),
+    ] {
+        let mut pass = ctx
+            .encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(name),
+                timestamp_writes: ctx.timer.map(|t| t.compute(name)),
+            });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, generate_bg, &[]);
+        pass.set_bind_group(1, &bench_bg, &[]);
+        pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
     }
 }
