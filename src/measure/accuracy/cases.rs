@@ -135,6 +135,22 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
             },
         );
     }
+    // The ribbons of 8 segments drawn through every point of their traces, then through the
+    // points a tolerance needs (0.25 px the default): what the tolerance saves and costs.
+    let tolerances: &[f32] = if quick { &[] } else { &[0.0, 0.25, 1.0] };
+    for &t in tolerances {
+        add(
+            "curve tolerance",
+            format!("curve, 8 segments, tolerance {t} px"),
+            Truth::Tube,
+            0.0,
+            &|s| {
+                s.shape = crate::settings::StrokeShape::Curve;
+                s.max_segments = 8;
+                s.curve_tolerance = t;
+            },
+        );
+    }
     let bleeds: &[f32] = if quick { &[0.0] } else { &[0.0, 0.5] };
     for &b in bleeds {
         add("bleed", format!("bleed {b}"), Truth::Tube, 0.0, &|s| {
