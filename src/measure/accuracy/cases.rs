@@ -121,44 +121,50 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
             },
         );
     }
-    // Curved strokes against the straight dabs of the same strokes (the colour rows' centre).
-    let segments: &[u32] = if quick { &[] } else { &[4, 8] };
-    for &n in segments {
-        add(
-            "stroke shape",
-            format!("curve, {n} segments"),
-            Truth::Tube,
-            0.0,
-            &|s| {
-                s.shape = crate::settings::StrokeShape::Curve;
-                s.max_segments = n;
-            },
-        );
-    }
-    // The ribbons of 8 segments drawn through every point of their traces, then through the
-    // points a tolerance needs (0.25 px the default): what the tolerance saves and costs.
-    let tolerances: &[f32] = if quick { &[] } else { &[0.0, 0.25, 1.0] };
-    for &t in tolerances {
-        add(
-            "curve tolerance",
-            format!("curve, 8 segments, tolerance {t} px"),
-            Truth::Tube,
-            0.0,
-            &|s| {
-                s.shape = crate::settings::StrokeShape::Curve;
-                s.max_segments = 8;
-                s.curve_tolerance = t;
-            },
-        );
-    }
     let bleeds: &[f32] = if quick { &[0.0] } else { &[0.0, 0.5] };
     for &b in bleeds {
         add("bleed", format!("bleed {b}"), Truth::Tube, 0.0, &|s| {
             s.bleed = b
         });
     }
+    curve_cases(&base, quick, &mut out);
     checker_cases(&base, quick, &mut out);
     Ok(out)
+}
+
+/// Curved strokes against the straight dabs of the same strokes (the colour rows' centre), and
+/// the ribbons of 8 segments drawn through every point of their traces, then through the points
+/// a tolerance needs (0.25 px the default): what the tolerance saves and costs.
+fn curve_cases(base: &RenderSettings, quick: bool, out: &mut Vec<Case>) {
+    if quick {
+        return;
+    }
+    let rows = [4u32, 8].map(|n| {
+        (
+            "stroke shape",
+            format!("curve, {n} segments"),
+            n,
+            base.curve_tolerance,
+        )
+    });
+    let tolerances = [0.0f32, 0.25, 1.0].map(|t| {
+        let option = format!("curve, 8 segments, tolerance {t} px");
+        ("curve tolerance", option, 8, t)
+    });
+    for (knob, option, segments, tolerance) in rows.into_iter().chain(tolerances) {
+        let mut s = base.clone();
+        s.shape = crate::settings::StrokeShape::Curve;
+        s.max_segments = segments;
+        s.curve_tolerance = tolerance;
+        out.push(Case {
+            knob,
+            option,
+            settings: s,
+            truth: Truth::Tube,
+            noise_deg: 0.0,
+            textured: false,
+        });
+    }
 }
 
 /// The claim of coarse-to-fine layers, where there is detail to find: the torus under a
