@@ -57,8 +57,10 @@ impl Renderer {
         Ok(out)
     }
 
-    /// A frame with the benchmark's extra passes (compute pipeline only; [`passes::node::FrameShape::BENCH`] names them);
-    /// the picture is the normal frame's.
+    /// A frame with the benchmark's extra passes (compute pipeline only;
+    /// [`passes::node::FrameShape::BENCH`] names them): the paint floor in every such frame, the
+    /// compute floors where the default Generate runs in one dispatch. The picture is the normal
+    /// frame's.
     pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
         self.render_with(frame, Readback::default(), true)
     }
