@@ -59,10 +59,10 @@ impl Renderer {
 
     /// A frame with the benchmark's extra passes (compute pipeline only;
     /// [`passes::node::FrameShape::BENCH`] names them): the paint floor in every such frame, the
-    /// compute floors where the default Generate runs in one dispatch. The picture is the normal
-    /// frame's.
+    /// compute floors where the default Generate runs in one dispatch. Nothing is read back but
+    /// the draw's arguments and the timings (as [`Readback::NONE`]).
     pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
-        self.render_with(frame, Readback::default(), true)
+        self.render_with(frame, Readback::NONE, true)
     }
 
     /// One frame into painterly's own canvas (Rgba8Unorm, the settings' size), submitted and

@@ -88,6 +88,9 @@ pub(crate) struct FrameResources {
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
+    /// The benchmark's scratch canvas and buffers, made on its first frame here (kept, so that
+    /// no timed pass writes fresh pages).
+    pub bench: Option<crate::render::passes::bench::BenchResources>,
     /// What the uniform buffers hold now (None: nothing written yet).
     written: Option<(FrameUniforms, StrokeParams, Vec<ObjectUniforms>)>,
     /// What the styles buffer holds now.
@@ -95,7 +98,7 @@ pub(crate) struct FrameResources {
     _brush: wgpu::Texture,
 }
 
-fn storage(
+pub(crate) fn storage(
     device: &wgpu::Device,
     label: &str,
     size: u64,
@@ -341,6 +344,7 @@ impl FrameResources {
                 .stroke_ids
                 .then(|| paint::stroke_id_target(device, layout.width, layout.height)),
             canvas: None,
+            bench: None,
             written: None,
             _brush: brush_texture,
             key,

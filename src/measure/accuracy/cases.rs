@@ -156,14 +156,7 @@ fn curve_cases(base: &RenderSettings, quick: bool, out: &mut Vec<Case>) {
         s.shape = crate::settings::StrokeShape::Curve;
         s.max_segments = segments;
         s.curve_tolerance = tolerance;
-        out.push(Case {
-            knob,
-            option,
-            settings: s,
-            truth: Truth::Tube,
-            noise_deg: 0.0,
-            textured: false,
-        });
+        out.push(Case::tube(knob, option, s, false));
     }
 }
 
@@ -220,14 +213,7 @@ fn checker_cases(base: &RenderSettings, quick: bool, out: &mut Vec<Case>) {
                 s.layer_threshold = t;
                 option = format!("{option}, threshold {t}");
             }
-            out.push(Case {
-                knob,
-                option,
-                settings: s,
-                truth: Truth::Tube,
-                noise_deg: 0.0,
-                textured: true,
-            });
+            out.push(Case::tube(knob, option, s, true));
         }
     }
 }

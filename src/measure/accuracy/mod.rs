@@ -87,6 +87,20 @@ pub struct Case {
     pub textured: bool,
 }
 
+impl Case {
+    /// A row compared with the tube's directions, on a clean field.
+    fn tube(knob: &'static str, option: String, settings: RenderSettings, textured: bool) -> Self {
+        Case {
+            knob,
+            option,
+            settings,
+            truth: Truth::Tube,
+            noise_deg: 0.0,
+            textured,
+        }
+    }
+}
+
 /// Knob of the layers-against-density rows on the checker-textured torus.
 pub const CHECKER: &str = "layers vs density (checker texture)";
 /// The same rows painted on the bare background (no underpainting), as Hertzmann's layers paint

@@ -127,18 +127,17 @@ impl super::node::PassNode for Node {
             let generate_bg = generate_bg.clone();
             encode_compute_floors(ctx, passes, &generate_bg);
         }
-        let s = ctx.frame.settings;
-        let scratch = canvas_texture(device, "painterly.bench.canvas", s.width, s.height);
+        let bench = bench_resources(ctx, passes);
         PaintPass::encode(
             &ctx.r
                 .paint
                 .pipelines(device, CANVAS_FORMAT, false, PaintVariant::FREE),
             ctx.encoder,
-            &scratch.create_view(&Default::default()),
+            &bench.canvas,
             None,
             &ctx.res.depth_view,
             &ctx.res.paint_bg,
-            s.background,
+            ctx.frame.settings.background,
             Underpainting::None,
             ctx.timer.map(|t| t.render("floor.paint")),
             StrokeSource::Indirect {
@@ -151,44 +150,78 @@ impl super::node::PassNode for Node {
     }
 }
 
+/// The benchmark's own targets, kept in the frame's resources: the paint floor's canvas, and
+/// the compute floors' sink, append counter and appended strokes with their bind group.
+#[derive(Clone)]
+pub(crate) struct BenchResources {
+    canvas: wgpu::TextureView,
+    counter: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    _kept: (wgpu::Texture, [wgpu::Buffer; 2]),
+}
+
+/// The frame's benchmark resources, made on its first benchmark frame.
+fn bench_resources(ctx: &mut FrameContext<'_>, passes: &BenchPasses) -> BenchResources {
+    let device = &ctx.r.gpu.device;
+    let layout = &ctx.res.key.layout;
+    ctx.res
+        .bench
+        .get_or_insert_with(|| {
+            let storage = crate::render::resources::storage;
+            let sink = storage(
+                device,
+                "painterly.bench.sink",
+                4,
+                wgpu::BufferUsages::empty(),
+            );
+            let counter = storage(
+                device,
+                "painterly.bench.append_count",
+                4,
+                wgpu::BufferUsages::COPY_DST,
+            );
+            let appended = storage(
+                device,
+                "painterly.bench.appended",
+                layout.stroke_buffer_bytes(),
+                wgpu::BufferUsages::empty(),
+            );
+            let bind_group = super::bind_group(
+                device,
+                "painterly.bench",
+                &passes.layout,
+                BINDINGS,
+                &[
+                    sink.as_entire_binding(),
+                    counter.as_entire_binding(),
+                    appended.as_entire_binding(),
+                ],
+            );
+            let canvas = canvas_texture(
+                device,
+                "painterly.bench.canvas",
+                layout.width,
+                layout.height,
+            );
+            BenchResources {
+                canvas: canvas.create_view(&Default::default()),
+                counter,
+                bind_group,
+                _kept: (canvas, [sink, appended]),
+            }
+        })
+        .clone()
+}
+
 /// The load floor and the atomic append, over the frame's one Generate dispatch.
 fn encode_compute_floors(
     ctx: &mut FrameContext<'_>,
     passes: &BenchPasses,
     generate_bg: &wgpu::BindGroup,
 ) {
-    let (device, layout) = (&ctx.r.gpu.device, &ctx.res.key.layout);
-    let storage = |label, size, extra| {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
-            mapped_at_creation: false,
-        })
-    };
-    let sink = storage("painterly.bench.sink", 4, wgpu::BufferUsages::empty());
-    let counter = storage(
-        "painterly.bench.append_count",
-        4,
-        wgpu::BufferUsages::COPY_DST,
-    );
-    let appended = storage(
-        "painterly.bench.appended",
-        layout.stroke_buffer_bytes(),
-        wgpu::BufferUsages::empty(),
-    );
-    let bench_bg = super::bind_group(
-        device,
-        "painterly.bench",
-        &passes.layout,
-        BINDINGS,
-        &[
-            sink.as_entire_binding(),
-            counter.as_entire_binding(),
-            appended.as_entire_binding(),
-        ],
-    );
-    ctx.encoder.clear_buffer(&counter, 0, None);
+    let bench = bench_resources(ctx, passes);
+    let layout = &ctx.res.key.layout;
+    ctx.encoder.clear_buffer(&bench.counter, 0, None);
     for (name, pipeline) in [
         ("floor.load", &passes.floor_load),
         ("atomic.emit", &passes.atomic_emit),
@@ -201,7 +234,7 @@ fn encode_compute_floors(
             });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, generate_bg, &[]);
-        pass.set_bind_group(1, &bench_bg, &[]);
+        pass.set_bind_group(1, &bench.bind_group, &[]);
         pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
     }
 }
