@@ -73,7 +73,7 @@ impl App {
             .iter()
             .copied()
             .find(|f| {
-                painterly::render::passes::paint::TARGET_FORMATS.contains(&f.remove_srgb_suffix())
+                painterly::render::core::formats::TARGET_FORMATS.contains(&f.remove_srgb_suffix())
             })
             .ok_or_else(|| anyhow::anyhow!("the surface offers no 8-bit RGBA or BGRA format"))?;
         let size = window.inner_size();

@@ -71,9 +71,7 @@ fn quick_bench_writes_well_formed_outputs() {
         );
         assert!(r[col("date")].len() == 10 && r[col("adapter")].len() > 2);
     }
-    for pass in
-        painterly::render::passes::node::names(&painterly::render::passes::node::FrameShape::BENCH)
-    {
+    for pass in painterly::render::passes::names(&painterly::render::core::FrameShape::BENCH) {
         assert!(
             rows.iter()
                 .any(|r| r[col("pipeline")] == "Compute" && r[col("pass")] == pass),

@@ -5,7 +5,8 @@ mod common;
 
 use common::*;
 use painterly::frame::layout::{DeviceLimits, FrameLayout};
-use painterly::render::passes::node::{FrameShape, names};
+use painterly::render::core::FrameShape;
+use painterly::render::passes::names;
 use painterly::render::plan::Plan;
 use painterly::scene::mesh::shapes::Builtin;
 use painterly::settings::effects::{
@@ -118,7 +119,7 @@ fn the_plan_builds_only_what_the_effects_need() {
         let frame = render(&scene, &s);
         // The Generate module the frame compiled holds the code of the effects that are on,
         // and none of the others'.
-        let source = painterly::render::shaders::generate(&frame.generate.unwrap());
+        let source = painterly::render::passes::generate::source(&frame.generate.unwrap());
         assert_eq!(
             source.contains("sample_direction("),
             e.tangent_align,

@@ -180,7 +180,7 @@ fn renderer_with_attachments(attachments: u32) -> painterly::Renderer {
 /// leave no room for the canvas there, the paint pass's full-screen triangle.
 #[test]
 fn the_underpainting_is_the_same_whichever_pass_paints_it() {
-    use painterly::render::passes::{gbuffer, paint::CANVAS_FORMAT};
+    use painterly::render::core::{formats::CANVAS_FORMAT, targets as gbuffer};
     use painterly::settings::effects::GBufferVariant;
     // The G-buffer's colour and direction take both of its attachments.
     let narrow = renderer_with_attachments(2);

@@ -2,11 +2,8 @@
 //! compile lazily, so a broken shader would otherwise slip through until a GPU run); and a
 //! variant without an effect has none of its bindings, inputs or outputs.
 
-use painterly::settings::effects::{GBufferVariant, GenerateVariant};
-
-use painterly::render::passes::generate::GenerateBinding;
-use painterly::render::passes::paint::PaintBinding;
-use painterly::settings::effects::PaintVariant;
+use painterly::render::passes::{gbuffer, generate, paint};
+use painterly::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant};
 
 fn parse(name: &str, source: &str) -> naga::Module {
     let module = naga::front::wgsl::parse_str(source)
@@ -40,17 +37,9 @@ fn every_shader_file_is_used() {
             || stem == "shared"
             || stem == "scan";
         assert!(used, "shaders/{name} is not composed into any module");
-        if name.ends_with(".wgsl") {
-            assert!(
-                painterly::render::shaders::all_sources()
-                    .iter()
-                    .any(|(n, _)| *n == name),
-                "shaders/{name} is missing from render::shaders::all_sources"
-            );
-        }
     }
     // Generate's parts: each file of shaders/generate/ is one of the parts it is composed of.
-    let parts = painterly::render::shaders::GENERATE_PARTS;
+    let parts = generate::PARTS;
     let files: Vec<String> = std::fs::read_dir(format!("{dir}/generate"))
         .unwrap()
         .map(|e| format!("generate/{}", e.unwrap().file_name().into_string().unwrap()))
@@ -75,11 +64,6 @@ fn bindings(m: &naga::Module, group: u32) -> Vec<u32> {
         .collect();
     b.sort();
     b
-}
-
-/// A module's group-0 bindings against a bind group layout's entries (see [`check_group`]).
-fn check_layout(name: &str, m: &naga::Module, entries: &[wgpu::BindGroupLayoutEntry]) {
-    check_group(name, m, 0, entries)
 }
 
 /// A module's bindings of group `group` against a bind group layout's entries, by naga's
@@ -143,7 +127,9 @@ fn check_group(name: &str, m: &naga::Module, group: u32, entries: &[wgpu::BindGr
                         other => panic!("{name}: no pass binds a {other:?} texture"),
                     }
             }
-            (B::Sampler(_), A::Handle, T::Sampler { comparison: false }) => true,
+            (B::Sampler(kind), A::Handle, T::Sampler { comparison }) => {
+                *comparison == (kind == wgpu::SamplerBindingType::Comparison)
+            }
             _ => false,
         };
         assert!(
@@ -154,99 +140,38 @@ fn check_group(name: &str, m: &naga::Module, group: u32, entries: &[wgpu::BindGr
     }
 }
 
-/// The passes whose bindings do not vary by variant: each group's table against its shader.
+/// Every pass's modules (each variant) and the viewer's blit: each group's table against what
+/// the shader declares, by reflection, and no group the pass does not bind.
 #[test]
-fn fixed_tables_bind_what_their_shaders_declare() {
-    use painterly::render::passes::{
-        bench, blit, compact, gbuffer, layout_entries, mips, relief, skin,
-    };
-    for (name, source, group, table) in [
-        (
-            "compact",
-            painterly::render::shaders::COMPACT.to_string(),
-            0,
-            compact::BINDINGS,
-        ),
-        (
-            "skin",
-            painterly::render::shaders::SKIN.to_string(),
-            0,
-            skin::BINDINGS,
-        ),
-        (
-            "mips",
-            painterly::render::shaders::MIPS.to_string(),
-            0,
-            mips::BINDINGS,
-        ),
-        (
-            "blit",
-            painterly::render::shaders::BLIT.to_string(),
-            0,
-            blit::BINDINGS,
-        ),
-        (
-            "relief",
-            painterly::render::shaders::RELIEF.to_string(),
-            0,
-            relief::BINDINGS,
-        ),
-        (
-            "bench",
-            painterly::render::shaders::bench(),
-            1,
-            bench::BINDINGS,
-        ),
-    ] {
-        check_group(name, &parse(name, &source), group, &layout_entries(table));
-    }
-    // Bench's group 0 is the full Generate's.
-    let full = GenerateVariant::full();
-    let entries: Vec<_> = GenerateBinding::of(&full)
-        .into_iter()
-        .map(|b| b.layout_entry(&full))
-        .collect();
-    check_layout(
-        "bench",
-        &parse("bench", &painterly::render::shaders::bench()),
-        &entries,
-    );
-    // The baseline and the paint floor draw with Paint's plain layout.
-    let free: Vec<_> = PaintBinding::of(&PaintVariant::FREE)
-        .into_iter()
-        .map(PaintBinding::layout_entry)
-        .collect();
-    for (name, source) in [
-        ("baseline", painterly::render::shaders::BASELINE.to_string()),
-        ("bench_paint", painterly::render::shaders::bench_paint()),
-    ] {
-        check_layout(name, &parse(name, &source), &free);
-    }
-    // The G-buffer: groups 0 and 1 in every variant, group 2 only where it samples a texture.
-    for v in GBufferVariant::all() {
-        let name = format!("gbuffer {:?}", v.defines());
-        let m = parse(&name, &painterly::render::shaders::gbuffer(&v));
-        check_group(&name, &m, 0, &layout_entries(gbuffer::FRAME_BINDINGS));
-        check_group(&name, &m, 1, &layout_entries(gbuffer::OBJECT_BINDINGS));
-        let material = if v.texture {
-            gbuffer::MATERIAL_BINDINGS
-        } else {
-            &[]
-        };
-        check_group(&name, &m, 2, &layout_entries(material));
+fn every_pass_binds_what_its_shaders_declare() {
+    let mut checks = painterly::render::passes::shader_checks();
+    checks.push(painterly::render::blit::shader_check());
+    assert!(checks.len() > 60, "{} modules", checks.len());
+    for c in &checks {
+        let m = parse(&c.name, &c.source);
+        for (group, entries) in &c.groups {
+            check_group(&c.name, &m, *group, entries);
+        }
+        let declared: std::collections::BTreeSet<u32> = m
+            .global_variables
+            .iter()
+            .filter_map(|(_, v)| v.binding.as_ref().map(|b| b.group))
+            .collect();
+        for group in declared {
+            assert!(
+                c.groups.iter().any(|(g, _)| *g == group),
+                "{}: group {group} is declared but no table binds it",
+                c.name
+            );
+        }
     }
 }
 
 #[test]
-fn paint_variants_bind_what_their_table_says() {
+fn paint_variants_declare_only_their_own_code() {
     for v in PaintVariant::all() {
-        let source = painterly::render::shaders::paint(&v);
+        let source = paint::source(&v);
         let m = parse("paint", &source);
-        let entries: Vec<_> = PaintBinding::of(&v)
-            .into_iter()
-            .map(PaintBinding::layout_entry)
-            .collect();
-        check_layout(&format!("paint {:?}", v.defines()), &m, &entries);
         // The stroke-id pass's entry point and the id it carries only in its own variant.
         assert_eq!(
             m.entry_points.iter().any(|e| e.name == "stroke_id_fs"),
@@ -259,15 +184,8 @@ fn paint_variants_bind_what_their_table_says() {
 #[test]
 fn generate_variants_bind_only_what_they_read() {
     for v in GenerateVariant::every() {
-        let source = painterly::render::shaders::generate(&v);
-        let m = parse("generate", &source);
-        // The one table of Generate's bindings (GenerateBinding::of) against the shader's own
-        // declarations, by reflection: the same numbers, kinds and types.
-        let entries: Vec<_> = GenerateBinding::of(&v)
-            .into_iter()
-            .map(|b| b.layout_entry(&v))
-            .collect();
-        check_layout(&format!("generate {:?}", v.defines()), &m, &entries);
+        // Its bindings against GenerateBinding's table: every_pass_binds_what_its_shaders_declare.
+        let source = generate::source(&v);
         assert_eq!(
             source.contains("direction_tex"),
             v.reads_direction_texture()
@@ -291,7 +209,7 @@ fn generate_variants_bind_only_what_they_read() {
 #[test]
 fn gbuffer_variants_write_only_what_is_needed() {
     for v in GBufferVariant::all() {
-        let source = painterly::render::shaders::gbuffer(&v);
+        let source = gbuffer::source(&v);
         let m = parse("gbuffer", &source);
         let entry = |name: &str| m.entry_points.iter().find(|e| e.name == name).unwrap();
         let struct_len = |ty: naga::Handle<naga::Type>| match &m.types[ty].inner {
@@ -313,8 +231,8 @@ fn gbuffer_variants_write_only_what_is_needed() {
         assert_eq!(source.contains("depth_copy"), v.depth_copy);
         assert_eq!(source.contains("out.underpaint"), v.underpaint.is_some());
         // The underpainting takes the last attachment, with no gap before it.
-        if let Some(location) = painterly::render::passes::gbuffer::underpaint_location(&v) {
-            let formats = painterly::render::passes::gbuffer::attachment_formats(&v);
+        if let Some(location) = painterly::render::core::targets::underpaint_location(&v) {
+            let formats = painterly::render::core::targets::attachment_formats(&v);
             assert_eq!(location as usize, formats.len() - 1);
             assert!(location == 0 || formats[location as usize - 1].is_some());
             let u = v.underpaint.expect("an underpainting location");
@@ -329,7 +247,7 @@ fn gbuffer_variants_write_only_what_is_needed() {
         assert_eq!(source.contains("out.object"), v.object_ids);
         assert_eq!(source.contains("out.normal"), v.normals);
         // Each output at the location whose attachment the pass binds (gaps are None there).
-        let formats = painterly::render::passes::gbuffer::attachment_formats(&v);
+        let formats = painterly::render::core::targets::attachment_formats(&v);
         if let naga::TypeInner::Struct { members, .. } =
             &m.types[fs.function.result.as_ref().unwrap().ty].inner
         {

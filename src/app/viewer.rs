@@ -25,7 +25,7 @@ use winit::window::{Window, WindowId};
 use crate::gpu::{Gpu, Timings, read_texture};
 use crate::render::Readback;
 use crate::render::Renderer;
-use crate::render::passes::blit::BlitPass;
+use crate::render::blit::BlitPass;
 use crate::render::{Frame, MeshHandle};
 use crate::scene::Scene;
 use crate::scene::brush::BrushKind;
@@ -159,7 +159,7 @@ impl Gfx {
         let layer = match self.panel.take() {
             Some(l) if [l.texture.width(), l.texture.height()] == size => l,
             _ => {
-                let texture = crate::render::passes::texture_2d(
+                let texture = crate::render::core::bindings::texture_2d(
                     device,
                     "painterly.viewer.panel",
                     (size[0], size[1]),
@@ -175,7 +175,7 @@ impl Gfx {
                 }
             }
         };
-        let pass = crate::render::passes::fullscreen_pass(
+        let pass = crate::render::core::bindings::fullscreen_pass(
             encoder,
             "painterly.viewer.egui",
             &layer.view,

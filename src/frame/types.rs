@@ -20,6 +20,10 @@ pub struct SkinParams {
     pub _pad: [u32; 2],
 }
 
+/// Colour distance (RGB, 0..1 units) under which the vertex baseline's corner counts as
+/// background (the frame uniform's `background.w`).
+pub const REJECT_TOLERANCE: f32 = 0.02;
+
 /// Per-frame uniform of the G-buffer pass. Mirrors `FrameUniforms` in `shaders/shared.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]

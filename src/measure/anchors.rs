@@ -7,6 +7,7 @@
 //! anchor's also at the screen grid's stroke count (its faintest strokes, those the fade is
 //! bringing in, left out), so that the two are compared at the same number of strokes.
 
+use crate::render::passes::{compact, generate};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -66,7 +67,7 @@ impl Row {
     pub fn generate_ms(&self) -> f64 {
         self.passes
             .iter()
-            .filter(|(n, _)| n.starts_with("generate") || *n == "compact")
+            .filter(|(n, _)| [generate::COUNT, compact::NAME, generate::EMIT].contains(n))
             .map(|(_, ms)| ms)
             .sum()
     }

@@ -118,7 +118,7 @@ pub fn run(
             Ok(Row {
                 paint_floor_ms: floors
                     .iter()
-                    .find(|(n, _)| *n == "floor.paint")
+                    .find(|(n, _)| *n == crate::render::passes::bench::FLOOR_PAINT)
                     .map(|(_, ms)| *ms),
                 label: label.clone(),
                 // The sum of the per-pass medians, so that the columns add up.
@@ -140,9 +140,8 @@ pub fn table(rows: &[Row]) -> String {
         rows.iter()
             .any(|r| r.passes.iter().any(|(n, _)| *n == name))
     };
-    let names: Vec<&'static str> = crate::render::passes::node::ALL
-        .iter()
-        .flat_map(|n| n.timers().iter().copied())
+    let names: Vec<&'static str> = crate::render::passes::all_timers()
+        .into_iter()
         .filter(|n| ran(n))
         .collect();
     let headers: Vec<String> = names.iter().map(|n| format!("{n} ms")).collect();
@@ -172,7 +171,10 @@ pub fn table(rows: &[Row]) -> String {
     let mut out =
         t.markdown() + "\nIn brackets: the pass's change against all on (negative is faster).\n";
     for r in rows {
-        let paint = r.passes.iter().find(|(n, _)| *n == "paint");
+        let paint = r
+            .passes
+            .iter()
+            .find(|(n, _)| *n == crate::render::passes::paint::NAME);
         if let (Some(floor), Some((_, paint))) = (r.paint_floor_ms, paint) {
             let _ = write!(
                 out,
@@ -192,7 +194,9 @@ pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Res
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut csv = String::from("date,adapter,frame,pass,median_ms\n");
     for r in rows {
-        let floor = r.paint_floor_ms.map(|ms| ("floor.paint", ms));
+        let floor = r
+            .paint_floor_ms
+            .map(|ms| (crate::render::passes::bench::FLOOR_PAINT, ms));
         for (n, ms) in r
             .passes
             .iter()

@@ -153,7 +153,10 @@ fn timed(
         for (i, (_, objects, camera, s, _)) in cases.iter().enumerate() {
             let f = renderer.render_frame(&Frame::orbit(objects, camera, s), Readback::NONE)?;
             if round > 0 {
-                let g = f.timings.pass_ms("gbuffer").unwrap_or(f.timings.total_ms());
+                let g = f
+                    .timings
+                    .pass_ms(crate::render::passes::gbuffer::NAME)
+                    .unwrap_or(f.timings.total_ms());
                 times[i].push((g, f.timings.total_ms()));
             }
         }

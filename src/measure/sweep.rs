@@ -6,6 +6,7 @@
 //! then draws strokes only, like its floor) and the depth scale is 1 (the vertex pipeline has none),
 //! so both pipelines draw the same grid of equally sized strokes.
 
+use crate::render::passes::{bench, compact, generate, paint};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -18,7 +19,7 @@ use crate::measure::report::{
 };
 use crate::render::Readback;
 use crate::render::Renderer;
-use crate::render::passes::node::FrameShape;
+use crate::render::core::FrameShape;
 use crate::render::{Frame, Object};
 use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
@@ -304,7 +305,7 @@ pub fn run(
             let mut timestamps = true;
             let mut visible = centre_covered;
             // The pipeline's own passes (the benchmark's floors are timed beside them).
-            let own = crate::render::passes::node::names(match pipeline {
+            let own = crate::render::passes::names(match pipeline {
                 Pipeline::Compute => &FrameShape::COMPUTE,
                 Pipeline::Vertex => &FrameShape::VERTEX,
             });
@@ -382,7 +383,7 @@ pub fn run(
 
 /// Generate (count + compact + emit) of a compute row.
 pub fn generate_ms(r: &Row) -> Option<f64> {
-    Some(r.pass("generate.count")? + r.pass("compact")? + r.pass("generate.emit")?)
+    Some(r.pass(generate::COUNT)? + r.pass(compact::NAME)? + r.pass(generate::EMIT)?)
 }
 
 /// The summary table, one line per configuration.
@@ -409,7 +410,7 @@ pub fn table(rows: &[Row]) -> String {
         let fmt =
             |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
         let generate = generate_ms(r);
-        let paint = r.pass("paint");
+        let paint = r.pass(paint::NAME);
         let stroke_cost = generate
             .zip(paint)
             .filter(|_| r.visible > 0)
@@ -423,9 +424,15 @@ pub fn table(rows: &[Row]) -> String {
             format!("{:.2}", r.frame_ms),
             fmt(vertex.map(|v| v.frame_ms), 2),
             fmt(vertex.map(|v| r.frame_ms / v.frame_ms), 2),
-            fmt(generate.zip(r.pass("floor.load")).map(|(g, f)| g / f), 2),
-            fmt(paint.zip(r.pass("floor.paint")).map(|(p, f)| p / f), 2),
-            fmt(generate.zip(r.pass("atomic.emit")).map(|(g, a)| g / a), 2),
+            fmt(
+                generate.zip(r.pass(bench::FLOOR_LOAD)).map(|(g, f)| g / f),
+                2,
+            ),
+            fmt(paint.zip(r.pass(bench::FLOOR_PAINT)).map(|(p, f)| p / f), 2),
+            fmt(
+                generate.zip(r.pass(bench::ATOMIC_EMIT)).map(|(g, a)| g / a),
+                2,
+            ),
             fmt(stroke_cost, 4),
         ]);
     }

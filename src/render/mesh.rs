@@ -49,6 +49,20 @@ struct GpuSkin {
     vertex_count: u32,
 }
 
+/// The buffers of one skinned mesh that the skinning pass binds.
+pub(crate) struct SkinBuffers<'a> {
+    /// `SkinParams`.
+    pub params: &'a wgpu::Buffer,
+    /// Rest vertices (`Vertex` records).
+    pub rest: &'a wgpu::Buffer,
+    /// `SkinVertex` records.
+    pub skin: &'a wgpu::Buffer,
+    /// The joint palette (column-major 4x4 matrices).
+    pub palette: &'a wgpu::Buffer,
+    /// Where the posed vertices go (`Vertex` records).
+    pub skinned: &'a wgpu::Buffer,
+}
+
 /// A mesh's material on the GPU: the second vertex buffer and the texture array.
 #[derive(Debug)]
 struct GpuMaterial {
@@ -326,17 +340,10 @@ impl MeshHandle {
         self.0.skin.as_ref().map(|k| &k.rig)
     }
 
-    /// Records the skinning pass for the pose at `time` seconds (nothing for a static mesh).
-    pub(crate) fn encode_skin(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        pass: &crate::render::passes::skin::SkinPass,
-        time: f32,
-        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
-    ) {
-        let Some(k) = &self.0.skin else { return };
+    /// Writes the joint palette of the pose at `time` seconds and returns the buffers the
+    /// skinning pass binds and the vertices it poses (`None` for a static mesh).
+    pub(crate) fn pose(&self, queue: &wgpu::Queue, time: f32) -> Option<(SkinBuffers<'_>, u32)> {
+        let k = self.0.skin.as_ref()?;
         let palette: Vec<[[f32; 4]; 4]> = k
             .rig
             .palette(time)
@@ -346,19 +353,14 @@ impl MeshHandle {
         if !palette.is_empty() {
             queue.write_buffer(&k.palette, 0, bytemuck::cast_slice(&palette));
         }
-        pass.encode(
-            device,
-            encoder,
-            &crate::render::passes::skin::SkinBuffers {
-                params: &k.params,
-                rest: &self.0.vertices,
-                skin: &k.weights,
-                palette: &k.palette,
-                skinned: &k.posed,
-            },
-            k.vertex_count,
-            timestamps,
-        );
+        let buffers = SkinBuffers {
+            params: &k.params,
+            rest: &self.0.vertices,
+            skin: &k.weights,
+            palette: &k.palette,
+            skinned: &k.posed,
+        };
+        Some((buffers, k.vertex_count))
     }
 
     /// The index buffer (u32, three per triangle).

@@ -4,12 +4,17 @@
 //! command encoder and colour target ([`Renderer::encode`]), or rendered and read back in one
 //! call ([`Renderer::render_frame`], [`Renderer::render`]).
 //!
-//! A frame records the passes of [`passes::node`]'s one list, in its order (G-buffer,
+//! A frame records the passes of [`passes`]'s one list, in its order (G-buffer,
 //! Generate count, Compact, Generate emit and Paint, and what the settings add); [`plan`]
-//! describes them from the same list for `render --explain`. Its textures,
-//! buffers, uniforms and bind groups (`resources.rs`) are kept for the next frame of the same
-//! size, variant and brush; uniforms are written only when they change.
+//! describes them from the same list for `render --explain`. The render [`core`] is what the
+//! passes share (the pass trait, the frame's shape and context, the plan's rows, the shared
+//! formats and targets); it names no pass. A pass keeps its own pipelines (by type, in the
+//! renderer) and its own per-frame resources (by type, beside the frame's shared textures,
+//! buffers and uniforms, `resources.rs`), all kept for the next frame of the same size,
+//! variant and brush; uniforms are written only when they change.
 
+pub mod blit;
+pub mod core;
 mod draw;
 mod encode;
 mod mesh;
@@ -23,24 +28,19 @@ pub mod shaders;
 pub use draw::{Frame, Object, Target, scene_objects};
 pub use mesh::{GpuSeeds, MeshHandle, UploadError};
 
-use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result, bail};
 
+use self::core::pass::FrameShape;
 use crate::cpu::GBufferImages;
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, LayerParams, ObjectStyle, ObjectUniforms, Stroke, StrokeParams,
-    SurfaceParams,
+    DrawArgs, FrameUniforms, LayerParams, ObjectStyle, Stroke, StrokeParams, SurfaceParams,
 };
 use crate::gpu::{Gpu, PassTimer, Timings, read_buffer, read_buffer_at, read_texture};
-use crate::render::passes::{
-    baseline, baseline::BaselinePass, bench::BenchPasses, compact::CompactPass, gbuffer,
-    gbuffer::GBufferPass, generate::GeneratePass, mips::MipsPass, paint, paint::PaintPass,
-    skin::SkinPass,
-};
+use crate::render::core::state::{PipelineStore, Pipelines};
 use crate::scene::Scene;
 use crate::scene::camera::Camera;
 use crate::settings::Pipeline;
@@ -198,36 +198,12 @@ struct UploadCounters {
     seed_cache_hits: AtomicU64,
 }
 
-/// Pipelines built on first use, one per shader variant.
-type Cache<K, V> = Mutex<HashMap<K, Arc<V>>>;
-
-fn cached<K: std::hash::Hash + Eq + Copy, V>(
-    cache: &Cache<K, V>,
-    k: K,
-    make: impl FnOnce() -> V,
-) -> Arc<V> {
-    let mut cache = cache.lock().unwrap_or_else(|e| e.into_inner());
-    cache.entry(k).or_insert_with(|| Arc::new(make())).clone()
-}
-
 /// The long-lived half of painterly: pipelines and layouts, and the last frame's resources.
 pub struct Renderer {
     /// The device and queue.
     pub gpu: Gpu,
-    gbuffer: Cache<GBufferVariant, GBufferPass>,
-    generate: Cache<GenerateVariant, GeneratePass>,
-    baseline: Cache<wgpu::TextureFormat, BaselinePass>,
-    mips: Cache<wgpu::TextureFormat, MipsPass>,
-    compact: CompactPass,
-    paint: PaintPass,
-    /// Built on first use by [`Renderer::render_bench`].
-    bench: std::sync::OnceLock<BenchPasses>,
-    /// Built on first use by a frame with an animated mesh.
-    skin: std::sync::OnceLock<SkinPass>,
-    /// Built on first use by a frame with the `shadows` effect.
-    shadow: std::sync::OnceLock<passes::shadow::ShadowPass>,
-    /// Built on first use by a frame with the `impasto` effect.
-    relief: std::sync::OnceLock<passes::relief::ReliefPass>,
+    /// Every pass's pipelines, by its type and variant key, built on first use.
+    pipelines: PipelineStore,
     /// The last frame's resources. A frame takes them out and puts its own back, so renders
     /// on several threads never share a texture (a concurrent one builds its own).
     frame_cache: Mutex<Option<FrameResources>>,

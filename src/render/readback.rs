@@ -1,5 +1,5 @@
 //! The outputs: a frame rendered, submitted and read back (the picture, and what the
-//! [`Readback`] asks for: the G-buffer, the strokes), and the skinning pass timed alone.
+//! [`Readback`] asks for: the G-buffer, the strokes).
 
 use super::*;
 
@@ -24,41 +24,8 @@ impl Renderer {
         self.render_frame(&Frame::orbit(&objects, &scene.camera, &s), readback)
     }
 
-    /// GPU milliseconds of the skinning pass of `mesh` posed at `time`, one value per
-    /// repetition (empty where the device has no timestamp queries or the mesh is static). The
-    /// frame's own skinning is not timed per pass: this is its measured price.
-    pub fn time_skinning(&self, mesh: &MeshHandle, time: f32, reps: usize) -> Result<Vec<f64>> {
-        static NAMES: &[&str] = &["skin"];
-        if !mesh.is_skinned() || !self.gpu.timestamps {
-            return Ok(Vec::new());
-        }
-        let Some(timer) = PassTimer::new(&self.gpu, NAMES) else {
-            return Ok(Vec::new());
-        };
-        let device = &self.gpu.device;
-        let skin = self.skin.get_or_init(|| SkinPass::new(device));
-        let mut out = Vec::with_capacity(reps);
-        for _ in 0..reps {
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("painterly.skin.timed"),
-            });
-            mesh.encode_skin(
-                device,
-                &self.gpu.queue,
-                &mut encoder,
-                skin,
-                time,
-                Some(timer.compute("skin")),
-            );
-            timer.resolve(&mut encoder);
-            self.gpu.queue.submit([encoder.finish()]);
-            out.push(timer.read(&self.gpu)?.pass_ms("skin").unwrap_or(0.0));
-        }
-        Ok(out)
-    }
-
     /// A frame with the benchmark's extra passes (compute pipeline only;
-    /// [`passes::node::FrameShape::BENCH`] names them): the paint floor in every such frame, the
+    /// [`FrameShape::BENCH`] names them): the paint floor in every such frame, the
     /// compute floors where the default Generate runs in one dispatch. Nothing is read back but
     /// the draw's arguments and the timings (as [`Readback::NONE`]).
     pub fn render_bench(&self, frame: &Frame<'_>) -> Result<FrameOutput> {
@@ -86,15 +53,14 @@ impl Renderer {
         let canvas = res
             .canvas
             .get_or_insert_with(|| {
-                paint::canvas_texture(device, "painterly.canvas", s.width, s.height)
+                core::formats::canvas_texture(device, "painterly.canvas", s.width, s.height)
             })
             .clone();
         let canvas_view = canvas.create_view(&Default::default());
         let vertex = s.pipeline == Pipeline::Vertex;
         // The pose is timed apart (Renderer::time_skinning): no timer of its own here.
-        let shape = passes::node::FrameShape::of(s, &layout, false, bench)
-            .with_stroke_ids(res.key.stroke_ids);
-        let timer = PassTimer::new(&self.gpu, &passes::node::names(&shape));
+        let shape = FrameShape::of(s, &layout, false, bench).with_stroke_ids(res.key.stroke_ids);
+        let timer = PassTimer::new(&self.gpu, &passes::names(&shape));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.frame"),
         });
@@ -268,7 +234,7 @@ impl Renderer {
 
     pub(super) fn read_gbuffer(
         &self,
-        t: &gbuffer::GBufferTargets,
+        t: &core::targets::GBufferTargets,
         v: &GBufferVariant,
         s: &RenderSettings,
     ) -> Result<GBufferImages> {

@@ -1,5 +1,5 @@
-//! The long-lived half of the renderer: its pipelines by variant, mesh uploads, the frame's
-//! layout and uniforms.
+//! The long-lived half of the renderer: the passes' pipelines (by type and key, made on first
+//! use), mesh uploads, the frame's layout and uniforms.
 
 use super::*;
 
@@ -13,18 +13,8 @@ impl Renderer {
 
     /// A renderer on `gpu` (for example painterly's own choice of adapter, [`Gpu::new`]).
     pub fn from_gpu(gpu: Gpu) -> Self {
-        let d = &gpu.device;
         Self {
-            gbuffer: Default::default(),
-            generate: Default::default(),
-            baseline: Default::default(),
-            mips: Default::default(),
-            compact: CompactPass::new(d),
-            paint: PaintPass::new(d),
-            bench: Default::default(),
-            skin: Default::default(),
-            shadow: Default::default(),
-            relief: Default::default(),
+            pipelines: PipelineStore::default(),
             frame_cache: Default::default(),
             uploads: Default::default(),
             seed_cache: None,
@@ -116,43 +106,10 @@ impl Renderer {
         }
     }
 
-    /// The colour mips pipeline of a colour format, built on first use.
-    pub fn mips_pass(&self, format: wgpu::TextureFormat) -> Arc<MipsPass> {
-        cached(&self.mips, format, || {
-            MipsPass::new(&self.gpu.device, format)
-        })
-    }
-
-    /// The relief pass, built on first use.
-    pub(crate) fn relief_pass(&self) -> &crate::render::passes::relief::ReliefPass {
-        self.relief
-            .get_or_init(|| crate::render::passes::relief::ReliefPass::new(&self.gpu.device))
-    }
-
-    /// The shadow pass's pipeline, built on first use.
-    pub(crate) fn shadow_pass(&self) -> &crate::render::passes::shadow::ShadowPass {
-        self.shadow
-            .get_or_init(|| crate::render::passes::shadow::ShadowPass::new(&self.gpu.device))
-    }
-
-    /// The G-buffer pipeline of a variant, built on first use.
-    pub fn gbuffer_pass(&self, v: GBufferVariant) -> Arc<GBufferPass> {
-        cached(&self.gbuffer, v, || GBufferPass::new(&self.gpu.device, v))
-    }
-
-    /// The Generate pipelines of a variant, built on first use; an error where this backend
-    /// cannot build them (wgpu's GL backend: naga's GLSL output has no `textureLoad` of a
-    /// depth texture), naming the backend and what to use instead.
-    pub fn generate_pass(&self, v: GenerateVariant) -> Result<Arc<GeneratePass>> {
-        let mut cache = self.generate.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(p) = cache.get(&v) {
-            return Ok(p.clone());
-        }
-        let pass = Arc::new(self.gpu.checked("the Generate compute pipelines", || {
-            GeneratePass::new(&self.gpu.device, v)
-        })?);
-        cache.insert(v, pass.clone());
-        Ok(pass)
+    /// A pass's pipelines for `key`, built the first time a frame asks for them (an error
+    /// where this device cannot build them).
+    pub(crate) fn pipelines<P: Pipelines>(&self, key: P::Key) -> Result<Arc<P>> {
+        self.pipelines.get(self, key)
     }
 
     /// The frame uniform of the G-buffer and paint passes of `s` seen by `camera`, in the
@@ -171,7 +128,10 @@ impl Renderer {
             light_dir: light.extend(0.0).to_array(),
             highlight: [s.gooch.highlight, s.gooch.shininess, 0.0, 0.0],
             viewport: [s.width as f32, s.height as f32, near, far],
-            background: s.background.extend(baseline::REJECT_TOLERANCE).to_array(),
+            background: s
+                .background
+                .extend(crate::frame::types::REJECT_TOLERANCE)
+                .to_array(),
             paint: [s.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
             curve: layout.curve_uniform(),
         }

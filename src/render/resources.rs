@@ -1,20 +1,19 @@
-//! A frame's textures, buffers, uniforms and bind groups, kept by the renderer for the next
-//! frame of the same [`FrameKey`] (the viewer's and the benchmarks' steady state). Every
-//! texture and storage buffer is cleared or fully rewritten by each frame; the uniforms are
-//! written only when their bytes change, and the bind groups are built once.
-
-use std::collections::HashMap;
+//! A frame's shared resources, kept by the renderer for the next frame of the same
+//! [`FrameKey`] (the viewer's and the benchmarks' steady state): the G-buffer targets, the
+//! stroke buffers, the uniforms, the styles and the canvases, which several passes read; and
+//! beside them each pass's own ([`PassResources`], by type). Every texture and storage buffer
+//! is cleared or fully rewritten by each frame; the uniforms are written only when their bytes
+//! change.
 
 use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
-    DrawArgs, FrameUniforms, LayerParams, OBJECT_STRIDE, ObjectStyle, ObjectUniforms, Stroke,
-    StrokeParams, SurfaceParams,
+    DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectStyle, ObjectUniforms, StrokeParams,
 };
-use crate::render::passes::generate::{GeneratePass, GenerateResources, SurfaceResources};
-use crate::render::passes::shadow::ShadowResources;
-use crate::render::passes::{gbuffer, paint};
+use crate::render::core::formats::{HEIGHT_FORMAT, STROKE_ID_FORMAT, canvas_texture};
+use crate::render::core::state::PassResources;
+use crate::render::core::targets::{GBufferTargets, target};
 use crate::scene::brush::BrushKind;
-use crate::settings::effects::{BrushFilter, GBufferVariant, GenerateVariant};
+use crate::settings::effects::{BrushFilter, GBufferVariant};
 
 /// What the frame's textures and buffers depend on: a frame with the same key reuses them.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,13 +27,46 @@ pub(crate) struct FrameKey {
     pub canvas: Option<u32>,
     /// The stroke-id target is made (a frame that reads the ids back).
     pub stroke_ids: bool,
-    /// The height target is made (the `impasto` effect, compute pipeline).
+    /// The impasto canvas and heights are made (the `impasto` effect, compute pipeline).
     pub relief: bool,
+}
+
+/// The impasto effect's canvas: the painting the strokes paint into and their heights beside
+/// it, which the relief pass lights into the frame's target.
+pub(crate) struct ImpastoCanvas {
+    /// The heights (the relief pass's test writes them).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub heights: wgpu::Texture,
+    pub heights_view: wgpu::TextureView,
+    _painted: wgpu::Texture,
+    pub painted_view: wgpu::TextureView,
+}
+
+impl ImpastoCanvas {
+    /// The heights and the painting of a `width` x `height` frame.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let heights = crate::render::core::bindings::texture_2d(
+            device,
+            "painterly.relief.height",
+            (width, height),
+            HEIGHT_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_DST,
+        );
+        let painted = canvas_texture(device, "painterly.relief.painted", width, height);
+        Self {
+            heights_view: heights.create_view(&Default::default()),
+            heights,
+            painted_view: painted.create_view(&Default::default()),
+            _painted: painted,
+        }
+    }
 }
 
 pub(crate) struct FrameResources {
     pub key: FrameKey,
-    pub targets: gbuffer::GBufferTargets,
+    pub targets: GBufferTargets,
     pub color_view: wgpu::TextureView,
     pub direction_view: Option<wgpu::TextureView>,
     pub depth_view: wgpu::TextureView,
@@ -56,46 +88,19 @@ pub(crate) struct FrameResources {
     /// `object_slots` slots of [`OBJECT_STRIDE`] bytes.
     pub objects: wgpu::Buffer,
     pub object_slots: usize,
-    pub gbuffer_bg: wgpu::BindGroup,
-    pub object_bg: wgpu::BindGroup,
-    pub compact_bg: wgpu::BindGroup,
-    pub paint_bg: wgpu::BindGroup,
-    /// Paint's bind groups of the variants past the plain one, by `PaintPass::slot`.
-    pub paint_bgs: HashMap<usize, wgpu::BindGroup>,
-    pub brush_view: wgpu::TextureView,
-    /// The canvas weave and its view, with the canvas effect on.
-    pub canvas_texture: Option<(wgpu::Texture, wgpu::TextureView)>,
-    /// Generate's bind group for each variant that ran on these resources.
-    pub generate_bg: HashMap<GenerateVariant, wgpu::BindGroup>,
-    /// Surface anchor: each object's `SurfaceParams` buffer and what it holds.
-    pub surface_uniforms: Vec<(wgpu::Buffer, Option<SurfaceParams>)>,
-    /// Surface anchor: each dispatch's run table buffer and the runs it holds.
-    pub surface_runs: Vec<(wgpu::Buffer, Vec<[u32; 2]>)>,
-    /// Surface anchor: Generate's bind group per (variant, object), with the seed and mesh
-    /// buffers it was made for.
-    pub surface_bg: HashMap<(GenerateVariant, usize), (SurfaceKey, wgpu::BindGroup)>,
-    /// Layered frames: each layer's `LayerParams` buffer and what it holds.
-    pub layer_uniforms: Vec<(wgpu::Buffer, Option<LayerParams>)>,
-    /// Layered frames: Generate's bind group per (variant, layer).
-    pub layer_bg: HashMap<(GenerateVariant, usize), wgpu::BindGroup>,
-    /// Layered frames: the colour mips' views and bind groups.
-    pub mip_levels: Option<crate::render::passes::mips::MipLevels>,
-    /// The `shadows` effect's map, uniform and bind groups (`key.gbuffer.shadows`).
-    pub shadow: Option<ShadowResources>,
-    /// The `impasto` effect's height target and the relief pass's bind group (`key.relief`).
-    pub relief: Option<crate::render::passes::relief::ReliefResources>,
+    /// The impasto canvas (`key.relief`).
+    pub impasto: Option<ImpastoCanvas>,
     /// The stroke-id pass's target and view (`key.stroke_ids`).
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
-    /// The benchmark's scratch canvas and buffers, made on its first frame here (kept, so that
-    /// no timed pass writes fresh pages).
-    pub bench: Option<crate::render::passes::bench::BenchResources>,
+    /// Each pass's own resources (its bind groups, its textures and buffers no other pass
+    /// reads), made by the pass on first use.
+    pub own: PassResources,
     /// What the uniform buffers hold now (None: nothing written yet).
     written: Option<(FrameUniforms, StrokeParams, Vec<ObjectUniforms>)>,
     /// What the styles buffer holds now.
     written_styles: Vec<ObjectStyle>,
-    _brush: wgpu::Texture,
 }
 
 pub(crate) fn storage(
@@ -112,7 +117,8 @@ pub(crate) fn storage(
     })
 }
 
-fn uniform(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+/// A uniform buffer of `size` bytes, written through the queue.
+pub(crate) fn uniform(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size,
@@ -136,27 +142,6 @@ fn object_buffer(device: &wgpu::Device, slots: usize) -> wgpu::Buffer {
         "painterly.objects",
         slots.max(1) as u64 * OBJECT_STRIDE,
     )
-}
-
-/// The buffers an object's surface bind group was made for (wgpu handles compare by identity).
-#[derive(Clone, PartialEq)]
-pub(crate) struct SurfaceKey {
-    seeds: wgpu::Buffer,
-    vertices: wgpu::Buffer,
-    runs: wgpu::Buffer,
-}
-
-/// The passes whose bind groups the resources hold.
-pub(crate) struct Passes<'a> {
-    pub gbuffer: &'a gbuffer::GBufferPass,
-    pub compact: &'a crate::render::passes::compact::CompactPass,
-    pub paint: &'a paint::PaintPass,
-    /// The colour mips pass of the frame's colour format, in a layered frame.
-    pub mips: Option<&'a crate::render::passes::mips::MipsPass>,
-    /// The shadow pass, in a frame with the `shadows` effect.
-    pub shadow: Option<&'a crate::render::passes::shadow::ShadowPass>,
-    /// The relief pass, in a frame with the `impasto` effect.
-    pub relief: Option<&'a crate::render::passes::relief::ReliefPass>,
 }
 
 /// The buffers Generate, Compact and paint share, sized by the frame's layout.
@@ -221,15 +206,10 @@ impl StrokeBuffers {
 }
 
 impl FrameResources {
-    pub fn new(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        key: FrameKey,
-        brush: &crate::scene::brush::BrushMask,
-        passes: &Passes<'_>,
-    ) -> Self {
+    /// The shared resources of `key`; the passes make their own on first use.
+    pub fn new(device: &wgpu::Device, key: FrameKey) -> Self {
         let layout = &key.layout;
-        let targets = gbuffer::GBufferTargets::new(
+        let targets = GBufferTargets::new(
             device,
             &key.gbuffer,
             layout.width,
@@ -245,66 +225,19 @@ impl FrameResources {
             curves,
             draw_args,
         } = StrokeBuffers::new(device, layout);
-        let frame_uniforms = uniform(device, "painterly.frame", size_of::<FrameUniforms>() as u64);
-        let stroke_params = uniform(
-            device,
-            "painterly.stroke_params",
-            size_of::<StrokeParams>() as u64,
-        );
-        let objects = object_buffer(device, 1);
-        let brush_texture = paint::PaintPass::brush_texture(device, queue, brush);
-        let (gbuffer_bg, object_bg) = passes
-            .gbuffer
-            .bind_groups(device, &frame_uniforms, &objects);
-        let color_view = view(&targets.color);
-        let compact_bg = passes.compact.bind_group(
-            device,
-            &stroke_params,
-            &block_counts,
-            &block_offsets,
-            &draw_args,
-        );
-        let brush_view = view(&brush_texture);
-        let relief = passes.relief.map(|p| {
-            crate::render::passes::relief::ReliefResources::new(
+        let stroke_ids = key.stroke_ids.then(|| {
+            let t = target(
                 device,
-                p,
-                &frame_uniforms,
+                "painterly.paint.stroke_ids",
+                STROKE_ID_FORMAT,
                 layout.width,
                 layout.height,
-            )
-        });
-        let paint_bg = passes
-            .paint
-            .bind_group(
-                device,
-                &crate::settings::effects::PaintVariant::FREE,
-                &paint::PaintInputs {
-                    frame: &frame_uniforms,
-                    gbuffer_color: &color_view,
-                    brush: &brush_view,
-                    filter: key.brush_filter,
-                    object_ids: None,
-                    canvas: None,
-                    curves: None,
-                },
-            )
-            .expect("the plain paint variant binds only what every frame has");
-        let mip_levels = passes
-            .mips
-            .filter(|_| layout.color_mips > 1)
-            .map(|m| m.levels(device, &targets.color));
-        // The support is the same whatever the strokes' seed.
-        let canvas_texture = key.canvas.map(|size| {
-            let t = paint::PaintPass::canvas_texture(
-                device,
-                queue,
-                &crate::scene::canvas::CanvasTexture::weave(size, 1),
             );
             let v = view(&t);
             (t, v)
         });
         Self {
+            color_view: view(&targets.color),
             direction_view: targets.direction.as_ref().map(view),
             depth_view: view(&targets.depth),
             depth_copy_view: targets.depth_copy.as_ref().map(view),
@@ -312,7 +245,6 @@ impl FrameResources {
             styles: style_buffer(device, 1),
             style_slots: 1,
             written_styles: Vec::new(),
-            color_view,
             targets,
             block_counts,
             block_offsets,
@@ -320,247 +252,23 @@ impl FrameResources {
             keep_words,
             curves,
             draw_args,
-            frame_uniforms,
-            stroke_params,
-            objects,
+            frame_uniforms: uniform(device, "painterly.frame", size_of::<FrameUniforms>() as u64),
+            stroke_params: uniform(
+                device,
+                "painterly.stroke_params",
+                size_of::<StrokeParams>() as u64,
+            ),
+            objects: object_buffer(device, 1),
             object_slots: 1,
-            gbuffer_bg,
-            object_bg,
-            compact_bg,
-            paint_bg,
-            paint_bgs: HashMap::new(),
-            brush_view,
-            canvas_texture,
-            generate_bg: HashMap::new(),
-            surface_uniforms: Vec::new(),
-            surface_runs: Vec::new(),
-            surface_bg: HashMap::new(),
-            layer_uniforms: Vec::new(),
-            layer_bg: HashMap::new(),
-            mip_levels,
-            shadow: (passes.shadow).map(|p| ShadowResources::new(device, p)),
-            relief,
-            stroke_ids: key
-                .stroke_ids
-                .then(|| paint::stroke_id_target(device, layout.width, layout.height)),
+            impasto: key
+                .relief
+                .then(|| ImpastoCanvas::new(device, layout.width, layout.height)),
+            stroke_ids,
             canvas: None,
-            bench: None,
+            own: PassResources::default(),
             written: None,
-            _brush: brush_texture,
             key,
         }
-    }
-
-    /// Paint's bind group for `variant` (built the first time it runs here).
-    pub fn paint_bind_group(
-        &mut self,
-        device: &wgpu::Device,
-        pass: &paint::PaintPass,
-        variant: &crate::settings::effects::PaintVariant,
-    ) -> Result<&wgpu::BindGroup, &'static str> {
-        let slot = paint::PaintPass::slot(variant);
-        if slot == 0 {
-            return Ok(&self.paint_bg);
-        }
-        if !self.paint_bgs.contains_key(&slot) {
-            let bg = pass.bind_group(
-                device,
-                variant,
-                &paint::PaintInputs {
-                    frame: &self.frame_uniforms,
-                    gbuffer_color: &self.color_view,
-                    brush: &self.brush_view,
-                    filter: self.key.brush_filter,
-                    object_ids: self.object_ids_view.as_ref(),
-                    canvas: self.canvas_texture.as_ref().map(|(_, v)| v),
-                    curves: self.curves.as_ref(),
-                },
-            )?;
-            self.paint_bgs.insert(slot, bg);
-        }
-        Ok(&self.paint_bgs[&slot])
-    }
-
-    /// What Generate binds: these resources, and an object's with the surface anchor.
-    fn generate_resources<'a>(
-        &'a self,
-        surface: Option<SurfaceResources<'a>>,
-        layer: Option<&'a wgpu::Buffer>,
-    ) -> GenerateResources<'a> {
-        GenerateResources {
-            params: &self.stroke_params,
-            color: &self.color_view,
-            direction: self.direction_view.as_ref(),
-            depth: &self.depth_view,
-            depth_copy: self.depth_copy_view.as_ref(),
-            block_counts: &self.block_counts,
-            block_offsets: &self.block_offsets,
-            strokes: &self.strokes,
-            split_bytes: self.key.layout.split as u64 * size_of::<Stroke>() as u64,
-            keep_words: &self.keep_words,
-            surface,
-            object_ids: self.object_ids_view.as_ref(),
-            styles: &self.styles,
-            layer,
-            curves: self.curves.as_ref(),
-        }
-    }
-
-    /// Generate's bind group for `pass`'s variant, built the first time the variant runs here.
-    pub fn generate_bind_group(
-        &mut self,
-        device: &wgpu::Device,
-        pass: &GeneratePass,
-    ) -> Result<&wgpu::BindGroup, &'static str> {
-        if !self.generate_bg.contains_key(&pass.variant) {
-            let bg = pass.bind_group(device, &self.generate_resources(None, None))?;
-            self.generate_bg.insert(pass.variant, bg);
-        }
-        Ok(&self.generate_bg[&pass.variant])
-    }
-
-    /// Writes layer `k`'s uniform if it changed (making its buffer on first use); returns the
-    /// bytes written.
-    fn write_layer(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        k: usize,
-        params: LayerParams,
-    ) -> u64 {
-        while self.layer_uniforms.len() <= k {
-            self.layer_uniforms.push((
-                uniform(
-                    device,
-                    "painterly.layer_params",
-                    size_of::<LayerParams>() as u64,
-                ),
-                None,
-            ));
-        }
-        let (buffer, held) = &mut self.layer_uniforms[k];
-        if *held == Some(params) {
-            return 0;
-        }
-        queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
-        *held = Some(params);
-        size_of::<LayerParams>() as u64
-    }
-
-    /// Layered frames: layer `k`'s bind group for `pass`'s variant, after writing its uniform
-    /// if it changed; returns the bind group and the uniform bytes written.
-    pub fn layer_bind_group(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        pass: &GeneratePass,
-        k: usize,
-        params: LayerParams,
-    ) -> Result<(wgpu::BindGroup, u64), &'static str> {
-        let written = self.write_layer(device, queue, k, params);
-        if let Some(bg) = self.layer_bg.get(&(pass.variant, k)) {
-            return Ok((bg.clone(), written));
-        }
-        let bg = pass.bind_group(
-            device,
-            &self.generate_resources(None, Some(&self.layer_uniforms[k].0)),
-        )?;
-        self.layer_bg.insert((pass.variant, k), bg.clone());
-        Ok((bg, written))
-    }
-
-    /// Surface anchor: dispatch `k`'s bind group for `pass`'s variant, with its seeds and mesh
-    /// (rebuilt when they change), after writing its uniform and its run table (`runs`, of an
-    /// object of `clusters` seed clusters and `seed_count` seeds) if they changed; returns the
-    /// bind group and the bytes written.
-    #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
-    pub fn surface_bind_group(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        pass: &GeneratePass,
-        k: usize,
-        seeds: &wgpu::Buffer,
-        mesh: &crate::render::MeshHandle,
-        params: SurfaceParams,
-        runs: &[[u32; 2]],
-        (clusters, seed_count): (usize, u32),
-        layer: Option<(usize, LayerParams)>,
-    ) -> Result<(wgpu::BindGroup, u64), &'static str> {
-        let bytes = FrameLayout::run_buffer_bytes(clusters, seed_count)
-            .max(std::mem::size_of_val(runs) as u64);
-        let run_buffer = |device: &wgpu::Device| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("painterly.surface_runs"),
-                size: bytes,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        };
-        while self.surface_runs.len() <= k {
-            self.surface_runs.push((run_buffer(device), Vec::new()));
-        }
-        let mut runs_written = 0;
-        let (run_buf, held_runs) = &mut self.surface_runs[k];
-        if run_buf.size() < bytes {
-            *run_buf = run_buffer(device);
-            held_runs.clear();
-        }
-        if held_runs.as_slice() != runs {
-            if !runs.is_empty() {
-                queue.write_buffer(run_buf, 0, bytemuck::cast_slice(runs));
-            }
-            held_runs.clear();
-            held_runs.extend_from_slice(runs);
-            runs_written = std::mem::size_of_val(runs) as u64;
-        }
-        let mut layer_written = 0;
-        if let Some((l, lp)) = layer {
-            layer_written = self.write_layer(device, queue, l, lp);
-        }
-        while self.surface_uniforms.len() <= k {
-            self.surface_uniforms.push((
-                uniform(
-                    device,
-                    "painterly.surface_params",
-                    size_of::<SurfaceParams>() as u64,
-                ),
-                None,
-            ));
-        }
-        let mut written = 0;
-        let (buffer, held) = &mut self.surface_uniforms[k];
-        if *held != Some(params) {
-            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&params));
-            *held = Some(params);
-            written = size_of::<SurfaceParams>() as u64;
-        }
-        let key = SurfaceKey {
-            seeds: seeds.clone(),
-            vertices: mesh.vertices().clone(),
-            runs: self.surface_runs[k].0.clone(),
-        };
-        let written = written + layer_written + runs_written;
-        if let Some((held, bg)) = self.surface_bg.get(&(pass.variant, k))
-            && *held == key
-        {
-            return Ok((bg.clone(), written));
-        }
-        let bg = pass.bind_group(
-            device,
-            &self.generate_resources(
-                Some(SurfaceResources {
-                    seeds,
-                    vertices: mesh.vertices(),
-                    indices: mesh.indices(),
-                    params: &self.surface_uniforms[k].0,
-                    runs: &self.surface_runs[k].0,
-                }),
-                layer.map(|(l, _)| &self.layer_uniforms[l].0),
-            ),
-        )?;
-        self.surface_bg.insert((pass.variant, k), (key, bg.clone()));
-        Ok((bg, written))
     }
 
     /// Writes the objects' styles if they changed (growing the buffer past its slots, which
@@ -574,9 +282,8 @@ impl FrameResources {
         if styles.len() > self.style_slots {
             self.style_slots = styles.len().next_power_of_two();
             self.styles = style_buffer(device, self.style_slots);
-            self.generate_bg.clear();
-            self.surface_bg.clear();
-            self.layer_bg.clear();
+            // The passes' bind groups over the old buffer.
+            self.own.clear();
             self.written_styles.clear();
         }
         if styles.is_empty() || self.written_styles == styles {
@@ -588,12 +295,11 @@ impl FrameResources {
     }
 
     /// Writes the uniforms whose bytes differ from what the buffers hold (growing the object
-    /// buffer, and rebuilding its bind group, past its slots); returns the bytes written.
+    /// buffer past its slots, which drops the passes' bind groups); returns the bytes written.
     pub fn write_uniforms(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        gbuffer: &gbuffer::GBufferPass,
         frame: FrameUniforms,
         params: StrokeParams,
         objects: &[ObjectUniforms],
@@ -601,8 +307,8 @@ impl FrameResources {
         if objects.len() > self.object_slots {
             self.object_slots = objects.len().next_power_of_two();
             self.objects = object_buffer(device, self.object_slots);
-            (self.gbuffer_bg, self.object_bg) =
-                gbuffer.bind_groups(device, &self.frame_uniforms, &self.objects);
+            // The passes' bind groups over the old buffer.
+            self.own.clear();
             self.written = None;
         }
         let mut bytes = 0;

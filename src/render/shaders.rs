@@ -1,87 +1,20 @@
-//! WGSL sources, composed exactly as the pipelines compile them. Each pass's file is prefixed
-//! with `shared.wgsl` (and Compact's with `scan.wgsl`); Generate is composed of the parts in
-//! `shaders/generate/` that its variant's features need ([`GENERATE_PARTS`]); the passes whose
-//! code depends on the scene's effects are cut into variants by [`preprocess`]. `tests/shader_validation.rs`
-//! validates every module of [`all_modules`] with naga, so a broken shader fails without a GPU.
-
-use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant};
+//! How WGSL sources are composed, as the pipelines compile them: a pass's file is prefixed
+//! with `shared.wgsl` ([`compose!`], which each pass's file uses for its own shader); the
+//! passes whose code depends on the scene's effects are cut into variants by [`preprocess`].
+//! `tests/shader_validation.rs` validates every module of [`all_modules`] with naga, so a
+//! broken shader fails without a GPU.
 
 /// The structs and helpers every pass shares.
 pub const SHARED: &str = include_str!("../../shaders/shared.wgsl");
 
+/// The files under `shaders/` named, each followed by a newline, as one `&'static str`: a
+/// pass's module as its pipeline compiles it (`compose!("shared.wgsl", "skin.wgsl")`).
 macro_rules! compose {
     ($($file:literal),+) => {
-        concat!($(include_str!(concat!("../../shaders/", $file)), "\n"),+)
+        concat!($(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/", $file)), "\n"),+)
     };
 }
-
-/// Before [`preprocess`]: use [`gbuffer`].
-pub const GBUFFER_SOURCE: &str = compose!("shared.wgsl", "gbuffer.wgsl");
-/// Generate's parts (`shaders/generate/`), in module order, each with the `#if` name that
-/// includes it (`None`: every variant). [`generate`] composes a variant's module from the parts
-/// its features need, so a variant's source holds only its own features.
-pub const GENERATE_PARTS: [(&str, Option<&str>, &str); 8] = [
-    (
-        "generate/stroke.wgsl",
-        None,
-        include_str!("../../shaders/generate/stroke.wgsl"),
-    ),
-    (
-        "generate/bindings.wgsl",
-        None,
-        include_str!("../../shaders/generate/bindings.wgsl"),
-    ),
-    (
-        "generate/candidates.wgsl",
-        None,
-        include_str!("../../shaders/generate/candidates.wgsl"),
-    ),
-    (
-        "generate/direction.wgsl",
-        Some("DIRECTION_TEXTURE"),
-        include_str!("../../shaders/generate/direction.wgsl"),
-    ),
-    (
-        "generate/isophotes.wgsl",
-        Some("DIRECTION_IMAGE"),
-        include_str!("../../shaders/generate/isophotes.wgsl"),
-    ),
-    (
-        "generate/surface.wgsl",
-        Some("SURFACE"),
-        include_str!("../../shaders/generate/surface.wgsl"),
-    ),
-    (
-        "generate/layers.wgsl",
-        Some("LAYERS"),
-        include_str!("../../shaders/generate/layers.wgsl"),
-    ),
-    (
-        "generate/curves.wgsl",
-        Some("CURVE"),
-        include_str!("../../shaders/generate/curves.wgsl"),
-    ),
-];
-/// The benchmark's extra compute entry points, appended to the full Generate variant.
-const BENCH_WGSL: &str = include_str!("../../shaders/bench.wgsl");
-/// Compact's shader.
-pub const COMPACT: &str = compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
-/// Before [`preprocess`]: use [`paint`].
-pub const PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl");
-/// The vertex baseline's shader.
-pub const BASELINE: &str = compose!("shared.wgsl", "baseline.wgsl");
-/// Before [`preprocess`]: use [`bench_paint`].
-pub const BENCH_PAINT_SOURCE: &str = compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
-/// The viewer's canvas-to-surface copy.
-pub const BLIT: &str = compose!("shared.wgsl", "blit.wgsl");
-/// The colour mips pass's shader.
-pub const MIPS: &str = compose!("shared.wgsl", "mips.wgsl");
-/// The relief pass's shader.
-pub const RELIEF: &str = compose!("shared.wgsl", "relief.wgsl");
-/// The shadow pass's shader.
-pub const SHADOW: &str = compose!("shared.wgsl", "shadow.wgsl");
-/// The skinning pass's shader.
-pub const SKIN: &str = compose!("shared.wgsl", "skin.wgsl");
+pub(crate) use compose;
 
 /// Every `#if` name the shaders may use; any other is a typo, and [`preprocess`] panics on it.
 pub const KNOWN_DEFINES: &[&str] = &[
@@ -182,109 +115,15 @@ pub fn preprocess(source: &str, defines: &[&str]) -> String {
     out
 }
 
-/// The G-buffer shader of variant `v` (its underpainting at the location after its other
-/// attachments: [`crate::render::passes::gbuffer::underpaint_location`]).
-pub fn gbuffer(v: &GBufferVariant) -> String {
-    let source = preprocess(GBUFFER_SOURCE, &v.defines());
-    match crate::render::passes::gbuffer::underpaint_location(v) {
-        Some(n) => source.replace("@location(UNDERPAINT)", &format!("@location({n})")),
-        None => source,
-    }
-}
-
-/// Generate's module for variant `v` before [`preprocess`]: `shared.wgsl`, then the parts of
-/// [`GENERATE_PARTS`] its features include.
-pub fn generate_source(v: &GenerateVariant) -> String {
-    let defines = v.defines();
-    let mut source = format!("{SHARED}\n");
-    for (_, feature, part) in GENERATE_PARTS {
-        if feature.is_none_or(|f| defines.contains(&f)) {
-            source.push_str(part);
-            source.push('\n');
-        }
-    }
-    source
-}
-
-/// The Generate shader of variant `v`.
-pub fn generate(v: &GenerateVariant) -> String {
-    preprocess(&generate_source(v), &v.defines())
-}
-
-/// The paint shader of variant `v`.
-pub fn paint(v: &PaintVariant) -> String {
-    preprocess(PAINT_SOURCE, &v.defines())
-}
-
-/// The benchmark's paint floor (on the unclipped paint shader).
-pub fn bench_paint() -> String {
-    preprocess(BENCH_PAINT_SOURCE, &PaintVariant::FREE.defines())
-}
-
-/// The benchmark's compute variants, built on the full Generate variant.
-pub fn bench() -> String {
-    let full = GenerateVariant::full();
-    preprocess(
-        &format!("{}{BENCH_WGSL}\n", generate_source(&full)),
-        &full.defines(),
-    )
-}
-
-/// Every shader file as written (before composition), by its path under `shaders/`.
-pub fn all_sources() -> Vec<(&'static str, &'static str)> {
-    macro_rules! files {
-        ($($file:literal),+) => {
-            vec![$(($file, include_str!(concat!("../../shaders/", $file)))),+]
-        };
-    }
-    let mut all = files!(
-        "shared.wgsl",
-        "gbuffer.wgsl",
-        "paint.wgsl",
-        "bench.wgsl",
-        "bench_paint.wgsl",
-        "baseline.wgsl",
-        "blit.wgsl",
-        "compact.wgsl",
-        "scan.wgsl",
-        "mips.wgsl",
-        "skin.wgsl",
-        "shadow.wgsl",
-        "relief.wgsl"
-    );
-    all.extend(
-        GENERATE_PARTS
-            .iter()
-            .map(|(name, _, source)| (*name, *source)),
-    );
-    all
-}
-
-/// Every module the program can compile, by a name that says which pass and variant.
+/// Every module the program can compile, by a name that says which pass and variant: each
+/// pass's ([`crate::render::passes::shader_checks`]) and the viewer's blit.
 pub fn all_modules() -> Vec<(String, String)> {
-    let mut all: Vec<(String, String)> = [
-        ("compact", COMPACT),
-        ("skin", SKIN),
-        ("shadow", SHADOW),
-        ("mips", MIPS),
-        ("baseline", BASELINE),
-        ("blit", BLIT),
-        ("relief", RELIEF),
-    ]
-    .iter()
-    .map(|(n, s)| (n.to_string(), s.to_string()))
-    .collect();
-    all.push(("bench".into(), bench()));
-    all.push(("bench_paint".into(), bench_paint()));
-    for v in PaintVariant::all() {
-        all.push((format!("paint {:?}", v.defines()), paint(&v)));
-    }
-    for v in GBufferVariant::all() {
-        all.push((format!("gbuffer {:?}", v.defines()), gbuffer(&v)));
-    }
-    for v in GenerateVariant::every() {
-        all.push((format!("generate {:?}", v.defines()), generate(&v)));
-    }
+    let mut all: Vec<(String, String)> = crate::render::passes::shader_checks()
+        .into_iter()
+        .map(|c| (c.name, c.source))
+        .collect();
+    let blit = crate::render::blit::shader_check();
+    all.push((blit.name, blit.source));
     all
 }
 
@@ -323,9 +162,34 @@ mod tests {
         assert_eq!(preprocess(nested, &["LAYERS"]).replace('\n', ""), "b");
     }
 
+    /// Every `.wgsl` file under `shaders/`, by its path there.
+    fn shader_files() -> Vec<(String, String)> {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+        let mut files = Vec::new();
+        let mut dirs = vec![root.clone()];
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    dirs.push(path);
+                } else if path.extension().is_some_and(|e| e == "wgsl") {
+                    let name = path.strip_prefix(&root).unwrap().display().to_string();
+                    files.push((name, std::fs::read_to_string(&path).unwrap()));
+                }
+            }
+        }
+        files
+    }
+
     #[test]
     fn no_shader_has_an_else_if_ladder() {
-        for (name, source) in super::all_sources() {
+        let files = shader_files();
+        assert!(
+            files.len() > 10,
+            "the shaders folder: {} files",
+            files.len()
+        );
+        for (name, source) in files {
             let lines: Vec<&str> = source.lines().map(str::trim).collect();
             for w in lines.windows(2) {
                 assert!(

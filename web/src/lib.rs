@@ -192,7 +192,7 @@ impl App {
             .iter()
             .copied()
             .find(|f| {
-                painterly::render::passes::paint::TARGET_FORMATS.contains(&f.remove_srgb_suffix())
+                painterly::render::core::formats::TARGET_FORMATS.contains(&f.remove_srgb_suffix())
             })
             .ok_or("the canvas offers no 8-bit RGBA or BGRA format")?;
         let config = wgpu::SurfaceConfiguration {

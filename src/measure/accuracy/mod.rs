@@ -192,7 +192,7 @@ fn knob_time(knob: &str, passes: &[(&'static str, f64)]) -> f64 {
     if knob.starts_with("direction") || knob == "colour" {
         passes
             .iter()
-            .find(|(n, _)| *n == "generate.emit")
+            .find(|(n, _)| *n == crate::render::passes::generate::EMIT)
             .map_or(f64::NAN, |(_, ms)| *ms)
     } else {
         passes.iter().map(|(_, ms)| ms).sum()
@@ -353,7 +353,7 @@ mod tests {
             option: format!("cell {cell}"),
             strokes: 1,
             frame_ms: ms,
-            passes: vec![("generate.emit", ms)],
+            passes: vec![(crate::render::passes::generate::EMIT, ms)],
             knob_spread_ms: 0.0,
             knob_error_ms: 0.0,
             orientation: AngleError::default(),

@@ -11,12 +11,22 @@
 //! Reads the frame uniform, the G-buffer colour and the brush (the paint pass's bind group);
 //! writes the canvas, inside the paint pass.
 
+use std::sync::Arc;
+
+use anyhow::Result;
+
 use crate::frame::layout::FrameLayout;
 use crate::hash::{pcg, signed_float};
+use crate::render::Renderer;
+use crate::render::core::bindings::{blended, blended_pipeline, shader};
+use crate::render::core::pass::ShaderCheck;
+use crate::render::core::state::Pipelines;
 use crate::settings::StrokeStyle;
 
-/// Colour distance (RGB, 0..1 units) under which a corner counts as background.
-pub const REJECT_TOLERANCE: f32 = 0.02;
+/// The baseline's shader.
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "baseline.wgsl");
+
+pub use crate::frame::types::REJECT_TOLERANCE;
 
 /// One quad corner.
 #[repr(C)]
@@ -76,6 +86,25 @@ pub struct BaselinePass {
     pub pipeline: wgpu::RenderPipeline,
 }
 
+impl Pipelines for BaselinePass {
+    /// The target format it paints into.
+    type Key = wgpu::TextureFormat;
+    fn build(r: &Renderer, format: &wgpu::TextureFormat) -> Result<Self> {
+        let paint: Arc<super::paint::PaintPass> = r.pipelines(())?;
+        Ok(Self::new(&r.gpu.device, &paint, *format))
+    }
+}
+
+/// The baseline's module, checked against the paint pass's plain layout (it binds the same
+/// group).
+pub(crate) fn shader_check() -> ShaderCheck {
+    ShaderCheck {
+        name: "baseline".into(),
+        source: SHADER.into(),
+        groups: vec![(0, super::paint::plain_layout_entries())],
+    }
+}
+
 impl BaselinePass {
     /// The baseline's pipeline, painting into `format`.
     pub fn new(
@@ -83,12 +112,8 @@ impl BaselinePass {
         paint: &super::paint::PaintPass,
         format: wgpu::TextureFormat,
     ) -> Self {
-        let module = super::shader(
-            device,
-            "painterly.baseline",
-            crate::render::shaders::BASELINE,
-        );
-        let pipeline = super::paint::blended_pipeline(
+        let module = shader(device, "painterly.baseline", SHADER);
+        let pipeline = blended_pipeline(
             device,
             "painterly.baseline",
             &paint.pipeline_layout,
@@ -100,7 +125,7 @@ impl BaselinePass {
                 attributes: &ATTRIBUTES,
             })],
             wgpu::PrimitiveTopology::TriangleList,
-            &[super::paint::blended(format)],
+            &[blended(format)],
             None,
         );
         Self { pipeline }

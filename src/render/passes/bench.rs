@@ -8,14 +8,54 @@
 //! dispatch (the sweep's); the paint variant binds the paint pass's group and runs in every
 //! benchmark frame (`bench effects` times it beside the default scene's).
 
-use super::paint::{CANVAS_FORMAT, PaintPass, StrokeSource, Underpainting, canvas_texture};
-use super::{Slot, compute_pipeline_with};
-use crate::render::encode::FrameContext;
-use crate::render::plan::{PassPlan, PlanContext};
+use std::sync::Arc;
+
+use anyhow::Result;
+
+use super::generate::{Dispatches, GeneratePass};
+use super::paint::{PaintPass, StrokeSource, Underpainting};
+use crate::render::Renderer;
+use crate::render::core::bindings::{
+    Slot, bind_group, blended, blended_pipeline, compute_pipeline_with, group_layout, shader,
+};
+use crate::render::core::context::FrameContext;
+use crate::render::core::formats::{CANVAS_FORMAT, canvas_texture};
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext};
+use crate::render::core::state::Pipelines;
+use crate::render::shaders::preprocess;
 use crate::settings::effects::{GenerateVariant, PaintVariant};
 
+/// The node's name in the pass list.
+pub const NAME: &str = "bench";
+/// The load floor's timer.
+pub const FLOOR_LOAD: &str = "floor.load";
+/// The atomic append's timer.
+pub const ATOMIC_EMIT: &str = "atomic.emit";
+/// The paint floor's timer.
+pub const FLOOR_PAINT: &str = "floor.paint";
 /// The passes' timer names: the load floor, the atomic append, the paint floor.
-pub const TIMERS: [&str; 3] = ["floor.load", "atomic.emit", "floor.paint"];
+pub const TIMERS: [&str; 3] = [FLOOR_LOAD, ATOMIC_EMIT, FLOOR_PAINT];
+
+/// The benchmark's extra compute entry points, appended to the full Generate variant.
+const COMPUTE_SHADER: &str = crate::render::shaders::compose!("bench.wgsl");
+/// The paint floor before [`preprocess`]: use [`paint_source`].
+const PAINT_SHADER: &str =
+    crate::render::shaders::compose!("shared.wgsl", "paint.wgsl", "bench_paint.wgsl");
+
+/// The benchmark's compute variants, built on the full Generate variant.
+pub fn compute_source() -> String {
+    let full = GenerateVariant::full();
+    preprocess(
+        &format!("{}{COMPUTE_SHADER}", super::generate::unprocessed(&full)),
+        &full.defines(),
+    )
+}
+
+/// The benchmark's paint floor (on the unclipped paint shader).
+pub fn paint_source() -> String {
+    preprocess(PAINT_SHADER, &PaintVariant::FREE.defines())
+}
 
 /// Group 1 of the benchmark's compute variants (group 0 is Generate's): a sink, the append
 /// counter, the appended strokes.
@@ -33,15 +73,20 @@ pub struct BenchPasses {
     pub floor_paint: wgpu::RenderPipeline,
 }
 
+impl Pipelines for BenchPasses {
+    type Key = ();
+    fn build(r: &Renderer, _: &()) -> Result<Self> {
+        let generate: Arc<GeneratePass> = r.pipelines(GenerateVariant::full())?;
+        let paint: Arc<PaintPass> = r.pipelines(())?;
+        Ok(Self::new(&r.gpu.device, &generate, &paint))
+    }
+}
+
 impl BenchPasses {
     /// Builds them against Generate's layout and the paint pass's.
-    pub fn new(
-        device: &wgpu::Device,
-        generate: &super::generate::GeneratePass,
-        paint: &super::paint::PaintPass,
-    ) -> Self {
-        let layout = super::group_layout(device, "painterly.bench", BINDINGS);
-        let module = super::shader(device, "painterly.bench", &crate::render::shaders::bench());
+    pub fn new(device: &wgpu::Device, generate: &GeneratePass, paint: &PaintPass) -> Self {
+        let layout = group_layout(device, "painterly.bench", BINDINGS);
+        let module = shader(device, "painterly.bench", &compute_source());
         let layouts = [&generate.layout, &layout];
         let floor_load = compute_pipeline_with(
             device,
@@ -57,12 +102,8 @@ impl BenchPasses {
             &module,
             "atomic_emit",
         );
-        let paint_module = super::shader(
-            device,
-            "painterly.bench.paint",
-            &crate::render::shaders::bench_paint(),
-        );
-        let floor_paint = super::paint::blended_pipeline(
+        let paint_module = shader(device, "painterly.bench.paint", &paint_source());
+        let floor_paint = blended_pipeline(
             device,
             "painterly.bench.floor_paint",
             &paint.pipeline_layout,
@@ -74,7 +115,7 @@ impl BenchPasses {
                 attributes: &super::paint::STROKE_ATTRIBUTES,
             })],
             wgpu::PrimitiveTopology::TriangleStrip,
-            &[super::paint::blended(super::paint::CANVAS_FORMAT)],
+            &[blended(CANVAS_FORMAT)],
             None,
         );
         Self {
@@ -90,17 +131,17 @@ impl BenchPasses {
 /// a render pass reported near-zero times (0.03 ms for 921,600 cells).
 pub(crate) struct Node;
 
-impl super::node::PassNode for Node {
+impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "bench"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/bench.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "the benchmark (`painterly bench`) only"
     }
-    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+    fn runs(&self, shape: &FrameShape) -> bool {
         shape.bench && !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
@@ -110,36 +151,30 @@ impl super::node::PassNode for Node {
         // Never part of a rendered frame's plan.
         Vec::new()
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let device = &ctx.r.gpu.device;
-        let generate = ctx.r.generate_pass(GenerateVariant::full())?;
-        let passes = ctx
-            .r
-            .bench
-            .get_or_init(|| BenchPasses::new(device, &generate, &ctx.r.paint));
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let passes: Arc<BenchPasses> = ctx.r.pipelines(())?;
         // The compute floors bind the default Generate's group (the sweep's frames); a frame of
         // another variant (the surface anchor of `bench effects`) times the paint floor only.
-        let default_generate = ctx
-            .generate
-            .as_ref()
-            .is_some_and(|g| g.variant == GenerateVariant::full());
-        if let ([(generate_bg, _)], true) = (ctx.dispatches.as_slice(), default_generate) {
-            let generate_bg = generate_bg.clone();
-            encode_compute_floors(ctx, passes, &generate_bg);
+        let default_generate = ctx.generate == Some(GenerateVariant::full());
+        let one_dispatch = match ctx.scratch.get::<Dispatches>() {
+            Some(Dispatches(d)) if d.len() == 1 => Some(d[0].0.clone()),
+            _ => None,
+        };
+        if let (Some(generate_bg), true) = (one_dispatch, default_generate) {
+            encode_compute_floors(ctx, &passes, &generate_bg)?;
         }
-        let bench = bench_resources(ctx, passes);
+        let bench = bench_resources(ctx, &passes)?;
+        let (paint, bind_group) = super::paint::bind_group_of(ctx, &PaintVariant::FREE)?;
         PaintPass::encode(
-            &ctx.r
-                .paint
-                .pipelines(device, CANVAS_FORMAT, false, PaintVariant::FREE),
+            &paint.pipelines(&ctx.r.gpu.device, CANVAS_FORMAT, false, PaintVariant::FREE),
             ctx.encoder,
             &bench.canvas,
             None,
             &ctx.res.depth_view,
-            &ctx.res.paint_bg,
+            &bind_group,
             ctx.frame.settings.background,
             Underpainting::None,
-            ctx.timer.map(|t| t.render("floor.paint")),
+            ctx.timer.map(|t| t.render(FLOOR_PAINT)),
             StrokeSource::Indirect {
                 strokes: &ctx.res.strokes,
                 draw_args: &ctx.res.draw_args,
@@ -147,6 +182,23 @@ impl super::node::PassNode for Node {
             },
         );
         Ok(())
+    }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        let full = GenerateVariant::full();
+        let compute = ShaderCheck {
+            name: "bench".into(),
+            source: compute_source(),
+            groups: vec![
+                (0, super::generate::layout_entries(&full)),
+                (1, crate::render::core::bindings::layout_entries(BINDINGS)),
+            ],
+        };
+        let paint = ShaderCheck {
+            name: "bench_paint".into(),
+            source: paint_source(),
+            groups: vec![(0, super::paint::plain_layout_entries())],
+        };
+        vec![compute, paint]
     }
 }
 
@@ -161,12 +213,12 @@ pub(crate) struct BenchResources {
 }
 
 /// The frame's benchmark resources, made on its first benchmark frame.
-fn bench_resources(ctx: &mut FrameContext<'_>, passes: &BenchPasses) -> BenchResources {
+fn bench_resources(ctx: &mut FrameContext<'_>, passes: &BenchPasses) -> Result<BenchResources> {
     let device = &ctx.r.gpu.device;
     let layout = &ctx.res.key.layout;
     ctx.res
-        .bench
-        .get_or_insert_with(|| {
+        .own
+        .get_or_try_insert_with(|| -> Result<_> {
             let storage = crate::render::resources::storage;
             let sink = storage(
                 device,
@@ -186,7 +238,7 @@ fn bench_resources(ctx: &mut FrameContext<'_>, passes: &BenchPasses) -> BenchRes
                 layout.stroke_buffer_bytes(),
                 wgpu::BufferUsages::empty(),
             );
-            let bind_group = super::bind_group(
+            let bind_group = bind_group(
                 device,
                 "painterly.bench",
                 &passes.layout,
@@ -203,14 +255,14 @@ fn bench_resources(ctx: &mut FrameContext<'_>, passes: &BenchPasses) -> BenchRes
                 layout.width,
                 layout.height,
             );
-            BenchResources {
+            Ok(BenchResources {
                 canvas: canvas.create_view(&Default::default()),
                 counter,
                 bind_group,
                 _kept: (canvas, [sink, appended]),
-            }
+            })
         })
-        .clone()
+        .map(|b| b.clone())
 }
 
 /// The load floor and the atomic append, over the frame's one Generate dispatch.
@@ -218,13 +270,13 @@ fn encode_compute_floors(
     ctx: &mut FrameContext<'_>,
     passes: &BenchPasses,
     generate_bg: &wgpu::BindGroup,
-) {
-    let bench = bench_resources(ctx, passes);
+) -> Result<()> {
+    let bench = bench_resources(ctx, passes)?;
     let layout = &ctx.res.key.layout;
     ctx.encoder.clear_buffer(&bench.counter, 0, None);
     for (name, pipeline) in [
-        ("floor.load", &passes.floor_load),
-        ("atomic.emit", &passes.atomic_emit),
+        (FLOOR_LOAD, &passes.floor_load),
+        (ATOMIC_EMIT, &passes.atomic_emit),
     ] {
         let mut pass = ctx
             .encoder
@@ -237,4 +289,5 @@ fn encode_compute_floors(
         pass.set_bind_group(1, &bench.bind_group, &[]);
         pass.dispatch_workgroups(layout.generate_groups[0], layout.generate_groups[1], 1);
     }
+    Ok(())
 }

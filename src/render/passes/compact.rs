@@ -4,11 +4,24 @@
 //! stroke order, hence blending order, hence the picture, identical from run to run.
 //! CPU twin: `src/cpu/compact.rs`.
 
+use std::sync::Arc;
+
+use anyhow::Result;
 use wgpu::ShaderStages;
 
-use super::{Slot, compute_pipeline};
-use crate::render::encode::FrameContext;
-use crate::render::plan::{PassPlan, PlanContext};
+use crate::render::Renderer;
+use crate::render::core::bindings::{Slot, bind_group, compute_pipeline, group_layout, shader};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext};
+use crate::render::core::state::Pipelines;
+
+/// The pass's name: its `--explain` row and its timer.
+pub const NAME: &str = "compact";
+
+/// Compact's shader (the workgroup scan it shares with nothing else, then the pass).
+pub const SHADER: &str =
+    crate::render::shaders::compose!("shared.wgsl", "scan.wgsl", "compact.wgsl");
 
 /// Compact's bindings: stroke params, block counts, block offsets, draw arguments.
 pub const BINDINGS: &[Slot] = &[
@@ -25,11 +38,21 @@ pub struct CompactPass {
     pipeline: wgpu::ComputePipeline,
 }
 
+impl Pipelines for CompactPass {
+    type Key = ();
+    fn build(r: &Renderer, _: &()) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device))
+    }
+}
+
+/// Compact's bind group over the frame's buffers (its per-frame resource).
+struct CompactBindings(wgpu::BindGroup);
+
 impl CompactPass {
     /// Builds the pipeline.
     pub fn new(device: &wgpu::Device) -> Self {
-        let layout = super::group_layout(device, "painterly.compact", BINDINGS);
-        let module = super::shader(device, "painterly.compact", crate::render::shaders::COMPACT);
+        let layout = group_layout(device, "painterly.compact", BINDINGS);
+        let module = shader(device, "painterly.compact", SHADER);
         let pipeline = compute_pipeline(device, "painterly.compact", &layout, &module, "main");
         Self { layout, pipeline }
     }
@@ -49,7 +72,7 @@ impl CompactPass {
             block_offsets.as_entire_binding(),
             draw_args.as_entire_binding(),
         ];
-        super::bind_group(
+        bind_group(
             device,
             "painterly.compact",
             &self.layout,
@@ -78,36 +101,46 @@ impl CompactPass {
 /// The frame's node: one Compact over every dispatch's blocks.
 pub(crate) struct Node;
 
-impl super::node::PassNode for Node {
+impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "compact"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/compact.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "the compute pipeline"
     }
-    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+    fn runs(&self, shape: &FrameShape) -> bool {
         !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["compact"]
+        &[NAME]
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         vec![PassPlan {
-            name: "compact",
+            name: NAME,
             kind: "compute, 1 workgroup of 256".into(),
             reads: vec![p.params.clone(), p.blocks.clone()],
             writes: vec![p.offsets.clone(), p.args.clone()],
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        ctx.r.compact.encode(
-            ctx.encoder,
-            &ctx.res.compact_bg,
-            ctx.timer.map(|t| t.compute("compact")),
-        );
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass: Arc<CompactPass> = ctx.r.pipelines(())?;
+        let res = &mut *ctx.res;
+        let CompactBindings(bg) = res.own.get_or_try_insert_with(|| {
+            Ok(CompactBindings(pass.bind_group(
+                &ctx.r.gpu.device,
+                &res.stroke_params,
+                &res.block_counts,
+                &res.block_offsets,
+                &res.draw_args,
+            )))
+        })?;
+        pass.encode(ctx.encoder, bg, ctx.timer.map(|t| t.compute(NAME)));
         Ok(())
+    }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        vec![ShaderCheck::fixed(NAME, SHADER, &[(0, BINDINGS)])]
     }
 }

@@ -19,97 +19,58 @@
 //! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
 //! attribute, no projection code, no second colour target.
 
+use std::sync::Arc;
+
+use anyhow::Result;
+
 use crate::frame::types::{MaterialVertex, OBJECT_STRIDE, ObjectUniforms, Vertex};
-use crate::render::encode::FrameContext;
-use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
-use crate::settings::effects::{GBufferVariant, Underpaint};
+use crate::render::Renderer;
+use crate::render::core::bindings::{Slot, bind_group, group_layout, shader};
+use crate::render::core::context::{Canvas, FrameContext};
+use crate::render::core::formats::DEPTH_FORMAT;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext, Resource, buffer};
+use crate::render::core::state::Pipelines;
+use crate::render::core::targets::{GBufferTargets, attachment_formats, underpaint_location};
+use crate::settings::effects::GBufferVariant;
+
+/// The pass's name: its `--explain` row and its timer.
+pub const NAME: &str = "gbuffer";
+
+/// The G-buffer shader before [`crate::render::shaders::preprocess`]: use [`source`].
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "gbuffer.wgsl");
+
+/// The G-buffer shader of variant `v` (its underpainting at the location after its other
+/// attachments: [`underpaint_location`]).
+pub fn source(v: &GBufferVariant) -> String {
+    let source = crate::render::shaders::preprocess(SHADER, &v.defines());
+    match underpaint_location(v) {
+        Some(n) => source.replace("@location(UNDERPAINT)", &format!("@location({n})")),
+        None => source,
+    }
+}
 
 /// Group 0: the frame uniform.
-pub const FRAME_BINDINGS: &[super::Slot] =
-    &[super::Slot::Uniform(wgpu::ShaderStages::VERTEX_FRAGMENT)];
+pub const FRAME_BINDINGS: &[Slot] = &[Slot::Uniform(wgpu::ShaderStages::VERTEX_FRAGMENT)];
 
 /// Group 1: the object uniform buffer, one [`OBJECT_STRIDE`] slot per object.
-pub const OBJECT_BINDINGS: &[super::Slot] = &[super::Slot::UniformSlot(
+pub const OBJECT_BINDINGS: &[Slot] = &[Slot::UniformSlot(
     wgpu::ShaderStages::VERTEX_FRAGMENT,
     size_of::<ObjectUniforms>() as u64,
 )];
 
 /// Group 2, textured variants only: the mesh's texture array and its sampler.
-pub const MATERIAL_BINDINGS: &[super::Slot] = &[
-    super::Slot::Texture(
+pub const MATERIAL_BINDINGS: &[Slot] = &[
+    Slot::Texture(
         wgpu::ShaderStages::FRAGMENT,
         wgpu::TextureSampleType::Float { filterable: true },
         wgpu::TextureViewDimension::D2Array,
     ),
-    super::Slot::Sampler(
+    Slot::Sampler(
         wgpu::ShaderStages::FRAGMENT,
         wgpu::SamplerBindingType::Filtering,
     ),
 ];
-
-/// The depth attachment's format.
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// The format of the depth's colour copy (`GBufferVariant::depth_copy`): the depth's f32 bits,
-/// since wgpu's GL backend cannot render to R32Float.
-pub const DEPTH_COPY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
-/// The object-id attachment's format (`GBufferVariant::object_ids`): 0 is the background, an
-/// object's id its slot + 1, so a frame holds up to [`MAX_OBJECTS`] objects.
-pub const OBJECT_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Uint;
-/// The normal attachment's format (`GBufferVariant::normals`): half floats, as the EXR holds
-/// them.
-pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// The most objects one frame draws (the object ids' range).
-pub const MAX_OBJECTS: usize = u16::MAX as usize;
-
-/// The colour attachments of `variant` at their fixed locations (colour 0, direction 1, depth
-/// copy 2, object id 3, normal 4; `None` where the variant has none), trailing gaps dropped, and
-/// then the canvas where the variant writes the underpainting ([`underpaint_location`]): the
-/// pipeline's targets and the pass's attachments both follow it.
-pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureFormat>> {
-    let mut f = vec![
-        Some(variant.precision.color_format()),
-        variant
-            .direction
-            .then(|| variant.precision.direction_format()),
-        variant.depth_copy.then_some(DEPTH_COPY_FORMAT),
-        variant.object_ids.then_some(OBJECT_ID_FORMAT),
-        variant.normals.then_some(NORMAL_FORMAT),
-    ];
-    while f.last() == Some(&None) {
-        f.pop();
-    }
-    if let Some(canvas) = variant.underpaint {
-        f.push(Some(canvas.format));
-    }
-    f
-}
-
-/// Where `variant` writes the underpainting: the location after its other attachments (so it
-/// adds no gap); `None` where it does not.
-pub fn underpaint_location(variant: &GBufferVariant) -> Option<u32> {
-    variant
-        .underpaint
-        .map(|_| attachment_formats(variant).len() as u32 - 1)
-}
-
-/// Whether `variant`'s attachments and a canvas of `canvas` format beside them fit `limits`:
-/// as many colour attachments as the device allows, and their bytes per sample counted as wgpu
-/// validates a pipeline's targets (each aligned to its component size, then its byte cost). Where
-/// they do not (WebGL2's four attachments in a frame of several objects, or 32-bit colour with the
-/// EXR's normals), the paint pass draws the underpainting itself.
-pub fn underpaint_fits(
-    variant: &GBufferVariant,
-    canvas: wgpu::TextureFormat,
-    limits: &wgpu::Limits,
-) -> bool {
-    let formats = attachment_formats(&variant.underpainted(Some(Underpaint::opaque(canvas))));
-    let bytes = formats.iter().flatten().fold(0u32, |total, f| {
-        let align = f.target_component_alignment().unwrap_or(1);
-        total.next_multiple_of(align) + f.target_pixel_byte_cost().unwrap_or(0)
-    });
-    formats.len() as u32 <= limits.max_color_attachments
-        && bytes <= limits.max_color_attachment_bytes_per_sample
-}
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
@@ -153,122 +114,10 @@ pub struct ObjectDraw<'a> {
     pub slot: u32,
 }
 
-/// The G-buffer textures of one frame.
-pub struct GBufferTargets {
-    /// Gooch colour, coverage in alpha.
-    pub color: wgpu::Texture,
-    /// Absent when the variant writes no direction.
-    pub direction: Option<wgpu::Texture>,
-    /// Depth (Depth32Float).
-    pub depth: wgpu::Texture,
-    /// The depth's bits again as R32Uint, where the variant writes them (`depth_copy`).
-    pub depth_copy: Option<wgpu::Texture>,
-    /// Each pixel's object id (R16Uint, 0 the background), where the variant writes them.
-    pub object_ids: Option<wgpu::Texture>,
-    /// The view-space normal (Rgba16Float), where the variant writes it.
-    pub normals: Option<wgpu::Texture>,
-}
-
-/// A `w` x `h` render target of one mip level that passes read and the frame reads back.
-pub(crate) fn target(
-    device: &wgpu::Device,
-    label: &str,
-    format: wgpu::TextureFormat,
-    w: u32,
-    h: u32,
-) -> wgpu::Texture {
-    target_mips(device, label, format, w, h, 1)
-}
-
-fn target_mips(
-    device: &wgpu::Device,
-    label: &str,
-    format: wgpu::TextureFormat,
-    w: u32,
-    h: u32,
-    mips: u32,
-) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: mips.max(1),
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    })
-}
-
-impl GBufferTargets {
-    /// The targets of variant `v` at `width` x `height`, the colour with `color_mips` mip
-    /// levels (1 but in a layered frame).
-    pub fn new(
-        device: &wgpu::Device,
-        v: &GBufferVariant,
-        width: u32,
-        height: u32,
-        color_mips: u32,
-    ) -> Self {
-        Self {
-            color: target_mips(
-                device,
-                "painterly.gbuffer.color",
-                v.precision.color_format(),
-                width,
-                height,
-                color_mips,
-            ),
-            direction: v.direction.then(|| {
-                target(
-                    device,
-                    "painterly.gbuffer.direction",
-                    v.precision.direction_format(),
-                    width,
-                    height,
-                )
-            }),
-            depth: target(
-                device,
-                "painterly.gbuffer.depth",
-                DEPTH_FORMAT,
-                width,
-                height,
-            ),
-            depth_copy: v.depth_copy.then(|| {
-                target(
-                    device,
-                    "painterly.gbuffer.depth_copy",
-                    DEPTH_COPY_FORMAT,
-                    width,
-                    height,
-                )
-            }),
-            object_ids: v.object_ids.then(|| {
-                target(
-                    device,
-                    "painterly.gbuffer.object_ids",
-                    OBJECT_ID_FORMAT,
-                    width,
-                    height,
-                )
-            }),
-            normals: v.normals.then(|| {
-                target(
-                    device,
-                    "painterly.gbuffer.normals",
-                    NORMAL_FORMAT,
-                    width,
-                    height,
-                )
-            }),
-        }
+impl Pipelines for GBufferPass {
+    type Key = GBufferVariant;
+    fn build(r: &Renderer, variant: &GBufferVariant) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device, *variant))
     }
 }
 
@@ -276,11 +125,7 @@ impl GBufferPass {
     /// Builds the pipeline of `variant`.
     pub fn new(device: &wgpu::Device, variant: GBufferVariant) -> Self {
         let (layout, object_layout) = Self::bind_group_layouts(device);
-        let module = super::shader(
-            device,
-            "painterly.gbuffer",
-            &crate::render::shaders::gbuffer(&variant),
-        );
+        let module = shader(device, "painterly.gbuffer", &source(&variant));
         let attributes = if variant.direction {
             &VERTEX_ATTRIBUTES[..]
         } else {
@@ -293,7 +138,7 @@ impl GBufferPass {
         };
         let material_layout = variant
             .texture
-            .then(|| super::group_layout(device, "painterly.gbuffer.material", MATERIAL_BINDINGS));
+            .then(|| group_layout(device, "painterly.gbuffer.material", MATERIAL_BINDINGS));
         let samplers = variant.texture.then(|| {
             let sampler = |label, mag| {
                 device.create_sampler(&wgpu::SamplerDescriptor {
@@ -331,7 +176,7 @@ impl GBufferPass {
             .map(|f| f.map(Into::into))
             .collect();
         let shadow_layout = variant.shadows.then(|| {
-            super::group_layout(
+            group_layout(
                 device,
                 "painterly.gbuffer.shadow",
                 super::shadow::GBUFFER_BINDINGS,
@@ -408,7 +253,7 @@ impl GBufferPass {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
         });
-        Some(super::bind_group(
+        Some(bind_group(
             device,
             "painterly.gbuffer.material",
             layout,
@@ -425,8 +270,8 @@ impl GBufferPass {
     pub fn bind_group_layouts(
         device: &wgpu::Device,
     ) -> (wgpu::BindGroupLayout, wgpu::BindGroupLayout) {
-        let frame = super::group_layout(device, "painterly.gbuffer.frame", FRAME_BINDINGS);
-        let object = super::group_layout(device, "painterly.gbuffer.object", OBJECT_BINDINGS);
+        let frame = group_layout(device, "painterly.gbuffer.frame", FRAME_BINDINGS);
+        let object = group_layout(device, "painterly.gbuffer.object", OBJECT_BINDINGS);
         (frame, object)
     }
 
@@ -438,14 +283,14 @@ impl GBufferPass {
         frame: &wgpu::Buffer,
         objects: &wgpu::Buffer,
     ) -> (wgpu::BindGroup, wgpu::BindGroup) {
-        let frame_bg = super::bind_group(
+        let frame_bg = bind_group(
             device,
             "painterly.gbuffer.frame",
             &self.layout,
             FRAME_BINDINGS,
             &[frame.as_entire_binding()],
         );
-        let object_bg = super::bind_group(
+        let object_bg = bind_group(
             device,
             "painterly.gbuffer.object",
             &self.object_layout,
@@ -584,21 +429,21 @@ impl GBufferPass {
 /// The frame's node: every object drawn into the G-buffer with its own variant.
 pub(crate) struct Node;
 
-impl super::node::PassNode for Node {
+impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "gbuffer"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/gbuffer.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "always"
     }
-    fn runs(&self, _: &super::node::FrameShape) -> bool {
+    fn runs(&self, _: &FrameShape) -> bool {
         true
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["gbuffer"]
+        &[NAME]
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         let (mesh, gv, mv) = (p.mesh, p.gv, p.mv);
@@ -648,10 +493,10 @@ impl super::node::PassNode for Node {
         writes.extend(p.object_ids.clone());
         if p.underpaint_in_gbuffer {
             // The underpainting, into the canvas paint then loads.
-            writes.push(crate::render::passes::paint::canvas_resource(p));
+            writes.push(p.paint_canvas());
         }
         vec![PassPlan {
-            name: "gbuffer",
+            name: NAME,
             kind: format!(
                 "raster, {} triangles, {}",
                 mesh.indices.len() / 3,
@@ -665,13 +510,21 @@ impl super::node::PassNode for Node {
             writes,
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let draws: Vec<ObjectDraw> = ctx
-            .frame
-            .objects
-            .iter()
-            .zip(&ctx.object_passes)
-            .zip(&ctx.material_bgs)
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let device = &ctx.r.gpu.device;
+        let passes = (ctx.object_variants.iter())
+            .map(|v| ctx.r.pipelines::<GBufferPass>(*v))
+            .collect::<Result<Vec<_>>>()?;
+        let material_bgs: Vec<Option<wgpu::BindGroup>> = (ctx.frame.objects.iter())
+            .zip(&passes)
+            .map(|(o, p)| {
+                let t = o.mesh.texture()?;
+                p.material_bind_group(device, t, o.mesh.texture_nearest())
+            })
+            .collect();
+        let draws: Vec<ObjectDraw> = (ctx.frame.objects.iter())
+            .zip(&passes)
+            .zip(&material_bgs)
             .enumerate()
             .map(|(i, ((o, pass), material_bg))| ObjectDraw {
                 pipeline: pass.pipeline(),
@@ -686,80 +539,69 @@ impl super::node::PassNode for Node {
                 slot: i as u32,
             })
             .collect();
-        let canvas = crate::render::encode::Canvas::of(ctx.res, ctx.target);
+        let bindings = frame_bindings(ctx)?;
+        let (frame_bg, object_bg) = (bindings.frame.clone(), bindings.object.clone());
+        let shadow = ctx.res.own.get::<super::shadow::ShadowResources>();
+        let canvas = Canvas::of(ctx.res, ctx.target);
         let underpaint = ctx.underpaint.map(|u| (canvas.view, u.alpha()));
-        let res = &ctx.res;
         GBufferPass::encode(
             ctx.encoder,
-            &res.targets,
-            &res.gbuffer_bg,
-            &res.object_bg,
-            res.shadow.as_ref().map(|s| &s.gbuffer_bg),
+            &ctx.res.targets,
+            &frame_bg,
+            &object_bg,
+            shadow.map(|s| &s.gbuffer_bg),
             &draws,
             ctx.frame.settings.background,
             underpaint,
-            ctx.timer.map(|t| t.render("gbuffer")),
+            ctx.timer.map(|t| t.render(NAME)),
         );
         Ok(())
     }
-}
-
-/// Whether `mesh` is a closed surface wound outwards ([`crate::scene::mesh::closed`]).
-pub(crate) fn closed_mesh(mesh: &crate::scene::mesh::PreparedMesh) -> bool {
-    let positions: Vec<glam::Vec3> = mesh
-        .vertices
-        .iter()
-        .map(|v| glam::Vec3::from(v.position))
-        .collect();
-    crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::settings::effects::{Accuracy, Effects, Precision};
-
-    const CANVAS: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-
-    #[test]
-    fn the_underpainting_fits_where_the_attachments_leave_room() {
-        let web = wgpu::Limits::default();
-        let webgl2 = wgpu::Limits::downlevel_webgl2_defaults();
-        let default = GBufferVariant::of(&Effects::default(), &Accuracy::default());
-        // Colour 8 + direction 4 + canvas 8 bytes (wgpu's table: 8-bit RGBA costs 8), 3 of 8.
-        assert!(default.direction && default.precision == Precision::U8);
-        assert!(underpaint_fits(&default, CANVAS, &web));
-        assert!(underpaint_fits(&default, CANVAS, &webgl2));
-        // WebGL2 allows four attachments: its depth copy and a frame's object ids fill them.
-        let gl = GBufferVariant {
-            depth_copy: true,
-            ..default
-        };
-        assert!(underpaint_fits(&gl, CANVAS, &webgl2));
-        assert!(!underpaint_fits(&gl.with_objects(2), CANVAS, &webgl2));
-        // 32-bit colour with the EXR's normals: 16 + 8 + 8 + 8 bytes, over WebGPU's 32.
-        let wide = GBufferVariant {
-            precision: Precision::F32,
-            normals: true,
-            ..default
-        };
-        assert!(!underpaint_fits(&wide, CANVAS, &web));
-        assert!(underpaint_fits(
-            &wide,
-            CANVAS,
-            &wgpu::Limits {
-                max_color_attachment_bytes_per_sample: 64,
-                ..web
-            }
-        ));
-        // The canvas goes after the others, gaps and all.
-        let v = wide.underpainted(Some(Underpaint::opaque(CANVAS)));
-        assert_eq!(underpaint_location(&v), Some(5));
-        assert_eq!(attachment_formats(&v)[5], Some(CANVAS));
-        assert_eq!(
-            underpaint_location(&default.underpainted(Some(Underpaint::opaque(CANVAS)))),
-            Some(2)
-        );
-        assert_eq!(underpaint_location(&default), None);
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        GBufferVariant::all()
+            .into_iter()
+            .map(|v| {
+                let material: &[Slot] = if v.texture { MATERIAL_BINDINGS } else { &[] };
+                let shadow: &[Slot] = if v.shadows {
+                    super::shadow::GBUFFER_BINDINGS
+                } else {
+                    &[]
+                };
+                ShaderCheck::fixed(
+                    &format!("{NAME} {:?}", v.defines()),
+                    &source(&v),
+                    &[
+                        (0, FRAME_BINDINGS),
+                        (1, OBJECT_BINDINGS),
+                        (2, material),
+                        (3, shadow),
+                    ],
+                )
+            })
+            .collect()
     }
+}
+
+/// The frame uniform's and the object slots' bind groups (group 0 and 1 of every variant, and
+/// group 1 of the shadow pass): the pass's per-frame resource.
+pub(crate) struct FrameBindings {
+    /// Group 0: the frame uniform.
+    pub frame: wgpu::BindGroup,
+    /// Group 1: the object uniform buffer, one slot at a dynamic offset.
+    pub object: wgpu::BindGroup,
+}
+
+/// The frame's [`FrameBindings`], made on first use (by the shadow pass or this one).
+pub(crate) fn frame_bindings<'c>(ctx: &'c mut FrameContext<'_>) -> Result<&'c FrameBindings> {
+    // The layouts every variant shares: those of the frame's variant without material code.
+    let pass: Arc<GBufferPass> = ctx
+        .r
+        .pipelines(ctx.res.key.gbuffer.for_mesh(false, false))?;
+    let device = &ctx.r.gpu.device;
+    let res = &mut *ctx.res;
+    let bindings = res.own.get_or_try_insert_with(|| {
+        let (frame, object) = pass.bind_groups(device, &res.frame_uniforms, &res.objects);
+        Ok(FrameBindings { frame, object })
+    })?;
+    Ok(bindings)
 }

@@ -12,18 +12,105 @@
 //! is coloured from its (covered) centre, never from the background, so no "shadow" forms.
 //! CPU twin: `src/cpu/generate.rs`.
 
+use std::sync::Arc;
+
 use wgpu::{ShaderStages, TextureSampleType};
 
 use anyhow::Result;
 
-use super::node::FrameShape;
-use super::{compute_pipeline, storage_entry, texture_entry, uniform_entry};
 use crate::frame::layout::FrameLayout;
-use crate::render::encode::FrameContext;
-use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
+use crate::render::Renderer;
+use crate::render::core::bindings::{
+    compute_pipeline, shader, storage_entry, texture_entry, uniform_entry,
+};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext, Resource, buffer};
+use crate::render::core::state::Pipelines;
+use crate::render::shaders::{SHARED, preprocess};
 use crate::settings::effects::GenerateVariant;
+use bindings::GenerateBindings;
 
+mod bindings;
 mod surface;
+
+/// The count stage's name: its `--explain` row and its timer.
+pub const COUNT: &str = "generate.count";
+/// The emit stage's name: its `--explain` row and its timer.
+pub const EMIT: &str = "generate.emit";
+
+/// Generate's parts (`shaders/generate/`), in module order, each with the `#if` name that
+/// includes it (`None`: every variant). [`source`] composes a variant's module from the parts
+/// its features need, so a variant's source holds only its own features.
+pub const PARTS: [(&str, Option<&str>, &str); 8] = [
+    (
+        "generate/stroke.wgsl",
+        None,
+        include_str!("../../../shaders/generate/stroke.wgsl"),
+    ),
+    (
+        "generate/bindings.wgsl",
+        None,
+        include_str!("../../../shaders/generate/bindings.wgsl"),
+    ),
+    (
+        "generate/candidates.wgsl",
+        None,
+        include_str!("../../../shaders/generate/candidates.wgsl"),
+    ),
+    (
+        "generate/direction.wgsl",
+        Some("DIRECTION_TEXTURE"),
+        include_str!("../../../shaders/generate/direction.wgsl"),
+    ),
+    (
+        "generate/isophotes.wgsl",
+        Some("DIRECTION_IMAGE"),
+        include_str!("../../../shaders/generate/isophotes.wgsl"),
+    ),
+    (
+        "generate/surface.wgsl",
+        Some("SURFACE"),
+        include_str!("../../../shaders/generate/surface.wgsl"),
+    ),
+    (
+        "generate/layers.wgsl",
+        Some("LAYERS"),
+        include_str!("../../../shaders/generate/layers.wgsl"),
+    ),
+    (
+        "generate/curves.wgsl",
+        Some("CURVE"),
+        include_str!("../../../shaders/generate/curves.wgsl"),
+    ),
+];
+
+/// Generate's module for variant `v` before [`preprocess`]: `shared.wgsl`, then the parts of
+/// [`PARTS`] its features include.
+pub fn unprocessed(v: &GenerateVariant) -> String {
+    let defines = v.defines();
+    let mut source = format!("{SHARED}\n");
+    for (_, feature, part) in PARTS {
+        if feature.is_none_or(|f| defines.contains(&f)) {
+            source.push_str(part);
+            source.push('\n');
+        }
+    }
+    source
+}
+
+/// The Generate shader of variant `v`.
+pub fn source(v: &GenerateVariant) -> String {
+    preprocess(&unprocessed(v), &v.defines())
+}
+
+/// The layout entries of `variant`'s bindings, in binding order.
+pub fn layout_entries(variant: &GenerateVariant) -> Vec<wgpu::BindGroupLayoutEntry> {
+    GenerateBinding::of(variant)
+        .into_iter()
+        .map(|b| b.layout_entry(variant))
+        .collect()
+}
 
 /// A binding of Generate (`shaders/generate/`), by what it holds; its number is [`GenerateBinding::number`].
 /// [`GenerateBinding::of`] is the one statement of which bindings a variant has: the layout, the
@@ -189,22 +276,25 @@ pub struct GeneratePass {
     emit: wgpu::ComputePipeline,
 }
 
+impl Pipelines for GeneratePass {
+    type Key = GenerateVariant;
+    /// An error where this backend cannot build them (wgpu's GL backend: naga's GLSL output
+    /// has no `textureLoad` of a depth texture), naming the backend and what to use instead.
+    fn build(r: &Renderer, variant: &GenerateVariant) -> Result<Self> {
+        r.gpu.checked("the Generate compute pipelines", || {
+            GeneratePass::new(&r.gpu.device, *variant)
+        })
+    }
+}
+
 impl GeneratePass {
     /// Builds the pipelines of `variant`.
     pub fn new(device: &wgpu::Device, variant: GenerateVariant) -> Self {
-        let entries: Vec<_> = GenerateBinding::of(&variant)
-            .into_iter()
-            .map(|b| b.layout_entry(&variant))
-            .collect();
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("painterly.generate"),
-            entries: &entries,
+            entries: &layout_entries(&variant),
         });
-        let module = super::shader(
-            device,
-            "painterly.generate",
-            &crate::render::shaders::generate(&variant),
-        );
+        let module = shader(device, "painterly.generate", &source(&variant));
         Self {
             count: compute_pipeline(
                 device,
@@ -371,12 +461,12 @@ impl Node {
     pub(crate) const EMIT: Node = Node(Stage::Emit);
 }
 
-impl super::node::PassNode for Node {
+impl PassNode for Node {
     fn name(&self) -> &'static str {
         self.timers()[0]
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/generate.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "the compute pipeline"
@@ -386,8 +476,8 @@ impl super::node::PassNode for Node {
     }
     fn timers(&self) -> &'static [&'static str] {
         match self.0 {
-            Stage::Count => &["generate.count"],
-            Stage::Emit => &["generate.emit"],
+            Stage::Count => &[COUNT],
+            Stage::Emit => &[EMIT],
         }
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
@@ -419,23 +509,29 @@ impl super::node::PassNode for Node {
         }]
     }
     fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
-        let pass = ctx.generate_pass()?;
+        let pass: Arc<GeneratePass> = ctx.r.pipelines(ctx.generate_variant()?)?;
         if self.0 == Stage::Count {
-            ctx.dispatches = if pass.variant.surface.is_some() {
-                surface::dispatches(ctx, &pass)?
+            let mut bindings = ctx.res.own.take::<GenerateBindings>().unwrap_or_default();
+            let dispatches = if pass.variant.surface.is_some() {
+                surface::dispatches(ctx, &pass, &mut bindings)
             } else if pass.variant.layers {
-                layer_dispatches(ctx, &pass)?
+                layer_dispatches(ctx, &pass, &mut bindings)
             } else {
-                let bg = ctx
-                    .res
-                    .generate_bind_group(&ctx.r.gpu.device, &pass)
-                    .map_err(anyhow::Error::msg)?;
-                vec![(bg.clone(), ctx.res.key.layout.generate_groups)]
+                bindings
+                    .generate_bind_group(&ctx.r.gpu.device, &pass, ctx.res)
+                    .map(|bg| vec![(bg.clone(), ctx.res.key.layout.generate_groups)])
+                    .map_err(anyhow::Error::msg)
             };
+            ctx.res.own.put(bindings);
+            ctx.scratch.put(Dispatches(dispatches?));
         }
+        let Dispatches(dispatches) = ctx
+            .scratch
+            .get()
+            .ok_or_else(|| anyhow::anyhow!("Generate's emit before its count"))?;
         // One timestamp pair per pass name over several dispatches: the first carries it.
         let (timer, name) = (ctx.timer, self.name());
-        for (k, (bg, g)) in ctx.dispatches.iter().enumerate() {
+        for (k, (bg, g)) in dispatches.iter().enumerate() {
             let ts = timer.filter(|_| k == 0).map(|t| t.compute(name));
             match self.0 {
                 Stage::Count => pass.encode_count(ctx.encoder, bg, *g, ts),
@@ -444,21 +540,39 @@ impl super::node::PassNode for Node {
         }
         Ok(())
     }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        if self.0 == Stage::Emit {
+            // The count node checks the module both stages share.
+            return Vec::new();
+        }
+        GenerateVariant::every()
+            .into_iter()
+            .map(|v| ShaderCheck {
+                name: format!("generate {:?}", v.defines()),
+                source: source(&v),
+                groups: vec![(0, layout_entries(&v))],
+            })
+            .collect()
+    }
 }
+
+/// Generate's dispatches this frame (bind group, workgroups), bound by the count node and read
+/// by the emit node and the benchmark's passes.
+pub(crate) struct Dispatches(pub Vec<(wgpu::BindGroup, [u32; 2])>);
 
 /// A layered frame: one dispatch per layer (stroke order is layer order, coarse first, then
 /// cell order), each with its layer's uniform.
 fn layer_dispatches(
     ctx: &mut FrameContext<'_>,
     pass: &GeneratePass,
+    bindings: &mut GenerateBindings,
 ) -> Result<Vec<(wgpu::BindGroup, [u32; 2])>> {
     let (s, layout, gpu) = (ctx.frame.settings, ctx.res.key.layout, &ctx.r.gpu);
     let mut groups = Vec::with_capacity(layout.layer_count as usize);
     for k in 0..layout.layer_count as usize {
         let params = layout.layer_params(k, s.layer_threshold);
-        let (bg, written) = ctx
-            .res
-            .layer_bind_group(&gpu.device, &gpu.queue, pass, k, params)
+        let (bg, written) = bindings
+            .layer_bind_group(&gpu.device, &gpu.queue, pass, ctx.res, k, params)
             .map_err(anyhow::Error::msg)?;
         ctx.r.count_uniform_bytes(written);
         groups.push((bg, layout.layer_groups(k, &gpu.limits)));

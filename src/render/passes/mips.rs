@@ -3,9 +3,24 @@
 //! smaller level). A frame of one layer has no mips and never records this pass. CPU twin:
 //! `src/cpu/mips.rs`.
 
-use super::Slot;
-use crate::render::encode::FrameContext;
-use crate::render::plan::{PassPlan, PlanContext, Resource, texture};
+use std::sync::Arc;
+
+use anyhow::Result;
+
+use crate::render::Renderer;
+use crate::render::core::bindings::{
+    Slot, bind_group, fullscreen_pass, fullscreen_pipeline, group_layout, shader,
+};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext, Resource, texture};
+use crate::render::core::state::Pipelines;
+
+/// The pass's name: its `--explain` row and its timer.
+pub const NAME: &str = "mips";
+
+/// The mips shader.
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "mips.wgsl");
 
 /// The mips pass's binding: the level above, read with `textureLoad`.
 pub const BINDINGS: &[Slot] = &[Slot::FRAGMENT_LOAD];
@@ -16,7 +31,16 @@ pub struct MipsPass {
     pipeline: wgpu::RenderPipeline,
 }
 
-/// One level's read view and its source's bind group, made once per frame's targets.
+impl Pipelines for MipsPass {
+    /// The colour format the mips are written in.
+    type Key = wgpu::TextureFormat;
+    fn build(r: &Renderer, format: &wgpu::TextureFormat) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device, *format))
+    }
+}
+
+/// One level's read view and its source's bind group, made once per frame's targets (the
+/// pass's per-frame resource).
 pub struct MipLevels {
     /// Per level from 1: (the level's render view, the bind group of the level above).
     levels: Vec<(wgpu::TextureView, wgpu::BindGroup)>,
@@ -25,14 +49,14 @@ pub struct MipLevels {
 impl MipsPass {
     /// The pipeline that writes `format` mips.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let layout = super::group_layout(device, "painterly.mips", BINDINGS);
-        let module = super::shader(device, "painterly.mips", crate::render::shaders::MIPS);
+        let layout = group_layout(device, "painterly.mips", BINDINGS);
+        let module = shader(device, "painterly.mips", SHADER);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.mips"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = super::fullscreen_pipeline(
+        let pipeline = fullscreen_pipeline(
             device,
             "painterly.mips",
             &pipeline_layout,
@@ -56,7 +80,7 @@ impl MipsPass {
         let levels = (1..color.mip_level_count())
             .map(|k| {
                 let above = level(k - 1);
-                let bg = super::bind_group(
+                let bg = bind_group(
                     device,
                     "painterly.mips",
                     &self.layout,
@@ -91,7 +115,7 @@ impl MipsPass {
                 .filter(|t| {
                     t.beginning_of_pass_write_index.is_some() || t.end_of_pass_write_index.is_some()
                 });
-            let mut pass = super::fullscreen_pass(encoder, "painterly.mips", view, ts);
+            let mut pass = fullscreen_pass(encoder, "painterly.mips", view, ts);
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, bg, &[]);
             pass.draw(0..3, 0..1);
@@ -102,21 +126,21 @@ impl MipsPass {
 /// The frame's node: the colour's mips, for the coarser layers' samples.
 pub(crate) struct Node;
 
-impl super::node::PassNode for Node {
+impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "mips"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/mips.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "more than one layer (`strokes.layers`)"
     }
-    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+    fn runs(&self, shape: &FrameShape) -> bool {
         shape.layered
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["mips"]
+        &[NAME]
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         let (layout, format) = (p.layout, p.gv.precision.color_format());
@@ -127,7 +151,7 @@ impl super::node::PassNode for Node {
             })
             .sum();
         vec![PassPlan {
-            name: "mips",
+            name: NAME,
             kind: format!(
                 "raster, {} full-screen triangle(s), one per mip level",
                 layout.color_mips - 1
@@ -140,12 +164,18 @@ impl super::node::PassNode for Node {
             }],
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        if let Some(levels) = &ctx.res.mip_levels {
-            ctx.r
-                .mips_pass(ctx.res.key.gbuffer.precision.color_format())
-                .encode(ctx.encoder, levels, ctx.timer.map(|t| t.render("mips")));
-        }
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass: Arc<MipsPass> = ctx
+            .r
+            .pipelines(ctx.res.key.gbuffer.precision.color_format())?;
+        let res = &mut *ctx.res;
+        let levels = res
+            .own
+            .get_or_try_insert_with(|| Ok(pass.levels(&ctx.r.gpu.device, &res.targets.color)))?;
+        pass.encode(ctx.encoder, levels, ctx.timer.map(|t| t.render(NAME)));
         Ok(())
+    }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        vec![ShaderCheck::fixed(NAME, SHADER, &[(0, BINDINGS)])]
     }
 }

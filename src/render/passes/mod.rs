@@ -1,301 +1,159 @@
-//! The passes of a frame, in the order [`node`]'s list gives: [`skin`] (the pose of an
-//! animated mesh), [`shadow`] (the `shadows` effect), [`gbuffer`], [`mips`] (a layered frame), [`generate`] (count), [`compact`],
-//! [`generate`] (emit), [`bench`](mod@bench) (the benchmark's extra passes), [`paint`],
-//! [`relief`] (the `impasto` effect's lighting);
-//! [`baseline`] is the seed's vertex-shader alternative to the compute passes, drawn by the
-//! paint node, and [`blit`] the viewer's copy to its window.
-//! Each file's shader has the same name under `shaders/`; each pass builds its own bind groups.
+//! The pass list: the one place that names the frame's passes, in the order a frame records
+//! them. Each pass is a file here (its pipelines, its per-frame resources, its node) with its
+//! shader of the same name under `shaders/`; it imports the render core
+//! ([`crate::render::core`]), which never imports a pass. The renderer records
+//! [`frame_passes`] in order, the timer and the benchmark read [`names`], `render --explain`
+//! reads the same nodes' rows, the naga test reads [`shader_checks`], and
+//! docs/ARCHITECTURE.md's pass table is [`pass_table`] (a test compares them).
+//!
+//! Adding a pass: a file here with its pipelines, its resources and a `Node` that implements
+//! [`PassNode`], its shader, and one line in [`ALL`] at its place in the frame
+//! (docs/ARCHITECTURE.md walks through one). [`baseline`] is the seed's vertex-shader
+//! alternative to the compute passes, drawn by the paint node.
 
 pub mod baseline;
 pub mod bench;
-pub mod blit;
 pub mod compact;
 pub mod gbuffer;
 pub mod generate;
 pub mod mips;
-pub mod node;
 pub mod paint;
 pub mod relief;
 pub mod shadow;
 pub mod skin;
 
-/// One binding of a pass's group, by kind. A group's table lists its bindings in number
-/// order (0, 1, 2, ...) and is read by the group's layout ([`layout_entries`]), its bind group
-/// (`bind_group`, which refuses a resource list of another length) and the naga-reflection
-/// test in `tests/shader_validation.rs`. Generate and Paint, whose bindings vary by variant,
-/// have their own tables ([`generate::GenerateBinding`], [`paint::PaintBinding`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Slot {
-    /// A uniform buffer.
-    Uniform(wgpu::ShaderStages),
-    /// A uniform buffer seen one slot of this many bytes at a time (a dynamic offset picks it).
-    UniformSlot(wgpu::ShaderStages, u64),
-    /// A storage buffer of a compute pass, read-only or not.
-    Storage {
-        /// Whether the shader only reads it.
-        read_only: bool,
-    },
-    /// A texture: its sample type and dimension.
-    Texture(
-        wgpu::ShaderStages,
-        wgpu::TextureSampleType,
-        wgpu::TextureViewDimension,
-    ),
-    /// A sampler.
-    Sampler(wgpu::ShaderStages, wgpu::SamplerBindingType),
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+
+/// Every pass, in frame order.
+pub(crate) static ALL: &[&dyn PassNode] = &[
+    &skin::Node,
+    &shadow::Node,
+    &gbuffer::Node,
+    &mips::Node,
+    &generate::Node::COUNT,
+    &compact::Node,
+    &generate::Node::EMIT,
+    &bench::Node,
+    &paint::Node,
+    &relief::Node,
+    &paint::IdNode,
+];
+
+/// The passes a frame of `shape` records, in order.
+pub(crate) fn frame_passes(shape: &FrameShape) -> Vec<&'static dyn PassNode> {
+    ALL.iter().copied().filter(|n| n.runs(shape)).collect()
 }
 
-impl Slot {
-    /// A fragment shader's 2D texture read with `textureLoad`.
-    pub const FRAGMENT_LOAD: Slot = Slot::Texture(
-        wgpu::ShaderStages::FRAGMENT,
-        wgpu::TextureSampleType::Float { filterable: false },
-        wgpu::TextureViewDimension::D2,
-    );
+/// The names a frame of `shape` is timed under, in frame order (a skinned mesh's pose is
+/// timed apart, by [`crate::Renderer::time_skinning`]).
+pub fn names(shape: &FrameShape) -> Vec<&'static str> {
+    frame_passes(shape)
+        .iter()
+        .flat_map(|n| n.timers().iter().copied())
+        .collect()
+}
 
-    /// The layout entry of binding `binding`.
-    pub fn layout_entry(self, binding: u32) -> wgpu::BindGroupLayoutEntry {
-        let (visibility, ty) = match self {
-            Slot::Uniform(stages) => return uniform_entry(binding, stages),
-            Slot::Storage { read_only } => return storage_entry(binding, read_only),
-            Slot::UniformSlot(stages, size) => (
-                stages,
-                wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(size),
-                },
-            ),
-            Slot::Texture(stages, sample_type, view_dimension) => (
-                stages,
-                wgpu::BindingType::Texture {
-                    sample_type,
-                    view_dimension,
-                    multisampled: false,
-                },
-            ),
-            Slot::Sampler(stages, kind) => (stages, wgpu::BindingType::Sampler(kind)),
+/// Every timer name of the list, in frame order, whichever passes a frame records.
+pub fn all_timers() -> Vec<&'static str> {
+    ALL.iter()
+        .flat_map(|n| n.timers().iter().copied())
+        .collect()
+}
+
+/// Every pass's shader modules (each variant), with the bind groups each declares, for the
+/// naga test.
+pub fn shader_checks() -> Vec<ShaderCheck> {
+    ALL.iter().flat_map(|n| n.shaders()).collect()
+}
+
+/// The list as a Markdown table: pass, file, when it runs, timing labels.
+pub fn pass_table() -> String {
+    let mut t = String::from("| # | pass | file | runs | timed as |\n|---|---|---|---|---|\n");
+    for (i, n) in ALL.iter().enumerate() {
+        let timers: Vec<String> = n.timers().iter().map(|t| format!("`{t}`")).collect();
+        t += &format!(
+            "| {} | {} | `{}` | {} | {} |\n",
+            i + 1,
+            n.name(),
+            n.file(),
+            n.when(),
+            if timers.is_empty() {
+                "timed alone".to_string()
+            } else {
+                timers.join(", ")
+            }
+        );
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lists_follow_the_frame() {
+        assert_eq!(
+            names(&FrameShape::COMPUTE),
+            [
+                "gbuffer",
+                "generate.count",
+                "compact",
+                "generate.emit",
+                "paint"
+            ]
+        );
+        assert_eq!(names(&FrameShape::VERTEX), ["gbuffer", "paint"]);
+        assert_eq!(
+            names(&FrameShape::LAYERED),
+            [
+                "gbuffer",
+                "mips",
+                "generate.count",
+                "compact",
+                "generate.emit",
+                "paint"
+            ]
+        );
+        // The benchmark's passes run straight after Generate.
+        assert_eq!(
+            names(&FrameShape::BENCH),
+            [
+                "gbuffer",
+                "generate.count",
+                "compact",
+                "generate.emit",
+                "floor.load",
+                "atomic.emit",
+                "floor.paint",
+                "paint"
+            ]
+        );
+        // The pose is a pass of the frame, timed apart.
+        let skinned = FrameShape {
+            skinned: true,
+            ..FrameShape::COMPUTE
         };
-        wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility,
-            ty,
-            count: None,
+        assert_eq!(frame_passes(&skinned)[0].name(), "skin");
+        assert_eq!(names(&skinned), names(&FrameShape::COMPUTE));
+    }
+
+    #[test]
+    fn the_architecture_notes_show_the_list() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/ARCHITECTURE.md");
+        let notes = std::fs::read_to_string(path).unwrap();
+        let table = pass_table();
+        assert!(
+            notes.contains(&table),
+            "docs/ARCHITECTURE.md's pass list differs from the frame's; it should read:\n{table}"
+        );
+    }
+
+    #[test]
+    fn every_node_names_its_own_file() {
+        for n in ALL {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(n.file());
+            assert!(path.is_file(), "{}: {}", n.name(), n.file());
         }
     }
-}
-
-/// A group's layout entries, numbered in table order.
-pub fn layout_entries(table: &[Slot]) -> Vec<wgpu::BindGroupLayoutEntry> {
-    (0..)
-        .zip(table)
-        .map(|(i, slot)| slot.layout_entry(i))
-        .collect()
-}
-
-/// The bind group layout of `table`.
-pub(crate) fn group_layout(
-    device: &wgpu::Device,
-    label: &str,
-    table: &[Slot],
-) -> wgpu::BindGroupLayout {
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries: &layout_entries(table),
-    })
-}
-
-/// A bind group of `table`'s layout: `resources` in table order, one per slot.
-pub(crate) fn bind_group(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::BindGroupLayout,
-    table: &[Slot],
-    resources: &[wgpu::BindingResource<'_>],
-) -> wgpu::BindGroup {
-    assert_eq!(
-        resources.len(),
-        table.len(),
-        "{label}: one resource per binding of its table"
-    );
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(label),
-        layout,
-        entries: &entries(resources),
-    })
-}
-
-/// Bind group entries numbered 0, 1, 2, ... in order.
-pub(crate) fn entries<'a>(
-    resources: &[wgpu::BindingResource<'a>],
-) -> Vec<wgpu::BindGroupEntry<'a>> {
-    resources
-        .iter()
-        .enumerate()
-        .map(|(i, r)| wgpu::BindGroupEntry {
-            binding: i as u32,
-            resource: r.clone(),
-        })
-        .collect()
-}
-
-/// A uniform buffer binding entry visible to `stages`.
-pub(crate) fn uniform_entry(
-    binding: u32,
-    stages: wgpu::ShaderStages,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: stages,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-/// A storage buffer binding entry for compute.
-pub(crate) fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-/// A texture binding entry read with `textureLoad` (or sampled, if `filterable`).
-pub(crate) fn texture_entry(
-    binding: u32,
-    stages: wgpu::ShaderStages,
-    sample_type: wgpu::TextureSampleType,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: stages,
-        ty: wgpu::BindingType::Texture {
-            sample_type,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
-pub(crate) fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
-    device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    })
-}
-
-pub(crate) fn compute_pipeline(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::BindGroupLayout,
-    module: &wgpu::ShaderModule,
-    entry_point: &str,
-) -> wgpu::ComputePipeline {
-    compute_pipeline_with(device, label, &[layout], module, entry_point)
-}
-
-pub(crate) fn compute_pipeline_with(
-    device: &wgpu::Device,
-    label: &str,
-    layouts: &[&wgpu::BindGroupLayout],
-    module: &wgpu::ShaderModule,
-    entry_point: &str,
-) -> wgpu::ComputePipeline {
-    let groups: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().map(|l| Some(*l)).collect();
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(label),
-        bind_group_layouts: &groups,
-        immediate_size: 0,
-    });
-    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(label),
-        layout: Some(&pipeline_layout),
-        module,
-        entry_point: Some(entry_point),
-        compilation_options: Default::default(),
-        cache: None,
-    })
-}
-
-/// A full-screen pass's pipeline: `entries.0` draws one triangle over the target (no vertex
-/// buffers, no depth), `entries.1` writes one colour target of `format`, unblended.
-pub(crate) fn fullscreen_pipeline(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-    entries: (&str, &str),
-    format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    paint::blended_pipeline(
-        device,
-        label,
-        layout,
-        module,
-        entries,
-        &[],
-        wgpu::PrimitiveTopology::TriangleList,
-        &[Some(format.into())],
-        None,
-    )
-}
-
-/// A full-screen pass into `view`, cleared to transparent first.
-pub(crate) fn fullscreen_pass<'e>(
-    encoder: &'e mut wgpu::CommandEncoder,
-    label: &str,
-    view: &wgpu::TextureView,
-    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-) -> wgpu::RenderPass<'e> {
-    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: timestamps,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    })
-}
-
-/// A two-dimensional texture of one level and one sample.
-pub(crate) fn texture_2d(
-    device: &wgpu::Device,
-    label: &str,
-    (width, height): (u32, u32),
-    format: wgpu::TextureFormat,
-    usage: wgpu::TextureUsages,
-) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage,
-        view_formats: &[],
-    })
 }

@@ -1,7 +1,7 @@
 //! Paint (raster) into the canvas (**Rgba8Unorm**, cleared to the opaque background):
 //! 1. the Gooch underpainting: the G-buffer pass wrote it into the canvas beside its own colour
 //!    (the canvas is loaded), or where the device's colour attachments leave no room for it
-//!    there ([`crate::render::passes::gbuffer::underpaint_fits`]), a full-screen triangle blends
+//!    there ([`crate::render::core::targets::underpaint_fits`]), a full-screen triangle blends
 //!    the G-buffer colour over the background by its coverage ([`Underpainting`]);
 //! 2. `draw_indirect` of the strokes: four-vertex strips instanced from the stroke buffer (read
 //!    as a per-instance vertex buffer), brush-textured and alpha blended in buffer order.
@@ -16,46 +16,49 @@
 //! half-widths past the silhouette (the distance walked towards the centre before reaching the
 //! object, in four taps). Bleed 1 builds none of it.
 
+use anyhow::Result;
 use wgpu::{ShaderStages, TextureSampleType};
 
-use super::{texture_entry, uniform_entry};
 use crate::frame::types::Stroke;
+use crate::render::Renderer;
+use crate::render::core::bindings::{
+    blended, blended_pipeline, shader, texture_entry, uniform_entry,
+};
+use crate::render::core::formats::{DEPTH_FORMAT, HEIGHT_FORMAT, STROKE_ID_FORMAT};
+use crate::render::core::state::Pipelines;
 use crate::scene::brush::BrushMask;
 use crate::settings::effects::{BrushFilter, PaintVariant};
 
+mod bindings;
 mod ids;
 mod node;
-pub(crate) use ids::{IdNode, stroke_id_target};
+pub(crate) use bindings::bind_group_of;
+pub(crate) use ids::IdNode;
 pub(crate) use node::Node;
 
-/// The format of painterly's own canvas ([`crate::render::Renderer::render`]).
-pub const CANVAS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The pass's name: its `--explain` row and its timer.
+pub const NAME: &str = "paint";
 
-/// The colour target formats the paint pass can draw into. Both hold the painting's display
-/// values as they are (no sRGB encoding): a caller with an sRGB surface paints into a view of
-/// it in the matching non-sRGB format (`format.remove_srgb_suffix()`, listed in the surface's
-/// `view_formats`).
-pub const TARGET_FORMATS: &[wgpu::TextureFormat] = &[
-    wgpu::TextureFormat::Rgba8Unorm,
-    wgpu::TextureFormat::Bgra8Unorm,
-];
+/// The paint shader before [`crate::render::shaders::preprocess`]: use [`source`].
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "paint.wgsl");
 
-/// A canvas the paint pass draws into and the frame reads back.
-pub fn canvas_texture(
-    device: &wgpu::Device,
-    label: &str,
-    width: u32,
-    height: u32,
-) -> wgpu::Texture {
-    super::texture_2d(
-        device,
-        label,
-        (width, height),
-        CANVAS_FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::TEXTURE_BINDING,
-    )
+/// The paint shader of variant `v`.
+pub fn source(v: &PaintVariant) -> String {
+    crate::render::shaders::preprocess(SHADER, &v.defines())
+}
+
+/// The layout entries of `variant`'s bindings, in binding order.
+pub fn layout_entries(variant: &PaintVariant) -> Vec<wgpu::BindGroupLayoutEntry> {
+    PaintBinding::of(variant)
+        .into_iter()
+        .map(PaintBinding::layout_entry)
+        .collect()
+}
+
+/// The plain variant's layout entries, which the vertex baseline and the benchmark's paint
+/// floor bind too.
+pub fn plain_layout_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
+    layout_entries(&PaintVariant::FREE)
 }
 
 /// The per-instance attributes `stroke_vs` reads from a [`Stroke`].
@@ -101,9 +104,6 @@ pub(crate) const STROKE_ID_ATTRIBUTES: [wgpu::VertexAttribute; 6] = [
     },
 ];
 
-/// The stroke-id target's format: each pixel's top stroke id + 1, 0 where no stroke covers it.
-pub const STROKE_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
-
 /// The paint pass: its bind group layout and sampler, and its pipelines for each target format
 /// (built on first use).
 pub struct PaintPass {
@@ -142,75 +142,6 @@ pub struct PaintPipelines {
     strokes: wgpu::RenderPipeline,
 }
 
-/// A raster pipeline of `module`'s `entry` (vertex, fragment) into `targets` (their blend
-/// states decide the blending), tested against the G-buffer's depth with `depth` if given:
-/// paint's, the stroke-id pass's, the baseline's, the benchmark floor's and, through
-/// [`super::fullscreen_pipeline`], the full-screen passes'.
-#[allow(clippy::too_many_arguments)] // reason: each argument is a distinct part of the pipeline
-pub(crate) fn blended_pipeline(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-    entry: (&str, &str),
-    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-    topology: wgpu::PrimitiveTopology,
-    targets: &[Option<wgpu::ColorTargetState>],
-    depth: Option<wgpu::CompareFunction>,
-) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module,
-            entry_point: Some(entry.0),
-            compilation_options: Default::default(),
-            buffers,
-        },
-        primitive: wgpu::PrimitiveState {
-            topology,
-            ..Default::default()
-        },
-        // Tested against the G-buffer's depth, never written.
-        depth_stencil: depth.map(|compare| wgpu::DepthStencilState {
-            format: super::gbuffer::DEPTH_FORMAT,
-            depth_write_enabled: Some(false),
-            depth_compare: Some(compare),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some(entry.1),
-            compilation_options: Default::default(),
-            targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
-}
-
-/// The canvas paint draws into, as a frame's plan lists it: with impasto the relief pass's.
-pub(crate) fn canvas_resource(
-    p: &crate::render::plan::PlanContext<'_>,
-) -> crate::render::plan::Resource {
-    if p.paint.impasto {
-        super::relief::painted_resource(p.s.width, p.s.height)
-    } else {
-        p.canvas.clone()
-    }
-}
-
-/// An alpha-blended target of `format`.
-pub(crate) fn blended(format: wgpu::TextureFormat) -> Option<wgpu::ColorTargetState> {
-    Some(wgpu::ColorTargetState {
-        format,
-        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-        write_mask: wgpu::ColorWrites::ALL,
-    })
-}
-
 /// The paint pass's targets for a canvas of `format`: with `impasto`, the height target too,
 /// blended as the colour is where `heights` (the strokes), masked off where not (the
 /// underpainting, which then leaves the canvas's alpha alone too: the relief pass reads it as
@@ -234,7 +165,7 @@ fn paint_targets(
             } else {
                 wgpu::ColorWrites::empty()
             },
-            ..blended(super::relief::HEIGHT_FORMAT).expect("a target")
+            ..blended(HEIGHT_FORMAT).expect("a target")
         }));
     }
     targets
@@ -324,6 +255,13 @@ impl PaintBinding {
                 count: None,
             },
         }
+    }
+}
+
+impl Pipelines for PaintPass {
+    type Key = ();
+    fn build(r: &Renderer, _: &()) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device))
     }
 }
 
@@ -446,13 +384,7 @@ impl PaintPass {
         let mut modules = self.modules.lock().unwrap_or_else(|e| e.into_inner());
         modules
             .entry(variant)
-            .or_insert_with(|| {
-                super::shader(
-                    device,
-                    "painterly.paint",
-                    &crate::render::shaders::paint(&variant),
-                )
-            })
+            .or_insert_with(|| shader(device, "painterly.paint", &source(&variant)))
             .clone()
     }
 
@@ -491,7 +423,7 @@ impl PaintPass {
                 ..Default::default()
             },
             depth_stencil: depth_test.then(|| wgpu::DepthStencilState {
-                format: super::gbuffer::DEPTH_FORMAT,
+                format: DEPTH_FORMAT,
                 depth_write_enabled: Some(false),
                 depth_compare: Some(wgpu::CompareFunction::LessEqual),
                 stencil: Default::default(),
@@ -784,7 +716,7 @@ pub enum StrokeSource<'a> {
         /// Another stroke pipeline, if any.
         pipeline: Option<&'a wgpu::RenderPipeline>,
     },
-    /// The seed project's CPU-built quads (`passes::baseline`).
+    /// The seed project's CPU-built quads ([`super::baseline`]).
     Baseline {
         /// The baseline's pipeline.
         pipeline: &'a wgpu::RenderPipeline,

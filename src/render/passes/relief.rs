@@ -1,22 +1,32 @@
 //! Relief (raster, the `impasto` effect): one full-screen pass that lights the paint's relief.
-//! With impasto the paint pass paints into this pass's canvas (`ReliefResources`) and writes
-//! each stroke's height into a [`HEIGHT_FORMAT`] target as it paints it (blended as the colour
+//! With impasto the paint pass paints into the frame's impasto canvas (`ImpastoCanvas`) and
+//! writes each stroke's height into a
+//! [`HEIGHT_FORMAT`](crate::render::core::formats::HEIGHT_FORMAT) target as it paints it (blended as the colour
 //! is, so the height at a pixel is the paint on top there); this pass reads the height's screen
 //! gradient as a normal and writes the painting times the light's ratio into the frame's
 //! target, once a pixel, however many strokes overlap there. Reads the painting, the height and
 //! the frame uniform; writes the frame's target.
 
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
-use super::Slot;
-use crate::render::encode::FrameContext;
-use crate::render::passes::node::{FrameShape, PassNode};
-use crate::render::plan::{PassPlan, PlanContext, Resource};
+use anyhow::Result;
 
-/// The height target's format: one blendable float channel (the stroke heights are a few
-/// pixels' worth of slope, and 8 bits would band their gradient).
-pub const HEIGHT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+use crate::render::Renderer;
+use crate::render::core::bindings::{
+    Slot, bind_group, fullscreen_pass, fullscreen_pipeline, group_layout, shader,
+};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext};
+use crate::render::core::state::Pipelines;
+use crate::render::resources::ImpastoCanvas;
+
+/// The pass's name: its `--explain` row and its timer.
+pub const NAME: &str = "relief";
+
+/// The relief shader.
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "relief.wgsl");
 
 /// The relief pass's bindings: the frame uniform (light, relief), the height target, the
 /// sampler its texels are gathered with, and the painting.
@@ -38,16 +48,23 @@ pub struct ReliefPass {
     pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
 }
 
+impl Pipelines for ReliefPass {
+    type Key = ();
+    fn build(r: &Renderer, _: &()) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device))
+    }
+}
+
 impl ReliefPass {
     /// The pass's layout and shader.
     pub fn new(device: &wgpu::Device) -> Self {
-        let layout = super::group_layout(device, "painterly.relief", BINDINGS);
+        let layout = group_layout(device, "painterly.relief", BINDINGS);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.relief"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let module = super::shader(device, "painterly.relief", crate::render::shaders::RELIEF);
+        let module = shader(device, "painterly.relief", SHADER);
         Self {
             layout,
             pipeline_layout,
@@ -62,7 +79,7 @@ impl ReliefPass {
         cache
             .entry(format)
             .or_insert_with(|| {
-                super::fullscreen_pipeline(
+                fullscreen_pipeline(
                     device,
                     "painterly.relief",
                     &self.pipeline_layout,
@@ -74,94 +91,54 @@ impl ReliefPass {
             .clone()
     }
 
-    /// Records the pass: `relief`'s painting lit by its heights, into `canvas` (of `format`).
+    /// Records the pass: the impasto canvas `bindings` binds, lit by its heights, into `canvas`
+    /// (of `format`).
     pub(crate) fn encode(
         &self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
         canvas: &wgpu::TextureView,
         format: wgpu::TextureFormat,
-        relief: &ReliefResources,
+        bindings: &ReliefBindings,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let pipeline = self.pipeline(device, format);
-        let mut pass = super::fullscreen_pass(encoder, "painterly.relief", canvas, timestamps);
-        pass.set_bind_group(0, &relief.bind_group, &[]);
+        let mut pass = fullscreen_pass(encoder, "painterly.relief", canvas, timestamps);
+        pass.set_bind_group(0, &bindings.0, &[]);
         pass.set_pipeline(&pipeline);
         pass.draw(0..3, 0..1);
     }
 }
 
-/// A frame's height target, the canvas paint paints into before this pass lights it, their
-/// views and the relief pass's bind group over them.
-pub(crate) struct ReliefResources {
-    pub view: wgpu::TextureView,
-    pub bind_group: wgpu::BindGroup,
-    /// The height target (kept for its view; the test writes it).
-    #[cfg_attr(not(test), allow(dead_code))]
-    pub texture: wgpu::Texture,
-    _painted: wgpu::Texture,
-    pub painted_view: wgpu::TextureView,
-}
+/// The relief pass's bind group over a frame's impasto canvas (its per-frame resource).
+pub(crate) struct ReliefBindings(wgpu::BindGroup);
 
-impl ReliefResources {
-    /// The height target and the painting (a [`super::paint::CANVAS_FORMAT`] canvas) of a
-    /// `width` x `height` frame, read with the frame uniform `frame`.
+impl ReliefBindings {
+    /// The bind group of `pass` over `impasto`, read with the frame uniform `frame`.
     pub fn new(
         device: &wgpu::Device,
         pass: &ReliefPass,
         frame: &wgpu::Buffer,
-        width: u32,
-        height: u32,
+        impasto: &ImpastoCanvas,
     ) -> Self {
-        let texture = super::texture_2d(
-            device,
-            "painterly.relief.height",
-            (width, height),
-            HEIGHT_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_DST,
-        );
-        let view = texture.create_view(&Default::default());
         // Nearest texels, clamped at the edge (the defaults).
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("painterly.relief.height"),
             ..Default::default()
         });
-        let painted =
-            super::paint::canvas_texture(device, "painterly.relief.painted", width, height);
-        let painted_view = painted.create_view(&Default::default());
-        let bind_group = super::bind_group(
+        Self(bind_group(
             device,
             "painterly.relief",
             &pass.layout,
             BINDINGS,
             &[
                 frame.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&view),
+                wgpu::BindingResource::TextureView(&impasto.heights_view),
                 wgpu::BindingResource::Sampler(&sampler),
-                wgpu::BindingResource::TextureView(&painted_view),
+                wgpu::BindingResource::TextureView(&impasto.painted_view),
             ],
-        );
-        Self {
-            view,
-            bind_group,
-            texture,
-            _painted: painted,
-            painted_view,
-        }
+        ))
     }
-}
-
-/// The height target as the plan lists it.
-pub(crate) fn height_resource(w: u32, h: u32) -> Resource {
-    crate::render::plan::texture("relief.height", HEIGHT_FORMAT, w, h)
-}
-
-/// The painting before the relief pass lights it, as the plan lists it.
-pub(crate) fn painted_resource(w: u32, h: u32) -> Resource {
-    crate::render::plan::texture("relief.painted", super::paint::CANVAS_FORMAT, w, h)
 }
 
 /// The relief pass as a node of the frame.
@@ -169,10 +146,10 @@ pub(crate) struct Node;
 
 impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "relief"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/relief.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "`impasto` on, compute pipeline"
@@ -181,35 +158,44 @@ impl PassNode for Node {
         shape.relief && !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["relief"]
+        &[NAME]
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         vec![PassPlan {
-            name: "relief",
+            name: NAME,
             kind: "raster: full-screen triangle, the painting times the relief's light".into(),
-            reads: vec![
-                p.frame_uniform.clone(),
-                height_resource(p.s.width, p.s.height),
-                painted_resource(p.s.width, p.s.height),
-            ],
+            reads: vec![p.frame_uniform.clone(), p.heights(), p.paint_canvas()],
             writes: vec![p.canvas.clone()],
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let relief = ctx
-            .res
-            .relief
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass: Arc<ReliefPass> = ctx.r.pipelines(())?;
+        let device = &ctx.r.gpu.device;
+        let res = &mut *ctx.res;
+        let impasto = res
+            .impasto
             .as_ref()
             .ok_or_else(|| anyhow::anyhow!("the frame's resources have no height target"))?;
-        ctx.r.relief_pass().encode(
-            &ctx.r.gpu.device,
+        let bindings = res.own.get_or_try_insert_with(|| {
+            Ok(ReliefBindings::new(
+                device,
+                &pass,
+                &res.frame_uniforms,
+                impasto,
+            ))
+        })?;
+        pass.encode(
+            device,
             ctx.encoder,
             ctx.target.view,
             ctx.target.format,
-            relief,
-            ctx.timer.map(|t| t.render("relief")),
+            bindings,
+            ctx.timer.map(|t| t.render(NAME)),
         );
         Ok(())
+    }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        vec![ShaderCheck::fixed(NAME, SHADER, &[(0, BINDINGS)])]
     }
 }
 
@@ -245,18 +231,19 @@ mod tests {
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let pass = ReliefPass::new(device);
-        let res = ReliefResources::new(device, &pass, &frame, w as u32, h as u32);
+        let res = ImpastoCanvas::new(device, w as u32, h as u32);
+        let bindings = ReliefBindings::new(device, &pass, &frame, &res);
         queue.write_texture(
-            res.texture.as_image_copy(),
+            res.heights.as_image_copy(),
             &texels,
             wgpu::TexelCopyBufferLayout {
                 offset: 0,
                 bytes_per_row: Some(w as u32 * 2),
                 rows_per_image: None,
             },
-            res.texture.size(),
+            res.heights.size(),
         );
-        let canvas = super::super::paint::canvas_texture(
+        let canvas = crate::render::core::formats::canvas_texture(
             device,
             "painterly.test.canvas",
             w as u32,
@@ -285,7 +272,14 @@ mod tests {
                 })],
                 ..Default::default()
             });
-            pass.encode(device, &mut encoder, &view, canvas.format(), &res, None);
+            pass.encode(
+                device,
+                &mut encoder,
+                &view,
+                canvas.format(),
+                &bindings,
+                None,
+            );
             queue.submit([encoder.finish()]);
             let image = crate::gpu::read_rgba8(&gpu, &canvas).unwrap();
             let mut worst = 0.0f32;

@@ -8,28 +8,41 @@
 //! Reads each object's mesh and uniform slot (the G-buffer's group 1) and the shadow uniform;
 //! writes the shadow map.
 
+use std::sync::Arc;
+
+use anyhow::Result;
+
 use crate::frame::layout::SHADOW_MAP_SIZE;
-use crate::frame::types::{ShadowUniforms, Vertex};
-use crate::render::encode::FrameContext;
-use crate::render::passes::node::{FrameShape, PassNode};
-use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
+use crate::frame::types::{FrameUniforms, ShadowUniforms, Vertex};
+use crate::render::Renderer;
+use crate::render::core::bindings::{Slot, bind_group, group_layout, shader};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext, Resource, buffer};
+use crate::render::core::state::Pipelines;
+
+/// The pass's name: its `--explain` row and its timer.
+pub const NAME: &str = "shadow";
+
+/// The shadow shader.
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "shadow.wgsl");
 
 /// The shadow map's format.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Group 0 of the shadow pass: the shadow uniform.
-pub const BINDINGS: &[super::Slot] = &[super::Slot::Uniform(wgpu::ShaderStages::VERTEX)];
+pub const BINDINGS: &[Slot] = &[Slot::Uniform(wgpu::ShaderStages::VERTEX)];
 
 /// Group 3 of the G-buffer's `SHADOW` variant: the shadow uniform, the map and its comparison
 /// sampler.
-pub const GBUFFER_BINDINGS: &[super::Slot] = &[
-    super::Slot::Uniform(wgpu::ShaderStages::VERTEX_FRAGMENT),
-    super::Slot::Texture(
+pub const GBUFFER_BINDINGS: &[Slot] = &[
+    Slot::Uniform(wgpu::ShaderStages::VERTEX_FRAGMENT),
+    Slot::Texture(
         wgpu::ShaderStages::FRAGMENT,
         wgpu::TextureSampleType::Depth,
         wgpu::TextureViewDimension::D2,
     ),
-    super::Slot::Sampler(
+    Slot::Sampler(
         wgpu::ShaderStages::FRAGMENT,
         wgpu::SamplerBindingType::Comparison,
     ),
@@ -44,18 +57,25 @@ pub struct ShadowPass {
     culled: wgpu::RenderPipeline,
 }
 
+impl Pipelines for ShadowPass {
+    type Key = ();
+    fn build(r: &Renderer, _: &()) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device))
+    }
+}
+
 impl ShadowPass {
     /// The depth-only pipelines: positions through the shadow uniform and each object's model
     /// matrix; a slope-scaled depth bias keeps a lit surface off its own texels.
     pub fn new(device: &wgpu::Device) -> Self {
-        let layout = super::group_layout(device, "painterly.shadow", BINDINGS);
+        let layout = group_layout(device, "painterly.shadow", BINDINGS);
         let (_, object_layout) = super::gbuffer::GBufferPass::bind_group_layouts(device);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.shadow"),
             bind_group_layouts: &[Some(&layout), Some(&object_layout)],
             immediate_size: 0,
         });
-        let module = super::shader(device, "painterly.shadow", crate::render::shaders::SHADOW);
+        let module = shader(device, "painterly.shadow", SHADER);
         let pipeline = |label, cull_mode| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
@@ -101,7 +121,8 @@ impl ShadowPass {
     }
 }
 
-/// A frame's shadow map, its uniform and the bind groups that read them.
+/// A frame's shadow map, its uniform and the bind groups that read them (the pass's per-frame
+/// resource; the G-buffer binds its group 3).
 pub(crate) struct ShadowResources {
     pub uniform: wgpu::Buffer,
     map_view: wgpu::TextureView,
@@ -142,16 +163,15 @@ impl ShadowResources {
             compare: Some(wgpu::CompareFunction::LessEqual),
             ..Default::default()
         });
-        let pass_bg = super::bind_group(
+        let pass_bg = bind_group(
             device,
             "painterly.shadow",
             &pass.layout,
             BINDINGS,
             &[uniform.as_entire_binding()],
         );
-        let gbuffer_layout =
-            super::group_layout(device, "painterly.gbuffer.shadow", GBUFFER_BINDINGS);
-        let gbuffer_bg = super::bind_group(
+        let gbuffer_layout = group_layout(device, "painterly.gbuffer.shadow", GBUFFER_BINDINGS);
+        let gbuffer_bg = bind_group(
             device,
             "painterly.gbuffer.shadow",
             &gbuffer_layout,
@@ -177,10 +197,10 @@ pub(crate) struct Node;
 
 impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "shadow"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/shadow.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "the `shadows` effect"
@@ -189,12 +209,12 @@ impl PassNode for Node {
         shape.shadows
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["shadow"]
+        &[NAME]
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         let n = SHADOW_MAP_SIZE as u64;
         vec![PassPlan {
-            name: "shadow",
+            name: NAME,
             kind: format!(
                 "raster, depth only, {} triangles from the light, {}",
                 p.mesh.indices.len() / 3,
@@ -216,13 +236,18 @@ impl PassNode for Node {
             }],
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let pass = ctx.r.shadow_pass();
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass: Arc<ShadowPass> = ctx.r.pipelines(())?;
+        let (device, queue) = (&ctx.r.gpu.device, &ctx.r.gpu.queue);
+        let u = shadow_uniforms(ctx, &ctx.frame_uniforms());
+        let light = glam::Mat4::from_cols_array_2d(&u.light_view_proj);
+        let objects = super::gbuffer::frame_bindings(ctx)?.object.clone();
         let shadow = ctx
             .res
-            .shadow
-            .as_ref()
-            .ok_or_else(|| anyhow::anyhow!("the frame's resources have no shadow map"))?;
+            .own
+            .get_or_try_insert_with(|| Ok(ShadowResources::new(device, &pass)))?;
+        queue.write_buffer(&shadow.uniform, 0, bytemuck::bytes_of(&u));
+        ctx.r.count_uniform_bytes(size_of_val(&u) as u64);
         let mut rp = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("painterly.shadow"),
             color_attachments: &[],
@@ -234,13 +259,10 @@ impl PassNode for Node {
                 }),
                 stencil_ops: None,
             }),
-            timestamp_writes: ctx.timer.map(|t| t.render("shadow")),
+            timestamp_writes: ctx.timer.map(|t| t.render(NAME)),
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let light = ctx
-            .light_clip_from_world
-            .ok_or_else(|| anyhow::anyhow!("the shadow uniform was not written"))?;
         rp.set_bind_group(0, &shadow.pass_bg, &[]);
         for (i, o) in ctx.frame.objects.iter().enumerate() {
             rp.set_pipeline(if o.back_faces_hidden_through(light) {
@@ -249,11 +271,45 @@ impl PassNode for Node {
                 &pass.pipeline
             });
             let offset = i as u64 * crate::frame::types::OBJECT_STRIDE;
-            rp.set_bind_group(1, &ctx.res.object_bg, &[offset as u32]);
+            rp.set_bind_group(1, &objects, &[offset as u32]);
             rp.set_vertex_buffer(0, o.mesh.vertices().slice(..));
             rp.set_index_buffer(o.mesh.indices().slice(..), wgpu::IndexFormat::Uint32);
             rp.draw_indexed(0..o.mesh.index_count(), 0, 0..1);
         }
         Ok(())
     }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        let objects = super::gbuffer::OBJECT_BINDINGS;
+        vec![ShaderCheck::fixed(
+            NAME,
+            SHADER,
+            &[(0, BINDINGS), (1, objects)],
+        )]
+    }
+}
+
+/// The shadow uniform: the frame's light (view space) turned to the world, around the world
+/// bounds of the frame's objects.
+fn shadow_uniforms(ctx: &FrameContext<'_>, f: &FrameUniforms) -> ShadowUniforms {
+    let (mut min, mut max) = (
+        glam::Vec3::splat(f32::INFINITY),
+        glam::Vec3::splat(f32::NEG_INFINITY),
+    );
+    for o in ctx.frame.objects {
+        let b = o.mesh.bounds();
+        for k in 0..8 {
+            let corner = glam::Vec3::new(
+                if k & 1 == 0 { b.min.x } else { b.max.x },
+                if k & 2 == 0 { b.min.y } else { b.max.y },
+                if k & 4 == 0 { b.min.z } else { b.max.z },
+            );
+            let p = o.transform.transform_point3(corner);
+            (min, max) = (min.min(p), max.max(p));
+        }
+    }
+    let view = glam::Mat4::from_cols_array_2d(&f.view);
+    let towards = view
+        .inverse()
+        .transform_vector3(glam::Vec4::from(f.light_dir).truncate());
+    crate::frame::layout::shadow_uniforms(min, max, towards)
 }

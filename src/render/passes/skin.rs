@@ -4,12 +4,26 @@
 //! seeds ride on the animated surface). Built only when a frame draws a skinned or animated
 //! mesh. CPU twin: `skin_vertices` in `src/scene/mesh/rig.rs`.
 
+use std::sync::Arc;
+
+use anyhow::Result;
 use wgpu::ShaderStages;
 
-use super::{Slot, compute_pipeline};
 use crate::frame::types::{SkinVertex, Vertex, WORKGROUP_SIZE};
-use crate::render::encode::FrameContext;
-use crate::render::plan::{PassPlan, PlanContext, buffer};
+use crate::gpu::{Gpu, PassTimer};
+use crate::render::core::bindings::{Slot, bind_group, compute_pipeline, group_layout, shader};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext, buffer};
+use crate::render::core::state::Pipelines;
+use crate::render::mesh::SkinBuffers;
+use crate::render::{MeshHandle, Renderer};
+
+/// The pass's name: `--explain`'s row and its timer ([`Renderer::time_skinning`]).
+pub const NAME: &str = "skin";
+
+/// The skinning shader.
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "skin.wgsl");
 
 /// Skin's bindings: `SkinParams`, rest vertices, joints and weights, the palette, the posed
 /// vertices.
@@ -27,47 +41,55 @@ pub struct SkinPass {
     pipeline: wgpu::ComputePipeline,
 }
 
-/// The buffers of one skinned mesh's pass.
-pub struct SkinBuffers<'a> {
-    /// `SkinParams`.
-    pub params: &'a wgpu::Buffer,
-    /// Rest vertices (`Vertex` records).
-    pub rest: &'a wgpu::Buffer,
-    /// `SkinVertex` records.
-    pub skin: &'a wgpu::Buffer,
-    /// The joint palette (column-major 4x4 matrices).
-    pub palette: &'a wgpu::Buffer,
-    /// Where the posed vertices go (`Vertex` records).
-    pub skinned: &'a wgpu::Buffer,
+impl Pipelines for SkinPass {
+    type Key = ();
+    fn build(r: &Renderer, _: &()) -> Result<Self> {
+        Ok(Self::new(&r.gpu.device))
+    }
 }
 
 impl SkinPass {
     /// Builds the pipeline.
     pub fn new(device: &wgpu::Device) -> Self {
-        let layout = super::group_layout(device, "painterly.skin", BINDINGS);
-        let module = super::shader(device, "painterly.skin", crate::render::shaders::SKIN);
+        let layout = group_layout(device, "painterly.skin", BINDINGS);
+        let module = shader(device, "painterly.skin", SHADER);
         let pipeline = compute_pipeline(device, "painterly.skin", &layout, &module, "main");
         Self { layout, pipeline }
     }
 
-    /// Records the pass over `vertex_count` vertices.
-    pub fn encode(
+    /// Records the pass over `mesh` posed at `time` (nothing for a static mesh).
+    fn encode(
         &self,
-        device: &wgpu::Device,
+        gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
-        b: &SkinBuffers<'_>,
-        vertex_count: u32,
+        mesh: &MeshHandle,
+        time: f32,
         timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
+        let Some((b, vertex_count)) = mesh.pose(&gpu.queue, time) else {
+            return;
+        };
+        let SkinBuffers {
+            params,
+            rest,
+            skin,
+            palette,
+            skinned,
+        } = b;
         let resources = [
-            b.params.as_entire_binding(),
-            b.rest.as_entire_binding(),
-            b.skin.as_entire_binding(),
-            b.palette.as_entire_binding(),
-            b.skinned.as_entire_binding(),
+            params.as_entire_binding(),
+            rest.as_entire_binding(),
+            skin.as_entire_binding(),
+            palette.as_entire_binding(),
+            skinned.as_entire_binding(),
         ];
-        let bind_group =
-            super::bind_group(device, "painterly.skin", &self.layout, BINDINGS, &resources);
+        let bind_group = bind_group(
+            &gpu.device,
+            "painterly.skin",
+            &self.layout,
+            BINDINGS,
+            &resources,
+        );
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("painterly.skin"),
             timestamp_writes: timestamps,
@@ -86,17 +108,17 @@ pub fn skin_groups(vertex_count: u32) -> u32 {
 /// The frame's node: each animated object posed before the G-buffer draws it.
 pub(crate) struct Node;
 
-impl super::node::PassNode for Node {
+impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "skin"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/skin.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "an object's mesh is skinned or animated"
     }
-    fn runs(&self, shape: &super::node::FrameShape) -> bool {
+    fn runs(&self, shape: &FrameShape) -> bool {
         shape.skinned
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
@@ -106,7 +128,7 @@ impl super::node::PassNode for Node {
         let n = p.mesh.vertices.len() as u64;
         let vertices = n * size_of::<Vertex>() as u64;
         vec![PassPlan {
-            name: "skin",
+            name: NAME,
             kind: format!(
                 "compute, {} workgroups of {WORKGROUP_SIZE} (one thread a vertex)",
                 skin_groups(n as u32),
@@ -127,13 +149,50 @@ impl super::node::PassNode for Node {
             writes: vec![buffer("mesh.posed", "Vertex (posed)", vertices)],
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let device = &ctx.r.gpu.device;
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let pass: Arc<SkinPass> = ctx.r.pipelines(())?;
         for o in ctx.frame.objects.iter().filter(|o| o.mesh.is_skinned()) {
-            let skin = ctx.r.skin.get_or_init(|| SkinPass::new(device));
-            o.mesh
-                .encode_skin(device, &ctx.r.gpu.queue, ctx.encoder, skin, o.time, None);
+            pass.encode(&ctx.r.gpu, ctx.encoder, o.mesh, o.time, None);
         }
         Ok(())
+    }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        vec![ShaderCheck::fixed(NAME, SHADER, &[(0, BINDINGS)])]
+    }
+}
+
+impl Renderer {
+    /// GPU milliseconds of the skinning pass of `mesh` posed at `time`, one value per
+    /// repetition (empty where the device has no timestamp queries or the mesh is static). The
+    /// frame's own skinning is not timed per pass: this is its measured price.
+    pub fn time_skinning(&self, mesh: &MeshHandle, time: f32, reps: usize) -> Result<Vec<f64>> {
+        static NAMES: &[&str] = &[NAME];
+        if !mesh.is_skinned() || !self.gpu.timestamps {
+            return Ok(Vec::new());
+        }
+        let Some(timer) = PassTimer::new(&self.gpu, NAMES) else {
+            return Ok(Vec::new());
+        };
+        let pass: Arc<SkinPass> = self.pipelines(())?;
+        let mut out = Vec::with_capacity(reps);
+        for _ in 0..reps {
+            let mut encoder =
+                self.gpu
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("painterly.skin.timed"),
+                    });
+            pass.encode(
+                &self.gpu,
+                &mut encoder,
+                mesh,
+                time,
+                Some(timer.compute(NAME)),
+            );
+            timer.resolve(&mut encoder);
+            self.gpu.queue.submit([encoder.finish()]);
+            out.push(timer.read(&self.gpu)?.pass_ms(NAME).unwrap_or(0.0));
+        }
+        Ok(out)
     }
 }

@@ -57,6 +57,17 @@ pub fn closed_outward(positions: &[Vec3], triangles: &[u32]) -> bool {
 /// rounding of what made them, as `sin(2 pi)` from `sin(0)`: about 1e-7 of the size in f32.)
 const JOIN: f32 = 1e-6;
 
+/// Whether a prepared mesh is a closed surface wound outwards ([`closed_outward`] of its
+/// positions and triangles).
+pub(crate) fn prepared_mesh(mesh: &super::PreparedMesh) -> bool {
+    let positions: Vec<Vec3> = mesh
+        .vertices
+        .iter()
+        .map(|v| Vec3::from(v.position))
+        .collect();
+    closed_outward(&positions, &mesh.indices)
+}
+
 fn join_points(positions: &[Vec3]) -> Vec<u32> {
     let b = crate::scene::mesh::Bounds::of(positions);
     let eps = (JOIN * (b.max - b.min).length()).max(f32::MIN_POSITIVE);

@@ -7,16 +7,17 @@ use std::sync::atomic::Ordering;
 
 use anyhow::Result;
 
-use super::GeneratePass;
+use super::{GenerateBindings, GeneratePass};
 use crate::frame::cull::{self, ClusterView, surface_rank_bound};
 use crate::frame::layout::FrameLayout;
-use crate::render::encode::FrameContext;
+use crate::render::core::context::FrameContext;
 
 /// Binds every dispatch and clears the block counts (the blocks past each object's
 /// dispatched prefix hold no strokes this frame).
 pub(super) fn dispatches(
     ctx: &mut FrameContext<'_>,
     pass: &GeneratePass,
+    bindings: &mut GenerateBindings,
 ) -> Result<Vec<(wgpu::BindGroup, [u32; 2])>> {
     let (frame, seeds, gpu) = (ctx.frame, ctx.seeds, &ctx.r.gpu);
     let (s, layout, camera) = (frame.settings, ctx.res.key.layout, &frame.camera);
@@ -76,12 +77,12 @@ pub(super) fn dispatches(
         );
         let layer_params = layered.then(|| layout.layer_params(layer, s.layer_threshold));
         let table = runs.table();
-        let (bg, written) = ctx
-            .res
+        let (bg, written) = bindings
             .surface_bind_group(
                 &gpu.device,
                 &gpu.queue,
                 pass,
+                ctx.res,
                 d,
                 &g.buffer,
                 o.mesh,

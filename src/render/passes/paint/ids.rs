@@ -4,19 +4,22 @@
 //! for picking strokes in a compositor. Only a frame that reads the ids back records it
 //! ([`crate::Readback::stroke_ids`]); the painting is the paint pass's, untouched.
 
-use crate::render::encode::FrameContext;
-use crate::render::passes::node::{FrameShape, PassNode};
-use crate::render::plan::{PassPlan, PlanContext};
+use crate::render::core::context::FrameContext;
+use crate::render::core::pass::{FrameShape, PassNode};
+use crate::render::core::plan::{PassPlan, PlanContext};
+
+/// The pass's name: its timer (`--explain` describes a frame without outputs).
+pub const NAME: &str = "paint.ids";
 
 /// The stroke-id pass as a node of the frame.
 pub(crate) struct IdNode;
 
 impl PassNode for IdNode {
     fn name(&self) -> &'static str {
-        "paint.ids"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/paint/ids.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "stroke ids read back (the EXR's `stroke.id`), compute pipeline"
@@ -25,21 +28,16 @@ impl PassNode for IdNode {
         shape.stroke_ids && !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["paint.ids"]
+        &[NAME]
     }
     fn plan(&self, _: &PlanContext<'_>) -> Vec<PassPlan> {
         // `--explain` describes a frame without outputs.
         Vec::new()
     }
     fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
-        let device = &ctx.r.gpu.device;
         let (depth_test, variant) = super::node::variant(ctx);
-        let pipeline = ctx.r.paint.id_pipeline(device, depth_test, variant);
-        let bind_group = ctx
-            .res
-            .paint_bind_group(device, &ctx.r.paint, &variant)
-            .map_err(anyhow::Error::msg)?
-            .clone();
+        let (pass, bind_group) = super::bind_group_of(ctx, &variant)?;
+        let pipeline = pass.id_pipeline(&ctx.r.gpu.device, depth_test, variant);
         let (_, ids) = ctx
             .res
             .stroke_ids
@@ -63,7 +61,7 @@ impl PassNode for IdNode {
                     stencil_ops: None,
                 },
             ),
-            timestamp_writes: ctx.timer.map(|t| t.render("paint.ids")),
+            timestamp_writes: ctx.timer.map(|t| t.render(NAME)),
             occlusion_query_set: None,
             multiview_mask: None,
         });
@@ -73,21 +71,4 @@ impl PassNode for IdNode {
         pass.draw_indirect(&ctx.res.draw_args, 0);
         Ok(())
     }
-}
-
-/// The stroke-id target of a `width` x `height` frame and its view.
-pub(crate) fn stroke_id_target(
-    device: &wgpu::Device,
-    width: u32,
-    height: u32,
-) -> (wgpu::Texture, wgpu::TextureView) {
-    let t = crate::render::passes::gbuffer::target(
-        device,
-        "painterly.paint.stroke_ids",
-        super::STROKE_ID_FORMAT,
-        width,
-        height,
-    );
-    let v = t.create_view(&Default::default());
-    (t, v)
 }

@@ -1,14 +1,16 @@
 //! The frame's paint node: the strokes Generate wrote (an indirect instanced draw), or with
 //! the vertex pipeline the seed's CPU-built quad grid, over the underpainting.
 
+use std::sync::Arc;
+
+use anyhow::Result;
 use wgpu::util::DeviceExt;
 
-use super::{PaintPass, StrokeSource, Underpainting};
-use crate::render::cached;
-use crate::render::encode::FrameContext;
+use super::{NAME, PaintPass, StrokeSource, Underpainting};
+use crate::render::core::context::{Canvas, FrameContext};
+use crate::render::core::pass::{FrameShape, PassNode, ShaderCheck};
+use crate::render::core::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::render::passes::baseline::{self, BaselinePass, Corner};
-use crate::render::passes::node::{FrameShape, PassNode};
-use crate::render::plan::{PassPlan, PlanContext, Resource, buffer};
 use crate::settings::effects::{Clip, PaintVariant};
 
 /// The frame's paint variant, and whether its strokes are tested against the G-buffer's
@@ -16,10 +18,7 @@ use crate::settings::effects::{Clip, PaintVariant};
 pub(super) fn variant(ctx: &FrameContext<'_>) -> (bool, PaintVariant) {
     let s = ctx.frame.settings;
     // Surface anchor: a farther surface's strokes never paint over a nearer one.
-    let surface_anchor = ctx
-        .generate
-        .as_ref()
-        .is_some_and(|g| g.variant.surface.is_some());
+    let surface_anchor = ctx.generate.is_some_and(|g| g.surface.is_some());
     let depth_test = surface_anchor && s.effects.stroke_occlusion;
     // Bleed below 1 keeps each stroke to its own object (the vertex baseline paints freely).
     let variant = if ctx.generate.is_none() {
@@ -35,10 +34,10 @@ pub(crate) struct Node;
 
 impl PassNode for Node {
     fn name(&self) -> &'static str {
-        "paint"
+        NAME
     }
     fn file(&self) -> &'static str {
-        "src/render/passes/paint/node.rs"
+        file!()
     }
     fn when(&self) -> &'static str {
         "always"
@@ -47,7 +46,7 @@ impl PassNode for Node {
         true
     }
     fn timers(&self) -> &'static [&'static str] {
-        &["paint"]
+        &[NAME]
     }
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan> {
         let (s, layout, vertex) = (p.s, p.layout, p.generate.is_none());
@@ -114,30 +113,24 @@ impl PassNode for Node {
             // The silhouette clip reads coverage (the underpainting reads the colour anyway).
             reads.push(p.color.clone());
         }
-        let mut writes = vec![super::canvas_resource(p)];
+        let mut writes = vec![p.paint_canvas()];
         if p.paint.impasto {
-            writes.push(crate::render::passes::relief::height_resource(
-                s.width, s.height,
-            ));
+            writes.push(p.heights());
         }
         vec![PassPlan {
-            name: "paint",
+            name: NAME,
             kind: draws,
             reads,
             writes,
         }]
     }
-    fn encode(&self, ctx: &mut FrameContext<'_>) -> anyhow::Result<()> {
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
+        let (depth_test, variant) = variant(ctx);
+        let (pass, bind_group) = super::bind_group_of(ctx, &variant)?;
         let (s, device) = (ctx.frame.settings, &ctx.r.gpu.device);
         let vertex = ctx.generate.is_none();
-        let (depth_test, variant) = variant(ctx);
-        let bind_group = ctx
-            .res
-            .paint_bind_group(device, &ctx.r.paint, &variant)
-            .map_err(anyhow::Error::msg)?
-            .clone();
-        // With impasto, the relief pass's canvas and the heights; it writes the target.
-        let canvas = crate::render::encode::Canvas::of(ctx.res, ctx.target);
+        // With impasto, the impasto canvas and the heights; the relief pass writes the target.
+        let canvas = Canvas::of(ctx.res, ctx.target);
         if variant.impasto != canvas.heights.is_some() {
             anyhow::bail!(
                 "the frame's resources {} a height target for a paint variant {} impasto",
@@ -156,7 +149,7 @@ impl PassNode for Node {
             (true, true) => Underpainting::Written,
         };
         // The vertex pipeline's quads, built on the CPU each frame as the seed did.
-        let grid = vertex.then(|| {
+        let grid = vertex.then(|| -> Result<_> {
             let (corners, indices) = baseline::build_grid(&ctx.res.key.layout, &s.style, s.seed);
             let init = |label: &str, contents: &[u8], usage| {
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -165,10 +158,8 @@ impl PassNode for Node {
                     usage,
                 })
             };
-            let pass = cached(&ctx.r.baseline, format, || {
-                BaselinePass::new(device, &ctx.r.paint, format)
-            });
-            (
+            let pass: Arc<BaselinePass> = ctx.r.pipelines(format)?;
+            Ok((
                 init(
                     "painterly.baseline.corners",
                     bytemuck::cast_slice(&corners),
@@ -181,8 +172,9 @@ impl PassNode for Node {
                 ),
                 indices.len() as u32,
                 pass,
-            )
+            ))
         });
+        let grid = grid.transpose()?;
         let source = match &grid {
             Some((corners, indices, index_count, pass)) => StrokeSource::Baseline {
                 pipeline: &pass.pipeline,
@@ -197,7 +189,7 @@ impl PassNode for Node {
             },
         };
         PaintPass::encode(
-            &ctx.r.paint.pipelines(device, format, depth_test, variant),
+            &pass.pipelines(device, format, depth_test, variant),
             ctx.encoder,
             canvas.view,
             heights,
@@ -205,9 +197,21 @@ impl PassNode for Node {
             &bind_group,
             s.background,
             underpainting,
-            ctx.timer.map(|t| t.render("paint")),
+            ctx.timer.map(|t| t.render(NAME)),
             source,
         );
         Ok(())
+    }
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        let mut checks: Vec<ShaderCheck> = PaintVariant::all()
+            .into_iter()
+            .map(|v| ShaderCheck {
+                name: format!("paint {:?}", v.defines()),
+                source: super::source(&v),
+                groups: vec![(0, super::layout_entries(&v))],
+            })
+            .collect();
+        checks.push(baseline::shader_check());
+        checks
     }
 }

@@ -4,7 +4,21 @@
 //! the panel is drawn into it only when it changes). Reads the canvas and the panel layer;
 //! writes the surface texture.
 
-use super::Slot;
+use super::core::bindings::{
+    Slot, bind_group, fullscreen_pipeline, group_layout, layout_entries, shader,
+};
+
+/// The blit shader.
+pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "blit.wgsl");
+
+/// The blit's module and its group, for the naga test.
+pub fn shader_check() -> super::core::ShaderCheck {
+    super::core::ShaderCheck {
+        name: "blit".into(),
+        source: SHADER.into(),
+        groups: vec![(0, layout_entries(BINDINGS))],
+    }
+}
 
 /// Blit's bindings: the canvas and the panel layer, read with `textureLoad`.
 pub const BINDINGS: &[Slot] = &[Slot::FRAGMENT_LOAD, Slot::FRAGMENT_LOAD];
@@ -18,8 +32,8 @@ pub struct BlitPass {
 impl BlitPass {
     /// The copy into a surface of `surface_format`.
     pub fn new(device: &wgpu::Device, surface_format: wgpu::TextureFormat) -> Self {
-        let layout = super::group_layout(device, "painterly.blit", BINDINGS);
-        let module = super::shader(device, "painterly.blit", crate::render::shaders::BLIT);
+        let layout = group_layout(device, "painterly.blit", BINDINGS);
+        let module = shader(device, "painterly.blit", SHADER);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("painterly.blit"),
             bind_group_layouts: &[Some(&layout)],
@@ -30,7 +44,7 @@ impl BlitPass {
         } else {
             "fs_copy"
         };
-        let pipeline = super::fullscreen_pipeline(
+        let pipeline = fullscreen_pipeline(
             device,
             "painterly.blit",
             &pipeline_layout,
@@ -52,7 +66,7 @@ impl BlitPass {
         target: &wgpu::TextureView,
     ) {
         let view = canvas.create_view(&Default::default());
-        let bind_group = super::bind_group(
+        let bind_group = bind_group(
             device,
             "painterly.blit",
             &self.layout,

@@ -1,0 +1,131 @@
+//! A pass as the frame sees it: [`PassNode`] (when it runs, its names, its `--explain` rows,
+//! its shaders and its recording) and [`FrameShape`], what decides which passes a frame
+//! records. The list of passes is `render::passes`'s; nothing here names one.
+
+use anyhow::Result;
+
+use super::bindings::{Slot, layout_entries};
+use super::context::FrameContext;
+use super::plan::{PassPlan, PlanContext};
+
+/// What decides which passes a frame records: read off its settings, sizes and meshes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameShape {
+    /// The seed's vertex pipeline (`--pipeline vertex`): no compute passes.
+    pub vertex: bool,
+    /// An object's mesh is skinned or animated: its pose is computed first.
+    pub skinned: bool,
+    /// More than one layer (`strokes.layers` above 1): the colour has mips.
+    pub layered: bool,
+    /// The benchmark's extra passes ([`crate::Renderer::render_bench`]).
+    pub bench: bool,
+    /// The stroke ids are read back ([`crate::Readback::stroke_ids`]): the stroke-id pass.
+    pub stroke_ids: bool,
+    /// The `shadows` effect: the shadow pass.
+    pub shadows: bool,
+    /// The `impasto` effect: the relief pass.
+    pub relief: bool,
+}
+
+impl FrameShape {
+    /// The shape of a frame of `s` with `layout`: `skinned` where an object's mesh is
+    /// animated, `bench` with the benchmark's passes.
+    pub fn of(
+        s: &crate::settings::RenderSettings,
+        layout: &crate::frame::layout::FrameLayout,
+        skinned: bool,
+        bench: bool,
+    ) -> Self {
+        Self {
+            vertex: s.pipeline == crate::settings::Pipeline::Vertex,
+            skinned,
+            layered: layout.color_mips > 1,
+            bench,
+            stroke_ids: false,
+            shadows: s.effects.shadows,
+            relief: s.effects.impasto,
+        }
+    }
+
+    /// This shape with the stroke-id pass if `stroke_ids`.
+    pub fn with_stroke_ids(self, stroke_ids: bool) -> Self {
+        Self { stroke_ids, ..self }
+    }
+
+    /// A compute-pipeline frame of one layer and static meshes.
+    pub const COMPUTE: FrameShape = FrameShape {
+        vertex: false,
+        skinned: false,
+        layered: false,
+        bench: false,
+        stroke_ids: false,
+        shadows: false,
+        relief: false,
+    };
+    /// The vertex pipeline's frame.
+    pub const VERTEX: FrameShape = FrameShape {
+        vertex: true,
+        ..Self::COMPUTE
+    };
+    /// The benchmark's frame: the compute pipeline with its extra passes.
+    pub const BENCH: FrameShape = FrameShape {
+        bench: true,
+        ..Self::COMPUTE
+    };
+    /// A layered compute-pipeline frame.
+    pub const LAYERED: FrameShape = FrameShape {
+        layered: true,
+        ..Self::COMPUTE
+    };
+}
+
+/// One pass of a frame.
+pub(crate) trait PassNode: Sync {
+    /// The pass's name, as `--explain` lists it.
+    fn name(&self) -> &'static str;
+    /// Its file, for the architecture notes.
+    fn file(&self) -> &'static str;
+    /// When a frame records it, in words.
+    fn when(&self) -> &'static str;
+    /// Whether a frame of `shape` records it.
+    fn runs(&self, shape: &FrameShape) -> bool;
+    /// The names its GPU time is measured under (a timestamp pair each), in frame order.
+    fn timers(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Its rows in `render --explain` (none for a pass the plan does not describe).
+    fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan>;
+    /// Records it into the frame's encoder.
+    fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()>;
+    /// Every shader module it can build, with the bind groups each declares, for the naga
+    /// test (`tests/shader_validation.rs`).
+    fn shaders(&self) -> Vec<ShaderCheck> {
+        Vec::new()
+    }
+}
+
+/// One shader module of a pass, as the naga test checks it: its source and each of its bind
+/// groups' layout entries (a group the module must not declare has none).
+#[derive(Clone, Debug)]
+pub struct ShaderCheck {
+    /// The module's name in the test's messages (the pass and its variant).
+    pub name: String,
+    /// The composed WGSL source.
+    pub source: String,
+    /// Bind groups by number: each one's layout entries, as the pass's tables make them.
+    pub groups: Vec<(u32, Vec<wgpu::BindGroupLayoutEntry>)>,
+}
+
+impl ShaderCheck {
+    /// A module whose groups are fixed tables of [`Slot`]s (`(group, table)` each).
+    pub fn fixed(name: &str, source: &str, groups: &[(u32, &[Slot])]) -> Self {
+        Self {
+            name: name.to_string(),
+            source: source.to_string(),
+            groups: groups
+                .iter()
+                .map(|(g, table)| (*g, layout_entries(table)))
+                .collect(),
+        }
+    }
+}
