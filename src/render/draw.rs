@@ -164,7 +164,7 @@ pub struct Frame<'a> {
 }
 
 /// A caller's colour target: a view of a texture with `RENDER_ATTACHMENT` usage, in one of
-/// [`super::passes::paint::TARGET_FORMATS`], and its size. Paint clears it to the background.
+/// [`super::core::formats::TARGET_FORMATS`], and its size. Paint clears it to the background.
 #[derive(Clone, Copy, Debug)]
 pub struct Target<'a> {
     /// The view painted into.

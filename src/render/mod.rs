@@ -49,7 +49,7 @@ use crate::settings::effects::{GBufferVariant, GenerateVariant, Precision};
 use resources::{FrameKey, FrameResources};
 
 /// What to read back to the CPU.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Readback {
     /// The painted picture ([`FrameOutput::image`]; else an empty image, and only the GPU
     /// texture [`FrameOutput::canvas`] holds it).

@@ -1,6 +1,6 @@
 //! What a frame builds, from its settings alone: the passes in order, the textures and buffers
 //! each reads and writes with formats and sizes, the shader variants, and the bytes written per
-//! frame. Each pass states its own rows (`PassNode::plan`, from the core's [`PlanContext`]) and
+//! frame. Each pass states its own rows (`PassNode::plan`, from the core's `PlanContext`) and
 //! the plan lists the frame's passes in the order the renderer records them; the variants come
 //! from the functions the renderer uses ([`GBufferVariant::of`], [`GenerateVariant::of`]), so
 //! the plan is what runs. `painterly render --explain` prints it.

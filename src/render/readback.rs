@@ -59,7 +59,7 @@ impl Renderer {
         let canvas_view = canvas.create_view(&Default::default());
         let vertex = s.pipeline == Pipeline::Vertex;
         // The pose is timed apart (Renderer::time_skinning): no timer of its own here.
-        let shape = FrameShape::of(s, &layout, false, bench).with_stroke_ids(res.key.stroke_ids);
+        let shape = FrameShape::of(s, &layout, false, bench).with_outputs(res.key.outputs());
         let timer = PassTimer::new(&self.gpu, &passes::names(&shape));
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("painterly.frame"),

@@ -31,6 +31,17 @@ pub(crate) struct FrameKey {
     pub relief: bool,
 }
 
+impl FrameKey {
+    /// The outputs beyond the picture these resources make (the frame's shape reads them).
+    pub fn outputs(&self) -> crate::render::Readback {
+        crate::render::Readback {
+            normals: self.gbuffer.normals,
+            stroke_ids: self.stroke_ids,
+            ..crate::render::Readback::NONE
+        }
+    }
+}
+
 /// The impasto effect's canvas: the painting the strokes paint into and their heights beside
 /// it, which the relief pass lights into the frame's target.
 pub(crate) struct ImpastoCanvas {

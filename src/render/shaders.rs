@@ -1,5 +1,5 @@
 //! How WGSL sources are composed, as the pipelines compile them: a pass's file is prefixed
-//! with `shared.wgsl` ([`compose!`], which each pass's file uses for its own shader); the
+//! with `shared.wgsl` (`compose!`, which each pass's file uses for its own shader); the
 //! passes whose code depends on the scene's effects are cut into variants by [`preprocess`].
 //! `tests/shader_validation.rs` validates every module of [`all_modules`] with naga, so a
 //! broken shader fails without a GPU.

@@ -136,7 +136,7 @@ impl<'a> FrameContext<'a> {
             .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
             .collect();
         let skinned = frame.objects.iter().any(|o| o.mesh.is_skinned());
-        let shape = FrameShape::of(s, &layout, skinned, bench).with_stroke_ids(res.key.stroke_ids);
+        let shape = FrameShape::of(s, &layout, skinned, bench).with_outputs(res.key.outputs());
         Ok(Self {
             r,
             res,

@@ -2,11 +2,11 @@
 //! `render/passes/`, listed once in [`crate::render::passes`]) imports the core; the core
 //! never imports a pass (a test reads the sources to hold it so).
 //!
-//! - [`pass`]: the pass trait (`PassNode`) and [`pass::FrameShape`], what decides which
-//!   passes a frame records;
-//! - [`context`]: one frame being recorded, as every node sees it;
-//! - [`plan`]: the rows of `render --explain` and what they are made from;
-//! - [`state`]: what a pass keeps, by type: its pipelines (made on first use, kept by the
+//! - `pass`: the pass trait (`PassNode`) and [`FrameShape`], what decides which passes a frame
+//!   records, and [`ShaderCheck`], a pass's modules as the naga test checks them;
+//! - `context`: one frame being recorded, as every node sees it;
+//! - `plan`: the rows of `render --explain` and what they are made from;
+//! - `state`: what a pass keeps, by type: its pipelines (made on first use, kept by the
 //!   renderer) and its per-frame resources (kept with the frame's);
 //! - [`formats`] and [`targets`]: the formats and the G-buffer targets several passes share;
 //! - [`bindings`]: binding tables and the builders of layouts, bind groups and pipelines.

@@ -7,8 +7,14 @@ use anyhow::Result;
 use super::bindings::{Slot, layout_entries};
 use super::context::FrameContext;
 use super::plan::{PassPlan, PlanContext};
+use crate::frame::layout::FrameLayout;
+use crate::render::Readback;
+use crate::settings::RenderSettings;
+use crate::settings::effects::Effects;
 
-/// What decides which passes a frame records: read off its settings, sizes and meshes.
+/// What decides which passes a frame records: read off its settings, sizes, meshes and the
+/// outputs it makes. A pass's condition is a function of it (`PassNode::runs`): a new pass on
+/// a new effect or output reads the effect or output here, and names nothing else.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FrameShape {
     /// The seed's vertex pipeline (`--pipeline vertex`): no compute passes.
@@ -19,48 +25,40 @@ pub struct FrameShape {
     pub layered: bool,
     /// The benchmark's extra passes ([`crate::Renderer::render_bench`]).
     pub bench: bool,
-    /// The stroke ids are read back ([`crate::Readback::stroke_ids`]): the stroke-id pass.
-    pub stroke_ids: bool,
-    /// The `shadows` effect: the shadow pass.
-    pub shadows: bool,
-    /// The `impasto` effect: the relief pass.
-    pub relief: bool,
+    /// The frame's effects (`shadows`: the shadow pass; `impasto`: the relief pass).
+    pub effects: Effects,
+    /// The outputs the frame's resources make beyond the picture (`stroke_ids`: the stroke-id
+    /// pass; `normals`: the G-buffer's normal attachment).
+    pub outputs: Readback,
 }
 
 impl FrameShape {
     /// The shape of a frame of `s` with `layout`: `skinned` where an object's mesh is
-    /// animated, `bench` with the benchmark's passes.
-    pub fn of(
-        s: &crate::settings::RenderSettings,
-        layout: &crate::frame::layout::FrameLayout,
-        skinned: bool,
-        bench: bool,
-    ) -> Self {
+    /// animated, `bench` with the benchmark's passes, no outputs but the picture.
+    pub fn of(s: &RenderSettings, layout: &FrameLayout, skinned: bool, bench: bool) -> Self {
         Self {
             vertex: s.pipeline == crate::settings::Pipeline::Vertex,
             skinned,
             layered: layout.color_mips > 1,
             bench,
-            stroke_ids: false,
-            shadows: s.effects.shadows,
-            relief: s.effects.impasto,
+            effects: s.effects,
+            outputs: Readback::NONE,
         }
     }
 
-    /// This shape with the stroke-id pass if `stroke_ids`.
-    pub fn with_stroke_ids(self, stroke_ids: bool) -> Self {
-        Self { stroke_ids, ..self }
+    /// This shape with the outputs `outputs`.
+    pub fn with_outputs(self, outputs: Readback) -> Self {
+        Self { outputs, ..self }
     }
 
-    /// A compute-pipeline frame of one layer and static meshes.
+    /// A compute-pipeline frame of one layer, static meshes and the default effects.
     pub const COMPUTE: FrameShape = FrameShape {
         vertex: false,
         skinned: false,
         layered: false,
         bench: false,
-        stroke_ids: false,
-        shadows: false,
-        relief: false,
+        effects: Effects::DEFAULT,
+        outputs: Readback::NONE,
     };
     /// The vertex pipeline's frame.
     pub const VERTEX: FrameShape = FrameShape {

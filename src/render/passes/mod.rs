@@ -2,12 +2,12 @@
 //! them. Each pass is a file here (its pipelines, its per-frame resources, its node) with its
 //! shader of the same name under `shaders/`; it imports the render core
 //! ([`crate::render::core`]), which never imports a pass. The renderer records
-//! [`frame_passes`] in order, the timer and the benchmark read [`names`], `render --explain`
+//! `frame_passes` in order, the timer and the benchmark read [`names`], `render --explain`
 //! reads the same nodes' rows, the naga test reads [`shader_checks`], and
 //! docs/ARCHITECTURE.md's pass table is [`pass_table`] (a test compares them).
 //!
 //! Adding a pass: a file here with its pipelines, its resources and a `Node` that implements
-//! [`PassNode`], its shader, and one line in [`ALL`] at its place in the frame
+//! `PassNode`, its shader, and one line in `ALL` at its place in the frame
 //! (docs/ARCHITECTURE.md walks through one). [`baseline`] is the seed's vertex-shader
 //! alternative to the compute passes, drawn by the paint node.
 
@@ -155,5 +155,100 @@ mod tests {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(n.file());
             assert!(path.is_file(), "{}: {}", n.name(), n.file());
         }
+    }
+
+    /// What follows `passes::` in a source: the identifiers it names there (one, or a
+    /// `{...}` list's first segments).
+    fn named_after(source: &str) -> Vec<String> {
+        let ident = |t: &str| -> String {
+            t.chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect()
+        };
+        let mut names = Vec::new();
+        for (i, _) in source.match_indices("passes::") {
+            let rest = &source[i + "passes::".len()..];
+            match rest.strip_prefix('{') {
+                Some(list) => {
+                    let list = &list[..list.find('}').unwrap_or(list.len())];
+                    names.extend(list.split(',').map(|item| ident(item.trim())));
+                }
+                None => names.push(ident(rest)),
+            }
+        }
+        names
+    }
+
+    /// The render core and the rest of `src/render/` outside this folder name no pass: only
+    /// this list's own functions.
+    #[test]
+    fn nothing_outside_the_pass_folder_names_a_pass() {
+        let list = [
+            "ALL",
+            "frame_passes",
+            "names",
+            "all_timers",
+            "shader_checks",
+            "pass_table",
+        ];
+        let render = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/render");
+        let passes = render.join("passes");
+        let (mut dirs, mut checked) = (vec![render.clone()], 0);
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    if path != passes {
+                        dirs.push(path);
+                    }
+                    continue;
+                }
+                let source = std::fs::read_to_string(&path).unwrap();
+                for name in named_after(&source) {
+                    assert!(
+                        list.contains(&name.as_str()),
+                        "{} names the pass module `passes::{name}`; the core may use the list \
+                         only ({list:?})",
+                        path.display()
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked >= 15, "{checked} files read");
+        // The reader itself.
+        assert_eq!(
+            named_after("use crate::render::passes::{gbuffer, names}; passes::paint::NAME"),
+            ["gbuffer", "names", "paint"]
+        );
+    }
+
+    /// docs/ARCHITECTURE.md's drawing of the frame has a line for each pass, named as the list
+    /// names it and in its order, and its pass table a row for each.
+    #[test]
+    fn the_architecture_drawing_and_table_follow_the_list() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/ARCHITECTURE.md");
+        let notes = std::fs::read_to_string(path).unwrap();
+        let section = |title: &str| {
+            let start = notes.find(title).unwrap_or_else(|| panic!("no {title}"));
+            let rest = &notes[start + title.len()..];
+            rest[..rest.find("\n## ").unwrap_or(rest.len())].to_string()
+        };
+        let names: Vec<&str> = ALL.iter().map(|n| n.name()).collect();
+        let drawing = section("## The frame as data flow");
+        let drawn: Vec<&str> = drawing
+            .lines()
+            .filter_map(|l| l.split(' ').next())
+            .filter(|w| names.contains(w))
+            .collect();
+        assert_eq!(drawn, names, "the frame's drawing, pass by pass");
+        let table = section("## The passes");
+        let rows: Vec<&str> = table
+            .lines()
+            .filter_map(|l| l.strip_prefix("| `"))
+            .filter_map(|l| l.split('`').next())
+            .filter(|w| names.contains(w))
+            .collect();
+        assert_eq!(rows, names, "the passes table's rows");
     }
 }

@@ -320,7 +320,7 @@ impl PaintPass {
         }
     }
 
-    /// The pipelines that paint into `format` (one of [`TARGET_FORMATS`]), with strokes
+    /// The pipelines that paint into `format` (one of [`TARGET_FORMATS`](crate::render::core::formats::TARGET_FORMATS)), with strokes
     /// tested against the G-buffer's depth if `depth_test`, clipped as `variant` says, built
     /// on first use.
     pub fn pipelines(

@@ -155,7 +155,7 @@ impl PassNode for Node {
         "`impasto` on, compute pipeline"
     }
     fn runs(&self, shape: &FrameShape) -> bool {
-        shape.relief && !shape.vertex
+        shape.effects.impasto && !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
         &[NAME]

@@ -206,7 +206,7 @@ impl PassNode for Node {
         "the `shadows` effect"
     }
     fn runs(&self, shape: &FrameShape) -> bool {
-        shape.shadows
+        shape.effects.shadows
     }
     fn timers(&self) -> &'static [&'static str] {
         &[NAME]

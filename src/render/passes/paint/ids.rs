@@ -25,7 +25,7 @@ impl PassNode for IdNode {
         "stroke ids read back (the EXR's `stroke.id`), compute pipeline"
     }
     fn runs(&self, shape: &FrameShape) -> bool {
-        shape.stroke_ids && !shape.vertex
+        shape.outputs.stroke_ids && !shape.vertex
     }
     fn timers(&self) -> &'static [&'static str] {
         &[NAME]
