@@ -43,13 +43,8 @@ struct StrokeParams {
     tensor_radius: u32,
     color_samples: u32,
     split: u32,
-    length_px: f32,
-    width_ratio: f32,
-    size_var: f32,
-    angle_var: f32,
-    color_var: f32,
-    fallback_angle: f32,
-    conf_min_sq: f32,
+    // The frame's stroke style: the same struct an object's entry of the styles buffer is.
+    style: ObjectStyle,
     depth_gamma: f32,
     depth_ref: f32,
     scale_min: f32,
@@ -61,8 +56,7 @@ struct StrokeParams {
     curve_threshold: f32,
     curve_length: f32,
     curve_tolerance: f32,
-    _pad1a: u32,
-    _pad1b: u32,
+    _pad1: u32,
 }
 
 // 32 bytes; also read as a per-instance vertex buffer by paint.wgsl.
@@ -139,8 +133,8 @@ struct LayerParams {
     length_scale: f32,
 }
 
-// One object's stroke style (src/frame/types.rs ObjectStyle): Generate reads entry id - 1 of
-// the styles buffer where the frame has object ids, else the same values from StrokeParams.
+// A stroke style (src/frame/types.rs ObjectStyle): Generate reads entry id - 1 of the styles
+// buffer where the frame has object ids, else the frame's own, StrokeParams.style.
 struct ObjectStyle {
     length_px: f32,
     width_ratio: f32,

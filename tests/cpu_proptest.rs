@@ -3,7 +3,7 @@
 //! strokes only on covered pixels, in every Generate variant.
 
 use painterly::cpu::{self, GBufferImages};
-use painterly::frame::types::{StrokeParams, WORKGROUP_SIZE};
+use painterly::frame::types::{ObjectStyle, StrokeParams, WORKGROUP_SIZE};
 use painterly::settings::effects::GenerateVariant;
 use proptest::prelude::*;
 
@@ -52,8 +52,9 @@ proptest! {
         let p = StrokeParams {
             width: g.width, height: g.height, grid_w, grid_h, cell, candidates,
             capacity: cap.min(candidates), seed, num_blocks: candidates.div_ceil(WORKGROUP_SIZE),
-            length_px: 12.0, width_ratio: 0.4, size_var, angle_var, color_var,
-            fallback_angle: -0.5, conf_min_sq: 0.09, depth_gamma: 1.0, depth_ref: 3.0,
+            style: ObjectStyle { length_px: 12.0, width_ratio: 0.4, size_var, angle_var, color_var,
+                fallback_angle: -0.5, conf_min_sq: 0.09, _pad: 0.0 },
+            depth_gamma: 1.0, depth_ref: 3.0,
             scale_min: 0.5, scale_max: 2.0, near: 0.5, far: 10.0, tensor_radius, color_samples,
             ..Default::default()
         };
@@ -99,9 +100,12 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
             candidates: 1,
             capacity: 1,
             num_blocks: 1,
-            length_px: 10.0,
-            width_ratio: 0.5,
-            conf_min_sq: 0.09,
+            style: ObjectStyle {
+                length_px: 10.0,
+                width_ratio: 0.5,
+                conf_min_sq: 0.09,
+                ..Default::default()
+            },
             depth_gamma: 1.0,
             depth_ref: 1.0,
             scale_min: 0.5,

@@ -66,7 +66,7 @@ fn a_direction_parallel_to_the_view_is_not_trusted() {
     assert!(strokes.len() > 1000);
     for st in strokes {
         assert!(
-            line_angle_diff(st.angle, p.fallback_angle) <= p.angle_var + 1e-5,
+            line_angle_diff(st.angle, p.style.fallback_angle) <= p.style.angle_var + 1e-5,
             "{st:?}"
         );
     }

@@ -40,7 +40,8 @@ fn trusted_strokes_follow_the_direction_texture() {
         let conf = d[0].hypot(d[1]);
         if conf >= 0.9 {
             let field = 0.5 * d[1].atan2(d[0]);
-            let tolerance = frame.params.angle_var * (1.0 - conf.min(1.0)) + 0.1f32.to_radians();
+            let tolerance =
+                frame.params.style.angle_var * (1.0 - conf.min(1.0)) + 0.1f32.to_radians();
             assert!(
                 line_angle_diff(st.angle, field) <= tolerance,
                 "stroke {} angle {} field {field}",
@@ -108,7 +109,8 @@ fn stroke_size_is_monotone_in_depth() {
     }
     let p = &frame.params;
     for st in &strokes {
-        let expected = 0.5 * p.length_px * (p.depth_ref / st.depth).clamp(p.scale_min, p.scale_max);
+        let expected =
+            0.5 * p.style.length_px * (p.depth_ref / st.depth).clamp(p.scale_min, p.scale_max);
         assert!(
             (st.half_size[0] - expected).abs() <= 1e-3 * expected,
             "{st:?} expected {expected}"

@@ -101,8 +101,7 @@ fn style_of(object: u32) -> ObjectStyle {
 #if OBJECT_ID
     return styles[object - 1u];
 #else
-    return ObjectStyle(params.length_px, params.width_ratio, params.size_var, params.angle_var,
-        params.color_var, params.fallback_angle, params.conf_min_sq, 0.0);
+    return params.style;
 #endif
 }
 

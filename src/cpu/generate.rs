@@ -89,16 +89,7 @@ pub fn style_of(
     if v.object_ids {
         styles[object as usize - 1]
     } else {
-        ObjectStyle {
-            length_px: p.length_px,
-            width_ratio: p.width_ratio,
-            size_var: p.size_var,
-            angle_var: p.angle_var,
-            color_var: p.color_var,
-            fallback_angle: p.fallback_angle,
-            conf_min_sq: p.conf_min_sq,
-            _pad: 0.0,
-        }
+        p.style
     }
 }
 
@@ -419,7 +410,10 @@ pub(crate) fn scaled(
     scale: f32,
 ) -> (StrokeParams, Vec<ObjectStyle>) {
     let lp = StrokeParams {
-        length_px: p.length_px * scale,
+        style: ObjectStyle {
+            length_px: p.style.length_px * scale,
+            ..p.style
+        },
         ..*p
     };
     let ls = styles

@@ -654,7 +654,6 @@ impl FrameLayout {
         seed: u32,
         depth: &DepthRange,
     ) -> StrokeParams {
-        let st = ObjectStyle::of(style, self.cell);
         StrokeParams {
             width: self.width,
             height: self.height,
@@ -668,13 +667,7 @@ impl FrameLayout {
             num_blocks: self.num_blocks,
             tensor_radius: accuracy.tensor_radius,
             color_samples: accuracy.color_samples.max(1),
-            length_px: st.length_px,
-            width_ratio: st.width_ratio,
-            size_var: st.size_var,
-            angle_var: st.angle_var,
-            color_var: st.color_var,
-            fallback_angle: st.fallback_angle,
-            conf_min_sq: st.conf_min_sq,
+            style: ObjectStyle::of(style, self.cell),
             depth_gamma: style.depth_gamma,
             depth_ref: depth.reference,
             scale_min: style.depth_scale_min,

@@ -105,20 +105,10 @@ pub struct StrokeParams {
     /// through a second binding of the same buffer (`SPLIT_STROKES`), so the buffer can hold
     /// more strokes than one binding may (`capacity` where one binding holds them all).
     pub split: u32,
-    /// Stroke length in pixels before depth scale and variance.
-    pub length_px: f32,
-    /// Stroke width as a fraction of its length.
-    pub width_ratio: f32,
-    /// Relative size variance: factor `1 + size_var * r`, r in [-1, 1).
-    pub size_var: f32,
-    /// Angle variance in radians.
-    pub angle_var: f32,
-    /// Per-channel colour variance (0..1 units).
-    pub color_var: f32,
-    /// Angle used where the direction confidence is low, radians (y up, counter-clockwise).
-    pub fallback_angle: f32,
-    /// Squared confidence threshold: below it the fallback angle is used.
-    pub conf_min_sq: f32,
+    /// The frame's stroke style (length before depth scale and variance, width, variances,
+    /// fallback angle, confidence threshold): the same struct an object's entry of the styles
+    /// buffer is.
+    pub style: ObjectStyle,
     /// Exponent of the depth-scale curve `(depth_ref / z)^gamma`.
     pub depth_gamma: f32,
     /// View depth at which the depth scale is 1.
@@ -144,7 +134,7 @@ pub struct StrokeParams {
     /// drawn).
     pub curve_tolerance: f32,
     /// Padding to a 16-byte multiple.
-    pub _pad1: [u32; 2],
+    pub _pad1: u32,
 }
 
 /// One stroke instance, 32 bytes. Mirrors `Stroke` in `shaders/shared.wgsl`; also the
@@ -253,9 +243,8 @@ pub struct LayerParams {
     pub length_scale: f32,
 }
 
-/// One object's stroke style, as Generate reads it where the frame has object ids (the
-/// `styles` storage buffer, entry `id - 1`); without them the same values come from
-/// [`StrokeParams`]. Mirrors `ObjectStyle` in `shaders/shared.wgsl`. Built only by
+/// A stroke style, as Generate reads it: an object's where the frame has object ids (the
+/// `styles` storage buffer, entry `id - 1`), else the frame's own ([`StrokeParams::style`]). Mirrors `ObjectStyle` in `shaders/shared.wgsl`. Built only by
 /// [`ObjectStyle::of`].
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -336,36 +325,53 @@ mod size_checks {
     const _: () = assert!(size_of::<ShadowUniforms>() == 80);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
 
-    /// The scalar a plain-data member is made of, and so must be on the WGSL side.
-    trait Scalar {
-        const KIND: naga::ScalarKind;
-    }
-    impl Scalar for f32 {
-        const KIND: naga::ScalarKind = naga::ScalarKind::Float;
-    }
-    impl Scalar for u32 {
-        const KIND: naga::ScalarKind = naga::ScalarKind::Uint;
-    }
-    impl Scalar for i32 {
-        const KIND: naga::ScalarKind = naga::ScalarKind::Sint;
-    }
-    impl<T: Scalar, const N: usize> Scalar for [T; N] {
-        const KIND: naga::ScalarKind = T::KIND;
+    /// What a plain-data member is made of: a scalar kind, or a struct of both sides (by its
+    /// name, checked as a struct of its own).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    enum Kind {
+        Scalar(naga::ScalarKind),
+        Struct(&'static str),
     }
 
-    /// A member's size and scalar kind, read off the member's own Rust type.
-    fn field<S, F: Scalar>(_: fn(&S) -> &F) -> (usize, naga::ScalarKind) {
+    /// What a member's Rust type is made of, and so must be on the WGSL side.
+    trait Scalar {
+        const KIND: Kind;
+    }
+    impl Scalar for f32 {
+        const KIND: Kind = Kind::Scalar(naga::ScalarKind::Float);
+    }
+    impl Scalar for u32 {
+        const KIND: Kind = Kind::Scalar(naga::ScalarKind::Uint);
+    }
+    impl Scalar for i32 {
+        const KIND: Kind = Kind::Scalar(naga::ScalarKind::Sint);
+    }
+    impl<T: Scalar, const N: usize> Scalar for [T; N] {
+        const KIND: Kind = T::KIND;
+    }
+    impl Scalar for ObjectStyle {
+        const KIND: Kind = Kind::Struct("ObjectStyle");
+    }
+
+    /// A member's size and kind, read off the member's own Rust type.
+    fn field<S, F: Scalar>(_: fn(&S) -> &F) -> (usize, Kind) {
         (size_of::<F>(), F::KIND)
     }
 
-    /// The scalar kind a WGSL type is made of (a vector's, matrix's, array's or atomic's).
-    fn wgsl_scalar(module: &naga::Module, ty: naga::Handle<naga::Type>) -> naga::ScalarKind {
-        match &module.types[ty].inner {
+    /// What a WGSL type is made of (a vector's, matrix's, array's or atomic's scalar, or a
+    /// struct by name).
+    fn wgsl_scalar(module: &naga::Module, ty: naga::Handle<naga::Type>) -> Kind {
+        let t = &module.types[ty];
+        match &t.inner {
             naga::TypeInner::Scalar(s)
             | naga::TypeInner::Vector { scalar: s, .. }
             | naga::TypeInner::Matrix { scalar: s, .. }
-            | naga::TypeInner::Atomic(s) => s.kind,
+            | naga::TypeInner::Atomic(s) => Kind::Scalar(s.kind),
             naga::TypeInner::Array { base, .. } => wgsl_scalar(module, *base),
+            naga::TypeInner::Struct { .. } => match t.name.as_deref() {
+                Some("ObjectStyle") => Kind::Struct("ObjectStyle"),
+                other => panic!("a struct member of a struct this test does not know: {other:?}"),
+            },
             other => panic!("not plain data: {other:?}"),
         }
     }
@@ -420,13 +426,7 @@ mod size_checks {
                 tensor_radius,
                 color_samples,
                 split,
-                length_px,
-                width_ratio,
-                size_var,
-                angle_var,
-                color_var,
-                fallback_angle,
-                conf_min_sq,
+                style,
                 depth_gamma,
                 depth_ref,
                 scale_min,

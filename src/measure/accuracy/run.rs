@@ -74,7 +74,7 @@ fn measure(
             let true_angle = screen_angle(&vp, viewport, p, t);
             measured.push(st.angle);
             truth.push(true_angle);
-            if st.angle != frame.params.fallback_angle {
+            if st.angle != frame.params.style.fallback_angle {
                 trusted += 1;
                 trusted_measured.push(st.angle);
                 trusted_truth.push(true_angle);
