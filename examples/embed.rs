@@ -8,7 +8,8 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use painterly::render::{Frame, MeshHandle, Object, Target};
+use painterly::render::surface::{SurfaceOptions, WindowSurface};
+use painterly::render::{Frame, MeshHandle, Object};
 use painterly::scene::camera::OrbitCamera;
 use painterly::scene::mesh::shapes::Builtin;
 use painterly::{RenderSettings, Renderer};
@@ -20,8 +21,7 @@ use winit::window::{Window, WindowId};
 /// What the program keeps per window: its own wgpu objects, and painterly's renderer on them.
 struct Gfx {
     window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    surface: WindowSurface<'static>,
     device: wgpu::Device,
     queue: wgpu::Queue,
     renderer: Renderer,
@@ -66,34 +66,17 @@ impl App {
                 required_limits: adapter.limits(),
                 ..Default::default()
             }))?;
-        let caps = surface.get_capabilities(&adapter);
         // A format painterly paints into, directly or through a non-sRGB view.
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| {
-                painterly::render::core::formats::TARGET_FORMATS.contains(&f.remove_srgb_suffix())
-            })
-            .ok_or_else(|| anyhow::anyhow!("the surface offers no 8-bit RGBA or BGRA format"))?;
         let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes[0],
-            // painterly paints display values into a non-sRGB view of the surface.
-            view_formats: if format.is_srgb() {
-                vec![format.remove_srgb_suffix()]
-            } else {
-                vec![]
+        let surface = WindowSurface::new(
+            surface,
+            &adapter,
+            &device,
+            SurfaceOptions {
+                size: (size.width, size.height),
+                ..Default::default()
             },
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&device, &config);
+        )?;
 
         let renderer = Renderer::new(&device, &queue);
         let mesh = renderer.upload_mesh(&Builtin::Knot.mesh().prepare()?)?;
@@ -101,7 +84,6 @@ impl App {
         Ok(Gfx {
             window,
             surface,
-            config,
             device,
             queue,
             renderer,
@@ -111,27 +93,12 @@ impl App {
 
     fn draw(&mut self) -> anyhow::Result<()> {
         let Some(g) = &self.gfx else { return Ok(()) };
-        let frame = match g.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            _ => {
-                g.surface.configure(&g.device, &g.config);
-                return Ok(());
-            }
+        let Some(frame) = g.surface.acquire(&g.device)? else {
+            return Ok(());
         };
-        let format = g.config.format.remove_srgb_suffix();
-        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(format),
-            ..Default::default()
-        });
-        let target = Target {
-            view: &view,
-            format,
-            width: g.config.width,
-            height: g.config.height,
-        };
+        let target = frame.target();
         let objects = [Object::new(&g.mesh)];
-        let aspect = g.config.width as f32 / g.config.height as f32;
+        let aspect = target.width as f32 / target.height as f32;
         let mut encoder = g.device.create_command_encoder(&Default::default());
         // The program's own passes would go here, before or after painterly's.
         g.renderer.encode(
@@ -145,7 +112,7 @@ impl App {
         )?;
         g.queue.submit([encoder.finish()]);
         g.window.pre_present_notify();
-        g.queue.present(frame);
+        frame.present(&g.queue);
         self.drawn += 1;
         Ok(())
     }
@@ -170,8 +137,7 @@ impl ApplicationHandler for App {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) if size.width > 0 && size.height > 0 => {
                 if let Some(g) = &mut self.gfx {
-                    (g.config.width, g.config.height) = (size.width, size.height);
-                    g.surface.configure(&g.device, &g.config);
+                    g.surface.resize(&g.device, size.width, size.height);
                 }
             }
             WindowEvent::RedrawRequested => {

@@ -24,6 +24,7 @@ mod readback;
 mod renderer;
 mod resources;
 pub mod shaders;
+pub mod surface;
 
 pub use draw::{Frame, Object, Target, scene_objects};
 pub use mesh::{GpuSeeds, MeshHandle, UploadError};

@@ -12,7 +12,8 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use painterly::render::{Frame, MeshHandle, Object, Target};
+use painterly::render::surface::{SurfaceOptions, WindowSurface};
+use painterly::render::{Frame, MeshHandle, Object};
 use painterly::scene::camera::OrbitCamera;
 use painterly::scene::mesh::{LoadedModel, parse_model};
 use painterly::settings::effects::{Anchor, Effect};
@@ -50,8 +51,7 @@ struct App {
     /// a dropped instance.
     _instance: wgpu::Instance,
     canvas: HtmlCanvasElement,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    surface: WindowSurface<'static>,
     device: wgpu::Device,
     queue: wgpu::Queue,
     adapter: String,
@@ -186,31 +186,17 @@ impl App {
             DEVICE_ERRORS.with(|errors| errors.borrow_mut().push(e.to_string()));
         }));
 
-        let caps = surface.get_capabilities(&adapter);
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| {
-                painterly::render::core::formats::TARGET_FORMATS.contains(&f.remove_srgb_suffix())
-            })
-            .ok_or("the canvas offers no 8-bit RGBA or BGRA format")?;
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width,
-            height,
-            present_mode: wgpu::PresentMode::Fifo,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes[0],
-            view_formats: if format.is_srgb() {
-                vec![format.remove_srgb_suffix()]
-            } else {
-                vec![]
+        let surface = WindowSurface::new(
+            surface,
+            &adapter,
+            &device,
+            SurfaceOptions {
+                size: (width, height),
+                present_mode: wgpu::PresentMode::Fifo,
+                ..Default::default()
             },
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&device, &config);
+        )
+        .map_err(|e| format!("the canvas: {e}"))?;
 
         // The default scene, as `painterly render` draws it with no arguments.
         let spec = SceneSpec::builtin("knot").map_err(|e| format!("{e:#}"))?;
@@ -242,7 +228,6 @@ impl App {
             _instance: instance,
             canvas,
             surface,
-            config,
             device,
             queue,
             // wgpu's WebGPU backend leaves the adapter's name empty (the browser hides it).
@@ -293,25 +278,14 @@ impl App {
     }
 
     fn try_draw(&mut self) -> Result<(), String> {
-        let texture = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            _ => {
-                self.surface.configure(&self.device, &self.config);
-                return Ok(());
-            }
+        let Some(frame) = self
+            .surface
+            .acquire(&self.device)
+            .map_err(|e| e.to_string())?
+        else {
+            return Ok(());
         };
-        let format = self.config.format.remove_srgb_suffix();
-        let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(format),
-            ..Default::default()
-        });
-        let target = Target {
-            view: &view,
-            format,
-            width: self.config.width,
-            height: self.config.height,
-        };
+        let target = frame.target();
         // An animated model plays its first clip over and over, on the page's clock.
         let duration = self
             .meshes
@@ -371,7 +345,7 @@ impl App {
         } else if info.draw_args.is_none() {
             *self.strokes.borrow_mut() = None;
         }
-        self.queue.present(texture);
+        frame.present(&self.queue);
         Ok(())
     }
 
@@ -385,8 +359,8 @@ impl App {
             strokes.map_or("?".to_string(), |n| n.to_string()),
             ms,
             1000.0 / ms.max(1e-9),
-            self.config.width,
-            self.config.height,
+            self.surface.size().0,
+            self.surface.size().1,
             self.adapter
         );
         if let Some(e) = document().get_element_by_id("overlay") {
@@ -398,8 +372,8 @@ impl App {
              \"controls\": {}}}",
             json_string(&self.adapter),
             json_string(&self.model_name),
-            self.config.width,
-            self.config.height,
+            self.surface.size().0,
+            self.surface.size().1,
             self.settings.cell,
             self.frames,
             ms,
@@ -434,7 +408,8 @@ impl App {
             );
         }
         let bounds = bounds.ok_or_else(|| format!("{name} has no triangles"))?;
-        let aspect = self.config.width as f32 / self.config.height as f32;
+        let (width, height) = self.surface.size();
+        let aspect = width as f32 / height as f32;
         self.camera = OrbitCamera::fit(
             &bounds,
             self.camera.yaw_deg,

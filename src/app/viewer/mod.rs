@@ -26,6 +26,7 @@ use crate::gpu::{Gpu, Timings, read_texture};
 use crate::render::Readback;
 use crate::render::Renderer;
 use crate::render::blit::BlitPass;
+use crate::render::surface::{SurfaceError, SurfaceOptions, WindowSurface};
 use crate::render::{Frame, MeshHandle};
 use crate::scene::Scene;
 use crate::scene::brush::BrushKind;
@@ -116,8 +117,7 @@ pub fn run(spec: SceneSpec, options: ViewOptions) -> Result<()> {
 
 struct Gfx {
     window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    surface: WindowSurface<'static>,
     renderer: Renderer,
     blit: BlitPass,
     egui: egui::Context,
@@ -137,7 +137,7 @@ impl Gfx {
         pixels_per_point: f32,
         textures: &egui::TexturesDelta,
     ) -> Vec<wgpu::CommandBuffer> {
-        let size = [self.config.width, self.config.height];
+        let size = <[u32; 2]>::from(self.surface.size());
         let fresh = textures.set.is_empty()
             && self
                 .panel
@@ -166,7 +166,7 @@ impl Gfx {
                     device,
                     "painterly.viewer.panel",
                     (size[0], size[1]),
-                    self.config.format,
+                    self.surface.format(),
                     wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
                 );
                 let view = texture.create_view(&Default::default());
@@ -287,39 +287,23 @@ impl App {
             .create_surface(window.clone())
             .context("cannot draw into the window (no surface)")?;
         let (adapter, gpu) = pollster::block_on(Gpu::request(&instance, Some(&surface)))?;
-        let caps = surface.get_capabilities(&adapter);
-        // egui and the blit both prefer a surface that does not encode sRGB.
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| !f.is_srgb())
-            .or_else(|| caps.formats.first().copied())
-            .context("the window's surface offers no format")?;
         let size = window.inner_size();
-        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        if self.options.window_screenshot.is_some() {
-            if !caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
-                anyhow::bail!(
-                    "--window-screenshot: this window's surface cannot be read back (no COPY_SRC); use --screenshot for the picture alone"
-                );
-            }
-            usage |= wgpu::TextureUsages::COPY_SRC;
-        }
-        let config = wgpu::SurfaceConfiguration {
-            usage,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: present_mode(self.options.vsync),
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes[0],
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
+        let extra_usage = match self.options.window_screenshot {
+            Some(_) => wgpu::TextureUsages::COPY_SRC,
+            None => wgpu::TextureUsages::empty(),
         };
-        if size.width > 0 && size.height > 0 {
-            surface.configure(&gpu.device, &config);
-        }
+        let options = SurfaceOptions {
+            size: (size.width, size.height),
+            present_mode: present_mode(self.options.vsync),
+            extra_usage,
+        };
+        let surface = match WindowSurface::new(surface, &adapter, &gpu.device, options) {
+            Err(SurfaceError::Usage(..)) => anyhow::bail!(
+                "--window-screenshot: this window's surface cannot be read back (no COPY_SRC); use --screenshot for the picture alone"
+            ),
+            other => other?,
+        };
+        let format = surface.format();
         let egui = egui::Context::default();
         let egui_state = egui_winit::State::new(
             egui.clone(),
@@ -335,7 +319,6 @@ impl App {
         Ok(Gfx {
             window,
             surface,
-            config,
             renderer: Renderer::from_gpu(gpu)
                 .with_seed_cache(crate::scene::mesh::seed_cache::SeedCache::user()),
             blit,
@@ -391,18 +374,11 @@ impl App {
         }
         let frame = self.render_scene()?;
         let gfx = self.gfx.as_mut().expect("checked above");
-        let surface_texture = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
-                return Ok(());
-            }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                return Ok(());
-            }
-            other => anyhow::bail!("the window's surface failed: {other:?}"),
+        let Some(surface_frame) = gfx.surface.acquire(&gfx.renderer.gpu.device)? else {
+            return Ok(());
         };
+        let surface_texture = surface_frame.texture;
+        // The blit writes the surface in its own format (decoding sRGB where it encodes it).
         let target = surface_texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
@@ -524,10 +500,8 @@ impl App {
     fn set_vsync(&mut self, on: bool) {
         self.options.vsync = on;
         if let Some(gfx) = self.gfx.as_mut() {
-            gfx.config.present_mode = present_mode(on);
-            if gfx.config.width > 0 && gfx.config.height > 0 {
-                gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
-            }
+            gfx.surface
+                .set_present_mode(&gfx.renderer.gpu.device, present_mode(on));
         }
     }
 
@@ -634,11 +608,8 @@ impl ApplicationHandler for App {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
                 let gfx = self.gfx.as_mut().expect("checked above");
-                gfx.config.width = size.width;
-                gfx.config.height = size.height;
-                if size.width > 0 && size.height > 0 {
-                    gfx.surface.configure(&gfx.renderer.gpu.device, &gfx.config);
-                }
+                gfx.surface
+                    .resize(&gfx.renderer.gpu.device, size.width, size.height);
             }
             WindowEvent::RedrawRequested => {
                 if let Err(e) = self.frame(event_loop) {
