@@ -113,7 +113,8 @@ fn the_sweep_times_split_frames_without_its_extra_passes() {
         .into_iter()
         .filter(|c| c.coverage == 0.5)
         .collect();
-    let rows = sweep::run(&small, &configs, 1, |_| {}).unwrap();
+    let mut harness = painterly::measure::harness::Harness::new(&small, false, 1, |_| {});
+    let rows = sweep::run(&mut harness, &configs).unwrap();
     let compute: Vec<_> = rows
         .iter()
         .filter(|r| r.pipeline == painterly::settings::Pipeline::Compute)

@@ -9,10 +9,10 @@
 
 use crate::render::passes::{compact, generate};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use crate::measure::harness::{Harness, Outputs, pass_medians};
 use crate::measure::report::{
     Col::{L, R},
     Table,
@@ -104,15 +104,10 @@ pub fn seed_counts(quick: bool) -> Vec<u32> {
 }
 
 /// Times the screen grid and each seed count, interleaved; `progress` gets a line per round.
-pub fn run(
-    renderer: &Renderer,
-    quick: bool,
-    frames: usize,
-    mut progress: impl FnMut(String),
-) -> Result<Vec<Row>> {
-    let (scene, s) = base(quick)?;
+pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
+    let (scene, s) = base(h.quick)?;
     let mut cases = vec![("screen".to_string(), 0, s.clone())];
-    for n in seed_counts(quick) {
+    for n in seed_counts(h.quick) {
         cases.push((
             format!("surface, {n} seeds"),
             n,
@@ -124,9 +119,8 @@ pub fn run(
         ));
     }
     let refs: Vec<(&Scene, &RenderSettings)> = cases.iter().map(|(_, _, c)| (&scene, c)).collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &[], frames, |round| {
-        progress(format!("anchors: round {round} of {frames}"))
-    })?;
+    let times = h.timed_rounds("anchors", &refs, &[])?;
+    let renderer = h.renderer;
     let mesh = renderer.upload_mesh(&scene.mesh)?;
     let objects = [Object::new(&mesh)];
     cases
@@ -143,7 +137,7 @@ pub fn run(
                     .first()
                     .map_or(f.layout.candidates, |p| p.seed_count),
                 strokes: f.args.instance_count,
-                passes: crate::measure::sweep::pass_medians(t),
+                passes: pass_medians(t),
             })
         })
         .collect()
@@ -393,15 +387,13 @@ pub fn table(rows: &[Row], dolly: &[DollyRow]) -> String {
 
 /// Writes anchors.csv and anchors.md into `dir`; returns the paths.
 pub fn write_outputs(
+    out: &mut Outputs<'_>,
     rows: &[Row],
     dolly: &[DollyRow],
     coverage: &[CoverageRow],
     prep: &[SeedPrep],
-    dir: &Path,
-    adapter: &str,
-    date: &str,
-) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+) -> Result<()> {
+    let (date, adapter) = (out.date, out.adapter);
     let mut csv = String::from("date,adapter,candidates,seeds,dispatched,strokes,pass,median_ms\n");
     for r in rows {
         for (n, ms) in r
@@ -440,19 +432,15 @@ pub fn write_outputs(
             );
         }
     }
-    let csv_path = dir.join("anchors.csv");
-    crate::measure::write_text(&csv_path, &csv)?;
-    let md_path = dir.join("anchors.md");
-    crate::measure::write_text(
-        &md_path,
+    out.file(&out.path("anchors.csv"), &csv)?;
+    out.markdown(
+        "anchors.md",
         &format!(
-            "Measured by `painterly bench anchors` on {adapter}, {date}.\n\n{}\nCoverage gaps \
-             (% of object pixels no stroke covers) from seven views:\n\n{}\nSeed preparation \
-             (CPU, once per mesh and seed count):\n\n{}",
+            "{}\nCoverage gaps (% of object pixels no stroke covers) from seven views:\n\n{}\n\
+             Seed preparation (CPU, once per mesh and seed count):\n\n{}",
             table(rows, dolly),
             coverage_table(coverage),
             seed_table(prep)
         ),
-    )?;
-    Ok(vec![csv_path, md_path])
+    )
 }

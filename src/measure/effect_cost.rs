@@ -4,16 +4,15 @@
 //! of all rows are interleaved round by round; times are medians of GPU timestamps per pass.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
+use crate::measure::harness::{Csv, Harness, Outputs, pass_medians};
 use crate::measure::report::{
     Col::{L, R},
     Table,
 };
 use crate::render::Readback;
-use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::settings::effects::{DirectionSource, Effect};
 use crate::settings::scene_file::SceneSpec;
@@ -92,27 +91,21 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
 }
 
 /// Measures each effect off against all on, interleaved; `progress` gets one line per row.
-pub fn run(
-    renderer: &Renderer,
-    quick: bool,
-    frames: usize,
-    mut progress: impl FnMut(String),
-) -> Result<Vec<Row>> {
-    let cases = cases(quick)?;
+pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
+    let cases = cases(h.quick)?;
     let refs: Vec<(&Scene, &crate::settings::RenderSettings)> =
         cases.iter().map(|(_, c, s)| (c, s)).collect();
     let bench: Vec<usize> = (0..cases.len())
         .filter(|&i| cases[i].0 == FLOOR_ROW)
         .collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &bench, frames, |round| {
-        progress(format!("effects: round {round} of {frames}"))
-    })?;
+    let times = h.timed_rounds("effects", &refs, &bench)?;
+    let renderer = h.renderer;
     let extra = crate::render::passes::bench::TIMERS;
     cases
         .iter()
         .zip(&times)
         .map(|((label, scene, s), t)| {
-            let (floors, passes): (Vec<_>, Vec<_>) = crate::measure::sweep::pass_medians(t)
+            let (floors, passes): (Vec<_>, Vec<_>) = pass_medians(t)
                 .into_iter()
                 .partition(|(n, _)| extra.contains(n));
             Ok(Row {
@@ -190,9 +183,9 @@ pub fn table(rows: &[Row]) -> String {
 }
 
 /// Writes effects.csv and effects.md into `dir`; returns the paths.
-pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut csv = String::from("date,adapter,frame,pass,median_ms\n");
+pub fn write_outputs(out: &mut Outputs<'_>, rows: &[Row]) -> Result<()> {
+    let (date, adapter) = (out.date, out.adapter);
+    let mut csv = Csv::new(&["date", "adapter", "frame", "pass", "median_ms"]);
     for r in rows {
         let floor = r
             .paint_floor_ms
@@ -203,15 +196,15 @@ pub fn write_outputs(rows: &[Row], dir: &Path, adapter: &str, date: &str) -> Res
             .chain(std::iter::once(&("total", r.frame_ms)))
             .chain(floor.as_ref())
         {
-            let _ = writeln!(csv, "{date},\"{adapter}\",{},{n},{ms:.4}", r.label);
+            csv.row(&[
+                &date,
+                &Csv::quote(adapter),
+                &r.label,
+                n,
+                &format!("{ms:.4}"),
+            ]);
         }
     }
-    let csv_path = dir.join("effects.csv");
-    crate::measure::write_text(&csv_path, &csv)?;
-    let md_path = dir.join("effects.md");
-    crate::measure::write_text(
-        &md_path,
-        &format!("Adapter: {adapter}; date {date}.\n\n{}", table(rows)),
-    )?;
-    Ok(vec![csv_path, md_path])
+    out.csv("effects.csv", &csv)?;
+    out.markdown("effects.md", &table(rows))
 }

@@ -1,4 +1,5 @@
-//! Measurements: the stroke-count sweep ([`sweep`]), what each effect costs ([`effect_cost`]),
+//! Measurements, each run through the one [`harness`] (timed rounds, medians, outputs): the
+//! stroke-count sweep ([`sweep`]), what each effect costs ([`effect_cost`]),
 //! every accuracy knob's error and time ([`accuracy`]), the image metrics they use
 //! ([`metrics`]), temporal coherence ([`coherence`]), the knobs priced against it
 //! ([`temporal`]), the two anchors side by side ([`anchors`]) and what real scenes cost
@@ -8,6 +9,7 @@ pub mod accuracy;
 pub mod anchors;
 pub mod coherence;
 pub mod effect_cost;
+pub mod harness;
 pub mod metrics;
 pub mod report;
 pub mod scenes;

@@ -8,11 +8,11 @@
 //!   `texture` effect on and off.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use glam::{Mat4, Quat, Vec3};
 
+use crate::measure::harness::{Csv, Outputs};
 use crate::measure::report::{
     Col::{L, R},
     Table,
@@ -109,7 +109,7 @@ pub fn skinning(renderer: &Renderer, quick: bool, frames: usize) -> Result<Vec<S
             t.remove(0);
             rows.push(SkinRow {
                 vertices: mesh.vertices.len(),
-                ms: crate::measure::sweep::median(&mut t),
+                ms: crate::measure::harness::median(&mut t),
             });
         }
     }
@@ -171,8 +171,8 @@ fn timed(
                 label: label.clone(),
                 objects: objects.len(),
                 triangles: *triangles,
-                gbuffer_ms: crate::measure::sweep::median(&mut g),
-                frame_ms: crate::measure::sweep::median(&mut f),
+                gbuffer_ms: crate::measure::harness::median(&mut g),
+                frame_ms: crate::measure::harness::median(&mut f),
             }
         })
         .collect())
@@ -316,35 +316,27 @@ pub fn table(skin: &[SkinRow], objects: &[FrameRow], texture: &[FrameRow]) -> St
 
 /// Writes scenes.csv and scenes.md into `dir`.
 pub fn write_outputs(
+    out: &mut Outputs<'_>,
     skin: &[SkinRow],
     objects: &[FrameRow],
     texture: &[FrameRow],
-    dir: &Path,
-    adapter: &str,
-    date: &str,
-) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    let mut csv = String::from("table,label,vertices_or_objects,triangles,gbuffer_ms,frame_ms\n");
+) -> Result<()> {
+    let mut csv = Csv::new(&[
+        "table",
+        "label",
+        "vertices_or_objects",
+        "triangles",
+        "gbuffer_ms",
+        "frame_ms",
+    ]);
     for r in skin {
-        writeln!(csv, "skinning,skin pass,{},,{:.4},", r.vertices, r.ms).unwrap();
+        let ms = format!("{:.4}", r.ms);
+        csv.row(&[&"skinning", &"skin pass", &r.vertices, &"", &ms, &""]);
     }
     for r in objects.iter().chain(texture) {
-        writeln!(
-            csv,
-            "frame,{},{},{},{:.4},{:.4}",
-            r.label, r.objects, r.triangles, r.gbuffer_ms, r.frame_ms
-        )
-        .unwrap();
+        let (g, f) = (format!("{:.4}", r.gbuffer_ms), format!("{:.4}", r.frame_ms));
+        csv.row(&[&"frame", &r.label, &r.objects, &r.triangles, &g, &f]);
     }
-    let csv_path = dir.join("scenes.csv");
-    crate::measure::write_text(&csv_path, &csv)?;
-    let md_path = dir.join("scenes.md");
-    crate::measure::write_text(
-        &md_path,
-        &format!(
-            "# Real-scene costs\n\n`painterly bench scenes` on {adapter}, {date}.\n\n{}",
-            table(skin, objects, texture)
-        ),
-    )?;
-    Ok(vec![csv_path, md_path])
+    out.csv("scenes.csv", &csv)?;
+    out.markdown("scenes.md", &table(skin, objects, texture))
 }

@@ -8,20 +8,19 @@
 
 use crate::render::passes::{bench, compact, generate, paint};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use glam::Vec3;
 
+use crate::measure::harness::{Harness, Outputs, median};
 use crate::measure::report::{
     Col::{L, R},
     Table,
 };
 use crate::render::Readback;
-use crate::render::Renderer;
 use crate::render::core::FrameShape;
 use crate::render::{Frame, Object};
-use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
 use crate::scene::mesh::shapes::uv_sphere;
 use crate::settings::Pipeline;
@@ -121,78 +120,6 @@ impl Row {
     }
 }
 
-/// The per-pass timings of one frame.
-pub(crate) type PassTimes = Vec<(&'static str, f64)>;
-
-/// Renders every `(scene, settings)` once per round, `frames` rounds after a warm-up round,
-/// interleaved so that drift on the machine hits all alike; returns each one's timed frames.
-/// The cases whose index is in `bench` are rendered with the benchmark's extra passes
-/// ([`Renderer::render_bench`]: their floors are timed in the same frames).
-pub(crate) fn timed_rounds(
-    renderer: &Renderer,
-    cases: &[(&Scene, &RenderSettings)],
-    bench: &[usize],
-    frames: usize,
-    mut progress: impl FnMut(usize),
-) -> Result<Vec<Vec<PassTimes>>> {
-    let mut times = vec![Vec::new(); cases.len()];
-    // A renderer per case on the same device: a renderer keeps the last frame's resources, and
-    // one shared by interleaved cases of different sizes would make them anew every frame (a
-    // fresh texture's first writes cost page faults inside the timed passes).
-    let renderers: Vec<Renderer> = cases
-        .iter()
-        .map(|_| Renderer::from_gpu(renderer.gpu().clone()))
-        .collect();
-    // Each scene's mesh goes to the GPU once; the rounds only draw.
-    let meshes = cases
-        .iter()
-        .zip(&renderers)
-        .map(|((scene, _), r)| r.upload_mesh(&scene.mesh))
-        .collect::<Result<Vec<_>, _>>()?;
-    for round in 0..=frames {
-        for (i, (scene, s)) in cases.iter().enumerate() {
-            let objects = [Object::new(&meshes[i])];
-            let f = Frame::orbit(&objects, &scene.camera, s);
-            let frame = if bench.contains(&i) {
-                renderers[i].render_bench(&f)?
-            } else {
-                renderers[i].render_frame(&f, Readback::NONE)?
-            };
-            if round > 0 {
-                times[i].push(match frame.timings {
-                    crate::gpu::Timings::Gpu(p) => p,
-                    crate::gpu::Timings::Wall(ms) => vec![("frame", ms)],
-                });
-            }
-        }
-        progress(round);
-    }
-    Ok(times)
-}
-
-/// The median of each pass over timed frames (all frames time the same passes).
-pub(crate) fn pass_medians(frames: &[PassTimes]) -> PassTimes {
-    let names: Vec<&'static str> = frames[0].iter().map(|(n, _)| *n).collect();
-    names
-        .iter()
-        .enumerate()
-        .map(|(k, n)| {
-            let mut v: Vec<f64> = frames.iter().map(|t| t[k].1).collect();
-            (*n, median(&mut v))
-        })
-        .collect()
-}
-
-pub(crate) fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 /// The distance at which a unit sphere covers `coverage` of a `width` x `height` frame (its
 /// disk clipped by the frame), for a vertical field of view `fov_y_deg`.
 pub fn distance_for_coverage(width: u32, height: u32, coverage: f32, fov_y_deg: f32) -> f32 {
@@ -236,13 +163,10 @@ fn camera_for(c: &Config) -> OrbitCamera {
     }
 }
 
-/// Runs the sweep. `progress` receives one line per measured pipeline and configuration.
-pub fn run(
-    renderer: &Renderer,
-    configs: &[Config],
-    frames: usize,
-    mut progress: impl FnMut(&str),
-) -> Result<Vec<Row>> {
+/// Runs the sweep: [`Harness::frames`] frames of each configuration after a warm-up frame; the
+/// progress line gets one line per measured pipeline and configuration.
+pub fn run(h: &mut Harness<'_>, configs: &[Config]) -> Result<Vec<Row>> {
+    let (renderer, frames) = (h.renderer, h.frames);
     let mesh = renderer.upload_mesh(&uv_sphere(192, 96).prepare()?)?;
     let objects = [Object::new(&mesh)];
     let mut rows = Vec::new();
@@ -362,7 +286,7 @@ pub fn run(
                 frame_ms: median(&mut totals),
                 timestamps,
             };
-            progress(&format!(
+            h.progress(&format!(
                 "[{}/{}] {:?} {}x{} coverage {:.0} % cell {} px: {} candidates, {} visible, {:.2} ms",
                 i + 1,
                 configs.len(),
@@ -440,14 +364,8 @@ pub fn table(rows: &[Row]) -> String {
 }
 
 /// Writes `passes.csv` (one line per pipeline, configuration and pass) and `summary.md`.
-pub fn write_outputs(
-    rows: &[Row],
-    dir: &Path,
-    adapter: &str,
-    driver: &str,
-    date: &str,
-) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+pub fn write_outputs(out: &mut Outputs<'_>, rows: &[Row], driver: &str) -> Result<()> {
+    let (date, adapter) = (out.date, out.adapter);
     let mut csv = String::from(
         "date,adapter,driver,pipeline,width,height,coverage_target,coverage_measured,cell,candidates,visible,pass,median_ms,min_ms,max_ms,timing\n",
     );
@@ -476,20 +394,10 @@ pub fn write_outputs(
             emit(p.name, p.median, p.min, p.max);
         }
     }
-    let csv_path = dir.join("passes.csv");
-    crate::measure::write_text(&csv_path, &csv)?;
-    let summary_path = dir.join("summary.md");
-    let summary = format!(
-        "Adapter: {adapter} ({driver}); date {date}.\n\n{}",
-        table(rows)
-    );
-    crate::measure::write_text(&summary_path, &summary)?;
-    let mut written = vec![csv_path, summary_path];
-    match plot(rows, &dir.join("frame_time.png")) {
-        Ok(p) => written.push(p),
-        Err(e) => log::warn!("no plot written: {e:#}"),
-    }
-    Ok(written)
+    out.file(&out.path("passes.csv"), &csv)?;
+    out.markdown("summary.md", &table(rows))?;
+    out.plot("frame_time.png", |path| plot(rows, path));
+    Ok(())
 }
 
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -513,7 +421,7 @@ pub(crate) fn register_font() -> Result<()> {
 
 /// Frame time against visible strokes, log-log, a line per pipeline and resolution at 50 %
 /// coverage. Needs the DejaVu font (Debian package fonts-dejavu-core) for its labels.
-fn plot(rows: &[Row], path: &Path) -> Result<PathBuf> {
+fn plot(rows: &[Row], path: &Path) -> Result<()> {
     use plotters::prelude::*;
     register_font()?;
     let half: Vec<&Row> = rows
@@ -577,7 +485,7 @@ fn plot(rows: &[Row], path: &Path) -> Result<PathBuf> {
         .background_style(WHITE.mix(0.8))
         .draw()?;
     root.present()?;
-    Ok(path.to_path_buf())
+    Ok(())
 }
 
 #[cfg(test)]

@@ -14,13 +14,13 @@ use std::fmt::Write as _;
 use anyhow::Result;
 
 use crate::measure::coherence::{self, FrameData};
+use crate::measure::harness::{Harness, pass_medians};
 use crate::measure::metrics::{self, Coverage};
 use crate::measure::report::{
     Col::{L, R},
     Table,
 };
 use crate::render::Readback;
-use crate::render::Renderer;
 use crate::render::{Frame, Object};
 use crate::scene::Scene;
 use crate::scene::camera::OrbitCamera;
@@ -156,12 +156,8 @@ fn turned(base: &OrbitCamera, n: u32) -> OrbitCamera {
 
 /// Times every case (`frames` interleaved rounds after a warm-up), then renders each one's
 /// turntable for the coherence and its first frame for the coverage.
-pub fn run(
-    renderer: &Renderer,
-    quick: bool,
-    frames: usize,
-    mut progress: impl FnMut(String),
-) -> Result<Vec<Row>> {
+pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
+    let quick = h.quick;
     let (scene, _) = base(quick)?;
     let cases = cases(quick)?;
     // A knob's default is every other knob's default too: identical frames are timed once.
@@ -177,12 +173,9 @@ pub fn run(
         })
         .collect();
     let refs: Vec<(&Scene, &RenderSettings)> = unique.iter().map(|s| (&scene, *s)).collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &[], frames, |round| {
-        progress(format!(
-            "temporal knobs: round {round} of {frames} timed ({} distinct frames)",
-            unique.len()
-        ))
-    })?;
+    let what = format!("temporal knobs ({} distinct frames)", unique.len());
+    let times = h.timed_rounds(&what, &refs, &[])?;
+    let renderer = h.renderer;
     let mesh = renderer.upload_mesh(&scene.mesh)?;
     let objects = [Object::new(&mesh)];
     let mut rows = Vec::new();
@@ -223,16 +216,13 @@ pub fn run(
             knob: case.knob,
             option: case.option.clone(),
             strokes,
-            frame_ms: crate::measure::sweep::pass_medians(&times[i])
-                .iter()
-                .map(|(_, ms)| ms)
-                .sum(),
+            frame_ms: pass_medians(&times[i]).iter().map(|(_, ms)| ms).sum(),
             difference: mean(|c| c.difference),
             persistence_pct: mean(|c| c.persistence_pct),
             sliding_px: mean(|c| c.sliding_px),
             coverage,
         };
-        progress(format!(
+        h.progress(&format!(
             "temporal knobs: {} {}: {:.2} ms, difference {:.2}, persistence {:.1} %",
             row.knob, row.option, row.frame_ms, row.difference, row.persistence_pct
         ));

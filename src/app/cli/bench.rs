@@ -8,6 +8,7 @@ use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 
 use crate::gpu::Gpu;
+use crate::measure::harness::{Harness, Outputs};
 use crate::measure::{accuracy, anchors, effect_cost, scenes, sweep, temporal};
 use crate::render::Renderer;
 
@@ -79,8 +80,8 @@ fn today() -> String {
     format!("{year:04}-{month:02}-{day:02}")
 }
 
-/// One benchmark's run: the renderer, its measured frames, where it writes, and the date and
-/// adapter its outputs name.
+/// One benchmark's run: the renderer, its measured frames, where it writes, and the date its
+/// outputs name.
 struct Run<'a> {
     renderer: Renderer,
     quick: bool,
@@ -90,14 +91,24 @@ struct Run<'a> {
 }
 
 impl Run<'_> {
-    fn adapter(&self) -> &str {
-        &self.renderer.gpu.info.name
+    /// The harness of a measurement of this run, its progress on standard error.
+    fn harness(&self) -> Harness<'_> {
+        Harness::new(&self.renderer, self.quick, self.frames, |l| {
+            eprintln!("{l}")
+        })
+    }
+
+    /// Where `painterly bench {mode}` writes, naming the adapter.
+    fn outputs(&self, mode: &str) -> Result<Outputs<'_>> {
+        let info = &self.renderer.gpu.info;
+        let described = format!("{} ({} {})", info.name, info.driver, info.driver_info);
+        Outputs::new(self.out_dir, mode, (&info.name, &described), &self.date)
     }
 }
 
 /// Names the files a benchmark wrote.
-fn wrote(paths: Vec<PathBuf>) {
-    for path in paths {
+fn wrote(out: Outputs<'_>) {
+    for path in out.written() {
         println!("wrote {}", path.display());
     }
 }
@@ -145,67 +156,56 @@ fn run_sweep(r: &Run) -> Result<()> {
         configs.len(),
         r.frames
     );
-    let rows = sweep::run(&r.renderer, &configs, r.frames, |l| eprintln!("{l}"))?;
+    let rows = sweep::run(&mut r.harness(), &configs)?;
     println!("\n{}", sweep::table(&rows));
-    wrote(sweep::write_outputs(
-        &rows,
-        r.out_dir,
-        r.adapter(),
-        &format!("{} {}", gpu.info.driver, gpu.info.driver_info),
-        &r.date,
-    )?);
+    let mut out = r.outputs("sweep")?;
+    let driver = format!("{} {}", gpu.info.driver, gpu.info.driver_info);
+    sweep::write_outputs(&mut out, &rows, &driver)?;
+    wrote(out);
     Ok(())
 }
 
 fn run_effects(r: &Run) -> Result<()> {
-    let rows = effect_cost::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
+    let rows = effect_cost::run(&mut r.harness())?;
     println!("\n{}", effect_cost::table(&rows));
-    wrote(effect_cost::write_outputs(
-        &rows,
-        r.out_dir,
-        r.adapter(),
-        &r.date,
-    )?);
+    let mut out = r.outputs("effects")?;
+    effect_cost::write_outputs(&mut out, &rows)?;
+    wrote(out);
     Ok(())
 }
 
 fn run_accuracy(r: &Run, report: &Path) -> Result<()> {
-    let rows = accuracy::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
+    let mut h = r.harness();
+    let rows = accuracy::run(&mut h)?;
     println!("\n{}", accuracy::table(&rows));
-    let temporal = temporal::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
+    let temporal = temporal::run(&mut h)?;
     println!("{}", temporal::table(&temporal));
     let base = accuracy::base_settings(r.quick)?;
-    wrote(accuracy::write_outputs(
+    let mut out = r.outputs("accuracy")?;
+    accuracy::write_outputs(
+        &mut out,
         &rows,
         &temporal,
-        r.out_dir,
         report,
-        r.adapter(),
-        &r.date,
         r.frames,
         (base.width, base.height),
         (temporal::size(r.quick), temporal::pairs(r.quick)),
-    )?);
+    )?;
+    wrote(out);
     Ok(())
 }
 
 fn run_anchors(r: &Run) -> Result<()> {
-    let rows = anchors::run(&r.renderer, r.quick, r.frames, |l| eprintln!("{l}"))?;
+    let rows = anchors::run(&mut r.harness())?;
     let dolly = anchors::dolly(&r.renderer, r.quick)?;
     let coverage = anchors::coverage(&r.renderer, r.quick)?;
     let prep = anchors::seed_prep(r.quick)?;
     println!("\n{}", anchors::table(&rows, &dolly));
     println!("{}", anchors::coverage_table(&coverage));
     println!("{}", anchors::seed_table(&prep));
-    wrote(anchors::write_outputs(
-        &rows,
-        &dolly,
-        &coverage,
-        &prep,
-        r.out_dir,
-        r.adapter(),
-        &r.date,
-    )?);
+    let mut out = r.outputs("anchors")?;
+    anchors::write_outputs(&mut out, &rows, &dolly, &coverage, &prep)?;
+    wrote(out);
     Ok(())
 }
 
@@ -214,13 +214,8 @@ fn run_scenes(r: &Run) -> Result<()> {
     let objects = scenes::objects(&r.renderer, r.quick, r.frames)?;
     let texture = scenes::texture(&r.renderer, r.quick, r.frames)?;
     println!("\n{}", scenes::table(&skin, &objects, &texture));
-    wrote(scenes::write_outputs(
-        &skin,
-        &objects,
-        &texture,
-        r.out_dir,
-        r.adapter(),
-        &r.date,
-    )?);
+    let mut out = r.outputs("scenes")?;
+    scenes::write_outputs(&mut out, &skin, &objects, &texture)?;
+    wrote(out);
     Ok(())
 }

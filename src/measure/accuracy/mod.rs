@@ -8,7 +8,7 @@
 //! setting are picked by a stated rule ([`recommend`]) and measured as two more rows.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use glam::{Mat4, Vec3};
@@ -17,7 +17,6 @@ use crate::scene::camera::unproject;
 
 use crate::measure::metrics::{self, AngleError, Coverage, RgbImage};
 use crate::render::Readback;
-use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 use crate::settings::effects::{

@@ -2,6 +2,7 @@
 //! the CSV and docs/ACCURACY.md.
 
 use super::*;
+use crate::measure::harness::Outputs;
 use crate::measure::report::{
     Col::{L, R},
     Table,
@@ -329,35 +330,23 @@ fn csv(rows: &[Row], date: &str, adapter: &str) -> String {
 /// to `report`.
 #[allow(clippy::too_many_arguments)] // reason: one call site; each is a distinct input
 pub fn write_outputs(
+    out: &mut Outputs<'_>,
     rows: &[Row],
     temporal: &[crate::measure::temporal::Row],
-    dir: &Path,
     report: &Path,
-    adapter: &str,
-    date: &str,
     frames: usize,
     size: (u32, u32),
     (temporal_size, temporal_pairs): ((u32, u32), u32),
-) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let csv_path = dir.join("accuracy.csv");
-    crate::measure::write_text(&csv_path, &csv(rows, date, adapter))?;
-    let png = dir.join("accuracy.png");
-    let temporal_csv = dir.join("accuracy-temporal.csv");
-    crate::measure::write_text(
-        &temporal_csv,
+) -> Result<()> {
+    let (date, adapter) = (out.date, out.adapter);
+    out.file(&out.path("accuracy.csv"), &csv(rows, date, adapter))?;
+    out.file(
+        &out.path("accuracy-temporal.csv"),
         &crate::measure::temporal::csv(temporal, date, adapter),
     )?;
-    let mut written = vec![csv_path, temporal_csv];
-    match plot(rows, &png) {
-        Ok(()) => written.push(png.clone()),
-        Err(e) => log::warn!("no plot written: {e:#}"),
-    }
-    let layers_png = dir.join("accuracy-layers.png");
-    match plot_layers(rows, &layers_png) {
-        Ok(()) => written.push(layers_png.clone()),
-        Err(e) => log::warn!("no layers plot written: {e:#}"),
-    }
+    let (png, layers_png) = (out.path("accuracy.png"), out.path("accuracy-layers.png"));
+    out.plot("accuracy.png", |path| plot(rows, path));
+    out.plot("accuracy-layers.png", |path| plot_layers(rows, path));
     let report_dir = report.parent().unwrap_or(Path::new("."));
     let link = |p: &Path| {
         p.strip_prefix(report_dir)
@@ -472,7 +461,5 @@ pub fn write_outputs(
         temporal_pairs,
         crate::measure::temporal::table(temporal),
     );
-    crate::measure::write_text(report, &md)?;
-    written.push(report.to_path_buf());
-    Ok(written)
+    out.file(report, &md)
 }

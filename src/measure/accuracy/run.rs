@@ -2,15 +2,11 @@
 //! torus's known directions and the reference picture.
 
 use super::*;
+use crate::measure::harness::{Harness, pass_medians};
 
-/// Renders every case `frames` times after a warm-up round, interleaved, plus once with
-/// readback for the metrics.
-fn measure(
-    renderer: &Renderer,
-    scenes: &[(Scene, Case)],
-    frames: usize,
-    progress: &mut dyn FnMut(String),
-) -> Result<Vec<Row>> {
+/// Renders every case [`Harness::frames`] times after a warm-up round, interleaved, plus once
+/// with readback for the metrics.
+fn measure(h: &mut Harness<'_>, scenes: &[(Scene, Case)]) -> Result<Vec<Row>> {
     // The colour error's blur: half the default stroke length at 960 px wide, the same for
     // every row so that rows compare.
     let full = base_settings(false)?;
@@ -35,17 +31,14 @@ fn measure(
         .iter()
         .map(|&u| (&scenes[u].0, &scenes[u].1.settings))
         .collect();
-    let times = crate::measure::sweep::timed_rounds(renderer, &refs, &[], frames, |round| {
-        progress(format!(
-            "accuracy: round {round} of {frames} timed ({} distinct frames)",
-            unique.len()
-        ))
-    })?;
+    let what = format!("accuracy ({} distinct frames)", unique.len());
+    let times = h.timed_rounds(&what, &refs, &[])?;
+    let renderer = h.renderer;
     let mut rows = Vec::new();
     for ((scene, case), &i) in scenes.iter().zip(&slot) {
         let s = &case.settings;
         let frame = renderer.render(scene, s, Readback::ALL)?;
-        let passes = crate::measure::sweep::pass_medians(&times[i]);
+        let passes = pass_medians(&times[i]);
         // The sum of the per-pass medians, so that the columns add up.
         let frame_ms = passes.iter().map(|(_, ms)| ms).sum();
         let iqr = {
@@ -117,7 +110,7 @@ fn measure(
             accuracy: s.accuracy,
             cell: s.cell,
         };
-        progress(format!(
+        h.progress(&format!(
             "accuracy: {} {}: {:.2} ms, orientation {:.2} deg, dE {:.2}",
             row.knob, row.option, row.frame_ms, row.orientation.mean_deg, row.delta_e
         ));
@@ -127,18 +120,14 @@ fn measure(
 }
 
 /// Measures every case, then the recommended preview and final settings.
-pub fn run(
-    renderer: &Renderer,
-    quick: bool,
-    frames: usize,
-    mut progress: impl FnMut(String),
-) -> Result<Vec<Row>> {
+pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
+    let quick = h.quick;
     let cases = cases(quick)?;
     let scenes: Vec<(Scene, Case)> = cases
         .into_iter()
         .map(|c| Ok((scene_of(&c)?, c)))
         .collect::<Result<_>>()?;
-    let mut rows = measure(renderer, &scenes, frames, &mut progress)?;
+    let mut rows = measure(h, &scenes)?;
     let base = base_settings(quick)?;
     let mut picked = Vec::new();
     for (name, preview) in [("preview", true), ("final", false)] {
@@ -156,6 +145,6 @@ pub fn run(
         };
         picked.push((scene_of(&case)?, case));
     }
-    rows.extend(measure(renderer, &picked, frames, &mut progress)?);
+    rows.extend(measure(h, &picked)?);
     Ok(rows)
 }
