@@ -127,3 +127,58 @@ impl PassResources {
         self.held.clear();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU32, Ordering};
+
+    /// A pass whose build counts itself and fails on key 0.
+    struct Counted(u32);
+    static BUILDS: AtomicU32 = AtomicU32::new(0);
+
+    impl Pipelines for Counted {
+        type Key = u32;
+        fn build(_: &Renderer, key: &u32) -> Result<Self> {
+            BUILDS.fetch_add(1, Ordering::Relaxed);
+            anyhow::ensure!(*key != 0, "no pipelines for key 0");
+            Ok(Counted(*key))
+        }
+    }
+
+    #[test]
+    fn pipelines_are_built_once_per_key_and_a_failed_build_keeps_nothing() {
+        let r = Renderer::from_gpu(crate::gpu::Gpu::new().expect("a GPU adapter"));
+        let a = r.pipelines::<Counted>(7).unwrap();
+        let b = r.pipelines::<Counted>(7).unwrap();
+        assert!(Arc::ptr_eq(&a, &b), "the same key gives the same pipelines");
+        let c = r.pipelines::<Counted>(8).unwrap();
+        assert_eq!((a.0, c.0), (7, 8));
+        assert_eq!(BUILDS.load(Ordering::Relaxed), 2);
+        for _ in 0..2 {
+            assert!(r.pipelines::<Counted>(0).is_err());
+        }
+        assert_eq!(
+            BUILDS.load(Ordering::Relaxed),
+            4,
+            "a failed build is tried again"
+        );
+    }
+
+    #[test]
+    fn pass_resources_are_kept_by_type() {
+        let mut own = PassResources::default();
+        assert!(own.get::<u32>().is_none());
+        let failed: Result<&mut u32> = own.get_or_try_insert_with(|| anyhow::bail!("no"));
+        assert!(failed.is_err());
+        assert!(own.get::<u32>().is_none(), "a failed make keeps nothing");
+        *own.get_or_try_insert_with(|| Ok(1u32)).unwrap() += 1;
+        assert_eq!(*own.get_or_try_insert_with(|| Ok(10u32)).unwrap(), 2);
+        own.put(String::from("kept"));
+        assert_eq!(own.take::<String>().as_deref(), Some("kept"));
+        assert!(own.take::<String>().is_none());
+        assert_eq!(own.get::<u32>(), Some(&2));
+        own.clear();
+        assert!(own.get::<u32>().is_none());
+    }
+}
