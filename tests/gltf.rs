@@ -674,3 +674,20 @@ fn more_textures_than_array_layers_is_a_clear_error() {
     let e = r.upload_mesh(&prepared).unwrap_err().to_string();
     assert!(e.contains(&format!("{} textures", layers + 1)), "{e}");
 }
+
+/// An application-specific attribute (`_NAME`, which glTF 2.0 allows and Blender's exporter
+/// writes for custom attributes) is read past, not refused: the mesh is the one without it.
+#[test]
+fn application_attributes_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = triangle_json(None, 3, 4, ONE_NODE);
+    let custom = plain.replace(
+        r#""attributes": {"POSITION": 0}"#,
+        r#""attributes": {"POSITION": 0, "_PAINTERLY_DENSITY": 0}"#,
+    );
+    assert_ne!(plain, custom);
+    let with = load(&glb(&custom, &triangle_bin()), dir.path()).unwrap();
+    let without = load(&glb(&plain, &triangle_bin()), dir.path()).unwrap();
+    assert_eq!(with.positions, without.positions);
+    assert_eq!(with.indices, without.indices);
+}

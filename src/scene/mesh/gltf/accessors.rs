@@ -121,6 +121,11 @@ fn attribute_shape(semantic: &gltf::Semantic) -> Shape {
         S::Colors(_) => (&[D::Vec3, D::Vec4], &[T::F32, T::U8, T::U16]),
         S::Joints(_) => (&[D::Vec4], &[T::U8, T::U16]),
         S::Weights(_) => (&[D::Vec4], &[T::F32, T::U8, T::U16]),
+        // An application's own attribute (`_NAME`): any shape the format has.
+        S::Extras(_) => (
+            &[D::Scalar, D::Vec2, D::Vec3, D::Vec4],
+            &[T::F32, T::U8, T::U16, T::U32, T::I8, T::I16],
+        ),
     }
 }
 
