@@ -437,3 +437,50 @@ fn blenders_default_scene_renders_with_its_light() {
     println!("the default cube through Blender's camera: IoU with Cycles' alpha {v:.4}");
     assert!(v > 0.95, "IoU {v}");
 }
+
+/// An object without a material is painted in Blender's default surface grey (0.8), as
+/// Blender's engines show it: its Gooch tones are warm and cool greys (red equals green), not
+/// painterly's ochre default (red well above green).
+#[test]
+fn objects_without_a_material_take_blenders_default_grey() {
+    let Some(s) = setup() else { return };
+    let script = format!(
+        "import bpy; s = bpy.context.scene; s.render.engine = 'PAINTERLY'; \
+         bpy.data.objects['Cube'].data.materials.clear(); \
+         r = s.render; r.resolution_x, r.resolution_y, r.resolution_percentage = 320, 180, 100; \
+         r.film_transparent = True; r.image_settings.file_format = 'OPEN_EXR_MULTILAYER'; \
+         r.filepath = '{}'; bpy.ops.render.render(write_still=True)",
+        s.dir.join("nomaterial").display()
+    );
+    s.blender(
+        &[
+            "-b",
+            "--factory-startup",
+            "--addons",
+            "painterly_render",
+            "--python-exit-code",
+            "1",
+            "--python-expr",
+            &script,
+        ],
+        &[],
+        "the default cube without its material",
+    );
+    let e = s.exr("nomaterial.exr");
+    let (r, g, a) = (
+        e.pass("Combined.R"),
+        e.pass("Combined.G"),
+        e.pass("Combined.A"),
+    );
+    let covered: Vec<usize> = (0..a.len()).filter(|&i| a[i] > 0.99).collect();
+    assert!(covered.len() > 2000, "{} covered pixels", covered.len());
+    let mean = |f: &dyn Fn(usize) -> f32| {
+        covered.iter().map(|&i| f(i) as f64).sum::<f64>() / covered.len() as f64
+    };
+    let (red, green) = (mean(&|i| r[i]), mean(&|i| g[i]));
+    println!("a cube without a material: mean linear red {red:.4}, green {green:.4}");
+    assert!(
+        (red - green).abs() < 0.05 * red.max(green),
+        "red {red} and green {green}: not Blender's grey"
+    );
+}

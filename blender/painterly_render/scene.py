@@ -119,9 +119,10 @@ def mesh_arrays(obj):
             "indices": inverse.reshape(-1, 3).astype(np.int64),
             "normals": unique[:, 1:4].astype(np.float32),
         }
-        if obj.material_slots:
-            base = srgb_encode([a for a, _ in albedos])
-            out["colors"] = base[slot].astype(np.float32)
+        # An object without a material shows Blender's default surface (DEFAULT_ALBEDO), as
+        # Cycles and Eevee show it, not painterly's own default colour.
+        base = srgb_encode([a for a, _ in albedos])
+        out["colors"] = base[slot].astype(np.float32)
         if uv is not None:
             # Blender's v runs up the image, painterly's (glTF's) down.
             out["uvs"] = np.column_stack([unique[:, 5], 1.0 - unique[:, 6]]).astype(np.float32)
