@@ -1,7 +1,7 @@
 //! The one harness of the measurement modes (`painterly bench sweep | effects | accuracy |
 //! anchors | scenes`): what every mode reads ([`Harness`]: the renderer, a quick or full run, the
 //! measured frames per case, the progress line), the steps they share (interleaved timed rounds
-//! after a warm-up round, [`Harness::timed_rounds`]; per-pass medians, [`pass_medians`]) and
+//! after a warm-up round, `Harness::timed_rounds`; per-pass medians, `pass_medians`) and
 //! where their outputs go ([`Outputs`]: one folder, each CSV built by [`Csv`], each Markdown file
 //! under the same line naming the command, the adapter and the date, each plot's path).
 
