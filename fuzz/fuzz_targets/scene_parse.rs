@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
         let g = GBufferVariant::of(&s.effects, &s.accuracy);
         let v = GenerateVariant::of(&s.effects, &s.accuracy);
         // The variants exist and their shaders can be cut (preprocess panics on a bad define).
-        let _ = painterly::render::shaders::gbuffer(&g);
-        let _ = painterly::render::shaders::generate(&v);
+        let _ = painterly::render::passes::gbuffer::source(&g);
+        let _ = painterly::render::passes::generate::source(&v);
     }
 });
