@@ -113,7 +113,8 @@ impl Renderer {
         *self.frame_cache.lock().unwrap_or_else(|e| e.into_inner()) = Some(res);
     }
 
-    /// Records the frame's passes in the list's order ([`passes::frame_passes`]);
+    /// Records the frame's passes in the list's order ([`passes::frame_passes`]), after every
+    /// one of them has prepared (built its pipelines) and the uniforms are written;
     /// `frame.settings` has the target's size; `seeds` are the objects' seeds with the surface
     /// anchor (else empty).
     #[allow(clippy::too_many_arguments)] // reason: two call sites; each is a distinct input
@@ -128,8 +129,12 @@ impl Renderer {
         bench: bool,
     ) -> Result<FrameInfo> {
         let mut ctx = FrameContext::new(self, res, encoder, target, frame, seeds, timer, bench)?;
+        let nodes = passes::frame_passes(&ctx.shape);
+        for node in &nodes {
+            node.prepare(&ctx)?;
+        }
         let params = ctx.write_uniforms()?;
-        for node in passes::frame_passes(&ctx.shape) {
+        for node in nodes {
             node.encode(&mut ctx)?;
         }
         Ok(FrameInfo {

@@ -93,6 +93,12 @@ pub(crate) trait PassNode: Sync {
     }
     /// Its rows in `render --explain` (none for a pass the plan does not describe).
     fn plan(&self, p: &PlanContext<'_>) -> Vec<PassPlan>;
+    /// Builds (or fetches) what it needs before any pass of the frame records, so that a device
+    /// that cannot build it fails the frame before the caller's encoder holds any of it (the
+    /// default: nothing to prepare).
+    fn prepare(&self, _ctx: &FrameContext<'_>) -> Result<()> {
+        Ok(())
+    }
     /// Records it into the frame's encoder.
     fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()>;
     /// Every shader module it can build, with the bind groups each declares, for the naga

@@ -508,6 +508,13 @@ impl PassNode for Node {
             writes,
         }]
     }
+    fn prepare(&self, ctx: &FrameContext<'_>) -> Result<()> {
+        // A backend that cannot build Generate (wgpu's GL: no depth textureLoad in compute)
+        // fails here, before the frame records anything.
+        ctx.r
+            .pipelines::<GeneratePass>(ctx.generate_variant()?)
+            .map(drop)
+    }
     fn encode(&self, ctx: &mut FrameContext<'_>) -> Result<()> {
         let pass: Arc<GeneratePass> = ctx.r.pipelines(ctx.generate_variant()?)?;
         if self.0 == Stage::Count {
