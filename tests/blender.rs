@@ -99,6 +99,17 @@ struct Setup {
     scripts: PathBuf,
 }
 
+/// Blender in the background on its factory settings with the add-on, failing on a script's
+/// error: before `--python` or `--python-expr`.
+const FACTORY: &[&str] = &[
+    "-b",
+    "--factory-startup",
+    "--addons",
+    "painterly_render",
+    "--python-exit-code",
+    "1",
+];
+
 /// One install and one scene for the binary's tests; `None` (after saying why, or failing
 /// under CI) without Blender or a Python to build the module.
 fn setup() -> Option<&'static Setup> {
@@ -132,15 +143,7 @@ impl Setup {
         );
         let s = Setup { dir, scripts };
         s.blender(
-            &[
-                "-b",
-                "--factory-startup",
-                "--addons",
-                "painterly_render",
-                "--python-exit-code",
-                "1",
-                "--python",
-            ],
+            &[FACTORY, &["--python"]].concat(),
             &[
                 root.join("tests/blender/make_scene.py").to_str().unwrap(),
                 "--",
@@ -358,13 +361,8 @@ fn blender_errors_are_said() {
     let Some(s) = setup() else { return };
     // An orthographic camera: the engine says what to change, and the render fails.
     let out = Command::new("blender")
+        .args(FACTORY)
         .args([
-            "-b",
-            "--factory-startup",
-            "--addons",
-            "painterly_render",
-            "--python-exit-code",
-            "1",
             "--python-expr",
             "import bpy; s = bpy.context.scene; s.render.engine = 'PAINTERLY'; \
              bpy.data.cameras['Camera'].type = 'ORTHO'; bpy.ops.render.render()",
@@ -453,17 +451,8 @@ fn objects_without_a_material_take_blenders_default_grey() {
         s.dir.join("nomaterial").display()
     );
     s.blender(
-        &[
-            "-b",
-            "--factory-startup",
-            "--addons",
-            "painterly_render",
-            "--python-exit-code",
-            "1",
-            "--python-expr",
-            &script,
-        ],
-        &[],
+        FACTORY,
+        &["--python-expr", &script],
         "the default cube without its material",
     );
     let e = s.exr("nomaterial.exr");

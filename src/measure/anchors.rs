@@ -432,7 +432,7 @@ pub fn write_outputs(
             );
         }
     }
-    out.file(&out.path("anchors.csv"), &csv)?;
+    out.text("anchors.csv", &csv)?;
     out.markdown(
         "anchors.md",
         &format!(

@@ -193,6 +193,12 @@ impl<'a> Outputs<'a> {
         self.text(name, &csv.text)
     }
 
+    /// Writes `text` (a CSV or table built elsewhere) as `name` in the folder.
+    pub fn text(&mut self, name: &str, text: &str) -> Result<()> {
+        let path = self.dir.join(name);
+        self.file(&path, text)
+    }
+
     /// Writes `body` as the Markdown file `name` in the folder, under the header line.
     pub fn markdown(&mut self, name: &str, body: &str) -> Result<()> {
         let text = format!("{}\n\n{body}", self.header);
@@ -224,11 +230,6 @@ impl<'a> Outputs<'a> {
     /// The files written, in order.
     pub fn written(self) -> Vec<PathBuf> {
         self.written
-    }
-
-    fn text(&mut self, name: &str, text: &str) -> Result<()> {
-        let path = self.dir.join(name);
-        self.file(&path, text)
     }
 }
 

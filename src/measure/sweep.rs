@@ -394,7 +394,7 @@ pub fn write_outputs(out: &mut Outputs<'_>, rows: &[Row], driver: &str) -> Resul
             emit(p.name, p.median, p.min, p.max);
         }
     }
-    out.file(&out.path("passes.csv"), &csv)?;
+    out.text("passes.csv", &csv)?;
     out.markdown("summary.md", &table(rows))?;
     out.plot("frame_time.png", |path| plot(rows, path));
     Ok(())

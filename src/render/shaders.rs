@@ -162,45 +162,6 @@ mod tests {
         assert_eq!(preprocess(nested, &["LAYERS"]).replace('\n', ""), "b");
     }
 
-    /// Every `.wgsl` file under `shaders/`, by its path there.
-    fn shader_files() -> Vec<(String, String)> {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
-        let mut files = Vec::new();
-        let mut dirs = vec![root.clone()];
-        while let Some(dir) = dirs.pop() {
-            for entry in std::fs::read_dir(&dir).unwrap() {
-                let path = entry.unwrap().path();
-                if path.is_dir() {
-                    dirs.push(path);
-                } else if path.extension().is_some_and(|e| e == "wgsl") {
-                    let name = path.strip_prefix(&root).unwrap().display().to_string();
-                    files.push((name, std::fs::read_to_string(&path).unwrap()));
-                }
-            }
-        }
-        files
-    }
-
-    #[test]
-    fn no_shader_has_an_else_if_ladder() {
-        let files = shader_files();
-        assert!(
-            files.len() > 10,
-            "the shaders folder: {} files",
-            files.len()
-        );
-        for (name, source) in files {
-            let lines: Vec<&str> = source.lines().map(str::trim).collect();
-            for w in lines.windows(2) {
-                assert!(
-                    !(w[0] == "#else" && w[1].starts_with("#if ")),
-                    "{name}: `#else` then `{}`: use #elif",
-                    w[1]
-                );
-            }
-        }
-    }
-
     #[test]
     #[should_panic(expected = "unknown shader define")]
     fn unknown_define_panics() {

@@ -52,6 +52,24 @@ pub fn files_with_extension(dir: &std::path::Path, ext: &str) -> Vec<std::path::
     paths
 }
 
+/// Every file under `dir` (its folders too) ending in `.ext`, sorted.
+pub fn files_under(dir: &std::path::Path, ext: &str) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut dirs = vec![dir.to_path_buf()];
+    while let Some(d) = dirs.pop() {
+        for entry in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == ext) {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 /// Small frames on the screen grid, whose every cell the CPU twin (`cpu::generate`) follows.
 pub fn settings(width: u32, height: u32, seed: u32) -> RenderSettings {
     RenderSettings {

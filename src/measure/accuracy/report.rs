@@ -339,9 +339,9 @@ pub fn write_outputs(
     (temporal_size, temporal_pairs): ((u32, u32), u32),
 ) -> Result<()> {
     let (date, adapter) = (out.date, out.adapter);
-    out.file(&out.path("accuracy.csv"), &csv(rows, date, adapter))?;
-    out.file(
-        &out.path("accuracy-temporal.csv"),
+    out.text("accuracy.csv", &csv(rows, date, adapter))?;
+    out.text(
+        "accuracy-temporal.csv",
         &crate::measure::temporal::csv(temporal, date, adapter),
     )?;
     let (png, layers_png) = (out.path("accuracy.png"), out.path("accuracy-layers.png"));

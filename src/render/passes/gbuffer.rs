@@ -593,14 +593,12 @@ pub(crate) struct FrameBindings {
 
 /// The frame's [`FrameBindings`], made on first use (by the shadow pass or this one).
 pub(crate) fn frame_bindings<'c>(ctx: &'c mut FrameContext<'_>) -> Result<&'c FrameBindings> {
-    // The layouts every variant shares: those of the frame's variant without material code.
-    let pass: Arc<GBufferPass> = ctx
-        .r
-        .pipelines(ctx.res.key.gbuffer.for_mesh(false, false))?;
-    let device = &ctx.r.gpu.device;
+    let r = ctx.r;
     let res = &mut *ctx.res;
     let bindings = res.own.get_or_try_insert_with(|| {
-        let (frame, object) = pass.bind_groups(device, &res.frame_uniforms, &res.objects);
+        // The layouts every variant shares: those of the frame's variant without material code.
+        let pass: Arc<GBufferPass> = r.pipelines(res.key.gbuffer.for_mesh(false, false))?;
+        let (frame, object) = pass.bind_groups(&r.gpu.device, &res.frame_uniforms, &res.objects);
         Ok(FrameBindings { frame, object })
     })?;
     Ok(bindings)
