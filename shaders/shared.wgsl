@@ -143,7 +143,14 @@ struct ObjectStyle {
     color_var: f32,
     fallback_angle: f32,
     conf_min_sq: f32,
-    _pad: f32,
+    // Strokes per unit area over the cell's (the screen anchor's DENSITY keeps a candidate with
+    // this chance; the surface anchor's SurfaceParams.inv_cell_sq carries it).
+    density: f32,
+    // Each stroke's opacity (OPACITY).
+    opacity: f32,
+    _pad_a: f32,
+    _pad_b: f32,
+    _pad_c: f32,
 }
 
 struct DrawArgs {

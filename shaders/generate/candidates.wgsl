@@ -159,9 +159,22 @@ fn candidate(local: u32) -> Candidate {
         c.keep = select(0u, 1u, c.s.object != 0u);
     }
 #endif
+#if DENSITY
+    if (c.keep == 1u && !(density_draw(c.id) < style_of(c.s.object).density)) {
+        c.keep = 0u;
+    }
+#endif
     return c;
 #endif
 }
+
+#if DENSITY
+// The draw a grid cell's density test compares with its style's density: uniform in [0, 1),
+// from its own branch of the stroke's hash chain.
+fn density_draw(id: u32) -> f32 {
+    return unit_float(pcg(stroke_hash(id) ^ 0x9e3779b9u));
+}
+#endif
 
 // This dispatch's first block in the frame's block buffers, and its number of blocks.
 fn block_range() -> vec2<u32> {

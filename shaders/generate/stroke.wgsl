@@ -17,7 +17,9 @@
 // per coarse-to-fine layer, each over its own grid and blocks (LayerParams; with SURFACE one
 // per layer and object, the seeds' uniform carrying the layer's blocks, ids and density); a
 // finer layer keeps a candidate only where the colour mips at its stroke scale and the
-// coarser layer's differ.
+// coarser layer's differ. DENSITY (screen anchor, a style's strokes.density not 1) keeps a cell
+// with its style's density as its chance; OPACITY (a style's brush.opacity not 1) scales each
+// stroke's alpha by its style's.
 
 #if DEPTH_TEXTURE
 fn linear_depth(d: f32) -> f32 {
@@ -213,6 +215,10 @@ fn emit(
 #endif
 #if LOD_FADE
     stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
+#endif
+#if OPACITY
+    let alpha = f32(stroke.color >> 24u) * style_of(c.s.object).opacity;
+    stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(alpha)) << 24u);
 #endif
 #if SPLIT_STROKES
     if (index < params.split) {

@@ -2,7 +2,7 @@
 //! `if variant...` branches here.
 
 use super::GBufferImages;
-use super::hash::{pcg, signed_float};
+use super::hash::{pcg, signed_float, unit_float};
 use crate::frame::types::{LayerParams, ObjectStyle, Stroke, StrokeParams, WORKGROUP_SIZE};
 use crate::settings::effects::{DirectionRead, DirectionSampling, GenerateVariant};
 
@@ -309,20 +309,65 @@ pub fn make_stroke(
     }
 }
 
+/// `density_draw` of the shader: the draw a grid cell's density test compares with its
+/// style's density.
+pub fn density_draw(p: &StrokeParams, id: u32) -> f32 {
+    unit_float(pcg(stroke_hash(p, id) ^ 0x9e37_79b9))
+}
+
+/// The `DENSITY` test of `candidate`: whether a covered cell of `object` keeps its stroke
+/// (always without the variant).
+pub fn dense_enough(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    styles: &[ObjectStyle],
+    id: u32,
+    object: u32,
+) -> bool {
+    !v.density || density_draw(p, id) < style_of(p, v, styles, object).density
+}
+
+/// The `OPACITY` step of `emit`: the stroke's alpha times its style's opacity (nothing
+/// without the variant).
+pub fn apply_opacity(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    styles: &[ObjectStyle],
+    stroke: &mut Stroke,
+    object: u32,
+) {
+    if v.opacity {
+        let alpha = (stroke.color >> 24) as f32 * style_of(p, v, styles, object).opacity;
+        stroke.color = (stroke.color & 0x00ff_ffff) | ((alpha.round_ties_even() as u32) << 24);
+    }
+}
+
 /// 1 if Generate `count` keeps candidate `id`, else 0.
-pub fn keep_flag(p: &StrokeParams, g: &GBufferImages, id: u32) -> u32 {
+pub fn keep_flag(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    styles: &[ObjectStyle],
+    id: u32,
+) -> u32 {
     if id >= p.candidates {
         return 0;
     }
-    (sample_point(p, g, id, stroke_hash(p, id)).object != 0) as u32
+    let object = sample_point(p, g, id, stroke_hash(p, id)).object;
+    (object != 0 && dense_enough(p, v, styles, id, object)) as u32
 }
 
 /// The `count` entry point: kept cells per block.
-pub fn count(p: &StrokeParams, g: &GBufferImages) -> Vec<u32> {
+pub fn count(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    g: &GBufferImages,
+    styles: &[ObjectStyle],
+) -> Vec<u32> {
     (0..p.num_blocks)
         .map(|block| {
             (0..WORKGROUP_SIZE)
-                .map(|lane| keep_flag(p, g, block * WORKGROUP_SIZE + lane))
+                .map(|lane| keep_flag(p, v, g, styles, block * WORKGROUP_SIZE + lane))
                 .sum()
         })
         .collect()
@@ -343,12 +388,14 @@ pub fn emit(
         let mut local = 0;
         for lane in 0..WORKGROUP_SIZE {
             let id = block * WORKGROUP_SIZE + lane;
-            if keep_flag(p, g, id) == 1 {
+            if keep_flag(p, v, g, styles, id) == 1 {
                 let index = block_offsets[block as usize] + local;
                 if index < p.capacity {
                     let h = stroke_hash(p, id);
                     let s = sample_point(p, g, id, h);
-                    out[index as usize] = make_stroke(p, v, g, styles, id, h, &s);
+                    let mut stroke = make_stroke(p, v, g, styles, id, h, &s);
+                    apply_opacity(p, v, styles, &mut stroke, s.object);
+                    out[index as usize] = stroke;
                 }
                 local += 1;
             }
@@ -441,7 +488,8 @@ pub fn layered_strokes(
         }
         let id = layer.id_base + local;
         let s = sample_point_in(p, g, (layer.grid_w, layer.cell), local, stroke_hash(p, id));
-        (s.object != 0 && detailed(g, layer, &s)).then_some((id, s))
+        (s.object != 0 && detailed(g, layer, &s) && dense_enough(p, v, styles, id, s.object))
+            .then_some((id, s))
     };
     let mut counts = vec![0u32; p.num_blocks.max(1) as usize];
     for layer in layers {
@@ -461,8 +509,9 @@ pub fn layered_strokes(
                 if let Some((id, s)) = candidate(layer, block * WORKGROUP_SIZE + lane) {
                     let index = offsets[(layer.block_base + block) as usize] + local;
                     if index < p.capacity {
-                        out[index as usize] =
-                            make_stroke(&lp, v, g, &ls, id, stroke_hash(p, id), &s);
+                        let mut stroke = make_stroke(&lp, v, g, &ls, id, stroke_hash(p, id), &s);
+                        apply_opacity(p, v, styles, &mut stroke, s.object);
+                        out[index as usize] = stroke;
                     }
                     local += 1;
                 }

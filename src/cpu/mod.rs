@@ -82,7 +82,7 @@ pub fn strokes(
     gbuffer: &GBufferImages,
     styles: &[ObjectStyle],
 ) -> (Vec<Stroke>, DrawArgs) {
-    let counts = generate::count(params, gbuffer);
+    let counts = generate::count(params, variant, gbuffer, styles);
     let (offsets, args) = compact::scan(params, &counts);
     let strokes = generate::emit(
         params,

@@ -197,6 +197,7 @@ pub fn layered_strokes(
                             let a = (c.alpha * 255.0).round_ties_even() as u32;
                             s.color = (s.color & 0x00ff_ffff) | (a << 24);
                         }
+                        super::generate::apply_opacity(p, v, styles, &mut s, c.s.object);
                         out[index as usize] = s;
                     }
                     local += 1;

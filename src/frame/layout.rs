@@ -560,7 +560,8 @@ impl FrameLayout {
     /// Each object's uniform for the surface anchor's Generate: where its blocks and ids
     /// start (from every object's full seed count, so they do not move between frames), how
     /// many of its seeds the view's runs dispatch (`runs`, from [`crate::frame::cull::runs`]),
-    /// its seed density and the view's target density; `mvp` is object to clip.
+    /// its seed density and the view's target density (`density`: seeds per unit area, and
+    /// the style's `strokes.density`, which scales the target); `mvp` is object to clip.
     #[allow(clippy::too_many_arguments)] // reason: the one place these values meet
     pub fn surface_params(
         &self,
@@ -569,7 +570,7 @@ impl FrameLayout {
         object: usize,
         mvp: glam::Mat4,
         runs: &crate::frame::cull::Runs,
-        density: f64,
+        (density, style_density): (f64, f32),
         fade_band: f32,
         depth_tolerance: f32,
     ) -> SurfaceParams {
@@ -594,7 +595,7 @@ impl FrameLayout {
             id_base: id_base + before.iter().sum::<u32>(),
             num_blocks: dispatched.div_ceil(WORKGROUP_SIZE),
             density: density as f32,
-            inv_cell_sq: 1.0 / (cell as f32 * cell as f32),
+            inv_cell_sq: style_density / (cell as f32 * cell as f32),
             fade_band,
             depth_tolerance,
             object: object as u32 + 1,

@@ -173,7 +173,7 @@ pub struct SurfaceParams {
     pub num_blocks: u32,
     /// Seeds per unit of object-space area.
     pub density: f32,
-    /// 1 / cell²: the target strokes per pixel.
+    /// The object's style density over cell²: the target strokes per pixel.
     pub inv_cell_sq: f32,
     /// Share of the rank threshold over which a stroke fades in.
     pub fade_band: f32,
@@ -263,8 +263,14 @@ pub struct ObjectStyle {
     pub fallback_angle: f32,
     /// Squared confidence below which the fallback angle is used.
     pub conf_min_sq: f32,
+    /// Strokes per unit area over the cell's: the screen anchor keeps a candidate with this
+    /// chance (with the `DENSITY` variant); the surface anchor's seed threshold carries it
+    /// ([`SurfaceParams::inv_cell_sq`]).
+    pub density: f32,
+    /// Each stroke's opacity (with the `OPACITY` variant).
+    pub opacity: f32,
     /// Padding.
-    pub _pad: f32,
+    pub _pad: [f32; 3],
 }
 
 impl ObjectStyle {
@@ -279,7 +285,9 @@ impl ObjectStyle {
             color_var: style.color_variance,
             fallback_angle: style.fallback_angle_deg.to_radians(),
             conf_min_sq: style.confidence_min * style.confidence_min,
-            _pad: 0.0,
+            density: style.density,
+            opacity: style.opacity,
+            _pad: [0.0; 3],
         }
     }
 }
@@ -316,11 +324,11 @@ mod size_checks {
     const _: () = assert!(size_of::<FrameUniforms>() == 224);
     const _: () = assert!(size_of::<ObjectUniforms>() == 160);
     const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
-    const _: () = assert!(size_of::<StrokeParams>() == 128);
+    const _: () = assert!(size_of::<StrokeParams>() == 144);
     const _: () = assert!(size_of::<Stroke>() == 32);
     const _: () = assert!(size_of::<DrawArgs>() == 32);
     const _: () = assert!(size_of::<SurfaceParams>() == 112);
-    const _: () = assert!(size_of::<ObjectStyle>() == 32);
+    const _: () = assert!(size_of::<ObjectStyle>() == 48);
     const _: () = assert!(size_of::<LayerParams>() == 48);
     const _: () = assert!(size_of::<ShadowUniforms>() == 80);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
@@ -488,6 +496,8 @@ mod size_checks {
                 color_var,
                 fallback_angle,
                 conf_min_sq,
+                density,
+                opacity,
             }),
             members!(SkinVertex { joints, weights }),
             members!(SkinParams {

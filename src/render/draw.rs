@@ -21,9 +21,9 @@ pub struct Object<'a> {
     /// Seconds into an animated mesh's first animation: the pose drawn (ignored for a static
     /// mesh). A mesh drawn twice in one frame is drawn in one pose, the last object's.
     pub time: f32,
-    /// The object's own stroke style; `None`: the settings' `style`. Takes effect in frames
-    /// of more than one object (which carry object ids; a lone object paints in the settings'
-    /// style, which a caller sets directly).
+    /// The object's own stroke style; `None`: the settings' `style`. A frame of several
+    /// objects reads each one's from its styles buffer (with object ids); a lone object's
+    /// is the frame's own uniform.
     pub style: Option<StrokeStyle>,
 }
 
@@ -138,7 +138,10 @@ pub fn scene_objects<'a>(
     model: &'a MeshHandle,
     others: &'a [MeshHandle],
 ) -> Vec<Object<'a>> {
-    let mut objects = vec![Object::new(model).at_time(scene.time)];
+    let mut objects = vec![Object {
+        style: scene.style.clone(),
+        ..Object::new(model).at_time(scene.time)
+    }];
     for (o, handle) in scene.others.iter().zip(others) {
         objects.push(Object {
             color: o.color,
@@ -161,6 +164,16 @@ pub struct Frame<'a> {
     /// Every parameter of the frame; its `width` and `height` are the target's when the frame
     /// is encoded into a caller's [`Target`].
     pub settings: &'a RenderSettings,
+}
+
+impl Frame<'_> {
+    /// The style of the frame's own uniform: a lone object's own, else the settings'
+    /// ([`RenderSettings::frame_style`]).
+    pub fn own_style(&self) -> &StrokeStyle {
+        let own: Vec<Option<&StrokeStyle>> =
+            self.objects.iter().map(|o| o.style.as_ref()).collect();
+        self.settings.frame_style(&own)
+    }
 }
 
 /// A caller's colour target: a view of a texture with `RENDER_ATTACHMENT` usage, in one of

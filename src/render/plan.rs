@@ -53,7 +53,18 @@ impl Plan {
         mesh: &PreparedMesh,
         objects: usize,
     ) -> Self {
-        let p = PlanContext::new(s, layout, mesh, objects);
+        Self::styled(s, layout, mesh, &vec![None; objects.max(1)])
+    }
+
+    /// [`Plan::new`] for objects with their own styles, one entry per object (`None`: the
+    /// settings' style): the Generate variant has the code their styles ask for.
+    pub fn styled(
+        s: &RenderSettings,
+        layout: &FrameLayout,
+        mesh: &PreparedMesh,
+        styles: &[Option<&crate::settings::StrokeStyle>],
+    ) -> Self {
+        let p = PlanContext::new(s, layout, mesh, styles);
         let passes = crate::render::passes::frame_passes(&p.shape())
             .iter()
             .flat_map(|n| n.plan(&p))

@@ -30,6 +30,8 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "DEPTH_TEXTURE",
     "SURFACE",
     "LOD_FADE",
+    "DENSITY",
+    "OPACITY",
     "SPLIT_STROKES",
     "DEPTH_COPY",
     "VERTEX_COLOR",

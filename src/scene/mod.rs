@@ -22,6 +22,31 @@ pub struct Scene {
     /// it stays where it is as the camera moves. `None`: the settings' `light_dir`, fixed to
     /// the view.
     pub light: Option<SceneLight>,
+    /// The model's own stroke style (its first part's material and node); `None`: the
+    /// frame's.
+    pub style: Option<crate::settings::StrokeStyle>,
+    /// Where the model's style came from.
+    pub own: OwnStyle,
+}
+
+/// An object's name and the keys that make its own style, each with where it was set (what
+/// `render --explain` lists).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OwnStyle {
+    /// How `--explain` names the object: `[[object]] 2 node 'Body' (Skin)`.
+    pub label: String,
+    /// Its keys over the scene's style.
+    pub keys: crate::settings::style::Style,
+}
+
+impl OwnStyle {
+    /// The style these keys make over `scene` (`None` where they set none).
+    pub fn style(
+        &self,
+        scene: &crate::settings::StrokeStyle,
+    ) -> Option<crate::settings::StrokeStyle> {
+        (!self.keys.is_empty()).then(|| self.keys.apply(scene))
+    }
 }
 
 /// A scene's own light.
@@ -58,6 +83,8 @@ pub struct SceneObject {
     pub color: Option<glam::Vec3>,
     /// Its own stroke style; `None`: the frame's.
     pub style: Option<crate::settings::StrokeStyle>,
+    /// Where its style came from.
+    pub own: OwnStyle,
 }
 
 impl SceneObject {
@@ -78,6 +105,25 @@ impl Scene {
             time: 0.0,
             others: Vec::new(),
             light: None,
+            style: None,
+            own: OwnStyle::default(),
         }
+    }
+
+    /// `render --explain`'s list of the styles in use: one line per object with its own
+    /// style, each key with where it was set (none where every object paints in the scene's).
+    pub fn style_lines(&self) -> Vec<String> {
+        let ids = std::iter::once(&self.own).chain(self.others.iter().map(|o| &o.own));
+        ids.enumerate()
+            .filter(|(_, o)| !o.keys.is_empty())
+            .map(|(i, o)| {
+                format!(
+                    "object {} {}: {}",
+                    i + 1,
+                    o.label,
+                    o.keys.describe().join(", ")
+                )
+            })
+            .collect()
     }
 }

@@ -4,6 +4,7 @@
 pub mod effects;
 pub mod params;
 pub mod scene_file;
+pub mod style;
 
 use glam::Vec3;
 
@@ -71,6 +72,12 @@ pub struct StrokeStyle {
     pub depth_scale_min: f32,
     /// Largest depth scale.
     pub depth_scale_max: f32,
+    /// Strokes per unit area over the default (0: no stroke is born; up to 4 on the surface
+    /// anchor; the screen anchor's grid holds one candidate per cell, so above 1 it paints
+    /// every cell).
+    pub density: f32,
+    /// Each stroke's opacity (1: as the brush is).
+    pub opacity: f32,
 }
 
 impl Default for StrokeStyle {
@@ -210,6 +217,8 @@ impl Default for RenderSettings {
                 depth_gamma: 0.0,
                 depth_scale_min: 0.0,
                 depth_scale_max: 0.0,
+                density: 0.0,
+                opacity: 0.0,
             },
             gooch: Gooch {
                 k_blue: 0.0,
@@ -241,6 +250,16 @@ impl Default for RenderSettings {
 }
 
 impl RenderSettings {
+    /// The style a frame's own uniform carries, for a frame whose objects have `objects` as
+    /// their own styles (`None`: these settings'): a lone object's, else these settings'. (A
+    /// frame of several objects reads each one's from the styles buffer.)
+    pub fn frame_style<'a>(&'a self, objects: &[Option<&'a StrokeStyle>]) -> &'a StrokeStyle {
+        match objects {
+            [Some(own)] => own,
+            _ => &self.style,
+        }
+    }
+
     /// Range checks of every value, naming its scene-file key and command-line option.
     pub fn check(&self) -> anyhow::Result<()> {
         use anyhow::bail;

@@ -325,6 +325,8 @@ params! {
         "Curve strokes: the longest trace, in stroke lengths"
     relief: f32 = 0.5, 0.0 => 1.0, Some("relief"), relief;
         "Impasto: how strongly the brush's relief is lit (with the impasto effect on)"
+    opacity: f32 = 1.0, 0.0 => 1.0, Some("opacity"), style.opacity;
+        "Each stroke's opacity over the brush's own"
 
     [strokes] StrokesTable {
         max_strokes: Option<u32>,
@@ -333,6 +335,8 @@ params! {
     }
     cell: u32 = 5, 1 => 256, Some("cell"), cell;
         "Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser"
+    density: f32 = 1.0, 0.0 => 4.0, Some("density"), style.density;
+        "Strokes per unit area over the cell's (0: none); the screen anchor paints at most one per cell"
     size_variance: f32 = 1.0 / 3.0, 0.0 => 0.9, Some("size-variance"), style.size_variance;
         "Relative size variance: each stroke is scaled by 1 +- this"
     angle_variance: f32 = 15.0, 0.0 => 180.0, Some("angle-variance"), style.angle_variance_deg;

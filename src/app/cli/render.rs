@@ -113,10 +113,17 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
     println!("adapter: {}", renderer.gpu.describe());
     if args.explain {
         let layout = renderer.plan_layout(settings)?;
-        print!(
-            "{}",
-            Plan::new(settings, &layout, &scene.mesh, 1 + scene.others.len())
-        );
+        let styles: Vec<_> = std::iter::once(scene.style.as_ref())
+            .chain(scene.others.iter().map(|o| o.style.as_ref()))
+            .collect();
+        print!("{}", Plan::styled(settings, &layout, &scene.mesh, &styles));
+        let lines = scene.style_lines();
+        if !lines.is_empty() {
+            println!("styles (over the scene's; a material's, then its object's):");
+            for l in lines {
+                println!("  {l}");
+            }
+        }
         return Ok(());
     }
     if strokes.is_some() && settings.pipeline == crate::settings::Pipeline::Vertex {

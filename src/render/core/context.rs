@@ -130,11 +130,13 @@ impl<'a> FrameContext<'a> {
                     .underpainted(underpaint)
             })
             .collect();
-        let styles = frame
+        let styles: Vec<ObjectStyle> = frame
             .objects
             .iter()
             .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
             .collect();
+        let own = ObjectStyle::of(frame.own_style(), s.cell);
+        let generate = generate.map(|g| g.with_frame_styles(&own, &styles));
         let skinned = frame.objects.iter().any(|o| o.mesh.is_skinned());
         let shape = FrameShape::of(s, &layout, skinned, bench).with_outputs(res.key.outputs());
         Ok(Self {
@@ -168,7 +170,7 @@ impl<'a> FrameContext<'a> {
             curve_threshold: s.curve_threshold,
             curve_tolerance: s.curve_tolerance,
             curve_length: s.curve_length,
-            ..layout.stroke_params(&s.style, &s.accuracy, s.seed, &depth)
+            ..layout.stroke_params(self.frame.own_style(), &s.accuracy, s.seed, &depth)
         };
         let objects: Vec<_> = self
             .frame

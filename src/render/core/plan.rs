@@ -102,8 +102,9 @@ impl<'a> PlanContext<'a> {
         s: &'a RenderSettings,
         layout: &'a FrameLayout,
         mesh: &'a PreparedMesh,
-        objects: usize,
+        styles: &[Option<&crate::settings::StrokeStyle>],
     ) -> Self {
+        let objects = styles.len();
         let (w, h) = (s.width, s.height);
         let vertex = s.pipeline == Pipeline::Vertex;
         let gv = GBufferVariant::of(&s.effects, &s.accuracy).with_objects(if vertex {
@@ -111,7 +112,17 @@ impl<'a> PlanContext<'a> {
         } else {
             objects
         });
-        let generate = (!vertex).then(|| layout.generate_variant(s).with_objects(objects));
+        let own = ObjectStyle::of(s.frame_style(styles), s.cell);
+        let each: Vec<ObjectStyle> = styles
+            .iter()
+            .map(|o| ObjectStyle::of(o.unwrap_or(&s.style), s.cell))
+            .collect();
+        let generate = (!vertex).then(|| {
+            layout
+                .generate_variant(s)
+                .with_objects(objects)
+                .with_frame_styles(&own, &each)
+        });
         // The material code of the one mesh the plan is made for.
         let (colors, textured) = mesh
             .material
@@ -165,7 +176,7 @@ impl<'a> PlanContext<'a> {
                 .then(|| texture("gbuffer.object_ids", OBJECT_ID_FORMAT, w, h)),
             styles: buffer(
                 "styles",
-                format!("ObjectStyle (32 B) x {objects}"),
+                format!("ObjectStyle ({} B) x {objects}", size_of::<ObjectStyle>()),
                 (objects * size_of::<ObjectStyle>()) as u64,
             ),
             frame_uniform: buffer("frame", "FrameUniforms", size_of::<FrameUniforms>() as u64),

@@ -25,6 +25,50 @@ pub struct LoadedModel {
     pub cameras: Vec<gltf::FileCamera>,
     /// The file's lights.
     pub lights: Vec<gltf::FileLight>,
+    /// What the file says of its parts' and materials' styles (glTF `extras.painterly`).
+    pub styles: ModelStyles,
+}
+
+/// What a model file says of its parts' styles: each part's own (a glTF node's
+/// `extras.painterly`), its primitives' materials and theirs.
+#[derive(Clone, Debug, Default)]
+pub struct ModelStyles {
+    /// One per part of [`LoadedModel::parts`], in order (none for a file without nodes).
+    pub parts: Vec<PartStyle>,
+    /// The file's materials, by index.
+    pub materials: Vec<FileMaterial>,
+}
+
+/// One part's style and its primitives' materials.
+#[derive(Clone, Debug, Default)]
+pub struct PartStyle {
+    /// How errors and `--explain` name it: `node 'Body'`.
+    pub label: String,
+    /// Its own style keys.
+    pub style: crate::settings::style::Style,
+    /// Each primitive's index range of the model's mesh and its material (an index into
+    /// [`ModelStyles::materials`]; `None`: the default material).
+    pub primitives: Vec<(std::ops::Range<usize>, Option<usize>)>,
+}
+
+/// A model file's material, as styles name it.
+#[derive(Clone, Debug, Default)]
+pub struct FileMaterial {
+    /// Its name in the file (scene files' `[[material]]` entries name it so).
+    pub name: Option<String>,
+    /// Its own style keys.
+    pub style: crate::settings::style::Style,
+}
+
+/// One object of a model, with the style its file and a scene's materials give it.
+#[derive(Clone, Debug)]
+pub struct StyledPart {
+    /// Its triangles.
+    pub mesh: Mesh,
+    /// Its name for `--explain`: the node and its material(s).
+    pub label: String,
+    /// Its keys over the scene's: its materials', then its node's.
+    pub style: crate::settings::style::Style,
 }
 
 impl LoadedModel {
@@ -37,6 +81,89 @@ impl LoadedModel {
         self.parts
             .iter()
             .map(|r| self.mesh.part(r.clone()))
+            .collect()
+    }
+
+    /// The file's objects with their styles: as [`LoadedModel::objects`], except that a part
+    /// whose materials have different styles becomes one object per style (so that each
+    /// material's strokes take its own). `scene` gives a material's style in a scene file, by
+    /// name, over the file's own.
+    pub fn styled_objects(
+        &self,
+        scene: &dyn Fn(&str) -> Option<crate::settings::style::Style>,
+    ) -> Vec<StyledPart> {
+        let meshes = self.objects();
+        if self.styles.parts.len() != self.parts.len() {
+            return meshes
+                .into_iter()
+                .map(|mesh| StyledPart {
+                    mesh,
+                    label: String::new(),
+                    style: Default::default(),
+                })
+                .collect();
+        }
+        let material_style = |m: Option<usize>| {
+            let file = m.and_then(|i| self.styles.materials.get(i));
+            let own = file.map(|f| f.style.clone()).unwrap_or_default();
+            match file.and_then(|f| f.name.as_deref()).and_then(scene) {
+                Some(s) => s.over(&own),
+                None => own,
+            }
+        };
+        let mut out = Vec::new();
+        for (part, mesh) in self.styles.parts.iter().zip(meshes) {
+            // The part's primitives grouped by their materials' styles, in first-use order.
+            let mut groups: Vec<(crate::settings::style::Style, Vec<usize>, Vec<String>)> =
+                Vec::new();
+            for (range, m) in &part.primitives {
+                let style = material_style(*m);
+                let name = m
+                    .and_then(|i| self.styles.materials.get(i))
+                    .and_then(|f| f.name.clone())
+                    .unwrap_or_else(|| {
+                        m.map_or("default material".into(), |i| format!("material {i}"))
+                    });
+                let at = match groups.iter().position(|g| g.0 == style) {
+                    Some(k) => k,
+                    None => {
+                        groups.push((style, Vec::new(), Vec::new()));
+                        groups.len() - 1
+                    }
+                };
+                groups[at].1.extend(range.clone());
+                if !groups[at].2.contains(&name) {
+                    groups[at].2.push(name);
+                }
+            }
+            if groups.len() <= 1 {
+                let (style, _, names) = groups.pop().unwrap_or_default();
+                out.push(StyledPart {
+                    mesh,
+                    label: format!("{} ({})", part.label, names.join(", ")),
+                    style: part.style.over(&style),
+                });
+                continue;
+            }
+            for (style, corners, names) in groups {
+                out.push(StyledPart {
+                    mesh: self
+                        .mesh
+                        .part_of(corners.iter().map(|&i| self.mesh.indices[i])),
+                    label: format!("{} ({})", part.label, names.join(", ")),
+                    style: part.style.over(&style),
+                });
+            }
+        }
+        out
+    }
+
+    /// The names of the file's materials (those that have one).
+    pub fn material_names(&self) -> Vec<&str> {
+        self.styles
+            .materials
+            .iter()
+            .filter_map(|m| m.name.as_deref())
             .collect()
     }
 }
@@ -83,6 +210,7 @@ impl From<gltf::GltfScene> for LoadedModel {
             parts: scene.parts,
             cameras: scene.cameras,
             lights: scene.lights,
+            styles: scene.styles,
         }
     }
 }
@@ -95,6 +223,7 @@ impl From<Mesh> for LoadedModel {
             mesh,
             cameras: Vec::new(),
             lights: Vec::new(),
+            styles: ModelStyles::default(),
         }
     }
 }
@@ -142,11 +271,16 @@ impl Mesh {
     /// The triangles of `indices[range]` as a mesh of their own: the vertices they use (in
     /// first-use order) with every per-vertex attribute the mesh has, its textures and rig.
     pub fn part(&self, range: std::ops::Range<usize>) -> Mesh {
+        self.part_of(self.indices[range].iter().copied())
+    }
+
+    /// The triangles whose corners are `corners` (vertex indices, three per triangle) as a
+    /// mesh of their own, as [`Mesh::part`] makes it.
+    pub fn part_of(&self, corners: impl Iterator<Item = u32>) -> Mesh {
         let mut map = std::collections::HashMap::new();
         let mut used = Vec::new();
-        let indices = self.indices[range]
-            .iter()
-            .map(|&i| {
+        let indices = corners
+            .map(|i| {
                 *map.entry(i).or_insert_with(|| {
                     used.push(i as usize);
                     used.len() as u32 - 1

@@ -113,6 +113,12 @@ pub struct GenerateVariant {
     pub layers: bool,
     /// Curve strokes: emit traces each stroke along the field into the curve buffer.
     pub curve: bool,
+    /// Screen anchor: some style's `strokes.density` is not 1, and a candidate is kept with
+    /// its style's density as its chance (the surface anchor thins its seeds on the CPU side,
+    /// with no shader code).
+    pub density: bool,
+    /// Some style's `brush.opacity` is not 1: emit scales each stroke's alpha by it.
+    pub opacity: bool,
 }
 
 /// How the paint pass keeps strokes to their object (`bleed`).
@@ -406,10 +412,12 @@ impl GenerateVariant {
             object_ids: false,
             layers: false,
             curve: false,
+            density: false,
+            opacity: false,
         }
     }
 
-    /// The variant of a frame of `s` (its anchor included).
+    /// The variant of a frame of `s` (its anchor and its own style included).
     pub fn of_settings(s: &crate::settings::RenderSettings) -> Self {
         Self {
             surface: (s.anchor == Anchor::Surface).then_some(SurfaceVariant {
@@ -417,6 +425,7 @@ impl GenerateVariant {
             }),
             ..Self::of(&s.effects, &s.accuracy)
         }
+        .with_styles(&[crate::frame::types::ObjectStyle::of(&s.style, s.cell)])
     }
 
     /// The variant of a frame of `objects` objects: object ids where there are several.
@@ -490,7 +499,38 @@ impl GenerateVariant {
         if self.curve {
             d.push("CURVE");
         }
+        if self.density {
+            d.push("DENSITY");
+        }
+        if self.opacity {
+            d.push("OPACITY");
+        }
         d
+    }
+
+    /// The variant of a frame whose own style is `own` and whose objects' are `objects`
+    /// (read with object ids): density and opacity code only where a style it reads asks
+    /// for it.
+    pub fn with_frame_styles(
+        self,
+        own: &crate::frame::types::ObjectStyle,
+        objects: &[crate::frame::types::ObjectStyle],
+    ) -> Self {
+        if self.object_ids {
+            self.with_styles(objects)
+        } else {
+            self.with_styles(std::slice::from_ref(own))
+        }
+    }
+
+    /// The variant of a frame whose styles (the frame's own, or each object's with object
+    /// ids) are `styles`: density and opacity code only where a style asks for it.
+    pub fn with_styles(self, styles: &[crate::frame::types::ObjectStyle]) -> Self {
+        Self {
+            density: self.surface.is_none() && styles.iter().any(|s| s.density != 1.0),
+            opacity: styles.iter().any(|s| s.opacity != 1.0),
+            ..self
+        }
     }
 
     /// Every variant of both anchors, each with one and two stroke bindings, for validation.
@@ -528,6 +568,20 @@ impl GenerateVariant {
             .collect();
         // Layers: both anchors.
         let layers: Vec<Self> = v.iter().map(|x| Self { layers: true, ..*x }).collect();
+        // Styles: density (the screen anchor's) and opacity, with and without ids and layers.
+        let styled: Vec<Self> = v
+            .iter()
+            .filter(|x| !x.split_strokes && !x.depth_copy)
+            .flat_map(|x| {
+                [(true, false), (false, true), (true, true)].map(|(density, opacity)| Self {
+                    density: density && x.surface.is_none(),
+                    opacity,
+                    object_ids: opacity,
+                    layers: density,
+                    ..*x
+                })
+            })
+            .collect();
         v.extend(split);
         v.extend(copy);
         // Curves: every direction read, both anchors (one per base variant).
@@ -535,6 +589,7 @@ impl GenerateVariant {
         v.extend(objects);
         v.extend(layers);
         v.extend(curves);
+        v.extend(styled);
         v
     }
 
@@ -564,6 +619,8 @@ impl GenerateVariant {
                     object_ids: false,
                     layers: false,
                     curve: false,
+                    density: false,
+                    opacity: false,
                 });
             }
         }

@@ -31,6 +31,10 @@ pub(super) fn dispatches(
     for (d, (layer, k)) in dispatches.enumerate() {
         let (o, g) = (&frame.objects[k], &seeds[k]);
         let cell = layout.layer_cell(layer);
+        // The style's density thins or thickens the seeds the view keeps, as the seed density
+        // over it would (none where it is 0).
+        let style_density = ctx.styles[k].density;
+        let seed_density = g.set.density() / f64::from(style_density);
         let rank = |margin| {
             surface_rank_bound(
                 camera.view,
@@ -40,38 +44,42 @@ pub(super) fn dispatches(
                 near,
                 (s.width, s.height),
                 cell,
-                g.set.density(),
+                seed_density,
                 margin,
             )
         };
         let needed = rank(0.0);
-        if needed > 1.0 && !g.warned.swap(true, Ordering::Relaxed) {
+        if style_density > 0.0 && needed > 1.0 && !g.warned.swap(true, Ordering::Relaxed) {
             log::warn!(
                 "this view asks for about {needed:.1} times the {} seeds of a mesh near its \
                  centre: its strokes thin out there; raise strokes.seeds (--seeds)",
                 g.set.seeds.len()
             );
         }
-        let runs = cull::runs(
-            &g.set.seeds,
-            &g.set.clusters,
-            &ClusterView {
-                view_model: camera.view * o.transform,
-                projection: camera.projection,
-                near,
-                size: (s.width, s.height),
-                cell,
-                density: g.set.density(),
-                deforming: o.mesh.is_skinned().then(|| rank(1.0)),
-            },
-        );
+        let runs = if style_density > 0.0 {
+            cull::runs(
+                &g.set.seeds,
+                &g.set.clusters,
+                &ClusterView {
+                    view_model: camera.view * o.transform,
+                    projection: camera.projection,
+                    near,
+                    size: (s.width, s.height),
+                    cell,
+                    density: seed_density,
+                    deforming: o.mesh.is_skinned().then(|| rank(1.0)),
+                },
+            )
+        } else {
+            cull::Runs::default()
+        };
         let params = layout.surface_params(
             &counts,
             layer,
             k,
             view_proj * o.transform,
             &runs,
-            g.set.density(),
+            (g.set.density(), style_density),
             s.fade_band,
             s.depth_tolerance,
         );

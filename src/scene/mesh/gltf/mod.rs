@@ -118,6 +118,8 @@ pub struct GltfScene {
     pub lights: Vec<FileLight>,
     /// Primitives that were not loaded, and why (already logged as warnings).
     pub skipped: Vec<String>,
+    /// What the file says of its parts' styles (`extras.painterly` of nodes and materials).
+    pub styles: super::ModelStyles,
 }
 
 /// Loads a `.gltf` or `.glb` file; external buffers and images are read relative to it.
@@ -186,6 +188,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
         }
         if let Some(mesh) = node.mesh() {
             let first = out.mesh.indices.len();
+            let mut primitives = Vec::new();
             for prim in mesh.primitives() {
                 let at = format!("mesh {} primitive {}", mesh.index(), prim.index());
                 if prim.mode() != gltf::mesh::Mode::Triangles {
@@ -222,11 +225,24 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
                         Placement::Skinned { base, count }
                     }
                 };
+                let start = out.mesh.indices.len();
                 out.primitive(&prim, placement, &buffers, &mut images, &document, base)
                     .map_err(|e| fail(format!("{at}: {e}")))?;
+                primitives.push((start..out.mesh.indices.len(), prim.material().index()));
             }
             if out.mesh.indices.len() > first {
                 out.parts.push(first..out.mesh.indices.len());
+                let label = node.name().map_or_else(
+                    || format!("node {}", node.index()),
+                    |n| format!("node '{n}'"),
+                );
+                let style = painterly_extras(node.extras(), &format!("{name} {label}"))
+                    .map_err(|e| fail(e.to_string()))?;
+                out.styles.parts.push(super::PartStyle {
+                    label,
+                    style,
+                    primitives,
+                });
             }
         }
         for child in node.children().collect::<Vec<_>>().into_iter().rev() {
@@ -240,7 +256,35 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             );
         }
     }
+    for m in document.materials() {
+        let label = m.name().map_or_else(
+            || format!("material {}", m.index().unwrap_or(0)),
+            |n| format!("material '{n}'"),
+        );
+        let style = painterly_extras(m.extras(), &format!("{name} {label}"))
+            .map_err(|e| fail(e.to_string()))?;
+        out.styles.materials.push(super::FileMaterial {
+            name: m.name().map(str::to_string),
+            style,
+        });
+    }
     finish(out, rig).map_err(fail)
+}
+
+/// The style of a node's or material's `extras.painterly` (none without it); `from` names
+/// the file and the node or material in its keys' sources and in errors.
+fn painterly_extras(
+    extras: &gltf::json::Extras,
+    from: &str,
+) -> anyhow::Result<crate::settings::style::Style> {
+    let Some(raw) = extras else {
+        return Ok(Default::default());
+    };
+    let v: serde_json::Value = serde_json::from_str(raw.get())?;
+    match v.get("painterly") {
+        Some(p) => crate::settings::style::Style::from_json(p, &format!("{from} extras.painterly")),
+        None => Ok(Default::default()),
+    }
 }
 
 /// Every buffer of the file, each checked against its declared length, and every buffer view
@@ -391,6 +435,7 @@ fn finish(mut out: Builder, rig: Option<Rig>) -> Result<GltfScene, String> {
         skipped,
         has_uv,
         parts,
+        styles,
         ..
     } = out;
     if !has_uv {
@@ -412,5 +457,6 @@ fn finish(mut out: Builder, rig: Option<Rig>) -> Result<GltfScene, String> {
         cameras,
         lights,
         skipped,
+        styles,
     })
 }

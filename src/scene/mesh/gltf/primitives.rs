@@ -27,6 +27,8 @@ pub(super) struct Builder {
     pub(super) has_uv: bool,
     /// Each mesh node's index range.
     pub(super) parts: Vec<std::ops::Range<usize>>,
+    /// Each part's and material's style.
+    pub(super) styles: crate::scene::mesh::ModelStyles,
 }
 
 fn wrap(mode: gltf::texture::WrappingMode) -> Wrap {

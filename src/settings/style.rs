@@ -1,0 +1,365 @@
+//! Styles per material and per object: the file form and the levels.
+//!
+//! A style is an object of the parameter table's dotted per-stroke keys,
+//! `{"brush.size": 2.0, "strokes.density": 0}` (nested tables, as TOML writes `brush.size = 2`,
+//! are the same keys). glTF files carry it as `extras.painterly` of a material or a node; scene
+//! files as `[[material]]` (by name) and `[[object]]` entries. The levels override each other in
+//! this order: the scene's settings, then a material's style (the model file's, then the scene
+//! file's), then an object's (the model file's node, then the scene file's `[[object]]`).
+
+use anyhow::{Result, bail};
+
+use super::params::{PARAMS, Param};
+use super::{RenderSettings, StrokeStyle};
+
+/// The keys a style may set: the parameter table's per-stroke rows (what Generate reads per
+/// object from its styles buffer). The depth scale, the grid and every other key stay the
+/// frame's.
+pub const STYLE_KEYS: &[&str] = &[
+    "brush.size",
+    "brush.width",
+    "brush.opacity",
+    "strokes.density",
+    "strokes.size_variance",
+    "strokes.angle_variance",
+    "strokes.color_variance",
+    "strokes.fallback_angle",
+    "strokes.confidence_min",
+];
+
+/// Keys of the file form that name painted maps and flow, which this version does not read:
+/// refused with a message that says so rather than ignored.
+const NOT_READ: &[&str] = &["maps", "flow"];
+
+/// One key a style sets, and where it was set.
+#[derive(Clone, Debug)]
+pub struct StyleKey {
+    /// Its row of the parameter table.
+    pub param: &'static Param,
+    /// Its value (within the row's range).
+    pub value: f64,
+    /// Where it was set: "glTF material 'Skin'", "scene file [[object]] 2", ...
+    pub from: String,
+}
+
+impl PartialEq for StyleKey {
+    fn eq(&self, other: &Self) -> bool {
+        self.param.key == other.param.key && self.value == other.value && self.from == other.from
+    }
+}
+
+/// The keys a level of styles sets over the level below, in the order they were given (a
+/// later key of the same name wins).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Style {
+    /// The keys.
+    pub keys: Vec<StyleKey>,
+}
+
+impl Style {
+    /// A style from its file form, a JSON object; `from` names where it is (the file and the
+    /// material or node), as its keys' source and in every error: an unknown key, a value
+    /// that is not a number or out of its range.
+    pub fn from_json(v: &serde_json::Value, from: &str) -> Result<Self> {
+        let mut keys = Vec::new();
+        let serde_json::Value::Object(map) = v else {
+            bail!(
+                "{from}: a style must be an object of keys such as {{\"brush.size\": 2}} (got {v})"
+            );
+        };
+        flatten(map, "", from, &mut keys)?;
+        Ok(Self { keys })
+    }
+
+    /// A style from a TOML table (a scene file's entry), leaving out the entry's own keys
+    /// `skip` (its name, its model, its place).
+    pub fn from_toml(t: &toml::Table, skip: &[&str], from: &str) -> Result<Self> {
+        let mut rest = t.clone();
+        rest.retain(|k, _| !skip.contains(&k));
+        let v = serde_json::to_value(&rest)?;
+        Self::from_json(&v, from)
+    }
+
+    /// Whether it sets no key.
+    pub fn is_empty(&self) -> bool {
+        self.keys.is_empty()
+    }
+
+    /// This style's keys over `base`'s: `base`'s, then these (which win).
+    pub fn over(&self, base: &Style) -> Style {
+        let mut keys = base.keys.clone();
+        keys.extend(self.keys.iter().cloned());
+        Style { keys }
+    }
+
+    /// `base` with these keys set.
+    pub fn apply(&self, base: &StrokeStyle) -> StrokeStyle {
+        let mut s = RenderSettings {
+            style: base.clone(),
+            ..RenderSettings::default()
+        };
+        for k in &self.keys {
+            k.param
+                .set(&mut s, k.value)
+                .expect("a style's values were checked when it was read");
+        }
+        s.style
+    }
+
+    /// The keys that decide the style, one per key (the last given), in table order, each
+    /// with its value and where it was set: `brush.size 2 (glTF material 'Skin')`.
+    pub fn describe(&self) -> Vec<String> {
+        STYLE_KEYS
+            .iter()
+            .filter_map(|key| self.keys.iter().rev().find(|k| k.param.key == *key))
+            .map(|k| {
+                format!(
+                    "{} {} ({})",
+                    k.param.key,
+                    super::params::fmt_value(k.value),
+                    k.from
+                )
+            })
+            .collect()
+    }
+}
+
+/// The keys of `style` that differ from `base`'s, each set at `from` (an entry whose keys
+/// were read into a whole style, as a scene file's `[[object]]`).
+pub fn difference(style: &StrokeStyle, base: &StrokeStyle, from: &str) -> Style {
+    let with = |st: &StrokeStyle| RenderSettings {
+        style: st.clone(),
+        ..RenderSettings::default()
+    };
+    let (a, b) = (with(style), with(base));
+    Style {
+        keys: STYLE_KEYS
+            .iter()
+            .map(|k| Param::by_key(k))
+            .filter(|p| p.get(&a) != p.get(&b))
+            .map(|p| StyleKey {
+                param: p,
+                value: p.get(&a),
+                from: from.to_string(),
+            })
+            .collect(),
+    }
+}
+
+/// A scene file's `[[material]]` entry: the style of the model's materials of that name
+/// (over the file's own).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MaterialSpec {
+    /// The material's name in the model file.
+    pub name: String,
+    /// Its keys.
+    pub style: Style,
+}
+
+impl MaterialSpec {
+    /// Reads an entry: `name = "..."` and the style's keys; `at` names the entry in errors.
+    pub fn from_toml(t: &toml::Table, at: &str) -> Result<Self> {
+        let Some(toml::Value::String(name)) = t.get("name") else {
+            bail!("{at} needs name = \"...\", the material's name in the model file");
+        };
+        let from = format!("{at} '{name}'");
+        Ok(Self {
+            name: name.clone(),
+            style: Style::from_toml(t, &["name"], &from)?,
+        })
+    }
+}
+
+/// A scene file's `[[material]]` entries as the models' parts read them, remembering which
+/// names a model had (an entry that names no material of any model is an error, not a style
+/// silently unused).
+pub struct SceneMaterials<'a> {
+    entries: &'a [MaterialSpec],
+    seen: std::cell::RefCell<Vec<String>>,
+}
+
+impl<'a> SceneMaterials<'a> {
+    /// The entries of a scene file.
+    pub fn new(entries: &'a [MaterialSpec]) -> Self {
+        Self {
+            entries,
+            seen: Default::default(),
+        }
+    }
+
+    /// The style the entries give a material of this name (the last entry's keys win), if any.
+    pub fn style_of(&self, name: &str) -> Option<Style> {
+        let mut keys = None::<Style>;
+        for e in self.entries.iter().filter(|e| e.name == name) {
+            keys = Some(e.style.over(&keys.unwrap_or_default()));
+        }
+        keys
+    }
+
+    /// `model`'s objects with their styles (its materials' with these entries over them,
+    /// then its nodes'), noting its material names.
+    pub fn parts(
+        &self,
+        model: &crate::scene::mesh::LoadedModel,
+    ) -> Vec<crate::scene::mesh::StyledPart> {
+        self.seen
+            .borrow_mut()
+            .extend(model.material_names().into_iter().map(str::to_string));
+        model.styled_objects(&|name| self.style_of(name))
+    }
+
+    /// An error for the first entry whose name no model read so far has.
+    pub fn check_all_named(&self) -> Result<()> {
+        let seen = self.seen.borrow();
+        if let Some(e) = self.entries.iter().find(|e| !seen.contains(&e.name)) {
+            bail!(
+                "[[material]] '{}' names no material of the scene's models (theirs: {})",
+                e.name,
+                if seen.is_empty() {
+                    "none; an OBJ file's materials are not named here".to_string()
+                } else {
+                    seen.join(", ")
+                }
+            );
+        }
+        Ok(())
+    }
+}
+
+fn flatten(
+    map: &serde_json::Map<String, serde_json::Value>,
+    prefix: &str,
+    from: &str,
+    keys: &mut Vec<StyleKey>,
+) -> Result<()> {
+    for (k, v) in map {
+        let key = format!("{prefix}{k}");
+        if NOT_READ.contains(&key.as_str()) {
+            bail!(
+                "{from}: '{key}' (painted maps and flow) is not read by this version of \
+                 painterly; leave it out"
+            );
+        }
+        match v {
+            serde_json::Value::Object(inner) => flatten(inner, &format!("{key}."), from, keys)?,
+            _ => keys.push(style_key(&key, v, from)?),
+        }
+    }
+    Ok(())
+}
+
+fn style_key(key: &str, v: &serde_json::Value, from: &str) -> Result<StyleKey> {
+    if !STYLE_KEYS.contains(&key) {
+        let known = PARAMS.iter().any(|p| p.key == key);
+        bail!(
+            "{from}: '{key}' {}; a style takes {}",
+            if known {
+                "applies to the whole frame, not to one material or object"
+            } else {
+                "is not a style key"
+            },
+            STYLE_KEYS.join(", ")
+        );
+    }
+    let param = Param::by_key(key);
+    let value = match v {
+        serde_json::Value::Number(n) => n.as_f64(),
+        _ => None,
+    };
+    let Some(value) = value.filter(|x| param.valid(*x)) else {
+        bail!(
+            "{from}: '{key}' must be a {} within {}..={} (got {v})",
+            if param.integer {
+                "whole number"
+            } else {
+                "number"
+            },
+            super::params::fmt_value(param.min),
+            super::params::fmt_value(param.max)
+        );
+    };
+    Ok(StyleKey {
+        param,
+        value,
+        from: from.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_style_key_is_a_row_that_sets_only_the_stroke_style() {
+        for key in STYLE_KEYS {
+            let p = Param::by_key(key);
+            let mut s = RenderSettings::default();
+            p.set(&mut s, if p.min < p.default { p.min } else { p.max })
+                .unwrap();
+            assert_ne!(s.style, RenderSettings::default().style, "{key}");
+            let other = RenderSettings {
+                style: RenderSettings::default().style,
+                ..s.clone()
+            };
+            assert_eq!(
+                other,
+                RenderSettings::default(),
+                "{key} sets more than the style"
+            );
+        }
+    }
+
+    #[test]
+    fn dotted_and_nested_keys_are_the_same_and_later_levels_win() {
+        let dotted = Style::from_json(
+            &serde_json::json!({"brush.size": 2.0, "strokes.density": 0}),
+            "a",
+        )
+        .unwrap();
+        let nested = Style::from_json(
+            &serde_json::json!({"brush": {"size": 2.0}, "strokes": {"density": 0}}),
+            "a",
+        )
+        .unwrap();
+        assert_eq!(dotted, nested);
+        let base = StrokeStyle::default();
+        let st = dotted.apply(&base);
+        assert_eq!((st.length, st.density), (2.0, 0.0));
+        assert_eq!(st.width_ratio, base.width_ratio);
+        let object = Style::from_json(&serde_json::json!({"brush.size": 5.0}), "b").unwrap();
+        let both = object.over(&dotted);
+        assert_eq!(both.apply(&base).length, 5.0);
+        assert_eq!(both.apply(&base).density, 0.0);
+        assert_eq!(
+            both.describe(),
+            ["brush.size 5 (b)", "strokes.density 0 (a)"]
+        );
+    }
+
+    #[test]
+    fn errors_name_the_place_and_the_key() {
+        let bad = |v: serde_json::Value| {
+            Style::from_json(&v, "x.gltf material 'Skin'")
+                .unwrap_err()
+                .to_string()
+        };
+        let e = bad(serde_json::json!({"brush.sise": 2}));
+        assert!(
+            e.starts_with("x.gltf material 'Skin': 'brush.sise' is not a style key"),
+            "{e}"
+        );
+        let e = bad(serde_json::json!({"strokes.density": 9}));
+        assert!(
+            e.contains("'strokes.density' must be a number within 0..=4 (got 9)"),
+            "{e}"
+        );
+        let e = bad(serde_json::json!({"strokes.cell": 2}));
+        assert!(e.contains("applies to the whole frame"), "{e}");
+        let e = bad(serde_json::json!({"brush.size": "big"}));
+        assert!(e.contains("(got \"big\")"), "{e}");
+        let e = bad(serde_json::json!({"maps": {"strokes.density": "COLOR_1.r"}}));
+        assert!(e.contains("not read by this version"), "{e}");
+        let e = bad(serde_json::json!([1]));
+        assert!(e.contains("must be an object"), "{e}");
+    }
+}
