@@ -107,7 +107,8 @@ struct SurfaceParams {
     run_count: u32,
     // A power of two near sqrt(density): object-space edges times it are about a seed spacing.
     edge_scale: f32,
-    _pad_c: u32,
+    // 1 where the object has painted maps (MAPS: Generate's binding 18), else 0.
+    maps: u32,
 }
 
 // One layer of a layered Generate (src/frame/types.rs LayerParams).

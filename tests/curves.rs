@@ -54,6 +54,7 @@ fn check_against_cpu(label: &str, f: &FrameOutput) -> Vec<f32> {
             px,
             pos: st.center,
             object: owner(g, px),
+            paint: [1.0; 4],
         };
         let cpu = trace(&f.params, &v, g, &f.styles, st, &s);
         // The steps the ribbon's arc length is read from: the trace's points that are not the

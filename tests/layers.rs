@@ -257,6 +257,7 @@ fn surface_anchored_layers_match_the_cpu_twin() {
             indices: &mesh.indices,
             params,
             runs,
+            maps: None,
         })
         .collect();
     let (cpu, _) = surface_layered(
@@ -321,6 +322,7 @@ fn kept_columns(g: &GBufferImages, threshold: f32) -> Vec<u32> {
                 px: (x, 8),
                 pos: [x as f32 + 0.5, 8.5],
                 object: 1,
+                paint: [1.0; 4],
             };
             detailed(g, &layer, &s)
         })

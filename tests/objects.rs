@@ -216,6 +216,7 @@ fn surface_strokes_keep_to_their_own_object_and_style() {
             indices: &t.mesh.indices,
             params,
             runs,
+            maps: None,
         })
         .collect();
     let (cpu, _) = surface_strokes(&f.params, &v, g, &f.styles, &objects);

@@ -197,7 +197,14 @@ fn generate_variants_bind_only_what_they_read() {
             source.contains("fade_band *"),
             v.surface.is_some_and(|s| s.fade)
         );
-        assert_eq!(source.contains("st.color_var"), v.color_jitter);
+        assert_eq!(source.contains("* st.color_var;"), v.color_jitter);
+        // Styles and maps: their code only where a style or a painted mesh asks for it.
+        assert_eq!(source.contains("density_draw("), v.density);
+        assert_eq!(source.contains(").opacity"), v.opacity);
+        assert_eq!(
+            source.contains("var<storage, read> maps"),
+            v.maps && v.surface.is_some()
+        );
         // Object ids: the id texture, the styles buffer and the per-object style lookup only
         // in frames of several objects.
         assert_eq!(source.contains("object_tex"), v.object_ids);

@@ -170,6 +170,7 @@ fn check_surface_twin(label: &str, p: &Planes, s: &RenderSettings, f: &FrameOutp
             indices: &p.mesh.indices,
             params,
             runs,
+            maps: None,
         })
         .collect();
     let v = f.generate.unwrap();
@@ -267,4 +268,412 @@ fn a_frame_without_styles_compiles_none_of_their_code() {
     assert_eq!(f.params.style.density, 0.5);
     assert!(f.generate.is_some_and(|v| v.density && !v.object_ids));
     common::check_against_cpu("a lone object at density 0.5", &f);
+}
+
+/// A glTF file of one node whose two primitives, two quads side by side, have the materials
+/// "Fine" and "Broad" with these `extras` (JSON, or none).
+fn two_material_glb(fine: Option<&str>, broad: Option<&str>) -> Vec<u8> {
+    let quad = |x0: f32, x1: f32| {
+        [
+            [x0, -1.0, 0.0],
+            [x1, -1.0, 0.0],
+            [x1, 1.0, 0.0],
+            [x0, 1.0, 0.0],
+        ]
+    };
+    let mut bin = Vec::new();
+    for q in [quad(-2.0, -0.2), quad(0.2, 2.0)] {
+        for p in q {
+            for c in p {
+                bin.extend(f32::to_le_bytes(c));
+            }
+        }
+    }
+    for _ in 0..2 {
+        for i in [0u16, 1, 2, 0, 2, 3] {
+            bin.extend(i.to_le_bytes());
+        }
+    }
+    let extras = |e: Option<&str>| e.map_or(String::new(), |e| format!(r#", "extras": {e}"#));
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0"}},
+  "scene": 0,
+  "scenes": [{{"nodes": [0]}}],
+  "nodes": [{{"mesh": 0}}],
+  "materials": [{{"name": "Fine"{}}}, {{"name": "Broad"{}}}],
+  "meshes": [{{"primitives": [
+    {{"attributes": {{"POSITION": 0}}, "indices": 2, "material": 0}},
+    {{"attributes": {{"POSITION": 1}}, "indices": 3, "material": 1}}
+  ]}}],
+  "buffers": [{{"byteLength": {}}}],
+  "bufferViews": [
+    {{"buffer": 0, "byteOffset": 0, "byteLength": 48}},
+    {{"buffer": 0, "byteOffset": 48, "byteLength": 48}},
+    {{"buffer": 0, "byteOffset": 96, "byteLength": 12}},
+    {{"buffer": 0, "byteOffset": 108, "byteLength": 12}}
+  ],
+  "accessors": [
+    {{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2, -1, 0], "max": [-0.2, 1, 0]}},
+    {{"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0.2, -1, 0], "max": [2, 1, 0]}},
+    {{"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}},
+    {{"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}}
+  ]
+}}"#,
+        extras(fine),
+        extras(broad),
+        bin.len()
+    );
+    common::glb(&json, &bin)
+}
+
+const SCENE: &str = r#"
+[model]
+file = "two.glb"
+[camera]
+yaw = 0.0
+pitch = 0.0
+[image]
+width = 320
+height = 160
+[strokes]
+cell = 4
+size_variance = 0.0
+[effects]
+depth_scale = false
+"#;
+
+/// The scene `text` over `glb`, built and rendered: its scene and frame.
+fn render_scene_file(
+    glb: &[u8],
+    text: &str,
+) -> anyhow::Result<(painterly::scene::Scene, FrameOutput)> {
+    use painterly::settings::scene_file::SceneSpec;
+    let dir = tempfile::tempdir()?;
+    std::fs::write(dir.path().join("two.glb"), glb)?;
+    let spec = SceneSpec::parse(text, "styles.toml", dir.path())?;
+    let (scene, _) = spec.build()?;
+    let f = renderer().render(&scene, &spec.settings, Readback::ALL)?;
+    Ok((scene, f))
+}
+
+#[test]
+fn each_material_paints_in_its_own_style_from_gltf_extras_or_a_scene_file() {
+    let fine = r#"{"painterly": {"brush.size": 1.5, "brush": {"width": 0.9}}}"#;
+    let broad = r#"{"painterly": {"brush.size": 6.0, "strokes.angle_variance": 0}}"#;
+    let (scene, f) = render_scene_file(&two_material_glb(Some(fine), Some(broad)), SCENE).unwrap();
+    // The node's two materials differ in style: two objects.
+    assert_eq!(scene.others.len(), 1);
+    let lines = scene.style_lines();
+    eprintln!("{}", lines.join("\n"));
+    assert!(
+        lines[0].starts_with("object 1 node 0 (Fine): brush.size 1.5, brush.width 0.9 (")
+            && lines[0].contains("material 'Fine' extras.painterly"),
+        "{lines:?}"
+    );
+    assert!(lines[1].contains("strokes.angle_variance 0"), "{lines:?}");
+    let g = f.gbuffer.as_ref().unwrap();
+    let mut seen = [0; 2];
+    for st in f.strokes.as_ref().unwrap() {
+        let o = owner(g, (st.center[0] as u32, st.center[1] as u32)) as usize;
+        let (length, width) = [(1.5 * 4.0, 0.9), (6.0 * 4.0, 0.45)][o - 1];
+        assert!(
+            (2.0 * st.half_size[0] - length).abs() < 1e-3
+                && (st.half_size[1] / st.half_size[0] - width).abs() < 1e-3,
+            "a stroke of material {o} is {:?}",
+            st.half_size
+        );
+        seen[o - 1] += 1;
+    }
+    assert!(seen.iter().all(|&n| n > 100), "{seen:?}");
+
+    // The same styles from a scene file's [[material]] entries: the same strokes.
+    let text = format!(
+        "{SCENE}\n[[material]]\nname = \"Fine\"\nbrush.size = 1.5\nbrush.width = 0.9\n\
+         [[material]]\nname = \"Broad\"\n\"brush.size\" = 6.0\nstrokes.angle_variance = 0.0\n"
+    );
+    let (scene2, f2) = render_scene_file(&two_material_glb(None, None), &text).unwrap();
+    assert!(scene2.style_lines()[0].contains("[[material]] 1 'Fine'"));
+    assert_eq!(f.strokes, f2.strokes, "extras and [[material]] differ");
+    // A scene file's key wins over the file's own.
+    let over = format!("{SCENE}\n[[material]]\nname = \"Fine\"\nbrush.size = 2.0\n");
+    let (scene3, _) = render_scene_file(&two_material_glb(Some(fine), Some(broad)), &over).unwrap();
+    assert!(
+        scene3.style_lines()[0].contains("brush.size 2 ("),
+        "{:?}",
+        scene3.style_lines()
+    );
+
+    // Without styles the node stays one object.
+    let (plain, _) = render_scene_file(&two_material_glb(None, None), SCENE).unwrap();
+    assert!(plain.others.is_empty() && plain.style_lines().is_empty());
+}
+
+#[test]
+fn a_bad_style_names_the_file_the_material_and_the_key() {
+    let err = |glb: Vec<u8>, text: &str| {
+        format!(
+            "{:#}",
+            render_scene_file(&glb, text).map(|_| ()).unwrap_err()
+        )
+    };
+    let e = err(
+        two_material_glb(Some(r#"{"painterly": {"brush.sise": 2}}"#), None),
+        SCENE,
+    );
+    assert!(
+        e.contains("two.glb material 'Fine' extras.painterly: 'brush.sise' is not a style key"),
+        "{e}"
+    );
+    let e = err(
+        two_material_glb(None, Some(r#"{"painterly": {"strokes.density": 5}}"#)),
+        SCENE,
+    );
+    assert!(
+        e.contains("material 'Broad' extras.painterly: 'strokes.density' must be a number within 0..=4 (got 5)"),
+        "{e}"
+    );
+    let e = err(
+        two_material_glb(None, None),
+        &format!("{SCENE}\n[[material]]\nname = \"Fin\"\nbrush.size = 2.0\n"),
+    );
+    assert!(
+        e.contains("[[material]] 'Fin' names no material") && e.contains("Fine, Broad"),
+        "{e}"
+    );
+    let e = err(
+        two_material_glb(None, None),
+        &format!("{SCENE}\n[[material]]\nname = \"Fine\"\nstrokes.cell = 2\n"),
+    );
+    assert!(
+        e.contains("'strokes.cell' applies to the whole frame"),
+        "{e}"
+    );
+}
+
+/// The plane, facing the camera, with the attributes `_RAMP` (x: 0 at its left edge to 1
+/// at its right), `_HALF` (x: 0 over its left half, 1 over its right) and `_FLOW` (30
+/// degrees from its u direction, full weight), painted by `maps` and `flow`.
+fn painted_plane(maps: &[(usize, &str)], flow: Option<&str>) -> PreparedMesh {
+    use painterly::scene::mesh::painted::VertexAttribute;
+    let mut m = Builtin::Plane.mesh();
+    let attribute = |name: &str, f: &dyn Fn(Vec3) -> [f32; 4]| VertexAttribute {
+        name: name.to_string(),
+        values: m.positions.iter().map(|&p| Some(f(p))).collect(),
+    };
+    let (c, s) = (30f32.to_radians().cos(), 30f32.to_radians().sin());
+    m.attributes = vec![
+        attribute("_RAMP", &|p| [0.5 * (p.x + 1.0), 0.0, 0.0, 0.0]),
+        attribute("_HALF", &|p| {
+            [if p.x <= 1e-6 { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0]
+        }),
+        attribute("_FLOW", &|_| [c, s, 0.0, 0.0]),
+    ];
+    let maps: Vec<_> = maps
+        .iter()
+        .map(|(slot, src)| (*slot, src.parse().unwrap()))
+        .collect();
+    m.paint(&maps, flow).unwrap();
+    m.prepare().unwrap()
+}
+
+/// The plane alone, filling a square frame, at cell 2 on the surface anchor.
+fn render_plane(mesh: &PreparedMesh, anchor: Anchor) -> (FrameOutput, MeshHandle) {
+    let mut s = settings(anchor);
+    (s.width, s.height, s.cell) = (400, 400, 2);
+    s.style.angle_variance_deg = 0.0;
+    let handle = renderer().upload_mesh(mesh).unwrap();
+    let camera = OrbitCamera::fit(&mesh.bounds, 0.0, 0.0, 35.0, 1.0);
+    let objects = [Object::new(&handle)];
+    let f = renderer()
+        .render_frame(&Frame::orbit(&objects, &camera, &s), Readback::ALL)
+        .unwrap();
+    (f, handle)
+}
+
+/// Stroke centres per fifth of the plane's width on screen, and the plane's pixels per fifth.
+fn fifths(f: &FrameOutput) -> ([f64; 5], [f64; 5]) {
+    let g = f.gbuffer.as_ref().unwrap();
+    let covered: Vec<u32> = (0..g.width)
+        .filter(|&x| (0..g.height).any(|y| g.color[g.index(x, y)][3] > 0.5))
+        .collect();
+    let (x0, x1) = (covered[0] as f32, *covered.last().unwrap() as f32 + 1.0);
+    let fifth = |x: f32| (((x - x0) / (x1 - x0) * 5.0).floor() as usize).min(4);
+    let mut strokes = [0.0; 5];
+    for st in f.strokes.as_ref().unwrap() {
+        strokes[fifth(st.center[0])] += 1.0;
+    }
+    let mut pixels = [0.0; 5];
+    for (i, c) in g.color.iter().enumerate() {
+        if c[3] > 0.5 {
+            pixels[fifth((i as u32 % g.width) as f32 + 0.5)] += 1.0;
+        }
+    }
+    (strokes, pixels)
+}
+
+#[test]
+fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
+    let (plain, _) = render_plane(&painted_plane(&[], None), Anchor::Surface);
+    assert!(!plain.generate.unwrap().maps);
+    let mesh = painted_plane(&[(0, "_RAMP.x")], None);
+    let (f, handle) = render_plane(&mesh, Anchor::Surface);
+    let v = f.generate.unwrap();
+    assert!(v.maps && v.defines().contains(&"MAPS"), "{v:?}");
+    let (full, full_px) = fifths(&plain);
+    let (ramp, px) = fifths(&f);
+    eprintln!("full density {full:?} over {full_px:?}; the ramp {ramp:?} over {px:?}");
+    for k in 0..5 {
+        let want = (2 * k + 1) as f64 / 10.0;
+        let got = (ramp[k] / px[k]) / (full[k] / full_px[k]);
+        eprintln!(
+            "fifth {}: {got:.3} of full density (the ramp's mean {want})",
+            k + 1
+        );
+        assert!(
+            (got - want).abs() <= 0.1 * want,
+            "fifth {}: {got:.3} of full density, not {want}",
+            k + 1
+        );
+    }
+    check_plane_twin("the ramp", &mesh, &handle, &f);
+
+    // Painted 0 over the left half: not one stroke centre there.
+    let half = painted_plane(&[(0, "_HALF.x")], None);
+    let (f, handle) = render_plane(&half, Anchor::Surface);
+    let (strokes, _) = fifths(&f);
+    let g = f.gbuffer.as_ref().unwrap();
+    let mid = (0..g.width)
+        .filter(|&x| (0..g.height).any(|y| g.color[g.index(x, y)][3] > 0.5))
+        .map(|x| x as f32)
+        .sum::<f32>()
+        / (0..g.width)
+            .filter(|&x| (0..g.height).any(|y| g.color[g.index(x, y)][3] > 0.5))
+            .count() as f32
+        + 0.5;
+    let left = f
+        .strokes
+        .as_ref()
+        .unwrap()
+        .iter()
+        .filter(|st| st.center[0] < mid - 0.5)
+        .count();
+    assert_eq!(
+        left, 0,
+        "stroke centres on the half painted 0 ({strokes:?})"
+    );
+    assert!(strokes[3] > 1000.0 && strokes[4] > 1000.0, "{strokes:?}");
+    check_plane_twin("the half", &half, &handle, &f);
+}
+
+/// The surface CPU twin of a frame of one painted plane, against the GPU's strokes by id.
+fn check_plane_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOutput) {
+    let s = settings(Anchor::Surface);
+    let seeds = handle
+        .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
+        .unwrap()
+        .0;
+    let objects = [SurfaceObject {
+        seeds: &seeds.set.seeds,
+        vertices: &mesh.vertices,
+        indices: &mesh.indices,
+        params: f.surface[0],
+        runs: &f.surface_runs[0],
+        maps: mesh.maps.as_deref(),
+    }];
+    let v = f.generate.unwrap();
+    let (cpu, _) = surface_strokes(
+        &f.params,
+        &v,
+        f.gbuffer.as_ref().unwrap(),
+        &f.styles,
+        &objects,
+    );
+    // The same ids, colours (alpha included) and lengths (within f32 rounding of the depth
+    // scale's power).
+    let by_id = |l: &[painterly::frame::types::Stroke]| -> HashMap<u32, (u32, f32)> {
+        l.iter()
+            .map(|s| (s.id, (s.color, 2.0 * s.half_size[0])))
+            .collect()
+    };
+    let (a, b) = (by_id(f.strokes.as_ref().unwrap()), by_id(&cpu));
+    let same = |k: &u32, (c, l): &(u32, f32)| {
+        b.get(k)
+            .is_some_and(|(c2, l2)| c == c2 && (l - l2).abs() <= 1e-5 * l.abs().max(1.0))
+    };
+    let differ = a.iter().filter(|(k, v)| !same(k, v)).count()
+        + b.keys().filter(|k| !a.contains_key(k)).count();
+    for (k, v) in a.iter().filter(|(k, v)| !same(k, v)).take(5) {
+        eprintln!("{label}: stroke {k}: GPU {v:?}, CPU {:?}", b.get(k));
+    }
+    eprintln!(
+        "{label}: {} strokes, {differ} differ from the CPU twin",
+        a.len()
+    );
+    assert!(
+        differ as f64 <= 0.005 * a.len() as f64,
+        "{label}: {differ} of {}",
+        a.len()
+    );
+}
+
+#[test]
+fn painted_size_and_opacity_maps_scale_each_stroke() {
+    // Size by the ramp, opacity by the half: a stroke's length is its style's times the ramp
+    // at its seed, and its alpha 0 on the left half.
+    let mesh = painted_plane(&[(1, "_RAMP.x"), (2, "_HALF.x")], None);
+    let (f, handle) = render_plane(&mesh, Anchor::Surface);
+    let full = f.params.style.length_px;
+    let (x0, x1) = f
+        .strokes
+        .as_ref()
+        .unwrap()
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), s| {
+            (a.min(s.center[0]), b.max(s.center[0]))
+        });
+    let mut short_left = 0;
+    for st in f.strokes.as_ref().unwrap() {
+        let t = (st.center[0] - x0) / (x1 - x0);
+        let length = 2.0 * st.half_size[0];
+        // Size variance is on: the length is within its ±1/3 of the ramp's.
+        assert!(length <= full * (t + 0.02) * 1.34 + 1e-3, "{length} at {t}");
+        if t < 0.45 {
+            assert_eq!(
+                st.color >> 24,
+                0,
+                "an opaque stroke where opacity is painted 0"
+            );
+            short_left += 1;
+        }
+    }
+    assert!(short_left > 500, "{short_left}");
+    check_plane_twin("size and opacity", &mesh, &handle, &f);
+}
+
+#[test]
+fn a_flow_map_combs_strokes_at_its_angle_on_both_anchors() {
+    for anchor in [Anchor::Surface, Anchor::Screen] {
+        let median = |mesh: &PreparedMesh| {
+            let (f, _) = render_plane(mesh, anchor);
+            let mut a: Vec<f32> = f
+                .strokes
+                .as_ref()
+                .unwrap()
+                .iter()
+                .map(|s| {
+                    let d = s.angle.to_degrees().rem_euclid(180.0);
+                    if d > 90.0 { d - 180.0 } else { d }
+                })
+                .collect();
+            assert!(a.len() > 1000, "{anchor:?}: {} strokes", a.len());
+            a.sort_by(f32::total_cmp);
+            a[a.len() / 2]
+        };
+        let uv = median(&painted_plane(&[], None));
+        let combed = median(&painted_plane(&[], Some("_FLOW")));
+        eprintln!("{anchor:?}: median stroke angle {uv:.2} along u, {combed:.2} combed");
+        assert!(uv.abs() < 2.0, "{anchor:?}: {uv}");
+        assert!((combed - 30.0).abs() < 2.0, "{anchor:?}: {combed}");
+    }
 }

@@ -75,6 +75,7 @@ fn check_against_cpu(
         indices: &mesh.indices,
         params: f.surface[0],
         runs: &f.surface_runs[0],
+        maps: None,
     }];
     let variant = GenerateVariant::of_settings(s);
     let (cpu, args) = cpu_strokes(&f.params, &variant, g, &f.styles, &objects);

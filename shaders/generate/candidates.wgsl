@@ -46,6 +46,10 @@ struct Sample {
     pos: vec2<f32>,
     // The stroke's object (see owner): only its texels are sampled.
     object: u32,
+#if MAPS
+    // The painted maps at the seed: density, size, opacity and colour-variance scales.
+    paint: vec4<f32>,
+#endif
 }
 
 // The grid's columns and cell edge: the layer's, or the frame's.

@@ -19,7 +19,8 @@
 // finer layer keeps a candidate only where the colour mips at its stroke scale and the
 // coarser layer's differ. DENSITY (screen anchor, a style's strokes.density not 1) keeps a cell
 // with its style's density as its chance; OPACITY (a style's brush.opacity not 1) scales each
-// stroke's alpha by its style's.
+// stroke's alpha by its style's. MAPS (surface anchor, an object with painted maps) scales a
+// seed's rank threshold, size, opacity and colour variance by the maps at the seed.
 
 #if DEPTH_TEXTURE
 fn linear_depth(d: f32) -> f32 {
@@ -51,7 +52,14 @@ fn footprint_color(s: Sample, angle: f32, half_len: f32, half_wid: f32) -> vec3<
 #endif
 
 fn make_stroke(id: u32, h: u32, s: Sample) -> Stroke {
+#if MAPS
+    // The painted size and colour-variance scales over the style's.
+    var st = style_of(s.object);
+    st.length_px = st.length_px * s.paint.y;
+    st.color_var = st.color_var * s.paint.w;
+#else
     let st = style_of(s.object);
+#endif
 #if LAYERS
     let length_px = st.length_px * layer.length_scale;
 #else
@@ -215,6 +223,10 @@ fn emit(
 #endif
 #if LOD_FADE
     stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(c.alpha * 255.0)) << 24u);
+#endif
+#if MAPS
+    let painted = f32(stroke.color >> 24u) * c.s.paint.z;
+    stroke.color = (stroke.color & 0x00ffffffu) | (u32(round(painted)) << 24u);
 #endif
 #if OPACITY
     let alpha = f32(stroke.color >> 24u) * style_of(c.s.object).opacity;

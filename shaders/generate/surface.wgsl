@@ -11,6 +11,22 @@
 // seed], threads ascending (a run's threads take consecutive seeds of one cluster), then for
 // each workgroup the span [first run, one past its last] its threads fall in.
 @group(0) @binding(17) var<storage, read> runs: array<vec2<u32>>;
+#if MAPS
+// The object's painted maps, one vec4 a vertex (surface.maps == 1; any buffer otherwise).
+@group(0) @binding(18) var<storage, read> maps: array<vec4<f32>>;
+
+// The painted maps at a seed of triangle `t` (its first index): interpolated over the
+// triangle, as its position is; no scale where the object has no maps.
+fn seed_paint(t: u32, bary: vec2<f32>) -> vec4<f32> {
+    if (surface.maps == 0u) {
+        return vec4<f32>(1.0);
+    }
+    let a = maps[indices[t]];
+    let b = maps[indices[t + 1u]];
+    let d = maps[indices[t + 2u]];
+    return a + (b - a) * bary.x + (d - a) * bary.y;
+}
+#endif
 
 // The colour at the seed's sub-pixel position: bilinear over the four texels around it,
 // covered texels only. A seed moves continuously with its surface, and so does this colour;
@@ -88,6 +104,9 @@ fn seed_candidate(local: u32) -> Candidate {
 #else
     c.s.object = 1u;
 #endif
+#if MAPS
+    c.s.paint = seed_paint(t, seed.bary);
+#endif
     // The projection's derivative at the seed carries the triangle's edges to pixels (quotient
     // rule of the perspective divide): twice the screen area, against twice the mesh area.
     let e1 = surface.mvp * vec4<f32>(b - a, 0.0);
@@ -100,7 +119,12 @@ fn seed_candidate(local: u32) -> Candidate {
     // same product in any unit, neither overflowing nor underflowing f32.
     let es = surface.edge_scale;
     let area_density = length(cross((b - a) * es, (d - a) * es)) * (surface.density / (es * es));
+#if MAPS
+    // A painted density scales the rank threshold, as the style's density does.
+    let keep_below = abs(det) / area_density * surface.inv_cell_sq * c.s.paint.x;
+#else
     let keep_below = abs(det) / area_density * surface.inv_cell_sq;
+#endif
     if (!(seed.rank < keep_below) || !covered(c.s.px, c.s.object)) {
         return c;
     }

@@ -25,6 +25,9 @@ pub struct Sample {
     pub pos: [f32; 2],
     /// The stroke's object ([`owner`]): only its texels are sampled.
     pub object: u32,
+    /// The painted maps at a seed (`MAPS`): density, size, opacity and colour-variance
+    /// scales; ones elsewhere.
+    pub paint: [f32; 4],
 }
 
 /// Where candidate `id` samples the G-buffer: its cell's pixel, the jittered centre and the
@@ -52,6 +55,7 @@ pub fn sample_point_in(
         px,
         pos: [px.0 as f32 + frac(fixed.0), px.1 as f32 + frac(fixed.1)],
         object: owner(g, px),
+        paint: [1.0; 4],
     }
 }
 
@@ -240,7 +244,11 @@ pub fn make_stroke(
     h: u32,
     s: &Sample,
 ) -> Stroke {
-    let st = style_of(p, v, styles, s.object);
+    let mut st = style_of(p, v, styles, s.object);
+    if v.maps && v.surface.is_some() {
+        st.length_px *= s.paint[1];
+        st.color_var *= s.paint[3];
+    }
     let h3 = pcg(pcg(pcg(h)));
     let h4 = pcg(h3);
     let h5 = pcg(h4);
@@ -615,6 +623,7 @@ pub fn trace(
                 px: (q0[0] as u32, q0[1] as u32),
                 pos: q0,
                 object: s.object,
+                paint: s.paint,
             };
             let field = match v.direction {
                 DirectionRead::Fixed => Some(d),

@@ -24,6 +24,8 @@ pub struct SurfaceObject<'a> {
     pub params: SurfaceParams,
     /// Its run table (`FrameOutput::surface_runs`).
     pub runs: &'a [[u32; 2]],
+    /// Its painted maps, one per vertex (binding 18, read where `params.maps` is 1).
+    pub maps: Option<&'a [[f32; 4]]>,
 }
 
 /// `seed_index` of the shader: the seed thread `local` runs, from the run table `runs` of
@@ -63,10 +65,12 @@ pub fn seed_candidate(
     p: &StrokeParams,
     g: &GBufferImages,
     o: &SurfaceObject<'_>,
-    fade: bool,
+    v: &GenerateVariant,
     layer: Option<&LayerParams>,
     local: u32,
 ) -> Candidate {
+    let fade = v.surface.is_some_and(|s| s.fade);
+    let maps = v.maps;
     let sp = &o.params;
     let mut c = Candidate {
         keep: false,
@@ -75,6 +79,7 @@ pub fn seed_candidate(
             px: (0, 0),
             pos: [0.0, 0.0],
             object: 0,
+            paint: [1.0; 4],
         },
         alpha: 0.0,
         z: 0.0,
@@ -110,7 +115,13 @@ pub fn seed_candidate(
         px: (pos.x as u32, pos.y as u32),
         pos: pos.to_array(),
         object: if g.object.is_empty() { 1 } else { sp.object },
+        paint: [1.0; 4],
     };
+    if let (true, 1, Some(m)) = (maps, sp.maps, o.maps) {
+        let at = |k: usize| Vec4::from(m[o.indices[t + k] as usize]);
+        let (ma, mb, md) = (at(0), at(1), at(2));
+        c.s.paint = (ma + (mb - ma) * seed.bary[0] + (md - ma) * seed.bary[1]).to_array();
+    }
     let e1 = mvp * Vec4::from((b - a, 0.0));
     let e2 = mvp * Vec4::from((d - a, 0.0));
     let k = 0.5 * size / (clip.w * clip.w);
@@ -119,7 +130,11 @@ pub fn seed_candidate(
     let det = s1.x * s2.y - s1.y * s2.x;
     let es = sp.edge_scale;
     let area_density = ((b - a) * es).cross((d - a) * es).length() * (sp.density / (es * es));
-    let keep_below = det.abs() / area_density * sp.inv_cell_sq;
+    let keep_below = if maps {
+        det.abs() / area_density * sp.inv_cell_sq * c.s.paint[0]
+    } else {
+        det.abs() / area_density * sp.inv_cell_sq
+    };
     if !(seed.rank < keep_below) || !covered(g, c.s.px, c.s.object) {
         return c;
     }
@@ -174,7 +189,7 @@ pub fn layered_strokes(
         for block in 0..o.params.num_blocks {
             counts[(o.params.block_base + block) as usize] = (0..WORKGROUP_SIZE)
                 .filter(|lane| {
-                    seed_candidate(p, g, o, fade, layer_of(d), block * WORKGROUP_SIZE + lane).keep
+                    seed_candidate(p, g, o, v, layer_of(d), block * WORKGROUP_SIZE + lane).keep
                 })
                 .count() as u32;
         }
@@ -187,7 +202,7 @@ pub fn layered_strokes(
         for block in 0..o.params.num_blocks {
             let mut local = 0;
             for lane in 0..WORKGROUP_SIZE {
-                let c = seed_candidate(p, g, o, fade, layer_of(d), block * WORKGROUP_SIZE + lane);
+                let c = seed_candidate(p, g, o, v, layer_of(d), block * WORKGROUP_SIZE + lane);
                 if c.keep {
                     let index = offsets[(o.params.block_base + block) as usize] + local;
                     if index < p.capacity {
@@ -196,6 +211,10 @@ pub fn layered_strokes(
                         if fade {
                             let a = (c.alpha * 255.0).round_ties_even() as u32;
                             s.color = (s.color & 0x00ff_ffff) | (a << 24);
+                        }
+                        if v.maps {
+                            let a = ((s.color >> 24) as f32 * c.s.paint[2]).round_ties_even();
+                            s.color = (s.color & 0x00ff_ffff) | ((a as u32) << 24);
                         }
                         super::generate::apply_opacity(p, v, styles, &mut s, c.s.object);
                         out[index as usize] = s;

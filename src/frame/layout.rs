@@ -601,7 +601,7 @@ impl FrameLayout {
             object: object as u32 + 1,
             run_count: runs.runs.len() as u32,
             edge_scale: (0.5 * density.log2()).round().exp2() as f32,
-            _pad: 0,
+            maps: 0,
         }
     }
 

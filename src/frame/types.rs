@@ -189,8 +189,8 @@ pub struct SurfaceParams {
     /// spacing, so Generate's area test holds in f32 whatever the model's unit (a power of two
     /// changes no rounding).
     pub edge_scale: f32,
-    /// Padding.
-    pub _pad: u32,
+    /// 1 where the object has painted maps (read with the `MAPS` variant), else 0.
+    pub maps: u32,
 }
 
 /// The cast-shadow uniform (the `shadows` effect): the shadow pass draws depth through
@@ -468,6 +468,7 @@ mod size_checks {
                 object,
                 run_count,
                 edge_scale,
+                maps,
             }),
             members!(ShadowUniforms {
                 light_view_proj,

@@ -32,6 +32,8 @@ struct GpuMesh {
     material: Option<GpuMaterial>,
     /// Joints, weights, the rig and the posed vertex buffer, where the mesh is animated.
     skin: Option<GpuSkin>,
+    /// The painted maps, four floats a vertex, where a style painted them.
+    maps: Option<wgpu::Buffer>,
 }
 
 /// An animated mesh on the GPU: what the skinning pass reads and the buffer it writes.
@@ -245,9 +247,19 @@ impl MeshHandle {
             .map(|v| Vec3::from(v.position))
             .collect();
         let closed = crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices);
+        let maps = match &mesh.maps {
+            Some(m) => Some(buffer(
+                "painted map",
+                "painterly.mesh.maps",
+                bytemuck::cast_slice(m),
+                wgpu::BufferUsages::empty(),
+            )?),
+            None => None,
+        };
         Ok(Self(Arc::new(GpuMesh {
             material,
             skin,
+            maps,
             closed,
             vertices: buffer(
                 "vertex",
@@ -366,6 +378,12 @@ impl MeshHandle {
     /// The index buffer (u32, three per triangle).
     pub fn indices(&self) -> &wgpu::Buffer {
         &self.0.indices
+    }
+
+    /// The painted maps (density, size, opacity and colour-variance scales, four floats a
+    /// vertex), if a style painted them.
+    pub fn maps(&self) -> Option<&wgpu::Buffer> {
+        self.0.maps.as_ref()
     }
 
     /// Indices drawn.

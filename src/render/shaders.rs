@@ -32,6 +32,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "LOD_FADE",
     "DENSITY",
     "OPACITY",
+    "MAPS",
     "SPLIT_STROKES",
     "DEPTH_COPY",
     "VERTEX_COLOR",

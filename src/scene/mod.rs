@@ -121,7 +121,7 @@ impl Scene {
                     "object {} {}: {}",
                     i + 1,
                     o.label,
-                    o.keys.describe().join(", ")
+                    o.keys.describe().join("; ")
                 )
             })
             .collect()

@@ -558,11 +558,12 @@ impl SceneSpec {
             let keys = o.style.as_ref().map_or_else(Default::default, |st| {
                 super::style::difference(st, &s.style, &format!("scene file {at}"))
             });
-            for part in materials.parts(&model) {
+            for mut part in materials.parts(&model) {
                 let own = crate::scene::OwnStyle {
                     label: format!("{at} {}", part.label).trim_end().to_string(),
                     keys: keys.over(&part.style),
                 };
+                own.keys.paint(&mut part.mesh, &own.label)?;
                 others.push(crate::scene::SceneObject {
                     mesh: prepare(part.mesh, &format!("{at} {label}"))?,
                     transform: o.transform(),
@@ -580,13 +581,16 @@ impl SceneSpec {
         // The model's first node is the scene's mesh; its other nodes come first among the
         // other objects.
         let rest = meshes.split_off(1);
-        let first = meshes.remove(0);
+        let mut first = meshes.remove(0);
         let own_of = |label: String, keys| crate::scene::OwnStyle { label, keys };
         let model_own = own_of(first.label, first.style);
+        model_own.keys.paint(&mut first.mesh, &name)?;
         let mesh = prepare(first.mesh, &name)?;
         let mut parts = Vec::with_capacity(rest.len());
-        for m in rest {
+        for mut m in rest {
             let own = own_of(m.label, m.style);
+            own.keys
+                .paint(&mut m.mesh, &format!("{name} {}", own.label))?;
             parts.push(crate::scene::SceneObject {
                 mesh: prepare(m.mesh, &name)?,
                 transform: glam::Mat4::IDENTITY,

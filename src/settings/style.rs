@@ -11,6 +11,7 @@ use anyhow::{Result, bail};
 
 use super::params::{PARAMS, Param};
 use super::{RenderSettings, StrokeStyle};
+use crate::scene::mesh::painted::{MAP_KEYS, MapSource};
 
 /// The keys a style may set: the parameter table's per-stroke rows (what Generate reads per
 /// object from its styles buffer). The depth scale, the grid and every other key stay the
@@ -27,9 +28,16 @@ pub const STYLE_KEYS: &[&str] = &[
     "strokes.confidence_min",
 ];
 
-/// Keys of the file form that name painted maps and flow, which this version does not read:
-/// refused with a message that says so rather than ignored.
-const NOT_READ: &[&str] = &["maps", "flow"];
+/// A painted map of a style: one of [`MAP_KEYS`] scaled by an attribute's channel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StyleMap {
+    /// Which key: an index into [`MAP_KEYS`].
+    pub slot: usize,
+    /// What it reads.
+    pub source: MapSource,
+    /// Where it was set.
+    pub from: String,
+}
 
 /// One key a style sets, and where it was set.
 #[derive(Clone, Debug)]
@@ -54,6 +62,11 @@ impl PartialEq for StyleKey {
 pub struct Style {
     /// The keys.
     pub keys: Vec<StyleKey>,
+    /// Its painted maps (`"maps": {"strokes.density": "COLOR_1.r"}`), a later one of a key
+    /// winning.
+    pub maps: Vec<StyleMap>,
+    /// Its painted flow (`"flow": "_NAME"`): the attribute, and where it was set.
+    pub flow: Option<(String, String)>,
 }
 
 impl Style {
@@ -61,14 +74,50 @@ impl Style {
     /// material or node), as its keys' source and in every error: an unknown key, a value
     /// that is not a number or out of its range.
     pub fn from_json(v: &serde_json::Value, from: &str) -> Result<Self> {
-        let mut keys = Vec::new();
         let serde_json::Value::Object(map) = v else {
             bail!(
                 "{from}: a style must be an object of keys such as {{\"brush.size\": 2}} (got {v})"
             );
         };
-        flatten(map, "", from, &mut keys)?;
-        Ok(Self { keys })
+        let mut style = Style::default();
+        let mut rest = map.clone();
+        if let Some(maps) = rest.remove("maps") {
+            style.maps = read_maps(&maps, from)?;
+        }
+        if let Some(flow) = rest.remove("flow") {
+            let serde_json::Value::String(name) = flow else {
+                bail!("{from}: 'flow' must name a vector attribute, as \"_FLOW\" (got {flow})");
+            };
+            style.flow = Some((name, from.to_string()));
+        }
+        flatten(&rest, "", from, &mut style.keys)?;
+        Ok(style)
+    }
+
+    /// Paints this style's maps and flow onto `mesh` from its attributes
+    /// ([`crate::scene::mesh::Mesh::paint`]); `label` names the object in errors.
+    pub fn paint(&self, mesh: &mut crate::scene::mesh::Mesh, label: &str) -> Result<()> {
+        if self.maps.is_empty() && self.flow.is_none() {
+            return Ok(());
+        }
+        let mut maps: Vec<(usize, MapSource)> = Vec::new();
+        for m in &self.maps {
+            maps.retain(|(slot, _)| *slot != m.slot);
+            maps.push((m.slot, m.source.clone()));
+        }
+        let flow = self.flow.as_ref().map(|(name, _)| name.as_str());
+        mesh.paint(&maps, flow).map_err(|e| {
+            let from: Vec<&str> = self
+                .maps
+                .iter()
+                .map(|m| m.from.as_str())
+                .chain(self.flow.as_ref().map(|f| f.1.as_str()))
+                .collect();
+            anyhow::anyhow!(
+                "{label}: {e}; the maps or flow of {} read it",
+                from.join(", ")
+            )
+        })
     }
 
     /// A style from a TOML table (a scene file's entry), leaving out the entry's own keys
@@ -82,14 +131,20 @@ impl Style {
 
     /// Whether it sets no key.
     pub fn is_empty(&self) -> bool {
-        self.keys.is_empty()
+        self.keys.is_empty() && self.maps.is_empty() && self.flow.is_none()
     }
 
     /// This style's keys over `base`'s: `base`'s, then these (which win).
     pub fn over(&self, base: &Style) -> Style {
         let mut keys = base.keys.clone();
         keys.extend(self.keys.iter().cloned());
-        Style { keys }
+        let mut maps = base.maps.clone();
+        maps.extend(self.maps.iter().cloned());
+        Style {
+            keys,
+            maps,
+            flow: self.flow.clone().or_else(|| base.flow.clone()),
+        }
     }
 
     /// `base` with these keys set.
@@ -106,21 +161,38 @@ impl Style {
         s.style
     }
 
-    /// The keys that decide the style, one per key (the last given), in table order, each
-    /// with its value and where it was set: `brush.size 2 (glTF material 'Skin')`.
+    /// The keys that decide the style, one per key (the last given), in table order, with
+    /// their values and where they were set, neighbours of one source together:
+    /// `brush.size 2, brush.width 0.9 (glTF material 'Skin')`.
     pub fn describe(&self) -> Vec<String> {
-        STYLE_KEYS
+        let mut out: Vec<(String, &str)> = Vec::new();
+        let deciding = STYLE_KEYS
             .iter()
-            .filter_map(|key| self.keys.iter().rev().find(|k| k.param.key == *key))
-            .map(|k| {
-                format!(
-                    "{} {} ({})",
-                    k.param.key,
-                    super::params::fmt_value(k.value),
-                    k.from
-                )
-            })
-            .collect()
+            .filter_map(|key| self.keys.iter().rev().find(|k| k.param.key == *key));
+        for k in deciding {
+            let kv = format!("{} {}", k.param.key, super::params::fmt_value(k.value));
+            match out.last_mut() {
+                Some((text, from)) if *from == k.from => *text = format!("{text}, {kv}"),
+                _ => out.push((kv, &k.from)),
+            }
+        }
+        let mut lines: Vec<String> = out
+            .into_iter()
+            .map(|(text, from)| format!("{text} ({from})"))
+            .collect();
+        for (slot, key) in MAP_KEYS.iter().enumerate() {
+            if let Some(m) = self.maps.iter().rev().find(|m| m.slot == slot) {
+                let c = ["r", "g", "b", "a"][m.source.channel];
+                lines.push(format!(
+                    "map {key} by {}.{c} ({})",
+                    m.source.attribute, m.from
+                ));
+            }
+        }
+        if let Some((name, from)) = &self.flow {
+            lines.push(format!("flow along {name} ({from})"));
+        }
+        lines
     }
 }
 
@@ -133,6 +205,8 @@ pub fn difference(style: &StrokeStyle, base: &StrokeStyle, from: &str) -> Style 
     };
     let (a, b) = (with(style), with(base));
     Style {
+        maps: Vec::new(),
+        flow: None,
         keys: STYLE_KEYS
             .iter()
             .map(|k| Param::by_key(k))
@@ -226,6 +300,41 @@ impl<'a> SceneMaterials<'a> {
     }
 }
 
+fn read_maps(v: &serde_json::Value, from: &str) -> Result<Vec<StyleMap>> {
+    let serde_json::Value::Object(map) = v else {
+        bail!(
+            "{from}: 'maps' must be an object of keys and sources, as {{\"strokes.density\": \"COLOR_1.r\"}} (got {v})"
+        );
+    };
+    let mut out = Vec::new();
+    for (key, source) in map {
+        let Some(slot) = MAP_KEYS.iter().position(|k| k == key) else {
+            bail!(
+                "{from}: maps.'{key}' cannot be painted; a map scales {}",
+                MAP_KEYS.join(", ")
+            );
+        };
+        let source = match source {
+            serde_json::Value::String(s) => s
+                .parse::<MapSource>()
+                .map_err(|e| anyhow::anyhow!("{from}: maps.'{key}': {e}"))?,
+            serde_json::Value::Object(o) if o.contains_key("texture") => bail!(
+                "{from}: maps.'{key}': texture maps are not read by this version of painterly; \
+                 paint a vertex colour attribute instead (\"COLOR_1.r\")"
+            ),
+            _ => bail!(
+                "{from}: maps.'{key}' must name an attribute's channel, as \"COLOR_1.r\" (got {source})"
+            ),
+        };
+        out.push(StyleMap {
+            slot,
+            source,
+            from: from.to_string(),
+        });
+    }
+    Ok(out)
+}
+
 fn flatten(
     map: &serde_json::Map<String, serde_json::Value>,
     prefix: &str,
@@ -234,12 +343,6 @@ fn flatten(
 ) -> Result<()> {
     for (k, v) in map {
         let key = format!("{prefix}{k}");
-        if NOT_READ.contains(&key.as_str()) {
-            bail!(
-                "{from}: '{key}' (painted maps and flow) is not read by this version of \
-                 painterly; leave it out"
-            );
-        }
         match v {
             serde_json::Value::Object(inner) => flatten(inner, &format!("{key}."), from, keys)?,
             _ => keys.push(style_key(&key, v, from)?),
@@ -357,8 +460,27 @@ mod tests {
         assert!(e.contains("applies to the whole frame"), "{e}");
         let e = bad(serde_json::json!({"brush.size": "big"}));
         assert!(e.contains("(got \"big\")"), "{e}");
-        let e = bad(serde_json::json!({"maps": {"strokes.density": "COLOR_1.r"}}));
-        assert!(e.contains("not read by this version"), "{e}");
+        let e = bad(serde_json::json!({"maps": {"strokes.density": {"texture": 0}}}));
+        assert!(
+            e.contains("texture maps are not read by this version"),
+            "{e}"
+        );
+        let e = bad(serde_json::json!({"maps": {"brush.width": "COLOR_1.r"}}));
+        assert!(e.contains("maps.'brush.width' cannot be painted"), "{e}");
+        let e = bad(serde_json::json!({"flow": 3}));
+        assert!(e.contains("'flow' must name a vector attribute"), "{e}");
+        let ok = Style::from_json(
+            &serde_json::json!({"maps": {"strokes.density": "COLOR_1.g"}, "flow": "_FLOW"}),
+            "here",
+        )
+        .unwrap();
+        assert_eq!(
+            ok.describe(),
+            [
+                "map strokes.density by COLOR_1.g (here)",
+                "flow along _FLOW (here)"
+            ]
+        );
         let e = bad(serde_json::json!([1]));
         assert!(e.contains("must be an object"), "{e}");
     }

@@ -136,7 +136,18 @@ impl<'a> FrameContext<'a> {
             .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
             .collect();
         let own = ObjectStyle::of(frame.own_style(), s.cell);
-        let generate = generate.map(|g| g.with_frame_styles(&own, &styles));
+        let generate = generate.map(|g| GenerateVariant {
+            maps: g.surface.is_some() && frame.objects.iter().any(|o| o.mesh.maps().is_some()),
+            ..g.with_frame_styles(&own, &styles)
+        });
+        if generate.is_some_and(|g| g.surface.is_none())
+            && frame.objects.iter().any(|o| o.mesh.maps().is_some())
+        {
+            bail!(
+                "painted maps are read by the surface anchor only in this version: use \
+                 --anchor surface, or leave the style's maps out"
+            );
+        }
         let skinned = frame.objects.iter().any(|o| o.mesh.is_skinned());
         let shape = FrameShape::of(s, &layout, skinned, bench).with_outputs(res.key.outputs());
         Ok(Self {

@@ -154,6 +154,8 @@ pub enum GenerateBinding {
     Curves,
     /// Surface anchor: the dispatch's run table (`[first thread, first seed]` each).
     Runs,
+    /// Surface anchor with painted maps (`MAPS`): the object's per-vertex map values.
+    Maps,
 }
 
 impl GenerateBinding {
@@ -179,6 +181,7 @@ impl GenerateBinding {
             variant.layers.then_some(Layer),
             variant.curve.then_some(Curves),
             variant.surface.map(|_| Runs),
+            (variant.maps && variant.surface.is_some()).then_some(Maps),
         ]
         .into_iter()
         .flatten()
@@ -212,7 +215,8 @@ impl GenerateBinding {
             | Self::Vertices
             | Self::Indices
             | Self::Styles
-            | Self::Runs => storage_entry(n, true),
+            | Self::Runs
+            | Self::Maps => storage_entry(n, true),
         }
     }
 }
@@ -264,6 +268,8 @@ pub struct SurfaceResources<'a> {
     pub params: &'a wgpu::Buffer,
     /// The dispatch's run table.
     pub runs: &'a wgpu::Buffer,
+    /// Its painted maps (`MAPS`; any buffer where it has none, as its uniform says).
+    pub maps: &'a wgpu::Buffer,
 }
 
 /// The `count` and `emit` pipelines of one variant.
@@ -363,7 +369,8 @@ impl GeneratePass {
                     | GenerateBinding::Vertices
                     | GenerateBinding::Indices
                     | GenerateBinding::Surface
-                    | GenerateBinding::Runs => {
+                    | GenerateBinding::Runs
+                    | GenerateBinding::Maps => {
                         let o = r
                             .surface
                             .ok_or("the surface anchor's Generate needs an object's seeds")?;
@@ -372,6 +379,7 @@ impl GeneratePass {
                             GenerateBinding::Vertices => o.vertices,
                             GenerateBinding::Indices => o.indices,
                             GenerateBinding::Runs => o.runs,
+                            GenerateBinding::Maps => o.maps,
                             _ => o.params,
                         }
                         .as_entire_binding()

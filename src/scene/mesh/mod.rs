@@ -6,6 +6,7 @@ pub mod gltf;
 mod load;
 pub mod material;
 mod normals;
+pub mod painted;
 pub mod rig;
 pub mod seed_cache;
 pub mod seeds;
@@ -265,6 +266,11 @@ pub struct Mesh {
     pub weights: Vec<[f32; 4]>,
     /// The hierarchy, animations and joint palette the joints index; `None` for a static mesh.
     pub rig: Option<rig::Rig>,
+    /// Named attributes a style's maps and flow may read (glTF `COLOR_n` past the first and
+    /// `_NAME` attributes); empty when the source had none.
+    pub attributes: Vec<painted::VertexAttribute>,
+    /// What a style painted onto the mesh from its attributes ([`Mesh::paint`]).
+    pub painted: painted::Painted,
 }
 
 impl Mesh {
@@ -306,6 +312,18 @@ impl Mesh {
             joints: pick(&self.joints, &used),
             weights: pick(&self.weights, &used),
             rig: self.rig.clone(),
+            attributes: self
+                .attributes
+                .iter()
+                .map(|a| painted::VertexAttribute {
+                    name: a.name.clone(),
+                    values: pick(&a.values, &used),
+                })
+                .collect(),
+            painted: painted::Painted {
+                maps: self.painted.maps.as_ref().map(|m| pick(m, &used)),
+                flow: self.painted.flow.as_ref().map(|f| pick(f, &used)),
+            },
         }
     }
 }
@@ -386,6 +404,9 @@ pub struct PreparedMesh {
     /// vertices are then in their rest (bind) space, and `bounds` holds every pose of the
     /// rig's first animation.
     pub skin: Option<SkinData>,
+    /// Per vertex: the painted density, size, opacity and colour-variance scales
+    /// ([`painted::Painted::maps`]); `None` without maps.
+    pub maps: Option<Vec<[f32; 4]>>,
 }
 
 /// A posed mesh's skinning data, ready for the GPU.
@@ -546,7 +567,13 @@ impl Mesh {
             );
         }
         let (dirs, directions) = match source {
-            Some(source) => stroke_directions(&self, source),
+            Some(source) => {
+                let (mut dirs, stats) = stroke_directions(&self, source);
+                if let Some(flow) = &self.painted.flow {
+                    painted::comb(&mut dirs, &self.normals, flow);
+                }
+                (dirs, stats)
+            }
             None => (
                 vec![[0.0; 4]; self.positions.len()],
                 DirectionStats::default(),
@@ -606,6 +633,7 @@ impl Mesh {
             computed_normals,
             rewound,
             material,
+            maps: self.painted.maps,
         })
     }
 }

@@ -119,6 +119,9 @@ pub struct GenerateVariant {
     pub density: bool,
     /// Some style's `brush.opacity` is not 1: emit scales each stroke's alpha by it.
     pub opacity: bool,
+    /// Surface anchor: an object has painted maps, which each seed interpolates (binds the
+    /// objects' map buffers).
+    pub maps: bool,
 }
 
 /// How the paint pass keeps strokes to their object (`bleed`).
@@ -414,6 +417,7 @@ impl GenerateVariant {
             curve: false,
             density: false,
             opacity: false,
+            maps: false,
         }
     }
 
@@ -505,6 +509,9 @@ impl GenerateVariant {
         if self.opacity {
             d.push("OPACITY");
         }
+        if self.maps && self.surface.is_some() {
+            d.push("MAPS");
+        }
         d
     }
 
@@ -578,6 +585,7 @@ impl GenerateVariant {
                     opacity,
                     object_ids: opacity,
                     layers: density,
+                    maps: x.surface.is_some() && density,
                     ..*x
                 })
             })
@@ -621,6 +629,7 @@ impl GenerateVariant {
                     curve: false,
                     density: false,
                     opacity: false,
+                    maps: false,
                 });
             }
         }

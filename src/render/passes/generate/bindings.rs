@@ -217,6 +217,7 @@ impl GenerateBindings {
                     indices: mesh.indices(),
                     params: &self.surface_uniforms[k].0,
                     runs: &self.surface_runs[k].0,
+                    maps: mesh.maps().unwrap_or(mesh.vertices()),
                 }),
                 layer.map(|(l, _)| &self.layer_uniforms[l].0),
             ),

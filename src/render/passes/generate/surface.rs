@@ -73,16 +73,19 @@ pub(super) fn dispatches(
         } else {
             cull::Runs::default()
         };
-        let params = layout.surface_params(
-            &counts,
-            layer,
-            k,
-            view_proj * o.transform,
-            &runs,
-            (g.set.density(), style_density),
-            s.fade_band,
-            s.depth_tolerance,
-        );
+        let params = crate::frame::types::SurfaceParams {
+            maps: o.mesh.maps().is_some() as u32,
+            ..layout.surface_params(
+                &counts,
+                layer,
+                k,
+                view_proj * o.transform,
+                &runs,
+                (g.set.density(), style_density),
+                s.fade_band,
+                s.depth_tolerance,
+            )
+        };
         let layer_params = layered.then(|| layout.layer_params(layer, s.layer_threshold));
         let table = runs.table();
         let (bg, written) = bindings

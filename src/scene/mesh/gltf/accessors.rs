@@ -199,3 +199,48 @@ pub(super) fn check_primitive(prim: &gltf::Primitive) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Every element of an attribute accessor of any shape glTF allows (already checked to lie in
+/// its buffer view), widened to four floats: missing components 0, normalized integers to
+/// 0..1 (or -1..1), other integers as their values.
+pub(super) fn read_any(
+    a: &gltf::Accessor,
+    buffers: &[gltf::buffer::Data],
+) -> Result<Vec<[f32; 4]>, String> {
+    use gltf::accessor::DataType as T;
+    let view = a.view().ok_or("it has no buffer view")?;
+    let data = &buffers
+        .get(view.buffer().index())
+        .ok_or("its buffer is missing")?
+        .0;
+    let comp = a.data_type().size();
+    let dims = a.dimensions().multiplicity();
+    let stride = view.stride().unwrap_or(a.size());
+    let start = view.offset() + a.offset();
+    let norm = a.normalized();
+    let read = |at: usize| -> f32 {
+        let b = &data[at..at + comp];
+        let (v, max) = match a.data_type() {
+            T::F32 => return f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+            T::U8 => (f32::from(b[0]), 255.0),
+            T::I8 => (f32::from(b[0] as i8), 127.0),
+            T::U16 => (f32::from(u16::from_le_bytes([b[0], b[1]])), 65535.0),
+            T::I16 => (f32::from(i16::from_le_bytes([b[0], b[1]])), 32767.0),
+            T::U32 => (
+                u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+                u32::MAX as f32,
+            ),
+        };
+        if norm { (v / max).max(-1.0) } else { v }
+    };
+    Ok((0..a.count())
+        .map(|i| {
+            let at = start + i * stride;
+            let mut out = [0.0f32; 4];
+            for (c, o) in out.iter_mut().enumerate().take(dims.min(4)) {
+                *o = read(at + c * comp);
+            }
+            out
+        })
+        .collect())
+}

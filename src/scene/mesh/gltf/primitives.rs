@@ -197,9 +197,11 @@ impl Builder {
                 return Err(format!("{what} has {len} values for {n} positions"));
             }
         }
+        let named = named_attributes(prim, &reader, buffers, n)?;
         // Attributes line up one per vertex, so each extends the merged mesh's own.
         let m = &mut self.mesh;
         let base_index = m.positions.len() as u32;
+        extend_attributes(&mut m.attributes, named, m.positions.len(), n);
         m.joints.extend(joints);
         m.weights.extend(weights);
         m.positions.extend(positions);
@@ -246,5 +248,70 @@ impl Builder {
         });
         self.texture_index.insert(key, i);
         Ok(i)
+    }
+}
+
+/// A primitive's attributes that styles may read by name: `COLOR_n` past the first (linear,
+/// as stored) and application attributes (`_NAME`), each as four floats per vertex.
+fn named_attributes<'a, 's, F>(
+    prim: &gltf::Primitive,
+    reader: &gltf::mesh::Reader<'a, 's, F>,
+    buffers: &[gltf::buffer::Data],
+    n: usize,
+) -> Result<Vec<(String, Vec<[f32; 4]>)>, String>
+where
+    F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
+{
+    let mut out = Vec::new();
+    for (semantic, accessor) in prim.attributes() {
+        let (name, values) = match semantic {
+            gltf::Semantic::Colors(k) if k > 0 => (
+                format!("COLOR_{k}"),
+                reader
+                    .read_colors(k)
+                    .ok_or(format!("COLOR_{k} cannot be read"))?
+                    .into_rgba_f32()
+                    .collect::<Vec<_>>(),
+            ),
+            gltf::Semantic::Extras(name) => (
+                format!("_{name}"),
+                super::accessors::read_any(&accessor, buffers)
+                    .map_err(|e| format!("_{name}: {e}"))?,
+            ),
+            _ => continue,
+        };
+        if values.len() != n {
+            return Err(format!(
+                "{name} has {} values for {n} positions",
+                values.len()
+            ));
+        }
+        out.push((name, values));
+    }
+    Ok(out)
+}
+
+/// Appends a primitive's `named` attributes of its `n` vertices to the merged mesh's, whose
+/// `before` vertices came first: an attribute new to the mesh starts with `None` for those,
+/// and one this primitive lacks gets `None` for its vertices.
+fn extend_attributes(
+    all: &mut Vec<crate::scene::mesh::painted::VertexAttribute>,
+    named: Vec<(String, Vec<[f32; 4]>)>,
+    before: usize,
+    n: usize,
+) {
+    for (name, _) in &named {
+        if !all.iter().any(|a| a.name == *name) {
+            all.push(crate::scene::mesh::painted::VertexAttribute {
+                name: name.clone(),
+                values: vec![None; before],
+            });
+        }
+    }
+    for a in all.iter_mut() {
+        match named.iter().find(|(name, _)| *name == a.name) {
+            Some((_, values)) => a.values.extend(values.iter().copied().map(Some)),
+            None => a.values.extend(std::iter::repeat_n(None, n)),
+        }
     }
 }
