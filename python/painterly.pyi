@@ -41,7 +41,13 @@ class Mesh:
     def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]: ...
 
 ArrayLike = Any  # anything numpy.asarray takes
-Placed = Union[tuple[Mesh, ArrayLike], tuple[Mesh, ArrayLike, Optional[Sequence[float]]]]
+# A style: the table's dotted per-stroke keys, {"brush.size": 2.0, "strokes.density": 0}.
+Style = dict[str, Any]
+Placed = Union[
+    tuple[Mesh, ArrayLike],
+    tuple[Mesh, ArrayLike, Optional[Sequence[float]]],
+    tuple[Mesh, ArrayLike, Optional[Sequence[float]], Optional[Style]],
+]
 
 Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
 
@@ -69,16 +75,23 @@ class Renderer:
         textures: Optional[Sequence[ArrayLike]] = None,
         texture_of: Optional[ArrayLike] = None,
         name: Optional[str] = None,
+        attributes: Optional[dict[str, ArrayLike]] = None,
+        maps: Optional[dict[str, str]] = None,
+        flow: Optional[str] = None,
     ) -> Mesh:
         """Uploads a mesh of arrays once: positions (n, 3), indices (t, 3), per-vertex normals
         (n, 3), uvs (n, 2; v down), colors (n, 3|4; sRGB), textures ((h, w, 4) uint8) and
-        texture_of (n; -1 none)."""
+        texture_of (n; -1 none). `attributes`: named (n,) or (n, 1..4) arrays that `maps`
+        ({"strokes.density": "NAME.r"}: density, brush.size, brush.opacity or
+        strokes.color_variance scaled by a channel, surface anchor) and `flow` (a vector
+        attribute combing the strokes' direction) paint from."""
     @overload
     def render(
         self,
         model: Model,
         *,
         camera: Camera = None,
+        materials: Optional[dict[str, Style]] = None,
         width: Optional[int] = None,
         height: Optional[int] = None,
         time: float = 0.0,
@@ -95,7 +108,9 @@ class Renderer:
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
+        opacity: float = 1.0,
         cell: int = 5,
+        density: float = 1.0,
         size_variance: float = 0.3333333333333333,
         angle_variance: float = 15.0,
         color_variance: float = 0.05,
@@ -125,7 +140,8 @@ class Renderer:
         to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
-        or off. Parameters (default: the scene's):
+        or off. `materials`: the model's material names to styles, over the file's own.
+        Parameters (default: the scene's):
 
         seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
         brush_size (0.1..20): Stroke length in grid cells at the model's centre depth.
@@ -136,7 +152,9 @@ class Renderer:
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
+        opacity (0..1): Each stroke's opacity over the brush's own.
         cell (1..256): Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser.
+        density (0..4): Strokes per unit area over the cell's (0: none); the screen anchor paints at most one per cell.
         size_variance (0..0.9): Relative size variance: each stroke is scaled by 1 +- this.
         angle_variance (0..180): Angle variance in degrees, full where the surface direction is not trusted.
         color_variance (0..1): Per-channel colour variance (with the color_variance effect on).
@@ -166,6 +184,7 @@ class Renderer:
         model: Model,
         *,
         camera: Camera = None,
+        materials: Optional[dict[str, Style]] = None,
         width: Optional[int] = None,
         height: Optional[int] = None,
         time: float = 0.0,
@@ -182,7 +201,9 @@ class Renderer:
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
+        opacity: float = 1.0,
         cell: int = 5,
+        density: float = 1.0,
         size_variance: float = 0.3333333333333333,
         angle_variance: float = 15.0,
         color_variance: float = 0.05,
@@ -212,7 +233,8 @@ class Renderer:
         to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
-        or off. Parameters (default: the scene's):
+        or off. `materials`: the model's material names to styles, over the file's own.
+        Parameters (default: the scene's):
 
         seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
         brush_size (0.1..20): Stroke length in grid cells at the model's centre depth.
@@ -223,7 +245,9 @@ class Renderer:
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
+        opacity (0..1): Each stroke's opacity over the brush's own.
         cell (1..256): Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser.
+        density (0..4): Strokes per unit area over the cell's (0: none); the screen anchor paints at most one per cell.
         size_variance (0..0.9): Relative size variance: each stroke is scaled by 1 +- this.
         angle_variance (0..180): Angle variance in degrees, full where the surface direction is not trusted.
         color_variance (0..1): Per-channel colour variance (with the color_variance effect on).
@@ -271,7 +295,9 @@ class Renderer:
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
+        opacity: float = 1.0,
         cell: int = 5,
+        density: float = 1.0,
         size_variance: float = 0.3333333333333333,
         angle_variance: float = 15.0,
         color_variance: float = 0.05,
@@ -296,7 +322,8 @@ class Renderer:
         shininess: float = 40.0,
     ) -> npt.NDArray[np.uint8]:
         """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
-        depth 0..1), both row by row; the result is `render`'s. `reference_depth`: the view
+        depth 0..1), both row by row, each placed copy in its own style where it has one; the
+        result is `render`'s. `reference_depth`: the view
         depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
         the default scene's):
 
@@ -309,7 +336,9 @@ class Renderer:
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
+        opacity (0..1): Each stroke's opacity over the brush's own.
         cell (1..256): Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser.
+        density (0..4): Strokes per unit area over the cell's (0: none); the screen anchor paints at most one per cell.
         size_variance (0..0.9): Relative size variance: each stroke is scaled by 1 +- this.
         angle_variance (0..180): Angle variance in degrees, full where the surface direction is not trusted.
         color_variance (0..1): Per-channel colour variance (with the color_variance effect on).
@@ -357,7 +386,9 @@ class Renderer:
         curve_threshold: float = 0.12,
         curve_length: float = 1.5,
         relief: float = 0.5,
+        opacity: float = 1.0,
         cell: int = 5,
+        density: float = 1.0,
         size_variance: float = 0.3333333333333333,
         angle_variance: float = 15.0,
         color_variance: float = 0.05,
@@ -382,7 +413,8 @@ class Renderer:
         shininess: float = 40.0,
     ) -> Union[npt.NDArray[np.uint8], dict[str, Any]]:
         """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
-        depth 0..1), both row by row; the result is `render`'s. `reference_depth`: the view
+        depth 0..1), both row by row, each placed copy in its own style where it has one; the
+        result is `render`'s. `reference_depth`: the view
         depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
         the default scene's):
 
@@ -395,7 +427,9 @@ class Renderer:
         curve_threshold (0..1): Curve strokes: a trace stops where the image departs from the stroke's colour by more than this.
         curve_length (0..4): Curve strokes: the longest trace, in stroke lengths.
         relief (0..1): Impasto: how strongly the brush's relief is lit (with the impasto effect on).
+        opacity (0..1): Each stroke's opacity over the brush's own.
         cell (1..256): Stroke density: edge of a grid cell in pixels, one candidate stroke per cell; smaller is denser.
+        density (0..4): Strokes per unit area over the cell's (0: none); the screen anchor paints at most one per cell.
         size_variance (0..0.9): Relative size variance: each stroke is scaled by 1 +- this.
         angle_variance (0..180): Angle variance in degrees, full where the surface direction is not trusted.
         color_variance (0..1): Per-channel colour variance (with the color_variance effect on).

@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 use crate::Error;
 
 /// `obj` (anything `numpy.asarray` takes) as a C-contiguous array of `dtype`, with its shape.
-fn array<'py, T: numpy::Element + Copy>(
+pub(crate) fn array<'py, T: numpy::Element + Copy>(
     obj: &Bound<'py, PyAny>,
     dtype: &str,
     what: &str,
@@ -271,11 +271,13 @@ impl GpuMesh {
     }
 }
 
-/// One entry of `objects=`: (mesh, transform) or (mesh, transform, colour).
+/// One entry of `objects=`: (mesh, transform), (mesh, transform, colour) or (mesh,
+/// transform, colour, style).
 pub struct Placed {
     pub mesh: MeshHandle,
     pub transform: Mat4,
     pub color: Option<Vec3>,
+    pub style: Option<painterly_rs::settings::style::Style>,
 }
 
 impl Placed {
@@ -283,15 +285,16 @@ impl Placed {
     pub fn list(objects: &Bound<'_, PyAny>) -> PyResult<Vec<Placed>> {
         let bad = |i: usize| {
             Error::new_err(format!(
-                "objects[{i}] must be (mesh, transform) or (mesh, transform, (r, g, b)): a \
-                 painterly.Mesh from Renderer.mesh, a 4x4 object-to-world matrix, a colour"
+                "objects[{i}] must be (mesh, transform), (mesh, transform, (r, g, b)) or (mesh, \
+                 transform, (r, g, b) or None, style): a painterly.Mesh from Renderer.mesh, a \
+                 4x4 object-to-world matrix, a colour, a dict of style keys"
             ))
         };
         let mut out = Vec::new();
         for (i, item) in objects.try_iter()?.enumerate() {
             let item = item?;
             let parts: Vec<Bound<'_, PyAny>> = item.extract().map_err(|_| bad(i))?;
-            if !(2..=3).contains(&parts.len()) {
+            if !(2..=4).contains(&parts.len()) {
                 return Err(bad(i));
             }
             let mesh = parts[0]
@@ -305,10 +308,18 @@ impl Placed {
                 None => None,
                 Some(c) => Some(Vec3::from(c.extract::<[f32; 3]>().map_err(|_| bad(i))?)),
             };
+            let style = match parts.get(3).filter(|s| !s.is_none()) {
+                None => None,
+                Some(s) => Some(crate::style::placed_style(
+                    s,
+                    &format!("objects[{i}]'s style"),
+                )?),
+            };
             out.push(Placed {
                 mesh,
                 transform,
                 color,
+                style,
             });
         }
         if out.is_empty() {
@@ -319,11 +330,16 @@ impl Placed {
         Ok(out)
     }
 
-    /// The frame's objects.
-    pub fn objects(list: &[Placed], time: f32) -> Vec<Object<'_>> {
+    /// The frame's objects, each in its own style over `scene`'s.
+    pub fn objects<'a>(
+        list: &'a [Placed],
+        time: f32,
+        scene: &painterly_rs::StrokeStyle,
+    ) -> Vec<Object<'a>> {
         list.iter()
             .map(|p| Object {
                 color: p.color,
+                style: p.style.as_ref().map(|s| s.apply(scene)),
                 ..Object::new(&p.mesh)
                     .with_transform(p.transform)
                     .at_time(time)

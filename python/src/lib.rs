@@ -5,6 +5,7 @@
 //! as the export's records. The GIL is released while the GPU renders.
 
 mod frame;
+mod style;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -338,8 +339,11 @@ impl Renderer {
     /// layer names (`aov_layers()`) to get the EXR's layers too; `strokes`: True to get every
     /// drawn stroke too (docs/STROKES.md's records). With either, the result is a dict:
     /// `image`, `aov` (channel name to a (height, width) float32 array), `strokes` (a list).
+    /// `materials`: a dict of the model's material names to styles (dicts of the table's
+    /// dotted per-stroke keys, `{"brush.size": 2.0, "strokes.density": 0}`), over the file's
+    /// own (`extras.painterly`), as a scene file's `[[material]]` entries.
     /// Every other keyword is a parameter of the table (`params()`), its default the scene's.
-    #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, effects=None, aov=None, strokes=false, **params))]
+    #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, effects=None, aov=None, strokes=false, materials=None, **params))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn render<'py>(
         &self,
@@ -353,9 +357,18 @@ impl Renderer {
         effects: Option<&Bound<'py, PyDict>>,
         aov: Option<&Bound<'py, PyAny>>,
         strokes: bool,
+        materials: Option<&Bound<'py, PyDict>>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let mut spec = model.spec.clone();
+        for (name, st) in materials.into_iter().flat_map(|d| d.iter()) {
+            let name: String = name
+                .extract()
+                .map_err(|_| Error::new_err("materials must map material names (str) to styles"))?;
+            let style = style::style(&st, &format!("materials['{name}']"))?;
+            spec.materials
+                .push(painterly_rs::settings::style::MaterialSpec { name, style });
+        }
         let s = &mut spec.settings;
         apply_size(s, width, height)?;
         apply_params(s, params)?;
@@ -385,8 +398,12 @@ impl Renderer {
     /// display-referred sRGB 0..1, multiplying the albedo), `textures` (a list of (h, w, 4)
     /// uint8 base-colour images, display-referred as stored) with `texture_of` (n; each
     /// vertex's texture, -1 none; default all the first). Stroke directions and surface seeds
-    /// come from the mesh as for a file's.
-    #[pyo3(signature = (positions, indices, *, normals=None, uvs=None, colors=None, textures=None, texture_of=None, name=None))]
+    /// come from the mesh as for a file's. `attributes`: named per-vertex arrays ((n,) or
+    /// (n, 1..4) float32) that `maps` (a dict of a style key to `"NAME.r"`: strokes.density,
+    /// brush.size, brush.opacity or strokes.color_variance scaled by that channel, 0..1; the
+    /// surface anchor reads them) and `flow` (a vector attribute's name: the strokes'
+    /// direction in the mesh's space, its length up to 1 the weight) paint from.
+    #[pyo3(signature = (positions, indices, *, normals=None, uvs=None, colors=None, textures=None, texture_of=None, name=None, attributes=None, maps=None, flow=None))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn mesh<'py>(
         &self,
@@ -399,6 +416,9 @@ impl Renderer {
         textures: Option<Vec<Bound<'py, PyAny>>>,
         texture_of: Option<&Bound<'py, PyAny>>,
         name: Option<String>,
+        attributes: Option<&Bound<'py, PyDict>>,
+        maps: Option<&Bound<'py, PyDict>>,
+        flow: Option<String>,
     ) -> PyResult<frame::GpuMesh> {
         let mesh = frame::MeshArrays {
             positions,
@@ -410,6 +430,19 @@ impl Renderer {
             texture_of,
         }
         .mesh()?;
+        let mut mesh = mesh;
+        mesh.attributes = style::attributes(attributes, mesh.positions.len())?;
+        let paint = PyDict::new(py);
+        if let Some(m) = maps {
+            paint.set_item("maps", m)?;
+        }
+        if let Some(f) = &flow {
+            paint.set_item("flow", f)?;
+        }
+        let label = name.clone().unwrap_or_else(|| "mesh".into());
+        style::style(paint.as_any(), &format!("{label}'s maps and flow"))?
+            .paint(&mut mesh, &label)
+            .map_err(anyhow_err)?;
         let (vertices, triangles) = (mesh.positions.len(), mesh.indices.len() / 3);
         let handle = py
             .detach(|| -> anyhow::Result<_> {
@@ -478,7 +511,7 @@ impl Renderer {
         let layers = aov_list(aov)?;
         check_strokes(strokes, &s)?;
         let readback = readback_for(layers.as_deref(), strokes, placed.len() > 1);
-        let objects = frame::Placed::objects(&placed, time);
+        let objects = frame::Placed::objects(&placed, time, &s.style);
         let f = painterly_rs::render::Frame {
             camera,
             objects: &objects,

@@ -311,3 +311,104 @@ def test_surface_seeds_are_kept_in_the_seed_cache(tmp_path):
     assert len(list(tmp_path.glob("*.seeds"))) == 1
     with pytest.raises(painterly.Error, match="seed_cache must be"):
         painterly.Renderer(seed_cache=3.5)
+
+
+def two_material_glb(fine=None, broad=None):
+    """One node whose two primitives, two quads side by side, have the materials Fine and
+    Broad, each with these extras (a dict, or none): tests/styles.rs writes the same file."""
+    import struct
+
+    def quad(x0, x1):
+        return [(x0, -1, 0), (x1, -1, 0), (x1, 1, 0), (x0, 1, 0)]
+
+    pos = b"".join(struct.pack("<3f", *p) for q in (quad(-2, -0.2), quad(0.2, 2)) for p in q)
+    idx = struct.pack("<6H", 0, 1, 2, 0, 2, 3) * 2
+    binary = pos + idx
+
+    def material(name, extras):
+        return {"name": name, **({"extras": extras} if extras else {})}
+
+    doc = {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "materials": [material("Fine", fine), material("Broad", broad)],
+        "meshes": [{"primitives": [
+            {"attributes": {"POSITION": 0}, "indices": 2, "material": 0},
+            {"attributes": {"POSITION": 1}, "indices": 3, "material": 1},
+        ]}],
+        "buffers": [{"byteLength": len(binary)}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 96, "byteLength": 12}, {"buffer": 0, "byteOffset": 108, "byteLength": 12},
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2, -1, 0], "max": [-0.2, 1, 0]},
+            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0.2, -1, 0], "max": [2, 1, 0]},
+            {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"},
+            {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"},
+        ],
+    }
+    j = json.dumps(doc).encode()
+    j += b" " * (-len(j) % 4)
+    binary += b"\0" * (-len(binary) % 4)
+    total = 12 + 8 + len(j) + 8 + len(binary)
+    return (struct.pack("<4sII", b"glTF", 2, total) + struct.pack("<I4s", len(j), b"JSON") + j
+            + struct.pack("<I4s", len(binary), b"BIN\0") + binary)
+
+
+FINE = {"brush.size": 1.5, "brush": {"width": 0.9}}
+BROAD = {"brush.size": 6.0, "strokes.angle_variance": 0}
+
+
+def test_materials_take_their_styles_from_extras_or_a_keyword(renderer, tmp_path):
+    kw = dict(width=320, height=160, camera={"yaw": 0, "pitch": 0}, strokes=True, cell=4, size_variance=0.0,
+              effects={"depth_scale": False})
+    extras = renderer.load(two_material_glb({"painterly": FINE}, {"painterly": BROAD}), "two.glb")
+    plain = renderer.load(two_material_glb(), "two.glb")
+    a = renderer.render(extras, **kw)["strokes"]
+    b = renderer.render(plain, materials={"Fine": FINE, "Broad": BROAD}, **kw)["strokes"]
+    assert a == b and len(a) > 200
+    lengths = {s["object"]: round(s["length"], 3) for s in a}
+    assert lengths == {1: 6.0, 2: 24.0}, lengths
+    # The scene file's [[material]] entries give the same strokes through the command line.
+    (tmp_path / "two.glb").write_bytes(two_material_glb())
+    (tmp_path / "two.toml").write_text(
+        '[model]\nfile = "two.glb"\n[camera]\nyaw = 0.0\npitch = 0.0\n[image]\nwidth = 320\nheight = 160\n'
+        '[strokes]\ncell = 4\nsize_variance = 0.0\n[effects]\ndepth_scale = false\n'
+        '[[material]]\nname = "Fine"\nbrush.size = 1.5\nbrush.width = 0.9\n'
+        '[[material]]\nname = "Broad"\nbrush.size = 6.0\nstrokes.angle_variance = 0.0\n'
+    )
+    subprocess.run([cli(), "render", "--scene", tmp_path / "two.toml", "--out", tmp_path / "two.png",
+                    "--strokes", tmp_path / "two.json"], check=True, capture_output=True)
+    c = json.loads((tmp_path / "two.json").read_text())["strokes"]
+    assert [(s["id"], s["object"], s["length"]) for s in c] == [(s["id"], s["object"], s["length"]) for s in a]
+    with pytest.raises(painterly.Error, match=r"materials\['Fine'\]: 'brush.sise' is not a style key"):
+        renderer.render(plain, materials={"Fine": {"brush.sise": 2}}, **kw)
+
+
+def test_placed_copies_and_painted_attributes_take_their_own_style(renderer):
+    quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
+    tris = np.array([[0, 1, 2], [0, 2, 3]])
+    plane = renderer.mesh(quad, tris)
+    right = np.eye(4)
+    right[0, 3] = 2.3
+    view, proj = look_at((1.15, 0, 6.0), (1.15, 0, 0)), perspective(0.6, 2.0, 0.1, 50)
+    kw = dict(view=view, projection=proj, width=320, height=160, strokes=True)
+    out = renderer.render_objects([(plane, np.eye(4)), (plane, right, None, {"strokes.density": 0})], **kw)
+    assert {s["object"] for s in out["strokes"]} == {1}, "strokes on the copy at density 0"
+    with pytest.raises(painterly.Error, match="give them to Renderer.mesh"):
+        renderer.render_objects([(plane, np.eye(4), None, {"flow": "_F"})], **kw)
+    # A vertex attribute painted 0 over the left half: no stroke centre there (surface anchor).
+    n = 9
+    xs, ys = np.meshgrid(np.linspace(-1, 1, n), np.linspace(-1, 1, n))
+    grid = np.c_[xs.ravel(), ys.ravel(), np.zeros(n * n)].astype(np.float32)
+    quads = [(j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i) for j in range(n - 1) for i in range(n - 1)]
+    tris = np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))])
+    half = np.c_[(grid[:, 0] > 1e-6).astype(np.float32), np.zeros((n * n, 3), np.float32)]
+    painted = renderer.mesh(grid, tris, attributes={"Col": half}, maps={"strokes.density": "Col.r"})
+    view = look_at((0, 0, 4.0), (0, 0, 0))
+    out = renderer.render_objects([(painted, np.eye(4))], view=view, projection=perspective(0.6, 1.0, 0.1, 50),
+                                  width=200, height=200, strokes=True)
+    xs = [s["center"][0] for s in out["strokes"]]
+    assert len(xs) > 300 and min(xs) >= 99.0, (len(xs), min(xs))
+    with pytest.raises(painterly.Error, match="no vertex attribute Colour"):
+        renderer.mesh(grid, tris, attributes={"Col": half}, maps={"strokes.density": "Colour.r"})

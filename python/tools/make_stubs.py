@@ -50,7 +50,13 @@ class Mesh:
     def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]: ...
 
 ArrayLike = Any  # anything numpy.asarray takes
-Placed = Union[tuple[Mesh, ArrayLike], tuple[Mesh, ArrayLike, Optional[Sequence[float]]]]
+# A style: the table's dotted per-stroke keys, {"brush.size": 2.0, "strokes.density": 0}.
+Style = dict[str, Any]
+Placed = Union[
+    tuple[Mesh, ArrayLike],
+    tuple[Mesh, ArrayLike, Optional[Sequence[float]]],
+    tuple[Mesh, ArrayLike, Optional[Sequence[float]], Optional[Style]],
+]
 
 Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
 
@@ -78,10 +84,16 @@ class Renderer:
         textures: Optional[Sequence[ArrayLike]] = None,
         texture_of: Optional[ArrayLike] = None,
         name: Optional[str] = None,
+        attributes: Optional[dict[str, ArrayLike]] = None,
+        maps: Optional[dict[str, str]] = None,
+        flow: Optional[str] = None,
     ) -> Mesh:
         """Uploads a mesh of arrays once: positions (n, 3), indices (t, 3), per-vertex normals
         (n, 3), uvs (n, 2; v down), colors (n, 3|4; sRGB), textures ((h, w, 4) uint8) and
-        texture_of (n; -1 none)."""
+        texture_of (n; -1 none). `attributes`: named (n,) or (n, 1..4) arrays that `maps`
+        ({"strokes.density": "NAME.r"}: density, brush.size, brush.opacity or
+        strokes.color_variance scaled by a channel, surface anchor) and `flow` (a vector
+        attribute combing the strokes' direction) paint from."""
 '''
 
 SIGNATURE = '''
@@ -104,6 +116,7 @@ RENDER = (
     """        model: Model,
         *,
         camera: Camera = None,
+        materials: Optional[dict[str, Style]] = None,
 """,
     """Renders `model`: a (height, width, 4) uint8 array, the bytes `painterly render` writes.
 
@@ -111,7 +124,8 @@ RENDER = (
         to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
-        or off. Parameters (default: the scene's):""",
+        or off. `materials`: the model's material names to styles, over the file's own.
+        Parameters (default: the scene's):""",
 )
 
 RENDER_OBJECTS = (
@@ -123,7 +137,8 @@ RENDER_OBJECTS = (
         reference_depth: Optional[float] = None,
 """,
     """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
-        depth 0..1), both row by row; the result is `render`'s. `reference_depth`: the view
+        depth 0..1), both row by row, each placed copy in its own style where it has one; the
+        result is `render`'s. `reference_depth`: the view
         depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
         the default scene's):""",
 )

@@ -120,6 +120,13 @@ impl Style {
         })
     }
 
+    /// A style from its file form as JSON text (what a front end without serde hands over).
+    pub fn from_json_text(text: &str, from: &str) -> Result<Self> {
+        let v: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| anyhow::anyhow!("{from}: {e}"))?;
+        Self::from_json(&v, from)
+    }
+
     /// A style from a TOML table (a scene file's entry), leaving out the entry's own keys
     /// `skip` (its name, its model, its place).
     pub fn from_toml(t: &toml::Table, skip: &[&str], from: &str) -> Result<Self> {
