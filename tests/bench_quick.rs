@@ -179,6 +179,11 @@ fn quick_effects_bench_prices_every_effect() {
         "all on (again)",
         "all on, paint's floor beside",
         "all off",
+        "style: density 0.5",
+        "style: opacity 0.8",
+        "screen anchor",
+        "screen anchor, style: density 0.5",
+        "painted maps of ones",
     ] {
         assert!(md.contains(&format!("| {row} |")), "{row}:\n{md}");
     }

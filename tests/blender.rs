@@ -473,3 +473,50 @@ fn objects_without_a_material_take_blenders_default_grey() {
         "red {red} and green {green}: not Blender's grey"
     );
 }
+
+#[test]
+fn material_and_object_panels_and_a_painted_density_reach_the_render() {
+    let Some(s) = setup() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let ids = |case: &str| -> (Vec<f32>, usize) {
+        s.blender(
+            &[FACTORY, &["--python"]].concat(),
+            &[
+                root.join("tests/blender/styles.py").to_str().unwrap(),
+                "--",
+                s.dir.to_str().unwrap(),
+                case,
+            ],
+            &format!("styles.py {case}"),
+        );
+        let e = s.exr(&format!("styles-{case}.exr"));
+        (e.pass("Stroke ID.X").to_vec(), e.width as usize)
+    };
+    // The material's panel: density 0, no stroke.
+    let (material, _) = ids("material");
+    let painted = |v: &[f32]| v.iter().filter(|&&x| x > 0.0).count();
+    assert_eq!(painted(&material), 0, "strokes on a material of density 0");
+    // The object's panel over it: density 1, strokes everywhere on the plane.
+    let (object, w) = ids("object");
+    let h = object.len() / w;
+    let columns = |v: &[f32], x0: usize, x1: usize| {
+        (0..h)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| v[y * w + x] > 0.0)
+            .count()
+    };
+    let (left, right) = (columns(&object, 0, w / 2), columns(&object, w / 2, w));
+    println!(
+        "the object's density over its material's: {left} and {right} stroke pixels left and right"
+    );
+    assert!(left > 5000 && right > 5000, "{left} {right}");
+    // Painted 0 over x < 0 (the left half of the picture, the camera straight above): no
+    // stroke there but those of the right half's edge reaching over (at most a stroke's half
+    // length, 10 px here).
+    let (half, _) = ids("half");
+    let far_left = columns(&half, 0, w / 2 - 12);
+    let right = columns(&half, w / 2, w);
+    println!("painted 0 over the left half: {far_left} stroke pixels there, {right} on the right");
+    assert_eq!(far_left, 0, "strokes where the density map is 0");
+    assert!(right > 5000, "{right}");
+}

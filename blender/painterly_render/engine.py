@@ -106,7 +106,7 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             out = None
         else:
             out = r.render_objects(
-                [(_meshes[p.key], p.matrix) for p in placed],
+                [(_meshes[p.key], p.matrix, None, p.style) for p in placed],
                 view=[list(row) for row in view],
                 projection=[list(row) for row in projection],
                 width=width,

@@ -125,7 +125,97 @@ class PAINTERLY_PT_passes(PainterlyPanel, bpy.types.Panel):
         col.prop(context.scene.painterly, "stroke_pass")
 
 
-PANELS = (PAINTERLY_PT_settings, PAINTERLY_PT_effects, PAINTERLY_PT_passes)
+def _style_annotations():
+    """A style's properties: for each parameter a style may set (`painterly.style_keys()`),
+    a switch `use_NAME` and its value with the table's range and default; and the colour
+    attribute whose red channel scales the density (painted in Vertex Paint)."""
+    import painterly
+
+    rows = {p["name"]: p for p in painterly.params()}
+    notes = {}
+    names = painterly.style_keys()
+    for name in names:
+        p = rows[name]
+        notes["use_" + name] = bpy.props.BoolProperty(
+            name=_label(name), default=False, description=f"Override the scene's {p['key']}"
+        )
+        notes[name] = bpy.props.FloatProperty(
+            name=_label(name), default=p["default"], min=p["min"], max=p["max"], description=p["doc"]
+        )
+    notes["density_attribute"] = bpy.props.StringProperty(
+        name="Density map",
+        description="A colour attribute whose red channel (0..1) scales the density: 0 paints no "
+        "stroke there (Vertex Paint; the surface anchor reads it)",
+    )
+    return notes, names
+
+
+class PainterlyStyle(bpy.types.PropertyGroup):
+    """painterly's style of a material or an object (`material.painterly_style`,
+    `object.painterly_style`): the keys it overrides, over the scene's (an object's over its
+    material's)."""
+
+    style_names = []
+
+    def style(self):
+        """The overridden keys as a style dict (`{"brush.size": 2.0}`, the file form)."""
+        import painterly
+
+        keys = {p["name"]: p["key"] for p in painterly.params()}
+        return {keys[n]: getattr(self, n) for n in self.style_names if getattr(self, "use_" + n)}
+
+
+class PainterlyStylePanel(PainterlyPanel):
+    """A style's rows: each key's switch beside its value."""
+
+    def style_of(self, context):
+        raise NotImplementedError
+
+    def draw(self, context):
+        st = self.style_of(context)
+        col = self.layout.column()
+        col.use_property_split = True
+        for name in st.style_names:
+            row = col.row(heading=_label(name))
+            row.prop(st, "use_" + name, text="")
+            sub = row.row()
+            sub.active = getattr(st, "use_" + name)
+            sub.prop(st, name, text="")
+        if self.bl_context == "object" and context.object.type == "MESH":
+            col.prop_search(st, "density_attribute", context.object.data, "color_attributes")
+
+
+class PAINTERLY_PT_material_style(PainterlyStylePanel, bpy.types.Panel):
+    bl_label = "painterly style"
+    bl_context = "material"
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and context.material is not None
+
+    def style_of(self, context):
+        return context.material.painterly_style
+
+
+class PAINTERLY_PT_object_style(PainterlyStylePanel, bpy.types.Panel):
+    bl_label = "painterly style"
+    bl_context = "object"
+
+    @classmethod
+    def poll(cls, context):
+        return super().poll(context) and context.object is not None
+
+    def style_of(self, context):
+        return context.object.painterly_style
+
+
+PANELS = (
+    PAINTERLY_PT_settings,
+    PAINTERLY_PT_effects,
+    PAINTERLY_PT_passes,
+    PAINTERLY_PT_material_style,
+    PAINTERLY_PT_object_style,
+)
 
 
 def register():
@@ -135,6 +225,12 @@ def register():
     PainterlySettings.effect_names = effects
     bpy.utils.register_class(PainterlySettings)
     bpy.types.Scene.painterly = bpy.props.PointerProperty(type=PainterlySettings)
+    notes, names = _style_annotations()
+    PainterlyStyle.__annotations__ = notes
+    PainterlyStyle.style_names = names
+    bpy.utils.register_class(PainterlyStyle)
+    bpy.types.Material.painterly_style = bpy.props.PointerProperty(type=PainterlyStyle)
+    bpy.types.Object.painterly_style = bpy.props.PointerProperty(type=PainterlyStyle)
     for panel in PANELS:
         bpy.utils.register_class(panel)
 
@@ -142,5 +238,8 @@ def register():
 def unregister():
     for panel in reversed(PANELS):
         bpy.utils.unregister_class(panel)
+    del bpy.types.Object.painterly_style
+    del bpy.types.Material.painterly_style
+    bpy.utils.unregister_class(PainterlyStyle)
     del bpy.types.Scene.painterly
     bpy.utils.unregister_class(PainterlySettings)

@@ -105,6 +105,9 @@ def mesh_arrays(obj):
         columns = [vertex_of[tri, None], normal.reshape(-1, 3)[tri], np.repeat(tri_material, 3)[:, None]]
         if uv is not None:
             columns.append(uv)
+        density_name, density = density_map(obj, me, tri, vertex_of)
+        if density is not None:
+            columns.append(density[:, None])
         corners = np.concatenate([c.astype(np.float64) for c in columns], axis=1)
         unique, inverse = np.unique(corners, axis=0, return_inverse=True)
         materials = [s.material for s in obj.material_slots] or [None]
@@ -123,6 +126,10 @@ def mesh_arrays(obj):
         # Cycles and Eevee show it, not painterly's own default colour.
         base = srgb_encode([a for a, _ in albedos])
         out["colors"] = base[slot].astype(np.float32)
+        if density is not None:
+            # The density map: the last column, painterly's attribute of the same name.
+            out["attributes"] = {density_name: unique[:, -1].astype(np.float32)}
+            out["maps"] = {"strokes.density": f"{density_name}.r"}
         if uv is not None:
             # Blender's v runs up the image, painterly's (glTF's) down.
             out["uvs"] = np.column_stack([unique[:, 5], 1.0 - unique[:, 6]]).astype(np.float32)
@@ -135,6 +142,36 @@ def mesh_arrays(obj):
         obj.to_mesh_clear()
 
 
+def density_map(obj, me, tri, vertex_of):
+    """The object's density map (its style's `density_attribute`: a colour attribute's red
+    channel, per triangle corner), or (None, None) without one."""
+    name = obj.painterly_style.density_attribute if hasattr(obj, "painterly_style") else ""
+    if not name:
+        return None, None
+    attr = me.color_attributes.get(name)
+    if attr is None:
+        have = ", ".join(a.name for a in me.color_attributes) or "none"
+        raise SceneError(
+            f"object '{obj.name}': its density map '{name}' is not a colour attribute of its mesh "
+            f"(its colour attributes: {have}; paint one in Vertex Paint)"
+        )
+    rgba = np.empty(len(attr.data) * 4, np.float32)
+    attr.data.foreach_get("color", rgba)
+    red = rgba.reshape(-1, 4)[:, 0]
+    return name, (red[vertex_of[tri]] if attr.domain == "POINT" else red[tri])
+
+
+def style_of(obj):
+    """An object's style dict (the file form): its first material's panel keys, then its
+    own over them; None where neither overrides anything."""
+    style = {}
+    material = obj.material_slots[0].material if obj.material_slots else None
+    if material is not None:
+        style.update(material.painterly_style.style())
+    style.update(obj.painterly_style.style())
+    return style or None
+
+
 def arrays_key(arrays):
     """A digest of a mesh's arrays (and its textures' names): the same geometry gets the same
     uploaded mesh (and so the same surface seeds and stroke ids) in every frame."""
@@ -144,18 +181,23 @@ def arrays_key(arrays):
         if k == "textures":
             for image in arrays[k]:
                 h.update(image.name_full.encode())
+        elif isinstance(arrays[k], dict):
+            for name in sorted(arrays[k]):
+                h.update(name.encode())
+                v = arrays[k][name]
+                h.update(v.encode() if isinstance(v, str) else np.ascontiguousarray(v).tobytes())
         else:
             h.update(np.ascontiguousarray(arrays[k]).tobytes())
     return h.hexdigest()
 
 
 class Placed:
-    """One mesh object of the frame: its arrays' key, its world matrix, its pass index and
-    its world bounding-box corners."""
+    """One mesh object of the frame: its arrays' key, its world matrix, its pass index, its
+    world bounding-box corners and its style (`style_of`)."""
 
-    def __init__(self, name, key, matrix, pass_index, corners):
+    def __init__(self, name, key, matrix, pass_index, corners, style=None):
         self.name, self.key, self.matrix = name, key, matrix
-        self.pass_index, self.corners = pass_index, corners
+        self.pass_index, self.corners, self.style = pass_index, corners, style
 
 
 def mesh_objects(depsgraph):
@@ -183,7 +225,8 @@ def mesh_objects(depsgraph):
         parent = inst.parent.original.name if inst.is_instance and inst.parent else ""
         corners = [matrix @ Vector(c) for c in obj.bound_box]
         order = (source, parent, inst.random_id if inst.is_instance else 0)
-        placed.append((order, Placed(source, key, matrix, obj.original.pass_index, corners)))
+        style = style_of(obj.original)
+        placed.append((order, Placed(source, key, matrix, obj.original.pass_index, corners, style)))
     placed.sort(key=lambda p: p[0])
     return [p for _, p in placed], arrays
 

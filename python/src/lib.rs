@@ -108,6 +108,16 @@ fn params(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
 }
 
 /// The effects `effects=` switches, each with its default: {name: on}.
+/// The parameters a style may set per material or object (their names as `params()` gives
+/// them), in table order: what a style's dict and Blender's Material and Object panels take.
+#[pyfunction]
+fn style_keys() -> Vec<String> {
+    painterly_rs::settings::style::STYLE_KEYS
+        .iter()
+        .map(|k| painterly_rs::settings::params::Param::by_key(k).ident())
+        .collect()
+}
+
 #[pyfunction]
 fn effects() -> Vec<(&'static str, bool)> {
     let d = painterly_rs::settings::effects::Effects::default();
@@ -608,6 +618,7 @@ fn painterly(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
     m.add_class::<frame::GpuMesh>()?;
     m.add_function(wrap_pyfunction!(effects, m)?)?;
+    m.add_function(wrap_pyfunction!(style_keys, m)?)?;
     m.add_function(wrap_pyfunction!(builtin, m)?)?;
     m.add_function(wrap_pyfunction!(scene, m)?)?;
     m.add_function(wrap_pyfunction!(params, m)?)?;

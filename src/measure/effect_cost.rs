@@ -87,6 +87,20 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
             s.effects.set(e, false);
         }
     })?;
+    // Styles (docs/STYLES.md): a frame-wide density and opacity, the screen anchor's density
+    // test beside its own baseline, and painted maps that scale nothing (ones everywhere):
+    // the price of their code alone.
+    push("style: density 0.5".into(), &|s| s.style.density = 0.5)?;
+    push("style: opacity 0.8".into(), &|s| s.style.opacity = 0.8)?;
+    let screen = crate::settings::effects::Anchor::Screen;
+    push("screen anchor".into(), &|s| s.anchor = screen)?;
+    push("screen anchor, style: density 0.5".into(), &|s| {
+        s.anchor = screen;
+        s.style.density = 0.5;
+    })?;
+    push("painted maps of ones".into(), &|_| {})?;
+    let (_, scene, _) = out.last_mut().expect("just pushed");
+    scene.mesh.maps = Some(vec![[1.0; 4]; scene.mesh.vertices.len()]);
     Ok(out)
 }
 

@@ -187,6 +187,9 @@ pub struct ObjectSpec {
     /// Its own stroke style (the entry's `[object.brush]` and `[object.strokes]` keys over the
     /// scene's style; default: the scene's style).
     pub style: Option<crate::settings::StrokeStyle>,
+    /// Its painted maps and flow (`maps = { "strokes.density" = "COLOR_1.r" }`, `flow =
+    /// "_FLOW"`), read from its model's attributes.
+    pub paint: crate::settings::style::Style,
 }
 
 impl ObjectSpec {
@@ -239,6 +242,8 @@ struct ObjectTable {
     color: Option<[f32; 3]>,
     brush: Option<BrushTable>,
     strokes: Option<StrokesTable>,
+    maps: Option<toml::Table>,
+    flow: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -475,6 +480,14 @@ impl SceneSpec {
                 (None, None) => bail!("{at} needs builtin = \"...\" or file = \"...\""),
             };
             let v = |x: Option<[f32; 3]>, d: f32| x.map_or(Vec3::splat(d), Vec3::from);
+            let mut paint = toml::Table::new();
+            if let Some(m) = o.maps {
+                paint.insert("maps".into(), toml::Value::Table(m));
+            }
+            if let Some(f) = o.flow {
+                paint.insert("flow".into(), toml::Value::String(f));
+            }
+            let paint = crate::settings::style::Style::from_toml(&paint, &[], &at)?;
             let object = ObjectSpec {
                 model,
                 translation: v(o.translation, 0.0),
@@ -483,6 +496,7 @@ impl SceneSpec {
                 color: o.color.map(Vec3::from),
                 style: object_style(&spec.settings, o.brush, o.strokes)
                     .with_context(|| at.clone())?,
+                paint,
             };
             let finite = [object.translation, object.rotation, object.scale]
                 .iter()
@@ -558,6 +572,7 @@ impl SceneSpec {
             let keys = o.style.as_ref().map_or_else(Default::default, |st| {
                 super::style::difference(st, &s.style, &format!("scene file {at}"))
             });
+            let keys = o.paint.over(&keys);
             for mut part in materials.parts(&model) {
                 let own = crate::scene::OwnStyle {
                     label: format!("{at} {}", part.label).trim_end().to_string(),
