@@ -29,6 +29,9 @@ def aov_layers() -> list[str]:
 def effects() -> list[tuple[str, bool]]:
     """The effects `effects=` switches, each with its default."""
 
+def style_keys() -> list[str]:
+    """The parameters (by `params()` name) a style may set per material or object."""
+
 class Mesh:
     """A mesh on a renderer's GPU, made from arrays by `Renderer.mesh`."""
     @property

@@ -511,10 +511,11 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     );
     assert!(left > 5000 && right > 5000, "{left} {right}");
     // Painted 0 over x < 0 (the left half of the picture, the camera straight above): no
-    // stroke there but those of the right half's edge reaching over (at most a stroke's half
-    // length, 10 px here).
+    // stroke there but those of the right half's edge reaching over: at most the half
+    // diagonal of the largest stroke (15 px long, 0.45 wide, each up to 4/3 by the size
+    // variance: 11.7 px), and a pixel for the centre's rounding.
     let (half, _) = ids("half");
-    let far_left = columns(&half, 0, w / 2 - 12);
+    let far_left = columns(&half, 0, w / 2 - 13);
     let right = columns(&half, w / 2, w);
     println!("painted 0 over the left half: {far_left} stroke pixels there, {right} on the right");
     assert_eq!(far_left, 0, "strokes where the density map is 0");
