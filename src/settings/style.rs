@@ -46,7 +46,7 @@ pub struct StyleKey {
     pub param: &'static Param,
     /// Its value (within the row's range).
     pub value: f64,
-    /// Where it was set: "glTF material 'Skin'", "scene file [[object]] 2", ...
+    /// Where it was set: `glTF material 'Skin'`, `scene file [[object]] 2`, ...
     pub from: String,
 }
 

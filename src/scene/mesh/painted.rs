@@ -144,7 +144,7 @@ pub fn comb(directions: &mut [[f32; 4]], normals: &[Vec3], flow: &[Vec3]) {
     for ((d, n), f) in directions.iter_mut().zip(normals).zip(flow) {
         let w = f.length().min(1.0);
         let along = (*f - *n * n.dot(*f)).normalize_or_zero();
-        if !(w > 0.0) || along == Vec3::ZERO {
+        if w.is_nan() || w <= 0.0 || along == Vec3::ZERO {
             continue;
         }
         let old = Vec4::from(*d);

@@ -251,6 +251,9 @@ impl Builder {
     }
 }
 
+/// A named attribute's values, four floats a vertex.
+type Named = (String, Vec<[f32; 4]>);
+
 /// A primitive's attributes that styles may read by name: `COLOR_n` past the first (linear,
 /// as stored) and application attributes (`_NAME`), each as four floats per vertex.
 fn named_attributes<'a, 's, F>(
@@ -258,7 +261,7 @@ fn named_attributes<'a, 's, F>(
     reader: &gltf::mesh::Reader<'a, 's, F>,
     buffers: &[gltf::buffer::Data],
     n: usize,
-) -> Result<Vec<(String, Vec<[f32; 4]>)>, String>
+) -> Result<Vec<Named>, String>
 where
     F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
 {
@@ -296,7 +299,7 @@ where
 /// and one this primitive lacks gets `None` for its vertices.
 fn extend_attributes(
     all: &mut Vec<crate::scene::mesh::painted::VertexAttribute>,
-    named: Vec<(String, Vec<[f32; 4]>)>,
+    named: Vec<Named>,
     before: usize,
     n: usize,
 ) {
