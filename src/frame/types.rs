@@ -397,13 +397,16 @@ mod size_checks {
         };
     }
 
-    #[test]
-    fn layouts_match_wgsl() {
-        let module = naga::front::wgsl::parse_str(crate::render::shaders::SHARED)
-            .expect("shared.wgsl parses");
-        let mut layouter = naga::proc::Layouter::default();
-        layouter.update(module.to_ctx()).unwrap();
-        let structs = [
+    /// A struct's name, size and members (name, offset, size and kind), as `members!` gives.
+    type Layout = (
+        &'static str,
+        usize,
+        Vec<(&'static str, usize, (usize, Kind))>,
+    );
+
+    /// Every struct shared with `shaders/shared.wgsl`, as Rust lays it out.
+    fn rust_layouts() -> Vec<Layout> {
+        vec![
             members!(FrameUniforms {
                 view_proj,
                 view,
@@ -517,8 +520,16 @@ mod size_checks {
                 first_instance,
                 kept,
             }),
-        ];
-        for (name, size, fields) in structs {
+        ]
+    }
+
+    #[test]
+    fn layouts_match_wgsl() {
+        let module = naga::front::wgsl::parse_str(crate::render::shaders::SHARED)
+            .expect("shared.wgsl parses");
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).unwrap();
+        for (name, size, fields) in rust_layouts() {
             let (handle, ty) = module
                 .types
                 .iter()
