@@ -153,47 +153,6 @@ fn screen_density_thins_each_objects_strokes_and_0_leaves_it_gooch() {
     check_densities("screen", &f, DENSITIES);
 }
 
-/// The CPU twin of a surface frame of the planes, against the GPU's strokes by id.
-fn check_surface_twin(label: &str, p: &Planes, s: &RenderSettings, f: &FrameOutput) {
-    let seeds = p
-        .handle
-        .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
-        .unwrap()
-        .0;
-    let objects: Vec<SurfaceObject> = f
-        .surface
-        .iter()
-        .zip(&f.surface_runs)
-        .map(|(&params, runs)| SurfaceObject {
-            seeds: &seeds.set.seeds,
-            vertices: &p.mesh.vertices,
-            indices: &p.mesh.indices,
-            params,
-            runs,
-            maps: None,
-        })
-        .collect();
-    let v = f.generate.unwrap();
-    let (cpu, _) = surface_strokes(
-        &f.params,
-        &v,
-        f.gbuffer.as_ref().unwrap(),
-        &f.styles,
-        &objects,
-    );
-    let by_id = |l: &[painterly::frame::types::Stroke]| -> HashMap<u32, u32> {
-        l.iter().map(|s| (s.id, s.color)).collect()
-    };
-    let (a, b) = (by_id(f.strokes.as_ref().unwrap()), by_id(&cpu));
-    let differ = a.iter().filter(|(k, c)| b.get(k) != Some(c)).count()
-        + b.keys().filter(|k| !a.contains_key(k)).count();
-    assert!(
-        differ as f64 <= 0.005 * a.len() as f64,
-        "{label}: {differ} of {} strokes differ from the CPU twin",
-        a.len()
-    );
-}
-
 #[test]
 fn surface_density_thins_and_thickens_seeds_with_no_shader_code() {
     let p = planes();
@@ -204,7 +163,7 @@ fn surface_density_thins_and_thickens_seeds_with_no_shader_code() {
     // The seeds' threshold carries the density: no DENSITY code on this anchor.
     assert!(!v.density && v.object_ids, "{v:?}");
     assert!(!v.defines().contains(&"DENSITY"));
-    check_surface_twin("surface densities", &p, &s, &f);
+    check_twin("surface densities", &p.mesh, &p.handle, &f);
     check_densities("surface", &f, densities);
     // The same objects at densities 1, 0.5 and 0.
     let f = render(&p, &s, |k| dense(&s, DENSITIES[k]));
@@ -240,7 +199,7 @@ fn opacity_reaches_each_strokes_alpha_on_both_anchors() {
         if anchor == Anchor::Screen {
             common::check_against_cpu("screen opacity", &f);
         } else {
-            check_surface_twin("surface opacity", &p, &s, &f);
+            check_twin("surface opacity", &p.mesh, &p.handle, &f);
         }
     }
 }
@@ -536,7 +495,7 @@ fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
             k + 1
         );
     }
-    check_plane_twin("the ramp", &mesh, &handle, &f);
+    check_twin("the ramp", &mesh, &handle, &f);
 
     // Painted 0 over the left half: not one stroke centre there.
     let half = painted_plane(&[(0, "_HALF.x")], None);
@@ -563,24 +522,30 @@ fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
         "stroke centres on the half painted 0 ({strokes:?})"
     );
     assert!(strokes[3] > 1000.0 && strokes[4] > 1000.0, "{strokes:?}");
-    check_plane_twin("the half", &half, &handle, &f);
+    check_twin("the half", &half, &handle, &f);
 }
 
-/// The surface CPU twin of a frame of one painted plane, against the GPU's strokes by id.
-fn check_plane_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOutput) {
+/// The surface CPU twin of a frame whose objects all draw `mesh` (one dispatch each), against
+/// the GPU's strokes by id: the same ids, colours (alpha included) and lengths.
+fn check_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOutput) {
     let s = settings(Anchor::Surface);
     let seeds = handle
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects = [SurfaceObject {
-        seeds: &seeds.set.seeds,
-        vertices: &mesh.vertices,
-        indices: &mesh.indices,
-        params: f.surface[0],
-        runs: &f.surface_runs[0],
-        maps: mesh.maps.as_deref(),
-    }];
+    let objects: Vec<SurfaceObject> = f
+        .surface
+        .iter()
+        .zip(&f.surface_runs)
+        .map(|(&params, runs)| SurfaceObject {
+            seeds: &seeds.set.seeds,
+            vertices: &mesh.vertices,
+            indices: &mesh.indices,
+            params,
+            runs,
+            maps: mesh.maps.as_deref(),
+        })
+        .collect();
     let v = f.generate.unwrap();
     let (cpu, _) = surface_strokes(
         &f.params,
@@ -648,7 +613,7 @@ fn painted_size_and_opacity_maps_scale_each_stroke() {
         }
     }
     assert!(short_left > 500, "{short_left}");
-    check_plane_twin("size and opacity", &mesh, &handle, &f);
+    check_twin("size and opacity", &mesh, &handle, &f);
 }
 
 #[test]
