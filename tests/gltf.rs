@@ -676,7 +676,8 @@ fn more_textures_than_array_layers_is_a_clear_error() {
 }
 
 /// An application-specific attribute (`_NAME`, which glTF 2.0 allows and Blender's exporter
-/// writes for custom attributes) is read past, not refused: the mesh is the one without it.
+/// writes for custom attributes) is read, not refused: the mesh is the one without it, with
+/// the attribute beside it by name.
 #[test]
 fn application_attributes_load() {
     let dir = tempfile::tempdir().unwrap();
@@ -690,4 +691,16 @@ fn application_attributes_load() {
     let without = load(&glb(&plain, &triangle_bin()), dir.path()).unwrap();
     assert_eq!(with.positions, without.positions);
     assert_eq!(with.indices, without.indices);
+    // It is kept by name for a style's maps and flow (here it reads the positions' accessor:
+    // three floats a vertex, padded to four with 0).
+    assert!(without.attributes.is_empty());
+    assert_eq!(with.attributes.len(), 1);
+    let a = &with.attributes[0];
+    assert_eq!(a.name, "_PAINTERLY_DENSITY");
+    let want: Vec<Option<[f32; 4]>> = with
+        .positions
+        .iter()
+        .map(|p| Some([p.x, p.y, p.z, 0.0]))
+        .collect();
+    assert_eq!(a.values, want);
 }
