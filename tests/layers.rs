@@ -247,19 +247,8 @@ fn surface_anchored_layers_match_the_cpu_twin() {
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let dispatches: Vec<SurfaceObject> = f
-        .surface
-        .iter()
-        .zip(&f.surface_runs)
-        .map(|(&params, runs)| SurfaceObject {
-            seeds: &seeds.set.seeds,
-            vertices: &mesh.vertices,
-            indices: &mesh.indices,
-            params,
-            runs,
-            maps: None,
-        })
-        .collect();
+    let dispatches =
+        SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, &mesh);
     let (cpu, _) = surface_layered(
         &f.params,
         &v,

@@ -206,19 +206,7 @@ fn surface_strokes_keep_to_their_own_object_and_style() {
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects: Vec<SurfaceObject> = f
-        .surface
-        .iter()
-        .zip(&f.surface_runs)
-        .map(|(&params, runs)| SurfaceObject {
-            seeds: &seeds.set.seeds,
-            vertices: &t.mesh.vertices,
-            indices: &t.mesh.indices,
-            params,
-            runs,
-            maps: None,
-        })
-        .collect();
+    let objects = SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, &t.mesh);
     let (cpu, _) = surface_strokes(&f.params, &v, g, &f.styles, &objects);
     let ids =
         |list: &[Stroke]| -> HashMap<u32, Stroke> { list.iter().map(|s| (s.id, *s)).collect() };

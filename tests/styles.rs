@@ -533,19 +533,7 @@ fn check_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOu
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects: Vec<SurfaceObject> = f
-        .surface
-        .iter()
-        .zip(&f.surface_runs)
-        .map(|(&params, runs)| SurfaceObject {
-            seeds: &seeds.set.seeds,
-            vertices: &mesh.vertices,
-            indices: &mesh.indices,
-            params,
-            runs,
-            maps: mesh.maps.as_deref(),
-        })
-        .collect();
+    let objects = SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, mesh);
     let v = f.generate.unwrap();
     let (cpu, _) = surface_strokes(
         &f.params,
@@ -640,5 +628,32 @@ fn a_flow_map_combs_strokes_at_its_angle_on_both_anchors() {
         eprintln!("{anchor:?}: median stroke angle {uv:.2} along u, {combed:.2} combed");
         assert!(uv.abs() < 2.0, "{anchor:?}: {uv}");
         assert!((combed - 30.0).abs() < 2.0, "{anchor:?}: {combed}");
+    }
+}
+
+#[test]
+fn the_plan_lists_the_maps_where_a_mesh_is_painted() {
+    use painterly::render::plan::Plan;
+    let mesh = painted_plane(&[(0, "_RAMP.x")], None);
+    for (anchor, painted) in [
+        (Anchor::Surface, true),
+        (Anchor::Surface, false),
+        (Anchor::Screen, true),
+    ] {
+        let s = settings(anchor);
+        let layout = renderer().plan_layout(&s).unwrap();
+        let plan = Plan::styled(&s, &layout, &mesh, &[None], painted);
+        let reads_maps = plan
+            .passes
+            .iter()
+            .filter(|p| p.name.starts_with("generate"))
+            .all(|p| p.reads.iter().any(|r| r.name == "mesh.maps"));
+        let want = painted && anchor == Anchor::Surface;
+        assert_eq!(
+            plan.generate.unwrap().defines().contains(&"MAPS"),
+            want,
+            "{anchor:?} {painted}"
+        );
+        assert_eq!(reads_maps, want, "{anchor:?} {painted}");
     }
 }

@@ -69,14 +69,8 @@ fn check_against_cpu(
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects = [SurfaceObject {
-        seeds: &seeds.set.seeds,
-        vertices: &mesh.vertices,
-        indices: &mesh.indices,
-        params: f.surface[0],
-        runs: &f.surface_runs[0],
-        maps: None,
-    }];
+    let objects =
+        SurfaceObject::dispatches(&f.surface[..1], &f.surface_runs, &seeds.set.seeds, mesh);
     let variant = GenerateVariant::of_settings(s);
     let (cpu, args) = cpu_strokes(&f.params, &variant, g, &f.styles, &objects);
     let (a, b) = (by_id(gpu), by_id(&cpu));

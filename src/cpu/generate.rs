@@ -345,9 +345,15 @@ pub fn apply_opacity(
     object: u32,
 ) {
     if v.opacity {
-        let alpha = (stroke.color >> 24) as f32 * style_of(p, v, styles, object).opacity;
-        stroke.color = (stroke.color & 0x00ff_ffff) | ((alpha.round_ties_even() as u32) << 24);
+        stroke.color = scale_alpha(stroke.color, style_of(p, v, styles, object).opacity);
     }
+}
+
+/// A packed colour with its alpha byte times `k` (0..1), rounded as WGSL's `round` is (ties
+/// to even): the `OPACITY` and `MAPS` steps of `emit`.
+pub fn scale_alpha(color: u32, k: f32) -> u32 {
+    let alpha = ((color >> 24) as f32 * k).round_ties_even() as u32;
+    (color & 0x00ff_ffff) | (alpha << 24)
 }
 
 /// 1 if Generate `count` keeps candidate `id`, else 0.

@@ -28,6 +28,31 @@ pub struct SurfaceObject<'a> {
     pub maps: Option<&'a [[f32; 4]]>,
 }
 
+impl<'a> SurfaceObject<'a> {
+    /// Each dispatch of a frame whose objects all draw `mesh` with one seed set `seeds`: the
+    /// frame's uniforms `surface` beside their run tables `runs` (`FrameOutput::surface` and
+    /// `surface_runs`), with the mesh's vertices, indices and painted maps.
+    pub fn dispatches(
+        surface: &[SurfaceParams],
+        runs: &'a [Vec<[u32; 2]>],
+        seeds: &'a [Seed],
+        mesh: &'a crate::scene::mesh::PreparedMesh,
+    ) -> Vec<Self> {
+        surface
+            .iter()
+            .zip(runs)
+            .map(|(&params, runs)| SurfaceObject {
+                seeds,
+                vertices: &mesh.vertices,
+                indices: &mesh.indices,
+                params,
+                runs,
+                maps: mesh.maps.as_deref(),
+            })
+            .collect()
+    }
+}
+
 /// `seed_index` of the shader: the seed thread `local` runs, from the run table `runs` of
 /// `run_count` runs ([`crate::frame::cull::Runs::table`]).
 pub fn seed_index(runs: &[[u32; 2]], run_count: u32, local: u32) -> u32 {
@@ -213,8 +238,7 @@ pub fn layered_strokes(
                             s.color = (s.color & 0x00ff_ffff) | (a << 24);
                         }
                         if v.maps {
-                            let a = ((s.color >> 24) as f32 * c.s.paint[2]).round_ties_even();
-                            s.color = (s.color & 0x00ff_ffff) | ((a as u32) << 24);
+                            s.color = super::generate::scale_alpha(s.color, c.s.paint[2]);
                         }
                         super::generate::apply_opacity(p, v, styles, &mut s, c.s.object);
                         out[index as usize] = s;

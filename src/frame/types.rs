@@ -274,6 +274,20 @@ pub struct ObjectStyle {
 }
 
 impl ObjectStyle {
+    /// A frame's styles under `s` for objects whose own styles are `objects` (`None`: the
+    /// settings'): its own uniform's ([`crate::RenderSettings::frame_style`]: a lone object's,
+    /// else the settings') and each object's, as the styles buffer holds them.
+    pub fn of_frame(
+        s: &crate::RenderSettings,
+        objects: &[Option<&crate::settings::StrokeStyle>],
+    ) -> (Self, Vec<Self>) {
+        let each = objects
+            .iter()
+            .map(|o| Self::of(o.unwrap_or(&s.style), s.cell))
+            .collect();
+        (Self::of(s.frame_style(objects), s.cell), each)
+    }
+
     /// `style` at grid cell `cell` pixels: the same values [`StrokeParams`] carries for the
     /// frame's own style.
     pub fn of(style: &crate::settings::StrokeStyle, cell: u32) -> Self {

@@ -53,18 +53,20 @@ impl Plan {
         mesh: &PreparedMesh,
         objects: usize,
     ) -> Self {
-        Self::styled(s, layout, mesh, &vec![None; objects.max(1)])
+        Self::styled(s, layout, mesh, &vec![None; objects.max(1)], false)
     }
 
     /// [`Plan::new`] for objects with their own styles, one entry per object (`None`: the
-    /// settings' style): the Generate variant has the code their styles ask for.
+    /// settings' style), `painted` where a mesh of the frame has painted maps: the Generate
+    /// variant has the code their styles and maps ask for.
     pub fn styled(
         s: &RenderSettings,
         layout: &FrameLayout,
         mesh: &PreparedMesh,
         styles: &[Option<&crate::settings::StrokeStyle>],
+        painted: bool,
     ) -> Self {
-        let p = PlanContext::new(s, layout, mesh, styles);
+        let p = PlanContext::new(s, layout, mesh, styles, painted);
         let passes = crate::render::passes::frame_passes(&p.shape())
             .iter()
             .flat_map(|n| n.plan(&p))

@@ -564,16 +564,18 @@ impl SceneSpec {
             mesh.prepare_with(s.effects.mesh_directions())
                 .with_context(|| format!("{label} cannot be rendered"))
         };
-        let materials = super::style::SceneMaterials::new(&self.materials);
+        let material = |name: &str| super::style::material_style(&self.materials, name);
+        let mut names = Vec::new();
         for (i, o) in self.objects.iter().enumerate() {
             // A static glTF file's mesh nodes are objects of their own, placed together.
             let (model, label) = o.model.load()?;
+            names.extend(model.material_names().into_iter().map(str::to_string));
             let at = format!("[[object]] {}", i + 1);
             let keys = o.style.as_ref().map_or_else(Default::default, |st| {
                 super::style::difference(st, &s.style, &format!("scene file {at}"))
             });
             let keys = o.paint.over(&keys);
-            for mut part in materials.parts(&model) {
+            for mut part in model.styled_objects(&material) {
                 let own = crate::scene::OwnStyle {
                     label: format!("{at} {}", part.label).trim_end().to_string(),
                     keys: keys.over(&part.style),
@@ -590,8 +592,10 @@ impl SceneSpec {
         }
         let (model, name) = self.model.load()?;
         let view = self.model.view();
-        let mut meshes = materials.parts(&model);
-        materials.check_all_named()?;
+        names.extend(model.material_names().into_iter().map(str::to_string));
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        super::style::check_named(&self.materials, &names)?;
+        let mut meshes = model.styled_objects(&material);
         let (cameras, lights) = (model.cameras, model.lights);
         // The model's first node is the scene's mesh; its other nodes come first among the
         // other objects.

@@ -251,60 +251,31 @@ impl MaterialSpec {
     }
 }
 
-/// A scene file's `[[material]]` entries as the models' parts read them, remembering which
-/// names a model had (an entry that names no material of any model is an error, not a style
-/// silently unused).
-pub struct SceneMaterials<'a> {
-    entries: &'a [MaterialSpec],
-    seen: std::cell::RefCell<Vec<String>>,
+/// The style a scene file's `[[material]]` entries give the material `name` (a later entry's
+/// keys win), if any names it.
+pub fn material_style(entries: &[MaterialSpec], name: &str) -> Option<Style> {
+    let mut keys = None::<Style>;
+    for e in entries.iter().filter(|e| e.name == name) {
+        keys = Some(e.style.over(&keys.unwrap_or_default()));
+    }
+    keys
 }
 
-impl<'a> SceneMaterials<'a> {
-    /// The entries of a scene file.
-    pub fn new(entries: &'a [MaterialSpec]) -> Self {
-        Self {
-            entries,
-            seen: Default::default(),
-        }
+/// An error for the first entry that names none of `names` (the scene's models' material
+/// names): a style silently unused would be a typo nobody sees.
+pub fn check_named(entries: &[MaterialSpec], names: &[&str]) -> Result<()> {
+    if let Some(e) = entries.iter().find(|e| !names.contains(&e.name.as_str())) {
+        bail!(
+            "[[material]] '{}' names no material of the scene's models (theirs: {})",
+            e.name,
+            if names.is_empty() {
+                "none; an OBJ file's materials are not named here".to_string()
+            } else {
+                names.join(", ")
+            }
+        );
     }
-
-    /// The style the entries give a material of this name (the last entry's keys win), if any.
-    pub fn style_of(&self, name: &str) -> Option<Style> {
-        let mut keys = None::<Style>;
-        for e in self.entries.iter().filter(|e| e.name == name) {
-            keys = Some(e.style.over(&keys.unwrap_or_default()));
-        }
-        keys
-    }
-
-    /// `model`'s objects with their styles (its materials' with these entries over them,
-    /// then its nodes'), noting its material names.
-    pub fn parts(
-        &self,
-        model: &crate::scene::mesh::LoadedModel,
-    ) -> Vec<crate::scene::mesh::StyledPart> {
-        self.seen
-            .borrow_mut()
-            .extend(model.material_names().into_iter().map(str::to_string));
-        model.styled_objects(&|name| self.style_of(name))
-    }
-
-    /// An error for the first entry whose name no model read so far has.
-    pub fn check_all_named(&self) -> Result<()> {
-        let seen = self.seen.borrow();
-        if let Some(e) = self.entries.iter().find(|e| !seen.contains(&e.name)) {
-            bail!(
-                "[[material]] '{}' names no material of the scene's models (theirs: {})",
-                e.name,
-                if seen.is_empty() {
-                    "none; an OBJ file's materials are not named here".to_string()
-                } else {
-                    seen.join(", ")
-                }
-            );
-        }
-        Ok(())
-    }
+    Ok(())
 }
 
 fn read_maps(v: &serde_json::Value, from: &str) -> Result<Vec<StyleMap>> {

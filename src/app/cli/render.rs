@@ -116,7 +116,13 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         let styles: Vec<_> = std::iter::once(scene.style.as_ref())
             .chain(scene.others.iter().map(|o| o.style.as_ref()))
             .collect();
-        print!("{}", Plan::styled(settings, &layout, &scene.mesh, &styles));
+        let painted = std::iter::once(&scene.mesh)
+            .chain(scene.others.iter().map(|o| &o.mesh))
+            .any(|m| m.maps.is_some());
+        print!(
+            "{}",
+            Plan::styled(settings, &layout, &scene.mesh, &styles, painted)
+        );
         let lines = scene.style_lines();
         if !lines.is_empty() {
             println!("styles (over the scene's; a material's, then its object's):");

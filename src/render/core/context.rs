@@ -130,19 +130,11 @@ impl<'a> FrameContext<'a> {
                     .underpainted(underpaint)
             })
             .collect();
-        let styles: Vec<ObjectStyle> = frame
-            .objects
-            .iter()
-            .map(|o| ObjectStyle::of(o.style.as_ref().unwrap_or(&s.style), s.cell))
-            .collect();
-        let own = ObjectStyle::of(frame.own_style(), s.cell);
-        let generate = generate.map(|g| GenerateVariant {
-            maps: g.surface.is_some() && frame.objects.iter().any(|o| o.mesh.maps().is_some()),
-            ..g.with_frame_styles(&own, &styles)
-        });
-        if generate.is_some_and(|g| g.surface.is_none())
-            && frame.objects.iter().any(|o| o.mesh.maps().is_some())
-        {
+        let own_styles: Vec<_> = frame.objects.iter().map(|o| o.style.as_ref()).collect();
+        let (own, styles) = ObjectStyle::of_frame(s, &own_styles);
+        let painted = frame.objects.iter().any(|o| o.mesh.maps().is_some());
+        let generate = generate.map(|g| g.with_frame_styles(&own, &styles, painted));
+        if painted && generate.is_some_and(|g| g.surface.is_none()) {
             bail!(
                 "painted maps are read by the surface anchor only in this version: use \
                  --anchor surface, or leave the style's maps out"

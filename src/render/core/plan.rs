@@ -103,6 +103,7 @@ impl<'a> PlanContext<'a> {
         layout: &'a FrameLayout,
         mesh: &'a PreparedMesh,
         styles: &[Option<&crate::settings::StrokeStyle>],
+        painted: bool,
     ) -> Self {
         let objects = styles.len();
         let (w, h) = (s.width, s.height);
@@ -112,16 +113,12 @@ impl<'a> PlanContext<'a> {
         } else {
             objects
         });
-        let own = ObjectStyle::of(s.frame_style(styles), s.cell);
-        let each: Vec<ObjectStyle> = styles
-            .iter()
-            .map(|o| ObjectStyle::of(o.unwrap_or(&s.style), s.cell))
-            .collect();
+        let (own, each) = ObjectStyle::of_frame(s, styles);
         let generate = (!vertex).then(|| {
             layout
                 .generate_variant(s)
                 .with_objects(objects)
-                .with_frame_styles(&own, &each)
+                .with_frame_styles(&own, &each, painted)
         });
         // The material code of the one mesh the plan is made for.
         let (colors, textured) = mesh

@@ -652,6 +652,15 @@ fn plan_rows(p: &PlanContext<'_>) -> Option<PlanRows> {
         ];
         count_reads.extend(surface.iter().cloned());
         emit_reads.extend(surface.into_iter().take(5));
+        if v.maps {
+            let maps = buffer(
+                "mesh.maps",
+                "[f32; 4] (16 B) a vertex, where a style painted maps",
+                (mesh.vertices.len() * 16) as u64,
+            );
+            count_reads.push(maps.clone());
+            emit_reads.push(maps);
+        }
         format!(
             "compute, one dispatch per object over the seeds of its clusters' prefixes \
              the view can keep (at most {} seeds)",

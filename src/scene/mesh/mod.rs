@@ -76,13 +76,19 @@ impl LoadedModel {
     /// The file's objects: one mesh per part (a glTF file's mesh nodes each get their own
     /// object id; an animated file's parts each carry the whole rig), or the whole mesh.
     pub fn objects(&self) -> Vec<Mesh> {
-        if self.parts.len() <= 1 {
-            return vec![self.mesh.clone()];
-        }
-        self.parts
-            .iter()
-            .map(|r| self.mesh.part(r.clone()))
+        (0..self.parts.len().max(1))
+            .map(|k| self.object(k))
             .collect()
+    }
+
+    /// Object `k` of [`LoadedModel::objects`]: the whole mesh for a file of one part, else
+    /// part `k`.
+    fn object(&self, k: usize) -> Mesh {
+        if self.parts.len() <= 1 {
+            self.mesh.clone()
+        } else {
+            self.mesh.part(self.parts[k].clone())
+        }
     }
 
     /// The file's objects with their styles: as [`LoadedModel::objects`], except that a part
@@ -93,9 +99,9 @@ impl LoadedModel {
         &self,
         scene: &dyn Fn(&str) -> Option<crate::settings::style::Style>,
     ) -> Vec<StyledPart> {
-        let meshes = self.objects();
         if self.styles.parts.len() != self.parts.len() {
-            return meshes
+            return self
+                .objects()
                 .into_iter()
                 .map(|mesh| StyledPart {
                     mesh,
@@ -104,29 +110,25 @@ impl LoadedModel {
                 })
                 .collect();
         }
-        let material_style = |m: Option<usize>| {
-            let file = m.and_then(|i| self.styles.materials.get(i));
-            let own = file.map(|f| f.style.clone()).unwrap_or_default();
-            match file.and_then(|f| f.name.as_deref()).and_then(scene) {
-                Some(s) => s.over(&own),
-                None => own,
-            }
-        };
         let mut out = Vec::new();
-        for (part, mesh) in self.styles.parts.iter().zip(meshes) {
-            // The part's primitives grouped by their materials' styles, in first-use order.
+        for (k, part) in self.styles.parts.iter().enumerate() {
+            // The part's primitives grouped by their materials' styles, in first-use order:
+            // (the style, the index slots of its triangles, the materials' names).
             let mut groups: Vec<(crate::settings::style::Style, Vec<usize>, Vec<String>)> =
                 Vec::new();
             for (range, m) in &part.primitives {
-                let style = material_style(*m);
-                let name = m
-                    .and_then(|i| self.styles.materials.get(i))
-                    .and_then(|f| f.name.clone())
-                    .unwrap_or_else(|| {
-                        m.map_or("default material".into(), |i| format!("material {i}"))
-                    });
+                let file = m.and_then(|i| self.styles.materials.get(i));
+                let own = file.map(|f| f.style.clone()).unwrap_or_default();
+                let name = file.and_then(|f| f.name.clone());
+                let style = match name.as_deref().and_then(scene) {
+                    Some(s) => s.over(&own),
+                    None => own,
+                };
+                let name = name.unwrap_or_else(|| {
+                    m.map_or("default material".into(), |i| format!("material {i}"))
+                });
                 let at = match groups.iter().position(|g| g.0 == style) {
-                    Some(k) => k,
+                    Some(at) => at,
                     None => {
                         groups.push((style, Vec::new(), Vec::new()));
                         groups.len() - 1
@@ -137,20 +139,20 @@ impl LoadedModel {
                     groups[at].2.push(name);
                 }
             }
-            if groups.len() <= 1 {
-                let (style, _, names) = groups.pop().unwrap_or_default();
+            if groups.is_empty() {
+                groups.push(Default::default());
+            }
+            let split = groups.len() > 1;
+            for (style, slots, names) in groups {
+                // One style: the part as `objects` makes it; several: each style's triangles.
+                let mesh = if split {
+                    self.mesh
+                        .part_of(slots.iter().map(|&i| self.mesh.indices[i]))
+                } else {
+                    self.object(k)
+                };
                 out.push(StyledPart {
                     mesh,
-                    label: format!("{} ({})", part.label, names.join(", ")),
-                    style: part.style.over(&style),
-                });
-                continue;
-            }
-            for (style, corners, names) in groups {
-                out.push(StyledPart {
-                    mesh: self
-                        .mesh
-                        .part_of(corners.iter().map(|&i| self.mesh.indices[i])),
                     label: format!("{} ({})", part.label, names.join(", ")),
                     style: part.style.over(&style),
                 });

@@ -516,17 +516,22 @@ impl GenerateVariant {
     }
 
     /// The variant of a frame whose own style is `own` and whose objects' are `objects`
-    /// (read with object ids): density and opacity code only where a style it reads asks
-    /// for it.
+    /// (read with object ids), `painted` where a mesh of it has painted maps: density,
+    /// opacity and map code only where a style or a mesh it reads asks for it.
     pub fn with_frame_styles(
         self,
         own: &crate::frame::types::ObjectStyle,
         objects: &[crate::frame::types::ObjectStyle],
+        painted: bool,
     ) -> Self {
-        if self.object_ids {
-            self.with_styles(objects)
+        let styles = if self.object_ids {
+            objects
         } else {
-            self.with_styles(std::slice::from_ref(own))
+            std::slice::from_ref(own)
+        };
+        Self {
+            maps: painted && self.surface.is_some(),
+            ..self.with_styles(styles)
         }
     }
 
