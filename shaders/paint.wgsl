@@ -9,14 +9,26 @@
 // blended as the colour is, for the relief pass to light (src/render/passes/relief.rs); CANVAS lets a
 // weave fixed to the screen thin the paint and darken it in its valleys. STROKE_ID adds
 // `stroke_id_fs`, the stroke-id pass's: the stroke's id + 1 where its brush covers at least half
-// (the EXR's `stroke.id`), built only for a frame that reads the ids back.
+// (the EXR's `stroke.id`), built only for a frame that reads the ids back. BRUSHES (objects
+// whose styles name different brushes) binds the frame's brushes as one array, and each stroke
+// takes the layer of the object under its centre (the one Generate kept it for).
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;
+#if BRUSHES
+@group(0) @binding(2) var brush_tex: texture_2d_array<f32>;
+#else
 @group(0) @binding(2) var brush_tex: texture_2d<f32>;
+#endif
 @group(0) @binding(3) var brush_sampler: sampler;
 #if OBJECT_ID
 @group(0) @binding(4) var object_ids: texture_2d<u32>;
+#elif BRUSHES
+@group(0) @binding(4) var object_ids: texture_2d<u32>;
+#endif
+#if BRUSHES
+// Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its brush layer.
+@group(0) @binding(8) var<storage, read> styles: array<ObjectStyle>;
 #endif
 #if CURVE
 // Curve strokes: frame.curve.x control points per stroke, by instance.
@@ -106,6 +118,10 @@ struct StrokeOut {
 #if STROKE_ID
     @location(6) @interpolate(flat) id: u32,
 #endif
+#if BRUSHES
+    // The layer of its object's brush.
+    @location(7) @interpolate(flat) brush: u32,
+#endif
 }
 
 #if IMPASTO
@@ -140,6 +156,19 @@ fn paint_owner(p: vec2<f32>) -> u32 {
 #else
     return select(0u, 1u, textureLoad(gbuffer_color, vec2<u32>(px), 0).a > 0.5);
 #endif
+}
+#endif
+
+#if BRUSHES
+// The brush layer of the object under a stroke's centre (the first brush off the objects).
+fn brush_layer(center: vec2<f32>) -> u32 {
+    let size = vec2<i32>(frame.viewport.xy);
+    let px = clamp(vec2<i32>(floor(center)), vec2<i32>(0), size - 1);
+    let id = textureLoad(object_ids, vec2<u32>(px), 0).r;
+    if (id == 0u || id > arrayLength(&styles)) {
+        return 0u;
+    }
+    return styles[id - 1u].brush;
 }
 #endif
 
@@ -224,6 +253,9 @@ fn stroke_vs(
 #if STROKE_ID
     out.id = s.id;
 #endif
+#if BRUSHES
+    out.brush = brush_layer(s.center);
+#endif
 #if CLIP
     out.center = s.center;
     out.object = paint_owner(s.center);
@@ -276,7 +308,11 @@ fn stroke_paint(in: StrokeOut, coverage: f32) -> vec4<f32> {
 
 // The brush's coverage at the fragment.
 fn brush_coverage(in: StrokeOut) -> f32 {
+#if BRUSHES
+    return textureSample(brush_tex, brush_sampler, in.uv, in.brush).r;
+#else
     return textureSample(brush_tex, brush_sampler, in.uv).r;
+#endif
 }
 
 #if IMPASTO

@@ -149,7 +149,8 @@ struct ObjectStyle {
     density: f32,
     // Each stroke's opacity (OPACITY).
     opacity: f32,
-    _pad_a: f32,
+    // Its brush's layer of the paint pass's brush array (paint.wgsl BRUSHES).
+    brush: u32,
     _pad_b: f32,
     _pad_c: f32,
 }

@@ -38,9 +38,35 @@ pub struct ExportedStroke {
     pub opacity: f32,
     /// Linear view depth of the surface under its centre (0 when the depth scale is off).
     pub depth: f32,
+    /// The brush it was painted with (its object's style's: `bristle`, `flat`, `splatter` or
+    /// a file's path).
+    pub brush: String,
     /// A curve stroke's control points in pixels, in order along it (absent for a dab).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub points: Option<Vec<[f32; 2]>>,
+}
+
+/// The style an object's strokes were made with, as Generate and paint read it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ExportedStyle {
+    /// The object (1-based, as [`ExportedStroke::object`]).
+    pub object: u32,
+    /// Its brush.
+    pub brush: String,
+    /// Stroke length in pixels at the reference depth (`brush.size` cells).
+    pub length_px: f32,
+    /// Width over length (`brush.width`).
+    pub width_ratio: f32,
+    /// Strokes per unit area over the default (`strokes.density`).
+    pub density: f32,
+    /// Opacity (`brush.opacity`).
+    pub opacity: f32,
+    /// Relative size variance.
+    pub size_variance: f32,
+    /// Angle variance in degrees.
+    pub angle_variance_deg: f32,
+    /// Per-channel colour variance.
+    pub color_variance: f32,
 }
 
 /// Every stroke of one frame.
@@ -54,6 +80,8 @@ pub struct StrokeExport {
     pub height: u32,
     /// The background colour, 0..1, display-referred.
     pub background: [f32; 3],
+    /// Each object's style, in object order: a stroke's is `styles[object - 1]`.
+    pub styles: Vec<ExportedStyle>,
     /// Strokes drawn (the length of `strokes`).
     pub count: usize,
     /// The strokes in paint order.
@@ -109,6 +137,24 @@ impl StrokeExport {
             let inside = (0..g.width as i64).contains(&x) && (0..g.height as i64).contains(&y);
             inside.then(|| g.object[(y as u64 * g.width as u64 + x as u64) as usize])
         };
+        let brush_of = |object: u32| {
+            let layer = frame.styles.get(object.wrapping_sub(1) as usize);
+            let b = layer.map_or(0, |st| st.brush as usize);
+            frame.brushes.get(b).map_or_else(String::new, |k| k.name())
+        };
+        let styles = (frame.styles.iter().enumerate())
+            .map(|(i, st)| ExportedStyle {
+                object: i as u32 + 1,
+                brush: brush_of(i as u32 + 1),
+                length_px: st.length_px,
+                width_ratio: st.width_ratio,
+                density: st.density,
+                opacity: st.opacity,
+                size_variance: st.size_var,
+                angle_variance_deg: st.angle_var.to_degrees(),
+                color_variance: st.color_var,
+            })
+            .collect();
         let strokes = strokes
             .iter()
             .enumerate()
@@ -136,6 +182,7 @@ impl StrokeExport {
                     color: [r, g, b],
                     opacity: a,
                     depth: s.depth,
+                    brush: brush_of(object),
                     points,
                 }
             })
@@ -145,6 +192,7 @@ impl StrokeExport {
             width: frame.layout.width,
             height: frame.layout.height,
             background: background.to_array(),
+            styles,
             count: strokes.len(),
             strokes,
         })
@@ -153,13 +201,17 @@ impl StrokeExport {
     /// The export as JSON (docs/STROKES.md): the frame's fields, then one stroke per line.
     pub fn to_json(&self) -> String {
         let mut t = format!(
-            "{{\n  \"schema\": {},\n  \"width\": {},\n  \"height\": {},\n  \"background\": {},\n  \"count\": {},\n  \"strokes\": [",
+            "{{\n  \"schema\": {},\n  \"width\": {},\n  \"height\": {},\n  \"background\": {},\n  \"styles\": [",
             compact(self.schema),
             self.width,
             self.height,
             compact(&self.background),
-            self.count
         );
+        for (i, s) in self.styles.iter().enumerate() {
+            t += if i == 0 { "\n    " } else { ",\n    " };
+            t += &compact(s);
+        }
+        t += &format!("\n  ],\n  \"count\": {},\n  \"strokes\": [", self.count);
         for (i, s) in self.strokes.iter().enumerate() {
             t += if i == 0 { "\n    " } else { ",\n    " };
             t += &compact(s);

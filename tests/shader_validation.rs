@@ -178,6 +178,10 @@ fn paint_variants_declare_only_their_own_code() {
             v.stroke_id
         );
         assert_eq!(source.contains("out.id"), v.stroke_id);
+        // The brush array and its per-stroke layer only where the objects' brushes differ.
+        assert_eq!(source.contains("texture_2d_array"), v.brushes);
+        assert_eq!(source.contains("brush_layer("), v.brushes);
+        assert_eq!(source.contains("var<storage, read> styles"), v.brushes);
     }
 }
 

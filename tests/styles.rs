@@ -13,7 +13,9 @@ use common::renderer;
 use glam::{Mat4, Vec3};
 use painterly::cpu::generate::owner;
 use painterly::cpu::surface::{SurfaceObject, strokes as surface_strokes};
+use painterly::export::StrokeExport;
 use painterly::render::{Frame, MeshHandle, Object};
+use painterly::scene::brush::BrushKind;
 use painterly::scene::camera::OrbitCamera;
 use painterly::scene::mesh::PreparedMesh;
 use painterly::scene::mesh::shapes::Builtin;
@@ -229,6 +231,60 @@ fn a_frame_without_styles_compiles_none_of_their_code() {
     common::check_against_cpu("a lone object at density 0.5", &f);
 }
 
+/// Objects whose styles name different brushes each paint with their own: on each plane the
+/// picture is exactly what a frame of that brush alone paints there (bleed 0 keeps each
+/// stroke to its object), the export names every stroke's brush, and the brushes differ
+/// where they should (so the comparison can fail).
+#[test]
+fn each_object_paints_with_its_own_brush() {
+    let p = planes();
+    let kinds = [BrushKind::Bristle, BrushKind::Flat, BrushKind::Splatter];
+    for anchor in [Anchor::Screen, Anchor::Surface] {
+        let s = settings(anchor);
+        let mixed = render(&p, &s, |k| StrokeStyle {
+            brush: Some(kinds[k].clone()),
+            ..s.style.clone()
+        });
+        assert_eq!(mixed.brushes, kinds);
+        let export = StrokeExport::of_frame(&mixed, s.background).unwrap();
+        let mut per = [0; 3];
+        for st in &export.strokes {
+            assert_eq!(st.brush, kinds[st.object as usize - 1].name());
+            per[st.object as usize - 1] += 1;
+        }
+        assert!(per.iter().all(|&n| n > 300), "{anchor:?}: {per:?}");
+        let objects = &mixed.gbuffer.as_ref().unwrap().object;
+        for (k, kind) in kinds.iter().enumerate() {
+            let alone_settings = RenderSettings {
+                brush: kind.clone(),
+                ..s.clone()
+            };
+            let alone = render(&p, &alone_settings, |_| s.style.clone());
+            assert_eq!(alone.brushes, std::slice::from_ref(kind));
+            assert_eq!(
+                alone.strokes, mixed.strokes,
+                "{anchor:?}: the strokes moved"
+            );
+            let (mut same, mut other_differ) = (0, 0);
+            for (i, (a, b)) in mixed.image.pixels().zip(alone.image.pixels()).enumerate() {
+                if objects[i] == k as u32 + 1 {
+                    assert_eq!(
+                        a,
+                        b,
+                        "{anchor:?}: plane {} at pixel {i} is not {kind:?}'s",
+                        k + 1
+                    );
+                    same += 1;
+                } else if objects[i] != 0 && a != b {
+                    other_differ += 1;
+                }
+            }
+            eprintln!("{anchor:?} {kind:?}: {same} pixels equal, {other_differ} differ elsewhere");
+            assert!(same > 5000 && other_differ > 500, "{anchor:?} {kind:?}");
+        }
+    }
+}
+
 /// A glTF file of one node whose two primitives, two quads side by side, have the materials
 /// "Fine" and "Broad" with these `extras` (JSON, or none).
 fn two_material_glb(fine: Option<&str>, broad: Option<&str>) -> Vec<u8> {
@@ -318,8 +374,8 @@ fn render_scene_file(
 
 #[test]
 fn each_material_paints_in_its_own_style_from_gltf_extras_or_a_scene_file() {
-    let fine = r#"{"painterly": {"brush.size": 1.5, "brush": {"width": 0.9}}}"#;
-    let broad = r#"{"painterly": {"brush.size": 6.0, "strokes.angle_variance": 0}}"#;
+    let fine = r#"{"painterly": {"brush.size": 1.5, "brush": {"width": 0.9, "kind": "flat"}}}"#;
+    let broad = r#"{"painterly": {"brush.size": 6.0, "brush.kind": "splatter", "strokes.angle_variance": 0}}"#;
     let (scene, f) = render_scene_file(&two_material_glb(Some(fine), Some(broad)), SCENE).unwrap();
     // The node's two materials differ in style: two objects.
     assert_eq!(scene.others.len(), 1);
@@ -345,15 +401,33 @@ fn each_material_paints_in_its_own_style_from_gltf_extras_or_a_scene_file() {
         seen[o - 1] += 1;
     }
     assert!(seen.iter().all(|&n| n > 100), "{seen:?}");
+    // Each material's strokes are painted with its own brush, and the export says which.
+    assert!(lines[0].contains("brush.kind flat"), "{lines:?}");
+    let export = StrokeExport::of_frame(&f, Vec3::ONE).unwrap();
+    let brushes: Vec<&str> = export.styles.iter().map(|s| s.brush.as_str()).collect();
+    assert_eq!(brushes, ["flat", "splatter"]);
+    for st in &export.strokes {
+        assert_eq!(
+            st.brush,
+            brushes[st.object as usize - 1],
+            "stroke {}",
+            st.order
+        );
+    }
 
-    // The same styles from a scene file's [[material]] entries: the same strokes.
+    // The same styles from a scene file's [[material]] entries: the same strokes and picture.
     let text = format!(
         "{SCENE}\n[[material]]\nname = \"Fine\"\nbrush.size = 1.5\nbrush.width = 0.9\n\
-         [[material]]\nname = \"Broad\"\n\"brush.size\" = 6.0\nstrokes.angle_variance = 0.0\n"
+         brush.kind = \"flat\"\n[[material]]\nname = \"Broad\"\n\"brush.size\" = 6.0\n\
+         \"brush.kind\" = \"splatter\"\nstrokes.angle_variance = 0.0\n"
     );
     let (scene2, f2) = render_scene_file(&two_material_glb(None, None), &text).unwrap();
     assert!(scene2.style_lines()[0].contains("[[material]] 1 'Fine'"));
     assert_eq!(f.strokes, f2.strokes, "extras and [[material]] differ");
+    assert!(
+        f.image == f2.image,
+        "extras and [[material]] paint differently"
+    );
     // A scene file's key wins over the file's own.
     let over = format!("{SCENE}\n[[material]]\nname = \"Fine\"\nbrush.size = 2.0\n");
     let (scene3, _) = render_scene_file(&two_material_glb(Some(fine), Some(broad)), &over).unwrap();

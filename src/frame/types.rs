@@ -269,8 +269,11 @@ pub struct ObjectStyle {
     pub density: f32,
     /// Each stroke's opacity (with the `OPACITY` variant).
     pub opacity: f32,
+    /// Its brush: a layer of the paint pass's brush array (with the `BRUSHES` variant;
+    /// [`crate::RenderSettings::frame_brushes`]), 0 in a frame of one brush.
+    pub brush: u32,
     /// Padding.
-    pub _pad: [f32; 3],
+    pub _pad: [f32; 2],
 }
 
 impl ObjectStyle {
@@ -281,9 +284,14 @@ impl ObjectStyle {
         s: &crate::RenderSettings,
         objects: &[Option<&crate::settings::StrokeStyle>],
     ) -> (Self, Vec<Self>) {
+        let (_, brushes) = s.frame_brushes(objects);
         let each = objects
             .iter()
-            .map(|o| Self::of(o.unwrap_or(&s.style), s.cell))
+            .zip(brushes)
+            .map(|(o, brush)| Self {
+                brush,
+                ..Self::of(o.unwrap_or(&s.style), s.cell)
+            })
             .collect();
         (Self::of(s.frame_style(objects), s.cell), each)
     }
@@ -301,7 +309,8 @@ impl ObjectStyle {
             conf_min_sq: style.confidence_min * style.confidence_min,
             density: style.density,
             opacity: style.opacity,
-            _pad: [0.0; 3],
+            brush: 0,
+            _pad: [0.0; 2],
         }
     }
 }
@@ -516,6 +525,7 @@ mod size_checks {
                 conf_min_sq,
                 density,
                 opacity,
+                brush,
             }),
             members!(SkinVertex { joints, weights }),
             members!(SkinParams {

@@ -170,9 +170,12 @@ impl Frame<'_> {
     /// The style of the frame's own uniform: a lone object's own, else the settings'
     /// ([`RenderSettings::frame_style`]).
     pub fn own_style(&self) -> &StrokeStyle {
-        let own: Vec<Option<&StrokeStyle>> =
-            self.objects.iter().map(|o| o.style.as_ref()).collect();
-        self.settings.frame_style(&own)
+        self.settings.frame_style(&self.own_styles())
+    }
+
+    /// Each object's own style (`None`: the settings').
+    pub fn own_styles(&self) -> Vec<Option<&StrokeStyle>> {
+        self.objects.iter().map(|o| o.style.as_ref()).collect()
     }
 }
 

@@ -33,7 +33,7 @@ impl Renderer {
             ..frame.clone()
         };
         let (layout, seeds) = self.frame_layout(&frame)?;
-        let mut res = self.take_resources(&s, layout, frame.objects.len(), &Readback::NONE)?;
+        let mut res = self.take_resources(&frame, layout, &Readback::NONE)?;
         let result = self.encode_into(&mut res, encoder, target, &frame, &seeds, None, false);
         self.put_back(res);
         result
@@ -72,16 +72,16 @@ impl Renderer {
         Ok((layout, seeds))
     }
 
-    /// The last frame's resources if they fit `s`, `layout` and the outputs `readback` asks
-    /// for (the normal attachment, the stroke-id target), else new ones (the passes then make
-    /// their own as the frame needs them).
+    /// The last frame's resources if they fit `frame`, `layout` and the outputs `readback`
+    /// asks for (the normal attachment, the stroke-id target), else new ones (the passes then
+    /// make their own as the frame needs them).
     pub(super) fn take_resources(
         &self,
-        s: &RenderSettings,
+        frame: &Frame<'_>,
         layout: FrameLayout,
-        objects: usize,
         readback: &Readback,
     ) -> Result<FrameResources> {
+        let (s, objects) = (frame.settings, frame.objects.len());
         if objects > MAX_OBJECTS {
             bail!(
                 "a frame draws at most {MAX_OBJECTS} objects (its object ids are 16-bit); this one \
@@ -94,7 +94,7 @@ impl Renderer {
                 normals: readback.normals,
                 ..self.gbuffer_variant(s, objects)
             },
-            brush: s.brush.clone(),
+            brushes: s.frame_brushes(&frame.own_styles()).0,
             brush_filter: s.accuracy.brush_filter,
             canvas: s.effects.canvas.then_some(s.canvas_size),
             stroke_ids: readback.stroke_ids && s.pipeline != Pipeline::Vertex,
@@ -144,6 +144,7 @@ impl Renderer {
             surface: ctx.surface,
             surface_runs: ctx.surface_runs,
             styles: ctx.styles,
+            brushes: ctx.res.key.brushes.clone(),
             layers: ctx.layers,
             draw_args: ctx.generate.is_some().then(|| ctx.res.draw_args.clone()),
         })

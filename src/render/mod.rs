@@ -117,6 +117,9 @@ pub struct FrameInfo {
     /// Each object's style as the styles buffer holds it (read where the frame has object
     /// ids, that is more than one object).
     pub styles: Vec<ObjectStyle>,
+    /// The brushes the frame painted with: one, or with the paint pass's BRUSHES variant
+    /// each layer of its brush array; an object's is `brushes[styles[i].brush]`.
+    pub brushes: Vec<crate::scene::brush::BrushKind>,
     /// Layered frames: each layer's uniform (empty for one layer).
     pub layers: Vec<LayerParams>,
     /// The compute pipeline's indirect draw arguments ([`DrawArgs`], with `instance_count` the
@@ -159,6 +162,8 @@ pub struct FrameOutput {
     pub surface_runs: Vec<RunTable>,
     /// Each object's style, as Generate read it with object ids.
     pub styles: Vec<ObjectStyle>,
+    /// The brushes the frame painted with ([`FrameInfo::brushes`]).
+    pub brushes: Vec<crate::scene::brush::BrushKind>,
     /// Curve strokes: each drawn stroke's `curve_points` control points in draw order, if
     /// [`Readback::strokes`].
     pub curves: Option<Vec<[f32; 2]>>,

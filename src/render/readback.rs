@@ -49,7 +49,7 @@ impl Renderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let (layout, seeds) = self.frame_layout(frame)?;
-        let mut res = self.take_resources(s, layout, frame.objects.len(), &readback)?;
+        let mut res = self.take_resources(frame, layout, &readback)?;
         let canvas = res
             .canvas
             .get_or_insert_with(|| {
@@ -178,6 +178,7 @@ impl Renderer {
             surface: info.surface,
             surface_runs: info.surface_runs,
             styles: info.styles,
+            brushes: info.brushes,
             layers: info.layers,
         })
     }

@@ -21,7 +21,9 @@ pub(crate) struct FrameKey {
     /// Size, grid, blocks and capacity.
     pub layout: FrameLayout,
     pub gbuffer: GBufferVariant,
-    pub brush: BrushKind,
+    /// The frame's brushes ([`crate::RenderSettings::frame_brushes`]): one texture, or with
+    /// several a texture array of them (the paint pass's BRUSHES variant).
+    pub brushes: Vec<BrushKind>,
     pub brush_filter: BrushFilter,
     /// The canvas weave's size, with the canvas effect on.
     pub canvas: Option<u32>,

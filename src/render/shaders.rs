@@ -49,6 +49,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "CANVAS",
     "LAYERS",
     "CURVE",
+    "BRUSHES",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -92,6 +92,37 @@ impl BrushMask {
         levels
     }
 
+    /// This mask at `width` x `height` (itself where it has that size): bilinear, texel
+    /// centres to texel centres, edges clamped.
+    pub fn resized(&self, width: u32, height: u32) -> BrushMask {
+        if (width, height) == (self.width, self.height) {
+            return self.clone();
+        }
+        let at = |x: i64, y: i64| {
+            let x = x.clamp(0, self.width as i64 - 1) as u32;
+            let y = y.clamp(0, self.height as i64 - 1) as u32;
+            self.texels[(y * self.width + x) as usize] as f32
+        };
+        let mut texels = Vec::with_capacity((width * height) as usize);
+        for y in 0..height {
+            let sy = (y as f32 + 0.5) * self.height as f32 / height as f32 - 0.5;
+            for x in 0..width {
+                let sx = (x as f32 + 0.5) * self.width as f32 / width as f32 - 0.5;
+                let (x0, y0) = (sx.floor(), sy.floor());
+                let (fx, fy) = (sx - x0, sy - y0);
+                let (x0, y0) = (x0 as i64, y0 as i64);
+                let top = at(x0, y0) * (1.0 - fx) + at(x0 + 1, y0) * fx;
+                let bottom = at(x0, y0 + 1) * (1.0 - fx) + at(x0 + 1, y0 + 1) * fx;
+                texels.push((top * (1.0 - fy) + bottom * fy).round().clamp(0.0, 255.0) as u8);
+            }
+        }
+        BrushMask {
+            width,
+            height,
+            texels,
+        }
+    }
+
     /// The next mip level: each texel the mean of the 2x2 (or, on an odd edge, 2x3, 3x2 or
     /// 3x3) block above it.
     fn half(&self) -> BrushMask {
@@ -130,6 +161,17 @@ impl BrushMask {
 }
 
 impl BrushKind {
+    /// Its name as a style or the command line gives it: `bristle`, `flat`, `splatter` or
+    /// the file's path.
+    pub fn name(&self) -> String {
+        match self {
+            BrushKind::Bristle => "bristle".to_string(),
+            BrushKind::Flat => "flat".to_string(),
+            BrushKind::Splatter => "splatter".to_string(),
+            BrushKind::File(p) => p.display().to_string(),
+        }
+    }
+
     /// The brush's mask (procedural, or read from its file).
     pub fn mask(&self) -> Result<BrushMask, BrushError> {
         match self {

@@ -78,6 +78,10 @@ pub struct StrokeStyle {
     pub density: f32,
     /// Each stroke's opacity (1: as the brush is).
     pub opacity: f32,
+    /// The brush of an object's or material's style (`brush.kind` in a style); `None` paints
+    /// with the frame's, [`RenderSettings::brush`]. A frame whose objects' brushes differ
+    /// binds them as one texture array (the paint pass's BRUSHES variant).
+    pub brush: Option<BrushKind>,
 }
 
 impl Default for StrokeStyle {
@@ -219,6 +223,7 @@ impl Default for RenderSettings {
                 depth_scale_max: 0.0,
                 density: 0.0,
                 opacity: 0.0,
+                brush: None,
             },
             gooch: Gooch {
                 k_blue: 0.0,
@@ -258,6 +263,32 @@ impl RenderSettings {
             [Some(own)] => own,
             _ => &self.style,
         }
+    }
+
+    /// The brushes a frame of objects whose own styles are `objects` paints with, each once
+    /// in the order the objects first use them (the frame's [`RenderSettings::brush`] for an
+    /// object whose style names none, and for a frame of no objects), and each object's
+    /// index into them: the paint pass's texture layers ([`crate::frame::types::ObjectStyle`]'s
+    /// `brush`).
+    pub fn frame_brushes(&self, objects: &[Option<&StrokeStyle>]) -> (Vec<BrushKind>, Vec<u32>) {
+        let mut brushes: Vec<BrushKind> = Vec::new();
+        let layers = objects
+            .iter()
+            .map(|o| {
+                let b = o.and_then(|o| o.brush.as_ref()).unwrap_or(&self.brush);
+                match brushes.iter().position(|k| k == b) {
+                    Some(i) => i as u32,
+                    None => {
+                        brushes.push(b.clone());
+                        brushes.len() as u32 - 1
+                    }
+                }
+            })
+            .collect();
+        if brushes.is_empty() {
+            brushes.push(self.brush.clone());
+        }
+        (brushes, layers)
     }
 
     /// Range checks of every value, naming its scene-file key and command-line option.

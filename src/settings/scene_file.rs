@@ -286,19 +286,22 @@ fn set<T>(slot: &mut T, value: Option<T>) {
 
 /// An `[[object]]`'s style: its `brush` and `strokes` keys over `scene`'s style (`None` when it
 /// gives none). Only the per-stroke keys may differ per object; a frame-wide key (the grid
-/// cell, the seeds, the brush texture) is an error that says so.
+/// cell, the seeds, the brush shape) is an error that says so. A brush file's path is relative
+/// to `base`, the scene file's folder.
 fn object_style(
     scene: &RenderSettings,
     brush: Option<BrushTable>,
     strokes: Option<StrokesTable>,
+    base: &std::path::Path,
 ) -> Result<Option<crate::settings::StrokeStyle>> {
     if brush.is_none() && strokes.is_none() {
         return Ok(None);
     }
     let mut s = scene.clone();
+    let mut kind = None;
     if let Some(b) = brush {
-        if b.kind.is_some() {
-            bail!("brush.kind is the whole frame's brush texture; it cannot differ per object");
+        if let Some(k) = &b.kind {
+            kind = Some(brush_kind(k, base).context("brush.kind")?);
         }
         b.apply(&mut s);
     }
@@ -331,9 +334,21 @@ fn object_style(
             frame_wide.join(", ")
         );
     }
-    s.style = style;
+    s.style = crate::settings::StrokeStyle {
+        brush: kind,
+        ..style
+    };
     s.check()?;
     Ok(Some(s.style))
+}
+
+/// The brush `name` names, a file's path relative to `base`.
+fn brush_kind(name: &str, base: &std::path::Path) -> Result<BrushKind> {
+    let kind: BrushKind = name.parse().map_err(anyhow::Error::msg)?;
+    Ok(match kind {
+        BrushKind::File(p) => BrushKind::File(base.join(p)),
+        k => k,
+    })
 }
 
 /// A built-in model by name (case-insensitive).
@@ -428,13 +443,7 @@ impl SceneSpec {
             b.apply(s);
             set(&mut s.shape, b.shape);
             if let Some(kind) = b.kind {
-                let kind: BrushKind = kind
-                    .parse()
-                    .map_err(|e| anyhow::anyhow!("{name}: brush.kind: {e}"))?;
-                s.brush = match kind {
-                    BrushKind::File(p) => BrushKind::File(base.join(p)),
-                    k => k,
-                };
+                s.brush = brush_kind(&kind, base).with_context(|| format!("{name}: brush.kind"))?;
             }
         }
         if let Some(t) = doc.strokes {
@@ -494,7 +503,7 @@ impl SceneSpec {
                 rotation: v(o.rotation, 0.0),
                 scale: v(o.scale, 1.0),
                 color: o.color.map(Vec3::from),
-                style: object_style(&spec.settings, o.brush, o.strokes)
+                style: object_style(&spec.settings, o.brush, o.strokes, base)
                     .with_context(|| at.clone())?,
                 paint,
             };
@@ -511,8 +520,9 @@ impl SceneSpec {
         }
         for (i, t) in doc.material.iter().flatten().enumerate() {
             let at = format!("{name} [[material]] {}", i + 1);
-            spec.materials
-                .push(crate::settings::style::MaterialSpec::from_toml(t, &at)?);
+            let mut m = crate::settings::style::MaterialSpec::from_toml(t, &at)?;
+            m.style = m.style.in_folder(base);
+            spec.materials.push(m);
         }
         spec.check()
             .with_context(|| format!("{name} has a bad value"))?;

@@ -11,6 +11,7 @@ use anyhow::{Result, bail};
 
 use super::params::{PARAMS, Param};
 use super::{RenderSettings, StrokeStyle};
+use crate::scene::brush::BrushKind;
 use crate::scene::mesh::painted::{MAP_KEYS, MapSource};
 
 /// The keys a style may set: the parameter table's per-stroke rows (what Generate reads per
@@ -67,6 +68,9 @@ pub struct Style {
     pub maps: Vec<StyleMap>,
     /// Its painted flow (`"flow": "_NAME"`): the attribute, and where it was set.
     pub flow: Option<(String, String)>,
+    /// Its brush (`"brush.kind": "flat"`, or a PNG file relative to the file that names it):
+    /// the brush, and where it was set.
+    pub brush: Option<(BrushKind, String)>,
 }
 
 impl Style {
@@ -90,8 +94,19 @@ impl Style {
             };
             style.flow = Some((name, from.to_string()));
         }
-        flatten(&rest, "", from, &mut style.keys)?;
+        flatten(&rest, "", from, &mut style)?;
         Ok(style)
+    }
+
+    /// This style with a brush file's relative path taken from `dir` (the folder of the file
+    /// that named it).
+    pub fn in_folder(mut self, dir: &std::path::Path) -> Self {
+        if let Some((BrushKind::File(p), _)) = &mut self.brush
+            && p.is_relative()
+        {
+            *p = dir.join(&*p);
+        }
+        self
     }
 
     /// Paints this style's maps and flow onto `mesh` from its attributes
@@ -138,7 +153,7 @@ impl Style {
 
     /// Whether it sets no key.
     pub fn is_empty(&self) -> bool {
-        self.keys.is_empty() && self.maps.is_empty() && self.flow.is_none()
+        self.keys.is_empty() && self.maps.is_empty() && self.flow.is_none() && self.brush.is_none()
     }
 
     /// This style's keys over `base`'s: `base`'s, then these (which win).
@@ -151,6 +166,7 @@ impl Style {
             keys,
             maps,
             flow: self.flow.clone().or_else(|| base.flow.clone()),
+            brush: self.brush.clone().or_else(|| base.brush.clone()),
         }
     }
 
@@ -164,6 +180,9 @@ impl Style {
             k.param
                 .set(&mut s, k.value)
                 .expect("a style's values were checked when it was read");
+        }
+        if let Some((b, _)) = &self.brush {
+            s.style.brush = Some(b.clone());
         }
         s.style
     }
@@ -199,6 +218,9 @@ impl Style {
         if let Some((name, from)) = &self.flow {
             lines.push(format!("flow along {name} ({from})"));
         }
+        if let Some((b, from)) = &self.brush {
+            lines.push(format!("brush.kind {} ({from})", b.name()));
+        }
         lines
     }
 }
@@ -214,6 +236,9 @@ pub fn difference(style: &StrokeStyle, base: &StrokeStyle, from: &str) -> Style 
     Style {
         maps: Vec::new(),
         flow: None,
+        brush: (style.brush != base.brush)
+            .then(|| style.brush.clone().map(|b| (b, from.to_string())))
+            .flatten(),
         keys: STYLE_KEYS
             .iter()
             .map(|k| Param::by_key(k))
@@ -317,13 +342,24 @@ fn flatten(
     map: &serde_json::Map<String, serde_json::Value>,
     prefix: &str,
     from: &str,
-    keys: &mut Vec<StyleKey>,
+    style: &mut Style,
 ) -> Result<()> {
     for (k, v) in map {
         let key = format!("{prefix}{k}");
         match v {
-            serde_json::Value::Object(inner) => flatten(inner, &format!("{key}."), from, keys)?,
-            _ => keys.push(style_key(&key, v, from)?),
+            serde_json::Value::Object(inner) => flatten(inner, &format!("{key}."), from, style)?,
+            _ if key == "brush.kind" => {
+                let serde_json::Value::String(name) = v else {
+                    bail!(
+                        "{from}: 'brush.kind' must name a brush: bristle, flat, splatter or a .png file (got {v})"
+                    );
+                };
+                let kind = name
+                    .parse::<BrushKind>()
+                    .map_err(|e| anyhow::anyhow!("{from}: brush.kind: {e}"))?;
+                style.brush = Some((kind, from.to_string()));
+            }
+            _ => style.keys.push(style_key(&key, v, from)?),
         }
     }
     Ok(())
@@ -333,7 +369,7 @@ fn style_key(key: &str, v: &serde_json::Value, from: &str) -> Result<StyleKey> {
     if !STYLE_KEYS.contains(&key) {
         let known = PARAMS.iter().any(|p| p.key == key);
         bail!(
-            "{from}: '{key}' {}; a style takes {}",
+            "{from}: '{key}' {}; a style takes {}, brush.kind",
             if known {
                 "applies to the whole frame, not to one material or object"
             } else {

@@ -105,12 +105,7 @@ pub(super) fn draw_ui(ui: &mut egui::Ui, s: &mut UiState, overlay: &str) {
             param_slider(ui, st, Param::by_key(key), label);
         }
         egui::ComboBox::from_label("brush")
-            .selected_text(match &st.brush {
-                BrushKind::Bristle => "bristle".to_string(),
-                BrushKind::Flat => "flat".to_string(),
-                BrushKind::Splatter => "splatter".to_string(),
-                BrushKind::File(p) => p.display().to_string(),
-            })
+            .selected_text(st.brush.name())
             .show_ui(ui, |ui| {
                 ui.selectable_value(&mut st.brush, BrushKind::Bristle, "bristle");
                 ui.selectable_value(&mut st.brush, BrushKind::Flat, "flat");

@@ -130,7 +130,7 @@ impl<'a> FrameContext<'a> {
                     .underpainted(underpaint)
             })
             .collect();
-        let own_styles: Vec<_> = frame.objects.iter().map(|o| o.style.as_ref()).collect();
+        let own_styles = frame.own_styles();
         let (own, styles) = ObjectStyle::of_frame(s, &own_styles);
         let painted = frame.objects.iter().any(|o| o.mesh.maps().is_some());
         let generate = generate.map(|g| g.with_frame_styles(&own, &styles, painted));

@@ -75,6 +75,8 @@ pub(crate) struct PlanContext<'a> {
     pub mv: GBufferVariant,
     pub generate: Option<GenerateVariant>,
     pub paint: PaintVariant,
+    /// Brushes the frame paints with ([`RenderSettings::frame_brushes`]).
+    pub brushes: usize,
     pub color: Resource,
     pub direction: Option<Resource>,
     pub depth: Resource,
@@ -125,10 +127,11 @@ impl<'a> PlanContext<'a> {
             .material
             .as_ref()
             .map_or((false, false), |m| (m.has_colors, !m.textures.is_empty()));
+        let brushes = s.frame_brushes(styles).0.len();
         let paint = if vertex {
             PaintVariant::FREE
         } else {
-            PaintVariant::of_settings(s, gv.object_ids)
+            PaintVariant::of_settings(s, gv.object_ids).with_brushes(brushes)
         };
         let blocks = |name| {
             buffer(
@@ -163,6 +166,7 @@ impl<'a> PlanContext<'a> {
             mv: gv.for_mesh(colors, textured),
             generate,
             paint,
+            brushes,
             color: texture("gbuffer.color", gv.precision.color_format(), w, h),
             direction: gv
                 .direction

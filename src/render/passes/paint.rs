@@ -112,7 +112,8 @@ pub struct PaintPass {
     /// Shared with the benchmark floor and the vertex baseline, which bind the same resources.
     pub pipeline_layout: wgpu::PipelineLayout,
     /// Every variant's layouts by [`PaintPass::slot`] (what it binds past `layout`'s four:
-    /// object ids at 4, the canvas and its sampler at 5 and 6); slot 0 is `layout`.
+    /// object ids at 4, the canvas and its sampler at 5 and 6, the curves at 7, the styles at
+    /// 8 with the brush array at 2); slot 0 is `layout`.
     layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
     /// The brush mask's sampler.
     pub samplers: [wgpu::Sampler; 3],
@@ -182,6 +183,8 @@ pub enum PaintBinding {
     GBufferColor,
     /// The brush mask (mipmapped).
     Brush,
+    /// The frame's brushes as one array, a layer each (BRUSHES, at the brush's number).
+    Brushes,
     /// The brush mask's sampler (its filter is an accuracy knob).
     BrushSampler,
     /// The G-buffer's object ids (frames of several objects).
@@ -192,27 +195,35 @@ pub enum PaintBinding {
     CanvasSampler,
     /// Curve strokes' control points.
     Curves,
+    /// The objects' styles (BRUSHES: each object's brush layer).
+    Styles,
 }
 
 impl PaintBinding {
     /// The bindings of `variant`, in binding order.
     pub fn of(variant: &PaintVariant) -> Vec<PaintBinding> {
-        Self::of_flags(variant.object_ids, variant.canvas, variant.curve)
+        Self::of_flags(
+            variant.object_ids,
+            variant.canvas,
+            variant.curve,
+            variant.brushes,
+        )
     }
 
-    /// The bindings of a variant with (or without) object ids, the canvas and curves: the only
-    /// fields of a [`PaintVariant`] that add bindings.
-    fn of_flags(object_ids: bool, canvas: bool, curve: bool) -> Vec<PaintBinding> {
+    /// The bindings of a variant with (or without) object ids, the canvas, curves and
+    /// several brushes: the only fields of a [`PaintVariant`] that add bindings.
+    fn of_flags(object_ids: bool, canvas: bool, curve: bool, brushes: bool) -> Vec<PaintBinding> {
         use PaintBinding::*;
         [
             Some(Frame),
             Some(GBufferColor),
-            Some(Brush),
+            Some(if brushes { Brushes } else { Brush }),
             Some(BrushSampler),
-            object_ids.then_some(ObjectIds),
+            (object_ids || brushes).then_some(ObjectIds),
             canvas.then_some(Canvas),
             canvas.then_some(CanvasSampler),
             curve.then_some(Curves),
+            brushes.then_some(Styles),
         ]
         .into_iter()
         .flatten()
@@ -221,7 +232,17 @@ impl PaintBinding {
 
     /// Its `@binding` number (fixed: a variant leaves gaps).
     pub fn number(self) -> u32 {
-        self as u32
+        match self {
+            Self::Frame => 0,
+            Self::GBufferColor => 1,
+            Self::Brush | Self::Brushes => 2,
+            Self::BrushSampler => 3,
+            Self::ObjectIds => 4,
+            Self::Canvas => 5,
+            Self::CanvasSampler => 6,
+            Self::Curves => 7,
+            Self::Styles => 8,
+        }
     }
 
     /// Its layout entry.
@@ -236,24 +257,35 @@ impl PaintBinding {
             ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
             count: None,
         };
+        let storage = |n| wgpu::BindGroupLayoutEntry {
+            binding: n,
+            visibility: ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
         match self {
             Self::Frame => uniform_entry(n, both),
             Self::GBufferColor => {
                 texture_entry(n, both, TextureSampleType::Float { filterable: false })
             }
             Self::Brush | Self::Canvas => texture_entry(n, frag, filterable),
-            Self::BrushSampler | Self::CanvasSampler => sampler(n),
-            Self::ObjectIds => texture_entry(n, both, TextureSampleType::Uint),
-            Self::Curves => wgpu::BindGroupLayoutEntry {
+            Self::Brushes => wgpu::BindGroupLayoutEntry {
                 binding: n,
-                visibility: ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
+                visibility: frag,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: filterable,
+                    view_dimension: wgpu::TextureViewDimension::D2Array,
+                    multisampled: false,
                 },
                 count: None,
             },
+            Self::BrushSampler | Self::CanvasSampler => sampler(n),
+            Self::ObjectIds => texture_entry(n, both, TextureSampleType::Uint),
+            Self::Curves | Self::Styles => storage(n),
         }
     }
 }
@@ -268,13 +300,17 @@ impl Pipelines for PaintPass {
 impl PaintPass {
     /// The layouts, sampler and shader (pipelines come per format).
     pub fn new(device: &wgpu::Device) -> Self {
-        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..8)
+        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..16)
             .map(|slot| {
-                let entries: Vec<_> =
-                    PaintBinding::of_flags(slot & 1 != 0, slot & 2 != 0, slot & 4 != 0)
-                        .into_iter()
-                        .map(PaintBinding::layout_entry)
-                        .collect();
+                let entries: Vec<_> = PaintBinding::of_flags(
+                    slot & 1 != 0,
+                    slot & 2 != 0,
+                    slot & 4 != 0,
+                    slot & 8 != 0,
+                )
+                .into_iter()
+                .map(PaintBinding::layout_entry)
+                .collect();
                 let bind = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                     label: Some("painterly.paint"),
                     entries: &entries,
@@ -448,9 +484,12 @@ impl PaintPass {
     }
 
     /// Which of the layouts `variant` uses: bit 0 the object ids, bit 1 the canvas, bit 2 the
-    /// curve buffer.
+    /// curve buffer, bit 3 the brush array and the styles.
     pub fn slot(variant: &PaintVariant) -> usize {
-        variant.object_ids as usize | (variant.canvas as usize) << 1 | (variant.curve as usize) << 2
+        variant.object_ids as usize
+            | (variant.canvas as usize) << 1
+            | (variant.curve as usize) << 2
+            | (variant.brushes as usize) << 3
     }
 
     /// The pass's bind group for `variant`: frame uniform, G-buffer colour, brush mask and its
@@ -468,7 +507,7 @@ impl PaintPass {
             let resource = match b {
                 PaintBinding::Frame => inputs.frame.as_entire_binding(),
                 PaintBinding::GBufferColor => R::TextureView(inputs.gbuffer_color),
-                PaintBinding::Brush => R::TextureView(inputs.brush),
+                PaintBinding::Brush | PaintBinding::Brushes => R::TextureView(inputs.brush),
                 PaintBinding::BrushSampler => R::Sampler(&self.samplers[inputs.filter as usize]),
                 PaintBinding::ObjectIds => R::TextureView(
                     inputs
@@ -484,6 +523,10 @@ impl PaintPass {
                 PaintBinding::Curves => inputs
                     .curves
                     .ok_or("the paint variant reads curves the frame did not make")?
+                    .as_entire_binding(),
+                PaintBinding::Styles => inputs
+                    .styles
+                    .ok_or("the paint variant reads styles the frame did not give")?
                     .as_entire_binding(),
             };
             entries.push(wgpu::BindGroupEntry {
@@ -537,49 +580,76 @@ impl PaintPass {
         texture
     }
 
-    /// The brush mask and its mipmaps ([`BrushMask::mip_chain`]) as an R8Unorm texture.
+    /// The brush masks and their mipmaps ([`BrushMask::mip_chain`]) as an R8Unorm texture of
+    /// a layer each, all of the first's size (the others resampled to it), and its view: a 2D
+    /// view of one brush, an array view of several (BRUSHES).
     pub fn brush_texture(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        mask: &BrushMask,
-    ) -> wgpu::Texture {
-        let chain = mask.mip_chain();
+        masks: &[BrushMask],
+    ) -> (wgpu::Texture, wgpu::TextureView) {
+        let first = &masks[0];
+        let (width, height) = (first.width, first.height);
+        let chains: Vec<Vec<BrushMask>> = masks
+            .iter()
+            .map(|m| m.resized(width, height).mip_chain())
+            .collect();
+        let layers = masks.len() as u32;
         let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("painterly.paint.brush"),
+            label: Some(if layers > 1 {
+                "painterly.paint.brushes"
+            } else {
+                "painterly.paint.brush"
+            }),
             size: wgpu::Extent3d {
-                width: mask.width,
-                height: mask.height,
-                depth_or_array_layers: 1,
+                width,
+                height,
+                depth_or_array_layers: layers,
             },
-            mip_level_count: chain.len() as u32,
+            mip_level_count: chains[0].len() as u32,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: wgpu::TextureFormat::R8Unorm,
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
-        for (level, m) in chain.iter().enumerate() {
-            queue.write_texture(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &texture,
-                    mip_level: level as u32,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                &m.texels,
-                wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(m.width),
-                    rows_per_image: Some(m.height),
-                },
-                wgpu::Extent3d {
-                    width: m.width,
-                    height: m.height,
-                    depth_or_array_layers: 1,
-                },
-            );
+        for (layer, chain) in chains.iter().enumerate() {
+            for (level, m) in chain.iter().enumerate() {
+                queue.write_texture(
+                    wgpu::TexelCopyTextureInfo {
+                        texture: &texture,
+                        mip_level: level as u32,
+                        origin: wgpu::Origin3d {
+                            x: 0,
+                            y: 0,
+                            z: layer as u32,
+                        },
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    &m.texels,
+                    wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(m.width),
+                        rows_per_image: Some(m.height),
+                    },
+                    wgpu::Extent3d {
+                        width: m.width,
+                        height: m.height,
+                        depth_or_array_layers: 1,
+                    },
+                );
+            }
         }
-        texture
+        let view = texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("painterly.paint.brush"),
+            dimension: Some(if layers > 1 {
+                wgpu::TextureViewDimension::D2Array
+            } else {
+                wgpu::TextureViewDimension::D2
+            }),
+            ..Default::default()
+        });
+        (texture, view)
     }
 
     /// Records the pass into `canvas` (and with impasto, the strokes' heights into `heights`):
@@ -692,7 +762,7 @@ pub struct PaintInputs<'a> {
     pub frame: &'a wgpu::Buffer,
     /// The G-buffer colour.
     pub gbuffer_color: &'a wgpu::TextureView,
-    /// The brush mask.
+    /// The brush mask (with BRUSHES, the array of the frame's brushes).
     pub brush: &'a wgpu::TextureView,
     /// How it is sampled.
     pub filter: BrushFilter,
@@ -702,6 +772,8 @@ pub struct PaintInputs<'a> {
     pub canvas: Option<&'a wgpu::TextureView>,
     /// Curve strokes' control points, if the frame has them.
     pub curves: Option<&'a wgpu::Buffer>,
+    /// The objects' styles (read with BRUSHES).
+    pub styles: Option<&'a wgpu::Buffer>,
 }
 
 /// What the paint pass draws after the underpainting.

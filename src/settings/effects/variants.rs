@@ -152,6 +152,10 @@ pub struct PaintVariant {
     /// least half (`stroke_id_fs`), instead of its colour. Built only for a frame that reads
     /// the ids back (`Readback::stroke_ids`).
     pub stroke_id: bool,
+    /// The objects paint with different brushes: the brushes are one texture array, and
+    /// each stroke takes its object's layer (the object under its centre, from the G-buffer's
+    /// ids, and the styles buffer's `brush`).
+    pub brushes: bool,
 }
 
 impl PaintVariant {
@@ -163,6 +167,7 @@ impl PaintVariant {
         canvas: false,
         curve: false,
         stroke_id: false,
+        brushes: false,
     };
 
     /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
@@ -181,6 +186,15 @@ impl PaintVariant {
             canvas: s.effects.canvas,
             curve: s.shape == crate::settings::StrokeShape::Curve,
             stroke_id: false,
+            brushes: false,
+        }
+    }
+
+    /// This variant for a frame that paints with `brushes` brushes (BRUSHES from two).
+    pub fn with_brushes(self, brushes: usize) -> Self {
+        Self {
+            brushes: brushes > 1,
+            ..self
         }
     }
 
@@ -216,6 +230,9 @@ impl PaintVariant {
         if self.stroke_id {
             d.push("STROKE_ID");
         }
+        if self.brushes {
+            d.push("BRUSHES");
+        }
         d
     }
 
@@ -236,13 +253,16 @@ impl PaintVariant {
             for (impasto, canvas) in [(false, false), (true, false), (false, true), (true, true)] {
                 for curve in [false, true] {
                     for stroke_id in [false, true] {
-                        v.push(Self {
-                            impasto,
-                            canvas,
-                            curve,
-                            stroke_id,
-                            ..c
-                        });
+                        for brushes in [false, true] {
+                            v.push(Self {
+                                impasto,
+                                canvas,
+                                curve,
+                                stroke_id,
+                                brushes,
+                                ..c
+                            });
+                        }
                     }
                 }
             }

@@ -22,11 +22,14 @@ struct PaintBindings {
 }
 
 impl PaintBindings {
-    /// The brush of the frame's settings (its mask, which may be a file that fails to read)
-    /// and the weave of the frame's canvas size.
+    /// The frame's brushes (their masks, files among them that may fail to read) and the
+    /// weave of the frame's canvas size.
     fn new(ctx: &FrameContext<'_>) -> Result<Self> {
         let (device, queue) = (&ctx.r.gpu.device, &ctx.r.gpu.queue);
-        let brush = PaintPass::brush_texture(device, queue, &ctx.frame.settings.brush.mask()?);
+        let masks = (ctx.res.key.brushes.iter())
+            .map(|b| b.mask())
+            .collect::<Result<Vec<_>, _>>()?;
+        let (brush, brush_view) = PaintPass::brush_texture(device, queue, &masks);
         // The support is the same whatever the strokes' seed.
         let canvas = ctx.res.key.canvas.map(|size| {
             let t = PaintPass::canvas_texture(
@@ -38,7 +41,7 @@ impl PaintBindings {
             (t, v)
         });
         Ok(Self {
-            brush_view: brush.create_view(&Default::default()),
+            brush_view,
             _brush: brush,
             canvas,
             by_slot: HashMap::new(),
@@ -73,6 +76,7 @@ pub(crate) fn bind_group_of(
                     object_ids: res.object_ids_view.as_ref(),
                     canvas: bindings.canvas.as_ref().map(|(_, v)| v),
                     curves: res.curves.as_ref(),
+                    styles: Some(&res.styles),
                 },
             )
             .map_err(anyhow::Error::msg)

@@ -25,6 +25,7 @@ pub(super) fn variant(ctx: &FrameContext<'_>) -> (bool, PaintVariant) {
         PaintVariant::FREE
     } else {
         PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids)
+            .with_brushes(ctx.res.key.brushes.len())
     };
     (depth_test, variant)
 }
@@ -98,7 +99,19 @@ impl PassNode for Node {
             }
             reads.push(p.args.clone());
         }
-        reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
+        if p.paint.brushes {
+            reads.push(buffer(
+                "brushes",
+                format!("R8Unorm masks, {} layers", p.brushes),
+                128 * 128 * p.brushes as u64,
+            ));
+            if !p.paint.object_ids {
+                reads.extend(p.object_ids.clone());
+            }
+            reads.push(p.styles.clone());
+        } else {
+            reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
+        }
         if p.paint.canvas {
             let n = s.canvas_size as u64;
             reads.push(Resource {

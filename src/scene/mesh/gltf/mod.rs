@@ -236,7 +236,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
                     || format!("node {}", node.index()),
                     |n| format!("node '{n}'"),
                 );
-                let style = painterly_extras(node.extras(), &format!("{name} {label}"))
+                let style = painterly_extras(node.extras(), &format!("{name} {label}"), base)
                     .map_err(|e| fail(e.to_string()))?;
                 out.styles.parts.push(super::PartStyle {
                     label,
@@ -261,7 +261,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             || format!("material {}", m.index().unwrap_or(0)),
             |n| format!("material '{n}'"),
         );
-        let style = painterly_extras(m.extras(), &format!("{name} {label}"))
+        let style = painterly_extras(m.extras(), &format!("{name} {label}"), base)
             .map_err(|e| fail(e.to_string()))?;
         out.styles.materials.push(super::FileMaterial {
             name: m.name().map(str::to_string),
@@ -272,17 +272,26 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
 }
 
 /// The style of a node's or material's `extras.painterly` (none without it); `from` names
-/// the file and the node or material in its keys' sources and in errors.
+/// the file and the node or material in its keys' sources and in errors; a brush file is
+/// relative to `base`, the file's folder.
 fn painterly_extras(
     extras: &gltf::json::Extras,
     from: &str,
+    base: Option<&Path>,
 ) -> anyhow::Result<crate::settings::style::Style> {
     let Some(raw) = extras else {
         return Ok(Default::default());
     };
     let v: serde_json::Value = serde_json::from_str(raw.get())?;
     match v.get("painterly") {
-        Some(p) => crate::settings::style::Style::from_json(p, &format!("{from} extras.painterly")),
+        Some(p) => {
+            let style =
+                crate::settings::style::Style::from_json(p, &format!("{from} extras.painterly"))?;
+            Ok(match base {
+                Some(dir) => style.in_folder(dir),
+                None => style,
+            })
+        }
         None => Ok(Default::default()),
     }
 }
