@@ -43,11 +43,17 @@ pub enum AovLayer {
     Stroke,
     /// `coverage`: 1 on the objects, 0 on the background (the G-buffer's alpha).
     Coverage,
+    /// `style.object style.brush`: the style and brush of the stroke on top at each pixel (the
+    /// `stroke` layer's): the object whose style made it (its index + 1, its style the stroke
+    /// export's `styles[object - 1]`) and its brush's index + 1 in the header's
+    /// `painterly.brushes` (`1 bristle, 2 flat`); 0 where no stroke covers half of the pixel.
+    /// Compute pipeline only.
+    Style,
 }
 
 impl AovLayer {
     /// Every layer, in file order.
-    pub const ALL: [AovLayer; 8] = [
+    pub const ALL: [AovLayer; 9] = [
         Self::Color,
         Self::Base,
         Self::Depth,
@@ -55,18 +61,21 @@ impl AovLayer {
         Self::Direction,
         Self::Object,
         Self::Stroke,
+        Self::Style,
         Self::Coverage,
     ];
 
     /// What a frame must read back to write `layers`: the picture and the G-buffer, and
-    /// the normals and stroke ids only where the list names them.
+    /// the normals, stroke ids and strokes only where the list names them (the `style`
+    /// layer reads the ids and the strokes).
     pub fn readback(layers: &[AovLayer]) -> crate::Readback {
+        let style = layers.contains(&Self::Style);
         crate::Readback {
             image: true,
             gbuffer: true,
             normals: layers.contains(&Self::Normal),
-            stroke_ids: layers.contains(&Self::Stroke),
-            ..crate::Readback::NONE
+            stroke_ids: layers.contains(&Self::Stroke) || style,
+            strokes: style,
         }
     }
 
@@ -80,6 +89,7 @@ impl AovLayer {
             Self::Normal => "normal",
             Self::Object => "object",
             Self::Stroke => "stroke",
+            Self::Style => "style",
             Self::Coverage => "coverage",
         }
     }
@@ -94,6 +104,7 @@ impl AovLayer {
             Self::Normal => &["N.X", "N.Y", "N.Z"],
             Self::Object => &["object.id"],
             Self::Stroke => &["stroke.id"],
+            Self::Style => &["style.object", "style.brush"],
             Self::Coverage => &["coverage"],
         }
     }
@@ -232,9 +243,49 @@ mod write {
                 AovLayer::Coverage => {
                     out.push(float(names[0], g.color.iter().map(|t| t[3]).collect()));
                 }
+                AovLayer::Style => {
+                    if let Some((object, brush)) = style_channels(frame)? {
+                        out.push(float(names[0], object));
+                        out.push(float(names[1], brush));
+                    }
+                }
             }
         }
         Ok(out)
+    }
+
+    /// The `style` layer's channels: each pixel's top stroke's object and brush, each + 1
+    /// (from the stroke export's owner of each id); `None` for the vertex pipeline.
+    fn style_channels(frame: &FrameOutput) -> Result<Option<(Vec<f32>, Vec<f32>)>> {
+        if frame.generate.is_none() {
+            return Ok(None);
+        }
+        let ids = frame
+            .stroke_ids
+            .as_ref()
+            .context("the frame's stroke ids were not read back (Readback::stroke_ids)")?;
+        let export = crate::export::StrokeExport::of_frame(frame, glam::Vec3::ZERO)?;
+        let by_id: std::collections::HashMap<u32, u32> =
+            export.strokes.iter().map(|s| (s.id, s.object)).collect();
+        let brush_of = |object: u32| match object.checked_sub(1) {
+            Some(i) => frame.styles.get(i as usize).map_or(1, |s| s.brush + 1),
+            None => 1,
+        };
+        let (mut objects, mut brushes) = (Vec::with_capacity(ids.len()), Vec::new());
+        for &top in ids {
+            let object = top.checked_sub(1).and_then(|id| by_id.get(&id).copied());
+            objects.push(object.map_or(0.0, |o| o as f32));
+            brushes.push(object.map_or(0.0, |o| brush_of(o) as f32));
+        }
+        Ok(Some((objects, brushes)))
+    }
+
+    /// The header's list of the frame's brushes, numbered as the `style.brush` channel.
+    fn brush_list(frame: &FrameOutput) -> String {
+        let names: Vec<String> = (frame.brushes.iter().enumerate())
+            .map(|(i, b)| format!("{} {}", i + 1, b.name()))
+            .collect();
+        names.join(", ")
     }
 
     /// Writes `layers` of `frame` to `path` as one EXR layer of named channels (lossless ZIP
@@ -243,9 +294,16 @@ mod write {
         let g = frame.gbuffer.as_ref().context("no G-buffer read back")?;
         let channels = channels(frame, layers)?;
         let names = channels.iter().map(|c| c.name.to_string()).collect();
+        let mut attributes = LayerAttributes::named("painterly");
+        if layers.contains(&AovLayer::Style) {
+            attributes.other.insert(
+                Text::from("painterly.brushes"),
+                AttributeValue::Text(Text::from(brush_list(frame).as_str())),
+            );
+        }
         let layer = Layer::new(
             (g.width as usize, g.height as usize),
-            LayerAttributes::named("painterly"),
+            attributes,
             Encoding::SMALL_LOSSLESS,
             AnyChannels::sort(channels.into()),
         );

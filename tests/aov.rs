@@ -209,6 +209,75 @@ fn several_objects_have_their_ids_and_only_the_layers_asked_for_are_written() {
     }
 }
 
+/// The `style` layer: on three planes painted with three brushes (bleed 0 keeps each stroke
+/// on its own plane), every pixel a stroke covers names the plane under it as the style's
+/// object and that plane's brush, numbered as the header's `painterly.brushes` lists them.
+#[test]
+fn each_pixels_style_and_brush_are_its_top_strokes() {
+    use painterly::render::{Frame, Object};
+    use painterly::scene::brush::BrushKind;
+    let Some(py) = python() else { return };
+    let r = common::renderer();
+    let mesh = Builtin::Plane.mesh().prepare().unwrap();
+    let handle = r.upload_mesh(&mesh).unwrap();
+    let s = RenderSettings {
+        width: 240,
+        height: 80,
+        bleed: 0.0,
+        ..RenderSettings::default()
+    };
+    let kinds = [BrushKind::Bristle, BrushKind::Flat, BrushKind::Splatter];
+    let objects: Vec<Object> = (0..3)
+        .map(|k| {
+            Object::new(&handle)
+                .with_transform(glam::Mat4::from_translation(
+                    glam::Vec3::X * (k as f32 - 1.0) * 2.3,
+                ))
+                .with_style(painterly::StrokeStyle {
+                    brush: Some(kinds[k].clone()),
+                    ..s.style.clone()
+                })
+        })
+        .collect();
+    let bounds = mesh
+        .bounds
+        .transformed(&glam::Mat4::from_scale(glam::Vec3::new(3.4, 1.0, 1.0)));
+    let camera = painterly::scene::camera::OrbitCamera::fit(&bounds, 0.0, 0.0, 35.0, 3.0);
+    let readback = Readback {
+        strokes: true,
+        ..AovLayer::readback(&[AovLayer::Style, AovLayer::Object])
+    };
+    let frame = r
+        .render_frame(&Frame::orbit(&objects, &camera, &s), readback)
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let exr = dir.path().join("styles.exr");
+    let names = write_exr(&frame, &[AovLayer::Object, AovLayer::Style], &exr).unwrap();
+    assert_eq!(names, ["object.id", "style.object", "style.brush"]);
+    let (report, channel) = read_back(&py, &exr, dir.path());
+    assert_eq!(
+        report["texts"]["painterly.brushes"],
+        "1 bristle, 2 flat, 3 splatter"
+    );
+    let (ids, style, brush) = (
+        channel("object.id"),
+        channel("style.object"),
+        channel("style.brush"),
+    );
+    let tops = frame.stroke_ids.as_ref().unwrap();
+    let mut painted = [0; 3];
+    for i in 0..ids.len() {
+        if tops[i] == 0 {
+            assert_eq!((style[i], brush[i]), (0.0, 0.0), "pixel {i}");
+            continue;
+        }
+        assert_eq!(style[i], ids[i], "pixel {i}: the top stroke's object");
+        assert_eq!(brush[i], ids[i], "pixel {i}: plane k paints with brush k");
+        painted[ids[i] as usize - 1] += 1;
+    }
+    assert!(painted.iter().all(|&n| n > 1000), "{painted:?}");
+}
+
 #[test]
 fn normals_are_the_spheres_own() {
     // Each covered pixel's view-space position from its depth, against the sphere's centre:

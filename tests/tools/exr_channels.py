@@ -14,4 +14,7 @@ with OpenEXR.File(path, separate_channels=True) as f:
         pixels = channel.pixels
         info[name] = {"type": str(pixels.dtype), "shape": list(pixels.shape)}
         pixels.astype("<f4").tofile(f"{out}/{name}.f32")
-    print(json.dumps({"channels": info, "compression": str(f.header()["compression"])}))
+    header = f.header()
+    texts = {k: v for k, v in header.items() if isinstance(v, str)}
+    print(json.dumps({"channels": info, "compression": str(header["compression"]),
+                      "texts": texts}))
