@@ -1,4 +1,5 @@
-//! Writes `scenes/figure.glb`, the art-directed figure of the README: a head of fine strokes,
+//! Writes `scenes/figure.glb`, the art-directed figure of the README: a head of fine strokes
+//! (of the flat brush),
 //! a body of broad ones, an arm whose strokes are combed along it by a painted flow, and a
 //! ground with no strokes at all, each set by its material's `extras.painterly`.
 //!
@@ -57,7 +58,7 @@ fn parts() -> Vec<Part> {
                 ),
             ),
             color: [0.85, 0.62, 0.5],
-            style: json!({"brush.size": 1.5, "brush.width": 0.35, "strokes.color_variance": 0.06}),
+            style: json!({"brush.size": 1.5, "brush.width": 0.35, "brush.kind": "flat", "strokes.color_variance": 0.06}),
             flow: None,
         },
         Part {

@@ -478,7 +478,7 @@ fn objects_without_a_material_take_blenders_default_grey() {
 fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     let Some(s) = setup() else { return };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let ids = |case: &str| -> (Vec<f32>, usize) {
+    let render = |case: &str| {
         s.blender(
             &[FACTORY, &["--python"]].concat(),
             &[
@@ -489,7 +489,10 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
             ],
             &format!("styles.py {case}"),
         );
-        let e = s.exr(&format!("styles-{case}.exr"));
+        s.exr(&format!("styles-{case}.exr"))
+    };
+    let ids = |case: &str| -> (Vec<f32>, usize) {
+        let e = render(case);
         (e.pass("Stroke ID.X").to_vec(), e.width as usize)
     };
     // The material's panel: density 0, no stroke.
@@ -520,4 +523,26 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     println!("painted 0 over the left half: {far_left} stroke pixels there, {right} on the right");
     assert_eq!(far_left, 0, "strokes where the density map is 0");
     assert!(right > 5000, "{right}");
+    // Two materials on one object: each part in its own material's style (the left's density
+    // 0, the right's the scene's), as a glTF file's materials are split. The right part's
+    // seeds reach its very edge (the painted map above ramps down over the edge's triangles),
+    // so its strokes reach a little further over (15 px at most, seen; bleed is the scene's).
+    let (split, _) = ids("split");
+    let (left, far_left) = (columns(&split, 0, w / 2), columns(&split, 0, w / 2 - 20));
+    let right = columns(&split, w / 2, w);
+    println!(
+        "two materials, the left's at density 0: {left} stroke pixels left ({far_left} past 20 px), {right} right"
+    );
+    assert!(far_left == 0 && right > 5000, "{left} {far_left} {right}");
+    // The object's brush: the same strokes painted with another mask (which also moves the
+    // stroke-id pass's owners, whose test is the brush's coverage).
+    let (object_e, brush_e) = (render("object"), render("brush"));
+    let (a, b) = (object_e.pass("Combined.R"), brush_e.pass("Combined.R"));
+    let differ = a
+        .iter()
+        .zip(b)
+        .filter(|(x, y)| (*x - *y).abs() > 0.02)
+        .count();
+    println!("the splatter brush over the bristle: {differ} pixels differ in red");
+    assert!(differ > 2000, "{differ}");
 }

@@ -142,6 +142,21 @@ def _style_annotations():
         notes[name] = bpy.props.FloatProperty(
             name=_label(name), default=p["default"], min=p["min"], max=p["max"], description=p["doc"]
         )
+    notes["brush_kind"] = bpy.props.EnumProperty(
+        name="Brush",
+        description="The brush this material's or object's strokes are painted with",
+        items=[
+            ("SCENE", "Scene's", "The scene's brush"),
+            ("bristle", "Bristle", "Parallel bristle streaks with ragged ends"),
+            ("flat", "Flat", "A soft rounded rectangle"),
+            ("splatter", "Splatter", "Droplets scattered in an ellipse"),
+            ("FILE", "Image", "A PNG: its alpha, or its luminance without transparency"),
+        ],
+        default="SCENE",
+    )
+    notes["brush_file"] = bpy.props.StringProperty(
+        name="Brush image", subtype="FILE_PATH", description="The brush's PNG (Brush: Image)"
+    )
     notes["density_attribute"] = bpy.props.StringProperty(
         name="Density map",
         description="A colour attribute whose red channel (0..1) scales the density: 0 paints no "
@@ -162,7 +177,12 @@ class PainterlyStyle(bpy.types.PropertyGroup):
         import painterly
 
         keys = {p["name"]: p["key"] for p in painterly.params()}
-        return {keys[n]: getattr(self, n) for n in self.style_names if getattr(self, "use_" + n)}
+        style = {keys[n]: getattr(self, n) for n in self.style_names if getattr(self, "use_" + n)}
+        if self.brush_kind == "FILE":
+            style["brush.kind"] = bpy.path.abspath(self.brush_file)
+        elif self.brush_kind != "SCENE":
+            style["brush.kind"] = self.brush_kind
+        return style
 
 
 class PainterlyStylePanel(PainterlyPanel):
@@ -181,6 +201,9 @@ class PainterlyStylePanel(PainterlyPanel):
             sub = row.row()
             sub.active = getattr(st, "use_" + name)
             sub.prop(st, name, text="")
+        col.prop(st, "brush_kind")
+        if st.brush_kind == "FILE":
+            col.prop(st, "brush_file")
         if self.bl_context == "object" and context.object.type == "MESH":
             col.prop_search(st, "density_attribute", context.object.data, "color_attributes")
 

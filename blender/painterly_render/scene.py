@@ -121,6 +121,8 @@ def mesh_arrays(obj):
             "positions": co.reshape(-1, 3)[unique[:, 0].astype(np.int64)],
             "indices": inverse.reshape(-1, 3).astype(np.int64),
             "normals": unique[:, 1:4].astype(np.float32),
+            # Each vertex's material slot (the style split reads it; not painterly's).
+            "slot": slot,
         }
         # An object without a material shows Blender's default surface (DEFAULT_ALBEDO), as
         # Cycles and Eevee show it, not painterly's own default colour.
@@ -161,15 +163,47 @@ def density_map(obj, me, tri, vertex_of):
     return name, (red[vertex_of[tri]] if attr.domain == "POINT" else red[tri])
 
 
-def style_of(obj):
-    """An object's style dict (the file form): its first material's panel keys, then its
-    own over them; None where neither overrides anything."""
+def style_of(obj, material=None):
+    """A style dict (the file form) of an object's part painted with `material`: the
+    material's panel keys, then the object's own over them; None where neither overrides
+    anything."""
     style = {}
-    material = obj.material_slots[0].material if obj.material_slots else None
     if material is not None:
         style.update(material.painterly_style.style())
     style.update(obj.painterly_style.style())
     return style or None
+
+
+# The arrays of a mesh with one value per vertex (the rest describe the whole mesh).
+PER_VERTEX = ("positions", "normals", "colors", "uvs", "texture_of")
+
+
+def style_parts(obj, arrays):
+    """An object's arrays split by style: [(style, arrays)], one part per group of material
+    slots whose styles (`style_of`) are the same, each with its own vertices, in slot
+    order; the whole mesh as one part where every slot paints alike."""
+    materials = [s.material for s in obj.material_slots] or [None]
+    styles = [style_of(obj, m) for m in materials]
+    keys = [repr(sorted((st or {}).items())) for st in styles]
+    if len(set(keys)) == 1:
+        return [(styles[0], arrays)]
+    tri_slot = np.clip(arrays["slot"][arrays["indices"][:, 0]], 0, len(styles) - 1)
+    parts = []
+    for key in dict.fromkeys(keys):
+        slots = [i for i, k in enumerate(keys) if k == key]
+        tris = arrays["indices"][np.isin(tri_slot, slots)]
+        if len(tris) == 0:
+            continue
+        used, local = np.unique(tris, return_inverse=True)
+        part = {k: v for k, v in arrays.items() if k not in PER_VERTEX and k != "slot"}
+        for k in PER_VERTEX:
+            if k in arrays:
+                part[k] = arrays[k][used]
+        if "attributes" in arrays:
+            part["attributes"] = {n: v[used] for n, v in arrays["attributes"].items()}
+        part["indices"] = local.reshape(-1, 3).astype(np.int64)
+        parts.append((styles[slots[0]], part))
+    return parts
 
 
 def arrays_key(arrays):
@@ -215,18 +249,20 @@ def mesh_objects(depsgraph):
         source = obj.original.name
         if source not in key_of:
             a = mesh_arrays(obj)
-            key_of[source] = None if a is None else arrays_key(a)
+            key_of[source] = []
             if a is not None:
-                arrays.setdefault(key_of[source], a)
-        key = key_of[source]
-        if key is None:
-            continue
+                for style, part in style_parts(obj.original, a):
+                    part.pop("slot", None)
+                    key = arrays_key(part)
+                    arrays.setdefault(key, part)
+                    key_of[source].append((key, style))
         matrix = inst.matrix_world.copy()
         parent = inst.parent.original.name if inst.is_instance and inst.parent else ""
         corners = [matrix @ Vector(c) for c in obj.bound_box]
-        order = (source, parent, inst.random_id if inst.is_instance else 0)
-        style = style_of(obj.original)
-        placed.append((order, Placed(source, key, matrix, obj.original.pass_index, corners, style)))
+        for k, (key, style) in enumerate(key_of[source]):
+            order = (source, k, parent, inst.random_id if inst.is_instance else 0)
+            p = Placed(source, key, matrix, obj.original.pass_index, corners, style)
+            placed.append((order, p))
     placed.sort(key=lambda p: p[0])
     return [p for _, p in placed], arrays
 

@@ -355,8 +355,8 @@ def two_material_glb(fine=None, broad=None):
             + struct.pack("<I4s", len(binary), b"BIN\0") + binary)
 
 
-FINE = {"brush.size": 1.5, "brush": {"width": 0.9}}
-BROAD = {"brush.size": 6.0, "strokes.angle_variance": 0}
+FINE = {"brush.size": 1.5, "brush": {"width": 0.9, "kind": "flat"}}
+BROAD = {"brush.size": 6.0, "brush.kind": "splatter", "strokes.angle_variance": 0}
 
 
 def test_materials_take_their_styles_from_extras_or_a_keyword(renderer, tmp_path):
@@ -364,23 +364,28 @@ def test_materials_take_their_styles_from_extras_or_a_keyword(renderer, tmp_path
               effects={"depth_scale": False})
     extras = renderer.load(two_material_glb({"painterly": FINE}, {"painterly": BROAD}), "two.glb")
     plain = renderer.load(two_material_glb(), "two.glb")
-    a = renderer.render(extras, **kw)["strokes"]
-    b = renderer.render(plain, materials={"Fine": FINE, "Broad": BROAD}, **kw)["strokes"]
+    out_a = renderer.render(extras, **kw)
+    out_b = renderer.render(plain, materials={"Fine": FINE, "Broad": BROAD}, **kw)
+    a, b = out_a["strokes"], out_b["strokes"]
     assert a == b and len(a) > 200
+    assert (out_a["image"] == out_b["image"]).all(), "extras and materials= paint differently"
     lengths = {s["object"]: round(s["length"], 3) for s in a}
     assert lengths == {1: 6.0, 2: 24.0}, lengths
+    brushes = {s["object"]: s["brush"] for s in a}
+    assert brushes == {1: "flat", 2: "splatter"}, brushes
     # The scene file's [[material]] entries give the same strokes through the command line.
     (tmp_path / "two.glb").write_bytes(two_material_glb())
     (tmp_path / "two.toml").write_text(
         '[model]\nfile = "two.glb"\n[camera]\nyaw = 0.0\npitch = 0.0\n[image]\nwidth = 320\nheight = 160\n'
         '[strokes]\ncell = 4\nsize_variance = 0.0\n[effects]\ndepth_scale = false\n'
-        '[[material]]\nname = "Fine"\nbrush.size = 1.5\nbrush.width = 0.9\n'
-        '[[material]]\nname = "Broad"\nbrush.size = 6.0\nstrokes.angle_variance = 0.0\n'
+        '[[material]]\nname = "Fine"\nbrush.size = 1.5\nbrush.width = 0.9\nbrush.kind = "flat"\n'
+        '[[material]]\nname = "Broad"\nbrush.size = 6.0\nbrush.kind = "splatter"\nstrokes.angle_variance = 0.0\n'
     )
     subprocess.run([cli(), "render", "--scene", tmp_path / "two.toml", "--out", tmp_path / "two.png",
                     "--strokes", tmp_path / "two.json"], check=True, capture_output=True)
     c = json.loads((tmp_path / "two.json").read_text())["strokes"]
-    assert [(s["id"], s["object"], s["length"]) for s in c] == [(s["id"], s["object"], s["length"]) for s in a]
+    key = [(s["id"], s["object"], s["length"], s["brush"]) for s in a]
+    assert [(s["id"], s["object"], s["length"], s["brush"]) for s in c] == key
     with pytest.raises(painterly.Error, match=r"materials\['Fine'\]: 'brush.sise' is not a style key"):
         renderer.render(plain, materials={"Fine": {"brush.sise": 2}}, **kw)
 

@@ -99,8 +99,33 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
         s.style.density = 0.5;
     })?;
     push("painted maps of ones".into(), &|_| {})?;
-    let (_, scene, _) = out.last_mut().expect("just pushed");
+    // Brushes per style: a second, smaller knot in front of the first with the scene's
+    // brush, then with its own (the paint pass's BRUSHES variant: a brush array and a
+    // lookup per stroke).
+    push("two knots".into(), &|_| {})?;
+    push("two knots, two brushes".into(), &|_| {})?;
+    let n = out.len();
+    let (_, scene, _) = &mut out[n - 3];
     scene.mesh.maps = Some(vec![[1.0; 4]; scene.mesh.vertices.len()]);
+    for (i, brush) in [
+        (n - 2, None),
+        (n - 1, Some(crate::scene::brush::BrushKind::Flat)),
+    ] {
+        let (_, scene, s) = &mut out[i];
+        let c = scene.mesh.bounds.center();
+        scene.others.push(crate::scene::SceneObject {
+            mesh: scene.mesh.clone(),
+            transform: glam::Mat4::from_translation(c + glam::Vec3::new(0.4, -0.3, 0.9))
+                * glam::Mat4::from_scale(glam::Vec3::splat(0.35))
+                * glam::Mat4::from_translation(-c),
+            color: None,
+            style: Some(crate::settings::StrokeStyle {
+                brush,
+                ..s.style.clone()
+            }),
+            own: Default::default(),
+        });
+    }
     Ok(out)
 }
 

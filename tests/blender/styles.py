@@ -2,7 +2,9 @@
 above it, painted by the PAINTERLY engine with the Stroke ID pass, once for each case (its
 argument): `material` (the material's panel sets density 0), `object` (the object's panel sets
 density 1 over it), `half` (a colour attribute painted 0 over the left half, x < 0, as the
-density map). Writes OUT/styles-CASE.exr.
+density map), `brush` (as `object`, the object's panel naming the splatter brush), `split` (the
+left half's faces in the density-0 material, the right half's in a second material without a
+style: one object, two parts). Writes OUT/styles-CASE.exr.
 
 blender -b --factory-startup --addons painterly_render --python styles.py -- OUT CASE"""
 import sys
@@ -28,9 +30,15 @@ r.filepath = f"{out}/styles-{case}"
 
 material.painterly_style.use_density = True
 material.painterly_style.density = 0.0
-if case in ("object", "half"):
+if case in ("object", "half", "brush"):
     plane.painterly_style.use_density = True
     plane.painterly_style.density = 1.0
+if case == "brush":
+    plane.painterly_style.brush_kind = "splatter"
+if case == "split":
+    plane.data.materials.append(bpy.data.materials.new("Plain"))
+    for poly in plane.data.polygons:
+        poly.material_index = 1 if poly.center.x > 0 else 0
 if case == "half":
     attr = plane.data.color_attributes.new("Col", "FLOAT_COLOR", "POINT")
     for v, c in zip(plane.data.vertices, attr.data):
