@@ -493,7 +493,7 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     };
     let ids = |case: &str| -> (Vec<f32>, usize) {
         let e = render(case);
-        (e.pass("Stroke ID.X").to_vec(), e.width as usize)
+        (e.pass("Stroke ID.X").to_vec(), e.width)
     };
     // The material's panel: density 0, no stroke.
     let (material, _) = ids("material");

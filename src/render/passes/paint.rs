@@ -26,7 +26,6 @@ use crate::render::core::bindings::{
 };
 use crate::render::core::formats::{DEPTH_FORMAT, HEIGHT_FORMAT, STROKE_ID_FORMAT};
 use crate::render::core::state::Pipelines;
-use crate::scene::brush::BrushMask;
 use crate::settings::effects::{BrushFilter, PaintVariant};
 
 mod bindings;
@@ -578,78 +577,6 @@ impl PaintPass {
             size,
         );
         texture
-    }
-
-    /// The brush masks and their mipmaps ([`BrushMask::mip_chain`]) as an R8Unorm texture of
-    /// a layer each, all of the first's size (the others resampled to it), and its view: a 2D
-    /// view of one brush, an array view of several (BRUSHES).
-    pub fn brush_texture(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        masks: &[BrushMask],
-    ) -> (wgpu::Texture, wgpu::TextureView) {
-        let first = &masks[0];
-        let (width, height) = (first.width, first.height);
-        let chains: Vec<Vec<BrushMask>> = masks
-            .iter()
-            .map(|m| m.resized(width, height).mip_chain())
-            .collect();
-        let layers = masks.len() as u32;
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(if layers > 1 {
-                "painterly.paint.brushes"
-            } else {
-                "painterly.paint.brush"
-            }),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: layers,
-            },
-            mip_level_count: chains[0].len() as u32,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::R8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
-        for (layer, chain) in chains.iter().enumerate() {
-            for (level, m) in chain.iter().enumerate() {
-                queue.write_texture(
-                    wgpu::TexelCopyTextureInfo {
-                        texture: &texture,
-                        mip_level: level as u32,
-                        origin: wgpu::Origin3d {
-                            x: 0,
-                            y: 0,
-                            z: layer as u32,
-                        },
-                        aspect: wgpu::TextureAspect::All,
-                    },
-                    &m.texels,
-                    wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(m.width),
-                        rows_per_image: Some(m.height),
-                    },
-                    wgpu::Extent3d {
-                        width: m.width,
-                        height: m.height,
-                        depth_or_array_layers: 1,
-                    },
-                );
-            }
-        }
-        let view = texture.create_view(&wgpu::TextureViewDescriptor {
-            label: Some("painterly.paint.brush"),
-            dimension: Some(if layers > 1 {
-                wgpu::TextureViewDimension::D2Array
-            } else {
-                wgpu::TextureViewDimension::D2
-            }),
-            ..Default::default()
-        });
-        (texture, view)
     }
 
     /// Records the pass into `canvas` (and with impasto, the strokes' heights into `heights`):
