@@ -704,3 +704,39 @@ fn application_attributes_load() {
         .collect();
     assert_eq!(a.values, want);
 }
+
+/// A flow attribute is a direction in the mesh's own space: a node turned a quarter about z
+/// (and scaled by 2) turns its flow with its positions, the flow's length (its weight) kept.
+#[test]
+fn a_flow_turns_with_its_nodes_transform() {
+    let dir = tempfile::tempdir().unwrap();
+    let turned = r#"[{"mesh": 0, "rotation": [0, 0, 0.70710678, 0.70710678], "scale": [2, 2, 2]}]"#;
+    let json = triangle_json(None, 3, 4, turned).replace(
+        r#""attributes": {"POSITION": 0}"#,
+        r#""attributes": {"POSITION": 0, "_FLOW": 0}"#,
+    );
+    let mut mesh = load(&glb(&json, &triangle_bin()), dir.path()).unwrap();
+    // The positions are baked: (1, 0, 0) is at (0, 2, 0).
+    assert!((mesh.positions[1] - glam::Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5);
+    mesh.paint(&[], Some("_FLOW")).unwrap();
+    let flow = mesh.painted.flow.as_ref().unwrap();
+    let want = [glam::Vec3::ZERO, glam::Vec3::Y, -glam::Vec3::X];
+    for (got, want) in flow.iter().zip(want) {
+        assert!((*got - want).length() < 1e-5, "{got} is not {want}");
+    }
+    // An untransformed node's flow is as written.
+    let mut plain = load(
+        &glb(
+            &triangle_json(None, 3, 4, ONE_NODE).replace(
+                r#""attributes": {"POSITION": 0}"#,
+                r#""attributes": {"POSITION": 0, "_FLOW": 0}"#,
+            ),
+            &triangle_bin(),
+        ),
+        dir.path(),
+    )
+    .unwrap();
+    plain.paint(&[], Some("_FLOW")).unwrap();
+    assert_eq!(plain.painted.flow.as_ref().unwrap()[1], glam::Vec3::X);
+    assert!(plain.node_of.is_empty());
+}

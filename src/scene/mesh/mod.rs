@@ -273,6 +273,12 @@ pub struct Mesh {
     pub attributes: Vec<painted::VertexAttribute>,
     /// What a style painted onto the mesh from its attributes ([`Mesh::paint`]).
     pub painted: painted::Painted,
+    /// Per vertex, an index into `node_linear`: the linear part of the glTF node transform
+    /// baked into its position, which a flow attribute (a direction in the mesh's own space)
+    /// is carried by too; empty where nothing was baked (identity).
+    pub node_of: Vec<u32>,
+    /// The baked transforms' linear parts `node_of` indexes.
+    pub node_linear: Vec<glam::Mat3>,
 }
 
 impl Mesh {
@@ -326,6 +332,8 @@ impl Mesh {
                 maps: self.painted.maps.as_ref().map(|m| pick(m, &used)),
                 flow: self.painted.flow.as_ref().map(|f| pick(f, &used)),
             },
+            node_of: pick(&self.node_of, &used),
+            node_linear: self.node_linear.clone(),
         }
     }
 }

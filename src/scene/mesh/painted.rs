@@ -121,16 +121,20 @@ impl Mesh {
         }
         if let Some(name) = flow {
             let a = self.attribute(name)?;
-            self.painted.flow = Some(
-                a.values
-                    .iter()
-                    .map(|x| {
-                        x.map_or(Vec3::ZERO, |x| Vec3::new(x[0], x[1], x[2]))
-                            .clamp_length_max(1.0)
-                    })
-                    .map(|v| if v.is_finite() { v } else { Vec3::ZERO })
-                    .collect(),
-            );
+            // In the mesh's own space: turned by the node transform baked into the vertex
+            // (its weight, the length, kept).
+            let baked = |i: usize, v: Vec3| match self.node_of.get(i) {
+                Some(&k) => (self.node_linear[k as usize] * v).normalize_or_zero() * v.length(),
+                None => v,
+            };
+            let flow = (a.values.iter().enumerate())
+                .map(|(i, x)| {
+                    let v = x.map_or(Vec3::ZERO, |x| Vec3::new(x[0], x[1], x[2]));
+                    baked(i, v.clamp_length_max(1.0))
+                })
+                .map(|v| if v.is_finite() { v } else { Vec3::ZERO })
+                .collect();
+            self.painted.flow = Some(flow);
         }
         Ok(())
     }
