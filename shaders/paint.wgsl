@@ -27,7 +27,11 @@
 @group(0) @binding(4) var object_ids: texture_2d<u32>;
 #endif
 #if BRUSHES
-// Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its brush layer.
+// Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its brush layer (and with
+// OBJECT_BLEED its bleed).
+@group(0) @binding(8) var<storage, read> styles: array<ObjectStyle>;
+#elif OBJECT_BLEED
+// Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its bleed.
 @group(0) @binding(8) var<storage, read> styles: array<ObjectStyle>;
 #endif
 #if CURVE
@@ -260,8 +264,17 @@ fn stroke_vs(
     out.center = s.center;
     out.object = paint_owner(s.center);
 #if CLIP_SOFT
+#if OBJECT_BLEED
+    // The stroke's own object's bleed: at 1 no clip (a fade below 0 says so), at 0 a hard one.
+    var b = 1.0;
+    if (out.object > 0u && out.object <= arrayLength(&styles)) {
+        b = styles[out.object - 1u].bleed;
+    }
+    out.fade = select(s.half_size.y * b / max(1.0 - b, 1e-6), -1.0, b >= 1.0);
+#else
     let b = frame.paint.x;
     out.fade = s.half_size.y * b / max(1.0 - b, 1e-6);
+#endif
 #endif
 #endif
     return out;
@@ -296,7 +309,16 @@ fn stroke_paint(in: StrokeOut, coverage: f32) -> vec4<f32> {
         }
     }
     let outside = length(to_center) * f32(k) / f32(CLIP_TAPS);
+#if OBJECT_BLEED
+    if (in.fade == 0.0 && outside > 0.0) {
+        discard;
+    }
+    if (in.fade > 0.0) {
+        alpha = alpha * (1.0 - smoothstep(0.0, in.fade, outside));
+    }
+#else
     alpha = alpha * (1.0 - smoothstep(0.0, in.fade, outside));
+#endif
 #else
     if (paint_owner(in.clip.xy) != in.object) {
         discard;

@@ -151,7 +151,8 @@ struct ObjectStyle {
     opacity: f32,
     // Its brush's layer of the paint pass's brush array (paint.wgsl BRUSHES).
     brush: u32,
-    _pad_b: f32,
+    // How far its strokes bleed (paint.wgsl OBJECT_BLEED).
+    bleed: f32,
     _pad_c: f32,
 }
 

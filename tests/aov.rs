@@ -220,12 +220,12 @@ fn each_pixels_style_and_brush_are_its_top_strokes() {
     let r = common::renderer();
     let mesh = Builtin::Plane.mesh().prepare().unwrap();
     let handle = r.upload_mesh(&mesh).unwrap();
-    let s = RenderSettings {
+    let mut s = RenderSettings {
         width: 240,
         height: 80,
-        bleed: 0.0,
         ..RenderSettings::default()
     };
+    s.style.bleed = 0.0;
     let kinds = [BrushKind::Bristle, BrushKind::Flat, BrushKind::Splatter];
     let objects: Vec<Object> = (0..3)
         .map(|k| {
@@ -390,7 +390,7 @@ fn stroke_ids_are_the_strokes_on_top_and_cost_the_painting_nothing() {
     // Bleed 1 and the full-size mask: the CPU's rasterisation needs no silhouette clip and no
     // mip chain to be the pass's twin.
     let mut s = common::settings(200, 150, 7);
-    s.bleed = 1.0;
+    s.style.bleed = 1.0;
     s.accuracy.brush_filter = BrushFilter::Bilinear;
     let scene = common::builtin_scene(Builtin::Torus, &s);
     let r = common::renderer();

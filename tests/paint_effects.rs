@@ -205,7 +205,7 @@ fn the_underpainting_is_the_same_whichever_pass_paints_it() {
     let cases: [(&str, Change); 4] = [
         ("default", |_| {}),
         ("impasto", |s| s.effects.impasto = true),
-        ("bleed 0", |s| s.bleed = 0.0),
+        ("bleed 0", |s| s.style.bleed = 0.0),
         ("vertex pipeline", |s| {
             s.pipeline = painterly::settings::Pipeline::Vertex
         }),

@@ -181,7 +181,12 @@ fn paint_variants_declare_only_their_own_code() {
         // The brush array and its per-stroke layer only where the objects' brushes differ.
         assert_eq!(source.contains("texture_2d_array"), v.brushes);
         assert_eq!(source.contains("brush_layer("), v.brushes);
-        assert_eq!(source.contains("var<storage, read> styles"), v.brushes);
+        assert_eq!(
+            source.contains("var<storage, read> styles"),
+            v.brushes || v.object_bleed
+        );
+        // The per-object bleed only where the objects' bleeds differ.
+        assert_eq!(source.contains("styles[out.object"), v.object_bleed);
     }
 }
 

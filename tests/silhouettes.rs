@@ -16,11 +16,11 @@ fn settings(bleed: f32) -> RenderSettings {
         width: 320,
         height: 200,
         cell: 4,
-        bleed,
         background: Vec3::ZERO,
         anchor: painterly::settings::effects::Anchor::Screen,
         ..RenderSettings::default()
     };
+    s.style.bleed = bleed;
     s.effects.underpainting = false;
     s.effects.color_variance = false;
     s.style.length = 4.0;

@@ -32,9 +32,9 @@ fn settings(anchor: Anchor) -> RenderSettings {
         cell: 3,
         anchor,
         seeds: 200_000,
-        bleed: 0.0,
         ..RenderSettings::default()
     };
+    s.style.bleed = 0.0;
     s.effects.lod_fade = false;
     s
 }
@@ -282,6 +282,73 @@ fn each_object_paints_with_its_own_brush() {
             eprintln!("{anchor:?} {kind:?}: {same} pixels equal, {other_differ} differ elsewhere");
             assert!(same > 5000 && other_differ > 500, "{anchor:?} {kind:?}");
         }
+    }
+}
+
+/// Objects whose styles differ in bleed each keep to their own: near each plane (within 6 px
+/// of it and farther from the others) the picture is exactly what a frame of that bleed alone
+/// paints, clipped at 0, faded at 0.5, free at 1 (the per-object clip reads each object's
+/// bleed from the styles buffer; a frame of one bleed compiles none of it).
+#[test]
+fn each_object_bleeds_as_its_own_style_says() {
+    let p = planes();
+    let bleeds = [0.0, 0.5, 1.0];
+    for anchor in [Anchor::Screen, Anchor::Surface] {
+        let s = settings(anchor);
+        let style = |b: f32| StrokeStyle {
+            bleed: b,
+            ..s.style.clone()
+        };
+        let mixed = render(&p, &s, |k| style(bleeds[k]));
+        let g = mixed.gbuffer.as_ref().unwrap();
+        let (w, h) = (g.width as i64, g.height as i64);
+        // Each pixel's nearest plane within 6 px, where only one is that near.
+        let mut near = vec![0u32; g.object.len()];
+        for y in 0..h {
+            for x in 0..w {
+                let mut seen = 0u32;
+                for dy in -6..=6i64 {
+                    for dx in -6..=6i64 {
+                        let (u, v) = (x + dx, y + dy);
+                        if (0..w).contains(&u) && (0..h).contains(&v) {
+                            let o = g.object[(v * w + u) as usize];
+                            if o > 0 {
+                                seen |= 1 << o;
+                            }
+                        }
+                    }
+                }
+                if seen.count_ones() == 1 {
+                    near[(y * w + x) as usize] = seen.trailing_zeros();
+                }
+            }
+        }
+        // The picture without strokes: what the background is where no stroke spills.
+        let bare = render(&p, &s, |_| dense(&s, 0.0));
+        let mut spill = [0usize; 3];
+        for (k, &b) in bleeds.iter().enumerate() {
+            let alone = render(&p, &s, |_| style(b));
+            assert_eq!(alone.strokes, mixed.strokes, "{anchor:?}: the strokes moved");
+            let (mut same, mut off) = (0, 0);
+            let pixels = mixed.image.pixels().zip(alone.image.pixels());
+            for (i, ((a, c), d)) in pixels.zip(bare.image.pixels()).enumerate() {
+                if near[i] == k as u32 + 1 {
+                    assert_eq!(a, c, "{anchor:?}: pixel {i} near plane {} (bleed {b})", k + 1);
+                    same += 1;
+                    if g.object[i] == 0 && a != d {
+                        off += 1;
+                    }
+                }
+            }
+            spill[k] = off;
+            assert!(same > 9604, "{anchor:?}: {same}");
+        }
+        eprintln!("{anchor:?}: paint off the planes of bleed 0, 0.5, 1: {spill:?} px");
+        assert!(spill[0] == 0 && spill[1] > 0 && spill[2] > spill[1], "{anchor:?}: {spill:?}");
+        let v = painterly::render::passes::paint::source(
+            &painterly::settings::effects::PaintVariant::of_settings(&s, true, None),
+        );
+        assert!(v.contains("styles[out.object"));
     }
 }
 

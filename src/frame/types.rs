@@ -272,8 +272,11 @@ pub struct ObjectStyle {
     /// Its brush: a layer of the paint pass's brush array (with the `BRUSHES` variant;
     /// [`crate::RenderSettings::frame_brushes`]), 0 in a frame of one brush.
     pub brush: u32,
+    /// How far its strokes bleed past its silhouette (the paint pass's `OBJECT_BLEED`, where
+    /// the objects' bleeds differ).
+    pub bleed: f32,
     /// Padding.
-    pub _pad: [f32; 2],
+    pub _pad: f32,
 }
 
 impl ObjectStyle {
@@ -310,7 +313,8 @@ impl ObjectStyle {
             density: style.density,
             opacity: style.opacity,
             brush: 0,
-            _pad: [0.0; 2],
+            bleed: style.bleed,
+            _pad: 0.0,
         }
     }
 }
@@ -526,6 +530,7 @@ mod size_checks {
                 density,
                 opacity,
                 brush,
+                bleed,
             }),
             members!(SkinVertex { joints, weights }),
             members!(SkinParams {

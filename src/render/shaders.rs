@@ -50,6 +50,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "LAYERS",
     "CURVE",
     "BRUSHES",
+    "OBJECT_BLEED",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -78,6 +78,11 @@ pub struct StrokeStyle {
     pub density: f32,
     /// Each stroke's opacity (1: as the brush is).
     pub opacity: f32,
+    /// How far strokes paint past their object's silhouette: 0 clipped to its coverage in the
+    /// paint pass, 1 free (no clip code at all), between a soft falloff over `bleed / (1 -
+    /// bleed)` stroke half-widths. Objects whose styles differ in it take the paint pass's
+    /// per-object clip ([`RenderSettings::frame_bleed`]).
+    pub bleed: f32,
     /// The brush of an object's or material's style (`brush.kind` in a style); `None` paints
     /// with the frame's, [`RenderSettings::brush`]. A frame whose objects' brushes differ
     /// binds them as one texture array (the paint pass's BRUSHES variant).
@@ -130,12 +135,8 @@ pub struct RenderSettings {
     pub seed: u32,
     /// Grid cell edge in pixels: one candidate stroke per cell.
     pub cell: u32,
-    /// Stroke size, orientation and colour.
+    /// Stroke size, orientation and colour (and how far strokes bleed past their object).
     pub style: StrokeStyle,
-    /// How far strokes paint past their object's silhouette: 0 clipped to its coverage in the
-    /// paint pass, 1 free (no clip code at all), between a soft falloff over `bleed / (1 -
-    /// bleed)` stroke half-widths.
-    pub bleed: f32,
     /// Dab or curve.
     pub shape: StrokeShape,
     /// Curve: segments of a ribbon.
@@ -198,7 +199,6 @@ impl Default for RenderSettings {
             height: 0,
             seed: 0,
             cell: 0,
-            bleed: 0.0,
             shape: StrokeShape::Dab,
             max_segments: 0,
             curve_tolerance: 0.0,
@@ -223,6 +223,7 @@ impl Default for RenderSettings {
                 depth_scale_max: 0.0,
                 density: 0.0,
                 opacity: 0.0,
+                bleed: 0.0,
                 brush: None,
             },
             gooch: Gooch {
@@ -263,6 +264,15 @@ impl RenderSettings {
             [Some(own)] => own,
             _ => &self.style,
         }
+    }
+
+    /// The bleed every object of a frame whose own styles are `objects` shares (a frame of
+    /// none: the settings'), or `None` where the objects' bleeds differ (the paint pass then
+    /// reads each object's from the styles buffer).
+    pub fn frame_bleed(&self, objects: &[Option<&StrokeStyle>]) -> Option<f32> {
+        let bleed = |o: &Option<&StrokeStyle>| o.unwrap_or(&self.style).bleed;
+        let first = objects.first().map_or(self.style.bleed, bleed);
+        objects.iter().all(|o| bleed(o) == first).then_some(first)
     }
 
     /// The brushes a frame of objects whose own styles are `objects` paints with, each once

@@ -313,7 +313,7 @@ params! {
         "Stroke length in grid cells at the model's centre depth"
     width: f32 = 0.45, 0.05 => 4.0, Some("brush-width"), style.width_ratio;
         "Stroke width as a fraction of its length"
-    bleed: f32 = 1.0, 0.0 => 1.0, Some("bleed"), bleed;
+    bleed: f32 = 1.0, 0.0 => 1.0, Some("bleed"), style.bleed;
         "How far strokes paint past their object's silhouette: 0 clipped to it, 1 free, between a soft falloff"
     max_segments: u32 = 8, 1 => 16, Some("max-segments"), max_segments;
         "Curve strokes: segments of each ribbon"

@@ -328,10 +328,10 @@ fn object_style(
             .map(|p| p.key)
             .collect();
         bail!(
-            "{} applies to the whole frame; per object only the stroke style can differ \
-             (brush.size, brush.width, strokes.size_variance, angle_variance, color_variance, \
-             fallback_angle, confidence_min)",
-            frame_wide.join(", ")
+            "{} applies to the whole frame; per object only the stroke style can differ ({}, \
+             brush.kind)",
+            frame_wide.join(", "),
+            crate::settings::style::STYLE_KEYS.join(", ")
         );
     }
     s.style = crate::settings::StrokeStyle {

@@ -21,6 +21,7 @@ pub const STYLE_KEYS: &[&str] = &[
     "brush.size",
     "brush.width",
     "brush.opacity",
+    "brush.bleed",
     "strokes.density",
     "strokes.size_variance",
     "strokes.angle_variance",

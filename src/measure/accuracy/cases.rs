@@ -124,7 +124,7 @@ pub fn cases(quick: bool) -> Result<Vec<Case>> {
     let bleeds: &[f32] = if quick { &[0.0] } else { &[0.0, 0.5] };
     for &b in bleeds {
         add("bleed", format!("bleed {b}"), Truth::Tube, 0.0, &|s| {
-            s.bleed = b
+            s.style.bleed = b
         });
     }
     curve_cases(&base, quick, &mut out);

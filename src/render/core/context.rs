@@ -195,13 +195,17 @@ impl<'a> FrameContext<'a> {
         Ok(params)
     }
 
-    /// The frame uniform of the G-buffer and paint passes.
+    /// The frame uniform of the G-buffer and paint passes: its bleed the one the objects
+    /// share (a lone object's own; where they differ, paint reads each object's).
     pub fn frame_uniforms(&self) -> FrameUniforms {
-        Renderer::frame_uniforms(
+        let mut u = Renderer::frame_uniforms(
             &self.frame.camera,
             self.frame.settings,
             &self.res.key.layout,
-        )
+        );
+        let own = self.frame.own_styles();
+        u.paint[0] = self.frame.settings.frame_bleed(&own).unwrap_or(1.0);
+        u
     }
 
     /// The Generate variant: a node of the compute pipeline only.

@@ -131,7 +131,7 @@ impl<'a> PlanContext<'a> {
         let paint = if vertex {
             PaintVariant::FREE
         } else {
-            PaintVariant::of_settings(s, gv.object_ids).with_brushes(brushes)
+            PaintVariant::of_settings(s, gv.object_ids, s.frame_bleed(styles)).with_brushes(brushes)
         };
         let blocks = |name| {
             buffer(

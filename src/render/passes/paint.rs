@@ -202,27 +202,34 @@ impl PaintBinding {
     /// The bindings of `variant`, in binding order.
     pub fn of(variant: &PaintVariant) -> Vec<PaintBinding> {
         Self::of_flags(
-            variant.object_ids,
+            variant.object_ids || variant.reads_styles(),
             variant.canvas,
             variant.curve,
             variant.brushes,
+            variant.reads_styles(),
         )
     }
 
-    /// The bindings of a variant with (or without) object ids, the canvas, curves and
-    /// several brushes: the only fields of a [`PaintVariant`] that add bindings.
-    fn of_flags(object_ids: bool, canvas: bool, curve: bool, brushes: bool) -> Vec<PaintBinding> {
+    /// The bindings of a variant with (or without) object ids, the canvas, curves, several
+    /// brushes and the styles: what the fields of a [`PaintVariant`] add.
+    fn of_flags(
+        object_ids: bool,
+        canvas: bool,
+        curve: bool,
+        brushes: bool,
+        styles: bool,
+    ) -> Vec<PaintBinding> {
         use PaintBinding::*;
         [
             Some(Frame),
             Some(GBufferColor),
             Some(if brushes { Brushes } else { Brush }),
             Some(BrushSampler),
-            (object_ids || brushes).then_some(ObjectIds),
+            object_ids.then_some(ObjectIds),
             canvas.then_some(Canvas),
             canvas.then_some(CanvasSampler),
             curve.then_some(Curves),
-            brushes.then_some(Styles),
+            styles.then_some(Styles),
         ]
         .into_iter()
         .flatten()
@@ -299,13 +306,14 @@ impl Pipelines for PaintPass {
 impl PaintPass {
     /// The layouts, sampler and shader (pipelines come per format).
     pub fn new(device: &wgpu::Device) -> Self {
-        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..16)
+        let layouts: Vec<(wgpu::BindGroupLayout, wgpu::PipelineLayout)> = (0..32)
             .map(|slot| {
                 let entries: Vec<_> = PaintBinding::of_flags(
                     slot & 1 != 0,
                     slot & 2 != 0,
                     slot & 4 != 0,
                     slot & 8 != 0,
+                    slot & 16 != 0,
                 )
                 .into_iter()
                 .map(PaintBinding::layout_entry)
@@ -483,12 +491,14 @@ impl PaintPass {
     }
 
     /// Which of the layouts `variant` uses: bit 0 the object ids, bit 1 the canvas, bit 2 the
-    /// curve buffer, bit 3 the brush array and the styles.
+    /// curve buffer, bit 3 the brush array, bit 4 the styles.
     pub fn slot(variant: &PaintVariant) -> usize {
-        variant.object_ids as usize
+        let styles = variant.reads_styles();
+        (variant.object_ids || styles) as usize
             | (variant.canvas as usize) << 1
             | (variant.curve as usize) << 2
             | (variant.brushes as usize) << 3
+            | (styles as usize) << 4
     }
 
     /// The pass's bind group for `variant`: frame uniform, G-buffer colour, brush mask and its

@@ -156,6 +156,9 @@ pub struct PaintVariant {
     /// each stroke takes its object's layer (the object under its centre, from the G-buffer's
     /// ids, and the styles buffer's `brush`).
     pub brushes: bool,
+    /// The objects' bleeds differ: the soft clip, each stroke's fade from its object's style
+    /// (binds the styles; `clip` is `Soft`, with object ids).
+    pub object_bleed: bool,
 }
 
 impl PaintVariant {
@@ -168,19 +171,26 @@ impl PaintVariant {
         curve: false,
         stroke_id: false,
         brushes: false,
+        object_bleed: false,
     };
 
-    /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids`.
-    pub fn of_settings(s: &crate::settings::RenderSettings, object_ids: bool) -> Self {
-        let clip = if s.bleed >= 1.0 {
-            Clip::None
-        } else if s.bleed <= 0.0 {
-            Clip::Hard
-        } else {
-            Clip::Soft
+    /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids` and
+    /// whose objects share the bleed `bleed` (`None`: theirs differ, and each object's is
+    /// read; [`crate::RenderSettings::frame_bleed`]).
+    pub fn of_settings(
+        s: &crate::settings::RenderSettings,
+        object_ids: bool,
+        bleed: Option<f32>,
+    ) -> Self {
+        let clip = match bleed {
+            Some(b) if b >= 1.0 => Clip::None,
+            Some(b) if b <= 0.0 => Clip::Hard,
+            _ => Clip::Soft,
         };
+        let object_bleed = bleed.is_none() && object_ids;
         Self {
             clip,
+            object_bleed,
             object_ids: object_ids && clip != Clip::None,
             impasto: s.effects.impasto,
             canvas: s.effects.canvas,
@@ -188,6 +198,11 @@ impl PaintVariant {
             stroke_id: false,
             brushes: false,
         }
+    }
+
+    /// Whether it binds the objects' styles (a brush layer or a bleed per object).
+    pub fn reads_styles(&self) -> bool {
+        self.brushes || self.object_bleed
     }
 
     /// This variant for a frame that paints with `brushes` brushes (BRUSHES from two).
@@ -233,6 +248,9 @@ impl PaintVariant {
         if self.brushes {
             d.push("BRUSHES");
         }
+        if self.object_bleed {
+            d.push("OBJECT_BLEED");
+        }
         d
     }
 
@@ -248,6 +266,12 @@ impl PaintVariant {
                 });
             }
         }
+        clips.push(Self {
+            clip: Clip::Soft,
+            object_ids: true,
+            object_bleed: true,
+            ..Self::FREE
+        });
         let mut v = Vec::new();
         for c in clips {
             for (impasto, canvas) in [(false, false), (true, false), (false, true), (true, true)] {

@@ -24,7 +24,8 @@ pub(super) fn variant(ctx: &FrameContext<'_>) -> (bool, PaintVariant) {
     let variant = if ctx.generate.is_none() {
         PaintVariant::FREE
     } else {
-        PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids)
+        let bleed = s.frame_bleed(&ctx.frame.own_styles());
+        PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids, bleed)
             .with_brushes(ctx.res.key.brushes.len())
     };
     (depth_test, variant)
@@ -105,12 +106,14 @@ impl PassNode for Node {
                 format!("R8Unorm masks, {} layers", p.brushes),
                 128 * 128 * p.brushes as u64,
             ));
+        } else {
+            reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
+        }
+        if p.paint.reads_styles() {
             if !p.paint.object_ids {
                 reads.extend(p.object_ids.clone());
             }
             reads.push(p.styles.clone());
-        } else {
-            reads.push(buffer("brush", "R8Unorm mask", 128 * 128));
         }
         if p.paint.canvas {
             let n = s.canvas_size as u64;
