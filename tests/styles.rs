@@ -328,12 +328,20 @@ fn each_object_bleeds_as_its_own_style_says() {
         let mut spill = [0usize; 3];
         for (k, &b) in bleeds.iter().enumerate() {
             let alone = render(&p, &s, |_| style(b));
-            assert_eq!(alone.strokes, mixed.strokes, "{anchor:?}: the strokes moved");
+            assert_eq!(
+                alone.strokes, mixed.strokes,
+                "{anchor:?}: the strokes moved"
+            );
             let (mut same, mut off) = (0, 0);
             let pixels = mixed.image.pixels().zip(alone.image.pixels());
             for (i, ((a, c), d)) in pixels.zip(bare.image.pixels()).enumerate() {
                 if near[i] == k as u32 + 1 {
-                    assert_eq!(a, c, "{anchor:?}: pixel {i} near plane {} (bleed {b})", k + 1);
+                    assert_eq!(
+                        a,
+                        c,
+                        "{anchor:?}: pixel {i} near plane {} (bleed {b})",
+                        k + 1
+                    );
                     same += 1;
                     if g.object[i] == 0 && a != d {
                         off += 1;
@@ -344,7 +352,10 @@ fn each_object_bleeds_as_its_own_style_says() {
             assert!(same > 9604, "{anchor:?}: {same}");
         }
         eprintln!("{anchor:?}: paint off the planes of bleed 0, 0.5, 1: {spill:?} px");
-        assert!(spill[0] == 0 && spill[1] > 0 && spill[2] > spill[1], "{anchor:?}: {spill:?}");
+        assert!(
+            spill[0] == 0 && spill[1] > 0 && spill[2] > spill[1],
+            "{anchor:?}: {spill:?}"
+        );
         let v = painterly::render::passes::paint::source(
             &painterly::settings::effects::PaintVariant::of_settings(&s, true, None),
         );

@@ -132,7 +132,12 @@ impl Renderer {
                 .background
                 .extend(crate::frame::types::REJECT_TOLERANCE)
                 .to_array(),
-            paint: [s.style.bleed, s.relief, s.canvas_strength, s.canvas_size as f32],
+            paint: [
+                s.style.bleed,
+                s.relief,
+                s.canvas_strength,
+                s.canvas_size as f32,
+            ],
             curve: layout.curve_uniform(),
         }
     }
