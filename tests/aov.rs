@@ -491,7 +491,7 @@ fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
     std::fs::write(
         &scene,
         "[model]\nbuiltin = \"sphere\"\n[image]\nwidth = 96\nheight = 64\n\
-         [output]\naov = \"shot.exr\"\naov_layers = [\"depth\", \"stroke\"]\n",
+         [output]\naov = \"shot.exr\"\naov_layers = [\"depth\", \"stroke\", \"style\"]\n",
     )
     .unwrap();
     let run = |args: &[&str]| {
@@ -514,12 +514,15 @@ fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
         "--out",
         png.to_str().unwrap(),
     ]);
-    assert!(stdout.contains("channels Z stroke.id"), "{stdout}");
+    assert!(
+        stdout.contains("channels Z stroke.id style.object style.brush"),
+        "{stdout}"
+    );
     let exr = dir.path().join("shot.exr");
     let (report, _) = read_back(&py, &exr, dir.path());
     let mut names: Vec<&String> = report["channels"].as_object().unwrap().keys().collect();
     names.sort();
-    assert_eq!(names, ["Z", "stroke.id"]);
+    assert_eq!(names, ["Z", "stroke.id", "style.brush", "style.object"]);
     let seq = dir.path().join("seq");
     run(&[
         "animate",
@@ -535,7 +538,7 @@ fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
         let (report, _) = read_back(&py, &exr, dir.path());
         assert_eq!(
             report["channels"].as_object().unwrap().len(),
-            2,
+            4,
             "{}",
             exr.display()
         );

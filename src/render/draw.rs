@@ -41,7 +41,7 @@ impl<'a> Object<'a> {
     /// As [`Object::back_faces_hidden`], for a view whose clip space is `clip_from_world` of the
     /// world (the camera's projection times its view, or the shadow pass's light).
     pub fn back_faces_hidden_through(&self, clip_from_world: Mat4) -> bool {
-        if !self.mesh.is_closed() || self.mesh.is_skinned() {
+        if !self.mesh.is_closed() || self.mesh.is_deforming() {
             return false;
         }
         let clip_from_object = clip_from_world * self.transform;

@@ -19,7 +19,12 @@ struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
-    bounds: Bounds,
+    /// Its bounds now (an update moves them).
+    bounds: Mutex<Bounds>,
+    /// The queue it was uploaded through, which [`MeshHandle::update`] writes with.
+    queue: wgpu::Queue,
+    /// Its positions were updated in place: its seeds' clusters no longer bound them.
+    deformed: std::sync::atomic::AtomicBool,
     /// A closed surface wound outwards ([`crate::scene::mesh::closed`]): seen from outside,
     /// its back faces may be skipped.
     closed: bool,
@@ -86,6 +91,28 @@ pub struct GpuSeeds {
     pub key: (u32, u32),
     /// Whether a frame has warned that a view needs more of them.
     pub warned: std::sync::atomic::AtomicBool,
+}
+
+/// Why a mesh cannot be updated in place ([`MeshHandle::update`]).
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum UpdateError {
+    /// The update's vertices or triangles are not the uploaded mesh's.
+    #[error(
+        "an update keeps the mesh's topology ({vertices} vertices and the same {triangles}          triangles); this one has {got_vertices} vertices and {got_triangles} triangles: upload          it as a new mesh"
+    )]
+    Topology {
+        /// Vertices uploaded.
+        vertices: usize,
+        /// Triangles uploaded.
+        triangles: usize,
+        /// Vertices of the update.
+        got_vertices: usize,
+        /// Triangles of the update.
+        got_triangles: usize,
+    },
+    /// An animated mesh: the skinning pass poses it.
+    #[error("an animated mesh is posed by its skin each frame; it cannot be updated in place")]
+    Animated,
 }
 
 /// Why a mesh cannot go to the GPU.
@@ -265,7 +292,7 @@ impl MeshHandle {
                 "vertex",
                 "painterly.mesh.vertices",
                 bytemuck::cast_slice(&mesh.vertices),
-                wgpu::BufferUsages::VERTEX,
+                wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             )?,
             indices: buffer(
                 "index",
@@ -274,7 +301,9 @@ impl MeshHandle {
                 wgpu::BufferUsages::INDEX,
             )?,
             index_count,
-            bounds: mesh.bounds,
+            bounds: Mutex::new(mesh.bounds),
+            queue: queue.clone(),
+            deformed: Default::default(),
             positions,
             triangles: mesh.indices.clone(),
             seeds: Mutex::new(None),
@@ -340,6 +369,39 @@ impl MeshHandle {
         self.0.skin.is_some()
     }
 
+    /// Whether its surface moves under its seeds: animated, or updated in place
+    /// ([`MeshHandle::update`]). Its seeds' clusters then do not bound it, and the frame's
+    /// culling takes the object's bound instead.
+    pub fn is_deforming(&self) -> bool {
+        self.is_skinned() || self.0.deformed.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Moves the mesh to `mesh`'s vertices (positions, normals and stroke directions), in
+    /// place: the same vertices and triangles as uploaded, so its surface seeds (a triangle
+    /// and barycentric weights each, made once on the pose first uploaded) stay and ride the
+    /// new surface, and its strokes keep their ids from frame to frame. A mesh of other
+    /// topology, or an animated one (its skinning pass poses it), is an error; upload it
+    /// instead. Written through the queue: it reaches the next frame encoded after it.
+    pub fn update(&self, mesh: &PreparedMesh) -> Result<(), UpdateError> {
+        let g = &self.0;
+        if g.skin.is_some() {
+            return Err(UpdateError::Animated);
+        }
+        if mesh.vertices.len() != g.positions.len() || mesh.indices != g.triangles {
+            return Err(UpdateError::Topology {
+                vertices: g.positions.len(),
+                triangles: g.triangles.len() / 3,
+                got_vertices: mesh.vertices.len(),
+                got_triangles: mesh.indices.len() / 3,
+            });
+        }
+        g.queue
+            .write_buffer(&g.vertices, 0, bytemuck::cast_slice(&mesh.vertices));
+        *g.bounds.lock().unwrap_or_else(|e| e.into_inner()) = mesh.bounds;
+        g.deformed.store(true, std::sync::atomic::Ordering::Relaxed);
+        Ok(())
+    }
+
     /// Whether the mesh is a closed surface wound outwards (every edge shared by two
     /// triangles running it in opposite directions, a positive volume): seen from outside, no
     /// back face of it is ever the nearest surface ([`crate::scene::mesh::closed`]).
@@ -391,9 +453,9 @@ impl MeshHandle {
         self.0.index_count
     }
 
-    /// The mesh's bounds in object space (for fitting a camera).
+    /// The mesh's bounds in object space (for fitting a camera), as last updated.
     pub fn bounds(&self) -> Bounds {
-        self.0.bounds
+        *self.0.bounds.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// Bytes of vertex, index and material data on the GPU.

@@ -27,7 +27,7 @@ pub mod shaders;
 pub mod surface;
 
 pub use draw::{Frame, Object, Target, scene_objects};
-pub use mesh::{GpuSeeds, MeshHandle, UploadError};
+pub use mesh::{GpuSeeds, MeshHandle, UpdateError, UploadError};
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};

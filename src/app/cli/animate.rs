@@ -205,7 +205,7 @@ fn render_frames(
             Readback {
                 // The object ids name each stroke's object (screen anchor, several objects).
                 gbuffer: aov.is_some() || (args.strokes.is_some() && !seq.scene.others.is_empty()),
-                strokes: args.strokes.is_some(),
+                strokes: args.strokes.is_some() || outputs.strokes,
                 ..Readback::default()
             }
         }

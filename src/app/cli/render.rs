@@ -143,7 +143,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         image: true,
         // The object ids name each stroke's object (screen anchor, several objects).
         gbuffer: aov.is_some() || (strokes.is_some() && !scene.others.is_empty()),
-        strokes: strokes.is_some(),
+        strokes: strokes.is_some() || aov_readback.is_some_and(|r| r.strokes),
         normals: aov_readback.is_some_and(|r| r.normals),
         stroke_ids: aov_readback.is_some_and(|r| r.stroke_ids),
     };

@@ -67,7 +67,7 @@ pub(super) fn dispatches(
                     size: (s.width, s.height),
                     cell,
                     density: seed_density,
-                    deforming: o.mesh.is_skinned().then(|| rank(1.0)),
+                    deforming: o.mesh.is_deforming().then(|| rank(1.0)),
                 },
             )
         } else {

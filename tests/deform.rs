@@ -1,0 +1,157 @@
+//! Deforming meshes keep their strokes: a mesh updated in place (`MeshHandle::update`, the
+//! same vertices and triangles at new positions) keeps its surface seeds, so its strokes keep
+//! their ids and ride the surface; the GPU's strokes of the updated mesh are the CPU twin's on
+//! its new positions. Uploading each pose as a new mesh, as before, makes new seeds and new
+//! strokes. A mesh of other topology, or an animated one, is refused with a message.
+
+mod common;
+
+use std::collections::HashMap;
+
+use common::renderer;
+use glam::{Mat4, Vec3};
+use painterly::cpu::surface::{SurfaceObject, strokes as surface_strokes};
+use painterly::render::{Frame, MeshHandle, Object};
+use painterly::scene::camera::OrbitCamera;
+use painterly::scene::mesh::shapes::Builtin;
+use painterly::scene::mesh::{Mesh, PreparedMesh};
+use painterly::settings::effects::Anchor;
+use painterly::{FrameOutput, Readback, RenderSettings};
+
+fn settings() -> RenderSettings {
+    let mut s = RenderSettings {
+        width: 320,
+        height: 240,
+        anchor: Anchor::Surface,
+        ..RenderSettings::default()
+    };
+    s.effects.lod_fade = false;
+    s
+}
+
+/// The 33x33 plane bent towards the camera about its left edge by `degrees` in all: an arc,
+/// each column turned by its share of the angle, its normals turned with it.
+fn bent(degrees: f32) -> Mesh {
+    let mut m = Builtin::Plane.mesh();
+    let theta = degrees.to_radians();
+    for (p, n) in m.positions.iter_mut().zip(m.normals.iter_mut()) {
+        let a = theta * (p.x + 1.0) / 2.0;
+        let (x, z) = if theta.abs() < 1e-6 {
+            (p.x, 0.0)
+        } else {
+            let r = 2.0 / theta;
+            (-1.0 + r * a.sin(), r * (1.0 - a.cos()))
+        };
+        *p = Vec3::new(x, p.y, z);
+        *n = Vec3::new(-a.sin(), 0.0, a.cos());
+    }
+    m
+}
+
+fn render(handle: &MeshHandle, transform: Mat4, camera: &OrbitCamera) -> FrameOutput {
+    let objects = [Object::new(handle).with_transform(transform)];
+    renderer()
+        .render_frame(&Frame::orbit(&objects, camera, &settings()), Readback::ALL)
+        .unwrap()
+}
+
+/// Strokes of `a` whose id `b` has too, with its centre within 3 px, over `a`'s.
+fn persist(a: &FrameOutput, b: &FrameOutput) -> f64 {
+    let later: HashMap<u32, [f32; 2]> = b
+        .strokes
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|s| (s.id, s.center))
+        .collect();
+    let first = a.strokes.as_ref().unwrap();
+    let kept = first
+        .iter()
+        .filter(|s| {
+            later.get(&s.id).is_some_and(|c| {
+                let (dx, dy) = (c[0] - s.center[0], c[1] - s.center[1]);
+                dx * dx + dy * dy <= 9.0
+            })
+        })
+        .count();
+    kept as f64 / first.len() as f64
+}
+
+/// The GPU's strokes against the CPU twin's on `mesh` (the pose the handle holds now).
+fn check_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOutput) {
+    let s = settings();
+    let seeds = handle
+        .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
+        .unwrap()
+        .0;
+    let objects = SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, mesh);
+    let (cpu, args) = surface_strokes(
+        &f.params,
+        &f.generate.unwrap(),
+        f.gbuffer.as_ref().unwrap(),
+        &f.styles,
+        &objects,
+    );
+    assert_eq!(f.args, args, "{label}");
+    common::assert_strokes_match_within(f.strokes.as_ref().unwrap(), &cpu, 0.005);
+}
+
+#[test]
+fn a_mesh_updated_in_place_keeps_its_strokes() {
+    let start = bent(30.0).prepare().unwrap();
+    let camera = OrbitCamera::fit(&start.bounds, 0.0, 0.0, 35.0, 4.0 / 3.0);
+    let handle = renderer().upload_mesh(&start).unwrap();
+    let first = render(&handle, Mat4::IDENTITY, &camera);
+    // Bent half a degree more, in place: the same seeds on the moved surface.
+    let next = bent(30.5).prepare().unwrap();
+    handle.update(&next).unwrap();
+    assert!(handle.is_deforming());
+    assert_eq!(handle.bounds(), next.bounds);
+    let second = render(&handle, Mat4::IDENTITY, &camera);
+    check_twin("updated in place", &next, &handle, &second);
+    let deformed = persist(&first, &second);
+    // The same half degree as a rigid turn of the first pose about the bend's edge.
+    let rigid_handle = renderer().upload_mesh(&start).unwrap();
+    let edge = Vec3::new(-1.0, 0.0, 0.0);
+    let turn = Mat4::from_translation(edge)
+        * Mat4::from_rotation_y(-0.5f32.to_radians())
+        * Mat4::from_translation(-edge);
+    let rigid = persist(
+        &render(&rigid_handle, Mat4::IDENTITY, &camera),
+        &render(&rigid_handle, turn, &camera),
+    );
+    // Each pose uploaded as a new mesh: new seeds.
+    let uploaded = persist(
+        &first,
+        &render(
+            &renderer().upload_mesh(&next).unwrap(),
+            Mat4::IDENTITY,
+            &camera,
+        ),
+    );
+    eprintln!(
+        "0.5 degrees more bend: {:.1} % of {} strokes persist updated in place, {:.1} % under \
+         the same rigid turn, {:.1} % uploaded anew",
+        100.0 * deformed,
+        first.strokes.as_ref().unwrap().len(),
+        100.0 * rigid,
+        100.0 * uploaded
+    );
+    assert!(deformed >= 0.95, "{deformed}");
+    assert!(deformed >= rigid - 0.01, "{deformed} against {rigid}");
+    assert!(uploaded < 0.5, "{uploaded}");
+}
+
+#[test]
+fn an_update_of_other_topology_is_refused() {
+    let handle = renderer()
+        .upload_mesh(&bent(0.0).prepare().unwrap())
+        .unwrap();
+    let other = painterly::scene::mesh::shapes::plane(8).prepare().unwrap();
+    let e = handle.update(&other).unwrap_err().to_string();
+    assert!(
+        e.contains("keeps the mesh's topology (1089 vertices") && e.contains("upload"),
+        "{e}"
+    );
+    assert!(!handle.is_deforming());
+}
