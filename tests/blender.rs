@@ -546,3 +546,60 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     println!("the splatter brush over the bristle: {differ} pixels differ in red");
     assert!(differ > 2000, "{differ}");
 }
+
+/// Stroke ids of an EXR's Stroke ID pass and the centroid of each one's pixels.
+fn centroids(e: &Exr) -> HashMap<u32, (f64, f64)> {
+    let w = e.width as usize;
+    let mut sums: HashMap<u32, (f64, f64, f64)> = HashMap::new();
+    for (i, &s) in e.pass("Stroke ID.X").iter().enumerate() {
+        if s > 0.0 {
+            let c = sums.entry(s as u32).or_default();
+            c.0 += (i % w) as f64;
+            c.1 += (i / w) as f64;
+            c.2 += 1.0;
+        }
+    }
+    sums.into_iter()
+        .map(|(k, (x, y, n))| (k, (x / n, y / n)))
+        .collect()
+}
+
+/// A deforming column keeps its strokes: bent half a degree more between two frames (a
+/// Simple Deform modifier), as many of frame 1's strokes persist (the same id, its pixels'
+/// centroid within 3 px: the column's top moves about 2 px) as under a rigid turn of the same
+/// half degree, and at least 95 % (1.8 % kept their id and place before the engine moved a
+/// deforming mesh in place).
+#[test]
+fn a_deforming_mesh_keeps_its_strokes_in_blender() {
+    let Some(s) = setup() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let kept = |case: &str| -> (f64, usize) {
+        s.blender(
+            &[FACTORY, &["--python"]].concat(),
+            &[
+                root.join("tests/blender/deform.py").to_str().unwrap(),
+                "--",
+                s.dir.to_str().unwrap(),
+                case,
+            ],
+            &format!("deform.py {case}"),
+        );
+        let a = centroids(&s.exr(&format!("deform-{case}_0001.exr")));
+        let b = centroids(&s.exr(&format!("deform-{case}_0002.exr")));
+        let same = a
+            .iter()
+            .filter(|(k, (x, y))| b.get(k).is_some_and(|(u, v)| (x - u).hypot(y - v) <= 3.0))
+            .count();
+        (same as f64 / a.len() as f64, a.len())
+    };
+    let (bend, n) = kept("bend");
+    let (turn, _) = kept("turn");
+    println!(
+        "a column bent 0.5 degrees more: {:.1} % of {n} strokes persist; turned 0.5 degrees \
+         rigidly: {:.1} %",
+        100.0 * bend,
+        100.0 * turn
+    );
+    assert!(n > 300, "{n} strokes");
+    assert!(bend >= 0.95 && bend >= turn - 0.01, "{bend} against {turn}");
+}

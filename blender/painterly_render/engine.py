@@ -18,7 +18,7 @@ import numpy as np
 from . import scene as bscene
 
 _renderer = None
-_meshes = {}  # arrays key -> painterly.Mesh, kept across frames and renders
+_meshes = {}  # part key -> (painterly.Mesh, its shape's digest), kept across frames and renders
 
 
 def renderer():
@@ -74,16 +74,21 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
         self.update_stats("", "painterly: reading the scene")
         placed, arrays = bscene.mesh_objects(depsgraph)
         r = renderer()
-        # Upload what is new (a texture's pixels are read only then); let go of the meshes
-        # this frame no longer draws (a deforming mesh is a new one every frame).
+        # Upload what is new (a texture's pixels are read only then), move what deformed in
+        # place (its strokes keep their ids), let go of what this frame no longer draws.
         for key in set(_meshes) - set(arrays):
             del _meshes[key]
         for key, a in arrays.items():
-            if key not in _meshes:
+            shape = bscene.arrays_key({k: a[k] for k in bscene.SHAPE})
+            held = _meshes.get(key)
+            if held is None:
                 images = a.pop("textures", None)
                 if images:
                     a["textures"] = [bscene.texture_pixels(i) for i in images]
-                _meshes[key] = r.mesh(name=key, **a)
+                _meshes[key] = (r.mesh(name=key, **a), shape)
+            elif held[1] != shape:
+                held[0].update(a["positions"], normals=a["normals"])
+                _meshes[key] = (held[0], shape)
         view, projection, camera_world = bscene.camera_matrices(depsgraph, depsgraph.scene_eval.camera, width, height)
         kwargs = settings.params()
         light = bscene.light_direction(depsgraph, settings.light, bscene.scene_bounds_centre(placed))
@@ -106,7 +111,7 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             out = None
         else:
             out = r.render_objects(
-                [(_meshes[p.key], p.matrix, None, p.style) for p in placed],
+                [(_meshes[p.key][0], p.matrix, None, p.style) for p in placed],
                 view=[list(row) for row in view],
                 projection=[list(row) for row in projection],
                 width=width,

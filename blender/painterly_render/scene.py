@@ -206,11 +206,14 @@ def style_parts(obj, arrays):
     return parts
 
 
-def arrays_key(arrays):
-    """A digest of a mesh's arrays (and its textures' names): the same geometry gets the same
-    uploaded mesh (and so the same surface seeds and stroke ids) in every frame."""
+# The arrays a deforming mesh changes from frame to frame (`Mesh.update` moves them).
+SHAPE = ("positions", "normals")
+
+
+def arrays_key(arrays, skip=()):
+    """A digest of a mesh's arrays but `skip` (and its textures' names)."""
     h = hashlib.blake2b(digest_size=16)
-    for k in sorted(arrays):
+    for k in sorted(k for k in arrays if k not in skip):
         h.update(k.encode())
         if k == "textures":
             for image in arrays[k]:
@@ -251,9 +254,12 @@ def mesh_objects(depsgraph):
             a = mesh_arrays(obj)
             key_of[source] = []
             if a is not None:
-                for style, part in style_parts(obj.original, a):
+                for k, (style, part) in enumerate(style_parts(obj.original, a)):
                     part.pop("slot", None)
-                    key = arrays_key(part)
+                    # Keyed by the object's part and its topology (all but the positions and
+                    # normals): a deforming mesh keeps its uploaded mesh, moved in place, and
+                    # so its surface seeds and stroke ids.
+                    key = f"{source}/{k}/{arrays_key(part, SHAPE)}"
                     arrays.setdefault(key, part)
                     key_of[source].append((key, style))
         matrix = inst.matrix_world.copy()

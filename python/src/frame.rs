@@ -234,6 +234,32 @@ pub struct GpuMesh {
     pub name: String,
     pub vertices: usize,
     pub triangles: usize,
+    /// The mesh as uploaded but its textures (which an update leaves on the GPU as they are):
+    /// what `update` moves to new positions.
+    pub shape: Mesh,
+}
+
+impl GpuMesh {
+    /// What an update keeps of `mesh`: all but its textures.
+    pub fn shape_of(mesh: &Mesh) -> Mesh {
+        Mesh {
+            textures: Vec::new(),
+            texture_of: Vec::new(),
+            ..mesh.clone()
+        }
+    }
+
+    /// The Python object of `handle`, uploaded from a mesh whose [`GpuMesh::shape_of`] is
+    /// `shape`.
+    pub fn new(handle: MeshHandle, name: String, shape: Mesh) -> Self {
+        Self {
+            handle,
+            name,
+            vertices: shape.positions.len(),
+            triangles: shape.indices.len() / 3,
+            shape,
+        }
+    }
 }
 
 #[pymethods]
@@ -256,7 +282,41 @@ impl GpuMesh {
         self.triangles
     }
 
-    /// Object-space bounds: ((min x, y, z), (max x, y, z)).
+    /// Moves the mesh to new `positions` (n, 3 float32, as many as it has), with `normals`
+    /// (n, 3; computed from the positions where absent), in place on the GPU: its triangles,
+    /// uvs, colours, textures, attributes and painted maps stay, and so do its surface seeds,
+    /// so its strokes keep their ids and ride the surface from frame to frame (a deforming
+    /// character's strokes do not boil). The stroke directions follow the new surface.
+    #[pyo3(signature = (positions, *, normals=None))]
+    fn update(
+        &self,
+        py: Python<'_>,
+        positions: &Bound<'_, PyAny>,
+        normals: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let n = self.vertices;
+        let points = rows::<f32, 3>(positions, "float32", "positions")?;
+        if points.len() != n {
+            return Err(Error::new_err(format!(
+                "positions has {} rows; an update keeps the mesh's {n} vertices (make a new mesh \
+                 with Renderer.mesh for another shape)",
+                points.len()
+            )));
+        }
+        let mut mesh = self.shape.clone();
+        mesh.positions = points.into_iter().map(Vec3::from).collect();
+        mesh.normals = per_vertex::<f32, 3>(normals, "float32", "normals", n)?
+            .into_iter()
+            .map(Vec3::from)
+            .collect();
+        py.detach(|| -> anyhow::Result<()> {
+            let prepared = mesh.prepare()?;
+            Ok(self.handle.update(&prepared)?)
+        })
+        .map_err(|e| Error::new_err(format!("{}: {e:#}", self.name)))
+    }
+
+    /// Object-space bounds: ((min x, y, z), (max x, y, z)), as last updated.
     #[getter]
     fn bounds(&self) -> ((f32, f32, f32), (f32, f32, f32)) {
         let b = self.handle.bounds();

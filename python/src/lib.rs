@@ -453,19 +453,18 @@ impl Renderer {
         style::style(paint.as_any(), &format!("{label}'s maps and flow"))?
             .paint(&mut mesh, &label)
             .map_err(anyhow_err)?;
-        let (vertices, triangles) = (mesh.positions.len(), mesh.indices.len() / 3);
+        let shape = frame::GpuMesh::shape_of(&mesh);
         let handle = py
             .detach(|| -> anyhow::Result<_> {
                 let prepared = mesh.prepare()?;
                 Ok(self.inner.upload_mesh(&prepared)?)
             })
             .map_err(anyhow_err)?;
-        Ok(frame::GpuMesh {
+        Ok(frame::GpuMesh::new(
             handle,
-            name: name.unwrap_or_else(|| "mesh".into()),
-            vertices,
-            triangles,
-        })
+            name.unwrap_or_else(|| "mesh".into()),
+            shape,
+        ))
     }
 
     /// Renders `objects` (a list of (mesh, transform) or (mesh, transform, (r, g, b)): a

@@ -417,3 +417,47 @@ def test_placed_copies_and_painted_attributes_take_their_own_style(renderer):
     assert len(xs) > 300 and min(xs) >= 99.0, (len(xs), min(xs))
     with pytest.raises(painterly.Error, match="no vertex attribute Colour"):
         renderer.mesh(grid, tris, attributes={"Col": half}, maps={"strokes.density": "Colour.r"})
+
+
+def bent_grid(n, degrees):
+    """An n x n grid over [-1, 1]^2 bent towards +z about its left edge by `degrees` in all,
+    and its triangles."""
+    u, v = np.meshgrid(np.linspace(-1, 1, n), np.linspace(-1, 1, n))
+    u, v = u.ravel(), v.ravel()
+    theta = np.radians(degrees)
+    a = theta * (u + 1) / 2
+    r = 2 / theta
+    pos = np.c_[-1 + r * np.sin(a), v, r * (1 - np.cos(a))].astype(np.float32)
+    normals = np.c_[-np.sin(a), np.zeros_like(a), np.cos(a)].astype(np.float32)
+    quads = [(j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i)
+             for j in range(n - 1) for i in range(n - 1)]
+    tris = np.array([t for a_, b, c, d in quads for t in ((a_, b, c), (a_, c, d))])
+    return pos, normals, tris
+
+
+def test_a_mesh_updated_in_place_keeps_its_strokes_and_its_memory(renderer):
+    import resource
+
+    pos, normals, tris = bent_grid(17, 30.0)
+    mesh = renderer.mesh(pos, tris, normals=normals, uvs=(pos[:, :2] + 1) / 2)
+    kw = dict(view=look_at((0, 0, 5.0), (0, 0, 0.3)), projection=perspective(0.7, 4 / 3, 0.1, 50),
+              width=160, height=120, strokes=True)
+    first = renderer.render_objects([(mesh, np.eye(4))], **kw)["strokes"]
+    bent, bent_normals, _ = bent_grid(17, 30.5)
+    mesh.update(bent, normals=bent_normals)
+    second = renderer.render_objects([(mesh, np.eye(4))], **kw)["strokes"]
+    ids = {s["id"] for s in second}
+    kept = sum(s["id"] in ids for s in first) / len(first)
+    assert len(first) > 100 and kept >= 0.95, (len(first), kept)
+    assert mesh.bounds[1][2] > 0.5
+    with pytest.raises(painterly.Error, match="keeps the mesh's 289 vertices"):
+        mesh.update(bent[:10])
+    # 500 updates and renders: the resident memory stays flat past the 20th.
+    rss = []
+    for k in range(500):
+        p, nrm, _ = bent_grid(17, 30.0 + 0.01 * k)
+        mesh.update(p, normals=nrm)
+        renderer.render_objects([(mesh, np.eye(4))], view=kw["view"], projection=kw["projection"],
+                                width=64, height=48)
+        rss.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+    assert rss[-1] <= rss[19] * 1.05, (rss[19], rss[-1])

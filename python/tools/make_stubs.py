@@ -51,6 +51,8 @@ class Mesh:
     def triangles(self) -> int: ...
     @property
     def bounds(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]: ...
+    def update(self, positions: "ArrayLike", *, normals: Optional["ArrayLike"] = None) -> None:
+        """Moves the mesh to new positions (as many), in place: its strokes keep their ids."""
 
 ArrayLike = Any  # anything numpy.asarray takes
 # A style: the table's dotted per-stroke keys, {"brush.size": 2.0, "strokes.density": 0}.
