@@ -549,7 +549,7 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
 
 /// Stroke ids of an EXR's Stroke ID pass and the centroid of each one's pixels.
 fn centroids(e: &Exr) -> HashMap<u32, (f64, f64)> {
-    let w = e.width as usize;
+    let w = e.width;
     let mut sums: HashMap<u32, (f64, f64, f64)> = HashMap::new();
     for (i, &s) in e.pass("Stroke ID.X").iter().enumerate() {
         if s > 0.0 {
