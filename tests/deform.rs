@@ -155,3 +155,52 @@ fn an_update_of_other_topology_is_refused() {
     );
     assert!(!handle.is_deforming());
 }
+
+/// What a stretch does to density, stated: the seeds are made once, on the first pose, so a
+/// surface stretched to `k` times its area keeps its seeds over `k` times the pixels. The
+/// frame's seed threshold still asks for the view's strokes per pixel (it is the object's
+/// rank threshold, from the seeds' density on the first pose), so strokes per covered pixel
+/// fall as 1/k until the threshold keeps every seed. Measured on the plane stretched along x.
+#[test]
+fn a_stretched_mesh_thins_its_strokes_by_its_stretch() {
+    let plane = |sx: f32| {
+        let mut m = Builtin::Plane.mesh();
+        for p in &mut m.positions {
+            p.x *= sx;
+        }
+        m.prepare().unwrap()
+    };
+    let wide = plane(2.0);
+    let camera = OrbitCamera::fit(&wide.bounds, 0.0, 0.0, 35.0, 4.0 / 3.0);
+    let rate = |f: &FrameOutput| {
+        let g = f.gbuffer.as_ref().unwrap();
+        let covered = g.color.iter().filter(|c| c[3] > 0.5).count();
+        f.strokes.as_ref().unwrap().len() as f64 / covered as f64
+    };
+    let handle = renderer().upload_mesh(&plane(1.0)).unwrap();
+    let rest = rate(&render(&handle, Mat4::IDENTITY, &camera));
+    let mut rows = Vec::new();
+    for k in [1.5f32, 2.0] {
+        let fresh = rate(&render(
+            &renderer().upload_mesh(&plane(k)).unwrap(),
+            Mat4::IDENTITY,
+            &camera,
+        ));
+        handle.update(&plane(k)).unwrap();
+        let stretched = rate(&render(&handle, Mat4::IDENTITY, &camera));
+        rows.push((k, stretched / rest, fresh / rest));
+    }
+    for (k, stretched, fresh) in &rows {
+        eprintln!(
+            "stretched {k}x: strokes per covered pixel {stretched:.3} of the first pose's \
+             (updated in place), {fresh:.3} (uploaded anew)"
+        );
+    }
+    for (k, stretched, fresh) in rows {
+        assert!(
+            (stretched * k as f64 - 1.0).abs() < 0.15,
+            "{k}x: {stretched} is not 1/{k}"
+        );
+        assert!((fresh - 1.0).abs() < 0.15, "{k}x uploaded anew: {fresh}");
+    }
+}
