@@ -14,6 +14,32 @@ def _label(name):
     return name.replace("_", " ").capitalize()
 
 
+# painterly's brushes, and an image of one's own (`brush_file`).
+BRUSHES = [
+    ("bristle", "Bristle", "Parallel bristle streaks with ragged ends"),
+    ("flat", "Flat", "A soft rounded rectangle"),
+    ("splatter", "Splatter", "Droplets scattered in an ellipse"),
+    ("FILE", "Image", "A PNG: its alpha, or its luminance without transparency"),
+]
+
+
+def _brush_annotations(notes, what, items, default):
+    """A brush choice and its image file, as `brush_kind` and `brush_file`."""
+    notes["brush_kind"] = bpy.props.EnumProperty(
+        name="Brush", description=f"The brush {what} strokes are painted with", items=items, default=default
+    )
+    notes["brush_file"] = bpy.props.StringProperty(
+        name="Brush image", subtype="FILE_PATH", description="The brush's PNG (Brush: Image)"
+    )
+
+
+def _brush_name(props):
+    """The brush `brush_kind` and `brush_file` name, as painterly takes it (None: the scene's)."""
+    if props.brush_kind == "FILE":
+        return bpy.path.abspath(props.brush_file)
+    return None if props.brush_kind == "SCENE" else props.brush_kind
+
+
 def _annotations():
     import painterly
 
@@ -36,6 +62,7 @@ def _annotations():
         notes["effect_" + name] = bpy.props.BoolProperty(
             name=_label(name), default=on, description=f"painterly's {name} effect"
         )
+    _brush_annotations(notes, "the scene's", BRUSHES, "bristle")
     notes["light"] = bpy.props.StringProperty(
         name="Light",
         description="The light whose direction lights the Gooch shading (empty: the first light by name)",
@@ -60,8 +87,10 @@ class PainterlySettings(bpy.types.PropertyGroup):
     effect_names = []
 
     def params(self):
-        """The parameters as `render_objects` keywords."""
-        return {n: getattr(self, n) for _, names in self.param_groups for n in names}
+        """The parameters as `render_objects` keywords, the brush among them."""
+        out = {n: getattr(self, n) for _, names in self.param_groups for n in names}
+        out["brush"] = _brush_name(self)
+        return out
 
     def effects(self):
         """The effects as `render_objects`' `effects=`."""
@@ -92,6 +121,10 @@ class PAINTERLY_PT_settings(PainterlyPanel, bpy.types.Panel):
         for group, names in s.param_groups:
             col.separator()
             col.label(text=group.capitalize())
+            if group == "brush":
+                col.prop(s, "brush_kind")
+                if s.brush_kind == "FILE":
+                    col.prop(s, "brush_file")
             for name in names:
                 col.prop(s, name)
 
@@ -142,21 +175,7 @@ def _style_annotations():
         notes[name] = bpy.props.FloatProperty(
             name=_label(name), default=p["default"], min=p["min"], max=p["max"], description=p["doc"]
         )
-    notes["brush_kind"] = bpy.props.EnumProperty(
-        name="Brush",
-        description="The brush this material's or object's strokes are painted with",
-        items=[
-            ("SCENE", "Scene's", "The scene's brush"),
-            ("bristle", "Bristle", "Parallel bristle streaks with ragged ends"),
-            ("flat", "Flat", "A soft rounded rectangle"),
-            ("splatter", "Splatter", "Droplets scattered in an ellipse"),
-            ("FILE", "Image", "A PNG: its alpha, or its luminance without transparency"),
-        ],
-        default="SCENE",
-    )
-    notes["brush_file"] = bpy.props.StringProperty(
-        name="Brush image", subtype="FILE_PATH", description="The brush's PNG (Brush: Image)"
-    )
+    _brush_annotations(notes, "this material's or object's", [("SCENE", "Scene's", "The scene's brush")] + BRUSHES, "SCENE")
     notes["density_attribute"] = bpy.props.StringProperty(
         name="Density map",
         description="A colour attribute whose red channel (0..1) scales the density: 0 paints no "
@@ -178,10 +197,9 @@ class PainterlyStyle(bpy.types.PropertyGroup):
 
         keys = {p["name"]: p["key"] for p in painterly.params()}
         style = {keys[n]: getattr(self, n) for n in self.style_names if getattr(self, "use_" + n)}
-        if self.brush_kind == "FILE":
-            style["brush.kind"] = bpy.path.abspath(self.brush_file)
-        elif self.brush_kind != "SCENE":
-            style["brush.kind"] = self.brush_kind
+        brush = _brush_name(self)
+        if brush is not None:
+            style["brush.kind"] = brush
         return style
 
 

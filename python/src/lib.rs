@@ -163,11 +163,19 @@ fn apply_params(
     let Some(params) = params else { return Ok(()) };
     for (k, v) in params.iter() {
         let key: String = k.extract()?;
+        if key == "brush" {
+            // The frame's brush (a style's brush.kind overrides it per material or object).
+            let name: String = v.extract().map_err(|_| {
+                Error::new_err("brush must name a brush: bristle, flat, splatter or a .png file")
+            })?;
+            s.brush = name.parse().map_err(Error::new_err)?;
+            continue;
+        }
         let Some(p) = PARAMS.iter().find(|p| p.ident() == key) else {
             let names: Vec<String> = PARAMS.iter().map(|p| p.ident()).collect();
             return Err(Error::new_err(format!(
-                "render() has no keyword '{key}': the parameters are {} (painterly.params() \
-                 documents each)",
+                "render() has no keyword '{key}': the parameters are brush, {} \
+                 (painterly.params() documents each)",
                 names.join(", ")
             )));
         };
@@ -351,7 +359,8 @@ impl Renderer {
     /// `image`, `aov` (channel name to a (height, width) float32 array), `strokes` (a list).
     /// `materials`: a dict of the model's material names to styles (dicts of the table's
     /// dotted per-stroke keys, `{"brush.size": 2.0, "strokes.density": 0}`), over the file's
-    /// own (`extras.painterly`), as a scene file's `[[material]]` entries.
+    /// own (`extras.painterly`), as a scene file's `[[material]]` entries. `brush`: the
+    /// frame's brush (`bristle`, `flat`, `splatter` or a .png file), as `--brush`.
     /// Every other keyword is a parameter of the table (`params()`), its default the scene's.
     #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, effects=None, aov=None, strokes=false, materials=None, **params))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call

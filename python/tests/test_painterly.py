@@ -390,6 +390,18 @@ def test_materials_take_their_styles_from_extras_or_a_keyword(renderer, tmp_path
         renderer.render(plain, materials={"Fine": {"brush.sise": 2}}, **kw)
 
 
+def test_the_frames_brush_is_a_keyword(renderer):
+    knot = painterly.builtin("knot")
+    bristle = renderer.render(knot, strokes=True, **SMALL)
+    flat = renderer.render(knot, strokes=True, brush="flat", **SMALL)
+    same = lambda strokes: [{k: v for k, v in s.items() if k != "brush"} for s in strokes]
+    assert same(bristle["strokes"]) == same(flat["strokes"])
+    assert {s["brush"] for s in flat["strokes"]} == {"flat"}
+    assert (bristle["image"] != flat["image"]).any()
+    with pytest.raises(painterly.Error, match="unknown brush 'oil'"):
+        renderer.render(knot, brush="oil", **SMALL)
+
+
 def test_placed_copies_and_painted_attributes_take_their_own_style(renderer):
     quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
     tris = np.array([[0, 1, 2], [0, 2, 3]])

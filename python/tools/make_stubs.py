@@ -111,6 +111,7 @@ SIGNATURE = '''
         effects: Optional[dict[str, bool]] = None,
         aov: {aov} = None,
         strokes: {strokes} = False,
+        brush: Optional[str] = None,
 {params}
     ) -> {ret}:
         """{doc}"""
