@@ -603,3 +603,118 @@ fn a_deforming_mesh_keeps_its_strokes_in_blender() {
     assert!(n > 300, "{n} strokes");
     assert!(bend >= 0.95 && bend >= turn - 0.01, "{bend} against {turn}");
 }
+
+/// Blender's Rendered viewport shows painterly's picture: in Blender's GUI under xvfb-run,
+/// the factory cube's 3D view in Rendered shading is captured (screen.screenshot_area) and
+/// compared with the frame the engine painted for it; a change of a panel value (the brush
+/// size) paints it again (a half-size frame first where the last full one was slow), and the
+/// capture shows the new frame.
+#[test]
+fn the_rendered_viewport_shows_painterlys_picture_and_follows_the_panel() {
+    let Some(s) = setup() else { return };
+    if Command::new("xvfb-run").arg("--help").output().is_err() {
+        common::skip_or_fail("xvfb-run is missing (Debian's xvfb; .ci/run installs it)");
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = s.dir.join("viewport");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // A saved factory scene opens without the splash screen over the view.
+    let start = dir.join("start.blend");
+    s.blender(
+        FACTORY,
+        &[
+            "--python-expr",
+            &format!(
+                "import bpy; bpy.ops.wm.save_as_mainfile(filepath={:?})",
+                start.to_str().unwrap()
+            ),
+        ],
+        "save the factory scene",
+    );
+    let t = std::time::Instant::now();
+    run(
+        Command::new("xvfb-run")
+            .args([
+                "-a",
+                "-s",
+                "-screen 0 1280x720x24",
+                "blender",
+                "--factory-startup",
+            ])
+            .args(["--addons", "painterly_render", "--python-exit-code", "1"])
+            .arg(&start)
+            .arg("--python")
+            .arg(root.join("tests/blender/viewport.py"))
+            .arg("--")
+            .arg(&dir)
+            .env("BLENDER_USER_SCRIPTS", &s.scripts)
+            .env("PAINTERLY_VIEWPORT_LOG", &dir)
+            .current_dir(&dir),
+        "the viewport under xvfb-run",
+    );
+    println!(
+        "Blender's GUI under xvfb-run: {:.1} s",
+        t.elapsed().as_secs_f64()
+    );
+    let views: Vec<serde_json::Value> = std::fs::read_to_string(dir.join("views.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let painted = |n: usize| -> image::RgbaImage {
+        let v = &views[n - 1];
+        let (w, h) = (v["width"].as_u64().unwrap(), v["height"].as_u64().unwrap());
+        let scale = v["scale"].as_f64().unwrap();
+        let (w, h) = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
+        let bytes = std::fs::read(dir.join(format!("view-{n}.rgba"))).unwrap();
+        image::RgbaImage::from_raw(w, h, bytes).unwrap()
+    };
+    // The capture against the frame painted, off the area's corner widgets.
+    let differs = |shot: &image::RgbaImage, frame: &image::RgbaImage| -> f64 {
+        assert_eq!(shot.dimensions(), frame.dimensions());
+        let (w, h) = shot.dimensions();
+        let (mut sum, mut n) = (0u64, 0u64);
+        for y in 16..h - 16 {
+            for x in 16..w - 16 {
+                let (a, b) = (shot.get_pixel(x, y), frame.get_pixel(x, y));
+                sum += (0..3).map(|c| a[c].abs_diff(b[c]) as u64).sum::<u64>();
+                n += 3;
+            }
+        }
+        sum as f64 / n as f64
+    };
+    let shot = |n: usize| {
+        image::open(dir.join(format!("shot-{n}.png")))
+            .unwrap()
+            .to_rgba8()
+    };
+    let first = differs(&shot(1), &painted(1));
+    let last = views.len();
+    let full = |n: usize| views[n - 1]["scale"].as_f64() == Some(1.0);
+    assert!(last >= 2 && full(last), "{views:?}");
+    let second = differs(&shot(2), &painted(last));
+    let (before, after) = (painted(1), painted(last));
+    let changed = before
+        .pixels()
+        .zip(after.pixels())
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 8))
+        .count();
+    let ms = |n: usize| 1e3 * views[n - 1]["seconds"].as_f64().unwrap();
+    println!(
+        "viewport {}x{}: the capture differs from painterly's frame by {first:.2} levels (mean), \
+         {second:.2} after the brush size changed ({} frames painted, the last {:.0} ms; the \
+         first {:.0} ms, pipelines built); {changed} pixels of the frames before and after differ",
+        views[0]["width"],
+        views[0]["height"],
+        last,
+        ms(last),
+        ms(1)
+    );
+    assert!(first < 1.5 && second < 1.5, "{first} {second}");
+    assert!(
+        changed > 1000,
+        "the panel change did not repaint: {changed}"
+    );
+}

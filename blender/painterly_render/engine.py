@@ -12,9 +12,14 @@ pixel, the same stroke's in every frame of an animation). A pass that is off is 
 back: painterly does not build the attachment or the pass that makes it.
 """
 
+import json
+import os
+import time
+
 import bpy
 import numpy as np
 
+from . import props
 from . import scene as bscene
 
 _renderer = None
@@ -30,6 +35,75 @@ def renderer():
 
         _renderer = painterly.Renderer()
     return _renderer
+
+
+# A viewport frame slower than this (seconds) is drawn at half size first after a change.
+SLOW_VIEW_S = 0.25
+# The viewport of a scene with nothing to paint: painterly's default background.
+EMPTY_BACKGROUND = (0.93, 0.91, 0.86)
+
+
+def _paint(depsgraph, view, projection, width, height, aov, stats):
+    """The scene at the current frame painted through `view` and `projection` at `width` x
+    `height` with the `aov` layers: `render_objects`' result (None with nothing to paint) and
+    the placed objects. Meshes are uploaded once and moved in place where they deform."""
+    scene = depsgraph.scene
+    settings = scene.painterly
+    if stats:
+        stats("", "painterly: reading the scene")
+    placed, arrays = bscene.mesh_objects(depsgraph)
+    r = renderer()
+    # Upload what is new (a texture's pixels are read only then), move what deformed in
+    # place (its strokes keep their ids), let go of what this frame no longer draws.
+    for key in set(_meshes) - set(arrays):
+        del _meshes[key]
+    for key, a in arrays.items():
+        shape = bscene.arrays_key({k: a[k] for k in bscene.SHAPE})
+        held = _meshes.get(key)
+        if held is None:
+            images = a.pop("textures", None)
+            if images:
+                a["textures"] = [bscene.texture_pixels(i) for i in images]
+            _meshes[key] = (r.mesh(name=key, **a), shape)
+        elif held[1] != shape:
+            held[0].update(a["positions"], normals=a["normals"])
+            _meshes[key] = (held[0], shape)
+    kwargs = settings.params()
+    light = bscene.light_direction(depsgraph, settings.light, bscene.scene_bounds_centre(placed))
+    if light is not None:
+        kwargs["light"] = tuple((view.to_3x3() @ light).normalized())
+    if stats:
+        stats("", f"painterly: painting {len(placed)} objects")
+    if not placed:
+        return None, placed
+    out = r.render_objects(
+        [(_meshes[p.key][0], p.matrix, None, p.style) for p in placed],
+        view=[list(row) for row in view],
+        projection=[list(row) for row in projection],
+        width=width,
+        height=height,
+        effects=settings.effects(),
+        aov=aov or None,
+        **kwargs,
+    )
+    return out, placed
+
+
+def _log_view(state, image, view, projection, width, height):
+    """Where $PAINTERLY_VIEWPORT_LOG names a folder (tests/blender.rs), each viewport frame's
+    picture (view-N.rgba: its rows from the top, four bytes a pixel) and a JSON line of its
+    size, scale, time and matrices in views.jsonl."""
+    folder = os.environ.get("PAINTERLY_VIEWPORT_LOG")
+    if not folder:
+        return
+    n = state["draws"]
+    if image is not None:
+        with open(os.path.join(folder, f"view-{n}.rgba"), "wb") as f:
+            f.write(np.ascontiguousarray(image, np.uint8).tobytes())
+    with open(os.path.join(folder, "views.jsonl"), "a") as f:
+        f.write(json.dumps({"draw": n, "width": width, "height": height, "scale": state["scale"],
+                            "seconds": state["seconds"], "view": [list(r) for r in view],
+                            "projection": [list(r) for r in projection]}) + "\n")
 
 
 def _flip(a):
@@ -67,33 +141,10 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
     def _render(self, depsgraph):
         scene = depsgraph.scene
         layer = depsgraph.view_layer
-        settings = scene.painterly
         scale = scene.render.resolution_percentage / 100
         width = max(1, int(scene.render.resolution_x * scale))
         height = max(1, int(scene.render.resolution_y * scale))
-        self.update_stats("", "painterly: reading the scene")
-        placed, arrays = bscene.mesh_objects(depsgraph)
-        r = renderer()
-        # Upload what is new (a texture's pixels are read only then), move what deformed in
-        # place (its strokes keep their ids), let go of what this frame no longer draws.
-        for key in set(_meshes) - set(arrays):
-            del _meshes[key]
-        for key, a in arrays.items():
-            shape = bscene.arrays_key({k: a[k] for k in bscene.SHAPE})
-            held = _meshes.get(key)
-            if held is None:
-                images = a.pop("textures", None)
-                if images:
-                    a["textures"] = [bscene.texture_pixels(i) for i in images]
-                _meshes[key] = (r.mesh(name=key, **a), shape)
-            elif held[1] != shape:
-                held[0].update(a["positions"], normals=a["normals"])
-                _meshes[key] = (held[0], shape)
         view, projection, camera_world = bscene.camera_matrices(depsgraph, depsgraph.scene_eval.camera, width, height)
-        kwargs = settings.params()
-        light = bscene.light_direction(depsgraph, settings.light, bscene.scene_bounds_centre(placed))
-        if light is not None:
-            kwargs["light"] = tuple((view.to_3x3() @ light).normalized())
         aov = []
         if layer.use_pass_object_index:
             aov.append("object")
@@ -101,28 +152,66 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             aov.append("depth")
         if layer.use_pass_normal:
             aov.append("normal")
-        if settings.stroke_pass:
+        if scene.painterly.stroke_pass:
             aov.append("stroke")
         film_transparent = scene.render.film_transparent
         if film_transparent:
             aov.append("coverage")
-        self.update_stats("", f"painterly: painting {len(placed)} objects")
-        if not placed:
-            out = None
-        else:
-            out = r.render_objects(
-                [(_meshes[p.key][0], p.matrix, None, p.style) for p in placed],
-                view=[list(row) for row in view],
-                projection=[list(row) for row in projection],
-                width=width,
-                height=height,
-                effects=settings.effects(),
-                aov=aov or None,
-                **kwargs,
-            )
-            if not aov:
-                out = {"image": out, "aov": {}}
+        out, placed = _paint(depsgraph, view, projection, width, height, aov, self.update_stats)
+        if out is not None and not aov:
+            out = {"image": out, "aov": {}}
         self._write(out, placed, width, height, layer, camera_world, film_transparent)
+
+    # The Rendered viewport: painted through the viewport's own view, again after an edit, a
+    # move or a panel change, a half-size frame first where a full one is slow.
+
+    def view_update(self, context, depsgraph):
+        """The scene changed (an edit, a frame, a panel value): paint it again when drawn."""
+        self._view_dirty = True
+        self.tag_redraw()
+
+    def view_draw(self, context, depsgraph):
+        import gpu
+        from gpu_extras.presets import draw_texture_2d
+
+        region, rv3d = context.region, context.region_data
+        width, height = region.width, region.height
+        view = rv3d.view_matrix.copy()
+        projection = bscene.GL_TO_WGPU_DEPTH @ rv3d.window_matrix
+        key = (width, height, tuple(map(tuple, view)), tuple(map(tuple, projection)), props.changes)
+        state = getattr(self, "_view", None)
+        stale = state is None or state["key"] != key or getattr(self, "_view_dirty", True)
+        if stale or state["scale"] < 1:
+            # A new view of a scene whose last frame was slow: half size first, then full.
+            slow = state is not None and state["seconds"] > SLOW_VIEW_S
+            scale = 0.5 if stale and slow else 1.0
+            w, h = max(1, int(width * scale)), max(1, int(height * scale))
+            t = time.perf_counter()
+            try:
+                image, _ = _paint(depsgraph, view, projection, w, h, [], None)
+            except Exception as e:  # said in the header, the viewport keeps its last frame
+                self.report({"ERROR"}, f"painterly: {e}")
+                return
+            seconds = time.perf_counter() - t
+            rgba = np.zeros((h, w, 4), np.float32)
+            rgba[..., 3] = 1.0
+            if image is not None:
+                rgba[..., :3] = bscene.srgb_decode(image[..., :3] / 255.0)
+            else:
+                rgba[..., :3] = bscene.srgb_decode(EMPTY_BACKGROUND)
+            buffer = gpu.types.Buffer("FLOAT", w * h * 4, _flip(rgba).ravel())
+            texture = gpu.types.GPUTexture((w, h), format="RGBA16F", data=buffer)
+            state = {"key": key, "scale": scale, "seconds": seconds if scale == 1 else 0.0,
+                     "texture": texture, "draws": (state or {}).get("draws", 0) + 1}
+            self._view, self._view_dirty = state, False
+            _log_view(state, image, view, projection, width, height)
+            if scale < 1:
+                self.tag_redraw()
+        gpu.state.blend_set("ALPHA_PREMULT")
+        self.bind_display_space_shader(depsgraph.scene)
+        draw_texture_2d(state["texture"], (0, 0), width, height)
+        self.unbind_display_space_shader()
+        gpu.state.blend_set("NONE")
 
     def _write(self, out, placed, width, height, layer, camera_world, film_transparent):
         result = self.begin_result(0, 0, width, height)

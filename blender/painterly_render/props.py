@@ -14,6 +14,21 @@ def _label(name):
     return name.replace("_", " ").capitalize()
 
 
+# How many times a painterly property changed: the Rendered viewport paints again when it does.
+changes = 0
+
+
+def _changed(self, context):
+    """A painterly property changed (a panel edit, a script): redraw every 3D view, whose
+    Rendered shading paints again."""
+    global changes
+    changes += 1
+    for window in bpy.context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+
+
 # painterly's brushes, and an image of one's own (`brush_file`).
 BRUSHES = [
     ("bristle", "Bristle", "Parallel bristle streaks with ragged ends"),
@@ -26,10 +41,14 @@ BRUSHES = [
 def _brush_annotations(notes, what, items, default):
     """A brush choice and its image file, as `brush_kind` and `brush_file`."""
     notes["brush_kind"] = bpy.props.EnumProperty(
-        name="Brush", description=f"The brush {what} strokes are painted with", items=items, default=default
+        name="Brush",
+        description=f"The brush {what} strokes are painted with",
+        items=items,
+        default=default,
+        update=_changed,
     )
     notes["brush_file"] = bpy.props.StringProperty(
-        name="Brush image", subtype="FILE_PATH", description="The brush's PNG (Brush: Image)"
+        name="Brush image", subtype="FILE_PATH", description="The brush's PNG (Brush: Image)", update=_changed
     )
 
 
@@ -49,6 +68,7 @@ def _annotations():
         common = dict(name=_label(p["name"]), description=p["doc"])
         if p["integer"]:
             notes[p["name"]] = bpy.props.IntProperty(
+                update=_changed,
                 default=int(min(p["default"], INT_MAX)),
                 min=int(max(p["min"], -INT_MAX)),
                 max=int(min(p["max"], INT_MAX)),
@@ -56,14 +76,15 @@ def _annotations():
             )
         else:
             notes[p["name"]] = bpy.props.FloatProperty(
-                default=p["default"], min=p["min"], max=p["max"], **common
+                default=p["default"], min=p["min"], max=p["max"], update=_changed, **common
             )
     for name, on in painterly.effects():
         notes["effect_" + name] = bpy.props.BoolProperty(
-            name=_label(name), default=on, description=f"painterly's {name} effect"
+            name=_label(name), default=on, description=f"painterly's {name} effect", update=_changed
         )
     _brush_annotations(notes, "the scene's", BRUSHES, "bristle")
     notes["light"] = bpy.props.StringProperty(
+        update=_changed,
         name="Light",
         description="The light whose direction lights the Gooch shading (empty: the first light by name)",
     )
@@ -170,13 +191,19 @@ def _style_annotations():
     for name in names:
         p = rows[name]
         notes["use_" + name] = bpy.props.BoolProperty(
-            name=_label(name), default=False, description=f"Override the scene's {p['key']}"
+            name=_label(name), default=False, description=f"Override the scene's {p['key']}", update=_changed
         )
         notes[name] = bpy.props.FloatProperty(
-            name=_label(name), default=p["default"], min=p["min"], max=p["max"], description=p["doc"]
+            name=_label(name),
+            default=p["default"],
+            min=p["min"],
+            max=p["max"],
+            description=p["doc"],
+            update=_changed,
         )
     _brush_annotations(notes, "this material's or object's", [("SCENE", "Scene's", "The scene's brush")] + BRUSHES, "SCENE")
     notes["density_attribute"] = bpy.props.StringProperty(
+        update=_changed,
         name="Density map",
         description="A colour attribute whose red channel (0..1) scales the density: 0 paints no "
         "stroke there (Vertex Paint; the surface anchor reads it)",
