@@ -602,6 +602,33 @@ fn a_deforming_mesh_keeps_its_strokes_in_blender() {
     );
     assert!(n > 300, "{n} strokes");
     assert!(bend >= 0.95 && bend >= turn - 0.01, "{bend} against {turn}");
+    // Held under load: 200 frames of the bending column, the resident memory flat after the
+    // 20th (each frame moves the mesh in place: no upload piles up).
+    let _ = std::fs::remove_file(s.dir.join("deform-load-rss.txt"));
+    s.blender(
+        &[FACTORY, &["--python"]].concat(),
+        &[
+            root.join("tests/blender/deform.py").to_str().unwrap(),
+            "--",
+            s.dir.to_str().unwrap(),
+            "load",
+        ],
+        "deform.py load (200 frames)",
+    );
+    let rss: Vec<f64> = std::fs::read_to_string(s.dir.join("deform-load-rss.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
+    assert_eq!(rss.len(), 200);
+    let growth = rss[199] / rss[19] - 1.0;
+    println!(
+        "200 frames of a deforming column: resident {:.0} MB at frame 20, {:.0} MB at frame 200 ({:+.1} %)",
+        rss[19] / 1024.0,
+        rss[199] / 1024.0,
+        100.0 * growth
+    );
+    assert!(growth <= 0.05, "{growth}");
 }
 
 /// Blender's Rendered viewport shows painterly's picture: in Blender's GUI under xvfb-run,
