@@ -10,7 +10,7 @@
 
 use anyhow::{Context, Result};
 #[cfg(feature = "exr")]
-pub use write::{channels, write_exr};
+pub use write::{Pending, channels, motion_channels, pending, write_exr};
 
 /// One layer of the EXR, a group of channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -49,11 +49,33 @@ pub enum AovLayer {
     /// `painterly.brushes` (`1 bristle, 2 flat`); 0 where no stroke covers half of the pixel.
     /// Compute pipeline only.
     Style,
+    /// `motion.X motion.Y motion.valid`: per pixel, its position minus where the same surface
+    /// point was in the sequence's previous frame, in pixels (x right, y down), from the two
+    /// cameras and an animated mesh's two poses; `motion.valid` 1 where that point was the
+    /// visible surface there, 0 where it was hidden or off the frame, on the background and in
+    /// a sequence's first frame. A sequence's layer (`painterly animate`), made on the CPU
+    /// from the two frames' depth and poses ([`crate::measure::coherence::FrameData::motion`]).
+    Motion,
 }
 
 impl AovLayer {
     /// Every layer, in file order.
-    pub const ALL: [AovLayer; 9] = [
+    pub const ALL: [AovLayer; 10] = [
+        Self::Color,
+        Self::Base,
+        Self::Depth,
+        Self::Normal,
+        Self::Direction,
+        Self::Object,
+        Self::Stroke,
+        Self::Style,
+        Self::Coverage,
+        Self::Motion,
+    ];
+
+    /// Every layer one frame makes on its own: [`AovLayer::ALL`] but the sequence's motion
+    /// (`render --aov`'s default; Python's `aov=True`).
+    pub const FRAME: [AovLayer; 9] = [
         Self::Color,
         Self::Base,
         Self::Depth,
@@ -90,6 +112,7 @@ impl AovLayer {
             Self::Object => "object",
             Self::Stroke => "stroke",
             Self::Style => "style",
+            Self::Motion => "motion",
             Self::Coverage => "coverage",
         }
     }
@@ -105,6 +128,7 @@ impl AovLayer {
             Self::Object => &["object.id"],
             Self::Stroke => &["stroke.id"],
             Self::Style => &["style.object", "style.brush"],
+            Self::Motion => &["motion.X", "motion.Y", "motion.valid"],
             Self::Coverage => &["coverage"],
         }
     }
@@ -249,6 +273,8 @@ mod write {
                         out.push(float(names[1], brush));
                     }
                 }
+                // The sequence's, from two frames ([`motion_channels`]).
+                AovLayer::Motion => {}
             }
         }
         Ok(out)
@@ -288,30 +314,69 @@ mod write {
         names.join(", ")
     }
 
+    /// The `motion` layer's channels of motion vectors `motion` and their validity `valid`
+    /// ([`crate::measure::coherence::FrameData::motion`]).
+    pub fn motion_channels(motion: &[[f32; 2]], valid: Vec<f32>) -> Vec<AnyChannel<FlatSamples>> {
+        let names = AovLayer::Motion.channels();
+        let axis = |k: usize| FlatSamples::F32(motion.iter().map(|m| m[k]).collect());
+        vec![
+            AnyChannel::new(names[0], axis(0)),
+            AnyChannel::new(names[1], axis(1)),
+            AnyChannel::new(names[2], FlatSamples::F32(valid)),
+        ]
+    }
+
     /// Writes `layers` of `frame` to `path` as one EXR layer of named channels (lossless ZIP
     /// compression); returns the channel names written.
     pub fn write_exr(frame: &FrameOutput, layers: &[AovLayer], path: &Path) -> Result<Vec<String>> {
+        pending(frame, layers)?.write(Vec::new(), path)
+    }
+
+    /// What [`write_exr`] writes of `frame`'s `layers`, made now (the frame may then be let
+    /// go), for [`Pending::write`] with more channels beside (a sequence's motion).
+    pub fn pending(frame: &FrameOutput, layers: &[AovLayer]) -> Result<Pending> {
         let g = frame.gbuffer.as_ref().context("no G-buffer read back")?;
-        let channels = channels(frame, layers)?;
-        let names = channels.iter().map(|c| c.name.to_string()).collect();
-        let mut attributes = LayerAttributes::named("painterly");
-        if layers.contains(&AovLayer::Style) {
-            attributes.other.insert(
-                Text::from("painterly.brushes"),
-                AttributeValue::Text(Text::from(brush_list(frame).as_str())),
+        Ok(Pending {
+            size: (g.width as usize, g.height as usize),
+            channels: channels(frame, layers)?,
+            brushes: layers.contains(&AovLayer::Style).then(|| brush_list(frame)),
+        })
+    }
+
+    /// An EXR's channels and header, ready to write.
+    pub struct Pending {
+        size: (usize, usize),
+        channels: Vec<AnyChannel<FlatSamples>>,
+        /// The `painterly.brushes` header attribute (with the style layer).
+        brushes: Option<String>,
+    }
+
+    impl Pending {
+        /// Writes the channels and `more` to `path` as one EXR layer (lossless ZIP
+        /// compression); returns the channel names written.
+        pub fn write(self, more: Vec<AnyChannel<FlatSamples>>, path: &Path) -> Result<Vec<String>> {
+            let mut channels = self.channels;
+            channels.extend(more);
+            let names = channels.iter().map(|c| c.name.to_string()).collect();
+            let mut attributes = LayerAttributes::named("painterly");
+            if let Some(list) = self.brushes {
+                attributes.other.insert(
+                    Text::from("painterly.brushes"),
+                    AttributeValue::Text(Text::from(list.as_str())),
+                );
+            }
+            let layer = Layer::new(
+                self.size,
+                attributes,
+                Encoding::SMALL_LOSSLESS,
+                AnyChannels::sort(channels.into()),
             );
+            Image::from_layer(layer)
+                .write()
+                .to_file(path)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+            Ok(names)
         }
-        let layer = Layer::new(
-            (g.width as usize, g.height as usize),
-            attributes,
-            Encoding::SMALL_LOSSLESS,
-            AnyChannels::sort(channels.into()),
-        );
-        Image::from_layer(layer)
-            .write()
-            .to_file(path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(names)
     }
 }
 

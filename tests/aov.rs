@@ -544,3 +544,140 @@ fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
         );
     }
 }
+
+/// Motion vectors (`animate --aov-layers motion`) on a sphere the camera turns 3 degrees about:
+/// against the analytic motion (each pixel's ray met with the true sphere, that point projected
+/// by the earlier camera) within 0.1 px (median) and 0.5 px (99th percentile) where valid; the
+/// sphere's far side and the background are not valid. Then the command line writes the layer
+/// for each frame of a sequence (its first frame all invalid), read back by OpenEXR, and
+/// `render` refuses it with the reason.
+#[test]
+fn motion_vectors_are_the_surfaces_own_motion() {
+    use painterly::measure::coherence::FrameData;
+    use painterly::scene::camera::{project, unproject};
+    let s = RenderSettings {
+        width: 320,
+        height: 240,
+        ..RenderSettings::default()
+    };
+    let mut scene = common::builtin_scene_from(Builtin::Sphere, &s, 20.0, 15.0);
+    let first = common::render(&scene, &s);
+    let before = scene.camera;
+    scene.camera.yaw_deg += 3.0;
+    let second = common::render(&scene, &s);
+    let after = scene.camera;
+    let a = FrameData::of_frame(first, &before, &s).unwrap();
+    let b = FrameData::of_frame(second, &after, &s).unwrap();
+    let (motion, valid) = b.motion(Some(&a));
+    let aspect = s.width as f32 / s.height as f32;
+    let (vp_a, vp_b) = (
+        before.camera(aspect).view_projection(),
+        after.camera(aspect).view_projection(),
+    );
+    let inv_b = vp_b.inverse();
+    let viewport = (s.width as f32, s.height as f32);
+    let centre = scene.mesh.bounds.center();
+    let radius = (scene.mesh.bounds.max - scene.mesh.bounds.min).x / 2.0;
+    let mut errors = Vec::new();
+    for y in 0..s.height {
+        for x in 0..s.width {
+            let i = (y * s.width + x) as usize;
+            if valid[i] != 1.0 {
+                continue;
+            }
+            let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+            // The ray through the pixel centre, met with the sphere (the nearer root).
+            let near = unproject(&inv_b, viewport, px, py, 0.0);
+            let far = unproject(&inv_b, viewport, px, py, 1.0);
+            let d = (far - near).normalize();
+            let oc = near - centre;
+            let (bq, cq) = (oc.dot(d), oc.length_squared() - radius * radius);
+            let disc = bq * bq - cq;
+            if disc < 0.0 {
+                continue;
+            }
+            let p = near + d * (-bq - disc.sqrt());
+            let (at, _) = project(&vp_a, viewport, p).unwrap();
+            let want = [px - at[0], py - at[1]];
+            errors.push((motion[i][0] - want[0]).hypot(motion[i][1] - want[1]));
+        }
+    }
+    errors.sort_by(f32::total_cmp);
+    let covered = valid.iter().filter(|&&v| v == 1.0).count();
+    let pct = |q: f64| errors[((errors.len() - 1) as f64 * q) as usize];
+    let mean_motion = motion
+        .iter()
+        .zip(&valid)
+        .filter(|(_, v)| **v == 1.0)
+        .map(|(m, _)| m[0].hypot(m[1]))
+        .sum::<f32>()
+        / covered as f32;
+    eprintln!(
+        "motion on a sphere turned 3 degrees: {} valid pixels, mean motion {mean_motion:.2} px; \
+         error against the analytic motion {:.4} px (median), {:.4} px (99th percentile)",
+        covered,
+        pct(0.5),
+        pct(0.99)
+    );
+    assert!(covered > 10_000 && errors.len() > covered * 9 / 10);
+    assert!(mean_motion > 2.0, "{mean_motion}");
+    assert!(pct(0.5) < 0.1 && pct(0.99) < 0.5);
+    // The background is not valid.
+    let g = b
+        .object
+        .iter()
+        .zip(&valid)
+        .filter(|(o, v)| !**o && **v != 0.0)
+        .count();
+    assert_eq!(g, 0);
+
+    // The command line: each frame's EXR has the layer; the first frame's is all invalid.
+    let Some(py) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args([
+            "animate", "--scene", "sphere", "--width", "96", "--height", "64",
+        ])
+        .args([
+            "--frames",
+            "0..2",
+            "--step",
+            "1",
+            "--aov",
+            "--aov-layers",
+            "motion,depth",
+        ])
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for (n, moving) in [(0, false), (1, true)] {
+        let exr = dir.path().join(format!("frame-{n:05}.exr"));
+        let (report, channel) = read_back(&py, &exr, dir.path());
+        let mut names: Vec<&String> = report["channels"].as_object().unwrap().keys().collect();
+        names.sort();
+        assert_eq!(names, ["Z", "motion.X", "motion.Y", "motion.valid"]);
+        let valid = channel("motion.valid")
+            .iter()
+            .filter(|&&v| v == 1.0)
+            .count();
+        assert_eq!(valid > 0, moving, "frame {n}: {valid} valid pixels");
+    }
+    let refused = Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .args(["render", "--aov"])
+        .arg(dir.path().join("x.exr"))
+        .args(["--aov-layers", "motion", "--out"])
+        .arg(dir.path().join("x.png"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && e.contains("painterly animate"),
+        "{e}"
+    );
+}

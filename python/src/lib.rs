@@ -127,10 +127,10 @@ fn effects() -> Vec<(&'static str, bool)> {
         .collect()
 }
 
-/// The names `aov=` takes, in file order.
+/// The names `aov=` takes, in file order (a frame's own: the motion layer is a sequence's).
 #[pyfunction]
 fn aov_layers() -> Vec<&'static str> {
-    AovLayer::ALL.iter().map(|l| l.name()).collect()
+    AovLayer::FRAME.iter().map(|l| l.name()).collect()
 }
 
 /// painterly's renderer on a GPU of its own.
@@ -236,14 +236,19 @@ fn aov_list(aov: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<AovLayer>>> {
         return Ok(None);
     };
     if let Ok(all) = aov.extract::<bool>() {
-        return Ok(all.then(|| AovLayer::ALL.to_vec()));
+        return Ok(all.then(|| AovLayer::FRAME.to_vec()));
     }
     let names: Vec<String> = aov.extract().map_err(|_| {
         Error::new_err("aov must be True or a list of layer names (painterly.aov_layers())")
     })?;
-    AovLayer::parse_list(&names.join(","))
-        .map(Some)
-        .map_err(anyhow_err)
+    let layers = AovLayer::parse_list(&names.join(",")).map_err(anyhow_err)?;
+    if layers.contains(&AovLayer::Motion) {
+        return Err(Error::new_err(
+            "the motion layer compares a frame with a sequence's previous one: painterly \
+             animate --aov --aov-layers motion writes it",
+        ));
+    }
+    Ok(Some(layers))
 }
 
 /// The EXR channels of `frame` as (H, W) float32 arrays, by channel name.

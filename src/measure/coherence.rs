@@ -260,6 +260,35 @@ impl FrameData {
         (self.object[i] && (z - here).abs() <= DEPTH_TOLERANCE * here).then_some(at)
     }
 
+    /// Motion vectors of this frame against `earlier` (its previous frame of the sequence):
+    /// per pixel, row-major from the top, the pixel centre minus where the surface point under
+    /// it was in `earlier`, in pixels (x right, y down), from the two cameras and, for an
+    /// animated mesh, its two poses; and whether that point was the visible surface there (1)
+    /// or hidden, off the frame or new (0). The background's motion is 0 and not valid. With
+    /// no earlier frame (a sequence's first), every pixel's motion is 0 and not valid.
+    pub fn motion(&self, earlier: Option<&FrameData>) -> (Vec<[f32; 2]>, Vec<f32>) {
+        let n = (self.width * self.height) as usize;
+        let (mut motion, mut valid) = (vec![[0.0f32; 2]; n], vec![0.0f32; n]);
+        let Some(earlier) = earlier else {
+            return (motion, valid);
+        };
+        for y in 0..self.height {
+            for x in 0..self.width {
+                let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+                let Some(p) = self.carried(px, py, earlier) else {
+                    continue;
+                };
+                let Some((at, _)) = project(&earlier.view_proj, earlier.viewport(), p) else {
+                    continue;
+                };
+                let i = self.index(x, y);
+                motion[i] = [px - at[0], py - at[1]];
+                valid[i] = earlier.visible_at(p).is_some() as u32 as f32;
+            }
+        }
+        (motion, valid)
+    }
+
     /// The motion field from this frame back to `earlier`: where the surface under each pixel
     /// of this frame was in `earlier`, if it was visible there.
     fn from(&self, earlier: &FrameData) -> impl Fn(u32, u32) -> Option<[f32; 2]> {

@@ -196,6 +196,7 @@ fn render_frames(
         bail!("--strokes exports the compute pipeline's strokes; drop --pipeline vertex");
     }
     let outputs = aov.map_or(Readback::NONE, AovLayer::readback);
+    let motion = aov.is_some_and(|l| l.contains(&AovLayer::Motion));
     let readback = Readback {
         normals: outputs.normals,
         stroke_ids: outputs.stroke_ids,
@@ -229,25 +230,40 @@ fn render_frames(
         if let Some(v) = video.as_mut() {
             v.push(&frame.image)?;
         }
-        if let Some(layers) = aov {
-            write_atomic(&png.with_extension("exr"), |tmp| {
-                crate::aov::write_exr(&frame, layers, tmp).map(|_| ())
-            })?;
-        }
+        let exr = aov
+            .map(|layers| crate::aov::pending(&frame, layers))
+            .transpose()?;
         if let Some(format) = args.strokes {
             let export = StrokeExport::of_frame(&frame, seq.settings.background)?;
             format.write(&export, &png.with_extension(format.extension()))?;
         }
-        if args.coherence {
-            let data = seq.frame_data(n, frame)?;
-            if let Some((m, prev)) = &previous {
+        // The frame's data for the coherence and the motion layer (against the previous).
+        let data = if args.coherence || motion {
+            Some(seq.frame_data(n, frame)?)
+        } else {
+            None
+        };
+        if let Some(exr) = exr {
+            let more = match &data {
+                Some(d) if motion => {
+                    let (m, valid) = d.motion(previous.as_ref().map(|(_, p)| p));
+                    crate::aov::motion_channels(&m, valid)
+                }
+                _ => Vec::new(),
+            };
+            write_atomic(&png.with_extension("exr"), |tmp| {
+                exr.write(more, tmp).map(|_| ())
+            })?;
+        }
+        if let Some(data) = data {
+            if let Some((m, prev)) = previous.as_ref().filter(|_| args.coherence) {
                 if rows.is_empty() {
                     let map = coherence::difference_map(prev, &data);
                     write_png(&map, &dir.join(format!("coherence-{m:05}-{n:05}.png")))?;
                 }
                 rows.push((*m, n, coherence::between(prev, &data)));
             }
-            if first.is_none() {
+            if args.coherence && first.is_none() {
                 first = Some(data.clone());
             }
             previous = Some((n, data));

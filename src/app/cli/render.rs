@@ -65,12 +65,22 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         _ => None,
     };
     // The flags over the scene file's [output] table.
+    // Every layer by default but the sequence's motion, which needs a previous frame.
     let aov = args.aov.clone().or(spec.output.aov.clone()).map(|path| {
         let layers = (args.aov_layers.clone())
             .or(spec.output.aov_layers.clone())
-            .unwrap_or(AovLayer::ALL.to_vec());
+            .unwrap_or_else(|| AovLayer::FRAME.to_vec());
         (path, layers)
     });
+    if aov
+        .as_ref()
+        .is_some_and(|(_, l)| l.contains(&AovLayer::Motion))
+    {
+        anyhow::bail!(
+            "the motion layer compares a frame with the sequence's previous one: write it with \
+             painterly animate --aov --aov-layers motion (render's --aov writes the others)"
+        );
+    }
     if !args.explain {
         output_dir(&args.out)?;
         if let Some((path, _)) = &aov {
