@@ -202,22 +202,7 @@ impl Builder {
         let m = &mut self.mesh;
         let base_index = m.positions.len() as u32;
         extend_attributes(&mut m.attributes, named, m.positions.len(), n);
-        let linear = Mat3::from_mat4(world);
-        if linear != Mat3::IDENTITY || !m.node_of.is_empty() {
-            if m.node_of.is_empty() {
-                // The vertices before were placed as they are.
-                m.node_linear.push(Mat3::IDENTITY);
-                m.node_of = vec![0; m.positions.len()];
-            }
-            let k = match m.node_linear.iter().position(|l| *l == linear) {
-                Some(k) => k,
-                None => {
-                    m.node_linear.push(linear);
-                    m.node_linear.len() - 1
-                }
-            };
-            m.node_of.extend(std::iter::repeat_n(k as u32, n));
-        }
+        record_node(m, Mat3::from_mat4(world), n);
         m.joints.extend(joints);
         m.weights.extend(weights);
         m.positions.extend(positions);
@@ -265,6 +250,27 @@ impl Builder {
         self.texture_index.insert(key, i);
         Ok(i)
     }
+}
+
+/// Records that the next `n` vertices of `m` had the node transform of linear part `linear`
+/// baked into them (`Mesh::node_of`; nothing while every node so far is untransformed).
+fn record_node(m: &mut crate::scene::mesh::Mesh, linear: Mat3, n: usize) {
+    if linear == Mat3::IDENTITY && m.node_of.is_empty() {
+        return;
+    }
+    if m.node_of.is_empty() {
+        // The vertices before were placed as they are.
+        m.node_linear.push(Mat3::IDENTITY);
+        m.node_of = vec![0; m.positions.len()];
+    }
+    let k = match m.node_linear.iter().position(|l| *l == linear) {
+        Some(k) => k,
+        None => {
+            m.node_linear.push(linear);
+            m.node_linear.len() - 1
+        }
+    };
+    m.node_of.extend(std::iter::repeat_n(k as u32, n));
 }
 
 /// A named attribute's values, four floats a vertex.
