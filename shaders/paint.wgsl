@@ -11,7 +11,8 @@
 // `stroke_id_fs`, the stroke-id pass's: the stroke's id + 1 where its brush covers at least half
 // (the EXR's `stroke.id`), built only for a frame that reads the ids back. BRUSHES (objects
 // whose styles name different brushes) binds the frame's brushes as one array, and each stroke
-// takes the layer of the object under its centre (the one Generate kept it for).
+// takes the layer of the object under its centre (the one Generate kept it for). OBJECT_BLEED
+// (objects whose bleeds differ) is CLIP_SOFT with each stroke's fade from its object's style.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;

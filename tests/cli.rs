@@ -147,7 +147,7 @@ fn strokes_export_beside_the_picture_and_per_frame() {
         "{stdout}"
     );
     assert!(stdout.contains(&format!("{n} drawn")), "{stdout}");
-    let channels = "R G B A base.R base.G base.B Z N.X N.Y N.Z direction.X direction.Y object.id stroke.id coverage";
+    let channels = "R G B A base.R base.G base.B Z N.X N.Y N.Z direction.X direction.Y object.id stroke.id style.object style.brush coverage";
     assert!(
         stdout.contains(&format!("wrote s.exr (channels {channels})")),
         "{stdout}"

@@ -14,7 +14,10 @@
 //! frame of several objects, bound at 4) against the object under the fragment; at bleed 0 a
 //! fragment off it is discarded, in between it fades over `bleed / (1 - bleed)` stroke
 //! half-widths past the silhouette (the distance walked towards the centre before reaching the
-//! object, in four taps). Bleed 1 builds none of it.
+//! object, in four taps). Bleed 1 builds none of it. Where the objects' bleeds differ, each
+//! stroke's fade is its own object's (`OBJECT_BLEED`, from the styles buffer at 8); where their
+//! brushes differ, the brushes are one texture array and each stroke takes its object's layer
+//! (`BRUSHES`).
 
 use anyhow::Result;
 use wgpu::{ShaderStages, TextureSampleType};
