@@ -58,6 +58,12 @@ pub enum AovLayer {
     Motion,
 }
 
+// FRAME leaves out ALL's last layer: the motion.
+const _: () = assert!(matches!(
+    AovLayer::ALL[AovLayer::ALL.len() - 1],
+    AovLayer::Motion
+));
+
 impl AovLayer {
     /// Every layer, in file order.
     pub const ALL: [AovLayer; 10] = [
@@ -73,19 +79,9 @@ impl AovLayer {
         Self::Motion,
     ];
 
-    /// Every layer one frame makes on its own: [`AovLayer::ALL`] but the sequence's motion
-    /// (`render --aov`'s default; Python's `aov=True`).
-    pub const FRAME: [AovLayer; 9] = [
-        Self::Color,
-        Self::Base,
-        Self::Depth,
-        Self::Normal,
-        Self::Direction,
-        Self::Object,
-        Self::Stroke,
-        Self::Style,
-        Self::Coverage,
-    ];
+    /// Every layer one frame makes on its own: [`AovLayer::ALL`] but its last, the sequence's
+    /// motion (`render --aov`'s default; Python's `aov=True`).
+    pub const FRAME: &[AovLayer] = Self::ALL.split_last().expect("ALL is not empty").1;
 
     /// What a frame must read back to write `layers`: the picture and the G-buffer, and
     /// the normals, stroke ids and strokes only where the list names them (the `style`
