@@ -49,6 +49,14 @@ pub enum AovLayer {
     /// `painterly.brushes` (`1 bristle, 2 flat`); 0 where no stroke covers half of the pixel.
     /// Compute pipeline only.
     Style,
+    /// Cryptomatte (Psyop's specification 1.1.0): `CryptoObject00` and `CryptoObject01`, then
+    /// `CryptoMaterial00` and `CryptoMaterial01`, each `.R .G .B .A`: per pixel three ranks
+    /// of (id, coverage) by coverage, the id the float of the name's MurmurHash3_32
+    /// ([`crate::cryptomatte::id`]); the fourth rank is zero. The header's
+    /// `cryptomatte/<key>/manifest` names every object and material. Drawn by the Cryptomatte
+    /// pass only for this layer, at 16 samples a pixel ([`crate::cryptomatte`]); not in
+    /// [`AovLayer::FRAME`], asked for by name.
+    Cryptomatte,
     /// `motion.X motion.Y motion.valid`: per pixel, its position minus where the same surface
     /// point was in the sequence's previous frame, in pixels (x right, y down), from the two
     /// cameras and an animated mesh's two poses; `motion.valid` 1 where that point was the
@@ -58,15 +66,38 @@ pub enum AovLayer {
     Motion,
 }
 
-// FRAME leaves out ALL's last layer: the motion.
+// FRAME leaves out ALL's last two layers: the Cryptomatte and the motion.
 const _: () = assert!(matches!(
-    AovLayer::ALL[AovLayer::ALL.len() - 1],
-    AovLayer::Motion
+    [
+        AovLayer::ALL[AovLayer::ALL.len() - 2],
+        AovLayer::ALL[AovLayer::ALL.len() - 1]
+    ],
+    [AovLayer::Cryptomatte, AovLayer::Motion]
 ));
+
+/// The Cryptomatte layer's channels at its three ranks.
+const CRYPTO_CHANNELS: [&str; 16] = [
+    "CryptoObject00.R",
+    "CryptoObject00.G",
+    "CryptoObject00.B",
+    "CryptoObject00.A",
+    "CryptoObject01.R",
+    "CryptoObject01.G",
+    "CryptoObject01.B",
+    "CryptoObject01.A",
+    "CryptoMaterial00.R",
+    "CryptoMaterial00.G",
+    "CryptoMaterial00.B",
+    "CryptoMaterial00.A",
+    "CryptoMaterial01.R",
+    "CryptoMaterial01.G",
+    "CryptoMaterial01.B",
+    "CryptoMaterial01.A",
+];
 
 impl AovLayer {
     /// Every layer, in file order.
-    pub const ALL: [AovLayer; 10] = [
+    pub const ALL: [AovLayer; 11] = [
         Self::Color,
         Self::Base,
         Self::Depth,
@@ -76,12 +107,15 @@ impl AovLayer {
         Self::Stroke,
         Self::Style,
         Self::Coverage,
+        Self::Cryptomatte,
         Self::Motion,
     ];
 
-    /// Every layer one frame makes on its own: [`AovLayer::ALL`] but its last, the sequence's
-    /// motion (`render --aov`'s default; Python's `aov=True`).
-    pub const FRAME: &[AovLayer] = Self::ALL.split_last().expect("ALL is not empty").1;
+    /// Every layer one frame makes with no more drawing than a frame's passes (or one pass at
+    /// its size): [`AovLayer::ALL`] but its last two, the Cryptomatte (a pass at 16 times the
+    /// frame's pixels) and the sequence's motion (`render --aov`'s default; Python's
+    /// `aov=True`).
+    pub const FRAME: &[AovLayer] = Self::ALL.split_at(Self::ALL.len() - 2).0;
 
     /// What a frame must read back to write `layers`: the picture and the G-buffer, and
     /// the normals, stroke ids and strokes only where the list names them (the `style`
@@ -94,6 +128,11 @@ impl AovLayer {
             normals: layers.contains(&Self::Normal),
             stroke_ids: layers.contains(&Self::Stroke) || style,
             strokes: style,
+            cryptomatte: if layers.contains(&Self::Cryptomatte) {
+                crate::cryptomatte::DEFAULT_PER_SIDE
+            } else {
+                0
+            },
         }
     }
 
@@ -109,6 +148,7 @@ impl AovLayer {
             Self::Stroke => "stroke",
             Self::Style => "style",
             Self::Motion => "motion",
+            Self::Cryptomatte => "cryptomatte",
             Self::Coverage => "coverage",
         }
     }
@@ -125,6 +165,7 @@ impl AovLayer {
             Self::Stroke => &["stroke.id"],
             Self::Style => &["style.object", "style.brush"],
             Self::Motion => &["motion.X", "motion.Y", "motion.valid"],
+            Self::Cryptomatte => &CRYPTO_CHANNELS,
             Self::Coverage => &["coverage"],
         }
     }
@@ -269,6 +310,13 @@ mod write {
                         out.push(float(names[1], brush));
                     }
                 }
+                AovLayer::Cryptomatte => {
+                    for matte in mattes(frame)? {
+                        for (name, values) in matte.channels() {
+                            out.push(float(&name, values));
+                        }
+                    }
+                }
                 // The sequence's, from two frames ([`motion_channels`]).
                 AovLayer::Motion => {}
             }
@@ -302,6 +350,18 @@ mod write {
         Ok(Some((objects, brushes)))
     }
 
+    /// The frame's two Cryptomatte layers, objects then materials, at the default ranks.
+    fn mattes(frame: &FrameOutput) -> Result<[crate::cryptomatte::Matte; 2]> {
+        use crate::cryptomatte::{DEFAULT_RANKS, MatteKind};
+        let c = (frame.cryptomatte.as_ref()).context(
+            "the frame's Cryptomatte samples were not read back (Readback::cryptomatte)",
+        )?;
+        Ok([
+            c.matte(MatteKind::Object, DEFAULT_RANKS),
+            c.matte(MatteKind::Material, DEFAULT_RANKS),
+        ])
+    }
+
     /// The header's list of the frame's brushes, numbered as the `style.brush` channel.
     fn brush_list(frame: &FrameOutput) -> String {
         let names: Vec<String> = (frame.brushes.iter().enumerate())
@@ -332,10 +392,17 @@ mod write {
     /// go), for [`Pending::write`] with more channels beside (a sequence's motion).
     pub fn pending(frame: &FrameOutput, layers: &[AovLayer]) -> Result<Pending> {
         let g = frame.gbuffer.as_ref().context("no G-buffer read back")?;
+        let mut header = Vec::new();
+        if layers.contains(&AovLayer::Style) {
+            header.push(("painterly.brushes".to_string(), brush_list(frame)));
+        }
+        if layers.contains(&AovLayer::Cryptomatte) {
+            header.extend(mattes(frame)?.iter().flat_map(|m| m.header()));
+        }
         Ok(Pending {
             size: (g.width as usize, g.height as usize),
             channels: channels(frame, layers)?,
-            brushes: layers.contains(&AovLayer::Style).then(|| brush_list(frame)),
+            header,
         })
     }
 
@@ -343,8 +410,9 @@ mod write {
     pub struct Pending {
         size: (usize, usize),
         channels: Vec<AnyChannel<FlatSamples>>,
-        /// The `painterly.brushes` header attribute (with the style layer).
-        brushes: Option<String>,
+        /// The header's text attributes: `painterly.brushes` with the style layer, the
+        /// Cryptomatte layers' `cryptomatte/<key>/...` with theirs.
+        header: Vec<(String, String)>,
     }
 
     impl Pending {
@@ -355,10 +423,12 @@ mod write {
             channels.extend(more);
             let names = channels.iter().map(|c| c.name.to_string()).collect();
             let mut attributes = LayerAttributes::named("painterly");
-            if let Some(list) = self.brushes {
+            // The bytes as they are: an object's name may be any UTF-8 (a Cryptomatte
+            // manifest is UTF-8 JSON), past the Latin-1 that `Text::from` takes.
+            for (name, value) in &self.header {
                 attributes.other.insert(
-                    Text::from("painterly.brushes"),
-                    AttributeValue::Text(Text::from(list.as_str())),
+                    Text::from_slice_unchecked(name.as_bytes()),
+                    AttributeValue::Text(Text::from_slice_unchecked(value.as_bytes())),
                 );
             }
             let layer = Layer::new(

@@ -67,6 +67,7 @@
 
 pub mod aov;
 pub mod cpu;
+pub mod cryptomatte;
 pub mod export;
 pub mod frame;
 pub mod gpu;

@@ -25,6 +25,9 @@ pub struct Object<'a> {
     /// objects reads each one's from its styles buffer (with object ids); a lone object's
     /// is the frame's own uniform.
     pub style: Option<StrokeStyle>,
+    /// Its name, as Cryptomatte's `CryptoObject` layer and manifest give it; `None`:
+    /// `object N` (its place in the frame, from 1).
+    pub name: Option<String>,
 }
 
 impl<'a> Object<'a> {
@@ -70,7 +73,14 @@ impl<'a> Object<'a> {
             color: None,
             time: 0.0,
             style: None,
+            name: None,
         }
+    }
+
+    /// The same object under `name` (Cryptomatte's object name).
+    pub fn named(mut self, name: impl Into<String>) -> Self {
+        self.name = Some(name.into());
+        self
     }
 
     /// The same object painted with its own stroke style.
@@ -138,14 +148,17 @@ pub fn scene_objects<'a>(
     model: &'a MeshHandle,
     others: &'a [MeshHandle],
 ) -> Vec<Object<'a>> {
+    let name = |own: &crate::scene::OwnStyle| (!own.name.is_empty()).then(|| own.name.clone());
     let mut objects = vec![Object {
         style: scene.style.clone(),
+        name: name(&scene.own),
         ..Object::new(model).at_time(scene.time)
     }];
     for (o, handle) in scene.others.iter().zip(others) {
         objects.push(Object {
             color: o.color,
             style: o.style.clone(),
+            name: name(&o.own),
             ..Object::new(handle)
                 .with_transform(o.transform)
                 .at_time(scene.time)

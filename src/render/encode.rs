@@ -88,6 +88,12 @@ impl Renderer {
                  has {objects}"
             );
         }
+        let cryptomatte = crate::frame::layout::crypto_per_side(
+            readback.cryptomatte,
+            layout.width,
+            layout.height,
+            self.gpu.limits.max_texture_dimension_2d,
+        );
         let key = FrameKey {
             layout,
             gbuffer: GBufferVariant {
@@ -99,6 +105,7 @@ impl Renderer {
             canvas: s.effects.canvas.then_some(s.canvas_size),
             stroke_ids: readback.stroke_ids && s.pipeline != Pipeline::Vertex,
             relief: s.effects.impasto && s.pipeline != Pipeline::Vertex,
+            cryptomatte,
         };
         let cached = self
             .frame_cache

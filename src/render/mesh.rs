@@ -39,6 +39,8 @@ struct GpuMesh {
     skin: Option<GpuSkin>,
     /// The painted maps, four floats a vertex, where a style painted them.
     maps: Option<wgpu::Buffer>,
+    /// Its materials' names and triangle runs (the Cryptomatte pass draws each run apart).
+    materials: crate::scene::mesh::MaterialRuns,
 }
 
 /// An animated mesh on the GPU: what the skinning pass reads and the buffer it writes.
@@ -307,6 +309,7 @@ impl MeshHandle {
             positions,
             triangles: mesh.indices.clone(),
             seeds: Mutex::new(None),
+            materials: mesh.materials.clone(),
         })))
     }
 
@@ -446,6 +449,11 @@ impl MeshHandle {
     /// vertex), if a style painted them.
     pub fn maps(&self) -> Option<&wgpu::Buffer> {
         self.0.maps.as_ref()
+    }
+
+    /// Its materials' names and the runs of triangles of each, as uploaded.
+    pub fn materials(&self) -> &crate::scene::mesh::MaterialRuns {
+        &self.0.materials
     }
 
     /// Indices drawn.

@@ -65,6 +65,11 @@ pub struct Readback {
     /// Each pixel's top stroke ([`FrameOutput::stroke_ids`]): the stroke-id pass runs only in a
     /// frame that asks for it (compute pipeline).
     pub stroke_ids: bool,
+    /// Cryptomatte's samples per pixel side ([`FrameOutput::cryptomatte`]): the Cryptomatte
+    /// pass draws the objects again, each material's triangles apart, into a target this many
+    /// times the frame's size each way (fewer where the device's largest texture is smaller);
+    /// 0: no pass.
+    pub cryptomatte: u32,
 }
 
 impl Default for Readback {
@@ -86,6 +91,7 @@ impl Readback {
         strokes: true,
         normals: false,
         stroke_ids: false,
+        cryptomatte: 0,
     };
     /// Nothing: the picture stays on the GPU (the viewer draws it from there).
     pub const NONE: Readback = Readback {
@@ -94,6 +100,7 @@ impl Readback {
         strokes: false,
         normals: false,
         stroke_ids: false,
+        cryptomatte: 0,
     };
 }
 
@@ -177,6 +184,9 @@ pub struct FrameOutput {
     pub curve_drawn: Option<Vec<u32>>,
     /// Layered frames: each layer's Generate uniform (empty for one layer).
     pub layers: Vec<LayerParams>,
+    /// The Cryptomatte pass's samples and the names they stand for, if
+    /// [`Readback::cryptomatte`].
+    pub cryptomatte: Option<crate::cryptomatte::CryptoSamples>,
 }
 
 /// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.

@@ -159,8 +159,10 @@ impl Renderer {
             _ => (None, None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
+        let cryptomatte = self.read_cryptomatte(&res, frame)?;
         self.put_back(res);
         Ok(FrameOutput {
+            cryptomatte,
             normals,
             stroke_ids,
             curves,
@@ -231,6 +233,30 @@ impl Renderer {
             None => None,
         };
         Ok((normals, stroke_ids))
+    }
+
+    /// The Cryptomatte pass's samples, where the frame made them, with the names of the
+    /// frame's objects (`object N` for one without) and of their meshes' materials.
+    fn read_cryptomatte(
+        &self,
+        res: &FrameResources,
+        frame: &Frame<'_>,
+    ) -> Result<Option<crate::cryptomatte::CryptoSamples>> {
+        let Some(t) = &res.cryptomatte else {
+            return Ok(None);
+        };
+        let bytes = read_texture(&self.gpu, &t.samples, wgpu::TextureAspect::All, 4)?;
+        let objects = frame.objects.iter();
+        Ok(Some(crate::cryptomatte::CryptoSamples {
+            width: res.key.layout.width,
+            height: res.key.layout.height,
+            per_side: res.key.cryptomatte,
+            samples: bytemuck::pod_collect_to_vec(&bytes),
+            objects: (objects.clone().enumerate())
+                .map(|(i, o)| (o.name.clone()).unwrap_or_else(|| format!("object {}", i + 1)))
+                .collect(),
+            materials: objects.map(|o| o.mesh.materials().names.clone()).collect(),
+        }))
     }
 
     pub(super) fn read_gbuffer(

@@ -9,7 +9,9 @@ use crate::frame::layout::FrameLayout;
 use crate::frame::types::{
     DrawArgs, FrameUniforms, OBJECT_STRIDE, ObjectStyle, ObjectUniforms, StrokeParams,
 };
-use crate::render::core::formats::{HEIGHT_FORMAT, STROKE_ID_FORMAT, canvas_texture};
+use crate::render::core::formats::{
+    CRYPTO_FORMAT, DEPTH_FORMAT, HEIGHT_FORMAT, STROKE_ID_FORMAT, canvas_texture,
+};
 use crate::render::core::state::PassResources;
 use crate::render::core::targets::{GBufferTargets, target};
 use crate::scene::brush::BrushKind;
@@ -31,6 +33,9 @@ pub(crate) struct FrameKey {
     pub stroke_ids: bool,
     /// The impasto canvas and heights are made (the `impasto` effect, compute pipeline).
     pub relief: bool,
+    /// The Cryptomatte pass's samples per pixel side (0: no pass, no target;
+    /// [`crate::frame::layout::crypto_per_side`]).
+    pub cryptomatte: u32,
 }
 
 impl FrameKey {
@@ -39,6 +44,7 @@ impl FrameKey {
         crate::render::Readback {
             normals: self.gbuffer.normals,
             stroke_ids: self.stroke_ids,
+            cryptomatte: self.cryptomatte,
             ..crate::render::Readback::NONE
         }
     }
@@ -77,6 +83,30 @@ impl ImpastoCanvas {
     }
 }
 
+/// The Cryptomatte pass's sample target and its depth, `per_side` times the frame's size
+/// each way.
+pub(crate) struct CryptoTargets {
+    /// The samples ([`CRYPTO_FORMAT`]), read back.
+    pub samples: wgpu::Texture,
+    pub samples_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
+    _depth: wgpu::Texture,
+}
+
+impl CryptoTargets {
+    fn new(device: &wgpu::Device, width: u32, height: u32, per_side: u32) -> Self {
+        let (w, h) = (width * per_side, height * per_side);
+        let samples = target(device, "painterly.cryptomatte.samples", CRYPTO_FORMAT, w, h);
+        let depth = target(device, "painterly.cryptomatte.depth", DEPTH_FORMAT, w, h);
+        Self {
+            samples_view: samples.create_view(&Default::default()),
+            samples,
+            depth_view: depth.create_view(&Default::default()),
+            _depth: depth,
+        }
+    }
+}
+
 pub(crate) struct FrameResources {
     pub key: FrameKey,
     pub targets: GBufferTargets,
@@ -105,6 +135,8 @@ pub(crate) struct FrameResources {
     pub impasto: Option<ImpastoCanvas>,
     /// The stroke-id pass's target and view (`key.stroke_ids`).
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
+    /// The Cryptomatte pass's targets (`key.cryptomatte`).
+    pub cryptomatte: Option<CryptoTargets>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// Each pass's own resources (its bind groups, its textures and buffers no other pass
@@ -277,6 +309,8 @@ impl FrameResources {
                 .relief
                 .then(|| ImpastoCanvas::new(device, layout.width, layout.height)),
             stroke_ids,
+            cryptomatte: (key.cryptomatte > 0)
+                .then(|| CryptoTargets::new(device, layout.width, layout.height, key.cryptomatte)),
             canvas: None,
             own: PassResources::default(),
             written: None,

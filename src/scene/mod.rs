@@ -35,6 +35,9 @@ pub struct Scene {
 pub struct OwnStyle {
     /// How `--explain` names the object: `[[object]] 2 node 'Body' (Skin)`.
     pub label: String,
+    /// Its name: its glTF node's, else its file's stem (Cryptomatte's object name; empty:
+    /// `object N`).
+    pub name: String,
     /// Its keys over the scene's style.
     pub keys: crate::settings::style::Style,
 }

@@ -55,6 +55,21 @@ impl ModelSource {
         })
     }
 
+    /// How Cryptomatte names the model's objects where its file names no node: a built-in's
+    /// name, a file's stem.
+    fn stem(&self) -> String {
+        match self {
+            ModelSource::Builtin(b) => format!("{b:?}").to_lowercase(),
+            ModelSource::File(path) => path.file_stem().map_or_else(
+                || path.display().to_string(),
+                |s| s.to_string_lossy().into_owned(),
+            ),
+            ModelSource::Bytes { name, .. } => Path::new(name)
+                .file_stem()
+                .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned()),
+        }
+    }
+
     /// The view a model is seen from when the scene gives none (yaw, pitch in degrees): a
     /// built-in's own, a file's from the front left.
     fn view(&self) -> (f32, f32) {
@@ -62,6 +77,15 @@ impl ModelSource {
             ModelSource::Builtin(b) => b.view(),
             _ => (-50.0, 15.0),
         }
+    }
+}
+
+/// An object's name: its node's `name`, else its model's stem.
+fn part_name(name: &str, model: &ModelSource) -> String {
+    if name.is_empty() {
+        model.stem()
+    } else {
+        name.to_string()
     }
 }
 
@@ -589,6 +613,7 @@ impl SceneSpec {
                 let own = crate::scene::OwnStyle {
                     label: format!("{at} {}", part.label).trim_end().to_string(),
                     keys: keys.over(&part.style),
+                    name: part_name(&part.name, &o.model),
                 };
                 own.keys.paint(&mut part.mesh, &own.label)?;
                 others.push(crate::scene::SceneObject {
@@ -611,13 +636,17 @@ impl SceneSpec {
         // other objects.
         let rest = meshes.split_off(1);
         let mut first = meshes.remove(0);
-        let own_of = |label: String, keys| crate::scene::OwnStyle { label, keys };
-        let model_own = own_of(first.label, first.style);
+        let own_of = |label: String, keys, name: &str| crate::scene::OwnStyle {
+            label,
+            keys,
+            name: part_name(name, &self.model),
+        };
+        let model_own = own_of(first.label, first.style, &first.name);
         model_own.keys.paint(&mut first.mesh, &name)?;
         let mesh = prepare(first.mesh, &name)?;
         let mut parts = Vec::with_capacity(rest.len());
         for mut m in rest {
-            let own = own_of(m.label, m.style);
+            let own = own_of(m.label, m.style, &m.name);
             own.keys
                 .paint(&mut m.mesh, &format!("{name} {}", own.label))?;
             parts.push(crate::scene::SceneObject {

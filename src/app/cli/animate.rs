@@ -62,7 +62,8 @@ pub(super) struct AnimateArgs {
     #[arg(long)]
     aov: bool,
     /// The layers --aov writes, comma-separated: color, base, depth, normal, direction,
-    /// object, stroke, coverage [all].
+    /// object, stroke, style, coverage [all of these], and by name cryptomatte and motion (the
+    /// previous frame's motion vectors).
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = super::render::parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
 }

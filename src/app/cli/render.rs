@@ -37,8 +37,10 @@ pub(super) struct RenderArgs {
     #[arg(long, value_name = "FILE.exr")]
     aov: Option<PathBuf>,
     /// The layers --aov writes, comma-separated: color, base, depth, normal, direction,
-    /// object, stroke, coverage [all]. Normal and stroke each cost a target (and stroke a
-    /// pass) that a frame without them never builds.
+    /// object, stroke, style, coverage [all of these], and cryptomatte (CryptoObject and
+    /// CryptoMaterial, Psyop's specification: a pass at 16 samples a pixel, only by name).
+    /// Normal, stroke and cryptomatte each cost a target (stroke and cryptomatte a pass) that
+    /// a frame without them never builds.
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
 }
@@ -156,6 +158,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         strokes: strokes.is_some() || aov_readback.is_some_and(|r| r.strokes),
         normals: aov_readback.is_some_and(|r| r.normals),
         stroke_ids: aov_readback.is_some_and(|r| r.stroke_ids),
+        cryptomatte: aov_readback.map_or(0, |r| r.cryptomatte),
     };
     let frame = renderer.render(&scene, settings, readback)?;
     let l = &frame.layout;

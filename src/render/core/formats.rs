@@ -37,6 +37,10 @@ pub const HEIGHT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 /// The stroke-id target's format: each pixel's top stroke id + 1, 0 where no stroke covers it.
 pub const STROKE_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
+/// The Cryptomatte pass's sample format: each sample's object + 1 (low 16 bits) and material
+/// + 1 (high 16 bits), 0 on the background.
+pub const CRYPTO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+
 /// A canvas a frame paints into and reads back.
 pub fn canvas_texture(
     device: &wgpu::Device,

@@ -14,6 +14,7 @@
 pub mod baseline;
 pub mod bench;
 pub mod compact;
+pub mod cryptomatte;
 pub mod gbuffer;
 pub mod generate;
 pub mod mips;
@@ -37,6 +38,7 @@ pub(crate) static ALL: &[&dyn PassNode] = &[
     &paint::Node,
     &relief::Node,
     &paint::IdNode,
+    &cryptomatte::Node,
 ];
 
 /// The passes a frame of `shape` records, in order.

@@ -214,6 +214,16 @@ pub fn parse_obj(bytes: &[u8], name: &str, material_dir: Option<&Path>) -> Resul
         mesh.indices
             .extend(m.indices.iter().map(|&i| base.saturating_add(i)));
         let material = m.material_id.and_then(|id| materials.get(id));
+        let name = material.map_or(super::DEFAULT_MATERIAL, |m| m.name.as_str());
+        let slot = match mesh.materials.iter().position(|n| n == name) {
+            Some(slot) => slot,
+            None => {
+                mesh.materials.push(name.to_string());
+                mesh.materials.len() - 1
+            }
+        };
+        mesh.material_of
+            .extend(std::iter::repeat_n(slot as u32, count));
         if has_kd {
             let kd = material.and_then(|m| m.diffuse).map_or(Vec4::ONE, |d| {
                 Vec4::new(d[0], d[1], d[2], 1.0).clamp(Vec4::ZERO, Vec4::ONE)

@@ -43,6 +43,8 @@ pub struct ModelStyles {
 /// One part's style and its primitives' materials.
 #[derive(Clone, Debug, Default)]
 pub struct PartStyle {
+    /// Its name: the glTF node's (`node N` for one without).
+    pub name: String,
     /// How errors and `--explain` name it: `node 'Body'`.
     pub label: String,
     /// Its own style keys.
@@ -68,6 +70,9 @@ pub struct StyledPart {
     pub mesh: Mesh,
     /// Its name for `--explain`: the node and its material(s).
     pub label: String,
+    /// The node's name (empty for a file without nodes): a style's split of one node keeps
+    /// it, one object to Cryptomatte.
+    pub name: String,
     /// Its keys over the scene's: its materials', then its node's.
     pub style: crate::settings::style::Style,
 }
@@ -106,6 +111,7 @@ impl LoadedModel {
                 .map(|mesh| StyledPart {
                     mesh,
                     label: String::new(),
+                    name: String::new(),
                     style: Default::default(),
                 })
                 .collect();
@@ -152,6 +158,7 @@ impl LoadedModel {
                     self.object(k)
                 };
                 out.push(StyledPart {
+                    name: part.name.clone(),
                     mesh,
                     label: format!("{} ({})", part.label, names.join(", ")),
                     style: part.style.over(&style),
@@ -279,6 +286,47 @@ pub struct Mesh {
     pub node_of: Vec<u32>,
     /// The baked transforms' linear parts `node_of` indexes.
     pub node_linear: Vec<glam::Mat3>,
+    /// The names of the mesh's materials (a glTF material's or an OBJ `usemtl`'s, or
+    /// [`DEFAULT_MATERIAL`]), which `material_of` indexes: what Cryptomatte's `CryptoMaterial`
+    /// names. Empty: the whole mesh is one unnamed material.
+    pub materials: Vec<String>,
+    /// Per vertex, its material's index in `materials`; empty where `materials` is.
+    pub material_of: Vec<u32>,
+}
+
+/// How a mesh names the material of its triangles that no file material covers.
+pub const DEFAULT_MATERIAL: &str = "default material";
+
+/// A mesh's materials as the GPU draws them apart: their names and the runs of triangles of
+/// each ([`Mesh::materials`], made by [`Mesh::prepare_with`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MaterialRuns {
+    /// The materials' names (never empty: a mesh without any has [`DEFAULT_MATERIAL`]).
+    pub names: Vec<String>,
+    /// Each run of consecutive triangles of one material: its first index, its index count
+    /// and its material's index in `names`, in index order, covering every index.
+    pub runs: Vec<[u32; 3]>,
+}
+
+impl MaterialRuns {
+    /// The runs of `indices` (three a triangle) whose triangles take their first corner's
+    /// material in `material_of` (empty: every triangle is `names`' first).
+    pub fn of(names: &[String], material_of: &[u32], indices: &[u32]) -> Self {
+        let names = if names.is_empty() {
+            vec![DEFAULT_MATERIAL.to_string()]
+        } else {
+            names.to_vec()
+        };
+        let mut runs: Vec<[u32; 3]> = Vec::new();
+        for (t, tri) in indices.chunks_exact(3).enumerate() {
+            let m = material_of.get(tri[0] as usize).copied().unwrap_or(0);
+            match runs.last_mut() {
+                Some(run) if run[2] == m => run[1] += 3,
+                _ => runs.push([3 * t as u32, 3, m]),
+            }
+        }
+        Self { names, runs }
+    }
 }
 
 impl Mesh {
@@ -334,6 +382,8 @@ impl Mesh {
             },
             node_of: pick(&self.node_of, &used),
             node_linear: self.node_linear.clone(),
+            materials: self.materials.clone(),
+            material_of: pick(&self.material_of, &used),
         }
     }
 }
@@ -417,6 +467,9 @@ pub struct PreparedMesh {
     /// Per vertex: the painted density, size, opacity and colour-variance scales
     /// ([`painted::Painted::maps`]); `None` without maps.
     pub maps: Option<Vec<[f32; 4]>>,
+    /// Its materials' names and the runs of triangles of each (what Cryptomatte's
+    /// `CryptoMaterial` layer tells apart).
+    pub materials: MaterialRuns,
 }
 
 /// A posed mesh's skinning data, ready for the GPU.
@@ -494,6 +547,18 @@ impl Mesh {
             self.tangents.iter().position(|t| !t.is_finite()),
         )?;
         attribute("texture", self.texture_of.len(), None)?;
+        attribute("material", self.material_of.len(), None)?;
+        if let Some(v) = (self.material_of.iter()).position(|&m| m as usize >= self.materials.len())
+        {
+            return Err(MeshError::Attribute {
+                name: "material",
+                problem: format!(
+                    "vertex {v} names material {} of {}",
+                    self.material_of[v],
+                    self.materials.len()
+                ),
+            });
+        }
         attribute(
             "weights",
             self.weights.len(),
@@ -634,7 +699,9 @@ impl Mesh {
                 Bounds::of(&posed)
             }
         };
+        let materials = MaterialRuns::of(&self.materials, &self.material_of, &self.indices);
         Ok(PreparedMesh {
+            materials,
             vertices,
             indices: self.indices,
             bounds,

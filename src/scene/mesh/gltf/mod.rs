@@ -239,6 +239,9 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
                 let style = painterly_extras(node.extras(), &format!("{name} {label}"), base)
                     .map_err(|e| fail(e.to_string()))?;
                 out.styles.parts.push(super::PartStyle {
+                    name: node
+                        .name()
+                        .map_or_else(|| format!("node {}", node.index()), str::to_string),
                     label,
                     style,
                     primitives,

@@ -31,6 +31,23 @@ pub(super) struct Builder {
     pub(super) styles: crate::scene::mesh::ModelStyles,
 }
 
+/// The index of `material`'s name in `names` (its name in the file, `material N` for one
+/// without, [`crate::scene::mesh::DEFAULT_MATERIAL`] for glTF's default), added at first use.
+fn material_slot(names: &mut Vec<String>, material: &gltf::Material) -> u32 {
+    let name = match (material.name(), material.index()) {
+        (Some(name), _) => name.to_string(),
+        (None, Some(i)) => format!("material {i}"),
+        (None, None) => crate::scene::mesh::DEFAULT_MATERIAL.to_string(),
+    };
+    match names.iter().position(|n| *n == name) {
+        Some(at) => at as u32,
+        None => {
+            names.push(name);
+            names.len() as u32 - 1
+        }
+    }
+}
+
 fn wrap(mode: gltf::texture::WrappingMode) -> Wrap {
     match mode {
         gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
@@ -211,6 +228,8 @@ impl Builder {
         m.colors.extend(colors);
         m.tangents.extend(tangents);
         m.texture_of.extend(std::iter::repeat_n(texture, n));
+        let material = material_slot(&mut m.materials, &prim.material());
+        m.material_of.extend(std::iter::repeat_n(material, n));
         m.indices.extend(indices.iter().map(|&i| i + base_index));
         Ok(())
     }
