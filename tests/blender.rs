@@ -745,3 +745,45 @@ fn the_rendered_viewport_shows_painterlys_picture_and_follows_the_panel() {
         "the panel change did not repaint: {changed}"
     );
 }
+
+#[test]
+fn blenders_cryptomatte_node_picks_an_object_from_a_painterly_render() {
+    let Some(s) = setup() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = s.blender(
+        &[FACTORY, &["--python"]].concat(),
+        &[
+            root.join("tests/blender/cryptomatte.py").to_str().unwrap(),
+            "--",
+            s.dir.to_str().unwrap(),
+        ],
+        "cryptomatte.py",
+    );
+    let log = String::from_utf8_lossy(&out.stdout);
+    let line = log.lines().find(|l| l.contains("painterly cryptomatte test"));
+    println!("{}", line.unwrap_or("(no layer line)"));
+    let passes = s.exr("crypto.exr");
+    for name in ["CryptoObject00.R", "CryptoObject02.A", "CryptoMaterial01.G"] {
+        assert_eq!(passes.pass(name).len(), 240 * 160, "{name}");
+    }
+    let index = passes.pass("IndexOB.X");
+    let matte = s.exr("matte0001.exr");
+    let m = matte.get("R");
+    // The node's matte of Left against the object index: over half on Left's pixels, under
+    // half elsewhere, on 99 % of them; none on Right's inside; soft at Left's edge.
+    let n = index.len();
+    let agree = (0..n).filter(|&p| (m[p] > 0.5) == (index[p] == 1.0)).count();
+    let on_right = (0..n).filter(|&p| index[p] == 2.0 && m[p] > 0.01).count();
+    let right = index.iter().filter(|&&i| i == 2.0).count();
+    let soft = m.iter().filter(|&&c| c > 0.02 && c < 0.98).count();
+    let left = index.iter().filter(|&&i| i == 1.0).count();
+    println!(
+        "Blender's Cryptomatte node, Left: agrees with IndexOB on {:.2} % of {n} pixels ({left} \
+         Left's), {on_right} of Right's {right} touched, {soft} soft pixels",
+        100.0 * agree as f64 / n as f64
+    );
+    assert!(left > 2000 && right > 2000, "{left} {right}");
+    assert!(agree as f64 >= 0.99 * n as f64, "{agree} of {n}");
+    assert!(on_right <= right / 100, "{on_right} of {right}");
+    assert!(soft >= 30, "{soft}");
+}

@@ -77,7 +77,7 @@ def _paint(depsgraph, view, projection, width, height, aov, stats):
     if not placed:
         return None, placed
     out = r.render_objects(
-        [(_meshes[p.key][0], p.matrix, None, p.style) for p in placed],
+        [(_meshes[p.key][0], p.matrix, None, p.style, p.name) for p in placed],
         view=[list(row) for row in view],
         projection=[list(row) for row in projection],
         width=width,
@@ -106,6 +106,21 @@ def _log_view(state, image, view, projection, width, height):
                             "projection": [list(r) for r in projection]}) + "\n")
 
 
+def _crypto_kinds(layer):
+    """The Cryptomatte layers the view layer asks for (View Layer > Passes > Cryptomatte)."""
+    kinds = []
+    if getattr(layer, "use_pass_cryptomatte_object", False):
+        kinds.append("CryptoObject")
+    if getattr(layer, "use_pass_cryptomatte_material", False):
+        kinds.append("CryptoMaterial")
+    return kinds
+
+
+def _crypto_levels(layer):
+    """Its passes per kind: two ranks each, for the view layer's levels."""
+    return (getattr(layer, "pass_cryptomatte_depth", 6) + 1) // 2
+
+
 def _flip(a):
     """Top row first (painterly) to bottom row first (Blender), as (pixels, channels)."""
     a = a[::-1]
@@ -130,6 +145,9 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             self.register_pass(scene, renderlayer, "IndexOB", 1, "X", "VALUE")
         if scene.painterly.stroke_pass:
             self.register_pass(scene, renderlayer, "Stroke ID", 1, "X", "VALUE")
+        for kind in _crypto_kinds(renderlayer):
+            for level in range(_crypto_levels(renderlayer)):
+                self.register_pass(scene, renderlayer, f"{kind}{level:02}", 4, "RGBA", "COLOR")
 
     def render(self, depsgraph):
         try:
@@ -154,6 +172,8 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             aov.append("normal")
         if scene.painterly.stroke_pass:
             aov.append("stroke")
+        if _crypto_kinds(layer):
+            aov.append("cryptomatte")
         film_transparent = scene.render.film_transparent
         if film_transparent:
             aov.append("coverage")
@@ -242,4 +262,30 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             passes["IndexOB"].rect.foreach_set(_flip(index[ids][..., None]))
         if "Stroke ID" in passes and "stroke.id" in aov:
             passes["Stroke ID"].rect.foreach_set(_flip(aov["stroke.id"][..., None]))
+        self._write_cryptomatte(result, passes, out, layer)
         self.end_result(result)
+
+    def _write_cryptomatte(self, result, passes, out, layer):
+        """The Cryptomatte passes under Blender's names (`CryptoObject00`, ...: painterly's
+        ranks, zero past them) and their manifests in the result's metadata, keyed by the
+        view layer's `ViewLayer.CryptoObject` as Blender's own engines write them, so that
+        the Cryptomatte node picks an object or a material by name."""
+        import painterly
+
+        aov = out["aov"]
+        for kind in _crypto_kinds(layer):
+            for level in range(_crypto_levels(layer)):
+                name = f"{kind}{level:02}"
+                if name not in passes:
+                    continue
+                rgba = np.zeros(out["image"].shape[:2] + (4,), np.float32)
+                for c, channel in enumerate("RGBA"):
+                    if f"{name}.{channel}" in aov:
+                        rgba[..., c] = aov[f"{name}.{channel}"]
+                passes[name].rect.foreach_set(_flip(rgba))
+            full = f"{layer.name}.{kind}"
+            key = f"{painterly.cryptomatte_hash(full):08x}"[:7]
+            for field, value in (("name", full), ("hash", "MurmurHash3_32"),
+                                 ("conversion", "uint32_to_float32"),
+                                 ("manifest", out["cryptomatte"][kind])):
+                result.stamp_data_add_field(f"cryptomatte/{key}/{field}", value)

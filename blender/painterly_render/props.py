@@ -176,6 +176,11 @@ class PAINTERLY_PT_passes(PainterlyPanel, bpy.types.Panel):
         col.prop(layer, "use_pass_z")
         col.prop(layer, "use_pass_normal")
         col.prop(layer, "use_pass_object_index")
+        col.prop(layer, "use_pass_cryptomatte_object", text="Cryptomatte Object")
+        col.prop(layer, "use_pass_cryptomatte_material", text="Cryptomatte Material")
+        sub = col.column()
+        sub.active = layer.use_pass_cryptomatte_object or layer.use_pass_cryptomatte_material
+        sub.prop(layer, "pass_cryptomatte_depth", text="Levels")
         col.prop(context.scene.painterly, "stroke_pass")
 
 

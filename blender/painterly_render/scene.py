@@ -123,6 +123,9 @@ def mesh_arrays(obj):
             "normals": unique[:, 1:4].astype(np.float32),
             # Each vertex's material slot (the style split reads it; not painterly's).
             "slot": slot,
+            # Cryptomatte's materials: each slot's material by name, each vertex's slot.
+            "materials": [m.name if m is not None else "default material" for m in materials],
+            "material_of": slot.astype(np.int64),
         }
         # An object without a material shows Blender's default surface (DEFAULT_ALBEDO), as
         # Cycles and Eevee show it, not painterly's own default colour.
@@ -175,7 +178,7 @@ def style_of(obj, material=None):
 
 
 # The arrays of a mesh with one value per vertex (the rest describe the whole mesh).
-PER_VERTEX = ("positions", "normals", "colors", "uvs", "texture_of")
+PER_VERTEX = ("positions", "normals", "colors", "uvs", "texture_of", "material_of")
 
 
 def style_parts(obj, arrays):

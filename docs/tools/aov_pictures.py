@@ -2,10 +2,14 @@
 Python package and writes PREFIX-base.png (the Gooch shading, back to sRGB), PREFIX-depth.png
 (Z, near light to far dark, the background black), PREFIX-normal.png (N mapped as 0.5 + 0.5 N),
 PREFIX-direction.png (the direction's angle as hue, its confidence as brightness),
-PREFIX-object.png (one colour per object id) and PREFIX-stroke.png (one colour per stroke id).
+PREFIX-object.png (one colour per object id) and PREFIX-stroke.png (one colour per stroke id);
+with the Cryptomatte layers, PREFIX-cryptomatte.png (CryptoObject's ranks, each id's colour
+weighted by its coverage, as a compositor's preview shows it) and PREFIX-matte.png (the matte
+of the manifest's first object, its coverage as grey).
 
     python docs/tools/aov_pictures.py spot.exr docs/images/aov-spot
 """
+import json
 import struct
 import sys
 import zlib
@@ -50,6 +54,7 @@ def hsv(h, s, v):
 path, prefix = sys.argv[1], sys.argv[2]
 with OpenEXR.File(path, separate_channels=True) as f:
     c = {name: np.asarray(ch.pixels, dtype=np.float32) for name, ch in f.channels().items()}
+    header = dict(f.header())
 
 base = np.stack([c["base.R"], c["base.G"], c["base.B"]], axis=-1)
 write_png(f"{prefix}-base.png", to_srgb(base))
@@ -80,6 +85,26 @@ def false_colour(ids, saturation):
 write_png(f"{prefix}-object.png", false_colour(c["object.id"].astype(np.int64), 0.65))
 strokes = c["stroke.id"].astype(np.int64)
 write_png(f"{prefix}-stroke.png", false_colour(strokes, 0.8))
+if "CryptoObject00.R" in c:
+    ranks = []
+    level = 0
+    while f"CryptoObject{level:02}.R" in c:
+        for i, cov in (("R", "G"), ("B", "A")):
+            ranks.append((c[f"CryptoObject{level:02}.{i}"].view(np.uint32), c[f"CryptoObject{level:02}.{cov}"]))
+        level += 1
+    preview = np.zeros(ranks[0][1].shape + (3,))
+    for bits, cov in ranks:
+        # A colour from the id's bits, as compositors' previews make one.
+        hue = (bits & 0xFFFF) / 65536.0
+        preview += cov[..., None] * hsv(hue, np.full(hue.shape, 0.7), np.full(hue.shape, 0.95))
+    write_png(f"{prefix}-cryptomatte.png", (np.clip(preview, 0, 1) * 255 + 0.5).astype(np.uint8))
+    key = next(k for k, v in header.items() if k.endswith("/name") and v == "CryptoObject")
+    manifest = json.loads(header[key.replace("/name", "/manifest")])
+    name, hex_id = next(iter(manifest.items()))
+    matte = sum(np.where(bits == int(hex_id, 16), cov, 0.0) for bits, cov in ranks)
+    write_png(f"{prefix}-matte.png", (np.stack([matte] * 3, axis=-1) * 255 + 0.5).astype(np.uint8))
+    print(f"wrote {prefix}-cryptomatte.png, -matte.png (the matte of '{name}')")
+
 print(
     f"wrote {prefix}-base.png, -depth.png (Z {near:.3f} to {far:.3f}), -normal.png, -direction.png, "
     f"-object.png, -stroke.png ({len(np.unique(strokes[strokes > 0]))} strokes on top somewhere)"

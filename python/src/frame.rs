@@ -100,6 +100,10 @@ pub struct MeshArrays<'a, 'py> {
     pub colors: Option<&'a Bound<'py, PyAny>>,
     pub textures: Option<Vec<Bound<'py, PyAny>>>,
     pub texture_of: Option<&'a Bound<'py, PyAny>>,
+    /// The materials' names (Cryptomatte's `CryptoMaterial`).
+    pub materials: Option<Vec<String>>,
+    /// Each vertex's index into `materials`.
+    pub material_of: Option<&'a Bound<'py, PyAny>>,
 }
 
 /// A texture: an (H, W, 4) uint8 array, display-referred as stored.
@@ -173,7 +177,10 @@ impl MeshArrays<'_, '_> {
             .map(Vec2::from)
             .collect();
         let texture_of = self.texture_of(n, textures.len(), !uvs.is_empty())?;
+        let (materials, material_of) = self.materials(n)?;
         Ok(Mesh {
+            materials,
+            material_of,
             normals: per_vertex::<f32, 3>(self.normals, "float32", "normals", n)?
                 .into_iter()
                 .map(Vec3::from)
@@ -186,6 +193,24 @@ impl MeshArrays<'_, '_> {
             texture_of,
             ..Default::default()
         })
+    }
+
+    /// The materials' names and each vertex's (none without `materials`; every vertex the
+    /// first's without `material_of`).
+    fn materials(&self, n: usize) -> PyResult<(Vec<String>, Vec<u32>)> {
+        let names = self.materials.clone().unwrap_or_default();
+        let of = per_vertex::<i64, 1>(self.material_of, "int64", "material_of", n)?;
+        if of.is_empty() {
+            return Ok((names, Vec::new()));
+        }
+        if let Some(&[m]) = of.iter().find(|&&[m]| m < 0 || m as usize >= names.len()) {
+            return Err(Error::new_err(format!(
+                "material_of has {m}: materials names {} (give materials=[...] and indices \
+                 into it)",
+                names.len()
+            )));
+        }
+        Ok((names, of.into_iter().map(|[m]| m as u32).collect()))
     }
 
     /// Per-vertex texture indices (-1 untextured); every vertex the first texture's where
@@ -338,6 +363,8 @@ pub struct Placed {
     pub transform: Mat4,
     pub color: Option<Vec3>,
     pub style: Option<painterly_rs::settings::style::Style>,
+    /// Its name (Cryptomatte's), if given.
+    pub name: Option<String>,
 }
 
 impl Placed {
@@ -346,15 +373,16 @@ impl Placed {
         let bad = |i: usize| {
             Error::new_err(format!(
                 "objects[{i}] must be (mesh, transform), (mesh, transform, (r, g, b)) or (mesh, \
-                 transform, (r, g, b) or None, style): a painterly.Mesh from Renderer.mesh, a \
-                 4x4 object-to-world matrix, a colour, a dict of style keys"
+                 transform, (r, g, b) or None, style or None, name): a painterly.Mesh from \
+                 Renderer.mesh, a 4x4 object-to-world matrix, a colour, a dict of style keys, \
+                 its name (Cryptomatte's)"
             ))
         };
         let mut out = Vec::new();
         for (i, item) in objects.try_iter()?.enumerate() {
             let item = item?;
             let parts: Vec<Bound<'_, PyAny>> = item.extract().map_err(|_| bad(i))?;
-            if !(2..=4).contains(&parts.len()) {
+            if !(2..=5).contains(&parts.len()) {
                 return Err(bad(i));
             }
             let mesh = parts[0]
@@ -375,11 +403,16 @@ impl Placed {
                     &format!("objects[{i}]'s style"),
                 )?),
             };
+            let name = match parts.get(4).filter(|s| !s.is_none()) {
+                None => None,
+                Some(n) => Some(n.extract::<String>().map_err(|_| bad(i))?),
+            };
             out.push(Placed {
                 mesh,
                 transform,
                 color,
                 style,
+                name,
             });
         }
         if out.is_empty() {
@@ -400,6 +433,7 @@ impl Placed {
             .map(|p| Object {
                 color: p.color,
                 style: p.style.as_ref().map(|s| s.apply(scene)),
+                name: p.name.clone(),
                 ..Object::new(&p.mesh)
                     .with_transform(p.transform)
                     .at_time(time)

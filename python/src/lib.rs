@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use numpy::{PyArray1, PyArrayMethods};
 use painterly_rs::aov::AovLayer;
+use painterly_rs::cryptomatte::MatteKind;
 use painterly_rs::settings::params::PARAMS;
 use painterly_rs::settings::scene_file::{CameraSpec, FileLightChoice, ModelSource, SceneSpec};
 use pyo3::exceptions::PyValueError;
@@ -128,9 +129,21 @@ fn effects() -> Vec<(&'static str, bool)> {
 }
 
 /// The names `aov=` takes, in file order (a frame's own: the motion layer is a sequence's).
+/// `aov=True` is all but `cryptomatte`, which draws the frame again at 16 samples a pixel.
 #[pyfunction]
 fn aov_layers() -> Vec<&'static str> {
-    AovLayer::FRAME.iter().map(|l| l.name()).collect()
+    (AovLayer::ALL.iter())
+        .filter(|l| **l != AovLayer::Motion)
+        .map(|l| l.name())
+        .collect()
+}
+
+/// Cryptomatte's id of `name`: its MurmurHash3_32 with the specification's exponent rule,
+/// as a 32-bit unsigned int (the manifest's hex; its float is the channels' id). A layer's
+/// header key is the first seven hex digits of its name's.
+#[pyfunction]
+fn cryptomatte_hash(name: &str) -> u32 {
+    painterly_rs::cryptomatte::hash(name)
 }
 
 /// painterly's renderer on a GPU of its own.
@@ -427,7 +440,7 @@ impl Renderer {
     /// brush.size, brush.opacity or strokes.color_variance scaled by that channel, 0..1; the
     /// surface anchor reads them) and `flow` (a vector attribute's name: the strokes'
     /// direction in the mesh's space, its length up to 1 the weight) paint from.
-    #[pyo3(signature = (positions, indices, *, normals=None, uvs=None, colors=None, textures=None, texture_of=None, name=None, attributes=None, maps=None, flow=None))]
+    #[pyo3(signature = (positions, indices, *, normals=None, uvs=None, colors=None, textures=None, texture_of=None, name=None, attributes=None, maps=None, flow=None, materials=None, material_of=None))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn mesh<'py>(
         &self,
@@ -443,6 +456,8 @@ impl Renderer {
         attributes: Option<&Bound<'py, PyDict>>,
         maps: Option<&Bound<'py, PyDict>>,
         flow: Option<String>,
+        materials: Option<Vec<String>>,
+        material_of: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<frame::GpuMesh> {
         let mesh = frame::MeshArrays {
             positions,
@@ -452,6 +467,8 @@ impl Renderer {
             colors,
             textures,
             texture_of,
+            materials,
+            material_of,
         }
         .mesh()?;
         let mut mesh = mesh;
@@ -481,9 +498,10 @@ impl Renderer {
         ))
     }
 
-    /// Renders `objects` (a list of (mesh, transform) or (mesh, transform, (r, g, b)): a
-    /// `Mesh` from `mesh()`, its 4x4 object-to-world matrix given row by row, its albedo,
-    /// display-referred; default the Gooch object colour) through `view` (4x4 world to view,
+    /// Renders `objects` (a list of (mesh, transform), (mesh, transform, (r, g, b)), and with
+    /// a style dict and a name after them: a `Mesh` from `mesh()`, its 4x4 object-to-world
+    /// matrix given row by row, its albedo, display-referred, default the Gooch object colour;
+    /// its style keys; its name, Cryptomatte's, default `object N`) through `view` (4x4 world to view,
     /// right-handed, the camera looking down -z) and `projection` (4x4 view to clip: a
     /// perspective one with depth 0 at the near plane and 1 at the far, as wgpu's and
     /// Direct3D's). `reference_depth`: the view depth at which strokes have their nominal
@@ -611,6 +629,15 @@ fn frame_result<'py>(
     out.set_item("image", image)?;
     if let Some(layers) = layers {
         out.set_item("aov", aov_arrays(py, frame, layers)?)?;
+        if let Some(c) = (frame.cryptomatte.as_ref()).filter(|_| layers.contains(&AovLayer::Cryptomatte)) {
+            // Each layer's manifest (JSON of each name's id in hex), by its type name.
+            let manifests = PyDict::new(py);
+            for kind in [MatteKind::Object, MatteKind::Material] {
+                let m = c.matte(kind, painterly_rs::cryptomatte::DEFAULT_RANKS);
+                manifests.set_item(kind.type_name(), painterly_rs::cryptomatte::manifest(&m.names))?;
+            }
+            out.set_item("cryptomatte", manifests)?;
+        }
     }
     if strokes {
         let export =
@@ -636,6 +663,7 @@ fn painterly(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene, m)?)?;
     m.add_function(wrap_pyfunction!(params, m)?)?;
     m.add_function(wrap_pyfunction!(aov_layers, m)?)?;
+    m.add_function(wrap_pyfunction!(cryptomatte_hash, m)?)?;
     m.add("Error", m.py().get_type::<Error>())?;
     Ok(())
 }

@@ -119,7 +119,7 @@ pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
         ));
     }
     let refs: Vec<(&Scene, &RenderSettings)> = cases.iter().map(|(_, _, c)| (&scene, c)).collect();
-    let times = h.timed_rounds("anchors", &refs, &[])?;
+    let times = h.timed_rounds("anchors", &refs, &[], &[])?;
     let renderer = h.renderer;
     let mesh = renderer.upload_mesh(&scene.mesh)?;
     let objects = [Object::new(&mesh)];

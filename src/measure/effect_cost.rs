@@ -98,6 +98,11 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
         s.anchor = screen;
         s.style.density = 0.5;
     })?;
+    // Cryptomatte (read back, its pass run) at its samples per pixel side: what the mattes'
+    // precision costs (their coverage comes in 1/N² steps).
+    for side in CRYPTO_SIDES {
+        push(crypto_label(side), &|_| {})?;
+    }
     push("painted maps of ones".into(), &|_| {})?;
     // Brushes per style: a second, smaller knot in front of the first with the scene's
     // brush, then with its own (the paint pass's BRUSHES variant: a brush array and a
@@ -129,15 +134,32 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
     Ok(out)
 }
 
+/// The Cryptomatte rows' samples per pixel side.
+const CRYPTO_SIDES: [u32; 4] = [1, 2, 4, 6];
+
+fn crypto_label(side: u32) -> String {
+    format!("cryptomatte, {side}x{side} samples")
+}
+
 /// Measures each effect off against all on, interleaved; `progress` gets one line per row.
 pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
     let cases = cases(h.quick)?;
+    let outputs: Vec<(usize, Readback)> = (cases.iter().enumerate())
+        .filter_map(|(i, c)| {
+            let side = CRYPTO_SIDES.into_iter().find(|&n| c.0 == crypto_label(n))?;
+            let readback = Readback {
+                cryptomatte: side,
+                ..Readback::NONE
+            };
+            Some((i, readback))
+        })
+        .collect();
     let refs: Vec<(&Scene, &crate::settings::RenderSettings)> =
         cases.iter().map(|(_, c, s)| (c, s)).collect();
     let bench: Vec<usize> = (0..cases.len())
         .filter(|&i| cases[i].0 == FLOOR_ROW)
         .collect();
-    let times = h.timed_rounds("effects", &refs, &bench)?;
+    let times = h.timed_rounds("effects", &refs, &bench, &outputs)?;
     let renderer = h.renderer;
     let extra = crate::render::passes::bench::TIMERS;
     cases

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use crate::render::{Frame, Object, Readback, Renderer};
+use crate::render::{Frame, Readback, Renderer};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
@@ -54,12 +54,15 @@ impl<'a> Harness<'a> {
     /// warm-up round, interleaved so that drift on the machine hits all alike; returns each
     /// one's timed frames. The cases whose index is in `bench` are rendered with the
     /// benchmark's extra passes ([`Renderer::render_bench`]: their floors are timed in the same
-    /// frames). Each round is reported as `what: round N of M`.
+    /// frames), and those in `outputs` read back their outputs (and run the passes that make
+    /// them: the Cryptomatte's). Every object of a scene is drawn, the model and its others.
+    /// Each round is reported as `what: round N of M`.
     pub(crate) fn timed_rounds(
         &mut self,
         what: &str,
         cases: &[(&Scene, &RenderSettings)],
         bench: &[usize],
+        outputs: &[(usize, Readback)],
     ) -> Result<Vec<Vec<PassTimes>>> {
         let frames = self.frames;
         let mut times = vec![Vec::new(); cases.len()];
@@ -70,20 +73,23 @@ impl<'a> Harness<'a> {
             .iter()
             .map(|_| Renderer::from_gpu(self.renderer.gpu().clone()))
             .collect();
-        // Each scene's mesh goes to the GPU once; the rounds only draw.
-        let meshes = cases
-            .iter()
-            .zip(&renderers)
-            .map(|((scene, _), r)| r.upload_mesh(&scene.mesh))
-            .collect::<Result<Vec<_>, _>>()?;
+        // Each scene's meshes go to the GPU once; the rounds only draw.
+        let mut meshes = Vec::with_capacity(cases.len());
+        for ((scene, _), r) in cases.iter().zip(&renderers) {
+            let others = (scene.others.iter())
+                .map(|o| r.upload_mesh(&o.mesh))
+                .collect::<Result<Vec<_>, _>>()?;
+            meshes.push((r.upload_mesh(&scene.mesh)?, others));
+        }
         for round in 0..=frames {
             for (i, (scene, s)) in cases.iter().enumerate() {
-                let objects = [Object::new(&meshes[i])];
+                let objects = crate::render::scene_objects(scene, &meshes[i].0, &meshes[i].1);
                 let f = Frame::orbit(&objects, &scene.camera, s);
+                let readback = (outputs.iter().find(|(k, _)| *k == i)).map_or(Readback::NONE, |o| o.1);
                 let frame = if bench.contains(&i) {
                     renderers[i].render_bench(&f)?
                 } else {
-                    renderers[i].render_frame(&f, Readback::NONE)?
+                    renderers[i].render_frame(&f, readback)?
                 };
                 if round > 0 {
                     times[i].push(match frame.timings {

@@ -174,7 +174,7 @@ pub fn run(h: &mut Harness<'_>) -> Result<Vec<Row>> {
         .collect();
     let refs: Vec<(&Scene, &RenderSettings)> = unique.iter().map(|s| (&scene, *s)).collect();
     let what = format!("temporal knobs ({} distinct frames)", unique.len());
-    let times = h.timed_rounds(&what, &refs, &[])?;
+    let times = h.timed_rounds(&what, &refs, &[], &[])?;
     let renderer = h.renderer;
     let mesh = renderer.upload_mesh(&scene.mesh)?;
     let objects = [Object::new(&mesh)];

@@ -80,6 +80,35 @@ impl ModelSource {
     }
 }
 
+/// Names each entry's objects apart from earlier entries': a name an earlier entry (the
+/// model first, then the `[[object]]`s) took gets `.001`, `.002`, ... as Blender numbers
+/// names, while one entry's parts keep theirs (a node split by its materials' styles is one
+/// object to Cryptomatte).
+fn unique_names(
+    model: &mut crate::scene::OwnStyle,
+    others: &mut [crate::scene::SceneObject],
+    entry_of: &[usize],
+) {
+    let mut taken: std::collections::HashMap<String, usize> = Default::default();
+    taken.insert(model.name.clone(), 0);
+    let mut renamed: std::collections::HashMap<(usize, String), String> = Default::default();
+    for (o, &entry) in others.iter_mut().zip(entry_of) {
+        let name = &mut o.own.name;
+        if let Some(new) = renamed.get(&(entry, name.clone())) {
+            *name = new.clone();
+            continue;
+        }
+        let old = name.clone();
+        let mut n = 0;
+        while taken.get(name.as_str()).is_some_and(|&e| e != entry) {
+            n += 1;
+            *name = format!("{old}.{n:03}");
+        }
+        taken.insert(name.clone(), entry);
+        renamed.insert((entry, old), name.clone());
+    }
+}
+
 /// An object's name: its node's `name`, else its model's stem.
 fn part_name(name: &str, model: &ModelSource) -> String {
     if name.is_empty() {
@@ -600,6 +629,8 @@ impl SceneSpec {
         };
         let material = |name: &str| super::style::material_style(&self.materials, name);
         let mut names = Vec::new();
+        // Each other object's entry (0 the model, i + 1 `[[object]]` i), for its name.
+        let mut entry_of = Vec::new();
         for (i, o) in self.objects.iter().enumerate() {
             // A static glTF file's mesh nodes are objects of their own, placed together.
             let (model, label) = o.model.load()?;
@@ -616,6 +647,7 @@ impl SceneSpec {
                     name: part_name(&part.name, &o.model),
                 };
                 own.keys.paint(&mut part.mesh, &own.label)?;
+                entry_of.push(i + 1);
                 others.push(crate::scene::SceneObject {
                     mesh: prepare(part.mesh, &format!("{at} {label}"))?,
                     transform: o.transform(),
@@ -657,7 +689,10 @@ impl SceneSpec {
                 own,
             });
         }
+        entry_of.splice(0..0, std::iter::repeat_n(0, parts.len()));
         others.splice(0..0, parts);
+        let mut model_own = model_own;
+        unique_names(&mut model_own, &mut others, &entry_of);
         let aspect = s.width as f32 / s.height as f32;
         let c = &self.camera;
         let mut fitted = mesh.bounds;

@@ -32,7 +32,7 @@ fn measure(h: &mut Harness<'_>, scenes: &[(Scene, Case)]) -> Result<Vec<Row>> {
         .map(|&u| (&scenes[u].0, &scenes[u].1.settings))
         .collect();
     let what = format!("accuracy ({} distinct frames)", unique.len());
-    let times = h.timed_rounds(&what, &refs, &[])?;
+    let times = h.timed_rounds(&what, &refs, &[], &[])?;
     let renderer = h.renderer;
     let mut rows = Vec::new();
     for ((scene, case), &i) in scenes.iter().zip(&slot) {

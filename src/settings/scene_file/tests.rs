@@ -137,3 +137,20 @@ fn values_are_read() {
     assert_eq!(s.cell, 7);
     assert_eq!(spec.camera.distance, Some(4.5));
 }
+
+#[test]
+fn objects_are_named_apart_as_blender_numbers_names() {
+    let spec = SceneSpec::parse(
+        "[model]\nbuiltin = \"sphere\"\n[[object]]\nbuiltin = \"sphere\"\n\
+         [[object]]\nbuiltin = \"plane\"\n[[object]]\nbuiltin = \"sphere\"\n",
+        "s.toml",
+        Path::new("."),
+    )
+    .unwrap();
+    let (scene, _) = spec.build().unwrap();
+    let names: Vec<&str> = std::iter::once(&scene.own)
+        .chain(scene.others.iter().map(|o| &o.own))
+        .map(|o| o.name.as_str())
+        .collect();
+    assert_eq!(names, ["sphere", "sphere.001", "plane", "sphere.002"]);
+}
