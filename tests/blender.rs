@@ -760,7 +760,9 @@ fn blenders_cryptomatte_node_picks_an_object_from_a_painterly_render() {
         "cryptomatte.py",
     );
     let log = String::from_utf8_lossy(&out.stdout);
-    let line = log.lines().find(|l| l.contains("painterly cryptomatte test"));
+    let line = log
+        .lines()
+        .find(|l| l.contains("painterly cryptomatte test"));
     println!("{}", line.unwrap_or("(no layer line)"));
     let passes = s.exr("crypto.exr");
     for name in ["CryptoObject00.R", "CryptoObject02.A", "CryptoMaterial01.G"] {
@@ -772,7 +774,9 @@ fn blenders_cryptomatte_node_picks_an_object_from_a_painterly_render() {
     // The node's matte of Left against the object index: over half on Left's pixels, under
     // half elsewhere, on 99 % of them; none on Right's inside; soft at Left's edge.
     let n = index.len();
-    let agree = (0..n).filter(|&p| (m[p] > 0.5) == (index[p] == 1.0)).count();
+    let agree = (0..n)
+        .filter(|&p| (m[p] > 0.5) == (index[p] == 1.0))
+        .count();
     let on_right = (0..n).filter(|&p| index[p] == 2.0 && m[p] > 0.01).count();
     let right = index.iter().filter(|&&i| i == 2.0).count();
     let soft = m.iter().filter(|&&c| c > 0.02 && c < 0.98).count();

@@ -629,12 +629,17 @@ fn frame_result<'py>(
     out.set_item("image", image)?;
     if let Some(layers) = layers {
         out.set_item("aov", aov_arrays(py, frame, layers)?)?;
-        if let Some(c) = (frame.cryptomatte.as_ref()).filter(|_| layers.contains(&AovLayer::Cryptomatte)) {
+        if let Some(c) =
+            (frame.cryptomatte.as_ref()).filter(|_| layers.contains(&AovLayer::Cryptomatte))
+        {
             // Each layer's manifest (JSON of each name's id in hex), by its type name.
             let manifests = PyDict::new(py);
             for kind in [MatteKind::Object, MatteKind::Material] {
                 let m = c.matte(kind, painterly_rs::cryptomatte::DEFAULT_RANKS);
-                manifests.set_item(kind.type_name(), painterly_rs::cryptomatte::manifest(&m.names))?;
+                manifests.set_item(
+                    kind.type_name(),
+                    painterly_rs::cryptomatte::manifest(&m.names),
+                )?;
             }
             out.set_item("cryptomatte", manifests)?;
         }

@@ -256,6 +256,38 @@ def test_placed_copies_carry_their_own_colour_and_id(renderer):
     assert {s["object"] for s in out["strokes"]} == {1, 2}  # docs/STROKES.md: the id layer's
 
 
+def test_cryptomatte_names_the_placed_objects_and_their_materials(renderer):
+    # The cube's two materials: its vertices with x < 0 in the first (the cube's 8 corners, each
+    # triangle taking its first corner's).
+    cube = renderer.mesh(CUBE_POSITIONS, CUBE_INDICES, materials=["Left half", "Right half"],
+                         material_of=(np.asarray(CUBE_POSITIONS)[:, 0] > 0).astype(np.int64))
+    right = np.eye(4)
+    right[0, 3] = 2.6
+    view, proj = look_at((1.3, 3.0, 7.0), (1.3, 0, 0)), perspective(0.8, 4 / 3, 0.1, 50)
+    out = renderer.render_objects(
+        [(cube, np.eye(4), None, None, "Crate"), (cube, right, None, None, "Crate copy")],
+        view=view, projection=proj, aov=["object", "cryptomatte"], **SMALL,
+    )
+    assert "cryptomatte" in painterly.aov_layers()
+    manifests = {k: json.loads(v) for k, v in out["cryptomatte"].items()}
+    assert set(manifests["CryptoObject"]) == {"Crate", "Crate copy"}
+    assert set(manifests["CryptoMaterial"]) <= {"Left half", "Right half"}
+    aov, ids = out["aov"], out["aov"]["object.id"]
+    for k, name in enumerate(["Crate", "Crate copy"]):
+        bits = painterly.cryptomatte_hash(name)
+        assert manifests["CryptoObject"][name] == f"{bits:08x}"
+        # The matte: the coverage of every rank whose id is the name's.
+        matte = np.zeros_like(ids)
+        for layer in ("CryptoObject00", "CryptoObject01"):
+            for i, c in (("R", "G"), ("B", "A")):
+                matte += np.where(aov[f"{layer}.{i}"].view(np.uint32) == bits, aov[f"{layer}.{c}"], 0.0)
+        agree = ((matte > 0.5) == (ids == k + 1)).mean()
+        print(f"Python's Cryptomatte, {name}: agrees with object.id on {100 * agree:.2f} % of pixels")
+        assert agree > 0.99
+    with pytest.raises(painterly.Error, match="material_of has 2"):
+        renderer.mesh(CUBE_POSITIONS, CUBE_INDICES, materials=["a", "b"], material_of=np.full(8, 2))
+
+
 def test_a_texture_paints_where_its_uvs_say(renderer):
     quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
     uvs = np.array([[0, 1], [1, 1], [1, 0], [0, 0]], np.float32)  # v down the image

@@ -33,7 +33,10 @@ def params() -> list[dict[str, Any]]:
     """Every parameter of the table: name, key, flag, default, min, max, integer, doc."""
 
 def aov_layers() -> list[str]:
-    """The names `aov=` takes."""
+    """The names `aov=` takes (`aov=True` is all but cryptomatte)."""
+
+def cryptomatte_hash(name: str) -> int:
+    """Cryptomatte's id of a name: MurmurHash3_32 with the specification's exponent rule."""
 
 def effects() -> list[tuple[str, bool]]:
     """The effects `effects=` switches, each with its default."""
@@ -61,6 +64,7 @@ Placed = Union[
     tuple[Mesh, ArrayLike],
     tuple[Mesh, ArrayLike, Optional[Sequence[float]]],
     tuple[Mesh, ArrayLike, Optional[Sequence[float]], Optional[Style]],
+    tuple[Mesh, ArrayLike, Optional[Sequence[float]], Optional[Style], Optional[str]],
 ]
 
 Camera = Optional[Union[int, dict[str, Union[float, Sequence[float]]]]]
@@ -92,13 +96,16 @@ class Renderer:
         attributes: Optional[dict[str, ArrayLike]] = None,
         maps: Optional[dict[str, str]] = None,
         flow: Optional[str] = None,
+        materials: Optional[Sequence[str]] = None,
+        material_of: Optional[ArrayLike] = None,
     ) -> Mesh:
         """Uploads a mesh of arrays once: positions (n, 3), indices (t, 3), per-vertex normals
         (n, 3), uvs (n, 2; v down), colors (n, 3|4; sRGB), textures ((h, w, 4) uint8) and
         texture_of (n; -1 none). `attributes`: named (n,) or (n, 1..4) arrays that `maps`
         ({"strokes.density": "NAME.r"}: density, brush.size, brush.opacity or
         strokes.color_variance scaled by a channel, surface anchor) and `flow` (a vector
-        attribute combing the strokes' direction) paint from."""
+        attribute combing the strokes' direction) paint from. `materials`: the materials'
+        names and `material_of` (n) each vertex's index into them (Cryptomatte's)."""
 '''
 
 SIGNATURE = '''
@@ -127,7 +134,8 @@ RENDER = (
     """Renders `model`: a (height, width, 4) uint8 array, the bytes `painterly render` writes.
 
         With `aov` (True or layer names) or `strokes=True`, a dict: `image`, `aov` (channel name
-        to a (height, width) float32 array), `strokes` (the export's records). `camera`: a file
+        to a (height, width) float32 array), `strokes` (the export's records), and with the
+        cryptomatte layer `cryptomatte` (each layer's manifest, JSON, by its type name). `camera`: a file
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
         or off. `materials`: the model's material names to styles, over the file's own.
@@ -143,7 +151,8 @@ RENDER_OBJECTS = (
         reference_depth: Optional[float] = None,
 """,
     """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
-        depth 0..1), both row by row, each placed copy in its own style where it has one; the
+        depth 0..1), both row by row, each placed copy in its own style where it has one and
+        under its name (Cryptomatte's; default `object N`); the
         result is `render`'s. `reference_depth`: the view
         depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
         the default scene's):""",

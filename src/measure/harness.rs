@@ -85,7 +85,8 @@ impl<'a> Harness<'a> {
             for (i, (scene, s)) in cases.iter().enumerate() {
                 let objects = crate::render::scene_objects(scene, &meshes[i].0, &meshes[i].1);
                 let f = Frame::orbit(&objects, &scene.camera, s);
-                let readback = (outputs.iter().find(|(k, _)| *k == i)).map_or(Readback::NONE, |o| o.1);
+                let readback =
+                    (outputs.iter().find(|(k, _)| *k == i)).map_or(Readback::NONE, |o| o.1);
                 let frame = if bench.contains(&i) {
                     renderers[i].render_bench(&f)?
                 } else {
