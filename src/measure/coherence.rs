@@ -335,6 +335,34 @@ pub fn warped_difference(
     (if n == 0 { 0.0 } else { sum / n as f64 }, n)
 }
 
+/// The warping error (Lai et al., ECCV 2018) with the exact motion: the mean over the masked
+/// pixels of `later` visible in `earlier` of the squared distance between the two frames' RGB
+/// (each channel 0..1), `earlier` sampled where `warp` sends the pixel; occluded and newly
+/// visible pixels (`warp` None) are masked out. Returns the error and the pixels compared.
+pub fn warping_error(
+    earlier: &image::RgbaImage,
+    later: &image::RgbaImage,
+    mask: &[bool],
+    warp: impl Fn(u32, u32) -> Option<[f32; 2]>,
+) -> (f64, usize) {
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for (x, y, p) in later.enumerate_pixels() {
+        if !mask[(y * later.width() + x) as usize] {
+            continue;
+        }
+        let Some([ex, ey]) = warp(x, y) else {
+            continue;
+        };
+        let e = bilinear(earlier, ex, ey);
+        let d2: f32 = (0..3)
+            .map(|k| ((p.0[k] as f32 - e[k]) / 255.0).powi(2))
+            .sum();
+        sum += d2 as f64;
+        n += 1;
+    }
+    (if n == 0 { 0.0 } else { sum / n as f64 }, n)
+}
+
 /// The per-pixel difference of [`warped_difference`]: None off the mask or where not visible.
 fn per_pixel<'a>(
     earlier: &'a image::RgbaImage,
@@ -456,6 +484,11 @@ pub fn lifecycle(
     )
 }
 
+/// How many of `earlier`'s strokes `carry` keeps in view.
+fn persistence_in_view(earlier: &[Stroke], carry: impl Fn([f32; 2]) -> Option<[f32; 2]>) -> usize {
+    earlier.iter().filter(|s| carry(s.center).is_some()).count()
+}
+
 /// Both metrics between two frames of a rigid scene, with the exact motion field.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coherence {
@@ -473,6 +506,12 @@ pub struct Coherence {
     pub persistence_pct: f64,
     /// Strokes in the later frame.
     pub strokes: usize,
+    /// The warping error ([`warping_error`]): mean squared RGB distance (0..1 a channel)
+    /// between the later frame and the earlier warped by the exact motion, occlusions masked.
+    pub warping_error: f64,
+    /// Pops: strokes born (a new id) and strokes gone while their surface stays in view, % of
+    /// the later frame's strokes (NaN without strokes).
+    pub pop_pct: f64,
 }
 
 /// The stroke-persistence tolerance in pixels: half a pixel of surface motion either way.
@@ -488,7 +527,22 @@ pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
     let (persistence_pct, strokes) =
         persistence(&a.strokes, &b.strokes, carry, PERSISTENCE_TOLERANCE);
     let (births_pct, deaths_pct, sliding_px) = lifecycle(&a.strokes, &b.strokes, carry);
+    let (warping_error, _) = warping_error(&a.image, &b.image, &b.object, b.from(a));
+    // births_pct is of the later frame's strokes, deaths_pct of the earlier ones kept in view.
+    let pop_pct = if b.strokes.is_empty() {
+        f64::NAN
+    } else {
+        let in_view = persistence_in_view(&a.strokes, carry) as f64;
+        let deaths = if in_view > 0.0 {
+            deaths_pct / 100.0 * in_view
+        } else {
+            0.0
+        };
+        births_pct + 100.0 * deaths / b.strokes.len() as f64
+    };
     Coherence {
+        warping_error,
+        pop_pct,
         births_pct,
         deaths_pct,
         sliding_px,
@@ -537,6 +591,16 @@ mod tests {
         });
         let (d, _) = warped_difference(&a, &brighter, &mask, warp);
         assert!((d - 10.0).abs() < 1e-4, "{d}");
+        // The warping error: 0 with the motion, three channels of (10/255)² brighter, and a
+        // warp into nothing (occluded) leaves the pixel out.
+        let (e, n) = warping_error(&a, &b, &mask, warp);
+        assert!(e < 1e-10 && n == 37 * 28, "{e} {n}");
+        let (e, _) = warping_error(&a, &brighter, &mask, warp);
+        assert!((e - 3.0 * (10.0f64 / 255.0).powi(2)).abs() < 1e-7, "{e}");
+        let (_, n) = warping_error(&a, &b, &mask, |x, y| {
+            (x >= 20).then(|| warp(x, y)).flatten()
+        });
+        assert_eq!(n, 20 * 28);
     }
 
     fn stroke(id: u32, x: f32, y: f32) -> Stroke {

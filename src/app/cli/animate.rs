@@ -293,7 +293,7 @@ fn report(
     dir: &Path,
 ) -> Result<()> {
     let mut csv = String::from(
-        "from,to,degrees,difference_8bit,pixels,persistence_pct,strokes,births_pct,deaths_pct,sliding_px\n",
+        "from,to,degrees,difference_8bit,pixels,persistence_pct,strokes,births_pct,deaths_pct,sliding_px,warping_error,pop_pct\n",
     );
     let mut t = Table::new(&[
         L("frames"),
@@ -302,6 +302,8 @@ fn report(
         R("births"),
         R("deaths"),
         R("sliding"),
+        R("warping error (x1e-3)"),
+        R("pops"),
     ]);
     for (a, b, c) in rows {
         let persistence = if c.strokes == 0 {
@@ -316,16 +318,20 @@ fn report(
             format!("{:.1} %", c.births_pct),
             format!("{:.1} %", c.deaths_pct),
             sliding(c.sliding_px),
+            format!("{:.3}", 1e3 * c.warping_error),
+            format!("{:.1} %", c.pop_pct),
         ]);
         csv.push_str(&format!(
-            "{a},{b},{degrees},{:.4},{},{:.3},{},{:.3},{:.3},{:.4}\n",
+            "{a},{b},{degrees},{:.4},{},{:.3},{},{:.3},{:.3},{:.4},{:.6},{:.3}\n",
             c.difference,
             c.pixels,
             c.persistence_pct,
             c.strokes,
             c.births_pct,
             c.deaths_pct,
-            c.sliding_px
+            c.sliding_px,
+            c.warping_error,
+            c.pop_pct
         ));
     }
     if rows.is_empty() {
@@ -362,6 +368,8 @@ fn summary(mut t: Table, rows: &Pairs, floor: &[([f32; 2], Coherence)], start: u
         percent(mean(|c| c.births_pct)),
         percent(mean(|c| c.deaths_pct)),
         sliding(mean(|c| c.sliding_px)),
+        format!("{:.3}", 1e3 * mean(|c| c.warping_error)),
+        percent(mean(|c| c.pop_pct)),
     ]);
     let floor_d = finite_mean(floor.iter().map(|r| r.1.difference));
     t.row(vec![
@@ -374,6 +382,11 @@ fn summary(mut t: Table, rows: &Pairs, floor: &[([f32; 2], Coherence)], start: u
         String::new(),
         String::new(),
         sliding(finite_mean(floor.iter().map(|r| r.1.sliding_px))),
+        format!(
+            "{:.3}",
+            1e3 * finite_mean(floor.iter().map(|r| r.1.warping_error))
+        ),
+        String::new(),
     ]);
     println!("\n{}", t.markdown().trim_end());
     println!(
