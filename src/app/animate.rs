@@ -143,14 +143,10 @@ impl Sequence {
     ) -> Result<FrameData> {
         let data = FrameData::of_frame(frame, camera, &self.settings)?;
         let mesh = &self.scene.mesh;
-        Ok(match &mesh.skin {
-            // The surface's true motion: the pose of frame n, from the CPU twin of skinning.
-            Some(k) => {
-                let posed = crate::scene::mesh::rig::skin_vertices(
-                    &mesh.vertices,
-                    &k.vertices,
-                    &k.rig.palette(self.time(n)),
-                );
+        // The surface's true motion: the pose of frame n, from the CPU twins of morphing and
+        // skinning.
+        Ok(match mesh.posed_vertices(self.time(n)) {
+            Some(posed) => {
                 let positions = posed.iter().map(|v| glam::Vec3::from(v.position)).collect();
                 data.with_pose(positions, mesh.indices.clone())
             }

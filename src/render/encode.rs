@@ -135,6 +135,10 @@ impl Renderer {
         timer: Option<&PassTimer>,
         bench: bool,
     ) -> Result<FrameInfo> {
+        // Morphed meshes move to the frame's time first (written before this encoder runs).
+        for o in frame.objects {
+            o.mesh.morph_to(o.time);
+        }
         let mut ctx = FrameContext::new(self, res, encoder, target, frame, seeds, timer, bench)?;
         let nodes = passes::frame_passes(&ctx.shape);
         for node in &nodes {

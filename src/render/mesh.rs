@@ -41,6 +41,18 @@ struct GpuMesh {
     maps: Option<wgpu::Buffer>,
     /// Its materials' names and triangle runs (the Cryptomatte pass draws each run apart).
     materials: crate::scene::mesh::MaterialRuns,
+    /// Its morph targets, where it has them: moved at each frame's time.
+    morph: Option<CpuMorph>,
+}
+
+/// A morphed mesh's rest vertices and offsets, kept on the CPU: each frame at a new time
+/// writes the blend into the vertex buffer ([`MeshHandle::morph_to`]).
+#[derive(Debug)]
+struct CpuMorph {
+    data: crate::scene::mesh::morph::MorphData,
+    rest: Vec<crate::frame::types::Vertex>,
+    /// The weights last written (none yet).
+    written: Mutex<Option<Vec<Vec<f32>>>>,
 }
 
 /// An animated mesh on the GPU: what the skinning pass reads and the buffer it writes.
@@ -112,8 +124,11 @@ pub enum UpdateError {
         /// Triangles of the update.
         got_triangles: usize,
     },
-    /// An animated mesh: the skinning pass poses it.
-    #[error("an animated mesh is posed by its skin each frame; it cannot be updated in place")]
+    /// An animated or morphed mesh: the skinning pass or its morph targets pose it.
+    #[error(
+        "an animated or morphed mesh is posed by its skin or its morph targets each frame; it \
+         cannot be updated in place"
+    )]
     Animated,
 }
 
@@ -310,6 +325,11 @@ impl MeshHandle {
             triangles: mesh.indices.clone(),
             seeds: Mutex::new(None),
             materials: mesh.materials.clone(),
+            morph: mesh.morph.clone().map(|data| CpuMorph {
+                data,
+                rest: mesh.vertices.clone(),
+                written: Mutex::new(None),
+            }),
         })))
     }
 
@@ -376,7 +396,27 @@ impl MeshHandle {
     /// ([`MeshHandle::update`]). Its seeds' clusters then do not bound it, and the frame's
     /// culling takes the object's bound instead.
     pub fn is_deforming(&self) -> bool {
-        self.is_skinned() || self.0.deformed.load(std::sync::atomic::Ordering::Relaxed)
+        self.is_skinned()
+            || self.0.morph.is_some()
+            || self.0.deformed.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Moves a morphed mesh to its weights at `time` seconds (the rest vertices plus the
+    /// weighted offsets, written over its vertex buffer; an animated mesh's skinning pass
+    /// then poses that), where they differ from those last written; nothing for a mesh
+    /// without morph targets. Its seeds stay: its strokes keep their ids.
+    pub(crate) fn morph_to(&self, time: f32) {
+        let Some(m) = &self.0.morph else { return };
+        let weights = m.data.weights_at(time);
+        let mut written = m.written.lock().unwrap_or_else(|e| e.into_inner());
+        if written.as_ref() == Some(&weights) {
+            return;
+        }
+        let posed = crate::scene::mesh::morph::morph_vertices(&m.rest, &m.data.vertices, &weights);
+        self.0
+            .queue
+            .write_buffer(&self.0.vertices, 0, bytemuck::cast_slice(&posed));
+        *written = Some(weights);
     }
 
     /// Moves the mesh to `mesh`'s vertices (positions, normals and stroke directions), in
@@ -387,7 +427,7 @@ impl MeshHandle {
     /// instead. Written through the queue: it reaches the next frame encoded after it.
     pub fn update(&self, mesh: &PreparedMesh) -> Result<(), UpdateError> {
         let g = &self.0;
-        if g.skin.is_some() {
+        if g.skin.is_some() || g.morph.is_some() {
             return Err(UpdateError::Animated);
         }
         if mesh.vertices.len() != g.positions.len() || mesh.indices != g.triangles {

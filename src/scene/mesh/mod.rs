@@ -5,6 +5,7 @@ mod direction;
 pub mod gltf;
 mod load;
 pub mod material;
+pub mod morph;
 mod normals;
 pub mod painted;
 pub mod rig;
@@ -292,6 +293,10 @@ pub struct Mesh {
     pub materials: Vec<String>,
     /// Per vertex, its material's index in `materials`; empty where `materials` is.
     pub material_of: Vec<u32>,
+    /// Morph target sets (a glTF mesh node's targets each), which `morph` indexes.
+    pub morph_sets: Vec<morph::MorphSet>,
+    /// Per vertex, its morph offsets; empty for a mesh without morph targets.
+    pub morph: Vec<morph::MorphVertex>,
 }
 
 /// How a mesh names the material of its triangles that no file material covers.
@@ -384,6 +389,8 @@ impl Mesh {
             node_linear: self.node_linear.clone(),
             materials: self.materials.clone(),
             material_of: pick(&self.material_of, &used),
+            morph_sets: self.morph_sets.clone(),
+            morph: pick(&self.morph, &used),
         }
     }
 }
@@ -470,6 +477,8 @@ pub struct PreparedMesh {
     /// Its materials' names and the runs of triangles of each (what Cryptomatte's
     /// `CryptoMaterial` layer tells apart).
     pub materials: MaterialRuns,
+    /// Its morph targets and their weights; `None` without.
+    pub morph: Option<morph::MorphData>,
 }
 
 /// A posed mesh's skinning data, ready for the GPU.
@@ -548,6 +557,11 @@ impl Mesh {
         )?;
         attribute("texture", self.texture_of.len(), None)?;
         attribute("material", self.material_of.len(), None)?;
+        attribute(
+            "morph target",
+            self.morph.len(),
+            (self.morph.iter()).position(|m| m.deltas.iter().flatten().any(|d| !d.is_finite())),
+        )?;
         if let Some(v) = (self.material_of.iter()).position(|&m| m as usize >= self.materials.len())
         {
             return Err(MeshError::Attribute {
@@ -685,20 +699,11 @@ impl Mesh {
                     .collect(),
                 rig,
             });
-        let bounds = match &skin {
-            None => bounds,
-            Some(k) => {
-                let d = k.rig.duration();
-                let posed: Vec<Vec3> = (0..BOUNDS_POSES)
-                    .flat_map(|i| {
-                        let t = d * i as f32 / (BOUNDS_POSES - 1) as f32;
-                        rig::skin_vertices(&vertices, &k.vertices, &k.rig.palette(t))
-                    })
-                    .map(|v| Vec3::from(v.position))
-                    .collect();
-                Bounds::of(&posed)
-            }
-        };
+        let morph = (!self.morph.is_empty()).then(|| morph::MorphData {
+            sets: std::mem::take(&mut self.morph_sets),
+            vertices: std::mem::take(&mut self.morph),
+        });
+        let bounds = pose_bounds(bounds, &vertices, skin.as_ref(), morph.as_ref());
         let materials = MaterialRuns::of(&self.materials, &self.material_of, &self.indices);
         Ok(PreparedMesh {
             materials,
@@ -711,6 +716,55 @@ impl Mesh {
             rewound,
             material,
             maps: self.painted.maps,
+            morph,
+        })
+    }
+}
+
+/// The bounds of every pose of a mesh of `rest` vertices: `bounds` (the rest pose's) for a
+/// static one; for a morphed one also each vertex's morph extremes; for a skinned one
+/// [`BOUNDS_POSES`] poses over the first animation, each morphed at its time first.
+fn pose_bounds(
+    bounds: Bounds,
+    rest: &[Vertex],
+    skin: Option<&SkinData>,
+    morph: Option<&morph::MorphData>,
+) -> Bounds {
+    let at = |t: f32| match morph {
+        Some(m) => morph::morph_vertices(rest, &m.vertices, &m.weights_at(t)),
+        None => rest.to_vec(),
+    };
+    match (skin, morph) {
+        (None, None) => bounds,
+        (None, Some(m)) => bounds.union(&Bounds::of(&m.extremes(rest))),
+        (Some(k), _) => {
+            let d = k.rig.duration().max(morph.map_or(0.0, |m| m.duration()));
+            let posed: Vec<Vec3> = (0..BOUNDS_POSES)
+                .flat_map(|i| {
+                    let t = d * i as f32 / (BOUNDS_POSES - 1) as f32;
+                    rig::skin_vertices(&at(t), &k.vertices, &k.rig.palette(t))
+                })
+                .map(|v| Vec3::from(v.position))
+                .collect();
+            Bounds::of(&posed)
+        }
+    }
+}
+
+impl PreparedMesh {
+    /// Its vertices in the pose at `t` seconds, as the GPU draws them: morphed, then skinned
+    /// by its first animation; `None` for a static mesh without morph targets.
+    pub fn posed_vertices(&self, t: f32) -> Option<Vec<Vertex>> {
+        if self.skin.is_none() && self.morph.is_none() {
+            return None;
+        }
+        let rest = match &self.morph {
+            Some(m) => morph::morph_vertices(&self.vertices, &m.vertices, &m.weights_at(t)),
+            None => self.vertices.clone(),
+        };
+        Some(match &self.skin {
+            Some(k) => rig::skin_vertices(&rest, &k.vertices, &k.rig.palette(t)),
+            None => rest,
         })
     }
 }

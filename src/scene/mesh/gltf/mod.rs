@@ -21,7 +21,8 @@ use std::path::Path;
 
 use glam::{Mat4, Quat, Vec3};
 
-use super::rig::{Local, PaletteEntry, Rig};
+use super::morph::{MAX_TARGETS, MorphSet, WeightTrack};
+use super::rig::{Interpolation, Local, PaletteEntry, Rig};
 use super::{Mesh, MeshError};
 use accessors::{check_glb_header, check_position_accessors};
 use primitives::Builder;
@@ -154,6 +155,8 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
     let mut rig = new_rig(&document);
     let mut rigid_slot: HashMap<usize, u32> = HashMap::new();
     let mut skin_base: HashMap<usize, (u32, u32)> = HashMap::new();
+    // Each node with morph targets' set.
+    let mut morph_nodes: HashMap<usize, u32> = HashMap::new();
     let mut out = Builder::default();
     let mut images: Option<Vec<gltf::image::Data>> = None;
     let mut visited = vec![false; document.nodes().count()];
@@ -187,6 +190,10 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             out.lights.push(file_light(&light, world));
         }
         if let Some(mesh) = node.mesh() {
+            out.morph_set = morph_set(&mut out.mesh.morph_sets, &node, &mesh);
+            if let Some(set) = out.morph_set {
+                morph_nodes.insert(node.index(), set);
+            }
             let first = out.mesh.indices.len();
             let mut primitives = Vec::new();
             for prim in mesh.primitives() {
@@ -254,9 +261,14 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
     }
     if let Some(r) = rig.as_mut() {
         for a in document.animations() {
-            r.clips.push(
-                clip(&a, &buffers).map_err(|e| fail(format!("animation {}: {e}", a.index())))?,
-            );
+            let (clip, weights) =
+                clip(&a, &buffers).map_err(|e| fail(format!("animation {}: {e}", a.index())))?;
+            // The first animation plays (as its transforms do): its weights move the sets.
+            if r.clips.is_empty() {
+                morph_tracks(&mut out.mesh.morph_sets, &morph_nodes, weights)
+                    .map_err(|e| fail(format!("animation {}: {e}", a.index())))?;
+            }
+            r.clips.push(clip);
         }
     }
     for m in document.materials() {
@@ -423,6 +435,74 @@ fn file_light(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> FileLigh
             .try_normalize()
             .unwrap_or(-Vec3::Z),
     }
+}
+
+/// A new morph set for `node`'s `mesh` where its primitives have targets: its weights the
+/// node's, else the mesh's, else zeros (one a target, up to [`MAX_TARGETS`]).
+fn morph_set(sets: &mut Vec<MorphSet>, node: &gltf::Node, mesh: &gltf::Mesh) -> Option<u32> {
+    let targets = (mesh.primitives())
+        .map(|p| p.morph_targets().count())
+        .max()
+        .filter(|&n| n > 0)?
+        .min(MAX_TARGETS);
+    let mut weights = (node.weights().or(mesh.weights()))
+        .map(<[f32]>::to_vec)
+        .unwrap_or_default();
+    weights.resize(targets, 0.0);
+    if weights.iter().any(|w| !w.is_finite()) {
+        weights = vec![0.0; targets];
+    }
+    sets.push(MorphSet {
+        name: node
+            .name()
+            .map_or_else(|| format!("node {}", node.index()), str::to_string),
+        weights,
+        track: None,
+    });
+    Some(sets.len() as u32 - 1)
+}
+
+/// Gives each animated node's set its weight track, checked against its targets (the first
+/// [`MAX_TARGETS`] of each key kept).
+fn morph_tracks(
+    sets: &mut [MorphSet],
+    nodes: &HashMap<usize, u32>,
+    tracks: Vec<(usize, WeightTrack)>,
+) -> Result<(), String> {
+    for (node, mut track) in tracks {
+        let Some(&set) = nodes.get(&node) else {
+            log::warn!("its morph weights animate node {node}, which has no morph targets");
+            continue;
+        };
+        let set = &mut sets[set as usize];
+        let n = set.weights.len();
+        let keys = track.times.len();
+        let per_key = if track.interpolation == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
+        if keys == 0 || track.values.len() % (keys * per_key) != 0 {
+            return Err(format!(
+                "node {node}'s weights have {} values for {keys} keys",
+                track.values.len()
+            ));
+        }
+        let file_n = track.values.len() / (keys * per_key);
+        if file_n < n {
+            return Err(format!(
+                "node {node}'s weights have {file_n} a key; its mesh has {n} morph targets"
+            ));
+        }
+        if file_n > n {
+            // More targets than drawn: keep each key's first n.
+            track.values = (track.values.chunks_exact(file_n))
+                .flat_map(|c| c[..n].to_vec())
+                .collect();
+        }
+        set.track = Some(track);
+    }
+    Ok(())
 }
 
 /// The merged mesh with what its primitives lacked dropped (UVs, textures, colours, tangents

@@ -12,6 +12,7 @@ use super::super::normals::smooth_normals;
 use super::FileCamera;
 use super::skins::{Placement, skin_weights};
 use crate::pod::NO_TEXTURE;
+use crate::scene::mesh::morph::{MAX_TARGETS, MorphVertex};
 
 /// The merged mesh as the primitives are read, with what the file adds beside it.
 #[derive(Default)]
@@ -29,6 +30,81 @@ pub(super) struct Builder {
     pub(super) parts: Vec<std::ops::Range<usize>>,
     /// Each part's and material's style.
     pub(super) styles: crate::scene::mesh::ModelStyles,
+    /// The morph set of the node whose primitives are being read, where its mesh has
+    /// targets.
+    pub(super) morph_set: Option<u32>,
+}
+
+/// A primitive's morph targets as each vertex's offsets (the first
+/// [`MAX_TARGETS`] targets; none without targets): positions by `world`'s linear part, normals
+/// by `normal_matrix`, as its vertices are placed.
+fn morph_deltas<'a, 's, F>(
+    prim: &gltf::Primitive,
+    reader: &gltf::mesh::Reader<'a, 's, F>,
+    n: usize,
+    world: Mat4,
+    normal_matrix: Mat3,
+) -> Result<Vec<[[f32; 6]; MAX_TARGETS]>, String>
+where
+    F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
+{
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    let targets: Vec<_> = prim.morph_targets().collect();
+    if targets.is_empty() {
+        return Ok(Vec::new());
+    }
+    if targets.len() > MAX_TARGETS {
+        log::warn!(
+            "it has {} morph targets; the first {MAX_TARGETS} are drawn",
+            targets.len()
+        );
+    }
+    for (k, t) in targets.iter().enumerate().take(MAX_TARGETS) {
+        for (what, a) in [("POSITION", t.positions()), ("NORMAL", t.normals())] {
+            if let Some(a) = a {
+                let what = format!("morph target {k}'s {what}");
+                super::accessors::check_accessor(&a, &what)?;
+                super::accessors::check_type(&a, &what, &[D::Vec3], &[T::F32])?;
+                if a.count() != n {
+                    return Err(format!("{what} has {} values for {n} positions", a.count()));
+                }
+            }
+        }
+    }
+    let linear = Mat3::from_mat4(world);
+    let mut out = vec![[[0.0f32; 6]; MAX_TARGETS]; n];
+    for (k, (positions, normals, _)) in reader.read_morph_targets().take(MAX_TARGETS).enumerate() {
+        for (v, d) in positions.into_iter().flatten().enumerate() {
+            let d = linear * Vec3::from(d);
+            out[v][k][..3].copy_from_slice(&d.to_array());
+        }
+        for (v, d) in normals.into_iter().flatten().enumerate() {
+            let d = normal_matrix * Vec3::from(d);
+            out[v][k][3..].copy_from_slice(&d.to_array());
+        }
+    }
+    if out.iter().flatten().flatten().any(|d| !d.is_finite()) {
+        return Err("a morph target's offset is not finite".into());
+    }
+    Ok(out)
+}
+
+/// Extends the merged mesh's morph offsets by a primitive's `n` vertices: `deltas` in `set`,
+/// or none (the vertices of a primitive without targets; none at all until one has them).
+fn extend_morph(m: &mut Mesh, n: usize, set: Option<u32>, deltas: Vec<[[f32; 6]; MAX_TARGETS]>) {
+    let set = set.filter(|_| !deltas.is_empty());
+    if m.morph.is_empty() && set.is_none() {
+        return;
+    }
+    m.morph.resize(m.positions.len(), MorphVertex::default());
+    match set {
+        Some(set) => m
+            .morph
+            .extend(deltas.into_iter().map(|deltas| MorphVertex { set, deltas })),
+        None => m
+            .morph
+            .resize(m.positions.len() + n, MorphVertex::default()),
+    }
 }
 
 /// The index of `material`'s name in `names` (its name in the file, `material N` for one
@@ -170,6 +246,7 @@ impl Builder {
                 .collect(),
             None => vec![Vec4::ZERO; n],
         };
+        let morph = morph_deltas(prim, &reader, n, world, normal_matrix)?;
         let material = prim.material();
         let pbr = material.pbr_metallic_roughness();
         let factor = Vec4::from(pbr.base_color_factor());
@@ -220,6 +297,7 @@ impl Builder {
         let base_index = m.positions.len() as u32;
         extend_attributes(&mut m.attributes, named, m.positions.len(), n);
         record_node(m, Mat3::from_mat4(world), n);
+        extend_morph(m, n, self.morph_set, morph);
         m.joints.extend(joints);
         m.weights.extend(weights);
         m.positions.extend(positions);

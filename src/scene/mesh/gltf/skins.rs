@@ -3,6 +3,7 @@
 
 use glam::Mat4;
 
+use super::super::morph::WeightTrack;
 use super::super::rig::{Channel, Clip, Interpolation, PaletteEntry, Property, Rig};
 use super::accessors::{check_accessor, check_type};
 
@@ -114,10 +115,14 @@ pub(super) fn skin_weights(
     Ok((out_j, out_w))
 }
 
-/// An animation's translation, rotation and scale channels (morph weights are skipped with a
-/// warning).
-pub(super) fn clip(a: &gltf::Animation, buffers: &[gltf::buffer::Data]) -> Result<Clip, String> {
+/// An animation's translation, rotation and scale channels, and its morph weight channels by
+/// node (their values' count is checked against the node's targets by the caller).
+pub(super) fn clip(
+    a: &gltf::Animation,
+    buffers: &[gltf::buffer::Data],
+) -> Result<(Clip, Vec<(usize, WeightTrack)>), String> {
     let mut channels = Vec::new();
+    let mut weights = Vec::new();
     for (i, c) in a.channels().enumerate() {
         let sampler = c.sampler();
         check_accessor(&sampler.input(), "its key times")?;
@@ -151,19 +156,22 @@ pub(super) fn clip(a: &gltf::Animation, buffers: &[gltf::buffer::Data]) -> Resul
             ReadOutputs::Translations(v) => (Property::Translation, v.flatten().collect()),
             ReadOutputs::Rotations(v) => (Property::Rotation, v.into_f32().flatten().collect()),
             ReadOutputs::Scales(v) => (Property::Scale, v.flatten().collect()),
-            ReadOutputs::MorphTargetWeights(_) => {
-                log::warn!(
-                    "animation {}: channel {i} animates morph target weights, which are not drawn",
-                    a.index()
-                );
+            ReadOutputs::MorphTargetWeights(v) => {
+                let values: Vec<f32> = v.into_f32().collect();
+                if values.iter().any(|v| !v.is_finite()) {
+                    return Err(format!("channel {i}: a key weight is not finite"));
+                }
+                let interpolation = interpolation_of(sampler.interpolation());
+                let track = WeightTrack {
+                    times,
+                    values,
+                    interpolation,
+                };
+                weights.push((c.target().node().index(), track));
                 continue;
             }
         };
-        let interpolation = match sampler.interpolation() {
-            gltf::animation::Interpolation::Step => Interpolation::Step,
-            gltf::animation::Interpolation::Linear => Interpolation::Linear,
-            gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
-        };
+        let interpolation = interpolation_of(sampler.interpolation());
         let width = if path == Property::Rotation { 4 } else { 3 };
         let per_key = if interpolation == Interpolation::CubicSpline {
             3 * width
@@ -192,11 +200,20 @@ pub(super) fn clip(a: &gltf::Animation, buffers: &[gltf::buffer::Data]) -> Resul
         .iter()
         .filter_map(|c| c.times.last())
         .fold(0.0f32, |a, &b| a.max(b));
-    Ok(Clip {
+    let clip = Clip {
         name: a
             .name()
             .map_or_else(|| format!("animation {}", a.index()), str::to_string),
         channels,
         duration,
-    })
+    };
+    Ok((clip, weights))
+}
+
+fn interpolation_of(i: gltf::animation::Interpolation) -> Interpolation {
+    match i {
+        gltf::animation::Interpolation::Step => Interpolation::Step,
+        gltf::animation::Interpolation::Linear => Interpolation::Linear,
+        gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+    }
 }
