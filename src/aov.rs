@@ -133,6 +133,7 @@ impl AovLayer {
             } else {
                 0
             },
+            stroke_layer: false,
         }
     }
 

@@ -72,6 +72,8 @@ pub mod export;
 pub mod frame;
 pub mod gpu;
 pub mod hash;
+#[cfg(feature = "ora")]
+pub mod ora;
 pub mod pod;
 pub mod render;
 pub mod scene;

@@ -106,6 +106,9 @@ impl Renderer {
             stroke_ids: readback.stroke_ids && s.pipeline != Pipeline::Vertex,
             relief: s.effects.impasto && s.pipeline != Pipeline::Vertex,
             cryptomatte,
+            stroke_layer: readback.stroke_layer
+                && s.pipeline != Pipeline::Vertex
+                && !s.effects.impasto,
         };
         let cached = self
             .frame_cache

@@ -70,6 +70,10 @@ pub struct Readback {
     /// times the frame's size each way (fewer where the device's largest texture is smaller);
     /// 0: no pass.
     pub cryptomatte: u32,
+    /// The strokes alone, painted again over a transparent canvas
+    /// ([`FrameOutput::stroke_layer`]: an OpenRaster file's stroke layer); the stroke-layer
+    /// pass runs only in a frame that asks for it (compute pipeline, without impasto).
+    pub stroke_layer: bool,
 }
 
 impl Default for Readback {
@@ -92,6 +96,7 @@ impl Readback {
         normals: false,
         stroke_ids: false,
         cryptomatte: 0,
+        stroke_layer: false,
     };
     /// Nothing: the picture stays on the GPU (the viewer draws it from there).
     pub const NONE: Readback = Readback {
@@ -101,6 +106,7 @@ impl Readback {
         normals: false,
         stroke_ids: false,
         cryptomatte: 0,
+        stroke_layer: false,
     };
 }
 
@@ -187,6 +193,9 @@ pub struct FrameOutput {
     /// The Cryptomatte pass's samples and the names they stand for, if
     /// [`Readback::cryptomatte`].
     pub cryptomatte: Option<crate::cryptomatte::CryptoSamples>,
+    /// The strokes alone over a transparent canvas, premultiplied by their cover (the paint
+    /// pass's blend over transparent black), rows from the top, if [`Readback::stroke_layer`].
+    pub stroke_layer: Option<image::RgbaImage>,
 }
 
 /// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.

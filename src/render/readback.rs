@@ -160,9 +160,21 @@ impl Renderer {
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
         let cryptomatte = self.read_cryptomatte(&res, frame)?;
+        let stroke_layer = match &res.stroke_layer {
+            Some(t) => Some(
+                image::RgbaImage::from_raw(
+                    s.width,
+                    s.height,
+                    read_texture(&self.gpu, t, wgpu::TextureAspect::All, 4)?,
+                )
+                .context("the stroke layer's readback has the wrong size")?,
+            ),
+            None => None,
+        };
         self.put_back(res);
         Ok(FrameOutput {
             cryptomatte,
+            stroke_layer,
             normals,
             stroke_ids,
             curves,

@@ -36,6 +36,8 @@ pub(crate) struct FrameKey {
     /// The Cryptomatte pass's samples per pixel side (0: no pass, no target;
     /// [`crate::frame::layout::crypto_per_side`]).
     pub cryptomatte: u32,
+    /// The stroke-layer canvas is made (a frame that reads the strokes alone back).
+    pub stroke_layer: bool,
 }
 
 impl FrameKey {
@@ -45,6 +47,7 @@ impl FrameKey {
             normals: self.gbuffer.normals,
             stroke_ids: self.stroke_ids,
             cryptomatte: self.cryptomatte,
+            stroke_layer: self.stroke_layer,
             ..crate::render::Readback::NONE
         }
     }
@@ -137,6 +140,8 @@ pub(crate) struct FrameResources {
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// The Cryptomatte pass's targets (`key.cryptomatte`).
     pub cryptomatte: Option<CryptoTargets>,
+    /// The stroke-layer pass's canvas (`key.stroke_layer`).
+    pub stroke_layer: Option<wgpu::Texture>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// Each pass's own resources (its bind groups, its textures and buffers no other pass
@@ -311,6 +316,9 @@ impl FrameResources {
             stroke_ids,
             cryptomatte: (key.cryptomatte > 0)
                 .then(|| CryptoTargets::new(device, layout.width, layout.height, key.cryptomatte)),
+            stroke_layer: key.stroke_layer.then(|| {
+                canvas_texture(device, "painterly.paint.layer", layout.width, layout.height)
+            }),
             canvas: None,
             own: PassResources::default(),
             written: None,

@@ -43,6 +43,12 @@ pub(super) struct RenderArgs {
     /// a frame without them never builds.
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
+    /// Also write the painting's layers as an OpenRaster file, which Krita, GIMP and MyPaint
+    /// open: background, underpainting and strokes (over transparency), composited normally
+    /// the PNG's picture. Compute pipeline, without impasto; the strokes are painted a second
+    /// time for it.
+    #[arg(long, value_name = "FILE.ora")]
+    ora: Option<PathBuf>,
 }
 
 /// One AOV layer by name (clap splits the list on commas).
@@ -83,9 +89,27 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
              painterly animate --aov --aov-layers motion (render's --aov writes the others)"
         );
     }
+    if let Some(path) = &args.ora {
+        if settings.pipeline == crate::settings::Pipeline::Vertex {
+            anyhow::bail!(
+                "--ora paints the compute pipeline's strokes as a layer; the vertex pipeline's \
+                 quads are drawn over the underpainting only (drop --pipeline vertex)"
+            );
+        }
+        if settings.effects.impasto {
+            anyhow::bail!(
+                "--ora cannot hold impasto: its relief lights the whole painting, strokes and \
+                 underpainting together (turn the impasto effect off for {})",
+                path.display()
+            );
+        }
+    }
     if !args.explain {
         output_dir(&args.out)?;
         if let Some((path, _)) = &aov {
+            output_dir(path)?;
+        }
+        if let Some(path) = &args.ora {
             output_dir(path)?;
         }
     }
@@ -154,11 +178,14 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
     let readback = Readback {
         image: true,
         // The object ids name each stroke's object (screen anchor, several objects).
-        gbuffer: aov.is_some() || (strokes.is_some() && !scene.others.is_empty()),
+        gbuffer: aov.is_some()
+            || args.ora.is_some()
+            || (strokes.is_some() && !scene.others.is_empty()),
         strokes: strokes.is_some() || aov_readback.is_some_and(|r| r.strokes),
         normals: aov_readback.is_some_and(|r| r.normals),
         stroke_ids: aov_readback.is_some_and(|r| r.stroke_ids),
         cryptomatte: aov_readback.map_or(0, |r| r.cryptomatte),
+        stroke_layer: args.ora.is_some(),
     };
     let frame = renderer.render(&scene, settings, readback)?;
     let l = &frame.layout;
@@ -199,6 +226,24 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
             Ok(())
         })?;
         println!("wrote {} (channels {})", path.display(), names.join(" "));
+    }
+    if let Some(path) = &args.ora {
+        let layers =
+            crate::ora::layers(&frame, settings.background, settings.effects.underpainting)?;
+        crate::ora::write(&layers, &frame.image, path)?;
+        let flat = crate::ora::composite(&layers);
+        let diff = (flat.as_raw().iter().zip(frame.image.as_raw()))
+            .enumerate()
+            .filter(|(i, _)| i % 4 != 3)
+            .map(|(_, (a, b))| a.abs_diff(*b) as f64)
+            .sum::<f64>()
+            / (3 * flat.width() * flat.height()) as f64;
+        let names: Vec<&str> = layers.iter().map(|l| l.name).collect();
+        println!(
+            "wrote {} (layers {}; composited, the PNG within {diff:.2} levels on average)",
+            path.display(),
+            names.join(", ")
+        );
     }
     if let Some((path, format)) = strokes {
         let export = StrokeExport::of_frame(&frame, settings.background)?;

@@ -38,6 +38,7 @@ pub(crate) static ALL: &[&dyn PassNode] = &[
     &paint::Node,
     &relief::Node,
     &paint::IdNode,
+    &paint::LayerNode,
     &cryptomatte::Node,
 ];
 

@@ -33,9 +33,11 @@ use crate::settings::effects::{BrushFilter, PaintVariant};
 
 mod bindings;
 mod ids;
+mod layer;
 mod node;
 pub(crate) use bindings::bind_group_of;
 pub(crate) use ids::IdNode;
+pub(crate) use layer::LayerNode;
 pub(crate) use node::Node;
 
 /// The pass's name: its `--explain` row and its timer.
@@ -629,6 +631,7 @@ impl PaintPass {
         let canvas_load = match underpainting {
             Underpainting::Written => wgpu::LoadOp::Load,
             Underpainting::None | Underpainting::Draw => wgpu::LoadOp::Clear(clear),
+            Underpainting::Transparent => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
         };
         let mut attachments = vec![attachment(canvas, canvas_load)];
         attachments
@@ -694,6 +697,9 @@ pub enum Underpainting {
     /// colour is opaque on the objects, and the background where the G-buffer is clear); the
     /// paint pass loads it.
     Written,
+    /// None, and no background either: the strokes alone over a transparent canvas (the
+    /// stroke layer, [`crate::Readback::stroke_layer`]).
+    Transparent,
 }
 
 /// What the paint pass's bind group is made of.

@@ -1,0 +1,216 @@
+//! A frame as an OpenRaster file (`render --ora FILE.ora`), the layered format Krita, GIMP and
+//! MyPaint open, so a painter can go on working on the painting: a zip whose first entry is
+//! the uncompressed `mimetype` (`image/openraster`), then `stack.xml` (the layers, top first),
+//! each layer a PNG under `data/`, the flattened picture as `mergedimage.png` and a thumbnail
+//! of at most 256 pixels a side under `Thumbnails/`.
+//!
+//! The layers, bottom to top: `background` (the frame's background colour, opaque),
+//! `underpainting` (the Gooch shading where the objects cover, its alpha their coverage; left
+//! out where the underpainting effect is off) and `strokes` (the stroke-layer pass's strokes
+//! over transparency, [`crate::Readback::stroke_layer`], turned from premultiplied to
+//! straight alpha). Composited with normal (source-over) blending in the PNG's own colour
+//! values they give the PNG's picture, as the paint pass blends in those values too.
+//!
+//! Writing needs the `ora` feature (the zip container).
+
+use std::io::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+
+use crate::render::FrameOutput;
+
+/// The longest side of the thumbnail the format asks for.
+pub const THUMBNAIL_SIDE: u32 = 256;
+
+/// One layer of the file: its name and its straight-alpha pixels.
+pub struct OraLayer {
+    /// Its name in `stack.xml` (and its file's, `data/NAME.png`).
+    pub name: &'static str,
+    /// Its pixels, straight alpha, rows from the top.
+    pub image: image::RgbaImage,
+}
+
+/// The layers of `frame` (read back with the G-buffer, the picture and the stroke layer),
+/// bottom first, over `background` (the frame's, 0..1 display values) with its
+/// underpainting where `underpainting` says the frame drew one.
+pub fn layers(
+    frame: &FrameOutput,
+    background: glam::Vec3,
+    underpainting: bool,
+) -> Result<Vec<OraLayer>> {
+    let (w, h) = frame.image.dimensions();
+    let strokes = (frame.stroke_layer.as_ref())
+        .context("the frame's stroke layer was not read back (Readback::stroke_layer)")?;
+    let g = (frame.gbuffer.as_ref())
+        .context("the frame's G-buffer was not read back (Readback::gbuffer)")?;
+    if strokes.dimensions() != (w, h) || (g.width, g.height) != (w, h) {
+        bail!("the frame's picture, G-buffer and stroke layer differ in size");
+    }
+    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let bg = [
+        byte(background.x),
+        byte(background.y),
+        byte(background.z),
+        255,
+    ];
+    let mut out = vec![OraLayer {
+        name: "background",
+        image: image::RgbaImage::from_pixel(w, h, image::Rgba(bg)),
+    }];
+    if underpainting {
+        let mut under = image::RgbaImage::new(w, h);
+        for (p, c) in under.pixels_mut().zip(&g.color) {
+            // The G-buffer's colour is the underpainting's; its alpha the coverage.
+            *p = image::Rgba([byte(c[0]), byte(c[1]), byte(c[2]), byte(c[3])]);
+        }
+        out.push(OraLayer {
+            name: "underpainting",
+            image: under,
+        });
+    }
+    let mut straight = strokes.clone();
+    for p in straight.pixels_mut() {
+        let a = p.0[3];
+        if a == 0 {
+            p.0 = [0, 0, 0, 0];
+            continue;
+        }
+        for c in &mut p.0[..3] {
+            *c = ((*c as u32 * 255 + a as u32 / 2) / a as u32).min(255) as u8;
+        }
+    }
+    out.push(OraLayer {
+        name: "strokes",
+        image: straight,
+    });
+    Ok(out)
+}
+
+/// `layers` composited bottom to top with source-over blending of straight alpha, in their
+/// 8-bit values: what a painting program shows of the file.
+pub fn composite(layers: &[OraLayer]) -> image::RgbaImage {
+    let (w, h) = layers[0].image.dimensions();
+    let mut acc = vec![[0.0f32; 4]; (w * h) as usize];
+    for l in layers {
+        for (d, s) in acc.iter_mut().zip(l.image.pixels()) {
+            let sa = s.0[3] as f32 / 255.0;
+            let da = d[3];
+            let oa = sa + da * (1.0 - sa);
+            for (dc, &sc) in d[..3].iter_mut().zip(&s.0[..3]) {
+                let sc = sc as f32 / 255.0;
+                *dc = if oa > 0.0 {
+                    (sc * sa + *dc * da * (1.0 - sa)) / oa
+                } else {
+                    0.0
+                };
+            }
+            d[3] = oa;
+        }
+    }
+    let px: Vec<u8> = acc
+        .iter()
+        .flat_map(|c| c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+        .collect();
+    image::RgbaImage::from_raw(w, h, px).expect("the layers' size")
+}
+
+/// `stack.xml` of `layers` (bottom first) at `w` x `h`: the top layer first, as the format
+/// orders them.
+pub fn stack_xml(layers: &[OraLayer], w: u32, h: u32) -> String {
+    let mut xml = format!(
+        "<?xml version='1.0' encoding='UTF-8'?>\n<image version=\"0.0.3\" w=\"{w}\" h=\"{h}\">\n <stack>\n"
+    );
+    for l in layers.iter().rev() {
+        xml += &format!(
+            "  <layer name=\"{0}\" src=\"data/{0}.png\" x=\"0\" y=\"0\" opacity=\"1.0\" visibility=\"visible\" composite-op=\"svg:src-over\"/>\n",
+            l.name
+        );
+    }
+    xml + " </stack>\n</image>\n"
+}
+
+fn png(img: &image::RgbaImage) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .context("cannot encode a PNG layer")?;
+    Ok(bytes)
+}
+
+/// Writes `layers` (bottom first) and `merged` (the flattened picture) to `path` as an
+/// OpenRaster file, written beside it and renamed into place, so no half-written file is left
+/// under its name.
+pub fn write(layers: &[OraLayer], merged: &image::RgbaImage, path: &Path) -> Result<()> {
+    let (w, h) = merged.dimensions();
+    let scale = THUMBNAIL_SIDE as f32 / w.max(h) as f32;
+    let thumbnail = if scale < 1.0 {
+        image::imageops::thumbnail(
+            merged,
+            ((w as f32 * scale).round() as u32).max(1),
+            ((h as f32 * scale).round() as u32).max(1),
+        )
+    } else {
+        merged.clone()
+    };
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        ("mimetype".into(), b"image/openraster".to_vec()),
+        ("stack.xml".into(), stack_xml(layers, w, h).into_bytes()),
+    ];
+    for l in layers {
+        entries.push((format!("data/{}.png", l.name), png(&l.image)?));
+    }
+    entries.push(("mergedimage.png".into(), png(merged)?));
+    entries.push(("Thumbnails/thumbnail.png".into(), png(&thumbnail)?));
+    let partial = path.with_extension("ora.partial");
+    let file = std::fs::File::create(&partial)
+        .with_context(|| format!("cannot write {}", partial.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    // Every entry stored: the PNGs are compressed already, and `mimetype` must be stored.
+    let stored =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    for (name, bytes) in &entries {
+        let what = || format!("cannot write {name} into {}", partial.display());
+        zip.start_file(name.as_str(), stored).with_context(what)?;
+        zip.write_all(bytes).with_context(what)?;
+    }
+    zip.finish()
+        .with_context(|| format!("cannot finish {}", partial.display()))?;
+    std::fs::rename(&partial, path)
+        .with_context(|| format!("cannot move {} to {}", partial.display(), path.display()))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_layers_composite_as_the_paint_blend_does() {
+        // A stroke of colour 200 at half cover over an underpainting of 100: the paint blend
+        // gives 200 * 0.5 + 100 * 0.5 = 150; its layer over transparency holds 100
+        // premultiplied, 200 straight.
+        let one = |c: [u8; 4]| image::RgbaImage::from_pixel(1, 1, image::Rgba(c));
+        let layers = [
+            OraLayer {
+                name: "background",
+                image: one([10, 10, 10, 255]),
+            },
+            OraLayer {
+                name: "underpainting",
+                image: one([100, 100, 100, 255]),
+            },
+            OraLayer {
+                name: "strokes",
+                image: one([200, 200, 200, 128]),
+            },
+        ];
+        let c = composite(&layers);
+        assert_eq!(c.get_pixel(0, 0).0, [150, 150, 150, 255]);
+        let xml = stack_xml(&layers, 1, 1);
+        let strokes = xml.find("name=\"strokes\"").unwrap();
+        assert!(strokes < xml.find("name=\"background\"").unwrap(), "{xml}");
+    }
+}

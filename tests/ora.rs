@@ -1,0 +1,137 @@
+//! `render --ora`: the painting's layers as an OpenRaster file, read back by an independent
+//! reader (Python's zipfile and xml.etree, Pillow's PNG decoder and its own alpha_composite):
+//! the container is what the format asks for (the stored `mimetype` first, `stack.xml`, PNG
+//! layers, the merged picture and a thumbnail), and the layers composited normally are the
+//! PNG's picture within 2 levels on average, on scenes of one and of several objects; asking
+//! for the layers leaves the PNG byte for byte the same; what the file cannot hold is refused.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+fn painterly() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_painterly"));
+    c.env("RUST_LOG", "warn");
+    c
+}
+
+/// The Python that has Pillow and numpy: `PAINTERLY_PYTHON` (set by .ci/run), else `python3`.
+fn python() -> Option<String> {
+    let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = Command::new(&py)
+        .args(["-c", "import PIL, numpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        common::skip_or_fail(&format!(
+            "{py} cannot import PIL and numpy (pip install pillow numpy; .ci/run sets PAINTERLY_PYTHON)"
+        ));
+    }
+    ok.then_some(py)
+}
+
+fn render(dir: &Path, name: &str, args: &[&str]) -> std::process::Output {
+    painterly()
+        .args(["render", "--width", "320", "--height", "200", "--out"])
+        .arg(dir.join(format!("{name}.png")))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_layers_composited_are_the_painting() {
+    let Some(py) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/tools/ora_check.py");
+    for (name, args, layers) in [
+        (
+            "knot",
+            vec![],
+            vec!["strokes", "underpainting", "background"],
+        ),
+        (
+            "still-life",
+            vec!["--scene", "scenes/still-life.toml", "--bleed", "0.5"],
+            vec!["strokes", "underpainting", "background"],
+        ),
+        (
+            "sketch",
+            vec!["--scene", "scenes/sketch.toml"],
+            vec!["strokes", "background"],
+        ),
+    ] {
+        let ora = dir.path().join(format!("{name}.ora"));
+        let mut with = args.clone();
+        with.extend(["--ora", ora.to_str().unwrap()]);
+        let out = render(dir.path(), name, &with);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let plain = render(dir.path(), &format!("{name}-plain"), &args);
+        assert!(plain.status.success());
+        let png = |n: &str| std::fs::read(dir.path().join(format!("{n}.png"))).unwrap();
+        assert_eq!(
+            png(name),
+            png(&format!("{name}-plain")),
+            "{name}: the layers changed the PNG"
+        );
+        let check = Command::new(&py)
+            .arg(script)
+            .arg(&ora)
+            .arg(dir.path().join(format!("{name}.png")))
+            .output()
+            .unwrap();
+        assert!(
+            check.status.success(),
+            "{}",
+            String::from_utf8_lossy(&check.stderr)
+        );
+        let r: serde_json::Value = serde_json::from_slice(&check.stdout).unwrap();
+        println!("{name}: {r}");
+        assert_eq!(r["first"], "mimetype");
+        assert_eq!(r["mimetype"], "image/openraster");
+        assert_eq!(r["mimetype_stored"], true);
+        assert_eq!(r["size"], serde_json::json!([320, 200]));
+        assert_eq!(r["layers"], serde_json::json!(layers), "{name}");
+        assert_eq!(r["ops"], serde_json::json!(["svg:src-over"]));
+        assert!(r["modes"].as_array().unwrap().iter().all(|m| m == "RGBA"));
+        assert_eq!(r["merged_is_frame"], true);
+        let thumb = r["thumbnail"].as_array().unwrap();
+        assert!(thumb.iter().all(|s| s.as_u64().unwrap() <= 256) && thumb[0] == 256);
+        let mean = r["mean_diff"].as_f64().unwrap();
+        assert!(
+            mean <= 2.0,
+            "{name}: the layers composite {mean} levels from the PNG"
+        );
+        let gaps = r["strokes_transparent"].as_f64().unwrap();
+        assert!(
+            gaps > 0.3 && gaps < 0.99,
+            "{name}: {gaps} of the stroke layer transparent"
+        );
+    }
+}
+
+#[test]
+fn what_the_file_cannot_hold_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let ora = dir.path().join("x.ora");
+    for (args, want) in [
+        (vec!["--on", "impasto"], "cannot hold impasto"),
+        (vec!["--pipeline", "vertex"], "drop --pipeline vertex"),
+    ] {
+        let mut with = args.clone();
+        with.extend(["--ora", ora.to_str().unwrap()]);
+        let out = render(dir.path(), "refused", &with);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains(want),
+            "{args:?}: {err}"
+        );
+        assert!(!ora.exists(), "a refused file was written");
+    }
+}
