@@ -10,15 +10,11 @@ use crate::settings::effects::GenerateVariant;
 /// The shadow map's side in texels (the `shadows` effect): 2048² Depth32Float, 16 MiB.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
 
-/// The Cryptomatte pass's samples per pixel side for a `width` x `height` frame that asks
-/// for `asked` (0: no pass): as many as asked, up to what keeps its target's sides within the
-/// device's `max_side` (at least 1).
+/// The Cryptomatte pass's samples per pixel side for a `width` x `height` frame that asks for
+/// `asked` (0: no pass): as asked, within the device's `max_side` a target side (at least 1).
 pub fn crypto_per_side(asked: u32, width: u32, height: u32, max_side: u32) -> u32 {
-    if asked == 0 {
-        return 0;
-    }
     let fits = max_side / width.max(height).max(1);
-    asked.min(fits).max(1)
+    (asked > 0).then(|| asked.min(fits).max(1)).unwrap_or(0)
 }
 
 /// The shadow uniform of a frame whose objects lie in the world box `min`..`max`, lit from

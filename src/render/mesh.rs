@@ -55,6 +55,18 @@ struct CpuMorph {
     written: Mutex<Option<Vec<Vec<f32>>>>,
 }
 
+impl CpuMorph {
+    /// `mesh`'s morphs, where it has them.
+    fn of(mesh: &PreparedMesh) -> Option<Self> {
+        let data = mesh.morph.clone()?;
+        Some(Self {
+            data,
+            rest: mesh.vertices.clone(),
+            written: Mutex::new(None),
+        })
+    }
+}
+
 /// An animated mesh on the GPU: what the skinning pass reads and the buffer it writes.
 #[derive(Debug)]
 struct GpuSkin {
@@ -285,11 +297,7 @@ impl MeshHandle {
                 })
             }
         };
-        let positions: Vec<Vec3> = mesh
-            .vertices
-            .iter()
-            .map(|v| Vec3::from(v.position))
-            .collect();
+        let positions: Vec<Vec3> = (mesh.vertices.iter()).map(|v| v.position.into()).collect();
         let closed = crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices);
         let maps = match &mesh.maps {
             Some(m) => Some(buffer(
@@ -325,11 +333,7 @@ impl MeshHandle {
             triangles: mesh.indices.clone(),
             seeds: Mutex::new(None),
             materials: mesh.materials.clone(),
-            morph: mesh.morph.clone().map(|data| CpuMorph {
-                data,
-                rest: mesh.vertices.clone(),
-                written: Mutex::new(None),
-            }),
+            morph: CpuMorph::of(mesh),
         })))
     }
 

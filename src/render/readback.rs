@@ -159,18 +159,7 @@ impl Renderer {
             _ => (None, None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
-        let cryptomatte = self.read_cryptomatte(&res, frame)?;
-        let stroke_layer = match &res.stroke_layer {
-            Some(t) => Some(
-                image::RgbaImage::from_raw(
-                    s.width,
-                    s.height,
-                    read_texture(&self.gpu, t, wgpu::TextureAspect::All, 4)?,
-                )
-                .context("the stroke layer's readback has the wrong size")?,
-            ),
-            None => None,
-        };
+        let (cryptomatte, stroke_layer) = self.read_extras(&res, frame)?;
         self.put_back(res);
         Ok(FrameOutput {
             cryptomatte,
@@ -245,6 +234,30 @@ impl Renderer {
             None => None,
         };
         Ok((normals, stroke_ids))
+    }
+
+    /// The Cryptomatte samples and the stroke layer, where the frame made them.
+    fn read_extras(
+        &self,
+        res: &FrameResources,
+        frame: &Frame<'_>,
+    ) -> Result<(
+        Option<crate::cryptomatte::CryptoSamples>,
+        Option<image::RgbaImage>,
+    )> {
+        let (w, h) = (res.key.layout.width, res.key.layout.height);
+        let layer = match &res.stroke_layer {
+            Some(t) => Some(
+                image::RgbaImage::from_raw(
+                    w,
+                    h,
+                    read_texture(&self.gpu, t, wgpu::TextureAspect::All, 4)?,
+                )
+                .context("the stroke layer's readback has the wrong size")?,
+            ),
+            None => None,
+        };
+        Ok((self.read_cryptomatte(res, frame)?, layer))
     }
 
     /// The Cryptomatte pass's samples, where the frame made them, with the names of the

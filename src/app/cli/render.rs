@@ -90,19 +90,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         );
     }
     if let Some(path) = &args.ora {
-        if settings.pipeline == crate::settings::Pipeline::Vertex {
-            anyhow::bail!(
-                "--ora paints the compute pipeline's strokes as a layer; the vertex pipeline's \
-                 quads are drawn over the underpainting only (drop --pipeline vertex)"
-            );
-        }
-        if settings.effects.impasto {
-            anyhow::bail!(
-                "--ora cannot hold impasto: its relief lights the whole painting, strokes and \
-                 underpainting together (turn the impasto effect off for {})",
-                path.display()
-            );
-        }
+        check_ora(settings, path)?;
     }
     if !args.explain {
         output_dir(&args.out)?;
@@ -114,36 +102,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         }
     }
     let (scene, name) = spec.build()?;
-    let m = &scene.mesh;
-    println!(
-        "model: {name}: {} vertices, {} triangles; directions from UVs {}, from surface {} (mean confidence {:.2}){}",
-        m.vertices.len(),
-        m.indices.len() / 3,
-        m.directions.from_uv,
-        m.directions.from_surface,
-        m.directions.mean_confidence,
-        if m.computed_normals {
-            "; normals computed"
-        } else {
-            ""
-        }
-    );
-    if let Some(l) = &scene.light {
-        let t = l.towards;
-        println!(
-            "light: the file's light '{}', towards ({:.2}, {:.2}, {:.2}) in world space \
-             (--light overrides it, --file-light none ignores it)",
-            l.name, t.x, t.y, t.z
-        );
-    }
-    if settings.effects.tangent_align
-        && settings.effects.direction == DirectionSource::Uv
-        && m.directions.from_uv == 0
-    {
-        log::warn!(
-            "direction = uv, but {name} has no UV tangents: every stroke takes the fallback angle"
-        );
-    }
+    describe_model(&scene, &name, settings);
     let renderer = Renderer::from_gpu(Gpu::new()?)
         .with_seed_cache(crate::scene::mesh::seed_cache::SeedCache::user());
     println!("adapter: {}", renderer.gpu.describe());
@@ -228,22 +187,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         println!("wrote {} (channels {})", path.display(), names.join(" "));
     }
     if let Some(path) = &args.ora {
-        let layers =
-            crate::ora::layers(&frame, settings.background, settings.effects.underpainting)?;
-        crate::ora::write(&layers, &frame.image, path)?;
-        let flat = crate::ora::composite(&layers);
-        let diff = (flat.as_raw().iter().zip(frame.image.as_raw()))
-            .enumerate()
-            .filter(|(i, _)| i % 4 != 3)
-            .map(|(_, (a, b))| a.abs_diff(*b) as f64)
-            .sum::<f64>()
-            / (3 * flat.width() * flat.height()) as f64;
-        let names: Vec<&str> = layers.iter().map(|l| l.name).collect();
-        println!(
-            "wrote {} (layers {}; composited, the PNG within {diff:.2} levels on average)",
-            path.display(),
-            names.join(", ")
-        );
+        write_ora(&frame, settings, path)?;
     }
     if let Some((path, format)) = strokes {
         let export = StrokeExport::of_frame(&frame, settings.background)?;
@@ -251,4 +195,82 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         println!("wrote {} ({} strokes)", path.display(), export.count);
     }
     Ok(())
+}
+
+/// Refuses `--ora` where the file cannot hold the painting.
+fn check_ora(settings: &crate::RenderSettings, path: &std::path::Path) -> Result<()> {
+    if settings.pipeline == crate::settings::Pipeline::Vertex {
+        anyhow::bail!(
+            "--ora paints the compute pipeline's strokes as a layer; the vertex pipeline's \
+             quads are drawn over the underpainting only (drop --pipeline vertex)"
+        );
+    }
+    if settings.effects.impasto {
+        anyhow::bail!(
+            "--ora cannot hold impasto: its relief lights the whole painting, strokes and \
+             underpainting together (turn the impasto effect off for {})",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// Writes the frame's OpenRaster file and says how far its layers composited are from the
+/// PNG.
+fn write_ora(
+    frame: &crate::FrameOutput,
+    settings: &crate::RenderSettings,
+    path: &std::path::Path,
+) -> Result<()> {
+    let layers = crate::ora::layers(frame, settings.background, settings.effects.underpainting)?;
+    crate::ora::write(&layers, &frame.image, path)?;
+    let flat = crate::ora::composite(&layers);
+    let diff = (flat.as_raw().iter().zip(frame.image.as_raw()))
+        .enumerate()
+        .filter(|(i, _)| i % 4 != 3)
+        .map(|(_, (a, b))| a.abs_diff(*b) as f64)
+        .sum::<f64>()
+        / (3 * flat.width() * flat.height()) as f64;
+    let names: Vec<&str> = layers.iter().map(|l| l.name).collect();
+    println!(
+        "wrote {} (layers {}; composited, the PNG within {diff:.2} levels on average)",
+        path.display(),
+        names.join(", ")
+    );
+    Ok(())
+}
+
+/// Prints what the model is (its size, where its stroke directions come from, its light) and
+/// warns where the settings ask for directions it lacks.
+fn describe_model(scene: &crate::Scene, name: &str, settings: &crate::RenderSettings) {
+    let m = &scene.mesh;
+    println!(
+        "model: {name}: {} vertices, {} triangles; directions from UVs {}, from surface {} (mean confidence {:.2}){}",
+        m.vertices.len(),
+        m.indices.len() / 3,
+        m.directions.from_uv,
+        m.directions.from_surface,
+        m.directions.mean_confidence,
+        if m.computed_normals {
+            "; normals computed"
+        } else {
+            ""
+        }
+    );
+    if let Some(l) = &scene.light {
+        let t = l.towards;
+        println!(
+            "light: the file's light '{}', towards ({:.2}, {:.2}, {:.2}) in world space \
+             (--light overrides it, --file-light none ignores it)",
+            l.name, t.x, t.y, t.z
+        );
+    }
+    if settings.effects.tangent_align
+        && settings.effects.direction == DirectionSource::Uv
+        && m.directions.from_uv == 0
+    {
+        log::warn!(
+            "direction = uv, but {name} has no UV tangents: every stroke takes the fallback angle"
+        );
+    }
 }

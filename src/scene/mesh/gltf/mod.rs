@@ -190,10 +190,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             out.lights.push(file_light(&light, world));
         }
         if let Some(mesh) = node.mesh() {
-            out.morph_set = morph_set(&mut out.mesh.morph_sets, &node, &mesh);
-            if let Some(set) = out.morph_set {
-                morph_nodes.insert(node.index(), set);
-            }
+            out.morph_set = morph_set(&mut out.mesh.morph_sets, &node, &mesh, &mut morph_nodes);
             let first = out.mesh.indices.len();
             let mut primitives = Vec::new();
             for prim in mesh.primitives() {
@@ -437,9 +434,15 @@ fn file_light(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> FileLigh
     }
 }
 
-/// A new morph set for `node`'s `mesh` where its primitives have targets: its weights the
-/// node's, else the mesh's, else zeros (one a target, up to [`MAX_TARGETS`]).
-fn morph_set(sets: &mut Vec<MorphSet>, node: &gltf::Node, mesh: &gltf::Mesh) -> Option<u32> {
+/// A new morph set for `node`'s `mesh` where its primitives have targets, recorded in `nodes`
+/// by node: its weights the node's, else the mesh's, else zeros (one a target, up to
+/// [`MAX_TARGETS`]).
+fn morph_set(
+    sets: &mut Vec<MorphSet>,
+    node: &gltf::Node,
+    mesh: &gltf::Mesh,
+    nodes: &mut HashMap<usize, u32>,
+) -> Option<u32> {
     let targets = (mesh.primitives())
         .map(|p| p.morph_targets().count())
         .max()
@@ -459,6 +462,7 @@ fn morph_set(sets: &mut Vec<MorphSet>, node: &gltf::Node, mesh: &gltf::Mesh) -> 
         weights,
         track: None,
     });
+    nodes.insert(node.index(), sets.len() as u32 - 1);
     Some(sets.len() as u32 - 1)
 }
 
