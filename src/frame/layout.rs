@@ -14,7 +14,7 @@ pub const SHADOW_MAP_SIZE: u32 = 2048;
 /// `asked` (0: no pass): as asked, within the device's `max_side` a target side (at least 1).
 pub fn crypto_per_side(asked: u32, width: u32, height: u32, max_side: u32) -> u32 {
     let fits = max_side / width.max(height).max(1);
-    (asked > 0).then(|| asked.min(fits).max(1)).unwrap_or(0)
+    asked.min(fits).max(u32::from(asked > 0))
 }
 
 /// The shadow uniform of a frame whose objects lie in the world box `min`..`max`, lit from
