@@ -112,6 +112,7 @@ class Renderer:
         aov: None = None,
         strokes: Literal[False] = False,
         brush: Optional[str] = None,
+        ora: Optional[Union[str, PathLike]] = None,
         seed: int = 1,
         brush_size: float = 3.0,
         brush_width: float = 0.45,
@@ -155,6 +156,7 @@ class Renderer:
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
         or off. `materials`: the model's material names to styles, over the file's own.
+        `ora`: also write the painting's layers to this OpenRaster file.
         Parameters (default: the scene's):
 
         seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
@@ -207,6 +209,7 @@ class Renderer:
         aov: Union[bool, Sequence[str]] = None,
         strokes: bool = False,
         brush: Optional[str] = None,
+        ora: Optional[Union[str, PathLike]] = None,
         seed: int = 1,
         brush_size: float = 3.0,
         brush_width: float = 0.45,
@@ -250,6 +253,7 @@ class Renderer:
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
         or off. `materials`: the model's material names to styles, over the file's own.
+        `ora`: also write the painting's layers to this OpenRaster file.
         Parameters (default: the scene's):
 
         seed (0..4.29497e+09): Seed of every random stroke attribute: the same seed gives the same picture.
@@ -303,6 +307,7 @@ class Renderer:
         aov: None = None,
         strokes: Literal[False] = False,
         brush: Optional[str] = None,
+        ora: Optional[Union[str, PathLike]] = None,
         seed: int = 1,
         brush_size: float = 3.0,
         brush_width: float = 0.45,
@@ -396,6 +401,7 @@ class Renderer:
         aov: Union[bool, Sequence[str]] = None,
         strokes: bool = False,
         brush: Optional[str] = None,
+        ora: Optional[Union[str, PathLike]] = None,
         seed: int = 1,
         brush_size: float = 3.0,
         brush_width: float = 0.45,

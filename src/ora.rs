@@ -20,6 +20,45 @@ use anyhow::{Context, Result, bail};
 
 use crate::render::FrameOutput;
 
+/// Refuses a frame of `settings` whose painting an OpenRaster file cannot hold as its layers:
+/// the vertex pipeline's (its quads are drawn over the underpainting only, never stored) and
+/// impasto's (its relief lights the strokes and the underpainting together).
+pub fn check(settings: &crate::RenderSettings) -> Result<()> {
+    if settings.pipeline == crate::settings::Pipeline::Vertex {
+        bail!(
+            "an OpenRaster file paints the compute pipeline's strokes as a layer; the vertex \
+             pipeline's quads are drawn over the underpainting only (drop --pipeline vertex)"
+        );
+    }
+    if settings.effects.impasto {
+        bail!(
+            "an OpenRaster file cannot hold impasto: its relief lights the whole painting, \
+             strokes and underpainting together (turn the impasto effect off)"
+        );
+    }
+    Ok(())
+}
+
+/// The layers of `frame` (as [`layers`] makes them) written to `path` with its picture as the
+/// merged image; returns the layers' names and the mean difference (8-bit levels) of their
+/// composite from the picture.
+pub fn write_frame(
+    frame: &FrameOutput,
+    settings: &crate::RenderSettings,
+    path: &Path,
+) -> Result<(Vec<&'static str>, f64)> {
+    let layers = layers(frame, settings.background, settings.effects.underpainting)?;
+    write(&layers, &frame.image, path)?;
+    let flat = composite(&layers);
+    let diff = (flat.as_raw().iter().zip(frame.image.as_raw()))
+        .enumerate()
+        .filter(|(i, _)| i % 4 != 3)
+        .map(|(_, (a, b))| a.abs_diff(*b) as f64)
+        .sum::<f64>()
+        / (3 * flat.width() * flat.height()) as f64;
+    Ok((layers.iter().map(|l| l.name).collect(), diff))
+}
+
 /// The longest side of the thumbnail the format asks for.
 pub const THUMBNAIL_SIDE: u32 = 256;
 

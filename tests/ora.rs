@@ -135,3 +135,30 @@ fn what_the_file_cannot_hold_is_refused() {
         assert!(!ora.exists(), "a refused file was written");
     }
 }
+
+#[test]
+fn animate_writes_each_frames_layers_beside_its_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = painterly()
+        .args([
+            "animate", "--frames", "0..2", "--width", "160", "--height", "100", "--ora",
+        ])
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for n in 0..2 {
+        let bytes = std::fs::read(dir.path().join(format!("frame-{n:05}.ora"))).unwrap();
+        // The format's magic, as file(1) reads it: a zip whose first entry is the stored
+        // `mimetype`, its name at byte 30 and its text right after its header.
+        assert_eq!(&bytes[..4], b"PK\x03\x04");
+        assert_eq!(&bytes[30..38], b"mimetype");
+        let head = String::from_utf8_lossy(&bytes[..128]);
+        assert!(head.contains("image/openraster"), "{head}");
+    }
+}

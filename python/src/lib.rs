@@ -378,9 +378,10 @@ impl Renderer {
     /// `materials`: a dict of the model's material names to styles (dicts of the table's
     /// dotted per-stroke keys, `{"brush.size": 2.0, "strokes.density": 0}`), over the file's
     /// own (`extras.painterly`), as a scene file's `[[material]]` entries. `brush`: the
-    /// frame's brush (`bristle`, `flat`, `splatter` or a .png file), as `--brush`.
+    /// frame's brush (`bristle`, `flat`, `splatter` or a .png file), as `--brush`. `ora`: a
+    /// path to write the painting's layers to as an OpenRaster file too, as `--ora`.
     /// Every other keyword is a parameter of the table (`params()`), its default the scene's.
-    #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, effects=None, aov=None, strokes=false, materials=None, **params))]
+    #[pyo3(signature = (model, *, width=None, height=None, camera=None, time=0.0, light=None, effects=None, aov=None, strokes=false, materials=None, ora=None, **params))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn render<'py>(
         &self,
@@ -395,6 +396,7 @@ impl Renderer {
         aov: Option<&Bound<'py, PyAny>>,
         strokes: bool,
         materials: Option<&Bound<'py, PyDict>>,
+        ora: Option<PathBuf>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let mut spec = model.spec.clone();
@@ -418,13 +420,16 @@ impl Renderer {
         spec.check().map_err(anyhow_err)?;
         let layers = aov_list(aov)?;
         check_strokes(strokes, &spec.settings)?;
+        check_ora(ora.as_deref(), &spec.settings)?;
         let (mut scene, _) = spec.build().map_err(anyhow_err)?;
         scene.time = time;
         let readback = readback_for(layers.as_deref(), strokes, !scene.others.is_empty());
+        let readback = with_ora(readback, ora.is_some());
         let settings = &spec.settings;
         let frame = py
             .detach(|| self.inner.render(&scene, settings, readback))
             .map_err(anyhow_err)?;
+        write_ora(ora.as_deref(), &frame, settings)?;
         frame_result(py, &frame, layers.as_deref(), strokes, settings.background)
     }
 
@@ -507,7 +512,7 @@ impl Renderer {
     /// Direct3D's). `reference_depth`: the view depth at which strokes have their nominal
     /// size (default: the centre of the objects' bounds). The other keywords are
     /// `render()`'s, and so is the result; the parameters' defaults are the default scene's.
-    #[pyo3(signature = (objects, *, view, projection, width=None, height=None, reference_depth=None, time=0.0, light=None, effects=None, aov=None, strokes=false, **params))]
+    #[pyo3(signature = (objects, *, view, projection, width=None, height=None, reference_depth=None, time=0.0, light=None, effects=None, aov=None, strokes=false, ora=None, **params))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn render_objects<'py>(
         &self,
@@ -523,6 +528,7 @@ impl Renderer {
         effects: Option<&Bound<'py, PyDict>>,
         aov: Option<&Bound<'py, PyAny>>,
         strokes: bool,
+        ora: Option<PathBuf>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let mut s = SceneSpec::builtin("knot").map_err(anyhow_err)?.settings;
@@ -551,7 +557,9 @@ impl Renderer {
         };
         let layers = aov_list(aov)?;
         check_strokes(strokes, &s)?;
+        check_ora(ora.as_deref(), &s)?;
         let readback = readback_for(layers.as_deref(), strokes, placed.len() > 1);
+        let readback = with_ora(readback, ora.is_some());
         let objects = frame::Placed::objects(&placed, time, &s.style);
         let f = painterly_rs::render::Frame {
             camera,
@@ -561,6 +569,7 @@ impl Renderer {
         let out = py
             .detach(|| self.inner.render_frame(&f, readback))
             .map_err(anyhow_err)?;
+        write_ora(ora.as_deref(), &out, &s)?;
         frame_result(py, &out, layers.as_deref(), strokes, s.background)
     }
 }
@@ -579,6 +588,35 @@ fn apply_size(
                 .expect("a row of the table");
             p.set(s, v as f64).map_err(err)?;
         }
+    }
+    Ok(())
+}
+
+/// `ora=`: a frame an OpenRaster file can hold ([`painterly_rs::ora::check`]).
+fn check_ora(ora: Option<&std::path::Path>, s: &painterly_rs::RenderSettings) -> PyResult<()> {
+    match ora {
+        Some(_) => painterly_rs::ora::check(s).map_err(anyhow_err),
+        None => Ok(()),
+    }
+}
+
+/// `readback` with what `ora=` reads too: the stroke layer and the G-buffer.
+fn with_ora(readback: painterly_rs::Readback, ora: bool) -> painterly_rs::Readback {
+    painterly_rs::Readback {
+        stroke_layer: ora,
+        gbuffer: readback.gbuffer || ora,
+        ..readback
+    }
+}
+
+/// Writes `frame`'s OpenRaster file to `ora=`'s path, if given.
+fn write_ora(
+    ora: Option<&std::path::Path>,
+    frame: &painterly_rs::FrameOutput,
+    s: &painterly_rs::RenderSettings,
+) -> PyResult<()> {
+    if let Some(path) = ora {
+        painterly_rs::ora::write_frame(frame, s, path).map_err(anyhow_err)?;
     }
     Ok(())
 }

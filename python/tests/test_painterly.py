@@ -288,6 +288,22 @@ def test_cryptomatte_names_the_placed_objects_and_their_materials(renderer):
         renderer.mesh(CUBE_POSITIONS, CUBE_INDICES, materials=["a", "b"], material_of=np.full(8, 2))
 
 
+def test_ora_writes_the_paintings_layers(renderer, tmp_path):
+    import zipfile
+    path = tmp_path / "knot.ora"
+    img = renderer.render(painterly.builtin("knot"), ora=path, **SMALL)
+    with zipfile.ZipFile(path) as z:
+        assert z.infolist()[0].filename == "mimetype"
+        assert z.read("mimetype") == b"image/openraster"
+        names = set(z.namelist())
+    assert {"stack.xml", "data/strokes.png", "data/underpainting.png", "mergedimage.png"} <= names
+    # The picture is the same as without the file.
+    assert (img == renderer.render(painterly.builtin("knot"), **SMALL)).all()
+    with pytest.raises(painterly.Error, match="cannot hold impasto"):
+        renderer.render(painterly.builtin("knot"), ora=tmp_path / "x.ora", effects={"impasto": True}, **SMALL)
+    assert not (tmp_path / "x.ora").exists()
+
+
 def test_a_texture_paints_where_its_uvs_say(renderer):
     quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
     uvs = np.array([[0, 1], [1, 1], [1, 0], [0, 0]], np.float32)  # v down the image

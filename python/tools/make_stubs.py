@@ -119,6 +119,7 @@ SIGNATURE = '''
         aov: {aov} = None,
         strokes: {strokes} = False,
         brush: Optional[str] = None,
+        ora: Optional[Union[str, PathLike]] = None,
 {params}
     ) -> {ret}:
         """{doc}"""
@@ -139,6 +140,7 @@ RENDER = (
         camera's index or a dict of yaw, pitch, fov, distance, target. `light`: towards the light
         in view space, overriding a glTF file's light. `effects`: effect names (`effects()`) on
         or off. `materials`: the model's material names to styles, over the file's own.
+        `ora`: also write the painting's layers to this OpenRaster file.
         Parameters (default: the scene's):""",
 )
 

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 
 use super::args::{SceneArgs, parse_range, parse_time_range};
@@ -66,6 +66,10 @@ pub(super) struct AnimateArgs {
     /// previous frame's motion vectors).
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = super::render::parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
+    /// Also write each frame's painting as layers beside its PNG: frame-00000.ora (as `render
+    /// --ora`: background, underpainting, strokes, for Krita, GIMP and MyPaint).
+    #[arg(long)]
+    ora: bool,
 }
 
 /// Consecutive pairs' coherence: (from, to, what was measured).
@@ -198,15 +202,22 @@ fn render_frames(
     }
     let outputs = aov.map_or(Readback::NONE, AovLayer::readback);
     let motion = aov.is_some_and(|l| l.contains(&AovLayer::Motion));
+    if args.ora {
+        crate::ora::check(&seq.settings).context("--ora")?;
+    }
     let readback = Readback {
         normals: outputs.normals,
         stroke_ids: outputs.stroke_ids,
+        cryptomatte: outputs.cryptomatte,
+        stroke_layer: args.ora,
         ..if args.coherence {
             Readback::ALL
         } else {
             Readback {
                 // The object ids name each stroke's object (screen anchor, several objects).
-                gbuffer: aov.is_some() || (args.strokes.is_some() && !seq.scene.others.is_empty()),
+                gbuffer: aov.is_some()
+                    || args.ora
+                    || (args.strokes.is_some() && !seq.scene.others.is_empty()),
                 strokes: args.strokes.is_some() || outputs.strokes,
                 ..Readback::default()
             }
@@ -234,6 +245,9 @@ fn render_frames(
         let exr = aov
             .map(|layers| crate::aov::pending(&frame, layers))
             .transpose()?;
+        if args.ora {
+            crate::ora::write_frame(&frame, &seq.settings, &png.with_extension("ora"))?;
+        }
         if let Some(format) = args.strokes {
             let export = StrokeExport::of_frame(&frame, seq.settings.background)?;
             format.write(&export, &png.with_extension(format.extension()))?;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Args;
 
 use super::args::SceneArgs;
@@ -90,7 +90,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         );
     }
     if let Some(path) = &args.ora {
-        check_ora(settings, path)?;
+        crate::ora::check(settings).with_context(|| format!("--ora {}", path.display()))?;
     }
     if !args.explain {
         output_dir(&args.out)?;
@@ -187,56 +187,18 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         println!("wrote {} (channels {})", path.display(), names.join(" "));
     }
     if let Some(path) = &args.ora {
-        write_ora(&frame, settings, path)?;
+        let (names, diff) = crate::ora::write_frame(&frame, settings, path)?;
+        println!(
+            "wrote {} (layers {}; composited, the PNG within {diff:.2} levels on average)",
+            path.display(),
+            names.join(", ")
+        );
     }
     if let Some((path, format)) = strokes {
         let export = StrokeExport::of_frame(&frame, settings.background)?;
         format.write(&export, path)?;
         println!("wrote {} ({} strokes)", path.display(), export.count);
     }
-    Ok(())
-}
-
-/// Refuses `--ora` where the file cannot hold the painting.
-fn check_ora(settings: &crate::RenderSettings, path: &std::path::Path) -> Result<()> {
-    if settings.pipeline == crate::settings::Pipeline::Vertex {
-        anyhow::bail!(
-            "--ora paints the compute pipeline's strokes as a layer; the vertex pipeline's \
-             quads are drawn over the underpainting only (drop --pipeline vertex)"
-        );
-    }
-    if settings.effects.impasto {
-        anyhow::bail!(
-            "--ora cannot hold impasto: its relief lights the whole painting, strokes and \
-             underpainting together (turn the impasto effect off for {})",
-            path.display()
-        );
-    }
-    Ok(())
-}
-
-/// Writes the frame's OpenRaster file and says how far its layers composited are from the
-/// PNG.
-fn write_ora(
-    frame: &crate::FrameOutput,
-    settings: &crate::RenderSettings,
-    path: &std::path::Path,
-) -> Result<()> {
-    let layers = crate::ora::layers(frame, settings.background, settings.effects.underpainting)?;
-    crate::ora::write(&layers, &frame.image, path)?;
-    let flat = crate::ora::composite(&layers);
-    let diff = (flat.as_raw().iter().zip(frame.image.as_raw()))
-        .enumerate()
-        .filter(|(i, _)| i % 4 != 3)
-        .map(|(_, (a, b))| a.abs_diff(*b) as f64)
-        .sum::<f64>()
-        / (3 * flat.width() * flat.height()) as f64;
-    let names: Vec<&str> = layers.iter().map(|l| l.name).collect();
-    println!(
-        "wrote {} (layers {}; composited, the PNG within {diff:.2} levels on average)",
-        path.display(),
-        names.join(", ")
-    );
     Ok(())
 }
 
