@@ -122,3 +122,44 @@ fn a_single_polygon_of_100000_vertices_is_triangulated() {
             .all(|v| v.normal.iter().chain(&v.direction).all(|c| c.is_finite()))
     );
 }
+
+#[test]
+fn formats_painterly_does_not_read_are_named_with_those_it_does() {
+    let dir = tempfile::tempdir().unwrap();
+    // A USD layer (what usdcat writes) once read as OBJ: "no vertices and no faces".
+    let usda =
+        "#usda 1.0\ndef Mesh \"Box\" { point3f[] points = [(0, 0, 0), (1, 0, 0), (0, 1, 0)] }\n";
+    for (name, format) in [("box.usda", "USD"), ("Box.USDZ", "USD"), ("rig.fbx", "FBX")] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, usda).unwrap();
+        let e = painterly::scene::mesh::load_model(&path)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains(&format!("does not read {format} files")) && e.contains(".glb"),
+            "{name}: {e}"
+        );
+        let bytes = painterly::scene::mesh::parse_model(usda.as_bytes(), name)
+            .err()
+            .unwrap();
+        assert!(bytes.to_string().contains(format), "{name}: {bytes}");
+    }
+    // The command line says the same and writes no picture.
+    let path = dir.path().join("box.usda");
+    let png = dir.path().join("out.png");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_painterly"))
+        .arg("render")
+        .arg("--model")
+        .arg(&path)
+        .arg("--out")
+        .arg(&png)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("does not read USD files"),
+        "{err}"
+    );
+    assert!(!png.exists());
+}

@@ -24,6 +24,17 @@ pub enum MeshError {
         /// The file.
         path: String,
     },
+    #[error(
+        "{path}: painterly does not read {format} files; it reads OBJ (.obj), glTF 2.0 (.gltf, \
+         .glb) and scene files (--scene FILE.toml): export or convert the model to one of them"
+    )]
+    /// A file of a format painterly knows of but does not read.
+    Unsupported {
+        /// The file.
+        path: String,
+        /// The format, by name.
+        format: &'static str,
+    },
     #[error("{path}: is a directory, not an OBJ file")]
     /// A folder, not a file.
     IsDirectory {
