@@ -39,15 +39,18 @@ pub fn check(settings: &crate::RenderSettings) -> Result<()> {
     Ok(())
 }
 
-/// The layers of `frame` (as [`layers`] makes them) written to `path` with its picture as the
-/// merged image; returns the layers' names and the mean difference (8-bit levels) of their
-/// composite from the picture.
+/// The layers of `frame` (as [`layers`] makes them, in a group per object as [`by_object`]
+/// splits them under `names`) written to `path` with its picture as the merged image;
+/// returns the layers' names and the mean difference (8-bit levels) of their composite from
+/// the picture.
 pub fn write_frame(
     frame: &FrameOutput,
     settings: &crate::RenderSettings,
+    names: &[String],
     path: &Path,
 ) -> Result<(Vec<&'static str>, f64)> {
     let layers = layers(frame, settings.background, settings.effects.underpainting)?;
+    let layers = by_object(frame, layers, names);
     write(&layers, &frame.image, path)?;
     let flat = composite(&layers);
     let diff = (flat.as_raw().iter().zip(frame.image.as_raw()))
@@ -56,18 +59,93 @@ pub fn write_frame(
         .map(|(_, (a, b))| a.abs_diff(*b) as f64)
         .sum::<f64>()
         / (3 * flat.width() * flat.height()) as f64;
-    Ok((layers.iter().map(|l| l.name).collect(), diff))
+    let mut names: Vec<&'static str> = layers.iter().map(|l| l.name).collect();
+    names.dedup();
+    Ok((names, diff))
 }
 
 /// The longest side of the thumbnail the format asks for.
 pub const THUMBNAIL_SIDE: u32 = 256;
 
-/// One layer of the file: its name and its straight-alpha pixels.
+/// One layer of the file: its name, its group and its straight-alpha pixels.
 pub struct OraLayer {
-    /// Its name in `stack.xml` (and its file's, `data/NAME.png`).
+    /// Its name in `stack.xml`.
     pub name: &'static str,
+    /// The group (a nested stack, one per object) it is in, by name; `None` at the top level.
+    pub group: Option<String>,
     /// Its pixels, straight alpha, rows from the top.
     pub image: image::RgbaImage,
+}
+
+impl OraLayer {
+    fn new(name: &'static str, image: image::RgbaImage) -> Self {
+        Self {
+            name,
+            group: None,
+            image,
+        }
+    }
+
+    /// Its file in the archive: `data/NAME.png`, or `data/GROUP/NAME.png` in a group (the
+    /// group's name kept to letters, digits, `-` and `_`, numbered by its place).
+    fn src(&self, group_index: usize) -> String {
+        match &self.group {
+            None => format!("data/{}.png", self.name),
+            Some(g) => {
+                let safe: String = (g.chars())
+                    .map(|c| {
+                        if c.is_ascii_alphanumeric() || c == '-' {
+                            c
+                        } else {
+                            '_'
+                        }
+                    })
+                    .collect();
+                format!("data/{group_index:02}-{safe}/{}.png", self.name)
+            }
+        }
+    }
+}
+
+/// `layers` (as [`layers`] makes them) split by object where the frame's strokes stay on their
+/// own objects (bleed 0 everywhere, more than one object): the background, then a group per
+/// object (`names[i]` for object i + 1) of its underpainting and its strokes, each masked to
+/// the pixels of its object (the paint pass's hard clip draws a stroke only there, so the
+/// groups composite to the same picture). Otherwise `layers` as they are.
+pub fn by_object(frame: &FrameOutput, layers: Vec<OraLayer>, names: &[String]) -> Vec<OraLayer> {
+    let Some(g) = frame.gbuffer.as_ref().filter(|g| !g.object.is_empty()) else {
+        return layers;
+    };
+    let clipped = frame.styles.len() > 1 && frame.styles.iter().all(|s| s.bleed <= 0.0);
+    if !clipped || names.len() < frame.styles.len() {
+        return layers;
+    }
+    let mut out = Vec::new();
+    let mut rest = Vec::new();
+    for l in layers {
+        if l.name == "background" {
+            out.push(l);
+        } else {
+            rest.push(l);
+        }
+    }
+    for (k, name) in names.iter().enumerate().take(frame.styles.len()) {
+        let id = k as u32 + 1;
+        for l in &rest {
+            let mut image = l.image.clone();
+            for (p, &o) in image.pixels_mut().zip(&g.object) {
+                if o != id {
+                    p.0 = [0, 0, 0, 0];
+                }
+            }
+            out.push(OraLayer {
+                name: l.name,
+                group: Some(name.clone()),
+                image,
+            });
+        }
+    }
+    out
 }
 
 /// The layers of `frame` (read back with the G-buffer, the picture and the stroke layer),
@@ -93,20 +171,17 @@ pub fn layers(
         byte(background.z),
         255,
     ];
-    let mut out = vec![OraLayer {
-        name: "background",
-        image: image::RgbaImage::from_pixel(w, h, image::Rgba(bg)),
-    }];
+    let mut out = vec![OraLayer::new(
+        "background",
+        image::RgbaImage::from_pixel(w, h, image::Rgba(bg)),
+    )];
     if underpainting {
         let mut under = image::RgbaImage::new(w, h);
         for (p, c) in under.pixels_mut().zip(&g.color) {
             // The G-buffer's colour is the underpainting's; its alpha the coverage.
             *p = image::Rgba([byte(c[0]), byte(c[1]), byte(c[2]), byte(c[3])]);
         }
-        out.push(OraLayer {
-            name: "underpainting",
-            image: under,
-        });
+        out.push(OraLayer::new("underpainting", under));
     }
     let mut straight = strokes.clone();
     for p in straight.pixels_mut() {
@@ -119,10 +194,7 @@ pub fn layers(
             *c = ((*c as u32 * 255 + a as u32 / 2) / a as u32).min(255) as u8;
         }
     }
-    out.push(OraLayer {
-        name: "strokes",
-        image: straight,
-    });
+    out.push(OraLayer::new("strokes", straight));
     Ok(out)
 }
 
@@ -154,17 +226,56 @@ pub fn composite(layers: &[OraLayer]) -> image::RgbaImage {
     image::RgbaImage::from_raw(w, h, px).expect("the layers' size")
 }
 
+/// Each layer's group number (its place among the groups, from 0) beside it.
+fn group_indices(layers: &[OraLayer]) -> Vec<usize> {
+    let mut seen: Vec<&str> = Vec::new();
+    (layers.iter())
+        .map(|l| match &l.group {
+            Some(g) => match seen.iter().position(|s| s == g) {
+                Some(i) => i,
+                None => {
+                    seen.push(g);
+                    seen.len() - 1
+                }
+            },
+            None => 0,
+        })
+        .collect()
+}
+
 /// `stack.xml` of `layers` (bottom first) at `w` x `h`: the top layer first, as the format
-/// orders them.
+/// orders them, a group's layers in a nested stack of its name.
 pub fn stack_xml(layers: &[OraLayer], w: u32, h: u32) -> String {
+    let escape = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+            .replace('"', "&quot;")
+    };
     let mut xml = format!(
         "<?xml version='1.0' encoding='UTF-8'?>\n<image version=\"0.0.3\" w=\"{w}\" h=\"{h}\">\n <stack>\n"
     );
-    for l in layers.iter().rev() {
+    let groups = group_indices(layers);
+    let mut open: Option<&str> = None;
+    for (l, &gi) in layers.iter().zip(&groups).rev() {
+        if open != l.group.as_deref() {
+            if open.is_some() {
+                xml += "  </stack>\n";
+            }
+            if let Some(g) = &l.group {
+                xml += &format!("  <stack name=\"{}\">\n", escape(g));
+            }
+            open = l.group.as_deref();
+        }
+        let indent = if l.group.is_some() { "   " } else { "  " };
         xml += &format!(
-            "  <layer name=\"{0}\" src=\"data/{0}.png\" x=\"0\" y=\"0\" opacity=\"1.0\" visibility=\"visible\" composite-op=\"svg:src-over\"/>\n",
-            l.name
+            "{indent}<layer name=\"{}\" src=\"{}\" x=\"0\" y=\"0\" opacity=\"1.0\" visibility=\"visible\" composite-op=\"svg:src-over\"/>\n",
+            l.name,
+            l.src(gi)
         );
+    }
+    if open.is_some() {
+        xml += "  </stack>\n";
     }
     xml + " </stack>\n</image>\n"
 }
@@ -198,8 +309,8 @@ pub fn write(layers: &[OraLayer], merged: &image::RgbaImage, path: &Path) -> Res
         ("mimetype".into(), b"image/openraster".to_vec()),
         ("stack.xml".into(), stack_xml(layers, w, h).into_bytes()),
     ];
-    for l in layers {
-        entries.push((format!("data/{}.png", l.name), png(&l.image)?));
+    for (l, gi) in layers.iter().zip(group_indices(layers)) {
+        entries.push((l.src(gi), png(&l.image)?));
     }
     entries.push(("mergedimage.png".into(), png(merged)?));
     entries.push(("Thumbnails/thumbnail.png".into(), png(&thumbnail)?));
@@ -233,18 +344,9 @@ mod tests {
         // premultiplied, 200 straight.
         let one = |c: [u8; 4]| image::RgbaImage::from_pixel(1, 1, image::Rgba(c));
         let layers = [
-            OraLayer {
-                name: "background",
-                image: one([10, 10, 10, 255]),
-            },
-            OraLayer {
-                name: "underpainting",
-                image: one([100, 100, 100, 255]),
-            },
-            OraLayer {
-                name: "strokes",
-                image: one([200, 200, 200, 128]),
-            },
+            OraLayer::new("background", one([10, 10, 10, 255])),
+            OraLayer::new("underpainting", one([100, 100, 100, 255])),
+            OraLayer::new("strokes", one([200, 200, 200, 128])),
         ];
         let c = composite(&layers);
         assert_eq!(c.get_pixel(0, 0).0, [150, 150, 150, 255]);

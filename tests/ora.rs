@@ -62,6 +62,16 @@ fn the_layers_composited_are_the_painting() {
             vec!["--scene", "scenes/sketch.toml"],
             vec!["strokes", "background"],
         ),
+        // Strokes clipped to their objects: a group per object.
+        (
+            "still-life-clipped",
+            vec!["--scene", "scenes/still-life.toml", "--bleed", "0"],
+            [["strokes", "underpainting"]; 4]
+                .concat()
+                .into_iter()
+                .chain(["background"])
+                .collect(),
+        ),
     ] {
         let ora = dir.path().join(format!("{name}.ora"));
         let mut with = args.clone();
@@ -108,11 +118,18 @@ fn the_layers_composited_are_the_painting() {
             mean <= 2.0,
             "{name}: the layers composite {mean} levels from the PNG"
         );
-        let gaps = r["strokes_transparent"].as_f64().unwrap();
-        assert!(
-            gaps > 0.3 && gaps < 0.99,
-            "{name}: {gaps} of the stroke layer transparent"
-        );
+        if name == "still-life-clipped" {
+            // Bottom first: the model's group, then each [[object]]'s.
+            let groups = serde_json::json!(["knot", "sphere", "torus", "plane"]);
+            assert_eq!(r["groups"], groups, "{name}");
+        } else {
+            assert_eq!(r["groups"], serde_json::json!([]), "{name}");
+            let gaps = r["strokes_transparent"].as_f64().unwrap();
+            assert!(
+                gaps > 0.3 && gaps < 0.99,
+                "{name}: {gaps} of the stroke layer transparent"
+            );
+        }
     }
 }
 

@@ -429,7 +429,7 @@ impl Renderer {
         let frame = py
             .detach(|| self.inner.render(&scene, settings, readback))
             .map_err(anyhow_err)?;
-        write_ora(ora.as_deref(), &frame, settings)?;
+        write_ora(ora.as_deref(), &frame, settings, &scene.object_names())?;
         frame_result(py, &frame, layers.as_deref(), strokes, settings.background)
     }
 
@@ -569,7 +569,14 @@ impl Renderer {
         let out = py
             .detach(|| self.inner.render_frame(&f, readback))
             .map_err(anyhow_err)?;
-        write_ora(ora.as_deref(), &out, &s)?;
+        let names: Vec<String> = (placed.iter().enumerate())
+            .map(|(i, p)| {
+                p.name
+                    .clone()
+                    .unwrap_or_else(|| format!("object {}", i + 1))
+            })
+            .collect();
+        write_ora(ora.as_deref(), &out, &s, &names)?;
         frame_result(py, &out, layers.as_deref(), strokes, s.background)
     }
 }
@@ -614,9 +621,10 @@ fn write_ora(
     ora: Option<&std::path::Path>,
     frame: &painterly_rs::FrameOutput,
     s: &painterly_rs::RenderSettings,
+    names: &[String],
 ) -> PyResult<()> {
     if let Some(path) = ora {
-        painterly_rs::ora::write_frame(frame, s, path).map_err(anyhow_err)?;
+        painterly_rs::ora::write_frame(frame, s, names, path).map_err(anyhow_err)?;
     }
     Ok(())
 }

@@ -113,6 +113,17 @@ impl Scene {
         }
     }
 
+    /// Each object's name in frame order (the model first): its own, else `object N`.
+    pub fn object_names(&self) -> Vec<String> {
+        let owns = std::iter::once(&self.own).chain(self.others.iter().map(|o| &o.own));
+        (owns.enumerate())
+            .map(|(i, o)| match o.name.as_str() {
+                "" => format!("object {}", i + 1),
+                n => n.to_string(),
+            })
+            .collect()
+    }
+
     /// `render --explain`'s list of the styles in use: one line per object with its own
     /// style, each key with where it was set (none where every object paints in the scene's).
     pub fn style_lines(&self) -> Vec<String> {

@@ -240,8 +240,10 @@ pub struct ObjectSpec {
     /// Its own stroke style (the entry's `[object.brush]` and `[object.strokes]` keys over the
     /// scene's style; default: the scene's style).
     pub style: Option<crate::settings::StrokeStyle>,
-    /// Its painted maps and flow (`maps = { "strokes.density" = "COLOR_1.r" }`, `flow =
-    /// "_FLOW"`), read from its model's attributes.
+    /// The style keys its tables set (against the file's style, so that a flag changing the
+    /// scene's style reaches the rest), with its painted maps and flow (`maps = {
+    /// "strokes.density" = "COLOR_1.r" }`, `flow = "_FLOW"`), read from its model's
+    /// attributes.
     pub paint: crate::settings::style::Style,
 }
 
@@ -550,15 +552,22 @@ impl SceneSpec {
                 paint.insert("flow".into(), toml::Value::String(f));
             }
             let paint = crate::settings::style::Style::from_toml(&paint, &[], &at)?;
+            let style = object_style(&spec.settings, o.brush, o.strokes, base)
+                .with_context(|| at.clone())?;
+            // The keys its tables set, against the file's own style: flags that change the
+            // scene's style later (`--bleed 0`) reach every key the object does not set.
+            let keys = style.as_ref().map_or_else(Default::default, |st| {
+                let from = format!("scene file [[object]] {}", i + 1);
+                crate::settings::style::difference(st, &spec.settings.style, &from)
+            });
             let object = ObjectSpec {
                 model,
                 translation: v(o.translation, 0.0),
                 rotation: v(o.rotation, 0.0),
                 scale: v(o.scale, 1.0),
                 color: o.color.map(Vec3::from),
-                style: object_style(&spec.settings, o.brush, o.strokes, base)
-                    .with_context(|| at.clone())?,
-                paint,
+                style,
+                paint: paint.over(&keys),
             };
             let finite = [object.translation, object.rotation, object.scale]
                 .iter()
@@ -636,10 +645,7 @@ impl SceneSpec {
             let (model, label) = o.model.load()?;
             names.extend(model.material_names().into_iter().map(str::to_string));
             let at = format!("[[object]] {}", i + 1);
-            let keys = o.style.as_ref().map_or_else(Default::default, |st| {
-                super::style::difference(st, &s.style, &format!("scene file {at}"))
-            });
-            let keys = o.paint.over(&keys);
+            let keys = o.paint.clone();
             for mut part in model.styled_objects(&material) {
                 let own = crate::scene::OwnStyle {
                     label: format!("{at} {}", part.label).trim_end().to_string(),

@@ -22,17 +22,29 @@ with zipfile.ZipFile(ora) as z:
     report["mimetype_stored"] = infos[0].compress_type == zipfile.ZIP_STORED
     root = ET.fromstring(z.read("stack.xml"))
     report["size"] = [int(root.get("w")), int(root.get("h"))]
-    layers = root.find("stack").findall("layer")
-    report["layers"] = [l.get("name") for l in layers]  # top first
-    report["ops"] = sorted({l.get("composite-op", "svg:src-over") for l in layers})
-    images = []
-    for l in reversed(layers):  # bottom first
-        im = Image.open(io.BytesIO(z.read(l.get("src"))))
-        report.setdefault("modes", []).append(im.mode)
-        images.append(im.convert("RGBA"))
-    flat = images[0]
-    for im in images[1:]:
-        flat = Image.alpha_composite(flat, im)
+    size = tuple(report["size"])
+    report["layers"], report["groups"], ops, modes = [], [], set(), []
+
+    def flatten(stack):
+        """The stack's children composited bottom to top onto transparency (a nested stack
+        is a group: flattened by itself first, then composited)."""
+        out = Image.new("RGBA", size, (0, 0, 0, 0))
+        for child in reversed(list(stack)):
+            if child.tag == "stack":
+                report["groups"].append(child.get("name"))
+                im = flatten(child)
+            else:
+                report["layers"].append(child.get("name"))
+                ops.add(child.get("composite-op", "svg:src-over"))
+                im = Image.open(io.BytesIO(z.read(child.get("src"))))
+                modes.append(im.mode)
+                im = im.convert("RGBA")
+            out = Image.alpha_composite(out, im)
+        return out
+
+    flat = flatten(root.find("stack"))
+    report["layers"].reverse()  # top first, as stack.xml lists them
+    report["ops"], report["modes"] = sorted(ops), modes
     merged = Image.open(io.BytesIO(z.read("mergedimage.png"))).convert("RGBA")
     thumb = Image.open(io.BytesIO(z.read("Thumbnails/thumbnail.png")))
     report["thumbnail"] = list(thumb.size)
@@ -43,7 +55,10 @@ report["mean_diff"] = float(diff.mean())
 report["p99_diff"] = float(np.percentile(diff, 99))
 report["max_diff"] = int(diff.max())
 report["merged_is_frame"] = bool((np.asarray(merged, dtype=np.int32) == frame).all())
-# The stroke layer's share of transparent pixels (the strokes' gaps and the background).
-top = np.asarray(images[-1])
-report["strokes_transparent"] = float((top[..., 3] == 0).mean())
+# The stroke layer's share of transparent pixels (the strokes' gaps and the background), where
+# the file has one stroke layer.
+with zipfile.ZipFile(ora) as z:
+    if "data/strokes.png" in z.namelist():
+        top = np.asarray(Image.open(io.BytesIO(z.read("data/strokes.png"))).convert("RGBA"))
+        report["strokes_transparent"] = float((top[..., 3] == 0).mean())
 print(json.dumps(report))

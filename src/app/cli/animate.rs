@@ -246,7 +246,8 @@ fn render_frames(
             .map(|layers| crate::aov::pending(&frame, layers))
             .transpose()?;
         if args.ora {
-            crate::ora::write_frame(&frame, &seq.settings, &png.with_extension("ora"))?;
+            let names = seq.scene.object_names();
+            crate::ora::write_frame(&frame, &seq.settings, &names, &png.with_extension("ora"))?;
         }
         if let Some(format) = args.strokes {
             let export = StrokeExport::of_frame(&frame, seq.settings.background)?;

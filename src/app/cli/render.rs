@@ -187,7 +187,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<()> {
         println!("wrote {} (channels {})", path.display(), names.join(" "));
     }
     if let Some(path) = &args.ora {
-        let (names, diff) = crate::ora::write_frame(&frame, settings, path)?;
+        let (names, diff) = crate::ora::write_frame(&frame, settings, &scene.object_names(), path)?;
         println!(
             "wrote {} (layers {}; composited, the PNG within {diff:.2} levels on average)",
             path.display(),

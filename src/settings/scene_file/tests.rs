@@ -154,3 +154,18 @@ fn objects_are_named_apart_as_blender_numbers_names() {
         .collect();
     assert_eq!(names, ["sphere", "sphere.001", "plane", "sphere.002"]);
 }
+
+#[test]
+fn a_flag_over_the_scenes_style_reaches_the_keys_an_object_does_not_set() {
+    let mut spec = SceneSpec::parse(
+        "[model]\nbuiltin = \"sphere\"\n[[object]]\nbuiltin = \"plane\"\n[object.brush]\nsize = 2.0\n",
+        "s.toml",
+        Path::new("."),
+    )
+    .unwrap();
+    // As `--bleed 0` sets it, after the file is read.
+    spec.settings.style.bleed = 0.0;
+    let (scene, _) = spec.build().unwrap();
+    let own = scene.others[0].style.as_ref().unwrap();
+    assert_eq!((own.length, own.bleed), (2.0, 0.0));
+}
