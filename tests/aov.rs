@@ -17,19 +17,9 @@ use painterly::scene::mesh::shapes::Builtin;
 use painterly::settings::effects::Anchor;
 use painterly::{Readback, RenderSettings};
 
-/// The Python that has OpenEXR: `PAINTERLY_PYTHON` (set by .ci/run), else `python3`.
+/// The Python this test reads its files with (see [`common::python_with`]).
 fn python() -> Option<String> {
-    let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = Command::new(&py)
-        .args(["-c", "import OpenEXR, numpy"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        common::skip_or_fail(&format!(
-            "{py} cannot import OpenEXR and numpy (pip install OpenEXR numpy; .ci/run sets PAINTERLY_PYTHON)"
-        ));
-    }
-    ok.then_some(py)
+    common::python_with(&["OpenEXR", "numpy"], "OpenEXR numpy")
 }
 
 /// Every channel of `exr` as read by the independent reader, and its JSON report.

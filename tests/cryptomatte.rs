@@ -120,21 +120,9 @@ fn a_planes_coverage_is_the_area_of_each_pixel_inside_it() {
     assert!(mean < 0.05, "mean edge error {mean}");
 }
 
-/// The Python that has OpenEXR, numpy and mmh3: `PAINTERLY_PYTHON` (set by .ci/run), else
-/// `python3`.
+/// The Python this test reads its files with (see [`common::python_with`]).
 fn python() -> Option<String> {
-    let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = Command::new(&py)
-        .args(["-c", "import OpenEXR, numpy, mmh3"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        common::skip_or_fail(&format!(
-            "{py} cannot import OpenEXR, numpy and mmh3 (pip install OpenEXR numpy mmh3; .ci/run \
-             sets PAINTERLY_PYTHON)"
-        ));
-    }
-    ok.then_some(py)
+    common::python_with(&["OpenEXR", "numpy", "mmh3"], "OpenEXR numpy mmh3")
 }
 
 /// The decoder's report and each matte it pulled (by layer type and manifest index).

@@ -16,19 +16,9 @@ fn painterly() -> Command {
     c
 }
 
-/// The Python that has Pillow and numpy: `PAINTERLY_PYTHON` (set by .ci/run), else `python3`.
+/// The Python this test reads its files with (see [`common::python_with`]).
 fn python() -> Option<String> {
-    let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = Command::new(&py)
-        .args(["-c", "import PIL, numpy"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        common::skip_or_fail(&format!(
-            "{py} cannot import PIL and numpy (pip install pillow numpy; .ci/run sets PAINTERLY_PYTHON)"
-        ));
-    }
-    ok.then_some(py)
+    common::python_with(&["PIL", "numpy"], "pillow numpy")
 }
 
 fn render(dir: &Path, name: &str, args: &[&str]) -> std::process::Output {

@@ -27,6 +27,24 @@ pub fn skip_or_fail(reason: &str) {
     eprintln!("SKIPPED: {reason}");
 }
 
+/// The Python that imports every one of `modules` (`PAINTERLY_PYTHON`, which .ci/run sets,
+/// else `python3`), or `None` after [`skip_or_fail`] where it does not; `pip` names what to
+/// install.
+pub fn python_with(modules: &[&str], pip: &str) -> Option<String> {
+    let py = std::env::var("PAINTERLY_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = std::process::Command::new(&py)
+        .args(["-c", &format!("import {}", modules.join(", "))])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        skip_or_fail(&format!(
+            "{py} cannot import {} (pip install {pip}; .ci/run sets PAINTERLY_PYTHON)",
+            modules.join(", ")
+        ));
+    }
+    ok.then_some(py)
+}
+
 /// `../shared/models`, the real models, if present (else see [`skip_or_fail`]).
 pub fn shared_models() -> Option<std::path::PathBuf> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
