@@ -71,4 +71,9 @@ impl DepthRange {
     pub fn linear(&self, d: f32) -> f32 {
         self.near * self.far / (self.far - d * (self.far - self.near))
     }
+
+    /// The depth-buffer value of linear view depth `z`: the inverse of [`DepthRange::linear`].
+    pub fn buffer(&self, z: f32) -> f32 {
+        self.far * (z - self.near) / (z * (self.far - self.near))
+    }
 }

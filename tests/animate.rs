@@ -106,6 +106,41 @@ fn a_still_camera_is_perfectly_coherent_and_a_turntable_is_not() {
     }
 }
 
+/// The targets on the default scene (the knot, surface anchor): at least 99 % of
+/// strokes persist at 1 degree a frame and 97 % at 3, over 10 pairs at 640x360 (measured 99.1 %
+/// and 97.6 %, docs/COHERENCE.md).
+#[test]
+fn the_default_knot_keeps_its_strokes_at_one_and_three_degrees_a_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    for (step, target) in [("1", 99.0), ("3", 97.0)] {
+        let out = format!("step{step}");
+        ok(&painterly(
+            dir.path(),
+            &[
+                "animate",
+                "--width",
+                "640",
+                "--height",
+                "360",
+                "--frames",
+                "0..11",
+                "--step",
+                step,
+                "--coherence",
+                "--out",
+                &out,
+            ],
+        ));
+        let rows = coherence_rows(&dir.path().join(&out));
+        assert_eq!(rows.len(), 10);
+        let mean = rows.iter().map(|r| r.1).sum::<f64>() / rows.len() as f64;
+        assert!(
+            mean >= target,
+            "{step} degrees a frame: {mean:.2} % persist, {rows:?}"
+        );
+    }
+}
+
 /// The floor's rows: (shift x, shift y, difference, persistence, sliding).
 fn floor_rows(dir: &Path) -> Vec<[f64; 5]> {
     let csv = std::fs::read_to_string(dir.join("coherence-floor.csv")).unwrap();

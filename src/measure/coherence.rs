@@ -8,7 +8,10 @@
 //!    screen while the surface moves under them (the "shower door") score high.
 //! 2. **Stroke persistence**: for each stroke of the earlier frame whose surface point is still
 //!    visible in the later one, whether the later frame has a stroke with the same id within
-//!    `tolerance` pixels of where the surface carried that point. The share, in per cent.
+//!    `tolerance` pixels of where the surface carried that point. The share, in per cent. A
+//!    stroke's surface point is its centre at its own view depth ([`Stroke::depth`]: a
+//!    surface-anchored stroke's seed, exactly), not the depth buffer's surface under its centre,
+//!    which at a fold or a silhouette can be another surface than the stroke's.
 //!
 //! The motion field is exact for a rigid scene and a moving camera (a turntable): it is the
 //! two cameras' projections of the depth buffer, no optical flow. For an animated mesh
@@ -176,6 +179,18 @@ impl FrameData {
             under,
         });
         self
+    }
+
+    /// Where stroke `s` of this frame's surface point is at the time of `other`: its centre at its
+    /// own view depth in a rigid scene (the depth buffer's point where it has none: a screen
+    /// stroke without the depth scale), the posed mesh's point under its centre otherwise.
+    fn stroke_carried(&self, s: &Stroke, other: &FrameData) -> Option<Vec3> {
+        let [x, y] = s.center;
+        if self.pose.is_some() || !(s.depth > 0.0 && s.depth.is_finite()) || !self.inside([x, y]) {
+            return self.carried(x, y, other);
+        }
+        let d = self.depth_range.buffer(s.depth);
+        Some(unproject(&self.inv_view_proj, self.viewport(), x, y, d))
     }
 
     /// Where the surface point under pixel position `(x, y)` of this frame is at the time of
@@ -406,20 +421,20 @@ pub fn difference_map(a: &FrameData, b: &FrameData) -> image::RgbaImage {
 }
 
 /// Share (%) of `earlier` strokes that `later` keeps: the same id within `tolerance` pixels of
-/// where `carry` moves the stroke's centre (None: the surface point left the view or was hidden,
+/// where `carry` moves the stroke (None: the surface point left the view or was hidden,
 /// the stroke is not counted). Returns the share and the number of strokes counted; with none
 /// counted (no strokes read back, as for the vertex pipeline), the share is NaN.
 pub fn persistence(
     earlier: &[Stroke],
     later: &[Stroke],
-    carry: impl Fn([f32; 2]) -> Option<[f32; 2]>,
+    carry: impl Fn(&Stroke) -> Option<[f32; 2]>,
     tolerance: f32,
 ) -> (f64, usize) {
     let by_id: std::collections::HashMap<u32, [f32; 2]> =
         later.iter().map(|s| (s.id, s.center)).collect();
     let (mut kept, mut n) = (0usize, 0usize);
     for s in earlier {
-        let Some(to) = carry(s.center) else {
+        let Some(to) = carry(s) else {
             continue;
         };
         n += 1;
@@ -446,7 +461,7 @@ pub fn persistence(
 pub fn lifecycle(
     earlier: &[Stroke],
     later: &[Stroke],
-    carry: impl Fn([f32; 2]) -> Option<[f32; 2]>,
+    carry: impl Fn(&Stroke) -> Option<[f32; 2]>,
 ) -> (f64, f64, f64) {
     let pct = |k: usize, n: usize| {
         if n == 0 {
@@ -461,7 +476,7 @@ pub fn lifecycle(
     let births = later.iter().filter(|s| !before.contains(&s.id)).count();
     let (mut deaths, mut in_view, mut slide, mut both) = (0usize, 0usize, 0.0f64, 0usize);
     for s in earlier {
-        let Some(to) = carry(s.center) else {
+        let Some(to) = carry(s) else {
             continue;
         };
         in_view += 1;
@@ -485,8 +500,8 @@ pub fn lifecycle(
 }
 
 /// How many of `earlier`'s strokes `carry` keeps in view.
-fn persistence_in_view(earlier: &[Stroke], carry: impl Fn([f32; 2]) -> Option<[f32; 2]>) -> usize {
-    earlier.iter().filter(|s| carry(s.center).is_some()).count()
+fn persistence_in_view(earlier: &[Stroke], carry: impl Fn(&Stroke) -> Option<[f32; 2]>) -> usize {
+    earlier.iter().filter(|s| carry(s).is_some()).count()
 }
 
 /// Both metrics between two frames of a rigid scene, with the exact motion field.
@@ -520,10 +535,7 @@ pub const PERSISTENCE_TOLERANCE: f32 = 0.5;
 /// The coherence of frame `b` against the earlier frame `a`.
 pub fn between(a: &FrameData, b: &FrameData) -> Coherence {
     let (difference, pixels) = warped_difference(&a.image, &b.image, &b.object, b.from(a));
-    let carry = |c: [f32; 2]| {
-        let p = a.carried(c[0], c[1], b)?;
-        b.visible_at(p)
-    };
+    let carry = |s: &Stroke| b.visible_at(a.stroke_carried(s, b)?);
     let (persistence_pct, strokes) =
         persistence(&a.strokes, &b.strokes, carry, PERSISTENCE_TOLERANCE);
     let (births_pct, deaths_pct, sliding_px) = lifecycle(&a.strokes, &b.strokes, carry);
@@ -624,7 +636,7 @@ mod tests {
             stroke(1, 22.0, 10.0),
             stroke(7, 50.0, 10.0),
         ];
-        let carry = |c: [f32; 2]| (c[0] < 80.0).then_some([c[0] + 5.0, c[1]]);
+        let carry = |s: &Stroke| (s.center[0] < 80.0).then_some([s.center[0] + 5.0, s.center[1]]);
         let (births, deaths, slide) = lifecycle(&earlier, &later, carry);
         assert!((births - 100.0 / 3.0).abs() < 1e-9, "{births}");
         assert_eq!(deaths, 0.0);
@@ -649,12 +661,70 @@ mod tests {
             stroke(1, 25.3, 10.2),
             stroke(2, 30.0, 10.0),
         ];
-        let carry = |c: [f32; 2]| (c[0] < 80.0).then_some([c[0] + 5.0, c[1]]);
+        let carry = |s: &Stroke| (s.center[0] < 80.0).then_some([s.center[0] + 5.0, s.center[1]]);
         let (share, n) = persistence(&earlier, &later, carry, 0.5);
         assert_eq!(n, 4);
         assert!((share - 50.0).abs() < 1e-9, "{share}");
         // A still camera: everything persists.
-        let (share, _) = persistence(&earlier, &earlier, Some, 0.5);
+        let (share, _) = persistence(&earlier, &earlier, |s| Some(s.center), 0.5);
         assert_eq!(share, 100.0);
+    }
+
+    /// At a fold the depth buffer under a stroke's centre holds a nearer surface than the
+    /// stroke's own: the stroke's point is its own depth, and it is hidden in a frame whose
+    /// depth there is that nearer surface's.
+    #[test]
+    fn a_strokes_point_is_its_own_depth_not_the_nearer_surface_under_it() {
+        let range = DepthRange {
+            near: 1.0,
+            far: 100.0,
+            reference: 10.0,
+        };
+        for z in [1.0f32, 2.5, 10.0, 99.0] {
+            assert!((range.linear(range.buffer(z)) - z).abs() < 1e-4 * z, "{z}");
+        }
+        let view_proj = Mat4::perspective_rh(1.0, 1.0, range.near, range.far)
+            * Mat4::look_at_rh(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y);
+        // The whole frame shows a surface at view depth 9.5; the stroke's own is at 10.
+        let frame = |strokes| {
+            FrameData::new(
+                8,
+                8,
+                image::RgbaImage::new(8, 8),
+                vec![range.buffer(9.5); 64],
+                vec![true; 64],
+                strokes,
+                view_proj,
+                range,
+            )
+        };
+        let s = Stroke {
+            center: [4.0, 4.0],
+            depth: 10.0,
+            ..Default::default()
+        };
+        let (a, b) = (frame(vec![s]), frame(vec![s]));
+        let p = a.stroke_carried(&s, &b).unwrap();
+        assert!(
+            p.length() < 1e-3,
+            "the stroke's own point is the origin: {p}"
+        );
+        assert_eq!(b.visible_at(p), None, "hidden behind the surface at 9.5");
+        // The depth buffer's point under the centre is the nearer surface, visible in b.
+        let q = a.carried(4.0, 4.0, &b).unwrap();
+        assert!(b.visible_at(q).is_some());
+        // Without a depth (a screen stroke without the depth scale) the buffer's point stands in.
+        let flat = Stroke { depth: 0.0, ..s };
+        assert_eq!(a.stroke_carried(&flat, &b), Some(q));
+        assert_eq!(
+            persistence(
+                &a.strokes,
+                &b.strokes,
+                |s| b.visible_at(a.stroke_carried(s, &b)?),
+                0.5
+            )
+            .1,
+            0
+        );
     }
 }
