@@ -204,3 +204,116 @@ fn a_stretched_mesh_thins_its_strokes_by_its_stretch() {
         assert!((fresh - 1.0).abs() < 0.15, "{k}x uploaded anew: {fresh}");
     }
 }
+
+/// Motion vectors of placed objects (`FrameData::of_objects`): one sphere moved in place
+/// (`MeshHandle::update`: every vertex shifted), another moved by its transform (shifted and
+/// turned about its centre, so its surface points move though its outline does not), the
+/// camera turned a degree. Each valid pixel's vector is the analytic motion of the sphere
+/// point its ray meets, within 0.1 px at the median and 0.5 px at the 99th percentile; the
+/// background is never valid.
+#[test]
+fn motion_vectors_follow_transforms_updates_and_the_camera() {
+    use painterly::measure::coherence::FrameData;
+    use painterly::scene::camera::{project, unproject};
+    let s = RenderSettings {
+        width: 320,
+        height: 240,
+        ..RenderSettings::default()
+    };
+    let sphere = Builtin::Sphere.mesh();
+    let radius =
+        (sphere.positions.iter().map(|p| p.length()).sum::<f32>()) / sphere.positions.len() as f32;
+    let moved = Mesh {
+        positions: (sphere.positions.iter())
+            .map(|p| *p + Vec3::new(0.04, 0.02, 0.0))
+            .collect(),
+        ..sphere.clone()
+    };
+    let updated = renderer()
+        .upload_mesh(&sphere.clone().prepare().unwrap())
+        .unwrap();
+    let placed = renderer()
+        .upload_mesh(&sphere.clone().prepare().unwrap())
+        .unwrap();
+    let left = Mat4::from_translation(Vec3::new(-1.3, 0.0, 0.0));
+    let right = |shift: f32, turn: f32| {
+        Mat4::from_translation(Vec3::new(1.3 + shift, 0.0, 0.0)) * Mat4::from_rotation_y(turn)
+    };
+    let camera = |yaw: f32| OrbitCamera {
+        target: Vec3::ZERO,
+        distance: 6.0,
+        yaw_deg: yaw,
+        pitch_deg: 10.0,
+        fov_y_deg: 35.0,
+        radius: 2.5,
+    };
+    let frame = |transform: Mat4, yaw: f32| {
+        let objects = [
+            Object::new(&updated).with_transform(left),
+            Object::new(&placed).with_transform(transform),
+        ];
+        let f = Frame::orbit(&objects, &camera(yaw), &s);
+        let out = renderer().render_frame(&f, Readback::ALL).unwrap();
+        FrameData::of_objects(&out, &f.camera, &objects).unwrap()
+    };
+    let (t0, t1) = (right(0.0, 0.0), right(-0.05, 0.1));
+    let a = frame(t0, 0.0);
+    updated.update(&moved.prepare().unwrap()).unwrap();
+    let b = frame(t1, 1.0);
+    let (motion, valid) = b.motion(Some(&a));
+    let aspect = s.width as f32 / s.height as f32;
+    let (vp_a, vp_b) = (
+        camera(0.0).camera(aspect).view_projection(),
+        camera(1.0).camera(aspect).view_projection(),
+    );
+    let (inv_b, viewport) = (vp_b.inverse(), (s.width as f32, s.height as f32));
+    // Each sphere now: its centre, and where a point of it was in the first frame.
+    let shift = Vec3::new(0.04, 0.02, 0.0);
+    let back_left = |p: Vec3| p - shift;
+    let back_right = |p: Vec3| t0.transform_point3(t1.inverse().transform_point3(p));
+    let spheres: [(Vec3, &dyn Fn(Vec3) -> Vec3); 2] = [
+        (left.transform_point3(shift), &back_left),
+        (t1.transform_point3(Vec3::ZERO), &back_right),
+    ];
+    let mut errors = Vec::new();
+    for y in 0..s.height {
+        for x in 0..s.width {
+            let i = (y * s.width + x) as usize;
+            if valid[i] != 1.0 {
+                continue;
+            }
+            let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+            let near = unproject(&inv_b, viewport, px, py, 0.0);
+            let d = (unproject(&inv_b, viewport, px, py, 1.0) - near).normalize();
+            // The nearer sphere the ray meets, and that point in the first frame.
+            let hit = spheres.iter().filter_map(|(c, back)| {
+                let oc = near - *c;
+                let (bq, cq) = (oc.dot(d), oc.length_squared() - radius * radius);
+                let disc = bq * bq - cq;
+                (disc >= 0.0).then(|| (-bq - disc.sqrt(), back))
+            });
+            let Some((t, back)) = hit.min_by(|p, q| p.0.total_cmp(&q.0)) else {
+                continue;
+            };
+            let (at, _) = project(&vp_a, viewport, back(near + d * t)).unwrap();
+            let want = [px - at[0], py - at[1]];
+            errors.push((motion[i][0] - want[0]).hypot(motion[i][1] - want[1]));
+        }
+    }
+    errors.sort_by(f32::total_cmp);
+    let covered = valid.iter().filter(|&&v| v == 1.0).count();
+    let pct = |q: f64| errors[((errors.len() - 1) as f64 * q) as usize];
+    eprintln!(
+        "placed objects' motion: {covered} valid pixels; error against the analytic motion \
+         {:.4} px (median), {:.4} px (99th percentile)",
+        pct(0.5),
+        pct(0.99)
+    );
+    assert!(
+        covered > 5_000 && errors.len() > covered * 9 / 10,
+        "{covered}"
+    );
+    assert!(pct(0.5) < 0.1 && pct(0.99) < 0.5);
+    let background = (b.object.iter().zip(&valid)).filter(|(o, v)| !**o && **v != 0.0);
+    assert_eq!(background.count(), 0);
+}

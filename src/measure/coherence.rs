@@ -240,6 +240,44 @@ impl FrameData {
         ))
     }
 
+    /// The surface of a frame of placed `objects` seen by `camera` (the frame rendered with a
+    /// G-buffer readback), for its motion against another such frame: its depth and
+    /// coverage, and every object's mesh in world space as its pose, so that a point is
+    /// carried by the camera, each object's transform and a mesh moved in place
+    /// ([`crate::render::MeshHandle::update`]). An animated or morphed mesh, whose pose is
+    /// made on the GPU, is an error: [`crate::app::animate`] carries those by their CPU twins.
+    pub fn of_objects(
+        frame: &crate::render::FrameOutput,
+        camera: &crate::scene::camera::Camera,
+        objects: &[crate::render::Object<'_>],
+    ) -> anyhow::Result<Self> {
+        let g = anyhow::Context::context(frame.gbuffer.as_ref(), "G-buffer readback")?;
+        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+        for (i, o) in objects.iter().enumerate() {
+            let Some(local) = o.mesh.positions() else {
+                anyhow::bail!(
+                    "object {} is animated or morphed: its motion is made by `painterly \
+                     animate`, which poses it on the CPU too",
+                    i + 1
+                );
+            };
+            let base = positions.len() as u32;
+            triangles.extend(o.mesh.triangles().iter().map(|k| k + base));
+            positions.extend(local.into_iter().map(|p| o.transform.transform_point3(p)));
+        }
+        let data = Self::new(
+            g.width,
+            g.height,
+            frame.image.clone(),
+            g.depth.clone(),
+            g.color.iter().map(|c| c[3] > 0.5).collect(),
+            Vec::new(),
+            camera.view_projection(),
+            camera.depth_range()?,
+        );
+        Ok(data.with_pose(positions, triangles))
+    }
+
     fn index(&self, x: u32, y: u32) -> usize {
         (y * self.width + x) as usize
     }
@@ -282,26 +320,39 @@ impl FrameData {
     /// or hidden, off the frame or new (0). The background's motion is 0 and not valid. With
     /// no earlier frame (a sequence's first), every pixel's motion is 0 and not valid.
     pub fn motion(&self, earlier: Option<&FrameData>) -> (Vec<[f32; 2]>, Vec<f32>) {
-        let n = (self.width * self.height) as usize;
-        let (mut motion, mut valid) = (vec![[0.0f32; 2]; n], vec![0.0f32; n]);
         let Some(earlier) = earlier else {
-            return (motion, valid);
+            let n = (self.width * self.height) as usize;
+            return (vec![[0.0f32; 2]; n], vec![0.0f32; n]);
         };
+        let (mut motion, valid) = self.displacement_to(earlier);
+        for m in &mut motion {
+            *m = [-m[0], -m[1]];
+        }
+        (motion, valid)
+    }
+
+    /// Per pixel, row-major from the top: where the surface point under its centre is in
+    /// `other` (earlier or later) minus the centre, in pixels (x right, y down), and whether
+    /// it is the visible surface there (1) or hidden, off the frame or not in it (0, with a
+    /// displacement of 0 where it cannot be carried). The background's is 0 and not valid.
+    pub fn displacement_to(&self, other: &FrameData) -> (Vec<[f32; 2]>, Vec<f32>) {
+        let n = (self.width * self.height) as usize;
+        let (mut moved, mut valid) = (vec![[0.0f32; 2]; n], vec![0.0f32; n]);
         for y in 0..self.height {
             for x in 0..self.width {
                 let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-                let Some(p) = self.carried(px, py, earlier) else {
+                let Some(p) = self.carried(px, py, other) else {
                     continue;
                 };
-                let Some((at, _)) = project(&earlier.view_proj, earlier.viewport(), p) else {
+                let Some((at, _)) = project(&other.view_proj, other.viewport(), p) else {
                     continue;
                 };
                 let i = self.index(x, y);
-                motion[i] = [px - at[0], py - at[1]];
-                valid[i] = earlier.visible_at(p).is_some() as u32 as f32;
+                moved[i] = [at[0] - px, at[1] - py];
+                valid[i] = other.visible_at(p).is_some() as u32 as f32;
             }
         }
-        (motion, valid)
+        (moved, valid)
     }
 
     /// The motion field from this frame back to `earlier`: where the surface under each pixel

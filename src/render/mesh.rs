@@ -30,6 +30,8 @@ struct GpuMesh {
     closed: bool,
     /// Object-space positions and triangles, kept for the surface seeds.
     positions: Vec<Vec3>,
+    /// The positions of its last update in place, where it had one.
+    moved: Mutex<Option<Vec<Vec3>>>,
     triangles: Vec<u32>,
     /// The seeds of the last (count, seed) asked for, made on first use.
     seeds: Mutex<Option<Arc<GpuSeeds>>>,
@@ -330,6 +332,7 @@ impl MeshHandle {
             queue: queue.clone(),
             deformed: Default::default(),
             positions,
+            moved: Mutex::new(None),
             triangles: mesh.indices.clone(),
             seeds: Mutex::new(None),
             materials: mesh.materials.clone(),
@@ -445,8 +448,26 @@ impl MeshHandle {
         g.queue
             .write_buffer(&g.vertices, 0, bytemuck::cast_slice(&mesh.vertices));
         *g.bounds.lock().unwrap_or_else(|e| e.into_inner()) = mesh.bounds;
+        *g.moved.lock().unwrap_or_else(|e| e.into_inner()) =
+            Some(mesh.vertices.iter().map(|v| v.position.into()).collect());
         g.deformed.store(true, std::sync::atomic::Ordering::Relaxed);
         Ok(())
+    }
+
+    /// Its object-space positions now, on the CPU: those of its last [`MeshHandle::update`],
+    /// else as uploaded; `None` for an animated or morphed mesh, whose pose its passes make
+    /// on the GPU at each frame's time.
+    pub fn positions(&self) -> Option<Vec<Vec3>> {
+        if self.0.skin.is_some() || self.0.morph.is_some() {
+            return None;
+        }
+        let moved = self.0.moved.lock().unwrap_or_else(|e| e.into_inner());
+        Some(moved.clone().unwrap_or_else(|| self.0.positions.clone()))
+    }
+
+    /// Its triangles (three vertex indices each), as uploaded.
+    pub fn triangles(&self) -> &[u32] {
+        &self.0.triangles
     }
 
     /// Whether the mesh is a closed surface wound outwards (every edge shared by two
