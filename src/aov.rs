@@ -62,7 +62,7 @@ pub enum AovLayer {
     /// cameras and an animated mesh's two poses; `motion.valid` 1 where that point was the
     /// visible surface there, 0 where it was hidden or off the frame, on the background and in
     /// a sequence's first frame. A sequence's layer (`painterly animate`), made on the CPU
-    /// from the two frames' depth and poses ([`crate::measure::coherence::FrameData::motion`]).
+    /// from the two frames' depth and poses ([`crate::motion::FrameData::motion`]).
     Motion,
 }
 
@@ -372,7 +372,7 @@ mod write {
     }
 
     /// The `motion` layer's channels of motion vectors `motion` and their validity `valid`
-    /// ([`crate::measure::coherence::FrameData::motion`]).
+    /// ([`crate::motion::FrameData::motion`]).
     pub fn motion_channels(motion: &[[f32; 2]], valid: Vec<f32>) -> Vec<AnyChannel<FlatSamples>> {
         let names = AovLayer::Motion.channels();
         let axis = |k: usize| FlatSamples::F32(motion.iter().map(|m| m[k]).collect());

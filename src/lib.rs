@@ -72,6 +72,7 @@ pub mod export;
 pub mod frame;
 pub mod gpu;
 pub mod hash;
+pub mod motion;
 #[cfg(feature = "ora")]
 pub mod ora;
 pub mod pod;

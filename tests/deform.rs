@@ -213,7 +213,7 @@ fn a_stretched_mesh_thins_its_strokes_by_its_stretch() {
 /// background is never valid.
 #[test]
 fn motion_vectors_follow_transforms_updates_and_the_camera() {
-    use painterly::measure::coherence::FrameData;
+    use painterly::motion::FrameData;
     use painterly::scene::camera::{project, unproject};
     let s = RenderSettings {
         width: 320,

@@ -5,6 +5,7 @@
 //! as the export's records. The GIL is released while the GPU renders.
 
 mod frame;
+mod motion;
 mod style;
 
 use std::path::PathBuf;
@@ -13,6 +14,7 @@ use std::sync::Arc;
 use numpy::{PyArray1, PyArrayMethods};
 use painterly_rs::aov::AovLayer;
 use painterly_rs::cryptomatte::MatteKind;
+use painterly_rs::motion::FrameData;
 use painterly_rs::settings::params::PARAMS;
 use painterly_rs::settings::scene_file::{CameraSpec, FileLightChoice, ModelSource, SceneSpec};
 use pyo3::exceptions::PyValueError;
@@ -243,8 +245,9 @@ fn apply_camera(c: &mut CameraSpec, camera: Option<&Bound<'_, PyAny>>) -> PyResu
     Ok(())
 }
 
-/// `aov=`: None, True (every layer) or a list of layer names.
-fn aov_list(aov: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<AovLayer>>> {
+/// `aov=`: None, True (every layer of a frame's own) or a list of layer names; the motion
+/// layer only where `motion` (`render_objects`, whose `previous=` gives the earlier frame).
+fn aov_list(aov: Option<&Bound<'_, PyAny>>, motion: bool) -> PyResult<Option<Vec<AovLayer>>> {
     let Some(aov) = aov.filter(|a| !a.is_none()) else {
         return Ok(None);
     };
@@ -255,9 +258,10 @@ fn aov_list(aov: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<AovLayer>>> {
         Error::new_err("aov must be True or a list of layer names (painterly.aov_layers())")
     })?;
     let layers = AovLayer::parse_list(&names.join(",")).map_err(anyhow_err)?;
-    if layers.contains(&AovLayer::Motion) {
+    if layers.contains(&AovLayer::Motion) && !motion {
         return Err(Error::new_err(
-            "the motion layer compares a frame with a sequence's previous one: painterly \
+            "the motion layer compares a frame with a sequence's previous one: \
+             Renderer.render_objects(..., aov=[\"motion\"], previous=) makes it, and painterly \
              animate --aov --aov-layers motion writes it",
         ));
     }
@@ -418,7 +422,7 @@ impl Renderer {
         }
         apply_camera(&mut spec.camera, camera)?;
         spec.check().map_err(anyhow_err)?;
-        let layers = aov_list(aov)?;
+        let layers = aov_list(aov, false)?;
         check_strokes(strokes, &spec.settings)?;
         check_ora(ora.as_deref(), &spec.settings)?;
         let (mut scene, _) = spec.build().map_err(anyhow_err)?;
@@ -512,7 +516,13 @@ impl Renderer {
     /// Direct3D's). `reference_depth`: the view depth at which strokes have their nominal
     /// size (default: the centre of the objects' bounds). The other keywords are
     /// `render()`'s, and so is the result; the parameters' defaults are the default scene's.
-    #[pyo3(signature = (objects, *, view, projection, width=None, height=None, reference_depth=None, time=0.0, light=None, effects=None, aov=None, strokes=false, ora=None, **params))]
+    /// `aov` may also name `motion`: the layer's `motion.X`, `motion.Y` (this frame's position
+    /// minus where the same surface point was in `previous`, in pixels, x right, y down: from
+    /// the cameras, the transforms and meshes moved by `Mesh.update`) and `motion.valid` (1
+    /// where that point was the visible surface in `previous`), against `previous`, the
+    /// `motion_frame` of the earlier frame's result (none: every pixel 0 and not valid, as a
+    /// sequence's first); the result then has this frame's `motion_frame` for the next.
+    #[pyo3(signature = (objects, *, view, projection, width=None, height=None, reference_depth=None, time=0.0, light=None, effects=None, aov=None, strokes=false, ora=None, previous=None, **params))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn render_objects<'py>(
         &self,
@@ -529,6 +539,7 @@ impl Renderer {
         aov: Option<&Bound<'py, PyAny>>,
         strokes: bool,
         ora: Option<PathBuf>,
+        previous: Option<PyRef<'py, motion::MotionFrame>>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let mut s = SceneSpec::builtin("knot").map_err(anyhow_err)?.settings;
@@ -555,7 +566,15 @@ impl Renderer {
             }
             None => frame::Placed::reference_depth(&placed, camera.view, near),
         };
-        let layers = aov_list(aov)?;
+        let layers = aov_list(aov, true)?;
+        let moving = layers
+            .as_ref()
+            .is_some_and(|l| l.contains(&AovLayer::Motion));
+        if previous.is_some() && !moving {
+            return Err(Error::new_err(
+                "previous= is the earlier frame of the motion layer: add \"motion\" to aov=",
+            ));
+        }
         check_strokes(strokes, &s)?;
         check_ora(ora.as_deref(), &s)?;
         let readback = readback_for(layers.as_deref(), strokes, placed.len() > 1);
@@ -577,7 +596,14 @@ impl Renderer {
             })
             .collect();
         write_ora(ora.as_deref(), &out, &s, &names)?;
-        frame_result(py, &out, layers.as_deref(), strokes, s.background)
+        let result = frame_result(py, &out, layers.as_deref(), strokes, s.background)?;
+        if moving {
+            let now = FrameData::of_objects(&out, &f.camera, &objects).map_err(anyhow_err)?;
+            let aov = result.get_item("aov")?.cast_into::<PyDict>()?;
+            motion::add_layer(py, &aov, &now, previous.as_ref().map(|p| &p.data))?;
+            result.set_item("motion_frame", motion::MotionFrame { data: now })?;
+        }
+        Ok(result)
     }
 }
 
@@ -708,6 +734,7 @@ fn painterly(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Renderer>()?;
     m.add_class::<Model>()?;
     m.add_class::<frame::GpuMesh>()?;
+    m.add_class::<motion::MotionFrame>()?;
     m.add_function(wrap_pyfunction!(effects, m)?)?;
     m.add_function(wrap_pyfunction!(style_keys, m)?)?;
     m.add_function(wrap_pyfunction!(builtin, m)?)?;

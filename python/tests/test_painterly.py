@@ -521,3 +521,67 @@ def test_a_mesh_updated_in_place_keeps_its_strokes_and_its_memory(renderer):
                                 width=64, height=48)
         rss.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
     assert rss[-1] <= rss[19] * 1.05, (rss[19], rss[-1])
+
+
+def uv_sphere(rings=32, around=64):
+    """A unit sphere's positions (its normals too) and triangles."""
+    th, ph = np.meshgrid(np.linspace(0, np.pi, rings + 1), np.linspace(0, 2 * np.pi, around + 1), indexing="ij")
+    pos = np.c_[(np.sin(th) * np.cos(ph)).ravel(), np.cos(th).ravel(), (np.sin(th) * np.sin(ph)).ravel()]
+    k = lambda i, j: i * (around + 1) + j  # noqa: E731
+    tris = [t for i in range(rings) for j in range(around)
+            for t in ((k(i, j), k(i, j + 1), k(i + 1, j + 1)), (k(i, j), k(i + 1, j + 1), k(i + 1, j)))]
+    return pos.astype(np.float32), np.array(tris)
+
+
+def test_motion_vectors_are_the_analytic_motion_of_moved_and_updated_meshes(renderer):
+    # Two unit spheres: the left one moved in place (Mesh.update), the right one by its
+    # transform; the camera still. Where valid, motion.X/Y is this frame's pixel minus the
+    # projection of the same point of the sphere in the first frame (a ray-sphere hit, CPU).
+    w, h = 240, 160
+    pos, tris = uv_sphere()
+    left = renderer.mesh(pos, tris, normals=pos, name="left")
+    right = renderer.mesh(pos, tris, normals=pos, name="right")
+    view, proj = look_at((0, 1.0, 7.0), (0, 0, 0)), perspective(0.6, w / h, 0.5, 50)
+    at = lambda x, y=0.0: np.array([[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, 0], [0, 0, 0, 1.0]])  # noqa: E731
+    kw = dict(view=view, projection=proj, width=w, height=h, aov=["motion", "object"])
+    first = renderer.render_objects([(left, at(-1.3)), (right, at(1.3))], **kw)
+    assert first["aov"]["motion.valid"].max() == 0.0  # a sequence's first frame
+    shift = np.array([0.05, 0.03, 0.0])
+    left.update((pos + shift).astype(np.float32), normals=pos)
+    second = renderer.render_objects([(left, at(-1.3)), (right, at(1.25, -0.04))],
+                                     previous=first["motion_frame"], **kw)
+    a = second["aov"]
+    valid = a["motion.valid"] == 1.0
+    ys, xs = np.nonzero(valid)
+    px, py = xs + 0.5, ys + 0.5
+    inv = np.linalg.inv(proj @ view)
+    ndc = lambda z: np.c_[px / w * 2 - 1, 1 - py / h * 2, np.full(px.size, z), np.ones(px.size)]  # noqa: E731
+    near, far = (inv @ ndc(0.0).T).T, (inv @ ndc(1.0).T).T
+    near, far = near[:, :3] / near[:, 3:], far[:, :3] / far[:, 3:]
+    d = (far - near) / np.linalg.norm(far - near, axis=1)[:, None]
+    best, earlier = np.full(px.size, np.inf), np.zeros((px.size, 3))
+    for centre, back in (((-1.3, 0, 0) + shift, -shift), ((1.25, -0.04, 0), np.array([0.05, 0.04, 0.0]))):
+        oc = near - centre
+        b = (oc * d).sum(1)
+        disc = b * b - ((oc * oc).sum(1) - 1.0)
+        t = np.where(disc >= 0, -b - np.sqrt(np.maximum(disc, 0)), np.inf)
+        nearer = t < best
+        best = np.where(nearer, t, best)
+        earlier[nearer] = near[nearer] + d[nearer] * t[nearer, None] + back
+    hit = np.isfinite(best)
+    clip = (proj @ view @ np.c_[earlier, np.ones(px.size)].T).T
+    was = np.c_[(clip[:, 0] / clip[:, 3] + 1) / 2 * w, (1 - clip[:, 1] / clip[:, 3]) / 2 * h]
+    err = np.hypot(a["motion.X"][valid] - (px - was[:, 0]), a["motion.Y"][valid] - (py - was[:, 1]))[hit]
+    print(f"motion of a moved and an updated sphere: {valid.sum()} valid pixels, error "
+          f"{np.median(err):.4f} px (median), {np.percentile(err, 99):.4f} px (99th percentile)")
+    assert valid.sum() > 3000 and hit.mean() > 0.99
+    assert np.median(err) < 0.1 and np.percentile(err, 99) < 0.5
+    assert not valid[a["object.id"] == 0].any()  # the background is never valid
+    # The motion towards another frame: of a frame towards itself, none.
+    still = second["motion_frame"].motion_to(second["motion_frame"])
+    on = still["valid"] == 1.0
+    assert on.sum() > 0.99 * valid.sum() and np.abs(still["X"][on]).max() < 1e-3
+    with pytest.raises(painterly.Error, match="add \"motion\" to aov"):
+        renderer.render_objects([(left, at(0))], view=view, projection=proj, previous=first["motion_frame"])
+    with pytest.raises(painterly.Error, match="render_objects"):
+        renderer.render(painterly.builtin("sphere"), aov=["motion"])

@@ -57,6 +57,17 @@ class Mesh:
     def update(self, positions: "ArrayLike", *, normals: Optional["ArrayLike"] = None) -> None:
         """Moves the mesh to new positions (as many), in place: its strokes keep their ids."""
 
+class MotionFrame:
+    """The surface of a frame `render_objects` painted with the motion layer (its result's
+    `motion_frame`): `previous=` of the next frame."""
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    def motion_to(self, other: "MotionFrame") -> dict[str, "npt.NDArray[np.float32]"]:
+        """Per pixel: where its surface point is in `other` minus here (px, x right, y down),
+        as `X`, `Y` and `valid` arrays."""
+
 ArrayLike = Any  # anything numpy.asarray takes
 # A style: the table's dotted per-stroke keys, {"brush.size": 2.0, "strokes.density": 0}.
 Style = dict[str, Any]
@@ -151,13 +162,16 @@ RENDER_OBJECTS = (
         view: ArrayLike,
         projection: ArrayLike,
         reference_depth: Optional[float] = None,
+        previous: Optional[MotionFrame] = None,
 """,
     """Renders placed meshes through a 4x4 view (world to view) and projection (view to clip,
         depth 0..1), both row by row, each placed copy in its own style where it has one and
         under its name (Cryptomatte's; default `object N`); the
         result is `render`'s. `reference_depth`: the view
-        depth of the strokes' nominal size (default: the objects' centre). Parameters (default:
-        the default scene's):""",
+        depth of the strokes' nominal size (default: the objects' centre). `aov` may name
+        `motion`: `motion.X`, `motion.Y` (px, x right, y down) and `motion.valid` against
+        `previous` (the earlier frame's `motion_frame`), and the result's `motion_frame` for
+        the next. Parameters (default: the default scene's):""",
 )
 
 DOC = """{head}
