@@ -49,6 +49,10 @@ pub(crate) struct Pose {
     triangles: Vec<u32>,
     /// Per pixel: the triangle under its centre (`u32::MAX`: none).
     under: Vec<u32>,
+    /// Its objects in order: [first triangle, triangles, first vertex, vertices]. A point is
+    /// carried to the same object of another frame where that object has as many vertices
+    /// and triangles; an object whose mesh changed (or is missing) has no motion.
+    parts: Vec<[u32; 4]>,
 }
 
 /// Screen positions (pixels, y down), 1 / w and depth z / w of a triangle's corners, if all
@@ -157,7 +161,19 @@ impl FrameData {
     /// The same frame of an animated mesh posed at `positions` (world space, one per vertex of
     /// `triangles`' mesh): its points are carried to another frame of the same mesh by the
     /// surface, not by depth alone.
-    pub fn with_pose(mut self, positions: Vec<Vec3>, triangles: Vec<u32>) -> Self {
+    pub fn with_pose(self, positions: Vec<Vec3>, triangles: Vec<u32>) -> Self {
+        let part = [0, triangles.len() as u32 / 3, 0, positions.len() as u32];
+        self.with_posed_parts(positions, triangles, vec![part])
+    }
+
+    /// [`FrameData::with_pose`] of several objects, `parts` each one's [first triangle,
+    /// triangles, first vertex, vertices] in `triangles` and `positions`, in order.
+    fn with_posed_parts(
+        mut self,
+        positions: Vec<Vec3>,
+        triangles: Vec<u32>,
+        parts: Vec<[u32; 4]>,
+    ) -> Self {
         let under = rasterise(
             &positions,
             &triangles,
@@ -168,6 +184,7 @@ impl FrameData {
             positions,
             triangles,
             under,
+            parts,
         });
         self
     }
@@ -177,21 +194,28 @@ impl FrameData {
     /// else the unprojected point (a rigid scene).
     pub(crate) fn carried(&self, x: f32, y: f32, other: &FrameData) -> Option<Vec3> {
         if let (Some(a), Some(b_pose)) = (&self.pose, &other.pose) {
-            if !self.inside([x, y]) || a.positions.len() != b_pose.positions.len() {
+            if !self.inside([x, y]) {
                 return None;
             }
             let t = a.under[self.index(x as u32, y as u32)];
             if t == u32::MAX {
                 return None;
             }
+            // The object of triangle t, and the same object in `other`.
+            let o = a.parts.partition_point(|p| p[0] <= t).checked_sub(1)?;
+            let (pa, pb) = (a.parts[o], *b_pose.parts.get(o)?);
+            if (pa[1], pa[3]) != (pb[1], pb[3]) {
+                return None;
+            }
             let tri = &a.triangles[3 * t as usize..3 * t as usize + 3];
+            let there = |v: u32| (v - pa[2] + pb[2]) as usize;
             // Perspective-correct weights of the exact position (x, y) in this frame's pose.
             let clip = [0, 1, 2].map(|k| self.view_proj * a.positions[tri[k] as usize].extend(1.0));
             let (s, inv_w, _) = screen_triangle(clip, (self.width, self.height))?;
             let b = screen_weights(&s, glam::Vec2::new(x, y))?;
             let q = [b[0] * inv_w[0], b[1] * inv_w[1], b[2] * inv_w[2]];
             let sum = q[0] + q[1] + q[2];
-            let p = |k: usize| b_pose.positions[tri[k] as usize] * (q[k] / sum);
+            let p = |k: usize| b_pose.positions[there(tri[k])] * (q[k] / sum);
             return Some(p(0) + p(1) + p(2));
         }
         self.surface_point(x, y)
@@ -223,7 +247,9 @@ impl FrameData {
     /// G-buffer readback), for its motion against another such frame: its depth and
     /// coverage, and every object's mesh in world space as its pose, so that a point is
     /// carried by the camera, each object's transform and a mesh moved in place
-    /// ([`crate::render::MeshHandle::update`]). An animated or morphed mesh, whose pose is
+    /// ([`crate::render::MeshHandle::update`]). Objects are matched by their place in the
+    /// list: one whose mesh has other vertex or triangle counts in the other frame has no
+    /// motion there (not valid), the others keep theirs. An animated or morphed mesh, whose pose is
     /// made on the GPU, is an error: [`crate::app::animate`] carries those by their CPU twins.
     pub fn of_objects(
         frame: &crate::render::FrameOutput,
@@ -231,7 +257,7 @@ impl FrameData {
         objects: &[crate::render::Object<'_>],
     ) -> anyhow::Result<Self> {
         let g = anyhow::Context::context(frame.gbuffer.as_ref(), "G-buffer readback")?;
-        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+        let (mut positions, mut triangles, mut parts) = (Vec::new(), Vec::new(), Vec::new());
         for (i, o) in objects.iter().enumerate() {
             let Some(local) = o.mesh.positions() else {
                 anyhow::bail!(
@@ -241,7 +267,14 @@ impl FrameData {
                 );
             };
             let base = positions.len() as u32;
-            triangles.extend(o.mesh.triangles().iter().map(|k| k + base));
+            let tris = o.mesh.triangles();
+            parts.push([
+                triangles.len() as u32 / 3,
+                tris.len() as u32 / 3,
+                base,
+                local.len() as u32,
+            ]);
+            triangles.extend(tris.iter().map(|k| k + base));
             positions.extend(local.into_iter().map(|p| o.transform.transform_point3(p)));
         }
         let data = Self::new(
@@ -254,7 +287,7 @@ impl FrameData {
             camera.view_projection(),
             camera.depth_range()?,
         );
-        Ok(data.with_pose(positions, triangles))
+        Ok(data.with_posed_parts(positions, triangles, parts))
     }
 
     pub(crate) fn index(&self, x: u32, y: u32) -> usize {

@@ -791,3 +791,67 @@ fn blenders_cryptomatte_node_picks_an_object_from_a_painterly_render() {
     assert!(on_right <= right / 100, "{on_right} of {right}");
     assert!(soft >= 30, "{soft}");
 }
+
+/// Blender's Vector pass from a PAINTERLY render is Cycles' own: a sphere moving and turning,
+/// a cube twisted more each frame (a deforming mesh) and a panning camera, rendered at frame 2
+/// by both engines (tests/blender/vector.py). Inside each object (pixels whose 3x3
+/// neighbourhood is that object in both renders' IndexOB), each of the four components
+/// (towards the previous frame and from the next, in pixels, y up) agrees with Cycles'
+/// within 0.1 px at the median and 0.5 px at the 99th percentile.
+#[test]
+fn the_vector_pass_is_cycles_motion() {
+    let Some(s) = setup() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    s.blender(
+        &[FACTORY, &["--python"]].concat(),
+        &[
+            root.join("tests/blender/vector.py").to_str().unwrap(),
+            "--",
+            s.dir.to_str().unwrap(),
+        ],
+        "vector.py",
+    );
+    let cycles = s.exr("vector-cycles_0002.exr");
+    let ours = s.exr("vector-painterly_0002.exr");
+    let w = cycles.width;
+    let inside = |ids: &[f32], i: usize, k: f32| {
+        let (x, y) = ((i % w) as i64, (i / w) as i64);
+        (-1..=1).all(|dy| {
+            (-1..=1).all(|dx| {
+                let (u, v) = (x + dx, y + dy);
+                u >= 0 && v >= 0 && (u as usize) < w && {
+                    let j = v as usize * w + u as usize;
+                    j < ids.len() && ids[j] == k
+                }
+            })
+        })
+    };
+    let (ic, ip) = (cycles.pass("IndexOB.X"), ours.pass("IndexOB.X"));
+    for (k, name) in [(1.0, "sphere"), (2.0, "twisted cube")] {
+        let pixels: Vec<usize> = (0..ic.len())
+            .filter(|&i| inside(ic, i, k) && inside(ip, i, k))
+            .collect();
+        assert!(pixels.len() > 5_000, "{name}: {} pixels", pixels.len());
+        for c in ["X", "Y", "Z", "W"] {
+            let (a, b) = (
+                cycles.pass(&format!("Vector.{c}")),
+                ours.pass(&format!("Vector.{c}")),
+            );
+            let mut d: Vec<f32> = pixels.iter().map(|&i| (a[i] - b[i]).abs()).collect();
+            d.sort_by(f32::total_cmp);
+            let q = |f: f64| d[((d.len() - 1) as f64 * f) as usize];
+            let size = pixels.iter().map(|&i| a[i].abs()).sum::<f32>() / pixels.len() as f32;
+            println!(
+                "{name}, Vector.{c}: Cycles' mean |{c}| {size:.3} px; painterly against it \
+                 {:.4} px (median), {:.4} px (99th percentile) over {} px",
+                q(0.5),
+                q(0.99),
+                pixels.len()
+            );
+            assert!(q(0.5) < 0.1 && q(0.99) < 0.5, "{name} Vector.{c}");
+        }
+        let x = cycles.pass("Vector.X");
+        let moving = pixels.iter().map(|&i| x[i].abs()).sum::<f32>() / pixels.len() as f32;
+        assert!(moving > 2.0, "{name} hardly moves: {moving} px");
+    }
+}

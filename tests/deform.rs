@@ -316,4 +316,25 @@ fn motion_vectors_follow_transforms_updates_and_the_camera() {
     assert!(pct(0.5) < 0.1 && pct(0.99) < 0.5);
     let background = (b.object.iter().zip(&valid)).filter(|(o, v)| !**o && **v != 0.0);
     assert_eq!(background.count(), 0);
+    // The right sphere's mesh swapped for another of other counts: it has no motion, the
+    // left one keeps its own.
+    let other = renderer()
+        .upload_mesh(&Builtin::Torus.mesh().prepare().unwrap())
+        .unwrap();
+    let objects = [
+        Object::new(&updated).with_transform(left),
+        Object::new(&other).with_transform(t1),
+    ];
+    let f = Frame::orbit(&objects, &camera(1.0), &s);
+    let out = renderer().render_frame(&f, Readback::ALL).unwrap();
+    let swapped = FrameData::of_objects(&out, &f.camera, &objects).unwrap();
+    let (_, still) = swapped.motion(Some(&a));
+    let half = |v: &[f32], right: bool| {
+        let w = s.width as usize;
+        (v.iter().enumerate())
+            .filter(|(i, x)| (i % w >= w / 2) == right && **x == 1.0)
+            .count()
+    };
+    assert_eq!(half(&still, true), 0);
+    assert!(half(&still, false) as f64 > 0.9 * half(&valid, false) as f64);
 }

@@ -6,7 +6,9 @@ Passes, as Blender's own engines name them (View Layer properties > Passes): Com
 painted frame, scene-linear: Blender's Standard view transform shows painterly's picture
 as `painterly render` writes it), Depth (`use_pass_z`: distance along the camera's axis,
 Blender units, 1e10 on the background as Cycles writes it), Normal (`use_pass_normal`:
-world-space shading normal), IndexOB (`use_pass_object_index`: each object's Pass Index),
+world-space shading normal), Vector (`use_pass_vector`: Cycles' motion vectors, in pixels with
+y up, towards the previous frame and from the next: the scene is also painted at the frames
+either side, so the pass costs two frames more), IndexOB (`use_pass_object_index`: each object's Pass Index),
 and painterly's own Stroke ID (the painterly panel: the id + 1 of the stroke on top at each
 pixel, the same stroke's in every frame of an animation). A pass that is off is not read
 back: painterly does not build the attachment or the pass that makes it.
@@ -141,6 +143,8 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             self.register_pass(scene, renderlayer, "Depth", 1, "Z", "VALUE")
         if renderlayer.use_pass_normal:
             self.register_pass(scene, renderlayer, "Normal", 3, "XYZ", "VECTOR")
+        if renderlayer.use_pass_vector:
+            self.register_pass(scene, renderlayer, "Vector", 4, "XYZW", "VECTOR")
         if renderlayer.use_pass_object_index:
             self.register_pass(scene, renderlayer, "IndexOB", 1, "X", "VALUE")
         if scene.painterly.stroke_pass:
@@ -174,13 +178,42 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             aov.append("stroke")
         if _crypto_kinds(layer):
             aov.append("cryptomatte")
+        if layer.use_pass_vector:
+            aov.append("motion")
         film_transparent = scene.render.film_transparent
         if film_transparent:
             aov.append("coverage")
         out, placed = _paint(depsgraph, view, projection, width, height, aov, self.update_stats)
         if out is not None and not aov:
             out = {"image": out, "aov": {}}
+        if out is not None and layer.use_pass_vector:
+            out["vector"] = self._vector(depsgraph, out["motion_frame"], width, height)
         self._write(out, placed, width, height, layer, camera_world, film_transparent)
+
+    def _vector(self, depsgraph, now, width, height):
+        """Blender's Vector pass of the frame whose surface is `now` (a painterly.MotionFrame),
+        as Cycles writes it (raster pixels, y up): the previous frame's position minus this
+        one's, then this one's minus the next's, for every surface point, hidden there or not
+        (0 where a point cannot be carried: the background, an object not in that frame). The
+        frames either side are painted after this one, so that a mesh first seen here has its
+        strokes born on this frame's pose, as without the pass."""
+        scene = depsgraph.scene
+        frame = scene.frame_current
+        towards = {}
+        for step in (-1, 1):
+            self.frame_set(frame + step, 0.0)
+            view, projection, _ = bscene.camera_matrices(depsgraph, depsgraph.scene_eval.camera, width, height)
+            other, _ = _paint(depsgraph, view, projection, width, height, ["motion"], None)
+            towards[step] = None if other is None else now.motion_to(other["motion_frame"])
+        self.frame_set(frame, 0.0)
+        vector = np.zeros((height, width, 4), np.float32)
+        for step, (x, y) in ((-1, (0, 1)), (1, (2, 3))):
+            d = towards[step]
+            if d is not None:
+                sign = 1.0 if step < 0 else -1.0  # previous minus now; now minus next
+                vector[..., x] = sign * d["X"]
+                vector[..., y] = -sign * d["Y"]  # painterly's y runs down, Blender's up
+        return vector
 
     # The Rendered viewport: painted through the viewport's own view, again after an edit, a
     # move or a panel change, a half-size frame first where a full one is slow.
@@ -256,6 +289,8 @@ class PainterlyRenderEngine(bpy.types.RenderEngine):
             n = np.stack([aov["N.X"], aov["N.Y"], aov["N.Z"]], axis=-1)
             rot = np.array(camera_world.to_3x3(), np.float32)
             passes["Normal"].rect.foreach_set(_flip(n @ rot.T))
+        if "Vector" in passes and "vector" in out:
+            passes["Vector"].rect.foreach_set(_flip(out["vector"]))
         if "IndexOB" in passes and "object.id" in aov:
             ids = aov["object.id"].astype(np.int64)
             index = np.array([0] + [p.pass_index for p in placed], np.float32)
