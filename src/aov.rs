@@ -10,7 +10,7 @@
 
 use anyhow::{Context, Result};
 #[cfg(feature = "exr")]
-pub use write::{Pending, channels, motion_channels, pending, write_exr};
+pub use write::{Pending, channels, channels_with, mattes, motion_channels, pending, write_exr};
 
 /// One layer of the EXR, a group of channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -210,6 +210,16 @@ mod write {
         frame: &FrameOutput,
         layers: &[AovLayer],
     ) -> Result<Vec<AnyChannel<FlatSamples>>> {
+        channels_with(frame, layers, None)
+    }
+
+    /// [`channels`], the Cryptomatte layer's mattes ranked already where `ranked` has them
+    /// ([`mattes`]: a caller that wants their manifests too ranks them once).
+    pub fn channels_with(
+        frame: &FrameOutput,
+        layers: &[AovLayer],
+        ranked: Option<&[crate::cryptomatte::Matte; 2]>,
+    ) -> Result<Vec<AnyChannel<FlatSamples>>> {
         let Some(g) = &frame.gbuffer else {
             bail!("the frame's G-buffer was not read back (Readback::gbuffer)");
         };
@@ -312,7 +322,15 @@ mod write {
                     }
                 }
                 AovLayer::Cryptomatte => {
-                    for matte in mattes(frame)? {
+                    let ranked_here;
+                    let ranked = match ranked {
+                        Some(m) => m,
+                        None => {
+                            ranked_here = mattes(frame)?;
+                            &ranked_here
+                        }
+                    };
+                    for matte in ranked {
                         for (name, values) in matte.channels() {
                             out.push(float(&name, values));
                         }
@@ -352,7 +370,7 @@ mod write {
     }
 
     /// The frame's two Cryptomatte layers, objects then materials, at the default ranks.
-    fn mattes(frame: &FrameOutput) -> Result<[crate::cryptomatte::Matte; 2]> {
+    pub fn mattes(frame: &FrameOutput) -> Result<[crate::cryptomatte::Matte; 2]> {
         use crate::cryptomatte::{DEFAULT_RANKS, MatteKind};
         let c = (frame.cryptomatte.as_ref()).context(
             "the frame's Cryptomatte samples were not read back (Readback::cryptomatte)",
@@ -397,12 +415,17 @@ mod write {
         if layers.contains(&AovLayer::Style) {
             header.push(("painterly.brushes".to_string(), brush_list(frame)));
         }
-        if layers.contains(&AovLayer::Cryptomatte) {
-            header.extend(mattes(frame)?.iter().flat_map(|m| m.header()));
-        }
+        // Ranked once, for the header and the channels.
+        let ranked = if layers.contains(&AovLayer::Cryptomatte) {
+            let m = mattes(frame)?;
+            header.extend(m.iter().flat_map(|m| m.header()));
+            Some(m)
+        } else {
+            None
+        };
         Ok(Pending {
             size: (g.width as usize, g.height as usize),
-            channels: channels(frame, layers)?,
+            channels: channels_with(frame, layers, ranked.as_ref())?,
             header,
         })
     }

@@ -273,11 +273,12 @@ fn aov_arrays<'py>(
     py: Python<'py>,
     frame: &painterly_rs::FrameOutput,
     layers: &[AovLayer],
+    ranked: Option<&[painterly_rs::cryptomatte::Matte; 2]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     use exr::prelude::FlatSamples;
     let (w, h) = frame.image.dimensions();
     let out = PyDict::new(py);
-    for c in painterly_rs::aov::channels(frame, layers).map_err(anyhow_err)? {
+    for c in painterly_rs::aov::channels_with(frame, layers, ranked).map_err(anyhow_err)? {
         let v: Vec<f32> = match c.sample_data {
             FlatSamples::F16(v) => v.into_iter().map(half::f16::to_f32).collect(),
             FlatSamples::F32(v) => v,
@@ -700,14 +701,16 @@ fn frame_result<'py>(
     let out = PyDict::new(py);
     out.set_item("image", image)?;
     if let Some(layers) = layers {
-        out.set_item("aov", aov_arrays(py, frame, layers)?)?;
-        if let Some(c) =
-            (frame.cryptomatte.as_ref()).filter(|_| layers.contains(&AovLayer::Cryptomatte))
-        {
+        // The mattes ranked once, for the channels and the manifests.
+        let ranked = (layers.contains(&AovLayer::Cryptomatte))
+            .then(|| painterly_rs::aov::mattes(frame))
+            .transpose()
+            .map_err(anyhow_err)?;
+        out.set_item("aov", aov_arrays(py, frame, layers, ranked.as_ref())?)?;
+        if let Some(ranked) = &ranked {
             // Each layer's manifest (JSON of each name's id in hex), by its type name.
             let manifests = PyDict::new(py);
-            for kind in [MatteKind::Object, MatteKind::Material] {
-                let m = c.matte(kind, painterly_rs::cryptomatte::DEFAULT_RANKS);
+            for (kind, m) in [MatteKind::Object, MatteKind::Material].iter().zip(ranked) {
                 manifests.set_item(
                     kind.type_name(),
                     painterly_rs::cryptomatte::manifest(&m.names),
