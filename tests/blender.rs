@@ -593,15 +593,19 @@ fn a_deforming_mesh_keeps_its_strokes_in_blender() {
         (same as f64 / a.len() as f64, a.len())
     };
     let (bend, n) = kept("bend");
+    let (flat, _) = kept("bend-flat");
     let (turn, _) = kept("turn");
     println!(
-        "a column bent 0.5 degrees more: {:.1} % of {n} strokes persist; turned 0.5 degrees \
-         rigidly: {:.1} %",
+        "a column bent 0.5 degrees more: {:.1} % of {n} strokes persist ({:.1} % shaded flat); \
+         turned 0.5 degrees rigidly: {:.1} %",
         100.0 * bend,
+        100.0 * flat,
         100.0 * turn
     );
     assert!(n > 300, "{n} strokes");
     assert!(bend >= 0.95 && bend >= turn - 0.01, "{bend} against {turn}");
+    // Flat faces keep their own vertices whatever their shape: the same mesh every frame.
+    assert!(flat >= 0.95, "shaded flat: {flat}");
     // Held under load: 200 frames of the bending column, the resident memory flat after the
     // 20th (each frame moves the mesh in place: no upload piles up).
     let _ = std::fs::remove_file(s.dir.join("deform-load-rss.txt"));

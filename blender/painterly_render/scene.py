@@ -76,7 +76,10 @@ def mesh_arrays(obj):
     keywords, but `textures` the Blender images: their pixels are read only for an upload),
     or None where it has none. Corners that share a vertex, normal, uv and
     material become one vertex, so smooth surfaces stay connected for the stroke directions
-    and flat or split edges stay sharp."""
+    and flat or split edges stay sharp. A flat face's corners are its own, never shared with
+    another face's of the same normal: its vertices then depend on the mesh's topology, not
+    on its shape, so a flat-shaded mesh that deforms keeps its vertices (and its strokes and
+    motion) where coplanar faces stop being coplanar."""
     me = obj.to_mesh()
     try:
         me.calc_loop_triangles()
@@ -102,25 +105,35 @@ def mesh_arrays(obj):
             uv = np.empty(nl * 2, np.float32)
             uv_layer.data.foreach_get("uv", uv)
             uv = uv.reshape(-1, 2)[tri]
-        columns = [vertex_of[tri, None], normal.reshape(-1, 3)[tri], np.repeat(tri_material, 3)[:, None]]
+        # A flat face's own group (its polygon), -1 for smooth ones: before the normal, so the
+        # vertices' order too is the topology's.
+        polygon = np.empty(nt, np.int32)
+        me.loop_triangles.foreach_get("polygon_index", polygon)
+        smooth = np.empty(len(me.polygons), bool)
+        me.polygons.foreach_get("use_smooth", smooth)
+        group = np.where(smooth[polygon], -1, polygon)
+        columns = [vertex_of[tri, None], np.repeat(group, 3)[:, None], np.repeat(tri_material, 3)[:, None]]
         if uv is not None:
             columns.append(uv)
         density_name, density = density_map(obj, me, tri, vertex_of)
         if density is not None:
             columns.append(density[:, None])
+        columns.append(normal.reshape(-1, 3)[tri])
         corners = np.concatenate([c.astype(np.float64) for c in columns], axis=1)
         unique, inverse = np.unique(corners, axis=0, return_inverse=True)
+        # The columns: vertex, group, material, uv (2), density, normal (3).
+        uv_at, density_at = 3, 3 + 2 * (uv is not None)
         materials = [s.material for s in obj.material_slots] or [None]
         albedos = [material_albedo(m) for m in materials]
         images = []
         for _, image in albedos:
             if image is not None and image not in images:
                 images.append(image)
-        slot = np.clip(unique[:, 4].astype(np.int64), 0, len(albedos) - 1)
+        slot = np.clip(unique[:, 2].astype(np.int64), 0, len(albedos) - 1)
         out = {
             "positions": co.reshape(-1, 3)[unique[:, 0].astype(np.int64)],
             "indices": inverse.reshape(-1, 3).astype(np.int64),
-            "normals": unique[:, 1:4].astype(np.float32),
+            "normals": unique[:, -3:].astype(np.float32),
             # Each vertex's material slot (the style split reads it; not painterly's).
             "slot": slot,
             # Cryptomatte's materials: each slot's material by name, each vertex's slot.
@@ -132,12 +145,12 @@ def mesh_arrays(obj):
         base = srgb_encode([a for a, _ in albedos])
         out["colors"] = base[slot].astype(np.float32)
         if density is not None:
-            # The density map: the last column, painterly's attribute of the same name.
-            out["attributes"] = {density_name: unique[:, -1].astype(np.float32)}
+            # The density map: its column, painterly's attribute of the same name.
+            out["attributes"] = {density_name: unique[:, density_at].astype(np.float32)}
             out["maps"] = {"strokes.density": f"{density_name}.r"}
         if uv is not None:
             # Blender's v runs up the image, painterly's (glTF's) down.
-            out["uvs"] = np.column_stack([unique[:, 5], 1.0 - unique[:, 6]]).astype(np.float32)
+            out["uvs"] = np.column_stack([unique[:, uv_at], 1.0 - unique[:, uv_at + 1]]).astype(np.float32)
             if images:
                 which = np.array([images.index(i) if i is not None else -1 for _, i in albedos])
                 out["textures"] = images  # Blender images: read on upload (engine.py)

@@ -1,7 +1,7 @@
 """Blender side of tests/blender.rs's deformation test: a column (a cylinder of 32 rings) seen
 from the side by the PAINTERLY engine with the Stroke ID pass, over frames 1 and 2, in one of
-three cases (its argument): `bend` (a Simple Deform modifier bending it 30 degrees at frame 1
-and 30.5 at frame 2: the mesh deforms) or `turn` (bent 30 degrees throughout, the object turned
+four cases (its argument): `bend` (a Simple Deform modifier bending it 30 degrees at frame 1
+and 30.5 at frame 2: the mesh deforms), `bend-flat` (the same, flat-shaded) or `turn` (bent 30 degrees throughout, the object turned
 0.5 degrees about its base between the frames: a rigid motion of the same size), each writing
 OUT/deform-CASE_0001.exr and _0002.exr; or `load` (200 frames at 160x160 bending 0.5 degrees
 a frame, each frame's resident memory in kilobytes appended to OUT/deform-load-rss.txt after
@@ -25,7 +25,7 @@ data = bpy.data.meshes.new("Column")
 data.from_pydata(verts, [], faces)
 data.update()
 for poly in data.polygons:
-    poly.use_smooth = True
+    poly.use_smooth = case != "bend-flat"
 column = bpy.data.objects.new("Column", data)
 bpy.context.collection.objects.link(column)
 bend = column.modifiers.new("Bend", "SIMPLE_DEFORM")
@@ -35,7 +35,7 @@ bend.origin = None
 scene = bpy.context.scene
 frames = 200 if case == "load" else 2
 for frame in range(1, frames + 1):
-    bend.angle = math.radians(30.0 + (0.5 * (frame - 1) if case in ("bend", "load") else 0.0))
+    bend.angle = math.radians(30.0 + (0.5 * (frame - 1) if case in ("bend", "bend-flat", "load") else 0.0))
     bend.keyframe_insert("angle", frame=frame)
 if case == "turn":
     for frame, turn in ((1, 0.0), (2, 0.5)):

@@ -1,5 +1,5 @@
 """Blender side of tests/blender.rs's Vector pass test: a sphere moving across the view and
-turning, a cube twisted more each frame by a Simple Deform modifier (a deforming mesh), and
+turning, a flat-shaded cube twisted more each frame by a Simple Deform modifier (a deforming mesh), and
 the camera panning, rendered at frame 2 with the Vector and IndexOB passes by Cycles
 (OUT/vector-cycles_0002.exr) and by the PAINTERLY engine (OUT/vector-painterly_0002.exr).
 
@@ -30,9 +30,7 @@ cube.pass_index = 2
 bpy.ops.object.mode_set(mode="EDIT")
 bpy.ops.mesh.subdivide(number_cuts=12)
 bpy.ops.object.mode_set(mode="OBJECT")
-# Smooth: a flat-shaded face bent by the twist splits its vertices anew each frame (another
-# mesh to painterly, with no motion of its own).
-bpy.ops.object.shade_smooth()
+# Flat-shaded: its coplanar faces stop being coplanar as it twists, and it keeps its vertices.
 twist = cube.modifiers.new("Twist", "SIMPLE_DEFORM")
 twist.deform_method = "TWIST"
 twist.deform_axis = "Z"
