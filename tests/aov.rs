@@ -544,7 +544,7 @@ fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
 #[test]
 fn motion_vectors_are_the_surfaces_own_motion() {
     use painterly::measure::coherence::FrameData;
-    use painterly::scene::camera::{project, unproject};
+    use painterly::scene::camera::project;
     let s = RenderSettings {
         width: 320,
         height: 240,
@@ -576,17 +576,11 @@ fn motion_vectors_are_the_surfaces_own_motion() {
                 continue;
             }
             let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-            // The ray through the pixel centre, met with the sphere (the nearer root).
-            let near = unproject(&inv_b, viewport, px, py, 0.0);
-            let far = unproject(&inv_b, viewport, px, py, 1.0);
-            let d = (far - near).normalize();
-            let oc = near - centre;
-            let (bq, cq) = (oc.dot(d), oc.length_squared() - radius * radius);
-            let disc = bq * bq - cq;
-            if disc < 0.0 {
+            // The ray through the pixel centre, met with the sphere.
+            let Some((_, p)) = common::sphere_hit(&inv_b, viewport, (px, py), centre, radius)
+            else {
                 continue;
-            }
-            let p = near + d * (-bq - disc.sqrt());
+            };
             let (at, _) = project(&vp_a, viewport, p).unwrap();
             let want = [px - at[0], py - at[1]];
             errors.push((motion[i][0] - want[0]).hypot(motion[i][1] - want[1]));

@@ -214,7 +214,7 @@ fn a_stretched_mesh_thins_its_strokes_by_its_stretch() {
 #[test]
 fn motion_vectors_follow_transforms_updates_and_the_camera() {
     use painterly::motion::FrameData;
-    use painterly::scene::camera::{project, unproject};
+    use painterly::scene::camera::project;
     let s = RenderSettings {
         width: 320,
         height: 240,
@@ -283,19 +283,15 @@ fn motion_vectors_follow_transforms_updates_and_the_camera() {
                 continue;
             }
             let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-            let near = unproject(&inv_b, viewport, px, py, 0.0);
-            let d = (unproject(&inv_b, viewport, px, py, 1.0) - near).normalize();
             // The nearer sphere the ray meets, and that point in the first frame.
             let hit = spheres.iter().filter_map(|(c, back)| {
-                let oc = near - *c;
-                let (bq, cq) = (oc.dot(d), oc.length_squared() - radius * radius);
-                let disc = bq * bq - cq;
-                (disc >= 0.0).then(|| (-bq - disc.sqrt(), back))
+                let (t, p) = common::sphere_hit(&inv_b, viewport, (px, py), *c, radius)?;
+                Some((t, back(p)))
             });
-            let Some((t, back)) = hit.min_by(|p, q| p.0.total_cmp(&q.0)) else {
+            let Some((_, was)) = hit.min_by(|p, q| p.0.total_cmp(&q.0)) else {
                 continue;
             };
-            let (at, _) = project(&vp_a, viewport, back(near + d * t)).unwrap();
+            let (at, _) = project(&vp_a, viewport, was).unwrap();
             let want = [px - at[0], py - at[1]];
             errors.push((motion[i][0] - want[0]).hypot(motion[i][1] - want[1]));
         }

@@ -251,3 +251,26 @@ pub fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
     out.extend(b);
     out
 }
+
+/// Where the ray through pixel position `(px, py)` (pixels, y down) of the view whose inverse
+/// view-projection is `inv_view_proj` first meets the sphere at `centre` of `radius`: its
+/// distance along the ray from the near plane and the point (the nearer root); `None` if the
+/// ray misses it. The analytic surface the motion tests compare with.
+pub fn sphere_hit(
+    inv_view_proj: &glam::Mat4,
+    viewport: (f32, f32),
+    (px, py): (f32, f32),
+    centre: glam::Vec3,
+    radius: f32,
+) -> Option<(f32, glam::Vec3)> {
+    use painterly::scene::camera::unproject;
+    let near = unproject(inv_view_proj, viewport, px, py, 0.0);
+    let d = (unproject(inv_view_proj, viewport, px, py, 1.0) - near).normalize();
+    let oc = near - centre;
+    let (b, c) = (oc.dot(d), oc.length_squared() - radius * radius);
+    let disc = b * b - c;
+    (disc >= 0.0).then(|| {
+        let t = -b - disc.sqrt();
+        (t, near + d * t)
+    })
+}
