@@ -8,7 +8,8 @@
 //! `underpainting` (the Gooch shading where the objects cover, its alpha their coverage; left
 //! out where the underpainting effect is off) and `strokes` (the stroke-layer pass's strokes
 //! over transparency, [`crate::Readback::stroke_layer`], turned from premultiplied to
-//! straight alpha). Composited with normal (source-over) blending in the PNG's own colour
+//! straight alpha), or for a coarse-to-fine frame (`strokes.layers` above 1, on a device with
+//! `INDIRECT_FIRST_INSTANCE`) one such layer per stroke layer, `strokes 1` (the coarsest) up. Composited with normal (source-over) blending in the PNG's own colour
 //! values they give the PNG's picture, as the paint pass blends in those values too.
 //!
 //! Writing needs the `ora` feature (the zip container).
@@ -90,7 +91,7 @@ impl OraLayer {
     /// group's name kept to letters, digits, `-` and `_`, numbered by its place).
     fn src(&self, group_index: usize) -> String {
         match &self.group {
-            None => format!("data/{}.png", self.name),
+            None => format!("data/{}.png", self.name.replace(' ', "-")),
             Some(g) => {
                 let safe: String = (g.chars())
                     .map(|c| {
@@ -101,7 +102,10 @@ impl OraLayer {
                         }
                     })
                     .collect();
-                format!("data/{group_index:02}-{safe}/{}.png", self.name)
+                format!(
+                    "data/{group_index:02}-{safe}/{}.png",
+                    self.name.replace(' ', "-")
+                )
             }
         }
     }
@@ -157,12 +161,14 @@ pub fn layers(
     underpainting: bool,
 ) -> Result<Vec<OraLayer>> {
     let (w, h) = frame.image.dimensions();
-    let strokes = (frame.stroke_layer.as_ref())
-        .context("the frame's stroke layer was not read back (Readback::stroke_layer)")?;
+    if frame.stroke_layers.is_empty() {
+        bail!("the frame's stroke layer was not read back (Readback::stroke_layer)");
+    }
     let g = (frame.gbuffer.as_ref())
         .context("the frame's G-buffer was not read back (Readback::gbuffer)")?;
-    if strokes.dimensions() != (w, h) || (g.width, g.height) != (w, h) {
-        bail!("the frame's picture, G-buffer and stroke layer differ in size");
+    let sizes = frame.stroke_layers.iter().map(|s| s.dimensions());
+    if sizes.chain([(g.width, g.height)]).any(|d| d != (w, h)) {
+        bail!("the frame's picture, G-buffer and stroke layers differ in size");
     }
     let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
     let bg = [
@@ -183,7 +189,26 @@ pub fn layers(
         }
         out.push(OraLayer::new("underpainting", under));
     }
-    let mut straight = strokes.clone();
+    let several = frame.stroke_layers.len() > 1;
+    for (k, strokes) in frame.stroke_layers.iter().enumerate() {
+        let name = if several {
+            STROKE_LAYER_NAMES[k.min(STROKE_LAYER_NAMES.len() - 1)]
+        } else {
+            "strokes"
+        };
+        out.push(OraLayer::new(name, straight_alpha(strokes)));
+    }
+    Ok(out)
+}
+
+/// The names of a layered frame's stroke layers, coarsest first (`strokes.layers` paints at
+/// most [`crate::settings::params::MAX_LAYERS`]).
+pub const STROKE_LAYER_NAMES: [&str; crate::settings::params::MAX_LAYERS as usize] =
+    ["strokes 1", "strokes 2", "strokes 3", "strokes 4"];
+
+/// A canvas premultiplied by its cover, in straight alpha (as the format stores it).
+fn straight_alpha(premultiplied: &image::RgbaImage) -> image::RgbaImage {
+    let mut straight = premultiplied.clone();
     for p in straight.pixels_mut() {
         let a = p.0[3];
         if a == 0 {
@@ -194,8 +219,7 @@ pub fn layers(
             *c = ((*c as u32 * 255 + a as u32 / 2) / a as u32).min(255) as u8;
         }
     }
-    out.push(OraLayer::new("strokes", straight));
-    Ok(out)
+    straight
 }
 
 /// `layers` composited bottom to top with source-over blending of straight alpha, in their

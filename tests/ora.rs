@@ -2,7 +2,8 @@
 //! reader (Python's zipfile and xml.etree, Pillow's PNG decoder and its own alpha_composite):
 //! the container is what the format asks for (the stored `mimetype` first, `stack.xml`, PNG
 //! layers, the merged picture and a thumbnail), and the layers composited normally are the
-//! PNG's picture within 2 levels on average, on scenes of one and of several objects; asking
+//! PNG's picture within 2 levels on average, on scenes of one and of several objects and a
+//! coarse-to-fine frame (a stroke layer per layer); asking
 //! for the layers leaves the PNG byte for byte the same; what the file cannot hold is refused.
 
 mod common;
@@ -50,7 +51,19 @@ fn the_layers_composited_are_the_painting() {
         (
             "sketch",
             vec!["--scene", "scenes/sketch.toml"],
-            vec!["strokes", "background"],
+            vec!["strokes 2", "strokes 1", "background"],
+        ),
+        // Coarse-to-fine: a layer per stroke layer, the coarsest lowest.
+        (
+            "layered",
+            vec!["--anchor", "screen", "--layers", "3"],
+            vec![
+                "strokes 3",
+                "strokes 2",
+                "strokes 1",
+                "underpainting",
+                "background",
+            ],
         ),
         // Strokes clipped to their objects: a group per object.
         (
@@ -112,6 +125,16 @@ fn the_layers_composited_are_the_painting() {
             // Bottom first: the model's group, then each [[object]]'s.
             let groups = serde_json::json!(["knot", "sphere", "torus", "plane"]);
             assert_eq!(r["groups"], groups, "{name}");
+        } else if let [_, _, ..] = r["stroke_layers_covered"].as_array().unwrap()[..] {
+            // Coarse-to-fine (the sketch preset paints two layers): each layer has strokes;
+            // the finer ones paint only where the coarser leave detail, so each covers less
+            // than the one below.
+            let covered: Vec<f64> = (r["stroke_layers_covered"].as_array().unwrap().iter())
+                .map(|c| c.as_f64().unwrap())
+                .collect();
+            let strokes = layers.iter().filter(|l| l.starts_with("strokes")).count();
+            assert_eq!(covered.len(), strokes, "{name}: {covered:?}");
+            assert!(covered[strokes - 1] > 0.0 && covered.windows(2).all(|w| w[0] > w[1]));
         } else {
             assert_eq!(r["groups"], serde_json::json!([]), "{name}");
             let gaps = r["strokes_transparent"].as_f64().unwrap();

@@ -119,12 +119,10 @@ impl Gpu {
             .await
             .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         let info = adapter.get_info();
-        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let required_features = if timestamps {
-            wgpu::Features::TIMESTAMP_QUERY
-        } else {
-            wgpu::Features::empty()
-        };
+        // Timestamps where the adapter has them; indirect draws from a first instance past 0
+        // (an OpenRaster file's stroke layer per coarse-to-fine layer) where it has those.
+        let required_features = adapter.features()
+            & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::INDIRECT_FIRST_INSTANCE);
         let required_limits = adapter.limits();
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
@@ -168,7 +166,7 @@ impl Gpu {
             device,
             queue,
             info,
-            timestamps,
+            timestamps: required_features.contains(wgpu::Features::TIMESTAMP_QUERY),
             limits: DeviceLimits::from_wgpu(&required_limits),
             escaped,
         };

@@ -71,7 +71,7 @@ pub struct Readback {
     /// 0: no pass.
     pub cryptomatte: u32,
     /// The strokes alone, painted again over a transparent canvas
-    /// ([`FrameOutput::stroke_layer`]: an OpenRaster file's stroke layer); the stroke-layer
+    /// ([`FrameOutput::stroke_layers`]: an OpenRaster file's stroke layers); the stroke-layer
     /// pass runs only in a frame that asks for it (compute pipeline, without impasto).
     pub stroke_layer: bool,
 }
@@ -194,8 +194,11 @@ pub struct FrameOutput {
     /// [`Readback::cryptomatte`].
     pub cryptomatte: Option<crate::cryptomatte::CryptoSamples>,
     /// The strokes alone over a transparent canvas, premultiplied by their cover (the paint
-    /// pass's blend over transparent black), rows from the top, if [`Readback::stroke_layer`].
-    pub stroke_layer: Option<image::RgbaImage>,
+    /// pass's blend over transparent black), rows from the top, if [`Readback::stroke_layer`]:
+    /// one canvas, or one per coarse-to-fine layer (coarsest first) of a layered frame on a
+    /// device with `INDIRECT_FIRST_INSTANCE`; composited in order, they are the one. Empty
+    /// without the readback.
+    pub stroke_layers: Vec<image::RgbaImage>,
 }
 
 /// Bytes the renderer has written to the GPU through its queue, by kind, since it was made.

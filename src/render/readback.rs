@@ -159,11 +159,11 @@ impl Renderer {
             _ => (None, None, None),
         };
         let (normals, stroke_ids) = self.read_outputs(&res, readback)?;
-        let (cryptomatte, stroke_layer) = self.read_extras(&res, frame)?;
+        let (cryptomatte, stroke_layers) = self.read_extras(&res, frame)?;
         self.put_back(res);
         Ok(FrameOutput {
             cryptomatte,
-            stroke_layer,
+            stroke_layers,
             normals,
             stroke_ids,
             curves,
@@ -243,20 +243,17 @@ impl Renderer {
         frame: &Frame<'_>,
     ) -> Result<(
         Option<crate::cryptomatte::CryptoSamples>,
-        Option<image::RgbaImage>,
+        Vec<image::RgbaImage>,
     )> {
         let (w, h) = (res.key.layout.width, res.key.layout.height);
-        let layer = match &res.stroke_layer {
-            Some(t) => Some(
-                image::RgbaImage::from_raw(
-                    w,
-                    h,
-                    read_texture(&self.gpu, t, wgpu::TextureAspect::All, 4)?,
-                )
-                .context("the stroke layer's readback has the wrong size")?,
-            ),
-            None => None,
-        };
+        let canvases = res.stroke_layer.iter().flat_map(|l| &l.canvases);
+        let layer = canvases
+            .map(|t| {
+                let bytes = read_texture(&self.gpu, t, wgpu::TextureAspect::All, 4)?;
+                image::RgbaImage::from_raw(w, h, bytes)
+                    .context("the stroke layer's readback has the wrong size")
+            })
+            .collect::<Result<Vec<_>>>()?;
         Ok((self.read_cryptomatte(res, frame)?, layer))
     }
 

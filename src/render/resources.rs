@@ -86,6 +86,49 @@ impl ImpastoCanvas {
     }
 }
 
+/// The stroke-layer pass's canvases: one, or one per coarse-to-fine layer of a layered frame
+/// on a device that draws indirectly from a first instance past 0, with each layer's draw
+/// arguments (the layer-args pass writes them) and the layers' first blocks.
+pub(crate) struct StrokeLayers {
+    /// The canvases, coarsest first.
+    pub canvases: Vec<wgpu::Texture>,
+    /// Per layer: [`DrawArgs`] (the layer-args pass's output), then the layers' count and
+    /// first blocks; `None` for one canvas, painted by the frame's own draw arguments.
+    pub args: Option<(wgpu::Buffer, wgpu::Buffer)>,
+}
+
+impl StrokeLayers {
+    fn new(device: &wgpu::Device, layout: &FrameLayout) -> Self {
+        use wgpu::util::DeviceExt;
+        let layered = layout.layered_frame()
+            && device
+                .features()
+                .contains(wgpu::Features::INDIRECT_FIRST_INSTANCE);
+        let n = if layered { layout.layer_count } else { 1 };
+        let canvases = (0..n)
+            .map(|_| canvas_texture(device, "painterly.paint.layer", layout.width, layout.height))
+            .collect();
+        let args = layered.then(|| {
+            let args = storage(
+                device,
+                "painterly.layer_args",
+                n as u64 * size_of::<DrawArgs>() as u64,
+                wgpu::BufferUsages::INDIRECT,
+            );
+            let firsts: Vec<u32> = std::iter::once(n)
+                .chain((0..n as usize).map(|k| layout.layers[k].block_base))
+                .collect();
+            let firsts = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("painterly.layer_args.firsts"),
+                contents: bytemuck::cast_slice(&firsts),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+            (args, firsts)
+        });
+        Self { canvases, args }
+    }
+}
+
 /// The Cryptomatte pass's sample target and its depth, `per_side` times the frame's size
 /// each way.
 pub(crate) struct CryptoTargets {
@@ -140,8 +183,8 @@ pub(crate) struct FrameResources {
     pub stroke_ids: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// The Cryptomatte pass's targets (`key.cryptomatte`).
     pub cryptomatte: Option<CryptoTargets>,
-    /// The stroke-layer pass's canvas (`key.stroke_layer`).
-    pub stroke_layer: Option<wgpu::Texture>,
+    /// The stroke-layer pass's canvases (`key.stroke_layer`).
+    pub stroke_layer: Option<StrokeLayers>,
     /// painterly's own canvas, made on the first [`crate::render::Renderer::render`] of this size.
     pub canvas: Option<wgpu::Texture>,
     /// Each pass's own resources (its bind groups, its textures and buffers no other pass
@@ -316,9 +359,7 @@ impl FrameResources {
             stroke_ids,
             cryptomatte: (key.cryptomatte > 0)
                 .then(|| CryptoTargets::new(device, layout.width, layout.height, key.cryptomatte)),
-            stroke_layer: key.stroke_layer.then(|| {
-                canvas_texture(device, "painterly.paint.layer", layout.width, layout.height)
-            }),
+            stroke_layer: key.stroke_layer.then(|| StrokeLayers::new(device, layout)),
             canvas: None,
             own: PassResources::default(),
             written: None,

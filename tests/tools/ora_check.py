@@ -56,9 +56,15 @@ report["p99_diff"] = float(np.percentile(diff, 99))
 report["max_diff"] = int(diff.max())
 report["merged_is_frame"] = bool((np.asarray(merged, dtype=np.int32) == frame).all())
 # The stroke layer's share of transparent pixels (the strokes' gaps and the background), where
-# the file has one stroke layer.
+# the file has one stroke layer; where it has one per coarse-to-fine layer, each one's share
+# of covered pixels, coarsest first.
 with zipfile.ZipFile(ora) as z:
     if "data/strokes.png" in z.namelist():
         top = np.asarray(Image.open(io.BytesIO(z.read("data/strokes.png"))).convert("RGBA"))
         report["strokes_transparent"] = float((top[..., 3] == 0).mean())
+    layered = sorted(n for n in z.namelist() if n.startswith("data/strokes-"))
+    report["stroke_layers_covered"] = [
+        float((np.asarray(Image.open(io.BytesIO(z.read(n))).convert("RGBA"))[..., 3] > 0).mean())
+        for n in layered
+    ]
 print(json.dumps(report))

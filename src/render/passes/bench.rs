@@ -178,6 +178,7 @@ impl PassNode for Node {
             StrokeSource::Indirect {
                 strokes: &ctx.res.strokes,
                 draw_args: &ctx.res.draw_args,
+                offset: 0,
                 pipeline: Some(&passes.floor_paint),
             },
         );

@@ -17,6 +17,7 @@ pub mod compact;
 pub mod cryptomatte;
 pub mod gbuffer;
 pub mod generate;
+pub mod layer_args;
 pub mod mips;
 pub mod paint;
 pub mod relief;
@@ -38,6 +39,7 @@ pub(crate) static ALL: &[&dyn PassNode] = &[
     &paint::Node,
     &relief::Node,
     &paint::IdNode,
+    &layer_args::Node,
     &paint::LayerNode,
     &cryptomatte::Node,
 ];

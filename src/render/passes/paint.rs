@@ -663,11 +663,12 @@ impl PaintPass {
             StrokeSource::Indirect {
                 strokes,
                 draw_args,
+                offset,
                 pipeline,
             } => {
                 pass.set_pipeline(pipeline.unwrap_or(&pipelines.strokes));
                 pass.set_vertex_buffer(0, strokes.slice(..));
-                pass.draw_indirect(draw_args, 0);
+                pass.draw_indirect(draw_args, offset);
             }
             StrokeSource::Baseline {
                 pipeline,
@@ -729,8 +730,10 @@ pub enum StrokeSource<'a> {
     Indirect {
         /// The stroke instances.
         strokes: &'a wgpu::Buffer,
-        /// The draw arguments Compact wrote.
+        /// The draw arguments Compact wrote (or the layer-args pass, one per layer).
         draw_args: &'a wgpu::Buffer,
+        /// Where in `draw_args` the draw's arguments are, in bytes.
+        offset: u64,
         /// Another stroke pipeline, if any.
         pipeline: Option<&'a wgpu::RenderPipeline>,
     },

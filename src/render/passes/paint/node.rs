@@ -201,6 +201,7 @@ impl PassNode for Node {
             None => StrokeSource::Indirect {
                 strokes: &ctx.res.strokes,
                 draw_args: &ctx.res.draw_args,
+                offset: 0,
                 pipeline: None,
             },
         };
