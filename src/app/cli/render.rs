@@ -44,9 +44,9 @@ pub(super) struct RenderArgs {
     #[arg(long, value_name = "LIST", requires = "aov", value_parser = parse_aov_layer, value_delimiter = ',')]
     aov_layers: Option<Vec<AovLayer>>,
     /// Also write the painting's layers as an OpenRaster file, which Krita, GIMP and MyPaint
-    /// open: background, underpainting and strokes (over transparency), composited normally
-    /// the PNG's picture. Compute pipeline, without impasto; the strokes are painted a second
-    /// time for it.
+    /// open: background, underpainting and strokes (over transparency; a layer per
+    /// coarse-to-fine layer with --layers), composited normally the PNG's picture. Compute
+    /// pipeline, without impasto; the strokes are painted a second time for it.
     #[arg(long, value_name = "FILE.ora")]
     ora: Option<PathBuf>,
 }
