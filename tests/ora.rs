@@ -192,3 +192,65 @@ fn animate_writes_each_frames_layers_beside_its_png() {
         assert!(head.contains("image/openraster"), "{head}");
     }
 }
+
+/// Krita, the painting program the format is for, opens the file and flattens it (headless,
+/// `krita FILE.ora --export --export-filename FLAT.png` under xvfb-run) to the PNG's picture
+/// within 2 levels on average: a coarse-to-fine frame (three stroke layers) and the still life
+/// at bleed 0 (a group per object). Needs Debian's krita and xvfb (.ci/run installs both).
+#[test]
+fn krita_flattens_the_file_to_the_painting() {
+    let runs = |tool: &str, arg: &str| Command::new(tool).arg(arg).output().is_ok();
+    if !runs("krita", "--version") || !runs("xvfb-run", "--help") {
+        common::skip_or_fail("krita or xvfb-run is missing (Debian's krita and xvfb)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (name, args) in [
+        ("layered", vec!["--anchor", "screen", "--layers", "3"]),
+        (
+            "clipped",
+            vec!["--scene", "scenes/still-life.toml", "--bleed", "0"],
+        ),
+    ] {
+        let (ora, flat) = (
+            dir.path().join(format!("{name}.ora")),
+            dir.path().join(format!("{name}-krita.png")),
+        );
+        let mut with = args.clone();
+        with.extend(["--ora", ora.to_str().unwrap()]);
+        let out = render(dir.path(), name, &with);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let t = std::time::Instant::now();
+        let krita = Command::new("xvfb-run")
+            .args(["-a", "krita"])
+            .arg(&ora)
+            .args(["--export", "--export-filename"])
+            .arg(&flat)
+            .output()
+            .unwrap();
+        assert!(
+            krita.status.success() && flat.is_file(),
+            "krita: {}",
+            String::from_utf8_lossy(&krita.stderr)
+        );
+        let a = image::open(&flat).unwrap().to_rgba8();
+        let b = image::open(dir.path().join(format!("{name}.png")))
+            .unwrap()
+            .to_rgba8();
+        assert_eq!(a.dimensions(), b.dimensions(), "{name}");
+        let diff: Vec<u8> = (a.pixels().zip(b.pixels()))
+            .flat_map(|(p, q)| (0..3).map(move |c| p.0[c].abs_diff(q.0[c])))
+            .collect();
+        let mean = diff.iter().map(|&d| d as f64).sum::<f64>() / diff.len() as f64;
+        println!(
+            "{name}: Krita's flattening is the PNG within {mean:.3} levels on average, {} at most ({:.1} s)",
+            diff.iter().max().unwrap(),
+            t.elapsed().as_secs_f64()
+        );
+        assert!(mean <= 2.0, "{name}: {mean}");
+    }
+}
