@@ -13,6 +13,8 @@
 // whose styles name different brushes) binds the frame's brushes as one array, and each stroke
 // takes the layer of the object under its centre (the one Generate kept it for). OBJECT_BLEED
 // (objects whose bleeds differ) is CLIP_SOFT with each stroke's fade from its object's style.
+// OBJECT_RELIEF (objects whose reliefs differ, with IMPASTO) scales each stroke's height by the
+// relief of the object under its centre; the relief pass then lights the heights at 1.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var gbuffer_color: texture_2d<f32>;
@@ -26,6 +28,8 @@
 @group(0) @binding(4) var object_ids: texture_2d<u32>;
 #elif BRUSHES
 @group(0) @binding(4) var object_ids: texture_2d<u32>;
+#elif OBJECT_RELIEF
+@group(0) @binding(4) var object_ids: texture_2d<u32>;
 #endif
 #if BRUSHES
 // Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its brush layer (and with
@@ -33,6 +37,9 @@
 @group(0) @binding(8) var<storage, read> styles: array<ObjectStyle>;
 #elif OBJECT_BLEED
 // Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its bleed.
+@group(0) @binding(8) var<storage, read> styles: array<ObjectStyle>;
+#elif OBJECT_RELIEF
+// Each object's style, by id - 1 (src/frame/types.rs ObjectStyle): its relief.
 @group(0) @binding(8) var<storage, read> styles: array<ObjectStyle>;
 #endif
 #if CURVE
@@ -127,6 +134,10 @@ struct StrokeOut {
     // The layer of its object's brush.
     @location(7) @interpolate(flat) brush: u32,
 #endif
+#if OBJECT_RELIEF
+    // Its object's relief, which scales its height.
+    @location(8) @interpolate(flat) relief: f32,
+#endif
 }
 
 #if IMPASTO
@@ -161,6 +172,19 @@ fn paint_owner(p: vec2<f32>) -> u32 {
 #else
     return select(0u, 1u, textureLoad(gbuffer_color, vec2<u32>(px), 0).a > 0.5);
 #endif
+}
+#endif
+
+#if OBJECT_RELIEF
+// The relief of the object under a stroke's centre (the frame's, 1, off the objects).
+fn object_relief(center: vec2<f32>) -> f32 {
+    let size = vec2<i32>(frame.viewport.xy);
+    let px = clamp(vec2<i32>(floor(center)), vec2<i32>(0), size - 1);
+    let id = textureLoad(object_ids, vec2<u32>(px), 0).r;
+    if (id == 0u || id > arrayLength(&styles)) {
+        return frame.paint.y;
+    }
+    return styles[id - 1u].relief;
 }
 #endif
 
@@ -261,6 +285,9 @@ fn stroke_vs(
 #if BRUSHES
     out.brush = brush_layer(s.center);
 #endif
+#if OBJECT_RELIEF
+    out.relief = object_relief(s.center);
+#endif
 #if CLIP
     out.center = s.center;
     out.object = paint_owner(s.center);
@@ -347,7 +374,10 @@ fn stroke_fs(in: StrokeOut) -> PaintOut {
     let coverage = brush_coverage(in);
     var out: PaintOut;
     out.color = stroke_paint(in, coverage);
-    let h = coverage * stroke_height(in.half_width);
+    var h = coverage * stroke_height(in.half_width);
+#if OBJECT_RELIEF
+    h = h * in.relief;
+#endif
     out.height = vec4<f32>(h, 0.0, 0.0, min(1.0, 2.0 * out.color.a));
     return out;
 }

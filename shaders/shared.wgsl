@@ -153,7 +153,8 @@ struct ObjectStyle {
     brush: u32,
     // How far its strokes bleed (paint.wgsl OBJECT_BLEED).
     bleed: f32,
-    _pad_c: f32,
+    // How strongly its strokes' relief is lit (paint.wgsl OBJECT_RELIEF).
+    relief: f32,
 }
 
 struct DrawArgs {

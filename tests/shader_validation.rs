@@ -183,10 +183,16 @@ fn paint_variants_declare_only_their_own_code() {
         assert_eq!(source.contains("brush_layer("), v.brushes);
         assert_eq!(
             source.contains("var<storage, read> styles"),
-            v.brushes || v.object_bleed
+            v.reads_styles()
         );
-        // The per-object bleed only where the objects' bleeds differ.
+        // The per-object bleed only where the objects' bleeds differ, the per-object relief
+        // only where their reliefs differ.
         assert_eq!(source.contains("styles[out.object"), v.object_bleed);
+        assert_eq!(source.contains("object_relief(s.center)"), v.object_relief);
+        assert_eq!(
+            source.contains("h = h * in.relief"),
+            v.object_relief && v.impasto
+        );
     }
 }
 

@@ -363,6 +363,86 @@ fn each_object_bleeds_as_its_own_style_says() {
     }
 }
 
+/// Objects whose styles differ in relief (impasto on) each have their own: on the inner pixels
+/// of each plane (those farther than a stroke from the others, bleed 0 keeping each plane's
+/// strokes on it) the picture is exactly what a frame of that relief alone paints; relief 0
+/// is the painting without impasto there, and the planes' reliefs 0, 0.5, 1 light their
+/// strokes increasingly. A frame of one relief compiles none of the per-object code.
+#[test]
+fn each_object_has_its_own_relief() {
+    let p = planes();
+    let reliefs = [0.0, 0.5, 1.0];
+    for anchor in [Anchor::Screen, Anchor::Surface] {
+        let mut s = settings(anchor);
+        s.effects.impasto = true;
+        let style = |r: f32| StrokeStyle {
+            relief: r,
+            ..s.style.clone()
+        };
+        let mixed = render(&p, &s, |k| style(reliefs[k]));
+        let g = mixed.gbuffer.as_ref().unwrap();
+        let (w, h) = (g.width as i64, g.height as i64);
+        // Pixels of plane k whose 13x13 neighbourhood is all plane k (a stroke's reach).
+        let inner = |i: usize| {
+            let (x, y) = (i as i64 % w, i as i64 / w);
+            let o = g.object[i];
+            (o > 0).then_some(()).and_then(|_| {
+                (-6..=6i64)
+                    .all(|dy| {
+                        (-6..=6i64).all(|dx| {
+                            let (u, v) = (x + dx, y + dy);
+                            (0..w).contains(&u)
+                                && (0..h).contains(&v)
+                                && g.object[(v * w + u) as usize] == o
+                        })
+                    })
+                    .then_some(o)
+            })
+        };
+        let mut flat = s.clone();
+        flat.effects.impasto = false;
+        let plain = render(&p, &flat, |_| flat.style.clone());
+        let mut lit = [0usize; 3];
+        for (k, &r) in reliefs.iter().enumerate() {
+            let alone = render(&p, &s, |_| style(r));
+            assert_eq!(
+                alone.strokes, mixed.strokes,
+                "{anchor:?}: the strokes moved"
+            );
+            let mut same = 0;
+            let pixels = mixed.image.pixels().zip(alone.image.pixels());
+            for (i, ((a, c), d)) in pixels.zip(plain.image.pixels()).enumerate() {
+                if inner(i) == Some(k as u32 + 1) {
+                    assert_eq!(
+                        a,
+                        c,
+                        "{anchor:?}: pixel {i} of plane {} (relief {r})",
+                        k + 1
+                    );
+                    same += 1;
+                    lit[k] += (a != d) as usize;
+                }
+            }
+            assert!(same > 5000, "{anchor:?}: {same}");
+        }
+        eprintln!(
+            "{anchor:?}: inner pixels the relief changed on planes of relief 0, 0.5, 1: {lit:?}"
+        );
+        assert!(
+            lit[0] == 0 && lit[1] > 0 && lit[2] >= lit[1],
+            "{anchor:?}: {lit:?}"
+        );
+        let source = |differ: bool| {
+            painterly::render::passes::paint::source(
+                &painterly::settings::effects::PaintVariant::of_settings(&s, true, Some(0.0))
+                    .with_object_relief(differ),
+            )
+        };
+        assert!(source(true).contains("styles[id - 1u].relief"));
+        assert!(!source(false).contains("relief(s.center)"));
+    }
+}
+
 /// A glTF file of one node whose two primitives, two quads side by side, have the materials
 /// "Fine" and "Broad" with these `extras` (JSON, or none).
 fn two_material_glb(fine: Option<&str>, broad: Option<&str>) -> Vec<u8> {

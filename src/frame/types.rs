@@ -275,8 +275,9 @@ pub struct ObjectStyle {
     /// How far its strokes bleed past its silhouette (the paint pass's `OBJECT_BLEED`, where
     /// the objects' bleeds differ).
     pub bleed: f32,
-    /// Padding.
-    pub _pad: f32,
+    /// How strongly its strokes' relief is lit (the paint pass's `OBJECT_RELIEF`, where the
+    /// objects' reliefs differ: it scales their heights).
+    pub relief: f32,
 }
 
 impl ObjectStyle {
@@ -314,7 +315,7 @@ impl ObjectStyle {
             opacity: style.opacity,
             brush: 0,
             bleed: style.bleed,
-            _pad: 0.0,
+            relief: style.relief,
         }
     }
 }
@@ -531,6 +532,7 @@ mod size_checks {
                 opacity,
                 brush,
                 bleed,
+                relief,
             }),
             members!(SkinVertex { joints, weights }),
             members!(SkinParams {

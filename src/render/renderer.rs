@@ -134,7 +134,7 @@ impl Renderer {
                 .to_array(),
             paint: [
                 s.style.bleed,
-                s.relief,
+                s.style.relief,
                 s.canvas_strength,
                 s.canvas_size as f32,
             ],

@@ -51,6 +51,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "CURVE",
     "BRUSHES",
     "OBJECT_BLEED",
+    "OBJECT_RELIEF",
 ];
 
 /// Keeps the lines a variant needs. A line `#if NAME` or `#if !NAME` opens a block that is kept

@@ -83,6 +83,10 @@ pub struct StrokeStyle {
     /// bleed)` stroke half-widths. Objects whose styles differ in it take the paint pass's
     /// per-object clip ([`RenderSettings::frame_bleed`]).
     pub bleed: f32,
+    /// Impasto: how strongly the brush's relief is lit (with the impasto effect on). Objects
+    /// whose styles differ in it scale their strokes' heights by their own, and the relief
+    /// pass lights them at 1 ([`RenderSettings::frame_relief`]).
+    pub relief: f32,
     /// The brush of an object's or material's style (`brush.kind` in a style); `None` paints
     /// with the frame's, [`RenderSettings::brush`]. A frame whose objects' brushes differ
     /// binds them as one texture array (the paint pass's BRUSHES variant).
@@ -157,8 +161,6 @@ pub struct RenderSettings {
     pub layer_threshold: f32,
     /// Each layer's stroke size and cell over the coarser layer's.
     pub layer_scale: f32,
-    /// Impasto: how strongly the brush's relief is lit.
-    pub relief: f32,
     /// Canvas: side of the weave texture in pixels (the frame repeats it).
     pub canvas_size: u32,
     /// Canvas: how much the weave thins and darkens the paint.
@@ -207,7 +209,6 @@ impl Default for RenderSettings {
             layers: 0,
             layer_threshold: 0.0,
             layer_scale: 0.0,
-            relief: 0.0,
             canvas_size: 0,
             canvas_strength: 0.0,
             style: StrokeStyle {
@@ -224,6 +225,7 @@ impl Default for RenderSettings {
                 density: 0.0,
                 opacity: 0.0,
                 bleed: 0.0,
+                relief: 0.0,
                 brush: None,
             },
             gooch: Gooch {
@@ -273,6 +275,15 @@ impl RenderSettings {
         let bleed = |o: &Option<&StrokeStyle>| o.unwrap_or(&self.style).bleed;
         let first = objects.first().map_or(self.style.bleed, bleed);
         objects.iter().all(|o| bleed(o) == first).then_some(first)
+    }
+
+    /// The relief every object of a frame whose own styles are `objects` shares (a frame of
+    /// none: the settings'), or `None` where the objects' reliefs differ (the paint pass then
+    /// scales each stroke's height by its object's, from the styles buffer).
+    pub fn frame_relief(&self, objects: &[Option<&StrokeStyle>]) -> Option<f32> {
+        let relief = |o: &Option<&StrokeStyle>| o.unwrap_or(&self.style).relief;
+        let first = objects.first().map_or(self.style.relief, relief);
+        objects.iter().all(|o| relief(o) == first).then_some(first)
     }
 
     /// The brushes a frame of objects whose own styles are `objects` paints with, each once

@@ -323,7 +323,7 @@ params! {
         "Curve strokes: a trace stops where the image departs from the stroke's colour by more than this"
     curve_length: f32 = 1.5, 0.0 => 4.0, Some("curve-length"), curve_length;
         "Curve strokes: the longest trace, in stroke lengths"
-    relief: f32 = 0.5, 0.0 => 1.0, Some("relief"), relief;
+    relief: f32 = 0.5, 0.0 => 1.0, Some("relief"), style.relief;
         "Impasto: how strongly the brush's relief is lit (with the impasto effect on)"
     opacity: f32 = 1.0, 0.0 => 1.0, Some("opacity"), style.opacity;
         "Each stroke's opacity over the brush's own"

@@ -14,14 +14,15 @@ use super::{RenderSettings, StrokeStyle};
 use crate::scene::brush::BrushKind;
 use crate::scene::mesh::painted::{MAP_KEYS, MapSource};
 
-/// The keys a style may set: the parameter table's per-stroke rows (what Generate reads per
-/// object from its styles buffer). The depth scale, the grid and every other key stay the
+/// The keys a style may set: the parameter table's per-stroke rows (what Generate and paint
+/// read per object from the styles buffer). The depth scale, the grid and every other key stay the
 /// frame's.
 pub const STYLE_KEYS: &[&str] = &[
     "brush.size",
     "brush.width",
     "brush.opacity",
     "brush.bleed",
+    "brush.relief",
     "strokes.density",
     "strokes.size_variance",
     "strokes.angle_variance",

@@ -205,6 +205,8 @@ impl<'a> FrameContext<'a> {
         );
         let own = self.frame.own_styles();
         u.paint[0] = self.frame.settings.frame_bleed(&own).unwrap_or(1.0);
+        // Objects whose reliefs differ scale their own heights (OBJECT_RELIEF): lit at 1.
+        u.paint[1] = self.frame.settings.frame_relief(&own).unwrap_or(1.0);
         u
     }
 

@@ -131,7 +131,9 @@ impl<'a> PlanContext<'a> {
         let paint = if vertex {
             PaintVariant::FREE
         } else {
-            PaintVariant::of_settings(s, gv.object_ids, s.frame_bleed(styles)).with_brushes(brushes)
+            PaintVariant::of_settings(s, gv.object_ids, s.frame_bleed(styles))
+                .with_brushes(brushes)
+                .with_object_relief(s.frame_relief(styles).is_none())
         };
         let blocks = |name| {
             buffer(

@@ -159,6 +159,9 @@ pub struct PaintVariant {
     /// The objects' bleeds differ: the soft clip, each stroke's fade from its object's style
     /// (binds the styles; `clip` is `Soft`, with object ids).
     pub object_bleed: bool,
+    /// The objects' reliefs differ (with impasto): each stroke's height is scaled by its
+    /// object's relief (binds the object ids and the styles).
+    pub object_relief: bool,
 }
 
 impl PaintVariant {
@@ -172,6 +175,7 @@ impl PaintVariant {
         stroke_id: false,
         brushes: false,
         object_bleed: false,
+        object_relief: false,
     };
 
     /// The variant of a frame of `s` whose G-buffer writes object ids if `object_ids` and
@@ -197,12 +201,22 @@ impl PaintVariant {
             curve: s.shape == crate::settings::StrokeShape::Curve,
             stroke_id: false,
             brushes: false,
+            object_relief: false,
         }
     }
 
-    /// Whether it binds the objects' styles (a brush layer or a bleed per object).
+    /// Whether it binds the objects' styles (a brush layer, a bleed or a relief per object).
     pub fn reads_styles(&self) -> bool {
-        self.brushes || self.object_bleed
+        self.brushes || self.object_bleed || self.object_relief
+    }
+
+    /// This variant for a frame whose objects' reliefs differ if `differ`
+    /// ([`crate::RenderSettings::frame_relief`] is `None`): OBJECT_RELIEF, with impasto.
+    pub fn with_object_relief(self, differ: bool) -> Self {
+        Self {
+            object_relief: differ && self.impasto,
+            ..self
+        }
     }
 
     /// This variant for a frame that paints with `brushes` brushes (BRUSHES from two).
@@ -251,6 +265,9 @@ impl PaintVariant {
         if self.object_bleed {
             d.push("OBJECT_BLEED");
         }
+        if self.object_relief {
+            d.push("OBJECT_RELIEF");
+        }
         d
     }
 
@@ -272,6 +289,15 @@ impl PaintVariant {
             object_bleed: true,
             ..Self::FREE
         });
+        for (clip, object_ids) in [(Clip::None, false), (Clip::Soft, true)] {
+            clips.push(Self {
+                clip,
+                object_ids,
+                object_bleed: object_ids,
+                object_relief: true,
+                ..Self::FREE
+            });
+        }
         let mut v = Vec::new();
         for c in clips {
             for (impasto, canvas) in [(false, false), (true, false), (false, true), (true, true)] {

@@ -25,8 +25,10 @@ pub(super) fn variant(ctx: &FrameContext<'_>) -> (bool, PaintVariant) {
         PaintVariant::FREE
     } else {
         let bleed = s.frame_bleed(&ctx.frame.own_styles());
+        let own = ctx.frame.own_styles();
         PaintVariant::of_settings(s, ctx.res.key.gbuffer.object_ids, bleed)
             .with_brushes(ctx.res.key.brushes.len())
+            .with_object_relief(s.frame_relief(&own).is_none())
     };
     (depth_test, variant)
 }
