@@ -57,7 +57,7 @@ fn compare(a: &FrameOutput, b: &FrameOutput) -> (usize, u64, u64) {
 fn impasto_lights_the_strokes_relief_and_vanishes_at_zero_relief() {
     let plain = render(&settings());
     let lit = render(&with(Effect::Impasto, |_| {}));
-    let flat = render(&with(Effect::Impasto, |s| s.relief = 0.0));
+    let flat = render(&with(Effect::Impasto, |s| s.style.relief = 0.0));
     assert_eq!(
         plain.strokes, lit.strokes,
         "impasto changes paint, not strokes"
