@@ -178,13 +178,10 @@ fn paint_owner(p: vec2<f32>) -> u32 {
 #if OBJECT_RELIEF
 // The relief of the object under a stroke's centre (the frame's, 1, off the objects).
 fn object_relief(center: vec2<f32>) -> f32 {
-    let size = vec2<i32>(frame.viewport.xy);
-    let px = clamp(vec2<i32>(floor(center)), vec2<i32>(0), size - 1);
+    let px = clamp(vec2<i32>(floor(center)), vec2<i32>(0), vec2<i32>(frame.viewport.xy) - 1);
     let id = textureLoad(object_ids, vec2<u32>(px), 0).r;
-    if (id == 0u || id > arrayLength(&styles)) {
-        return frame.paint.y;
-    }
-    return styles[id - 1u].relief;
+    let own = styles[clamp(id, 1u, arrayLength(&styles)) - 1u].relief;
+    return select(frame.paint.y, own, id > 0u && id <= arrayLength(&styles));
 }
 #endif
 

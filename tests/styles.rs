@@ -438,7 +438,7 @@ fn each_object_has_its_own_relief() {
                     .with_object_relief(differ),
             )
         };
-        assert!(source(true).contains("styles[id - 1u].relief"));
+        assert!(source(true).contains("arrayLength(&styles)) - 1u].relief"));
         assert!(!source(false).contains("relief(s.center)"));
     }
 }
