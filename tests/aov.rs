@@ -544,7 +544,6 @@ fn a_scene_files_output_table_writes_the_exr_for_render_and_animate() {
 #[test]
 fn motion_vectors_are_the_surfaces_own_motion() {
     use painterly::measure::coherence::FrameData;
-    use painterly::scene::camera::project;
     let s = RenderSettings {
         width: 320,
         height: 240,
@@ -568,27 +567,12 @@ fn motion_vectors_are_the_surfaces_own_motion() {
     let viewport = (s.width as f32, s.height as f32);
     let centre = scene.mesh.bounds.center();
     let radius = (scene.mesh.bounds.max - scene.mesh.bounds.min).x / 2.0;
-    let mut errors = Vec::new();
-    for y in 0..s.height {
-        for x in 0..s.width {
-            let i = (y * s.width + x) as usize;
-            if valid[i] != 1.0 {
-                continue;
-            }
-            let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-            // The ray through the pixel centre, met with the sphere.
-            let Some((_, p)) = common::sphere_hit(&inv_b, viewport, (px, py), centre, radius)
-            else {
-                continue;
-            };
-            let (at, _) = project(&vp_a, viewport, p).unwrap();
-            let want = [px - at[0], py - at[1]];
-            errors.push((motion[i][0] - want[0]).hypot(motion[i][1] - want[1]));
-        }
-    }
-    errors.sort_by(f32::total_cmp);
+    // The ray through each pixel centre, met with the sphere.
+    let errors = common::motion_errors(&motion, &valid, (s.width, s.height), &vp_a, |px, py| {
+        Some(common::sphere_hit(&inv_b, viewport, (px, py), centre, radius)?.1)
+    });
     let covered = valid.iter().filter(|&&v| v == 1.0).count();
-    let pct = |q: f64| errors[((errors.len() - 1) as f64 * q) as usize];
+    let pct = |q: f64| common::percentile(&errors, q);
     let mean_motion = motion
         .iter()
         .zip(&valid)

@@ -214,7 +214,6 @@ fn a_stretched_mesh_thins_its_strokes_by_its_stretch() {
 #[test]
 fn motion_vectors_follow_transforms_updates_and_the_camera() {
     use painterly::motion::FrameData;
-    use painterly::scene::camera::project;
     let s = RenderSettings {
         width: 320,
         height: 240,
@@ -275,30 +274,16 @@ fn motion_vectors_follow_transforms_updates_and_the_camera() {
         (left.transform_point3(shift), &back_left),
         (t1.transform_point3(Vec3::ZERO), &back_right),
     ];
-    let mut errors = Vec::new();
-    for y in 0..s.height {
-        for x in 0..s.width {
-            let i = (y * s.width + x) as usize;
-            if valid[i] != 1.0 {
-                continue;
-            }
-            let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-            // The nearer sphere the ray meets, and that point in the first frame.
-            let hit = spheres.iter().filter_map(|(c, back)| {
-                let (t, p) = common::sphere_hit(&inv_b, viewport, (px, py), *c, radius)?;
-                Some((t, back(p)))
-            });
-            let Some((_, was)) = hit.min_by(|p, q| p.0.total_cmp(&q.0)) else {
-                continue;
-            };
-            let (at, _) = project(&vp_a, viewport, was).unwrap();
-            let want = [px - at[0], py - at[1]];
-            errors.push((motion[i][0] - want[0]).hypot(motion[i][1] - want[1]));
-        }
-    }
-    errors.sort_by(f32::total_cmp);
+    // The nearer sphere each pixel's ray meets, and that point in the first frame.
+    let errors = common::motion_errors(&motion, &valid, (s.width, s.height), &vp_a, |px, py| {
+        let hits = spheres.iter().filter_map(|(c, back)| {
+            let (t, p) = common::sphere_hit(&inv_b, viewport, (px, py), *c, radius)?;
+            Some((t, back(p)))
+        });
+        Some(hits.min_by(|p, q| p.0.total_cmp(&q.0))?.1)
+    });
     let covered = valid.iter().filter(|&&v| v == 1.0).count();
-    let pct = |q: f64| errors[((errors.len() - 1) as f64 * q) as usize];
+    let pct = |q: f64| common::percentile(&errors, q);
     eprintln!(
         "placed objects' motion: {covered} valid pixels; error against the analytic motion \
          {:.4} px (median), {:.4} px (99th percentile)",

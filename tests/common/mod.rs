@@ -274,3 +274,40 @@ pub fn sphere_hit(
         (t, near + d * t)
     })
 }
+
+/// The error (px) of each valid pixel's motion vector (`motion`, `valid` as
+/// `FrameData::motion` gives them, rows of `size.0` pixels from the top) against the analytic
+/// motion: the pixel centre minus where `earlier` (the pixel centre to the same surface
+/// point's world position in the earlier frame, `None` where the analytic surface misses)
+/// lands through the earlier view-projection `vp_a`; sorted, with [`percentile`] to read it.
+pub fn motion_errors(
+    motion: &[[f32; 2]],
+    valid: &[f32],
+    size: (u32, u32),
+    vp_a: &glam::Mat4,
+    earlier: impl Fn(f32, f32) -> Option<glam::Vec3>,
+) -> Vec<f32> {
+    let viewport = (size.0 as f32, size.1 as f32);
+    let mut errors = Vec::new();
+    for (i, (m, _)) in motion
+        .iter()
+        .zip(valid)
+        .enumerate()
+        .filter(|(_, (_, v))| **v == 1.0)
+    {
+        let (px, py) = (
+            (i as u32 % size.0) as f32 + 0.5,
+            (i as u32 / size.0) as f32 + 0.5,
+        );
+        let Some(p) = earlier(px, py) else { continue };
+        let (at, _) = painterly::scene::camera::project(vp_a, viewport, p).unwrap();
+        errors.push((m[0] - (px - at[0])).hypot(m[1] - (py - at[1])));
+    }
+    errors.sort_by(f32::total_cmp);
+    errors
+}
+
+/// The `q` quantile (0..1) of `sorted`.
+pub fn percentile(sorted: &[f32], q: f64) -> f32 {
+    sorted[((sorted.len() - 1) as f64 * q) as usize]
+}
