@@ -26,7 +26,8 @@ pub enum MeshError {
     },
     #[error(
         "{path}: painterly does not read {format} files; it reads OBJ (.obj), glTF 2.0 (.gltf, \
-         .glb) and scene files (--scene FILE.toml): export or convert the model to one of them"
+         .glb), USD (.usd, .usda, .usdc, .usdz; built with the `usd` feature, as the program is) \
+         and scene files (--scene FILE.toml): export or convert the model to one of them"
     )]
     /// A file of a format painterly knows of but does not read.
     Unsupported {
@@ -102,6 +103,14 @@ pub enum MeshError {
     #[error("{path}: {reason}")]
     /// A glTF file that cannot be used.
     Gltf {
+        /// The file.
+        path: String,
+        /// What is wrong, and where in the file.
+        reason: String,
+    },
+    #[error("{path}: {reason}")]
+    /// A USD file that cannot be used.
+    Usd {
         /// The file.
         path: String,
         /// What is wrong, and where in the file.

@@ -12,6 +12,8 @@ pub mod rig;
 pub mod seed_cache;
 pub mod seeds;
 pub mod shapes;
+#[cfg(feature = "usd")]
+pub mod usd;
 
 pub use direction::{DirectionSource, DirectionStats, stroke_directions};
 pub use load::{MeshError, load_obj, parse_obj};
@@ -179,11 +181,14 @@ impl LoadedModel {
     }
 }
 
-/// Loads an OBJ, `.gltf` or `.glb` file, by its extension (a format painterly knows and does
-/// not read, as USD, is an error that names it; anything else is read as OBJ).
+/// Loads an OBJ, `.gltf`, `.glb` or (with the `usd` feature) USD file, by its extension (a
+/// format painterly knows and does not read, as FBX, is an error that names it; anything else
+/// is read as OBJ).
 pub fn load_model(path: &std::path::Path) -> Result<LoadedModel, MeshError> {
     match model_kind(&path.to_string_lossy()) {
         ModelKind::Gltf => Ok(gltf::load_gltf(path)?.into()),
+        #[cfg(feature = "usd")]
+        ModelKind::Usd => usd::load_usd(path),
         ModelKind::Obj => Ok(load_obj(path)?.into()),
         ModelKind::Unsupported(format) => Err(MeshError::Unsupported {
             path: path.display().to_string(),
@@ -201,6 +206,13 @@ pub fn parse_model(bytes: &[u8], name: &str) -> Result<LoadedModel, MeshError> {
     match model_kind(name) {
         ModelKind::Gltf => Ok(gltf::parse_gltf(bytes, name, None)?.into()),
         ModelKind::Obj => Ok(parse_obj(bytes, name, None)?.into()),
+        #[cfg(feature = "usd")]
+        ModelKind::Usd => Err(MeshError::Usd {
+            path: name.to_string(),
+            reason: "a USD scene is read from its file, beside the layers and textures it \
+                     refers to: load it by its path"
+                .into(),
+        }),
         ModelKind::Unsupported(format) => Err(MeshError::Unsupported {
             path: name.to_string(),
             format,
@@ -211,6 +223,9 @@ pub fn parse_model(bytes: &[u8], name: &str) -> Result<LoadedModel, MeshError> {
 enum ModelKind {
     Obj,
     Gltf,
+    /// USD, read where the `usd` feature is on.
+    #[cfg(feature = "usd")]
+    Usd,
     /// A format painterly knows by its extension and does not read, by name.
     Unsupported(&'static str),
 }
@@ -222,6 +237,9 @@ fn model_kind(name: &str) -> ModelKind {
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("gltf" | "glb") => ModelKind::Gltf,
+        #[cfg(feature = "usd")]
+        Some("usd" | "usda" | "usdc" | "usdz") => ModelKind::Usd,
+        #[cfg(not(feature = "usd"))]
         Some("usd" | "usda" | "usdc" | "usdz") => ModelKind::Unsupported("USD"),
         Some("fbx") => ModelKind::Unsupported("FBX"),
         Some("blend") => ModelKind::Unsupported("Blender (.blend)"),
