@@ -135,6 +135,28 @@ def test_models_load_from_paths_and_bytes(renderer, tmp_path):
         renderer.load(3.5)
 
 
+def test_usd_scenes_load_from_their_files(renderer, tmp_path):
+    obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+    (tmp_path / "tet.obj").write_bytes(obj)
+    usda = """#usda 1.0
+(
+    metersPerUnit = 1
+    upAxis = "Y"
+)
+def Mesh "Tet" {
+    point3f[] points = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+    int[] faceVertexCounts = [3, 3, 3, 3]
+    int[] faceVertexIndices = [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]
+}
+"""
+    (tmp_path / "tet.usda").write_text(usda)
+    from_obj = renderer.render(renderer.load(tmp_path / "tet.obj"), **SMALL)
+    from_usd = renderer.render(renderer.load(tmp_path / "tet.usda"), **SMALL)
+    assert (from_obj == from_usd).all()
+    with pytest.raises(painterly.Error, match="read from its file"):
+        renderer.load(usda.encode(), name="tet.usda")
+
+
 def test_the_camera_and_the_light_are_keywords(renderer):
     knot = painterly.builtin("knot")
     a = renderer.render(knot, camera={"yaw": 40, "pitch": 10}, **SMALL)

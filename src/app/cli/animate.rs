@@ -36,7 +36,7 @@ pub(super) struct AnimateArgs {
     #[arg(long, allow_hyphen_values = true)]
     step: Option<f32>,
     /// The model's animation from A to B seconds, both included where they fall on a frame
-    /// (e.g. 0..1.25); frame n shows time A + n / fps. Needs an animated glTF model.
+    /// (e.g. 0..1.25); frame n shows time A + n / fps. Needs an animated glTF or USD model.
     #[arg(long, value_parser = parse_time_range, requires = "fps")]
     time: Option<(f32, f32)>,
     /// Frames per second: of the model's animation with --time, and of the --video.

@@ -61,7 +61,8 @@ pub(super) struct SceneArgs {
     /// The scalar parameters (settings/params.rs: one row each).
     #[command(flatten)]
     params: ParamArgs,
-    /// OBJ model to render instead of the scene's (the camera is fitted to its bounds).
+    /// Model to render instead of the scene's: OBJ, glTF (.gltf, .glb) or USD (.usda, .usdc, .usdz)
+    /// (the camera is fitted to its bounds).
     #[arg(long, conflicts_with = "builtin")]
     model: Option<PathBuf>,
     /// Built-in procedural model instead of the scene's.
@@ -97,7 +98,7 @@ pub(super) struct SceneArgs {
     /// Camera distance from its target [fitted to the model].
     #[arg(long)]
     distance: Option<f32>,
-    /// Look through the model file's camera N (glTF, from 0); --yaw and --pitch then turn from it.
+    /// Look through the model file's camera N (glTF or USD, from 0); --yaw and --pitch then turn from it.
     #[arg(long, value_name = "N")]
     camera: Option<usize>,
     /// Cap on the stroke buffer below the device's limit (extra strokes are dropped with a warning).
