@@ -15,7 +15,7 @@ description: Renders a painterly turntable or animation, a chunk of frames per t
 parameterDefinitions:
   - name: Model
     type: STRING
-    description: A model file (OBJ, glTF, GLB); empty for the scene's own.
+    description: A model file (OBJ, glTF, GLB, USD); empty for the scene's own.
     default: ''
   - name: Scene
     type: STRING

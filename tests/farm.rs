@@ -139,3 +139,74 @@ fn the_slurm_array_renders_the_frames_of_one_process() {
     assert_eq!(read_frames(&chunks, 7), reference(dir.path(), 7));
     assert_eq!(std::fs::read_dir(&chunks).unwrap().count(), 7);
 }
+
+/// The OpenJD job renders a USD model (time samples and all) in chunks, byte for byte as one
+/// process does.
+#[test]
+fn the_openjd_job_renders_a_usd_scene() {
+    let openjd = std::env::var("PAINTERLY_OPENJD").unwrap_or_else(|_| "openjd".into());
+    if !Command::new(&openjd)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+    {
+        common::skip_or_fail(&format!(
+            "{openjd} does not run (pip install openjd-cli; .ci/run sets PAINTERLY_OPENJD)"
+        ));
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("spin.usda");
+    std::fs::write(
+        &model,
+        r#"#usda 1.0
+(
+    startTimeCode = 0
+    endTimeCode = 8
+    timeCodesPerSecond = 8
+)
+def Mesh "Tet" {
+    point3f[] points = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+    int[] faceVertexCounts = [3, 3, 3, 3]
+    int[] faceVertexIndices = [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]
+    double xformOp:rotateY.timeSamples = { 0: 0, 8: 90 }
+    uniform token[] xformOpOrder = ["xformOp:rotateY"]
+}
+"#,
+    )
+    .unwrap();
+    let extra = format!("{SMALL} --time 0..0.5 --fps 8");
+    let chunks = dir.path().join("chunks");
+    let out = Command::new(&openjd)
+        .arg("run")
+        .arg(format!("{JOBS}/painterly-sequence.yaml"))
+        .args(["--step", "Render", "-p", "Frames=0-4", "-p", "ChunkSize=2"])
+        .arg("-p")
+        .arg(format!("Model={}", model.display()))
+        .args(["-p", &format!("Painterly={BIN}")])
+        .args(["-p", &format!("ExtraArgs={extra}")])
+        .arg("-p")
+        .arg(format!("OutDir={}", chunks.display()))
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{log}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let one = dir.path().join("one");
+    let status = Command::new(BIN)
+        .arg("animate")
+        .arg("--model")
+        .arg(&model)
+        .args(extra.split(' '))
+        .args(["--frames", "0..5", "--out"])
+        .arg(&one)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let (got, want) = (read_frames(&chunks, 5), read_frames(&one, 5));
+    assert_eq!(got, want);
+    assert_ne!(want[0], want[4], "the time samples turn the model");
+}

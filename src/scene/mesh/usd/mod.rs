@@ -407,9 +407,12 @@ impl<'s> Reader<'s> {
                 read_mesh(&prim, self.time(), &mut warn).map_err(|e| format!("{}: {e}", d.prim))?;
             let file_world = self.placement(d, self.start)?;
             let world = self.to_world * file_world;
-            let (place, slot) = match rig.as_mut() {
-                Some(r) if times.len() > 1 => (DMat4::IDENTITY, self.animate(r, d, times)?),
-                _ => (world, 0),
+            // A moving mesh rests where it starts, in world space (so its surface seeds are
+            // as dense as a still one's); its node moves it from there.
+            let place = world;
+            let slot = match rig.as_mut() {
+                Some(r) if times.len() > 1 => self.animate(r, d, times, world)?,
+                _ => 0,
             };
             let first = m.positions.len();
             let n = mp.positions.len();
@@ -527,21 +530,22 @@ impl<'s> Reader<'s> {
     }
 
     /// Adds a node for moving mesh `d` to the rig, its world transform sampled at `times`
-    /// (translation, rotation and scale, linear between samples), and returns its palette slot.
-    fn animate(&self, rig: &mut Rig, d: &Drawn, times: &[f64]) -> Result<u32, String> {
+    /// (translation, rotation and scale, linear between samples), and returns its palette slot,
+    /// which moves the mesh from where it rests (`rest`, its world transform at the start).
+    fn animate(&self, rig: &mut Rig, d: &Drawn, times: &[f64], rest: DMat4) -> Result<u32, String> {
         let node = rig.nodes.len();
         let mut keys = [Vec::new(), Vec::new(), Vec::new()];
-        let mut rest = None;
+        let mut first = None;
         for &t in times {
             let w = (self.to_world * self.placement(d, t)?).as_mat4();
             let (s, r, tr) = w.to_scale_rotation_translation();
-            rest.get_or_insert((tr, r, s));
+            first.get_or_insert((tr, r, s));
             keys[0].extend(tr.to_array());
             keys[1].extend(r.to_array());
             keys[2].extend(s.to_array());
         }
         let (tr, r, s): (Vec3, Quat, Vec3) =
-            rest.unwrap_or((Vec3::ZERO, Quat::IDENTITY, Vec3::ONE));
+            first.unwrap_or((Vec3::ZERO, Quat::IDENTITY, Vec3::ONE));
         rig.nodes.push(Local::Trs(tr, r, s));
         rig.parents.push(None);
         rig.order.push(node);
@@ -560,7 +564,7 @@ impl<'s> Reader<'s> {
         }
         rig.palette.push(PaletteEntry {
             node,
-            inverse_bind: Mat4::IDENTITY,
+            inverse_bind: rest.inverse().as_mat4(),
         });
         Ok(rig.palette.len() as u32 - 1)
     }
