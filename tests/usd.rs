@@ -265,6 +265,45 @@ fn time_samples_move_the_meshes_as_pxr_does() {
     }
 }
 
+/// A moving camera's time samples move the scene's camera: at each time, looking through it
+/// puts the eye where pxr's camera is, looking its way.
+#[test]
+fn a_moving_camera_is_where_pxr_puts_it() {
+    use painterly::settings::scene_file::{CameraSpec, ModelSource, SceneSpec};
+    let Some(dir) = scenes() else { return };
+    let r = reference(dir, "anim");
+    let c = to_world(&r);
+    let mut spec = SceneSpec::builtin("knot").unwrap();
+    spec.model = ModelSource::File(dir.join("anim.usda"));
+    spec.camera = CameraSpec {
+        file: Some(0),
+        ..CameraSpec::default()
+    };
+    let scene = spec.build().unwrap().0;
+    assert!(
+        !scene.camera_moves.is_empty(),
+        "the camera's samples are read"
+    );
+    let (start, tcps) = (r["start"].as_f64().unwrap(), r["tcps"].as_f64().unwrap());
+    for (ti, tc) in r["times"].as_array().unwrap().iter().enumerate() {
+        let t = ((tc.as_f64().unwrap() - start) / tcps) as f32;
+        let to_world = c * matrix(&r["cameras"][0]["times"][ti]["to_world"]);
+        let eye = to_world.transform_point3(DVec3::ZERO);
+        let ahead = to_world.transform_vector3(-DVec3::Z).normalize();
+        let cam = scene.camera_at(t);
+        let ours = cam.eye().as_dvec3();
+        eprintln!("time code {tc}: eye {ours} against pxr's {eye}");
+        assert!(
+            close(ours, eye, 1e-5),
+            "time code {tc}: eye {ours} against pxr's {eye}"
+        );
+        assert!(
+            close(-cam.direction().as_dvec3(), ahead, 1e-5),
+            "time code {tc}: its direction"
+        );
+    }
+}
+
 /// A frame through the file's camera: each object's pixels are those of a rasterisation of
 /// pxr's triangles through pxr's camera (IoU at least 0.99 for each object).
 #[test]

@@ -428,6 +428,7 @@ impl Renderer {
         check_ora(ora.as_deref(), &spec.settings)?;
         let (mut scene, _) = spec.build().map_err(anyhow_err)?;
         scene.time = time;
+        scene.camera = scene.camera_at(time);
         let readback = readback_for(layers.as_deref(), strokes, !scene.others.is_empty());
         let readback = with_ora(readback, ora.is_some());
         let settings = &spec.settings;

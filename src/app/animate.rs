@@ -83,11 +83,16 @@ impl Sequence {
     /// turned: camera and target move together in the view plane, so the picture moves by
     /// that many pixels at the target's depth (a little more nearer, less farther).
     pub fn shifted_camera(&self, n: u32, shift_px: [f32; 2]) -> OrbitCamera {
+        // A moving file camera is where the animation's clock puts it.
+        let base = match self.clock {
+            Some(_) if !self.scene.camera_moves.is_empty() => self.scene.camera_at(self.time(n)),
+            _ => self.base,
+        };
         let yaw =
-            (self.base.yaw_deg as f64 + self.degrees_per_frame as f64 * n as f64).rem_euclid(360.0);
+            (base.yaw_deg as f64 + self.degrees_per_frame as f64 * n as f64).rem_euclid(360.0);
         let turned = OrbitCamera {
             yaw_deg: yaw as f32,
-            ..self.base
+            ..base
         };
         if shift_px == [0.0; 2] {
             return turned;

@@ -14,6 +14,9 @@ pub struct Scene {
     pub mesh: PreparedMesh,
     /// The camera looking at it.
     pub camera: OrbitCamera,
+    /// The camera at times (seconds, increasing) where a file camera it looks through moves
+    /// (a USD camera's time samples; [`Scene::camera_at`]); empty: `camera` throughout.
+    pub camera_moves: Vec<(f32, OrbitCamera)>,
     /// Seconds into an animated mesh's animation (its pose); ignored for a static mesh.
     pub time: f32,
     /// Further objects drawn with the model (a scene file's `[[object]]` entries).
@@ -105,11 +108,41 @@ impl Scene {
         Self {
             mesh,
             camera,
+            camera_moves: Vec::new(),
             time: 0.0,
             others: Vec::new(),
             light: None,
             style: None,
             own: OwnStyle::default(),
+        }
+    }
+
+    /// The camera at `t` seconds: [`Scene::camera`] where it does not move, else its moves'
+    /// (clamped to the first and last, linear between them: the target, distance, field of view
+    /// and radius, the yaw the shorter way round).
+    pub fn camera_at(&self, t: f32) -> OrbitCamera {
+        let m = &self.camera_moves;
+        let Some(last) = m.last() else {
+            return self.camera;
+        };
+        if t <= m[0].0 {
+            return m[0].1;
+        }
+        if t >= last.0 {
+            return last.1;
+        }
+        let i = m.partition_point(|k| k.0 <= t) - 1;
+        let ((t0, a), (t1, b)) = (m[i], m[i + 1]);
+        let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        let lerp = |x: f32, y: f32| x + (y - x) * u;
+        let turn = (b.yaw_deg - a.yaw_deg + 180.0).rem_euclid(360.0) - 180.0;
+        OrbitCamera {
+            target: a.target.lerp(b.target, u),
+            distance: lerp(a.distance, b.distance),
+            yaw_deg: a.yaw_deg + turn * u,
+            pitch_deg: lerp(a.pitch_deg, b.pitch_deg),
+            fov_y_deg: lerp(a.fov_y_deg, b.fov_y_deg),
+            radius: a.radius.max(b.radius),
         }
     }
 

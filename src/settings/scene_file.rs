@@ -705,36 +705,55 @@ impl SceneSpec {
         for o in &others {
             fitted = fitted.union(&o.world_bounds());
         }
-        let mut camera = OrbitCamera::fit(
-            &fitted,
-            c.yaw.unwrap_or(view.0),
-            c.pitch.unwrap_or(view.1),
-            c.fov,
-            aspect,
-        );
-        if let Some(i) = c.file {
-            let Some(fc) = cameras.get(i) else {
-                bail!(
+        let file_camera = match c.file {
+            Some(i) => Some(cameras.get(i).with_context(|| {
+                format!(
                     "{name} has {} camera(s); --camera {i} names none (cameras count from 0)",
                     cameras.len()
-                );
+                )
+            })?),
+            None => None,
+        };
+        // The scene's camera: fitted, or the file's, with the scene's turns and overrides.
+        let orbit = |file: Option<&crate::scene::mesh::gltf::FileCamera>| {
+            let mut camera = match file {
+                None => OrbitCamera::fit(
+                    &fitted,
+                    c.yaw.unwrap_or(view.0),
+                    c.pitch.unwrap_or(view.1),
+                    c.fov,
+                    aspect,
+                ),
+                Some(fc) => {
+                    let mut camera = OrbitCamera::from_file(fc, &fitted);
+                    if let Some(y) = c.yaw {
+                        camera.yaw_deg += y;
+                    }
+                    if let Some(p) = c.pitch {
+                        camera.pitch_deg = (camera.pitch_deg + p).clamp(-90.0, 90.0);
+                    }
+                    camera
+                }
             };
-            camera = OrbitCamera::from_file(fc, &fitted);
-            if let Some(y) = c.yaw {
-                camera.yaw_deg += y;
+            if let Some(t) = c.target {
+                // The clip planes must still bracket the whole model.
+                camera.radius += (t - camera.target).length();
+                camera.target = t;
             }
-            if let Some(p) = c.pitch {
-                camera.pitch_deg = (camera.pitch_deg + p).clamp(-90.0, 90.0);
+            if let Some(d) = c.distance {
+                camera.distance = d;
             }
-        }
-        if let Some(t) = c.target {
-            // The clip planes must still bracket the whole model.
-            camera.radius += (t - camera.target).length();
-            camera.target = t;
-        }
-        if let Some(d) = c.distance {
-            camera.distance = d;
-        }
+            camera
+        };
+        let camera = orbit(file_camera);
+        let camera_moves = file_camera.map_or_else(Vec::new, |fc| {
+            (fc.moves.iter())
+                .map(|&(t, view)| {
+                    let at = crate::scene::mesh::gltf::FileCamera { view, ..fc.clone() };
+                    (t, orbit(Some(&at)))
+                })
+                .collect()
+        });
         let light = match &self.file_light {
             FileLightChoice::Off => None,
             FileLightChoice::First => lights.first(),
@@ -760,6 +779,7 @@ impl SceneSpec {
             Scene {
                 mesh,
                 camera,
+                camera_moves,
                 time: 0.0,
                 others,
                 light,

@@ -65,6 +65,9 @@ pub struct FileCamera {
     pub view: Mat4,
     /// Its projection.
     pub projection: FileProjection,
+    /// Its view at times (seconds, increasing) where the file moves it (a USD camera's time
+    /// samples); empty: `view` throughout.
+    pub moves: Vec<(f32, Mat4)>,
 }
 
 /// The kind of a file light (`KHR_lights_punctual`).
@@ -398,6 +401,7 @@ fn file_camera(camera: &gltf::Camera, world: Mat4) -> FileCamera {
             .name()
             .map_or_else(|| format!("camera {}", camera.index()), str::to_string),
         view: world.inverse(),
+        moves: Vec::new(),
         projection: match camera.projection() {
             gltf::camera::Projection::Perspective(p) => FileProjection::Perspective {
                 yfov: p.yfov(),

@@ -663,10 +663,13 @@ impl<'s> Reader<'s> {
                  the centre of the frame)"
             ));
         }
-        if self.xform_times(path).len() > 1 {
-            self.warn(format!(
-                "{path}: its time samples are not played; it stays where it starts"
-            ));
+        let times = self.xform_times(path);
+        let mut moves = Vec::new();
+        if times.len() > 1 {
+            for &t in &times {
+                let world = self.to_world * self.file_world(path, t)?;
+                moves.push((self.seconds(t), world.inverse().as_mat4()));
+            }
         }
         let unit = self.to_world.x_axis.truncate().length();
         let world = self.to_world * self.file_world(path, self.start)?;
@@ -678,6 +681,7 @@ impl<'s> Reader<'s> {
         Ok(FileCamera {
             name: path.as_str().to_string(),
             view: world.inverse().as_mat4(),
+            moves,
             projection: if ortho {
                 // Orthographic apertures are in tenths of a scene unit.
                 FileProjection::Orthographic {
