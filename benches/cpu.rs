@@ -81,6 +81,7 @@ fn synthetic_gbuffer(width: u32, height: u32) -> GBufferImages {
         depth,
         object: Vec::new(),
         mips: Vec::new(),
+        painted: Vec::new(),
     }
 }
 

@@ -3,7 +3,8 @@
 // Variants (src/settings/effects.rs): DIRECTION keeps the direction attribute, its projection and the
 // direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
 // attachment too (backends whose compute shaders cannot load a depth texture); OBJECT_ID writes
-// the object's id (frames of several objects); NORMAL writes the view-space normal (only for a
+// the object's id (frames of several objects); PAINTED writes the painted maps' scales (a
+// screen-anchor frame with maps: MAPS reads the object's from a vertex buffer, else 1); NORMAL writes the view-space normal (only for a
 // frame whose EXR asks for it: no pass reads it); SHADOW compares each fragment with the shadow
 // pass's map (the `shadows` effect); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
@@ -71,6 +72,9 @@ struct VertexIn {
     @location(5) layer: u32,
     @location(6) sampling: u32,
 #endif
+#if MAPS
+    @location(7) paint: vec4<f32>,
+#endif
 }
 
 struct VertexOut {
@@ -93,6 +97,9 @@ struct VertexOut {
 #if SHADOW
     @location(7) light_clip: vec4<f32>,
 #endif
+#if MAPS
+    @location(8) paint: vec4<f32>,
+#endif
 }
 
 // Fixed locations: a variant leaves gaps (its pipeline's targets are None there).
@@ -112,6 +119,10 @@ struct GBufferOut {
     // The shaded normal in view space (x right, y up, z towards the camera), w 1 on the object.
 #if NORMAL
     @location(4) normal: vec4<f32>,
+#endif
+#if PAINTED
+    // The painted maps' scales: interpolated from the object's vertices (MAPS), else 1.
+    @location(5) painted: vec4<f32>,
 #endif
     // The colour again, into the frame's canvas: the paint pass's underpainting, written here
     // rather than by a full-screen draw of its own. Its location is the one after the variant's
@@ -171,6 +182,9 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.uv = v.uv;
     out.layer = v.layer;
     out.sampling = v.sampling;
+#endif
+#if MAPS
+    out.paint = v.paint;
 #endif
     return out;
 }
@@ -241,6 +255,11 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
 #endif
 #if NORMAL
     out.normal = vec4<f32>(n, 1.0);
+#endif
+#if MAPS
+    out.painted = in.paint;
+#elif PAINTED
+    out.painted = vec4<f32>(1.0);
 #endif
 #if UNDERPAINT
     // The canvas's alpha as it was cleared (all four channels written: no read-modify-write).

@@ -35,6 +35,7 @@ fn gbuffer() -> impl Strategy<Value = GBufferImages> {
                 depth,
                 object: Vec::new(),
                 mips: Vec::new(),
+                painted: Vec::new(),
             })
     })
 }
@@ -90,6 +91,7 @@ fn axis_aligned_directions_on_the_branch_cut_are_one_line() {
             depth: vec![0.5],
             object: Vec::new(),
             mips: Vec::new(),
+            painted: Vec::new(),
         };
         let p = StrokeParams {
             width: 1,

@@ -293,6 +293,7 @@ fn columns(column: impl Fn(u32) -> [f32; 3]) -> GBufferImages {
         depth: vec![],
         object: vec![],
         mips,
+        painted: vec![],
     }
 }
 

@@ -220,6 +220,10 @@ fn generate_variants_bind_only_what_they_read() {
             source.contains("var<storage, read> maps"),
             v.maps && v.surface.is_some()
         );
+        assert_eq!(
+            source.contains("painted_tex"),
+            v.maps && v.surface.is_none()
+        );
         // Object ids: the id texture, the styles buffer and the per-object style lookup only
         // in frames of several objects.
         assert_eq!(source.contains("object_tex"), v.object_ids);
@@ -246,6 +250,7 @@ fn gbuffer_variants_write_only_what_is_needed() {
                 + v.depth_copy as usize
                 + v.object_ids as usize
                 + v.normals as usize
+                + v.painted as usize
                 + v.underpaint.is_some() as usize,
             "{:?}",
             v.defines()
@@ -268,6 +273,10 @@ fn gbuffer_variants_write_only_what_is_needed() {
         }
         assert_eq!(source.contains("out.object"), v.object_ids);
         assert_eq!(source.contains("out.normal"), v.normals);
+        // The painted maps: the attachment only in a frame that reads it, the vertex buffer
+        // only for an object with maps.
+        assert_eq!(source.contains("out.painted"), v.painted);
+        assert_eq!(source.contains("v.paint"), v.maps);
         // Each output at the location whose attachment the pass binds (gaps are None there).
         let formats = painterly::render::core::targets::attachment_formats(&v);
         if let naga::TypeInner::Struct { members, .. } =
@@ -296,7 +305,7 @@ fn gbuffer_variants_write_only_what_is_needed() {
         let material_inputs = v.vertex_color as usize + 3 * v.texture as usize;
         assert_eq!(
             inputs,
-            2 + v.direction as usize + material_inputs,
+            2 + v.direction as usize + material_inputs + v.maps as usize,
             "{:?}",
             v.defines()
         );

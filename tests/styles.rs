@@ -165,7 +165,7 @@ fn surface_density_thins_and_thickens_seeds_with_no_shader_code() {
     // The seeds' threshold carries the density: no DENSITY code on this anchor.
     assert!(!v.density && v.object_ids, "{v:?}");
     assert!(!v.defines().contains(&"DENSITY"));
-    check_twin("surface densities", &p.mesh, &p.handle, &f);
+    check_twin("surface densities", &p.mesh, &p.handle, &f, Anchor::Surface);
     check_densities("surface", &f, densities);
     // The same objects at densities 1, 0.5 and 0.
     let f = render(&p, &s, |k| dense(&s, DENSITIES[k]));
@@ -201,7 +201,7 @@ fn opacity_reaches_each_strokes_alpha_on_both_anchors() {
         if anchor == Anchor::Screen {
             common::check_against_cpu("screen opacity", &f);
         } else {
-            check_twin("surface opacity", &p.mesh, &p.handle, &f);
+            check_twin("surface opacity", &p.mesh, &p.handle, &f, Anchor::Surface);
         }
     }
 }
@@ -705,12 +705,26 @@ fn fifths(f: &FrameOutput) -> ([f64; 5], [f64; 5]) {
 
 #[test]
 fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
-    let (plain, _) = render_plane(&painted_plane(&[], None), Anchor::Surface);
+    for anchor in [Anchor::Surface, Anchor::Screen] {
+        density_ramp(anchor);
+    }
+}
+
+/// [`a_painted_density_ramp_sets_strokes_per_area_in_each_fifth`] on one anchor.
+fn density_ramp(anchor: Anchor) {
+    let (plain, _) = render_plane(&painted_plane(&[], None), anchor);
     assert!(!plain.generate.unwrap().maps);
+    assert!(plain.gbuffer.as_ref().unwrap().painted.is_empty());
     let mesh = painted_plane(&[(0, "_RAMP.x")], None);
-    let (f, handle) = render_plane(&mesh, Anchor::Surface);
+    let (f, handle) = render_plane(&mesh, anchor);
     let v = f.generate.unwrap();
     assert!(v.maps && v.defines().contains(&"MAPS"), "{v:?}");
+    // The screen anchor reads the maps from the G-buffer's attachment, the surface's at its
+    // seeds.
+    assert_eq!(
+        f.gbuffer.as_ref().unwrap().painted.is_empty(),
+        anchor == Anchor::Surface
+    );
     let (full, full_px) = fifths(&plain);
     let (ramp, px) = fifths(&f);
     eprintln!("full density {full:?} over {full_px:?}; the ramp {ramp:?} over {px:?}");
@@ -718,20 +732,20 @@ fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
         let want = (2 * k + 1) as f64 / 10.0;
         let got = (ramp[k] / px[k]) / (full[k] / full_px[k]);
         eprintln!(
-            "fifth {}: {got:.3} of full density (the ramp's mean {want})",
+            "{anchor:?}: fifth {}: {got:.3} of full density (the ramp's mean {want})",
             k + 1
         );
         assert!(
             (got - want).abs() <= 0.1 * want,
-            "fifth {}: {got:.3} of full density, not {want}",
+            "{anchor:?}: fifth {}: {got:.3} of full density, not {want}",
             k + 1
         );
     }
-    check_twin("the ramp", &mesh, &handle, &f);
+    check_twin("the ramp", &mesh, &handle, &f, anchor);
 
     // Painted 0 over the left half: not one stroke centre there.
     let half = painted_plane(&[(0, "_HALF.x")], None);
-    let (f, handle) = render_plane(&half, Anchor::Surface);
+    let (f, handle) = render_plane(&half, anchor);
     let (strokes, _) = fifths(&f);
     let g = f.gbuffer.as_ref().unwrap();
     let mid = (0..g.width)
@@ -754,12 +768,31 @@ fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
         "stroke centres on the half painted 0 ({strokes:?})"
     );
     assert!(strokes[3] > 1000.0 && strokes[4] > 1000.0, "{strokes:?}");
-    check_twin("the half", &half, &handle, &f);
+    check_twin("the half", &half, &handle, &f, anchor);
 }
 
-/// The surface CPU twin of a frame whose objects all draw `mesh` (one dispatch each), against
-/// the GPU's strokes by id: the same ids, colours (alpha included) and lengths.
-fn check_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOutput) {
+/// The CPU twin of a frame whose objects all draw `mesh` (on the surface anchor, one dispatch
+/// each), against the GPU's strokes by id: the same ids, colours (alpha included) and lengths.
+fn check_twin(
+    label: &str,
+    mesh: &PreparedMesh,
+    handle: &MeshHandle,
+    f: &FrameOutput,
+    anchor: Anchor,
+) {
+    if anchor == Anchor::Screen {
+        // The whole frame (a size painted 0 makes strokes of size 0, as on the surface).
+        let g = f.gbuffer.as_ref().unwrap();
+        let (cpu, args) =
+            painterly::cpu::strokes(&f.params, f.generate.as_ref().unwrap(), g, &f.styles);
+        assert_eq!(f.args, args, "{label}");
+        common::assert_strokes_match(f.strokes.as_ref().unwrap(), &cpu);
+        eprintln!(
+            "{label} on the screen anchor: {} strokes, as the CPU twin's",
+            cpu.len()
+        );
+        return;
+    }
     let s = settings(Anchor::Surface);
     let seeds = handle
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
@@ -804,10 +837,17 @@ fn check_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOu
 
 #[test]
 fn painted_size_and_opacity_maps_scale_each_stroke() {
+    for anchor in [Anchor::Surface, Anchor::Screen] {
+        size_and_opacity(anchor);
+    }
+}
+
+/// [`painted_size_and_opacity_maps_scale_each_stroke`] on one anchor.
+fn size_and_opacity(anchor: Anchor) {
     // Size by the ramp, opacity by the half: a stroke's length is its style's times the ramp
     // at its seed, and its alpha 0 on the left half.
     let mesh = painted_plane(&[(1, "_RAMP.x"), (2, "_HALF.x")], None);
-    let (f, handle) = render_plane(&mesh, Anchor::Surface);
+    let (f, handle) = render_plane(&mesh, anchor);
     let full = f.params.style.length_px;
     let (x0, x1) = f
         .strokes
@@ -832,8 +872,8 @@ fn painted_size_and_opacity_maps_scale_each_stroke() {
             short_left += 1;
         }
     }
-    assert!(short_left > 500, "{short_left}");
-    check_twin("size and opacity", &mesh, &handle, &f);
+    assert!(short_left > 500, "{anchor:?}: {short_left}");
+    check_twin("size and opacity", &mesh, &handle, &f, anchor);
 }
 
 #[test]
@@ -871,21 +911,33 @@ fn the_plan_lists_the_maps_where_a_mesh_is_painted() {
         (Anchor::Surface, true),
         (Anchor::Surface, false),
         (Anchor::Screen, true),
+        (Anchor::Screen, false),
     ] {
         let s = settings(anchor);
         let layout = renderer().plan_layout(&s).unwrap();
         let plan = Plan::styled(&s, &layout, &mesh, &[None], painted);
-        let reads_maps = plan
-            .passes
-            .iter()
-            .filter(|p| p.name.starts_with("generate"))
-            .all(|p| p.reads.iter().any(|r| r.name == "mesh.maps"));
-        let want = painted && anchor == Anchor::Surface;
+        // The surface anchor reads the mesh's maps at its seeds; the screen anchor has the
+        // G-buffer write them (reading them as a vertex buffer) and reads the attachment.
+        let reads = |pass: &str, name: &str| {
+            (plan.passes.iter())
+                .filter(|p| p.name.starts_with(pass))
+                .all(|p| p.reads.iter().any(|r| r.name == name))
+        };
+        let writes_painted =
+            (plan.passes.iter()).any(|p| p.writes.iter().any(|r| r.name == "gbuffer.painted"));
+        let surface = anchor == Anchor::Surface;
         assert_eq!(
             plan.generate.unwrap().defines().contains(&"MAPS"),
-            want,
+            painted,
             "{anchor:?} {painted}"
         );
-        assert_eq!(reads_maps, want, "{anchor:?} {painted}");
+        assert_eq!(
+            reads("generate", "mesh.maps"),
+            painted && surface,
+            "{anchor:?} {painted}"
+        );
+        assert_eq!(writes_painted, painted && !surface, "{anchor:?} {painted}");
+        assert_eq!(reads("gbuffer", "mesh.maps"), painted && !surface);
+        assert_eq!(reads("generate", "gbuffer.painted"), painted && !surface);
     }
 }

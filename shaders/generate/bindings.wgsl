@@ -38,3 +38,9 @@ fn depth_at(px: vec2<u32>) -> f32 {
 @group(0) @binding(13) var object_tex: texture_2d<u32>;
 @group(0) @binding(14) var<storage, read> styles: array<ObjectStyle>;
 #endif
+#if MAPS
+#if !SURFACE
+// Screen anchor: the painted maps under each pixel (the G-buffer's; 1 on objects without).
+@group(0) @binding(19) var painted_tex: texture_2d<f32>;
+#endif
+#endif

@@ -72,6 +72,12 @@ fn sample_point(id: u32, h: u32) -> Sample {
     s.px = origin + (fixed >> vec2<u32>(16u));
     s.pos = vec2<f32>(s.px) + vec2<f32>(fixed & vec2<u32>(0xffffu)) * (1.0 / 65536.0);
     s.object = owner(s.px);
+#if MAPS
+#if !SURFACE
+    // The painted maps under the sample (the G-buffer's; 1 on an object without maps).
+    s.paint = textureLoad(painted_tex, s.px, 0);
+#endif
+#endif
     return s;
 }
 
@@ -164,7 +170,7 @@ fn candidate(local: u32) -> Candidate {
     }
 #endif
 #if DENSITY
-    if (c.keep == 1u && !(density_draw(c.id) < style_of(c.s.object).density)) {
+    if (c.keep == 1u && !(density_draw(c.id) < cell_density(c.s))) {
         c.keep = 0u;
     }
 #endif
@@ -173,10 +179,20 @@ fn candidate(local: u32) -> Candidate {
 }
 
 #if DENSITY
-// The draw a grid cell's density test compares with its style's density: uniform in [0, 1),
-// from its own branch of the stroke's hash chain.
+// The draw a grid cell's density test compares with its density: uniform in [0, 1), from its
+// own branch of the stroke's hash chain.
 fn density_draw(id: u32) -> f32 {
     return unit_float(pcg(stroke_hash(id) ^ 0x9e3779b9u));
+}
+
+// A grid cell's chance of a stroke: its style's density, times the painted density under its
+// sample (MAPS).
+fn cell_density(s: Sample) -> f32 {
+#if MAPS
+    return style_of(s.object).density * s.paint.x;
+#else
+    return style_of(s.object).density;
+#endif
 }
 #endif
 

@@ -19,8 +19,9 @@
 // finer layer keeps a candidate only where the colour mips at its stroke scale and the
 // coarser layer's differ. DENSITY (screen anchor, a style's strokes.density not 1) keeps a cell
 // with its style's density as its chance; OPACITY (a style's brush.opacity not 1) scales each
-// stroke's alpha by its style's. MAPS (surface anchor, an object with painted maps) scales a
-// seed's rank threshold, size, opacity and colour variance by the maps at the seed.
+// stroke's alpha by its style's. MAPS (an object with painted maps) scales a seed's rank
+// threshold (a cell's chance, on the screen anchor), size, opacity and colour variance by the
+// maps at the seed (under the cell's sample).
 
 #if DEPTH_TEXTURE
 fn linear_depth(d: f32) -> f32 {

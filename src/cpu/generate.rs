@@ -55,7 +55,11 @@ pub fn sample_point_in(
         px,
         pos: [px.0 as f32 + frac(fixed.0), px.1 as f32 + frac(fixed.1)],
         object: owner(g, px),
-        paint: [1.0; 4],
+        // The painted maps under the sample, where the G-buffer has them (`MAPS`, screen).
+        paint: match g.painted.is_empty() {
+            true => [1.0; 4],
+            false => g.painted[g.index(px.0, px.1)],
+        },
     }
 }
 
@@ -245,7 +249,7 @@ pub fn make_stroke(
     s: &Sample,
 ) -> Stroke {
     let mut st = style_of(p, v, styles, s.object);
-    if v.maps && v.surface.is_some() {
+    if v.maps {
         st.length_px *= s.paint[1];
         st.color_var *= s.paint[3];
     }
@@ -323,16 +327,30 @@ pub fn density_draw(p: &StrokeParams, id: u32) -> f32 {
     unit_float(pcg(stroke_hash(p, id) ^ 0x9e37_79b9))
 }
 
-/// The `DENSITY` test of `candidate`: whether a covered cell of `object` keeps its stroke
-/// (always without the variant).
+/// The `DENSITY` test of `candidate`: whether covered cell `s` keeps its stroke, by its
+/// style's density times (`MAPS`) the painted one under it (always without the variant).
 pub fn dense_enough(
     p: &StrokeParams,
     v: &GenerateVariant,
     styles: &[ObjectStyle],
     id: u32,
-    object: u32,
+    s: &Sample,
 ) -> bool {
-    !v.density || density_draw(p, id) < style_of(p, v, styles, object).density
+    let density = style_of(p, v, styles, s.object).density;
+    let density = if v.maps {
+        density * s.paint[0]
+    } else {
+        density
+    };
+    !v.density || density_draw(p, id) < density
+}
+
+/// The `MAPS` step of the screen anchor's `emit`: the stroke's alpha times the painted
+/// opacity under its sample (nothing without the variant).
+pub fn apply_painted_opacity(v: &GenerateVariant, stroke: &mut Stroke, s: &Sample) {
+    if v.maps {
+        stroke.color = scale_alpha(stroke.color, s.paint[2]);
+    }
 }
 
 /// The `OPACITY` step of `emit`: the stroke's alpha times its style's opacity (nothing
@@ -367,8 +385,8 @@ pub fn keep_flag(
     if id >= p.candidates {
         return 0;
     }
-    let object = sample_point(p, g, id, stroke_hash(p, id)).object;
-    (object != 0 && dense_enough(p, v, styles, id, object)) as u32
+    let s = sample_point(p, g, id, stroke_hash(p, id));
+    (s.object != 0 && dense_enough(p, v, styles, id, &s)) as u32
 }
 
 /// The `count` entry point: kept cells per block.
@@ -408,6 +426,7 @@ pub fn emit(
                     let h = stroke_hash(p, id);
                     let s = sample_point(p, g, id, h);
                     let mut stroke = make_stroke(p, v, g, styles, id, h, &s);
+                    apply_painted_opacity(v, &mut stroke, &s);
                     apply_opacity(p, v, styles, &mut stroke, s.object);
                     out[index as usize] = stroke;
                 }
@@ -502,7 +521,7 @@ pub fn layered_strokes(
         }
         let id = layer.id_base + local;
         let s = sample_point_in(p, g, (layer.grid_w, layer.cell), local, stroke_hash(p, id));
-        (s.object != 0 && detailed(g, layer, &s) && dense_enough(p, v, styles, id, s.object))
+        (s.object != 0 && detailed(g, layer, &s) && dense_enough(p, v, styles, id, &s))
             .then_some((id, s))
     };
     let mut counts = vec![0u32; p.num_blocks.max(1) as usize];
@@ -524,6 +543,7 @@ pub fn layered_strokes(
                     let index = offsets[(layer.block_base + block) as usize] + local;
                     if index < p.capacity {
                         let mut stroke = make_stroke(&lp, v, g, &ls, id, stroke_hash(p, id), &s);
+                        apply_painted_opacity(v, &mut stroke, &s);
                         apply_opacity(p, v, styles, &mut stroke, s.object);
                         out[index as usize] = stroke;
                     }

@@ -32,6 +32,10 @@ pub struct GBufferImages {
     pub object: Vec<u32>,
     /// The colour's mip levels past the first (a layered frame; else empty), as stored.
     pub mips: Vec<MipImage>,
+    /// Each texel's painted maps (density, size, opacity and colour-variance scales, 8-bit
+    /// texels as k / 255); empty when the frame writes none (all but a screen-anchor frame
+    /// with painted maps).
+    pub painted: Vec<[f32; 4]>,
 }
 
 /// One mip level of the G-buffer colour.

@@ -99,7 +99,8 @@ impl Renderer {
             gbuffer: GBufferVariant {
                 normals: readback.normals,
                 ..self.gbuffer_variant(s, objects)
-            },
+            }
+            .with_painted(screen_maps(frame)),
             brushes: s.frame_brushes(&frame.own_styles()).0,
             brush_filter: s.accuracy.brush_filter,
             canvas: s.effects.canvas.then_some(s.canvas_size),
@@ -170,4 +171,13 @@ impl Renderer {
             .uniform_bytes
             .fetch_add(bytes, Ordering::Relaxed);
     }
+}
+
+/// Whether a frame writes the painted maps' attachment: the compute pipeline on the screen
+/// anchor, with a mesh that has painted maps (the surface anchor reads them at its seeds).
+fn screen_maps(frame: &Frame<'_>) -> bool {
+    let s = frame.settings;
+    s.pipeline != Pipeline::Vertex
+        && s.anchor == crate::settings::effects::Anchor::Screen
+        && frame.objects.iter().any(|o| o.mesh.maps().is_some())
 }

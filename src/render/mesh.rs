@@ -306,7 +306,8 @@ impl MeshHandle {
                 "painted map",
                 "painterly.mesh.maps",
                 bytemuck::cast_slice(m),
-                wgpu::BufferUsages::empty(),
+                // Read by the surface anchor's Generate, and by the G-buffer on the screen's.
+                wgpu::BufferUsages::VERTEX,
             )?),
             None => None,
         };

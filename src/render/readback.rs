@@ -336,6 +336,13 @@ impl Renderer {
                 .map(|b| u16::from_le_bytes([b[0], b[1]]) as u32)
                 .collect(),
         };
+        let painted = match &t.painted {
+            None => Vec::new(),
+            Some(m) => read_texture(&self.gpu, m, wgpu::TextureAspect::All, 4)?
+                .chunks_exact(4)
+                .map(|b| [b[0], b[1], b[2], b[3]].map(|k| k as f32 / 255.0))
+                .collect(),
+        };
         let direction: Vec<f32> = direction;
         Ok(GBufferImages {
             width: s.width,
@@ -345,6 +352,7 @@ impl Renderer {
             depth: bytemuck::pod_collect_to_vec(&depth),
             object,
             mips,
+            painted,
         })
     }
 }

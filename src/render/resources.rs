@@ -161,6 +161,8 @@ pub(crate) struct FrameResources {
     pub depth_view: wgpu::TextureView,
     pub depth_copy_view: Option<wgpu::TextureView>,
     pub object_ids_view: Option<wgpu::TextureView>,
+    /// The G-buffer's painted maps (screen anchor, a mesh with maps), if written.
+    pub maps_view: Option<wgpu::TextureView>,
     /// Each object's `ObjectStyle` (read by Generate variants with object ids), `style_slots`
     /// entries long.
     pub styles: wgpu::Buffer,
@@ -335,6 +337,7 @@ impl FrameResources {
             depth_view: view(&targets.depth),
             depth_copy_view: targets.depth_copy.as_ref().map(view),
             object_ids_view: targets.object_ids.as_ref().map(view),
+            maps_view: targets.painted.as_ref().map(view),
             styles: style_buffer(device, 1),
             style_slots: 1,
             written_styles: Vec::new(),

@@ -33,6 +33,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "DENSITY",
     "OPACITY",
     "MAPS",
+    "PAINTED",
     "SPLIT_STROKES",
     "DEPTH_COPY",
     "VERTEX_COLOR",

@@ -126,6 +126,7 @@ impl<'a> FrameContext<'a> {
                 res.key
                     .gbuffer
                     .for_mesh(colors, o.mesh.texture().is_some())
+                    .with_maps(o.mesh.maps().is_some())
                     .culled(o.back_faces_hidden(&frame.camera))
                     .underpainted(underpaint)
             })
@@ -134,12 +135,6 @@ impl<'a> FrameContext<'a> {
         let (own, styles) = ObjectStyle::of_frame(s, &own_styles);
         let painted = frame.objects.iter().any(|o| o.mesh.maps().is_some());
         let generate = generate.map(|g| g.with_frame_styles(&own, &styles, painted));
-        if painted && generate.is_some_and(|g| g.surface.is_none()) {
-            bail!(
-                "painted maps are read by the surface anchor only in this version: use \
-                 --anchor surface, or leave the style's maps out"
-            );
-        }
         let skinned = frame.objects.iter().any(|o| o.mesh.is_skinned());
         let shape = FrameShape::of(s, &layout, skinned, bench).with_outputs(res.key.outputs());
         Ok(Self {

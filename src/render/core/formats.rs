@@ -13,6 +13,9 @@ pub const OBJECT_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Uint;
 /// The normal attachment's format (`GBufferVariant::normals`): half floats, as the EXR holds
 /// them.
 pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// The painted maps' attachment's format (`GBufferVariant::painted`): the four scales, each in
+/// [0, 1] as the maps are, in 1/255 steps (the CPU twin reads the same bytes back).
+pub const PAINTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// The most objects one frame draws (the object ids' range).
 pub const MAX_OBJECTS: usize = u16::MAX as usize;
 

@@ -10,7 +10,9 @@ use crate::settings::Pipeline;
 use crate::settings::RenderSettings;
 use crate::settings::effects::{GBufferVariant, GenerateVariant, PaintVariant};
 
-use super::formats::{CANVAS_FORMAT, DEPTH_FORMAT, HEIGHT_FORMAT, OBJECT_ID_FORMAT};
+use super::formats::{
+    CANVAS_FORMAT, DEPTH_FORMAT, HEIGHT_FORMAT, OBJECT_ID_FORMAT, PAINTED_FORMAT,
+};
 use super::pass::FrameShape;
 
 /// The depth attachment's name in the plan: the pass that writes it is the G-buffer's.
@@ -81,6 +83,8 @@ pub(crate) struct PlanContext<'a> {
     pub direction: Option<Resource>,
     pub depth: Resource,
     pub object_ids: Option<Resource>,
+    /// The painted maps' attachment, where the G-buffer writes it.
+    pub painted: Option<Resource>,
     pub styles: Resource,
     pub frame_uniform: Resource,
     pub params: Resource,
@@ -110,11 +114,10 @@ impl<'a> PlanContext<'a> {
         let objects = styles.len();
         let (w, h) = (s.width, s.height);
         let vertex = s.pipeline == Pipeline::Vertex;
-        let gv = GBufferVariant::of(&s.effects, &s.accuracy).with_objects(if vertex {
-            1
-        } else {
-            objects
-        });
+        let screen = s.anchor == crate::settings::effects::Anchor::Screen;
+        let gv = GBufferVariant::of(&s.effects, &s.accuracy)
+            .with_objects(if vertex { 1 } else { objects })
+            .with_painted(painted && screen && !vertex);
         let (own, each) = ObjectStyle::of_frame(s, styles);
         let generate = (!vertex).then(|| {
             layout
@@ -165,7 +168,7 @@ impl<'a> PlanContext<'a> {
             mesh,
             objects,
             gv,
-            mv: gv.for_mesh(colors, textured),
+            mv: gv.for_mesh(colors, textured).with_maps(mesh.maps.is_some()),
             generate,
             paint,
             brushes,
@@ -177,6 +180,9 @@ impl<'a> PlanContext<'a> {
             object_ids: gv
                 .object_ids
                 .then(|| texture("gbuffer.object_ids", OBJECT_ID_FORMAT, w, h)),
+            painted: gv
+                .painted
+                .then(|| texture("gbuffer.painted", PAINTED_FORMAT, w, h)),
             styles: buffer(
                 "styles",
                 format!("ObjectStyle ({} B) x {objects}", size_of::<ObjectStyle>()),

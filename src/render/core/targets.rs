@@ -2,11 +2,13 @@
 //! ([`GBufferTargets`]) and the attachment locations a variant writes them at
 //! ([`attachment_formats`]), the canvas among them where the underpainting goes there.
 
-use super::formats::{DEPTH_COPY_FORMAT, DEPTH_FORMAT, NORMAL_FORMAT, OBJECT_ID_FORMAT};
+use super::formats::{
+    DEPTH_COPY_FORMAT, DEPTH_FORMAT, NORMAL_FORMAT, OBJECT_ID_FORMAT, PAINTED_FORMAT,
+};
 use crate::settings::effects::{GBufferVariant, Underpaint};
 
 /// The colour attachments of `variant` at their fixed locations (colour 0, direction 1, depth
-/// copy 2, object id 3, normal 4; `None` where the variant has none), trailing gaps dropped, and
+/// copy 2, object id 3, normal 4, painted maps 5; `None` where the variant has none), trailing gaps dropped, and
 /// then the canvas where the variant writes the underpainting ([`underpaint_location`]): the
 /// pipeline's targets and the pass's attachments both follow it.
 pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureFormat>> {
@@ -18,6 +20,7 @@ pub fn attachment_formats(variant: &GBufferVariant) -> Vec<Option<wgpu::TextureF
         variant.depth_copy.then_some(DEPTH_COPY_FORMAT),
         variant.object_ids.then_some(OBJECT_ID_FORMAT),
         variant.normals.then_some(NORMAL_FORMAT),
+        variant.painted.then_some(PAINTED_FORMAT),
     ];
     while f.last() == Some(&None) {
         f.pop();
@@ -69,6 +72,8 @@ pub struct GBufferTargets {
     pub object_ids: Option<wgpu::Texture>,
     /// The view-space normal (Rgba16Float), where the variant writes it.
     pub normals: Option<wgpu::Texture>,
+    /// The painted maps under each pixel (Rgba8Unorm), where the variant writes them.
+    pub painted: Option<wgpu::Texture>,
 }
 
 /// A `w` x `h` render target of one mip level that passes read and the frame reads back.
@@ -166,6 +171,15 @@ impl GBufferTargets {
                     device,
                     "painterly.gbuffer.normals",
                     NORMAL_FORMAT,
+                    width,
+                    height,
+                )
+            }),
+            painted: v.painted.then(|| {
+                target(
+                    device,
+                    "painterly.gbuffer.painted",
+                    PAINTED_FORMAT,
                     width,
                     height,
                 )

@@ -15,6 +15,10 @@
 //!   and gives it that object's style. A lone object needs none: coverage says it all.
 //! - `normals`, **Rgba16Float**, only in a frame that reads it back for the EXR's `N` layer
 //!   (`Readback::normals`): the shaded view-space normal, w 1 on the objects. No pass reads it.
+//! - `painted`, **Rgba8Unorm**, only in a screen-anchor frame of which a mesh has painted maps:
+//!   the density, size, opacity and colour-variance scales under each pixel, interpolated from
+//!   the object's vertices (its maps read as a vertex buffer), 1 on an object without maps.
+//!   Generate reads them under each cell's sample, as the surface anchor reads them at a seed.
 //!
 //! One pipeline per [`GBufferVariant`]: without the direction there is no direction vertex
 //! attribute, no projection code, no second colour target.
@@ -78,6 +82,8 @@ const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
 /// sampling.
 const MATERIAL_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x2, 5 => Uint32, 6 => Uint32];
+/// The painted maps' vertex buffer (`MAPS`): four scales a vertex.
+const MAPS_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![7 => Float32x4];
 
 /// The G-buffer pipeline of one variant and its two bind group layouts.
 pub struct GBufferPass {
@@ -104,6 +110,8 @@ pub struct ObjectDraw<'a> {
     pub material: Option<&'a wgpu::Buffer>,
     /// Group 2 (the texture), where the variant samples it.
     pub material_bg: Option<&'a wgpu::BindGroup>,
+    /// The painted maps' vertex buffer, where the variant reads it (`MAPS`).
+    pub maps: Option<&'a wgpu::Buffer>,
     /// The mesh's vertex buffer.
     pub vertices: &'a wgpu::Buffer,
     /// The mesh's index buffer.
@@ -169,6 +177,13 @@ impl GBufferPass {
                 array_stride: size_of::<MaterialVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: material_attributes,
+            }));
+        }
+        if variant.maps {
+            buffers.push(Some(wgpu::VertexBufferLayout {
+                array_stride: 16,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &MAPS_ATTRIBUTES,
             }));
         }
         let targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
@@ -328,13 +343,15 @@ impl GBufferPass {
             })
         };
         let depth = view(&targets.depth);
-        // Location order (attachment_formats): colour, direction, depth copy, object id, normal.
+        // Location order (attachment_formats): colour, direction, depth copy, object id, normal,
+        // painted maps.
         let views: Vec<Option<wgpu::TextureView>> = [
             Some(&targets.color),
             targets.direction.as_ref(),
             targets.depth_copy.as_ref(),
             targets.object_ids.as_ref(),
             targets.normals.as_ref(),
+            targets.painted.as_ref(),
         ]
         .into_iter()
         .map(|t| t.map(view))
@@ -356,6 +373,8 @@ impl GBufferPass {
             wgpu::Color::TRANSPARENT,
             // No normal (and w 0) on the background.
             wgpu::Color::TRANSPARENT,
+            // No scaling on the background (no stroke is born there).
+            wgpu::Color::WHITE,
         ];
         let mut attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
             .iter()
@@ -417,8 +436,13 @@ impl GBufferPass {
                 pass.set_bind_group(3, bg, &[]);
             }
             pass.set_vertex_buffer(0, o.vertices.slice(..));
+            let mut slot = 1;
             if let Some(m) = o.material {
-                pass.set_vertex_buffer(1, m.slice(..));
+                pass.set_vertex_buffer(slot, m.slice(..));
+                slot += 1;
+            }
+            if let Some(m) = o.maps {
+                pass.set_vertex_buffer(slot, m.slice(..));
             }
             pass.set_index_buffer(o.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..o.index_count, 0, 0..1);
@@ -470,6 +494,13 @@ impl PassNode for Node {
                 (m.vertices.len() * size_of::<MaterialVertex>()) as u64,
             ));
         }
+        if let Some(m) = mesh.maps.as_ref().filter(|_| mv.maps) {
+            reads.push(buffer(
+                "mesh.maps",
+                "[f32; 4] (16 B) a vertex: the painted maps, as a vertex buffer",
+                (m.len() * 16) as u64,
+            ));
+        }
         if let Some(m) = mesh.material.as_ref().filter(|_| mv.texture) {
             let (tw, th) = m.layer_size();
             reads.push(Resource {
@@ -491,6 +522,7 @@ impl PassNode for Node {
         writes.extend(p.direction.clone());
         writes.push(p.depth.clone());
         writes.extend(p.object_ids.clone());
+        writes.extend(p.painted.clone());
         if p.underpaint_in_gbuffer {
             // The underpainting, into the canvas paint then loads.
             writes.push(p.paint_canvas());
@@ -533,6 +565,7 @@ impl PassNode for Node {
                     .material_vertices()
                     .filter(|_| pass.variant.material()),
                 material_bg: material_bg.as_ref(),
+                maps: o.mesh.maps().filter(|_| pass.variant.maps),
                 vertices: o.mesh.vertices(),
                 indices: o.mesh.indices(),
                 index_count: o.mesh.index_count(),

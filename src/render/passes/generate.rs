@@ -156,6 +156,8 @@ pub enum GenerateBinding {
     Runs,
     /// Surface anchor with painted maps (`MAPS`): the object's per-vertex map values.
     Maps,
+    /// Screen anchor with painted maps (`MAPS`): the G-buffer's painted-maps attachment.
+    Painted,
 }
 
 impl GenerateBinding {
@@ -182,6 +184,7 @@ impl GenerateBinding {
             variant.curve.then_some(Curves),
             variant.surface.map(|_| Runs),
             (variant.maps && variant.surface.is_some()).then_some(Maps),
+            (variant.maps && variant.surface.is_none()).then_some(Painted),
         ]
         .into_iter()
         .flatten()
@@ -199,7 +202,9 @@ impl GenerateBinding {
         let n = self.number();
         match self {
             Self::Params | Self::Surface | Self::Layer => uniform_entry(n, ShaderStages::COMPUTE),
-            Self::Color | Self::Direction => texture_entry(n, ShaderStages::COMPUTE, float),
+            Self::Color | Self::Direction | Self::Painted => {
+                texture_entry(n, ShaderStages::COMPUTE, float)
+            }
             Self::Depth if variant.depth_copy => {
                 texture_entry(n, ShaderStages::COMPUTE, TextureSampleType::Uint)
             }
@@ -247,6 +252,8 @@ pub struct GenerateResources<'a> {
     pub surface: Option<SurfaceResources<'a>>,
     /// The G-buffer's object ids, if written.
     pub object_ids: Option<&'a wgpu::TextureView>,
+    /// The G-buffer's painted maps, if written (screen anchor).
+    pub painted: Option<&'a wgpu::TextureView>,
     /// Each object's style (frames with object ids).
     pub styles: &'a wgpu::Buffer,
     /// The layer's uniform, in a layered frame.
@@ -355,6 +362,9 @@ impl GeneratePass {
                     GenerateBinding::KeepWords => r.keep_words.as_entire_binding(),
                     GenerateBinding::ObjectIds => R::TextureView(r.object_ids.ok_or(
                         "the Generate variant reads object ids the G-buffer does not write",
+                    )?),
+                    GenerateBinding::Painted => R::TextureView(r.painted.ok_or(
+                        "the Generate variant reads painted maps the G-buffer does not write",
                     )?),
                     GenerateBinding::Styles => r.styles.as_entire_binding(),
                     GenerateBinding::Curves => r
@@ -617,6 +627,10 @@ fn plan_rows(p: &PlanContext<'_>) -> Option<PlanRows> {
     }
     if v.reads_depth() {
         emit_reads.push(p.depth.clone());
+    }
+    if let Some(m) = p.painted.as_ref().filter(|_| v.maps && v.surface.is_none()) {
+        count_reads.push(m.clone());
+        emit_reads.push(m.clone());
     }
     let kind = if v.surface.is_some() {
         // Each object's seeds, each cluster's prefix by rank as the view allows.

@@ -28,6 +28,13 @@ pub struct GBufferVariant {
     pub normals: bool,
     /// Compare each fragment with the shadow map (group 3; the `shadows` effect).
     pub shadows: bool,
+    /// Write the painted maps (density, size, opacity and colour-variance scales) to an
+    /// Rgba8Unorm attachment: only in a screen-anchor frame of which a mesh has painted maps,
+    /// whose Generate reads them under each cell's sample (`GenerateVariant::maps`).
+    pub painted: bool,
+    /// This object's draw reads its mesh's painted maps as a vertex buffer (else it writes
+    /// 1, no scaling, where `painted`).
+    pub maps: bool,
     /// Skip back faces (pipeline state, no shader code): only for an object whose mesh is a
     /// closed surface wound outwards seen from outside, where no back face is ever the nearest
     /// ([`crate::scene::mesh::closed`]); the picture is the same without them.
@@ -113,14 +120,15 @@ pub struct GenerateVariant {
     pub layers: bool,
     /// Curve strokes: emit traces each stroke along the field into the curve buffer.
     pub curve: bool,
-    /// Screen anchor: some style's `strokes.density` is not 1, and a candidate is kept with
-    /// its style's density as its chance (the surface anchor thins its seeds on the CPU side,
+    /// Screen anchor: some style's `strokes.density` is not 1 (or a mesh has painted maps),
+    /// and a candidate is kept with its style's density (times the painted one) as its chance (the surface anchor thins its seeds on the CPU side,
     /// with no shader code).
     pub density: bool,
     /// Some style's `brush.opacity` is not 1: emit scales each stroke's alpha by it.
     pub opacity: bool,
-    /// Surface anchor: an object has painted maps, which each seed interpolates (binds the
-    /// objects' map buffers).
+    /// An object has painted maps: the surface anchor interpolates them at each seed (binds
+    /// the objects' map buffers), the screen anchor reads them under each cell's sample from
+    /// the G-buffer's painted-maps attachment (and tests each cell's density by them).
     pub maps: bool,
 }
 
@@ -341,8 +349,24 @@ impl GBufferVariant {
             object_ids: false,
             normals: false,
             shadows: e.shadows,
+            painted: false,
+            maps: false,
             cull_back: false,
             underpaint: None,
+        }
+    }
+
+    /// The variant of a frame that writes the painted-maps attachment (`painted`).
+    pub fn with_painted(self, painted: bool) -> Self {
+        Self { painted, ..self }
+    }
+
+    /// The variant one object's draw uses where its mesh has painted maps (`maps`): read only
+    /// where the frame writes the attachment.
+    pub fn with_maps(self, maps: bool) -> Self {
+        Self {
+            maps: maps && self.painted,
+            ..self
         }
     }
 
@@ -406,6 +430,12 @@ impl GBufferVariant {
         if self.shadows {
             d.push("SHADOW");
         }
+        if self.painted {
+            d.push("PAINTED");
+            if self.maps {
+                d.push("MAPS");
+            }
+        }
         if let Some(u) = self.underpaint {
             d.push("UNDERPAINT");
             if u.cover {
@@ -443,16 +473,27 @@ impl GBufferVariant {
                                     object_ids,
                                     normals,
                                     shadows,
+                                    painted: false,
+                                    maps: false,
                                     cull_back: false,
                                     underpaint: None,
                                 };
-                                v.push(variant);
-                                // The underpainting's location follows the others'.
-                                for cover in [false, true] {
-                                    v.push(variant.underpainted(Some(Underpaint {
-                                        format: wgpu::TextureFormat::Rgba8Unorm,
-                                        cover,
-                                    })));
+                                // The painted maps' attachment, read by an object or not
+                                // (its code is the same at every precision).
+                                let mut painted = vec![variant];
+                                if precision == Precision::U8 {
+                                    painted.push(variant.with_painted(true));
+                                    painted.push(variant.with_painted(true).with_maps(true));
+                                }
+                                for variant in painted {
+                                    v.push(variant);
+                                    // The underpainting's location follows the others'.
+                                    for cover in [false, true] {
+                                        v.push(variant.underpainted(Some(Underpaint {
+                                            format: wgpu::TextureFormat::Rgba8Unorm,
+                                            cover,
+                                        })));
+                                    }
                                 }
                             }
                         }
@@ -579,7 +620,7 @@ impl GenerateVariant {
         if self.opacity {
             d.push("OPACITY");
         }
-        if self.maps && self.surface.is_some() {
+        if self.maps {
             d.push("MAPS");
         }
         d
@@ -599,9 +640,12 @@ impl GenerateVariant {
         } else {
             std::slice::from_ref(own)
         };
+        let v = self.with_styles(styles);
         Self {
-            maps: painted && self.surface.is_some(),
-            ..self.with_styles(styles)
+            maps: painted,
+            // The screen anchor tests each cell's painted density.
+            density: v.density || (painted && self.surface.is_none()),
+            ..v
         }
     }
 
@@ -660,7 +704,9 @@ impl GenerateVariant {
                     opacity,
                     object_ids: opacity,
                     layers: density,
-                    maps: x.surface.is_some() && density,
+                    // Maps: with the density test (on the screen anchor, which tests each
+                    // cell's painted density by it).
+                    maps: density,
                     ..*x
                 })
             })

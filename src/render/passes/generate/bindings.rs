@@ -56,6 +56,7 @@ fn generate_resources<'a>(
         keep_words: &res.keep_words,
         surface,
         object_ids: res.object_ids_view.as_ref(),
+        painted: res.maps_view.as_ref(),
         styles: &res.styles,
         layer,
         curves: res.curves.as_ref(),
