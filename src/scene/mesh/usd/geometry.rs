@@ -204,8 +204,8 @@ pub(super) fn read_mesh(
             skipped += 1;
         } else if !holes.contains(&(f as i32)) {
             let mut ids = Vec::with_capacity(n);
-            for c in corner..corner + n {
-                let p = indices[c] as usize;
+            for (c, &p) in indices.iter().enumerate().skip(corner).take(n) {
+                let p = p as usize;
                 let key = [
                     p as u32,
                     slot(&normals, f, c, p),
