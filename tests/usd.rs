@@ -436,6 +436,18 @@ fn bad_and_partial_usd_files_are_said_so() {
         .expect("a broken binary file is refused")
         .to_string();
     assert!(e.contains("garbage.usdc"), "{e}");
+    // A binary file the fuzzer made, whose section size overflows inside the openusd crate
+    // (a panic there, caught): an error naming the file.
+    let crash = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/seeds/usd/crash-usdc-section-size-overflow.usdc");
+    let e = load_model(&crash)
+        .err()
+        .expect("the fuzzer's file is refused")
+        .to_string();
+    assert!(
+        e.contains("crash-usdc-section-size-overflow.usdc") && e.contains("broken"),
+        "{e}"
+    );
     let none = dir.path().join("empty.usda");
     std::fs::write(
         &none,

@@ -75,13 +75,48 @@ pub fn load_usd(path: &Path) -> Result<LoadedModel, MeshError> {
         reason,
     };
     let name = path.to_string_lossy().into_owned();
-    let stage = usd::Stage::open(&name)
-        .map_err(|e| fail(format!("cannot be read as USD: {}", one_line(&e))))?;
-    for e in stage.composition_errors() {
-        log::warn!("{shown}: {e}");
-    }
-    let reader = Reader::new(&stage, &shown, path.parent());
-    reader.read().map_err(fail)
+    caught(|| {
+        let stage = usd::Stage::open(&name)
+            .map_err(|e| format!("cannot be read as USD: {}", one_line(&e)))?;
+        for e in stage.composition_errors() {
+            log::warn!("{shown}: {e}");
+        }
+        Reader::new(&stage, &shown, path.parent()).read()
+    })
+    .map_err(fail)
+}
+
+std::thread_local! {
+    /// Whether this thread is inside [`caught`]: the panic hook stays quiet there.
+    static READING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` (the USD crate's parsing and composition, and the reading of what it composed),
+/// a panic in it an error: the `openusd` crate panics on some broken files (a binary file's
+/// section size past what can be allocated, found by `fuzz/fuzz_targets/usd_load.rs`). The
+/// process's panic hook is wrapped once so that it says nothing of a panic caught here, and
+/// reports any other as before.
+fn caught<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let before = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !READING.with(|r| r.get()) {
+                before(info);
+            }
+        }));
+    });
+    let was = READING.with(|r| r.replace(true));
+    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    READING.with(|r| r.set(was));
+    out.unwrap_or_else(|panic| {
+        let why = (panic.downcast_ref::<&str>().map(|s| s.to_string()))
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no reason given".into());
+        Err(format!(
+            "cannot be read as USD: the USD reader gave up on it ({why}); the file is broken"
+        ))
+    })
 }
 
 /// An error and its causes on one line.
