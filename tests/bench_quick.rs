@@ -184,6 +184,7 @@ fn quick_effects_bench_prices_every_effect() {
         "screen anchor",
         "screen anchor, style: density 0.5",
         "painted maps of ones",
+        "screen anchor, painted maps of ones",
         "two knots",
         "two knots, two brushes",
     ] {

@@ -104,14 +104,19 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
         push(crypto_label(side), &|_| {})?;
     }
     push("painted maps of ones".into(), &|_| {})?;
+    // The screen anchor's maps: the G-buffer writes them (a vertex buffer, an attachment),
+    // Generate reads them under each cell.
+    push("screen anchor, painted maps of ones".into(), &|s| s.anchor = screen)?;
     // Brushes per style: a second, smaller knot in front of the first with the scene's
     // brush, then with its own (the paint pass's BRUSHES variant: a brush array and a
     // lookup per stroke).
     push("two knots".into(), &|_| {})?;
     push("two knots, two brushes".into(), &|_| {})?;
     let n = out.len();
-    let (_, scene, _) = &mut out[n - 3];
-    scene.mesh.maps = Some(vec![[1.0; 4]; scene.mesh.vertices.len()]);
+    for k in [n - 4, n - 3] {
+        let (_, scene, _) = &mut out[k];
+        scene.mesh.maps = Some(vec![[1.0; 4]; scene.mesh.vertices.len()]);
+    }
     for (i, brush) in [
         (n - 2, None),
         (n - 1, Some(crate::scene::brush::BrushKind::Flat)),
