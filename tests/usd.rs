@@ -81,7 +81,8 @@ fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
 }
 
 /// Every mesh's triangles in world space, its authored normals and its colours (displayColor,
-/// or the bound material's diffuse colour) are pxr's, within 1e-5, in both formats.
+/// or the bound material's diffuse colour) are pxr's, within 1e-5, in the three formats (the
+/// package's texture read from inside it).
 #[test]
 fn meshes_are_what_pxr_composes() {
     let Some(dir) = scenes() else { return };
@@ -92,7 +93,7 @@ fn meshes_are_what_pxr_composes() {
     } else {
         0.0
     });
-    for file in ["still.usda", "still.usdc"] {
+    for file in ["still.usda", "still.usdc", "still.usdz"] {
         let model = load_model(&dir.join(file)).unwrap();
         let m = &model.mesh;
         let meshes = r["meshes"].as_array().unwrap();
@@ -263,6 +264,44 @@ fn time_samples_move_the_meshes_as_pxr_does() {
             );
         }
     }
+}
+
+/// Meshes that move by their time samples (the spinning pyramid's transform, the waving sheet's
+/// points) keep their surface strokes: of the frame's strokes one frame apart (at 24 frames a
+/// second), at least 90 % are drawn again by id.
+#[test]
+fn moving_points_keep_their_strokes() {
+    use painterly::render::Readback;
+    use painterly::settings::scene_file::{ModelSource, SceneSpec};
+    let Some(dir) = scenes() else { return };
+    let mut spec = SceneSpec::builtin("knot").unwrap();
+    spec.model = ModelSource::File(dir.join("anim.usda"));
+    spec.settings.width = 480;
+    spec.settings.height = 270;
+    spec.settings.anchor = painterly::settings::effects::Anchor::Surface;
+    let (mut scene, _) = spec.build().unwrap();
+    let ids = |scene: &painterly::scene::Scene| -> std::collections::HashSet<u32> {
+        let f = common::renderer()
+            .render(scene, &spec.settings, Readback::ALL)
+            .unwrap();
+        f.strokes.unwrap().iter().map(|s| s.id).collect()
+    };
+    let mut kept = Vec::new();
+    for frame in [3.0f32, 10.0, 18.0] {
+        scene.time = frame / 24.0;
+        let a = ids(&scene);
+        scene.time = (frame + 1.0) / 24.0;
+        let b = ids(&scene);
+        let share = a.intersection(&b).count() as f64 / a.len() as f64;
+        eprintln!(
+            "frame {frame} to {}: {:.1} % of {} strokes kept",
+            frame + 1.0,
+            100.0 * share,
+            a.len()
+        );
+        kept.push(share);
+    }
+    assert!(kept.iter().all(|&k| k >= 0.9), "{kept:?}");
 }
 
 /// A moving camera's time samples move the scene's camera: at each time, looking through it

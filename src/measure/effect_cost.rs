@@ -106,7 +106,9 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
     push("painted maps of ones".into(), &|_| {})?;
     // The screen anchor's maps: the G-buffer writes them (a vertex buffer, an attachment),
     // Generate reads them under each cell.
-    push("screen anchor, painted maps of ones".into(), &|s| s.anchor = screen)?;
+    push("screen anchor, painted maps of ones".into(), &|s| {
+        s.anchor = screen
+    })?;
     // Brushes per style: a second, smaller knot in front of the first with the scene's
     // brush, then with its own (the paint pass's BRUSHES variant: a brush array and a
     // lookup per stroke).

@@ -5,7 +5,8 @@ usage: usd_scenes.py OUT_DIR
 
 Writes OUT_DIR/asset.usda (a pyramid, referenced and instanced by the others), still.usda (every
 kind of prim and arc painterly reads, Z up in centimetres), still.usdc (the same stage flattened
-into the binary format), anim.usda (time samples), and for each scene SCENE.json:
+into the binary format), still.usdz (still.usda packaged with the asset and the texture),
+anim.usda (time samples), and for each scene SCENE.json:
 
 - `meters_per_unit`, `up_axis`, `start`, `end`, `tcps`: the stage's metadata;
 - `meshes`: per drawn mesh (instance proxies and point-instancer instances included, each
@@ -24,7 +25,7 @@ import struct
 import sys
 import zlib
 
-from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade, Vt
+from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade, UsdUtils, Vt
 
 OUT = sys.argv[1]
 os.makedirs(OUT, exist_ok=True)
@@ -211,8 +212,9 @@ def write_still():
     sun = UsdLux.DistantLight.Define(stage, "/World/Sun")
     UsdGeom.Xformable(sun).AddRotateXYZOp().Set(Gf.Vec3f(40, 0, 30))
     stage.Save()
-    # The same stage, flattened into the binary format.
+    # The same stage, flattened into the binary format, and packaged with what it refers to.
     stage.Export(os.path.join(OUT, "still.usdc"))
+    UsdUtils.CreateNewUsdzPackage(Sdf.AssetPath(path), os.path.join(OUT, "still.usdz"))
     return stage
 
 

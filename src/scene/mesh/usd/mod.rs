@@ -81,7 +81,7 @@ pub fn load_usd(path: &Path) -> Result<LoadedModel, MeshError> {
         for e in stage.composition_errors() {
             log::warn!("{shown}: {e}");
         }
-        Reader::new(&stage, &shown, path.parent()).read()
+        Reader::new(&stage, &shown, path).read()
     })
     .map_err(fail)
 }
@@ -141,6 +141,8 @@ struct Reader<'s> {
     stage: &'s usd::Stage,
     file: &'s str,
     dir: Option<&'s Path>,
+    /// The scene's own file where it is a `.usdz` package (its textures are inside).
+    archive: Option<&'s Path>,
     /// File space (its up axis and units) to painterly's world (y up, metres).
     to_world: DMat4,
     /// The time code a still is read at, and time codes a second.
@@ -149,7 +151,13 @@ struct Reader<'s> {
 }
 
 impl<'s> Reader<'s> {
-    fn new(stage: &'s usd::Stage, file: &'s str, dir: Option<&'s Path>) -> Self {
+    fn new(stage: &'s usd::Stage, file: &'s str, path: &'s Path) -> Self {
+        let dir = path.parent();
+        let usdz = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let archive = (usdz.as_deref() == Some("usdz")).then_some(path);
         let meta = |k: &str| stage.stage_metadata(k).ok().flatten();
         let z_up = meta("upAxis").and_then(|v| token(&v)).as_deref() == Some("Z");
         // USD's fallback unit is the centimetre.
@@ -166,6 +174,7 @@ impl<'s> Reader<'s> {
             stage,
             file,
             dir,
+            archive,
             to_world: DMat4::from_scale(DVec3::splat(mpu)) * up,
             start: if stage.has_authored_time_code_range() {
                 stage.start_time_code()
@@ -652,7 +661,13 @@ impl<'s> Reader<'s> {
             Some(d) => d.join(file),
             None => file.into(),
         };
-        let index = match image::open(&path) {
+        let read = match self.usdz_entry(file) {
+            Some(bytes) => {
+                bytes.and_then(|b| image::load_from_memory(&b).map_err(|e| e.to_string()))
+            }
+            None => image::open(&path).map_err(|e| e.to_string()),
+        };
+        let index = match read {
             Ok(img) => {
                 out.push(AlbedoTexture {
                     image: img.to_rgba8(),
@@ -662,12 +677,34 @@ impl<'s> Reader<'s> {
                 out.len() as u32 - 1
             }
             Err(e) => {
-                self.warn(format!("texture {}: {e}; drawn untextured", path.display()));
+                let at = match self.archive {
+                    Some(a) => format!("{file} in {}", a.display()),
+                    None => path.display().to_string(),
+                };
+                self.warn(format!("texture {at}: {e}; drawn untextured"));
                 NO_TEXTURE
             }
         };
         seen.push((file.to_string(), index));
         index
+    }
+
+    /// The bytes of `file` inside the `.usdz` the scene is (`None` for another file): a
+    /// package's textures are its entries, named from its root.
+    fn usdz_entry(&self, file: &str) -> Option<Result<Vec<u8>, String>> {
+        use std::io::Read;
+        let archive = self.archive?;
+        let name = file.trim_start_matches("./");
+        Some((|| {
+            let f = std::fs::File::open(archive).map_err(|e| e.to_string())?;
+            let mut zip = zip::ZipArchive::new(f).map_err(|e| e.to_string())?;
+            let mut entry = zip
+                .by_name(name)
+                .map_err(|_| "the package has no such entry".to_string())?;
+            let mut bytes = Vec::new();
+            entry.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+            Ok(bytes)
+        })())
     }
 
     /// Camera `path` at the start, with UsdGeom's fallbacks for what it leaves unauthored.
