@@ -513,3 +513,34 @@ fn bad_and_partial_usd_files_are_said_so() {
         "{e}"
     );
 }
+
+/// The program reads a USD file in a child process first: files on which the openusd crate
+/// aborts (an allocation of a size read from the file) or reaches for 16 GB (both found by the
+/// fuzzer) end as an error naming the file and a non-zero exit, never a crash, with no picture.
+#[test]
+fn files_the_usd_crate_crashes_on_are_errors_of_the_program() {
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/usd");
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["crash-usdc-array-allocation.usdc", "oom-usdc-16-gb.usdc"] {
+        let png = dir.path().join("out.png");
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_painterly"))
+            .args(["render", "--width", "64", "--height", "64", "--model"])
+            .arg(seeds.join(name))
+            .arg("--out")
+            .arg(&png)
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stderr);
+        eprintln!(
+            "{name}: {:?}, {}",
+            out.status,
+            said.lines().last().unwrap_or("")
+        );
+        assert_eq!(out.status.code(), Some(1), "{name}: {said}");
+        assert!(
+            said.contains(name) && said.contains("crashed on it"),
+            "{name}: {said}"
+        );
+        assert!(!png.exists(), "{name}: a picture was written");
+    }
+}

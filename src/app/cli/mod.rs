@@ -55,8 +55,68 @@ enum Command {
     Params(params::ParamsArgs),
 }
 
+/// The environment variable that makes this program a USD probe of the file it names.
+const USD_PROBE: &str = "PAINTERLY_USD_PROBE";
+
+/// Caps the address space of a USD probe reading `path` at 8 GiB plus 64 times the file's
+/// size: a file of a few kilobytes can make the `openusd` crate touch 16 GB (found by
+/// the fuzzer), which the cap turns into a failed allocation, so a crash of the probe.
+fn limit_memory(path: &std::path::Path) {
+    #[cfg(unix)]
+    {
+        let size = std::fs::metadata(path).map_or(0, |m| m.len());
+        let cap = (8u64 << 30).saturating_add(size.saturating_mul(64));
+        let limit = libc::rlimit {
+            rlim_cur: cap as libc::rlim_t,
+            rlim_max: cap as libc::rlim_t,
+        };
+        // SAFETY: setrlimit reads the struct it is given; the probe's own limit only.
+        unsafe { libc::setrlimit(libc::RLIMIT_AS, &limit) };
+    }
+    #[cfg(not(unix))]
+    let _ = path;
+}
+
+/// Reads the USD file at `path` in a child process of this program first: the `openusd`
+/// crate aborts the process on some broken binary files (an allocation of a size read from
+/// the file, which fails), and that must end as an error naming the file, not as this
+/// program's crash. A child that read the file or refused it is fine (this process reads it
+/// again and says what it found); one that died is the error.
+fn probe_usd(path: &std::path::Path) -> Result<(), String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot start a probe of it: {e}"))?;
+    let out = std::process::Command::new(exe)
+        .env(USD_PROBE, path)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .map_err(|e| format!("cannot start a probe of it: {e}"))?;
+    if out.status.code().is_some() {
+        return Ok(());
+    }
+    let said = String::from_utf8_lossy(&out.stderr);
+    let why = said
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("no message");
+    Err(format!(
+        "cannot be read as USD: the USD reader crashed on it ({why}; {}); the file is broken",
+        out.status
+    ))
+}
+
 /// Runs the `painterly` command line with the process arguments.
 pub fn main() -> ExitCode {
+    if let Some(path) = std::env::var_os(USD_PROBE) {
+        // A child of this program reading a USD file first (see `probe_usd`): the exit
+        // status says whether it could; the parent reads it again and says what it found.
+        limit_memory(std::path::Path::new(&path));
+        return match crate::scene::mesh::usd::read_usd(std::path::Path::new(&path)) {
+            Ok(_) => ExitCode::SUCCESS,
+            Err(_) => ExitCode::FAILURE,
+        };
+    }
+    crate::scene::mesh::usd::set_probe(probe_usd);
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let command = cli

@@ -74,6 +74,19 @@ pub fn load_usd(path: &Path) -> Result<LoadedModel, MeshError> {
         path: shown.clone(),
         reason,
     };
+    if let Some(probe) = PROBE.get() {
+        probe(path).map_err(&fail)?;
+    }
+    read_usd(path)
+}
+
+/// [`load_usd`] without the probe: what a probing process runs.
+pub fn read_usd(path: &Path) -> Result<LoadedModel, MeshError> {
+    let shown = path.display().to_string();
+    let fail = |reason: String| MeshError::Usd {
+        path: shown.clone(),
+        reason,
+    };
     let name = path.to_string_lossy().into_owned();
     caught(|| {
         let stage = usd::Stage::open(&name)
@@ -84,6 +97,20 @@ pub fn load_usd(path: &Path) -> Result<LoadedModel, MeshError> {
         Reader::new(&stage, &shown, path).read()
     })
     .map_err(fail)
+}
+
+/// How [`load_usd`] first tries a file where the program set one ([`set_probe`]).
+type Probe = Box<dyn Fn(&Path) -> Result<(), String> + Send + Sync>;
+
+static PROBE: std::sync::OnceLock<Probe> = std::sync::OnceLock::new();
+
+/// Has [`load_usd`] run `probe` on each file before reading it, once per process (a later
+/// call is ignored): the `painterly` program reads the file in a child process of its own
+/// first, since the `openusd` crate aborts the process on some broken binary files (an
+/// allocation of a size read from the file, which fails; `fuzz/fuzz_targets/usd_load.rs`
+/// finds them), which no panic handler can catch. `probe` returns an error to refuse the file.
+pub fn set_probe(probe: impl Fn(&Path) -> Result<(), String> + Send + Sync + 'static) {
+    let _ = PROBE.set(Box::new(probe));
 }
 
 std::thread_local! {
