@@ -155,6 +155,12 @@ struct ObjectStyle {
     bleed: f32,
     // How strongly its strokes' relief is lit (paint.wgsl OBJECT_RELIEF).
     relief: f32,
+    // Its coarse-to-fine layers: a layered frame keeps its strokes of the first this many
+    // (generate/layers.wgsl OBJECT_LAYERS).
+    layers: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct DrawArgs {

@@ -126,10 +126,24 @@ fn a_single_polygon_of_100000_vertices_is_triangulated() {
 #[test]
 fn formats_painterly_does_not_read_are_named_with_those_it_does() {
     let dir = tempfile::tempdir().unwrap();
-    // A USD layer (what usdcat writes) once read as OBJ: "no vertices and no faces".
+    // A USD layer once read as OBJ ("no vertices and no faces"): now read as USD, and this
+    // one's mesh, without faces, is an error naming its prim; from bytes, USD is refused with
+    // what to do (its references are read beside its file).
     let usda =
         "#usda 1.0\ndef Mesh \"Box\" { point3f[] points = [(0, 0, 0), (1, 0, 0), (0, 1, 0)] }\n";
-    for (name, format) in [("box.usda", "USD"), ("Box.USDZ", "USD"), ("rig.fbx", "FBX")] {
+    let box_usda = dir.path().join("box.usda");
+    std::fs::write(&box_usda, usda).unwrap();
+    let e = painterly::scene::mesh::load_model(&box_usda)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("/Box: it has no faceVertexCounts"), "{e}");
+    let e = painterly::scene::mesh::parse_model(usda.as_bytes(), "box.usda")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("read from its file"), "{e}");
+    for (name, format) in [("rig.fbx", "FBX"), ("Scene.BLEND", "Blender (.blend)")] {
         let path = dir.path().join(name);
         std::fs::write(&path, usda).unwrap();
         let e = painterly::scene::mesh::load_model(&path)
@@ -137,7 +151,7 @@ fn formats_painterly_does_not_read_are_named_with_those_it_does() {
             .unwrap()
             .to_string();
         assert!(
-            e.contains(&format!("does not read {format} files")) && e.contains(".glb"),
+            e.contains(&format!("does not read {format} files")) && e.contains("USD (.usd"),
             "{name}: {e}"
         );
         let bytes = painterly::scene::mesh::parse_model(usda.as_bytes(), name)
@@ -146,7 +160,7 @@ fn formats_painterly_does_not_read_are_named_with_those_it_does() {
         assert!(bytes.to_string().contains(format), "{name}: {bytes}");
     }
     // The command line says the same and writes no picture.
-    let path = dir.path().join("box.usda");
+    let path = dir.path().join("rig.fbx");
     let png = dir.path().join("out.png");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_painterly"))
         .arg("render")
@@ -158,7 +172,7 @@ fn formats_painterly_does_not_read_are_named_with_those_it_does() {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        !out.status.success() && err.contains("does not read USD files"),
+        !out.status.success() && err.contains("does not read FBX files"),
         "{err}"
     );
     assert!(!png.exists());

@@ -54,7 +54,7 @@ proptest! {
             width: g.width, height: g.height, grid_w, grid_h, cell, candidates,
             capacity: cap.min(candidates), seed, num_blocks: candidates.div_ceil(WORKGROUP_SIZE),
             style: ObjectStyle { length_px: 12.0, width_ratio: 0.4, size_var, angle_var, color_var,
-                fallback_angle: -0.5, conf_min_sq: 0.09, density: 1.0, opacity: 1.0, brush: 0, bleed: 1.0, relief: 0.5 },
+                fallback_angle: -0.5, conf_min_sq: 0.09, density: 1.0, opacity: 1.0, brush: 0, bleed: 1.0, relief: 0.5, ..Default::default() },
             depth_gamma: 1.0, depth_ref: 3.0,
             scale_min: 0.5, scale_max: 2.0, near: 0.5, far: 10.0, tensor_radius, color_samples,
             ..Default::default()

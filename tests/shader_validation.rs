@@ -224,6 +224,11 @@ fn generate_variants_bind_only_what_they_read() {
             source.contains("painted_tex"),
             v.maps && v.surface.is_none()
         );
+        // The per-object layer test only where the objects' layers differ (screen anchor).
+        assert_eq!(
+            source.contains("style_of(s.object).layers"),
+            v.object_layers && v.layers && v.surface.is_none()
+        );
         // Object ids: the id texture, the styles buffer and the per-object style lookup only
         // in frames of several objects.
         assert_eq!(source.contains("object_tex"), v.object_ids);

@@ -443,6 +443,93 @@ fn each_object_has_its_own_relief() {
     }
 }
 
+/// Layers per style: three planes of 1, 2 and 3 coarse-to-fine layers paint, on their inner
+/// pixels, byte for byte what a frame of that many layers paints there, on both anchors (a
+/// layer's grid and strokes do not depend on how many layers the frame has). Only the screen
+/// anchor compiles a test for it (`OBJECT_LAYERS`); the surface anchor dispatches no seeds of
+/// an object past its layers.
+#[test]
+fn each_object_paints_its_own_layers() {
+    let p = planes();
+    let counts = [1u32, 2, 3];
+    for anchor in [Anchor::Screen, Anchor::Surface] {
+        let mut s = settings(anchor);
+        // Every cell of a finer layer (the planes have no detail to find).
+        s.layer_threshold = 0.0;
+        let style = |n: u32| StrokeStyle {
+            layers: Some(n),
+            ..s.style.clone()
+        };
+        let mixed = render(&p, &s, |k| style(counts[k]));
+        let v = mixed.generate.unwrap();
+        assert_eq!(
+            v.defines().contains(&"OBJECT_LAYERS"),
+            anchor == Anchor::Screen
+        );
+        assert_eq!(
+            mixed.layers.len(),
+            3,
+            "{anchor:?}: the frame paints the most layers"
+        );
+        if anchor == Anchor::Screen {
+            // The CPU twin follows the per-object test stroke for stroke.
+            let g = mixed.gbuffer.as_ref().unwrap();
+            let (cpu, args) = painterly::cpu::generate::layered_strokes(
+                &mixed.params,
+                &v,
+                g,
+                &mixed.styles,
+                &mixed.layers,
+            );
+            assert_eq!(args, mixed.args);
+            common::assert_strokes_match(mixed.strokes.as_ref().unwrap(), &cpu);
+        }
+        let g = mixed.gbuffer.as_ref().unwrap();
+        let (w, h) = (g.width as i64, g.height as i64);
+        // Pixels of plane k whose 13x13 neighbourhood is all plane k (a stroke's reach).
+        let inner = |i: usize| {
+            let (x, y) = (i as i64 % w, i as i64 / w);
+            let o = g.object[i];
+            (o > 0
+                && (-6..=6i64).all(|dy| {
+                    (-6..=6i64).all(|dx| {
+                        let (u, v) = (x + dx, y + dy);
+                        (0..w).contains(&u)
+                            && (0..h).contains(&v)
+                            && g.object[(v * w + u) as usize] == o
+                    })
+                }))
+            .then_some(o)
+        };
+        let mut drawn = [0usize; 3];
+        for (k, &n) in counts.iter().enumerate() {
+            let alone = render(&p, &s, |_| style(n));
+            let mut same = 0;
+            for (i, (a, b)) in mixed.image.pixels().zip(alone.image.pixels()).enumerate() {
+                if inner(i) == Some(k as u32 + 1) {
+                    assert_eq!(
+                        a,
+                        b,
+                        "{anchor:?}: pixel {i} of plane {} ({n} layers)",
+                        k + 1
+                    );
+                    same += 1;
+                }
+            }
+            assert!(same > 5000, "{anchor:?}: {same}");
+            drawn[k] = alone.args.instance_count as usize;
+        }
+        eprintln!(
+            "{anchor:?}: frames of 1, 2, 3 layers draw {drawn:?} strokes; three planes of 1, 2 and 3 layers {}",
+            mixed.args.instance_count
+        );
+        assert!(
+            drawn[0] < drawn[1] && drawn[1] < drawn[2],
+            "{anchor:?}: {drawn:?}"
+        );
+    }
+}
+
 /// A glTF file of one node whose two primitives, two quads side by side, have the materials
 /// "Fine" and "Broad" with these `extras` (JSON, or none).
 fn two_material_glb(fine: Option<&str>, broad: Option<&str>) -> Vec<u8> {

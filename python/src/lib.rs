@@ -110,7 +110,6 @@ fn params(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     Ok(rows)
 }
 
-/// The effects `effects=` switches, each with its default: {name: on}.
 /// The parameters a style may set per material or object (their names as `params()` gives
 /// them), in table order: what a style's dict and Blender's Material and Object panels take.
 #[pyfunction]
@@ -121,6 +120,7 @@ fn style_keys() -> Vec<String> {
         .collect()
 }
 
+/// The effects `effects=` switches, each with its default: {name: on}.
 #[pyfunction]
 fn effects() -> Vec<(&'static str, bool)> {
     let d = painterly_rs::settings::effects::Effects::default();

@@ -34,6 +34,12 @@ fn color_between(px: vec2<u32>, level: u32) -> vec3<f32> {
 // against the texels. A threshold of 0 keeps every cell; the coarsest layer covers the object
 // without a test.
 fn detailed(s: Sample) -> bool {
+#if OBJECT_LAYERS
+    // An object of fewer layers keeps to the coarsest ones.
+    if (layer.index >= style_of(s.object).layers) {
+        return false;
+    }
+#endif
     if (layer.index == 0u) {
         return true;
     }

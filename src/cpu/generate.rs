@@ -468,6 +468,18 @@ pub fn color_between(g: &GBufferImages, px: (u32, u32), level: u32) -> [f32; 3] 
     sum.map(|c| c / weight.max(1e-6))
 }
 
+/// The `OBJECT_LAYERS` test of `detailed`: whether `s`'s object paints layer `layer` (always
+/// without the variant).
+pub fn within_layers(
+    p: &StrokeParams,
+    v: &GenerateVariant,
+    styles: &[ObjectStyle],
+    layer: &LayerParams,
+    s: &Sample,
+) -> bool {
+    !v.object_layers || layer.index < style_of(p, v, styles, s.object).layers
+}
+
 /// `detailed` of the shader: whether a finer layer's cell has detail (the coarsest always):
 /// the colours at its scale and the coarser layer's, both interpolated at the sample's pixel.
 pub fn detailed(g: &GBufferImages, layer: &LayerParams, s: &Sample) -> bool {
@@ -521,8 +533,11 @@ pub fn layered_strokes(
         }
         let id = layer.id_base + local;
         let s = sample_point_in(p, g, (layer.grid_w, layer.cell), local, stroke_hash(p, id));
-        (s.object != 0 && detailed(g, layer, &s) && dense_enough(p, v, styles, id, &s))
-            .then_some((id, s))
+        (s.object != 0
+            && within_layers(p, v, styles, layer, &s)
+            && detailed(g, layer, &s)
+            && dense_enough(p, v, styles, id, &s))
+        .then_some((id, s))
     };
     let mut counts = vec![0u32; p.num_blocks.max(1) as usize];
     for layer in layers {

@@ -278,6 +278,16 @@ pub struct ObjectStyle {
     /// How strongly its strokes' relief is lit (the paint pass's `OBJECT_RELIEF`, where the
     /// objects' reliefs differ: it scales their heights).
     pub relief: f32,
+    /// Its coarse-to-fine layers: a layered frame keeps its strokes of the first this many
+    /// (Generate's `OBJECT_LAYERS` on the screen anchor, where the objects' layers differ; the
+    /// surface anchor dispatches none of its seeds past them).
+    pub layers: u32,
+    /// Padding to 64 bytes: the struct is a member of the `StrokeParams` uniform.
+    pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
+    /// Padding.
+    pub _pad2: u32,
 }
 
 impl ObjectStyle {
@@ -294,10 +304,15 @@ impl ObjectStyle {
             .zip(brushes)
             .map(|(o, brush)| Self {
                 brush,
+                layers: o.and_then(|o| o.layers).unwrap_or(s.layers),
                 ..Self::of(o.unwrap_or(&s.style), s.cell)
             })
             .collect();
-        (Self::of(s.frame_style(objects), s.cell), each)
+        let own = Self {
+            layers: s.frame_layers(objects),
+            ..Self::of(s.frame_style(objects), s.cell)
+        };
+        (own, each)
     }
 
     /// `style` at grid cell `cell` pixels: the same values [`StrokeParams`] carries for the
@@ -316,6 +331,10 @@ impl ObjectStyle {
             brush: 0,
             bleed: style.bleed,
             relief: style.relief,
+            layers: style.layers.unwrap_or(0),
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
         }
     }
 }
@@ -352,11 +371,11 @@ mod size_checks {
     const _: () = assert!(size_of::<FrameUniforms>() == 224);
     const _: () = assert!(size_of::<ObjectUniforms>() == 160);
     const _: () = assert!(size_of::<ObjectUniforms>() as u64 <= OBJECT_STRIDE);
-    const _: () = assert!(size_of::<StrokeParams>() == 144);
+    const _: () = assert!(size_of::<StrokeParams>() == 160);
     const _: () = assert!(size_of::<Stroke>() == 32);
     const _: () = assert!(size_of::<DrawArgs>() == 32);
     const _: () = assert!(size_of::<SurfaceParams>() == 112);
-    const _: () = assert!(size_of::<ObjectStyle>() == 48);
+    const _: () = assert!(size_of::<ObjectStyle>() == 64);
     const _: () = assert!(size_of::<LayerParams>() == 48);
     const _: () = assert!(size_of::<ShadowUniforms>() == 80);
     const _: () = assert!(size_of::<crate::scene::mesh::seeds::Seed>() == 16);
@@ -533,6 +552,7 @@ mod size_checks {
                 brush,
                 bleed,
                 relief,
+                layers,
             }),
             members!(SkinVertex { joints, weights }),
             members!(SkinParams {

@@ -28,6 +28,7 @@ impl Renderer {
         }
         let mut s = frame.settings.clone();
         (s.width, s.height) = (target.width, target.height);
+        s.layers = s.frame_layers(&frame.own_styles());
         let frame = Frame {
             settings: &s,
             ..frame.clone()

@@ -44,6 +44,13 @@ impl Renderer {
         readback: Readback,
         bench: bool,
     ) -> Result<FrameOutput> {
+        // The frame paints as many layers as its objects' styles ask for.
+        let mut layered = frame.settings.clone();
+        layered.layers = layered.frame_layers(&frame.own_styles());
+        let frame = &Frame {
+            settings: &layered,
+            ..frame.clone()
+        };
         let s = frame.settings;
         let device = &self.gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);

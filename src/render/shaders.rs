@@ -34,6 +34,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "OPACITY",
     "MAPS",
     "PAINTED",
+    "OBJECT_LAYERS",
     "SPLIT_STROKES",
     "DEPTH_COPY",
     "VERTEX_COLOR",

@@ -91,6 +91,10 @@ pub struct StrokeStyle {
     /// with the frame's, [`RenderSettings::brush`]. A frame whose objects' brushes differ
     /// binds them as one texture array (the paint pass's BRUSHES variant).
     pub brush: Option<BrushKind>,
+    /// The coarse-to-fine layers of an object's or material's style (`strokes.layers` in a
+    /// style); `None` paints the frame's, [`RenderSettings::layers`]. An object of fewer layers
+    /// than the frame's keeps to the coarsest ones ([`RenderSettings::frame_layers`]).
+    pub layers: Option<u32>,
 }
 
 impl Default for StrokeStyle {
@@ -227,6 +231,7 @@ impl Default for RenderSettings {
                 bleed: 0.0,
                 relief: 0.0,
                 brush: None,
+                layers: None,
             },
             gooch: Gooch {
                 k_blue: 0.0,
@@ -284,6 +289,15 @@ impl RenderSettings {
         let relief = |o: &Option<&StrokeStyle>| o.unwrap_or(&self.style).relief;
         let first = objects.first().map_or(self.style.relief, relief);
         objects.iter().all(|o| relief(o) == first).then_some(first)
+    }
+
+    /// The coarse-to-fine layers of a frame whose objects' own styles are `objects`: the
+    /// most any of them paints (its style's, else the settings'; the settings' for a frame of
+    /// none). Layer `k`'s grid and stroke size do not depend on how many layers there are, so
+    /// an object of `n` layers paints the first `n` as a frame of `n` would.
+    pub fn frame_layers(&self, objects: &[Option<&StrokeStyle>]) -> u32 {
+        let own = |o: &Option<&StrokeStyle>| o.and_then(|o| o.layers).unwrap_or(self.layers);
+        objects.iter().map(own).max().unwrap_or(self.layers)
     }
 
     /// The brushes a frame of objects whose own styles are `objects` paints with, each once

@@ -368,6 +368,11 @@ fn object_style(
         }
         t.apply(&mut s);
     }
+    // Its layers are its own: the frame's stay the scene's.
+    if s.layers != scene.layers {
+        s.style.layers = Some(s.layers);
+        s.layers = scene.layers;
+    }
     let style = s.style.clone();
     // The depth scale's keys stay the frame's (Generate reads them from StrokeParams).
     s.style = crate::settings::StrokeStyle {

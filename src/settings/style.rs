@@ -24,6 +24,7 @@ pub const STYLE_KEYS: &[&str] = &[
     "brush.bleed",
     "brush.relief",
     "strokes.density",
+    "strokes.layers",
     "strokes.size_variance",
     "strokes.angle_variance",
     "strokes.color_variance",
@@ -182,6 +183,10 @@ impl Style {
             k.param
                 .set(&mut s, k.value)
                 .expect("a style's values were checked when it was read");
+            // The frame's key, the style's own layers.
+            if k.param.key == "strokes.layers" {
+                s.style.layers = Some(s.layers);
+            }
         }
         if let Some((b, _)) = &self.brush {
             s.style.brush = Some(b.clone());
@@ -412,6 +417,13 @@ mod tests {
     fn every_style_key_is_a_row_that_sets_only_the_stroke_style() {
         for key in STYLE_KEYS {
             let p = Param::by_key(key);
+            if *key == "strokes.layers" {
+                // The frame's row; a style's value is its own (`Style::apply`).
+                let style = Style::from_json(&serde_json::json!({ *key: 2 }), "t").unwrap();
+                let applied = style.apply(&RenderSettings::default().style);
+                assert_eq!(applied.layers, Some(2));
+                continue;
+            }
             let mut s = RenderSettings::default();
             p.set(&mut s, if p.min < p.default { p.min } else { p.max })
                 .unwrap();

@@ -130,6 +130,10 @@ pub struct GenerateVariant {
     /// the objects' map buffers), the screen anchor reads them under each cell's sample from
     /// the G-buffer's painted-maps attachment (and tests each cell's density by them).
     pub maps: bool,
+    /// Screen anchor, layered, objects whose styles' layers differ: a layer keeps a cell only
+    /// for an object of at least that many layers (the surface anchor dispatches no seeds of
+    /// an object past its layers, with no shader code).
+    pub object_layers: bool,
 }
 
 /// How the paint pass keeps strokes to their object (`bleed`).
@@ -529,6 +533,7 @@ impl GenerateVariant {
             density: false,
             opacity: false,
             maps: false,
+            object_layers: false,
         }
     }
 
@@ -617,6 +622,9 @@ impl GenerateVariant {
         if self.density {
             d.push("DENSITY");
         }
+        if self.object_layers && self.layers && self.surface.is_none() {
+            d.push("OBJECT_LAYERS");
+        }
         if self.opacity {
             d.push("OPACITY");
         }
@@ -652,9 +660,14 @@ impl GenerateVariant {
     /// The variant of a frame whose styles (the frame's own, or each object's with object
     /// ids) are `styles`: density and opacity code only where a style asks for it.
     pub fn with_styles(self, styles: &[crate::frame::types::ObjectStyle]) -> Self {
+        let first = styles.first().map_or(0, |s| s.layers);
         Self {
             density: self.surface.is_none() && styles.iter().any(|s| s.density != 1.0),
             opacity: styles.iter().any(|s| s.opacity != 1.0),
+            object_layers: self.layers
+                && self.surface.is_none()
+                && self.object_ids
+                && styles.iter().any(|s| s.layers != first),
             ..self
         }
     }
@@ -692,8 +705,17 @@ impl GenerateVariant {
                 ..*x
             })
             .collect();
-        // Layers: both anchors.
-        let layers: Vec<Self> = v.iter().map(|x| Self { layers: true, ..*x }).collect();
+        // Layers: both anchors; objects of their own layers on the screen's.
+        let mut layers: Vec<Self> = v.iter().map(|x| Self { layers: true, ..*x }).collect();
+        let own_layers: Vec<Self> = (layers.iter())
+            .filter(|x| x.surface.is_none() && !x.split_strokes)
+            .map(|x| Self {
+                object_ids: true,
+                object_layers: true,
+                ..*x
+            })
+            .collect();
+        layers.extend(own_layers);
         // Styles: density (the screen anchor's) and opacity, with and without ids and layers.
         let styled: Vec<Self> = v
             .iter()
@@ -751,6 +773,7 @@ impl GenerateVariant {
                     density: false,
                     opacity: false,
                     maps: false,
+                    object_layers: false,
                 });
             }
         }

@@ -33,7 +33,9 @@ pub(super) fn dispatches(
         let cell = layout.layer_cell(layer);
         // The style's density thins or thickens the seeds the view keeps, as the seed density
         // over it would (none where it is 0).
-        let style_density = ctx.styles[k].density;
+        // An object of fewer layers than the frame's has no seeds past them.
+        let painted = (layer as u32) < ctx.styles[k].layers.max(1);
+        let style_density = if painted { ctx.styles[k].density } else { 0.0 };
         let seed_density = g.set.density() / f64::from(style_density);
         let rank = |margin| {
             surface_rank_bound(
