@@ -205,13 +205,16 @@ fn krita_flattens_the_file_to_the_painting() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    for (name, args) in [
+    for (run, (name, args)) in [
         ("layered", vec!["--anchor", "screen", "--layers", "3"]),
         (
             "clipped",
             vec!["--scene", "scenes/still-life.toml", "--bleed", "0"],
         ),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let (ora, flat) = (
             dir.path().join(format!("{name}.ora")),
             dir.path().join(format!("{name}-krita.png")),
@@ -225,8 +228,11 @@ fn krita_flattens_the_file_to_the_painting() {
             String::from_utf8_lossy(&out.stderr)
         );
         let t = std::time::Instant::now();
+        // Each run on its own display, searched from a number of its own: the first's server
+        // may not have let go of :99 when the next starts (seen once under the full suite).
+        let display = format!("{}", 100 + (std::process::id() % 400) * 2 + run as u32);
         let krita = Command::new("xvfb-run")
-            .args(["-a", "krita"])
+            .args(["-a", "-n", &display, "krita"])
             .arg(&ora)
             .args(["--export", "--export-filename"])
             .arg(&flat)

@@ -47,10 +47,19 @@ impl Renderer {
         // The frame paints as many layers as its objects' styles ask for.
         let mut layered = frame.settings.clone();
         layered.layers = layered.frame_layers(&frame.own_styles());
-        let frame = &Frame {
+        let frame = Frame {
             settings: &layered,
             ..frame.clone()
         };
+        self.render_layered(&frame, readback, bench)
+    }
+
+    fn render_layered(
+        &self,
+        frame: &Frame<'_>,
+        readback: Readback,
+        bench: bool,
+    ) -> Result<FrameOutput> {
         let s = frame.settings;
         let device = &self.gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);

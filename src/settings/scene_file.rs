@@ -3,6 +3,7 @@
 //! `scenes/knot.toml` spells out; an unknown key or a bad value is an error that names it.
 //! The built-in scenes are the files in `scenes/`, compiled in.
 
+use names::{part_name, unique_names};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -77,44 +78,6 @@ impl ModelSource {
             ModelSource::Builtin(b) => b.view(),
             _ => (-50.0, 15.0),
         }
-    }
-}
-
-/// Names each entry's objects apart from earlier entries': a name an earlier entry (the
-/// model first, then the `[[object]]`s) took gets `.001`, `.002`, ... as Blender numbers
-/// names, while one entry's parts keep theirs (a node split by its materials' styles is one
-/// object to Cryptomatte).
-fn unique_names(
-    model: &mut crate::scene::OwnStyle,
-    others: &mut [crate::scene::SceneObject],
-    entry_of: &[usize],
-) {
-    let mut taken: std::collections::HashMap<String, usize> = Default::default();
-    taken.insert(model.name.clone(), 0);
-    let mut renamed: std::collections::HashMap<(usize, String), String> = Default::default();
-    for (o, &entry) in others.iter_mut().zip(entry_of) {
-        let name = &mut o.own.name;
-        if let Some(new) = renamed.get(&(entry, name.clone())) {
-            *name = new.clone();
-            continue;
-        }
-        let old = name.clone();
-        let mut n = 0;
-        while taken.get(name.as_str()).is_some_and(|&e| e != entry) {
-            n += 1;
-            *name = format!("{old}.{n:03}");
-        }
-        taken.insert(name.clone(), entry);
-        renamed.insert((entry, old), name.clone());
-    }
-}
-
-/// An object's name: its node's `name`, else its model's stem.
-fn part_name(name: &str, model: &ModelSource) -> String {
-    if name.is_empty() {
-        model.stem()
-    } else {
-        name.to_string()
     }
 }
 
@@ -633,6 +596,71 @@ impl SceneSpec {
         Ok(())
     }
 
+    /// The scene's camera, fitted to `fitted` (seen from `view` where the scene gives no yaw
+    /// or pitch) or the model file's (`cameras`, of the file `name`), with the scene's turns
+    /// and overrides; and where that file camera moves, the camera at each of its times.
+    fn cameras(
+        &self,
+        cameras: &[crate::scene::mesh::gltf::FileCamera],
+        fitted: &crate::scene::mesh::Bounds,
+        view: (f32, f32),
+        name: &str,
+    ) -> Result<(OrbitCamera, Vec<(f32, OrbitCamera)>)> {
+        let s = &self.settings;
+        let aspect = s.width as f32 / s.height as f32;
+        let c = &self.camera;
+        let file_camera = match c.file {
+            Some(i) => Some(cameras.get(i).with_context(|| {
+                format!(
+                    "{name} has {} camera(s); --camera {i} names none (cameras count from 0)",
+                    cameras.len()
+                )
+            })?),
+            None => None,
+        };
+        // The scene's camera: fitted, or the file's, with the scene's turns and overrides.
+        let orbit = |file: Option<&crate::scene::mesh::gltf::FileCamera>| {
+            let mut camera = match file {
+                None => OrbitCamera::fit(
+                    fitted,
+                    c.yaw.unwrap_or(view.0),
+                    c.pitch.unwrap_or(view.1),
+                    c.fov,
+                    aspect,
+                ),
+                Some(fc) => {
+                    let mut camera = OrbitCamera::from_file(fc, fitted);
+                    if let Some(y) = c.yaw {
+                        camera.yaw_deg += y;
+                    }
+                    if let Some(p) = c.pitch {
+                        camera.pitch_deg = (camera.pitch_deg + p).clamp(-90.0, 90.0);
+                    }
+                    camera
+                }
+            };
+            if let Some(t) = c.target {
+                // The clip planes must still bracket the whole model.
+                camera.radius += (t - camera.target).length();
+                camera.target = t;
+            }
+            if let Some(d) = c.distance {
+                camera.distance = d;
+            }
+            camera
+        };
+        let camera = orbit(file_camera);
+        let camera_moves = file_camera.map_or_else(Vec::new, |fc| {
+            (fc.moves.iter())
+                .map(|&(t, view)| {
+                    let at = crate::scene::mesh::gltf::FileCamera { view, ..fc.clone() };
+                    (t, orbit(Some(&at)))
+                })
+                .collect()
+        });
+        Ok((camera, camera_moves))
+    }
+
     /// Loads the mesh (computing only the directions the effects need) and places the camera.
     pub fn build(&self) -> Result<(Scene, String)> {
         let s = &self.settings;
@@ -704,61 +732,11 @@ impl SceneSpec {
         others.splice(0..0, parts);
         let mut model_own = model_own;
         unique_names(&mut model_own, &mut others, &entry_of);
-        let aspect = s.width as f32 / s.height as f32;
-        let c = &self.camera;
         let mut fitted = mesh.bounds;
         for o in &others {
             fitted = fitted.union(&o.world_bounds());
         }
-        let file_camera = match c.file {
-            Some(i) => Some(cameras.get(i).with_context(|| {
-                format!(
-                    "{name} has {} camera(s); --camera {i} names none (cameras count from 0)",
-                    cameras.len()
-                )
-            })?),
-            None => None,
-        };
-        // The scene's camera: fitted, or the file's, with the scene's turns and overrides.
-        let orbit = |file: Option<&crate::scene::mesh::gltf::FileCamera>| {
-            let mut camera = match file {
-                None => OrbitCamera::fit(
-                    &fitted,
-                    c.yaw.unwrap_or(view.0),
-                    c.pitch.unwrap_or(view.1),
-                    c.fov,
-                    aspect,
-                ),
-                Some(fc) => {
-                    let mut camera = OrbitCamera::from_file(fc, &fitted);
-                    if let Some(y) = c.yaw {
-                        camera.yaw_deg += y;
-                    }
-                    if let Some(p) = c.pitch {
-                        camera.pitch_deg = (camera.pitch_deg + p).clamp(-90.0, 90.0);
-                    }
-                    camera
-                }
-            };
-            if let Some(t) = c.target {
-                // The clip planes must still bracket the whole model.
-                camera.radius += (t - camera.target).length();
-                camera.target = t;
-            }
-            if let Some(d) = c.distance {
-                camera.distance = d;
-            }
-            camera
-        };
-        let camera = orbit(file_camera);
-        let camera_moves = file_camera.map_or_else(Vec::new, |fc| {
-            (fc.moves.iter())
-                .map(|&(t, view)| {
-                    let at = crate::scene::mesh::gltf::FileCamera { view, ..fc.clone() };
-                    (t, orbit(Some(&at)))
-                })
-                .collect()
-        });
+        let (camera, camera_moves) = self.cameras(&cameras, &fitted, view, &name)?;
         let light = match &self.file_light {
             FileLightChoice::Off => None,
             FileLightChoice::First => lights.first(),
@@ -796,5 +774,6 @@ impl SceneSpec {
     }
 }
 
+mod names;
 #[cfg(test)]
 mod tests;

@@ -16,7 +16,7 @@ pub mod shapes;
 pub mod usd;
 
 pub use direction::{DirectionSource, DirectionStats, stroke_directions};
-pub use load::{MeshError, load_obj, parse_obj};
+pub use load::{MeshError, load_model, load_obj, parse_model, parse_obj};
 
 /// A model file's mesh and its cameras (glTF; an OBJ file has none).
 pub struct LoadedModel {
@@ -178,77 +178,6 @@ impl LoadedModel {
             .iter()
             .filter_map(|m| m.name.as_deref())
             .collect()
-    }
-}
-
-/// Loads an OBJ, `.gltf`, `.glb` or (with the `usd` feature) USD file, by its extension (a
-/// format painterly knows and does not read, as FBX, is an error that names it; anything else
-/// is read as OBJ).
-pub fn load_model(path: &std::path::Path) -> Result<LoadedModel, MeshError> {
-    match model_kind(&path.to_string_lossy()) {
-        ModelKind::Gltf => Ok(gltf::load_gltf(path)?.into()),
-        #[cfg(feature = "usd")]
-        ModelKind::Usd => usd::load_usd(path),
-        ModelKind::Obj => Ok(load_obj(path)?.into()),
-        ModelKind::Unsupported(format) => Err(MeshError::Unsupported {
-            path: path.display().to_string(),
-            format,
-        }),
-    }
-}
-
-/// Parses the bytes of an OBJ, `.gltf` or `.glb` file called `name` (its extension decides;
-/// USD, FBX, .blend, Alembic, STL, PLY, COLLADA and 3DS files are refused by name, anything
-/// else is read as OBJ), with nothing else to read: a glTF file's buffers and images
-/// must be embedded (a `.glb`, or data URIs) and an OBJ's materials are left out. For a
-/// program without a file system, as in a browser.
-pub fn parse_model(bytes: &[u8], name: &str) -> Result<LoadedModel, MeshError> {
-    match model_kind(name) {
-        ModelKind::Gltf => Ok(gltf::parse_gltf(bytes, name, None)?.into()),
-        ModelKind::Obj => Ok(parse_obj(bytes, name, None)?.into()),
-        #[cfg(feature = "usd")]
-        ModelKind::Usd => Err(MeshError::Usd {
-            path: name.to_string(),
-            reason: "a USD scene is read from its file, beside the layers and textures it \
-                     refers to: load it by its path"
-                .into(),
-        }),
-        ModelKind::Unsupported(format) => Err(MeshError::Unsupported {
-            path: name.to_string(),
-            format,
-        }),
-    }
-}
-
-enum ModelKind {
-    Obj,
-    Gltf,
-    /// USD, read where the `usd` feature is on.
-    #[cfg(feature = "usd")]
-    Usd,
-    /// A format painterly knows by its extension and does not read, by name.
-    Unsupported(&'static str),
-}
-
-fn model_kind(name: &str) -> ModelKind {
-    let ext = std::path::Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("gltf" | "glb") => ModelKind::Gltf,
-        #[cfg(feature = "usd")]
-        Some("usd" | "usda" | "usdc" | "usdz") => ModelKind::Usd,
-        #[cfg(not(feature = "usd"))]
-        Some("usd" | "usda" | "usdc" | "usdz") => ModelKind::Unsupported("USD"),
-        Some("fbx") => ModelKind::Unsupported("FBX"),
-        Some("blend") => ModelKind::Unsupported("Blender (.blend)"),
-        Some("abc") => ModelKind::Unsupported("Alembic"),
-        Some("stl") => ModelKind::Unsupported("STL"),
-        Some("ply") => ModelKind::Unsupported("PLY"),
-        Some("dae") => ModelKind::Unsupported("COLLADA"),
-        Some("3ds") => ModelKind::Unsupported("3DS"),
-        _ => ModelKind::Obj,
     }
 }
 

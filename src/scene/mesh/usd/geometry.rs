@@ -351,6 +351,29 @@ pub(super) fn point_samples(
     Some(())
 }
 
+/// Appends `mp`'s positions, normals and uvs (zeros without) to `m`, placed by `place`; whether
+/// it had uvs.
+pub(super) fn place(m: &mut Mesh, mp: &MeshPrim, place: DMat4) -> bool {
+    let linear = glam::Mat3::from_mat4(place.as_mat4());
+    let normal = if linear.determinant().abs() > f32::MIN_POSITIVE {
+        linear.inverse().transpose()
+    } else {
+        linear
+    };
+    (m.positions)
+        .extend((mp.positions.iter()).map(|&p| place.transform_point3(p.as_dvec3()).as_vec3()));
+    (m.normals).extend(
+        mp.normals
+            .iter()
+            .map(|&v| (normal * v).normalize_or(Vec3::Z)),
+    );
+    match &mp.uvs {
+        Some(uv) => m.uvs.extend(uv),
+        None => (m.uvs).extend(std::iter::repeat_n(Vec2::ZERO, mp.positions.len())),
+    }
+    mp.uvs.is_some()
+}
+
 /// The display-referred colour of a linear one.
 pub(super) fn encode(c: Vec3) -> Vec4 {
     Vec4::new(
