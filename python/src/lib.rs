@@ -733,8 +733,67 @@ fn frame_result<'py>(
 
 /// painterly: a real-time painterly renderer (Gooch shading repainted by GPU-generated brush
 /// strokes), from Python.
+/// What a USD probe runs in a child interpreter: its address space capped at 8 GiB plus 64
+/// times the file's size, then `_probe_usd`; the exit status is its result.
+const USD_PROBE: &str = "import os, resource, sys
+cap = (8 << 30) + 64 * os.path.getsize(sys.argv[1])
+resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+import painterly
+sys.exit(painterly._probe_usd(sys.argv[1]))
+";
+
+/// Reads the USD file at `path` in this process (a probe's child): 0 read, 1 refused.
+#[pyfunction]
+fn _probe_usd(path: PathBuf) -> i32 {
+    match painterly_rs::scene::mesh::usd::read_usd(&path) {
+        Ok(_) => 0,
+        Err(_) => 1,
+    }
+}
+
+/// Has every USD file read first in a child interpreter (this one's executable and path): the
+/// `openusd` crate aborts the process on some broken binary files, which would end the caller's
+/// (Blender's) too. A child that read the file or refused it is fine (this process reads it
+/// again and says what it found); one that died is the error. Nothing where the interpreter
+/// names no executable (an embedded one).
+fn set_usd_probe(py: Python<'_>) -> PyResult<()> {
+    let sys = py.import("sys")?;
+    let exe: String = sys.getattr("executable")?.extract()?;
+    let path: Vec<String> = sys.getattr("path")?.extract()?;
+    if exe.is_empty() {
+        return Ok(());
+    }
+    let path = std::env::join_paths(path).unwrap_or_default();
+    painterly_rs::scene::mesh::usd::set_probe(move |file| {
+        let out = std::process::Command::new(&exe)
+            .args(["-c", USD_PROBE])
+            .arg(file)
+            .env("PYTHONPATH", &path)
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .map_err(|e| format!("cannot start a probe of it: {e}"))?;
+        if out.status.code().is_some() {
+            return Ok(());
+        }
+        let said = String::from_utf8_lossy(&out.stderr);
+        let why = said
+            .lines()
+            .find(|l| !l.trim().is_empty())
+            .unwrap_or("no message");
+        Err(format!(
+            "cannot be read as USD: the USD reader crashed on it ({why}; {}); the file is broken",
+            out.status
+        ))
+    });
+    Ok(())
+}
+
 #[pymodule]
 fn painterly(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    set_usd_probe(m.py())?;
+    m.add_function(wrap_pyfunction!(_probe_usd, m)?)?;
     m.add_class::<Renderer>()?;
     m.add_class::<Model>()?;
     m.add_class::<frame::GpuMesh>()?;

@@ -155,6 +155,11 @@ def Mesh "Tet" {
     assert (from_obj == from_usd).all()
     with pytest.raises(painterly.Error, match="read from its file"):
         renderer.load(usda.encode(), name="tet.usda")
+    # A file on which the USD crate aborts (found by the fuzzer): read in a child first, it is
+    # an error here and this interpreter lives on.
+    crash = ROOT / "fuzz" / "seeds" / "usd" / "crash-usdc-array-allocation.usdc"
+    with pytest.raises(painterly.Error, match="crashed on it"):
+        renderer.load(crash)
 
 
 def test_the_camera_and_the_light_are_keywords(renderer):
