@@ -40,19 +40,25 @@ fn read_frames(dir: &Path, frames: u32) -> Vec<Vec<u8>> {
         .collect()
 }
 
-#[test]
-fn the_openjd_job_renders_the_frames_of_one_process() {
+/// The `openjd` command (`PAINTERLY_OPENJD`, which .ci/run sets, else `openjd`), or `None`
+/// after [`common::skip_or_fail`] where it does not run.
+fn openjd() -> Option<String> {
     let openjd = std::env::var("PAINTERLY_OPENJD").unwrap_or_else(|_| "openjd".into());
-    if !Command::new(&openjd)
+    let runs = Command::new(&openjd)
         .arg("--version")
         .output()
-        .is_ok_and(|o| o.status.success())
-    {
+        .is_ok_and(|o| o.status.success());
+    if !runs {
         common::skip_or_fail(&format!(
             "{openjd} does not run (pip install openjd-cli; .ci/run sets PAINTERLY_OPENJD)"
         ));
-        return;
     }
+    runs.then_some(openjd)
+}
+
+#[test]
+fn the_openjd_job_renders_the_frames_of_one_process() {
+    let Some(openjd) = openjd() else { return };
     let dir = tempfile::tempdir().unwrap();
     let chunks = dir.path().join("chunks");
     // Frames 0 to 4 and 6 (a range expression with a gap) in chunks of at most three: a
@@ -144,17 +150,7 @@ fn the_slurm_array_renders_the_frames_of_one_process() {
 /// process does.
 #[test]
 fn the_openjd_job_renders_a_usd_scene() {
-    let openjd = std::env::var("PAINTERLY_OPENJD").unwrap_or_else(|_| "openjd".into());
-    if !Command::new(&openjd)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-    {
-        common::skip_or_fail(&format!(
-            "{openjd} does not run (pip install openjd-cli; .ci/run sets PAINTERLY_OPENJD)"
-        ));
-        return;
-    }
+    let Some(openjd) = openjd() else { return };
     let dir = tempfile::tempdir().unwrap();
     let model = dir.path().join("spin.usda");
     std::fs::write(

@@ -380,25 +380,7 @@ fn each_object_has_its_own_relief() {
             ..s.style.clone()
         };
         let mixed = render(&p, &s, |k| style(reliefs[k]));
-        let g = mixed.gbuffer.as_ref().unwrap();
-        let (w, h) = (g.width as i64, g.height as i64);
-        // Pixels of plane k whose 13x13 neighbourhood is all plane k (a stroke's reach).
-        let inner = |i: usize| {
-            let (x, y) = (i as i64 % w, i as i64 / w);
-            let o = g.object[i];
-            (o > 0).then_some(()).and_then(|_| {
-                (-6..=6i64)
-                    .all(|dy| {
-                        (-6..=6i64).all(|dx| {
-                            let (u, v) = (x + dx, y + dy);
-                            (0..w).contains(&u)
-                                && (0..h).contains(&v)
-                                && g.object[(v * w + u) as usize] == o
-                        })
-                    })
-                    .then_some(o)
-            })
-        };
+        let inner = inner_pixels(mixed.gbuffer.as_ref().unwrap());
         let mut flat = s.clone();
         flat.effects.impasto = false;
         let plain = render(&p, &flat, |_| flat.style.clone());
@@ -443,6 +425,23 @@ fn each_object_has_its_own_relief() {
     }
 }
 
+/// Pixel `i`'s object where its 13x13 neighbourhood is all that object (a stroke's reach: no
+/// other object's strokes come there at bleed 0), else `None`.
+fn inner_pixels(g: &painterly::cpu::GBufferImages) -> impl Fn(usize) -> Option<u32> + '_ {
+    let (w, h) = (g.width as i64, g.height as i64);
+    move |i| {
+        let (x, y) = (i as i64 % w, i as i64 / w);
+        let o = g.object[i];
+        let alone = (-6..=6i64).all(|dy| {
+            (-6..=6i64).all(|dx| {
+                let (u, v) = (x + dx, y + dy);
+                (0..w).contains(&u) && (0..h).contains(&v) && g.object[(v * w + u) as usize] == o
+            })
+        });
+        (o > 0 && alone).then_some(o)
+    }
+}
+
 /// Layers per style: three planes of 1, 2 and 3 coarse-to-fine layers paint, on their inner
 /// pixels, byte for byte what a frame of that many layers paints there, on both anchors (a
 /// layer's grid and strokes do not depend on how many layers the frame has). Only the screen
@@ -484,23 +483,7 @@ fn each_object_paints_its_own_layers() {
             assert_eq!(args, mixed.args);
             common::assert_strokes_match(mixed.strokes.as_ref().unwrap(), &cpu);
         }
-        let g = mixed.gbuffer.as_ref().unwrap();
-        let (w, h) = (g.width as i64, g.height as i64);
-        // Pixels of plane k whose 13x13 neighbourhood is all plane k (a stroke's reach).
-        let inner = |i: usize| {
-            let (x, y) = (i as i64 % w, i as i64 / w);
-            let o = g.object[i];
-            (o > 0
-                && (-6..=6i64).all(|dy| {
-                    (-6..=6i64).all(|dx| {
-                        let (u, v) = (x + dx, y + dy);
-                        (0..w).contains(&u)
-                            && (0..h).contains(&v)
-                            && g.object[(v * w + u) as usize] == o
-                    })
-                }))
-            .then_some(o)
-        };
+        let inner = inner_pixels(mixed.gbuffer.as_ref().unwrap());
         let mut drawn = [0usize; 3];
         for (k, &n) in counts.iter().enumerate() {
             let alone = render(&p, &s, |_| style(n));

@@ -765,27 +765,12 @@ fn set_usd_probe(py: Python<'_>) -> PyResult<()> {
     }
     let path = std::env::join_paths(path).unwrap_or_default();
     painterly_rs::scene::mesh::usd::set_probe(move |file| {
-        let out = std::process::Command::new(&exe)
+        let mut probe = std::process::Command::new(&exe);
+        probe
             .args(["-c", USD_PROBE])
             .arg(file)
-            .env("PYTHONPATH", &path)
-            .stdin(std::process::Stdio::null())
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .output()
-            .map_err(|e| format!("cannot start a probe of it: {e}"))?;
-        if out.status.code().is_some() {
-            return Ok(());
-        }
-        let said = String::from_utf8_lossy(&out.stderr);
-        let why = said
-            .lines()
-            .find(|l| !l.trim().is_empty())
-            .unwrap_or("no message");
-        Err(format!(
-            "cannot be read as USD: the USD reader crashed on it ({why}; {}); the file is broken",
-            out.status
-        ))
+            .env("PYTHONPATH", &path);
+        painterly_rs::scene::mesh::usd::run_probe(probe)
     });
     Ok(())
 }

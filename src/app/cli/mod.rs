@@ -84,25 +84,9 @@ fn limit_memory(path: &std::path::Path) {
 /// again and says what it found); one that died is the error.
 fn probe_usd(path: &std::path::Path) -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot start a probe of it: {e}"))?;
-    let out = std::process::Command::new(exe)
-        .env(USD_PROBE, path)
-        .stdin(std::process::Stdio::null())
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .output()
-        .map_err(|e| format!("cannot start a probe of it: {e}"))?;
-    if out.status.code().is_some() {
-        return Ok(());
-    }
-    let said = String::from_utf8_lossy(&out.stderr);
-    let why = said
-        .lines()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("no message");
-    Err(format!(
-        "cannot be read as USD: the USD reader crashed on it ({why}; {}); the file is broken",
-        out.status
-    ))
+    let mut probe = std::process::Command::new(exe);
+    probe.env(USD_PROBE, path);
+    crate::scene::mesh::usd::run_probe(probe)
 }
 
 /// Runs the `painterly` command line with the process arguments.

@@ -113,6 +113,30 @@ pub fn set_probe(probe: impl Fn(&Path) -> Result<(), String> + Send + Sync + 'st
     let _ = PROBE.set(Box::new(probe));
 }
 
+/// Runs `probe`, a child process set to read one USD file (for [`set_probe`]): a child that
+/// read the file or refused it (any exit status) is fine, since the caller reads it again and
+/// says what it found; one that died (a signal: openusd's abort) is the error, with the first
+/// line the child wrote to its standard error.
+pub fn run_probe(mut probe: std::process::Command) -> Result<(), String> {
+    let out = probe
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .map_err(|e| format!("cannot start a probe of it: {e}"))?;
+    if out.status.code().is_some() {
+        return Ok(());
+    }
+    let said = String::from_utf8_lossy(&out.stderr);
+    let why = (said.lines())
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("no message");
+    Err(format!(
+        "cannot be read as USD: the USD reader crashed on it ({why}; {}); the file is broken",
+        out.status
+    ))
+}
+
 std::thread_local! {
     /// Whether this thread is inside [`caught`]: the panic hook stays quiet there.
     static READING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
