@@ -56,6 +56,26 @@ fn openjd() -> Option<String> {
     runs.then_some(openjd)
 }
 
+/// `openjd run` of the template's Render step with these job parameters (`NAME=VALUE`; the
+/// binary is this build's): its log, after it succeeded.
+fn run_job(openjd: &str, params: &[String]) -> String {
+    let mut cmd = Command::new(openjd);
+    cmd.arg("run")
+        .arg(format!("{JOBS}/painterly-sequence.yaml"))
+        .args(["--step", "Render", "-p", &format!("Painterly={BIN}")]);
+    for p in params {
+        cmd.args(["-p", p]);
+    }
+    let out = cmd.output().unwrap();
+    let log = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{log}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    log
+}
+
 #[test]
 fn the_openjd_job_renders_the_frames_of_one_process() {
     let Some(openjd) = openjd() else { return };
@@ -63,28 +83,15 @@ fn the_openjd_job_renders_the_frames_of_one_process() {
     let chunks = dir.path().join("chunks");
     // Frames 0 to 4 and 6 (a range expression with a gap) in chunks of at most three: a
     // chunk never spans the gap, so frame 6 is a lone frame's chunk.
-    let out = Command::new(&openjd)
-        .arg("run")
-        .arg(format!("{JOBS}/painterly-sequence.yaml"))
-        .args([
-            "--step",
-            "Render",
-            "-p",
-            "Scene=torus",
-            "-p",
-            "Frames=0-4,6",
-        ])
-        .args(["-p", "ChunkSize=3", "-p", &format!("Painterly={BIN}")])
-        .args(["-p", &format!("ExtraArgs={SMALL}")])
-        .arg("-p")
-        .arg(format!("OutDir={}", chunks.display()))
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{log}{}",
-        String::from_utf8_lossy(&out.stderr)
+    let log = run_job(
+        &openjd,
+        &[
+            "Scene=torus".into(),
+            "Frames=0-4,6".into(),
+            "ChunkSize=3".into(),
+            format!("ExtraArgs={SMALL}"),
+            format!("OutDir={}", chunks.display()),
+        ],
     );
     assert!(log.contains("Chunks run: 3"), "{log}");
     // The chunks (as openjd balances them) cover the frames once each, none over three.
@@ -173,23 +180,15 @@ def Mesh "Tet" {
     .unwrap();
     let extra = format!("{SMALL} --time 0..0.5 --fps 8");
     let chunks = dir.path().join("chunks");
-    let out = Command::new(&openjd)
-        .arg("run")
-        .arg(format!("{JOBS}/painterly-sequence.yaml"))
-        .args(["--step", "Render", "-p", "Frames=0-4", "-p", "ChunkSize=2"])
-        .arg("-p")
-        .arg(format!("Model={}", model.display()))
-        .args(["-p", &format!("Painterly={BIN}")])
-        .args(["-p", &format!("ExtraArgs={extra}")])
-        .arg("-p")
-        .arg(format!("OutDir={}", chunks.display()))
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{log}{}",
-        String::from_utf8_lossy(&out.stderr)
+    run_job(
+        &openjd,
+        &[
+            "Frames=0-4".into(),
+            "ChunkSize=2".into(),
+            format!("Model={}", model.display()),
+            format!("ExtraArgs={extra}"),
+            format!("OutDir={}", chunks.display()),
+        ],
     );
     let one = dir.path().join("one");
     let status = Command::new(BIN)

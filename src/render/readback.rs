@@ -44,9 +44,14 @@ impl Renderer {
         readback: Readback,
         bench: bool,
     ) -> Result<FrameOutput> {
-        // The frame paints as many layers as its objects' styles ask for.
+        // The frame paints as many layers as its objects' styles ask for (its settings copied
+        // only where that is more than theirs).
+        let layers = frame.settings.frame_layers(&frame.own_styles());
+        if layers == frame.settings.layers {
+            return self.render_layered(frame, readback, bench);
+        }
         let mut layered = frame.settings.clone();
-        layered.layers = layered.frame_layers(&frame.own_styles());
+        layered.layers = layers;
         let frame = Frame {
             settings: &layered,
             ..frame.clone()

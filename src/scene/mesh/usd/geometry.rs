@@ -315,7 +315,11 @@ pub(super) fn point_samples(
                     .as_vec3()
             })
             .collect();
-        let nor = smooth_normals(&pos, &mesh.indices);
+        // Authored normals stay as they are (their offsets are 0): no smooth ones to make.
+        let nor = match mesh.authored_normals {
+            true => Vec::new(),
+            false => smooth_normals(&pos, &mesh.indices),
+        };
         samples.push((pos, nor));
     }
     let targets = samples.len() - 1;

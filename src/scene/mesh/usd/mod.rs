@@ -75,10 +75,27 @@ pub fn load_usd(path: &Path) -> Result<LoadedModel, MeshError> {
         reason,
     };
     if let Some(probe) = PROBE.get() {
-        probe(path).map_err(&fail)?;
+        // Once per file as it is: a caller that loads a scene again each frame (Python's
+        // render) starts no process each time.
+        let stamp = std::fs::metadata(path)
+            .map(|m| (m.len(), m.modified().ok()))
+            .ok();
+        let key = (path.to_path_buf(), stamp);
+        let mut probed = PROBED.lock().unwrap_or_else(|e| e.into_inner());
+        if !probed.contains(&key) {
+            probe(path).map_err(&fail)?;
+            probed.push(key);
+        }
     }
     read_usd(path)
 }
+
+/// The files the probe read, each with its length and modification time then.
+type Stamped = (
+    std::path::PathBuf,
+    Option<(u64, Option<std::time::SystemTime>)>,
+);
+static PROBED: std::sync::Mutex<Vec<Stamped>> = std::sync::Mutex::new(Vec::new());
 
 /// [`load_usd`] without the probe: what a probing process runs.
 pub fn read_usd(path: &Path) -> Result<LoadedModel, MeshError> {
@@ -252,14 +269,13 @@ impl<'s> Reader<'s> {
         log::warn!("{}: {what}", self.file);
     }
 
-    /// The prim's own transform at `t` and whether it resets its parents'.
-    fn local(&self, path: &sdf::Path, t: f64) -> Result<(DMat4, bool), String> {
+    /// The prim's own transform at `t` (whether it resets its parents' is [`Reader::chain`]'s).
+    fn local(&self, path: &sdf::Path, t: f64) -> Result<DMat4, String> {
         let x = AnyXform(self.stage.prim(path.clone()));
         let m = x
             .local_to_parent_transform(usd::TimeCode::new(t))
             .map_err(|e| format!("{path}: its transform: {}", one_line(&e)))?;
-        let resets = x.resets_xform_stack().unwrap_or(false);
-        Ok((DMat4::from_cols_array(&m.0), resets))
+        Ok(DMat4::from_cols_array(&m.0))
     }
 
     /// The prims whose transforms place `path`: itself, then its parents up to the root or
@@ -282,7 +298,7 @@ impl<'s> Reader<'s> {
     fn file_world(&self, path: &sdf::Path, t: f64) -> Result<DMat4, String> {
         let mut m = DMat4::IDENTITY;
         for p in self.chain(path) {
-            m = self.local(&p, t)?.0 * m;
+            m = self.local(&p, t)? * m;
         }
         if !m.is_finite() {
             return Err(format!("{path}: its transform is not finite"));
@@ -500,13 +516,11 @@ impl<'s> Reader<'s> {
             let prim = self.stage.prim(d.prim.clone());
             let mp =
                 read_mesh(&prim, self.time(), &mut warn).map_err(|e| format!("{}: {e}", d.prim))?;
-            let file_world = self.placement(d, self.start)?;
-            let world = self.to_world * file_world;
             // A moving mesh rests where it starts, in world space (so its surface seeds are
             // as dense as a still one's); its node moves it from there.
-            let place = world;
+            let place = self.to_world * self.placement(d, self.start)?;
             let slot = match rig.as_mut() {
-                Some(r) if times.len() > 1 => self.animate(r, d, times, world)?,
+                Some(r) if times.len() > 1 => self.animate(r, d, times, place)?,
                 _ => 0,
             };
             let first = m.positions.len();
