@@ -4,7 +4,8 @@
 // direction attachment; HIGHLIGHT keeps the highlight; DEPTH_COPY writes the depth to a colour
 // attachment too (backends whose compute shaders cannot load a depth texture); OBJECT_ID writes
 // the object's id (frames of several objects); PAINTED writes the painted maps' scales (a
-// screen-anchor frame with maps: MAPS reads the object's from a vertex buffer, else 1); NORMAL writes the view-space normal (only for a
+// screen-anchor frame with maps: MAPS reads the object's from a vertex buffer, else 1, and
+// MAP_TEXTURE multiplies in its texture maps at the UVs); NORMAL writes the view-space normal (only for a
 // frame whose EXR asks for it: no pass reads it); SHADOW compares each fragment with the shadow
 // pass's map (the `shadows` effect); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
@@ -33,6 +34,18 @@ fn wrap(t: f32, mode: u32) -> f32 {
     }
     return fract(t);
 }
+#endif
+
+#if MAP_TEXTURE
+// The texture maps (channel k: map slot k's scale, 1 where no texture reads it), bilinear,
+// addressed by their wrap modes; after the texture array's two bindings where there is one.
+#if TEXTURE
+@group(2) @binding(2) var map_texture: texture_2d<f32>;
+@group(2) @binding(3) var map_sampler: sampler;
+#else
+@group(2) @binding(0) var map_texture: texture_2d<f32>;
+@group(2) @binding(1) var map_sampler: sampler;
+#endif
 #endif
 
 #if SHADOW
@@ -75,6 +88,9 @@ struct VertexIn {
 #if MAPS
     @location(7) paint: vec4<f32>,
 #endif
+#if MAP_TEXTURE
+    @location(8) map_uv: vec2<f32>,
+#endif
 }
 
 struct VertexOut {
@@ -99,6 +115,9 @@ struct VertexOut {
 #endif
 #if MAPS
     @location(8) paint: vec4<f32>,
+#endif
+#if MAP_TEXTURE
+    @location(9) map_uv: vec2<f32>,
 #endif
 }
 
@@ -186,6 +205,9 @@ fn vs_main(v: VertexIn) -> VertexOut {
 #if MAPS
     out.paint = v.paint;
 #endif
+#if MAP_TEXTURE
+    out.map_uv = v.map_uv;
+#endif
     return out;
 }
 
@@ -256,7 +278,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
 #if NORMAL
     out.normal = vec4<f32>(n, 1.0);
 #endif
-#if MAPS
+#if MAP_TEXTURE
+    out.painted = in.paint * textureSampleLevel(map_texture, map_sampler, in.map_uv, 0.0);
+#elif MAPS
     out.painted = in.paint;
 #elif PAINTED
     out.painted = vec4<f32>(1.0);

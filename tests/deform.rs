@@ -84,7 +84,13 @@ fn check_twin(label: &str, mesh: &PreparedMesh, handle: &MeshHandle, f: &FrameOu
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects = SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, mesh);
+    let objects = SurfaceObject::dispatches(
+        &f.surface,
+        &f.surface_runs,
+        &seeds.set.seeds,
+        seeds.seed_maps(),
+        mesh,
+    );
     let (cpu, args) = surface_strokes(
         &f.params,
         &f.generate.unwrap(),

@@ -247,8 +247,13 @@ fn surface_anchored_layers_match_the_cpu_twin() {
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let dispatches =
-        SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, &mesh);
+    let dispatches = SurfaceObject::dispatches(
+        &f.surface,
+        &f.surface_runs,
+        &seeds.set.seeds,
+        seeds.seed_maps(),
+        &mesh,
+    );
     let (cpu, _) = surface_layered(
         &f.params,
         &v,

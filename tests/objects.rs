@@ -206,7 +206,13 @@ fn surface_strokes_keep_to_their_own_object_and_style() {
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects = SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, &t.mesh);
+    let objects = SurfaceObject::dispatches(
+        &f.surface,
+        &f.surface_runs,
+        &seeds.set.seeds,
+        seeds.seed_maps(),
+        &t.mesh,
+    );
     let (cpu, _) = surface_strokes(&f.params, &v, g, &f.styles, &objects);
     let ids =
         |list: &[Stroke]| -> HashMap<u32, Stroke> { list.iter().map(|s| (s.id, *s)).collect() };

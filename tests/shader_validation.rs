@@ -310,7 +310,7 @@ fn gbuffer_variants_write_only_what_is_needed() {
         let material_inputs = v.vertex_color as usize + 3 * v.texture as usize;
         assert_eq!(
             inputs,
-            2 + v.direction as usize + material_inputs + v.maps as usize,
+            2 + v.direction as usize + material_inputs + v.maps as usize + v.map_texture as usize,
             "{:?}",
             v.defines()
         );
@@ -324,6 +324,10 @@ fn gbuffer_variants_write_only_what_is_needed() {
             .iter()
             .filter(|(_, g)| g.binding.as_ref().is_some_and(|b| b.group == 2))
             .count();
-        assert_eq!(group2, 2 * v.texture as usize, "{:?}", v.defines());
+        let slots = painterly::render::passes::gbuffer::material_bindings(&v).len();
+        assert_eq!(group2, slots, "{:?}", v.defines());
+        // The texture maps' image and UVs only for an object whose maps read a texture.
+        assert_eq!(source.contains("map_texture"), v.map_texture);
+        assert_eq!(slots, 2 * (v.texture as usize + v.map_texture as usize));
     }
 }

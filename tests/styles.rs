@@ -776,17 +776,71 @@ fn fifths(f: &FrameOutput) -> ([f64; 5], [f64; 5]) {
 #[test]
 fn a_painted_density_ramp_sets_strokes_per_area_in_each_fifth() {
     for anchor in [Anchor::Surface, Anchor::Screen] {
-        density_ramp(anchor);
+        let ramp = painted_plane(&[(0, "_RAMP.x")], None);
+        let half = painted_plane(&[(0, "_HALF.x")], None);
+        density_ramp(anchor, &ramp, &half);
     }
 }
 
-/// [`a_painted_density_ramp_sets_strokes_per_area_in_each_fifth`] on one anchor.
-fn density_ramp(anchor: Anchor) {
+/// A 1024 x 1 texture map, clamped: red a ramp from 0 at its left edge to 1 at its right,
+/// green 0 over its left half and 1 over its right.
+fn ramp_texture() -> painterly::scene::mesh::painted::MapImage {
+    use painterly::scene::mesh::material::Wrap;
+    painterly::scene::mesh::painted::MapImage {
+        image: image::RgbaImage::from_fn(1024, 1, |x, _| {
+            let ramp = (x as f32 / 1023.0 * 255.0).round() as u8;
+            image::Rgba([ramp, if x < 512 { 0 } else { 255 }, 0, 255])
+        }),
+        wrap: [Wrap::Clamp; 2],
+    }
+}
+
+/// The plane with `maps` (a key's slot, and a channel of [`ramp_texture`]) read from a
+/// texture at its UVs (u along x).
+fn texture_plane(maps: &[(usize, usize)]) -> PreparedMesh {
+    use painterly::scene::mesh::painted::{MapSource, TextureRef};
+    let mut m = Builtin::Plane.mesh();
+    for (p, uv) in m.positions.iter().zip(&m.uvs) {
+        assert!(
+            (uv.x - 0.5 * (p.x + 1.0)).abs() < 1e-6,
+            "the plane's u runs along x"
+        );
+    }
+    let image = std::sync::Arc::new(ramp_texture());
+    let maps: Vec<_> = (maps.iter())
+        .map(|&(slot, channel)| {
+            let texture = TextureRef::Image(image.clone());
+            let wrap = None;
+            (
+                slot,
+                MapSource::Texture {
+                    texture,
+                    channel,
+                    wrap,
+                },
+            )
+        })
+        .collect();
+    m.paint(&maps, None).unwrap();
+    assert!(m.painted.texture.is_some());
+    m.prepare().unwrap()
+}
+
+#[test]
+fn a_texture_density_ramp_sets_strokes_per_area_in_each_fifth() {
+    for anchor in [Anchor::Surface, Anchor::Screen] {
+        density_ramp(anchor, &texture_plane(&[(0, 0)]), &texture_plane(&[(0, 1)]));
+    }
+}
+
+/// The density ramp `mesh` (0 at the plane's left edge to 1 at its right) and the half
+/// `half` (0 over its left half) on one anchor: strokes per area follow the ramp in each
+/// fifth, none is born on the half painted 0, and the GPU's strokes are the CPU twin's.
+fn density_ramp(anchor: Anchor, mesh: &PreparedMesh, half: &PreparedMesh) {
     let (plain, _) = render_plane(&painted_plane(&[], None), anchor);
     assert!(!plain.generate.unwrap().maps);
     assert!(plain.gbuffer.as_ref().unwrap().painted.is_empty());
-    let mesh = painted_plane(&[(0, "_RAMP.x")], None);
-    let (f, handle) = render_plane(&mesh, anchor);
+    let (f, handle) = render_plane(mesh, anchor);
     let v = f.generate.unwrap();
     assert!(v.maps && v.defines().contains(&"MAPS"), "{v:?}");
     // The screen anchor reads the maps from the G-buffer's attachment, the surface's at its
@@ -811,11 +865,10 @@ fn density_ramp(anchor: Anchor) {
             k + 1
         );
     }
-    check_twin("the ramp", &mesh, &handle, &f, anchor);
+    check_twin("the ramp", mesh, &handle, &f, anchor);
 
     // Painted 0 over the left half: not one stroke centre there.
-    let half = painted_plane(&[(0, "_HALF.x")], None);
-    let (f, handle) = render_plane(&half, anchor);
+    let (f, handle) = render_plane(half, anchor);
     let (strokes, _) = fifths(&f);
     let g = f.gbuffer.as_ref().unwrap();
     let mid = (0..g.width)
@@ -838,7 +891,7 @@ fn density_ramp(anchor: Anchor) {
         "stroke centres on the half painted 0 ({strokes:?})"
     );
     assert!(strokes[3] > 1000.0 && strokes[4] > 1000.0, "{strokes:?}");
-    check_twin("the half", &half, &handle, &f, anchor);
+    check_twin("the half", half, &handle, &f, anchor);
 }
 
 /// The CPU twin of a frame whose objects all draw `mesh` (on the surface anchor, one dispatch
@@ -868,7 +921,13 @@ fn check_twin(
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects = SurfaceObject::dispatches(&f.surface, &f.surface_runs, &seeds.set.seeds, mesh);
+    let objects = SurfaceObject::dispatches(
+        &f.surface,
+        &f.surface_runs,
+        &seeds.set.seeds,
+        seeds.seed_maps(),
+        mesh,
+    );
     let v = f.generate.unwrap();
     let (cpu, _) = surface_strokes(
         &f.params,
@@ -1002,7 +1061,7 @@ fn the_plan_lists_the_maps_where_a_mesh_is_painted() {
             "{anchor:?} {painted}"
         );
         assert_eq!(
-            reads("generate", "mesh.maps"),
+            reads("generate", "mesh.seed_maps"),
             painted && surface,
             "{anchor:?} {painted}"
         );
@@ -1010,4 +1069,124 @@ fn the_plan_lists_the_maps_where_a_mesh_is_painted() {
         assert_eq!(reads("gbuffer", "mesh.maps"), painted && !surface);
         assert_eq!(reads("generate", "gbuffer.painted"), painted && !surface);
     }
+}
+
+/// A `.glb` of one square (x and y -1..1) with UVs (u along x) and [`ramp_texture`] as its
+/// texture 0 (a PNG in the binary chunk, clamped), its material `Paint` carrying `extras`.
+fn texture_map_glb(extras: Option<&str>) -> Vec<u8> {
+    let mut png = Vec::new();
+    ramp_texture()
+        .image
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let mut bin = Vec::new();
+    for [x, y] in [[-1.0f32, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]] {
+        for c in [x, y, 0.0] {
+            bin.extend(c.to_le_bytes());
+        }
+    }
+    for [x, y] in [[-1.0f32, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]] {
+        for c in [0.5 * (x + 1.0), 0.5 * (1.0 - y)] {
+            bin.extend(c.to_le_bytes());
+        }
+    }
+    for i in [0u16, 1, 2, 0, 2, 3] {
+        bin.extend(i.to_le_bytes());
+    }
+    bin.extend(png.iter());
+    let extras = extras.map_or(String::new(), |e| format!(r#", "extras": {e}"#));
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0"}},
+  "scene": 0,
+  "scenes": [{{"nodes": [0]}}],
+  "nodes": [{{"mesh": 0}}],
+  "materials": [{{"name": "Paint"{extras}}}],
+  "samplers": [{{"wrapS": 33071, "wrapT": 33071}}],
+  "images": [{{"bufferView": 3, "mimeType": "image/png"}}],
+  "textures": [{{"source": 0, "sampler": 0}}],
+  "meshes": [{{"primitives": [
+    {{"attributes": {{"POSITION": 0, "TEXCOORD_0": 1}}, "indices": 2, "material": 0}}
+  ]}}],
+  "buffers": [{{"byteLength": {}}}],
+  "bufferViews": [
+    {{"buffer": 0, "byteOffset": 0, "byteLength": 48}},
+    {{"buffer": 0, "byteOffset": 48, "byteLength": 32}},
+    {{"buffer": 0, "byteOffset": 80, "byteLength": 12}},
+    {{"buffer": 0, "byteOffset": 92, "byteLength": {}}}
+  ],
+  "accessors": [
+    {{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0]}},
+    {{"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"}},
+    {{"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}}
+  ]
+}}"#,
+        bin.len(),
+        png.len()
+    );
+    common::glb(&json, &bin)
+}
+
+#[test]
+fn a_texture_map_from_gltf_extras_or_a_scene_file_paints_the_same_strokes() {
+    let scene = SCENE
+        .replace("width = 320", "width = 240")
+        .replace("height = 160", "height = 240");
+    let by_index =
+        r#"{"painterly": {"maps": {"strokes.density": {"texture": 0, "channel": "g"}}}}"#;
+    let (_, a) = render_scene_file(&texture_map_glb(Some(by_index)), &scene).unwrap();
+    // The scene file names the same image by its path beside it (the PNG, as the glb holds it).
+    let dir = tempfile::tempdir().unwrap();
+    ramp_texture()
+        .image
+        .save(dir.path().join("half.png"))
+        .unwrap();
+    let text = format!(
+        "{scene}\n[[material]]\nname = \"Paint\"\nmaps = {{ \"strokes.density\" = {{ texture = \"{}\", channel = \"g\", wrap = \"clamp\" }} }}\n",
+        dir.path().join("half.png").display()
+    );
+    let (_, b) = render_scene_file(&texture_map_glb(None), &text).unwrap();
+    let (_, plain) = render_scene_file(&texture_map_glb(None), &scene).unwrap();
+    let (sa, sb) = (a.strokes.as_ref().unwrap(), b.strokes.as_ref().unwrap());
+    let key = |l: &[painterly::frame::types::Stroke]| {
+        let mut k: Vec<(u32, [u32; 2])> = l
+            .iter()
+            .map(|s| (s.id, s.center.map(f32::to_bits)))
+            .collect();
+        k.sort_unstable();
+        k
+    };
+    assert_eq!(key(sa), key(sb), "the two routes' strokes");
+    // No stroke centre on the left half (x < 120 of 240: the square fills the frame's
+    // middle), about half the strokes of the unpainted square.
+    let g = a.gbuffer.as_ref().unwrap();
+    let xs: Vec<u32> = (0..g.width)
+        .filter(|&x| (0..g.height).any(|y| g.color[g.index(x, y)][3] > 0.5))
+        .collect();
+    let mid = 0.5 * (xs[0] + xs.last().unwrap() + 1) as f32;
+    let left = sa.iter().filter(|s| s.center[0] < mid - 0.5).count();
+    let all = plain.strokes.as_ref().unwrap().len();
+    eprintln!(
+        "{} strokes by glTF texture 0 and by the scene file's image, {left} left of x = {mid}; {all} unpainted",
+        sa.len()
+    );
+    assert_eq!(left, 0);
+    assert!(
+        (sa.len() as f64 / all as f64 - 0.5).abs() < 0.1,
+        "{} of {all}",
+        sa.len()
+    );
+    // A texture index outside the file, and one in a scene file, say what is wrong.
+    let bad = r#"{"painterly": {"maps": {"brush.size": {"texture": 3}}}}"#;
+    let err = |glb: Vec<u8>, text: &str| match render_scene_file(&glb, text) {
+        Ok(_) => panic!("a bad texture map renders"),
+        Err(e) => format!("{e:#}"),
+    };
+    let e = err(texture_map_glb(Some(bad)), &scene);
+    assert!(e.contains("texture 3: the file has 1 textures"), "{e}");
+    let text = format!(
+        "{scene}\n[[material]]\nname = \"Paint\"\nmaps = {{ \"brush.size\" = {{ texture = 0 }} }}\n"
+    );
+    let e = err(texture_map_glb(None), &text);
+    assert!(e.contains("elsewhere name an image file"), "{e}");
 }

@@ -69,8 +69,13 @@ fn check_against_cpu(
         .seeds(&renderer().gpu.device, s.seeds, s.seed, None)
         .unwrap()
         .0;
-    let objects =
-        SurfaceObject::dispatches(&f.surface[..1], &f.surface_runs, &seeds.set.seeds, mesh);
+    let objects = SurfaceObject::dispatches(
+        &f.surface[..1],
+        &f.surface_runs,
+        &seeds.set.seeds,
+        seeds.seed_maps(),
+        mesh,
+    );
     let variant = GenerateVariant::of_settings(s);
     let (cpu, args) = cpu_strokes(&f.params, &variant, g, &f.styles, &objects);
     let (a, b) = (by_id(gpu), by_id(&cpu));

@@ -12,19 +12,16 @@
 // each workgroup the span [first run, one past its last] its threads fall in.
 @group(0) @binding(17) var<storage, read> runs: array<vec2<u32>>;
 #if MAPS
-// The object's painted maps, one vec4 a vertex (surface.maps == 1; any buffer otherwise).
+// The painted maps at each of the object's seeds (surface.maps == 1; any buffer otherwise):
+// its vertices' interpolated, times its texture maps at the seed's UV (made with the seeds,
+// src/scene/mesh/painted.rs seed_maps).
 @group(0) @binding(18) var<storage, read> maps: array<vec4<f32>>;
 
-// The painted maps at a seed of triangle `t` (its first index): interpolated over the
-// triangle, as its position is; no scale where the object has no maps.
-fn seed_paint(t: u32, bary: vec2<f32>) -> vec4<f32> {
+fn seed_paint(index: u32) -> vec4<f32> {
     if (surface.maps == 0u) {
         return vec4<f32>(1.0);
     }
-    let a = maps[indices[t]];
-    let b = maps[indices[t + 1u]];
-    let d = maps[indices[t + 2u]];
-    return a + (b - a) * bary.x + (d - a) * bary.y;
+    return maps[index];
 }
 #endif
 
@@ -105,7 +102,7 @@ fn seed_candidate(local: u32) -> Candidate {
     c.s.object = 1u;
 #endif
 #if MAPS
-    c.s.paint = seed_paint(t, seed.bary);
+    c.s.paint = seed_paint(index);
 #endif
     // The projection's derivative at the seed carries the triangle's edges to pixels (quotient
     // rule of the perspective divide): twice the screen area, against twice the mesh area.

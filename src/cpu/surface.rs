@@ -24,18 +24,21 @@ pub struct SurfaceObject<'a> {
     pub params: SurfaceParams,
     /// Its run table (`FrameOutput::surface_runs`).
     pub runs: &'a [[u32; 2]],
-    /// Its painted maps, one per vertex (binding 18, read where `params.maps` is 1).
+    /// Its painted maps, one per seed (binding 18, read where `params.maps` is 1:
+    /// [`crate::render::GpuSeeds::maps`]).
     pub maps: Option<&'a [[f32; 4]]>,
 }
 
 impl<'a> SurfaceObject<'a> {
     /// Each dispatch of a frame whose objects all draw `mesh` with one seed set `seeds`: the
     /// frame's uniforms `surface` beside their run tables `runs` (`FrameOutput::surface` and
-    /// `surface_runs`), with the mesh's vertices, indices and painted maps.
+    /// `surface_runs`), with the seeds' painted maps `maps` and the mesh's vertices and
+    /// indices.
     pub fn dispatches(
         surface: &[SurfaceParams],
         runs: &'a [Vec<[u32; 2]>],
         seeds: &'a [Seed],
+        maps: Option<&'a [[f32; 4]]>,
         mesh: &'a crate::scene::mesh::PreparedMesh,
     ) -> Vec<Self> {
         surface
@@ -47,7 +50,7 @@ impl<'a> SurfaceObject<'a> {
                 indices: &mesh.indices,
                 params,
                 runs,
-                maps: mesh.maps.as_deref(),
+                maps,
             })
             .collect()
     }
@@ -143,9 +146,7 @@ pub fn seed_candidate(
         paint: [1.0; 4],
     };
     if let (true, 1, Some(m)) = (maps, sp.maps, o.maps) {
-        let at = |k: usize| Vec4::from(m[o.indices[t + k] as usize]);
-        let (ma, mb, md) = (at(0), at(1), at(2));
-        c.s.paint = (ma + (mb - ma) * seed.bary[0] + (md - ma) * seed.bary[1]).to_array();
+        c.s.paint = m[index as usize];
     }
     let e1 = mvp * Vec4::from((b - a, 0.0));
     let e2 = mvp * Vec4::from((d - a, 0.0));

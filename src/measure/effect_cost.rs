@@ -109,15 +109,25 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
     push("screen anchor, painted maps of ones".into(), &|s| {
         s.anchor = screen
     })?;
+    // Texture maps of ones too: on the surface a seed's maps are made once with its seeds
+    // (no frame cost), on the screen anchor the G-buffer samples the maps at each fragment.
+    push("painted texture maps of ones".into(), &|_| {})?;
+    push("screen anchor, painted texture maps of ones".into(), &|s| {
+        s.anchor = screen
+    })?;
     // Brushes per style: a second, smaller knot in front of the first with the scene's
     // brush, then with its own (the paint pass's BRUSHES variant: a brush array and a
     // lookup per stroke).
     push("two knots".into(), &|_| {})?;
     push("two knots, two brushes".into(), &|_| {})?;
     let n = out.len();
-    for k in [n - 4, n - 3] {
+    for k in n - 6..n - 2 {
         let (_, scene, _) = &mut out[k];
-        scene.mesh.maps = Some(vec![[1.0; 4]; scene.mesh.vertices.len()]);
+        let texture = (k >= n - 4).then(|| ones_texture(&scene.mesh));
+        scene.mesh.maps = Some(crate::scene::mesh::painted::PreparedMaps {
+            vertices: vec![[1.0; 4]; scene.mesh.vertices.len()],
+            texture,
+        });
     }
     for (i, brush) in [
         (n - 2, None),
@@ -139,6 +149,26 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
         });
     }
     Ok(out)
+}
+
+/// A 512 x 512 texture map of ones (255), read at UVs projected from the mesh's bounds in
+/// x and y (so that neighbouring fragments read neighbouring texels, as a painted map's do).
+fn ones_texture(
+    mesh: &crate::scene::mesh::PreparedMesh,
+) -> (crate::scene::mesh::painted::MapImage, Vec<[f32; 2]>) {
+    let (lo, hi) = (mesh.bounds.min, mesh.bounds.max);
+    let size = (hi - lo).max(glam::Vec3::splat(1e-6));
+    let uvs = (mesh.vertices.iter())
+        .map(|v| {
+            let p = (glam::Vec3::from(v.position) - lo) / size;
+            [p.x, p.y]
+        })
+        .collect();
+    let image = crate::scene::mesh::painted::MapImage {
+        image: image::RgbaImage::from_pixel(512, 512, image::Rgba([255; 4])),
+        wrap: [crate::scene::mesh::material::Wrap::Clamp; 2],
+    };
+    (image, uvs)
 }
 
 /// The Cryptomatte rows' samples per pixel side.

@@ -39,12 +39,63 @@ struct GpuMesh {
     material: Option<GpuMaterial>,
     /// Joints, weights, the rig and the posed vertex buffer, where the mesh is animated.
     skin: Option<GpuSkin>,
-    /// The painted maps, four floats a vertex, where a style painted them.
-    maps: Option<wgpu::Buffer>,
+    /// The painted maps, where a style painted them.
+    maps: Option<GpuMaps>,
     /// Its materials' names and triangle runs (the Cryptomatte pass draws each run apart).
     materials: crate::scene::mesh::MaterialRuns,
     /// Its morph targets, where it has them: moved at each frame's time.
     morph: Option<CpuMorph>,
+}
+
+/// A mesh's painted maps on the GPU, and as prepared (each seed set's maps are made from them).
+#[derive(Debug)]
+struct GpuMaps {
+    /// Four floats a vertex: the G-buffer's vertex buffer on the screen anchor.
+    vertices: wgpu::Buffer,
+    /// The texture maps: one UV a vertex (a vertex buffer), the image (Rgba8Unorm) and its
+    /// sampler (bilinear, addressed by the image's wrap modes).
+    texture: Option<(wgpu::Buffer, wgpu::TextureView, wgpu::Sampler)>,
+    cpu: crate::scene::mesh::painted::PreparedMaps,
+}
+
+impl GpuMaps {
+    /// The maps `m` uploaded, each buffer made by `buffer` (what, label, bytes, usage).
+    fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        m: &crate::scene::mesh::painted::PreparedMaps,
+        buffer: &dyn Fn(
+            &'static str,
+            &str,
+            &[u8],
+            wgpu::BufferUsages,
+        ) -> Result<wgpu::Buffer, UploadError>,
+    ) -> Result<Self, UploadError> {
+        let texture = match &m.texture {
+            None => None,
+            Some((image, uvs)) => Some((
+                buffer(
+                    "painted map uv",
+                    "painterly.mesh.map_uvs",
+                    bytemuck::cast_slice(uvs),
+                    wgpu::BufferUsages::VERTEX,
+                )?,
+                map_texture(device, queue, image)?,
+                map_sampler(device, image.wrap),
+            )),
+        };
+        Ok(Self {
+            vertices: buffer(
+                "painted map",
+                "painterly.mesh.maps",
+                bytemuck::cast_slice(&m.vertices),
+                // Read by the G-buffer on the screen anchor (the surface's reads its seeds').
+                wgpu::BufferUsages::VERTEX,
+            )?,
+            texture,
+            cpu: m.clone(),
+        })
+    }
 }
 
 /// A morphed mesh's rest vertices and offsets, kept on the CPU: each frame at a new time
@@ -119,6 +170,17 @@ pub struct GpuSeeds {
     pub key: (u32, u32),
     /// Whether a frame has warned that a view needs more of them.
     pub warned: std::sync::atomic::AtomicBool,
+    /// The painted maps at each seed ([`crate::scene::mesh::painted::seed_maps`]), where the
+    /// mesh has maps, and their buffer (Generate's binding 18 on the surface anchor).
+    pub maps: Option<(Vec<[f32; 4]>, wgpu::Buffer)>,
+}
+
+impl GpuSeeds {
+    /// The painted maps at each seed, where the mesh has maps (what the CPU twin reads:
+    /// [`crate::cpu::surface::SurfaceObject::maps`]).
+    pub fn seed_maps(&self) -> Option<&[[f32; 4]]> {
+        self.maps.as_ref().map(|m| m.0.as_slice())
+    }
 }
 
 /// Why a mesh cannot be updated in place ([`MeshHandle::update`]).
@@ -161,6 +223,19 @@ pub enum UploadError {
         /// Textures the mesh has.
         textures: usize,
         /// The device's `max_texture_array_layers`.
+        max: u32,
+    },
+    /// A texture map past the device's texture size.
+    #[error(
+        "the mesh's texture maps are {width}x{height}, past this device's {max} texels a side; \
+         paint them at a smaller size"
+    )]
+    MapTooLarge {
+        /// The maps' width.
+        width: u32,
+        /// Their height.
+        height: u32,
+        /// The device's `max_texture_dimension_2d`.
         max: u32,
     },
     /// An animated mesh past what one skinning dispatch covers.
@@ -302,13 +377,7 @@ impl MeshHandle {
         let positions: Vec<Vec3> = (mesh.vertices.iter()).map(|v| v.position.into()).collect();
         let closed = crate::scene::mesh::closed::closed_outward(&positions, &mesh.indices);
         let maps = match &mesh.maps {
-            Some(m) => Some(buffer(
-                "painted map",
-                "painterly.mesh.maps",
-                bytemuck::cast_slice(m),
-                // Read by the surface anchor's Generate, and by the G-buffer on the screen's.
-                wgpu::BufferUsages::VERTEX,
-            )?),
+            Some(m) => Some(GpuMaps::new(device, queue, m, &buffer)?),
             None => None,
         };
         Ok(Self(Arc::new(GpuMesh {
@@ -374,11 +443,25 @@ impl MeshHandle {
                 usage: wgpu::BufferUsages::STORAGE,
             },
         );
+        let maps = self.0.maps.as_ref().map(|m| {
+            let values =
+                crate::scene::mesh::painted::seed_maps(&m.cpu, &self.0.triangles, &set.seeds);
+            let buffer = wgpu::util::DeviceExt::create_buffer_init(
+                device,
+                &wgpu::util::BufferInitDescriptor {
+                    label: Some("painterly.mesh.seed_maps"),
+                    contents: bytemuck::cast_slice(&values),
+                    usage: wgpu::BufferUsages::STORAGE,
+                },
+            );
+            (values, buffer)
+        });
         let s = Arc::new(GpuSeeds {
             set,
             buffer,
             key: (count, seed),
             warned: Default::default(),
+            maps,
         });
         *cache = Some(s.clone());
         Ok((s, Some(outcome)))
@@ -514,7 +597,14 @@ impl MeshHandle {
     /// The painted maps (density, size, opacity and colour-variance scales, four floats a
     /// vertex), if a style painted them.
     pub fn maps(&self) -> Option<&wgpu::Buffer> {
-        self.0.maps.as_ref()
+        self.0.maps.as_ref().map(|m| &m.vertices)
+    }
+
+    /// The texture maps, where a style's maps read textures: the UVs' vertex buffer (two floats
+    /// a vertex), the image and its sampler.
+    pub fn map_texture(&self) -> Option<(&wgpu::Buffer, &wgpu::TextureView, &wgpu::Sampler)> {
+        let (uvs, view, sampler) = self.0.maps.as_ref()?.texture.as_ref()?;
+        Some((uvs, view, sampler))
     }
 
     /// Its materials' names and the runs of triangles of each, as uploaded.
@@ -572,6 +662,66 @@ impl MeshHandle {
 }
 
 /// The mesh's textures as one mipmapped 2D array.
+/// The texture maps' image on the GPU: Rgba8Unorm (data, not colour), no mips (a map is read
+/// at the resolution it was painted at, as the seeds read it).
+fn map_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    m: &crate::scene::mesh::painted::MapImage,
+) -> Result<wgpu::TextureView, UploadError> {
+    let (width, height) = m.image.dimensions();
+    let max = device.limits().max_texture_dimension_2d;
+    if width > max || height > max {
+        return Err(UploadError::MapTooLarge { width, height, max });
+    }
+    let texture = wgpu::util::DeviceExt::create_texture_with_data(
+        device,
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("painterly.mesh.map_texture"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        m.image.as_raw(),
+    );
+    Ok(texture.create_view(&wgpu::TextureViewDescriptor {
+        label: Some("painterly.mesh.map_texture"),
+        ..Default::default()
+    }))
+}
+
+/// The texture maps' sampler: bilinear, each axis addressed by its wrap mode (what
+/// [`crate::scene::mesh::painted::MapImage::sample`] does on the CPU).
+fn map_sampler(
+    device: &wgpu::Device,
+    wrap: [crate::scene::mesh::material::Wrap; 2],
+) -> wgpu::Sampler {
+    use crate::scene::mesh::material::Wrap;
+    let mode = |w| match w {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
+    };
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("painterly.mesh.map_sampler"),
+        address_mode_u: mode(wrap[0]),
+        address_mode_v: mode(wrap[1]),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    })
+}
+
 fn texture_array(
     device: &wgpu::Device,
     queue: &wgpu::Queue,

@@ -33,6 +33,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "DENSITY",
     "OPACITY",
     "MAPS",
+    "MAP_TEXTURE",
     "PAINTED",
     "OBJECT_LAYERS",
     "SPLIT_STROKES",

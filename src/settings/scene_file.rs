@@ -519,7 +519,7 @@ impl SceneSpec {
             if let Some(f) = o.flow {
                 paint.insert("flow".into(), toml::Value::String(f));
             }
-            let paint = crate::settings::style::Style::from_toml(&paint, &[], &at)?;
+            let paint = crate::settings::style::Style::from_toml(&paint, &[], &at)?.in_folder(base);
             let style = object_style(&spec.settings, o.brush, o.strokes, base)
                 .with_context(|| at.clone())?;
             // The keys its tables set, against the file's own style: flags that change the

@@ -12,7 +12,7 @@ use anyhow::{Result, bail};
 use super::params::{PARAMS, Param};
 use super::{RenderSettings, StrokeStyle};
 use crate::scene::brush::BrushKind;
-use crate::scene::mesh::painted::{MAP_KEYS, MapSource};
+use crate::scene::mesh::painted::{self, MAP_KEYS, MapSource, TextureRef};
 
 /// The keys a style may set: the parameter table's per-stroke rows (what Generate and paint
 /// read per object from the styles buffer). The depth scale, the grid and every other key stay the
@@ -109,7 +109,34 @@ impl Style {
         {
             *p = dir.join(&*p);
         }
+        for m in &mut self.maps {
+            if let MapSource::Texture {
+                texture: TextureRef::File(p),
+                ..
+            } = &mut m.source
+                && p.is_relative()
+            {
+                *p = dir.join(&*p);
+            }
+        }
         self
+    }
+
+    /// This style with its maps' glTF texture indices read by `read` (the file's texture of
+    /// that index, or why not), where any map names one.
+    pub fn with_textures(
+        mut self,
+        read: &mut dyn FnMut(usize) -> Result<std::sync::Arc<painted::MapImage>, String>,
+    ) -> Result<Self> {
+        for m in &mut self.maps {
+            if let MapSource::Texture { texture, .. } = &mut m.source
+                && let TextureRef::Index(n) = *texture
+            {
+                let image = read(n).map_err(|e| anyhow::anyhow!("{}: texture {n}: {e}", m.from))?;
+                *texture = TextureRef::Image(image);
+            }
+        }
+        Ok(self)
     }
 
     /// Paints this style's maps and flow onto `mesh` from its attributes
@@ -215,11 +242,7 @@ impl Style {
             .collect();
         for (slot, key) in MAP_KEYS.iter().enumerate() {
             if let Some(m) = self.maps.iter().rev().find(|m| m.slot == slot) {
-                let c = ["r", "g", "b", "a"][m.source.channel];
-                lines.push(format!(
-                    "map {key} by {}.{c} ({})",
-                    m.source.attribute, m.from
-                ));
+                lines.push(format!("map {key} by {} ({})", m.source, m.from));
             }
         }
         if let Some((name, from)) = &self.flow {
@@ -328,12 +351,12 @@ fn read_maps(v: &serde_json::Value, from: &str) -> Result<Vec<StyleMap>> {
             serde_json::Value::String(s) => s
                 .parse::<MapSource>()
                 .map_err(|e| anyhow::anyhow!("{from}: maps.'{key}': {e}"))?,
-            serde_json::Value::Object(o) if o.contains_key("texture") => bail!(
-                "{from}: maps.'{key}': texture maps are not read by this version of painterly; \
-                 paint a vertex colour attribute instead (\"COLOR_1.r\")"
-            ),
+            serde_json::Value::Object(o) if o.contains_key("texture") => {
+                texture_map(o, &format!("{from}: maps.'{key}'"))?
+            }
             _ => bail!(
-                "{from}: maps.'{key}' must name an attribute's channel, as \"COLOR_1.r\" (got {source})"
+                "{from}: maps.'{key}' must name an attribute's channel, as \"COLOR_1.r\", or a \
+                 texture's, as {{\"texture\": 0, \"channel\": \"r\"}} (got {source})"
             ),
         };
         out.push(StyleMap {
@@ -343,6 +366,43 @@ fn read_maps(v: &serde_json::Value, from: &str) -> Result<Vec<StyleMap>> {
         });
     }
     Ok(out)
+}
+
+/// A texture map's source: `{"texture": N or "file.png", "channel": "r"}` (the channel red
+/// where it is left out).
+fn texture_map(o: &serde_json::Map<String, serde_json::Value>, at: &str) -> Result<MapSource> {
+    if let Some(k) = (o.keys()).find(|k| !["texture", "channel", "wrap"].contains(&k.as_str())) {
+        bail!("{at}: '{k}' is not a texture map's key; it takes texture, channel and wrap");
+    }
+    use crate::scene::mesh::material::Wrap;
+    let wrap = match o.get("wrap") {
+        None => None,
+        Some(serde_json::Value::String(w)) if w == "repeat" => Some(Wrap::Repeat),
+        Some(serde_json::Value::String(w)) if w == "clamp" => Some(Wrap::Clamp),
+        Some(serde_json::Value::String(w)) if w == "mirror" => Some(Wrap::Mirror),
+        Some(v) => bail!("{at}: 'wrap' must be \"repeat\", \"clamp\" or \"mirror\" (got {v})"),
+    };
+    let texture = match &o["texture"] {
+        serde_json::Value::Number(n) if n.as_u64().is_some() => {
+            TextureRef::Index(n.as_u64().unwrap_or_default() as usize)
+        }
+        serde_json::Value::String(p) if !p.is_empty() => TextureRef::File(p.into()),
+        v => bail!(
+            "{at}: 'texture' must be a glTF texture's index or an image file's path (got {v})"
+        ),
+    };
+    let channel = match o.get("channel") {
+        None => 0,
+        Some(serde_json::Value::String(c)) => painted::channel(c).ok_or_else(|| {
+            anyhow::anyhow!("{at}: the channel must be one of r g b a (got '{c}')")
+        })?,
+        Some(v) => bail!("{at}: 'channel' must be one of \"r\", \"g\", \"b\", \"a\" (got {v})"),
+    };
+    Ok(MapSource::Texture {
+        texture,
+        channel,
+        wrap,
+    })
 }
 
 fn flatten(
@@ -488,10 +548,32 @@ mod tests {
         assert!(e.contains("applies to the whole frame"), "{e}");
         let e = bad(serde_json::json!({"brush.size": "big"}));
         assert!(e.contains("(got \"big\")"), "{e}");
-        let e = bad(serde_json::json!({"maps": {"strokes.density": {"texture": 0}}}));
+        let e = bad(serde_json::json!({"maps": {"strokes.density": {"texture": -1}}}));
         assert!(
-            e.contains("texture maps are not read by this version"),
+            e.contains("a glTF texture's index or an image file's path"),
             "{e}"
+        );
+        let e =
+            bad(serde_json::json!({"maps": {"strokes.density": {"texture": 0, "channel": "q"}}}));
+        assert!(e.contains("one of r g b a (got 'q')"), "{e}");
+        let e = bad(serde_json::json!({"maps": {"strokes.density": {"texture": 0, "uv": 1}}}));
+        assert!(e.contains("'uv' is not a texture map's key"), "{e}");
+        let e =
+            bad(serde_json::json!({"maps": {"strokes.density": {"texture": 0, "wrap": "tile"}}}));
+        assert!(e.contains("'wrap' must be"), "{e}");
+        let ok = Style::from_json(
+            &serde_json::json!({"maps": {"brush.size": {"texture": "d.png", "channel": "g"}}}),
+            "s",
+        )
+        .unwrap()
+        .in_folder(std::path::Path::new("/scenes"));
+        assert_eq!(
+            ok.maps[0].source,
+            MapSource::Texture {
+                texture: TextureRef::File("/scenes/d.png".into()),
+                channel: 1,
+                wrap: None,
+            }
         );
         let e = bad(serde_json::json!({"maps": {"brush.width": "COLOR_1.r"}}));
         assert!(e.contains("maps.'brush.width' cannot be painted"), "{e}");

@@ -84,6 +84,32 @@ const MATERIAL_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x2, 5 => Uint32, 6 => Uint32];
 /// The painted maps' vertex buffer (`MAPS`): four scales a vertex.
 const MAPS_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![7 => Float32x4];
+/// The texture maps' UVs (`MAP_TEXTURE`): two floats a vertex.
+const MAP_UV_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![8 => Float32x2];
+
+/// Group 2's bindings of variant `v`: the texture array and its sampler where it samples the
+/// albedo texture, then the texture maps and their sampler where it reads them.
+pub fn material_bindings(v: &GBufferVariant) -> Vec<Slot> {
+    let map = [
+        Slot::Texture(
+            wgpu::ShaderStages::FRAGMENT,
+            wgpu::TextureSampleType::Float { filterable: true },
+            wgpu::TextureViewDimension::D2,
+        ),
+        Slot::Sampler(
+            wgpu::ShaderStages::FRAGMENT,
+            wgpu::SamplerBindingType::Filtering,
+        ),
+    ];
+    let mut slots = Vec::new();
+    if v.texture {
+        slots.extend_from_slice(MATERIAL_BINDINGS);
+    }
+    if v.map_texture {
+        slots.extend_from_slice(&map);
+    }
+    slots
+}
 
 /// The G-buffer pipeline of one variant and its two bind group layouts.
 pub struct GBufferPass {
@@ -91,7 +117,7 @@ pub struct GBufferPass {
     pub layout: wgpu::BindGroupLayout,
     /// Group 1: one object's uniform slot, at a dynamic offset.
     pub object_layout: wgpu::BindGroupLayout,
-    /// Group 2 of the texture variant: the mesh's texture array and its sampler.
+    /// Group 2 of the texture and texture-map variants ([`material_bindings`]).
     pub material_layout: Option<wgpu::BindGroupLayout>,
     /// The variant it was built for.
     pub variant: GBufferVariant,
@@ -112,6 +138,8 @@ pub struct ObjectDraw<'a> {
     pub material_bg: Option<&'a wgpu::BindGroup>,
     /// The painted maps' vertex buffer, where the variant reads it (`MAPS`).
     pub maps: Option<&'a wgpu::Buffer>,
+    /// The texture maps' UV vertex buffer, where the variant reads it (`MAP_TEXTURE`).
+    pub map_uvs: Option<&'a wgpu::Buffer>,
     /// The mesh's vertex buffer.
     pub vertices: &'a wgpu::Buffer,
     /// The mesh's index buffer.
@@ -144,9 +172,13 @@ impl GBufferPass {
             (true, false) => &MATERIAL_ATTRIBUTES[..1],
             (false, _) => &MATERIAL_ATTRIBUTES[1..],
         };
-        let material_layout = variant
-            .texture
-            .then(|| group_layout(device, "painterly.gbuffer.material", MATERIAL_BINDINGS));
+        let material_layout = (variant.texture || variant.map_texture).then(|| {
+            group_layout(
+                device,
+                "painterly.gbuffer.material",
+                &material_bindings(&variant),
+            )
+        });
         let samplers = variant.texture.then(|| {
             let sampler = |label, mag| {
                 device.create_sampler(&wgpu::SamplerDescriptor {
@@ -184,6 +216,13 @@ impl GBufferPass {
                 array_stride: 16,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &MAPS_ATTRIBUTES,
+            }));
+        }
+        if variant.map_texture {
+            buffers.push(Some(wgpu::VertexBufferLayout {
+                array_stride: 8,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &MAP_UV_ATTRIBUTES,
             }));
         }
         let targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
@@ -254,30 +293,48 @@ impl GBufferPass {
         &self.pipeline
     }
 
-    /// Group 2 for a mesh's texture array, magnified `nearest` or bilinearly (`None` for a
-    /// variant that samples no texture).
+    /// Group 2 for a mesh: its texture array, magnified `nearest` or bilinearly, where the
+    /// variant samples it (`albedo`), and its texture maps' image and sampler where the
+    /// variant reads them (`map`); `None` for a variant of neither.
     pub fn material_bind_group(
         &self,
         device: &wgpu::Device,
-        texture: &wgpu::Texture,
-        nearest: bool,
+        albedo: Option<(&wgpu::Texture, bool)>,
+        map: Option<(&wgpu::TextureView, &wgpu::Sampler)>,
     ) -> Option<wgpu::BindGroup> {
-        let (layout, [linear, near]) = (self.material_layout.as_ref()?, self.samplers.as_ref()?);
-        let view = texture.create_view(&wgpu::TextureViewDescriptor {
-            label: Some("painterly.mesh.texture"),
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-        Some(bind_group(
-            device,
-            "painterly.gbuffer.material",
-            layout,
-            MATERIAL_BINDINGS,
-            &[
-                wgpu::BindingResource::TextureView(&view),
-                wgpu::BindingResource::Sampler(if nearest { near } else { linear }),
-            ],
-        ))
+        let layout = self.material_layout.as_ref()?;
+        let albedo = albedo
+            .filter(|_| self.variant.texture)
+            .map(|(texture, nearest)| {
+                let [linear, near] = self
+                    .samplers
+                    .as_ref()
+                    .expect("made with the texture variant");
+                let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some("painterly.mesh.texture"),
+                    dimension: Some(wgpu::TextureViewDimension::D2Array),
+                    ..Default::default()
+                });
+                (view, if nearest { near } else { linear })
+            });
+        let mut entries = Vec::new();
+        if let Some((view, sampler)) = &albedo {
+            entries.push(wgpu::BindingResource::TextureView(view));
+            entries.push(wgpu::BindingResource::Sampler(sampler));
+        }
+        if let Some((view, sampler)) = map.filter(|_| self.variant.map_texture) {
+            entries.push(wgpu::BindingResource::TextureView(view));
+            entries.push(wgpu::BindingResource::Sampler(sampler));
+        }
+        (entries.len() == material_bindings(&self.variant).len()).then(|| {
+            bind_group(
+                device,
+                "painterly.gbuffer.material",
+                layout,
+                &material_bindings(&self.variant),
+                &entries,
+            )
+        })
     }
 
     /// The layouts of group 0 (frame uniform) and group 1 (object slot): the same for every
@@ -443,6 +500,10 @@ impl GBufferPass {
             }
             if let Some(m) = o.maps {
                 pass.set_vertex_buffer(slot, m.slice(..));
+                slot += 1;
+            }
+            if let Some(m) = o.map_uvs {
+                pass.set_vertex_buffer(slot, m.slice(..));
             }
             pass.set_index_buffer(o.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..o.index_count, 0, 0..1);
@@ -498,8 +559,24 @@ impl PassNode for Node {
             reads.push(buffer(
                 "mesh.maps",
                 "[f32; 4] (16 B) a vertex: the painted maps, as a vertex buffer",
-                (m.len() * 16) as u64,
+                (m.vertices.len() * 16) as u64,
             ));
+        }
+        if let Some((image, _)) = (mesh.maps.as_ref())
+            .and_then(|m| m.texture.as_ref())
+            .filter(|_| mv.map_texture)
+        {
+            reads.push(buffer(
+                "mesh.map_uvs",
+                "[f32; 2] (8 B) a vertex: the texture maps' UVs, as a vertex buffer",
+                (mesh.vertices.len() * 8) as u64,
+            ));
+            let (w, h) = image.image.dimensions();
+            reads.push(Resource {
+                name: "mesh.map_texture",
+                format: format!("Rgba8Unorm {w}x{h}: the texture maps, bilinear"),
+                bytes: w as u64 * h as u64 * 4,
+            });
         }
         if let Some(m) = mesh.material.as_ref().filter(|_| mv.texture) {
             let (tw, th) = m.layer_size();
@@ -550,8 +627,12 @@ impl PassNode for Node {
         let material_bgs: Vec<Option<wgpu::BindGroup>> = (ctx.frame.objects.iter())
             .zip(&passes)
             .map(|(o, p)| {
-                let t = o.mesh.texture()?;
-                p.material_bind_group(device, t, o.mesh.texture_nearest())
+                let albedo = o.mesh.texture().map(|t| (t, o.mesh.texture_nearest()));
+                let map = o
+                    .mesh
+                    .map_texture()
+                    .map(|(_, view, sampler)| (view, sampler));
+                p.material_bind_group(device, albedo, map)
             })
             .collect();
         let draws: Vec<ObjectDraw> = (ctx.frame.objects.iter())
@@ -566,6 +647,9 @@ impl PassNode for Node {
                     .filter(|_| pass.variant.material()),
                 material_bg: material_bg.as_ref(),
                 maps: o.mesh.maps().filter(|_| pass.variant.maps),
+                map_uvs: (o.mesh.map_texture())
+                    .map(|(uvs, _, _)| uvs)
+                    .filter(|_| pass.variant.map_texture),
                 vertices: o.mesh.vertices(),
                 indices: o.mesh.indices(),
                 index_count: o.mesh.index_count(),
@@ -594,7 +678,7 @@ impl PassNode for Node {
         GBufferVariant::all()
             .into_iter()
             .map(|v| {
-                let material: &[Slot] = if v.texture { MATERIAL_BINDINGS } else { &[] };
+                let material = material_bindings(&v);
                 let shadow: &[Slot] = if v.shadows {
                     super::shadow::GBUFFER_BINDINGS
                 } else {
@@ -606,7 +690,7 @@ impl PassNode for Node {
                     &[
                         (0, FRAME_BINDINGS),
                         (1, OBJECT_BINDINGS),
-                        (2, material),
+                        (2, &material),
                         (3, shadow),
                     ],
                 )

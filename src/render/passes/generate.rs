@@ -154,7 +154,7 @@ pub enum GenerateBinding {
     Curves,
     /// Surface anchor: the dispatch's run table (`[first thread, first seed]` each).
     Runs,
-    /// Surface anchor with painted maps (`MAPS`): the object's per-vertex map values.
+    /// Surface anchor with painted maps (`MAPS`): the map values at each of the object's seeds.
     Maps,
     /// Screen anchor with painted maps (`MAPS`): the G-buffer's painted-maps attachment.
     Painted,
@@ -668,9 +668,9 @@ fn plan_rows(p: &PlanContext<'_>) -> Option<PlanRows> {
         emit_reads.extend(surface.into_iter().take(5));
         if v.maps {
             let maps = buffer(
-                "mesh.maps",
-                "[f32; 4] (16 B) a vertex, where a style painted maps",
-                (mesh.vertices.len() * 16) as u64,
+                "mesh.seed_maps",
+                "[f32; 4] (16 B) a seed, where a style painted maps (its vertices' and its textures')",
+                seeds * 16,
             );
             count_reads.push(maps.clone());
             emit_reads.push(maps);

@@ -351,6 +351,7 @@ impl Mesh {
             painted: painted::Painted {
                 maps: self.painted.maps.as_ref().map(|m| pick(m, &used)),
                 flow: self.painted.flow.as_ref().map(|f| pick(f, &used)),
+                texture: self.painted.texture.clone(),
             },
             node_of: pick(&self.node_of, &used),
             node_linear: self.node_linear.clone(),
@@ -438,9 +439,9 @@ pub struct PreparedMesh {
     /// vertices are then in their rest (bind) space, and `bounds` holds every pose of the
     /// rig's first animation.
     pub skin: Option<SkinData>,
-    /// Per vertex: the painted density, size, opacity and colour-variance scales
-    /// ([`painted::Painted::maps`]); `None` without maps.
-    pub maps: Option<Vec<[f32; 4]>>,
+    /// The painted density, size, opacity and colour-variance scales per vertex, and the
+    /// texture maps with their UVs ([`painted::Painted`]); `None` without maps.
+    pub maps: Option<painted::PreparedMaps>,
     /// Its materials' names and the runs of triangles of each (what Cryptomatte's
     /// `CryptoMaterial` layer tells apart).
     pub materials: MaterialRuns,
@@ -682,7 +683,11 @@ impl Mesh {
             computed_normals,
             rewound,
             material,
-            maps: self.painted.maps,
+            maps: self.painted.maps.map(|vertices| painted::PreparedMaps {
+                vertices,
+                texture: (self.painted.texture.take())
+                    .map(|t| (t, self.uvs.iter().map(|uv| uv.to_array()).collect())),
+            }),
             morph,
         })
     }

@@ -35,6 +35,9 @@ pub struct GBufferVariant {
     /// This object's draw reads its mesh's painted maps as a vertex buffer (else it writes
     /// 1, no scaling, where `painted`).
     pub maps: bool,
+    /// With `maps`, its mesh's maps read textures too: it samples them at the UVs (a vertex
+    /// buffer) from group 2 (`MAP_TEXTURE`).
+    pub map_texture: bool,
     /// Skip back faces (pipeline state, no shader code): only for an object whose mesh is a
     /// closed surface wound outwards seen from outside, where no back face is ever the nearest
     /// ([`crate::scene::mesh::closed`]); the picture is the same without them.
@@ -355,6 +358,7 @@ impl GBufferVariant {
             shadows: e.shadows,
             painted: false,
             maps: false,
+            map_texture: false,
             cull_back: false,
             underpaint: None,
         }
@@ -365,11 +369,12 @@ impl GBufferVariant {
         Self { painted, ..self }
     }
 
-    /// The variant one object's draw uses where its mesh has painted maps (`maps`): read only
-    /// where the frame writes the attachment.
-    pub fn with_maps(self, maps: bool) -> Self {
+    /// The variant one object's draw uses where its mesh has painted maps (`maps`), some of
+    /// them textures (`texture`): read only where the frame writes the attachment.
+    pub fn with_maps(self, maps: bool, texture: bool) -> Self {
         Self {
             maps: maps && self.painted,
+            map_texture: texture && maps && self.painted,
             ..self
         }
     }
@@ -439,6 +444,9 @@ impl GBufferVariant {
             if self.maps {
                 d.push("MAPS");
             }
+            if self.map_texture {
+                d.push("MAP_TEXTURE");
+            }
         }
         if let Some(u) = self.underpaint {
             d.push("UNDERPAINT");
@@ -479,6 +487,7 @@ impl GBufferVariant {
                                     shadows,
                                     painted: false,
                                     maps: false,
+                                    map_texture: false,
                                     cull_back: false,
                                     underpaint: None,
                                 };
@@ -487,7 +496,8 @@ impl GBufferVariant {
                                 let mut painted = vec![variant];
                                 if precision == Precision::U8 {
                                     painted.push(variant.with_painted(true));
-                                    painted.push(variant.with_painted(true).with_maps(true));
+                                    painted.push(variant.with_painted(true).with_maps(true, false));
+                                    painted.push(variant.with_painted(true).with_maps(true, true));
                                 }
                                 for variant in painted {
                                     v.push(variant);

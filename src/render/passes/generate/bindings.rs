@@ -142,13 +142,14 @@ impl GenerateBindings {
         pass: &GeneratePass,
         res: &FrameResources,
         k: usize,
-        seeds: &wgpu::Buffer,
+        gpu_seeds: &crate::render::GpuSeeds,
         mesh: &crate::render::MeshHandle,
         params: SurfaceParams,
         runs: &[[u32; 2]],
         (clusters, seed_count): (usize, u32),
         layer: Option<(usize, LayerParams)>,
     ) -> Result<(wgpu::BindGroup, u64), &'static str> {
+        let seeds = &gpu_seeds.buffer;
         let bytes = FrameLayout::run_buffer_bytes(clusters, seed_count)
             .max(std::mem::size_of_val(runs) as u64);
         let run_buffer = |device: &wgpu::Device| {
@@ -218,7 +219,7 @@ impl GenerateBindings {
                     indices: mesh.indices(),
                     params: &self.surface_uniforms[k].0,
                     runs: &self.surface_runs[k].0,
-                    maps: mesh.maps().unwrap_or(mesh.vertices()),
+                    maps: gpu_seeds.maps.as_ref().map_or(mesh.vertices(), |m| &m.1),
                 }),
                 layer.map(|(l, _)| &self.layer_uniforms[l].0),
             ),

@@ -97,7 +97,7 @@ pub(super) fn dispatches(
                 pass,
                 ctx.res,
                 d,
-                &g.buffer,
+                g,
                 o.mesh,
                 params,
                 &table,

@@ -18,10 +18,12 @@ mod skins;
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 
 use glam::{Mat4, Quat, Vec3};
 
 use super::morph::{MAX_TARGETS, MorphSet, WeightTrack};
+use super::painted::MapImage;
 use super::rig::{Interpolation, Local, PaletteEntry, Rig};
 use super::{Mesh, MeshError};
 use accessors::{check_glb_header, check_position_accessors};
@@ -172,8 +174,7 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
                 node.index()
             )));
         }
-        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
-        let world = parent * local;
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if let Some(r) = rig.as_mut() {
             r.order.push(node.index());
             for child in node.children() {
@@ -283,7 +284,53 @@ pub fn parse_gltf(bytes: &[u8], name: &str, base: Option<&Path>) -> Result<GltfS
             style,
         });
     }
+    map_textures(&mut out.styles, &document, base, &buffers, &mut images).map_err(fail)?;
     finish(out, rig).map_err(fail)
+}
+
+/// The styles' maps' glTF textures read, where a map names one by index
+/// ([`crate::settings::style::Style::with_textures`]), each once.
+fn map_textures(
+    styles: &mut super::ModelStyles,
+    document: &gltf::Document,
+    base: Option<&Path>,
+    buffers: &[gltf::buffer::Data],
+    images: &mut Option<Vec<gltf::image::Data>>,
+) -> Result<(), String> {
+    let mut read: HashMap<usize, Arc<MapImage>> = HashMap::new();
+    let mut texture = |n: usize| -> Result<Arc<MapImage>, String> {
+        if let Some(t) = read.get(&n) {
+            return Ok(t.clone());
+        }
+        let count = document.textures().count();
+        let t = (document.textures().nth(n))
+            .ok_or_else(|| format!("the file has {count} textures (0 to {})", count.max(1) - 1))?;
+        if images.is_none() {
+            *images = Some(
+                gltf::import_images(document, base, buffers)
+                    .map_err(|e| format!("its images cannot be decoded: {e}"))?,
+            );
+        }
+        let data = &images.as_ref().expect("decoded above")[t.source().index()];
+        let sampler = t.sampler();
+        let image = Arc::new(MapImage {
+            image: primitives::rgba(data)?,
+            wrap: [
+                primitives::wrap(sampler.wrap_s()),
+                primitives::wrap(sampler.wrap_t()),
+            ],
+        });
+        read.insert(n, image.clone());
+        Ok(image)
+    };
+    let all = (styles.parts.iter_mut().map(|p| &mut p.style))
+        .chain(styles.materials.iter_mut().map(|m| &mut m.style));
+    for style in all {
+        *style = std::mem::take(style)
+            .with_textures(&mut texture)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// The style of a node's or material's `extras.painterly` (none without it); `from` names

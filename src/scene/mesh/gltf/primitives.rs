@@ -124,7 +124,7 @@ fn material_slot(names: &mut Vec<String>, material: &gltf::Material) -> u32 {
     }
 }
 
-fn wrap(mode: gltf::texture::WrappingMode) -> Wrap {
+pub(super) fn wrap(mode: gltf::texture::WrappingMode) -> Wrap {
     match mode {
         gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
         gltf::texture::WrappingMode::ClampToEdge => Wrap::Clamp,
@@ -133,7 +133,7 @@ fn wrap(mode: gltf::texture::WrappingMode) -> Wrap {
 }
 
 /// An image of the file as 8-bit RGBA.
-fn rgba(data: &gltf::image::Data) -> Result<image::RgbaImage, String> {
+pub(super) fn rgba(data: &gltf::image::Data) -> Result<image::RgbaImage, String> {
     use gltf::image::Format;
     let (w, h) = (data.width, data.height);
     let px = &data.pixels;
