@@ -121,8 +121,7 @@ fn cases(quick: bool) -> Result<Vec<(String, Scene, crate::settings::RenderSetti
     push("two knots".into(), &|_| {})?;
     push("two knots, two brushes".into(), &|_| {})?;
     let n = out.len();
-    for k in n - 6..n - 2 {
-        let (_, scene, _) = &mut out[k];
+    for (k, (_, scene, _)) in out.iter_mut().enumerate().take(n - 2).skip(n - 6) {
         let texture = (k >= n - 4).then(|| ones_texture(&scene.mesh));
         scene.mesh.maps = Some(crate::scene::mesh::painted::PreparedMaps {
             vertices: vec![[1.0; 4]; scene.mesh.vertices.len()],

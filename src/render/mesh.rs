@@ -58,18 +58,17 @@ struct GpuMaps {
     cpu: crate::scene::mesh::painted::PreparedMaps,
 }
 
+/// A buffer made from (what, label, bytes, usage), or why not (past the device's limit).
+type MakeBuffer<'a> =
+    dyn Fn(&'static str, &str, &[u8], wgpu::BufferUsages) -> Result<wgpu::Buffer, UploadError> + 'a;
+
 impl GpuMaps {
     /// The maps `m` uploaded, each buffer made by `buffer` (what, label, bytes, usage).
     fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         m: &crate::scene::mesh::painted::PreparedMaps,
-        buffer: &dyn Fn(
-            &'static str,
-            &str,
-            &[u8],
-            wgpu::BufferUsages,
-        ) -> Result<wgpu::Buffer, UploadError>,
+        buffer: &MakeBuffer<'_>,
     ) -> Result<Self, UploadError> {
         let texture = match &m.texture {
             None => None,
