@@ -476,7 +476,7 @@ fn bad_and_partial_usd_files_are_said_so() {
         .to_string();
     assert!(e.contains("garbage.usdc"), "{e}");
     // A binary file the fuzzer made, whose section size overflows inside the openusd crate
-    // (a panic there, caught): an error naming the file.
+    // (a panic there; the size check refuses it first): an error naming the file and the size.
     let crash = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("fuzz/seeds/usd/crash-usdc-section-size-overflow.usdc");
     let e = load_model(&crash)
@@ -484,7 +484,7 @@ fn bad_and_partial_usd_files_are_said_so() {
         .expect("the fuzzer's file is refused")
         .to_string();
     assert!(
-        e.contains("crash-usdc-section-size-overflow.usdc") && e.contains("broken"),
+        e.contains("crash-usdc-section-size-overflow.usdc") && e.contains("past the file"),
         "{e}"
     );
     let none = dir.path().join("empty.usda");
@@ -521,7 +521,18 @@ fn bad_and_partial_usd_files_are_said_so() {
 fn files_the_usd_crate_crashes_on_are_errors_of_the_program() {
     let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/usd");
     let dir = tempfile::tempdir().unwrap();
-    for name in ["crash-usdc-array-allocation.usdc", "oom-usdc-16-gb.usdc"] {
+    let crashing = [
+        "crash-usdc-array-allocation.usdc",
+        "crash-usdc-section-size-overflow.usdc",
+        "oom-usdc-16-gb.usdc",
+    ];
+    for name in crashing {
+        // In this process, with no probe: the size check refuses what openusd would abort on.
+        let Err(e) = painterly::scene::mesh::usd::read_usd(&seeds.join(name)) else {
+            panic!("{name} reads");
+        };
+        eprintln!("{name}, read in this process: {e}");
+        assert!(e.to_string().contains(name), "{e}");
         let png = dir.path().join("out.png");
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_painterly"))
             .args(["render", "--width", "64", "--height", "64", "--model"])
@@ -537,10 +548,8 @@ fn files_the_usd_crate_crashes_on_are_errors_of_the_program() {
             said.lines().last().unwrap_or("")
         );
         assert_eq!(out.status.code(), Some(1), "{name}: {said}");
-        assert!(
-            said.contains(name) && said.contains("crashed on it"),
-            "{name}: {said}"
-        );
+        assert!(said.contains(name), "{name}: {said}");
+        assert!(!said.contains("crashed on it"), "{name}: the probe crashed: {said}");
         assert!(!png.exists(), "{name}: a picture was written");
     }
 }

@@ -19,6 +19,7 @@
 //! What it does not read is a warning naming the prim and its type; a file it cannot read is
 //! an error naming the file.
 
+pub mod crate_check;
 mod geometry;
 mod looks;
 mod values;
@@ -106,7 +107,9 @@ pub fn read_usd(path: &Path) -> Result<LoadedModel, MeshError> {
     };
     let name = path.to_string_lossy().into_owned();
     caught(|| {
-        let stage = usd::Stage::open(&name)
+        let stage = (usd::Stage::builder())
+            .resolver(crate_check::resolver())
+            .open(&name)
             .map_err(|e| format!("cannot be read as USD: {}", one_line(&e)))?;
         for e in stage.composition_errors() {
             log::warn!("{shown}: {e}");
