@@ -5,7 +5,8 @@
 // attachment too (backends whose compute shaders cannot load a depth texture); OBJECT_ID writes
 // the object's id (frames of several objects); PAINTED writes the painted maps' scales (a
 // screen-anchor frame with maps: MAPS reads the object's from a vertex buffer, else 1, and
-// MAP_TEXTURE multiplies in its texture maps at the UVs); NORMAL writes the view-space normal (only for a
+// MAP_TEXTURE multiplies in its texture maps at the UVs); FLOW_TEXTURE turns the direction
+// towards the mesh's flow texture at the UVs; NORMAL writes the view-space normal (only for a
 // frame whose EXR asks for it: no pass reads it); SHADOW compares each fragment with the shadow
 // pass's map (the `shadows` effect); VERTEX_COLOR and
 // TEXTURE multiply the albedo by the mesh's material vertex colour and its base-colour texture
@@ -38,14 +39,37 @@ fn wrap(t: f32, mode: u32) -> f32 {
 
 #if MAP_TEXTURE
 // The texture maps (channel k: map slot k's scale, 1 where no texture reads it), bilinear,
-// addressed by their wrap modes; after the texture array's two bindings where there is one.
-#if TEXTURE
-@group(2) @binding(2) var map_texture: texture_2d<f32>;
-@group(2) @binding(3) var map_sampler: sampler;
-#else
-@group(2) @binding(0) var map_texture: texture_2d<f32>;
-@group(2) @binding(1) var map_sampler: sampler;
+// addressed by their wrap modes. Group 2's slots are numbered by the variant
+// (src/render/passes/gbuffer.rs material_bindings).
+@group(2) @binding(MAP_TEXTURE_SLOT) var map_texture: texture_2d<f32>;
+@group(2) @binding(MAP_SAMPLER_SLOT) var map_sampler: sampler;
 #endif
+#if FLOW_TEXTURE
+// The painted flow: red and green the direction along the texture's u and v (128 none), its
+// length (up to 1) the weight.
+@group(2) @binding(FLOW_TEXTURE_SLOT) var flow_texture: texture_2d<f32>;
+@group(2) @binding(FLOW_SAMPLER_SLOT) var flow_sampler: sampler;
+
+// The doubled-angle direction `doubled` turned towards the flow under the fragment by its
+// weight: the flow's uv direction carried to pixels by the inverse of the uv's screen
+// derivatives `du` (per pixel right) and `dv` (per pixel down).
+fn comb_by_texture(doubled: vec2<f32>, uv: vec2<f32>, du: vec2<f32>, dv: vec2<f32>) -> vec2<f32> {
+    let texel = textureSampleLevel(flow_texture, flow_sampler, uv, 0.0).rg;
+    let f = clamp((texel * 255.0 - 128.0) / 127.0, vec2<f32>(-1.0), vec2<f32>(1.0));
+    let w = min(length(f), 1.0);
+    let det = du.x * dv.y - dv.x * du.y;
+    if (!(w > 0.0) || !(abs(det) > 1e-30)) {
+        return doubled;
+    }
+    // Pixels (y down) along which the uv moves by f, then y up as the attachment holds it.
+    let s = vec2<f32>(dv.y * f.x - dv.x * f.y, du.x * f.y - du.y * f.x) / det;
+    let len = length(s);
+    if (!(len > 0.0)) {
+        return doubled;
+    }
+    let u = vec2<f32>(s.x, -s.y) / len;
+    return mix(doubled, vec2<f32>(u.x * u.x - u.y * u.y, 2.0 * u.x * u.y), w);
+}
 #endif
 
 #if SHADOW
@@ -91,6 +115,9 @@ struct VertexIn {
 #if MAP_TEXTURE
     @location(8) map_uv: vec2<f32>,
 #endif
+#if FLOW_TEXTURE
+    @location(9) flow_uv: vec2<f32>,
+#endif
 }
 
 struct VertexOut {
@@ -118,6 +145,9 @@ struct VertexOut {
 #endif
 #if MAP_TEXTURE
     @location(9) map_uv: vec2<f32>,
+#endif
+#if FLOW_TEXTURE
+    @location(10) flow_uv: vec2<f32>,
 #endif
 }
 
@@ -208,6 +238,9 @@ fn vs_main(v: VertexIn) -> VertexOut {
 #if MAP_TEXTURE
     out.map_uv = v.map_uv;
 #endif
+#if FLOW_TEXTURE
+    out.flow_uv = v.flow_uv;
+#endif
     return out;
 }
 
@@ -268,6 +301,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     out.color = vec4<f32>(clamp(color, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 #if DIRECTION
     out.direction = in.doubled;
+#endif
+#if FLOW_TEXTURE
+    out.direction = comb_by_texture(in.doubled, in.flow_uv, dpdx(in.flow_uv), dpdy(in.flow_uv));
 #endif
 #if DEPTH_COPY
     out.depth_copy = bitcast<u32>(in.clip.z);

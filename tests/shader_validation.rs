@@ -310,7 +310,11 @@ fn gbuffer_variants_write_only_what_is_needed() {
         let material_inputs = v.vertex_color as usize + 3 * v.texture as usize;
         assert_eq!(
             inputs,
-            2 + v.direction as usize + material_inputs + v.maps as usize + v.map_texture as usize,
+            2 + v.direction as usize
+                + material_inputs
+                + v.maps as usize
+                + v.map_texture as usize
+                + v.flow_texture as usize,
             "{:?}",
             v.defines()
         );
@@ -328,6 +332,12 @@ fn gbuffer_variants_write_only_what_is_needed() {
         assert_eq!(group2, slots, "{:?}", v.defines());
         // The texture maps' image and UVs only for an object whose maps read a texture.
         assert_eq!(source.contains("map_texture"), v.map_texture);
-        assert_eq!(slots, 2 * (v.texture as usize + v.map_texture as usize));
+        assert_eq!(
+            slots,
+            2 * (v.texture as usize + v.map_texture as usize + v.flow_texture as usize)
+        );
+        // The flow texture only for an object whose flow reads one, in a frame of directions.
+        assert_eq!(source.contains("flow_texture"), v.flow_texture);
+        assert!(!v.flow_texture || v.direction);
     }
 }

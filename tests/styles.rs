@@ -1005,6 +1005,22 @@ fn size_and_opacity(anchor: Anchor) {
     check_twin("size and opacity", &mesh, &handle, &f, anchor);
 }
 
+/// The plane with a flow texture of one texel: at `degrees` from its u direction towards its
+/// v (up the plane), full weight.
+fn flow_texture_plane(degrees: f32) -> PreparedMesh {
+    use painterly::scene::mesh::painted::{MapImage, TextureRef};
+    let mut m = Builtin::Plane.mesh();
+    let (c, s) = (degrees.to_radians().cos(), degrees.to_radians().sin());
+    let code = |x: f32| (128.0 + 127.0 * x).round() as u8;
+    let image = MapImage {
+        image: image::RgbaImage::from_pixel(1, 1, image::Rgba([code(c), code(s), 0, 255])),
+        wrap: [painterly::scene::mesh::material::Wrap::Repeat; 2],
+    };
+    m.paint_flow_texture(&TextureRef::Image(std::sync::Arc::new(image)), None)
+        .unwrap();
+    m.prepare().unwrap()
+}
+
 #[test]
 fn a_flow_map_combs_strokes_at_its_angle_on_both_anchors() {
     for anchor in [Anchor::Surface, Anchor::Screen] {
@@ -1026,9 +1042,14 @@ fn a_flow_map_combs_strokes_at_its_angle_on_both_anchors() {
         };
         let uv = median(&painted_plane(&[], None));
         let combed = median(&painted_plane(&[], Some("_FLOW")));
-        eprintln!("{anchor:?}: median stroke angle {uv:.2} along u, {combed:.2} combed");
+        let textured = median(&flow_texture_plane(30.0));
+        eprintln!(
+            "{anchor:?}: median stroke angle {uv:.2} along u, {combed:.2} combed by the \
+             attribute, {textured:.2} by the flow texture"
+        );
         assert!(uv.abs() < 2.0, "{anchor:?}: {uv}");
         assert!((combed - 30.0).abs() < 2.0, "{anchor:?}: {combed}");
+        assert!((textured - 30.0).abs() < 2.0, "{anchor:?}: {textured}");
     }
 }
 

@@ -549,7 +549,10 @@ fn files_the_usd_crate_crashes_on_are_errors_of_the_program() {
         );
         assert_eq!(out.status.code(), Some(1), "{name}: {said}");
         assert!(said.contains(name), "{name}: {said}");
-        assert!(!said.contains("crashed on it"), "{name}: the probe crashed: {said}");
+        assert!(
+            !said.contains("crashed on it"),
+            "{name}: the probe crashed: {said}"
+        );
         assert!(!png.exists(), "{name}: a picture was written");
     }
 }

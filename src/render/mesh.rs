@@ -41,6 +41,9 @@ struct GpuMesh {
     skin: Option<GpuSkin>,
     /// The painted maps, where a style painted them.
     maps: Option<GpuMaps>,
+    /// The flow texture, where a style's flow reads one: one UV a vertex (a vertex buffer),
+    /// the image and its sampler.
+    flow_texture: Option<(wgpu::Buffer, wgpu::TextureView, wgpu::Sampler)>,
     /// Its materials' names and triangle runs (the Cryptomatte pass draws each run apart).
     materials: crate::scene::mesh::MaterialRuns,
     /// Its morph targets, where it has them: moved at each frame's time.
@@ -72,16 +75,7 @@ impl GpuMaps {
     ) -> Result<Self, UploadError> {
         let texture = match &m.texture {
             None => None,
-            Some((image, uvs)) => Some((
-                buffer(
-                    "painted map uv",
-                    "painterly.mesh.map_uvs",
-                    bytemuck::cast_slice(uvs),
-                    wgpu::BufferUsages::VERTEX,
-                )?,
-                map_texture(device, queue, image)?,
-                map_sampler(device, image.wrap),
-            )),
+            Some((image, uvs)) => Some(uv_texture(device, queue, image, uvs, "map", buffer)?),
         };
         Ok(Self {
             vertices: buffer(
@@ -379,10 +373,15 @@ impl MeshHandle {
             Some(m) => Some(GpuMaps::new(device, queue, m, &buffer)?),
             None => None,
         };
+        let flow_texture = match &mesh.flow_texture {
+            Some((image, uvs)) => Some(uv_texture(device, queue, image, uvs, "flow", &buffer)?),
+            None => None,
+        };
         Ok(Self(Arc::new(GpuMesh {
             material,
             skin,
             maps,
+            flow_texture,
             closed,
             vertices: buffer(
                 "vertex",
@@ -606,6 +605,13 @@ impl MeshHandle {
         Some((uvs, view, sampler))
     }
 
+    /// The flow texture, where a style's flow reads one: the UVs' vertex buffer, the image and
+    /// its sampler.
+    pub fn flow_texture(&self) -> Option<(&wgpu::Buffer, &wgpu::TextureView, &wgpu::Sampler)> {
+        let (uvs, view, sampler) = self.0.flow_texture.as_ref()?;
+        Some((uvs, view, sampler))
+    }
+
     /// Its materials' names and the runs of triangles of each, as uploaded.
     pub fn materials(&self) -> &crate::scene::mesh::MaterialRuns {
         &self.0.materials
@@ -661,12 +667,41 @@ impl MeshHandle {
 }
 
 /// The mesh's textures as one mipmapped 2D array.
+/// A texture read at the mesh's UVs (the texture maps, `what` "map", or the flow texture,
+/// "flow"): the UVs' vertex buffer, the image and its sampler.
+fn uv_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    image: &crate::scene::mesh::painted::MapImage,
+    uvs: &[[f32; 2]],
+    what: &str,
+    buffer: &MakeBuffer<'_>,
+) -> Result<(wgpu::Buffer, wgpu::TextureView, wgpu::Sampler), UploadError> {
+    let uv_label = format!("painterly.mesh.{what}_uvs");
+    Ok((
+        buffer(
+            "texture uv",
+            &uv_label,
+            bytemuck::cast_slice(uvs),
+            wgpu::BufferUsages::VERTEX,
+        )?,
+        map_texture(
+            device,
+            queue,
+            image,
+            &format!("painterly.mesh.{what}_texture"),
+        )?,
+        map_sampler(device, image.wrap),
+    ))
+}
+
 /// The texture maps' image on the GPU: Rgba8Unorm (data, not colour), no mips (a map is read
 /// at the resolution it was painted at, as the seeds read it).
 fn map_texture(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     m: &crate::scene::mesh::painted::MapImage,
+    label: &str,
 ) -> Result<wgpu::TextureView, UploadError> {
     let (width, height) = m.image.dimensions();
     let max = device.limits().max_texture_dimension_2d;
@@ -677,7 +712,7 @@ fn map_texture(
         device,
         queue,
         &wgpu::TextureDescriptor {
-            label: Some("painterly.mesh.map_texture"),
+            label: Some(label),
             size: wgpu::Extent3d {
                 width,
                 height,
@@ -694,7 +729,7 @@ fn map_texture(
         m.image.as_raw(),
     );
     Ok(texture.create_view(&wgpu::TextureViewDescriptor {
-        label: Some("painterly.mesh.map_texture"),
+        label: Some(label),
         ..Default::default()
     }))
 }

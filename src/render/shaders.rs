@@ -34,6 +34,7 @@ pub const KNOWN_DEFINES: &[&str] = &[
     "OPACITY",
     "MAPS",
     "MAP_TEXTURE",
+    "FLOW_TEXTURE",
     "PAINTED",
     "OBJECT_LAYERS",
     "SPLIT_STROKES",

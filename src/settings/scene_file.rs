@@ -261,7 +261,7 @@ struct ObjectTable {
     brush: Option<BrushTable>,
     strokes: Option<StrokesTable>,
     maps: Option<toml::Table>,
-    flow: Option<String>,
+    flow: Option<toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -517,7 +517,7 @@ impl SceneSpec {
                 paint.insert("maps".into(), toml::Value::Table(m));
             }
             if let Some(f) = o.flow {
-                paint.insert("flow".into(), toml::Value::String(f));
+                paint.insert("flow".into(), f);
             }
             let paint = crate::settings::style::Style::from_toml(&paint, &[], &at)?.in_folder(base);
             let style = object_style(&spec.settings, o.brush, o.strokes, base)

@@ -12,7 +12,7 @@ use anyhow::{Result, bail};
 use super::params::{PARAMS, Param};
 use super::{RenderSettings, StrokeStyle};
 use crate::scene::brush::BrushKind;
-use crate::scene::mesh::painted::{self, MAP_KEYS, MapSource, TextureRef};
+use crate::scene::mesh::painted::{self, FlowSource, MAP_KEYS, MapSource, TextureRef};
 
 /// The keys a style may set: the parameter table's per-stroke rows (what Generate and paint
 /// read per object from the styles buffer). The depth scale, the grid and every other key stay the
@@ -69,8 +69,9 @@ pub struct Style {
     /// Its painted maps (`"maps": {"strokes.density": "COLOR_1.r"}`), a later one of a key
     /// winning.
     pub maps: Vec<StyleMap>,
-    /// Its painted flow (`"flow": "_NAME"`): the attribute, and where it was set.
-    pub flow: Option<(String, String)>,
+    /// Its painted flow (`"flow": "_NAME"`, or `{"texture": ...}`): the attribute or flow
+    /// texture, and where it was set.
+    pub flow: Option<(FlowSource, String)>,
     /// Its brush (`"brush.kind": "flat"`, or a PNG file relative to the file that names it):
     /// the brush, and where it was set.
     pub brush: Option<(BrushKind, String)>,
@@ -92,10 +93,27 @@ impl Style {
             style.maps = read_maps(&maps, from)?;
         }
         if let Some(flow) = rest.remove("flow") {
-            let serde_json::Value::String(name) = flow else {
-                bail!("{from}: 'flow' must name a vector attribute, as \"_FLOW\" (got {flow})");
+            let source = match &flow {
+                serde_json::Value::String(name) => FlowSource::Attribute(name.clone()),
+                serde_json::Value::Object(o) if o.contains_key("texture") => {
+                    if o.contains_key("channel") {
+                        bail!(
+                            "{from}: a flow texture reads red and green (the direction) and takes no channel"
+                        );
+                    }
+                    let MapSource::Texture { texture, wrap, .. } =
+                        texture_map(o, &format!("{from}: flow"))?
+                    else {
+                        unreachable!("a texture map reads a texture");
+                    };
+                    FlowSource::Texture { texture, wrap }
+                }
+                _ => bail!(
+                    "{from}: 'flow' must name a vector attribute, as \"_FLOW\", or a flow \
+                     texture, as {{\"texture\": \"flow.png\"}} (got {flow})"
+                ),
             };
-            style.flow = Some((name, from.to_string()));
+            style.flow = Some((source, from.to_string()));
         }
         flatten(&rest, "", from, &mut style)?;
         Ok(style)
@@ -109,11 +127,16 @@ impl Style {
         {
             *p = dir.join(&*p);
         }
-        for m in &mut self.maps {
-            if let MapSource::Texture {
-                texture: TextureRef::File(p),
-                ..
-            } = &mut m.source
+        let flow = self.flow.as_mut().and_then(|(f, _)| match f {
+            FlowSource::Texture { texture, .. } => Some(texture),
+            FlowSource::Attribute(_) => None,
+        });
+        let maps = self.maps.iter_mut().filter_map(|m| match &mut m.source {
+            MapSource::Texture { texture, .. } => Some(texture),
+            MapSource::Attribute { .. } => None,
+        });
+        for t in maps.chain(flow) {
+            if let TextureRef::File(p) = t
                 && p.is_relative()
             {
                 *p = dir.join(&*p);
@@ -128,11 +151,17 @@ impl Style {
         mut self,
         read: &mut dyn FnMut(usize) -> Result<std::sync::Arc<painted::MapImage>, String>,
     ) -> Result<Self> {
-        for m in &mut self.maps {
-            if let MapSource::Texture { texture, .. } = &mut m.source
-                && let TextureRef::Index(n) = *texture
-            {
-                let image = read(n).map_err(|e| anyhow::anyhow!("{}: texture {n}: {e}", m.from))?;
+        let flow = self.flow.as_mut().and_then(|(f, from)| match f {
+            FlowSource::Texture { texture, .. } => Some((texture, from.as_str())),
+            FlowSource::Attribute(_) => None,
+        });
+        let maps = self.maps.iter_mut().filter_map(|m| match &mut m.source {
+            MapSource::Texture { texture, .. } => Some((texture, &*m.from)),
+            MapSource::Attribute { .. } => None,
+        });
+        for (texture, from) in maps.chain(flow) {
+            if let TextureRef::Index(n) = *texture {
+                let image = read(n).map_err(|e| anyhow::anyhow!("{from}: texture {n}: {e}"))?;
                 *texture = TextureRef::Image(image);
             }
         }
@@ -150,8 +179,16 @@ impl Style {
             maps.retain(|(slot, _)| *slot != m.slot);
             maps.push((m.slot, m.source.clone()));
         }
-        let flow = self.flow.as_ref().map(|(name, _)| name.as_str());
-        mesh.paint(&maps, flow).map_err(|e| {
+        let (flow, flow_texture) = match self.flow.as_ref().map(|f| &f.0) {
+            Some(FlowSource::Attribute(name)) => (Some(name.as_str()), None),
+            Some(FlowSource::Texture { texture, wrap }) => (None, Some((texture, *wrap))),
+            None => (None, None),
+        };
+        let painted = mesh.paint(&maps, flow).and_then(|()| match flow_texture {
+            Some((t, wrap)) => mesh.paint_flow_texture(t, wrap),
+            None => Ok(()),
+        });
+        painted.map_err(|e| {
             let from: Vec<&str> = self
                 .maps
                 .iter()
@@ -245,8 +282,8 @@ impl Style {
                 lines.push(format!("map {key} by {} ({})", m.source, m.from));
             }
         }
-        if let Some((name, from)) = &self.flow {
-            lines.push(format!("flow along {name} ({from})"));
+        if let Some((source, from)) = &self.flow {
+            lines.push(format!("flow along {source} ({from})"));
         }
         if let Some((b, from)) = &self.brush {
             lines.push(format!("brush.kind {} ({from})", b.name()));

@@ -127,6 +127,7 @@ impl<'a> FrameContext<'a> {
                     .gbuffer
                     .for_mesh(colors, o.mesh.texture().is_some())
                     .with_maps(o.mesh.maps().is_some(), o.mesh.map_texture().is_some())
+                    .with_flow_texture(o.mesh.flow_texture().is_some())
                     .culled(o.back_faces_hidden(&frame.camera))
                     .underpainted(underpaint)
             })

@@ -168,10 +168,13 @@ impl<'a> PlanContext<'a> {
             mesh,
             objects,
             gv,
-            mv: gv.for_mesh(colors, textured).with_maps(
-                mesh.maps.is_some(),
-                mesh.maps.as_ref().is_some_and(|m| m.texture.is_some()),
-            ),
+            mv: gv
+                .for_mesh(colors, textured)
+                .with_maps(
+                    mesh.maps.is_some(),
+                    mesh.maps.as_ref().is_some_and(|m| m.texture.is_some()),
+                )
+                .with_flow_texture(mesh.flow_texture.is_some()),
             generate,
             paint,
             brushes,

@@ -47,7 +47,18 @@ pub const SHADER: &str = crate::render::shaders::compose!("shared.wgsl", "gbuffe
 /// The G-buffer shader of variant `v` (its underpainting at the location after its other
 /// attachments: [`underpaint_location`]).
 pub fn source(v: &GBufferVariant) -> String {
-    let source = crate::render::shaders::preprocess(SHADER, &v.defines());
+    let mut source = crate::render::shaders::preprocess(SHADER, &v.defines());
+    // Group 2's slots, as material_bindings numbers them.
+    let first_map = 2 * v.texture as u32;
+    let first_flow = first_map + 2 * v.map_texture as u32;
+    for (slot, n) in [
+        ("MAP_TEXTURE_SLOT", first_map),
+        ("MAP_SAMPLER_SLOT", first_map + 1),
+        ("FLOW_TEXTURE_SLOT", first_flow),
+        ("FLOW_SAMPLER_SLOT", first_flow + 1),
+    ] {
+        source = source.replace(&format!("@binding({slot})"), &format!("@binding({n})"));
+    }
     match underpaint_location(v) {
         Some(n) => source.replace("@location(UNDERPAINT)", &format!("@location({n})")),
         None => source,
@@ -86,9 +97,12 @@ const MATERIAL_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
 const MAPS_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![7 => Float32x4];
 /// The texture maps' UVs (`MAP_TEXTURE`): two floats a vertex.
 const MAP_UV_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![8 => Float32x2];
+/// The flow texture's UVs (`FLOW_TEXTURE`): two floats a vertex.
+const FLOW_UV_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![9 => Float32x2];
 
 /// Group 2's bindings of variant `v`: the texture array and its sampler where it samples the
-/// albedo texture, then the texture maps and their sampler where it reads them.
+/// albedo texture, then the texture maps and their sampler where it reads them, then the flow
+/// texture and its sampler where it reads one.
 pub fn material_bindings(v: &GBufferVariant) -> Vec<Slot> {
     let map = [
         Slot::Texture(
@@ -106,6 +120,9 @@ pub fn material_bindings(v: &GBufferVariant) -> Vec<Slot> {
         slots.extend_from_slice(MATERIAL_BINDINGS);
     }
     if v.map_texture {
+        slots.extend_from_slice(&map);
+    }
+    if v.flow_texture {
         slots.extend_from_slice(&map);
     }
     slots
@@ -140,6 +157,8 @@ pub struct ObjectDraw<'a> {
     pub maps: Option<&'a wgpu::Buffer>,
     /// The texture maps' UV vertex buffer, where the variant reads it (`MAP_TEXTURE`).
     pub map_uvs: Option<&'a wgpu::Buffer>,
+    /// The flow texture's UV vertex buffer, where the variant reads it (`FLOW_TEXTURE`).
+    pub flow_uvs: Option<&'a wgpu::Buffer>,
     /// The mesh's vertex buffer.
     pub vertices: &'a wgpu::Buffer,
     /// The mesh's index buffer.
@@ -172,7 +191,7 @@ impl GBufferPass {
             (true, false) => &MATERIAL_ATTRIBUTES[..1],
             (false, _) => &MATERIAL_ATTRIBUTES[1..],
         };
-        let material_layout = (variant.texture || variant.map_texture).then(|| {
+        let material_layout = (!material_bindings(&variant).is_empty()).then(|| {
             group_layout(
                 device,
                 "painterly.gbuffer.material",
@@ -218,12 +237,17 @@ impl GBufferPass {
                 attributes: &MAPS_ATTRIBUTES,
             }));
         }
-        if variant.map_texture {
-            buffers.push(Some(wgpu::VertexBufferLayout {
-                array_stride: 8,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &MAP_UV_ATTRIBUTES,
-            }));
+        for (on, attributes) in [
+            (variant.map_texture, &MAP_UV_ATTRIBUTES),
+            (variant.flow_texture, &FLOW_UV_ATTRIBUTES),
+        ] {
+            if on {
+                buffers.push(Some(wgpu::VertexBufferLayout {
+                    array_stride: 8,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes,
+                }));
+            }
         }
         let targets: Vec<Option<wgpu::ColorTargetState>> = attachment_formats(&variant)
             .into_iter()
@@ -294,13 +318,14 @@ impl GBufferPass {
     }
 
     /// Group 2 for a mesh: its texture array, magnified `nearest` or bilinearly, where the
-    /// variant samples it (`albedo`), and its texture maps' image and sampler where the
-    /// variant reads them (`map`); `None` for a variant of neither.
+    /// variant samples it (`albedo`), its texture maps' image and sampler (`map`) and its flow
+    /// texture's (`flow`) where the variant reads them; `None` for a variant of none.
     pub fn material_bind_group(
         &self,
         device: &wgpu::Device,
         albedo: Option<(&wgpu::Texture, bool)>,
         map: Option<(&wgpu::TextureView, &wgpu::Sampler)>,
+        flow: Option<(&wgpu::TextureView, &wgpu::Sampler)>,
     ) -> Option<wgpu::BindGroup> {
         let layout = self.material_layout.as_ref()?;
         let albedo = albedo
@@ -322,7 +347,9 @@ impl GBufferPass {
             entries.push(wgpu::BindingResource::TextureView(view));
             entries.push(wgpu::BindingResource::Sampler(sampler));
         }
-        if let Some((view, sampler)) = map.filter(|_| self.variant.map_texture) {
+        let map = map.filter(|_| self.variant.map_texture);
+        let flow = flow.filter(|_| self.variant.flow_texture);
+        for (view, sampler) in map.into_iter().chain(flow) {
             entries.push(wgpu::BindingResource::TextureView(view));
             entries.push(wgpu::BindingResource::Sampler(sampler));
         }
@@ -502,8 +529,9 @@ impl GBufferPass {
                 pass.set_vertex_buffer(slot, m.slice(..));
                 slot += 1;
             }
-            if let Some(m) = o.map_uvs {
+            for m in o.map_uvs.into_iter().chain(o.flow_uvs) {
                 pass.set_vertex_buffer(slot, m.slice(..));
+                slot += 1;
             }
             pass.set_index_buffer(o.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..o.index_count, 0, 0..1);
@@ -578,6 +606,19 @@ impl PassNode for Node {
                 bytes: w as u64 * h as u64 * 4,
             });
         }
+        if let Some((image, _)) = mesh.flow_texture.as_ref().filter(|_| mv.flow_texture) {
+            reads.push(buffer(
+                "mesh.flow_uvs",
+                "[f32; 2] (8 B) a vertex: the flow texture's UVs, as a vertex buffer",
+                (mesh.vertices.len() * 8) as u64,
+            ));
+            let (w, h) = image.image.dimensions();
+            reads.push(Resource {
+                name: "mesh.flow_texture",
+                format: format!("Rgba8Unorm {w}x{h}: the painted flow, bilinear"),
+                bytes: w as u64 * h as u64 * 4,
+            });
+        }
         if let Some(m) = mesh.material.as_ref().filter(|_| mv.texture) {
             let (tw, th) = m.layer_size();
             reads.push(Resource {
@@ -632,7 +673,11 @@ impl PassNode for Node {
                     .mesh
                     .map_texture()
                     .map(|(_, view, sampler)| (view, sampler));
-                p.material_bind_group(device, albedo, map)
+                let flow = o
+                    .mesh
+                    .flow_texture()
+                    .map(|(_, view, sampler)| (view, sampler));
+                p.material_bind_group(device, albedo, map, flow)
             })
             .collect();
         let draws: Vec<ObjectDraw> = (ctx.frame.objects.iter())
@@ -650,6 +695,9 @@ impl PassNode for Node {
                 map_uvs: (o.mesh.map_texture())
                     .map(|(uvs, _, _)| uvs)
                     .filter(|_| pass.variant.map_texture),
+                flow_uvs: (o.mesh.flow_texture())
+                    .map(|(uvs, _, _)| uvs)
+                    .filter(|_| pass.variant.flow_texture),
                 vertices: o.mesh.vertices(),
                 indices: o.mesh.indices(),
                 index_count: o.mesh.index_count(),

@@ -352,6 +352,7 @@ impl Mesh {
                 maps: self.painted.maps.as_ref().map(|m| pick(m, &used)),
                 flow: self.painted.flow.as_ref().map(|f| pick(f, &used)),
                 texture: self.painted.texture.clone(),
+                flow_texture: self.painted.flow_texture.clone(),
             },
             node_of: pick(&self.node_of, &used),
             node_linear: self.node_linear.clone(),
@@ -442,6 +443,9 @@ pub struct PreparedMesh {
     /// The painted density, size, opacity and colour-variance scales per vertex, and the
     /// texture maps with their UVs ([`painted::Painted`]); `None` without maps.
     pub maps: Option<painted::PreparedMaps>,
+    /// The flow texture and one UV a vertex, where a style's flow reads a texture
+    /// ([`painted::Painted::flow_texture`]).
+    pub flow_texture: Option<(painted::MapImage, Vec<[f32; 2]>)>,
     /// Its materials' names and the runs of triangles of each (what Cryptomatte's
     /// `CryptoMaterial` layer tells apart).
     pub materials: MaterialRuns,
@@ -683,6 +687,8 @@ impl Mesh {
             computed_normals,
             rewound,
             material,
+            flow_texture: (self.painted.flow_texture.take())
+                .map(|t| (t, self.uvs.iter().map(|uv| uv.to_array()).collect())),
             maps: self.painted.maps.map(|vertices| painted::PreparedMaps {
                 vertices,
                 texture: (self.painted.texture.take())

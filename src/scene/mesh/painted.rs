@@ -64,6 +64,37 @@ pub enum MapSource {
     },
 }
 
+/// Where a style's painted flow comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FlowSource {
+    /// A vector attribute in the mesh's space (its length, up to 1, the weight).
+    Attribute(String),
+    /// A flow texture in UV space: red and green the direction along the texture's u and v
+    /// (v down the image), 128 none, 255 one, 1 minus one; its length (up to 1) the weight.
+    Texture {
+        /// The image.
+        texture: TextureRef,
+        /// How it wraps outside 0..1, over the image's own.
+        wrap: Option<Wrap>,
+    },
+}
+
+impl std::fmt::Display for FlowSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FlowSource::Attribute(name) => write!(f, "{name}"),
+            FlowSource::Texture { texture, .. } => match texture {
+                TextureRef::Index(n) => write!(f, "texture {n}"),
+                TextureRef::File(p) => write!(f, "texture {}", p.display()),
+                TextureRef::Image(i) => {
+                    let (w, h) = i.image.dimensions();
+                    write!(f, "a {w}x{h} flow texture")
+                }
+            },
+        }
+    }
+}
+
 /// The image a texture map reads.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TextureRef {
@@ -205,6 +236,9 @@ pub struct Painted {
     /// (255, no scaling, for a slot read per vertex or not at all), read at the mesh's UVs.
     /// The vertices' `maps` are then 1 in those slots.
     pub texture: Option<MapImage>,
+    /// The flow texture, where a style's flow reads one ([`FlowSource::Texture`]): read at
+    /// the mesh's UVs by the G-buffer, over the vertices' directions.
+    pub flow_texture: Option<MapImage>,
 }
 
 impl Mesh {
@@ -231,6 +265,36 @@ impl Mesh {
     /// clamped to 0..1; a vertex without the attribute keeps 1 (its map has no effect there)
     /// and no flow.
     pub fn paint(&mut self, maps: &[(usize, MapSource)], flow: Option<&str>) -> Result<(), String> {
+        self.paint_maps(maps)?;
+        if let Some(name) = flow {
+            self.paint_flow(name)?;
+        }
+        Ok(())
+    }
+
+    /// Reads a flow texture onto the mesh ([`Painted::flow_texture`]), wrapped by `wrap`
+    /// where given; the mesh needs UVs.
+    pub fn paint_flow_texture(
+        &mut self,
+        texture: &TextureRef,
+        wrap: Option<Wrap>,
+    ) -> Result<(), String> {
+        if self.uvs.len() != self.positions.len() {
+            return Err(
+                "a flow texture is read at the mesh's UVs, and the mesh has none \
+                        (glTF TEXCOORD_0, OBJ vt)"
+                    .into(),
+            );
+        }
+        let mut image = (*texture.image()?).clone();
+        if let Some(w) = wrap {
+            image.wrap = [w; 2];
+        }
+        self.painted.flow_texture = Some(image);
+        Ok(())
+    }
+
+    fn paint_maps(&mut self, maps: &[(usize, MapSource)]) -> Result<(), String> {
         let n = self.positions.len();
         if !maps.is_empty() {
             let mut values = vec![[1.0f32; 4]; n];
@@ -275,23 +339,25 @@ impl Mesh {
             }
             self.painted.maps = Some(values);
         }
-        if let Some(name) = flow {
-            let a = self.attribute(name)?;
-            // In the mesh's own space: turned by the node transform baked into the vertex
-            // (its weight, the length, kept).
-            let baked = |i: usize, v: Vec3| match self.node_of.get(i) {
-                Some(&k) => (self.node_linear[k as usize] * v).normalize_or_zero() * v.length(),
-                None => v,
-            };
-            let flow = (a.values.iter().enumerate())
-                .map(|(i, x)| {
-                    let v = x.map_or(Vec3::ZERO, |x| Vec3::new(x[0], x[1], x[2]));
-                    baked(i, v.clamp_length_max(1.0))
-                })
-                .map(|v| if v.is_finite() { v } else { Vec3::ZERO })
-                .collect();
-            self.painted.flow = Some(flow);
-        }
+        Ok(())
+    }
+
+    fn paint_flow(&mut self, name: &str) -> Result<(), String> {
+        let a = self.attribute(name)?;
+        // In the mesh's own space: turned by the node transform baked into the vertex
+        // (its weight, the length, kept).
+        let baked = |i: usize, v: Vec3| match self.node_of.get(i) {
+            Some(&k) => (self.node_linear[k as usize] * v).normalize_or_zero() * v.length(),
+            None => v,
+        };
+        let flow = (a.values.iter().enumerate())
+            .map(|(i, x)| {
+                let v = x.map_or(Vec3::ZERO, |x| Vec3::new(x[0], x[1], x[2]));
+                baked(i, v.clamp_length_max(1.0))
+            })
+            .map(|v| if v.is_finite() { v } else { Vec3::ZERO })
+            .collect();
+        self.painted.flow = Some(flow);
         Ok(())
     }
 }

@@ -10,10 +10,10 @@
 
 use serde::{Deserialize, Serialize};
 
+mod gbuffer_variant;
 mod variants;
-pub use variants::{
-    Clip, DirectionRead, GBufferVariant, GenerateVariant, PaintVariant, SurfaceVariant, Underpaint,
-};
+pub use gbuffer_variant::{GBufferVariant, Underpaint};
+pub use variants::{Clip, DirectionRead, GenerateVariant, PaintVariant, SurfaceVariant};
 
 /// Where the strokes' direction field comes from when `tangent_align` is on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]

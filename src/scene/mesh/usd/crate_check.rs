@@ -84,7 +84,9 @@ impl Crate<'_> {
         let size = self.u64_at(pos)?;
         let end = (pos + 8).saturating_add(size);
         if end > self.b.len() as u64 {
-            return Err(format!("{what}: a compressed block of {size} bytes past the file"));
+            return Err(format!(
+                "{what}: a compressed block of {size} bytes past the file"
+            ));
         }
         self.alloc(unpacked, 1, what)?;
         Ok(end)
@@ -119,7 +121,10 @@ fn sections(c: &Crate<'_>) -> Check<Vec<(String, u64)>> {
             let name = (c.b.get(at as usize..at as usize + 16))
                 .ok_or("the table of contents runs past the file")?;
             let name = name.split(|&b| b == 0).next().unwrap_or_default();
-            Ok((String::from_utf8_lossy(name).into_owned(), c.u64_at(at + 16)?))
+            Ok((
+                String::from_utf8_lossy(name).into_owned(),
+                c.u64_at(at + 16)?,
+            ))
         })
         .collect()
 }
@@ -285,7 +290,9 @@ fn dictionary(c: &Crate<'_>, pos: u64, depth: u32) -> Check<u64> {
         c.step()?;
         // The key's string, then an offset (from before it) to the value's representation.
         let offset = c.u64_at(at + 4)? as i64;
-        let rep_at = (at + 4).checked_add_signed(offset).ok_or("a dictionary offset before the file")?;
+        let rep_at = (at + 4)
+            .checked_add_signed(offset)
+            .ok_or("a dictionary offset before the file")?;
         value(c, Rep::of(c.u64_at(rep_at)?), depth + 1)?;
         at = rep_at + 8;
     }
@@ -345,7 +352,8 @@ fn value(c: &Crate<'_>, rep: Rep, depth: u32) -> Check<()> {
 fn time_samples(c: &Crate<'_>, pos: u64, depth: u32) -> Check<()> {
     let jump = |p: u64| -> Check<u64> {
         let offset = c.u64_at(p)? as i64;
-        p.checked_add_signed(offset).ok_or_else(|| "a time samples offset before the file".into())
+        p.checked_add_signed(offset)
+            .ok_or_else(|| "a time samples offset before the file".into())
     };
     let times = jump(pos)?;
     value(c, Rep::of(c.u64_at(times)?), depth + 1)?;
