@@ -11,9 +11,17 @@
 //! It checks sizes only: a file it passes may still be broken, and openusd then says so. Its
 //! bound is far above what a real file needs (64 MiB plus 1,024 times the file's length for any
 //! one allocation), so it refuses no file that Pixar's library writes.
+//!
+//! Text files (`.usda`) and crate files alike have their prim names checked ([`prim_names`]):
+//! openusd composes a prim named with path characters (`"a\\:b"`, which Pixar's library
+//! refuses) into a path that is its own parent and recurses until the stack overflows. A text
+//! file's brackets may nest at most [`MAX_NESTING`] deep (openusd's parser recurses into each).
 
 /// How deep values may nest (dictionaries in dictionaries, time samples of dictionaries).
 pub const MAX_DEPTH: u32 = 64;
+
+/// How deep a text file's brackets may nest.
+pub const MAX_NESTING: usize = 256;
 
 /// The most bytes one allocation may take: 64 MiB plus 1,024 times the file's length.
 #[derive(Clone, Copy, Debug)]
@@ -388,6 +396,7 @@ pub fn check(bytes: &[u8]) -> Result<(), String> {
     // The fields' value representations, as openusd decodes them (now within bounds).
     let file = openusd::usdc::CrateFile::open(std::io::Cursor::new(bytes))
         .map_err(|e| format!("{e:#}"))?;
+    prim_names(file.paths.iter())?;
     for f in &file.fields {
         let r = f.value_rep;
         let Ok(ty) = r.ty() else { continue };
@@ -399,6 +408,86 @@ pub fn check(bytes: &[u8]) -> Result<(), String> {
             payload: r.payload(),
         };
         value(&c, rep, 0)?;
+    }
+    Ok(())
+}
+
+/// Each spec path's prim names (before its property, past its variant selections) must be
+/// identifiers, as Pixar's library requires.
+pub fn prim_names<'a>(paths: impl Iterator<Item = &'a openusd::sdf::Path>) -> Result<(), String> {
+    for path in paths {
+        let s = path.as_str();
+        let prim = s.split('.').next().unwrap_or_default();
+        let mut plain = String::with_capacity(prim.len());
+        let mut depth = 0usize;
+        for ch in prim.chars() {
+            match ch {
+                '{' => depth += 1,
+                '}' => depth = depth.saturating_sub(1),
+                _ if depth == 0 => plain.push(ch),
+                _ => {}
+            }
+        }
+        let bad = (plain.split('/').filter(|e| !e.is_empty()))
+            .find(|e| !openusd::sdf::Path::is_valid_identifier(e));
+        if let Some(name) = bad {
+            let shown = |t: &str, n: usize| {
+                t.chars()
+                    .take(n)
+                    .collect::<String>()
+                    .escape_debug()
+                    .to_string()
+            };
+            return Err(format!(
+                "the prim name \"{}\" (at \"{}\") is not a USD identifier (letters, digits and _)",
+                shown(name, 40),
+                shown(s, 80)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A text layer's brackets nest at most [`MAX_NESTING`] deep (outside strings and comments),
+/// and its prim names are identifiers (where it parses: openusd says why where not).
+pub fn text(bytes: &[u8]) -> Result<(), String> {
+    let (mut depth, mut deepest) = (0usize, 0usize);
+    let (mut quote, mut comment, mut escaped) = (None::<u8>, false, false);
+    for &b in bytes {
+        match (quote, comment) {
+            (_, true) => comment = b != b'\n',
+            (Some(q), _) => {
+                if escaped {
+                    escaped = false;
+                } else if b == b'\\' {
+                    escaped = true;
+                } else if b == q {
+                    quote = None;
+                }
+            }
+            (None, false) => match b {
+                b'"' | b'\'' => quote = Some(b),
+                b'#' => comment = true,
+                b'(' | b'[' | b'{' => {
+                    depth += 1;
+                    deepest = deepest.max(depth);
+                }
+                b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+                _ => {}
+            },
+        }
+    }
+    if deepest > MAX_NESTING {
+        return Err(format!(
+            "its brackets nest {deepest} deep (at most {MAX_NESTING})"
+        ));
+    }
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        return Ok(());
+    };
+    if let Ok(data) = openusd::usda::parse(text) {
+        use openusd::sdf::AbstractData;
+        prim_names(data.spec_paths().iter())?;
     }
     Ok(())
 }
@@ -431,6 +520,8 @@ impl openusd::ar::Resolver for Checked {
             check(&bytes).map_err(bad)?;
         } else if bytes.starts_with(b"PK") {
             packaged(&bytes).map_err(bad)?;
+        } else if bytes.starts_with(b"#usda") {
+            text(&bytes).map_err(bad)?;
         }
         Ok(Box::new(std::io::Cursor::new(bytes)))
     }
@@ -471,9 +562,14 @@ fn packaged(bytes: &[u8]) -> Result<(), String> {
         if entry.take(limit).read_to_end(&mut data).is_err() {
             continue;
         }
-        if data.starts_with(b"PXR-USDC") {
-            check(&data).map_err(|e| format!("{name}: {e}"))?;
-        }
+        let checked = if data.starts_with(b"PXR-USDC") {
+            check(&data)
+        } else if data.starts_with(b"#usda") {
+            text(&data)
+        } else {
+            Ok(())
+        };
+        checked.map_err(|e| format!("{name}: {e}"))?;
     }
     Ok(())
 }
