@@ -155,10 +155,10 @@ def Mesh "Tet" {
     assert (from_obj == from_usd).all()
     with pytest.raises(painterly.Error, match="read from its file"):
         renderer.load(usda.encode(), name="tet.usda")
-    # A file on which the USD crate aborts (found by the fuzzer): read in a child first, it is
-    # an error here and this interpreter lives on.
+    # A file on which the USD crate aborts (found by the fuzzer): refused by the size check
+    # before openusd reads it, an error here, and this interpreter lives on.
     crash = ROOT / "fuzz" / "seeds" / "usd" / "crash-usdc-array-allocation.usdc"
-    with pytest.raises(painterly.Error, match="crashed on it"):
+    with pytest.raises(painterly.Error, match="an array asks for .* past what a file of 6344 bytes"):
         renderer.load(crash)
 
 
@@ -477,7 +477,7 @@ def test_the_frames_brush_is_a_keyword(renderer):
         renderer.render(knot, brush="oil", **SMALL)
 
 
-def test_placed_copies_and_painted_attributes_take_their_own_style(renderer):
+def test_placed_copies_and_painted_attributes_take_their_own_style(renderer, tmp_path):
     quad = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float32)
     tris = np.array([[0, 1, 2], [0, 2, 3]])
     plane = renderer.mesh(quad, tris)
@@ -502,6 +502,19 @@ def test_placed_copies_and_painted_attributes_take_their_own_style(renderer):
                                   width=200, height=200, strokes=True)
     xs = [s["center"][0] for s in out["strokes"]]
     assert len(xs) > 300 and min(xs) >= 99.0, (len(xs), min(xs))
+    # The same half from a texture map (an image file, read at the mesh's UVs): none left.
+    from PIL import Image
+    png = tmp_path / "half.png"
+    Image.fromarray(np.array([[0] * 128 + [255] * 128], np.uint8)).save(png)
+    uvs = np.c_[(grid[:, 0] + 1) / 2, (grid[:, 1] + 1) / 2].astype(np.float32)
+    textured = renderer.mesh(grid, tris, uvs=uvs,
+                             maps={"strokes.density": {"texture": str(png), "channel": "r", "wrap": "clamp"}})
+    out = renderer.render_objects([(textured, np.eye(4))], view=view, projection=perspective(0.6, 1.0, 0.1, 50),
+                                  width=200, height=200, strokes=True)
+    xs = [s["center"][0] for s in out["strokes"]]
+    assert len(xs) > 300 and min(xs) >= 99.0, (len(xs), min(xs))
+    with pytest.raises(painterly.Error, match="the mesh has none"):
+        renderer.mesh(grid, tris, maps={"strokes.density": {"texture": str(png)}})
     with pytest.raises(painterly.Error, match="no vertex attribute Colour"):
         renderer.mesh(grid, tris, attributes={"Col": half}, maps={"strokes.density": "Colour.r"})
 

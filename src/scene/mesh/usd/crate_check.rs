@@ -420,13 +420,29 @@ pub fn prim_names<'a>(paths: impl Iterator<Item = &'a openusd::sdf::Path>) -> Re
         let prim = s.split('.').next().unwrap_or_default();
         let mut plain = String::with_capacity(prim.len());
         let mut depth = 0usize;
+        let mut balanced = true;
         for ch in prim.chars() {
             match ch {
                 '{' => depth += 1,
-                '}' => depth = depth.saturating_sub(1),
+                '}' if depth == 0 => balanced = false,
+                '}' => depth -= 1,
                 _ if depth == 0 => plain.push(ch),
                 _ => {}
             }
+        }
+        // openusd's composition walks up a path's parents and its prim path, each step
+        // assumed shorter: a name it misreads (a stray brace) is its own parent.
+        let mut up = path.clone();
+        let mut shrinks = balanced && depth == 0 && path.prim_path().as_str().len() <= s.len();
+        while let (true, Some(parent)) = (shrinks, up.parent()) {
+            shrinks = parent.as_str().len() < up.as_str().len();
+            up = parent;
+        }
+        if !shrinks {
+            return Err(format!(
+                "the path \"{}\" is not a USD path (its parts do not nest)",
+                s.chars().take(80).collect::<String>().escape_debug()
+            ));
         }
         let bad = (plain.split('/').filter(|e| !e.is_empty()))
             .find(|e| !openusd::sdf::Path::is_valid_identifier(e));
