@@ -547,6 +547,65 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     assert!(differ > 2000, "{differ}");
 }
 
+#[test]
+fn the_panels_paint_the_strokes_their_styles_paint_in_the_file_form() {
+    let Some(s) = setup() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    s.blender(
+        &[FACTORY, &["--python"]].concat(),
+        &[
+            root.join("tests/blender/routes.py").to_str().unwrap(),
+            "--",
+            s.dir.to_str().unwrap(),
+        ],
+        "routes.py",
+    );
+    let e = s.exr("routes-blender.exr");
+    let blender = e.pass("Stroke ID.X").to_vec();
+    let raw = |name: &str| -> Vec<f32> {
+        let bytes = std::fs::read(s.dir.join(name)).unwrap();
+        (bytes.chunks_exact(4))
+            .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+            .collect()
+    };
+    let (python, control) = (raw("routes-python.f32"), raw("routes-control.f32"));
+    assert_eq!(blender.len(), python.len());
+    let differ = |a: &[f32], b: &[f32]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+    // Both materials painted: distinct strokes on each half, the broad ones larger (their
+    // pixels per visible stroke).
+    let w = e.width;
+    let half = |x0: usize, x1: usize| -> (usize, usize) {
+        let px: Vec<u32> = (0..blender.len())
+            .filter(|i| (x0..x1).contains(&(i % w)) && blender[*i] > 0.0)
+            .map(|i| blender[i] as u32)
+            .collect();
+        (px.iter().collect::<HashSet<_>>().len(), px.len())
+    };
+    let ((fine, fine_px), (broad, broad_px)) = (half(0, w / 2 - 20), half(w / 2 + 20, w));
+    let size = |n: usize, px: usize| px as f64 / n.max(1) as f64;
+    println!(
+        "Blender's panels against the file form through Python: {} of {} stroke-id pixels differ \
+         ({fine} strokes on the fine half, {:.1} px each; {broad} on the broad one, {:.1} px); \
+         with the broad brush at 2 instead of 3, {} differ",
+        differ(&blender, &python),
+        blender.len(),
+        size(fine, fine_px),
+        size(broad, broad_px),
+        differ(&blender, &control)
+    );
+    assert_eq!(
+        differ(&blender, &python),
+        0,
+        "the panels' strokes are not the file form's"
+    );
+    assert!(
+        differ(&blender, &control) > 1000,
+        "the comparison cannot tell the styles apart"
+    );
+    assert!(fine > 100 && broad > 100, "{fine} {broad}");
+    assert!(size(broad, broad_px) > 2.0 * size(fine, fine_px));
+}
+
 /// Stroke ids of an EXR's Stroke ID pass and the centroid of each one's pixels.
 fn centroids(e: &Exr) -> HashMap<u32, (f64, f64)> {
     let w = e.width;

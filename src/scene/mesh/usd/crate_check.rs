@@ -444,8 +444,10 @@ pub fn prim_names<'a>(paths: impl Iterator<Item = &'a openusd::sdf::Path>) -> Re
                 s.chars().take(80).collect::<String>().escape_debug()
             ));
         }
-        let bad = (plain.split('/').filter(|e| !e.is_empty()))
-            .find(|e| !openusd::sdf::Path::is_valid_identifier(e));
+        let bad = (plain
+            .split('/')
+            .filter(|e| !e.is_empty() && *e != "." && *e != ".."))
+        .find(|e| !openusd::sdf::Path::is_valid_identifier(e));
         if let Some(name) = bad {
             let shown = |t: &str, n: usize| {
                 t.chars()
@@ -469,7 +471,18 @@ pub fn prim_names<'a>(paths: impl Iterator<Item = &'a openusd::sdf::Path>) -> Re
 pub fn text(bytes: &[u8]) -> Result<(), String> {
     let (mut depth, mut deepest) = (0usize, 0usize);
     let (mut quote, mut comment, mut escaped) = (None::<u8>, false, false);
+    // Path literals (`</World/Looks/Red>`): targets and connections, checked as spec paths are.
+    let (mut paths, mut path) = (Vec::new(), None::<Vec<u8>>);
     for &b in bytes {
+        if let Some(p) = path.as_mut() {
+            if b == b'>' {
+                paths.push(String::from_utf8_lossy(p).into_owned());
+                path = None;
+            } else {
+                p.push(b);
+            }
+            continue;
+        }
         match (quote, comment) {
             (_, true) => comment = b != b'\n',
             (Some(q), _) => {
@@ -484,6 +497,7 @@ pub fn text(bytes: &[u8]) -> Result<(), String> {
             (None, false) => match b {
                 b'"' | b'\'' => quote = Some(b),
                 b'#' => comment = true,
+                b'<' => path = Some(Vec::new()),
                 b'(' | b'[' | b'{' => {
                     depth += 1;
                     deepest = deepest.max(depth);
@@ -498,6 +512,15 @@ pub fn text(bytes: &[u8]) -> Result<(), String> {
             "its brackets nest {deepest} deep (at most {MAX_NESTING})"
         ));
     }
+    let parsed = (paths.iter())
+        .map(|p| {
+            openusd::sdf::Path::new(p).map_err(|_| {
+                let shown: String = p.chars().take(80).collect();
+                format!("<{}> is not a USD path", shown.escape_debug())
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    prim_names(parsed.iter())?;
     let Ok(text) = std::str::from_utf8(bytes) else {
         return Ok(());
     };
