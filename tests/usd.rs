@@ -528,6 +528,7 @@ fn files_the_usd_crate_crashes_on_are_errors_of_the_program() {
         "crash-usda-prim-name-recursion.usda",
         "crash-usdc-path-own-parent.usdc",
         "crash-usda-target-path.usda",
+        "hang-usda-xform-op-name.usda",
     ];
     for name in crashing {
         // In this process, with no probe: the size check refuses what openusd would abort on.

@@ -752,8 +752,9 @@ fn _probe_usd(path: PathBuf) -> i32 {
 }
 
 /// Has every USD file read first in a child interpreter (this one's executable and path): the
-/// `openusd` crate aborts the process on some broken binary files, which would end the caller's
-/// (Blender's) too. A child that read the file or refused it is fine (this process reads it
+/// `openusd` crate aborts the process on some broken files, which would end the caller's
+/// (Blender's) too (the library's checks refuse those the fuzzer found; this is the second
+/// line). A child that read the file or refused it is fine (this process reads it
 /// again and says what it found); one that died is the error. Nothing where the interpreter
 /// names no executable (an embedded one).
 fn set_usd_probe(py: Python<'_>) -> PyResult<()> {

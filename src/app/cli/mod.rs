@@ -78,9 +78,9 @@ fn limit_memory(path: &std::path::Path) {
 }
 
 /// Reads the USD file at `path` in a child process of this program first: the `openusd`
-/// crate aborts the process on some broken binary files (an allocation of a size read from
-/// the file, which fails), and that must end as an error naming the file, not as this
-/// program's crash. A child that read the file or refused it is fine (this process reads it
+/// crate aborts the process on some broken files (`scene::mesh::usd::crate_check` refuses
+/// those the fuzzer found before openusd reads them; this is the second line), and that must
+/// end as an error naming the file, not as this program's crash. A child that read the file or refused it is fine (this process reads it
 /// again and says what it found); one that died is the error.
 fn probe_usd(path: &std::path::Path) -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot start a probe of it: {e}"))?;

@@ -6,7 +6,7 @@
 //! An absurd count fails the allocation, and Rust aborts the process; a cycle of offsets
 //! overflows the stack. Neither can be caught. This module walks the same structure and
 //! values first, reading each count and offset as openusd would, and refuses the file where
-//! an allocation would pass [`Budget`] or a value nests deeper than [`MAX_DEPTH`].
+//! an allocation would pass its budget or a value nests deeper than [`MAX_DEPTH`].
 //!
 //! It checks sizes only: a file it passes may still be broken, and openusd then says so. Its
 //! bound is far above what a real file needs (64 MiB plus 1,024 times the file's length for any

@@ -126,9 +126,11 @@ static PROBE: std::sync::OnceLock<Probe> = std::sync::OnceLock::new();
 
 /// Has [`load_usd`] run `probe` on each file before reading it, once per process (a later
 /// call is ignored): the `painterly` program reads the file in a child process of its own
-/// first, since the `openusd` crate aborts the process on some broken binary files (an
-/// allocation of a size read from the file, which fails; `fuzz/fuzz_targets/usd_load.rs`
-/// finds them), which no panic handler can catch. `probe` returns an error to refuse the file.
+/// first. Every file is checked before the `openusd` crate reads it ([`crate_check`]: the sizes
+/// it would allocate, how deep its values nest, its paths), since openusd aborts the process
+/// on the broken files those checks refuse, which no panic handler can catch; the probe is the
+/// second line, for what the checks do not know of. `probe` returns an error to refuse the
+/// file.
 pub fn set_probe(probe: impl Fn(&Path) -> Result<(), String> + Send + Sync + 'static) {
     let _ = PROBE.set(Box::new(probe));
 }
@@ -275,6 +277,19 @@ impl<'s> Reader<'s> {
     /// The prim's own transform at `t` (whether it resets its parents' is [`Reader::chain`]'s).
     fn local(&self, path: &sdf::Path, t: f64) -> Result<DMat4, String> {
         let x = AnyXform(self.stage.prim(path.clone()));
+        // Each op names an attribute: a name openusd would misread as a path (the fuzzer's
+        // `xf), (0, 1`) makes it walk that path's parents without end.
+        let order = x.xform_op_order().ok().flatten().unwrap_or_default();
+        if let Some(bad) = order.iter().find(|op| {
+            let name = op.strip_prefix("!invert!").unwrap_or(op);
+            *op != "!resetXformStack!" && !sdf::Path::is_valid_namespace_identifier(name)
+        }) {
+            let shown: String = bad.chars().take(40).collect();
+            return Err(format!(
+                "{path}: its xformOpOrder names \"{}\", which is not an attribute's name",
+                shown.escape_debug()
+            ));
+        }
         let m = x
             .local_to_parent_transform(usd::TimeCode::new(t))
             .map_err(|e| format!("{path}: its transform: {}", one_line(&e)))?;
