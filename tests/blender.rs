@@ -548,6 +548,74 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
 }
 
 #[test]
+fn texture_paint_images_set_the_density_and_comb_the_flow() {
+    let Some(s) = setup() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let render = |case: &str| {
+        s.blender(
+            &[FACTORY, &["--python"]].concat(),
+            &[
+                root.join("tests/blender/styles.py").to_str().unwrap(),
+                "--",
+                s.dir.to_str().unwrap(),
+                case,
+            ],
+            &format!("styles.py {case}"),
+        );
+        s.exr(&format!("styles-{case}.exr"))
+    };
+    // A density texture black over the left half of the plane's UVs (u along x): no stroke
+    // there but those of the right half's edge reaching over (as the colour attribute's test).
+    let e = render("texture");
+    let (ids, w) = (e.pass("Stroke ID.X"), e.width);
+    let columns = |x0: usize, x1: usize| {
+        (0..ids.len())
+            .filter(|i| (x0..x1).contains(&(i % w)) && ids[*i] > 0.0)
+            .count()
+    };
+    let (far_left, right) = (columns(0, w / 2 - 13), columns(w / 2, w));
+    println!(
+        "a density texture 0 over the left half: {far_left} stroke pixels there, {right} on the right"
+    );
+    assert_eq!(far_left, 0, "strokes where the density texture is 0");
+    assert!(right > 5000, "{right}");
+    // A flow texture along v: each stroke's pixels lie along the picture's height, not its
+    // width as they do along the UVs' u without it (the principal axis of each stroke's pixels).
+    let axis = |e: &Exr| -> f64 {
+        let (ids, w) = (e.pass("Stroke ID.X"), e.width);
+        let mut by_id: HashMap<u32, Vec<(f64, f64)>> = HashMap::new();
+        for (i, &id) in ids.iter().enumerate().filter(|(_, id)| **id > 0.0) {
+            by_id
+                .entry(id as u32)
+                .or_default()
+                .push(((i % w) as f64, (i / w) as f64));
+        }
+        let mut angles: Vec<f64> = (by_id.values().filter(|p| p.len() >= 12))
+            .map(|p| {
+                let n = p.len() as f64;
+                let (mx, my) = p
+                    .iter()
+                    .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+                let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
+                for (x, y) in p {
+                    xx += (x - mx) * (x - mx);
+                    yy += (y - my) * (y - my);
+                    xy += (x - mx) * (y - my);
+                }
+                (0.5 * (2.0 * xy).atan2(xx - yy)).to_degrees().abs()
+            })
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        angles[angles.len() / 2]
+    };
+    let (along_u, combed) = (axis(&render("object")), axis(&render("flow")));
+    println!(
+        "median stroke axis from the picture's x: {along_u:.1} degrees along u, {combed:.1} with the flow texture along v"
+    );
+    assert!(along_u < 20.0 && combed > 70.0, "{along_u} {combed}");
+}
+
+#[test]
 fn the_panels_paint_the_strokes_their_styles_paint_in_the_file_form() {
     let Some(s) = setup() else { return };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

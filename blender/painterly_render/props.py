@@ -213,6 +213,20 @@ def _style_annotations():
         description="A colour attribute whose red channel (0..1) scales the density: 0 paints no "
         "stroke there (Vertex Paint; the surface anchor reads it)",
     )
+    notes["density_texture"] = bpy.props.PointerProperty(
+        type=bpy.types.Image,
+        update=_changed,
+        name="Density texture",
+        description="An image in the mesh's UV space whose red channel (0..1, as stored) scales "
+        "the density: 0 paints no stroke there (Texture Paint)",
+    )
+    notes["flow_texture"] = bpy.props.PointerProperty(
+        type=bpy.types.Image,
+        update=_changed,
+        name="Flow texture",
+        description="An image in the mesh's UV space whose red and green channels are the "
+        "strokes' direction along u and v (0.5 none), its length the weight (Texture Paint)",
+    )
     return notes, names
 
 
@@ -256,6 +270,8 @@ class PainterlyStylePanel(PainterlyPanel):
             col.prop(st, "brush_file")
         if self.bl_context == "object" and context.object.type == "MESH":
             col.prop_search(st, "density_attribute", context.object.data, "color_attributes")
+            col.template_ID(st, "density_texture", open="image.open")
+            col.template_ID(st, "flow_texture", open="image.open")
 
 
 class PAINTERLY_PT_material_style(PainterlyStylePanel, bpy.types.Panel):

@@ -10,6 +10,9 @@ them): strokes are sized against the view depth of the scene's centre, so a scen
 copy a thousand times larger paint alike (tests/blender.rs checks it)."""
 
 import hashlib
+import os
+import struct
+import zlib
 
 import numpy as np
 from mathutils import Matrix, Vector
@@ -148,6 +151,19 @@ def mesh_arrays(obj):
             # The density map: its column, painterly's attribute of the same name.
             out["attributes"] = {density_name: unique[:, density_at].astype(np.float32)}
             out["maps"] = {"strokes.density": f"{density_name}.r"}
+        textures = painted_textures(obj)
+        if textures and uv is None:
+            raise SceneError(
+                f"object '{obj.name}': its density or flow texture is read at its UVs, and its "
+                "mesh has no UV map (UV Editing > Unwrap)"
+            )
+        # Clamped: a painted map covers the UV square, and its edges do not blend with the
+        # opposite side's.
+        if "density" in textures:
+            density_map_texture = {"texture": textures["density"], "channel": "r", "wrap": "clamp"}
+            out.setdefault("maps", {})["strokes.density"] = density_map_texture
+        if "flow" in textures:
+            out["flow"] = {"texture": textures["flow"], "wrap": "clamp"}
         if uv is not None:
             # Blender's v runs up the image, painterly's (glTF's) down.
             out["uvs"] = np.column_stack([unique[:, uv_at], 1.0 - unique[:, uv_at + 1]]).astype(np.float32)
@@ -158,6 +174,56 @@ def mesh_arrays(obj):
         return out
     finally:
         obj.to_mesh_clear()
+
+
+# Where the painted textures are written for painterly to read (a folder of this session's).
+_TEXTURE_DIR = []
+
+
+def painted_textures(obj):
+    """The object's density and flow textures (its style's `density_texture` and
+    `flow_texture`), each written as a PNG of its stored values for painterly to read: {"density":
+    path, "flow": path}, empty without them. A file is named by the image and a digest of its
+    pixels, so a repainted image is read again."""
+    st = getattr(obj, "painterly_style", None)
+    out = {}
+    for kind in ("density", "flow"):
+        image = getattr(st, kind + "_texture", None) if st is not None else None
+        if image is None:
+            continue
+        w, h = image.size
+        if w == 0 or h == 0:
+            raise SceneError(f"object '{obj.name}': its {kind} texture '{image.name}' has no pixels")
+        px = np.empty(w * h * 4, np.float32)
+        image.pixels.foreach_get(px)
+        if not _TEXTURE_DIR:
+            import tempfile
+
+            _TEXTURE_DIR.append(tempfile.mkdtemp(prefix="painterly-textures-"))
+        digest = hashlib.sha1(px.tobytes()).hexdigest()[:16]
+        path = os.path.join(_TEXTURE_DIR[0], f"{kind}-{digest}.png")
+        if not os.path.exists(path):
+            # Top row first, 8 bits, as stored (a map is data: no colour management).
+            rgba = (np.clip(px.reshape(h, w, 4)[::-1], 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+            write_png(path, rgba)
+        out[kind] = path
+    return out
+
+
+def write_png(path, rgba):
+    """An RGBA8 image (rows top first) as a PNG file, with the standard library."""
+    h, w, _ = rgba.shape
+    raw = b"".join(b"\x00" + rgba[y].tobytes() for y in range(h))
+
+    def chunk(kind, data):
+        body = kind + data
+        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
+
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
+    with open(path + ".part", "wb") as f:
+        f.write(png)
+    os.replace(path + ".part", path)
 
 
 def density_map(obj, me, tri, vertex_of):
@@ -238,7 +304,12 @@ def arrays_key(arrays, skip=()):
             for name in sorted(arrays[k]):
                 h.update(name.encode())
                 v = arrays[k][name]
-                h.update(v.encode() if isinstance(v, str) else np.ascontiguousarray(v).tobytes())
+                if isinstance(v, str):
+                    h.update(v.encode())
+                elif isinstance(v, dict):  # a texture map or flow: its file, named by its pixels
+                    h.update(repr(sorted(v.items())).encode())
+                else:
+                    h.update(np.ascontiguousarray(v).tobytes())
         else:
             h.update(np.ascontiguousarray(arrays[k]).tobytes())
     return h.hexdigest()

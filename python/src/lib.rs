@@ -448,9 +448,11 @@ impl Renderer {
     /// vertex's texture, -1 none; default all the first). Stroke directions and surface seeds
     /// come from the mesh as for a file's. `attributes`: named per-vertex arrays ((n,) or
     /// (n, 1..4) float32) that `maps` (a dict of a style key to `"NAME.r"`: strokes.density,
-    /// brush.size, brush.opacity or strokes.color_variance scaled by that channel, 0..1; the
-    /// surface anchor reads them) and `flow` (a vector attribute's name: the strokes'
-    /// direction in the mesh's space, its length up to 1 the weight) paint from.
+    /// brush.size, brush.opacity or strokes.color_variance scaled by that channel, 0..1; or to
+    /// `{"texture": "file.png", "channel": "r"}`, a texture's channel at the `uvs`) and `flow`
+    /// (a vector attribute's name: the strokes' direction in the mesh's space, its length up to
+    /// 1 the weight; or `{"texture": "flow.png"}`, red and green the direction along u and v)
+    /// paint from.
     #[pyo3(signature = (positions, indices, *, normals=None, uvs=None, colors=None, textures=None, texture_of=None, name=None, attributes=None, maps=None, flow=None, materials=None, material_of=None))]
     #[allow(clippy::too_many_arguments)] // reason: the keywords of one Python call
     fn mesh<'py>(
@@ -466,7 +468,7 @@ impl Renderer {
         name: Option<String>,
         attributes: Option<&Bound<'py, PyDict>>,
         maps: Option<&Bound<'py, PyDict>>,
-        flow: Option<String>,
+        flow: Option<&Bound<'py, PyAny>>,
         materials: Option<Vec<String>>,
         material_of: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<frame::GpuMesh> {

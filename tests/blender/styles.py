@@ -4,7 +4,9 @@ argument): `material` (the material's panel sets density 0), `object` (the objec
 density 1 over it), `half` (a colour attribute painted 0 over the left half, x < 0, as the
 density map), `brush` (as `object`, the object's panel naming the splatter brush), `split` (the
 left half's faces in the density-0 material, the right half's in a second material without a
-style: one object, two parts). Writes OUT/styles-CASE.exr.
+style: one object, two parts), `texture` (as `half`, from a density texture in UV space
+instead), `flow` (as `object`, with a flow texture along the plane's v). Writes
+OUT/styles-CASE.exr.
 
 blender -b --factory-startup --addons painterly_render --python styles.py -- OUT CASE"""
 import sys
@@ -30,7 +32,7 @@ r.filepath = f"{out}/styles-{case}"
 
 material.painterly_style.use_density = True
 material.painterly_style.density = 0.0
-if case in ("object", "half", "brush"):
+if case in ("object", "half", "brush", "texture", "flow"):
     plane.painterly_style.use_density = True
     plane.painterly_style.density = 1.0
 if case == "brush":
@@ -44,4 +46,14 @@ if case == "half":
     for v, c in zip(plane.data.vertices, attr.data):
         c.color = (0.0 if v.co.x <= 1e-6 else 1.0, 0.0, 0.0, 1.0)
     plane.painterly_style.density_attribute = "Col"
+if case == "texture":
+    image = bpy.data.images.new("Density", 64, 1)
+    image.colorspace_settings.name = "Non-Color"
+    image.pixels.foreach_set([c for x in range(64) for c in ((0.0, 0.0, 0.0, 1.0) if x < 32 else (1.0, 1.0, 1.0, 1.0))])
+    plane.painterly_style.density_texture = image
+if case == "flow":
+    image = bpy.data.images.new("Flow", 4, 4)
+    image.colorspace_settings.name = "Non-Color"
+    image.pixels.foreach_set([128 / 255, 1.0, 0.0, 1.0] * 16)
+    plane.painterly_style.flow_texture = image
 bpy.ops.render.render(write_still=True)
