@@ -344,6 +344,9 @@ impl Mesh {
 
     fn paint_flow(&mut self, name: &str) -> Result<(), String> {
         let a = self.attribute(name)?;
+        // A colour attribute (glTF `COLOR_n`) holds a direction as a colour: 0.5 none, 1 one,
+        // 0 minus one; any other attribute holds it as it is.
+        let colour = name.starts_with("COLOR_");
         // In the mesh's own space: turned by the node transform baked into the vertex
         // (its weight, the length, kept).
         let baked = |i: usize, v: Vec3| match self.node_of.get(i) {
@@ -353,6 +356,11 @@ impl Mesh {
         let flow = (a.values.iter().enumerate())
             .map(|(i, x)| {
                 let v = x.map_or(Vec3::ZERO, |x| Vec3::new(x[0], x[1], x[2]));
+                let v = if colour && x.is_some() {
+                    v * 2.0 - Vec3::ONE
+                } else {
+                    v
+                };
                 baked(i, v.clamp_length_max(1.0))
             })
             .map(|v| if v.is_finite() { v } else { Vec3::ZERO })
@@ -542,6 +550,28 @@ mod tests {
         let m = seed_maps(&maps, &[0, 1, 2], &seeds);
         assert!((m[0][0] - 0.5).abs() < 1e-6 && m[1][0] == 0.0, "{m:?}");
         assert!((m[0][2] - 128.0 / 255.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_colour_attribute_holds_its_flow_as_a_colour() {
+        let mut m = Mesh {
+            positions: vec![Vec3::ZERO; 2],
+            ..Default::default()
+        };
+        let values = vec![Some([1.0, 0.5, 0.5, 1.0]), Some([0.5, 0.0, 0.5, 1.0])];
+        for name in ["COLOR_1", "_FLOW"] {
+            m.attributes = vec![VertexAttribute {
+                name: name.into(),
+                values: values.clone(),
+            }];
+            m.paint(&[], Some(name)).unwrap();
+            let f = m.painted.flow.clone().unwrap();
+            if name == "COLOR_1" {
+                assert_eq!(f, [Vec3::X, -Vec3::Y]);
+            } else {
+                assert_eq!(f[0], Vec3::new(1.0, 0.5, 0.5).clamp_length_max(1.0));
+            }
+        }
     }
 
     #[test]
