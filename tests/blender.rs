@@ -192,6 +192,22 @@ impl Setup {
         assert!(p.is_file(), "Blender did not write {}", p.display());
         Exr::read(&p)
     }
+
+    /// `tests/blender/styles.py`'s plane painted in its case `case`: its EXR.
+    fn styles(&self, case: &str) -> Exr {
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/styles.py");
+        self.blender(
+            &[FACTORY, &["--python"]].concat(),
+            &[
+                script.to_str().unwrap(),
+                "--",
+                self.dir.to_str().unwrap(),
+                case,
+            ],
+            &format!("styles.py {case}"),
+        );
+        self.exr(&format!("styles-{case}.exr"))
+    }
 }
 
 /// Per-pixel agreement of two object-index passes over the pixels either covers.
@@ -477,20 +493,7 @@ fn objects_without_a_material_take_blenders_default_grey() {
 #[test]
 fn material_and_object_panels_and_a_painted_density_reach_the_render() {
     let Some(s) = setup() else { return };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let render = |case: &str| {
-        s.blender(
-            &[FACTORY, &["--python"]].concat(),
-            &[
-                root.join("tests/blender/styles.py").to_str().unwrap(),
-                "--",
-                s.dir.to_str().unwrap(),
-                case,
-            ],
-            &format!("styles.py {case}"),
-        );
-        s.exr(&format!("styles-{case}.exr"))
-    };
+    let render = |case: &str| s.styles(case);
     let ids = |case: &str| -> (Vec<f32>, usize) {
         let e = render(case);
         (e.pass("Stroke ID.X").to_vec(), e.width)
@@ -550,20 +553,7 @@ fn material_and_object_panels_and_a_painted_density_reach_the_render() {
 #[test]
 fn texture_paint_images_set_the_density_and_comb_the_flow() {
     let Some(s) = setup() else { return };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let render = |case: &str| {
-        s.blender(
-            &[FACTORY, &["--python"]].concat(),
-            &[
-                root.join("tests/blender/styles.py").to_str().unwrap(),
-                "--",
-                s.dir.to_str().unwrap(),
-                case,
-            ],
-            &format!("styles.py {case}"),
-        );
-        s.exr(&format!("styles-{case}.exr"))
-    };
+    let render = |case: &str| s.styles(case);
     // A density texture black over the left half of the plane's UVs (u along x): no stroke
     // there but those of the right half's edge reaching over (as the colour attribute's test).
     let e = render("texture");
