@@ -691,7 +691,11 @@ fn uv_texture(
             image,
             &format!("painterly.mesh.{what}_texture"),
         )?,
-        map_sampler(device, image.wrap),
+        map_sampler(
+            device,
+            image.wrap,
+            &format!("painterly.mesh.{what}_sampler"),
+        ),
     ))
 }
 
@@ -739,6 +743,7 @@ fn map_texture(
 fn map_sampler(
     device: &wgpu::Device,
     wrap: [crate::scene::mesh::material::Wrap; 2],
+    label: &str,
 ) -> wgpu::Sampler {
     use crate::scene::mesh::material::Wrap;
     let mode = |w| match w {
@@ -747,7 +752,7 @@ fn map_sampler(
         Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
     };
     device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("painterly.mesh.map_sampler"),
+        label: Some(label),
         address_mode_u: mode(wrap[0]),
         address_mode_v: mode(wrap[1]),
         mag_filter: wgpu::FilterMode::Linear,

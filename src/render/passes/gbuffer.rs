@@ -590,32 +590,31 @@ impl PassNode for Node {
                 (m.vertices.len() * 16) as u64,
             ));
         }
-        if let Some((image, _)) = (mesh.maps.as_ref())
-            .and_then(|m| m.texture.as_ref())
-            .filter(|_| mv.map_texture)
-        {
+        // The textures read at the mesh's UVs: its UVs' vertex buffer and the image, each.
+        let map = (mesh.maps.as_ref()).and_then(|m| m.texture.as_ref());
+        let uv_textures = [
+            (
+                map.filter(|_| mv.map_texture),
+                ["mesh.map_uvs", "mesh.map_texture"],
+                ["the texture maps' UVs", "the texture maps"],
+            ),
+            (
+                mesh.flow_texture.as_ref().filter(|_| mv.flow_texture),
+                ["mesh.flow_uvs", "mesh.flow_texture"],
+                ["the flow texture's UVs", "the painted flow"],
+            ),
+        ];
+        for (image, [uvs, texture], [uvs_are, texture_is]) in uv_textures {
+            let Some((image, _)) = image else { continue };
             reads.push(buffer(
-                "mesh.map_uvs",
-                "[f32; 2] (8 B) a vertex: the texture maps' UVs, as a vertex buffer",
+                uvs,
+                format!("[f32; 2] (8 B) a vertex: {uvs_are}, as a vertex buffer"),
                 (mesh.vertices.len() * 8) as u64,
             ));
             let (w, h) = image.image.dimensions();
             reads.push(Resource {
-                name: "mesh.map_texture",
-                format: format!("Rgba8Unorm {w}x{h}: the texture maps, bilinear"),
-                bytes: w as u64 * h as u64 * 4,
-            });
-        }
-        if let Some((image, _)) = mesh.flow_texture.as_ref().filter(|_| mv.flow_texture) {
-            reads.push(buffer(
-                "mesh.flow_uvs",
-                "[f32; 2] (8 B) a vertex: the flow texture's UVs, as a vertex buffer",
-                (mesh.vertices.len() * 8) as u64,
-            ));
-            let (w, h) = image.image.dimensions();
-            reads.push(Resource {
-                name: "mesh.flow_texture",
-                format: format!("Rgba8Unorm {w}x{h}: the painted flow, bilinear"),
+                name: texture,
+                format: format!("Rgba8Unorm {w}x{h}: {texture_is}, bilinear"),
                 bytes: w as u64 * h as u64 * 4,
             });
         }

@@ -23,14 +23,11 @@ pub const MAX_DEPTH: u32 = 64;
 /// How deep a text file's brackets may nest.
 pub const MAX_NESTING: usize = 256;
 
-/// The most bytes one allocation may take: 64 MiB plus 1,024 times the file's length.
-#[derive(Clone, Copy, Debug)]
-struct Budget(u128);
-
 /// The bytes of a crate file, read at positions with bounds checked.
 struct Crate<'a> {
     b: &'a [u8],
-    budget: Budget,
+    /// The most bytes one allocation may take: 64 MiB plus 1,024 times the file's length.
+    budget: u128,
     /// Version (major, minor).
     version: (u8, u8),
     /// Steps left for the value walk (a loop of offsets ends here).
@@ -40,29 +37,30 @@ struct Crate<'a> {
 type Check<T> = Result<T, String>;
 
 impl Crate<'_> {
+    /// The `N` bytes at `pos`.
+    fn at<const N: usize>(&self, pos: u64) -> Check<[u8; N]> {
+        let past = || format!("offset {pos} past the file's {} bytes", self.b.len());
+        let p = usize::try_from(pos).map_err(|_| past())?;
+        let bytes = self.b.get(p..p.saturating_add(N)).ok_or_else(past)?;
+        Ok(bytes.try_into().expect("N bytes"))
+    }
+
     fn u64_at(&self, pos: u64) -> Check<u64> {
-        let p = usize::try_from(pos).map_err(|_| format!("offset {pos} past the file"))?;
-        let bytes = (self.b.get(p..p.saturating_add(8)))
-            .ok_or_else(|| format!("offset {pos} past the file's {} bytes", self.b.len()))?;
-        Ok(u64::from_le_bytes(bytes.try_into().expect("8 bytes")))
+        self.at(pos).map(u64::from_le_bytes)
     }
 
     fn u32_at(&self, pos: u64) -> Check<u64> {
-        let p = usize::try_from(pos).map_err(|_| format!("offset {pos} past the file"))?;
-        let bytes = (self.b.get(p..p.saturating_add(4)))
-            .ok_or_else(|| format!("offset {pos} past the file's {} bytes", self.b.len()))?;
-        Ok(u32::from_le_bytes(bytes.try_into().expect("4 bytes")) as u64)
+        self.at(pos).map(|b| u32::from_le_bytes(b) as u64)
     }
 
     fn u8_at(&self, pos: u64) -> Check<u8> {
-        let p = usize::try_from(pos).map_err(|_| format!("offset {pos} past the file"))?;
-        (self.b.get(p).copied()).ok_or_else(|| format!("offset {pos} past the file"))
+        self.at::<1>(pos).map(|b| b[0])
     }
 
     /// `count` values of `size` bytes, as one allocation of openusd's.
     fn alloc(&self, count: u64, size: u64, what: &str) -> Check<()> {
         let bytes = count as u128 * size as u128;
-        if bytes > self.budget.0 {
+        if bytes > self.budget {
             return Err(format!(
                 "{what} asks for {count} values ({bytes} bytes), past what a file of {} bytes \
                  can hold",
@@ -382,7 +380,7 @@ pub fn check(bytes: &[u8]) -> Result<(), String> {
     }
     let c = Crate {
         b: bytes,
-        budget: Budget((64 << 20) + 1024 * bytes.len() as u128),
+        budget: (64 << 20) + 1024 * bytes.len() as u128,
         version: (bytes[8], bytes[9]),
         steps: std::cell::Cell::new(64 * bytes.len() as u64 + 4096),
     };
